@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(ctp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CTP_BUILD_TESTS "Build the unit tests" ON)
+option(CTP_BUILD_BENCHMARKS "Build the Google Benchmark programs under bench/" ON)
+option(CTP_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(CTP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(cmake/CtpTargets.cmake)
+
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_package(Threads REQUIRED)
+
+if(CTP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(CTP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Layers, each depending only on the ones above it.
+add_subdirectory(src/ctp/common)
+add_subdirectory(src/ctp/geometry)
+# add_subdirectory(src/ctp/intersection)
+# add_subdirectory(src/ctp/viz)
+# add_subdirectory(apps/ctp)
+if(CTP_BUILD_BENCHMARKS)
+  # add_subdirectory(bench)
+endif()

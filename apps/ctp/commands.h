@@ -1,0 +1,14 @@
+#pragma once
+/// Subcommands of the `ctp` executable. Each registers its options on the CLI11 app and returns
+/// the function that runs it (returning the process exit status).
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace ctp::app {
+
+using Runner = std::function<int()>;
+
+Runner register_paths(CLI::App& app);
+
+}  // namespace ctp::app

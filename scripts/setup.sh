@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs the Debian packages ctp needs (idempotent, quiet) and builds it.
+#   bash scripts/setup.sh            Release build in build/release
+#   bash scripts/setup.sh asan       ASan + UBSan build in build/asan (Debug with -O1)
+# Environment: CI=true turns warnings into errors; CTP_SKIP_APT=1 skips the package step;
+# CTP_JOBS sets the build parallelism (default: number of cores).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libpugixml-dev libgeographiclib-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
+)
+
+if [ "${CTP_SKIP_APT:-0}" != "1" ]; then
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "setup: installing ${missing[*]}"
+    SUDO=""
+    [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+    export DEBIAN_FRONTEND=noninteractive
+    $SUDO apt-get update -qq
+    $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+fi
+
+config="${1:-release}"
+werror=OFF
+[ "${CI:-}" = "true" ] && werror=ON
+jobs="${CTP_JOBS:-$(nproc)}"
+case "$config" in
+  release)
+    cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTP_WERROR="$werror" >/dev/null ;;
+  asan)
+    cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCTP_SANITIZE=ON \
+      -DCTP_BUILD_BENCHMARKS=OFF -DCTP_WERROR="$werror" >/dev/null ;;
+  *) echo "setup: unknown configuration '$config' (expected release or asan)" >&2; exit 2 ;;
+esac
+cmake --build "build/$config" -j "$jobs"
