@@ -1,0 +1,246 @@
+#include "ctp/intersection/intersection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "ctp/common/error.h"
+
+namespace ctp::ix {
+
+using geom::Pose2;
+using geom::Vec2;
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+std::string arm_field(Arm a, const char* field) { return "arms." + std::string(to_string(a)) + "." + field; }
+
+double heading_of(Vec2 v) { return std::atan2(v.y, v.x); }
+
+}  // namespace
+
+std::string_view to_string(Arm arm) {
+  switch (arm) {
+    case Arm::north: return "north";
+    case Arm::east: return "east";
+    case Arm::south: return "south";
+    case Arm::west: return "west";
+  }
+  return "?";
+}
+
+std::string_view to_string(Intention intention) {
+  switch (intention) {
+    case Intention::left: return "left";
+    case Intention::straight: return "straight";
+    case Intention::right: return "right";
+  }
+  return "?";
+}
+
+std::string_view to_string(TrafficSide side) { return side == TrafficSide::right ? "right" : "left"; }
+
+Arm parse_arm(std::string_view text, const std::string& field) {
+  for (Arm a : kArms) {
+    if (text == to_string(a)) return a;
+  }
+  throw InvalidInputError(field + ": '" + std::string(text) + "' is not an arm; expected north, east, south or west");
+}
+
+Intention parse_intention(std::string_view text, const std::string& field) {
+  for (Intention i : kIntentions) {
+    if (text == to_string(i)) return i;
+  }
+  throw InvalidInputError(field + ": '" + std::string(text) + "' is not an intention; expected left, straight or right");
+}
+
+TrafficSide parse_traffic_side(std::string_view text, const std::string& field) {
+  if (text == "right") return TrafficSide::right;
+  if (text == "left") return TrafficSide::left;
+  throw InvalidInputError(field + ": '" + std::string(text) + "'; expected right (right-hand traffic) or left");
+}
+
+void IntersectionSpec::validate() const {
+  for (Arm a : kArms) {
+    const ArmSpec& s = arm(a);
+    if (s.lanes_in < 0 || s.lanes_in > 8) {
+      throw InvalidInputError(arm_field(a, "lanes_in") + " = " + std::to_string(s.lanes_in) + ": expected 0 to 8");
+    }
+    if (s.lanes_out < 0 || s.lanes_out > 8) {
+      throw InvalidInputError(arm_field(a, "lanes_out") + " = " + std::to_string(s.lanes_out) + ": expected 0 to 8");
+    }
+    if (s.lanes_in + s.lanes_out == 0) {
+      throw InvalidInputError(std::string("arms.") + std::string(to_string(a)) + ": expected at least one lane");
+    }
+    if (!(s.lane_width_m > 0.0) || !std::isfinite(s.lane_width_m)) {
+      throw InvalidInputError(arm_field(a, "lane_width_m") + " = " + num(s.lane_width_m) + ": expected a width > 0 m");
+    }
+    if (s.lane_width_m < 2.0 || s.lane_width_m > 6.0) {
+      throw InvalidInputError(arm_field(a, "lane_width_m") + " = " + num(s.lane_width_m) +
+                              ": expected a lane width between 2 and 6 m");
+    }
+    if (s.stop_line_m && (!(*s.stop_line_m > 0.0) || !std::isfinite(*s.stop_line_m))) {
+      throw InvalidInputError(arm_field(a, "stop_line_m") + " = " + num(*s.stop_line_m) + ": expected > 0 m");
+    }
+  }
+  if (!(stop_line_setback_m >= 0.0)) {
+    throw InvalidInputError("stop_line_setback_m = " + num(stop_line_setback_m) + ": expected >= 0 m");
+  }
+  if (!(arm_length_m > 0.0)) throw InvalidInputError("arm_length_m = " + num(arm_length_m) + ": expected > 0 m");
+  const ArmSpec& ego = arm(ego_approach);
+  if (ego_lane < 0 || ego_lane >= ego.lanes_in) {
+    throw InvalidInputError("ego.lane = " + std::to_string(ego_lane) + ": the " + std::string(to_string(ego_approach)) +
+                            " arm has " + std::to_string(ego.lanes_in) + " inbound lane(s); expected 0 to " +
+                            std::to_string(ego.lanes_in - 1));
+  }
+  paths.validate();
+}
+
+Intersection::Intersection(IntersectionSpec spec) : spec_(std::move(spec)) {
+  spec_.validate();
+  for (Arm a : kArms) {
+    const Vec2 ua = out_direction(a);
+    double edge = 0.0;
+    for (Arm p : kArms) {
+      const Vec2 up = out_direction(p);
+      if (std::abs(up.dot(ua)) > 0.5) continue;  // same road
+      const ArmSpec& ps = spec_.arm(p);
+      // Inbound lanes of p lie on side() * left(up); does that side face arm a?
+      const bool inbound_faces_a = side() * up.left().dot(ua) > 0.0;
+      edge = std::max(edge, (inbound_faces_a ? ps.lanes_in : ps.lanes_out) * ps.lane_width_m);
+    }
+    const int i = static_cast<int>(a);
+    crossing_edge_m_[i] = edge;
+    const auto& given = spec_.arm(a).stop_line_m;
+    if (given && *given < edge) {
+      throw InvalidInputError(arm_field(a, "stop_line_m") + " = " + num(*given) + ": expected at least " + num(edge) +
+                              " m, the edge of the crossing road");
+    }
+    stop_line_m_[i] = given ? *given : edge + spec_.stop_line_setback_m;
+  }
+  const Arm target = exit_arm(spec_.ego_approach, crossing_turn());
+  const ArmSpec& t = spec_.arm(target);
+  if (spec_.ego_target_lane < 0 || spec_.ego_target_lane >= t.lanes_out) {
+    throw InvalidInputError("ego.target_lane = " + std::to_string(spec_.ego_target_lane) + ": the " +
+                            std::string(to_string(target)) + " arm, where the turn leads, has " +
+                            std::to_string(t.lanes_out) + " outbound lane(s); expected 0 to " +
+                            std::to_string(t.lanes_out - 1));
+  }
+}
+
+Vec2 Intersection::out_direction(Arm arm) {
+  switch (arm) {
+    case Arm::north: return {0.0, 1.0};
+    case Arm::east: return {1.0, 0.0};
+    case Arm::south: return {0.0, -1.0};
+    case Arm::west: return {-1.0, 0.0};
+  }
+  return {};
+}
+
+Arm Intersection::exit_arm(Arm from, Intention intention) {
+  const Vec2 travel = -out_direction(from);
+  Vec2 out = travel;
+  if (intention == Intention::left) out = travel.left();
+  if (intention == Intention::right) out = -travel.left();
+  for (Arm a : kArms) {
+    if (out_direction(a).dot(out) > 0.5) return a;
+  }
+  return from;
+}
+
+Pose2 Intersection::entry_pose(Arm arm, int lane) const {
+  const Vec2 u = out_direction(arm);
+  const double w = spec_.arm(arm).lane_width_m;
+  const Vec2 p = u * stop_line_m(arm) + u.left() * (side() * (lane + 0.5) * w);
+  return {p, heading_of(-u)};
+}
+
+Pose2 Intersection::exit_pose(Arm arm, int lane) const {
+  const Vec2 u = out_direction(arm);
+  const double w = spec_.arm(arm).lane_width_m;
+  const Vec2 p = u * stop_line_m(arm) - u.left() * (side() * (lane + 0.5) * w);
+  return {p, heading_of(u)};
+}
+
+Vec2 Intersection::divider_point(Arm arm) const { return out_direction(arm) * stop_line_m(arm); }
+
+TurnSpec Intersection::ego_turn() const {
+  const Arm target = exit_arm(spec_.ego_approach, crossing_turn());
+  return {entry_pose(spec_.ego_approach, spec_.ego_lane), divider_point(spec_.ego_approach),
+          exit_pose(target, spec_.ego_target_lane), divider_point(target)};
+}
+
+TurnPaths Intersection::ego_paths() const { return build_turn_paths(ego_turn(), spec_.paths); }
+
+std::vector<Route> Intersection::routes() const {
+  std::vector<Route> out;
+  for (Arm a : kArms) {
+    if (a == spec_.ego_approach) continue;
+    const ArmSpec& in = spec_.arm(a);
+    if (in.lanes_in == 0) continue;
+    for (Intention it : kIntentions) {
+      const Arm e = exit_arm(a, it);
+      const ArmSpec& ex = spec_.arm(e);
+      if (ex.lanes_out == 0) continue;
+      // The easy turn (right in right-hand traffic) keeps to the outermost lanes.
+      const bool outer = it == (spec_.traffic == TrafficSide::right ? Intention::right : Intention::left);
+      Route r;
+      r.name = "oncoming_" + std::string(to_string(a)) + "_" + std::string(to_string(it));
+      r.approach = a;
+      r.intention = it;
+      r.exit_arm = e;
+      r.entry_lane = outer ? in.lanes_in - 1 : 0;
+      r.exit_lane = outer ? ex.lanes_out - 1 : 0;
+      r.path = route_path(entry_pose(a, r.entry_lane), exit_pose(e, r.exit_lane), spec_.arm_length_m);
+      out.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
+std::vector<std::array<Vec2, 4>> Intersection::road_surfaces() const {
+  std::vector<std::array<Vec2, 4>> out;
+  for (Arm a : kArms) {
+    const ArmSpec& s = spec_.arm(a);
+    const Vec2 u = out_direction(a);
+    const Vec2 l = u.left() * side();
+    const double far = stop_line_m(a) + spec_.arm_length_m;
+    const double in_w = s.lanes_in * s.lane_width_m;
+    const double out_w = s.lanes_out * s.lane_width_m;
+    out.push_back({l * in_w, u * far + l * in_w, u * far - l * out_w, l * -out_w});
+  }
+  return out;
+}
+
+std::vector<Marking> Intersection::markings() const {
+  std::vector<Marking> out;
+  for (Arm a : kArms) {
+    const ArmSpec& s = spec_.arm(a);
+    const Vec2 u = out_direction(a);
+    const Vec2 l = u.left() * side();
+    const double near = crossing_edge_m(a);
+    const double far = stop_line_m(a) + spec_.arm_length_m;
+    const double w = s.lane_width_m;
+    if (s.lanes_in > 0 && s.lanes_out > 0) out.push_back({Marking::Kind::centre_line, u * near, u * far});
+    for (int k = 1; k < s.lanes_in; ++k) out.push_back({Marking::Kind::lane_line, u * near + l * (k * w), u * far + l * (k * w)});
+    for (int k = 1; k < s.lanes_out; ++k) out.push_back({Marking::Kind::lane_line, u * near - l * (k * w), u * far - l * (k * w)});
+    out.push_back({Marking::Kind::edge, u * near + l * (s.lanes_in * w), u * far + l * (s.lanes_in * w)});
+    out.push_back({Marking::Kind::edge, u * near - l * (s.lanes_out * w), u * far - l * (s.lanes_out * w)});
+    if (s.lanes_in > 0) {
+      const double sl = stop_line_m(a);
+      out.push_back({Marking::Kind::stop_line, u * sl, u * sl + l * (s.lanes_in * w)});
+    }
+  }
+  return out;
+}
+
+}  // namespace ctp::ix

@@ -1,0 +1,127 @@
+#pragma once
+/// A parametric four-arm intersection (north, east, south, west), its lanes and stop lines, the
+/// ego's turn across traffic and the routes of the other vehicles. World frame: origin at the
+/// crossing of the two road centrelines, x east, y north, metres.
+///
+/// Right-hand traffic is the reference; left-hand traffic is its mirror image: every lateral
+/// offset flips sign through one factor (`side()`), and the turn across traffic becomes a right turn.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ctp/geometry/path.h"
+#include "ctp/intersection/turn.h"
+
+namespace ctp::ix {
+
+enum class Arm { north = 0, east = 1, south = 2, west = 3 };
+enum class Intention { left = 0, straight = 1, right = 2 };
+enum class TrafficSide { right, left };
+
+inline constexpr std::array<Arm, 4> kArms{Arm::north, Arm::east, Arm::south, Arm::west};
+inline constexpr std::array<Intention, 3> kIntentions{Intention::left, Intention::straight, Intention::right};
+
+std::string_view to_string(Arm arm);
+std::string_view to_string(Intention intention);
+std::string_view to_string(TrafficSide side);
+/// Throw InvalidInputError naming `field` and the accepted values.
+Arm parse_arm(std::string_view text, const std::string& field);
+Intention parse_intention(std::string_view text, const std::string& field);
+TrafficSide parse_traffic_side(std::string_view text, const std::string& field);
+
+/// One arm of the intersection. Lanes are counted from the road centreline outwards (0 innermost).
+struct ArmSpec {
+  int lanes_in = 2;            ///< lanes towards the intersection
+  int lanes_out = 2;           ///< lanes away from it
+  double lane_width_m = 3.5;
+  /// Distance of the stop line from the intersection centre; unset: the crossing road's edge
+  /// plus IntersectionSpec::stop_line_setback_m.
+  std::optional<double> stop_line_m;
+};
+
+/// The description read from an intersection file (docs/intersection.md).
+struct IntersectionSpec {
+  std::string name = "default";
+  std::array<ArmSpec, 4> arms{};            ///< indexed by Arm
+  TrafficSide traffic = TrafficSide::right;
+  double stop_line_setback_m = 4.0;         ///< default stop line: crossing road edge + this (crosswalk and margin)
+  double arm_length_m = 40.0;               ///< drawn length of each arm past its stop line; routes run this far out
+  Arm ego_approach = Arm::south;            ///< the arm the ego arrives on
+  int ego_lane = 0;                         ///< the ego's inbound lane (0: next to the centreline)
+  int ego_target_lane = 0;                  ///< the outbound lane it turns into
+  PathParams paths{};                       ///< CTP ratios and path parameters
+
+  const ArmSpec& arm(Arm a) const { return arms[static_cast<int>(a)]; }
+  ArmSpec& arm(Arm a) { return arms[static_cast<int>(a)]; }
+  /// Throws InvalidInputError naming the field and what was expected.
+  void validate() const;
+};
+
+/// The route of another vehicle for one approach and intention.
+struct Route {
+  std::string name;  ///< oncoming_<approach>_<intention>
+  Arm approach = Arm::north;
+  Intention intention = Intention::straight;
+  Arm exit_arm = Arm::south;
+  int entry_lane = 0;
+  int exit_lane = 0;
+  geom::Path path;   ///< s = 0 on the approach's stop line
+};
+
+/// A straight line of the road drawing.
+struct Marking {
+  enum class Kind { centre_line, lane_line, stop_line, edge };
+  Kind kind = Kind::lane_line;
+  geom::Vec2 a, b;
+};
+
+class Intersection {
+ public:
+  /// Validates the description (InvalidInputError) and resolves the stop lines.
+  explicit Intersection(IntersectionSpec spec);
+
+  const IntersectionSpec& spec() const { return spec_; }
+  /// +1 in right-hand traffic, -1 in left-hand traffic: the mirror factor of every lateral offset.
+  double side() const { return spec_.traffic == TrafficSide::right ? 1.0 : -1.0; }
+  /// The turn across oncoming traffic: left in right-hand traffic, right in left-hand traffic.
+  Intention crossing_turn() const { return spec_.traffic == TrafficSide::right ? Intention::left : Intention::right; }
+
+  /// Unit vector from the centre out along the arm.
+  static geom::Vec2 out_direction(Arm arm);
+  /// Resolved stop-line distance from the centre.
+  double stop_line_m(Arm arm) const { return stop_line_m_[static_cast<int>(arm)]; }
+  /// Distance from the centre to the near edge of the crossing road, seen from this arm.
+  double crossing_edge_m(Arm arm) const { return crossing_edge_m_[static_cast<int>(arm)]; }
+  /// The arm a vehicle arriving on `from` leaves by with the given intention.
+  static Arm exit_arm(Arm from, Intention intention);
+
+  /// Centre of inbound lane `lane` on the arm's stop line, heading into the intersection.
+  geom::Pose2 entry_pose(Arm arm, int lane) const;
+  /// Centre of outbound lane `lane` at the arm's stop-line distance, heading out.
+  geom::Pose2 exit_pose(Arm arm, int lane) const;
+  /// Where the arm's road centreline meets its stop line.
+  geom::Vec2 divider_point(Arm arm) const;
+
+  /// The ego's turn across traffic (A to E), from the spec's approach and lanes.
+  TurnSpec ego_turn() const;
+  /// Critical zone, CTPs, candidate paths and the baseline for the ego, with spec().paths.
+  TurnPaths ego_paths() const;
+  /// Routes of other vehicles for every approach but the ego's and every intention that has a
+  /// lane to leave by: left from the innermost lane into the innermost lane, right from the
+  /// outermost into the outermost, straight from the innermost into the innermost.
+  std::vector<Route> routes() const;
+
+  /// Road surface rectangles (one per arm, from the centre out) and the lane markings.
+  std::vector<std::array<geom::Vec2, 4>> road_surfaces() const;
+  std::vector<Marking> markings() const;
+
+ private:
+  IntersectionSpec spec_;
+  std::array<double, 4> stop_line_m_{};
+  std::array<double, 4> crossing_edge_m_{};
+};
+
+}  // namespace ctp::ix

@@ -1,0 +1,194 @@
+#include "ctp/intersection/intersection.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "ctp/common/error.h"
+
+namespace ctp::ix {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using geom::Vec2;
+
+IntersectionSpec asymmetric_spec() {
+  IntersectionSpec s;
+  s.name = "asymmetric";
+  s.arm(Arm::north) = {1, 1, 3.0, std::nullopt};
+  s.arm(Arm::east) = {3, 2, 3.25, std::nullopt};
+  s.arm(Arm::south) = {2, 2, 3.5, std::nullopt};
+  s.arm(Arm::west) = {1, 2, 3.75, 12.0};
+  return s;
+}
+
+void expect_on_lane_heading_along(const geom::Path& p, const geom::Pose2& lane) {
+  const geom::Pose2 end = p.end_pose();
+  EXPECT_NEAR(std::abs(geom::wrap_angle(end.heading_rad - lane.heading_rad)), 0.0, 1e-9);
+  EXPECT_NEAR(geom::unit(lane.heading_rad).cross(end.position - lane.position), 0.0, 1e-9);
+}
+
+TEST(Intersection, DefaultSymmetricGeometry) {
+  const Intersection x{IntersectionSpec{}};
+  for (Arm a : kArms) {
+    EXPECT_DOUBLE_EQ(x.crossing_edge_m(a), 7.0);
+    EXPECT_DOUBLE_EQ(x.stop_line_m(a), 11.0);
+  }
+  const TurnSpec t = x.ego_turn();
+  EXPECT_NEAR(t.start.position.x, 1.75, 1e-12);
+  EXPECT_NEAR(t.start.position.y, -11.0, 1e-12);
+  EXPECT_NEAR(t.exit.position.x, -11.0, 1e-12);
+  EXPECT_NEAR(t.exit.position.y, 1.75, 1e-12);
+  const TurnPaths tp = x.ego_paths();
+  EXPECT_NEAR(tp.zone.L_m, 12.75, 1e-12);
+  EXPECT_NEAR(tp.ctps[0].distance_m, 2.55, 1e-12);
+  EXPECT_NEAR(tp.ctps[1].radius_m, 7.65, 1e-9);
+  EXPECT_NEAR(tp.ctps[2].radius_m, 5.1, 1e-9);
+  EXPECT_GT(tp.zone.turn_angle_rad, 0.0);  // a left turn
+  for (const auto& p : tp.candidates) expect_on_lane_heading_along(p, t.exit);
+}
+
+TEST(Intersection, AsymmetricLFollowsTheApproachAndTheTargetLane) {
+  const Intersection x{asymmetric_spec()};
+  // South stop line: the crossing road's south edge is the east arm's 2 outbound lanes (6.5 m)
+  // or the west arm's 1 inbound lane (3.75 m): 6.5 + 4 = 10.5 m.
+  EXPECT_DOUBLE_EQ(x.crossing_edge_m(Arm::south), 6.5);
+  EXPECT_DOUBLE_EQ(x.stop_line_m(Arm::south), 10.5);
+  EXPECT_DOUBLE_EQ(x.stop_line_m(Arm::west), 12.0);
+  const TurnPaths tp = x.ego_paths();
+  // L = |AC| = south stop line + the target lane's offset from the west road's centreline.
+  EXPECT_NEAR(tp.zone.L_m, 10.5 + 0.5 * 3.75, 1e-12);
+  // |CE| = west stop line + the ego lane's offset: differs from L on this intersection.
+  EXPECT_NEAR(tp.zone.exit_span_m, 12.0 + 0.5 * 3.5, 1e-12);
+  for (std::size_t i = 0; i < tp.ctps.size(); ++i) {
+    EXPECT_NEAR(tp.ctps[i].distance_m, x.spec().paths.ratios[i] * tp.zone.L_m, 1e-12);
+    EXPECT_NEAR(tp.ctps[i].radius_m, (1 - x.spec().paths.ratios[i]) * tp.zone.L_m, 1e-9);
+    expect_on_lane_heading_along(tp.candidates[i], x.ego_turn().exit);
+  }
+}
+
+TEST(Intersection, LeftHandTrafficIsTheMirrorImage) {
+  IntersectionSpec rs = asymmetric_spec();
+  IntersectionSpec ls = rs;
+  ls.traffic = TrafficSide::left;
+  std::swap(ls.arm(Arm::east), ls.arm(Arm::west));  // the mirror swaps east and west
+  const Intersection r{rs};
+  const Intersection l{ls};
+  EXPECT_EQ(l.crossing_turn(), Intention::right);
+  const TurnPaths pr = r.ego_paths();
+  const TurnPaths pl = l.ego_paths();
+  EXPECT_NEAR(pl.zone.L_m, pr.zone.L_m, 1e-12);
+  EXPECT_LT(pl.zone.turn_angle_rad, 0.0);
+  const geom::Transform2 mirror{0.0, true, {}};
+  for (std::size_t i = 0; i < pr.candidates.size(); ++i) {
+    for (double s = -3.0; s < pr.candidates[i].length_m() + 3.0; s += 0.37) {
+      const Vec2 a = mirror.apply(pr.candidates[i].point_at(s));
+      const Vec2 b = pl.candidates[i].point_at(s);
+      EXPECT_NEAR(a.x, b.x, 1e-9);
+      EXPECT_NEAR(a.y, b.y, 1e-9);
+      EXPECT_NEAR(mirror.apply_curvature(pr.candidates[i].curvature_at(s)), pl.candidates[i].curvature_at(s), 1e-12);
+    }
+  }
+  // Routes mirror too: north-straight stays north-straight, east-left becomes west-right.
+  const auto rr = r.routes();
+  const auto lr = l.routes();
+  ASSERT_EQ(rr.size(), lr.size());
+}
+
+TEST(Intersection, EveryApproachAndIntentionHasARoute) {
+  const Intersection x{IntersectionSpec{}};
+  const auto routes = x.routes();
+  EXPECT_EQ(routes.size(), 9U);
+  std::set<std::string> names;
+  for (const Route& r : routes) {
+    names.insert(r.name);
+    expect_on_lane_heading_along(r.path, x.exit_pose(r.exit_arm, r.exit_lane));
+    const geom::Pose2 start = r.path.start_pose();
+    const geom::Pose2 entry = x.entry_pose(r.approach, r.entry_lane);
+    EXPECT_LT(geom::distance(start.position, entry.position), 1e-9);
+  }
+  EXPECT_TRUE(names.count("oncoming_north_straight"));
+  EXPECT_TRUE(names.count("oncoming_north_right"));
+  EXPECT_TRUE(names.count("oncoming_west_left"));
+  EXPECT_FALSE(names.count("oncoming_south_left"));  // the ego's own approach
+  const auto it = std::find_if(routes.begin(), routes.end(), [](const Route& r) { return r.name == "oncoming_north_right"; });
+  EXPECT_EQ(it->exit_arm, Arm::west);
+  EXPECT_EQ(it->entry_lane, 1);  // outermost
+}
+
+TEST(Intersection, EgoFromAnyApproachGetsTheSameLAndEndsOnItsTarget) {
+  for (TrafficSide side : {TrafficSide::right, TrafficSide::left}) {
+    for (Arm a : kArms) {
+      IntersectionSpec s;
+      s.traffic = side;
+      s.ego_approach = a;
+      const Intersection x{s};
+      const TurnPaths tp = x.ego_paths();
+      EXPECT_NEAR(tp.zone.L_m, 12.75, 1e-12) << to_string(a);
+      for (const auto& p : tp.candidates) expect_on_lane_heading_along(p, x.ego_turn().exit);
+    }
+  }
+}
+
+TEST(Intersection, RandomLayoutsGiveValidPaths) {
+  // Property over seeded random layouts: L is the stop line plus the target lane's offset.
+  std::mt19937_64 rng(99);
+  std::uniform_int_distribution<int> lanes(1, 3);
+  std::uniform_real_distribution<double> width(3.0, 4.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    IntersectionSpec s;
+    for (Arm a : kArms) s.arm(a) = {lanes(rng), lanes(rng), width(rng), std::nullopt};
+    s.traffic = trial % 2 ? TrafficSide::left : TrafficSide::right;
+    s.ego_approach = kArms[static_cast<std::size_t>(trial % 4)];
+    s.paths.min_turn_radius_m = 1.0;  // small layouts: the radius check has its own test
+    const Intersection x{s};
+    const Arm target = Intersection::exit_arm(s.ego_approach, x.crossing_turn());
+    const TurnPaths tp = x.ego_paths();
+    EXPECT_NEAR(tp.zone.L_m, x.stop_line_m(s.ego_approach) + 0.5 * s.arm(target).lane_width_m, 1e-9);
+    for (const auto& p : tp.candidates) expect_on_lane_heading_along(p, x.ego_turn().exit);
+    EXPECT_FALSE(x.routes().empty());
+  }
+}
+
+void expect_invalid(const IntersectionSpec& s, const std::string& fragment) {
+  try {
+    Intersection x{s};
+    ADD_FAILURE() << "no error; expected " << fragment;
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(Intersection, BadInputNamesTheField) {
+  IntersectionSpec s;
+  s.arm(Arm::east).lane_width_m = -3.5;
+  expect_invalid(s, "arms.east.lane_width_m = -3.5: expected a width > 0 m");
+  s = {};
+  s.arm(Arm::north).lanes_in = -1;
+  expect_invalid(s, "arms.north.lanes_in = -1");
+  s = {};
+  s.arm(Arm::south).stop_line_m = 5.0;
+  expect_invalid(s, "arms.south.stop_line_m = 5: expected at least 7 m");
+  s = {};
+  s.arm(Arm::west).lanes_out = 0;
+  expect_invalid(s, "ego.target_lane = 0: the west arm, where the turn leads, has 0 outbound lane(s)");
+  s = {};
+  s.ego_lane = 2;
+  expect_invalid(s, "ego.lane = 2");
+  s = {};
+  s.paths.ratios = {0.5, 0.3};
+  expect_invalid(s, "paths.ratios[1] = 0.3");
+}
+
+TEST(Intersection, TooSmallForTheRatiosIsAGeometryError) {
+  IntersectionSpec s;
+  for (Arm a : kArms) s.arm(a) = {1, 1, 3.0, std::nullopt};
+  s.stop_line_setback_m = 0.5;  // L = 3.5 + 1.5 = 5: (1 - 0.6) * 5 = 2 m < 4.5 m
+  const Intersection x{s};
+  EXPECT_THROW((void)x.ego_paths(), GeometryError);
+}
+
+}  // namespace
+}  // namespace ctp::ix

@@ -1,0 +1,82 @@
+#pragma once
+/// The high level of the planner (paper, Section II.A) for one turn across traffic: the critical
+/// zone and its size L, the critical turning points (CTPs) at c_i L along the approach, and the
+/// candidate paths (straight to CTP i, an arc of tangent length (1 - c_i) L, straight to the goal).
+/// Works in world coordinates for any turn angle and either turn direction, so that parametric
+/// intersections, left-hand traffic (a right turn) and real maps share this code.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ctp/geometry/path.h"
+#include "ctp/geometry/vec2.h"
+
+namespace ctp::ix {
+
+/// One turn across traffic, in world coordinates (metres, radians).
+struct TurnSpec {
+  geom::Pose2 start;         ///< A: entry lane centreline on its stop line, heading into the intersection
+  geom::Vec2 start_divider;  ///< B: the entry road's centreline (between in- and outbound lanes) on that stop line
+  geom::Pose2 exit;          ///< E: target lane centreline where it leaves the intersection, heading away from it
+  geom::Vec2 exit_divider;   ///< D: the target road's centreline at the same place
+};
+
+/// Parameters of the candidate paths. Defaults and their reasons: docs/paper-to-code.md.
+struct PathParams {
+  std::vector<double> ratios{0.2, 0.4, 0.6};  ///< critical ratios c_i, strictly increasing in (0, 1)
+  double min_turn_radius_m = 4.5;              ///< smallest radius the ego's path may have
+  double goal_beyond_exit_m = 10.0;            ///< goal: this far past E along the target lane
+  double conflict_distance_m = 3.2;            ///< two paths conflict where they come closer than this
+  /// Throws InvalidInputError naming the field (prefixed by `where`) and what was expected.
+  void validate(const std::string& where = "paths") const;
+};
+
+/// The critical zone (paper, Fig. 1 (a)): the region every left-turn path covers.
+/// C is where the entry line (A, start heading) meets the target lane line (E, exit heading);
+/// L = |AC|, the distance along the approach from the start of the turn to the target lane, which
+/// is the side of the square bounding box anchored at A. Every path of the family ends on the
+/// target lane exactly because L is measured this way (see docs/intersection.md).
+struct CriticalZone {
+  geom::Vec2 A, B, C, D, E;
+  double L_m = 0.0;             ///< |AC| along the approach
+  double exit_span_m = 0.0;     ///< |CE| along the target lane (equals L on a symmetric intersection)
+  double turn_angle_rad = 0.0;  ///< signed, exit heading minus start heading: + left, - right
+  std::array<geom::Vec2, 4> square{};  ///< the L x L bounding square: A, C, C + L*h1, A + L*h1
+  std::vector<geom::Vec2> polygon;     ///< the zone's outline A, C, E, D, B
+};
+
+/// Throws GeometryError if the two lines do not meet ahead of A and behind E, or the turn is not
+/// between 30 and 150 degrees.
+CriticalZone critical_zone(const TurnSpec& turn);
+
+/// A critical turning point.
+struct Ctp {
+  int index = 0;            ///< 1-based, as in the paper (ctp1 is the earliest)
+  double ratio = 0.0;       ///< c_i
+  double distance_m = 0.0;  ///< l_i = c_i L, from A along the approach
+  geom::Vec2 position;
+  double radius_m = 0.0;    ///< R_i = (1 - c_i) L / tan(|turn| / 2); (1 - c_i) L for a right-angle turn
+};
+
+/// Everything the high level produces for one turn.
+struct TurnPaths {
+  CriticalZone zone;
+  std::vector<Ctp> ctps;
+  std::vector<geom::Path> candidates;  ///< one per CTP, s = 0 at A
+  geom::Path baseline;                 ///< the paper's baseline: one arc from A (c = 0), then straight
+  geom::Vec2 goal;                     ///< where every path ends
+  double baseline_radius_m = 0.0;
+};
+
+/// Throws InvalidInputError for bad parameters and GeometryError when a radius is below
+/// min_turn_radius_m or a path cannot reach the goal on the target lane.
+TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params);
+
+/// A turning route for another vehicle from `entry` (on its stop line) to the line (`exit`), with the
+/// widest arc that fits between the two (tangent length min(|entry C|, |C exit|)), continued
+/// `beyond_m` past `exit`. s = 0 at `entry`. Straight-through movements use turn_angle 0 and an
+/// S-bend of two arcs when the lanes are offset.
+geom::Path route_path(const geom::Pose2& entry, const geom::Pose2& exit, double beyond_m);
+
+}  // namespace ctp::ix

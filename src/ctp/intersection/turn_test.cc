@@ -1,0 +1,152 @@
+#include "ctp/intersection/turn.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+#include "ctp/common/error.h"
+
+namespace ctp::ix {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using geom::Vec2;
+
+// The default intersection's turn: A = (1.75, -11) heading north, E = (-11, 1.75) heading west.
+TurnSpec square_turn() { return {{{1.75, -11.0}, kPi / 2}, {0.0, -11.0}, {{-11.0, 1.75}, kPi}, {-11.0, 0.0}}; }
+
+void expect_ends_on_target_lane(const geom::Path& p, const TurnSpec& t, const Vec2& goal) {
+  const geom::Pose2 end = p.end_pose();
+  EXPECT_NEAR(std::abs(geom::wrap_angle(end.heading_rad - t.exit.heading_rad)), 0.0, 1e-9);
+  EXPECT_NEAR(geom::unit(t.exit.heading_rad).cross(end.position - t.exit.position), 0.0, 1e-9);
+  EXPECT_LT(geom::distance(end.position, goal), 1e-9);
+}
+
+TEST(CriticalZone, SquareTurnPointsAndL) {
+  const CriticalZone z = critical_zone(square_turn());
+  EXPECT_NEAR(z.L_m, 12.75, 1e-12);
+  EXPECT_NEAR(z.exit_span_m, 12.75, 1e-12);
+  EXPECT_NEAR(z.C.x, 1.75, 1e-12);
+  EXPECT_NEAR(z.C.y, 1.75, 1e-12);
+  EXPECT_NEAR(z.turn_angle_rad, kPi / 2, 1e-12);
+  EXPECT_NEAR(z.square[2].x, -11.0, 1e-12);  // the far corner of the square is E's x
+  EXPECT_EQ(z.polygon.size(), 5U);
+}
+
+TEST(TurnPaths, PaperDistancesAndRadii) {
+  const TurnPaths tp = build_turn_paths(square_turn(), PathParams{});
+  ASSERT_EQ(tp.ctps.size(), 3U);
+  const double L = 12.75;
+  const double c[3] = {0.2, 0.4, 0.6};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(tp.ctps[i].index, i + 1);
+    EXPECT_NEAR(tp.ctps[i].distance_m, c[i] * L, 1e-12);
+    EXPECT_NEAR(tp.ctps[i].radius_m, (1 - c[i]) * L, 1e-9);
+    EXPECT_NEAR(tp.ctps[i].position.y, -11.0 + c[i] * L, 1e-12);
+    const geom::Path& p = tp.candidates[i];
+    ASSERT_EQ(p.segments().size(), 3U);
+    EXPECT_NEAR(p.segments()[0].length_m(), c[i] * L, 1e-12);
+    EXPECT_NEAR(p.segments()[1].radius_m(), (1 - c[i]) * L, 1e-9);
+    EXPECT_NEAR(p.segments()[1].sweep_rad(), kPi / 2, 1e-12);
+    // Straight, quarter circle, straight to the goal 10 m past E.
+    const double expected_len = c[i] * L + (1 - c[i]) * L * kPi / 2 + (12.75 + 10.0 - (1 - c[i]) * L);
+    EXPECT_NEAR(p.length_m(), expected_len, 1e-9);
+    expect_ends_on_target_lane(p, square_turn(), tp.goal);
+  }
+  EXPECT_NEAR(tp.baseline_radius_m, L, 1e-9);
+  EXPECT_NEAR(tp.baseline.segments().front().radius_m(), L, 1e-9);
+  expect_ends_on_target_lane(tp.baseline, square_turn(), tp.goal);
+}
+
+TEST(TurnPaths, RandomTurnsAlwaysEndOnTheTargetLane) {
+  // Property: for any turn angle and direction, every candidate ends on the target lane, heading along it.
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> ang(50.0, 130.0);
+  std::uniform_real_distribution<double> len(12.0, 30.0);
+  std::uniform_real_distribution<double> h0(-kPi, kPi);
+  int built = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double sign = trial % 2 == 0 ? 1.0 : -1.0;
+    const double theta = sign * ang(rng) * kPi / 180.0;
+    const double heading = h0(rng);
+    const Vec2 A{3.0, -4.0};
+    const Vec2 C = A + geom::unit(heading) * len(rng);
+    const double exit_heading = geom::wrap_angle(heading + theta);
+    const Vec2 E = C + geom::unit(exit_heading) * len(rng);
+    const TurnSpec t{{A, heading}, A, {E, exit_heading}, E};
+    PathParams params;
+    params.min_turn_radius_m = 1.0;
+    params.goal_beyond_exit_m = 40.0;
+    const TurnPaths tp = build_turn_paths(t, params);
+    for (const geom::Path& p : tp.candidates) expect_ends_on_target_lane(p, t, tp.goal);
+    EXPECT_NEAR(tp.zone.L_m, geom::distance(A, C), 1e-9);
+    ++built;
+  }
+  EXPECT_EQ(built, 300);
+}
+
+TEST(PathParams, RejectsBadRatios) {
+  auto expect_error = [](std::vector<double> ratios, const char* fragment) {
+    PathParams p;
+    p.ratios = std::move(ratios);
+    try {
+      p.validate();
+      ADD_FAILURE() << "no error for " << fragment;
+    } catch (const InvalidInputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expect_error({0.2, 1.0}, "ratios[1] = 1: expected a critical ratio in (0, 1)");
+  expect_error({0.0}, "ratios[0] = 0");
+  expect_error({-0.1, 0.5}, "ratios[0] = -0.1");
+  expect_error({0.4, 0.2}, "strictly increasing");
+  expect_error({0.4, 0.4}, "strictly increasing");
+  expect_error({}, "at least one");
+}
+
+TEST(TurnPaths, RadiusBelowMinimumIsAnError) {
+  PathParams p;
+  p.ratios = {0.2, 0.9};  // (1 - 0.9) * 12.75 = 1.275 m
+  try {
+    (void)build_turn_paths(square_turn(), p);
+    FAIL();
+  } catch (const GeometryError& e) {
+    EXPECT_NE(std::string(e.what()).find("ctp2: radius 1.275 m is below paths.min_turn_radius_m"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TurnPaths, PathThatCannotReachTheGoalIsAnError) {
+  // The target lane ends 2 m past the corner: a 10 m wide turn overshoots the goal.
+  const TurnSpec t{{{0.0, 0.0}, kPi / 2}, {}, {{-1.0, 20.0}, kPi}, {}};
+  PathParams p;
+  p.goal_beyond_exit_m = 1.0;
+  EXPECT_THROW((void)build_turn_paths(t, p), GeometryError);
+}
+
+TEST(CriticalZone, RejectsTurnsThatDoNotMeetAhead) {
+  const TurnSpec behind{{{0.0, 0.0}, kPi / 2}, {}, {{-5.0, -3.0}, kPi}, {}};
+  EXPECT_THROW((void)critical_zone(behind), GeometryError);
+  const TurnSpec straight{{{0.0, 0.0}, kPi / 2}, {}, {{0.0, 30.0}, kPi / 2}, {}};
+  EXPECT_THROW((void)critical_zone(straight), GeometryError);
+}
+
+TEST(RoutePath, RightAngleTurnUsesTheWidestArcThatFits) {
+  // From (-1.75, 11) heading south, turning left into the eastbound lane at (11, -1.75).
+  const geom::Path p = route_path({{-1.75, 11.0}, -kPi / 2}, {{11.0, -1.75}, 0.0}, 40.0);
+  EXPECT_NEAR(p.segments().front().radius_m(), 12.75, 1e-9);
+  EXPECT_NEAR(p.end_pose().position.x, 51.0, 1e-9);
+  EXPECT_NEAR(p.end_pose().position.y, -1.75, 1e-9);
+}
+
+TEST(RoutePath, StraightWithOffsetIsAnSBend) {
+  const geom::Path p = route_path({{-1.5, 10.0}, -kPi / 2}, {{-1.75, -10.0}, -kPi / 2}, 5.0);
+  EXPECT_NEAR(p.end_pose().position.x, -1.75, 1e-9);
+  EXPECT_NEAR(p.end_pose().position.y, -15.0, 1e-9);
+  EXPECT_NEAR(std::abs(geom::wrap_angle(p.end_pose().heading_rad + kPi / 2)), 0.0, 1e-9);
+  EXPECT_EQ(p.segments().size(), 3U);
+}
+
+}  // namespace
+}  // namespace ctp::ix
