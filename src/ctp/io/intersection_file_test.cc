@@ -1,0 +1,82 @@
+#include "ctp/io/intersection_file.h"
+
+#include <gtest/gtest.h>
+
+#include "ctp/common/error.h"
+
+namespace ctp::io {
+namespace {
+
+std::string shipped(const std::string& name) { return std::string(CTP_SOURCE_DIR) + "/data/intersections/" + name; }
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_intersection(YamlValue::load_string(text, "t.yaml"));
+  } catch (const InvalidInputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(IntersectionFile, ShippedFilesLoadAndBuildPaths) {
+  for (const char* name : {"default.yaml", "asymmetric.yaml", "left_hand.yaml"}) {
+    const ix::Intersection x{load_intersection_file(shipped(name))};
+    const ix::TurnPaths tp = x.ego_paths();
+    EXPECT_EQ(tp.candidates.size(), x.spec().paths.ratios.size()) << name;
+    EXPECT_FALSE(x.routes().empty());
+  }
+  const ix::Intersection d{load_intersection_file(shipped("default.yaml"))};
+  EXPECT_NEAR(d.ego_paths().zone.L_m, 12.75, 1e-12);
+  const ix::Intersection l{load_intersection_file(shipped("left_hand.yaml"))};
+  EXPECT_EQ(l.spec().traffic, ix::TrafficSide::left);
+  EXPECT_LT(l.ego_paths().zone.turn_angle_rad, 0.0);
+}
+
+TEST(IntersectionFile, EmptyDocumentIsTheDefault) {
+  const ix::IntersectionSpec s = parse_intersection(YamlValue::load_string("{}", "e.yaml"));
+  EXPECT_EQ(s.arm(ix::Arm::north).lanes_in, 2);
+  EXPECT_EQ(s.paths.ratios.size(), 3U);
+}
+
+TEST(IntersectionFile, AllSetsEveryArmAndArmsOverride) {
+  const auto s = parse_intersection(
+      YamlValue::load_string("arms:\n  all: {lanes_in: 1, lanes_out: 1, lane_width_m: 3.25}\n  north: {lanes_in: 3}\n", "a.yaml"));
+  EXPECT_EQ(s.arm(ix::Arm::south).lanes_in, 1);
+  EXPECT_DOUBLE_EQ(s.arm(ix::Arm::east).lane_width_m, 3.25);
+  EXPECT_EQ(s.arm(ix::Arm::north).lanes_in, 3);
+  EXPECT_EQ(s.arm(ix::Arm::north).lanes_out, 1);
+}
+
+TEST(IntersectionFile, RoundTripThroughYaml) {
+  const ix::Intersection a{load_intersection_file(shipped("asymmetric.yaml"))};
+  const ix::Intersection b{parse_intersection(YamlValue::load_string(to_yaml(a), "rt.yaml"))};
+  for (ix::Arm arm : ix::kArms) EXPECT_DOUBLE_EQ(a.stop_line_m(arm), b.stop_line_m(arm));
+  EXPECT_DOUBLE_EQ(a.ego_paths().zone.L_m, b.ego_paths().zone.L_m);
+}
+
+TEST(IntersectionFile, BadInputGetsAClearError) {
+  EXPECT_NE(error_of("arms:\n  north: {lane_width: 3}\n").find("t.yaml:2:11: arms.north.lane_width: unknown field"),
+            std::string::npos)
+      << error_of("arms:\n  north: {lane_width: 3}\n");
+  EXPECT_NE(error_of("nmae: x\n").find("did you mean 'name'"), std::string::npos);
+  EXPECT_NE(error_of("traffic: middle\n").find("traffic: 'middle'"), std::string::npos);
+  EXPECT_NE(error_of("arms:\n  east: {lane_width_m: -3}\n").find("t.yaml: arms.east.lane_width_m = -3: expected a width > 0 m"),
+            std::string::npos)
+      << error_of("arms:\n  east: {lane_width_m: -3}\n");
+  EXPECT_NE(error_of("paths: {ratios: [0.2, 1.2]}\n").find("paths.ratios[1] = 1.2: expected a critical ratio in (0, 1)"),
+            std::string::npos);
+  EXPECT_NE(error_of("paths: {ratios: [0.6, 0.4]}\n").find("strictly increasing"), std::string::npos);
+  EXPECT_NE(error_of("ego: {approach: up}\n").find("ego.approach: 'up' is not an arm"), std::string::npos);
+  EXPECT_NE(error_of("arms:\n  south: {stop_line_m: 3}\n").find("arms.south.stop_line_m = 3: expected at least 7 m"),
+            std::string::npos);
+}
+
+TEST(RatioList, ParsesAndRejects) {
+  EXPECT_EQ(parse_ratio_list("0.2,0.4,0.6", "--ratios"), (std::vector<double>{0.2, 0.4, 0.6}));
+  EXPECT_THROW((void)parse_ratio_list("0.2,x", "--ratios"), InvalidInputError);
+  EXPECT_THROW((void)parse_ratio_list("", "--ratios"), InvalidInputError);
+  EXPECT_THROW((void)parse_ratio_list("0.2,,0.4", "--ratios"), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace ctp::io

@@ -1,0 +1,166 @@
+#include "ctp/io/yaml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "ctp/common/error.h"
+
+namespace ctp::io {
+
+YamlValue YamlValue::load_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInputError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_string(ss.str(), path);
+}
+
+YamlValue YamlValue::load_string(const std::string& text, const std::string& name) {
+  try {
+    return {YAML::Load(text), name, ""};
+  } catch (const YAML::Exception& e) {
+    throw InvalidInputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                            ": invalid YAML: " + e.msg);
+  }
+}
+
+YamlValue::YamlValue(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+std::string YamlValue::where() const {
+  std::string out = file_;
+  if (node_ && node_.Mark().line >= 0) {
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on ":" + std::to_string(...).
+    out += ':';
+    out += std::to_string(node_.Mark().line + 1);
+    out += ':';
+    out += std::to_string(node_.Mark().column + 1);
+  }
+  out += ": ";
+  out += path_.empty() ? "(document)" : path_;
+  return out;
+}
+
+void YamlValue::fail(const std::string& what) const { throw InvalidInputError(where() + ": " + what); }
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+void YamlValue::expect_map(std::initializer_list<std::string_view> allowed) const {
+  if (is_null()) return;  // an empty section: every field takes its default
+  if (!node_.IsMap()) fail("expected a map of fields");
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string list;
+    std::string_view closest;
+    std::size_t best = 1000;
+    for (std::string_view a : allowed) {
+      if (!list.empty()) list += ", ";
+      list += a;
+      const std::size_t d = edit_distance(key, a);
+      if (d < best) {
+        best = d;
+        closest = a;
+      }
+    }
+    const YamlValue child(kv.first, file_, path_.empty() ? key : path_ + "." + key);
+    std::string msg = "unknown field; expected one of: " + list;
+    if (best <= 3) msg += " (did you mean '" + std::string(closest) + "'?)";
+    child.fail(msg);
+  }
+}
+
+bool YamlValue::has(std::string_view key) const { return node_.IsMap() && node_[std::string(key)]; }
+
+YamlValue YamlValue::at(std::string_view key) const {
+  auto child = find(key);
+  if (!child) fail("missing required field '" + std::string(key) + "'");
+  return *child;
+}
+
+std::optional<YamlValue> YamlValue::find(std::string_view key) const {
+  if (!node_.IsMap()) return std::nullopt;
+  YAML::Node c = node_[std::string(key)];
+  if (!c) return std::nullopt;
+  return YamlValue(c, file_, path_.empty() ? std::string(key) : path_ + "." + std::string(key));
+}
+
+YamlValue YamlValue::operator[](std::size_t i) const {
+  if (!node_.IsSequence()) fail("expected a list");
+  return {node_[i], file_, path_ + "[" + std::to_string(i) + "]"};
+}
+
+double YamlValue::as_double() const {
+  if (!node_.IsScalar()) fail("expected a number");
+  try {
+    const double v = node_.as<double>();
+    if (!std::isfinite(v)) fail("expected a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    fail("expected a number, got '" + node_.Scalar() + "'");
+  }
+}
+
+int YamlValue::as_int() const {
+  if (!node_.IsScalar()) fail("expected an integer");
+  try {
+    return node_.as<int>();
+  } catch (const YAML::Exception&) {
+    fail("expected an integer, got '" + node_.Scalar() + "'");
+  }
+}
+
+bool YamlValue::as_bool() const {
+  if (!node_.IsScalar()) fail("expected true or false");
+  try {
+    return node_.as<bool>();
+  } catch (const YAML::Exception&) {
+    fail("expected true or false, got '" + node_.Scalar() + "'");
+  }
+}
+
+std::string YamlValue::as_string() const {
+  if (!node_.IsScalar()) fail("expected a string");
+  return node_.Scalar();
+}
+
+std::vector<double> YamlValue::as_doubles() const {
+  if (!node_.IsSequence()) fail("expected a list of numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node_.size(); ++i) out.push_back((*this)[i].as_double());
+  return out;
+}
+
+double YamlValue::get(std::string_view key, double fallback) const {
+  auto c = find(key);
+  return c ? c->as_double() : fallback;
+}
+int YamlValue::get(std::string_view key, int fallback) const {
+  auto c = find(key);
+  return c ? c->as_int() : fallback;
+}
+bool YamlValue::get(std::string_view key, bool fallback) const {
+  auto c = find(key);
+  return c ? c->as_bool() : fallback;
+}
+std::string YamlValue::get(std::string_view key, const char* fallback) const {
+  auto c = find(key);
+  return c ? c->as_string() : std::string(fallback);
+}
+
+}  // namespace ctp::io
