@@ -1,4 +1,10 @@
 add_executable(ctp main.cc cmd_paths.cc)
-target_link_libraries(ctp PRIVATE ctp_io ctp_intersection ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(ctp PRIVATE ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 ctp_set_warnings(ctp)
 set_target_properties(ctp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(CTP_BUILD_TESTS)
+  ctp_test(ctp_cli_test SOURCES cli_test.cc DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(ctp_cli_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
+  add_dependencies(ctp_cli_test ctp)
+endif()

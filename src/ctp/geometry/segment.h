@@ -34,21 +34,25 @@ class Segment {
   Vec2 point_at(double s_m) const;
   double heading_at(double s_m) const { return wrap_angle(start_.heading_rad + curvature_1pm_ * s_m); }
   Pose2 pose_at(double s_m) const { return {point_at(s_m), heading_at(s_m)}; }
-  Pose2 end() const { return pose_at(length_m_); }
+  Pose2 end() const { return end_; }
   /// Centre of the arc (undefined for a line).
-  Vec2 centre() const;
+  Vec2 centre() const { return centre_; }
 
   /// Projection onto the segment, with s clamped to [lo_m, hi_m] (which may extend past the ends
   /// for a line, to model tangent extension). For an arc, s stays within [0, length].
   Projection project(Vec2 p, double lo_m, double hi_m) const;
 
  private:
-  Segment(const Pose2& start, double length_m, double curvature_1pm)
-      : start_(start), length_m_(length_m), curvature_1pm_(curvature_1pm) {}
+  Segment(const Pose2& start, double length_m, double curvature_1pm);
 
+  // Derived once at construction so that queries in the planner's inner loop need no trigonometry
+  // beyond one atan2 for an arc.
   Pose2 start_;
   double length_m_ = 0.0;
   double curvature_1pm_ = 0.0;
+  Vec2 dir0_;    // unit vector of the start heading
+  Vec2 centre_;  // arc centre (the start point for a line)
+  Pose2 end_;
 };
 
 }  // namespace ctp::geom

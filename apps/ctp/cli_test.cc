@@ -1,0 +1,119 @@
+// End-to-end tests of the ctp executable: files written, and bad input giving exit status 2 with
+// a one-line message.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(CTP_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) r.output += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("ctp_cli_test_" + name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::string kData = std::string(CTP_SOURCE_DIR) + "/data/intersections/";
+
+TEST(CliPaths, WritesEveryOutputForEveryShippedIntersection) {
+  for (const char* name : {"default", "asymmetric", "left_hand"}) {
+    const auto dir = temp_dir(name);
+    const Result r = run("paths --intersection " + kData + name + ".yaml --out " + dir.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* f : {"paths.csv", "zone.json", "paths.svg", "paths.png", "conflicts.csv", "intersection.yaml"}) {
+      EXPECT_TRUE(std::filesystem::exists(dir / f)) << name << "/" << f;
+    }
+    const std::string csv = read(dir / "paths.csv");
+    EXPECT_EQ(csv.rfind("path,s_m,x_m,y_m,heading_rad,curvature_1pm\n", 0), 0U);
+    for (const char* p : {"\nctp1,", "\nctp2,", "\nctp3,", "\nbaseline,", "\noncoming_north_straight,"}) {
+      EXPECT_NE(csv.find(p), std::string::npos) << name << " lacks " << p;
+    }
+    const auto zone = nlohmann::json::parse(read(dir / "zone.json"));
+    EXPECT_GT(zone["L_m"].get<double>(), 0.0);
+    ASSERT_EQ(zone["ctps"].size(), 3U);
+    for (const char* pt : {"A", "B", "C", "D", "E"}) EXPECT_EQ(zone["points"][pt].size(), 2U);
+  }
+}
+
+TEST(CliPaths, DefaultIntersectionIsTheShippedDefaultFile) {
+  const auto a = temp_dir("builtin");
+  const auto b = temp_dir("file");
+  ASSERT_EQ(run("paths --no-png --out " + a.string()).status, 0);
+  ASSERT_EQ(run("paths --no-png --intersection " + kData + "default.yaml --out " + b.string()).status, 0);
+  EXPECT_EQ(read(a / "paths.csv"), read(b / "paths.csv"));
+  EXPECT_EQ(read(a / "zone.json"), read(b / "zone.json"));
+}
+
+TEST(CliPaths, RatiosFlagChangesTheCtps) {
+  const auto dir = temp_dir("ratios");
+  ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --out " + dir.string()).status, 0);
+  const auto zone = nlohmann::json::parse(read(dir / "zone.json"));
+  ASSERT_EQ(zone["ctps"].size(), 4U);
+  EXPECT_NEAR(zone["ctps"][3]["distance_m"].get<double>(), 0.55 * 12.75, 1e-9);
+  EXPECT_NEAR(zone["ctps"][0]["radius_m"].get<double>(), 0.9 * 12.75, 1e-9);
+}
+
+TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
+  const auto dir = temp_dir("bad");
+  struct Case {
+    std::string args;
+    std::string expect;
+  };
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "typo.yaml") << "arms:\n  north: {lane_widht_m: 3.5}\n";
+    std::ofstream(dir / "negative.yaml") << "arms:\n  all: {lane_width_m: -3.5}\n";
+    std::ofstream(dir / "small.yaml") << "arms:\n  all: {lanes_in: 1, lanes_out: 1, lane_width_m: 3.0}\nstop_line_setback_m: 0.5\n";
+  }
+  const Case cases[] = {
+      {"paths --ratios 0.2,1.4 --out " + dir.string(), "--ratios.ratios[1] = 1.4: expected a critical ratio in (0, 1)"},
+      {"paths --ratios 0.5,0.3 --out " + dir.string(), "strictly increasing"},
+      {"paths --ratios 0.2,abc --out " + dir.string(), "'abc' is not a number"},
+      {"paths --intersection " + (dir / "typo.yaml").string() + " --out " + dir.string(),
+       "typo.yaml:2:11: arms.north.lane_widht_m: unknown field"},
+      {"paths --intersection " + (dir / "negative.yaml").string() + " --out " + dir.string(),
+       "lane_width_m = -3.5: expected a width > 0 m"},
+      {"paths --intersection " + (dir / "small.yaml").string() + " --out " + dir.string(), "below paths.min_turn_radius_m"},
+      {"paths --intersection /nonexistent.yaml --out " + dir.string(), "File does not exist"},
+      {"paths", "--out is required"},
+      {"frobnicate", "subcommand is required"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+}  // namespace

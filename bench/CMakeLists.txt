@@ -1,0 +1,1 @@
+ctp_benchmark(bench_frenet SOURCES bench_frenet.cc DEPS ctp_geometry)

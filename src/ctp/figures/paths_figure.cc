@@ -1,0 +1,132 @@
+#include "ctp/figures/paths_figure.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace ctp::figures {
+
+using geom::Vec2;
+using viz::Color;
+using viz::Stroke;
+
+std::vector<Vec2> polyline_of(const geom::Path& p, double spacing_m, double before_m) {
+  std::vector<Vec2> pts;
+  if (before_m > 0.0) pts.push_back(p.point_at(-before_m));
+  for (const auto& s : p.sample(spacing_m)) pts.push_back(s.point);
+  return pts;
+}
+
+namespace {
+std::string fixed(double v, int digits) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const ix::TurnPaths& tp,
+                                               const std::vector<ix::Route>& routes, const PathsFigureOptions& opt) {
+  viz::Bounds view;
+  for (ix::Arm a : ix::kArms) {
+    const Vec2 u = ix::Intersection::out_direction(a);
+    view.include(u * (x.stop_line_m(a) + 8.0));
+    const auto& s = x.spec().arm(a);
+    view.include(u * x.stop_line_m(a) + u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+    view.include(u * x.stop_line_m(a) - u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+  }
+  for (const Vec2& p : tp.zone.square) view.include(p);
+  view.include(tp.goal);
+  view.pad(opt.view_margin_m);
+  auto canvas = std::make_unique<viz::Canvas>(view, opt.width_px, 10.0);
+  viz::Canvas& c = *canvas;
+  c.fill_background(Color::hex(0xe8eee4));
+
+  // Roads.
+  for (const auto& quad : x.road_surfaces()) c.polygon(quad, Color::hex(0x9a9a9a));
+  for (const ix::Marking& m : x.markings()) {
+    switch (m.kind) {
+      case ix::Marking::Kind::centre_line: c.segment(m.a, m.b, {Color::hex(0xf2c300), 2.0, {}}); break;
+      case ix::Marking::Kind::lane_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 1.5, {10.0, 10.0}}); break;
+      case ix::Marking::Kind::edge: c.segment(m.a, m.b, {Color::hex(0xffffff), 2.0, {}}); break;
+      case ix::Marking::Kind::stop_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 5.0, {}}); break;
+    }
+  }
+
+  // Critical zone (orange) and its bounding square.
+  c.polygon(tp.zone.polygon, Color::hex(0xff9f1c, 0.35), Stroke{Color::hex(0xe07b00), 1.5, {}});
+  c.polygon(std::vector<Vec2>(tp.zone.square.begin(), tp.zone.square.end()), std::nullopt,
+            Stroke{Color::hex(0xe07b00), 1.0, {4.0, 4.0}});
+
+  // Routes of the other vehicles.
+  std::vector<viz::Canvas::LegendEntry> legend;
+  if (opt.show_routes) {
+    for (const ix::Route& r : routes) {
+      const Color col = r.intention == ix::Intention::straight ? Color::hex(0x444444)
+                        : r.intention == ix::Intention::left   ? Color::hex(0x6a3d9a)
+                                                               : Color::hex(0x1b9e77);
+      c.polyline(polyline_of(r.path, 0.25, 8.0), {col.with_alpha(0.75), 1.5, {2.0, 4.0}});
+    }
+    legend.push_back({"oncoming routes: straight", {Color::hex(0x444444), 1.5, {2.0, 4.0}}});
+    legend.push_back({"oncoming routes: left", {Color::hex(0x6a3d9a), 1.5, {2.0, 4.0}}});
+    legend.push_back({"oncoming routes: right", {Color::hex(0x1b9e77), 1.5, {2.0, 4.0}}});
+  }
+
+  // Conflict regions with the opposite approach (the potential collision area, Fig. 1 (b)).
+  const ix::Arm opposite = ix::Intersection::exit_arm(x.spec().ego_approach, ix::Intention::straight);
+  if (opt.show_conflicts) {
+    for (const geom::Path& p : tp.candidates) {
+      for (const ix::Route& r : routes) {
+        if (r.approach != opposite) continue;
+        for (const auto& cr : ix::conflict_regions(p, r.path, x.spec().paths.conflict_distance_m)) {
+          std::vector<Vec2> pts;
+          for (double s = cr.ego_s.begin_m; s <= cr.ego_s.end_m; s += 0.1) pts.push_back(p.point_at(s));
+          c.polyline(pts, {Color::hex(0xd62728, 0.25), 9.0, {}});
+        }
+      }
+    }
+    legend.push_back({"conflict with opposite approach", {Color::hex(0xd62728, 0.4), 9.0, {}}});
+  }
+
+  // Baseline and candidate paths.
+  c.polyline(polyline_of(tp.baseline, 0.25, 6.0), {Color::hex(0x000000), 2.0, {8.0, 5.0}});
+  legend.push_back({"baseline (one quarter circle, R = " + fixed(tp.baseline_radius_m, 2) + " m)",
+                    {Color::hex(0x000000), 2.0, {8.0, 5.0}}});
+  for (std::size_t i = 0; i < tp.candidates.size(); ++i) {
+    const Color col = viz::palette(i);
+    c.polyline(polyline_of(tp.candidates[i], 0.25, 6.0), {col, 2.5, {}});
+    const auto& k = tp.ctps[i];
+    legend.push_back({"ctp" + std::to_string(k.index) + ": c = " + fixed(k.ratio, 2) + ", l = " +
+                          fixed(k.distance_m, 2) + " m, R = " + fixed(k.radius_m, 2) + " m",
+                      {col, 2.5, {}}});
+  }
+  for (std::size_t i = 0; i < tp.ctps.size(); ++i) {
+    c.circle(tp.ctps[i].position, 5.0, Color::hex(0xd62728), Stroke{Color::hex(0xffffff), 1.5, {}});
+    const double side = tp.zone.turn_angle_rad > 0 ? 1.0 : -1.0;
+    c.text(tp.ctps[i].position, "CTP" + std::to_string(tp.ctps[i].index), 12.0, Color::hex(0xd62728),
+           side > 0 ? viz::Anchor::left : viz::Anchor::right, {side * 9.0, 4.0});
+  }
+
+  // Points A to E.
+  const struct {
+    Vec2 p;
+    const char* name;
+  } pts[] = {{tp.zone.A, "A"}, {tp.zone.B, "B"}, {tp.zone.C, "C"}, {tp.zone.D, "D"}, {tp.zone.E, "E"}};
+  for (const auto& q : pts) {
+    c.circle(q.p, 3.5, Color::hex(0x000000));
+    c.text(q.p, q.name, 13.0, Color::hex(0x000000), viz::Anchor::left, {5.0, -5.0});
+  }
+  c.circle(tp.goal, 5.0, Color::hex(0x2ca02c), Stroke{Color::hex(0xffffff), 1.5, {}});
+  c.text(tp.goal, "goal", 12.0, Color::hex(0x1a6b1a), viz::Anchor::centre, {0.0, -10.0});
+  legend.push_back({"critical zone, L = " + fixed(tp.zone.L_m, 2) + " m", {Color::hex(0xff9f1c, 0.8), 8.0, {}}});
+
+  c.legend(legend);
+  c.text_px({static_cast<double>(c.width_px()) - 12.0, static_cast<double>(c.height_px()) - 12.0},
+            x.spec().name + " (" + std::string(ix::to_string(x.spec().traffic)) + "-hand traffic), 1 px = " +
+                fixed(1.0 / c.px_per_m(), 3) + " m",
+            12.0, Color::hex(0x333333), viz::Anchor::right);
+  return canvas;
+}
+
+}  // namespace ctp::figures
