@@ -207,6 +207,29 @@ std::vector<Route> Intersection::routes() const {
   return out;
 }
 
+Route Intersection::route_from(Arm approach, int lane, Intention intention) const {
+  const ArmSpec& in = spec_.arm(approach);
+  if (lane < 0 || lane >= in.lanes_in) {
+    throw InvalidInputError("lane " + std::to_string(lane) + " of the " + std::string(to_string(approach)) +
+                            " arm: it has " + std::to_string(in.lanes_in) + " inbound lane(s)");
+  }
+  const Arm e = exit_arm(approach, intention);
+  const ArmSpec& ex = spec_.arm(e);
+  if (ex.lanes_out == 0) {
+    throw InvalidInputError("the " + std::string(to_string(e)) + " arm has no outbound lane for a " +
+                            std::string(to_string(intention)) + " turn from the " + std::string(to_string(approach)));
+  }
+  Route r;
+  r.name = "oncoming_" + std::string(to_string(approach)) + "_" + std::string(to_string(intention));
+  r.approach = approach;
+  r.intention = intention;
+  r.exit_arm = e;
+  r.entry_lane = lane;
+  r.exit_lane = std::min(lane, ex.lanes_out - 1);
+  r.path = route_path(entry_pose(approach, r.entry_lane), exit_pose(e, r.exit_lane), spec_.arm_length_m);
+  return r;
+}
+
 std::vector<std::array<Vec2, 4>> Intersection::road_surfaces() const {
   std::vector<std::array<Vec2, 4>> out;
   for (Arm a : kArms) {

@@ -113,6 +113,10 @@ class Intersection {
   /// lane to leave by: left from the innermost lane into the innermost lane, right from the
   /// outermost into the outermost, straight from the innermost into the innermost.
   std::vector<Route> routes() const;
+  /// The route from inbound lane `lane` of `approach` for `intention`, keeping to the same lane
+  /// number on the exit arm (clamped to its outbound lanes). Throws InvalidInputError if the arm has
+  /// no such inbound lane or the exit arm has no outbound lane.
+  Route route_from(Arm approach, int lane, Intention intention) const;
 
   /// Road surface rectangles (one per arm, from the centre out) and the lane markings.
   std::vector<std::array<geom::Vec2, 4>> road_surfaces() const;

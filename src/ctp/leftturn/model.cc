@@ -1,0 +1,383 @@
+#include "ctp/leftturn/model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "ctp/common/error.h"
+
+namespace ctp::lt {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Distance travelled in time tau from speed v under acceleration a, the speed held in [0, vmax].
+double travel(double v, double a, double tau, double vmax) {
+  if (a < 0.0) {
+    const double t_stop = v / -a;
+    if (tau >= t_stop) return 0.5 * v * t_stop;
+  } else if (a > 0.0) {
+    if (v >= vmax) return v * tau;
+    const double t_max = (vmax - v) / a;
+    if (tau >= t_max) return 0.5 * (v + vmax) * t_max + vmax * (tau - t_max);
+  }
+  return v * tau + 0.5 * a * tau * tau;
+}
+
+double speed_after(double v, double a, double tau, double vmax) {
+  const double u = v + a * tau;
+  if (a >= 0.0 && v >= vmax) return v;
+  return std::clamp(u, 0.0, vmax);
+}
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6U) + (h >> 2U);
+  h *= 0xff51afd7ed558ccdULL;
+  return h ^ (h >> 33U);
+}
+
+std::uint64_t cell(double v, double size) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size))); }
+
+int sample_index(const std::array<double, kIntentions>& p, pomdp::Rng& rng) {
+  const double u = rng.uniform() * (p[0] + p[1] + p[2]);
+  if (u < p[0]) return 0;
+  if (u < p[0] + p[1]) return 1;
+  return 2;
+}
+
+}  // namespace
+
+void ModelParams::validate(const std::string& where) const {
+  auto positive = [&](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw InvalidInputError(where + "." + name + " = " + num(v) + ": expected > 0");
+  };
+  positive(step_s, "step_s");
+  if (!(discount > 0.0 && discount <= 1.0)) {
+    throw InvalidInputError(where + ".discount = " + num(discount) + ": expected a value in (0, 1]");
+  }
+  if (accelerations_mps2.empty() || accelerations_mps2.size() > 32) {
+    throw InvalidInputError(where + ".accelerations_mps2: expected 1 to 32 values");
+  }
+  for (std::size_t i = 1; i < accelerations_mps2.size(); ++i) {
+    if (!(accelerations_mps2[i] > accelerations_mps2[i - 1])) {
+      throw InvalidInputError(where + ".accelerations_mps2[" + std::to_string(i) + "]: expected increasing values");
+    }
+  }
+  if (accelerations_mps2.front() >= 0.0) throw InvalidInputError(where + ".accelerations_mps2: expected a braking (negative) value");
+  positive(v_ref_mps, "v_ref_mps");
+  positive(max_speed_mps, "max_speed_mps");
+  positive(lateral_accel_max_mps2, "lateral_accel_max_mps2");
+  if (!(safe_distance_m >= 0.0)) throw InvalidInputError(where + ".safe_distance_m = " + num(safe_distance_m) + ": expected >= 0");
+  if (collision_substeps < 1 || collision_substeps > 50) {
+    throw InvalidInputError(where + ".collision_substeps = " + std::to_string(collision_substeps) + ": expected 1 to 50");
+  }
+  positive(obs_cell_m, "obs_cell_m");
+  positive(obs_cell_mps, "obs_cell_mps");
+  if (!(obs_noise_m >= 0.0)) throw InvalidInputError(where + ".obs_noise_m: expected >= 0");
+  if (!(obs_noise_mps >= 0.0)) throw InvalidInputError(where + ".obs_noise_mps: expected >= 0");
+  if (heuristic_steps < 0 || heuristic_steps > 400) {
+    throw InvalidInputError(where + ".heuristic_steps = " + std::to_string(heuristic_steps) + ": expected 0 to 400");
+  }
+  if (!(stop_margin_m >= 0.0)) throw InvalidInputError(where + ".stop_margin_m: expected >= 0");
+  if (!(reward.collision <= 0.0)) throw InvalidInputError(where + ".reward.collision: expected <= 0");
+  if (!(reward.goal >= 0.0)) throw InvalidInputError(where + ".reward.goal: expected >= 0");
+  if (!(reward.speed_weight >= 0.0)) throw InvalidInputError(where + ".reward.speed_weight: expected >= 0");
+  if (!(reward.backwards <= 0.0)) throw InvalidInputError(where + ".reward.backwards: expected <= 0");
+  if (!(reward.lateral_weight >= 0.0)) throw InvalidInputError(where + ".reward.lateral_weight: expected >= 0");
+}
+
+Model::Model(const Scene& scene, ModelParams params, const RootBelief* belief)
+    : scene_(&scene), params_(std::move(params)), belief_(belief) {
+  params_.validate();
+}
+
+ActionParts Model::decode(pomdp::Action a) const {
+  const auto na = static_cast<pomdp::Action>(params_.num_accels());
+  return {params_.accelerations_mps2[a % na], a >= na};
+}
+
+pomdp::Action Model::encode(int accel_index, bool turn) const {
+  return static_cast<pomdp::Action>(accel_index + (turn ? params_.num_accels() : 0));
+}
+
+int Model::accel_index(double accel_mps2) const {
+  int best = 0;
+  for (int i = 1; i < params_.num_accels(); ++i) {
+    if (std::abs(params_.accelerations_mps2[static_cast<std::size_t>(i)] - accel_mps2) <
+        std::abs(params_.accelerations_mps2[static_cast<std::size_t>(best)] - accel_mps2)) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+int Model::commit_path(double s_m) const {
+  const auto& paths = scene_->ego_paths();
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].turn_s_m >= s_m - 1e-9) return static_cast<int>(i);
+  }
+  return scene_->num_paths() - 1;
+}
+
+State Model::sample_initial(pomdp::Rng& rng) const {
+  State s;
+  const RootBelief& b = *belief_;
+  s.ego_s_m = b.ego_s_m;
+  s.ego_v_mps = b.ego_v_mps;
+  s.path = scene_->num_paths() == 1 ? std::int8_t{0} : b.path;
+  s.n_others = b.n_others;
+  for (int i = 0; i < b.n_others; ++i) {
+    const auto& v = b.others[static_cast<std::size_t>(i)];
+    const int k = sample_index(v.p, rng);
+    s.others[static_cast<std::size_t>(i)] = {v.s_m[static_cast<std::size_t>(k)], v.v_mps, static_cast<std::uint8_t>(k)};
+  }
+  return s;
+}
+
+void Model::generate_particles(std::span<const State> /*parent*/, pomdp::Action /*a*/, const Observation& /*o*/,
+                               std::size_t count, pomdp::Rng& rng, std::vector<State>& out) const {
+  // The planner's intention filter has already folded the real observation into the root belief.
+  for (std::size_t i = 0; i < count; ++i) out.push_back(sample_initial(rng));
+}
+
+void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
+  out.clear();
+  const int na = params_.num_accels();
+  for (int i = 0; i < na; ++i) out.push_back(static_cast<pomdp::Action>(i));
+  if (s.path < 0 && scene_->num_paths() > 1) {
+    for (int i = 0; i < na; ++i) out.push_back(static_cast<pomdp::Action>(na + i));
+  }
+}
+
+bool Model::too_close(const State& s, double margin_m) const {
+  const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
+  const double re = ego.bounding_radius_m();
+  for (int i = 0; i < s.n_others; ++i) {
+    const OtherState& o = s.others[static_cast<std::size_t>(i)];
+    const OtherVehicle& ov = scene_->other(i);
+    const geom::Vec2 c = ov.tables[o.intention].point_at(o.s_m);
+    const double ro = 0.5 * std::hypot(ov.size.length_m, ov.size.width_m);
+    if ((c - ego.centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
+    const geom::Footprint f{c, ov.tables[o.intention].tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
+    if (geom::distance(ego, f) < margin_m) return true;
+  }
+  return false;
+}
+
+double Model::clearance_m(const State& s) const {
+  const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < s.n_others; ++i) {
+    const OtherState& o = s.others[static_cast<std::size_t>(i)];
+    best = std::min(best, geom::distance(ego, scene_->other_footprint(i, o.intention, o.s_m)));
+  }
+  return best;
+}
+
+State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) const {
+  State n = s;
+  if (s.status != Status::running) return n;
+  const ActionParts act = decode(a);
+  if (n.path < 0 && act.turn) n.path = static_cast<std::int8_t>(commit_path(s.ego_s_m));
+  const double dt = params_.step_s;
+  const double vmax = params_.max_speed_mps;
+  const int last = scene_->num_paths() - 1;
+  const int k_sub = params_.collision_substeps;
+  for (int k = 1; k <= k_sub; ++k) {
+    const double tau = dt * k / k_sub;
+    n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, tau, vmax);
+    if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
+    for (int i = 0; i < s.n_others; ++i) {
+      n.others[static_cast<std::size_t>(i)].s_m = s.others[static_cast<std::size_t>(i)].s_m +
+                                                  s.others[static_cast<std::size_t>(i)].v_mps * tau;
+    }
+    if (too_close(n, params_.safe_distance_m)) {
+      n.status = Status::collision;
+      break;
+    }
+  }
+  if (n.status == Status::collision) {
+    // Finish the step's motion so that the state is the one at the end of the step.
+    n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, dt, vmax);
+    for (int i = 0; i < s.n_others; ++i) {
+      n.others[static_cast<std::size_t>(i)].s_m = s.others[static_cast<std::size_t>(i)].s_m +
+                                                  s.others[static_cast<std::size_t>(i)].v_mps * dt;
+    }
+  }
+  n.ego_v_mps = speed_after(s.ego_v_mps, act.accel_mps2, dt, vmax);
+  if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
+  if (n.status == Status::running && n.path >= 0 && n.ego_s_m >= scene_->ego_path(n.path).goal_s_m) {
+    n.status = Status::goal;
+  }
+  return n;
+}
+
+double Model::march_reward(int path, double s_m) const {
+  const geom::Vec2 m = scene_->marching_xy(scene_->ego_point(path, s_m));
+  return params_.reward.march_y * m.y + params_.reward.march_x * m.x;
+}
+
+double Model::reward(const State& s, pomdp::Action a, const State& next) const {
+  if (s.status != Status::running) return 0.0;
+  const RewardParams& w = params_.reward;
+  const ActionParts act = decode(a);
+  double r = 0.0;
+  if (next.status == Status::collision) r += w.collision;
+  if (next.status == Status::goal) r += w.goal;
+  const double dv = next.ego_v_mps - params_.v_ref_mps;
+  r -= w.speed_weight * dv * dv;
+  r += march_reward(next.path, next.ego_s_m);
+  if (s.ego_v_mps + act.accel_mps2 * params_.step_s < -1e-9) r += w.backwards;
+  const double lat = next.ego_v_mps * next.ego_v_mps * std::abs(scene_->ego_curvature(next.path, next.ego_s_m));
+  if (lat > params_.lateral_accel_max_mps2) {
+    const double e = lat - params_.lateral_accel_max_mps2;
+    r -= w.lateral_weight * e * e;
+  }
+  return r;
+}
+
+Observation Model::observe(const State& s) const {
+  Observation o;
+  o.ego_path = s.path;
+  o.n_others = s.n_others;
+  for (int i = 0; i < s.n_others; ++i) {
+    const OtherState& v = s.others[static_cast<std::size_t>(i)];
+    const geom::Vec2 p = scene_->other(i).tables[v.intention].point_at(v.s_m);
+    o.others[static_cast<std::size_t>(i)] = {p.x, p.y, v.v_mps, v.s_m >= 0.0};
+  }
+  return o;
+}
+
+Observation Model::observation(const State& /*s*/, pomdp::Action /*a*/, const State& next, pomdp::Rng& rng) const {
+  Observation o = observe(next);
+  if (params_.obs_noise_m > 0.0 || params_.obs_noise_mps > 0.0) {
+    auto gauss = [&rng] {
+      // Box-Muller from the solver's generator (same numbers on every standard library).
+      const double u1 = std::max(rng.uniform(), 1e-300);
+      const double u2 = rng.uniform();
+      return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.141592653589793 * u2);
+    };
+    for (int i = 0; i < o.n_others; ++i) {
+      auto& v = o.others[static_cast<std::size_t>(i)];
+      v.x_m += params_.obs_noise_m * gauss();
+      v.y_m += params_.obs_noise_m * gauss();
+      v.v_mps += params_.obs_noise_mps * gauss();
+    }
+  }
+  return o;
+}
+
+pomdp::StepResult<State, Observation> Model::step(const State& s, pomdp::Action a, pomdp::Rng& rng) const {
+  State n = next_state(s, a, rng);
+  Observation o = observation(s, a, n, rng);
+  const double r = reward(s, a, n);
+  return {n, o, r, is_terminal(n)};
+}
+
+std::uint64_t Model::obs_key(const Observation& o) const {
+  // Vehicles still behind their stop line are left out: every route of a vehicle runs along the same
+  // line there, so its position carries no information about its intention, and a vehicle that
+  // appears far away does not change the branches of the tree.
+  std::uint64_t h = mix(0x243f6a8885a308d3ULL, static_cast<std::uint64_t>(o.ego_path + 1));
+  for (int i = 0; i < o.n_others; ++i) {
+    const ObservedVehicle& v = o.others[static_cast<std::size_t>(i)];
+    if (!v.informative) continue;
+    h = mix(h, static_cast<std::uint64_t>(i) + 1);
+    h = mix(h, cell(v.x_m, params_.obs_cell_m));
+    h = mix(h, cell(v.y_m, params_.obs_cell_m));
+    h = mix(h, cell(v.v_mps, params_.obs_cell_mps));
+  }
+  return h;
+}
+
+double Model::lateral_limit_speed(int path, double s_m) const {
+  double k = 0.0;
+  for (double ds = 0.0; ds <= 6.0; ds += 1.0) k = std::max(k, std::abs(scene_->ego_curvature(path, s_m + ds)));
+  return k > 0.0 ? std::sqrt(params_.lateral_accel_max_mps2 / k) : std::numeric_limits<double>::infinity();
+}
+
+pomdp::Action Model::go_action(const State& s) const {
+  const int path = s.path >= 0 ? s.path : commit_path(s.ego_s_m);
+  double target = std::min({params_.v_ref_mps, params_.max_speed_mps, lateral_limit_speed(path, s.ego_s_m)});
+  // Brake early enough for the arc ahead.
+  const EgoPath& p = scene_->ego_path(path);
+  if (s.ego_s_m < p.turn_s_m) {
+    const double v_arc = std::min(target, lateral_limit_speed(path, p.turn_s_m));
+    const double dist = p.turn_s_m - s.ego_s_m;
+    target = std::min(std::max(target, 0.0), std::sqrt(v_arc * v_arc + 2.0 * 2.0 * dist));
+  }
+  const double a = std::clamp((target - s.ego_v_mps) / params_.step_s, params_.accelerations_mps2.front(), 2.0);
+  // Round towards the gentler action so that the target is not overshot.
+  int idx = accel_index(a);
+  if (params_.accelerations_mps2[static_cast<std::size_t>(idx)] > a && idx > 0) --idx;
+  return encode(idx, s.path < 0 && scene_->num_paths() > 1);
+}
+
+pomdp::Action Model::yield_action(const State& s) const {
+  const int path = s.path >= 0 ? s.path : commit_path(s.ego_s_m);
+  const double v = s.ego_v_mps;
+  // Time for the ego to get from s to s_target going (accelerating at 2 m/s^2 up to v_ref).
+  auto ego_time_to = [&](double s_target) {
+    const double d = std::max(0.0, s_target - s.ego_s_m);
+    const double vr = std::max(params_.v_ref_mps, v);
+    const double t_acc = (vr - v) / 2.0;
+    const double d_acc = v * t_acc + t_acc * t_acc;
+    if (d <= d_acc) return (-v + std::sqrt(v * v + 4.0 * d)) / 2.0;
+    return t_acc + (d - d_acc) / vr;
+  };
+  constexpr double kGap_s = 1.5;
+  double stop_at = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < s.n_others; ++i) {
+    const OtherState& o = s.others[static_cast<std::size_t>(i)];
+    for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][o.intention]) {
+      if (s.ego_s_m >= c.ego_s.end_m) continue;          // the ego is past this region
+      if (o.s_m >= c.other_s.end_m) continue;            // the other vehicle has cleared it
+      const double t_other = o.s_m >= c.other_s.begin_m ? 0.0
+                             : o.v_mps > 1e-6          ? (c.other_s.begin_m - o.s_m) / o.v_mps
+                                                       : std::numeric_limits<double>::infinity();
+      const double t_ego_clear = ego_time_to(c.ego_s.end_m + 0.5 * scene_->ego_size().length_m);
+      if (t_other > t_ego_clear + kGap_s) continue;      // the ego clears the region well before
+      if (s.ego_s_m > c.ego_s.begin_m - params_.stop_margin_m) continue;  // already committed into it
+      stop_at = std::min(stop_at, c.ego_s.begin_m - params_.stop_margin_m);
+    }
+  }
+  if (!std::isfinite(stop_at)) return go_action(s);
+  const double dist = stop_at - s.ego_s_m;
+  double a = params_.accelerations_mps2.front();
+  if (dist > 0.05) {
+    // Creep towards the stop point: the speed that can still stop there with 2 m/s^2.
+    const double v_allow = std::sqrt(2.0 * 2.0 * dist);
+    a = std::clamp((std::min(v_allow, params_.v_ref_mps) - v) / params_.step_s, params_.accelerations_mps2.front(), 1.0);
+  }
+  int idx = accel_index(a);
+  if (params_.accelerations_mps2[static_cast<std::size_t>(idx)] > a && idx > 0) --idx;
+  return encode(idx, false);
+}
+
+double Model::heuristic(const State& s) const {
+  if (s.status != Status::running) return 0.0;
+  pomdp::Rng unused(0);
+  double best = -std::numeric_limits<double>::infinity();
+  for (int policy = 0; policy < 2; ++policy) {
+    State x = s;
+    double value = 0.0;
+    double g = 1.0;
+    for (int k = 0; k < params_.heuristic_steps && x.status == Status::running; ++k) {
+      const pomdp::Action a = policy == 0 ? go_action(x) : yield_action(x);
+      const State n = next_state(x, a, unused);
+      value += g * reward(x, a, n);
+      g *= params_.discount;
+      x = n;
+    }
+    best = std::max(best, value);
+  }
+  return best;
+}
+
+}  // namespace ctp::lt

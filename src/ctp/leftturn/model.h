@@ -1,0 +1,160 @@
+#pragma once
+/// The left-turn POMDP of the paper's Section III over a Scene: the ego's (s, v, committed path)
+/// and each other vehicle's (s, v, intention), the intention hidden. Satisfies pomdp::Model with
+/// the optional heuristic, particle generator and split step (for ABT's repair after a change).
+/// Parameter defaults and their reasons: docs/planner.md.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ctp/leftturn/scene.h"
+#include "ctp/pomdp/model.h"
+#include "ctp/pomdp/rng.h"
+
+namespace ctp::lt {
+
+/// Reward weights (paper, Section III.C): R = R_c + R_g + R_v + R_m + R_r, plus a comfort term.
+struct RewardParams {
+  double collision = -4.0e6;       ///< R_c, when the footprints come closer than safe_distance_m
+  double goal = 4.0e6;             ///< R_g, when s passes the goal
+  double speed_weight = 1.0;       ///< R_v = -speed_weight (v - v_ref)^2
+  double march_y = 300.0;          ///< R_m = march_y y + march_x x in the marching frame
+  double march_x = -10.0;
+  double backwards = -3.0e4;       ///< R_r, when an action would take the speed below zero
+  double lateral_weight = 1.0e3;   ///< comfort: -lateral_weight (v^2 kappa - lateral_accel_max)^2 above the limit
+};
+
+struct ModelParams {
+  double step_s = 0.5;                    ///< decision period (2 Hz, as in the authors' later work)
+  double discount = 0.98;                 ///< per step
+  std::vector<double> accelerations_mps2{-4, -3, -2, -1, 0, 1, 2, 3, 4};
+  double v_ref_mps = 7.0;                 ///< desired speed through the turn
+  double max_speed_mps = 14.0;
+  double lateral_accel_max_mps2 = 3.5;    ///< comfortable lateral acceleration on the arcs
+  double safe_distance_m = 1.0;           ///< footprint clearance below which R_c applies
+  int collision_substeps = 5;             ///< clearance checked this many times per step
+  double obs_cell_m = 1.0;                ///< observation discretisation for branching
+  double obs_cell_mps = 1.0;
+  double obs_noise_m = 0.0;               ///< optional observation noise (robustness runs)
+  double obs_noise_mps = 0.0;
+  int heuristic_steps = 24;               ///< look-ahead of the leaf heuristic (steps)
+  double stop_margin_m = 1.0;             ///< the yielding policy stops this far before a conflict region
+  RewardParams reward{};
+
+  int num_accels() const { return static_cast<int>(accelerations_mps2.size()); }
+  /// Throws InvalidInputError naming the field (prefixed by `where`).
+  void validate(const std::string& where = "planner.model") const;
+};
+
+enum class Status : std::uint8_t { running = 0, goal = 1, collision = 2 };
+
+struct OtherState {
+  double s_m = 0.0;
+  double v_mps = 0.0;
+  std::uint8_t intention = 1;  ///< index into ix::kIntentions
+  bool operator==(const OtherState&) const = default;
+};
+
+struct State {
+  double ego_s_m = 0.0;
+  double ego_v_mps = 0.0;
+  std::int8_t path = -1;        ///< committed ego path, -1 while still on the approach
+  std::uint8_t n_others = 0;
+  Status status = Status::running;
+  std::array<OtherState, kMaxOthers> others{};
+  bool operator==(const State&) const = default;
+};
+
+struct ObservedVehicle {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double v_mps = 0.0;
+  bool informative = false;  ///< past its stop line: its position tells the routes apart
+  bool operator==(const ObservedVehicle&) const = default;
+};
+
+struct Observation {
+  std::int8_t ego_path = -1;
+  std::uint8_t n_others = 0;
+  std::array<ObservedVehicle, kMaxOthers> others{};
+  bool operator==(const Observation&) const = default;
+};
+
+/// The belief a particle generator draws from after a real step: per vehicle, the probability of
+/// each intention and its (s, v) on each route. Maintained by the planner's intention filter.
+struct RootBelief {
+  double ego_s_m = 0.0;
+  double ego_v_mps = 0.0;
+  std::int8_t path = -1;
+  std::uint8_t n_others = 0;
+  struct Vehicle {
+    std::array<double, kIntentions> p{};
+    std::array<double, kIntentions> s_m{};
+    double v_mps = 0.0;
+  };
+  std::array<Vehicle, kMaxOthers> others{};
+};
+
+/// Action ids: accel index + num_accels * turn_flag.
+struct ActionParts {
+  double accel_mps2 = 0.0;
+  bool turn = false;
+};
+
+class Model {
+ public:
+  using State = lt::State;
+  using Observation = lt::Observation;
+
+  /// `scene` and `belief` must outlive the model; the belief is read by sample_initial and
+  /// generate_particles (the planner updates it before each real step).
+  Model(const Scene& scene, ModelParams params, const RootBelief* belief);
+
+  const ModelParams& params() const { return params_; }
+  const Scene& scene() const { return *scene_; }
+  ActionParts decode(pomdp::Action a) const;
+  pomdp::Action encode(int accel_index, bool turn) const;
+  /// The accel index whose value is nearest `accel_mps2`.
+  int accel_index(double accel_mps2) const;
+
+  // --- pomdp::Model ---
+  State sample_initial(pomdp::Rng& rng) const;
+  pomdp::StepResult<State, Observation> step(const State& s, pomdp::Action a, pomdp::Rng& rng) const;
+  void legal_actions(const State& s, pomdp::ActionList& out) const;
+  double discount() const { return params_.discount; }
+  std::uint64_t obs_key(const Observation& o) const;
+  // --- optional parts ---
+  double heuristic(const State& s) const;
+  void generate_particles(std::span<const State> parent, pomdp::Action a, const Observation& o, std::size_t count,
+                          pomdp::Rng& rng, std::vector<State>& out) const;
+  State next_state(const State& s, pomdp::Action a, pomdp::Rng& rng) const;
+  Observation observation(const State& s, pomdp::Action a, const State& next, pomdp::Rng& rng) const;
+  double reward(const State& s, pomdp::Action a, const State& next) const;
+  bool is_terminal(const State& s) const { return s.status != Status::running; }
+
+  /// The observation of a state without noise (what the sensors of the paper see).
+  Observation observe(const State& s) const;
+  /// Smallest footprint clearance between the ego and any other vehicle in `s`.
+  double clearance_m(const State& s) const;
+  /// The path a turn flag at arc length s commits to: the next CTP ahead, else the last.
+  int commit_path(double s_m) const;
+  /// The yielding policy: stop before the first conflict region still threatened, go when clear.
+  /// Also the planner's safe fallback.
+  pomdp::Action yield_action(const State& s) const;
+  /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
+  pomdp::Action go_action(const State& s) const;
+
+ private:
+  double lateral_limit_speed(int path, double s_m) const;
+  bool too_close(const State& s, double margin_m) const;
+  double march_reward(int path, double s_m) const;
+
+  const Scene* scene_;
+  ModelParams params_;
+  const RootBelief* belief_;
+};
+
+}  // namespace ctp::lt

@@ -1,0 +1,232 @@
+#include "ctp/leftturn/model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "ctp/common/error.h"
+
+namespace ctp::lt {
+namespace {
+
+struct Fixture {
+  ix::Intersection x{ix::IntersectionSpec{}};
+  Scene scene{x, PathFamily::ctp};
+  RootBelief belief{};
+  Model model{scene, ModelParams{}, &belief};
+
+  Fixture() {
+    scene.add_vehicle(ix::Arm::north, 0);
+    // Mutating the scene after the model was built is fine: the model holds a pointer.
+  }
+  State state(double ego_s, double ego_v, double other_s, double other_v, int intention) const {
+    State s;
+    s.ego_s_m = ego_s;
+    s.ego_v_mps = ego_v;
+    s.n_others = 1;
+    s.others[0] = {other_s, other_v, static_cast<std::uint8_t>(intention)};
+    return s;
+  }
+};
+
+constexpr int kLeft = 0;
+constexpr int kStraight = 1;
+constexpr int kRight = 2;
+
+TEST(LeftTurnModel, KinematicsFollowTheTransitionEquation) {
+  Fixture f;
+  pomdp::Rng rng(1);
+  const State s = f.state(-20.0, 5.0, -60.0, 8.0, kStraight);
+  for (int i = 0; i < f.model.params().num_accels(); ++i) {
+    const double a = f.model.params().accelerations_mps2[static_cast<std::size_t>(i)];
+    const State n = f.model.next_state(s, f.model.encode(i, false), rng);
+    const double dt = 0.5;
+    EXPECT_NEAR(n.ego_s_m, -20.0 + 5.0 * dt + 0.5 * a * dt * dt, 1e-12) << a;
+    EXPECT_NEAR(n.ego_v_mps, 5.0 + a * dt, 1e-12);
+    EXPECT_NEAR(n.others[0].s_m, -60.0 + 8.0 * dt, 1e-12);  // constant speed
+    EXPECT_DOUBLE_EQ(n.others[0].v_mps, 8.0);
+  }
+}
+
+TEST(LeftTurnModel, SpeedStaysWithinPhysicalLimits) {
+  Fixture f;
+  pomdp::Rng rng(1);
+  const State slow = f.state(-20.0, 1.0, -60.0, 8.0, kStraight);
+  const State n = f.model.next_state(slow, f.model.encode(0, false), rng);  // -4 m/s^2 from 1 m/s
+  EXPECT_DOUBLE_EQ(n.ego_v_mps, 0.0);
+  EXPECT_NEAR(n.ego_s_m, -20.0 + 1.0 * 0.25 / 2.0, 1e-12);  // stops after 0.25 s, never reverses
+  EXPECT_LT(f.model.reward(slow, f.model.encode(0, false), n), -2.9e4);  // the paper's backwards penalty
+  const State fast = f.state(-40.0, 13.5, -60.0, 8.0, kStraight);
+  EXPECT_DOUBLE_EQ(f.model.next_state(fast, f.model.encode(8, false), rng).ego_v_mps, 14.0);
+}
+
+TEST(LeftTurnModel, LegalActionsDependOnCommitment) {
+  Fixture f;
+  pomdp::ActionList list;
+  State s = f.state(-10.0, 5.0, -60.0, 8.0, kStraight);
+  f.model.legal_actions(s, list);
+  EXPECT_EQ(list.size(), 18U);
+  std::set<pomdp::Action> distinct(list.begin(), list.end());
+  EXPECT_EQ(distinct.size(), 18U);
+  s.path = 1;
+  f.model.legal_actions(s, list);
+  EXPECT_EQ(list.size(), 9U);  // once committed the turn flag is gone: no duplicate actions
+  // The baseline has one path: never a turn flag.
+  Scene base(f.x, PathFamily::baseline);
+  RootBelief b;
+  Model m(base, ModelParams{}, &b);
+  pomdp::Rng rng(0);
+  const State s0 = m.sample_initial(rng);
+  EXPECT_EQ(s0.path, 0);
+  m.legal_actions(s0, list);
+  EXPECT_EQ(list.size(), 9U);
+}
+
+TEST(LeftTurnModel, TurningCommitsToTheNextCtpAhead) {
+  Fixture f;
+  pomdp::Rng rng(1);
+  // CTPs at 2.55, 5.1 and 7.65 m.
+  EXPECT_EQ(f.model.commit_path(-5.0), 0);
+  EXPECT_EQ(f.model.commit_path(2.55), 0);
+  EXPECT_EQ(f.model.commit_path(3.0), 1);
+  EXPECT_EQ(f.model.commit_path(6.0), 2);
+  EXPECT_EQ(f.model.commit_path(9.0), 2);
+  const int keep = f.model.accel_index(0.0);
+  State s = f.state(3.0, 2.0, -80.0, 8.0, kStraight);
+  EXPECT_EQ(f.model.next_state(s, f.model.encode(keep, true), rng).path, 1);
+  EXPECT_EQ(f.model.next_state(s, f.model.encode(keep, false), rng).path, -1);
+  // Past the last CTP without turning: the last path is taken.
+  s.ego_s_m = 7.0;
+  EXPECT_EQ(f.model.next_state(s, f.model.encode(keep, false), rng).path, 2);
+  // Once committed the flag is ignored.
+  s.path = 0;
+  EXPECT_EQ(f.model.next_state(s, f.model.encode(keep, true), rng).path, 0);
+}
+
+TEST(LeftTurnModel, GoalIsTerminalAndRewarded) {
+  Fixture f;
+  pomdp::Rng rng(1);
+  State s = f.state(0.0, 5.0, -200.0, 0.0, kStraight);
+  s.path = 0;
+  s.ego_s_m = f.scene.ego_path(0).goal_s_m - 1.0;
+  const auto r = f.model.step(s, f.model.encode(f.model.accel_index(0.0), false), rng);
+  EXPECT_TRUE(r.terminal);
+  EXPECT_EQ(r.next.status, Status::goal);
+  EXPECT_GT(r.reward, 3.9e6);
+  EXPECT_DOUBLE_EQ(f.model.heuristic(r.next), 0.0);
+}
+
+TEST(LeftTurnModel, CrossingAStraightVehicleIsACollision) {
+  Fixture f;
+  pomdp::Rng rng(1);
+  // The ego on ctp1 in the middle of the oncoming lane, the oncoming vehicle arriving there.
+  const auto& regions = f.scene.other(0).conflicts[0][kStraight];
+  ASSERT_FALSE(regions.empty());
+  const double ego_mid = 0.5 * (regions[0].ego_s.begin_m + regions[0].ego_s.end_m);
+  const double other_mid = 0.5 * (regions[0].other_s.begin_m + regions[0].other_s.end_m);
+  State s = f.state(ego_mid, 0.0, other_mid - 2.0, 8.0, kStraight);
+  s.path = 0;
+  const auto r = f.model.step(s, f.model.encode(f.model.accel_index(0.0), false), rng);
+  EXPECT_EQ(r.next.status, Status::collision);
+  EXPECT_LT(r.reward, -3.9e6);
+  // The same vehicle turning right never comes near the ego's path.
+  State t = s;
+  t.others[0].intention = kRight;
+  EXPECT_EQ(f.model.step(t, f.model.encode(f.model.accel_index(0.0), false), rng).next.status, Status::running);
+}
+
+TEST(LeftTurnModel, StepIsTheCompositionOfTheSplitParts) {
+  Fixture f;
+  ModelParams p;
+  p.obs_noise_m = 0.3;
+  p.obs_noise_mps = 0.2;
+  Model noisy(f.scene, p, &f.belief);
+  for (int k = 0; k < 50; ++k) {
+    const State s = f.state(-10.0 + 0.4 * k, 3.0, -10.0 + 0.3 * k, 7.0, k % 3);
+    const pomdp::Action a = static_cast<pomdp::Action>(k % 18);
+    pomdp::Rng r1(k), r2(k);
+    const auto whole = noisy.step(s, a, r1);
+    const State n = noisy.next_state(s, a, r2);
+    const Observation o = noisy.observation(s, a, n, r2);
+    EXPECT_EQ(whole.next, n);
+    EXPECT_EQ(whole.observation, o);
+    EXPECT_DOUBLE_EQ(whole.reward, noisy.reward(s, a, n));
+    EXPECT_EQ(whole.terminal, noisy.is_terminal(n));
+  }
+}
+
+TEST(LeftTurnModel, ObservationKeyIgnoresVehiclesBehindTheirStopLine) {
+  Fixture f;
+  const State a = f.state(-10.0, 3.0, -30.0, 8.0, kLeft);
+  State b = a;
+  b.others[0] = {-25.0, 9.0, kStraight};
+  EXPECT_EQ(f.model.obs_key(f.model.observe(a)), f.model.obs_key(f.model.observe(b)));
+  // Inside the intersection the routes part, and so do the keys.
+  State c = a;
+  State d = a;
+  c.others[0] = {6.0, 8.0, kLeft};
+  d.others[0] = {6.0, 8.0, kRight};
+  EXPECT_NE(f.model.obs_key(f.model.observe(c)), f.model.obs_key(f.model.observe(d)));
+  // 1 m cells: a few centimetres do not change the branch, two metres do.
+  State e = c;
+  e.others[0].s_m += 0.01;
+  State g = c;
+  g.others[0].s_m += 2.0;
+  const auto kc = f.model.obs_key(f.model.observe(c));
+  EXPECT_TRUE(kc == f.model.obs_key(f.model.observe(e)) || std::floor(f.model.observe(c).others[0].x_m) !=
+                                                                    std::floor(f.model.observe(e).others[0].x_m));
+  EXPECT_NE(kc, f.model.obs_key(f.model.observe(g)));
+}
+
+TEST(LeftTurnModel, HeuristicSeesTheGoalAndTheDanger) {
+  Fixture f;
+  // Nobody around: the heuristic reaches the goal, worth about the goal reward.
+  const State free_road = f.state(-15.0, 6.0, -500.0, 0.0, kStraight);
+  EXPECT_GT(f.model.heuristic(free_road), 2.0e6);
+  // A straight-going vehicle about to cross: the heuristic's yielding policy avoids the collision,
+  // so the value stays well above the collision penalty.
+  const State blocked = f.state(-3.0, 4.0, -10.0, 9.0, kStraight);
+  EXPECT_GT(f.model.heuristic(blocked), 0.0);
+  pomdp::Rng rng(0);
+  State x = blocked;
+  for (int k = 0; k < 40 && x.status == Status::running; ++k) x = f.model.next_state(x, f.model.yield_action(x), rng);
+  EXPECT_NE(x.status, Status::collision);
+}
+
+TEST(LeftTurnModel, MarchingFrameIsTheApproachFrame) {
+  Fixture f;
+  const geom::Vec2 a = f.scene.marching_xy(f.scene.turn().zone.A);
+  EXPECT_NEAR(a.x, 0.0, 1e-12);
+  EXPECT_NEAR(a.y, 0.0, 1e-12);
+  const geom::Vec2 goal = f.scene.marching_xy(f.scene.turn().goal);
+  EXPECT_NEAR(goal.y, 12.75, 1e-9);
+  EXPECT_LT(goal.x, -20.0);  // the turn goes towards -x
+  ix::IntersectionSpec lhs;
+  lhs.traffic = ix::TrafficSide::left;
+  const ix::Intersection lx{lhs};
+  const Scene ls(lx, PathFamily::ctp);
+  const geom::Vec2 lgoal = ls.marching_xy(ls.turn().goal);
+  EXPECT_NEAR(lgoal.x, goal.x, 1e-9);  // mirrored traffic: the same marching coordinates
+  EXPECT_NEAR(lgoal.y, goal.y, 1e-9);
+}
+
+TEST(ModelParams, BadValuesNameTheField) {
+  ModelParams p;
+  p.discount = 1.5;
+  EXPECT_THROW(p.validate(), InvalidInputError);
+  p = {};
+  p.accelerations_mps2 = {1, 0};
+  EXPECT_THROW(p.validate(), InvalidInputError);
+  p = {};
+  p.step_s = 0;
+  try {
+    p.validate();
+    FAIL();
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.model.step_s = 0: expected > 0"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ctp::lt
