@@ -125,6 +125,37 @@ int Model::commit_path(double s_m) const {
   return scene_->num_paths() - 1;
 }
 
+OtherState Model::vehicle_at(const State& s, int i, double t_steps) const {
+  if (i < s.n_others) return s.others[static_cast<std::size_t>(i)];
+  const OtherVehicle& v = scene_->other(i);
+  // The intention of an implicit vehicle: a fixed function of the particle id and the vehicle.
+  std::uint64_t h = mix(mix(0x9e3779b97f4a7c15ULL, s.id), static_cast<std::uint64_t>(i));
+  const double u = static_cast<double>(h >> 11U) * 0x1.0p-53 * (v.prior[0] + v.prior[1] + v.prior[2]);
+  const std::uint8_t k = u < v.prior[0] ? 0 : (u < v.prior[0] + v.prior[1] ? 1 : 2);
+  return {v.appear_s_m + v.appear_v_mps * params_.step_s * (t_steps - v.appear_step), v.appear_v_mps, k};
+}
+
+OtherState Model::vehicle(const State& s, int i) const { return vehicle_at(s, i, s.step); }
+
+pomdp::ChangeMask Model::change_for_new_vehicle(const State& s, int i) const {
+  if (i < s.n_others) return pomdp::kChangeNone;
+  const OtherVehicle& v = scene_->other(i);
+  const OtherState o = vehicle(s, i);
+  // Nearest approach of any of its routes to any ego path, in its own s.
+  double first_conflict = std::numeric_limits<double>::infinity();
+  for (const auto& per_path : v.conflicts) {
+    for (const auto& regions : per_path) {
+      for (const auto& c : regions) first_conflict = std::min(first_conflict, c.other_s.begin_m);
+    }
+  }
+  pomdp::ChangeMask m = pomdp::kChangeNone;
+  const double reach_step = o.s_m + o.v_mps * params_.step_s;  // where it is at the end of the next step
+  if (reach_step >= -1.0 || reach_step >= first_conflict - 10.0) m |= pomdp::kChangeReward | pomdp::kChangeObservation;
+  const double reach_leaf = o.s_m + o.v_mps * params_.step_s * params_.heuristic_steps;
+  if (reach_leaf >= first_conflict - 10.0) m |= pomdp::kChangeHeuristic;
+  return m;
+}
+
 State Model::sample_initial(pomdp::Rng& rng) const {
   State s;
   const RootBelief& b = *belief_;
@@ -132,6 +163,8 @@ State Model::sample_initial(pomdp::Rng& rng) const {
   s.ego_v_mps = b.ego_v_mps;
   s.path = scene_->num_paths() == 1 ? std::int8_t{0} : b.path;
   s.n_others = b.n_others;
+  s.step = static_cast<std::uint16_t>(b.step);
+  s.id = static_cast<std::uint32_t>(rng() >> 32U);
   for (int i = 0; i < b.n_others; ++i) {
     const auto& v = b.others[static_cast<std::size_t>(i)];
     const int k = sample_index(v.p, rng);
@@ -155,11 +188,11 @@ void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
   }
 }
 
-bool Model::too_close(const State& s, double margin_m) const {
+bool Model::too_close(const State& s, double t_steps, double margin_m) const {
   const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
   const double re = ego.bounding_radius_m();
-  for (int i = 0; i < s.n_others; ++i) {
-    const OtherState& o = s.others[static_cast<std::size_t>(i)];
+  for (int i = 0; i < scene_->num_others(); ++i) {
+    const OtherState o = vehicle_at(s, i, t_steps);
     const OtherVehicle& ov = scene_->other(i);
     const geom::Vec2 c = ov.tables[o.intention].point_at(o.s_m);
     const double ro = 0.5 * std::hypot(ov.size.length_m, ov.size.width_m);
@@ -173,8 +206,8 @@ bool Model::too_close(const State& s, double margin_m) const {
 double Model::clearance_m(const State& s) const {
   const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
   double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < s.n_others; ++i) {
-    const OtherState& o = s.others[static_cast<std::size_t>(i)];
+  for (int i = 0; i < scene_->num_others(); ++i) {
+    const OtherState o = vehicle(s, i);
     best = std::min(best, geom::distance(ego, scene_->other_footprint(i, o.intention, o.s_m)));
   }
   return best;
@@ -197,7 +230,7 @@ State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) co
       n.others[static_cast<std::size_t>(i)].s_m = s.others[static_cast<std::size_t>(i)].s_m +
                                                   s.others[static_cast<std::size_t>(i)].v_mps * tau;
     }
-    if (too_close(n, params_.safe_distance_m)) {
+    if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m)) {
       n.status = Status::collision;
       break;
     }
@@ -211,6 +244,7 @@ State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) co
     }
   }
   n.ego_v_mps = speed_after(s.ego_v_mps, act.accel_mps2, dt, vmax);
+  n.step = static_cast<std::uint16_t>(s.step + 1);
   if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
   if (n.status == Status::running && n.path >= 0 && n.ego_s_m >= scene_->ego_path(n.path).goal_s_m) {
     n.status = Status::goal;
@@ -245,9 +279,9 @@ double Model::reward(const State& s, pomdp::Action a, const State& next) const {
 Observation Model::observe(const State& s) const {
   Observation o;
   o.ego_path = s.path;
-  o.n_others = s.n_others;
-  for (int i = 0; i < s.n_others; ++i) {
-    const OtherState& v = s.others[static_cast<std::size_t>(i)];
+  o.n_others = static_cast<std::uint8_t>(scene_->num_others());
+  for (int i = 0; i < scene_->num_others(); ++i) {
+    const OtherState v = vehicle(s, i);
     const geom::Vec2 p = scene_->other(i).tables[v.intention].point_at(v.s_m);
     o.others[static_cast<std::size_t>(i)] = {p.x, p.y, v.v_mps, v.s_m >= 0.0};
   }
@@ -333,8 +367,8 @@ pomdp::Action Model::yield_action(const State& s) const {
   };
   constexpr double kGap_s = 1.5;
   double stop_at = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < s.n_others; ++i) {
-    const OtherState& o = s.others[static_cast<std::size_t>(i)];
+  for (int i = 0; i < scene_->num_others(); ++i) {
+    const OtherState o = vehicle(s, i);
     for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][o.intention]) {
       if (s.ego_s_m >= c.ego_s.end_m) continue;          // the ego is past this region
       if (o.s_m >= c.other_s.end_m) continue;            // the other vehicle has cleared it

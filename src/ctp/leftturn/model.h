@@ -58,12 +58,19 @@ struct OtherState {
   bool operator==(const OtherState&) const = default;
 };
 
+/// A state. Vehicles 0 .. n_others-1 are stored; a vehicle the scene gained after the state was
+/// made (it appeared mid-run) is *implicit*: it keeps the speed it was first seen with, from where
+/// it was first seen, and its intention is drawn from its prior by a hash of the state's particle
+/// id. Adding a vehicle thus changes no stored state and no transition, only rewards, observations
+/// and leaf values, which is what ABT's repair revises without re-simulating.
 struct State {
   double ego_s_m = 0.0;
   double ego_v_mps = 0.0;
   std::int8_t path = -1;        ///< committed ego path, -1 while still on the approach
   std::uint8_t n_others = 0;
   Status status = Status::running;
+  std::uint16_t step = 0;       ///< decision step of the episode this state is at
+  std::uint32_t id = 0;         ///< particle id, kept along a history
   std::array<OtherState, kMaxOthers> others{};
   bool operator==(const State&) const = default;
 };
@@ -86,6 +93,7 @@ struct Observation {
 /// The belief a particle generator draws from after a real step: per vehicle, the probability of
 /// each intention and its (s, v) on each route. Maintained by the planner's intention filter.
 struct RootBelief {
+  int step = 0;
   double ego_s_m = 0.0;
   double ego_v_mps = 0.0;
   std::int8_t path = -1;
@@ -135,6 +143,13 @@ class Model {
   double reward(const State& s, pomdp::Action a, const State& next) const;
   bool is_terminal(const State& s) const { return s.status != Status::running; }
 
+  /// Vehicle i of a state: stored, or implicit (see State).
+  OtherState vehicle(const State& s, int i) const;
+  /// What a new vehicle `i` changes at a state (for Abt::repair): rewards and observations once it
+  /// can be near the ego or past its stop line within the tree, leaf values where the heuristic's
+  /// look-ahead reaches it.
+  pomdp::ChangeMask change_for_new_vehicle(const State& s, int i) const;
+
   /// The observation of a state without noise (what the sensors of the paper see).
   Observation observe(const State& s) const;
   /// Smallest footprint clearance between the ego and any other vehicle in `s`.
@@ -149,7 +164,9 @@ class Model {
 
  private:
   double lateral_limit_speed(int path, double s_m) const;
-  bool too_close(const State& s, double margin_m) const;
+  /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
+  bool too_close(const State& s, double t_steps, double margin_m) const;
+  OtherState vehicle_at(const State& s, int i, double t_steps) const;
   double march_reward(int path, double s_m) const;
 
   const Scene* scene_;

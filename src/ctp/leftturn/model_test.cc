@@ -230,3 +230,44 @@ TEST(ModelParams, BadValuesNameTheField) {
 
 }  // namespace
 }  // namespace ctp::lt
+
+namespace ctp::lt {
+namespace {
+
+TEST(LeftTurnModel, AVehicleThatAppearsLaterIsImplicitInOlderStates) {
+  ix::Intersection x{ix::IntersectionSpec{}};
+  Scene scene(x, PathFamily::ctp);
+  RootBelief belief;
+  belief.ego_s_m = -20.0;
+  belief.ego_v_mps = 5.0;
+  Model model(scene, ModelParams{}, &belief);
+  pomdp::Rng rng(3);
+  std::vector<State> states;
+  for (int i = 0; i < 300; ++i) states.push_back(model.sample_initial(rng));
+  const State before = model.next_state(states[0], model.encode(4, false), rng);
+  // A vehicle appears on the north arm at decision step 0, 30 m out at 8 m/s.
+  const int id = scene.add_vehicle(ix::Arm::north, 0);
+  scene.set_appearance(id, 0, -30.0, 8.0, {1.0, 1.0, 1.0});
+  // Stored states and transitions are unchanged...
+  EXPECT_EQ(model.next_state(states[0], model.encode(4, false), rng), before);
+  // ...the implicit vehicle moves at its first-seen speed from where it was first seen...
+  const OtherState o = model.vehicle(before, id);
+  EXPECT_NEAR(o.s_m, -30.0 + 8.0 * 0.5, 1e-12);
+  EXPECT_EQ(model.observe(before).n_others, 1);
+  // ...and its intention, fixed per particle, follows the prior over the particles.
+  std::array<int, 3> counts{};
+  for (const State& s : states) {
+    const OtherState a = model.vehicle(s, id);
+    EXPECT_EQ(a.intention, model.vehicle(model.next_state(s, 4, rng), id).intention);
+    ++counts[a.intention];
+  }
+  for (int c : counts) EXPECT_GT(c, 60);
+  // The repair predicate flags leaf values (it will reach the conflict zone within the look-ahead)
+  // but not the transitions.
+  const pomdp::ChangeMask m = model.change_for_new_vehicle(before, id);
+  EXPECT_NE(m & pomdp::kChangeHeuristic, 0U);
+  EXPECT_EQ(m & pomdp::kChangeTransition, 0U);
+}
+
+}  // namespace
+}  // namespace ctp::lt

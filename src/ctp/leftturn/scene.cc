@@ -65,8 +65,19 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
     any = true;
   }
   if (!any) throw InvalidInputError("the vehicle on the " + std::string(ix::to_string(approach)) + " arm has no exit");
+  for (int i = 0; i < kIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
   others_.push_back(std::move(v));
   return num_others() - 1;
+}
+
+void Scene::set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kIntentions> prior) {
+  OtherVehicle& v = others_.at(static_cast<std::size_t>(i));
+  v.appear_step = step;
+  v.appear_s_m = s_m;
+  v.appear_v_mps = v_mps;
+  for (int k = 0; k < kIntentions; ++k) {
+    v.prior[static_cast<std::size_t>(k)] = v.possible[static_cast<std::size_t>(k)] ? prior[static_cast<std::size_t>(k)] : 0.0;
+  }
 }
 
 Vec2 Scene::ego_point(int path, double s_m) const {

@@ -48,6 +48,13 @@ struct OtherVehicle {
   std::array<geom::SampledPath, kIntentions> tables;
   /// conflicts[p][i]: regions of ego path p with route i (empty: they never come close).
   std::vector<std::array<std::vector<ix::ConflictRegion>, kIntentions>> conflicts;
+  /// Where the vehicle was first seen, for states stored before it appeared (see Model): at
+  /// decision step `appear_step`, at `appear_s_m` (on its approach, where all its routes agree)
+  /// with speed `appear_v_mps`, and the prior over its intentions.
+  int appear_step = 0;
+  double appear_s_m = 0.0;
+  double appear_v_mps = 0.0;
+  std::array<double, kIntentions> prior{1.0, 1.0, 1.0};
 };
 
 class Scene {
@@ -58,6 +65,8 @@ class Scene {
   /// Adds a vehicle arriving on `approach` in inbound lane `lane`; returns its index.
   /// Throws InvalidInputError when the scene is full (kMaxOthers) or the lane does not exist.
   int add_vehicle(ix::Arm approach, int lane, VehicleSize size = {});
+  /// Records where vehicle `i` appeared (a model change: see Model and Planner).
+  void set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kIntentions> prior);
 
   const ix::Intersection& intersection() const { return intersection_; }
   const ix::TurnPaths& turn() const { return turn_; }
