@@ -1,0 +1,815 @@
+#pragma once
+/// ABT, the Adaptive Belief Tree (Kurniawati & Yadav, ISRR 2013), over any `Model` (model.h).
+///
+/// Storage. Every simulated episode (history) is kept: a contiguous run of entries
+/// (state, action, reward, observation edge) in one arena. A belief node's particles are the
+/// history entries that pass through it; each entry holds its state by value, so "the entries
+/// that use a state" is the entry itself and a model change is found by scanning the entries
+/// below the root. Belief nodes, per-action statistics and observation edges are arenas
+/// (std::vector addressed by 32-bit index): the search loop allocates nothing per simulated step
+/// beyond amortised vector growth.
+///
+/// Values. For action a at node b, Q(b, a) = total(b, a) / n(b, a) with
+///   total(b, a) = sum over entries through (b, a) of r + gamma * V(child of the entry)
+/// (terminal next states contribute r only), and V(b) from the estimator (max over visited
+/// actions, or the visit-weighted mean). A node with no visited action has V = the mean of the
+/// leaf values of the histories that end there (heuristic or rollout). When V(child) changes,
+/// the parent's total is re-credited by gamma * count(edge) * dV, up the history.
+///
+/// Search. Sample a start state from the root's particles (the initial belief before the first
+/// real step), descend with UCB1 (untried actions first, in random order), extend one new step
+/// past the tree, evaluate the new leaf (heuristic or unstored rollout), back the values up.
+///
+/// Between real steps the tree is kept: the matching child becomes the root, its particles are
+/// replenished (model generator, else bounded rejection sampling), and the unreachable rest is
+/// pruned (compacted). `repair` revises only the histories whose states a model change affects.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ctp/common/error.h"
+#include "ctp/pomdp/belief_update.h"
+#include "ctp/pomdp/model.h"
+#include "ctp/pomdp/rng.h"
+#include "ctp/pomdp/search_types.h"
+
+namespace ctp::pomdp {
+
+/// What a call to Abt::repair did.
+struct RepairStats {
+  std::uint64_t histories_checked = 0;    ///< histories below the root examined
+  std::uint64_t histories_affected = 0;   ///< histories with at least one flagged state
+  std::uint64_t histories_truncated = 0;  ///< histories whose branch or next state changed (tail re-simulated)
+  std::uint64_t entries_revised = 0;      ///< entries whose reward, leaf value or branch was recomputed
+};
+
+template <Model M>
+class Abt {
+ public:
+  using State = typename M::State;
+  using Observation = typename M::Observation;
+
+  static constexpr std::uint32_t kNone = 0xffffffffU;
+  static constexpr std::uint16_t kNoSlot = 0xffffU;
+
+  /// One step of a stored history.
+  struct Entry {
+    double value;         ///< reward of the step; for the last entry, its leaf value
+    std::uint32_t node;   ///< belief node holding `state` (kNone for a terminal end)
+    std::uint32_t edge;   ///< observation edge taken (kNone: last entry, or next state terminal)
+    std::uint16_t slot;   ///< index of the action among the node's legal actions (kNoSlot: last)
+    std::uint8_t flags;   ///< kLast, kDead, kParticle, kTerminalEnd
+    State state;
+  };
+  static constexpr std::uint8_t kLast = 1;         ///< last entry of its history
+  static constexpr std::uint8_t kDead = 2;         ///< replaced by a repair, dropped by the next prune
+  static constexpr std::uint8_t kParticle = 4;     ///< a replenished particle (a one-entry history, no statistics)
+  static constexpr std::uint8_t kTerminalEnd = 8;  ///< the entry's state is terminal (not in any node)
+
+  /// Per-node statistics as seen by tests and tools (see snapshot()).
+  struct ActionSummary {
+    Action action;
+    std::uint32_t visits;
+    double total;
+  };
+  struct NodeSummary {
+    std::uint32_t visits = 0;      ///< sum of the action visit counts
+    std::uint32_t leaf_count = 0;  ///< histories that end at this node with a leaf value
+    double leaf_sum = 0.0;
+    double value = 0.0;
+    std::vector<ActionSummary> actions;  ///< visited actions only, in the model's order
+  };
+  using Path = std::vector<std::pair<Action, std::uint64_t>>;  ///< (action, observation key) from the root
+
+  /// `model` must outlive the solver; a model change is made on it by the caller, then `repair`.
+  Abt(const M& model, AbtParams params, std::uint64_t seed) : model_(&model), params_(params), rng_(seed) {
+    params_.validate();
+    const double g = model.discount();
+    if (!(g > 0.0 && g <= 1.0)) throw InvalidInputError("model.discount() must be in (0, 1], got " + std::to_string(g));
+    gamma_ = g;
+    reset();
+  }
+
+  /// Forgets everything: the root is the initial belief again. The generator is not reseeded.
+  void reset() {
+    entries_.clear();
+    nodes_.clear();
+    actions_.clear();
+    edges_.clear();
+    root_entries_.clear();
+    nodes_.push_back(Node{});
+    root_ = 0;
+    root_initial_ = true;
+  }
+
+  /// Runs one search from the current root within `budget` and recommends an action.
+  /// Throws InvalidInputError on a bad budget.
+  Decision search(const Budget& budget) {
+    budget.validate();
+    Deadline clock(budget.time_ms);
+    Decision d;
+    root_particles_.clear();
+    if (!root_initial_) {
+      for (std::uint32_t idx : root_entries_) root_particles_.push_back(entries_[idx].state);
+      if (root_particles_.empty()) {
+        d.status = SearchStatus::kNoParticles;
+        fill_stats(d.stats, 0, clock.elapsed_ms());
+        return d;
+      }
+    }
+    {
+      const State probe = root_initial_ ? model_->sample_initial(rng_) : root_particles_.front();
+      if (!expand(root_, probe)) {
+        d.status = SearchStatus::kNoLegalActions;
+        fill_stats(d.stats, 0, clock.elapsed_ms());
+        return d;
+      }
+    }
+    max_depth_seen_ = 0;
+    std::uint64_t it = 0;
+    while ((budget.iterations == 0 || it < budget.iterations) && !clock.expired()) {
+      iterate();
+      ++it;
+    }
+    d.action = recommend();
+    fill_stats(d.stats, it, clock.elapsed_ms());
+    return d;
+  }
+
+  /// Moves the root after the real action `a` and observation `obs`: the matching child (with its
+  /// statistics) becomes the root, its particles are replenished up to min_particles, and the
+  /// rest of the tree is pruned if params.prune_every_step.
+  UpdateStats update(Action a, const Observation& obs) {
+    Deadline clock(0.0);
+    UpdateStats us;
+    const std::uint64_t key = model_->obs_key(obs);
+    std::uint32_t edge = kNone;
+    std::uint32_t child = kNone;
+    const Node& r = nodes_[root_];
+    if (r.first_action != kNone) {
+      for (std::uint32_t k = 0; k < r.num_actions; ++k) {
+        if (actions_[r.first_action + k].action != a) continue;
+        for (std::uint32_t e = actions_[r.first_action + k].first_edge; e != kNone; e = edges_[e].next) {
+          if (edges_[e].key == key) {
+            edge = e;
+            child = edges_[e].child;
+            break;
+          }
+        }
+        break;
+      }
+    }
+    parent_states_.clear();
+    if (root_initial_) {
+      for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
+    } else {
+      for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
+    }
+    scratch_index_.clear();
+    if (edge != kNone) {
+      for (std::uint32_t idx : root_entries_) {
+        const Entry& e = entries_[idx];
+        if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) scratch_index_.push_back(idx + 1);
+      }
+    }
+    if (child == kNone) {
+      child = static_cast<std::uint32_t>(nodes_.size());
+      nodes_.push_back(Node{});
+    } else {
+      us.reused_child = true;
+    }
+    root_ = child;
+    root_initial_ = false;
+    root_entries_.swap(scratch_index_);
+    if (root_entries_.size() < params_.min_particles) {
+      scratch_states_.clear();
+      const std::size_t need = params_.min_particles - root_entries_.size();
+      replenish_particles(*model_, std::span<const State>(parent_states_), a, obs, need,
+                          params_.max_replenish_attempts, rng_, scratch_states_);
+      for (auto& s : scratch_states_) {
+        root_entries_.push_back(static_cast<std::uint32_t>(entries_.size()));
+        entries_.push_back(Entry{0.0, root_, kNone, kNoSlot, static_cast<std::uint8_t>(kLast | kParticle), s});
+      }
+      us.added_particles = scratch_states_.size();
+    }
+    us.particles = root_entries_.size();
+    if (root_entries_.empty()) {
+      us.status = BeliefStatus::kDepleted;
+    } else if (root_entries_.size() < params_.min_particles) {
+      us.status = BeliefStatus::kLowParticles;
+    } else {
+      us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
+    }
+    if (params_.prune_every_step) prune();
+    us.time_ms = clock.elapsed_ms();
+    return us;
+  }
+
+  /// Revises the stored histories after a change of the model (already made by the caller on the
+  /// model object). `affected(state) -> ChangeMask` says what the change touches at a state; a
+  /// transition s -> s' is revised if s or s' is flagged. Flagged rewards and leaf values are
+  /// recomputed; a flagged transition is resampled and, if the next state changes, the history
+  /// is cut there and re-simulated; a flagged observation is recomputed and the history moves to
+  /// another branch only if the observation key changed. Statistics are removed before and added
+  /// back after each revision, so they equal those of the revised histories.
+  template <class F>
+    requires HasSplitStep<M>
+  RepairStats repair(F&& affected) {
+    RepairStats rs;
+    for (std::size_t r = 0; r < root_entries_.size(); ++r) {
+      const std::uint32_t first = root_entries_[r];
+      if ((entries_[first].flags & kParticle) != 0) continue;
+      ++rs.histories_checked;
+      const std::uint32_t last = last_of(first);
+      masks_.clear();
+      ChangeMask any = kChangeNone;
+      for (std::uint32_t j = first; j <= last; ++j) {
+        const ChangeMask m = affected(static_cast<const State&>(entries_[j].state));
+        masks_.push_back(m);
+        any |= m;
+      }
+      if (any == kChangeNone) continue;
+      ++rs.histories_affected;
+      backup(first, -1);
+      std::uint32_t cut = kNone;
+      State cut_next{};
+      bool cut_terminal = false;
+      bool cut_key_known = false;
+      std::uint64_t cut_key = 0;
+      for (std::uint32_t j = first; j <= last; ++j) {
+        const std::uint32_t k = j - first;
+        Entry& e = entries_[j];
+        if ((e.flags & kLast) != 0) {
+          if ((e.flags & kTerminalEnd) == 0 && masks_[k] != kChangeNone) {
+            e.value = evaluate_leaf(e.state, k);
+            ++rs.entries_revised;
+          }
+          break;
+        }
+        const ChangeMask m = masks_[k] | masks_[k + 1];
+        if (m == kChangeNone) continue;
+        const Action a = action_of(e);
+        const Entry& nx = entries_[j + 1];
+        const bool next_terminal = (nx.flags & kTerminalEnd) != 0;
+        if ((m & kChangeTransition) != 0) {
+          State s2 = model_->next_state(e.state, a, rng_);
+          const bool t2 = model_->is_terminal(s2);
+          if (!(s2 == nx.state) || t2 != next_terminal) {
+            cut = j;
+            cut_next = std::move(s2);
+            cut_terminal = t2;
+            break;
+          }
+        }
+        if ((m & (kChangeObservation | kChangeTransition)) != 0 && !next_terminal) {
+          const std::uint64_t k2 = model_->obs_key(model_->observation(e.state, a, nx.state, rng_));
+          // The history leaves its branch only if the key differs; an unchanged key keeps it.
+          if (k2 != edges_[e.edge].key) {
+            cut = j;
+            cut_next = nx.state;
+            cut_terminal = false;
+            cut_key_known = true;
+            cut_key = k2;
+            break;
+          }
+        }
+        if ((m & (kChangeReward | kChangeTransition | kChangeObservation)) != 0) {
+          e.value = model_->reward(e.state, a, nx.state);
+          ++rs.entries_revised;
+        }
+      }
+      if (cut == kNone) {
+        backup(first, +1);
+        continue;
+      }
+      ++rs.histories_truncated;
+      ++rs.entries_revised;
+      const auto new_first = static_cast<std::uint32_t>(entries_.size());
+      for (std::uint32_t j = first; j <= cut; ++j) {
+        const Entry copy = entries_[j];
+        entries_.push_back(copy);
+      }
+      for (std::uint32_t j = first; j <= last; ++j) entries_[j].flags = static_cast<std::uint8_t>(entries_[j].flags | kDead);
+      const auto ci = static_cast<std::uint32_t>(entries_.size() - 1);
+      const Action a = action_of(entries_[ci]);
+      entries_[ci].value = model_->reward(entries_[ci].state, a, cut_next);
+      entries_[ci].flags = 0;
+      const std::uint32_t depth = cut - first + 1;
+      if (cut_terminal) {
+        entries_[ci].edge = kNone;
+        push_terminal(cut_next);
+      } else {
+        if (!cut_key_known) cut_key = model_->obs_key(model_->observation(entries_[ci].state, a, cut_next, rng_));
+        const auto [e2, created] = child_edge(nodes_[entries_[ci].node].first_action + entries_[ci].slot, cut_key);
+        entries_[ci].edge = e2;
+        const std::uint32_t c = edges_[e2].child;
+        if (created) {
+          const double v = evaluate_leaf(cut_next, depth);
+          push_last(cut_next, c, v);
+        } else {
+          simulate_from(cut_next, c, depth);
+        }
+      }
+      backup(new_first, +1);
+      root_entries_[r] = new_first;
+    }
+    return rs;
+  }
+
+  /// Adds one history given by its states and actions (states.size() == actions.size() + 1),
+  /// computing rewards, observations and the leaf value with the model's split step. Used to
+  /// build a tree "from scratch" from known histories (e.g. to check a repair).
+  /// Throws InvalidInputError if an action is not legal at its node.
+  void insert_history(std::span<const State> states, std::span<const Action> actions)
+    requires HasSplitStep<M>
+  {
+    if (states.size() != actions.size() + 1) throw InvalidInputError("insert_history: need one more state than actions");
+    const auto first = static_cast<std::uint32_t>(entries_.size());
+    root_entries_.push_back(first);
+    std::uint32_t node = root_;
+    for (std::size_t j = 0; j < actions.size(); ++j) {
+      const State& s = states[j];
+      if (!expand(node, s)) throw InvalidInputError("insert_history: no legal action at depth " + std::to_string(j));
+      const std::uint16_t slot = slot_of(node, actions[j]);
+      if (slot == kNoSlot) throw InvalidInputError("insert_history: action not legal at depth " + std::to_string(j));
+      const State& next = states[j + 1];
+      const double r = model_->reward(s, actions[j], next);
+      if (model_->is_terminal(next)) {
+        push_step(s, node, slot, kNone, r);
+        push_terminal(next);
+        backup(first, +1);
+        return;
+      }
+      const std::uint64_t key = model_->obs_key(model_->observation(s, actions[j], next, rng_));
+      const auto [e, created] = child_edge(nodes_[node].first_action + slot, key);
+      (void)created;
+      push_step(s, node, slot, e, r);
+      node = edges_[e].child;
+    }
+    push_last(states.back(), node, evaluate_leaf(states.back(), static_cast<std::uint32_t>(actions.size())));
+    backup(first, +1);
+  }
+
+  /// Calls f(states, actions, ends_terminal) for every history below the root (particle-only
+  /// histories excluded), from the root entry to its end, in storage order.
+  template <class F>
+  void for_each_history(F&& f) const {
+    std::vector<State> states;
+    std::vector<Action> acts;
+    for (std::uint32_t first : root_entries_) {
+      if ((entries_[first].flags & kParticle) != 0) continue;
+      states.clear();
+      acts.clear();
+      bool terminal = false;
+      for (std::uint32_t j = first;; ++j) {
+        const Entry& e = entries_[j];
+        states.push_back(e.state);
+        if ((e.flags & kLast) != 0) {
+          terminal = (e.flags & kTerminalEnd) != 0;
+          break;
+        }
+        acts.push_back(action_of(e));
+      }
+      f(std::as_const(states), std::as_const(acts), terminal);
+    }
+  }
+
+  /// Statistics of every node below the root with at least one history, keyed by path.
+  [[nodiscard]] std::map<Path, NodeSummary> snapshot() const {
+    std::map<Path, NodeSummary> out;
+    std::vector<std::pair<std::uint32_t, Path>> stack;
+    stack.emplace_back(root_, Path{});
+    while (!stack.empty()) {
+      auto [id, path] = std::move(stack.back());
+      stack.pop_back();
+      const Node& nd = nodes_[id];
+      if (nd.visits == 0 && nd.leaf_count == 0 && id != root_) continue;
+      NodeSummary sum;
+      sum.visits = nd.visits;
+      sum.leaf_count = nd.leaf_count;
+      sum.leaf_sum = nd.leaf_sum;
+      sum.value = nd.value;
+      if (nd.first_action != kNone) {
+        for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+          const ActionStat& as = actions_[nd.first_action + k];
+          if (as.n > 0) sum.actions.push_back(ActionSummary{as.action, as.n, as.total});
+          for (std::uint32_t e = as.first_edge; e != kNone; e = edges_[e].next) {
+            Path p = path;
+            p.emplace_back(as.action, edges_[e].key);
+            stack.emplace_back(edges_[e].child, std::move(p));
+          }
+        }
+      }
+      out.emplace(std::move(path), std::move(sum));
+    }
+    return out;
+  }
+
+  /// Number of particles (history entries) of the current root belief (0 before the first step,
+  /// when the root samples the model's initial belief directly).
+  [[nodiscard]] std::size_t root_particle_count() const { return root_initial_ ? 0 : root_entries_.size(); }
+  /// The states of the root belief's particles.
+  [[nodiscard]] std::vector<State> root_particles() const {
+    std::vector<State> out;
+    for (std::uint32_t idx : root_entries_) out.push_back(entries_[idx].state);
+    return out;
+  }
+  [[nodiscard]] double root_value() const { return nodes_[root_].value; }
+  [[nodiscard]] std::size_t stored_entries() const { return entries_.size(); }
+  [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
+  /// Bytes held by the arenas (capacities, not sizes).
+  [[nodiscard]] std::uint64_t memory_bytes() const {
+    return entries_.capacity() * sizeof(Entry) + nodes_.capacity() * sizeof(Node) +
+           actions_.capacity() * sizeof(ActionStat) + edges_.capacity() * sizeof(Edge) +
+           (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(std::uint32_t) +
+           (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
+           masks_.capacity() * sizeof(ChangeMask);
+  }
+  [[nodiscard]] const AbtParams& params() const { return params_; }
+
+  /// Drops everything not reachable from the root (histories are cut at the root entry) and
+  /// compacts the arenas. Statistics below the root are unchanged.
+  void prune() {
+    std::vector<Node> nn;
+    std::vector<ActionStat> na;
+    std::vector<Edge> ne;
+    std::vector<Entry> nentries;
+    std::vector<std::uint32_t> node_map(nodes_.size(), kNone);
+    std::vector<std::uint32_t> edge_map(edges_.size(), kNone);
+    std::vector<std::uint32_t> order;
+    order.push_back(root_);
+    node_map[root_] = 0;
+    nn.push_back(nodes_[root_]);
+    for (std::size_t q = 0; q < order.size(); ++q) {
+      const Node& od = nodes_[order[q]];
+      if (od.first_action == kNone) continue;
+      nn[q].first_action = static_cast<std::uint32_t>(na.size());
+      for (std::uint32_t k = 0; k < od.num_actions; ++k) {
+        ActionStat as = actions_[od.first_action + k];
+        std::uint32_t prev = kNone;
+        const std::uint32_t old_first = as.first_edge;
+        as.first_edge = kNone;
+        const auto ai = static_cast<std::uint32_t>(na.size());
+        na.push_back(as);
+        for (std::uint32_t e = old_first; e != kNone; e = edges_[e].next) {
+          const auto nei = static_cast<std::uint32_t>(ne.size());
+          edge_map[e] = nei;
+          const std::uint32_t oc = edges_[e].child;
+          const auto nc = static_cast<std::uint32_t>(nn.size());
+          node_map[oc] = nc;
+          order.push_back(oc);
+          nn.push_back(nodes_[oc]);
+          ne.push_back(Edge{edges_[e].key, nc, kNone, edges_[e].count});
+          if (prev == kNone) {
+            na[ai].first_edge = nei;
+          } else {
+            ne[prev].next = nei;
+          }
+          prev = nei;
+        }
+      }
+    }
+    std::size_t kept = 0;
+    for (std::uint32_t first : root_entries_) kept += last_of(first) - first + 1;
+    nentries.reserve(kept);
+    for (std::uint32_t& first : root_entries_) {
+      const std::uint32_t last = last_of(first);
+      const auto nf = static_cast<std::uint32_t>(nentries.size());
+      for (std::uint32_t j = first; j <= last; ++j) {
+        Entry e = entries_[j];
+        e.node = e.node == kNone ? kNone : node_map[e.node];
+        e.edge = e.edge == kNone ? kNone : edge_map[e.edge];
+        nentries.push_back(std::move(e));
+      }
+      first = nf;
+    }
+    entries_.swap(nentries);
+    nodes_.swap(nn);
+    actions_.swap(na);
+    edges_.swap(ne);
+    root_ = 0;
+  }
+
+ private:
+  struct Node {
+    double value = 0.0;
+    double leaf_sum = 0.0;
+    std::uint32_t leaf_count = 0;
+    std::uint32_t visits = 0;
+    std::uint32_t first_action = kNone;
+    std::uint32_t num_actions = 0;
+  };
+  struct ActionStat {
+    double total = 0.0;
+    std::uint32_t n = 0;
+    std::uint32_t first_edge = kNone;
+    Action action = kNoAction;
+  };
+  struct Edge {
+    std::uint64_t key;
+    std::uint32_t child;
+    std::uint32_t next;
+    std::uint32_t count;
+  };
+
+  static void add_count(std::uint32_t& x, int sign) {
+    x = static_cast<std::uint32_t>(static_cast<std::int64_t>(x) + sign);
+  }
+
+  [[nodiscard]] std::uint32_t last_of(std::uint32_t first) const {
+    std::uint32_t j = first;
+    while ((entries_[j].flags & kLast) == 0) ++j;
+    return j;
+  }
+
+  [[nodiscard]] Action action_of(const Entry& e) const { return actions_[nodes_[e.node].first_action + e.slot].action; }
+
+  [[nodiscard]] std::uint16_t slot_of(std::uint32_t node, Action a) const {
+    const Node& nd = nodes_[node];
+    for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+      if (actions_[nd.first_action + k].action == a) return static_cast<std::uint16_t>(k);
+    }
+    return kNoSlot;
+  }
+
+  /// Allocates the action statistics of `node` from the legal actions at `s`. False if none.
+  bool expand(std::uint32_t node, const State& s) {
+    if (nodes_[node].first_action != kNone) return nodes_[node].num_actions > 0;
+    legal_.clear();
+    model_->legal_actions(s, legal_);
+    if (legal_.overflowed()) throw Error("model gave more than kMaxActions legal actions");
+    const auto first = static_cast<std::uint32_t>(actions_.size());
+    for (Action a : legal_) {
+      if (a >= kMaxActionId) throw Error("model gave an action id >= kMaxActionId");
+      actions_.push_back(ActionStat{0.0, 0, kNone, a});
+    }
+    nodes_[node].first_action = first;
+    nodes_[node].num_actions = static_cast<std::uint32_t>(legal_.size());
+    return !legal_.empty();
+  }
+
+  /// UCB1 with untried actions first, chosen uniformly at random.
+  std::uint16_t select(std::uint32_t node) {
+    const Node& nd = nodes_[node];
+    const ActionStat* as = actions_.data() + nd.first_action;
+    std::uint32_t untried = 0;
+    for (std::uint32_t k = 0; k < nd.num_actions; ++k) untried += as[k].n == 0 ? 1U : 0U;
+    if (untried > 0) {
+      std::uint32_t pick = rng_.below(untried);
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        if (as[k].n == 0) {
+          if (pick == 0) return static_cast<std::uint16_t>(k);
+          --pick;
+        }
+      }
+    }
+    const double log_n = std::log(static_cast<double>(nd.visits));
+    double best = -std::numeric_limits<double>::infinity();
+    std::uint32_t best_k = 0;
+    for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+      const double n = static_cast<double>(as[k].n);
+      const double u = as[k].total / n + params_.ucb_c * std::sqrt(log_n / n);
+      if (u > best) {
+        best = u;
+        best_k = k;
+      }
+    }
+    return static_cast<std::uint16_t>(best_k);
+  }
+
+  /// The edge of action statistic `ai` with observation key `key`, created (with a new child
+  /// node) if missing.
+  std::pair<std::uint32_t, bool> child_edge(std::uint32_t ai, std::uint64_t key) {
+    for (std::uint32_t e = actions_[ai].first_edge; e != kNone; e = edges_[e].next) {
+      if (edges_[e].key == key) return {e, false};
+    }
+    const auto child = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back(Node{});
+    const auto e = static_cast<std::uint32_t>(edges_.size());
+    edges_.push_back(Edge{key, child, actions_[ai].first_edge, 0});
+    actions_[ai].first_edge = e;
+    return {e, true};
+  }
+
+  double evaluate_leaf(const State& s, std::uint32_t depth) {
+    if (depth >= params_.max_depth) return 0.0;
+    if constexpr (HasHeuristic<M>) {
+      if (params_.leaf == LeafEvaluation::kHeuristic) return model_->heuristic(s);
+    }
+    return rollout(s, depth);
+  }
+
+  double rollout(State s, std::uint32_t depth) {
+    double ret = 0.0;
+    double disc = 1.0;
+    for (std::uint32_t d = depth; d < params_.max_depth; ++d) {
+      Action a;
+      if constexpr (HasRolloutPolicy<M>) {
+        a = model_->rollout_action(s, rng_);
+      } else {
+        legal_.clear();
+        model_->legal_actions(s, legal_);
+        if (legal_.empty()) break;
+        a = legal_[rng_.below(static_cast<std::uint32_t>(std::min(legal_.size(), kMaxActions)))];
+      }
+      auto st = model_->step(s, a, rng_);
+      ret += disc * st.reward;
+      disc *= gamma_;
+      if (st.terminal) break;
+      s = std::move(st.next);
+    }
+    return ret;
+  }
+
+  void push_step(const State& s, std::uint32_t node, std::uint16_t slot, std::uint32_t edge, double r) {
+    entries_.push_back(Entry{r, node, edge, slot, 0, s});
+  }
+  void push_last(const State& s, std::uint32_t node, double v) {
+    entries_.push_back(Entry{v, node, kNone, kNoSlot, kLast, s});
+  }
+  void push_terminal(const State& s) {
+    entries_.push_back(Entry{0.0, kNone, kNone, kNoSlot, static_cast<std::uint8_t>(kLast | kTerminalEnd), s});
+  }
+
+  /// Appends the entries of a history that continues from `s` at `node`, `depth` below the root.
+  void simulate_from(State s, std::uint32_t node, std::uint32_t depth) {
+    for (;;) {
+      max_depth_seen_ = std::max(max_depth_seen_, depth);
+      if (depth >= params_.max_depth || !expand(node, s)) {
+        push_last(s, node, 0.0);
+        return;
+      }
+      const std::uint16_t slot = select(node);
+      const std::uint32_t ai = nodes_[node].first_action + slot;
+      auto st = model_->step(s, actions_[ai].action, rng_);
+      if (st.terminal) {
+        push_step(s, node, slot, kNone, st.reward);
+        push_terminal(st.next);
+        return;
+      }
+      const auto [e, created] = child_edge(ai, model_->obs_key(st.observation));
+      push_step(s, node, slot, e, st.reward);
+      const std::uint32_t child = edges_[e].child;
+      if (created) {
+        max_depth_seen_ = std::max(max_depth_seen_, depth + 1);
+        const double v = evaluate_leaf(st.next, depth + 1);
+        push_last(st.next, child, v);
+        return;
+      }
+      s = std::move(st.next);
+      node = child;
+      ++depth;
+    }
+  }
+
+  void iterate() {
+    const auto first = static_cast<std::uint32_t>(entries_.size());
+    root_entries_.push_back(first);
+    if (root_initial_) {
+      simulate_from(model_->sample_initial(rng_), root_, 0);
+    } else {
+      simulate_from(root_particles_[rng_.below(static_cast<std::uint32_t>(root_particles_.size()))], root_, 0);
+    }
+    backup(first, +1);
+  }
+
+  void recompute(Node& nd) const {
+    const ActionStat* as = nd.first_action == kNone ? nullptr : actions_.data() + nd.first_action;
+    if (params_.estimator == ValueEstimator::kMax) {
+      double best = -std::numeric_limits<double>::infinity();
+      bool any = false;
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        if (as[k].n == 0) continue;
+        const double q = as[k].total / static_cast<double>(as[k].n);
+        if (!any || q > best) best = q;
+        any = true;
+      }
+      if (any) {
+        nd.value = best;
+      } else {
+        nd.value = nd.leaf_count > 0 ? nd.leaf_sum / static_cast<double>(nd.leaf_count) : 0.0;
+      }
+    } else {
+      double tot = nd.leaf_sum;
+      std::uint64_t cnt = nd.leaf_count;
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        tot += as[k].total;
+        cnt += as[k].n;
+      }
+      nd.value = cnt > 0 ? tot / static_cast<double>(cnt) : 0.0;
+    }
+  }
+
+  /// Adds (sign = +1) or removes (sign = -1) the contribution of the history starting at `first`.
+  void backup(std::uint32_t first, int sign) {
+    const std::uint32_t last = last_of(first);
+    double child_old = 0.0;
+    double child_new = 0.0;
+    const double s = static_cast<double>(sign);
+    for (std::uint32_t j = last + 1; j-- > first;) {
+      const Entry& e = entries_[j];
+      if ((e.flags & kLast) != 0) {
+        if ((e.flags & kTerminalEnd) != 0) {
+          child_old = child_new = 0.0;
+          continue;
+        }
+        Node& nd = nodes_[e.node];
+        child_old = nd.value;
+        nd.leaf_sum += s * e.value;
+        add_count(nd.leaf_count, sign);
+        if (nd.leaf_count == 0) nd.leaf_sum = 0.0;
+        recompute(nd);
+        child_new = nd.value;
+        continue;
+      }
+      Node& nd = nodes_[e.node];
+      const double old = nd.value;
+      ActionStat& as = actions_[nd.first_action + e.slot];
+      add_count(as.n, sign);
+      add_count(nd.visits, sign);
+      as.total += s * e.value;
+      if (e.edge != kNone) {
+        Edge& ed = edges_[e.edge];
+        const double c0 = static_cast<double>(ed.count);
+        add_count(ed.count, sign);
+        as.total += gamma_ * (static_cast<double>(ed.count) * child_new - c0 * child_old);
+      }
+      if (as.n == 0) as.total = 0.0;
+      recompute(nd);
+      child_old = old;
+      child_new = nd.value;
+    }
+  }
+
+  [[nodiscard]] Action recommend() const {
+    const Node& nd = nodes_[root_];
+    if (nd.first_action == kNone || nd.num_actions == 0) return kNoAction;
+    const ActionStat* as = actions_.data() + nd.first_action;
+    std::uint32_t best = kNone;
+    for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+      if (as[k].n == 0) continue;
+      if (best == kNone) {
+        best = k;
+        continue;
+      }
+      const double q = as[k].total / static_cast<double>(as[k].n);
+      const double qb = as[best].total / static_cast<double>(as[best].n);
+      if (params_.recommendation == Recommendation::kBestMean) {
+        if (q > qb) best = k;
+      } else if (as[k].n > as[best].n || (as[k].n == as[best].n && q > qb)) {
+        best = k;
+      }
+    }
+    return best == kNone ? as[0].action : as[best].action;
+  }
+
+  void fill_stats(SearchStats& st, std::uint64_t iterations, double ms) const {
+    st.iterations = iterations;
+    st.tree_nodes = nodes_.size();
+    st.history_steps = entries_.size();
+    st.max_depth = max_depth_seen_;
+    st.time_ms = ms;
+    st.memory_bytes = memory_bytes();
+    st.bytes_per_history_step =
+        entries_.empty() ? 0.0 : static_cast<double>(st.memory_bytes) / static_cast<double>(entries_.size());
+    const Node& nd = nodes_[root_];
+    st.root_value = nd.value;
+    st.root_actions.clear();
+    if (nd.first_action != kNone) {
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        const ActionStat& as = actions_[nd.first_action + k];
+        st.root_actions.push_back(
+            ActionValue{as.action, as.n, as.n > 0 ? as.total / static_cast<double>(as.n) : 0.0});
+      }
+    }
+  }
+
+  const M* model_;
+  AbtParams params_;
+  Rng rng_;
+  double gamma_ = 1.0;
+  std::vector<Entry> entries_;
+  std::vector<Node> nodes_;
+  std::vector<ActionStat> actions_;
+  std::vector<Edge> edges_;
+  std::vector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
+  std::vector<std::uint32_t> scratch_index_;
+  std::vector<State> root_particles_;  ///< snapshot of the root particles' states for one search
+  std::vector<State> parent_states_;
+  std::vector<State> scratch_states_;
+  std::vector<ChangeMask> masks_;
+  ActionList legal_;
+  std::uint32_t root_ = 0;
+  std::uint32_t max_depth_seen_ = 0;
+  bool root_initial_ = true;
+};
+
+}  // namespace ctp::pomdp

@@ -1,0 +1,334 @@
+#include "ctp/pomdp/abt.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <new>
+#include <vector>
+
+#include "ctp/common/error.h"
+#include "ctp/pomdp/corridor_test_model.h"
+
+// Counts heap allocations made while `g_counting` is set (to check the search loop's arenas).
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+}  // namespace
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // false positive on replaced operators
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t /*n*/) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace ctp::pomdp {
+namespace {
+
+using testing::Corridor;
+using Solver = Abt<Corridor>;
+using Snapshot = std::map<Solver::Path, Solver::NodeSummary>;
+
+double tol(double x) { return 1e-9 * (1.0 + std::abs(x)); }
+
+void expect_same_statistics(const Snapshot& a, const Snapshot& b) {
+  ASSERT_EQ(a.size(), b.size());
+  auto ib = b.begin();
+  for (auto ia = a.begin(); ia != a.end(); ++ia, ++ib) {
+    ASSERT_EQ(ia->first, ib->first);
+    const auto& x = ia->second;
+    const auto& y = ib->second;
+    EXPECT_EQ(x.visits, y.visits);
+    EXPECT_EQ(x.leaf_count, y.leaf_count);
+    EXPECT_NEAR(x.leaf_sum, y.leaf_sum, tol(x.leaf_sum));
+    EXPECT_NEAR(x.value, y.value, tol(x.value));
+    ASSERT_EQ(x.actions.size(), y.actions.size());
+    for (std::size_t k = 0; k < x.actions.size(); ++k) {
+      EXPECT_EQ(x.actions[k].action, y.actions[k].action);
+      EXPECT_EQ(x.actions[k].visits, y.actions[k].visits);
+      EXPECT_NEAR(x.actions[k].total, y.actions[k].total, tol(x.actions[k].total));
+    }
+  }
+}
+
+AbtParams small_params() {
+  AbtParams p;
+  p.ucb_c = 5.0;
+  p.max_depth = 12;
+  p.min_particles = 200;
+  return p;
+}
+
+TEST(Abt, IterationBudgetIsExactAndRootVisitsCountIterations) {
+  Corridor model;
+  Solver abt(model, small_params(), 1);
+  const Decision d = abt.search(Budget{1234, 0.0});
+  ASSERT_EQ(d.status, SearchStatus::kOk);
+  EXPECT_EQ(d.stats.iterations, 1234U);
+  std::uint64_t visits = 0;
+  for (const auto& av : d.stats.root_actions) visits += av.visits;
+  EXPECT_EQ(visits, 1234U);
+  EXPECT_EQ(d.stats.root_actions.size(), 3U);
+  EXPECT_GT(d.stats.tree_nodes, 1U);
+  EXPECT_GT(d.stats.history_steps, 1234U);
+  EXPECT_GT(d.stats.max_depth, 1U);
+  EXPECT_GT(d.stats.memory_bytes, 0U);
+  // Values are discounted sums of rewards in [-5, 10].
+  for (const auto& av : d.stats.root_actions) {
+    EXPECT_LE(av.q, 10.0 / (1 - 0.95));
+    EXPECT_GE(av.q, -5.0 / (1 - 0.95));
+  }
+  // The recommendation is the best mean Q.
+  const auto best = std::max_element(d.stats.root_actions.begin(), d.stats.root_actions.end(),
+                                     [](const ActionValue& a, const ActionValue& b) { return a.q < b.q; });
+  EXPECT_EQ(d.action, best->action);
+}
+
+TEST(Abt, SameSeedAndIterationBudgetGiveBitIdenticalResults) {
+  auto run = [](std::uint64_t seed) {
+    Corridor model;
+    Solver abt(model, small_params(), seed);
+    Rng env(77);
+    auto s = model.sample_initial(env);
+    std::vector<double> trace;
+    for (int t = 0; t < 6; ++t) {
+      const Decision d = abt.search(Budget{800, 0.0});
+      trace.push_back(static_cast<double>(d.action));
+      for (const auto& av : d.stats.root_actions) {
+        trace.push_back(av.q);
+        trace.push_back(static_cast<double>(av.visits));
+      }
+      const auto st = model.step(s, d.action, env);
+      if (st.terminal) break;
+      abt.update(d.action, st.observation);
+      s = st.next;
+    }
+    return trace;
+  };
+  const auto a = run(3);
+  const auto b = run(3);
+  const auto c = run(4);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;  // bit for bit
+  EXPECT_NE(a, c);
+}
+
+TEST(Abt, TreeReuseKeepsTheChildStatistics) {
+  for (const bool prune : {true, false}) {
+    Corridor model;
+    AbtParams p = small_params();
+    p.min_particles = 1;
+    p.prune_every_step = prune;
+    Solver abt(model, p, 5);
+    abt.search(Budget{5000, 0.0});
+    const Snapshot before = abt.snapshot();
+    // The most visited child of (Right, o).
+    std::uint64_t key = 0;
+    std::uint32_t best = 0;
+    for (const auto& [path, sum] : before) {
+      if (path.size() == 1 && path[0].first == Corridor::kRight && sum.visits >= best) {
+        best = sum.visits;
+        key = path[0].second;
+      }
+    }
+    ASSERT_GT(best, 0U);
+    const UpdateStats us = abt.update(Corridor::kRight, static_cast<Corridor::Observation>(key));
+    EXPECT_TRUE(us.reused_child);
+    EXPECT_EQ(us.status, BeliefStatus::kOk);
+    Snapshot expected;
+    for (const auto& [path, sum] : before) {
+      if (!path.empty() && path[0] == std::make_pair(Action{Corridor::kRight}, key)) {
+        expected.emplace(Solver::Path(path.begin() + 1, path.end()), sum);
+      }
+    }
+    const Snapshot after = abt.snapshot();
+    ASSERT_EQ(expected.size(), after.size());
+    auto ia = after.begin();
+    for (auto ie = expected.begin(); ie != expected.end(); ++ie, ++ia) {
+      ASSERT_EQ(ie->first, ia->first);
+      EXPECT_EQ(ie->second.visits, ia->second.visits);
+      EXPECT_EQ(ie->second.value, ia->second.value);  // exactly: nothing is recomputed
+      ASSERT_EQ(ie->second.actions.size(), ia->second.actions.size());
+      for (std::size_t k = 0; k < ie->second.actions.size(); ++k) {
+        EXPECT_EQ(ie->second.actions[k].total, ia->second.actions[k].total);
+      }
+    }
+    // Particles of the new root: the states of the histories through (Right, o).
+    EXPECT_EQ(abt.root_particle_count(), expected.begin()->second.visits + expected.begin()->second.leaf_count);
+    // Searching on from the reused root works.
+    EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
+  }
+}
+
+TEST(Abt, ReplenishesTheRootBeliefWithConsistentParticles) {
+  Corridor model;
+  AbtParams p = small_params();
+  p.min_particles = 3000;
+  Solver abt(model, p, 8);
+  abt.search(Budget{200, 0.0});
+  const UpdateStats us = abt.update(Corridor::kRight, 1);
+  EXPECT_EQ(us.status, BeliefStatus::kReplenished);
+  EXPECT_GT(us.added_particles, 0U);
+  ASSERT_EQ(abt.root_particle_count(), 3000U);
+  for (const auto& s : abt.root_particles()) {
+    EXPECT_EQ(model.sensor[static_cast<std::size_t>(s.pos)], 1);
+    EXPECT_EQ(s.done, 0);
+  }
+  EXPECT_EQ(abt.search(Budget{300, 0.0}).status, SearchStatus::kOk);
+}
+
+TEST(Abt, BoundedReplenishmentReportsLowParticlesAndDepletion) {
+  Corridor model;
+  AbtParams p = small_params();
+  p.min_particles = 1000;
+  p.max_replenish_attempts = 20;
+  {
+    Solver abt(model, p, 8);
+    abt.search(Budget{200, 0.0});
+    const UpdateStats us = abt.update(Corridor::kRight, 1);
+    EXPECT_EQ(us.status, BeliefStatus::kLowParticles);
+    EXPECT_GT(us.particles, 0U);
+    EXPECT_LT(us.particles, 1000U);
+  }
+  {
+    Solver abt(model, p, 8);
+    abt.search(Budget{200, 0.0});
+    const UpdateStats us = abt.update(Corridor::kRight, 7);  // no cell has sensor value 7
+    EXPECT_EQ(us.status, BeliefStatus::kDepleted);
+    EXPECT_EQ(us.particles, 0U);
+    const Decision d = abt.search(Budget{100, 0.0});
+    EXPECT_EQ(d.status, SearchStatus::kNoParticles);
+    EXPECT_EQ(d.action, kNoAction);
+  }
+}
+
+TEST(AbtRepair, StatisticsEqualThoseOfTheSameHistoriesSimulatedFromScratchUnderTheNewModel) {
+  for (const bool moved : {false, true}) {
+    Corridor model;
+    Solver abt(model, small_params(), 11);
+    abt.search(Budget{3000, 0.0});
+    if (moved) {
+      Rng env(5);
+      const auto st = model.step(Corridor::State{3, 0}, Corridor::kRight, env);
+      abt.update(Corridor::kRight, st.observation);
+      abt.search(Budget{2000, 0.0});
+    }
+    // The change: the exit reward of cell 2, the sensor of cell 4, a wall in cell 6.
+    model.exit_reward[2] = 20.0;
+    model.sensor[4] = static_cast<std::uint8_t>((model.sensor[4] + 1) % 3);
+    model.wall[6] = 1;
+    const auto affected = [](const Corridor::State& s) {
+      ChangeMask m = kChangeNone;
+      if (s.pos == 2) m |= kChangeReward | kChangeHeuristic;
+      if (s.pos == 4) m |= kChangeObservation;
+      if (s.pos == 5 || s.pos == 7) m |= kChangeTransition;
+      return m;
+    };
+    const RepairStats rs = abt.repair(affected);
+    EXPECT_GT(rs.histories_checked, 0U);
+    EXPECT_GT(rs.histories_affected, 0U);
+    EXPECT_GT(rs.histories_truncated, 0U);
+    EXPECT_LT(rs.histories_affected, rs.histories_checked);
+
+    Solver scratch(model, small_params(), 99);
+    std::size_t n = 0;
+    abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
+      scratch.insert_history(states, actions);
+      ++n;
+    });
+    EXPECT_EQ(n, rs.histories_checked);
+    expect_same_statistics(abt.snapshot(), scratch.snapshot());
+    // And the search goes on.
+    EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
+  }
+}
+
+TEST(AbtRepair, AnUnchangedObservationKeepsItsBranch) {
+  // The reference toolkit's check is inverted (an unchanged branch is treated as changed):
+  // flagging every observation without changing the model must change nothing.
+  Corridor model;
+  Solver abt(model, small_params(), 12);
+  abt.search(Budget{3000, 0.0});
+  const Snapshot before = abt.snapshot();
+  const RepairStats rs = abt.repair([](const Corridor::State&) { return ChangeMask{kChangeObservation}; });
+  EXPECT_EQ(rs.histories_affected, rs.histories_checked);
+  EXPECT_EQ(rs.histories_truncated, 0U);
+  expect_same_statistics(before, abt.snapshot());
+}
+
+TEST(AbtRepair, AChangedObservationMovesTheHistoryToTheNewBranch) {
+  Corridor model;
+  Solver abt(model, small_params(), 13);
+  abt.search(Budget{3000, 0.0});
+  for (auto& s : model.sensor) s = 0;  // the sensor goes blind: every observation is 0 (exit: 9)
+  const RepairStats rs = abt.repair([](const Corridor::State&) { return ChangeMask{kChangeObservation}; });
+  EXPECT_GT(rs.histories_truncated, 0U);
+  for (const auto& [path, sum] : abt.snapshot()) {
+    for (const auto& [a, key] : path) EXPECT_TRUE(key == 0 || key == 9) << key;
+  }
+  Solver scratch(model, small_params(), 99);
+  abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
+    scratch.insert_history(states, actions);
+  });
+  expect_same_statistics(abt.snapshot(), scratch.snapshot());
+}
+
+TEST(Abt, NoHeapAllocationPerSimulatedStep) {
+  Corridor model;
+  Solver abt(model, small_params(), 21);
+  abt.search(Budget{100, 0.0});
+  g_allocations = 0;
+  g_counting = true;
+  const Decision d = abt.search(Budget{20000, 0.0});
+  g_counting = false;
+  // Arena growth is geometric: a few dozen reallocations for 20000 iterations (each of several
+  // simulated steps), plus the result's vector.
+  EXPECT_LT(g_allocations, 100) << "iterations " << d.stats.iterations << " entries " << d.stats.history_steps;
+  EXPECT_GT(d.stats.history_steps, 40000U);
+}
+
+TEST(Abt, BadOptionsGiveClearErrors) {
+  Corridor model;
+  Solver abt(model, small_params(), 1);
+  try {
+    abt.search(Budget{});
+    FAIL() << "a zero budget must throw";
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("budget"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(abt.search(Budget{0, -1.0}), InvalidInputError);
+  AbtParams p = small_params();
+  p.max_depth = 0;
+  try {
+    Solver bad(model, p, 1);
+    FAIL() << "max_depth 0 must throw";
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_depth"), std::string::npos) << e.what();
+  }
+  p = small_params();
+  p.ucb_c = -1.0;
+  EXPECT_THROW(Solver(model, p, 1), InvalidInputError);
+  p = small_params();
+  p.min_particles = 0;
+  EXPECT_THROW(Solver(model, p, 1), InvalidInputError);
+}
+
+TEST(Abt, TimeBudgetEndsTheSearch) {
+  Corridor model;
+  Solver abt(model, small_params(), 2);
+  const Decision d = abt.search(Budget{0, 5.0});
+  EXPECT_EQ(d.status, SearchStatus::kOk);
+  EXPECT_GT(d.stats.iterations, 0U);
+  // Both limits: the iteration limit ends this one first.
+  const Decision e = abt.search(Budget{10, 10000.0});
+  EXPECT_EQ(e.stats.iterations, 10U);
+}
+
+}  // namespace
+}  // namespace ctp::pomdp

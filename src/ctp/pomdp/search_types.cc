@@ -1,0 +1,58 @@
+#include "ctp/pomdp/search_types.h"
+
+#include <cmath>
+#include <string>
+
+#include "ctp/common/error.h"
+
+namespace ctp::pomdp {
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw InvalidInputError(what); }
+
+void check_common(const char* who, double ucb_c, std::uint32_t max_depth, std::uint32_t min_particles,
+                  std::uint32_t max_attempts) {
+  const std::string w(who);
+  if (!std::isfinite(ucb_c) || ucb_c < 0.0) fail(w + ".ucb_c must be finite and >= 0, got " + std::to_string(ucb_c));
+  if (max_depth == 0) fail(w + ".max_depth must be > 0");
+  if (max_depth > 100000) fail(w + ".max_depth must be <= 100000, got " + std::to_string(max_depth));
+  if (min_particles == 0) fail(w + ".min_particles must be > 0");
+  if (max_attempts == 0) fail(w + ".max_replenish_attempts must be > 0");
+}
+
+}  // namespace
+
+void Budget::validate() const {
+  if (std::isnan(time_ms) || time_ms < 0.0) fail("budget.time_ms must be >= 0, got " + std::to_string(time_ms));
+  if (iterations == 0 && time_ms == 0.0)
+    fail("budget: set iterations > 0 or time_ms > 0 (both are zero, the search would never end)");
+}
+
+void AbtParams::validate() const {
+  check_common("abt", ucb_c, max_depth, min_particles, max_replenish_attempts);
+}
+
+void PomcpParams::validate() const {
+  check_common("pomcp", ucb_c, max_depth, min_particles, max_replenish_attempts);
+}
+
+std::string_view to_string(SearchStatus s) noexcept {
+  switch (s) {
+    case SearchStatus::kOk: return "ok";
+    case SearchStatus::kNoParticles: return "no_particles";
+    case SearchStatus::kNoLegalActions: return "no_legal_actions";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(BeliefStatus s) noexcept {
+  switch (s) {
+    case BeliefStatus::kOk: return "ok";
+    case BeliefStatus::kReplenished: return "replenished";
+    case BeliefStatus::kLowParticles: return "low_particles";
+    case BeliefStatus::kDepleted: return "depleted";
+  }
+  return "unknown";
+}
+
+}  // namespace ctp::pomdp

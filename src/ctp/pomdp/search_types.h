@@ -1,0 +1,145 @@
+#pragma once
+/// Budgets, parameters, statuses and statistics shared by the ABT and POMCP solvers.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "ctp/pomdp/model.h"
+
+namespace ctp::pomdp {
+
+/// Budget of one search (one real step): whichever limit is reached first ends the search.
+/// A zero field means "no limit of this kind"; at least one must be set.
+/// With an iteration budget only, the same seed gives bit-identical results.
+struct Budget {
+  std::uint64_t iterations = 0;  ///< number of simulated histories (0: unlimited)
+  double time_ms = 0.0;          ///< wall-clock limit in milliseconds, steady_clock (0: unlimited)
+
+  /// Throws ctp::InvalidInputError naming the field if both are zero or time_ms is negative/NaN.
+  void validate() const;
+};
+
+/// How a belief node's value V(b) is estimated from its action values Q(b, a).
+enum class ValueEstimator : std::uint8_t {
+  kMax,   ///< V(b) = max over visited actions of Q(b, a) (a sample-based Bellman backup)
+  kMean,  ///< V(b) = visit-weighted mean of Q(b, a) and of the leaf values (Monte Carlo)
+};
+
+/// Which root action the solver recommends.
+enum class Recommendation : std::uint8_t {
+  kBestMean,     ///< the visited action with the highest mean Q
+  kMostVisited,  ///< the action with the most visits (ties: highest mean Q)
+};
+
+/// How a new leaf is evaluated.
+enum class LeafEvaluation : std::uint8_t {
+  kHeuristic,  ///< the model's heuristic if it has one, else a rollout
+  kRollout,    ///< always a rollout with the model's rollout policy (or uniform legal actions)
+};
+
+/// Parameters of ABT (Kurniawati & Yadav 2013) as implemented in abt.h.
+struct AbtParams {
+  double ucb_c = 1.0;                 ///< UCB1 exploration constant, in reward units
+  std::uint32_t max_depth = 90;       ///< histories stop this many steps below the current root
+  std::uint32_t min_particles = 1000; ///< the root belief is replenished up to this count
+  std::uint32_t max_replenish_attempts = 200000;  ///< bound on rejection-sampling attempts per step
+  ValueEstimator estimator = ValueEstimator::kMax;
+  Recommendation recommendation = Recommendation::kBestMean;
+  LeafEvaluation leaf = LeafEvaluation::kHeuristic;
+  bool prune_every_step = true;  ///< drop the unreachable part of the tree after each real step
+
+  /// Throws ctp::InvalidInputError naming the offending field.
+  void validate() const;
+};
+
+/// Parameters of POMCP (Silver & Veness 2010) as implemented in pomcp.h.
+struct PomcpParams {
+  double ucb_c = 1.0;                 ///< UCB1 exploration constant, in reward units
+  std::uint32_t max_depth = 90;       ///< simulations (and rollouts) stop this deep below the root
+  std::uint32_t min_particles = 1000; ///< particle reinvigoration up to this count after a step
+  std::uint32_t max_replenish_attempts = 200000;  ///< bound on rejection-sampling attempts per step
+  Recommendation recommendation = Recommendation::kBestMean;
+  LeafEvaluation leaf = LeafEvaluation::kRollout;
+
+  /// Throws ctp::InvalidInputError naming the offending field.
+  void validate() const;
+};
+
+/// Outcome of a search.
+enum class SearchStatus : std::uint8_t {
+  kOk,              ///< an action was chosen
+  kNoParticles,     ///< the root belief has no particle: nothing to search from (action: kNoAction)
+  kNoLegalActions,  ///< the model gave no legal action at the root (action: kNoAction)
+};
+
+/// Outcome of a belief update after a real step.
+enum class BeliefStatus : std::uint8_t {
+  kOk,            ///< the child belief already had at least min_particles particles
+  kReplenished,   ///< particles were added and the belief now has at least min_particles
+  kLowParticles,  ///< bounded replenishment ended below min_particles (but above zero)
+  kDepleted,      ///< no particle is consistent with the step: the belief is lost
+};
+
+std::string_view to_string(SearchStatus s) noexcept;
+std::string_view to_string(BeliefStatus s) noexcept;
+
+/// Statistics of one root action.
+struct ActionValue {
+  Action action = kNoAction;
+  std::uint64_t visits = 0;
+  double q = 0.0;  ///< mean Q estimate (0 if never visited)
+};
+
+/// Statistics of one search.
+struct SearchStats {
+  std::uint64_t iterations = 0;       ///< histories simulated in this search
+  std::uint64_t tree_nodes = 0;       ///< belief nodes held after the search
+  std::uint64_t history_steps = 0;    ///< stored history entries (ABT) or stored tree steps (POMCP)
+  std::uint32_t max_depth = 0;        ///< deepest node reached in this search, below the root
+  double time_ms = 0.0;               ///< wall-clock time of the search, steady_clock
+  std::uint64_t memory_bytes = 0;     ///< bytes held by the solver's arenas (capacity)
+  double bytes_per_history_step = 0;  ///< memory_bytes / history_steps
+  double root_value = 0.0;            ///< V(root)
+  std::vector<ActionValue> root_actions;  ///< every legal root action, in the model's order
+};
+
+/// Result of a search: the recommended action and the statistics.
+struct Decision {
+  SearchStatus status = SearchStatus::kOk;
+  Action action = kNoAction;
+  SearchStats stats;
+};
+
+/// Statistics of a belief update.
+struct UpdateStats {
+  BeliefStatus status = BeliefStatus::kOk;
+  std::uint64_t particles = 0;        ///< particles of the new root after the update
+  std::uint64_t added_particles = 0;  ///< particles added by replenishment
+  bool reused_child = false;          ///< the new root existed in the tree (statistics kept)
+  double time_ms = 0.0;
+};
+
+/// Deadline helper (steady_clock). A zero budget means no deadline.
+class Deadline {
+ public:
+  explicit Deadline(double time_ms)
+      : start_(std::chrono::steady_clock::now()),
+        end_(time_ms > 0.0 ? start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                          std::chrono::duration<double, std::milli>(time_ms))
+                           : std::chrono::steady_clock::time_point::max()),
+        limited_(time_ms > 0.0) {}
+  [[nodiscard]] bool expired() const { return limited_ && std::chrono::steady_clock::now() >= end_; }
+  [[nodiscard]] double elapsed_ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point end_;
+  bool limited_;
+};
+
+}  // namespace ctp::pomdp

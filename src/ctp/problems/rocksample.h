@@ -1,0 +1,164 @@
+#pragma once
+/// RockSample(n, k) (Smith & Simmons 2004). A rover on an n x n grid knows its position and the
+/// positions of k rocks, not whether each rock is good. Actions: North, East, South, West,
+/// Sample, Check(i). Moving off the east edge ends the episode with +10; sampling a good rock
+/// gives +10 (the rock becomes bad), a bad rock -10; Check(i) returns good/bad, correct with
+/// probability (1 + eta) / 2 where eta = 2^(-d / d0), d the Euclidean distance to rock i and d0
+/// the half-efficiency distance (20). Moves and checks cost nothing. Discount 0.95. Every rock is
+/// good with probability 1/2 initially. Layouts of (7, 8) and (11, 11) are the standard ones
+/// (as in the RockSample_7_8 / 11_11 pomdpx files used by POMCP and DESPOT); other (n, k) place
+/// rocks with a fixed-seed generator.
+///
+/// Legal actions depend only on the (fully observed) position, as in TAPIR's "legal" search:
+/// no move into the north, south or west wall, Sample only on a rock. (A move that is not legal
+/// is still defined: the rover stays and pays 100, TAPIR's illegal-move penalty.)
+///
+/// Heuristic: the exact value of the fully observable MDP (every rock's status known), computed
+/// once by value iteration over (position, set of good rocks): TAPIR's "exactMdp" heuristic.
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "ctp/pomdp/model.h"
+#include "ctp/pomdp/rng.h"
+
+namespace ctp::problems {
+
+class RockSample {
+ public:
+  enum Action : pomdp::Action { kNorth = 0, kEast = 1, kSouth = 2, kWest = 3, kSample = 4, kCheck0 = 5 };
+  enum Obs : std::uint8_t { kNone = 0, kGood = 1, kBad = 2 };
+
+  struct Cell {
+    int x = 0;  ///< column, 0 = west edge
+    int y = 0;  ///< row, 0 = south edge
+  };
+
+  struct Params {
+    int n = 7;  ///< grid size
+    int k = 8;  ///< number of rocks, <= 16
+    double half_efficiency_distance = 20.0;
+    double discount = 0.95;
+    std::uint64_t layout_seed = 0;  ///< seed of the generated layout when (n, k) is not standard
+    void validate() const;
+  };
+
+  struct State {
+    std::uint8_t x = 0;
+    std::uint8_t y = 0;
+    std::uint16_t good = 0;  ///< bit i set: rock i is good
+    std::uint8_t done = 0;   ///< 1 once the rover has left through the east edge
+    friend bool operator==(const State&, const State&) = default;
+  };
+  using Observation = std::uint8_t;
+
+  explicit RockSample(Params p);
+
+  [[nodiscard]] const Params& params() const { return p_; }
+  [[nodiscard]] double discount() const { return p_.discount; }
+  [[nodiscard]] const std::vector<Cell>& rocks() const { return rocks_; }
+  [[nodiscard]] Cell start() const { return start_; }
+
+  State sample_initial(pomdp::Rng& rng) const {
+    State s;
+    s.x = static_cast<std::uint8_t>(start_.x);
+    s.y = static_cast<std::uint8_t>(start_.y);
+    s.good = static_cast<std::uint16_t>(rng() & ((1ULL << static_cast<unsigned>(p_.k)) - 1ULL));
+    return s;
+  }
+
+  void legal_actions(const State& s, pomdp::ActionList& out) const {
+    if (s.y + 1 < p_.n) out.push_back(kNorth);
+    out.push_back(kEast);
+    if (s.y > 0) out.push_back(kSouth);
+    if (s.x > 0) out.push_back(kWest);
+    if (rock_at(s.x, s.y) >= 0) out.push_back(kSample);
+    for (int i = 0; i < p_.k; ++i) out.push_back(static_cast<pomdp::Action>(kCheck0 + i));
+  }
+
+  [[nodiscard]] std::uint64_t obs_key(Observation o) const { return o; }
+
+  State next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) const {
+    State n = s;
+    switch (a) {
+      case kNorth:
+        if (s.y + 1 < p_.n) ++n.y;
+        break;
+      case kEast:
+        if (s.x + 1 < p_.n) {
+          ++n.x;
+        } else {
+          n.done = 1;
+        }
+        break;
+      case kSouth:
+        if (s.y > 0) --n.y;
+        break;
+      case kWest:
+        if (s.x > 0) --n.x;
+        break;
+      case kSample: {
+        const int r = rock_at(s.x, s.y);
+        if (r >= 0) n.good = static_cast<std::uint16_t>(n.good & ~(1U << static_cast<unsigned>(r)));
+        break;
+      }
+      default:
+        break;
+    }
+    return n;
+  }
+
+  Observation observation(const State& s, pomdp::Action a, const State& /*next*/, pomdp::Rng& rng) const {
+    if (a < kCheck0) return kNone;
+    const auto r = static_cast<int>(a - kCheck0);
+    const bool good = ((s.good >> static_cast<unsigned>(r)) & 1U) != 0;
+    const bool correct = rng.bernoulli(p_correct_[static_cast<std::size_t>(cell_index(s.x, s.y) * p_.k + r)]);
+    return (good == correct) ? kGood : kBad;
+  }
+
+  [[nodiscard]] double reward(const State& s, pomdp::Action a, const State& /*next*/) const {
+    switch (a) {
+      case kNorth: return s.y + 1 < p_.n ? 0.0 : -100.0;
+      case kEast: return s.x + 1 < p_.n ? 0.0 : 10.0;
+      case kSouth: return s.y > 0 ? 0.0 : -100.0;
+      case kWest: return s.x > 0 ? 0.0 : -100.0;
+      case kSample: {
+        const int r = rock_at(s.x, s.y);
+        if (r < 0) return -100.0;
+        return ((s.good >> static_cast<unsigned>(r)) & 1U) != 0 ? 10.0 : -10.0;
+      }
+      default: return 0.0;
+    }
+  }
+  [[nodiscard]] bool is_terminal(const State& s) const { return s.done != 0; }
+
+  pomdp::StepResult<State, Observation> step(const State& s, pomdp::Action a, pomdp::Rng& rng) const {
+    State n = next_state(s, a, rng);
+    const Observation o = observation(s, a, n, rng);
+    const double r = reward(s, a, n);
+    return {n, o, r, n.done != 0};
+  }
+
+  /// Exact value of the fully observable MDP from `s` (0 once done).
+  [[nodiscard]] double heuristic(const State& s) const {
+    if (s.done != 0) return 0.0;
+    return mdp_value_[(static_cast<std::size_t>(cell_index(s.x, s.y)) << static_cast<unsigned>(p_.k)) | s.good];
+  }
+
+  /// Rock index at (x, y), or -1.
+  [[nodiscard]] int rock_at(int x, int y) const { return rock_grid_[static_cast<std::size_t>(cell_index(x, y))]; }
+
+ private:
+  [[nodiscard]] int cell_index(int x, int y) const { return y * p_.n + x; }
+  void solve_mdp();
+
+  Params p_;
+  Cell start_;
+  std::vector<Cell> rocks_;
+  std::vector<int> rock_grid_;
+  std::vector<double> p_correct_;   ///< [cell * k + rock]
+  std::vector<double> mdp_value_;   ///< [cell << k | good]
+};
+
+}  // namespace ctp::problems

@@ -1,0 +1,59 @@
+#include "ctp/problems/tag.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "ctp/common/error.h"
+
+namespace ctp::problems {
+
+void Tag::Params::validate() const {
+  if (!(opponent_stay_probability >= 0.0 && opponent_stay_probability <= 1.0))
+    throw InvalidInputError("tag.opponent_stay_probability must be in [0, 1]");
+  if (!(discount > 0.0 && discount < 1.0)) throw InvalidInputError("tag.discount must be in (0, 1)");
+  if (!(heuristic_steps_per_cell >= 0.0)) throw InvalidInputError("tag.heuristic_steps_per_cell must be >= 0");
+  if (!std::isfinite(move_cost) || !std::isfinite(tag_reward) || !std::isfinite(failed_tag_penalty))
+    throw InvalidInputError("tag rewards must be finite");
+}
+
+Tag::Tag(Params p) : p_(p) {
+  p_.validate();
+  // Map (row 0 at the top):   rows 0-2: columns 5-7 only;  rows 3-4: columns 0-9.
+  int grid[kRows][kCols];
+  int c = 0;
+  for (int i = 0; i < kRows; ++i) {
+    for (int j = 0; j < kCols; ++j) {
+      const bool open = i >= 3 || (j >= 5 && j <= 7);
+      grid[i][j] = open ? c : -1;
+      if (open) {
+        rows_[static_cast<std::size_t>(c)] = i;
+        cols_[static_cast<std::size_t>(c)] = j;
+        ++c;
+      }
+    }
+  }
+  const int di[4] = {-1, 0, 1, 0};  // N, E, S, W
+  const int dj[4] = {0, 1, 0, -1};
+  for (int cell = 0; cell < kCells; ++cell) {
+    for (int d = 0; d < 4; ++d) {
+      const int i = row(cell) + di[d];
+      const int j = col(cell) + dj[d];
+      const bool ok = i >= 0 && i < kRows && j >= 0 && j < kCols && grid[i][j] >= 0;
+      move_[static_cast<std::size_t>(cell * 4 + d)] = ok ? grid[i][j] : cell;
+    }
+  }
+  heuristic_.assign(static_cast<std::size_t>(kCells * kCells), 0.0);
+  const double g = p_.discount;
+  for (int a = 0; a < kCells; ++a) {
+    for (int b = 0; b < kCells; ++b) {
+      const double m = distance(a, b) * p_.heuristic_steps_per_cell;
+      const double gm = std::pow(g, m);
+      heuristic_[static_cast<std::size_t>(a * kCells + b)] = -p_.move_cost * (1.0 - gm) / (1.0 - g) + gm * p_.tag_reward;
+    }
+  }
+}
+
+int Tag::distance(int a, int b) const { return std::abs(row(a) - row(b)) + std::abs(col(a) - col(b)); }
+
+}  // namespace ctp::problems

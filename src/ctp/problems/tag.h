@@ -1,0 +1,151 @@
+#pragma once
+/// Tag (Pineau, Gordon & Thrun 2003). A robot chases an opponent on a 29-cell map: a 10 x 2
+/// corridor with a 3 x 3 room above columns 5-7. Both start in uniformly random cells. Actions:
+/// North, East, South, West (moves into a wall leave the robot in place) and Tag. Each move costs
+/// 1; Tag gives +10 and ends the episode if the robot is in the opponent's cell, else -10. The
+/// opponent moves away from the robot: with probability 0.2 it stays, otherwise it takes one of
+/// the away moves (per axis: the away direction, or both directions if aligned; the two axes
+/// equally likely), staying if that move is blocked. The robot observes its own cell and whether
+/// the opponent is in it. Discount 0.95. Transition order and away moves as in TAPIR's Tag.
+///
+/// Heuristic (TAPIR's): chase for d * steps_per_cell steps, d the Manhattan distance, then tag:
+/// -(1 - g^m) / (1 - g) + g^m * 10 with m = d * steps_per_cell (TAPIR: steps_per_cell = 1/0.2).
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ctp/pomdp/model.h"
+#include "ctp/pomdp/rng.h"
+
+namespace ctp::problems {
+
+class Tag {
+ public:
+  enum Action : pomdp::Action { kNorth = 0, kEast = 1, kSouth = 2, kWest = 3, kTag = 4 };
+  static constexpr int kCells = 29;
+  static constexpr int kRows = 5;
+  static constexpr int kCols = 10;
+
+  struct Params {
+    double opponent_stay_probability = 0.2;
+    double move_cost = 1.0;
+    double tag_reward = 10.0;
+    double failed_tag_penalty = 10.0;
+    double discount = 0.95;
+    double heuristic_steps_per_cell = 5.0;  ///< TAPIR: 1 / opponent_stay_probability
+    void validate() const;
+  };
+
+  struct State {
+    std::uint8_t robot = 0;     ///< cell index
+    std::uint8_t opponent = 0;  ///< cell index
+    std::uint8_t tagged = 0;
+    friend bool operator==(const State&, const State&) = default;
+  };
+  using Observation = std::uint8_t;  ///< robot cell * 2 + (opponent seen ? 1 : 0)
+
+  Tag() : Tag(Params{}) {}
+  explicit Tag(Params p);
+
+  [[nodiscard]] const Params& params() const { return p_; }
+  [[nodiscard]] double discount() const { return p_.discount; }
+
+  /// Row (0 = top) and column of a cell.
+  [[nodiscard]] int row(int cell) const { return rows_[static_cast<std::size_t>(cell)]; }
+  [[nodiscard]] int col(int cell) const { return cols_[static_cast<std::size_t>(cell)]; }
+  /// Cell after moving in direction `dir` (0..3), or the same cell if blocked.
+  [[nodiscard]] int moved(int cell, int dir) const {
+    return move_[static_cast<std::size_t>(cell * 4 + dir)];
+  }
+
+  State sample_initial(pomdp::Rng& rng) const {
+    return State{static_cast<std::uint8_t>(rng.below(kCells)), static_cast<std::uint8_t>(rng.below(kCells)), 0};
+  }
+
+  void legal_actions(const State& /*s*/, pomdp::ActionList& out) const {
+    for (pomdp::Action a = 0; a < 5; ++a) out.push_back(a);
+  }
+
+  [[nodiscard]] std::uint64_t obs_key(Observation o) const { return o; }
+
+  State next_state(const State& s, pomdp::Action a, pomdp::Rng& rng) const {
+    if (s.tagged != 0) return s;
+    if (a == kTag && s.robot == s.opponent) return State{s.robot, s.opponent, 1};
+    State n = s;
+    n.opponent = static_cast<std::uint8_t>(move_opponent(s.robot, s.opponent, rng));
+    if (a < kTag) n.robot = static_cast<std::uint8_t>(moved(s.robot, static_cast<int>(a)));
+    return n;
+  }
+  Observation observation(const State& /*s*/, pomdp::Action /*a*/, const State& next, pomdp::Rng& /*rng*/) const {
+    return static_cast<Observation>(next.robot * 2 + (next.robot == next.opponent ? 1 : 0));
+  }
+  [[nodiscard]] double reward(const State& s, pomdp::Action a, const State& /*next*/) const {
+    if (a == kTag) return s.robot == s.opponent ? p_.tag_reward : -p_.failed_tag_penalty;
+    return -p_.move_cost;
+  }
+  [[nodiscard]] bool is_terminal(const State& s) const { return s.tagged != 0; }
+
+  pomdp::StepResult<State, Observation> step(const State& s, pomdp::Action a, pomdp::Rng& rng) const {
+    State n = next_state(s, a, rng);
+    const Observation o = observation(s, a, n, rng);
+    return {n, o, reward(s, a, n), n.tagged != 0};
+  }
+
+  [[nodiscard]] double heuristic(const State& s) const {
+    if (s.tagged != 0) return 0.0;
+    return heuristic_[static_cast<std::size_t>(s.robot * kCells + s.opponent)];
+  }
+
+  /// If the opponent was seen, the belief is exact: `count` copies of that state. Otherwise
+  /// nothing (the solver falls back to rejection sampling).
+  void generate_particles(std::span<const State> /*parent*/, pomdp::Action a, Observation o, std::size_t count,
+                          pomdp::Rng& /*rng*/, std::vector<State>& out) const {
+    if ((o & 1U) == 0) return;
+    const auto cell = static_cast<std::uint8_t>(o >> 1U);
+    (void)a;
+    for (std::size_t i = 0; i < count; ++i) out.push_back(State{cell, cell, 0});
+  }
+
+  /// Manhattan distance between two cells.
+  [[nodiscard]] int distance(int a, int b) const;
+
+ private:
+  int move_opponent(int robot, int opp, pomdp::Rng& rng) const {
+    if (rng.bernoulli(p_.opponent_stay_probability)) return opp;
+    // Four equally likely entries: two for the row axis, two for the column axis.
+    const std::uint32_t pick = rng.below(4);
+    int dir;
+    const int ri = row(robot);
+    const int oi = row(opp);
+    const int rj = col(robot);
+    const int oj = col(opp);
+    if (pick < 2) {
+      if (ri > oi) {
+        dir = kNorth;
+      } else if (ri < oi) {
+        dir = kSouth;
+      } else {
+        dir = pick == 0 ? kNorth : kSouth;
+      }
+    } else {
+      if (rj > oj) {
+        dir = kWest;
+      } else if (rj < oj) {
+        dir = kEast;
+      } else {
+        dir = pick == 2 ? kEast : kWest;
+      }
+    }
+    return moved(opp, dir);
+  }
+
+  Params p_;
+  std::array<int, kCells> rows_{};
+  std::array<int, kCells> cols_{};
+  std::array<int, kCells * 4> move_{};
+  std::vector<double> heuristic_;
+};
+
+}  // namespace ctp::problems
