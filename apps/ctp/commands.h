@@ -10,5 +10,7 @@ namespace ctp::app {
 using Runner = std::function<int()>;
 
 Runner register_paths(CLI::App& app);
+/// `ctp solve`: benchmark episodes of Tiger / RockSample / Tag with ABT or POMCP (cmd_solve.cc).
+Runner register_solve(CLI::App& app);
 
 }  // namespace ctp::app

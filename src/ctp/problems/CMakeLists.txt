@@ -1,4 +1,5 @@
 ctp_library(ctp_problems
-  SOURCES tiger.cc rocksample.cc tag.cc
+  SOURCES tiger.cc rocksample.cc tag.cc solve.cc
   DEPS ctp_pomdp
-  TESTS problems_test.cc solver_contract_test.cc tiger_test.cc)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json
+  TESTS problems_test.cc solver_contract_test.cc tiger_test.cc solve_test.cc)

@@ -1,0 +1,68 @@
+// `ctp solve`: runs R episodes of a benchmark POMDP with ABT or POMCP and reports the mean
+// discounted return (with its standard error), steps per episode, iterations per second, time per
+// step (mean, p99) and bytes per stored history step; optionally writes them as JSON.
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "ctp/common/error.h"
+#include "ctp/problems/solve.h"
+
+namespace ctp::app {
+
+Runner register_solve(CLI::App& app) {
+  auto opt = std::make_shared<problems::SolveOptions>();
+  auto json_path = std::make_shared<std::string>();
+  auto verbose = std::make_shared<bool>(false);
+  app.add_option("--problem", opt->problem, "tiger | rocksample:N:K | tag")->required();
+  app.add_option("--solver", opt->solver, "abt | pomcp")->required();
+  auto* ms = app.add_option("--step-ms", opt->step_ms, "wall-clock budget per step, milliseconds");
+  auto* it = app.add_option("--iterations", opt->iterations, "iteration budget per step (bit-identical runs)");
+  (void)ms;
+  (void)it;
+  app.add_option("--runs", opt->runs, "episodes")->default_val(100);
+  app.add_option("--seed", opt->seed, "seed of every generator")->default_val(1);
+  app.add_option("--json", *json_path, "write the report as JSON to this file");
+  app.add_option("--max-steps", opt->max_steps, "steps per episode (0: tiger 90, rocksample 150, tag 90)");
+  app.add_option("--ucb-c", opt->ucb_c, "UCB1 exploration constant (default: tiger 110, rocksample 5, tag 10)");
+  app.add_option("--max-depth", opt->max_depth, "search depth below the root")->default_val(90);
+  app.add_option("--min-particles", opt->min_particles, "root particles after each step (0: tag 5000, others 1000)");
+  app.add_option("--leaf", opt->leaf, "heuristic | rollout (default: abt heuristic, pomcp rollout)");
+  app.add_option("--estimator", opt->estimator, "abt belief value estimator: max | mean")->default_val("max");
+  app.add_flag("--verbose", *verbose, "print every episode");
+  return [opt, json_path, verbose]() -> int {
+    opt->validate();  // throws InvalidInputError: one line on stderr, exit status 2
+    const auto progress = [&](int run, const problems::EpisodeResult& r) {
+      if (*verbose) fmt::print("run {:4d}: return {:9.3f}  steps {:3d}{}\n", run, r.discounted_return, r.steps,
+                               r.lost_belief ? "  (belief lost)" : "");
+    };
+    const problems::SolveReport rep = problems::run_solve(*opt, progress);
+    const auto& o = rep.options;
+    fmt::print("problem {}  solver {}  budget {}  runs {}  seed {}\n", o.problem, o.solver,
+               o.iterations > 0 && o.step_ms > 0 ? fmt::format("{} it / {} ms", o.iterations, o.step_ms)
+               : o.iterations > 0                ? fmt::format("{} iterations", o.iterations)
+                                                 : fmt::format("{} ms", o.step_ms),
+               rep.runs, o.seed);
+    fmt::print("mean discounted return   {:.3f} +- {:.3f} (standard error)\n", rep.mean_discounted_return,
+               rep.stderr_discounted_return);
+    fmt::print("mean steps per episode   {:.2f}\n", rep.mean_steps);
+    fmt::print("iterations per second    {:.0f}  ({:.0f} per step)\n", rep.iterations_per_second,
+               rep.mean_iterations_per_step);
+    fmt::print("time per step            mean {:.3f} ms, p99 {:.3f} ms\n", rep.step_ms_mean, rep.step_ms_p99);
+    fmt::print("bytes per history step   mean {:.1f}, max {:.1f}  (peak memory {:.1f} MB)\n",
+               rep.bytes_per_history_step_mean, rep.bytes_per_history_step_max, rep.peak_memory_bytes / 1e6);
+    if (rep.lost_belief_runs > 0) fmt::print("episodes with a lost belief: {}\n", rep.lost_belief_runs);
+    if (!json_path->empty()) {
+      std::ofstream out(*json_path);
+      if (!out) throw InvalidInputError("--json: cannot write " + *json_path);
+      out << problems::report_json(rep) << "\n";
+    }
+    return 0;
+  };
+}
+
+}  // namespace ctp::app

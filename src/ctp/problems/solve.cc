@@ -1,0 +1,252 @@
+#include "ctp/problems/solve.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ctp/common/error.h"
+#include "ctp/pomdp/abt.h"
+#include "ctp/pomdp/pomcp.h"
+#include "ctp/pomdp/rng.h"
+#include "ctp/problems/rocksample.h"
+#include "ctp/problems/tag.h"
+#include "ctp/problems/tiger.h"
+
+namespace ctp::problems {
+namespace {
+
+struct ProblemSpec {
+  enum Kind { kTiger, kRockSample, kTag } kind = kTag;
+  int n = 7;
+  int k = 8;
+};
+
+int parse_int(std::string_view s, const std::string& what) {
+  int v = 0;
+  const auto* end = s.data() + s.size();
+  const auto [p, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || p != end) throw InvalidInputError(what + ": '" + std::string(s) + "' is not an integer");
+  return v;
+}
+
+ProblemSpec parse_problem(const std::string& name) {
+  ProblemSpec spec;
+  if (name == "tiger") {
+    spec.kind = ProblemSpec::kTiger;
+  } else if (name == "tag") {
+    spec.kind = ProblemSpec::kTag;
+  } else if (name == "rocksample") {
+    spec.kind = ProblemSpec::kRockSample;
+  } else if (name.rfind("rocksample:", 0) == 0) {
+    spec.kind = ProblemSpec::kRockSample;
+    const std::string_view rest = std::string_view(name).substr(11);
+    const auto colon = rest.find(':');
+    if (colon == std::string_view::npos)
+      throw InvalidInputError("--problem " + name + ": expected rocksample:N:K (e.g. rocksample:7:8)");
+    spec.n = parse_int(rest.substr(0, colon), "--problem rocksample N");
+    spec.k = parse_int(rest.substr(colon + 1), "--problem rocksample K");
+    RockSample::Params{spec.n, spec.k}.validate();
+  } else {
+    throw InvalidInputError("unknown problem '" + name + "' (expected tiger, rocksample:N:K or tag)");
+  }
+  return spec;
+}
+
+SolveOptions resolve(const SolveOptions& in) {
+  in.validate();
+  SolveOptions o = in;
+  const ProblemSpec spec = parse_problem(o.problem);
+  if (o.max_steps <= 0) o.max_steps = spec.kind == ProblemSpec::kRockSample ? 150 : 90;
+  if (o.ucb_c < 0.0) o.ucb_c = spec.kind == ProblemSpec::kTiger ? 110.0 : spec.kind == ProblemSpec::kRockSample ? 5.0 : 10.0;
+  if (o.min_particles <= 0) o.min_particles = spec.kind == ProblemSpec::kTag ? 5000 : 1000;
+  if (o.leaf.empty()) o.leaf = o.solver == "abt" ? "heuristic" : "rollout";
+  return o;
+}
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t run, std::uint64_t stream) {
+  std::uint64_t x = seed ^ (run * 0x9e3779b97f4a7c15ULL) ^ (stream << 56U);
+  pomdp::splitmix64(x);
+  return pomdp::splitmix64(x);
+}
+
+struct Accumulator {
+  std::vector<double> step_ms;
+  double search_s = 0.0;
+  double iterations = 0.0;
+  double steps = 0.0;
+  double bytes_sum = 0.0;
+  double bytes_max = 0.0;
+  double peak_memory = 0.0;
+};
+
+template <class M, class Solver>
+EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed, const SolveOptions& o,
+                          Accumulator& acc) {
+  pomdp::Rng env(env_seed);
+  auto s = model.sample_initial(env);
+  EpisodeResult r;
+  double disc = 1.0;
+  const pomdp::Budget budget{o.iterations, o.step_ms};
+  for (int t = 0; t < o.max_steps; ++t) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const pomdp::Decision d = solver.search(budget);
+    if (d.status != pomdp::SearchStatus::kOk) {
+      r.lost_belief = true;
+      break;
+    }
+    acc.search_s += d.stats.time_ms * 1e-3;
+    acc.iterations += static_cast<double>(d.stats.iterations);
+    acc.bytes_sum += d.stats.bytes_per_history_step;
+    acc.bytes_max = std::max(acc.bytes_max, d.stats.bytes_per_history_step);
+    acc.peak_memory = std::max(acc.peak_memory, static_cast<double>(d.stats.memory_bytes));
+    const auto st = model.step(s, d.action, env);
+    r.discounted_return += disc * st.reward;
+    r.undiscounted_return += st.reward;
+    disc *= model.discount();
+    ++r.steps;
+    bool lost = false;
+    if (!st.terminal && t + 1 < o.max_steps) {
+      const pomdp::UpdateStats us = solver.update(d.action, st.observation);
+      lost = us.status == pomdp::BeliefStatus::kDepleted;
+    }
+    acc.step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    acc.steps += 1.0;
+    if (st.terminal) break;
+    if (lost) {
+      r.lost_belief = true;
+      break;
+    }
+    s = st.next;
+  }
+  return r;
+}
+
+template <class M>
+void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulator& acc,
+             const std::function<void(int, const EpisodeResult&)>& progress) {
+  for (int run = 0; run < o.runs; ++run) {
+    const auto ru = static_cast<std::uint64_t>(run);
+    EpisodeResult r;
+    if (o.solver == "abt") {
+      pomdp::AbtParams p;
+      p.ucb_c = o.ucb_c;
+      p.max_depth = static_cast<std::uint32_t>(o.max_depth);
+      p.min_particles = static_cast<std::uint32_t>(o.min_particles);
+      p.leaf = o.leaf == "rollout" ? pomdp::LeafEvaluation::kRollout : pomdp::LeafEvaluation::kHeuristic;
+      p.estimator = o.estimator == "mean" ? pomdp::ValueEstimator::kMean : pomdp::ValueEstimator::kMax;
+      pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
+      r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
+    } else {
+      pomdp::PomcpParams p;
+      p.ucb_c = o.ucb_c;
+      p.max_depth = static_cast<std::uint32_t>(o.max_depth);
+      p.min_particles = static_cast<std::uint32_t>(o.min_particles);
+      p.leaf = o.leaf == "heuristic" ? pomdp::LeafEvaluation::kHeuristic : pomdp::LeafEvaluation::kRollout;
+      pomdp::Pomcp<M> solver(model, p, derive_seed(o.seed, ru, 1));
+      r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
+    }
+    rep.episodes.push_back(r);
+    if (progress) progress(run, r);
+  }
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto idx = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+  return v[std::min(idx, v.size() - 1)];
+}
+
+}  // namespace
+
+void SolveOptions::validate() const {
+  parse_problem(problem);
+  if (solver != "abt" && solver != "pomcp")
+    throw InvalidInputError("unknown solver '" + solver + "' (expected abt or pomcp)");
+  if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
+  if (iterations == 0 && step_ms == 0.0)
+    throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");
+  if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
+  if (max_steps < 0) throw InvalidInputError("--max-steps must be >= 0");
+  if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
+  if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
+  if (!leaf.empty() && leaf != "heuristic" && leaf != "rollout")
+    throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
+  if (estimator != "max" && estimator != "mean")
+    throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
+}
+
+SolveReport run_solve(const SolveOptions& options, const std::function<void(int, const EpisodeResult&)>& progress) {
+  SolveReport rep;
+  rep.options = resolve(options);
+  const SolveOptions& o = rep.options;
+  const ProblemSpec spec = parse_problem(o.problem);
+  Accumulator acc;
+  switch (spec.kind) {
+    case ProblemSpec::kTiger: run_all(Tiger{}, o, rep, acc, progress); break;
+    case ProblemSpec::kRockSample: run_all(RockSample(RockSample::Params{spec.n, spec.k}), o, rep, acc, progress); break;
+    case ProblemSpec::kTag: run_all(Tag{}, o, rep, acc, progress); break;
+  }
+  rep.runs = static_cast<int>(rep.episodes.size());
+  const double n = static_cast<double>(rep.runs);
+  double sum = 0.0;
+  double sum_u = 0.0;
+  double steps = 0.0;
+  for (const auto& e : rep.episodes) {
+    sum += e.discounted_return;
+    sum_u += e.undiscounted_return;
+    steps += e.steps;
+    rep.lost_belief_runs += e.lost_belief ? 1 : 0;
+  }
+  rep.mean_discounted_return = sum / n;
+  rep.mean_undiscounted_return = sum_u / n;
+  rep.mean_steps = steps / n;
+  double var = 0.0;
+  for (const auto& e : rep.episodes) var += (e.discounted_return - rep.mean_discounted_return) * (e.discounted_return - rep.mean_discounted_return);
+  rep.stderr_discounted_return = rep.runs > 1 ? std::sqrt(var / (n - 1.0)) / std::sqrt(n) : 0.0;
+  rep.iterations_per_second = acc.search_s > 0.0 ? acc.iterations / acc.search_s : 0.0;
+  rep.mean_iterations_per_step = acc.steps > 0.0 ? acc.iterations / acc.steps : 0.0;
+  double ms = 0.0;
+  for (double x : acc.step_ms) ms += x;
+  rep.step_ms_mean = acc.step_ms.empty() ? 0.0 : ms / static_cast<double>(acc.step_ms.size());
+  rep.step_ms_p99 = percentile(acc.step_ms, 0.99);
+  rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
+  rep.bytes_per_history_step_max = acc.bytes_max;
+  rep.peak_memory_bytes = acc.peak_memory;
+  return rep;
+}
+
+std::string report_json(const SolveReport& r) {
+  const SolveOptions& o = r.options;
+  nlohmann::json j;
+  j["problem"] = o.problem;
+  j["solver"] = o.solver;
+  j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
+  j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
+                  {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
+                  {"estimator", o.estimator}};
+  j["runs"] = r.runs;
+  j["mean_discounted_return"] = r.mean_discounted_return;
+  j["stderr_discounted_return"] = r.stderr_discounted_return;
+  j["mean_undiscounted_return"] = r.mean_undiscounted_return;
+  j["mean_steps"] = r.mean_steps;
+  j["iterations_per_second"] = r.iterations_per_second;
+  j["mean_iterations_per_step"] = r.mean_iterations_per_step;
+  j["step_ms"] = {{"mean", r.step_ms_mean}, {"p99", r.step_ms_p99}};
+  j["bytes_per_history_step"] = {{"mean", r.bytes_per_history_step_mean}, {"max", r.bytes_per_history_step_max}};
+  j["peak_memory_bytes"] = r.peak_memory_bytes;
+  j["lost_belief_runs"] = r.lost_belief_runs;
+  nlohmann::json eps = nlohmann::json::array();
+  for (const auto& e : r.episodes) {
+    eps.push_back({{"discounted_return", e.discounted_return}, {"steps", e.steps}, {"lost_belief", e.lost_belief}});
+  }
+  j["episodes"] = eps;
+  return j.dump(2);
+}
+
+}  // namespace ctp::problems

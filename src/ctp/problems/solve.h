@@ -1,0 +1,65 @@
+#pragma once
+/// Runs episodes of a benchmark problem with ABT or POMCP and measures them: the engine of
+/// `ctp solve`. Problems: "tiger", "rocksample:N:K" (or "rocksample" for 7:8), "tag".
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ctp::problems {
+
+/// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
+struct SolveOptions {
+  std::string problem = "tag";   ///< tiger | rocksample:N:K | tag
+  std::string solver = "abt";    ///< abt | pomcp
+  double step_ms = 0.0;          ///< wall-clock budget per step, ms (0: none)
+  std::uint64_t iterations = 0;  ///< iteration budget per step (0: none); at least one budget is required
+  int runs = 100;                ///< episodes
+  std::uint64_t seed = 1;        ///< every episode's generators derive from it
+  int max_steps = 0;             ///< steps per episode (0: tiger 90, rocksample 150, tag 90)
+  double ucb_c = -1.0;           ///< UCB1 constant (< 0: tiger 110, rocksample 5, tag 10)
+  int max_depth = 90;            ///< search depth below the root
+  int min_particles = 0;         ///< root particles after a step (0: tag 5000, others 1000)
+  std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
+  std::string estimator = "max"; ///< abt belief value: max | mean
+  /// Throws ctp::InvalidInputError naming the offending option.
+  void validate() const;
+};
+
+/// One episode.
+struct EpisodeResult {
+  double discounted_return = 0.0;
+  double undiscounted_return = 0.0;
+  int steps = 0;
+  bool lost_belief = false;  ///< the belief was depleted before the episode ended
+};
+
+/// Aggregates over all episodes (time figures are wall-clock, steady_clock).
+struct SolveReport {
+  SolveOptions options;  ///< with defaults resolved
+  int runs = 0;
+  double mean_discounted_return = 0.0;
+  double stderr_discounted_return = 0.0;  ///< sample standard deviation / sqrt(runs)
+  double mean_undiscounted_return = 0.0;
+  double mean_steps = 0.0;
+  double iterations_per_second = 0.0;  ///< sum of iterations / sum of search time
+  double mean_iterations_per_step = 0.0;
+  double step_ms_mean = 0.0;  ///< search + belief update, per real step
+  double step_ms_p99 = 0.0;
+  double bytes_per_history_step_mean = 0.0;  ///< memory held / stored history steps, at the end of each search
+  double bytes_per_history_step_max = 0.0;
+  double peak_memory_bytes = 0.0;  ///< largest memory held by the solver after a search
+  int lost_belief_runs = 0;
+  std::vector<EpisodeResult> episodes;
+};
+
+/// Runs `options.runs` episodes. `progress(run, result)` is called after each (may be empty).
+/// Throws ctp::InvalidInputError on bad options (unknown problem or solver, no budget, ...).
+SolveReport run_solve(const SolveOptions& options,
+                      const std::function<void(int, const EpisodeResult&)>& progress = {});
+
+/// The report as a JSON document (one object).
+std::string report_json(const SolveReport& report);
+
+}  // namespace ctp::problems

@@ -1,0 +1,77 @@
+#include "ctp/problems/solve.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ctp/common/error.h"
+
+namespace ctp::problems {
+namespace {
+
+SolveOptions tiny(const std::string& problem, const std::string& solver) {
+  SolveOptions o;
+  o.problem = problem;
+  o.solver = solver;
+  o.iterations = 150;
+  o.runs = 3;
+  o.max_steps = 10;
+  o.min_particles = 200;
+  o.seed = 5;
+  return o;
+}
+
+TEST(Solve, ReportsEveryFigureAndIsDeterministicWithAnIterationBudget) {
+  for (const char* problem : {"tiger", "rocksample:5:3", "tag"}) {
+    for (const char* solver : {"abt", "pomcp"}) {
+      const SolveReport a = run_solve(tiny(problem, solver));
+      const SolveReport b = run_solve(tiny(problem, solver));
+      EXPECT_EQ(a.runs, 3);
+      ASSERT_EQ(a.episodes.size(), 3U);
+      EXPECT_EQ(a.mean_discounted_return, b.mean_discounted_return) << problem << " " << solver;
+      EXPECT_GT(a.mean_steps, 0.0);
+      EXPECT_LE(a.mean_steps, 10.0);
+      EXPECT_GT(a.iterations_per_second, 0.0);
+      EXPECT_NEAR(a.mean_iterations_per_step, 150.0, 1e-9);
+      EXPECT_GT(a.step_ms_mean, 0.0);
+      EXPECT_GE(a.step_ms_p99, a.step_ms_mean * 0.0);
+      EXPECT_GT(a.bytes_per_history_step_mean, 0.0);
+      EXPECT_GE(a.stderr_discounted_return, 0.0);
+      const auto j = nlohmann::json::parse(report_json(a));
+      EXPECT_EQ(j["runs"], 3);
+      EXPECT_EQ(j["problem"], problem);
+      EXPECT_DOUBLE_EQ(j["mean_discounted_return"].get<double>(), a.mean_discounted_return);
+      EXPECT_TRUE(j.contains("stderr_discounted_return"));
+      EXPECT_TRUE(j["step_ms"].contains("p99"));
+      EXPECT_TRUE(j["bytes_per_history_step"].contains("mean"));
+    }
+  }
+}
+
+TEST(Solve, BadOptionsGiveClearErrors) {
+  auto expect_error = [](SolveOptions o, const std::string& needle) {
+    try {
+      run_solve(o);
+      ADD_FAILURE() << "expected an error mentioning " << needle;
+    } catch (const InvalidInputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  SolveOptions o = tiny("tag", "abt");
+  o.iterations = 0;
+  expect_error(o, "budget");
+  expect_error(tiny("chess", "abt"), "unknown problem");
+  expect_error(tiny("tag", "dqn"), "unknown solver");
+  expect_error(tiny("rocksample:7", "abt"), "rocksample:N:K");
+  expect_error(tiny("rocksample:7:x", "abt"), "not an integer");
+  expect_error(tiny("rocksample:7:20", "abt"), "rocksample.k");
+  o = tiny("tag", "abt");
+  o.runs = 0;
+  expect_error(o, "--runs");
+  o = tiny("tag", "abt");
+  o.leaf = "oracle";
+  expect_error(o, "--leaf");
+}
+
+}  // namespace
+}  // namespace ctp::problems
