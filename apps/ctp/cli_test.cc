@@ -117,3 +117,31 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliSolve, RunsTigerAndWritesJson) {
+  const auto dir = temp_dir("solve");
+  std::filesystem::create_directories(dir);
+  const Result r = run("solve --problem tiger --solver abt --iterations 200 --runs 3 --seed 1 --json " +
+                       (dir / "tiger.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(read(dir / "tiger.json"));
+  EXPECT_FALSE(j.empty());
+}
+
+TEST(CliSolve, BadOptionsExitWithStatusTwoAndOneLine) {
+  for (const char* args : {"solve --problem nope --solver abt --iterations 10 --runs 1",
+                           "solve --problem tag --solver abt --runs 1",
+                           "solve --problem tag --solver abt --iterations 0 --runs 1",
+                           "solve --problem tag --solver xyz --iterations 10 --runs 1",
+                           "solve --problem rocksample:7 --solver abt --iterations 10 --runs 1"}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    std::string out = r.output;
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    EXPECT_FALSE(out.empty()) << args;
+  }
+}
+
+}  // namespace

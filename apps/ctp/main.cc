@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
     auto* sub = app.add_subcommand("paths", "Critical zone, CTPs, candidate paths and oncoming routes of an intersection");
     add(sub, ctp::app::register_paths(*sub));
   }
+  {
+    auto* sub = app.add_subcommand("solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP");
+    add(sub, ctp::app::register_solve(*sub));
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
