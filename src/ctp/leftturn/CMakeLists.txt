@@ -1,4 +1,4 @@
 ctp_library(ctp_leftturn
-  SOURCES scene.cc model.cc
-  DEPS ctp_intersection
-  TESTS model_test.cc)
+  SOURCES scene.cc model.cc intention_filter.cc planner.cc
+  DEPS ctp_intersection ctp_pomdp
+  TESTS model_test.cc intention_filter_test.cc planner_test.cc)

@@ -1,0 +1,49 @@
+#pragma once
+/// The belief over each other vehicle's intention, updated from what is observed: a per-vehicle
+/// hidden Markov filter over {left, straight, right}. For each intention the vehicle is tracked
+/// along that intention's route (seeded Frenet projection); the lateral offset of the observed
+/// position from the route is the evidence (Gaussian, sigma = lateral_sigma_m). A small switching
+/// probability per step keeps the filter able to follow a driver who changes their mind.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ctp/leftturn/scene.h"
+
+namespace ctp::lt {
+
+struct FilterParams {
+  double lateral_sigma_m = 0.5;  ///< spread of the observed position around a route
+  double switch_prob = 0.005;    ///< probability per step that the intention changes
+  double min_prob = 1e-4;        ///< no possible intention falls below this
+  /// Throws InvalidInputError naming the field.
+  void validate(const std::string& where = "planner.filter") const;
+};
+
+struct VehicleTrack {
+  std::array<double, kIntentions> p{};    ///< belief over intentions (sums to 1 over possible ones)
+  std::array<double, kIntentions> s_m{};  ///< arc length on each route
+  double v_mps = 0.0;
+  geom::Vec2 position;
+};
+
+class IntentionFilter {
+ public:
+  explicit IntentionFilter(FilterParams params = {});
+  /// Starts tracking scene vehicle `i` (its index must be the next one), with `prior` over the
+  /// possible intentions (renormalised).
+  void add(const Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, kIntentions> prior);
+  /// Folds one observation of vehicle `i` in, `dt_s` after the previous one.
+  void update(const Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s);
+  const VehicleTrack& track(int i) const { return tracks_[static_cast<std::size_t>(i)]; }
+  int size() const { return static_cast<int>(tracks_.size()); }
+  /// The arc length all routes of vehicle i agree on while it approaches (its most likely route's).
+  double approach_s_m(int i) const;
+
+ private:
+  FilterParams params_;
+  std::vector<VehicleTrack> tracks_;
+};
+
+}  // namespace ctp::lt

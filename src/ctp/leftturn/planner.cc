@@ -1,0 +1,193 @@
+#include "ctp/leftturn/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "ctp/common/error.h"
+#include "ctp/pomdp/abt.h"
+#include "ctp/pomdp/pomcp.h"
+
+namespace ctp::lt {
+
+pomdp::AbtParams PlannerParams::default_abt() {
+  pomdp::AbtParams p;
+  p.ucb_c = 1.0e6;        // rewards span +-4e6: exploration in the same units
+  p.max_depth = 12;       // 6 s of tree; the heuristic looks further
+  p.min_particles = 300;
+  p.max_replenish_attempts = 20000;
+  return p;
+}
+
+pomdp::PomcpParams PlannerParams::default_pomcp() {
+  pomdp::PomcpParams p;
+  p.ucb_c = 1.0e6;
+  p.max_depth = 12;
+  p.min_particles = 300;
+  p.max_replenish_attempts = 20000;
+  p.leaf = pomdp::LeafEvaluation::kHeuristic;  // the same leaf values as ABT, for a fair comparison
+  return p;
+}
+
+void PlannerParams::validate() const {
+  model.validate();
+  filter.validate();
+  abt.validate();
+  pomcp.validate();
+  if (!(ego_size.length_m > 0.0 && ego_size.width_m > 0.0)) throw InvalidInputError("planner.ego_size: expected > 0");
+}
+
+struct Planner::Solver {
+  std::unique_ptr<pomdp::Abt<Model>> abt;
+  std::unique_ptr<pomdp::Pomcp<Model>> pomcp;
+};
+
+Planner::Planner(const ix::Intersection& intersection, PlannerParams params)
+    : params_(std::move(params)), filter_(params_.filter), solver_(std::make_unique<Solver>()) {
+  params_.validate();
+  scene_ = std::make_unique<Scene>(intersection, params_.paths, params_.ego_size);
+  model_ = std::make_unique<Model>(*scene_, params_.model, &belief_);
+  if (params_.solver == SolverKind::abt) {
+    solver_->abt = std::make_unique<pomdp::Abt<Model>>(*model_, params_.abt, params_.seed);
+  } else {
+    solver_->pomcp = std::make_unique<pomdp::Pomcp<Model>>(*model_, params_.pomcp, params_.seed);
+  }
+}
+
+Planner::~Planner() = default;
+
+void Planner::sync_belief(const PlannerInput& in) {
+  belief_.step = step_;
+  belief_.ego_s_m = in.ego_s_m;
+  belief_.ego_v_mps = in.ego_v_mps;
+  belief_.path = static_cast<std::int8_t>(scene_->num_paths() == 1 ? 0 : in.ego_path);
+  belief_.n_others = static_cast<std::uint8_t>(filter_.size());
+  for (int i = 0; i < filter_.size(); ++i) {
+    const VehicleTrack& t = filter_.track(i);
+    auto& b = belief_.others[static_cast<std::size_t>(i)];
+    b.p = t.p;
+    b.s_m = t.s_m;
+    b.v_mps = t.v_mps;
+  }
+}
+
+Observation Planner::make_observation(const PlannerInput& in) const {
+  Observation o;
+  o.ego_path = static_cast<std::int8_t>(scene_->num_paths() == 1 ? 0 : in.ego_path);
+  o.n_others = static_cast<std::uint8_t>(scene_->num_others());
+  for (const PerceivedVehicle& pv : in.others) {
+    const auto it = std::find(ids_.begin(), ids_.end(), pv.id);
+    const auto i = static_cast<std::size_t>(it - ids_.begin());
+    o.others[i] = {pv.position.x, pv.position.y, pv.speed_mps, filter_.approach_s_m(static_cast<int>(i)) >= 0.0};
+  }
+  return o;
+}
+
+pomdp::Action Planner::fallback_action() const {
+  // The worst case over each vehicle's plausible intentions: the one whose conflict comes first.
+  pomdp::Rng rng(0);
+  State s = model_->sample_initial(rng);
+  s.n_others = static_cast<std::uint8_t>(filter_.size());
+  const int path = s.path >= 0 ? s.path : model_->commit_path(s.ego_s_m);
+  for (int i = 0; i < filter_.size(); ++i) {
+    const VehicleTrack& t = filter_.track(i);
+    int worst = static_cast<int>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
+    double earliest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < kIntentions; ++k) {
+      if (t.p[static_cast<std::size_t>(k)] < 0.01) continue;
+      for (const auto& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
+        if (c.ego_s.begin_m < earliest) {
+          earliest = c.ego_s.begin_m;
+          worst = k;
+        }
+      }
+    }
+    s.others[static_cast<std::size_t>(i)] = {t.s_m[static_cast<std::size_t>(worst)], t.v_mps, static_cast<std::uint8_t>(worst)};
+  }
+  return model_->yield_action(s);
+}
+
+PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budget) {
+  budget.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  PlannerDecision d;
+  const double dt = params_.model.step_s;
+  // 1. Fold the observation into the intention filter; register new vehicles.
+  std::vector<int> fresh;
+  for (const PerceivedVehicle& pv : in.others) {
+    const auto it = std::find(ids_.begin(), ids_.end(), pv.id);
+    if (it == ids_.end()) {
+      const int i = scene_->add_vehicle(pv.approach, pv.lane, pv.size);
+      ids_.push_back(pv.id);
+      filter_.add(*scene_, i, pv.position, pv.speed_mps, scene_->other(i).prior);
+      scene_->set_appearance(i, step_, filter_.approach_s_m(i), pv.speed_mps, filter_.track(i).p);
+      fresh.push_back(i);
+    } else {
+      filter_.update(*scene_, static_cast<int>(it - ids_.begin()), pv.position, pv.speed_mps, dt);
+    }
+  }
+  sync_belief(in);
+  // 2. Move the tree's root to the child of the real action and observation.
+  const bool first = last_action_ == pomdp::kNoAction;
+  if (!first && params_.reuse_tree) {
+    const Observation obs = make_observation(in);
+    d.update = solver_->abt ? solver_->abt->update(last_action_, obs) : solver_->pomcp->update(last_action_, obs);
+  } else if (!first) {
+    if (solver_->abt) solver_->abt->reset();
+    if (solver_->pomcp) solver_->pomcp->reset();
+  }
+  // 3. A vehicle that appeared is a model change: repair the kept tree (ABT) or start afresh.
+  if (!fresh.empty() && !first && params_.reuse_tree) {
+    if (solver_->abt && params_.repair_on_new_vehicle) {
+      const auto r0 = std::chrono::steady_clock::now();
+      d.repair = solver_->abt->repair([&](const State& s) {
+        pomdp::ChangeMask m = pomdp::kChangeNone;
+        for (int i : fresh) m |= model_->change_for_new_vehicle(s, i);
+        return m;
+      });
+      d.repair_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count();
+    } else {
+      if (solver_->abt) solver_->abt->reset();
+      if (solver_->pomcp) solver_->pomcp->reset();
+    }
+  }
+  // 4. Search within what is left of the budget.
+  pomdp::Budget b = budget;
+  if (b.time_ms > 0.0) {
+    const double used = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    b.time_ms = std::max(0.05, b.time_ms - used - 0.2);  // 0.2 ms kept for the answer
+  }
+  const pomdp::Decision sd = solver_->abt ? solver_->abt->search(b) : solver_->pomcp->search(b);
+  d.stats = sd.stats;
+  pomdp::Action act = sd.action;
+  std::uint64_t best_visits = 0;
+  for (const auto& av : sd.stats.root_actions) {
+    const ActionParts p = model_->decode(av.action);
+    d.root_actions.push_back({p.accel_mps2, p.turn, av.visits, av.q});
+    if (av.action == act) best_visits = av.visits;
+  }
+  if (sd.status != pomdp::SearchStatus::kOk || act == pomdp::kNoAction) {
+    d.fallback = true;
+    d.fallback_reason = std::string("search: ") + std::string(pomdp::to_string(sd.status));
+  } else if (best_visits == 0) {
+    d.fallback = true;
+    d.fallback_reason = "search: no iteration reached the root's actions";
+  }
+  if (d.fallback) act = fallback_action();
+  const ActionParts parts = model_->decode(act);
+  d.accel_mps2 = parts.accel_mps2;
+  d.turn = parts.turn && in.ego_path < 0 && scene_->num_paths() > 1;
+  d.path = scene_->num_paths() == 1 ? 0 : (in.ego_path >= 0 ? in.ego_path : (d.turn ? model_->commit_path(in.ego_s_m) : -1));
+  for (int i = 0; i < filter_.size(); ++i) {
+    d.vehicle_ids.push_back(ids_[static_cast<std::size_t>(i)]);
+    d.beliefs.push_back(filter_.track(i).p);
+  }
+  // The tree must follow the action actually taken (the fallback's, if it decided).
+  last_action_ = model_->encode(model_->accel_index(d.accel_mps2), d.turn);
+  ++step_;
+  d.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return d;
+}
+
+}  // namespace ctp::lt

@@ -1,0 +1,116 @@
+#pragma once
+/// The left-turn planner: the POMDP of model.h solved online by ABT (default) or POMCP, with the
+/// intention filter, tree reuse between steps, ABT's repair when a vehicle appears, and a safe
+/// fallback (stop before the first threatened conflict region) when the search has nothing to go on.
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctp/leftturn/intention_filter.h"
+#include "ctp/leftturn/model.h"
+#include "ctp/leftturn/scene.h"
+#include "ctp/pomdp/abt.h"
+#include "ctp/pomdp/search_types.h"
+
+namespace ctp::lt {
+
+enum class SolverKind { abt, pomcp };
+
+struct PlannerParams {
+  PathFamily paths = PathFamily::ctp;
+  SolverKind solver = SolverKind::abt;
+  ModelParams model{};
+  FilterParams filter{};
+  pomdp::AbtParams abt = default_abt();
+  pomdp::PomcpParams pomcp = default_pomcp();
+  VehicleSize ego_size{};
+  std::uint64_t seed = 1;
+  /// Tree reuse between steps (ABT's defining feature; off: a fresh tree every step).
+  bool reuse_tree = true;
+  /// A new vehicle is a model change repaired in the kept tree (ABT); off: the tree is rebuilt.
+  bool repair_on_new_vehicle = true;
+
+  static pomdp::AbtParams default_abt();
+  static pomdp::PomcpParams default_pomcp();
+  /// Throws InvalidInputError naming the field.
+  void validate() const;
+};
+
+/// One other vehicle as perceived this step.
+struct PerceivedVehicle {
+  int id = 0;                  ///< a stable track id chosen by the caller
+  ix::Arm approach = ix::Arm::north;
+  int lane = 0;                ///< inbound lane it arrives in
+  geom::Vec2 position;         ///< centre, world frame
+  double speed_mps = 0.0;
+  VehicleSize size{};
+};
+
+struct PlannerInput {
+  double ego_s_m = 0.0;        ///< on the ego's path (s = 0 at its stop line)
+  double ego_v_mps = 0.0;
+  int ego_path = -1;           ///< committed path (-1: still on the approach)
+  std::vector<PerceivedVehicle> others;
+};
+
+struct RootActionValue {
+  double accel_mps2 = 0.0;
+  bool turn = false;
+  std::uint64_t visits = 0;
+  double q = 0.0;
+};
+
+struct PlannerDecision {
+  double accel_mps2 = 0.0;
+  bool turn = false;
+  int path = -1;                         ///< committed path after this decision
+  bool fallback = false;                 ///< the safe fallback decided, not the search
+  std::string fallback_reason;
+  std::vector<int> vehicle_ids;          ///< order of `beliefs`
+  std::vector<std::array<double, kIntentions>> beliefs;
+  std::vector<RootActionValue> root_actions;
+  pomdp::SearchStats stats;
+  pomdp::UpdateStats update;
+  std::optional<pomdp::RepairStats> repair;  ///< when a vehicle appeared this step
+  double repair_ms = 0.0;
+  double total_ms = 0.0;                 ///< the whole step: filter, tree update, repair, search
+};
+
+class Planner {
+ public:
+  /// Throws InvalidInputError / GeometryError for bad parameters or geometry.
+  Planner(const ix::Intersection& intersection, PlannerParams params);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  /// One decision: folds the observation in (new vehicles included), then searches within `budget`.
+  PlannerDecision step(const PlannerInput& input, const pomdp::Budget& budget);
+
+  const Scene& scene() const { return *scene_; }
+  const Model& model() const { return *model_; }
+  const PlannerParams& params() const { return params_; }
+  const IntentionFilter& filter() const { return filter_; }
+  int steps() const { return step_; }
+
+ private:
+  struct Solver;
+  void sync_belief(const PlannerInput& in);
+  Observation make_observation(const PlannerInput& in) const;
+  pomdp::Action fallback_action() const;
+
+  PlannerParams params_;
+  std::unique_ptr<Scene> scene_;
+  RootBelief belief_;
+  std::unique_ptr<Model> model_;
+  IntentionFilter filter_;
+  std::unique_ptr<Solver> solver_;
+  std::vector<int> ids_;  ///< scene vehicle index -> caller's id
+  int step_ = 0;
+  pomdp::Action last_action_ = pomdp::kNoAction;
+};
+
+}  // namespace ctp::lt

@@ -1,0 +1,94 @@
+#include "ctp/leftturn/planner.h"
+
+#include <gtest/gtest.h>
+
+namespace ctp::lt {
+namespace {
+
+PlannerInput input(double ego_s, double ego_v, int path, const Scene* scene_for_routes, double other_s, int intention) {
+  PlannerInput in;
+  in.ego_s_m = ego_s;
+  in.ego_v_mps = ego_v;
+  in.ego_path = path;
+  if (scene_for_routes != nullptr) {
+    PerceivedVehicle v;
+    v.id = 7;
+    v.approach = ix::Arm::north;
+    v.lane = 0;
+    v.position = scene_for_routes->other(0).routes[static_cast<std::size_t>(intention)].point_at(other_s);
+    v.speed_mps = 8.0;
+    in.others.push_back(v);
+  }
+  return in;
+}
+
+TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  auto run = [&] {
+    PlannerParams p;
+    p.seed = 5;
+    Planner planner(x, p);
+    std::vector<double> out;
+    double ego_s = -20.0;
+    double v = 6.0;
+    int path = -1;
+    for (int k = 0; k < 4; ++k) {
+      const PlannerDecision d = planner.step(input(ego_s, v, path, &probe, -40.0 + 4.0 * k, 1), {300, 0.0});
+      out.push_back(d.accel_mps2 + (d.turn ? 100.0 : 0.0));
+      out.push_back(d.stats.root_value);
+      path = d.path;
+      ego_s += v * 0.5 + 0.5 * d.accel_mps2 * 0.25;
+      v = std::max(0.0, v + d.accel_mps2 * 0.5);
+    }
+    return out;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+TEST(Planner, ReportsBeliefsAndRootValues) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  const PlannerParams params;
+  Planner planner(x, params);
+  const PlannerDecision d = planner.step(input(-20.0, 6.0, -1, &probe, -30.0, 1), {500, 0.0});
+  ASSERT_EQ(d.beliefs.size(), 1U);
+  EXPECT_EQ(d.vehicle_ids[0], 7);
+  EXPECT_NEAR(d.beliefs[0][0] + d.beliefs[0][1] + d.beliefs[0][2], 1.0, 1e-12);
+  EXPECT_EQ(d.root_actions.size(), 18U);  // 9 accelerations x turn flag, still uncommitted
+  EXPECT_EQ(d.stats.iterations, 500U);
+  EXPECT_FALSE(d.fallback);
+}
+
+TEST(Planner, TinyTimeBudgetStillAnswers) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  const PlannerParams params;
+  Planner planner(x, params);
+  const PlannerDecision d = planner.step(input(-20.0, 6.0, -1, &probe, -30.0, 1), {0, 0.01});
+  EXPECT_TRUE(std::isfinite(d.accel_mps2));
+  EXPECT_LT(d.total_ms, 50.0);
+}
+
+TEST(Planner, RepairsTheTreeWhenAVehicleAppears) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  const PlannerParams params;
+  Planner planner(x, params);
+  PlannerDecision d = planner.step(input(-25.0, 6.0, -1, nullptr, 0.0, 0), {800, 0.0});
+  EXPECT_TRUE(d.beliefs.empty());
+  double ego_s = -25.0 + 3.0 + 0.125 * d.accel_mps2;
+  const double v = std::max(0.0, 6.0 + 0.5 * d.accel_mps2);
+  d = planner.step(input(ego_s, v, d.path, &probe, -45.0, 1), {800, 0.0});
+  ASSERT_TRUE(d.repair.has_value());
+  EXPECT_GT(d.repair->histories_checked, 0U);
+  EXPECT_GT(d.repair->histories_affected, 0U);
+  EXPECT_EQ(d.beliefs.size(), 1U);
+}
+
+}  // namespace
+}  // namespace ctp::lt
