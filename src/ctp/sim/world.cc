@@ -1,0 +1,257 @@
+#include "ctp/sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ctp/common/error.h"
+
+namespace ctp::sim {
+
+std::string_view to_string(Behaviour b) {
+  switch (b) {
+    case Behaviour::constant_speed: return "constant_speed";
+    case Behaviour::slow_to_turn: return "slow_to_turn";
+    case Behaviour::noisy: return "noisy";
+  }
+  return "?";
+}
+
+std::string_view to_string(DrivingStyle s) {
+  switch (s) {
+    case DrivingStyle::aggressive: return "aggressive";
+    case DrivingStyle::neutral: return "neutral";
+    case DrivingStyle::conservative: return "conservative";
+  }
+  return "?";
+}
+
+std::string_view to_string(Outcome o) {
+  switch (o) {
+    case Outcome::running: return "running";
+    case Outcome::goal: return "goal";
+    case Outcome::collision: return "collision";
+    case Outcome::timeout: return "timeout";
+  }
+  return "?";
+}
+
+Behaviour parse_behaviour(std::string_view t, const std::string& field) {
+  for (Behaviour b : {Behaviour::constant_speed, Behaviour::slow_to_turn, Behaviour::noisy}) {
+    if (t == to_string(b)) return b;
+  }
+  throw InvalidInputError(field + ": '" + std::string(t) + "'; expected constant_speed, slow_to_turn or noisy");
+}
+
+DrivingStyle parse_style(std::string_view t, const std::string& field) {
+  for (DrivingStyle s : {DrivingStyle::aggressive, DrivingStyle::neutral, DrivingStyle::conservative}) {
+    if (t == to_string(s)) return s;
+  }
+  throw InvalidInputError(field + ": '" + std::string(t) + "'; expected aggressive, neutral or conservative");
+}
+
+void WorldParams::validate() const {
+  if (!(physics_step_s > 0.0 && physics_step_s <= 0.5)) throw InvalidInputError("run.physics_step_s: expected in (0, 0.5]");
+  if (!(time_limit_s > 0.0)) throw InvalidInputError("run.time_limit_s: expected > 0");
+  if (!(safe_distance_m >= 0.0)) throw InvalidInputError("run.safe_distance_m: expected >= 0");
+  if (!(turn_lateral_accel_mps2 > 0.0)) throw InvalidInputError("run.turn_lateral_accel_mps2: expected > 0");
+  if (!(comfort_decel_mps2 > 0.0)) throw InvalidInputError("run.comfort_decel_mps2: expected > 0");
+  if (!(comfort_accel_mps2 > 0.0)) throw InvalidInputError("run.comfort_accel_mps2: expected > 0");
+}
+
+World::World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
+             WorldParams params, std::uint64_t seed)
+    : x_(&x), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed) {
+  params_.validate();
+  if (!(ego.distance_m >= 0.0)) throw InvalidInputError("ego.distance_m: expected >= 0 (metres before the stop line)");
+  if (!(ego.speed_mps >= 0.0 && ego.speed_mps <= 20.0)) throw InvalidInputError("ego.speed_mps: expected 0 to 20");
+  if (paths == lt::PathFamily::ctp) {
+    paths_ = turn_.candidates;
+    for (const auto& c : turn_.ctps) turn_s_.push_back(c.distance_m);
+  } else {
+    paths_ = {turn_.baseline};
+    turn_s_ = {0.0};
+    path_ = 0;
+  }
+  ego_s_ = -ego.distance_m;
+  ego_v_ = ego.speed_mps;
+  int id = 0;
+  for (OncomingSpec& o : others) {
+    const std::string f = "oncoming[" + std::to_string(id) + "]";
+    if (!(o.speed_mps >= 0.0 && o.speed_mps <= 25.0)) throw InvalidInputError(f + ".speed_mps: expected 0 to 25");
+    if (!(o.distance_m >= 0.0)) throw InvalidInputError(f + ".distance_m: expected >= 0 (metres before its stop line)");
+    if (!(o.appear_s >= 0.0)) throw InvalidInputError(f + ".appear_s: expected >= 0");
+    if (o.approach == x.spec().ego_approach) throw InvalidInputError(f + ".approach: the ego's own approach");
+    WorldVehicle v;
+    v.id = id;
+    v.spec = o;
+    v.intention = o.intention;
+    try {
+      v.route = x.route_from(o.approach, o.lane, o.intention).path;
+    } catch (const InvalidInputError& e) {
+      throw InvalidInputError(f + ": " + e.what());
+    }
+    v.s_m = -o.distance_m;
+    v.v_mps = o.speed_mps;
+    v.cruise_mps = o.speed_mps;
+    v.present = o.appear_s <= 0.0;
+    vehicles_.push_back(std::move(v));
+    ++id;
+  }
+  measure();
+}
+
+double World::exit_s_m(int p) const {
+  const geom::Path& path = paths_[static_cast<std::size_t>(p)];
+  const geom::Vec2 h1 = geom::unit(x_->ego_turn().exit.heading_rad);
+  return path.length_m() - (turn_.goal - turn_.zone.E).dot(h1);
+}
+
+geom::Vec2 World::ego_position() const {
+  const geom::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
+  return p.point_at(ego_s_);
+}
+
+double World::ego_heading_rad() const {
+  const geom::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
+  return p.heading_at(ego_s_);
+}
+
+geom::Footprint World::ego_footprint() const {
+  return {ego_position(), geom::unit(ego_heading_rad()), ego_start_.size.length_m, ego_start_.size.width_m};
+}
+
+geom::Footprint World::vehicle_footprint(const WorldVehicle& v) const {
+  return {v.route.point_at(v.s_m), geom::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m, v.spec.size.width_m};
+}
+
+lt::PlannerInput World::perceive() const {
+  lt::PlannerInput in;
+  in.ego_s_m = ego_s_;
+  in.ego_v_mps = ego_v_;
+  in.ego_path = path_;
+  for (const WorldVehicle& v : vehicles_) {
+    if (!v.present) continue;
+    in.others.push_back({v.id, v.spec.approach, v.spec.lane, v.route.point_at(v.s_m), v.v_mps, v.spec.size});
+  }
+  return in;
+}
+
+void World::step_vehicle(WorldVehicle& v, double dt) {
+  if (!v.present) return;
+  if (v.spec.change_at_s && !v.changed && t_s_ >= *v.spec.change_at_s && v.s_m < 0.0) {
+    v.changed = true;
+    v.intention = v.spec.change_to;
+    v.route = x_->route_from(v.spec.approach, v.spec.lane, v.intention).path;  // all routes agree before s = 0
+  }
+  double a = 0.0;
+  switch (v.spec.behaviour) {
+    case Behaviour::constant_speed: break;
+    case Behaviour::slow_to_turn: {
+      double target = v.cruise_mps;
+      if (v.intention != ix::Intention::straight) {
+        // The arc: the first segment with curvature.
+        double arc_s = 0.0;
+        double radius = 1e9;
+        for (std::size_t k = 0; k < v.route.segments().size(); ++k) {
+          if (!v.route.segments()[k].is_line()) {
+            arc_s = v.route.segment_start_s(k);
+            radius = v.route.segments()[k].radius_m();
+            break;
+          }
+        }
+        const double v_turn = std::min(v.cruise_mps, std::sqrt(params_.turn_lateral_accel_mps2 * radius));
+        const double arc_end = arc_s + radius * std::numbers::pi / 2;
+        if (v.s_m < arc_s) {
+          const double d = arc_s - v.s_m;
+          target = std::min(v.cruise_mps, std::sqrt(v_turn * v_turn + 2.0 * params_.comfort_decel_mps2 * d));
+        } else if (v.s_m < arc_end) {
+          target = v_turn;
+        }
+      }
+      a = std::clamp((target - v.v_mps) / dt, -params_.comfort_decel_mps2, params_.comfort_accel_mps2);
+      break;
+    }
+    case Behaviour::noisy: {
+      const double sigma = v.spec.style == DrivingStyle::aggressive ? 1.0 : v.spec.style == DrivingStyle::neutral ? 0.5 : 0.25;
+      // Ornstein-Uhlenbeck acceleration noise with a 2 s correlation time, pulled back to cruise speed.
+      const double u1 = std::max(rng_.uniform(), 1e-300);
+      const double u2 = rng_.uniform();
+      const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+      v.noise_accel_mps2 += -v.noise_accel_mps2 * dt / 2.0 + sigma * std::sqrt(dt) * g;
+      a = v.noise_accel_mps2 - 0.3 * (v.v_mps - v.cruise_mps);
+      break;
+    }
+  }
+  const double v1 = std::max(0.0, v.v_mps + a * dt);
+  v.s_m += 0.5 * (v.v_mps + v1) * dt;
+  v.v_mps = v1;
+}
+
+void World::measure() {
+  const geom::Footprint e = ego_footprint();
+  const geom::Vec2 ve = geom::unit(ego_heading_rad()) * ego_v_;
+  for (const WorldVehicle& v : vehicles_) {
+    if (!v.present) continue;
+    const geom::Footprint f = vehicle_footprint(v);
+    const double d = geom::distance(e, f);
+    min_distance_m_ = std::min(min_distance_m_, d);
+    if (geom::overlaps(e, f)) outcome_ = Outcome::collision;
+    // Time to collision of the two centres at constant velocity, against the sum of half-widths.
+    const geom::Vec2 rel = f.centre - e.centre;
+    const geom::Vec2 vrel = geom::unit(v.route.heading_at(v.s_m)) * v.v_mps - ve;
+    const double r = 0.5 * (e.width_m + f.width_m);
+    const double a = vrel.squared_norm();
+    const double b = 2.0 * rel.dot(vrel);
+    const double c = rel.squared_norm() - r * r;
+    if (c <= 0.0) {
+      min_ttc_s_ = 0.0;
+    } else if (a > 1e-12 && b < 0.0) {
+      const double disc = b * b - 4.0 * a * c;
+      if (disc >= 0.0) min_ttc_s_ = std::min(min_ttc_s_, (-b - std::sqrt(disc)) / (2.0 * a));
+    }
+  }
+}
+
+void World::advance(double accel_mps2, bool turn, int committed_path, double duration_s) {
+  if (outcome_ != Outcome::running) return;
+  if (path_ < 0 && (turn || committed_path >= 0)) {
+    int p = committed_path;
+    if (p < 0) {
+      p = static_cast<int>(paths_.size()) - 1;
+      for (std::size_t i = 0; i < turn_s_.size(); ++i) {
+        if (turn_s_[i] >= ego_s_ - 1e-9) {
+          p = static_cast<int>(i);
+          break;
+        }
+      }
+    }
+    path_ = p;
+  }
+  const int n = std::max(1, static_cast<int>(std::lround(duration_s / params_.physics_step_s)));
+  const double dt = duration_s / n;
+  const double vmax = 20.0;
+  for (int k = 0; k < n && outcome_ == Outcome::running; ++k) {
+    const double v1 = std::clamp(ego_v_ + accel_mps2 * dt, 0.0, vmax);
+    ego_s_ += 0.5 * (ego_v_ + v1) * dt;
+    ego_v_ = v1;
+    if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
+    for (WorldVehicle& v : vehicles_) step_vehicle(v, dt);
+    t_s_ += dt;
+    for (WorldVehicle& v : vehicles_) {
+      if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;
+    }
+    if (path_ >= 0) {
+      const geom::Path& p = paths_[static_cast<std::size_t>(path_)];
+      max_lat_ = std::max(max_lat_, ego_v_ * ego_v_ * std::abs(p.curvature_at(ego_s_)));
+      if (!pass_time_s_ && ego_s_ >= exit_s_m(path_)) pass_time_s_ = t_s_;
+    }
+    measure();
+    if (outcome_ == Outcome::running && path_ >= 0 && ego_s_ >= paths_[static_cast<std::size_t>(path_)].length_m()) {
+      outcome_ = Outcome::goal;
+    }
+    if (outcome_ == Outcome::running && t_s_ >= params_.time_limit_s - 1e-9) outcome_ = Outcome::timeout;
+  }
+}
+
+}  // namespace ctp::sim
