@@ -12,5 +12,7 @@ using Runner = std::function<int()>;
 Runner register_paths(CLI::App& app);
 /// `ctp solve`: benchmark episodes of Tiger / RockSample / Tag with ABT or POMCP (cmd_solve.cc).
 Runner register_solve(CLI::App& app);
+/// `ctp simulate`: one closed-loop left turn from a scenario file (cmd_simulate.cc).
+Runner register_simulate(CLI::App& app);
 
 }  // namespace ctp::app

@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
     add(sub, ctp::app::register_paths(*sub));
   }
   {
+    auto* sub = app.add_subcommand("simulate", "A closed-loop left turn from a scenario file, with its figures");
+    add(sub, ctp::app::register_simulate(*sub));
+  }
+  {
     auto* sub = app.add_subcommand("solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP");
     add(sub, ctp::app::register_solve(*sub));
   }

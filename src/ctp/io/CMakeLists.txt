@@ -1,4 +1,4 @@
 ctp_library(ctp_io
-  SOURCES yaml_reader.cc intersection_file.cc
-  DEPS ctp_intersection yaml-cpp
+  SOURCES yaml_reader.cc intersection_file.cc scenario_file.cc
+  DEPS ctp_intersection ctp_sim yaml-cpp nlohmann_json::nlohmann_json
   TESTS yaml_reader_test.cc intersection_file_test.cc)

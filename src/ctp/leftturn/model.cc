@@ -132,7 +132,8 @@ OtherState Model::vehicle_at(const State& s, int i, double t_steps) const {
   std::uint64_t h = mix(mix(0x9e3779b97f4a7c15ULL, s.id), static_cast<std::uint64_t>(i));
   const double u = static_cast<double>(h >> 11U) * 0x1.0p-53 * (v.prior[0] + v.prior[1] + v.prior[2]);
   const std::uint8_t k = u < v.prior[0] ? 0 : (u < v.prior[0] + v.prior[1] ? 1 : 2);
-  return {v.appear_s_m + v.appear_v_mps * params_.step_s * (t_steps - v.appear_step), v.appear_v_mps, k};
+  return {static_cast<float>(v.appear_s_m + v.appear_v_mps * params_.step_s * (t_steps - v.appear_step)),
+          static_cast<float>(v.appear_v_mps), k};
 }
 
 OtherState Model::vehicle(const State& s, int i) const { return vehicle_at(s, i, s.step); }
@@ -168,7 +169,8 @@ State Model::sample_initial(pomdp::Rng& rng) const {
   for (int i = 0; i < b.n_others; ++i) {
     const auto& v = b.others[static_cast<std::size_t>(i)];
     const int k = sample_index(v.p, rng);
-    s.others[static_cast<std::size_t>(i)] = {v.s_m[static_cast<std::size_t>(k)], v.v_mps, static_cast<std::uint8_t>(k)};
+    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(v.s_m[static_cast<std::size_t>(k)]), static_cast<float>(v.v_mps),
+                                             static_cast<std::uint8_t>(k)};
   }
   return s;
 }
@@ -216,9 +218,11 @@ double Model::clearance_m(const State& s) const {
 State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) const {
   State n = s;
   if (s.status != Status::running) return n;
-  const ActionParts act = decode(a);
+  ActionParts act = decode(a);
   if (n.path < 0 && act.turn) n.path = static_cast<std::int8_t>(commit_path(s.ego_s_m));
   const double dt = params_.step_s;
+  act.accel_mps2 = scene_->effective_accel(n.path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, dt,
+                                           params_.accelerations_mps2.front());
   const double vmax = params_.max_speed_mps;
   const int last = scene_->num_paths() - 1;
   const int k_sub = params_.collision_substeps;
@@ -227,8 +231,8 @@ State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) co
     n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, tau, vmax);
     if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
     for (int i = 0; i < s.n_others; ++i) {
-      n.others[static_cast<std::size_t>(i)].s_m = s.others[static_cast<std::size_t>(i)].s_m +
-                                                  s.others[static_cast<std::size_t>(i)].v_mps * tau;
+      n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(s.others[static_cast<std::size_t>(i)].s_m +
+                                                                     s.others[static_cast<std::size_t>(i)].v_mps * tau);
     }
     if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m)) {
       n.status = Status::collision;
@@ -239,8 +243,8 @@ State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) co
     // Finish the step's motion so that the state is the one at the end of the step.
     n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, dt, vmax);
     for (int i = 0; i < s.n_others; ++i) {
-      n.others[static_cast<std::size_t>(i)].s_m = s.others[static_cast<std::size_t>(i)].s_m +
-                                                  s.others[static_cast<std::size_t>(i)].v_mps * dt;
+      n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(s.others[static_cast<std::size_t>(i)].s_m +
+                                                                     s.others[static_cast<std::size_t>(i)].v_mps * dt);
     }
   }
   n.ego_v_mps = speed_after(s.ego_v_mps, act.accel_mps2, dt, vmax);
@@ -377,8 +381,15 @@ pomdp::Action Model::yield_action(const State& s) const {
                                                        : std::numeric_limits<double>::infinity();
       const double t_ego_clear = ego_time_to(c.ego_s.end_m + 0.5 * scene_->ego_size().length_m);
       if (t_other > t_ego_clear + kGap_s) continue;      // the ego clears the region well before
-      if (s.ego_s_m > c.ego_s.begin_m - params_.stop_margin_m) continue;  // already committed into it
-      stop_at = std::min(stop_at, c.ego_s.begin_m - params_.stop_margin_m);
+      double target = c.ego_s.begin_m - params_.stop_margin_m;
+      if (s.ego_s_m > target) {
+        // Past the comfortable stop point: stop at the region's edge if hard braking still can,
+        // else the ego is committed and the best it can do is clear the region.
+        const double brake = -params_.accelerations_mps2.front();
+        if (s.ego_s_m + v * v / (2.0 * brake) >= c.ego_s.begin_m - 0.05) continue;
+        target = c.ego_s.begin_m - 0.05;
+      }
+      stop_at = std::min(stop_at, target);
     }
   }
   if (!std::isfinite(stop_at)) return go_action(s);

@@ -34,7 +34,7 @@ struct ModelParams {
   double v_ref_mps = 7.0;                 ///< desired speed through the turn
   double max_speed_mps = 14.0;
   double lateral_accel_max_mps2 = 3.5;    ///< comfortable lateral acceleration on the arcs
-  double safe_distance_m = 1.0;           ///< footprint clearance below which R_c applies
+  double safe_distance_m = 1.0;           ///< footprint clearance below which R_c applies (0.5 m over the world's 0.5 m)
   int collision_substeps = 5;             ///< clearance checked this many times per step
   double obs_cell_m = 1.0;                ///< observation discretisation for branching
   double obs_cell_mps = 1.0;
@@ -52,8 +52,8 @@ struct ModelParams {
 enum class Status : std::uint8_t { running = 0, goal = 1, collision = 2 };
 
 struct OtherState {
-  double s_m = 0.0;
-  double v_mps = 0.0;
+  float s_m = 0.0F;    ///< single precision keeps states small (the tree stores one per history step)
+  float v_mps = 0.0F;
   std::uint8_t intention = 1;  ///< index into ix::kIntentions
   bool operator==(const OtherState&) const = default;
 };

@@ -25,7 +25,7 @@ struct Fixture {
     s.ego_s_m = ego_s;
     s.ego_v_mps = ego_v;
     s.n_others = 1;
-    s.others[0] = {other_s, other_v, static_cast<std::uint8_t>(intention)};
+    s.others[0] = {static_cast<float>(other_s), static_cast<float>(other_v), static_cast<std::uint8_t>(intention)};
     return s;
   }
 };
@@ -170,9 +170,9 @@ TEST(LeftTurnModel, ObservationKeyIgnoresVehiclesBehindTheirStopLine) {
   EXPECT_NE(f.model.obs_key(f.model.observe(c)), f.model.obs_key(f.model.observe(d)));
   // 1 m cells: a few centimetres do not change the branch, two metres do.
   State e = c;
-  e.others[0].s_m += 0.01;
+  e.others[0].s_m += 0.01F;
   State g = c;
-  g.others[0].s_m += 2.0;
+  g.others[0].s_m += 2.0F;
   const auto kc = f.model.obs_key(f.model.observe(c));
   EXPECT_TRUE(kc == f.model.obs_key(f.model.observe(e)) || std::floor(f.model.observe(c).others[0].x_m) !=
                                                                     std::floor(f.model.observe(e).others[0].x_m));

@@ -16,6 +16,9 @@ pomdp::AbtParams PlannerParams::default_abt() {
   p.ucb_c = 1.0e6;        // rewards span +-4e6: exploration in the same units
   p.max_depth = 12;       // 6 s of tree; the heuristic looks further
   p.min_particles = 300;
+  // The visit-weighted mean: the max over actions of sampled Q is biased upwards at thinly visited
+  // nodes of a mixed belief (a lucky pair of samples of the benign intentions looks like a safe plan).
+  p.estimator = pomdp::ValueEstimator::kMean;
   p.max_replenish_attempts = 20000;
   return p;
 }
@@ -38,6 +41,8 @@ void PlannerParams::validate() const {
   if (!(ego_size.length_m > 0.0 && ego_size.width_m > 0.0)) throw InvalidInputError("planner.ego_size: expected > 0");
 }
 
+SpeedLimits speed_limits(const ModelParams& m) { return {m.lateral_accel_max_mps2, 3.0, m.max_speed_mps}; }
+
 struct Planner::Solver {
   std::unique_ptr<pomdp::Abt<Model>> abt;
   std::unique_ptr<pomdp::Pomcp<Model>> pomcp;
@@ -46,10 +51,12 @@ struct Planner::Solver {
 Planner::Planner(const ix::Intersection& intersection, PlannerParams params)
     : params_(std::move(params)), filter_(params_.filter), solver_(std::make_unique<Solver>()) {
   params_.validate();
-  scene_ = std::make_unique<Scene>(intersection, params_.paths, params_.ego_size);
+  scene_ = std::make_unique<Scene>(intersection, params_.paths, params_.ego_size, speed_limits(params_.model),
+                                   params_.model.safe_distance_m + 0.3);
   model_ = std::make_unique<Model>(*scene_, params_.model, &belief_);
   if (params_.solver == SolverKind::abt) {
     solver_->abt = std::make_unique<pomdp::Abt<Model>>(*model_, params_.abt, params_.seed);
+    solver_->abt->reserve(params_.reserve_history_steps);
   } else {
     solver_->pomcp = std::make_unique<pomdp::Pomcp<Model>>(*model_, params_.pomcp, params_.seed);
   }
@@ -103,7 +110,8 @@ pomdp::Action Planner::fallback_action() const {
         }
       }
     }
-    s.others[static_cast<std::size_t>(i)] = {t.s_m[static_cast<std::size_t>(worst)], t.v_mps, static_cast<std::uint8_t>(worst)};
+    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[static_cast<std::size_t>(worst)]), static_cast<float>(t.v_mps),
+                                             static_cast<std::uint8_t>(worst)};
   }
   return model_->yield_action(s);
 }

@@ -32,6 +32,8 @@ struct PlannerParams {
   bool reuse_tree = true;
   /// A new vehicle is a model change repaired in the kept tree (ABT); off: the tree is rebuilt.
   bool repair_on_new_vehicle = true;
+  /// Arena space reserved up front (ABT), so that a search never reallocates mid-deadline.
+  std::size_t reserve_history_steps = 400000;
 
   static pomdp::AbtParams default_abt();
   static pomdp::PomcpParams default_pomcp();
@@ -78,6 +80,9 @@ struct PlannerDecision {
   double repair_ms = 0.0;
   double total_ms = 0.0;                 ///< the whole step: filter, tree update, repair, search
 };
+
+/// The ego's speed envelope implied by the model parameters (shared with the simulated ego).
+SpeedLimits speed_limits(const ModelParams& m);
 
 class Planner {
  public:

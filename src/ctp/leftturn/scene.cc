@@ -9,8 +9,82 @@ namespace ctp::lt {
 
 using geom::Vec2;
 
-Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size)
-    : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size) {
+namespace {
+
+struct Run {
+  ix::SInterval s;
+  double min_gap_m;
+  double foot_s_m;
+};
+
+// Runs of s on `a` where a's footprint comes within `clearance_m` of b's lane (b's centreline
+// widened by half of b's width).
+std::vector<Run> footprint_runs(const geom::Path& a, const VehicleSize& sa, const geom::Path& b, const VehicleSize& sb,
+                                double clearance_m, double spacing_m) {
+  std::vector<Run> runs;
+  const int n = std::max(1, static_cast<int>(std::ceil(a.length_m() / spacing_m)));
+  bool open = false;
+  for (int i = 0; i <= n; ++i) {
+    const double s = std::min(a.length_m(), i * spacing_m);
+    const Vec2 c = a.point_at(s);
+    const Vec2 t = geom::unit(a.heading_at(s));
+    const Vec2 l = t.left() * (0.5 * sa.width_m);
+    const double h = 0.5 * sa.length_m;
+    double gap = 1e18;
+    double foot = 0.0;
+    for (double u : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+      for (double w : {-1.0, 0.0, 1.0}) {
+        const geom::Projection pr = b.project_within(c + t * (u * h) + l * w);
+        const double g = pr.distance_m - 0.5 * sb.width_m;
+        if (g < gap) {
+          gap = g;
+          foot = pr.s_m;
+        }
+      }
+    }
+    const bool close = gap < clearance_m;
+    if (close && !open) runs.push_back({{s, s}, gap, foot});
+    if (close) {
+      runs.back().s.end_m = s;
+      if (gap < runs.back().min_gap_m) {
+        runs.back().min_gap_m = gap;
+        runs.back().foot_s_m = foot;
+      }
+    }
+    open = close;
+  }
+  return runs;
+}
+
+}  // namespace
+
+std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const VehicleSize& size_a, const geom::Path& b,
+                                                    const VehicleSize& size_b, double clearance_m, double spacing_m) {
+  const auto on_a = footprint_runs(a, size_a, b, size_b, clearance_m, spacing_m);
+  const auto on_b = footprint_runs(b, size_b, a, size_a, clearance_m, spacing_m);
+  std::vector<ix::ConflictRegion> out;
+  for (const Run& r : on_a) {
+    const Run* best = nullptr;
+    double best_gap = 1e18;
+    for (const Run& o : on_b) {
+      const double g = o.s.contains(r.foot_s_m) ? 0.0 : std::min(std::abs(o.s.begin_m - r.foot_s_m), std::abs(o.s.end_m - r.foot_s_m));
+      if (g < best_gap) {
+        best_gap = g;
+        best = &o;
+      }
+    }
+    if (best != nullptr) out.push_back({r.s, best->s, std::max(0.0, std::min(r.min_gap_m, best->min_gap_m))});
+  }
+  return out;
+}
+
+Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size, SpeedLimits limits,
+             double conflict_clearance_m)
+    : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size), limits_(limits),
+      conflict_clearance_m_(conflict_clearance_m) {
+  if (!(limits.lateral_accel_max_mps2 > 0.0 && limits.brake_mps2 > 0.0 && limits.max_speed_mps > 0.0)) {
+    throw InvalidInputError("speed limits: expected positive lateral acceleration, braking and top speed");
+  }
   const Vec2 A = turn_.zone.A;
   const Vec2 h1 = geom::unit(intersection_.ego_turn().exit.heading_rad);
   auto make = [&](std::string name, const geom::Path& p, double turn_s) {
@@ -34,6 +108,46 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
     ego_.push_back(make("baseline", turn_.baseline, 0.0));
   }
   others_.reserve(kMaxOthers);
+  // Speed envelopes: the curve speed, then a backward pass for the braking distance.
+  for (const EgoPath& e : ego_) {
+    const auto n = static_cast<std::size_t>(std::ceil((e.goal_s_m - kLimitFrom_m) / kLimitStep_m)) + 2;
+    std::vector<double> v(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double s = kLimitFrom_m + static_cast<double>(k) * kLimitStep_m;
+      const double kappa = std::abs(e.table.curvature_at(s));
+      v[k] = kappa > 0.0 ? std::min(limits_.max_speed_mps, std::sqrt(limits_.lateral_accel_max_mps2 / kappa)) : limits_.max_speed_mps;
+    }
+    for (std::size_t k = n - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * limits_.brake_mps2 * kLimitStep_m));
+    limit_table_.emplace_back(v.begin(), v.end());
+  }
+  const std::size_t na = limit_table_.back().size();
+  approach_limit_.assign(na, static_cast<float>(limits_.max_speed_mps));
+  for (std::size_t k = 0; k < na; ++k) {
+    const double s = kLimitFrom_m + static_cast<double>(k) * kLimitStep_m;
+    for (std::size_t p = 0; p < ego_.size(); ++p) {
+      if (ego_[p].turn_s_m >= s - 1e-9 || p + 1 == ego_.size()) {
+        const auto& t = limit_table_[p];
+        approach_limit_[k] = std::min(approach_limit_[k], k < t.size() ? t[k] : t.back());
+      }
+    }
+  }
+}
+
+double Scene::speed_limit(int path, double s_m) const {
+  const std::vector<float>& t = path < 0 ? approach_limit_ : limit_table_[static_cast<std::size_t>(path)];
+  const double u = (s_m - kLimitFrom_m) / kLimitStep_m;
+  if (u <= 0.0) return t.front();
+  const auto k = static_cast<std::size_t>(u);
+  if (k + 1 >= t.size()) return t.back();
+  const double f = u - static_cast<double>(k);
+  return t[k] + (t[k + 1] - t[k]) * f;
+}
+
+double Scene::effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s,
+                              double min_accel_mps2) const {
+  const double ahead = s_m + v_mps * dt_s;
+  const double cap = (std::min(speed_limit(path, ahead), speed_limit(path, s_m + 0.5 * v_mps * dt_s)) - v_mps) / dt_s;
+  return std::max(min_accel_mps2, std::min(accel_mps2, cap));
 }
 
 int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
@@ -49,7 +163,6 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
   v.lane = lane;
   v.size = size;
   v.conflicts.resize(ego_.size());
-  const double d = intersection_.spec().paths.conflict_distance_m;
   bool any = false;
   for (int i = 0; i < kIntentions; ++i) {
     const auto it = ix::kIntentions[static_cast<std::size_t>(i)];
@@ -60,7 +173,8 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
     v.routes[static_cast<std::size_t>(i)] = r.path;
     v.tables[static_cast<std::size_t>(i)] = geom::SampledPath(r.path, 0.25);
     for (std::size_t p = 0; p < ego_.size(); ++p) {
-      v.conflicts[p][static_cast<std::size_t>(i)] = ix::conflict_regions(ego_[p].path, r.path, d, 0.1);
+      v.conflicts[p][static_cast<std::size_t>(i)] =
+          footprint_conflicts(ego_[p].path, ego_size_, r.path, size, conflict_clearance_m_, 0.1);
     }
     any = true;
   }

@@ -28,6 +28,13 @@ struct VehicleSize {
   double width_m = 1.85;
 };
 
+/// Regions where a vehicle of `size_a` on path `a` and one of `size_b` on path `b` can come closer
+/// than `clearance_m` (footprint to the other's swept lane), as s intervals on both paths, from
+/// s = 0 to each path's end; sampled every `spacing_m`.
+std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const VehicleSize& size_a, const geom::Path& b,
+                                                    const VehicleSize& size_b, double clearance_m,
+                                                    double spacing_m = 0.1);
+
 /// One ego path.
 struct EgoPath {
   std::string name;          ///< ctp1..ctpN or baseline
@@ -46,7 +53,10 @@ struct OtherVehicle {
   std::array<bool, kIntentions> possible{};            ///< intentions whose exit arm has a lane
   std::array<geom::Path, kIntentions> routes;
   std::array<geom::SampledPath, kIntentions> tables;
-  /// conflicts[p][i]: regions of ego path p with route i (empty: they never come close).
+  /// conflicts[p][i]: regions of ego path p with route i where the two footprints can come closer
+  /// than the scene's conflict clearance (empty: they never do). Footprint-aware, unlike the
+  /// centreline regions of ix::conflict_regions: a stop before `ego_s.begin_m` keeps the ego's
+  /// corners clear of the other vehicle's swept lane.
   std::vector<std::array<std::vector<ix::ConflictRegion>, kIntentions>> conflicts;
   /// Where the vehicle was first seen, for states stored before it appeared (see Model): at
   /// decision step `appear_step`, at `appear_s_m` (on its approach, where all its routes agree)
@@ -57,10 +67,21 @@ struct OtherVehicle {
   std::array<double, kIntentions> prior{1.0, 1.0, 1.0};
 };
 
+/// The ego's speed envelope: the curve speed sqrt(a_lat / kappa) on the arcs, reached from behind
+/// with a comfortable deceleration, and a top speed. Both the planner's model and the simulated
+/// ego's low-level controller respect it (a controller does not take a curve faster than it can).
+struct SpeedLimits {
+  double lateral_accel_max_mps2 = 3.5;
+  double brake_mps2 = 3.0;
+  double max_speed_mps = 14.0;
+};
+
 class Scene {
  public:
   /// Throws GeometryError/InvalidInputError from the path construction.
-  Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size = {});
+  /// `conflict_clearance_m`: footprint clearance that defines the conflict regions.
+  Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size = {}, SpeedLimits limits = {},
+        double conflict_clearance_m = 1.3);
 
   /// Adds a vehicle arriving on `approach` in inbound lane `lane`; returns its index.
   /// Throws InvalidInputError when the scene is full (kMaxOthers) or the lane does not exist.
@@ -85,6 +106,14 @@ class Scene {
   geom::Footprint ego_footprint(int path, double s_m) const;
   geom::Footprint other_footprint(int vehicle, int intention, double s_m) const;
 
+  /// The speed envelope at arc length s on `path` (-1: uncommitted, the tightest of the paths the
+  /// ego can still take from s).
+  double speed_limit(int path, double s_m) const;
+  /// The acceleration the ego's controller applies for a commanded `accel_mps2` over `dt_s`: no
+  /// more than what keeps the speed within the envelope ahead, and never below `min_accel_mps2`.
+  double effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s, double min_accel_mps2) const;
+  const SpeedLimits& limits() const { return limits_; }
+
   /// The marching frame of the paper's reward R_m = 300 y - 10 x: origin at A, +y along the approach,
   /// -x towards the turn (whatever the real heading or traffic side).
   geom::Vec2 marching_xy(geom::Vec2 world) const;
@@ -94,7 +123,14 @@ class Scene {
   ix::TurnPaths turn_;
   PathFamily family_;
   VehicleSize ego_size_;
+  SpeedLimits limits_;
+  double conflict_clearance_m_ = 1.3;
   std::vector<EgoPath> ego_;
+  // Speed envelopes tabulated every kLimitStep_m from kLimitFrom_m: one per path, and the uncommitted one.
+  static constexpr double kLimitStep_m = 0.25;
+  static constexpr double kLimitFrom_m = -150.0;
+  std::vector<std::vector<float>> limit_table_;
+  std::vector<float> approach_limit_;
   std::vector<OtherVehicle> others_;
 };
 

@@ -98,6 +98,15 @@ class Abt {
     reset();
   }
 
+  /// Reserves arena space for `history_steps` stored entries (and proportionally for nodes), so
+  /// that searches with a deadline do not pay for reallocations.
+  void reserve(std::size_t history_steps) {
+    entries_.reserve(history_steps);
+    nodes_.reserve(history_steps / 4);
+    actions_.reserve(history_steps / 2);
+    edges_.reserve(history_steps / 4);
+  }
+
   /// Forgets everything: the root is the initial belief again. The generator is not reseeded.
   void reset() {
     entries_.clear();
@@ -479,7 +488,12 @@ class Abt {
     }
     std::size_t kept = 0;
     for (std::uint32_t first : root_entries_) kept += last_of(first) - first + 1;
-    nentries.reserve(kept);
+    // Keep the arena's capacity: the next search then grows into it without reallocating
+    // (a reallocation of a large arena in the middle of a search would overrun its deadline).
+    nentries.reserve(std::max<std::size_t>(kept, entries_.capacity()));
+    nn.reserve(nodes_.capacity());
+    na.reserve(actions_.capacity());
+    ne.reserve(edges_.capacity());
     for (std::uint32_t& first : root_entries_) {
       const std::uint32_t last = last_of(first);
       const auto nf = static_cast<std::uint32_t>(nentries.size());

@@ -11,7 +11,7 @@ EpisodeResult run_episode(const Scenario& sc) {
   pp.seed = sc.seed;
   pp.ego_size = sc.ego.size;
   lt::Planner planner(x, pp);
-  World world(x, pp.paths, sc.ego, sc.oncoming, sc.world, sc.seed ^ 0x5bd1e995ULL);
+  World world(x, pp.paths, sc.ego, sc.oncoming, sc.world, sc.seed ^ 0x5bd1e995ULL, lt::speed_limits(pp.model));
   EpisodeResult res;
   std::vector<double> times;
   double last_accel = 0.0;

@@ -57,11 +57,12 @@ void WorldParams::validate() const {
   if (!(turn_lateral_accel_mps2 > 0.0)) throw InvalidInputError("run.turn_lateral_accel_mps2: expected > 0");
   if (!(comfort_decel_mps2 > 0.0)) throw InvalidInputError("run.comfort_decel_mps2: expected > 0");
   if (!(comfort_accel_mps2 > 0.0)) throw InvalidInputError("run.comfort_accel_mps2: expected > 0");
+  if (!(ego_max_brake_mps2 > 0.0)) throw InvalidInputError("run.ego_max_brake_mps2: expected > 0");
 }
 
 World::World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
-             WorldParams params, std::uint64_t seed)
-    : x_(&x), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed) {
+             WorldParams params, std::uint64_t seed, lt::SpeedLimits limits)
+    : x_(&x), scene_(x, paths, ego.size, limits), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed) {
   params_.validate();
   if (!(ego.distance_m >= 0.0)) throw InvalidInputError("ego.distance_m: expected >= 0 (metres before the stop line)");
   if (!(ego.speed_mps >= 0.0 && ego.speed_mps <= 20.0)) throw InvalidInputError("ego.speed_mps: expected 0 to 20");
@@ -230,6 +231,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
   }
   const int n = std::max(1, static_cast<int>(std::lround(duration_s / params_.physics_step_s)));
   const double dt = duration_s / n;
+  accel_mps2 = scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2);
   const double vmax = 20.0;
   for (int k = 0; k < n && outcome_ == Outcome::running; ++k) {
     const double v1 = std::clamp(ego_v_ + accel_mps2 * dt, 0.0, vmax);

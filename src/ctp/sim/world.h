@@ -51,10 +51,11 @@ struct OncomingSpec {
 struct WorldParams {
   double physics_step_s = 0.05;     ///< integration step of the world (the decision period is the planner's)
   double time_limit_s = 40.0;
-  double safe_distance_m = 1.0;     ///< footprint clearance reported as "too close"
+  double safe_distance_m = 0.5;     ///< footprint clearance reported as "too close"
   double turn_lateral_accel_mps2 = 2.5;  ///< slow_to_turn: curve speed sqrt(a R)
   double comfort_decel_mps2 = 2.0;  ///< slow_to_turn braking
   double comfort_accel_mps2 = 1.5;
+  double ego_max_brake_mps2 = 4.0;  ///< the ego's controller may brake this hard to respect its speed envelope
   void validate() const;
 };
 
@@ -79,7 +80,7 @@ class World {
  public:
   /// `paths` is the ego's path family (its own plan geometry); `seed` drives the behaviours' noise.
   World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
-        WorldParams params, std::uint64_t seed);
+        WorldParams params, std::uint64_t seed, lt::SpeedLimits limits = {});
 
   /// What the planner perceives now: the ego's own state and the vehicles that have appeared.
   lt::PlannerInput perceive() const;
@@ -116,6 +117,7 @@ class World {
   geom::Footprint vehicle_footprint(const WorldVehicle& v) const;
 
   const ix::Intersection* x_;
+  lt::Scene scene_;  // the ego's paths and speed envelope
   ix::TurnPaths turn_;
   lt::PathFamily family_;
   std::vector<geom::Path> paths_;

@@ -1,5 +1,5 @@
 ctp_library(ctp_viz
-  SOURCES canvas.cc
+  SOURCES canvas.cc chart.cc
   DEPS ctp_geometry
   PRIVATE_DEPS PkgConfig::CAIRO
-  TESTS canvas_test.cc)
+  TESTS canvas_test.cc chart_test.cc)

@@ -151,6 +151,13 @@ void Canvas::circle(geom::Vec2 centre, double radius_px, std::optional<Color> fi
   cairo_new_path(cr);
 }
 
+void Canvas::fill_rect_px(geom::Vec2 o, double w, double h, Color c) {
+  cairo_new_path(impl_->cr);
+  cairo_rectangle(impl_->cr, o.x, o.y, w, h);
+  set_color(impl_->cr, c);
+  cairo_fill(impl_->cr);
+}
+
 void Canvas::text_px(geom::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor, bool bold) {
   cairo_t* cr = impl_->cr;
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);

@@ -64,6 +64,8 @@ class Canvas {
   /// Text at a world point, offset in pixels, with a white halo for legibility over drawings.
   void text(geom::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor = Anchor::left,
             geom::Vec2 offset_px = {}, bool halo = true);
+  /// A filled rectangle in pixel coordinates (colour bars).
+  void fill_rect_px(geom::Vec2 origin_px, double w_px, double h_px, Color c);
   /// Text at a pixel position (titles, legends).
   void text_px(geom::Vec2 at_px, const std::string& s, double size_px, Color c, Anchor anchor = Anchor::left,
                bool bold = false);

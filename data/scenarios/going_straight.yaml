@@ -1,0 +1,11 @@
+# The paper's Fig. 5 (c): one oncoming vehicle going straight at constant speed.
+name: going_straight
+intersection: ../intersections/default.yaml
+ego: {distance_m: 20.0, speed_mps: 6.0}
+oncoming:
+  - {approach: north, lane: 0, intention: straight, distance_m: 28.0, speed_mps: 8.0}
+planner:
+  paths: ctp
+  solver: abt
+  budget: {time_ms: 100}
+run: {seed: 1, time_limit_s: 40}
