@@ -3,7 +3,7 @@ name: going_straight
 intersection: ../intersections/default.yaml
 ego: {distance_m: 20.0, speed_mps: 6.0}
 oncoming:
-  - {approach: north, lane: 0, intention: straight, distance_m: 28.0, speed_mps: 8.0}
+  - {approach: north, lane: 0, intention: straight, distance_m: 28, speed_mps: 8, behaviour: constant_speed}
 planner:
   paths: ctp
   solver: abt

@@ -393,16 +393,23 @@ pomdp::Action Model::yield_action(const State& s) const {
     }
   }
   if (!std::isfinite(stop_at)) return go_action(s);
-  const double dist = stop_at - s.ego_s_m;
-  double a = params_.accelerations_mps2.front();
-  if (dist > 0.05) {
-    // Creep towards the stop point: the speed that can still stop there with 2 m/s^2.
-    const double v_allow = std::sqrt(2.0 * 2.0 * dist);
-    a = std::clamp((std::min(v_allow, params_.v_ref_mps) - v) / params_.step_s, params_.accelerations_mps2.front(), 1.0);
+  // The largest acceleration after which the ego can still stop before stop_at: comfortably
+  // (2 m/s^2) if it can, else with the hardest braking.
+  const double brake = -params_.accelerations_mps2.front();
+  const double comfort = std::min(2.0, brake);
+  const double dt = params_.step_s;
+  const int path_now = s.path;
+  for (double b : {comfort, brake}) {
+    for (int i = params_.num_accels() - 1; i >= 0; --i) {
+      const double a_cmd = params_.accelerations_mps2[static_cast<std::size_t>(i)];
+      if (a_cmd > 1.0) continue;  // creeping, not launching
+      const double a = scene_->effective_accel(path_now, s.ego_s_m, v, a_cmd, dt, params_.accelerations_mps2.front());
+      const double s1 = s.ego_s_m + travel(v, a, dt, params_.max_speed_mps);
+      const double v1 = speed_after(v, a, dt, params_.max_speed_mps);
+      if (s1 + v1 * v1 / (2.0 * b) <= stop_at + 1e-6) return encode(i, false);
+    }
   }
-  int idx = accel_index(a);
-  if (params_.accelerations_mps2[static_cast<std::size_t>(idx)] > a && idx > 0) --idx;
-  return encode(idx, false);
+  return encode(0, false);
 }
 
 double Model::heuristic(const State& s) const {

@@ -116,6 +116,41 @@ pomdp::Action Planner::fallback_action() const {
   return model_->yield_action(s);
 }
 
+State Planner::base_state() const {
+  pomdp::Rng rng(0);
+  State s = model_->sample_initial(rng);
+  for (int i = 0; i < filter_.size(); ++i) {
+    const VehicleTrack& t = filter_.track(i);
+    const auto k = static_cast<std::size_t>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
+    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[k]), static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
+  }
+  return s;
+}
+
+bool Planner::is_safe(pomdp::Action a) const {
+  const State base = base_state();
+  pomdp::Rng rng(0);
+  auto survives = [&](State x) {
+    x = model_->next_state(x, a, rng);
+    for (int k = 0; k < params_.model.heuristic_steps && x.status == Status::running; ++k) {
+      x = model_->next_state(x, model_->yield_action(x), rng);
+    }
+    return x.status != Status::collision;
+  };
+  if (!survives(base)) return false;
+  for (int i = 0; i < filter_.size(); ++i) {
+    const VehicleTrack& t = filter_.track(i);
+    for (int k = 0; k < kIntentions; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      if (t.p[ku] < params_.shield_min_prob || base.others[static_cast<std::size_t>(i)].intention == k) continue;
+      State x = base;
+      x.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[ku]), static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
+      if (!survives(x)) return false;
+    }
+  }
+  return true;
+}
+
 PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budget) {
   budget.validate();
   const auto t0 = std::chrono::steady_clock::now();
@@ -183,6 +218,37 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     d.fallback_reason = "search: no iteration reached the root's actions";
   }
   if (d.fallback) act = fallback_action();
+  if (!d.fallback && model_->decode(act).turn) {
+    const pomdp::Action straight_on = act - static_cast<pomdp::Action>(params_.model.num_accels());
+    double q_turn = 0.0;
+    const pomdp::ActionValue* keep = nullptr;
+    for (const auto& av : sd.stats.root_actions) {
+      if (av.action == act) q_turn = av.q;
+      if (av.action == straight_on && av.visits > 0) keep = &av;
+    }
+    if (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance) act = straight_on;
+  }
+  if (params_.safety_shield && !is_safe(act)) {
+    // The best safe action by the search's estimates; else the fallback; else the hardest braking.
+    std::vector<std::pair<double, pomdp::Action>> ranked;
+    for (const auto& av : sd.stats.root_actions) {
+      if (av.visits > 0 && av.action != act) ranked.emplace_back(av.q, av.action);
+    }
+    std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    pomdp::Action chosen = pomdp::kNoAction;
+    for (const auto& [q, cand] : ranked) {
+      if (is_safe(cand)) {
+        chosen = cand;
+        break;
+      }
+    }
+    if (chosen == pomdp::kNoAction) {
+      const pomdp::Action fb = fallback_action();
+      chosen = is_safe(fb) ? fb : model_->encode(0, false);
+    }
+    act = chosen;
+    d.shielded = true;
+  }
   const ActionParts parts = model_->decode(act);
   d.accel_mps2 = parts.accel_mps2;
   d.turn = parts.turn && in.ego_path < 0 && scene_->num_paths() > 1;

@@ -32,6 +32,15 @@ struct PlannerParams {
   bool reuse_tree = true;
   /// A new vehicle is a model change repaired in the kept tree (ABT); off: the tree is rebuilt.
   bool repair_on_new_vehicle = true;
+  /// Safety shield: an action is taken only if, for every plausible intention of every vehicle
+  /// (belief >= shield_min_prob), the yielding policy can still avoid a collision after it
+  /// (constant-speed prediction over the heuristic's look-ahead); else the best safe action is.
+  bool safety_shield = true;
+  /// Delayed commitment: a turn is not taken now if the same acceleration without turning is
+  /// worth within this much (reward units) by the search; committing early forfeits the option of
+  /// a later CTP, which the search's short horizon undervalues.
+  double commit_tolerance = 5.0e4;
+  double shield_min_prob = 0.02;
   /// Arena space reserved up front (ABT), so that a search never reallocates mid-deadline.
   std::size_t reserve_history_steps = 400000;
 
@@ -70,6 +79,7 @@ struct PlannerDecision {
   bool turn = false;
   int path = -1;                         ///< committed path after this decision
   bool fallback = false;                 ///< the safe fallback decided, not the search
+  bool shielded = false;                 ///< the safety shield replaced the search's action
   std::string fallback_reason;
   std::vector<int> vehicle_ids;          ///< order of `beliefs`
   std::vector<std::array<double, kIntentions>> beliefs;
@@ -106,6 +116,9 @@ class Planner {
   void sync_belief(const PlannerInput& in);
   Observation make_observation(const PlannerInput& in) const;
   pomdp::Action fallback_action() const;
+  /// True if `a` keeps every plausible intention combination avoidable (see safety_shield).
+  bool is_safe(pomdp::Action a) const;
+  State base_state() const;
 
   PlannerParams params_;
   std::unique_ptr<Scene> scene_;

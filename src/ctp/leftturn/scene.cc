@@ -120,16 +120,21 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
     for (std::size_t k = n - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * limits_.brake_mps2 * kLimitStep_m));
     limit_table_.emplace_back(v.begin(), v.end());
   }
+  // Uncommitted: the envelope of the path the turn flag would commit to now (the next CTP ahead).
+  // The ego can always still take that turn; past a CTP, the next path's envelope applies.
   const std::size_t na = limit_table_.back().size();
   approach_limit_.assign(na, static_cast<float>(limits_.max_speed_mps));
   for (std::size_t k = 0; k < na; ++k) {
     const double s = kLimitFrom_m + static_cast<double>(k) * kLimitStep_m;
-    for (std::size_t p = 0; p < ego_.size(); ++p) {
-      if (ego_[p].turn_s_m >= s - 1e-9 || p + 1 == ego_.size()) {
-        const auto& t = limit_table_[p];
-        approach_limit_[k] = std::min(approach_limit_[k], k < t.size() ? t[k] : t.back());
+    std::size_t p = ego_.size() - 1;
+    for (std::size_t i = 0; i < ego_.size(); ++i) {
+      if (ego_[i].turn_s_m >= s - 1e-9) {
+        p = i;
+        break;
       }
     }
+    const auto& t = limit_table_[p];
+    approach_limit_[k] = k < t.size() ? t[k] : t.back();
   }
 }
 

@@ -1,0 +1,11 @@
+# The baseline-path twin of going_straight: the same traffic, the paper's single quarter-circle path.
+name: going_straight_baseline
+intersection: ../intersections/default.yaml
+ego: {distance_m: 20.0, speed_mps: 6.0}
+oncoming:
+  - {approach: north, lane: 0, intention: straight, distance_m: 28, speed_mps: 8, behaviour: constant_speed}
+planner:
+  paths: baseline
+  solver: abt
+  budget: {time_ms: 100}
+run: {seed: 1, time_limit_s: 40}

@@ -1,0 +1,11 @@
+# The oncoming vehicle turns left (to its left, the ego's right): it crosses the ego's approach side.
+name: turning_left
+intersection: ../intersections/default.yaml
+ego: {distance_m: 20.0, speed_mps: 6.0}
+oncoming:
+  - {approach: north, lane: 0, intention: left, distance_m: 28, speed_mps: 8, behaviour: constant_speed}
+planner:
+  paths: ctp
+  solver: abt
+  budget: {time_ms: 100}
+run: {seed: 1, time_limit_s: 40}

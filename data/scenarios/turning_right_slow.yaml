@@ -1,0 +1,11 @@
+# The paper's Fig. 5 (b): the oncoming vehicle turns right at a low speed.
+name: turning_right_slow
+intersection: ../intersections/default.yaml
+ego: {distance_m: 20.0, speed_mps: 6.0}
+oncoming:
+  - {approach: north, lane: 0, intention: right, distance_m: 16, speed_mps: 4, behaviour: constant_speed}
+planner:
+  paths: ctp
+  solver: abt
+  budget: {time_ms: 100}
+run: {seed: 1, time_limit_s: 40}
