@@ -40,6 +40,7 @@ endif()
 # Layers, each depending only on the ones above it.
 add_subdirectory(src/ctp/common)
 add_subdirectory(src/ctp/geometry)
+add_subdirectory(src/ctp/interaction)
 # add_subdirectory(src/ctp/intersection)
 # add_subdirectory(src/ctp/viz)
 # add_subdirectory(apps/ctp)

@@ -1,0 +1,144 @@
+#include "ctp/interaction/lanelet_map.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <string>
+
+#include "ctp/common/error.h"
+#include "ctp/interaction/test_fixtures.h"
+
+namespace ctp::interaction {
+namespace {
+
+TEST(UtmProjector, DatasetOriginAndIndependentScale) {
+  const UtmProjector proj(0.0, 0.0);
+  EXPECT_EQ(proj.zone(), 31);
+  EXPECT_TRUE(proj.north());
+  EXPECT_NEAR(proj.origin_utm().x, 166021.443, 1e-3);  // SOURCES.md: E0
+  EXPECT_NEAR(proj.origin_utm().y, 0.0, 1e-6);
+  EXPECT_NEAR(proj.forward(0.0, 0.0).x, 0.0, 1e-9);
+  // Independent check from the transverse-Mercator series: 3 deg west of the central meridian the
+  // scale is k0 (1 + dl^2 / 2) = 1.000970; a 0.01 deg step is 1105.74 m of meridian (plus the
+  // N tan(phi) dl^2/2 term, 1.53 m) north and N cos(phi) 0.01 deg = 1113.19 m east.
+  EXPECT_NEAR(proj.forward(0.01, 0.0).y, 1106.83, 0.1);
+  EXPECT_NEAR(proj.forward(0.0, 0.01).x, 1114.27, 0.1);
+  // Not a flat scaling: the y of a point near the dataset's maps differs from lat * 111 km.
+  const geom::Vec2 p = proj.forward(0.0094, 0.0085);
+  EXPECT_GT(std::abs(p.y - 0.0094 * 110574.3), 1.0);
+  const auto [lat, lon] = proj.reverse(p);
+  EXPECT_NEAR(lat, 0.0094, 1e-10);
+  EXPECT_NEAR(lon, 0.0085, 1e-10);
+  EXPECT_THROW(UtmProjector(85.0, 0.0), InvalidInputError);
+  // Another origin uses its own zone.
+  const UtmProjector munich(48.137, 11.575);
+  EXPECT_EQ(munich.zone(), 32);
+  EXPECT_NEAR(munich.forward(48.137, 11.575).x, 0.0, 1e-6);
+}
+
+TEST(LaneletMap, LoadsTheSyntheticFourWay) {
+  testing::FourWaySpec spec;
+  spec.rotation_rad = 0.4;
+  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  EXPECT_EQ(map.lanelets.size(), 20U);
+  EXPECT_EQ(map.ways_of_type("stop_line").size(), 4U);
+  ASSERT_EQ(map.regulatory_elements.size(), 1U);
+  EXPECT_EQ(map.regulatory_elements[0].subtype, "all_way_stop");
+  EXPECT_EQ(map.regulatory_elements[0].ref_lines.size(), 4U);
+  EXPECT_EQ(map.regulatory_elements[0].yield_lanelets.size(), 4U);
+  // The south inbound lane: its centreline starts 58 m south of the centre, on the lane's middle.
+  const Lanelet& in = map.lanelets[0];
+  EXPECT_EQ(in.regulatory_elements.size(), 1U);
+  const geom::Vec2 expected = testing::to_map(spec, {1.75, -58.0});
+  EXPECT_NEAR(geom::distance(in.centreline.front(), expected), 0.0, 2e-3);  // projection round trip
+  EXPECT_TRUE(in.contains(testing::to_map(spec, {1.75, -20.0})));
+  EXPECT_TRUE(in.contains(testing::to_map(spec, {0.1, -20.0})));
+  EXPECT_FALSE(in.contains(testing::to_map(spec, {-0.1, -20.0})));
+  EXPECT_FALSE(in.contains(testing::to_map(spec, {1.75, -7.0})));
+  EXPECT_EQ(map.find_lanelet(testing::to_map(spec, {1.75, -20.0})), 0);
+  EXPECT_EQ(map.find_lanelet(testing::to_map(spec, {30.0, 30.0})), -1);
+  // Every sample of a straight and a left-turn track lies in some lanelet.
+  for (const Track& t : {testing::straight_track(spec, 5.0, 1), testing::left_turn_track(spec, {}, 2)}) {
+    for (const auto& s : t.samples) EXPECT_GE(map.find_lanelet(s.position), 0) << s.position.x << "," << s.position.y;
+  }
+}
+
+const std::string kNodes =
+    "<node id=\"1\" lat=\"0.0090\" lon=\"0.0090\"/><node id=\"2\" lat=\"0.0091\" lon=\"0.0090\"/>"
+    "<node id=\"3\" lat=\"0.0090\" lon=\"0.00903\"/><node id=\"4\" lat=\"0.0091\" lon=\"0.00903\"/>";
+const std::string kWays =
+    "<way id=\"10\"><nd ref=\"1\"/><nd ref=\"2\"/><tag k=\"type\" v=\"line_thin\"/><tag k=\"subtype\" v=\"solid\"/></way>"
+    "<way id=\"11\"><nd ref=\"4\"/><nd ref=\"3\"/><tag k=\"type\" v=\"curbstone\"/></way>";
+
+std::string osm(const std::string& body) { return "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n" + body + "\n</osm>\n"; }
+
+TEST(LaneletMap, ReversedRightBoundIsTurnedAround) {
+  const std::string text = osm(kNodes + kWays +
+                               "<relation id=\"30\"><member type=\"way\" ref=\"10\" role=\"left\"/>"
+                               "<member type=\"way\" ref=\"11\" role=\"right\"/><tag k=\"type\" v=\"lanelet\"/></relation>");
+  const LaneletMap map = parse_lanelet_map(text, "m.osm");
+  ASSERT_EQ(map.lanelets.size(), 1U);
+  const Lanelet& l = map.lanelets[0];
+  EXPECT_EQ(l.right_nodes.front(), 3);
+  EXPECT_EQ(map.way(11)->type, "curbstone");
+  EXPECT_EQ(map.way(10)->subtype, "solid");
+  // Heading north (lat increases), the right bound is east of the left bound.
+  EXPECT_GT(l.right.front().x, l.left.front().x);
+  EXPECT_GT(l.centreline.back().y, l.centreline.front().y);
+  EXPECT_TRUE(l.contains((l.left[0] + l.right[1]) * 0.5));
+}
+
+std::string map_error(const std::string& text) {
+  try {
+    parse_lanelet_map(text, "bad.osm");
+  } catch (const InvalidInputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LaneletMap, MalformedMapsGiveClearErrors) {
+  const std::string lanelet =
+      "<relation id=\"30\"><member type=\"way\" ref=\"10\" role=\"left\"/>"
+      "<member type=\"way\" ref=\"11\" role=\"right\"/><tag k=\"type\" v=\"lanelet\"/></relation>";
+  EXPECT_NE(map_error("<osm><node id=\"1\"").find("bad.osm:1: not well-formed XML"), std::string::npos);
+  EXPECT_NE(map_error("<?xml version=\"1.0\"?><map/>").find("no <osm> root"), std::string::npos);
+  EXPECT_NE(map_error(osm("<node id=\"1\" lat=\"x\" lon=\"0\"/>")).find("bad.osm:3: <node id=\"1\">: attribute 'lat'"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm("<node id=\"1\" lon=\"0\"/>")).find("attribute 'lat': expected degrees"), std::string::npos);
+  EXPECT_NE(map_error(osm("<node id=\"1\" lat=\"100\" lon=\"0\"/>")).find("attribute 'lat'"), std::string::npos);
+  EXPECT_NE(map_error(osm("<node id=\"q\" lat=\"0\" lon=\"0\"/>")).find("attribute 'id': expected an integer id"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + "<node id=\"1\" lat=\"0\" lon=\"0\"/>")).find("duplicate node id"), std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + "<way id=\"10\"><nd ref=\"99\"/></way>")).find("<way id=\"10\">: <nd ref=\"99\"> refers to no node"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + kWays +
+                          "<relation id=\"30\"><member type=\"way\" ref=\"10\" role=\"left\"/><tag k=\"type\" v=\"lanelet\"/></relation>"))
+                .find("<relation id=\"30\">: lanelet has 1 left and 0 right bound(s)"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + kWays +
+                          "<relation id=\"30\"><member type=\"way\" ref=\"10\" role=\"left\"/>"
+                          "<member type=\"way\" ref=\"12\" role=\"right\"/><tag k=\"type\" v=\"lanelet\"/></relation>"))
+                .find("refers to way 12, which is not a way of the map"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + kWays + "<way id=\"12\"><nd ref=\"1\"/></way>" +
+                          "<relation id=\"30\"><member type=\"way\" ref=\"10\" role=\"left\"/>"
+                          "<member type=\"way\" ref=\"12\" role=\"right\"/><tag k=\"type\" v=\"lanelet\"/></relation>"))
+                .find("right bound way 12 has 1 point(s); expected at least 2"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + kWays + lanelet +
+                          "<relation id=\"50\"><member type=\"relation\" ref=\"31\" role=\"yield\"/>"
+                          "<tag k=\"type\" v=\"regulatory_element\"/><tag k=\"subtype\" v=\"all_way_stop\"/></relation>"))
+                .find("<relation id=\"50\">: member role 'yield' refers to relation 31, which is not in the map"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + kWays + lanelet +
+                          "<relation id=\"50\"><member type=\"way\" ref=\"77\" role=\"ref_line\"/>"
+                          "<tag k=\"type\" v=\"regulatory_element\"/></relation>"))
+                .find("refers to way 77, which is not in the map"),
+            std::string::npos);
+  EXPECT_NE(map_error(osm(kNodes + kWays)).find("no lanelet relation"), std::string::npos);
+  EXPECT_THROW(load_lanelet_map("/nonexistent/map.osm"), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace ctp::interaction
