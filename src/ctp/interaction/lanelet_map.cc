@@ -260,6 +260,23 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
         std::reverse(ll.right.begin(), ll.right.end());
         std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
       }
+      // The bounds' roles fix the direction of travel: the left bound lies on the left. A lanelet
+      // whose ways are both drawn against its direction of travel is turned around.
+      {
+        const auto l2 = resample_polyline(ll.left, 16);
+        const auto r2 = resample_polyline(ll.right, 16);
+        double side = 0.0;
+        for (std::size_t i = 0; i + 1 < l2.size(); ++i) {
+          const geom::Vec2 dir = (l2[i + 1] + r2[i + 1] - l2[i] - r2[i]) * 0.5;
+          side += dir.cross(l2[i] - r2[i]);
+        }
+        if (side < 0.0) {
+          std::reverse(ll.left.begin(), ll.left.end());
+          std::reverse(ll.left_nodes.begin(), ll.left_nodes.end());
+          std::reverse(ll.right.begin(), ll.right.end());
+          std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
+        }
+      }
       const std::size_t n = std::max<std::size_t>(
           {ll.left.size(), ll.right.size(),
            static_cast<std::size_t>(std::ceil(std::max(polyline_length(ll.left), polyline_length(ll.right)) / 0.5)) + 1});

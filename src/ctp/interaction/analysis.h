@@ -1,0 +1,140 @@
+#pragma once
+/// The paper's CTP validation on recorded traffic (Section II.A.2, Fig. 3): left turns per
+/// movement, their turn onsets, each onset's distance along the approach from the start of the
+/// turn and its ratio to the movement's critical-zone size L, k-means clusters of the onsets with
+/// the fit of every k, bootstrap intervals of the centres and a test of even spacing.
+///
+/// This layer does not know how L is measured: the caller passes each movement's frame (A, the
+/// approach heading and L), which ctp_interaction's turn_geometry.h computes with
+/// ix::critical_zone.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctp/geometry/vec2.h"
+#include "ctp/interaction/intersection_map.h"
+#include "ctp/interaction/kmeans.h"
+#include "ctp/interaction/lanelet_map.h"
+#include "ctp/interaction/onset.h"
+#include "ctp/interaction/tracks.h"
+
+namespace ctp::interaction {
+
+/// What k-means clusters: the onsets' map positions (as the paper does) or their ratios.
+enum class ClusterFeature { kPosition, kRatio };
+
+/// Parameters of the analysis. Defaults and reasons: docs/interaction.md.
+struct AnalysisParams {
+  IntersectionParams intersection;
+  OnsetParams onset;
+  ClusterFeature feature = ClusterFeature::kPosition;
+  int k = 3;                       ///< clusters reported as critical ratios (the paper's three CTPs)
+  int k_max = 6;                   ///< the fit is reported for every k from 1 to k_max
+  std::uint64_t seed = 20240601;   ///< seeds k-means++ and the bootstrap
+  int restarts = 10;               ///< k-means++ seedings per fit (the lowest inertia wins)
+  int bootstrap_samples = 1000;    ///< resamples of the onsets for the intervals
+  double confidence = 0.95;        ///< level of the bootstrap percentile intervals
+  double evenness_tolerance = 0.25;  ///< spacing is even when every gap is within this fraction of the mean gap
+  int min_onsets = 10;             ///< movements with fewer onsets are listed but not clustered
+  /// Throws InvalidInputError naming the field.
+  void validate() const;
+};
+
+/// A movement's frame for the ratios: A, the approach direction and the critical-zone size L.
+struct MovementFrame {
+  geom::Vec2 A;
+  double heading_rad = 0.0;
+  double L_m = 0.0;
+};
+
+/// One left turn of one track through one intersection.
+struct LeftTurn {
+  std::size_t track = 0;        ///< index into the analysed tracks
+  int intersection = 0;
+  Movement movement;
+  TrackPassage passage;
+  std::optional<Onset> onset;   ///< nullopt: the yaw signal never reached the threshold
+};
+
+/// Every left turn of every track through every intersection, with its onset.
+std::vector<LeftTurn> find_left_turns(const std::vector<Intersection>& intersections, const std::vector<Track>& tracks,
+                                      const AnalysisParams& params);
+
+/// Movement counts of all kinds (for the report), keyed by movement name.
+struct MovementCount {
+  std::string name;
+  TurnKind kind = TurnKind::kStraight;
+  int tracks = 0;
+};
+std::vector<MovementCount> count_movements(const std::vector<Intersection>& intersections,
+                                           const std::vector<Track>& tracks, const IntersectionParams& params);
+
+/// A turn onset measured in its movement's frame.
+struct TurnPoint {
+  std::string file;
+  std::int64_t track_id = 0;
+  std::string movement;
+  geom::Vec2 onset;
+  double distance_m = 0.0;    ///< (onset - A) . unit(heading)
+  double ratio = 0.0;         ///< distance / L
+  double time_s = 0.0;        ///< onset time from the track's first sample
+  double peak_yaw_rate_radps = 0.0;
+  int cluster = -1;           ///< 0-based, ordered by ratio; -1 if the movement was not clustered
+};
+TurnPoint measure_turn_point(const Track& track, const LeftTurn& turn, const MovementFrame& frame);
+
+struct ClusterStat {
+  double centre_ratio = 0.0;
+  double centre_distance_m = 0.0;
+  geom::Vec2 centre_position;
+  int size = 0;
+  double spread_ratio = 0.0;   ///< standard deviation of the members' ratios
+  double spread_m = 0.0;       ///< standard deviation of the members' distances
+  double ci_low = 0.0;         ///< bootstrap percentile interval of the centre ratio
+  double ci_high = 0.0;
+};
+
+struct FitForK {
+  int k = 0;
+  double inertia = 0.0;
+  std::optional<double> silhouette;   ///< undefined for k = 1
+};
+
+/// Evenness of the centres' spacing (the paper's "isometric sequential pattern"), k >= 3.
+struct Spacing {
+  std::vector<double> gaps;                ///< differences of consecutive centre ratios
+  double relative_deviation = 0.0;         ///< max |gap - mean gap| / mean gap
+  double ci_low = 0.0, ci_high = 0.0;      ///< its bootstrap interval
+  std::string verdict;                     ///< "even", "uneven" or "inconclusive"
+};
+
+/// The result for one movement.
+struct MovementResult {
+  std::string name;
+  int intersection = 0;
+  MovementFrame frame;
+  int left_turns = 0;             ///< tracks that made this movement
+  int onsets = 0;                 ///< of which an onset was found
+  bool clustered = false;
+  std::vector<ClusterStat> clusters;
+  std::vector<FitForK> fits;
+  int best_k = 0;                 ///< the k of 2..k_max with the highest silhouette (0 if not clustered)
+  std::optional<Spacing> spacing;
+  std::string summary;            ///< what the data shows, in words
+};
+
+/// Clusters the movement's turn points (sets their `cluster`) and reports the result.
+MovementResult analyze_movement(const std::string& name, int intersection, const MovementFrame& frame, int left_turns,
+                                std::vector<TurnPoint>& points, const AnalysisParams& params);
+
+/// Recorded positions inside some lanelet.
+struct LaneletCoverage {
+  std::size_t positions = 0;
+  std::size_t inside = 0;
+  double fraction() const { return positions == 0 ? 0.0 : static_cast<double>(inside) / static_cast<double>(positions); }
+};
+LaneletCoverage lanelet_coverage(const LaneletMap& map, const std::vector<Track>& tracks);
+
+}  // namespace ctp::interaction
