@@ -1,0 +1,67 @@
+#pragma once
+/// From a Lanelet2 map to the planner's geometry: every left-turn movement of every intersection
+/// of the map as an ix::TurnSpec, with its critical zone (the same code as the parametric
+/// intersections). `ctp paths --map` and the CTP analysis both start here.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctp/interaction/analysis.h"
+#include "ctp/interaction/intersection_map.h"
+#include "ctp/interaction/lanelet_map.h"
+#include "ctp/intersection/turn.h"
+
+namespace ctp::interaction {
+
+/// The TurnSpec of a movement measured on the map.
+ix::TurnSpec turn_spec(const MovementGeometry& g);
+
+/// One left-turn movement of a map.
+struct MapTurn {
+  int intersection = 0;
+  Movement movement;
+  MovementGeometry geometry;
+  ix::TurnSpec spec;
+  std::optional<ix::CriticalZone> zone;  ///< nullopt when critical_zone() rejects the geometry
+  std::string zone_error;                ///< its message then
+};
+
+/// Every (approach, exit) pair of every intersection that turns left, in intersection, approach,
+/// exit order.
+std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<Intersection>& intersections,
+                                       const IntersectionParams& params);
+
+/// The movement named `name` (e.g. "S>E", or "ix1:W>S"); throws InvalidInputError listing the
+/// names that exist.
+const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::string& name);
+
+/// The frame for ratios: A and the approach heading of the spec, L of the zone.
+MovementFrame movement_frame(const MapTurn& turn);
+
+/// The whole analysis of recorded tracks on a map.
+struct CtpAnalysis {
+  std::vector<Intersection> intersections;
+  std::vector<MapTurn> map_turns;
+  LaneletCoverage coverage;
+  std::vector<MovementCount> movement_counts;  ///< every movement, every kind
+  std::vector<LeftTurn> turns;                 ///< every left turn found
+  std::vector<TurnPoint> points;               ///< the onsets, measured in their movement's frame
+  std::vector<MovementResult> movements;       ///< per left-turn movement with at least one left turn
+  std::size_t tracks = 0;
+  double seconds = 0.0;                        ///< wall time of the analysis (not the loading)
+};
+CtpAnalysis analyze_ctp(const LaneletMap& map, const std::vector<Track>& tracks, const AnalysisParams& params);
+
+/// DIR/turn_points.csv: file,track_id,movement,onset_x_m,onset_y_m,distance_m,ratio,time_s,peak_yaw_rate_radps,cluster
+void write_turn_points_csv(const std::string& path, const std::vector<TurnPoint>& points);
+/// DIR/clusters.json: inputs, parameters, coverage, movement counts and per movement L, the
+/// centres, sizes, spread, intervals, the fit per k, the spacing and the summary.
+void write_clusters_json(const std::string& path, const CtpAnalysis& a, const AnalysisParams& params,
+                         const std::string& map_file, const std::vector<std::string>& track_inputs);
+/// A planner parameter file (YAML `paths:` section, as in the intersection and scenario files)
+/// with the movement's learnt ratios. Returns false (and writes nothing) if they are not valid
+/// planner ratios (strictly increasing in (0, 1)); `why` says why.
+bool write_ratio_params(const std::string& path, const MovementResult& m, std::string* why);
+
+}  // namespace ctp::interaction
