@@ -10,5 +10,7 @@ namespace ctp::app {
 using Runner = std::function<int()>;
 
 Runner register_paths(CLI::App& app);
+/// `ctp analyze-ctp`: CTP validation on recorded INTERACTION tracks (apps/ctp/cmd_analyze_ctp.cc).
+Runner register_analyze_ctp(CLI::App& app);
 
 }  // namespace ctp::app

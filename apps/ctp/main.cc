@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
     auto* sub = app.add_subcommand("paths", "Critical zone, CTPs, candidate paths and oncoming routes of an intersection");
     add(sub, ctp::app::register_paths(*sub));
   }
+  {
+    auto* sub = app.add_subcommand("analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)");
+    add(sub, ctp::app::register_analyze_ctp(*sub));
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
