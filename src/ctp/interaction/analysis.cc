@@ -43,7 +43,7 @@ std::vector<LeftTurn> find_left_turns(const std::vector<Intersection>& intersect
       lt.movement = m;
       lt.passage = *passage;
       const std::size_t begin = sample_before(tracks[t], passage->entry_sample, params.onset.search_before_entry_m);
-      lt.onset = detect_onset(tracks[t], begin, passage->exit_sample, /*left=*/true, params.onset);
+      lt.onset = detect_onset(tracks[t], begin, passage->entry_sample, passage->exit_sample, /*left=*/true, params.onset);
       out.push_back(lt);
     }
   }

@@ -62,11 +62,12 @@ std::size_t sample_before(const Track& track, std::size_t sample, double distanc
   return i;
 }
 
-std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::size_t end, bool left,
-                                  const OnsetParams& params) {
+std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::size_t peak_begin, std::size_t end,
+                                  bool left, const OnsetParams& params) {
   params.validate();
   if (track.samples.size() < 3) return std::nullopt;
   end = std::min(end, track.samples.size() - 1);
+  peak_begin = std::clamp(peak_begin, begin, end);
   if (begin >= end) return std::nullopt;
   const YawProfile prof = yaw_profile(track, params.smoothing_window_s);
   const double sign = left ? 1.0 : -1.0;
@@ -77,8 +78,8 @@ std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::si
   }
   const double threshold =
       params.signal == OnsetSignal::kYawRate ? params.yaw_rate_threshold_radps : params.curvature_threshold_1pm;
-  std::size_t peak = begin;
-  for (std::size_t i = begin; i <= end; ++i) {
+  std::size_t peak = peak_begin;
+  for (std::size_t i = peak_begin; i <= end; ++i) {
     if (sig[i] > sig[peak]) peak = i;
   }
   if (sig[peak] < threshold) return std::nullopt;

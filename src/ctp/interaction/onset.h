@@ -4,10 +4,11 @@
 ///
 /// The heading (psi_rad) is unwrapped and smoothed with a centred moving average of
 /// `smoothing_window_s`; the yaw rate is its central difference. The signal is the yaw rate, or
-/// the curvature = yaw rate / max(speed, min_speed_mps). Within the search window (from
-/// `search_before_entry_m` of travel before the entry-gate crossing to the exit-gate crossing) the
-/// turning peak is the largest signal in the turn's direction; the onset is where the signal last
-/// rises through the threshold before that peak, interpolated linearly between samples. A track
+/// the curvature = yaw rate / max(speed, min_speed_mps). The turning peak is the largest signal in
+/// the turn's direction between the entry-gate and the exit-gate crossings (inside the
+/// intersection); the onset is where the signal last rises through the threshold before that
+/// peak, interpolated linearly between samples, searched back to `search_before_entry_m` of
+/// travel before the entry gate (so steering that starts before the stop line is found). A track
 /// whose peak stays below the threshold has no onset.
 
 #include <optional>
@@ -50,10 +51,16 @@ struct YawProfile {
 };
 YawProfile yaw_profile(const Track& track, double smoothing_window_s);
 
-/// The onset between samples `begin` and `end` (inclusive) of a turn to the left (`left` true)
-/// or right; nullopt if the signal never reaches the threshold.
-std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::size_t end, bool left,
-                                  const OnsetParams& params);
+/// The onset of a turn to the left (`left` true) or right: the peak is searched between samples
+/// `peak_begin` and `end` (inclusive), the onset from the peak back to `begin` at the earliest;
+/// nullopt if the signal never reaches the threshold there.
+std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::size_t peak_begin, std::size_t end,
+                                  bool left, const OnsetParams& params);
+/// The same with the peak searched over the whole window [begin, end].
+inline std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::size_t end, bool left,
+                                         const OnsetParams& params) {
+  return detect_onset(track, begin, begin, end, left, params);
+}
 
 /// The first sample at or before `sample` that lies `distance_m` of travel earlier (0 if none).
 std::size_t sample_before(const Track& track, std::size_t sample, double distance_m);

@@ -58,6 +58,24 @@ TEST(Onset, NoneForStraightTracksOrTheWrongDirection) {
   EXPECT_FALSE(detect_onset(t, 0, 20, true, {}).has_value());
 }
 
+TEST(Onset, PeakIsSearchedInsideTheIntersectionOnly) {
+  // An S-bend upstream (a lane change: left then right) and then the real left turn.
+  const FourWaySpec spec;
+  Track t = testing::left_turn_track(spec, {}, 1);
+  const std::size_t bend = 30;  // 1.2 s of a sharper left swerve well before the turn
+  for (std::size_t i = bend; i < t.samples.size(); ++i) {
+    const double extra = i < bend + 6 ? 0.12 * static_cast<double>(i - bend) : (i < bend + 12 ? 0.12 * static_cast<double>(bend + 12 - i) : 0.0);
+    t.samples[i].psi_rad = geom::wrap_angle(t.samples[i].psi_rad + extra);
+  }
+  const auto whole = detect_onset(t, 0, t.samples.size() - 1, true, {});
+  ASSERT_TRUE(whole.has_value());
+  EXPECT_LT(whole->sample, static_cast<double>(bend + 6));  // the swerve's peak wins over the whole window
+  const std::size_t entry = 75;  // samples of the straight part before the kink at y = -5: 35 m at 0.4 m
+  const auto inside = detect_onset(t, 0, entry, t.samples.size() - 1, true, {});
+  ASSERT_TRUE(inside.has_value());
+  EXPECT_NEAR(inside->position.y, 1000.0 - 5.0, 1.0);
+}
+
 TEST(Onset, HeadingIsUnwrappedAcrossPi) {
   // A left turn from heading north to west passes through +-pi only if rotated: rotate by 100 deg.
   FourWaySpec spec;
