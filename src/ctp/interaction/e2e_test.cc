@@ -1,0 +1,72 @@
+// End-to-end run on the recorded INTERACTION data where it is present (never copied into the
+// repository): ../shared/data/interaction_trajgen next to the source tree, or $CTP_DATA_DIR.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+
+#include "ctp/interaction/map_turns.h"
+
+namespace ctp::interaction {
+namespace {
+
+std::filesystem::path data_dir() {
+  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') return d;
+  return std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+TEST(EndToEnd, DR_USA_Intersection_MA) {
+  const auto root = data_dir() / "interaction_trajgen";
+  const auto map_file = root / "maps" / "DR_USA_Intersection_MA.osm";
+  const auto tracks_dir = root / "recorded_trackfiles" / "DR_USA_Intersection_MA";
+  if (!std::filesystem::exists(map_file) || !std::filesystem::is_directory(tracks_dir)) {
+    GTEST_SKIP() << "recorded data not found at " << root.string()
+                 << " (set CTP_DATA_DIR to the folder holding interaction_trajgen/)";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const LaneletMap map = load_lanelet_map(map_file);
+  const auto tracks = load_tracks({tracks_dir});
+  AnalysisParams p;
+  p.bootstrap_samples = 200;
+  const CtpAnalysis a = analyze_ctp(map, tracks, p);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(expand_track_paths({tracks_dir}).size(), 22U);
+  EXPECT_GT(tracks.size(), 2900U);
+  // The projection: nearly every recorded position lies on a lanelet (a flat lat/lon scaling or a
+  // wrong origin puts metres of offset in and drops this well below 90 %).
+  EXPECT_GT(a.coverage.fraction(), 0.95);
+  // An all-way stop with four approaches and four exits, and four left-turn movements.
+  ASSERT_FALSE(a.intersections.empty());
+  EXPECT_EQ(a.intersections[0].approaches.size(), 4U);
+  EXPECT_EQ(a.intersections[0].exits.size(), 4U);
+  EXPECT_EQ(a.intersections[0].control, "all_way_stop");
+  int left = 0;
+  int analysed = 0;
+  for (const MovementResult& m : a.movements) {
+    if (m.intersection != 0) continue;
+    ++analysed;
+    left += m.left_turns;
+    EXPECT_GT(m.left_turns, 50) << m.name;
+    EXPECT_GT(m.frame.L_m, 5.0) << m.name;
+    EXPECT_LT(m.frame.L_m, 50.0) << m.name;
+    ASSERT_TRUE(m.clustered) << m.name;
+    EXPECT_GE(m.onsets, m.left_turns * 8 / 10) << m.name;
+    for (const ClusterStat& c : m.clusters) {
+      EXPECT_GT(c.centre_ratio, -0.5) << m.name;
+      EXPECT_LT(c.centre_ratio, 1.0) << m.name;
+      EXPECT_LE(c.ci_low, c.ci_high) << m.name;
+    }
+  }
+  EXPECT_EQ(analysed, 4);
+  // SOURCES.md estimates about 676 left turns from heading changes alone.
+  EXPECT_GT(left, 600);
+  EXPECT_LT(left, 720);
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_LT(seconds, 20.0) << "the whole scenario should take seconds";
+#endif
+}
+
+}  // namespace
+}  // namespace ctp::interaction
