@@ -5,6 +5,7 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "ctp/common/error.h"
@@ -54,6 +55,43 @@ const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::strin
   }
   throw InvalidInputError("movement '" + name + "': not a left-turn movement of the map; expected one of: " +
                           (names.empty() ? std::string("(none)") : names));
+}
+
+std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Intersection& ix, const MapTurn& turn,
+                                      const IntersectionParams& params, double beyond_m) {
+  params.validate();
+  const double own = ix.approaches.at(turn.movement.approach).heading_rad;
+  int opposite = -1;
+  double best = params.approach_heading_tolerance_rad;
+  for (const RoadEnd& a : ix.approaches) {
+    const double off = std::abs(geom::wrap_angle(a.heading_rad - own - std::numbers::pi));
+    if (off <= best) {
+      best = off;
+      opposite = a.index;
+    }
+  }
+  std::vector<MapRoute> out;
+  if (opposite < 0) return out;
+  for (const RoadEnd& e : ix.exits) {
+    const Movement m = make_movement(ix, opposite, e.index, params);
+    if (m.kind == TurnKind::kUTurn) continue;
+    const MovementGeometry g = movement_geometry(map, ix, m, params);
+    MapRoute r;
+    r.name = "oncoming_" + m.name + "_" + to_string(m.kind);
+    r.movement = m;
+    r.entry = {g.A, g.start_heading_rad};
+    r.exit = {g.E, g.exit_heading_rad};
+    if (m.kind == TurnKind::kStraight) {
+      r.exit.heading_rad = r.entry.heading_rad;
+    }
+    try {
+      r.path = ix::route_path(r.entry, r.exit, beyond_m);
+    } catch (const GeometryError& err) {
+      r.error = err.what();
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 MovementFrame movement_frame(const MapTurn& turn) {

@@ -36,6 +36,25 @@ std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<
 /// names that exist.
 const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::string& name);
 
+/// A route of a vehicle coming the other way (from the approach opposite the turn's), for the
+/// conflict regions of the candidate paths.
+struct MapRoute {
+  std::string name;                ///< oncoming_<movement>_<kind>, e.g. oncoming_S>S_straight
+  Movement movement;
+  geom::Pose2 entry;               ///< on its stop line (or gate), heading into the intersection
+  geom::Pose2 exit;                ///< where it leaves the intersection
+  std::optional<geom::Path> path;  ///< ix::route_path(entry, exit, beyond_m); nullopt if it cannot be built
+  std::string error;               ///< why not, then
+};
+/// The opposite approach is the one heading most nearly against the turn's approach (within
+/// approach_heading_tolerance_rad of the reverse); every exit it can reach but a U-turn gives one
+/// route. Empty when no approach comes the other way. A straight movement (turn below
+/// left_turn_min_rad) is built straight through, with ix::route_path's S-bend absorbing the
+/// lateral offset: the headings of a map's lanes are never exactly parallel, and a slightly bent
+/// road would otherwise give lines that do not meet ahead of the entry.
+std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Intersection& ix, const MapTurn& turn,
+                                      const IntersectionParams& params, double beyond_m = 30.0);
+
 /// The frame for ratios: A and the approach heading of the spec, L of the zone.
 MovementFrame movement_frame(const MapTurn& turn);
 
