@@ -256,9 +256,9 @@ MovementResult analyze_movement(const std::string& name, int intersection, const
   }
   if (best != nullptr && chosen != nullptr && chosen->silhouette) {
     if (res.best_k == params.k) {
-      s += fmt::format(" The silhouette is highest at k = {} ({:.2f}).", params.k, *chosen->silhouette);
+      s += fmt::format(" The silhouette is highest at k = {} ({:.3f}).", params.k, *chosen->silhouette);
     } else {
-      s += fmt::format(" The silhouette is highest at k = {} ({:.2f}), not at k = {} ({:.2f}): the data does not single "
+      s += fmt::format(" The silhouette is highest at k = {} ({:.3f}), not at k = {} ({:.3f}): the data does not single "
                        "out {} clusters.",
                        res.best_k, best->silhouette.value_or(0.0), params.k, *chosen->silhouette, params.k);
     }

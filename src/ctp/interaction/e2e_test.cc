@@ -63,9 +63,9 @@ TEST(EndToEnd, DR_USA_Intersection_MA) {
   // SOURCES.md estimates about 676 left turns from heading changes alone.
   EXPECT_GT(left, 600);
   EXPECT_LT(left, 720);
-#if !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(seconds, 20.0) << "the whole scenario should take seconds";
-#endif
+  // Seconds, not minutes (generous: sanitizer builds run several times slower).
+  EXPECT_LT(seconds, 120.0) << "the whole scenario should take seconds";
+  RecordProperty("seconds", std::to_string(seconds));
 }
 
 }  // namespace
