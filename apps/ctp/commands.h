@@ -10,6 +10,8 @@ namespace ctp::app {
 using Runner = std::function<int()>;
 
 Runner register_paths(CLI::App& app);
+/// `ctp solve`: benchmark episodes of Tiger / RockSample / Tag with ABT or POMCP (cmd_solve.cc).
+Runner register_solve(CLI::App& app);
 /// `ctp analyze-ctp`: CTP validation on recorded INTERACTION tracks (apps/ctp/cmd_analyze_ctp.cc).
 Runner register_analyze_ctp(CLI::App& app);
 

@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
     add(sub, ctp::app::register_paths(*sub));
   }
   {
+    auto* sub = app.add_subcommand("solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP");
+    add(sub, ctp::app::register_solve(*sub));
+  }
+  {
     auto* sub = app.add_subcommand("analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)");
     add(sub, ctp::app::register_analyze_ctp(*sub));
   }
