@@ -118,6 +118,60 @@ TEST(FourWayNoStopLines, AIsWhereTheLaneEntersTheIntersection) {
   EXPECT_LT(geom::distance(g.A, testing::to_map(spec, {1.75, -8.0})), 0.01);
 }
 
+TEST(TJunction, ThreeApproachesAndTheTwoLeftTurnsThatExist) {
+  FourWaySpec spec;
+  spec.roads = {true, true, false, true};  // no north road
+  spec.rotation_rad = -0.9;
+  const Fixture f(spec);
+  ASSERT_EQ(f.ixs.size(), 1U);
+  EXPECT_EQ(f.ixs[0].approaches.size(), 3U);
+  EXPECT_EQ(f.ixs[0].exits.size(), 3U);
+  int left = 0;
+  for (const auto& a : f.ixs[0].approaches) {
+    for (const auto& e : f.ixs[0].exits) {
+      const Movement m = make_movement(f.ixs[0], a.index, e.index, {});
+      if (m.kind != TurnKind::kLeft) continue;
+      ++left;
+      const MovementGeometry g = movement_geometry(f.map, f.ixs[0], m, {});
+      EXPECT_TRUE(g.on_stop_line) << m.name;
+      // Every left turn of this symmetric layout starts 1.75 m right of the divider.
+      EXPECT_NEAR(geom::distance(g.A, g.B), 1.75, 0.01) << m.name;
+      EXPECT_NEAR(geom::distance(g.E, g.D), 1.75, 0.01) << m.name;
+    }
+  }
+  // Northbound to west and westbound to south; eastbound would turn into the missing road.
+  EXPECT_EQ(left, 2);
+  const auto p = find_passage(testing::left_turn_track(spec, {}, 1), f.ixs[0], {});
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(make_movement(f.ixs[0], p->approach, p->exit, {}).kind, TurnKind::kLeft);
+}
+
+TEST(TwoLanesEachWay, GatesGroupIntoOneApproachAndTheTurnStartsInTheInnerLane) {
+  FourWaySpec spec;
+  spec.lanes = 2;
+  spec.rotation_rad = 0.2;
+  const Fixture f(spec);
+  ASSERT_EQ(f.ixs.size(), 1U);
+  ASSERT_EQ(f.ixs[0].approaches.size(), 4U);
+  ASSERT_EQ(f.ixs[0].exits.size(), 4U);
+  for (const auto& a : f.ixs[0].approaches) EXPECT_EQ(a.gates.size(), 3U);  // two straight lanes and the left turn
+  const Movement m = make_movement(f.ixs[0], f.approach_heading(kPi / 2), f.exit_heading(kPi), {});
+  ASSERT_EQ(m.kind, TurnKind::kLeft);
+  const MovementGeometry g = movement_geometry(f.map, f.ixs[0], m, {});
+  EXPECT_LT(geom::distance(g.A, testing::to_map(spec, {1.75, -9.0})), 0.01);
+  EXPECT_LT(geom::distance(g.B, testing::to_map(spec, {0.0, -9.0})), 0.01);
+  EXPECT_LT(geom::distance(g.E, testing::to_map(spec, {-8.0, 1.75})), 0.01);
+  EXPECT_LT(geom::distance(g.D, testing::to_map(spec, {-8.0, 0.0})), 0.01);
+  // A straight track in the outer lane and a left turn from the inner one.
+  const auto s = find_passage(testing::straight_track(spec, 5.0, 1, 1), f.ixs[0], {});
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(make_movement(f.ixs[0], s->approach, s->exit, {}).kind, TurnKind::kStraight);
+  const auto l = find_passage(testing::left_turn_track(spec, {}, 2), f.ixs[0], {});
+  ASSERT_TRUE(l.has_value());
+  EXPECT_EQ(l->approach, m.approach);
+  EXPECT_EQ(l->exit, m.exit);
+}
+
 TEST(LaneletGraph, SuccessorsShareBoundEnds) {
   const FourWaySpec spec;
   const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");

@@ -89,22 +89,36 @@ std::string four_way_osm(const FourWaySpec& spec) {
   std::vector<std::int64_t> stop_lines;
   std::vector<std::int64_t> yielding;
   // Road k = 0 is the south road; k rotates it by 90 deg counter-clockwise (east, north, west).
+  const int n = spec.lanes;
   for (int k = 0; k < 4; ++k) {
-    // Inbound (heading +y in the road's frame) lane: x in [0, lw], from y = -far to y = -h.
-    yielding.push_back(w.lanelet(rot90({{0, -far}, {0, -h}}, k), rot90({{lw, -far}, {lw, -h}}, k),
-                                 spec.all_way_stop ? reg_id : 0));
-    // Outbound lane (heading -y): x in [-lw, 0], from y = -h to y = -far.
-    w.lanelet(rot90({{0, -h}, {0, -far}}, k), rot90({{-lw, -h}, {-lw, -far}}, k));
-    if (spec.stop_line_back_m > 0.0) {
-      stop_lines.push_back(w.way(rot90({{0, -h - spec.stop_line_back_m}, {lw, -h - spec.stop_line_back_m}}, k), "stop_line", ""));
+    if (!spec.roads[static_cast<std::size_t>(k)]) continue;
+    const bool straight_ok = spec.roads[static_cast<std::size_t>((k + 2) % 4)];
+    const bool left_ok = spec.roads[static_cast<std::size_t>((k + 3) % 4)];
+    const bool right_ok = spec.roads[static_cast<std::size_t>((k + 1) % 4)];
+    for (int i = 0; i < n; ++i) {
+      const double x0 = i * lw;
+      const double x1 = (i + 1) * lw;
+      // Inbound lane i (heading +y in the road's frame): x in [x0, x1], from y = -far to y = -h.
+      yielding.push_back(w.lanelet(rot90({{x0, -far}, {x0, -h}}, k), rot90({{x1, -far}, {x1, -h}}, k),
+                                   spec.all_way_stop ? reg_id : 0));
+      // Outbound lane i (heading -y): x in [-x1, -x0], from y = -h to y = -far.
+      w.lanelet(rot90({{-x0, -h}, {-x0, -far}}, k), rot90({{-x1, -h}, {-x1, -far}}, k));
+      // Straight through the box.
+      if (straight_ok) w.lanelet(rot90({{x0, -h}, {x0, h}}, k), rot90({{x1, -h}, {x1, h}}, k));
     }
-    // Straight through the box.
-    w.lanelet(rot90({{0, -h}, {0, h}}, k), rot90({{lw, -h}, {lw, h}}, k));
-    // Left turn to the road k+1... west is road 3 relative to south (k = 0): exit lane of the west
-    // road heads -x with y in [0, lw]. Arcs about (-h, -h).
-    w.lanelet(rot90(arc({-h, -h}, h, 0.0, kPi / 2), k), rot90(arc({-h, -h}, h + lw, 0.0, kPi / 2), k));
-    // Right turn to the east exit (heads +x, y in [-lw, 0]). Arcs about (h, -h).
-    w.lanelet(rot90(arc({h, -h}, h, kPi, kPi / 2), k), rot90(arc({h, -h}, h - lw, kPi, kPi / 2), k));
+    if (spec.stop_line_back_m > 0.0) {
+      stop_lines.push_back(w.way(rot90({{0, -h - spec.stop_line_back_m}, {n * lw, -h - spec.stop_line_back_m}}, k),
+                                 "stop_line", ""));
+    }
+    // Left turn from lane 0 into the west road's outbound lane 0 (heads -x, y in [0, lw]): arcs
+    // about (-h, -h).
+    if (left_ok) w.lanelet(rot90(arc({-h, -h}, h, 0.0, kPi / 2), k), rot90(arc({-h, -h}, h + lw, 0.0, kPi / 2), k));
+    // Right turn from the outermost lane into the east road's outermost outbound lane (heads +x,
+    // y in [-n lw, -(n-1) lw]): arcs about (h, -h).
+    if (right_ok) {
+      const double r0 = h - (n - 1) * lw;
+      w.lanelet(rot90(arc({h, -h}, r0, kPi, kPi / 2), k), rot90(arc({h, -h}, r0 - lw, kPi, kPi / 2), k));
+    }
   }
   std::string reg;
   if (spec.all_way_stop) {
@@ -164,8 +178,8 @@ Track left_turn_track(const FourWaySpec& spec, const LeftTurnTrack& lt, std::int
   return make_track(spec, track_id, states, lt.speed_mps);
 }
 
-Track straight_track(const FourWaySpec& spec, double speed_mps, std::int64_t track_id) {
-  const double lane_c = spec.lane_width_m / 2.0;
+Track straight_track(const FourWaySpec& spec, double speed_mps, std::int64_t track_id, int lane) {
+  const double lane_c = spec.lane_width_m * (lane + 0.5);
   std::vector<std::pair<Vec2, double>> states;
   for (double y = -40.0; y <= 40.0; y += speed_mps * kTrackDt_s) states.push_back({{lane_c, y}, kPi / 2});
   return make_track(spec, track_id, states, speed_mps);

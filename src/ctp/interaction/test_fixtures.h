@@ -3,6 +3,7 @@
 /// (with lat/lon from the inverse UTM projection) and vehicle tracks with known turn onsets,
 /// written as INTERACTION CSV. Nothing here comes from the recorded dataset.
 
+#include <array>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -22,6 +23,9 @@ struct FourWaySpec {
   double road_length_m = 50.0;        ///< approach and exit lanes this long
   double stop_line_back_m = 1.0;      ///< stop lines this far before the box edge (0: none)
   bool all_way_stop = true;
+  int lanes = 1;                      ///< lanes each way (1 or 2); left turns from and to lane 0
+  /// Roads present: south, east, north, west (a T-junction leaves one out).
+  std::array<bool, 4> roads{true, true, true, true};
 };
 
 /// The OSM XML text of the map.
@@ -38,8 +42,8 @@ struct LeftTurnTrack {
   double end_x_m = -40.0;
 };
 Track left_turn_track(const FourWaySpec& spec, const LeftTurnTrack& t, std::int64_t track_id);
-/// A straight track from the south approach to the north exit.
-Track straight_track(const FourWaySpec& spec, double speed_mps, std::int64_t track_id);
+/// A straight track from the south approach to the north exit, in inbound lane `lane`.
+Track straight_track(const FourWaySpec& spec, double speed_mps, std::int64_t track_id, int lane = 0);
 
 /// Writes tracks as an INTERACTION CSV (header, sorted rows, `eol` line endings).
 std::string tracks_csv(const std::vector<Track>& tracks, const std::string& eol = "\n");
