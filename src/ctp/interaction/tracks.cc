@@ -54,7 +54,7 @@ double parse_double(std::string_view f, const std::string& name, std::size_t lin
 std::vector<Track> parse_tracks(const std::string& text, const std::string& name) {
   std::vector<Track> tracks;
   std::unordered_set<std::int64_t> seen_ids;
-  std::size_t pos = 0;
+  std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;  // a UTF-8 byte-order mark
   std::size_t line_no = 0;
   bool header_done = false;
   std::array<std::string_view, kColumns.size()> fields;

@@ -59,6 +59,12 @@ TEST(Tracks, CrlfAndLfGiveTheSameTracks) {
   }
 }
 
+TEST(Tracks, AcceptsAByteOrderMark) {
+  const auto t = parse_tracks("\xEF\xBB\xBF" + kHeader + "1,1,100,car,1,2,0,0,0,4,2\n", "bom.csv");
+  ASSERT_EQ(t.size(), 1U);
+  EXPECT_EQ(t[0].samples.size(), 1U);
+}
+
 TEST(Tracks, MalformedInputNamesFileLineAndColumn) {
   EXPECT_NE(error_of("").find("empty file"), std::string::npos);
   EXPECT_NE(error_of("track_id,frame_id\n1,1\n").find("t.csv:1: expected the header"), std::string::npos);
