@@ -93,7 +93,13 @@ TEST(CliAnalyzeCtp, WritesEveryOutputOnASyntheticIntersection) {
   const std::string name = m["movement"].get<std::string>();
   std::string safe;
   for (char c : name) safe += c == '>' ? std::string("_to_") : std::string(1, c);
-  EXPECT_TRUE(std::filesystem::exists(out / ("ratios_" + safe + ".yaml"))) << safe;
+  const auto ratios_file = out / ("ratios_" + safe + ".yaml");
+  ASSERT_TRUE(std::filesystem::exists(ratios_file)) << safe;
+  // The parameter file is a valid planner file: `ctp paths` reads it (the default intersection
+  // with the learnt ratios).
+  const Result paths = run("paths --intersection " + ratios_file.string() + " --out " + (out / "paths").string());
+  EXPECT_EQ(paths.status, 0) << paths.output;
+  EXPECT_NE(read(out / "paths" / "intersection.yaml").find("ratios: [0.1"), std::string::npos);
   const std::string csv = read(out / "turn_points.csv");
   EXPECT_EQ(csv.rfind("file,track_id,movement,onset_x_m,onset_y_m,distance_m,ratio,", 0), 0U);
   EXPECT_NE(r.output.find("inside a lanelet (100.0 %)"), std::string::npos) << r.output;
