@@ -14,5 +14,7 @@ Runner register_paths(CLI::App& app);
 Runner register_solve(CLI::App& app);
 /// `ctp simulate`: one closed-loop left turn from a scenario file (cmd_simulate.cc).
 Runner register_simulate(CLI::App& app);
+/// `ctp analyze-ctp`: CTP validation on recorded INTERACTION tracks (apps/ctp/cmd_analyze_ctp.cc).
+Runner register_analyze_ctp(CLI::App& app);
 
 }  // namespace ctp::app
