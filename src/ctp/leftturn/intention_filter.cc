@@ -80,6 +80,12 @@ void IntentionFilter::update(const Scene& scene, int i, geom::Vec2 xy, double v_
   t.position = xy;
 }
 
+void IntentionFilter::set_certain(int i, int k) {
+  VehicleTrack& t = tracks_.at(static_cast<std::size_t>(i));
+  t.p = {0.0, 0.0, 0.0};
+  t.p.at(static_cast<std::size_t>(k)) = 1.0;
+}
+
 double IntentionFilter::approach_s_m(int i) const {
   const VehicleTrack& t = tracks_.at(static_cast<std::size_t>(i));
   const auto k = static_cast<std::size_t>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());

@@ -36,6 +36,8 @@ class IntentionFilter {
   void add(const Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, kIntentions> prior);
   /// Folds one observation of vehicle `i` in, `dt_s` after the previous one.
   void update(const Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s);
+  /// Makes the belief of vehicle i certain of intention k (an oracle's knowledge).
+  void set_certain(int i, int k);
   const VehicleTrack& track(int i) const { return tracks_[static_cast<std::size_t>(i)]; }
   int size() const { return static_cast<int>(tracks_.size()); }
   /// The arc length all routes of vehicle i agree on while it approaches (its most likely route's).

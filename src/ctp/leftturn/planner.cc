@@ -169,6 +169,11 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     } else {
       filter_.update(*scene_, static_cast<int>(it - ids_.begin()), pv.position, pv.speed_mps, dt);
     }
+    if (params_.oracle) {
+      if (!pv.true_intention) throw InvalidInputError("oracle planner: the input lacks the vehicles' true intentions");
+      const auto i = static_cast<int>(std::find(ids_.begin(), ids_.end(), pv.id) - ids_.begin());
+      filter_.set_certain(i, static_cast<int>(*pv.true_intention));
+    }
   }
   sync_belief(in);
   // 2. Move the tree's root to the child of the real action and observation.

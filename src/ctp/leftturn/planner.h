@@ -36,6 +36,9 @@ struct PlannerParams {
   /// (belief >= shield_min_prob), the yielding policy can still avoid a collision after it
   /// (constant-speed prediction over the heuristic's look-ahead); else the best safe action is.
   bool safety_shield = true;
+  /// Oracle: the planner is told every vehicle's true intention (PerceivedVehicle::true_intention);
+  /// the bound on what knowing intentions is worth.
+  bool oracle = false;
   /// Delayed commitment: a turn is not taken now if the same acceleration without turning is
   /// worth within this much (reward units) by the search; committing early forfeits the option of
   /// a later CTP, which the search's short horizon undervalues.
@@ -58,6 +61,8 @@ struct PerceivedVehicle {
   geom::Vec2 position;         ///< centre, world frame
   double speed_mps = 0.0;
   VehicleSize size{};
+  /// The true intention, known only to a simulator; used only by an oracle planner.
+  std::optional<ix::Intention> true_intention;
 };
 
 struct PlannerInput {

@@ -10,7 +10,13 @@ EpisodeResult run_episode(const Scenario& sc) {
   lt::PlannerParams pp = sc.planner;
   pp.seed = sc.seed;
   pp.ego_size = sc.ego.size;
-  lt::Planner planner(x, pp);
+  PomdpAgent agent(x, pp, sc.budget);
+  return run_episode(sc, agent);
+}
+
+EpisodeResult run_episode(const Scenario& sc, Agent& agent) {
+  const ix::Intersection x{sc.intersection};
+  const lt::PlannerParams& pp = sc.planner;
   World world(x, pp.paths, sc.ego, sc.oncoming, sc.world, sc.seed ^ 0x5bd1e995ULL, lt::speed_limits(pp.model));
   EpisodeResult res;
   std::vector<double> times;
@@ -19,7 +25,7 @@ EpisodeResult run_episode(const Scenario& sc) {
   const double dt = pp.model.step_s;
   while (world.outcome() == Outcome::running) {
     const lt::PlannerInput in = world.perceive();
-    const lt::PlannerDecision d = planner.step(in, sc.budget);
+    const AgentDecision d = agent.decide(in);
     StepRecord r;
     r.t_s = world.time_s();
     const geom::Vec2 p = world.ego_position();
@@ -32,8 +38,8 @@ EpisodeResult run_episode(const Scenario& sc) {
     r.path = d.path;
     const int shown = d.path >= 0 ? d.path : static_cast<int>(world.ego_paths().size()) - 1;
     r.march_ratio = world.ego_s_m() / world.ego_paths()[static_cast<std::size_t>(shown)].length_m();
-    r.planning_ms = d.total_ms;
-    r.iterations = d.stats.iterations;
+    r.planning_ms = d.planning_ms;
+    r.iterations = d.iterations;
     r.fallback = d.fallback;
     for (const WorldVehicle& v : world.vehicles()) {
       VehicleRecord vr;
@@ -50,7 +56,7 @@ EpisodeResult run_episode(const Scenario& sc) {
       r.vehicles.push_back(vr);
     }
     res.steps.push_back(r);
-    times.push_back(d.total_ms);
+    times.push_back(d.planning_ms);
     res.fallbacks += d.fallback ? 1 : 0;
     res.hardest_braking_mps2 = std::max(res.hardest_braking_mps2, -d.accel_mps2);
     if (have_last) res.max_jerk_mps3 = std::max(res.max_jerk_mps3, std::abs(d.accel_mps2 - last_accel) / dt);

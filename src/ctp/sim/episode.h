@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ctp/leftturn/planner.h"
+#include "ctp/sim/agent.h"
 #include "ctp/sim/world.h"
 
 namespace ctp::sim {
@@ -63,7 +64,10 @@ struct EpisodeResult {
   std::vector<StepRecord> steps;
 };
 
-/// Runs one episode. Throws InvalidInputError/GeometryError for impossible scenarios.
+/// Runs one episode with the scenario's POMDP planner. Throws InvalidInputError/GeometryError for
+/// impossible scenarios.
 EpisodeResult run_episode(const Scenario& scenario);
+/// Runs one episode with any agent (its decisions every scenario.planner.model.step_s).
+EpisodeResult run_episode(const Scenario& scenario, Agent& agent);
 
 }  // namespace ctp::sim

@@ -133,7 +133,7 @@ lt::PlannerInput World::perceive() const {
   in.ego_path = path_;
   for (const WorldVehicle& v : vehicles_) {
     if (!v.present) continue;
-    in.others.push_back({v.id, v.spec.approach, v.spec.lane, v.route.point_at(v.s_m), v.v_mps, v.spec.size});
+    in.others.push_back({v.id, v.spec.approach, v.spec.lane, v.route.point_at(v.s_m), v.v_mps, v.spec.size, v.intention});
   }
   return in;
 }
