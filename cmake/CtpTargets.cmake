@@ -1,7 +1,9 @@
 # Helpers that give every target of the project the same warnings, sanitizers and test wiring.
 
 set(CTP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference)
+    -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+    # GCC 12 reports false positives on std::vector members of aggregates at -O2 (GCC bug 105562).
+    -Wno-maybe-uninitialized)
 
 if(CTP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -190,17 +190,21 @@ void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
   }
 }
 
-bool Model::too_close(const State& s, double t_steps, double margin_m) const {
+bool Model::too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask) const {
   const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
   const double re = ego.bounding_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle_at(s, i, t_steps);
     const OtherVehicle& ov = scene_->other(i);
-    const geom::Vec2 c = ov.tables[o.intention].point_at(o.s_m);
     const double ro = 0.5 * std::hypot(ov.size.length_m, ov.size.width_m);
-    if ((c - ego.centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
-    const geom::Footprint f{c, ov.tables[o.intention].tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
-    if (geom::distance(ego, f) < margin_m) return true;
+    for (int k = 0; k < kIntentions; ++k) {
+      if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
+      const auto& table = ov.tables[static_cast<std::size_t>(k)];
+      const geom::Vec2 c = table.point_at(o.s_m);
+      if ((c - ego.centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
+      const geom::Footprint f{c, table.tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
+      if (geom::distance(ego, f) < margin_m) return true;
+    }
   }
   return false;
 }
@@ -215,7 +219,9 @@ double Model::clearance_m(const State& s) const {
   return best;
 }
 
-State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) const {
+State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) const { return move(s, a, nullptr); }
+
+State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask) const {
   State n = s;
   if (s.status != Status::running) return n;
   ActionParts act = decode(a);
@@ -234,7 +240,7 @@ State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) co
       n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(s.others[static_cast<std::size_t>(i)].s_m +
                                                                      s.others[static_cast<std::size_t>(i)].v_mps * tau);
     }
-    if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m)) {
+    if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m, mask)) {
       n.status = Status::collision;
       break;
     }
@@ -357,7 +363,7 @@ pomdp::Action Model::go_action(const State& s) const {
   return encode(idx, s.path < 0 && scene_->num_paths() > 1);
 }
 
-pomdp::Action Model::yield_action(const State& s) const {
+pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) const {
   const int path = s.path >= 0 ? s.path : commit_path(s.ego_s_m);
   const double v = s.ego_v_mps;
   // Time for the ego to get from s to s_target going (accelerating at 2 m/s^2 up to v_ref).
@@ -373,7 +379,9 @@ pomdp::Action Model::yield_action(const State& s) const {
   double stop_at = std::numeric_limits<double>::infinity();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle(s, i);
-    for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][o.intention]) {
+    for (int k = 0; k < kIntentions; ++k) {
+    if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
+    for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
       if (s.ego_s_m >= c.ego_s.end_m) continue;          // the ego is past this region
       if (o.s_m >= c.other_s.end_m) continue;            // the other vehicle has cleared it
       const double t_other = o.s_m >= c.other_s.begin_m ? 0.0
@@ -391,11 +399,32 @@ pomdp::Action Model::yield_action(const State& s) const {
       }
       stop_at = std::min(stop_at, target);
     }
+    }
   }
   if (!std::isfinite(stop_at)) return go_action(s);
+  // Never wait inside another region that some vehicle has still to cross: move the stop point
+  // back before it if braking allows, else keep going and clear the regions.
+  const double brake = -params_.accelerations_mps2.front();
+  const double reach = s.ego_s_m + v * v / (2.0 * brake);
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int i = 0; i < scene_->num_others(); ++i) {
+      const OtherState o = vehicle(s, i);
+      for (int k = 0; k < kIntentions; ++k) {
+        if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
+        for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
+          if (o.s_m >= c.other_s.end_m) continue;
+          if (stop_at > c.ego_s.begin_m - 0.05 && stop_at < c.ego_s.end_m) {
+            stop_at = c.ego_s.begin_m - 0.05;
+            moved = true;
+          }
+        }
+      }
+    }
+  }
+  if (reach > stop_at + 1e-6 && s.ego_s_m > stop_at - 0.05) return go_action(s);
   // The largest acceleration after which the ego can still stop before stop_at: comfortably
   // (2 m/s^2) if it can, else with the hardest braking.
-  const double brake = -params_.accelerations_mps2.front();
   const double comfort = std::min(2.0, brake);
   const double dt = params_.step_s;
   const int path_now = s.path;
@@ -410,6 +439,12 @@ pomdp::Action Model::yield_action(const State& s) const {
     }
   }
   return encode(0, false);
+}
+
+bool Model::avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const {
+  State x = move(s, a, &mask);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask);
+  return x.status != Status::collision;
 }
 
 double Model::heuristic(const State& s) const {

@@ -106,6 +106,9 @@ struct RootBelief {
   std::array<Vehicle, kMaxOthers> others{};
 };
 
+/// Per vehicle, a bit mask of the intentions to consider (bit k: ix::kIntentions[k]).
+using IntentionMask = std::array<std::uint8_t, kMaxOthers>;
+
 /// Action ids: accel index + num_accels * turn_flag.
 struct ActionParts {
   double accel_mps2 = 0.0;
@@ -156,16 +159,21 @@ class Model {
   double clearance_m(const State& s) const;
   /// The path a turn flag at arc length s commits to: the next CTP ahead, else the last.
   int commit_path(double s_m) const;
-  /// The yielding policy: stop before the first conflict region still threatened, go when clear.
-  /// Also the planner's safe fallback.
-  pomdp::Action yield_action(const State& s) const;
+  /// The yielding policy: stop before the first conflict region still threatened (never inside
+  /// another region still to be crossed), go when clear. With a mask, against every intention the
+  /// mask allows for each vehicle at once (the planner's safety shield and fallback).
+  pomdp::Action yield_action(const State& s, const IntentionMask* mask = nullptr) const;
+  /// True if, after `a`, one yielding continuation avoids every vehicle on every route its mask
+  /// allows, over `steps` steps (constant speeds).
+  bool avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const;
   /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
   pomdp::Action go_action(const State& s) const;
 
  private:
   double lateral_limit_speed(int path, double s_m) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
-  bool too_close(const State& s, double t_steps, double margin_m) const;
+  bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask = nullptr) const;
+  State move(const State& s, pomdp::Action a, const IntentionMask* mask) const;
   OtherState vehicle_at(const State& s, int i, double t_steps) const;
   double march_reward(int path, double s_m) const;
 

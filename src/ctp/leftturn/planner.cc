@@ -92,63 +92,47 @@ Observation Planner::make_observation(const PlannerInput& in) const {
 }
 
 pomdp::Action Planner::fallback_action() const {
-  // The worst case over each vehicle's plausible intentions: the one whose conflict comes first.
+  const IntentionMask m = plausible();
+  return model_->yield_action(base_state(), &m);
+}
+
+State Planner::base_state() const {
+  // Each vehicle at its plausible intention whose conflict with the ego comes first (the worst case).
   pomdp::Rng rng(0);
   State s = model_->sample_initial(rng);
-  s.n_others = static_cast<std::uint8_t>(filter_.size());
   const int path = s.path >= 0 ? s.path : model_->commit_path(s.ego_s_m);
   for (int i = 0; i < filter_.size(); ++i) {
     const VehicleTrack& t = filter_.track(i);
-    int worst = static_cast<int>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
+    auto worst = static_cast<std::size_t>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
     double earliest = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < kIntentions; ++k) {
-      if (t.p[static_cast<std::size_t>(k)] < 0.01) continue;
-      for (const auto& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
+      if (t.p[k] < params_.shield_min_prob) continue;
+      for (const auto& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][k]) {
         if (c.ego_s.begin_m < earliest) {
           earliest = c.ego_s.begin_m;
           worst = k;
         }
       }
     }
-    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[static_cast<std::size_t>(worst)]), static_cast<float>(t.v_mps),
+    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[worst]), static_cast<float>(t.v_mps),
                                              static_cast<std::uint8_t>(worst)};
-  }
-  return model_->yield_action(s);
-}
-
-State Planner::base_state() const {
-  pomdp::Rng rng(0);
-  State s = model_->sample_initial(rng);
-  for (int i = 0; i < filter_.size(); ++i) {
-    const VehicleTrack& t = filter_.track(i);
-    const auto k = static_cast<std::size_t>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
-    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[k]), static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
   }
   return s;
 }
 
-bool Planner::is_safe(pomdp::Action a) const {
-  const State base = base_state();
-  pomdp::Rng rng(0);
-  auto survives = [&](State x) {
-    x = model_->next_state(x, a, rng);
-    for (int k = 0; k < params_.model.heuristic_steps && x.status == Status::running; ++k) {
-      x = model_->next_state(x, model_->yield_action(x), rng);
-    }
-    return x.status != Status::collision;
-  };
-  if (!survives(base)) return false;
+IntentionMask Planner::plausible() const {
+  IntentionMask m{};
   for (int i = 0; i < filter_.size(); ++i) {
     const VehicleTrack& t = filter_.track(i);
     for (int k = 0; k < kIntentions; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      if (t.p[ku] < params_.shield_min_prob || base.others[static_cast<std::size_t>(i)].intention == k) continue;
-      State x = base;
-      x.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[ku]), static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
-      if (!survives(x)) return false;
+      if (t.p[static_cast<std::size_t>(k)] >= params_.shield_min_prob) m[static_cast<std::size_t>(i)] |= static_cast<std::uint8_t>(1U << k);
     }
   }
-  return true;
+  return m;
+}
+
+bool Planner::is_safe(pomdp::Action a) const {
+  return model_->avoidable(base_state(), a, plausible(), params_.model.heuristic_steps);
 }
 
 PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budget) {
@@ -204,7 +188,7 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
   pomdp::Budget b = budget;
   if (b.time_ms > 0.0) {
     const double used = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    b.time_ms = std::max(0.05, b.time_ms - used - 0.2);  // 0.2 ms kept for the answer
+    b.time_ms = std::max(0.05, b.time_ms - used - 1.5);  // kept for the safety shield and the answer
   }
   const pomdp::Decision sd = solver_->abt ? solver_->abt->search(b) : solver_->pomcp->search(b);
   d.stats = sd.stats;
@@ -231,7 +215,12 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
       if (av.action == act) q_turn = av.q;
       if (av.action == straight_on && av.visits > 0) keep = &av;
     }
-    if (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance) act = straight_on;
+    bool unresolved = false;
+    for (int i = 0; i < filter_.size(); ++i) {
+      const auto& p = filter_.track(i).p;
+      unresolved = unresolved || std::max({p[0], p[1], p[2]}) < params_.commit_min_belief;
+    }
+    if (unresolved || (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance)) act = straight_on;
   }
   if (params_.safety_shield && !is_safe(act)) {
     // The best safe action by the search's estimates; else the fallback; else the hardest braking.
@@ -247,10 +236,9 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
         break;
       }
     }
-    if (chosen == pomdp::kNoAction) {
-      const pomdp::Action fb = fallback_action();
-      chosen = is_safe(fb) ? fb : model_->encode(0, false);
-    }
+    // Nothing safe for every plausible intention: the yielding policy against all of them is the
+    // best effort (it keeps going to clear a region it can no longer stop before).
+    if (chosen == pomdp::kNoAction) chosen = fallback_action();
     act = chosen;
     d.shielded = true;
   }

@@ -43,6 +43,10 @@ struct PlannerParams {
   /// worth within this much (reward units) by the search; committing early forfeits the option of
   /// a later CTP, which the search's short horizon undervalues.
   double commit_tolerance = 5.0e4;
+  /// ...and no turn is taken while some vehicle's intention is unresolved (its most likely
+  /// intention below this probability): the ego creeps along the shared approach instead, keeping
+  /// every later CTP open (past the last CTP the last path is taken anyway).
+  double commit_min_belief = 0.9;
   double shield_min_prob = 0.02;
   /// Arena space reserved up front (ABT), so that a search never reallocates mid-deadline.
   std::size_t reserve_history_steps = 400000;
@@ -123,6 +127,7 @@ class Planner {
   pomdp::Action fallback_action() const;
   /// True if `a` keeps every plausible intention combination avoidable (see safety_shield).
   bool is_safe(pomdp::Action a) const;
+  IntentionMask plausible() const;
   State base_state() const;
 
   PlannerParams params_;

@@ -1,0 +1,91 @@
+// Closed-loop safety and behaviour of the planner: the shipped scenarios, a seeded sweep of random
+// scenarios, and the paper's qualitative claims. Iteration budgets keep these deterministic.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "ctp/io/scenario_file.h"
+#include "ctp/pomdp/rng.h"
+#include "ctp/sim/episode.h"
+
+namespace ctp::sim {
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRandomScenarios = 20;  // the sanitizer build runs ~10x slower: a shorter sweep
+#else
+constexpr int kRandomScenarios = 200;
+#endif
+
+std::string scenario_path(const std::string& name) { return std::string(CTP_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml"; }
+
+TEST(ShippedScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(CTP_SOURCE_DIR) + "/data/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    Scenario s = io::load_scenario_file(entry.path().string());
+    s.budget = {400, 0.0};
+    for (std::uint64_t seed : {1ULL, 2ULL}) {
+      s.seed = seed;
+      const EpisodeResult r = run_episode(s);
+      EXPECT_EQ(r.outcome, Outcome::goal) << entry.path().filename() << " seed " << seed;
+      EXPECT_FALSE(r.too_close) << entry.path().filename() << " seed " << seed << ": min distance " << r.min_distance_m;
+    }
+  }
+}
+
+TEST(RandomScenarios, SeededSweepIsSafe) {
+  pomdp::Rng rng(20261212);
+  int goals = 0;
+  for (int k = 0; k < kRandomScenarios; ++k) {
+    Scenario s;
+    s.name = "random" + std::to_string(k);
+    s.budget = {200, 0.0};
+    s.seed = static_cast<std::uint64_t>(k) + 1;
+    s.ego.distance_m = 10.0 + 15.0 * rng.uniform();
+    s.ego.speed_mps = 2.0 + 6.0 * rng.uniform();
+    const int n = 1 + static_cast<int>(rng.below(2));
+    double gap = 0.0;
+    for (int i = 0; i < n; ++i) {
+      OncomingSpec o;
+      o.approach = ix::Arm::north;
+      o.lane = 0;
+      o.intention = ix::kIntentions[rng.below(3)];
+      o.speed_mps = 5.0 + 7.0 * rng.uniform();
+      gap += 5.0 + 35.0 * rng.uniform();
+      o.distance_m = gap;
+      s.oncoming.push_back(o);
+    }
+    const EpisodeResult r = run_episode(s);
+    ASSERT_NE(r.outcome, Outcome::collision) << s.name;
+    EXPECT_FALSE(r.too_close) << s.name << ": min distance " << r.min_distance_m;
+    goals += r.outcome == Outcome::goal ? 1 : 0;
+  }
+  EXPECT_EQ(goals, kRandomScenarios);  // and every one of them gets through within the time limit
+}
+
+TEST(PaperBehaviour, CreepsWhileTheIntentionIsUnknownThenCommits) {
+  Scenario s = io::load_scenario_file(scenario_path("going_straight"));
+  s.budget = {400, 0.0};
+  const EpisodeResult r = run_episode(s);
+  ASSERT_EQ(r.outcome, Outcome::goal);
+  // While the oncoming vehicle's intention is unresolved (max belief < 0.9), the ego is slower
+  // than it started and has not committed to a path.
+  bool slowed = false;
+  int first_commit = -1;
+  int resolved = -1;
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const auto& st = r.steps[i];
+    const auto& b = st.vehicles[0].belief;
+    const double pmax = std::max({b[0], b[1], b[2]});
+    if (resolved < 0 && pmax > 0.9) resolved = static_cast<int>(i);
+    if (resolved < 0 && st.ego_v_mps < s.ego.speed_mps - 1.0) slowed = true;
+    if (first_commit < 0 && st.path >= 0) first_commit = static_cast<int>(i);
+  }
+  EXPECT_TRUE(slowed);
+  ASSERT_GE(resolved, 0);
+  EXPECT_GE(first_commit, resolved);
+}
+
+}  // namespace
+}  // namespace ctp::sim
