@@ -1,3 +1,7 @@
 ctp_benchmark(bench_frenet SOURCES bench_frenet.cc DEPS ctp_geometry)
 ctp_benchmark(bench_pomdp SOURCES bench_pomdp.cc DEPS ctp_problems)
 ctp_benchmark(bench_interaction SOURCES bench_interaction.cc DEPS ctp_interaction)
+add_executable(bench_planner bench_planner.cc)
+target_link_libraries(bench_planner PRIVATE ctp_io)
+target_compile_definitions(bench_planner PRIVATE CTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ctp_set_warnings(bench_planner)

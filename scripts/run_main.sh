@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Sets everything up and runs the main job on the default scenario; results go to out/main.
-# (Until the planner lands, the main job is `ctp paths` on the default intersection.)
+# Sets everything up and runs the main job: a closed-loop left turn on the default scenario
+# (data/scenarios/default.yaml, the paper's going-straight case) with its figures, and the
+# high-level planner's paths of the default intersection. Results go to out/main.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh release
 out="${1:-out/main}"
-build/release/ctp paths --out "$out"
-echo "main job done: see $out/paths.png"
+build/release/ctp paths --out "$out/paths"
+build/release/ctp simulate data/scenarios/default.yaml --out "$out"
+echo "main job done: see $out/trajectory.png, $out/belief.png, $out/speed.png and $out/paths/paths.png"

@@ -145,3 +145,50 @@ TEST(CliSolve, BadOptionsExitWithStatusTwoAndOneLine) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliSimulate, WritesStepsSummaryAndFigures) {
+  const auto dir = temp_dir("simulate");
+  const Result r = run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/turning_right_fast.yaml --iterations 200 --out " +
+                       dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"steps.csv", "summary.json", "trajectory.png", "belief.png", "speed.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  const auto j = nlohmann::json::parse(read(dir / "summary.json"));
+  EXPECT_EQ(j["outcome"], "goal");
+  EXPECT_FALSE(j["closer_than_safe_distance"].get<bool>());
+  EXPECT_EQ(j["parameters"]["planner"]["budget"]["iterations"], 200);
+  const std::string csv = read(dir / "steps.csv");
+  EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,o0_present", 0), 0U);
+}
+
+TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
+  const auto dir = temp_dir("simulate_bad");
+  std::filesystem::create_directories(dir);
+  struct Case {
+    std::string text;
+    std::string expect;
+  };
+  const Case cases[] = {
+      {"ego: {speed: 3}\n", "ego.speed: unknown field"},
+      {"oncoming:\n  - {approach: south}\n", "the ego's own approach"},
+      {"oncoming:\n  - {intention: sideways}\n", "'sideways' is not an intention"},
+      {"oncoming:\n  - {speed_mps: 40}\n", "expected 0 to 25"},
+      {"planner: {solver: dqn}\n", "'dqn'; expected abt or pomcp"},
+      {"planner: {budget: {iterations: 0}}\n", "expected iterations > 0 or time_ms > 0"},
+      {"planner: {model: {discount: 2}}\n", "planner.model.discount = 2: expected a value in (0, 1]"},
+      {"intersection: missing.yaml\n", "does not exist"},
+  };
+  int i = 0;
+  for (const Case& c : cases) {
+    const auto file = dir / ("bad" + std::to_string(i++) + ".yaml");
+    std::ofstream(file) << c.text;
+    const Result r = run("simulate " + file.string() + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.status, 2) << c.text << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.text << r.output;
+  }
+}
+
+}  // namespace

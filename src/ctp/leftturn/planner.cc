@@ -135,6 +135,10 @@ bool Planner::is_safe(pomdp::Action a) const {
   return model_->avoidable(base_state(), a, plausible(), params_.model.heuristic_steps);
 }
 
+void Planner::set_executed(double accel_mps2, bool turn) {
+  last_action_ = model_->encode(model_->accel_index(accel_mps2), turn);
+}
+
 PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budget) {
   budget.validate();
   const auto t0 = std::chrono::steady_clock::now();

@@ -114,6 +114,10 @@ class Planner {
   /// One decision: folds the observation in (new vehicles included), then searches within `budget`.
   PlannerDecision step(const PlannerInput& input, const pomdp::Budget& budget);
 
+  /// Tells the planner which action was actually executed after its last decision (when another
+  /// planner drove), so that its tree follows the real branch.
+  void set_executed(double accel_mps2, bool turn);
+
   const Scene& scene() const { return *scene_; }
   const Model& model() const { return *model_; }
   const PlannerParams& params() const { return params_; }

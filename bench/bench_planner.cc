@@ -1,0 +1,135 @@
+// Decision latency and quality of the left-turn planner against its time budget (issue: "The
+// left-turn planner"). Not a Google Benchmark: each figure is a closed-loop episode.
+//
+// For each scenario, a reference planner with a 1000 ms budget drives the episode; at every step
+// planners with 10, 20, 50, 100, 200 and 500 ms budgets (each with its own kept tree, told the
+// executed action) decide on the same input. Printed per budget: latency median and 99th
+// percentile, iterations per decision, and how often the decision (acceleration and turn flag)
+// equals the reference's. Then ABT against POMCP at equal budgets over the shipped scenarios.
+//
+//   build/release/bench/bench_planner [--quick] [SOURCE_DIR]
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ctp/io/scenario_file.h"
+#include "ctp/sim/episode.h"
+
+using namespace ctp;
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+  return v[std::min(i, v.size() - 1)];
+}
+
+struct BudgetStats {
+  std::vector<double> ms;
+  std::vector<double> iterations;
+  int agree = 0;
+  int total = 0;
+};
+
+void agreement(const sim::Scenario& base, const std::vector<double>& budgets, double ref_ms,
+               std::map<double, BudgetStats>& out) {
+  const ix::Intersection x{base.intersection};
+  lt::PlannerParams pp = base.planner;
+  pp.seed = base.seed;
+  lt::Planner reference(x, pp);
+  std::vector<std::unique_ptr<lt::Planner>> others;
+  for (std::size_t i = 0; i < budgets.size(); ++i) {
+    lt::PlannerParams q = pp;
+    q.seed = base.seed + 100 + i;
+    others.push_back(std::make_unique<lt::Planner>(x, q));
+  }
+  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, lt::speed_limits(pp.model));
+  while (world.outcome() == sim::Outcome::running) {
+    const lt::PlannerInput in = world.perceive();
+    const lt::PlannerDecision ref = reference.step(in, {0, ref_ms});
+    for (std::size_t i = 0; i < budgets.size(); ++i) {
+      const lt::PlannerDecision d = others[i]->step(in, {0, budgets[i]});
+      BudgetStats& st = out[budgets[i]];
+      st.ms.push_back(d.total_ms);
+      st.iterations.push_back(static_cast<double>(d.stats.iterations));
+      st.agree += (d.accel_mps2 == ref.accel_mps2 && d.turn == ref.turn) ? 1 : 0;
+      ++st.total;
+      others[i]->set_executed(ref.accel_mps2, ref.turn);
+    }
+    world.advance(ref.accel_mps2, ref.turn, ref.path, pp.model.step_s);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string root = CTP_SOURCE_DIR;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) {
+      quick = true;
+    } else {
+      root = argv[i];
+    }
+  }
+  const std::vector<double> budgets = quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500};
+  const double ref_ms = quick ? 200.0 : 1000.0;
+  const std::vector<std::uint64_t> seeds = quick ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3};
+  for (const char* name : {"going_straight", "four_vehicles"}) {
+    std::map<double, BudgetStats> stats;
+    for (std::uint64_t seed : seeds) {
+      sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
+      s.seed = seed;
+      agreement(s, budgets, ref_ms, stats);
+    }
+    std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
+                io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml").oncoming.size(), ref_ms, seeds.size());
+    std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|\n");
+    for (const auto& [b, st] : stats) {
+      std::printf("| %.0f | %d | %.1f | %.1f | %.0f | %.1f %% |\n", b, st.total, percentile(st.ms, 0.5), percentile(st.ms, 0.99),
+                  percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total));
+    }
+  }
+  // ABT against POMCP at equal budgets.
+  const double eq_ms = quick ? 20.0 : 50.0;
+  std::printf("\nABT against POMCP at %.0f ms per decision, shipped scenarios, seeds", eq_ms);
+  for (auto sd : seeds) std::printf(" %llu", static_cast<unsigned long long>(sd));
+  std::printf("\n| scenario | solver | goals | collisions | closer than safe distance | time to pass mean s |\n|---|---|---:|---:|---:|---:|\n");
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(root + "/data/scenarios")) {
+    if (e.path().extension() == ".yaml" && e.path().stem() != "default") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) {
+    for (lt::SolverKind solver : {lt::SolverKind::abt, lt::SolverKind::pomcp}) {
+      int goals = 0, collisions = 0, close = 0;
+      double pass = 0.0;
+      int passed = 0;
+      for (std::uint64_t seed : seeds) {
+        sim::Scenario s = io::load_scenario_file(f);
+        s.seed = seed;
+        s.budget = {0, eq_ms};
+        s.planner.solver = solver;
+        const sim::EpisodeResult r = sim::run_episode(s);
+        goals += r.outcome == sim::Outcome::goal ? 1 : 0;
+        collisions += r.outcome == sim::Outcome::collision ? 1 : 0;
+        close += r.too_close ? 1 : 0;
+        if (r.time_to_pass_s) {
+          pass += *r.time_to_pass_s;
+          ++passed;
+        }
+      }
+      std::printf("| %s | %s | %d | %d | %d | %.2f |\n", std::filesystem::path(f).stem().c_str(),
+                  solver == lt::SolverKind::abt ? "abt" : "pomcp", goals, collisions, close, passed ? pass / passed : 0.0);
+    }
+  }
+  return 0;
+}
