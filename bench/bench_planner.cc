@@ -98,6 +98,49 @@ int main(int argc, char** argv) {
                   percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total));
     }
   }
+  // A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.
+  {
+    std::printf("\nA vehicle appearing mid-run (late_vehicle.yaml): repair of the kept tree against a rebuild, 50 ms per decision\n");
+    std::printf("| mode | seed | repair ms | histories checked | histories revised | truncated | histories kept for the next search | outcome | time to pass s |\n");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
+    for (bool repair : {true, false}) {
+      for (std::uint64_t seed : seeds) {
+        sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/late_vehicle.yaml");
+        s.seed = seed;
+        s.budget = {0, 50.0};
+        s.planner.repair_on_new_vehicle = repair;
+        const ix::Intersection x{s.intersection};
+        lt::PlannerParams pp = s.planner;
+        pp.seed = seed;
+        lt::Planner planner(x, pp);
+        sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, lt::speed_limits(pp.model));
+        double repair_ms = 0.0;
+        std::uint64_t checked = 0, revised = 0, truncated = 0, kept = 0;
+        std::size_t seen = 0;
+        while (world.outcome() == sim::Outcome::running) {
+          const lt::PlannerInput in = world.perceive();
+          const bool appears = in.others.size() > seen && seen > 0;
+          seen = in.others.size();
+          const lt::PlannerDecision d = planner.step(in, s.budget);
+          if (appears) {
+            repair_ms = d.repair_ms;
+            if (d.repair) {
+              checked = d.repair->histories_checked;
+              revised = d.repair->histories_affected;
+              truncated = d.repair->histories_truncated;
+            }
+            kept = d.repair ? d.repair->histories_checked - d.repair->histories_truncated : 0;
+          }
+          world.advance(d.accel_mps2, d.turn, d.path, pp.model.step_s);
+        }
+        std::printf("| %s | %llu | %.2f | %llu | %llu | %llu | %llu | %s | %.2f |\n", repair ? "repair" : "rebuild",
+                    static_cast<unsigned long long>(seed), repair_ms, static_cast<unsigned long long>(checked),
+                    static_cast<unsigned long long>(revised), static_cast<unsigned long long>(truncated),
+                    static_cast<unsigned long long>(kept), std::string(sim::to_string(world.outcome())).c_str(),
+                    world.time_to_pass_s().value_or(0.0));
+      }
+    }
+  }
   // ABT against POMCP at equal budgets.
   const double eq_ms = quick ? 20.0 : 50.0;
   std::printf("\nABT against POMCP at %.0f ms per decision, shipped scenarios, seeds", eq_ms);
