@@ -66,7 +66,7 @@ int run_simulate(const SimulateOptions& o) {
   j["outcome"] = std::string(sim::to_string(r.outcome));
   j["time_to_pass_s"] = r.time_to_pass_s ? nlohmann::json(*r.time_to_pass_s) : nlohmann::json(nullptr);
   j["duration_s"] = r.duration_s;
-  j["min_distance_m"] = r.min_distance_m;
+  j["min_distance_m"] = r.min_distance_m >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r.min_distance_m);
   j["min_ttc_s"] = r.min_ttc_s >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r.min_ttc_s);
   j["closer_than_safe_distance"] = r.too_close;
   j["path"] = r.path_name;
@@ -87,8 +87,9 @@ int run_simulate(const SimulateOptions& o) {
   }
   std::cout << fmt::format("{}: {} via {}", s.name, sim::to_string(r.outcome), r.path_name);
   if (r.time_to_pass_s) std::cout << fmt::format(", passed the intersection at {:.1f} s", *r.time_to_pass_s);
-  std::cout << fmt::format(", min distance {:.2f} m, planning {:.1f} ms mean / {:.1f} ms p99 over {} decisions\n",
-                           r.min_distance_m, r.planning_mean_ms, r.planning_p99_ms, r.steps.size());
+  if (r.min_distance_m < 1e8) std::cout << fmt::format(", min distance {:.2f} m", r.min_distance_m);
+  std::cout << fmt::format(", planning {:.1f} ms mean / {:.1f} ms p99 over {} decisions\n", r.planning_mean_ms,
+                           r.planning_p99_ms, r.steps.size());
   std::cout << "wrote " << dir.string() << "/{steps.csv, summary.json" << (o.no_figures ? "" : ", trajectory.png, belief.png, speed.png")
             << "}\n";
   return 0;
