@@ -106,6 +106,7 @@ class Abt {
     edges_.clear();
     root_entries_.clear();
     nodes_.push_back(Node{});
+    last_pruned_size_ = 0;
     root_ = 0;
     root_initial_ = true;
   }
@@ -146,7 +147,8 @@ class Abt {
 
   /// Moves the root after the real action `a` and observation `obs`: the matching child (with its
   /// statistics) becomes the root, its particles are replenished up to min_particles, and the
-  /// rest of the tree is pruned if params.prune_every_step.
+  /// unreachable rest of the tree is pruned if params.prune_unreachable (amortised: when the
+  /// entry arena has doubled since the last prune, or always if params.prune_every_step).
   UpdateStats update(Action a, const Observation& obs) {
     Deadline clock(0.0);
     UpdateStats us;
@@ -208,7 +210,10 @@ class Abt {
     } else {
       us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
     }
-    if (params_.prune_every_step) prune();
+    if (params_.prune_unreachable &&
+        (params_.prune_every_step || entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024))) {
+      prune();
+    }
     us.time_ms = clock.elapsed_ms();
     return us;
   }
@@ -431,25 +436,31 @@ class Abt {
            actions_.capacity() * sizeof(ActionStat) + edges_.capacity() * sizeof(Edge) +
            (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(std::uint32_t) +
            (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
-           masks_.capacity() * sizeof(ChangeMask);
+           masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
+           spare_actions_.capacity() * sizeof(ActionStat) + spare_edges_.capacity() * sizeof(Edge) +
+           (node_map_.capacity() + edge_map_.capacity() + order_.capacity()) * sizeof(std::uint32_t);
   }
   [[nodiscard]] const AbtParams& params() const { return params_; }
 
   /// Drops everything not reachable from the root (histories are cut at the root entry) and
   /// compacts the arenas. Statistics below the root are unchanged.
   void prune() {
-    std::vector<Node> nn;
-    std::vector<ActionStat> na;
-    std::vector<Edge> ne;
-    std::vector<Entry> nentries;
-    std::vector<std::uint32_t> node_map(nodes_.size(), kNone);
-    std::vector<std::uint32_t> edge_map(edges_.size(), kNone);
-    std::vector<std::uint32_t> order;
-    order.push_back(root_);
-    node_map[root_] = 0;
+    // Nodes, action statistics and edges are rebuilt breadth-first into the spare arenas (which
+    // keep their capacity from step to step); entries are compacted in place.
+    std::vector<Node>& nn = spare_nodes_;
+    std::vector<ActionStat>& na = spare_actions_;
+    std::vector<Edge>& ne = spare_edges_;
+    nn.clear();
+    na.clear();
+    ne.clear();
+    node_map_.assign(nodes_.size(), kNone);
+    edge_map_.assign(edges_.size(), kNone);
+    order_.clear();
+    order_.push_back(root_);
+    node_map_[root_] = 0;
     nn.push_back(nodes_[root_]);
-    for (std::size_t q = 0; q < order.size(); ++q) {
-      const Node& od = nodes_[order[q]];
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      const Node& od = nodes_[order_[q]];
       if (od.first_action == kNone) continue;
       nn[q].first_action = static_cast<std::uint32_t>(na.size());
       for (std::uint32_t k = 0; k < od.num_actions; ++k) {
@@ -461,11 +472,11 @@ class Abt {
         na.push_back(as);
         for (std::uint32_t e = old_first; e != kNone; e = edges_[e].next) {
           const auto nei = static_cast<std::uint32_t>(ne.size());
-          edge_map[e] = nei;
+          edge_map_[e] = nei;
           const std::uint32_t oc = edges_[e].child;
           const auto nc = static_cast<std::uint32_t>(nn.size());
-          node_map[oc] = nc;
-          order.push_back(oc);
+          node_map_[oc] = nc;
+          order_.push_back(oc);
           nn.push_back(nodes_[oc]);
           ne.push_back(Edge{edges_[e].key, nc, kNone, edges_[e].count});
           if (prev == kNone) {
@@ -477,21 +488,23 @@ class Abt {
         }
       }
     }
-    std::size_t kept = 0;
-    for (std::uint32_t first : root_entries_) kept += last_of(first) - first + 1;
-    nentries.reserve(kept);
+    // Histories are disjoint runs of entries: in increasing order of their root entry, each kept
+    // suffix moves down (never up), so the compaction can be done in place.
+    std::sort(root_entries_.begin(), root_entries_.end());
+    std::size_t write = 0;
     for (std::uint32_t& first : root_entries_) {
       const std::uint32_t last = last_of(first);
-      const auto nf = static_cast<std::uint32_t>(nentries.size());
+      const auto nf = static_cast<std::uint32_t>(write);
       for (std::uint32_t j = first; j <= last; ++j) {
         Entry e = entries_[j];
-        e.node = e.node == kNone ? kNone : node_map[e.node];
-        e.edge = e.edge == kNone ? kNone : edge_map[e.edge];
-        nentries.push_back(std::move(e));
+        e.node = e.node == kNone ? kNone : node_map_[e.node];
+        e.edge = e.edge == kNone ? kNone : edge_map_[e.edge];
+        entries_[write++] = std::move(e);
       }
       first = nf;
     }
-    entries_.swap(nentries);
+    entries_.resize(write);
+    last_pruned_size_ = write;
     nodes_.swap(nn);
     actions_.swap(na);
     edges_.swap(ne);
@@ -806,7 +819,14 @@ class Abt {
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
   std::vector<ChangeMask> masks_;
+  std::vector<Node> spare_nodes_;
+  std::vector<ActionStat> spare_actions_;
+  std::vector<Edge> spare_edges_;
+  std::vector<std::uint32_t> node_map_;
+  std::vector<std::uint32_t> edge_map_;
+  std::vector<std::uint32_t> order_;
   ActionList legal_;
+  std::size_t last_pruned_size_ = 0;
   std::uint32_t root_ = 0;
   std::uint32_t max_depth_seen_ = 0;
   bool root_initial_ = true;

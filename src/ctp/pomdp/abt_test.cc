@@ -124,6 +124,7 @@ TEST(Abt, TreeReuseKeepsTheChildStatistics) {
     Corridor model;
     AbtParams p = small_params();
     p.min_particles = 1;
+    p.prune_unreachable = prune;
     p.prune_every_step = prune;
     Solver abt(model, p, 5);
     abt.search(Budget{5000, 0.0});

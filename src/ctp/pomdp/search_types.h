@@ -49,7 +49,11 @@ struct AbtParams {
   ValueEstimator estimator = ValueEstimator::kMax;
   Recommendation recommendation = Recommendation::kBestMean;
   LeafEvaluation leaf = LeafEvaluation::kHeuristic;
-  bool prune_every_step = true;  ///< drop the unreachable part of the tree after each real step
+  /// Drop the part of the tree that the root cannot reach after a real step, when the entry
+  /// arena has doubled since the last prune (amortised cost), or after every step if
+  /// prune_every_step.
+  bool prune_unreachable = true;
+  bool prune_every_step = false;
 
   /// Throws ctp::InvalidInputError naming the offending field.
   void validate() const;

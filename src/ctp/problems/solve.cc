@@ -126,6 +126,10 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
   return r;
 }
 
+pomdp::Recommendation recommendation_of(const SolveOptions& o) {
+  return o.recommendation == "most-visited" ? pomdp::Recommendation::kMostVisited : pomdp::Recommendation::kBestMean;
+}
+
 template <class M>
 void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulator& acc,
              const std::function<void(int, const EpisodeResult&)>& progress) {
@@ -139,6 +143,7 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.min_particles = static_cast<std::uint32_t>(o.min_particles);
       p.leaf = o.leaf == "rollout" ? pomdp::LeafEvaluation::kRollout : pomdp::LeafEvaluation::kHeuristic;
       p.estimator = o.estimator == "mean" ? pomdp::ValueEstimator::kMean : pomdp::ValueEstimator::kMax;
+      p.recommendation = recommendation_of(o);
       pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     } else {
@@ -147,6 +152,7 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.max_depth = static_cast<std::uint32_t>(o.max_depth);
       p.min_particles = static_cast<std::uint32_t>(o.min_particles);
       p.leaf = o.leaf == "heuristic" ? pomdp::LeafEvaluation::kHeuristic : pomdp::LeafEvaluation::kRollout;
+      p.recommendation = recommendation_of(o);
       pomdp::Pomcp<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     }
@@ -179,6 +185,8 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
   if (estimator != "max" && estimator != "mean")
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
+  if (recommendation != "best-mean" && recommendation != "most-visited")
+    throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
 }
 
 SolveReport run_solve(const SolveOptions& options, const std::function<void(int, const EpisodeResult&)>& progress) {
@@ -229,7 +237,7 @@ std::string report_json(const SolveReport& r) {
   j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
   j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
-                  {"estimator", o.estimator}};
+                  {"estimator", o.estimator}, {"recommendation", o.recommendation}};
   j["runs"] = r.runs;
   j["mean_discounted_return"] = r.mean_discounted_return;
   j["stderr_discounted_return"] = r.stderr_discounted_return;

@@ -23,6 +23,7 @@ struct SolveOptions {
   int min_particles = 0;         ///< root particles after a step (0: tag 5000, others 1000)
   std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
   std::string estimator = "max"; ///< abt belief value: max | mean
+  std::string recommendation = "best-mean";  ///< best-mean | most-visited
   /// Throws ctp::InvalidInputError naming the offending option.
   void validate() const;
 };
