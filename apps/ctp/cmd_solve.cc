@@ -35,6 +35,11 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--estimator", opt->estimator, "abt belief value estimator: max | mean")->default_val("max");
   app.add_option("--recommendation", opt->recommendation, "root action: best-mean | most-visited")
       ->default_val("best-mean");
+  app.add_option("--rocksample-heuristic", opt->rocksample_heuristic,
+                 "RockSample heuristic: mdp (exact MDP, TAPIR's) | exit (walk east, DESPOT's lower bound)")
+      ->default_val("mdp");
+  app.add_option("--tag-heuristic-steps", opt->tag_heuristic_steps,
+                 "Tag heuristic: steps per cell of distance (default 5 = 1/0.2, TAPIR's)");
   app.add_flag("--verbose", *verbose, "print every episode");
   return [opt, json_path, verbose]() -> int {
     opt->validate();  // throws InvalidInputError: one line on stderr, exit status 2

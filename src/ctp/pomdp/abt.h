@@ -509,6 +509,21 @@ class Abt {
     actions_.swap(na);
     edges_.swap(ne);
     root_ = 0;
+    // Bound the memory held to a few times what is in use.
+    shrink_if_oversized(entries_);
+    shrink_if_oversized(nodes_);
+    shrink_if_oversized(actions_);
+    shrink_if_oversized(edges_);
+    shrink_if_oversized(root_entries_);
+    for (auto* v : {&node_map_, &edge_map_, &order_}) {
+      v->clear();
+      v->shrink_to_fit();
+    }
+    if (spare_nodes_.capacity() > 4 * std::max<std::size_t>(nodes_.size(), 4096)) {
+      spare_nodes_ = {};
+      spare_actions_ = {};
+      spare_edges_ = {};
+    }
   }
 
  private:
@@ -532,6 +547,16 @@ class Abt {
     std::uint32_t next;
     std::uint32_t count;
   };
+
+  template <class V>
+  static void shrink_if_oversized(V& v) {
+    if (v.capacity() > 4 * std::max<std::size_t>(v.size(), 4096)) {
+      V t;
+      t.reserve(2 * v.size());
+      t.assign(v.begin(), v.end());
+      v.swap(t);
+    }
+  }
 
   static void add_count(std::uint32_t& x, int sign) {
     x = static_cast<std::uint32_t>(static_cast<std::int64_t>(x) + sign);

@@ -54,6 +54,7 @@ RockSample::RockSample(Params p) : p_(p) {
     }
   }
   solve_mdp();
+  for (int x = 0; x < p_.n; ++x) exit_value_.push_back(std::pow(p_.discount, p_.n - 1 - x) * 10.0);
 }
 
 void RockSample::solve_mdp() {

@@ -41,6 +41,9 @@ class RockSample {
     double half_efficiency_distance = 20.0;
     double discount = 0.95;
     std::uint64_t layout_seed = 0;  ///< seed of the generated layout when (n, k) is not standard
+    /// Leaf heuristic: the exact fully observable MDP value (an upper bound, TAPIR's exactMdp),
+    /// or the value of walking straight to the east exit (a lower bound, DESPOT's default policy).
+    enum class Heuristic : std::uint8_t { kExactMdp, kExitEast } heuristic = Heuristic::kExactMdp;
     void validate() const;
   };
 
@@ -140,9 +143,10 @@ class RockSample {
     return {n, o, r, n.done != 0};
   }
 
-  /// Exact value of the fully observable MDP from `s` (0 once done).
+  /// The leaf heuristic chosen by Params::heuristic (0 once done).
   [[nodiscard]] double heuristic(const State& s) const {
     if (s.done != 0) return 0.0;
+    if (p_.heuristic == Params::Heuristic::kExitEast) return exit_value_[s.x];
     return mdp_value_[(static_cast<std::size_t>(cell_index(s.x, s.y)) << static_cast<unsigned>(p_.k)) | s.good];
   }
 
@@ -159,6 +163,7 @@ class RockSample {
   std::vector<int> rock_grid_;
   std::vector<double> p_correct_;   ///< [cell * k + rock]
   std::vector<double> mdp_value_;   ///< [cell << k | good]
+  std::vector<double> exit_value_;  ///< [x]: g^(n-1-x) * 10
 };
 
 }  // namespace ctp::problems

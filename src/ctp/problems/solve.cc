@@ -185,6 +185,8 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
   if (estimator != "max" && estimator != "mean")
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
+  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit")
+    throw InvalidInputError("--rocksample-heuristic must be mdp or exit, got '" + rocksample_heuristic + "'");
   if (recommendation != "best-mean" && recommendation != "most-visited")
     throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
 }
@@ -197,8 +199,18 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   Accumulator acc;
   switch (spec.kind) {
     case ProblemSpec::kTiger: run_all(Tiger{}, o, rep, acc, progress); break;
-    case ProblemSpec::kRockSample: run_all(RockSample(RockSample::Params{spec.n, spec.k}), o, rep, acc, progress); break;
-    case ProblemSpec::kTag: run_all(Tag{}, o, rep, acc, progress); break;
+    case ProblemSpec::kRockSample: {
+      RockSample::Params rp{spec.n, spec.k};
+      if (o.rocksample_heuristic == "exit") rp.heuristic = RockSample::Params::Heuristic::kExitEast;
+      run_all(RockSample(rp), o, rep, acc, progress);
+      break;
+    }
+    case ProblemSpec::kTag: {
+      Tag::Params tp;
+      if (o.tag_heuristic_steps >= 0.0) tp.heuristic_steps_per_cell = o.tag_heuristic_steps;
+      run_all(Tag(tp), o, rep, acc, progress);
+      break;
+    }
   }
   rep.runs = static_cast<int>(rep.episodes.size());
   const double n = static_cast<double>(rep.runs);
@@ -237,7 +249,9 @@ std::string report_json(const SolveReport& r) {
   j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
   j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
-                  {"estimator", o.estimator}, {"recommendation", o.recommendation}};
+                  {"estimator", o.estimator}, {"recommendation", o.recommendation},
+                  {"tag_heuristic_steps", o.tag_heuristic_steps},
+                  {"rocksample_heuristic", o.rocksample_heuristic}};
   j["runs"] = r.runs;
   j["mean_discounted_return"] = r.mean_discounted_return;
   j["stderr_discounted_return"] = r.stderr_discounted_return;

@@ -24,6 +24,8 @@ struct SolveOptions {
   std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
   std::string estimator = "max"; ///< abt belief value: max | mean
   std::string recommendation = "best-mean";  ///< best-mean | most-visited
+  std::string rocksample_heuristic = "mdp";  ///< mdp (exact MDP, upper bound) | exit (walk east, lower bound)
+  double tag_heuristic_steps = -1.0;  ///< Tag heuristic steps per cell of distance (< 0: 5, TAPIR's)
   /// Throws ctp::InvalidInputError naming the offending option.
   void validate() const;
 };
