@@ -103,6 +103,7 @@ class Abt {
     entries_.clear();
     nodes_.clear();
     actions_.clear();
+    action_ids_.clear();
     edges_.clear();
     root_entries_.clear();
     nodes_.push_back(Node{});
@@ -158,7 +159,7 @@ class Abt {
     const Node& r = nodes_[root_];
     if (r.first_action != kNone) {
       for (std::uint32_t k = 0; k < r.num_actions; ++k) {
-        if (actions_[r.first_action + k].action != a) continue;
+        if (action_ids_[r.first_action + k] != a) continue;
         for (std::uint32_t e = actions_[r.first_action + k].first_edge; e != kNone; e = edges_[e].next) {
           if (edges_[e].key == key) {
             edge = e;
@@ -202,6 +203,17 @@ class Abt {
       }
       us.added_particles = scratch_states_.size();
     }
+    bool evicted = false;
+    if (params_.max_root_histories > 0 && root_entries_.size() > params_.max_root_histories) {
+      // Drop the oldest histories (lowest entries): remove them from the statistics first.
+      std::sort(root_entries_.begin(), root_entries_.end());
+      const std::size_t drop = root_entries_.size() - params_.max_root_histories;
+      for (std::size_t i = 0; i < drop; ++i) {
+        if ((entries_[root_entries_[i]].flags & kParticle) == 0) backup(root_entries_[i], -1);
+      }
+      root_entries_.erase(root_entries_.begin(), root_entries_.begin() + static_cast<std::ptrdiff_t>(drop));
+      evicted = true;
+    }
     us.particles = root_entries_.size();
     if (root_entries_.empty()) {
       us.status = BeliefStatus::kDepleted;
@@ -211,7 +223,7 @@ class Abt {
       us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
     }
     if (params_.prune_unreachable &&
-        (params_.prune_every_step || entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024))) {
+        (params_.prune_every_step || evicted || entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024))) {
       prune();
     }
     us.time_ms = clock.elapsed_ms();
@@ -405,10 +417,10 @@ class Abt {
       if (nd.first_action != kNone) {
         for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
           const ActionStat& as = actions_[nd.first_action + k];
-          if (as.n > 0) sum.actions.push_back(ActionSummary{as.action, as.n, as.total});
+          if (as.n > 0) sum.actions.push_back(ActionSummary{action_ids_[nd.first_action + k], as.n, as.total});
           for (std::uint32_t e = as.first_edge; e != kNone; e = edges_[e].next) {
             Path p = path;
-            p.emplace_back(as.action, edges_[e].key);
+            p.emplace_back(action_ids_[nd.first_action + k], edges_[e].key);
             stack.emplace_back(edges_[e].child, std::move(p));
           }
         }
@@ -434,6 +446,7 @@ class Abt {
   [[nodiscard]] std::uint64_t memory_bytes() const {
     return entries_.capacity() * sizeof(Entry) + nodes_.capacity() * sizeof(Node) +
            actions_.capacity() * sizeof(ActionStat) + edges_.capacity() * sizeof(Edge) +
+           (action_ids_.capacity() + spare_action_ids_.capacity()) * sizeof(std::uint16_t) +
            (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(std::uint32_t) +
            (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
            masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
@@ -450,8 +463,10 @@ class Abt {
     std::vector<Node>& nn = spare_nodes_;
     std::vector<ActionStat>& na = spare_actions_;
     std::vector<Edge>& ne = spare_edges_;
+    std::vector<std::uint16_t>& nids = spare_action_ids_;
     nn.clear();
     na.clear();
+    nids.clear();
     ne.clear();
     node_map_.assign(nodes_.size(), kNone);
     edge_map_.assign(edges_.size(), kNone);
@@ -470,6 +485,7 @@ class Abt {
         as.first_edge = kNone;
         const auto ai = static_cast<std::uint32_t>(na.size());
         na.push_back(as);
+        nids.push_back(action_ids_[od.first_action + k]);
         for (std::uint32_t e = old_first; e != kNone; e = edges_[e].next) {
           const auto nei = static_cast<std::uint32_t>(ne.size());
           edge_map_[e] = nei;
@@ -507,12 +523,14 @@ class Abt {
     last_pruned_size_ = write;
     nodes_.swap(nn);
     actions_.swap(na);
+    action_ids_.swap(nids);
     edges_.swap(ne);
     root_ = 0;
     // Bound the memory held to a few times what is in use.
     shrink_if_oversized(entries_);
     shrink_if_oversized(nodes_);
     shrink_if_oversized(actions_);
+    shrink_if_oversized(action_ids_);
     shrink_if_oversized(edges_);
     shrink_if_oversized(root_entries_);
     for (auto* v : {&node_map_, &edge_map_, &order_}) {
@@ -522,6 +540,7 @@ class Abt {
     if (spare_nodes_.capacity() > 4 * std::max<std::size_t>(nodes_.size(), 4096)) {
       spare_nodes_ = {};
       spare_actions_ = {};
+      spare_action_ids_ = {};
       spare_edges_ = {};
     }
   }
@@ -535,11 +554,10 @@ class Abt {
     std::uint32_t first_action = kNone;
     std::uint32_t num_actions = 0;
   };
-  struct ActionStat {
+  struct ActionStat {  // 16 bytes; the action id is in the parallel arena action_ids_
     double total = 0.0;
     std::uint32_t n = 0;
     std::uint32_t first_edge = kNone;
-    Action action = kNoAction;
   };
   struct Edge {
     std::uint64_t key;
@@ -568,12 +586,12 @@ class Abt {
     return j;
   }
 
-  [[nodiscard]] Action action_of(const Entry& e) const { return actions_[nodes_[e.node].first_action + e.slot].action; }
+  [[nodiscard]] Action action_of(const Entry& e) const { return action_ids_[nodes_[e.node].first_action + e.slot]; }
 
   [[nodiscard]] std::uint16_t slot_of(std::uint32_t node, Action a) const {
     const Node& nd = nodes_[node];
     for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
-      if (actions_[nd.first_action + k].action == a) return static_cast<std::uint16_t>(k);
+      if (action_ids_[nd.first_action + k] == a) return static_cast<std::uint16_t>(k);
     }
     return kNoSlot;
   }
@@ -587,7 +605,8 @@ class Abt {
     const auto first = static_cast<std::uint32_t>(actions_.size());
     for (Action a : legal_) {
       if (a >= kMaxActionId) throw Error("model gave an action id >= kMaxActionId");
-      actions_.push_back(ActionStat{0.0, 0, kNone, a});
+      actions_.push_back(ActionStat{0.0, 0, kNone});
+      action_ids_.push_back(static_cast<std::uint16_t>(a));
     }
     nodes_[node].first_action = first;
     nodes_[node].num_actions = static_cast<std::uint32_t>(legal_.size());
@@ -687,7 +706,7 @@ class Abt {
       }
       const std::uint16_t slot = select(node);
       const std::uint32_t ai = nodes_[node].first_action + slot;
-      auto st = model_->step(s, actions_[ai].action, rng_);
+      auto st = model_->step(s, Action{action_ids_[ai]}, rng_);
       if (st.terminal) {
         push_step(s, node, slot, kNone, st.reward);
         push_terminal(st.next);
@@ -806,7 +825,7 @@ class Abt {
         best = k;
       }
     }
-    return best == kNone ? as[0].action : as[best].action;
+    return action_ids_[nd.first_action + (best == kNone ? 0 : best)];
   }
 
   void fill_stats(SearchStats& st, std::uint64_t iterations, double ms) const {
@@ -825,7 +844,7 @@ class Abt {
       for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
         const ActionStat& as = actions_[nd.first_action + k];
         st.root_actions.push_back(
-            ActionValue{as.action, as.n, as.n > 0 ? as.total / static_cast<double>(as.n) : 0.0});
+            ActionValue{action_ids_[nd.first_action + k], as.n, as.n > 0 ? as.total / static_cast<double>(as.n) : 0.0});
       }
     }
   }
@@ -837,6 +856,7 @@ class Abt {
   std::vector<Entry> entries_;
   std::vector<Node> nodes_;
   std::vector<ActionStat> actions_;
+  std::vector<std::uint16_t> action_ids_;  ///< parallel to actions_
   std::vector<Edge> edges_;
   std::vector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
   std::vector<std::uint32_t> scratch_index_;
@@ -846,6 +866,7 @@ class Abt {
   std::vector<ChangeMask> masks_;
   std::vector<Node> spare_nodes_;
   std::vector<ActionStat> spare_actions_;
+  std::vector<std::uint16_t> spare_action_ids_;
   std::vector<Edge> spare_edges_;
   std::vector<std::uint32_t> node_map_;
   std::vector<std::uint32_t> edge_map_;

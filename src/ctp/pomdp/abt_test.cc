@@ -250,6 +250,28 @@ TEST(AbtRepair, StatisticsEqualThoseOfTheSameHistoriesSimulatedFromScratchUnderT
   }
 }
 
+TEST(Abt, BoundedHistoriesAfterAStepKeepConsistentStatistics) {
+  Corridor model;
+  AbtParams p = small_params();
+  p.max_root_histories = 300;
+  Solver abt(model, p, 31);
+  abt.search(Budget{4000, 0.0});
+  const UpdateStats us = abt.update(Corridor::kRight, 1);
+  EXPECT_NE(us.status, BeliefStatus::kDepleted);
+  EXPECT_LE(abt.root_particle_count(), 300U);
+  // The statistics are those of the histories that were kept.
+  Solver scratch(model, p, 99);
+  std::size_t n = 0;
+  abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
+    scratch.insert_history(states, actions);
+    ++n;
+  });
+  EXPECT_GT(n, 0U);
+  expect_same_statistics(abt.snapshot(), scratch.snapshot());
+  p.max_root_histories = 10;  // below min_particles
+  EXPECT_THROW(Solver(model, p, 1), InvalidInputError);
+}
+
 TEST(AbtRepair, AnUnchangedObservationKeepsItsBranch) {
   // The reference toolkit's check is inverted (an unchanged branch is treated as changed):
   // flagging every observation without changing the model must change nothing.

@@ -30,6 +30,9 @@ void Budget::validate() const {
 
 void AbtParams::validate() const {
   check_common("abt", ucb_c, max_depth, min_particles, max_replenish_attempts);
+  if (max_root_histories != 0 && max_root_histories < min_particles)
+    fail("abt.max_root_histories must be 0 (no bound) or >= min_particles (" + std::to_string(min_particles) +
+         "), got " + std::to_string(max_root_histories));
 }
 
 void PomcpParams::validate() const {

@@ -54,6 +54,9 @@ struct AbtParams {
   /// prune_every_step.
   bool prune_unreachable = true;
   bool prune_every_step = false;
+  /// Bound on the histories kept below the root after a real step (0: no bound). Beyond it the
+  /// oldest are removed from the statistics and dropped, to bound memory and time per step.
+  std::uint32_t max_root_histories = 0;
 
   /// Throws ctp::InvalidInputError naming the offending field.
   void validate() const;

@@ -144,6 +144,7 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.leaf = o.leaf == "rollout" ? pomdp::LeafEvaluation::kRollout : pomdp::LeafEvaluation::kHeuristic;
       p.estimator = o.estimator == "mean" ? pomdp::ValueEstimator::kMean : pomdp::ValueEstimator::kMax;
       p.recommendation = recommendation_of(o);
+      p.max_root_histories = static_cast<std::uint32_t>(o.max_root_histories);
       pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     } else {
@@ -180,6 +181,7 @@ void SolveOptions::validate() const {
   if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
   if (max_steps < 0) throw InvalidInputError("--max-steps must be >= 0");
   if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
+  if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
   if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
   if (!leaf.empty() && leaf != "heuristic" && leaf != "rollout")
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
@@ -249,7 +251,7 @@ std::string report_json(const SolveReport& r) {
   j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
   j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
-                  {"estimator", o.estimator}, {"recommendation", o.recommendation},
+                  {"estimator", o.estimator}, {"max_root_histories", o.max_root_histories}, {"recommendation", o.recommendation},
                   {"tag_heuristic_steps", o.tag_heuristic_steps},
                   {"rocksample_heuristic", o.rocksample_heuristic}};
   j["runs"] = r.runs;
