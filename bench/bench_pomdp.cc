@@ -21,9 +21,11 @@ void run(benchmark::State& state, const M& model, Params p) {
   std::uint64_t in_tree = 0;
   std::uint64_t total = 0;
   double bytes_per_step = 0;
+  double last_bytes = 0;
   for (auto _ : state) {
     if (in_tree >= kPerStep) {
       state.PauseTiming();
+      bytes_per_step = last_bytes;  // memory held per stored history step at the end of a step
       solver.reset();
       in_tree = 0;
       state.ResumeTiming();
@@ -32,8 +34,9 @@ void run(benchmark::State& state, const M& model, Params p) {
     benchmark::DoNotOptimize(d.action);
     in_tree += kChunk;
     total += kChunk;
-    bytes_per_step = d.stats.bytes_per_history_step;
+    last_bytes = d.stats.bytes_per_history_step;
   }
+  if (bytes_per_step == 0) bytes_per_step = last_bytes;
   state.SetItemsProcessed(static_cast<std::int64_t>(total));
   state.counters["bytes_per_history_step"] = bytes_per_step;
 }
