@@ -170,17 +170,20 @@ class Abt {
         break;
       }
     }
-    parent_states_.clear();
-    if (root_initial_) {
-      for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
-    } else {
-      for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
-    }
     scratch_index_.clear();
     if (edge != kNone) {
       for (std::uint32_t idx : root_entries_) {
         const Entry& e = entries_[idx];
         if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) scratch_index_.push_back(idx + 1);
+      }
+    }
+    // The parent belief is needed only if the child's particles must be replenished.
+    parent_states_.clear();
+    if (scratch_index_.size() < params_.min_particles) {
+      if (root_initial_) {
+        for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
+      } else {
+        for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
       }
     }
     if (child == kNone) {

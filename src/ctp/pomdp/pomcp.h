@@ -115,11 +115,13 @@ class Pomcp {
       }
     }
     parent_states_.clear();
-    if (root_initial_) {
-      for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
-    } else {
-      for (std::uint32_t p = nodes_[root_].first_particle; p != kNone; p = particles_[p].next) {
-        parent_states_.push_back(particles_[p].state);
+    if (child == kNone || nodes_[child].num_particles < params_.min_particles) {  // needed to replenish
+      if (root_initial_) {
+        for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
+      } else {
+        for (std::uint32_t p = nodes_[root_].first_particle; p != kNone; p = particles_[p].next) {
+          parent_states_.push_back(particles_[p].state);
+        }
       }
     }
     if (child == kNone) {
