@@ -540,7 +540,7 @@ class Abt {
       v->clear();
       v->shrink_to_fit();
     }
-    if (spare_nodes_.capacity() > 4 * std::max<std::size_t>(nodes_.size(), 4096)) {
+    if (spare_nodes_.capacity() > 2 * std::max<std::size_t>(nodes_.size(), 4096)) {
       spare_nodes_ = {};
       spare_actions_ = {};
       spare_action_ids_ = {};
@@ -571,9 +571,9 @@ class Abt {
 
   template <class V>
   static void shrink_if_oversized(V& v) {
-    if (v.capacity() > 4 * std::max<std::size_t>(v.size(), 4096)) {
+    if (v.capacity() > 2 * std::max<std::size_t>(v.size(), 4096)) {
       V t;
-      t.reserve(2 * v.size());
+      t.reserve(v.size() + v.size() / 2);
       t.assign(v.begin(), v.end());
       v.swap(t);
     }
