@@ -225,9 +225,17 @@ class Abt {
     } else {
       us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
     }
-    if (params_.prune_unreachable &&
-        (params_.prune_every_step || evicted || entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024))) {
-      prune();
+    if (params_.prune_unreachable) {
+      if (params_.prune_every_step || evicted) {
+        prune();
+      } else if (entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024)) {
+        // Amortised: compact only if a good part of the arena has become unreachable.
+        if (reachable_entries_estimate() < entries_.size() - entries_.size() / 4) {
+          prune();
+        } else {
+          last_pruned_size_ = entries_.size();
+        }
+      }
     }
     us.time_ms = clock.elapsed_ms();
     return us;
@@ -568,6 +576,24 @@ class Abt {
     std::uint32_t next;
     std::uint32_t count;
   };
+
+  /// Entries below the root, from the node statistics (terminal ends not counted).
+  [[nodiscard]] std::size_t reachable_entries_estimate() {
+    std::size_t n = 0;
+    order_.clear();
+    order_.push_back(root_);
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      const Node& nd = nodes_[order_[q]];
+      n += nd.visits + nd.leaf_count;
+      if (nd.first_action == kNone) continue;
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        for (std::uint32_t e = actions_[nd.first_action + k].first_edge; e != kNone; e = edges_[e].next) {
+          order_.push_back(edges_[e].child);
+        }
+      }
+    }
+    return n;
+  }
 
   template <class V>
   static void shrink_if_oversized(V& v) {
