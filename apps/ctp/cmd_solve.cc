@@ -32,7 +32,7 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--max-depth", opt->max_depth, "search depth below the root")->default_val(90);
   app.add_option("--min-particles", opt->min_particles, "root particles after each step (0: tag 5000, others 1000)");
   app.add_option("--leaf", opt->leaf, "heuristic | rollout (default: abt heuristic, pomcp rollout)");
-  app.add_option("--estimator", opt->estimator, "abt belief value estimator: max | mean")->default_val("max");
+  app.add_option("--estimator", opt->estimator, "abt belief value estimator: mean (TAPIR's) | max")->default_val("mean");
   app.add_option("--max-root-histories", opt->max_root_histories,
                  "abt: histories kept below the root after a step (0: no bound)");
   app.add_option("--recommendation", opt->recommendation, "root action: best-mean | most-visited")

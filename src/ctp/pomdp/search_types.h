@@ -46,7 +46,7 @@ struct AbtParams {
   std::uint32_t max_depth = 90;       ///< histories stop this many steps below the current root
   std::uint32_t min_particles = 1000; ///< the root belief is replenished up to this count
   std::uint32_t max_replenish_attempts = 200000;  ///< bound on rejection-sampling attempts per step
-  ValueEstimator estimator = ValueEstimator::kMax;
+  ValueEstimator estimator = ValueEstimator::kMean;  ///< TAPIR's default (measured better, docs/solvers.md)
   Recommendation recommendation = Recommendation::kBestMean;
   LeafEvaluation leaf = LeafEvaluation::kHeuristic;
   /// Drop the part of the tree that the root cannot reach after a real step, when the entry

@@ -22,7 +22,7 @@ struct SolveOptions {
   int max_depth = 90;            ///< search depth below the root
   int min_particles = 0;         ///< root particles after a step (0: tag 5000, others 1000)
   std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
-  std::string estimator = "max"; ///< abt belief value: max | mean
+  std::string estimator = "mean"; ///< abt belief value: mean (TAPIR's default) | max
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
   std::string recommendation = "best-mean";  ///< best-mean | most-visited
   std::string rocksample_heuristic = "mdp";  ///< mdp (exact MDP, upper bound) | exit (walk east, lower bound)

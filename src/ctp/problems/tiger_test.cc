@@ -43,6 +43,7 @@ TEST_P(TigerConvergence, AbtRootValueConvergesToTheExactFiniteHorizonOptimumAndL
   pomdp::AbtParams p;
   p.max_depth = static_cast<std::uint32_t>(horizon);
   p.ucb_c = 110.0;  // the reward range, as POMCP sets it for Tiger
+  p.estimator = pomdp::ValueEstimator::kMax;  // the sample-based Bellman backup
   pomdp::Abt<Tiger> abt(model, p, 17);
   const auto d = abt.search(pomdp::Budget{200000, 0.0});
   const double exact = exact_value(model.params(), 0.5, horizon);
