@@ -112,9 +112,11 @@ class Abt {
     entries_.clear();
     nodes_.clear();
     actions_.clear();
+    action_ids_.clear();
     edges_.clear();
     root_entries_.clear();
     nodes_.push_back(Node{});
+    last_pruned_size_ = 0;
     root_ = 0;
     root_initial_ = true;
   }
@@ -155,7 +157,8 @@ class Abt {
 
   /// Moves the root after the real action `a` and observation `obs`: the matching child (with its
   /// statistics) becomes the root, its particles are replenished up to min_particles, and the
-  /// rest of the tree is pruned if params.prune_every_step.
+  /// unreachable rest of the tree is pruned if params.prune_unreachable (amortised: when the
+  /// entry arena has doubled since the last prune, or always if params.prune_every_step).
   UpdateStats update(Action a, const Observation& obs) {
     Deadline clock(0.0);
     UpdateStats us;
@@ -165,7 +168,7 @@ class Abt {
     const Node& r = nodes_[root_];
     if (r.first_action != kNone) {
       for (std::uint32_t k = 0; k < r.num_actions; ++k) {
-        if (actions_[r.first_action + k].action != a) continue;
+        if (action_ids_[r.first_action + k] != a) continue;
         for (std::uint32_t e = actions_[r.first_action + k].first_edge; e != kNone; e = edges_[e].next) {
           if (edges_[e].key == key) {
             edge = e;
@@ -176,17 +179,20 @@ class Abt {
         break;
       }
     }
-    parent_states_.clear();
-    if (root_initial_) {
-      for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
-    } else {
-      for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
-    }
     scratch_index_.clear();
     if (edge != kNone) {
       for (std::uint32_t idx : root_entries_) {
         const Entry& e = entries_[idx];
         if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) scratch_index_.push_back(idx + 1);
+      }
+    }
+    // The parent belief is needed only if the child's particles must be replenished.
+    parent_states_.clear();
+    if (scratch_index_.size() < params_.min_particles) {
+      if (root_initial_) {
+        for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
+      } else {
+        for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
       }
     }
     if (child == kNone) {
@@ -209,6 +215,17 @@ class Abt {
       }
       us.added_particles = scratch_states_.size();
     }
+    bool evicted = false;
+    if (params_.max_root_histories > 0 && root_entries_.size() > params_.max_root_histories) {
+      // Drop the oldest histories (lowest entries): remove them from the statistics first.
+      std::sort(root_entries_.begin(), root_entries_.end());
+      const std::size_t drop = root_entries_.size() - params_.max_root_histories;
+      for (std::size_t i = 0; i < drop; ++i) {
+        if ((entries_[root_entries_[i]].flags & kParticle) == 0) backup(root_entries_[i], -1);
+      }
+      root_entries_.erase(root_entries_.begin(), root_entries_.begin() + static_cast<std::ptrdiff_t>(drop));
+      evicted = true;
+    }
     us.particles = root_entries_.size();
     if (root_entries_.empty()) {
       us.status = BeliefStatus::kDepleted;
@@ -217,7 +234,18 @@ class Abt {
     } else {
       us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
     }
-    if (params_.prune_every_step) prune();
+    if (params_.prune_unreachable) {
+      if (params_.prune_every_step || evicted) {
+        prune();
+      } else if (entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024)) {
+        // Amortised: compact only if a good part of the arena has become unreachable.
+        if (reachable_entries_estimate() < entries_.size() - entries_.size() / 4) {
+          prune();
+        } else {
+          last_pruned_size_ = entries_.size();
+        }
+      }
+    }
     us.time_ms = clock.elapsed_ms();
     return us;
   }
@@ -409,10 +437,10 @@ class Abt {
       if (nd.first_action != kNone) {
         for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
           const ActionStat& as = actions_[nd.first_action + k];
-          if (as.n > 0) sum.actions.push_back(ActionSummary{as.action, as.n, as.total});
+          if (as.n > 0) sum.actions.push_back(ActionSummary{action_ids_[nd.first_action + k], as.n, as.total});
           for (std::uint32_t e = as.first_edge; e != kNone; e = edges_[e].next) {
             Path p = path;
-            p.emplace_back(as.action, edges_[e].key);
+            p.emplace_back(action_ids_[nd.first_action + k], edges_[e].key);
             stack.emplace_back(edges_[e].child, std::move(p));
           }
         }
@@ -438,27 +466,36 @@ class Abt {
   [[nodiscard]] std::uint64_t memory_bytes() const {
     return entries_.capacity() * sizeof(Entry) + nodes_.capacity() * sizeof(Node) +
            actions_.capacity() * sizeof(ActionStat) + edges_.capacity() * sizeof(Edge) +
+           (action_ids_.capacity() + spare_action_ids_.capacity()) * sizeof(std::uint16_t) +
            (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(std::uint32_t) +
            (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
-           masks_.capacity() * sizeof(ChangeMask);
+           masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
+           spare_actions_.capacity() * sizeof(ActionStat) + spare_edges_.capacity() * sizeof(Edge) +
+           (node_map_.capacity() + edge_map_.capacity() + order_.capacity()) * sizeof(std::uint32_t);
   }
   [[nodiscard]] const AbtParams& params() const { return params_; }
 
   /// Drops everything not reachable from the root (histories are cut at the root entry) and
   /// compacts the arenas. Statistics below the root are unchanged.
   void prune() {
-    std::vector<Node> nn;
-    std::vector<ActionStat> na;
-    std::vector<Edge> ne;
-    std::vector<Entry> nentries;
-    std::vector<std::uint32_t> node_map(nodes_.size(), kNone);
-    std::vector<std::uint32_t> edge_map(edges_.size(), kNone);
-    std::vector<std::uint32_t> order;
-    order.push_back(root_);
-    node_map[root_] = 0;
+    // Nodes, action statistics and edges are rebuilt breadth-first into the spare arenas (which
+    // keep their capacity from step to step); entries are compacted in place.
+    std::vector<Node>& nn = spare_nodes_;
+    std::vector<ActionStat>& na = spare_actions_;
+    std::vector<Edge>& ne = spare_edges_;
+    std::vector<std::uint16_t>& nids = spare_action_ids_;
+    nn.clear();
+    na.clear();
+    nids.clear();
+    ne.clear();
+    node_map_.assign(nodes_.size(), kNone);
+    edge_map_.assign(edges_.size(), kNone);
+    order_.clear();
+    order_.push_back(root_);
+    node_map_[root_] = 0;
     nn.push_back(nodes_[root_]);
-    for (std::size_t q = 0; q < order.size(); ++q) {
-      const Node& od = nodes_[order[q]];
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      const Node& od = nodes_[order_[q]];
       if (od.first_action == kNone) continue;
       nn[q].first_action = static_cast<std::uint32_t>(na.size());
       for (std::uint32_t k = 0; k < od.num_actions; ++k) {
@@ -468,13 +505,14 @@ class Abt {
         as.first_edge = kNone;
         const auto ai = static_cast<std::uint32_t>(na.size());
         na.push_back(as);
+        nids.push_back(action_ids_[od.first_action + k]);
         for (std::uint32_t e = old_first; e != kNone; e = edges_[e].next) {
           const auto nei = static_cast<std::uint32_t>(ne.size());
-          edge_map[e] = nei;
+          edge_map_[e] = nei;
           const std::uint32_t oc = edges_[e].child;
           const auto nc = static_cast<std::uint32_t>(nn.size());
-          node_map[oc] = nc;
-          order.push_back(oc);
+          node_map_[oc] = nc;
+          order_.push_back(oc);
           nn.push_back(nodes_[oc]);
           ne.push_back(Edge{edges_[e].key, nc, kNone, edges_[e].count});
           if (prev == kNone) {
@@ -486,30 +524,45 @@ class Abt {
         }
       }
     }
-    std::size_t kept = 0;
-    for (std::uint32_t first : root_entries_) kept += last_of(first) - first + 1;
-    // Keep the arena's capacity: the next search then grows into it without reallocating
-    // (a reallocation of a large arena in the middle of a search would overrun its deadline).
-    nentries.reserve(std::max<std::size_t>(kept, entries_.capacity()));
-    nn.reserve(nodes_.capacity());
-    na.reserve(actions_.capacity());
-    ne.reserve(edges_.capacity());
+    // Histories are disjoint runs of entries: in increasing order of their root entry, each kept
+    // suffix moves down (never up), so the compaction can be done in place.
+    std::sort(root_entries_.begin(), root_entries_.end());
+    std::size_t write = 0;
     for (std::uint32_t& first : root_entries_) {
       const std::uint32_t last = last_of(first);
-      const auto nf = static_cast<std::uint32_t>(nentries.size());
+      const auto nf = static_cast<std::uint32_t>(write);
       for (std::uint32_t j = first; j <= last; ++j) {
         Entry e = entries_[j];
-        e.node = e.node == kNone ? kNone : node_map[e.node];
-        e.edge = e.edge == kNone ? kNone : edge_map[e.edge];
-        nentries.push_back(std::move(e));
+        e.node = e.node == kNone ? kNone : node_map_[e.node];
+        e.edge = e.edge == kNone ? kNone : edge_map_[e.edge];
+        entries_[write++] = std::move(e);
       }
       first = nf;
     }
-    entries_.swap(nentries);
+    entries_.resize(write);
+    last_pruned_size_ = write;
     nodes_.swap(nn);
     actions_.swap(na);
+    action_ids_.swap(nids);
     edges_.swap(ne);
     root_ = 0;
+    // Bound the memory held to a few times what is in use.
+    shrink_if_oversized(entries_);
+    shrink_if_oversized(nodes_);
+    shrink_if_oversized(actions_);
+    shrink_if_oversized(action_ids_);
+    shrink_if_oversized(edges_);
+    shrink_if_oversized(root_entries_);
+    for (auto* v : {&node_map_, &edge_map_, &order_}) {
+      v->clear();
+      v->shrink_to_fit();
+    }
+    if (spare_nodes_.capacity() > 2 * std::max<std::size_t>(nodes_.size(), 4096)) {
+      spare_nodes_ = {};
+      spare_actions_ = {};
+      spare_action_ids_ = {};
+      spare_edges_ = {};
+    }
   }
 
  private:
@@ -521,11 +574,10 @@ class Abt {
     std::uint32_t first_action = kNone;
     std::uint32_t num_actions = 0;
   };
-  struct ActionStat {
+  struct ActionStat {  // 16 bytes; the action id is in the parallel arena action_ids_
     double total = 0.0;
     std::uint32_t n = 0;
     std::uint32_t first_edge = kNone;
-    Action action = kNoAction;
   };
   struct Edge {
     std::uint64_t key;
@@ -533,6 +585,34 @@ class Abt {
     std::uint32_t next;
     std::uint32_t count;
   };
+
+  /// Entries below the root, from the node statistics (terminal ends not counted).
+  [[nodiscard]] std::size_t reachable_entries_estimate() {
+    std::size_t n = 0;
+    order_.clear();
+    order_.push_back(root_);
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      const Node& nd = nodes_[order_[q]];
+      n += nd.visits + nd.leaf_count;
+      if (nd.first_action == kNone) continue;
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        for (std::uint32_t e = actions_[nd.first_action + k].first_edge; e != kNone; e = edges_[e].next) {
+          order_.push_back(edges_[e].child);
+        }
+      }
+    }
+    return n;
+  }
+
+  template <class V>
+  static void shrink_if_oversized(V& v) {
+    if (v.capacity() > 2 * std::max<std::size_t>(v.size(), 4096)) {
+      V t;
+      t.reserve(v.size() + v.size() / 2);
+      t.assign(v.begin(), v.end());
+      v.swap(t);
+    }
+  }
 
   static void add_count(std::uint32_t& x, int sign) {
     x = static_cast<std::uint32_t>(static_cast<std::int64_t>(x) + sign);
@@ -544,12 +624,12 @@ class Abt {
     return j;
   }
 
-  [[nodiscard]] Action action_of(const Entry& e) const { return actions_[nodes_[e.node].first_action + e.slot].action; }
+  [[nodiscard]] Action action_of(const Entry& e) const { return action_ids_[nodes_[e.node].first_action + e.slot]; }
 
   [[nodiscard]] std::uint16_t slot_of(std::uint32_t node, Action a) const {
     const Node& nd = nodes_[node];
     for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
-      if (actions_[nd.first_action + k].action == a) return static_cast<std::uint16_t>(k);
+      if (action_ids_[nd.first_action + k] == a) return static_cast<std::uint16_t>(k);
     }
     return kNoSlot;
   }
@@ -563,7 +643,8 @@ class Abt {
     const auto first = static_cast<std::uint32_t>(actions_.size());
     for (Action a : legal_) {
       if (a >= kMaxActionId) throw Error("model gave an action id >= kMaxActionId");
-      actions_.push_back(ActionStat{0.0, 0, kNone, a});
+      actions_.push_back(ActionStat{0.0, 0, kNone});
+      action_ids_.push_back(static_cast<std::uint16_t>(a));
     }
     nodes_[node].first_action = first;
     nodes_[node].num_actions = static_cast<std::uint32_t>(legal_.size());
@@ -663,7 +744,7 @@ class Abt {
       }
       const std::uint16_t slot = select(node);
       const std::uint32_t ai = nodes_[node].first_action + slot;
-      auto st = model_->step(s, actions_[ai].action, rng_);
+      auto st = model_->step(s, Action{action_ids_[ai]}, rng_);
       if (st.terminal) {
         push_step(s, node, slot, kNone, st.reward);
         push_terminal(st.next);
@@ -782,7 +863,7 @@ class Abt {
         best = k;
       }
     }
-    return best == kNone ? as[0].action : as[best].action;
+    return action_ids_[nd.first_action + (best == kNone ? 0 : best)];
   }
 
   void fill_stats(SearchStats& st, std::uint64_t iterations, double ms) const {
@@ -801,7 +882,7 @@ class Abt {
       for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
         const ActionStat& as = actions_[nd.first_action + k];
         st.root_actions.push_back(
-            ActionValue{as.action, as.n, as.n > 0 ? as.total / static_cast<double>(as.n) : 0.0});
+            ActionValue{action_ids_[nd.first_action + k], as.n, as.n > 0 ? as.total / static_cast<double>(as.n) : 0.0});
       }
     }
   }
@@ -813,6 +894,7 @@ class Abt {
   std::vector<Entry> entries_;
   std::vector<Node> nodes_;
   std::vector<ActionStat> actions_;
+  std::vector<std::uint16_t> action_ids_;  ///< parallel to actions_
   std::vector<Edge> edges_;
   std::vector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
   std::vector<std::uint32_t> scratch_index_;
@@ -820,7 +902,15 @@ class Abt {
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
   std::vector<ChangeMask> masks_;
+  std::vector<Node> spare_nodes_;
+  std::vector<ActionStat> spare_actions_;
+  std::vector<std::uint16_t> spare_action_ids_;
+  std::vector<Edge> spare_edges_;
+  std::vector<std::uint32_t> node_map_;
+  std::vector<std::uint32_t> edge_map_;
+  std::vector<std::uint32_t> order_;
   ActionList legal_;
+  std::size_t last_pruned_size_ = 0;
   std::uint32_t root_ = 0;
   std::uint32_t max_depth_seen_ = 0;
   bool root_initial_ = true;

@@ -124,6 +124,7 @@ TEST(Abt, TreeReuseKeepsTheChildStatistics) {
     Corridor model;
     AbtParams p = small_params();
     p.min_particles = 1;
+    p.prune_unreachable = prune;
     p.prune_every_step = prune;
     Solver abt(model, p, 5);
     abt.search(Budget{5000, 0.0});
@@ -247,6 +248,28 @@ TEST(AbtRepair, StatisticsEqualThoseOfTheSameHistoriesSimulatedFromScratchUnderT
     // And the search goes on.
     EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
   }
+}
+
+TEST(Abt, BoundedHistoriesAfterAStepKeepConsistentStatistics) {
+  Corridor model;
+  AbtParams p = small_params();
+  p.max_root_histories = 300;
+  Solver abt(model, p, 31);
+  abt.search(Budget{4000, 0.0});
+  const UpdateStats us = abt.update(Corridor::kRight, 1);
+  EXPECT_NE(us.status, BeliefStatus::kDepleted);
+  EXPECT_LE(abt.root_particle_count(), 300U);
+  // The statistics are those of the histories that were kept.
+  Solver scratch(model, p, 99);
+  std::size_t n = 0;
+  abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
+    scratch.insert_history(states, actions);
+    ++n;
+  });
+  EXPECT_GT(n, 0U);
+  expect_same_statistics(abt.snapshot(), scratch.snapshot());
+  p.max_root_histories = 10;  // below min_particles
+  EXPECT_THROW(Solver(model, p, 1), InvalidInputError);
 }
 
 TEST(AbtRepair, AnUnchangedObservationKeepsItsBranch) {

@@ -46,10 +46,17 @@ struct AbtParams {
   std::uint32_t max_depth = 90;       ///< histories stop this many steps below the current root
   std::uint32_t min_particles = 1000; ///< the root belief is replenished up to this count
   std::uint32_t max_replenish_attempts = 200000;  ///< bound on rejection-sampling attempts per step
-  ValueEstimator estimator = ValueEstimator::kMax;
+  ValueEstimator estimator = ValueEstimator::kMean;  ///< TAPIR's default (measured better, docs/solvers.md)
   Recommendation recommendation = Recommendation::kBestMean;
   LeafEvaluation leaf = LeafEvaluation::kHeuristic;
-  bool prune_every_step = true;  ///< drop the unreachable part of the tree after each real step
+  /// Drop the part of the tree that the root cannot reach after a real step, when the entry
+  /// arena has doubled since the last prune (amortised cost), or after every step if
+  /// prune_every_step.
+  bool prune_unreachable = true;
+  bool prune_every_step = false;
+  /// Bound on the histories kept below the root after a real step (0: no bound). Beyond it the
+  /// oldest are removed from the statistics and dropped, to bound memory and time per step.
+  std::uint32_t max_root_histories = 0;
 
   /// Throws ctp::InvalidInputError naming the offending field.
   void validate() const;

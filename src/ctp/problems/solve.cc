@@ -126,6 +126,10 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
   return r;
 }
 
+pomdp::Recommendation recommendation_of(const SolveOptions& o) {
+  return o.recommendation == "most-visited" ? pomdp::Recommendation::kMostVisited : pomdp::Recommendation::kBestMean;
+}
+
 template <class M>
 void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulator& acc,
              const std::function<void(int, const EpisodeResult&)>& progress) {
@@ -139,6 +143,8 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.min_particles = static_cast<std::uint32_t>(o.min_particles);
       p.leaf = o.leaf == "rollout" ? pomdp::LeafEvaluation::kRollout : pomdp::LeafEvaluation::kHeuristic;
       p.estimator = o.estimator == "mean" ? pomdp::ValueEstimator::kMean : pomdp::ValueEstimator::kMax;
+      p.recommendation = recommendation_of(o);
+      p.max_root_histories = static_cast<std::uint32_t>(o.max_root_histories);
       pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     } else {
@@ -147,6 +153,7 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.max_depth = static_cast<std::uint32_t>(o.max_depth);
       p.min_particles = static_cast<std::uint32_t>(o.min_particles);
       p.leaf = o.leaf == "heuristic" ? pomdp::LeafEvaluation::kHeuristic : pomdp::LeafEvaluation::kRollout;
+      p.recommendation = recommendation_of(o);
       pomdp::Pomcp<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     }
@@ -174,11 +181,16 @@ void SolveOptions::validate() const {
   if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
   if (max_steps < 0) throw InvalidInputError("--max-steps must be >= 0");
   if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
+  if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
   if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
   if (!leaf.empty() && leaf != "heuristic" && leaf != "rollout")
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
   if (estimator != "max" && estimator != "mean")
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
+  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit")
+    throw InvalidInputError("--rocksample-heuristic must be mdp or exit, got '" + rocksample_heuristic + "'");
+  if (recommendation != "best-mean" && recommendation != "most-visited")
+    throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
 }
 
 SolveReport run_solve(const SolveOptions& options, const std::function<void(int, const EpisodeResult&)>& progress) {
@@ -189,8 +201,18 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   Accumulator acc;
   switch (spec.kind) {
     case ProblemSpec::kTiger: run_all(Tiger{}, o, rep, acc, progress); break;
-    case ProblemSpec::kRockSample: run_all(RockSample(RockSample::Params{spec.n, spec.k}), o, rep, acc, progress); break;
-    case ProblemSpec::kTag: run_all(Tag{}, o, rep, acc, progress); break;
+    case ProblemSpec::kRockSample: {
+      RockSample::Params rp{spec.n, spec.k};
+      if (o.rocksample_heuristic == "exit") rp.heuristic = RockSample::Params::Heuristic::kExitEast;
+      run_all(RockSample(rp), o, rep, acc, progress);
+      break;
+    }
+    case ProblemSpec::kTag: {
+      Tag::Params tp;
+      if (o.tag_heuristic_steps >= 0.0) tp.heuristic_steps_per_cell = o.tag_heuristic_steps;
+      run_all(Tag(tp), o, rep, acc, progress);
+      break;
+    }
   }
   rep.runs = static_cast<int>(rep.episodes.size());
   const double n = static_cast<double>(rep.runs);
@@ -229,7 +251,9 @@ std::string report_json(const SolveReport& r) {
   j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
   j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
-                  {"estimator", o.estimator}};
+                  {"estimator", o.estimator}, {"max_root_histories", o.max_root_histories}, {"recommendation", o.recommendation},
+                  {"tag_heuristic_steps", o.tag_heuristic_steps},
+                  {"rocksample_heuristic", o.rocksample_heuristic}};
   j["runs"] = r.runs;
   j["mean_discounted_return"] = r.mean_discounted_return;
   j["stderr_discounted_return"] = r.stderr_discounted_return;
