@@ -90,8 +90,7 @@ void Canvas::fill_background(Color c) {
   cairo_paint(impl_->cr);
 }
 
-void Canvas::polyline(std::span<const geom::Vec2> pts, const Stroke& s) {
-  if (pts.size() < 2) return;
+void Canvas::trace(std::span<const geom::Vec2> pts) {
   cairo_t* cr = impl_->cr;
   cairo_new_path(cr);
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -102,6 +101,12 @@ void Canvas::polyline(std::span<const geom::Vec2> pts, const Stroke& s) {
       cairo_line_to(cr, p.x, p.y);
     }
   }
+}
+
+void Canvas::polyline(std::span<const geom::Vec2> pts, const Stroke& s) {
+  if (pts.size() < 2) return;
+  cairo_t* cr = impl_->cr;
+  trace(pts);
   set_stroke(cr, s);
   cairo_stroke(cr);
 }
@@ -109,15 +114,7 @@ void Canvas::polyline(std::span<const geom::Vec2> pts, const Stroke& s) {
 void Canvas::polygon(std::span<const geom::Vec2> pts, std::optional<Color> fill, std::optional<Stroke> outline) {
   if (pts.size() < 3) return;
   cairo_t* cr = impl_->cr;
-  cairo_new_path(cr);
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const geom::Vec2 p = to_px(pts[i]);
-    if (i == 0) {
-      cairo_move_to(cr, p.x, p.y);
-    } else {
-      cairo_line_to(cr, p.x, p.y);
-    }
-  }
+  trace(pts);
   cairo_close_path(cr);
   if (fill) {
     set_color(cr, *fill);

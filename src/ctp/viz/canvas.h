@@ -82,6 +82,8 @@ class Canvas {
   void write_svg(const std::string& path) const;
 
  private:
+  // Starts a new cairo path through the points (world coordinates).
+  void trace(std::span<const geom::Vec2> pts);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Bounds world_;
