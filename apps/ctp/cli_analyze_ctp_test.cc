@@ -1,9 +1,10 @@
-// End-to-end tests of `ctp analyze-ctp` on synthetic maps and tracks the test writes itself, and
-// on the recorded MA scenario where the data is present.
+// End-to-end tests of the map commands, `ctp analyze-ctp` and `ctp paths --map`, on synthetic maps
+// and tracks the test writes itself, and on the recorded MA scenario where the data is present.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -132,10 +133,14 @@ TEST(CliAnalyzeCtp, BadInputExitsWithStatus2AndOneLine) {
   EXPECT_NE(r.output.find("--feature colour: expected 'position' or 'ratio'"), std::string::npos) << r.output;
 }
 
-TEST(CliAnalyzeCtp, RecordedMaScenario) {
+std::filesystem::path recorded_root() {
   std::filesystem::path root = std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
   if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') root = d;
-  root /= "interaction_trajgen";
+  return root / "interaction_trajgen";
+}
+
+TEST(CliAnalyzeCtp, RecordedMaScenario) {
+  const std::filesystem::path root = recorded_root();
   if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_MA.osm")) {
     GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
   }
@@ -148,6 +153,138 @@ TEST(CliAnalyzeCtp, RecordedMaScenario) {
   EXPECT_GE(j["movements"].size(), 4U);
   EXPECT_GT(j["fraction_in_lanelet"].get<double>(), 0.95);
   EXPECT_TRUE(std::filesystem::exists(out / "fig3.png"));
+  std::filesystem::remove_all(out);
+}
+
+// ---- ctp paths --map ----
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(CliMapPaths, WritesEveryOutputForAMovementOfASyntheticMap) {
+  const Synthetic s;
+  const std::string map = (s.dir / "map.osm").string();
+  const auto out = s.dir / "paths";
+  // The synthetic crossing is small (L = 10.75 m): ctp3's radius 4.30 m needs a smaller minimum.
+  const Result r = run("paths --map " + map + " --movement 'N>W' --min-turn-radius 3 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"paths.csv", "conflicts.csv", "zone.json", "paths.svg", "paths.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  const auto z = nlohmann::json::parse(read(out / "zone.json"));
+  EXPECT_EQ(z["movement"], "N>W");
+  EXPECT_EQ(z["map"], map);
+  EXPECT_NEAR(z["L_m"].get<double>(), 10.75, 0.01);
+  ASSERT_EQ(z["ctps"].size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double ratio = std::array<double, 3>{0.2, 0.4, 0.6}[i];
+    EXPECT_NEAR(z["ctps"][i]["ratio"].get<double>(), ratio, 1e-12);
+    EXPECT_NEAR(z["ctps"][i]["distance_m"].get<double>(), ratio * 10.75, 0.01);
+    EXPECT_NEAR(z["ctps"][i]["radius_m"].get<double>(), (1.0 - ratio) * 10.75, 0.05);  // a right-angle turn
+  }
+  for (const char* p : {"A", "B", "C", "D", "E"}) EXPECT_EQ(z["points"][p].size(), 2U) << p;
+  EXPECT_EQ(z["movements"].size(), 4U);
+  ASSERT_EQ(z["routes"].size(), 3U);  // straight, left and right of the opposite approach
+  EXPECT_EQ(z["parameters"]["min_turn_radius_m"], 3.0);
+  EXPECT_FALSE(z["conflicts"].empty());
+  const std::string csv = read(out / "paths.csv");
+  EXPECT_EQ(csv.rfind("path,s_m,x_m,y_m,heading_rad,curvature_1pm\n", 0), 0U);
+  for (const char* p : {"\nctp1,", "\nctp3,", "\nbaseline,", "\noncoming_"}) EXPECT_NE(csv.find(p), std::string::npos) << p;
+  EXPECT_NE(read(out / "conflicts.csv").find("\nctp1,oncoming_"), std::string::npos);
+  EXPECT_NE(r.output.find("left-turn movements:"), std::string::npos) << r.output;
+
+  // Without --movement: the first movement listed; --ratios and a --paths file as for intersections.
+  fx::write_file(s.dir / "p.yaml", "paths:\n  min_turn_radius_m: 2.5\n  goal_beyond_exit_m: 12\n");
+  const Result first = run("paths --map " + map + " --paths " + (s.dir / "p.yaml").string() +
+                           " --ratios 0.1,0.5 --no-png --out " + (s.dir / "first").string());
+  ASSERT_EQ(first.status, 0) << first.output;
+  const auto f = nlohmann::json::parse(read(s.dir / "first" / "zone.json"));
+  EXPECT_EQ(f["movement"], f["movements"][0]);
+  EXPECT_EQ(f["ctps"].size(), 2U);
+  EXPECT_EQ(f["parameters"]["goal_beyond_exit_m"], 12.0);
+  EXPECT_EQ(f["parameters"]["min_turn_radius_m"], 2.5);
+  EXPECT_FALSE(std::filesystem::exists(s.dir / "first" / "paths.png"));
+}
+
+TEST(CliMapPaths, BadMovementsAndImpossibleGeometryExitWithStatus2AndOneLine) {
+  const Synthetic s;
+  const std::string map = (s.dir / "map.osm").string();
+  const std::string out = " --out " + (s.dir / "o").string();
+  Result r = run("paths --map " + map + " --movement 'X>Y'" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(lines(r.output), 1U) << r.output;
+  EXPECT_NE(r.output.find("--movement: movement 'X>Y'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected one of: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("N>W"), std::string::npos) << r.output;
+  // With the default minimum radius (4.5 m) ctp3 of the small crossing is too tight.
+  r = run("paths --map " + map + " --movement 'N>W'" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(lines(r.output), 1U) << r.output;
+  for (const char* part : {"movement N>W", "ctp3: radius 4.3", "paths.min_turn_radius_m = 4.5", "--min-turn-radius"}) {
+    EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
+  }
+  // The first candidate ends past a goal too close to the exit.
+  r = run("paths --map " + map + " --movement 'N>W' --min-turn-radius 1 --goal-beyond-exit 0 --ratios 0.05,0.5" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("past the goal"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--goal-beyond-exit"), std::string::npos) << r.output;
+  // A T-junction without the opposite road still has its left turns (no oncoming routes).
+  fx::FourWaySpec tee;
+  tee.roads = {true, true, false, true};
+  fx::write_file(s.dir / "tee.osm", fx::four_way_osm(tee));
+  r = run("paths --map " + (s.dir / "tee.osm").string() + " --min-turn-radius 2" + out);
+  EXPECT_EQ(r.status, 0) << r.output;
+  // Flags and files.
+  r = run("paths --map " + map + " --intersection " + std::string(CTP_SOURCE_DIR) + "/data/intersections/default.yaml" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = run("paths --movement 'N>W'" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  fx::write_file(s.dir / "bad.yaml", "paths:\n  min_turn_radius: 2\n");
+  r = run("paths --map " + map + " --paths " + (s.dir / "bad.yaml").string() + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("min_turn_radius_m"), std::string::npos) << r.output;
+  r = run("paths --map " + map + " --movement 'N>W' --min-turn-radius -1" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("min_turn_radius_m = -1: expected > 0"), std::string::npos) << r.output;
+  fx::FourWaySpec road;  // one straight road: no crossing lanelets
+  road.roads = {true, false, true, false};
+  fx::write_file(s.dir / "road.osm", fx::four_way_osm(road));
+  r = run("paths --map " + (s.dir / "road.osm").string() + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("road.osm: no intersection found"), std::string::npos) << r.output;
+}
+
+// Every left-turn movement of the recorded MA map: with the default parameters either the paths
+// or a one-line error naming the movement and the flags; with relaxed parameters the paths.
+TEST(CliMapPaths, RecordedMaMovements) {
+  const std::filesystem::path root = recorded_root();
+  const std::filesystem::path map = root / "maps" / "DR_USA_Intersection_MA.osm";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  const auto out = fx::temp_dir("cli_ma_paths");
+  const Result r = run("paths --map " + map.string() + " --min-turn-radius 2 --goal-beyond-exit 15 --no-png --out " +
+                       (out / "first").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto movements = nlohmann::json::parse(read(out / "first" / "zone.json"))["movements"];
+  EXPECT_GE(movements.size(), 4U);
+  for (std::size_t i = 0; i < movements.size(); ++i) {
+    const std::string name = movements[i].get<std::string>();
+    const std::string dir = (out / std::to_string(i)).string();
+    const Result d = run("paths --map " + map.string() + " --movement '" + name + "' --no-png --out " + dir);
+    if (d.status != 0) {
+      EXPECT_EQ(d.status, 2) << d.output;
+      EXPECT_NE(d.output.find("movement " + name), std::string::npos) << d.output;
+      EXPECT_NE(d.output.find("--min-turn-radius"), std::string::npos) << d.output;
+    }
+    const Result relaxed = run("paths --map " + map.string() + " --movement '" + name +
+                               "' --min-turn-radius 2 --goal-beyond-exit 30 --out " + dir);
+    ASSERT_EQ(relaxed.status, 0) << name << ": " << relaxed.output;
+    const auto z = nlohmann::json::parse(read(std::filesystem::path(dir) / "zone.json"));
+    EXPECT_EQ(z["ctps"].size(), 3U) << name;
+    EXPECT_GT(z["L_m"].get<double>(), 5.0) << name;
+    EXPECT_LT(z["L_m"].get<double>(), 40.0) << name;
+    EXPECT_FALSE(z["routes"].empty()) << name;
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / "paths.png")) << name;
+  }
   std::filesystem::remove_all(out);
 }
 

@@ -13,6 +13,7 @@
 
 #include "commands.h"
 #include "ctp/common/error.h"
+#include "ctp/figures/map_figure.h"
 #include "ctp/interaction/map_turns.h"
 #include "ctp/viz/canvas.h"
 #include "output.h"
@@ -50,33 +51,12 @@ std::string file_safe(const std::string& movement) {
 void draw_fig3(const std::filesystem::path& dir, const interaction::LaneletMap& map,
                const std::vector<interaction::Track>& tracks, const interaction::CtpAnalysis& a) {
   using geom::Vec2;
-  viz::Bounds b;
-  for (const auto& ix : a.intersections) {
-    for (int li : ix.area) {
-      for (const Vec2& p : map.lanelets[static_cast<std::size_t>(li)].polygon) b.include(p);
-    }
-  }
-  if (!b.valid()) {
-    for (const auto& l : map.lanelets) {
-      for (const Vec2& p : l.polygon) b.include(p);
-    }
-  }
+  viz::Bounds b = figures::intersection_bounds(map, a.intersections);
   b.pad(18.0);
   auto inside = [&](Vec2 p) { return p.x >= b.min_x && p.x <= b.max_x && p.y >= b.min_y && p.y <= b.max_y; };
   viz::Canvas c(b, 1100);
   c.fill_background(viz::Color::hex(0xffffff));
-  const viz::Stroke lane{viz::Color::hex(0x9a9a9a), 1.0, {}};
-  const viz::Stroke virt{viz::Color::hex(0xc8c8c8), 0.8, {4.0, 3.0}};
-  for (const auto& w : map.ways) {
-    if (w.points.size() < 2 || w.type == "traffic_sign" || w.type.empty()) continue;
-    if (w.type == "stop_line") {
-      c.polyline(w.points, {viz::Color::hex(0x202020), 3.0, {}});
-    } else if (w.type == "virtual") {
-      c.polyline(w.points, virt);
-    } else {
-      c.polyline(w.points, w.type == "curbstone" ? viz::Stroke{viz::Color::hex(0x505050), 1.6, {}} : lane);
-    }
-  }
+  figures::draw_lanelet_map(c, map);
   const viz::Stroke green{viz::Color::hex(0x2ca02c, 0.35), 1.0, {}};
   for (const auto& lt : a.turns) {
     const auto& s = tracks[lt.track].samples;

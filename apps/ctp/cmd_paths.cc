@@ -1,16 +1,22 @@
-// ctp paths: the high-level planner's output for one intersection (paper, Section II.A).
+// ctp paths: the high-level planner's output for one intersection (paper, Section II.A), either a
+// parametric intersection (--intersection) or a left-turn movement of a Lanelet2 map (--map). Both
+// modes build the paths with ix::build_turn_paths and write the same files with the same code.
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.h"
 #include "ctp/common/error.h"
+#include "ctp/figures/map_figure.h"
 #include "ctp/figures/paths_figure.h"
+#include "ctp/interaction/map_turns.h"
 #include "ctp/intersection/conflict.h"
 #include "ctp/io/intersection_file.h"
 #include "output.h"
@@ -21,38 +27,64 @@ namespace {
 
 struct PathsOptions {
   std::string intersection;
+  std::string map;
+  std::string movement;
+  std::string params_file;
   std::string ratios;
+  std::optional<double> min_turn_radius_m;
+  std::optional<double> goal_beyond_exit_m;
+  std::optional<double> conflict_distance_m;
   std::string out;
   double spacing_m = 0.1;
   bool no_png = false;
 };
 
 nlohmann::json xy(geom::Vec2 p) { return nlohmann::json::array({p.x, p.y}); }
+nlohmann::json pose(const geom::Pose2& p) { return nlohmann::json::array({p.position.x, p.position.y, p.heading_rad}); }
 
-int run_paths(const PathsOptions& o) {
-  ix::IntersectionSpec spec = o.intersection.empty() ? ix::IntersectionSpec{} : io::load_intersection_file(o.intersection);
+/// A route of another vehicle as written (paths.csv, conflicts.csv, zone.json) and drawn.
+struct OutRoute {
+  std::string name;
+  const geom::Path* path = nullptr;
+  ix::Intention intention = ix::Intention::straight;
+  bool opposite = false;  ///< from the approach the ego turns across (its conflicts are drawn)
+  nlohmann::json info;    ///< the mode's description of the route (zone.json "routes")
+};
+
+/// The path parameters: `base` (the intersection file's or the defaults), then the --paths file,
+/// then --ratios and the single-value flags; validated.
+ix::PathParams resolve_path_params(const PathsOptions& o, ix::PathParams p) {
+  std::string where = "paths";
+  if (!o.params_file.empty()) p = io::load_path_params_file(o.params_file, p);
   if (!o.ratios.empty()) {
-    spec.paths.ratios = io::parse_ratio_list(o.ratios, "--ratios");
-    spec.paths.validate("--ratios");
+    p.ratios = io::parse_ratio_list(o.ratios, "--ratios");
+    where = "--ratios";
   }
-  if (!(o.spacing_m > 0.0)) throw InvalidInputError("--spacing: expected > 0 m");
-  const ix::Intersection x{spec};
-  const ix::TurnPaths tp = x.ego_paths();
-  const std::vector<ix::Route> routes = x.routes();
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+  if (o.min_turn_radius_m) p.min_turn_radius_m = *o.min_turn_radius_m;
+  if (o.goal_beyond_exit_m) p.goal_beyond_exit_m = *o.goal_beyond_exit_m;
+  if (o.conflict_distance_m) p.conflict_distance_m = *o.conflict_distance_m;
+  p.validate(where);
+  return p;
+}
 
+std::string path_name(std::size_t i) { return "ctp" + std::to_string(i + 1); }
+
+/// paths.csv, conflicts.csv and zone.json (`zone` holds the mode's own fields, e.g. the
+/// intersection or the map and movement).
+void write_path_files(const std::filesystem::path& dir, const ix::TurnPaths& tp, const std::vector<OutRoute>& routes,
+                      const ix::PathParams& params, double spacing_m, nlohmann::json zone) {
   // paths.csv: every path sampled from s = 0 (its stop line) to its end.
   {
     CsvFile csv(dir / "paths.csv", "path,s_m,x_m,y_m,heading_rad,curvature_1pm");
     auto write = [&](const std::string& name, const geom::Path& p) {
-      for (const geom::PathSample& s : p.sample(o.spacing_m)) {
+      for (const geom::PathSample& s : p.sample(spacing_m)) {
         csv.row(fmt::format("{},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f}", name, s.s_m, s.point.x, s.point.y, s.heading_rad,
                             s.curvature_1pm));
       }
     };
-    for (std::size_t i = 0; i < tp.candidates.size(); ++i) write("ctp" + std::to_string(i + 1), tp.candidates[i]);
+    for (std::size_t i = 0; i < tp.candidates.size(); ++i) write(path_name(i), tp.candidates[i]);
     write("baseline", tp.baseline);
-    for (const ix::Route& r : routes) write(r.name, r.path);
+    for (const OutRoute& r : routes) write(r.name, *r.path);
   }
 
   // conflicts.csv: every ego path against every route.
@@ -60,8 +92,8 @@ int run_paths(const PathsOptions& o) {
   {
     CsvFile csv(dir / "conflicts.csv", "path,route,ego_s_begin_m,ego_s_end_m,other_s_begin_m,other_s_end_m,min_distance_m");
     auto write = [&](const std::string& name, const geom::Path& p) {
-      for (const ix::Route& r : routes) {
-        for (const ix::ConflictRegion& c : ix::conflict_regions(p, r.path, spec.paths.conflict_distance_m)) {
+      for (const OutRoute& r : routes) {
+        for (const ix::ConflictRegion& c : ix::conflict_regions(p, *r.path, params.conflict_distance_m)) {
           csv.row(fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}", name, r.name, c.ego_s.begin_m, c.ego_s.end_m,
                               c.other_s.begin_m, c.other_s.end_m, c.min_distance_m));
           conflicts.push_back({{"path", name},
@@ -72,15 +104,12 @@ int run_paths(const PathsOptions& o) {
         }
       }
     };
-    for (std::size_t i = 0; i < tp.candidates.size(); ++i) write("ctp" + std::to_string(i + 1), tp.candidates[i]);
+    for (std::size_t i = 0; i < tp.candidates.size(); ++i) write(path_name(i), tp.candidates[i]);
     write("baseline", tp.baseline);
   }
 
   // zone.json
-  nlohmann::json z;
-  z["intersection"] = spec.name;
-  z["traffic"] = std::string(ix::to_string(spec.traffic));
-  z["ego_approach"] = std::string(ix::to_string(spec.ego_approach));
+  nlohmann::json& z = zone;
   z["L_m"] = tp.zone.L_m;
   z["exit_span_m"] = tp.zone.exit_span_m;
   z["turn_angle_rad"] = tp.zone.turn_angle_rad;
@@ -96,46 +125,195 @@ int run_paths(const PathsOptions& o) {
                          {"distance_m", c.distance_m},
                          {"position", xy(c.position)},
                          {"radius_m", c.radius_m},
-                         {"path", "ctp" + std::to_string(c.index)},
+                         {"path", path_name(i)},
                          {"path_length_m", tp.candidates[i].length_m()}});
   }
   z["baseline"] = {{"radius_m", tp.baseline_radius_m}, {"path_length_m", tp.baseline.length_m()}};
   z["routes"] = nlohmann::json::array();
+  for (const OutRoute& r : routes) {
+    nlohmann::json j = {{"name", r.name}};
+    j.update(r.info);
+    j["length_m"] = r.path->length_m();
+    z["routes"].push_back(j);
+  }
+  z["conflicts"] = conflicts;
+  z["parameters"] = {{"ratios", params.ratios},
+                     {"min_turn_radius_m", params.min_turn_radius_m},
+                     {"goal_beyond_exit_m", params.goal_beyond_exit_m},
+                     {"conflict_distance_m", params.conflict_distance_m}};
+  write_text(dir / "zone.json", z.dump(2) + "\n");
+}
+
+void write_figure(const std::filesystem::path& dir, const viz::Canvas& fig, bool no_png) {
+  fig.write_svg((dir / "paths.svg").string());
+  if (!no_png) fig.write_png((dir / "paths.png").string());
+}
+
+std::vector<figures::FigureRoute> figure_routes(const std::vector<OutRoute>& routes) {
+  std::vector<figures::FigureRoute> out;
+  for (const OutRoute& r : routes) out.push_back({r.path, r.intention, r.opposite});
+  return out;
+}
+
+void print_summary(const std::string& name, const ix::TurnPaths& tp, const std::filesystem::path& dir,
+                   const std::string& extra_files, bool no_png) {
+  std::cout << fmt::format("{}: L = {:.2f} m, {} CTPs", name, tp.zone.L_m, tp.ctps.size());
+  for (const ix::Ctp& c : tp.ctps) std::cout << fmt::format(" | ctp{} c={:.2f} l={:.2f} m R={:.2f} m", c.index, c.ratio, c.distance_m, c.radius_m);
+  std::cout << fmt::format("\nwrote {}/{{paths.csv, conflicts.csv, zone.json{}, paths.svg{}}}\n", dir.string(), extra_files,
+                           no_png ? "" : ", paths.png");
+}
+
+int run_parametric(const PathsOptions& o) {
+  ix::IntersectionSpec spec = o.intersection.empty() ? ix::IntersectionSpec{} : io::load_intersection_file(o.intersection);
+  spec.paths = resolve_path_params(o, spec.paths);
+  const ix::Intersection x{spec};
+  const ix::TurnPaths tp = x.ego_paths();
+  const std::vector<ix::Route> routes = x.routes();
+  const std::filesystem::path dir = prepare_out_dir(o.out);
+
+  const ix::Arm opposite = ix::Intersection::exit_arm(spec.ego_approach, ix::Intention::straight);
+  std::vector<OutRoute> out_routes;
   for (const ix::Route& r : routes) {
-    z["routes"].push_back({{"name", r.name},
-                           {"approach", std::string(ix::to_string(r.approach))},
+    out_routes.push_back({r.name,
+                          &r.path,
+                          r.intention,
+                          r.approach == opposite,
+                          {{"approach", std::string(ix::to_string(r.approach))},
                            {"intention", std::string(ix::to_string(r.intention))},
                            {"exit", std::string(ix::to_string(r.exit_arm))},
                            {"entry_lane", r.entry_lane},
-                           {"exit_lane", r.exit_lane},
-                           {"length_m", r.path.length_m()}});
+                           {"exit_lane", r.exit_lane}}});
   }
-  z["conflicts"] = conflicts;
-  z["parameters"] = {{"ratios", spec.paths.ratios},
-                     {"min_turn_radius_m", spec.paths.min_turn_radius_m},
-                     {"goal_beyond_exit_m", spec.paths.goal_beyond_exit_m},
-                     {"conflict_distance_m", spec.paths.conflict_distance_m}};
-  write_text(dir / "zone.json", z.dump(2) + "\n");
+  const nlohmann::json head = {{"intersection", spec.name},
+                               {"traffic", std::string(ix::to_string(spec.traffic))},
+                               {"ego_approach", std::string(ix::to_string(spec.ego_approach))}};
+  write_path_files(dir, tp, out_routes, spec.paths, o.spacing_m, head);
   write_text(dir / "intersection.yaml", "# fully resolved input of this run\n" + io::to_yaml(x));
-
-  const auto fig = figures::draw_paths_figure(x, tp, routes);
-  fig->write_svg((dir / "paths.svg").string());
-  if (!o.no_png) fig->write_png((dir / "paths.png").string());
-
-  std::cout << fmt::format("{}: L = {:.2f} m, {} CTPs", spec.name, tp.zone.L_m, tp.ctps.size());
-  for (const ix::Ctp& c : tp.ctps) std::cout << fmt::format(" | ctp{} c={:.2f} l={:.2f} m R={:.2f} m", c.index, c.ratio, c.distance_m, c.radius_m);
-  std::cout << fmt::format("\nwrote {}/{{paths.csv, conflicts.csv, zone.json, intersection.yaml, paths.svg{}}}\n",
-                           dir.string(), o.no_png ? "" : ", paths.png");
+  write_figure(dir, *figures::draw_paths_figure(x, tp, routes), o.no_png);
+  print_summary(spec.name, tp, dir, ", intersection.yaml", o.no_png);
   return 0;
+}
+
+ix::Intention intention_of(interaction::TurnKind k) {
+  switch (k) {
+    case interaction::TurnKind::kLeft: return ix::Intention::left;
+    case interaction::TurnKind::kRight: return ix::Intention::right;
+    default: return ix::Intention::straight;
+  }
+}
+
+int run_map(const PathsOptions& o) {
+  const interaction::IntersectionParams ixp;
+  const interaction::LaneletMap map = interaction::load_lanelet_map(o.map);
+  const std::vector<interaction::Intersection> ixs = interaction::find_intersections(map, ixp);
+  if (ixs.empty()) {
+    throw InvalidInputError("--map " + o.map + ": no intersection found (no two lanelets whose centrelines cross)");
+  }
+  const std::vector<interaction::MapTurn> turns = interaction::left_turns_of_map(map, ixs, ixp);
+  if (turns.empty()) {
+    throw InvalidInputError(fmt::format("--map {}: no left-turn movement at its {} intersection(s)", o.map, ixs.size()));
+  }
+  const interaction::MapTurn* turn = &turns.front();
+  if (!o.movement.empty()) {
+    try {
+      turn = &interaction::find_map_turn(turns, o.movement);
+    } catch (const InvalidInputError& e) {
+      throw InvalidInputError("--movement: " + std::string(e.what()) + " (in " + o.map + ")");
+    }
+  }
+  const std::string& name = turn->movement.name;
+  if (!turn->zone) throw InvalidInputError(fmt::format("--map {}: movement {}: {}", o.map, name, turn->zone_error));
+  const ix::PathParams params = resolve_path_params(o, ix::PathParams{});
+  ix::TurnPaths tp;
+  try {
+    tp = ix::build_turn_paths(turn->spec, params);
+  } catch (const GeometryError& e) {
+    throw InvalidInputError(fmt::format("--map {}: movement {} (L = {:.2f} m): {}; set --min-turn-radius, "
+                                        "--goal-beyond-exit or --ratios (or a --paths file)",
+                                        o.map, name, turn->zone->L_m, e.what()));
+  }
+
+  const interaction::Intersection* ix = nullptr;
+  for (const auto& i : ixs) {
+    if (i.index == turn->intersection) ix = &i;
+  }
+  if (ix == nullptr) throw Error(fmt::format("movement {}: intersection {} not found", name, turn->intersection));
+  const std::vector<interaction::MapRoute> map_routes = interaction::oncoming_routes(map, *ix, *turn, ixp);
+  std::vector<OutRoute> routes;
+  nlohmann::json not_built = nlohmann::json::array();
+  for (const interaction::MapRoute& r : map_routes) {
+    if (!r.path) {
+      not_built.push_back({{"name", r.name}, {"error", r.error}});
+      continue;
+    }
+    routes.push_back({r.name,
+                      &*r.path,
+                      intention_of(r.movement.kind),
+                      true,
+                      {{"movement", r.movement.name},
+                       {"kind", std::string(interaction::to_string(r.movement.kind))},
+                       {"entry_pose", pose(r.entry)},
+                       {"exit_pose", pose(r.exit)}}});
+  }
+
+  const std::filesystem::path dir = prepare_out_dir(o.out);
+  const auto lanelet_id = [&](int index) { return index < 0 ? -1 : map.lanelets[static_cast<std::size_t>(index)].id; };
+  const nlohmann::json head = {{"map", o.map},
+                               {"movement", name},
+                               {"intersection", turn->intersection},
+                               {"movements", [&] {
+                                  nlohmann::json names = nlohmann::json::array();
+                                  for (const auto& t : turns) names.push_back(t.movement.name);
+                                  return names;
+                                }()},
+                               {"entry_lanelet", lanelet_id(turn->geometry.entry_lanelet)},
+                               {"exit_lanelet", lanelet_id(turn->geometry.exit_lanelet)},
+                               {"A_on_stop_line", turn->geometry.on_stop_line},
+                               {"routes_not_built", not_built}};
+  write_path_files(dir, tp, routes, params, o.spacing_m, head);
+  const std::string caption =
+      fmt::format("{} movement {} (intersection {})", std::filesystem::path(o.map).filename().string(), name, turn->intersection);
+  write_figure(dir, *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
+               o.no_png);
+  std::cout << fmt::format("map {}: {} lanelets, {} intersection(s); left-turn movements:", o.map, map.lanelets.size(),
+                           ixs.size());
+  for (const interaction::MapTurn& t : turns) {
+    std::cout << " " << t.movement.name << (t.zone ? fmt::format(" (L = {:.2f} m)", t.zone->L_m) : std::string(" (no zone)"));
+  }
+  std::cout << "\n";
+  for (const auto& r : not_built) {
+    std::cout << fmt::format("  route {} not built: {}\n", r["name"].get<std::string>(), r["error"].get<std::string>());
+  }
+  print_summary(name, tp, dir, "", o.no_png);
+  return 0;
+}
+
+int run_paths(const PathsOptions& o) {
+  if (!(o.spacing_m > 0.0)) throw InvalidInputError("--spacing: expected > 0 m");
+  return o.map.empty() ? run_parametric(o) : run_map(o);
 }
 
 }  // namespace
 
 Runner register_paths(CLI::App& app) {
   auto o = std::make_shared<PathsOptions>();
-  app.add_option("--intersection", o->intersection, "Intersection file (YAML); default: the built-in default intersection")
+  auto* ix = app.add_option("--intersection", o->intersection,
+                            "Intersection file (YAML); default: the built-in default intersection")
+                 ->check(CLI::ExistingFile);
+  auto* map = app.add_option("--map", o->map, "Lanelet2 map (OSM XML): a left-turn movement of the map instead of an "
+                                              "intersection file")
+                  ->check(CLI::ExistingFile)
+                  ->excludes(ix);
+  app.add_option("--movement", o->movement, "Left-turn movement of --map, e.g. S>E; default: the first one listed")
+      ->needs(map);
+  app.add_option("--paths", o->params_file,
+                 "Path parameter file: YAML with a paths: section (ratios, min_turn_radius_m, goal_beyond_exit_m, "
+                 "conflict_distance_m), e.g. a ratios_<movement>.yaml of analyze-ctp")
       ->check(CLI::ExistingFile);
   app.add_option("--ratios", o->ratios, "Critical ratios, comma-separated and increasing in (0, 1), e.g. 0.2,0.4,0.6");
+  app.add_option("--min-turn-radius", o->min_turn_radius_m, "Smallest radius of the ego's paths, m (default 4.5)");
+  app.add_option("--goal-beyond-exit", o->goal_beyond_exit_m, "Goal this far past E along the target lane, m (default 10)");
+  app.add_option("--conflict-distance", o->conflict_distance_m, "Paths closer than this conflict, m (default 3.2)");
   app.add_option("--out", o->out, "Output directory")->required();
   app.add_option("--spacing", o->spacing_m, "Sampling step of paths.csv, metres")->capture_default_str();
   app.add_flag("--no-png", o->no_png, "Write the SVG figure only");

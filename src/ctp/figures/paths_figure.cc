@@ -26,34 +26,8 @@ std::string fixed(double v, int digits) {
 }
 }  // namespace
 
-std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const ix::TurnPaths& tp,
-                                               const std::vector<ix::Route>& routes, const PathsFigureOptions& opt) {
-  viz::Bounds view;
-  for (ix::Arm a : ix::kArms) {
-    const Vec2 u = ix::Intersection::out_direction(a);
-    view.include(u * (x.stop_line_m(a) + 8.0));
-    const auto& s = x.spec().arm(a);
-    view.include(u * x.stop_line_m(a) + u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
-    view.include(u * x.stop_line_m(a) - u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
-  }
-  for (const Vec2& p : tp.zone.square) view.include(p);
-  view.include(tp.goal);
-  view.pad(opt.view_margin_m);
-  auto canvas = std::make_unique<viz::Canvas>(view, opt.width_px, 10.0);
-  viz::Canvas& c = *canvas;
-  c.fill_background(Color::hex(0xe8eee4));
-
-  // Roads.
-  for (const auto& quad : x.road_surfaces()) c.polygon(quad, Color::hex(0x9a9a9a));
-  for (const ix::Marking& m : x.markings()) {
-    switch (m.kind) {
-      case ix::Marking::Kind::centre_line: c.segment(m.a, m.b, {Color::hex(0xf2c300), 2.0, {}}); break;
-      case ix::Marking::Kind::lane_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 1.5, {10.0, 10.0}}); break;
-      case ix::Marking::Kind::edge: c.segment(m.a, m.b, {Color::hex(0xffffff), 2.0, {}}); break;
-      case ix::Marking::Kind::stop_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 5.0, {}}); break;
-    }
-  }
-
+void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vector<FigureRoute>& routes,
+                       double conflict_distance_m, const PathsFigureOptions& opt, const std::string& caption) {
   // Critical zone (orange) and its bounding square.
   c.polygon(tp.zone.polygon, Color::hex(0xff9f1c, 0.35), Stroke{Color::hex(0xe07b00), 1.5, {}});
   c.polygon(std::vector<Vec2>(tp.zone.square.begin(), tp.zone.square.end()), std::nullopt,
@@ -62,11 +36,11 @@ std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const 
   // Routes of the other vehicles.
   std::vector<viz::Canvas::LegendEntry> legend;
   if (opt.show_routes) {
-    for (const ix::Route& r : routes) {
+    for (const FigureRoute& r : routes) {
       const Color col = r.intention == ix::Intention::straight ? Color::hex(0x444444)
                         : r.intention == ix::Intention::left   ? Color::hex(0x6a3d9a)
                                                                : Color::hex(0x1b9e77);
-      c.polyline(polyline_of(r.path, 0.25, 8.0), {col.with_alpha(0.75), 1.5, {2.0, 4.0}});
+      c.polyline(polyline_of(*r.path, 0.25, 8.0), {col.with_alpha(0.75), 1.5, {2.0, 4.0}});
     }
     legend.push_back({"oncoming routes: straight", {Color::hex(0x444444), 1.5, {2.0, 4.0}}});
     legend.push_back({"oncoming routes: left", {Color::hex(0x6a3d9a), 1.5, {2.0, 4.0}}});
@@ -74,12 +48,11 @@ std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const 
   }
 
   // Conflict regions with the opposite approach (the potential collision area, Fig. 1 (b)).
-  const ix::Arm opposite = ix::Intersection::exit_arm(x.spec().ego_approach, ix::Intention::straight);
   if (opt.show_conflicts) {
     for (const geom::Path& p : tp.candidates) {
-      for (const ix::Route& r : routes) {
-        if (r.approach != opposite) continue;
-        for (const auto& cr : ix::conflict_regions(p, r.path, x.spec().paths.conflict_distance_m)) {
+      for (const FigureRoute& r : routes) {
+        if (!r.opposite) continue;
+        for (const auto& cr : ix::conflict_regions(p, *r.path, conflict_distance_m)) {
           std::vector<Vec2> pts;
           for (double s = cr.ego_s.begin_m; s <= cr.ego_s.end_m; s += 0.1) pts.push_back(p.point_at(s));
           c.polyline(pts, {Color::hex(0xd62728, 0.25), 9.0, {}});
@@ -123,9 +96,43 @@ std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const 
 
   c.legend(legend);
   c.text_px({static_cast<double>(c.width_px()) - 12.0, static_cast<double>(c.height_px()) - 12.0},
-            x.spec().name + " (" + std::string(ix::to_string(x.spec().traffic)) + "-hand traffic), 1 px = " +
-                fixed(1.0 / c.px_per_m(), 3) + " m",
+            caption + ", 1 px = " + fixed(1.0 / c.px_per_m(), 3) + " m",
             12.0, Color::hex(0x333333), viz::Anchor::right);
+}
+
+std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const ix::TurnPaths& tp,
+                                               const std::vector<ix::Route>& routes, const PathsFigureOptions& opt) {
+  viz::Bounds view;
+  for (ix::Arm a : ix::kArms) {
+    const Vec2 u = ix::Intersection::out_direction(a);
+    view.include(u * (x.stop_line_m(a) + 8.0));
+    const auto& s = x.spec().arm(a);
+    view.include(u * x.stop_line_m(a) + u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+    view.include(u * x.stop_line_m(a) - u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+  }
+  for (const Vec2& p : tp.zone.square) view.include(p);
+  view.include(tp.goal);
+  view.pad(opt.view_margin_m);
+  auto canvas = std::make_unique<viz::Canvas>(view, opt.width_px, 10.0);
+  viz::Canvas& c = *canvas;
+  c.fill_background(Color::hex(0xe8eee4));
+
+  // Roads.
+  for (const auto& quad : x.road_surfaces()) c.polygon(quad, Color::hex(0x9a9a9a));
+  for (const ix::Marking& m : x.markings()) {
+    switch (m.kind) {
+      case ix::Marking::Kind::centre_line: c.segment(m.a, m.b, {Color::hex(0xf2c300), 2.0, {}}); break;
+      case ix::Marking::Kind::lane_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 1.5, {10.0, 10.0}}); break;
+      case ix::Marking::Kind::edge: c.segment(m.a, m.b, {Color::hex(0xffffff), 2.0, {}}); break;
+      case ix::Marking::Kind::stop_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 5.0, {}}); break;
+    }
+  }
+
+  std::vector<FigureRoute> drawn;
+  const ix::Arm opposite = ix::Intersection::exit_arm(x.spec().ego_approach, ix::Intention::straight);
+  for (const ix::Route& r : routes) drawn.push_back({&r.path, r.intention, r.approach == opposite});
+  draw_turn_overlay(c, tp, drawn, x.spec().paths.conflict_distance_m, opt,
+                    x.spec().name + " (" + std::string(ix::to_string(x.spec().traffic)) + "-hand traffic)");
   return canvas;
 }
 

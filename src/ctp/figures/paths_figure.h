@@ -18,9 +18,23 @@ struct PathsFigureOptions {
   double view_margin_m = 6.0;  ///< shown around the critical zone and the stop lines
 };
 
+/// A route of another vehicle as drawn: coloured by intention; conflict regions of the candidates
+/// are drawn with the routes marked `opposite` (the approach the ego turns across).
+struct FigureRoute {
+  const geom::Path* path = nullptr;
+  ix::Intention intention = ix::Intention::straight;
+  bool opposite = false;
+};
+
 /// Draws onto a new canvas; the caller writes it as PNG and/or SVG.
 std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const ix::TurnPaths& paths,
                                                const std::vector<ix::Route>& routes, const PathsFigureOptions& opt = {});
+
+/// Everything but the roads: the critical zone, the routes, the conflict regions, the baseline and
+/// candidate paths, the CTPs, the points A to E, the goal, the legend and `caption` (bottom right).
+/// Shared by the parametric figure and the map figure (map_figure.h).
+void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& paths, const std::vector<FigureRoute>& routes,
+                       double conflict_distance_m, const PathsFigureOptions& opt, const std::string& caption);
 
 /// Samples a path (including a straight run-in of `before_m` before s = 0) as a polyline.
 std::vector<geom::Vec2> polyline_of(const geom::Path& p, double spacing_m = 0.25, double before_m = 0.0);

@@ -51,15 +51,26 @@ ix::IntersectionSpec parse_intersection(const YamlValue& root) {
     spec.ego_lane = ego->get("lane", spec.ego_lane);
     spec.ego_target_lane = ego->get("target_lane", spec.ego_target_lane);
   }
-  if (auto p = root.find("paths")) {
-    p->expect_map({"ratios", "min_turn_radius_m", "goal_beyond_exit_m", "conflict_distance_m"});
-    if (auto r = p->find("ratios")) spec.paths.ratios = r->as_doubles();
-    spec.paths.min_turn_radius_m = p->get("min_turn_radius_m", spec.paths.min_turn_radius_m);
-    spec.paths.goal_beyond_exit_m = p->get("goal_beyond_exit_m", spec.paths.goal_beyond_exit_m);
-    spec.paths.conflict_distance_m = p->get("conflict_distance_m", spec.paths.conflict_distance_m);
-  }
+  if (auto p = root.find("paths")) spec.paths = parse_path_params(*p, spec.paths);
   with_file(root, [&] { ix::Intersection check{spec}; });
   return spec;
+}
+
+ix::PathParams parse_path_params(const YamlValue& p, ix::PathParams base) {
+  p.expect_map({"ratios", "min_turn_radius_m", "goal_beyond_exit_m", "conflict_distance_m"});
+  if (auto r = p.find("ratios")) base.ratios = r->as_doubles();
+  base.min_turn_radius_m = p.get("min_turn_radius_m", base.min_turn_radius_m);
+  base.goal_beyond_exit_m = p.get("goal_beyond_exit_m", base.goal_beyond_exit_m);
+  base.conflict_distance_m = p.get("conflict_distance_m", base.conflict_distance_m);
+  return base;
+}
+
+ix::PathParams load_path_params_file(const std::string& path, ix::PathParams base) {
+  const YamlValue root = YamlValue::load_file(path);
+  root.expect_map({"paths"});
+  const ix::PathParams out = parse_path_params(root.at("paths"), base);
+  with_file(root, [&] { out.validate("paths"); });
+  return out;
 }
 
 ix::IntersectionSpec load_intersection_file(const std::string& path) { return parse_intersection(YamlValue::load_file(path)); }

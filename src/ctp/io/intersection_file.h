@@ -20,6 +20,15 @@ ix::IntersectionSpec load_intersection_file(const std::string& path);
 /// The spec written back as YAML in the same format, every field resolved (stop lines included).
 std::string to_yaml(const ix::Intersection& intersection);
 
+/// Reads a `paths:` section (ratios, min_turn_radius_m, goal_beyond_exit_m, conflict_distance_m)
+/// over `base`; unknown fields and wrong types throw InvalidInputError. Not validated.
+ix::PathParams parse_path_params(const YamlValue& paths, ix::PathParams base);
+
+/// A path parameter file: a YAML map holding only a `paths:` section (the `ratios_<movement>.yaml`
+/// files of `ctp analyze-ctp`, or an intersection file's section copied alone), over `base`, validated
+/// (messages name the file, line and field).
+ix::PathParams load_path_params_file(const std::string& path, ix::PathParams base = {});
+
 /// Parses "0.2,0.4,0.6" (the --ratios flag); throws InvalidInputError naming `field`.
 std::vector<double> parse_ratio_list(const std::string& text, const std::string& field);
 
