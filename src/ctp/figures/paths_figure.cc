@@ -1,6 +1,8 @@
 #include "ctp/figures/paths_figure.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 namespace ctp::figures {
@@ -36,19 +38,27 @@ void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vecto
   // Routes of the other vehicles.
   std::vector<viz::Canvas::LegendEntry> legend;
   if (opt.show_routes) {
-    for (const FigureRoute& r : routes) {
-      const Color col = r.intention == ix::Intention::straight ? Color::hex(0x444444)
-                        : r.intention == ix::Intention::left   ? Color::hex(0x6a3d9a)
-                                                               : Color::hex(0x1b9e77);
-      c.polyline(polyline_of(*r.path, 0.25, 8.0), {col.with_alpha(0.75), 1.5, {2.0, 4.0}});
+    const struct {
+      ix::Intention intention;
+      Color colour;
+      const char* label;
+    } kinds[] = {{ix::Intention::straight, Color::hex(0x444444), "oncoming routes: straight"},
+                 {ix::Intention::left, Color::hex(0x6a3d9a), "oncoming routes: left"},
+                 {ix::Intention::right, Color::hex(0x1b9e77), "oncoming routes: right"}};
+    for (const auto& k : kinds) {
+      bool any = false;
+      for (const FigureRoute& r : routes) {
+        if (r.intention != k.intention) continue;
+        c.polyline(polyline_of(*r.path, 0.25, 8.0), {k.colour.with_alpha(0.75), 1.5, {2.0, 4.0}});
+        any = true;
+      }
+      if (any) legend.push_back({k.label, {k.colour, 1.5, {2.0, 4.0}}});
     }
-    legend.push_back({"oncoming routes: straight", {Color::hex(0x444444), 1.5, {2.0, 4.0}}});
-    legend.push_back({"oncoming routes: left", {Color::hex(0x6a3d9a), 1.5, {2.0, 4.0}}});
-    legend.push_back({"oncoming routes: right", {Color::hex(0x1b9e77), 1.5, {2.0, 4.0}}});
   }
 
   // Conflict regions with the opposite approach (the potential collision area, Fig. 1 (b)).
-  if (opt.show_conflicts) {
+  const bool any_opposite = std::any_of(routes.begin(), routes.end(), [](const FigureRoute& r) { return r.opposite; });
+  if (opt.show_conflicts && any_opposite) {
     for (const geom::Path& p : tp.candidates) {
       for (const FigureRoute& r : routes) {
         if (!r.opposite) continue;
@@ -64,7 +74,9 @@ void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vecto
 
   // Baseline and candidate paths.
   c.polyline(polyline_of(tp.baseline, 0.25, 6.0), {Color::hex(0x000000), 2.0, {8.0, 5.0}});
-  legend.push_back({"baseline (one quarter circle, R = " + fixed(tp.baseline_radius_m, 2) + " m)",
+  const bool quarter = std::abs(std::abs(tp.zone.turn_angle_rad) - std::numbers::pi / 2.0) < 0.02;
+  legend.push_back({std::string("baseline (") + (quarter ? "one quarter circle" : "one arc") + ", R = " +
+                        fixed(tp.baseline_radius_m, 2) + " m)",
                     {Color::hex(0x000000), 2.0, {8.0, 5.0}}});
   for (std::size_t i = 0; i < tp.candidates.size(); ++i) {
     const Color col = viz::palette(i);

@@ -1,6 +1,10 @@
 #include "ctp/io/intersection_file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "ctp/common/error.h"
 
@@ -69,6 +73,36 @@ TEST(IntersectionFile, BadInputGetsAClearError) {
   EXPECT_NE(error_of("ego: {approach: up}\n").find("ego.approach: 'up' is not an arm"), std::string::npos);
   EXPECT_NE(error_of("arms:\n  south: {stop_line_m: 3}\n").find("arms.south.stop_line_m = 3: expected at least 7 m"),
             std::string::npos);
+}
+
+TEST(PathParamsFile, ReadsThePathsSectionOverTheBaseAndValidates) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ctp_path_params_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  ix::PathParams base;
+  base.conflict_distance_m = 2.0;
+  const ix::PathParams p =
+      load_path_params_file(write("ok.yaml", "# learnt\npaths:\n  ratios: [0.3, 0.5]\n  min_turn_radius_m: 3\n"), base);
+  EXPECT_EQ(p.ratios, (std::vector<double>{0.3, 0.5}));
+  EXPECT_EQ(p.min_turn_radius_m, 3.0);
+  EXPECT_EQ(p.goal_beyond_exit_m, base.goal_beyond_exit_m);
+  EXPECT_EQ(p.conflict_distance_m, 2.0);  // not in the file: the base's
+  auto error_of_file = [&](const std::string& name, const std::string& text) {
+    try {
+      (void)load_path_params_file(write(name, text));
+    } catch (const InvalidInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error_of_file("k.yaml", "paths:\n  ratio: [0.2]\n").find("k.yaml:2"), std::string::npos);
+  EXPECT_NE(error_of_file("top.yaml", "name: x\npaths: {}\n").find("name: unknown field"), std::string::npos);
+  const std::string bad = error_of_file("r.yaml", "paths:\n  ratios: [0.6, 0.2]\n");
+  EXPECT_NE(bad.find("r.yaml: paths.ratios[1]"), std::string::npos) << bad;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(RatioList, ParsesAndRejects) {
