@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "ctp/interaction/lanelet_map.h"
 #include "ctp/interaction/test_fixtures.h"
 
 namespace {
@@ -265,6 +266,7 @@ TEST(CliMapPaths, RecordedMaMovements) {
                        (out / "first").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto movements = nlohmann::json::parse(read(out / "first" / "zone.json"))["movements"];
+  const ctp::interaction::LaneletMap lanelets = ctp::interaction::load_lanelet_map(map);
   EXPECT_GE(movements.size(), 4U);
   for (std::size_t i = 0; i < movements.size(); ++i) {
     const std::string name = movements[i].get<std::string>();
@@ -284,6 +286,10 @@ TEST(CliMapPaths, RecordedMaMovements) {
     EXPECT_LT(z["L_m"].get<double>(), 40.0) << name;
     EXPECT_FALSE(z["routes"].empty()) << name;
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / "paths.png")) << name;
+    // The CTPs and the goal lie on the map's lanes.
+    auto at = [](const nlohmann::json& p) { return ctp::geom::Vec2{p[0].get<double>(), p[1].get<double>()}; };
+    for (const auto& c : z["ctps"]) EXPECT_GE(lanelets.find_lanelet(at(c["position"])), 0) << name << " ctp" << c["index"];
+    EXPECT_GE(lanelets.find_lanelet(at(z["goal"])), 0) << name << " goal";
   }
   std::filesystem::remove_all(out);
 }
