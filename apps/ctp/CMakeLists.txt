@@ -1,5 +1,5 @@
-add_executable(ctp main.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc)
-target_link_libraries(ctp PRIVATE ctp_problems ctp_interaction ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+add_executable(ctp main.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc)
+target_link_libraries(ctp PRIVATE ctp_eval ctp_problems ctp_interaction ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 ctp_set_warnings(ctp)
 set_target_properties(ctp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
@@ -13,4 +13,10 @@ if(CTP_BUILD_TESTS)
   ctp_test(ctp_cli_analyze_ctp_test SOURCES cli_analyze_ctp_test.cc DEPS ctp_interaction_testing nlohmann_json::nlohmann_json)
   target_compile_definitions(ctp_cli_analyze_ctp_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
   add_dependencies(ctp_cli_analyze_ctp_test ctp)
+endif()
+
+if(CTP_BUILD_TESTS)
+  ctp_test(ctp_cli_sweep_test SOURCES cli_sweep_test.cc DEPS)
+  target_compile_definitions(ctp_cli_sweep_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
+  add_dependencies(ctp_cli_sweep_test ctp)
 endif()

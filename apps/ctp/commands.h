@@ -16,5 +16,9 @@ Runner register_solve(CLI::App& app);
 Runner register_simulate(CLI::App& app);
 /// `ctp analyze-ctp`: CTP validation on recorded INTERACTION tracks (apps/ctp/cmd_analyze_ctp.cc).
 Runner register_analyze_ctp(CLI::App& app);
+/// `ctp sweep`: planners compared over a scenario sweep, in parallel, resumable, sharded (cmd_sweep.cc).
+Runner register_sweep(CLI::App& app);
+/// `ctp merge`: joins the outputs of sweep shards (cmd_sweep.cc).
+Runner register_merge(CLI::App& app);
 
 }  // namespace ctp::app

@@ -32,6 +32,14 @@ int main(int argc, char** argv) {
     auto* sub = app.add_subcommand("analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)");
     add(sub, ctp::app::register_analyze_ctp(*sub));
   }
+  {
+    auto* sub = app.add_subcommand("sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)");
+    add(sub, ctp::app::register_sweep(*sub));
+  }
+  {
+    auto* sub = app.add_subcommand("merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)");
+    add(sub, ctp::app::register_merge(*sub));
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,119 @@
+// End-to-end tests of `ctp sweep` and `ctp merge`: outputs, --episode reruns, shards, exit status 2.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(CTP_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) r.output += buf.data();
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+fs::path temp_dir(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("ctp_cli_sweep_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+fs::path tiny_sweep(const fs::path& dir) {
+  const fs::path f = dir / "tiny.yaml";
+  std::ofstream(f) << "name: tiny\nseed: 3\nmode: grid\n"
+                      "planners:\n  - {name: ctp, kind: pomdp}\n  - {name: oracle, kind: pomdp, oracle: true}\n"
+                      "  - {name: gap, kind: gap_acceptance}\n  - {name: cautious, kind: cautious}\n"
+                      "scenarios: {intentions: [straight], speeds_mps: [6, 10]}\n"
+                      "planner: {budget: {iterations: 30}}\nrun: {time_limit_s: 25}\n";
+  return f;
+}
+
+TEST(CliSweep, WritesTheTablesAndFiguresAndResumes) {
+  const fs::path d = temp_dir("run");
+  const fs::path sweep = tiny_sweep(d);
+  const Result r = run("sweep " + sweep.string() + " --out " + (d / "out").string() + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"episodes.csv", "summary.csv", "summary.md", "ttp_box.png", "outcomes.png", "ttp_vs_speed.png"}) {
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  }
+  EXPECT_EQ(lines(read(d / "out" / "episodes.csv")), 9u);  // header + 2 scenarios x 4 planners
+  EXPECT_EQ(lines(read(d / "out" / "summary.csv")), 5u);
+  const std::string md = read(d / "out" / "summary.md");
+  EXPECT_NE(md.find("| cautious |"), std::string::npos);
+  EXPECT_NE(md.find("(reference)"), std::string::npos);
+  const Result again = run("sweep " + sweep.string() + " --out " + (d / "out").string() + " --quiet");
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("ran 0 episodes (8 already done)"), std::string::npos) << again.output;
+  EXPECT_EQ(lines(read(d / "out" / "episodes.csv")), 9u);
+  // One episode alone gives its row again (up to the planning times, the last four fields but two).
+  const Result one = run("sweep " + sweep.string() + " --episode 6");
+  ASSERT_EQ(one.status, 0) << one.output;
+  const std::string row = one.output.substr(one.output.find('\n') + 1);
+  EXPECT_EQ(row.rfind("6,1,gap,", 0), 0u) << row;
+  const std::string csv = read(d / "out" / "episodes.csv");
+  EXPECT_NE(csv.find(row.substr(0, row.find(",ctp1,") + 6)), std::string::npos) << row;
+}
+
+TEST(CliSweep, ShardsAndMerge) {
+  const fs::path d = temp_dir("shards");
+  const fs::path sweep = tiny_sweep(d);
+  for (int i = 0; i < 3; ++i) {
+    const Result r = run("sweep " + sweep.string() + " --quiet --no-figures --shard " + std::to_string(i) + "/3 --out " +
+                         (d / ("s" + std::to_string(i))).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  const Result m = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " " + (d / "s2").string() + " --out " +
+                       (d / "all").string());
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_NE(m.output.find("merged 8 episodes from 3 shard(s)"), std::string::npos) << m.output;
+  EXPECT_EQ(lines(read(d / "all" / "episodes.csv")), 9u);
+}
+
+TEST(CliSweep, BadInputExitsWithStatusTwoAndOneLine) {
+  const fs::path d = temp_dir("bad");
+  const fs::path sweep = tiny_sweep(d);
+  for (const std::string& args : {"--shard 3/3 --out " + (d / "x").string(), "--shard two --out " + (d / "x").string(),
+                                  std::string("--episode 99")}) {
+    const Result r = run("sweep " + sweep.string() + " " + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    EXPECT_EQ(lines(r.output), 1u) << r.output;
+  }
+  std::ofstream(d / "typo.yaml") << "name: t\nplaners: []\n";
+  const Result r = run("sweep " + (d / "typo.yaml").string() + " --out " + (d / "y").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("typo.yaml:2"), std::string::npos) << r.output;
+  const Result m = run("merge " + d.string() + " --out " + (d / "z").string());
+  EXPECT_EQ(m.status, 2) << m.output;
+}
+
+}  // namespace

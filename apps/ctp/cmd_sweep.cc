@@ -1,0 +1,127 @@
+// ctp sweep / ctp merge: batch evaluation of planners over a scenario space (docs/evaluation.md).
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "commands.h"
+#include "ctp/common/error.h"
+#include "ctp/eval/runner.h"
+
+namespace ctp::app {
+
+namespace {
+
+struct SweepOptions {
+  std::string sweep;
+  std::string out;
+  int jobs = 1;
+  std::string shard;
+  std::optional<std::size_t> episode;
+  std::optional<std::uint64_t> iterations;
+  std::optional<double> time_ms;
+  bool no_figures = false;
+  bool quiet = false;
+};
+
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  std::size_t i = 0, n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t used = 0;
+    i = std::stoul(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("junk");
+    n = std::stoul(text.substr(slash + 1), &used);
+    if (used != text.size() - slash - 1) throw std::invalid_argument("junk");
+  } catch (const std::exception&) {
+    throw InvalidInputError("--shard '" + text + "': expected I/N, e.g. 0/4 (shard I of N, counted from 0)");
+  }
+  if (n < 1 || i >= n) throw InvalidInputError("--shard '" + text + "': expected 0 <= I < N");
+  return {i, n};
+}
+
+int run_sweep_cmd(const SweepOptions& o) {
+  eval::SweepSpec s = eval::load_sweep_file(o.sweep);
+  if (o.iterations || o.time_ms) {
+    s.base.budget = {o.iterations.value_or(0), o.time_ms.value_or(0.0)};
+    s.base.budget.validate();
+  }
+  if (o.episode) {
+    const eval::EpisodeRow r = eval::run_sweep_episode(s, *o.episode);
+    std::cout << eval::episodes_csv_header() << "\n" << eval::to_csv(r) << "\n";
+    return 0;
+  }
+  if (o.out.empty()) throw InvalidInputError("--out: required (except with --episode)");
+  eval::RunOptions ro;
+  ro.out_dir = o.out;
+  ro.jobs = o.jobs;
+  if (!o.shard.empty()) std::tie(ro.shard, ro.shards) = parse_shard(o.shard);
+  ro.figures = !o.no_figures;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  double last = -1e9;
+  if (!o.quiet) {
+    ro.progress = [tty, &last](std::size_t done, std::size_t total, double sec) {
+      // On a terminal: one line redrawn; in a log: a line every 30 s and at the end.
+      if (tty) {
+        if (sec - last < 0.2 && done < total) return;
+        std::cerr << "\r" << eval::progress_line(done, total, sec) << std::flush;
+        if (done == total) std::cerr << "\n";
+      } else if (sec - last >= 30.0 || done == total) {
+        std::cerr << eval::progress_line(done, total, sec) << "\n";
+      } else {
+        return;
+      }
+      last = sec;
+    };
+  }
+  const eval::RunStats st = eval::run_sweep(s, ro);
+  std::ifstream md(std::string(o.out) + "/summary.md");
+  std::cout << md.rdbuf() << "\n";
+  std::cout << fmt::format("{}: ran {} episodes ({} already done) of {} in this shard in {:.1f} s: {:.0f} episodes/min with {} job(s)\n",
+                           s.name, st.ran, st.skipped, st.total, st.seconds, st.episodes_per_minute(), o.jobs);
+  std::cout << "wrote " << o.out << "/{episodes.csv, summary.csv, summary.md" << (o.no_figures ? "" : ", ttp_box.png, outcomes.png, ttp_vs_speed.png")
+            << "}\n";
+  return 0;
+}
+
+struct MergeOptions {
+  std::vector<std::string> shards;
+  std::string out;
+  bool no_figures = false;
+};
+
+}  // namespace
+
+Runner register_sweep(CLI::App& app) {
+  auto o = std::make_shared<SweepOptions>();
+  app.add_option("sweep", o->sweep, "Sweep file (YAML, docs/evaluation.md)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", o->out, "Output directory (episodes.csv is appended to: a rerun resumes)");
+  app.add_option("--jobs", o->jobs, "Episodes run in parallel")->check(CLI::Range(1, 256));
+  app.add_option("--shard", o->shard, "Run shard I of N (episodes with index = I mod N), e.g. 0/4");
+  app.add_option("--episode", o->episode, "Run only this episode index and print its row (no files)");
+  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision");
+  app.add_option("--time-ms", o->time_ms, "Override the budget: milliseconds per decision (latency studies)");
+  app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
+  app.add_flag("--quiet", o->quiet, "No progress bar");
+  return [o] { return run_sweep_cmd(*o); };
+}
+
+Runner register_merge(CLI::App& app) {
+  auto o = std::make_shared<MergeOptions>();
+  app.add_option("shards", o->shards, "Output directories of the shards")->required()->check(CLI::ExistingDirectory);
+  app.add_option("--out", o->out, "Directory of the merged sweep")->required();
+  app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
+  return [o] {
+    const std::size_t n = eval::merge_shards(o->shards, o->out, !o->no_figures);
+    std::ifstream md(o->out + "/summary.md");
+    std::cout << md.rdbuf() << "\n";
+    std::cout << fmt::format("merged {} episodes from {} shard(s) into {}\n", n, o->shards.size(), o->out);
+    return 0;
+  };
+}
+
+}  // namespace ctp::app

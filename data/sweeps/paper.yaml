@@ -1,0 +1,22 @@
+# The paper's comparison: CTP candidate paths against the single quarter-circle baseline path,
+# same POMDP and ABT, one oncoming vehicle with each of its three intentions over a range of speeds
+# and start gaps. Format: docs/evaluation.md. Run: ctp sweep data/sweeps/paper.yaml --out out/paper --jobs 2
+name: paper
+seed: 2024
+mode: grid
+repeats: 2
+planners:
+  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt}
+  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt}
+scenarios:
+  intersections: [../intersections/default.yaml]
+  oncoming: [1]
+  intentions: [left, straight, right]
+  speeds_mps: [4, 6, 8, 10, 12]
+  gaps_m: [20, 30, 40]
+  behaviours: [constant_speed]
+  ego_speeds_mps: [6]
+  ego_distances_m: [20]
+planner:
+  budget: {iterations: 300}   # per decision: reproducible whatever the machine's load
+run: {time_limit_s: 40}

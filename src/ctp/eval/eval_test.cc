@@ -1,0 +1,380 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#include "ctp/common/error.h"
+#include "ctp/eval/agents.h"
+#include "ctp/eval/runner.h"
+#include "ctp/io/scenario_file.h"
+
+namespace ctp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+SweepSpec sweep_from(const std::string& text) {
+  return parse_sweep(io::YamlValue::load_string(text, "test.yaml"), CTP_SOURCE_DIR);
+}
+
+const char* kGrid = R"(
+name: tiny
+seed: 7
+mode: grid
+repeats: 2
+planners:
+  - {name: ctp, kind: pomdp, paths: ctp, solver: abt}
+  - {name: oracle, kind: pomdp, paths: ctp, solver: abt, oracle: true}
+  - {name: gap, kind: gap_acceptance, gap_s: 4.5}
+scenarios:
+  intersections: [data/intersections/default.yaml]
+  oncoming: [1, 2]
+  intentions: [left, straight, right]
+  speeds_mps: [6, 10]
+  gaps_m: [25]
+  behaviours: [constant_speed, change_of_mind]
+planner:
+  budget: {iterations: 40}
+run: {time_limit_s: 30}
+)";
+
+std::string without_timing(const EpisodeRow& r) {
+  EpisodeRow c = r;
+  c.planning_mean_ms = 0;
+  c.planning_p99_ms = 0;
+  return to_csv(c);
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ctp_eval_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(Sweep, GridEnumeratesEveryCombinationWithPairedSeeds) {
+  const SweepSpec s = sweep_from(kGrid);
+  ASSERT_EQ(s.num_scenarios(), 2u * 3u * 2u * 2u * 2u);  // counts x intentions x speeds x behaviours x repeats
+  EXPECT_EQ(s.num_episodes(), s.num_scenarios() * 3u);
+  EXPECT_EQ(s.oracle_index(), 1);
+  std::set<std::tuple<std::size_t, int, double, int>> combos;
+  std::set<std::uint64_t> seeds;
+  for (std::size_t k = 0; k < s.num_scenarios(); ++k) {
+    const EpisodeSpec a = make_episode(s, k * 3);
+    const EpisodeSpec b = make_episode(s, k * 3 + 2);
+    EXPECT_EQ(a.seed, b.seed);
+    EXPECT_EQ(a.scenario_def.oncoming.size(), b.scenario_def.oncoming.size());
+    EXPECT_EQ(a.scenario_def.oncoming[0].intention, b.scenario_def.oncoming[0].intention);
+    EXPECT_TRUE(a.scenario_def.planner.oracle == false);
+    EXPECT_TRUE(make_episode(s, k * 3 + 1).scenario_def.planner.oracle);
+    const auto& o = a.scenario_def.oncoming;
+    combos.insert({o.size(), static_cast<int>(o[0].intention), o[0].speed_mps, static_cast<int>(a.behaviour)});
+    seeds.insert(a.seed);
+    if (a.behaviour == Variant::change_of_mind) {
+      ASSERT_TRUE(o[0].change_at_s.has_value());
+      EXPECT_NE(o[0].change_to, o[0].intention);
+    }
+    if (o.size() == 2) {
+      EXPECT_DOUBLE_EQ(o[1].distance_m - o[0].distance_m, 20.0);
+    }
+  }
+  EXPECT_EQ(combos.size(), s.num_scenarios() / 2);  // each grid point twice (repeats)
+  EXPECT_EQ(seeds.size(), s.num_scenarios());
+  // The same index resolves to the same episode every time.
+  EXPECT_EQ(io::to_json(make_episode(s, 17).scenario_def), io::to_json(make_episode(s, 17).scenario_def));
+  EXPECT_THROW(make_episode(s, s.num_episodes()), InvalidInputError);
+}
+
+TEST(Sweep, RandomDrawsStayInTheSpaceAndDependOnTheSeed) {
+  std::string text = R"(
+name: r
+seed: 3
+mode: random
+draws: 50
+planners: [{name: gap, kind: gap_acceptance}]
+scenarios: {oncoming: [1, 4], speeds_mps: [5, 12], behaviours: [noisy, late_appearance], styles: [aggressive, conservative]}
+planner: {budget: {iterations: 10}}
+)";
+  const SweepSpec s = sweep_from(text);
+  ASSERT_EQ(s.num_episodes(), 50u);
+  std::set<std::size_t> counts;
+  for (std::size_t i = 0; i < 50; ++i) {
+    const EpisodeSpec e = make_episode(s, i);
+    const auto& o = e.scenario_def.oncoming;
+    counts.insert(o.size());
+    EXPECT_TRUE(o.size() == 1 || o.size() == 4);
+    EXPECT_TRUE(o[0].speed_mps == 5.0 || o[0].speed_mps == 12.0);
+    if (e.behaviour == Variant::late_appearance) {
+      EXPECT_DOUBLE_EQ(o.back().appear_s, 2.0);
+    }
+    if (e.behaviour == Variant::noisy) {
+      EXPECT_EQ(o[0].behaviour, sim::Behaviour::noisy);
+    }
+    EXPECT_NE(o[0].style, sim::DrivingStyle::neutral);
+  }
+  EXPECT_EQ(counts.size(), 2u);
+  text.replace(text.find("seed: 3"), 7, "seed: 4");
+  const SweepSpec t = sweep_from(text);
+  EXPECT_NE(make_episode(s, 0).seed, make_episode(t, 0).seed);
+}
+
+TEST(Sweep, ErrorsNameTheFileLineAndField) {
+  auto message = [](const std::string& text) {
+    try {
+      sweep_from(text);
+    } catch (const InvalidInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string planners = "planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}}\n";
+  EXPECT_NE(message("name: x\nsceanrios: {}\n" + planners).find("test.yaml:2"), std::string::npos);
+  EXPECT_NE(message("mode: random\n" + planners + "scenarios: {}\n").find("draws"), std::string::npos);
+  EXPECT_NE(message("planners: [{name: a, kind: pomdp, gap_s: 3}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n")
+                .find("gap_s"),
+            std::string::npos);
+  EXPECT_NE(message("planners: [{name: a, kind: greedy}]\nscenarios: {}\n").find("kind"), std::string::npos);
+  EXPECT_NE(message(planners + "scenarios: {oncoming: [9]}\n").find("1 to 8"), std::string::npos);
+  EXPECT_NE(message(planners + "scenarios: {speeds_mps: [40]}\n").find("speeds_mps"), std::string::npos);
+  EXPECT_NE(message("planners: [{name: a}, {name: a}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n").find("duplicate"),
+            std::string::npos);
+  EXPECT_NE(message("planners: [{name: a}]\nscenarios: {}\n").find("budget"), std::string::npos);
+}
+
+TEST(Stats, WilsonAndPercentiles) {
+  const Interval none = wilson(0, 100);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_NEAR(none.hi, 0.037, 0.001);
+  const Interval half = wilson(50, 100);
+  EXPECT_NEAR(half.lo, 0.404, 0.001);
+  EXPECT_NEAR(half.hi, 0.596, 0.001);
+  EXPECT_NEAR(percentile({4, 1, 3, 2, 5}, 0.5), 3.0, 1e-12);
+  EXPECT_NEAR(percentile({1, 2}, 0.25), 1.25, 1e-12);
+}
+
+EpisodeRow row(std::size_t ep, std::size_t sc, const std::string& planner, bool oracle, const std::string& outcome,
+               std::optional<double> ttp) {
+  EpisodeRow r;
+  r.episode = ep;
+  r.scenario = sc;
+  r.planner = planner;
+  r.kind = "pomdp";
+  r.oracle = oracle;
+  r.seed = sc + 100;
+  r.outcome = outcome;
+  r.time_to_pass_s = ttp;
+  r.intention = "straight";
+  r.path = "ctp1";
+  return r;
+}
+
+TEST(Summary, RatesAndRegretAgainstTheOracleOnPairedScenarios) {
+  std::vector<EpisodeRow> rows = {row(0, 0, "a", false, "goal", 6.0),      row(1, 0, "o", true, "goal", 5.0),
+                                  row(2, 1, "a", false, "collision", 4.0), row(3, 1, "o", true, "goal", 4.0),
+                                  row(4, 2, "a", false, "goal", 9.0),      row(5, 2, "o", true, "timeout", std::nullopt)};
+  const auto s = summarize(rows);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].planner, "a");
+  EXPECT_EQ(s[0].collision.count, 1u);
+  EXPECT_EQ(s[0].goal.count, 2u);
+  EXPECT_NEAR(s[0].ttp_mean_s, 7.5, 1e-12);
+  ASSERT_TRUE(s[0].regret_mean_s.has_value());
+  EXPECT_EQ(s[0].paired, 1u);  // scenario 0 only: the collision and the oracle's timeout do not pair
+  EXPECT_NEAR(*s[0].regret_mean_s, 1.0, 1e-12);
+  EXPECT_NEAR(*s[0].regret_ratio, 0.2, 1e-12);
+  EXPECT_TRUE(s[1].oracle);
+  EXPECT_EQ(s[1].timeout.count, 1u);
+  const std::string md = summary_markdown(s, "t", 6);
+  EXPECT_NE(md.find("a: 1 collision(s)"), std::string::npos);
+  EXPECT_NE(md.find("| o |"), std::string::npos);
+}
+
+TEST(Results, CsvRoundTripAndInterruptedLastLine) {
+  EpisodeRow r = row(12, 4, "ctp", false, "goal", 6.25);
+  r.min_ttc_s = 1.5;
+  r.decisions = 30;
+  const EpisodeRow back = parse_episode_row(to_csv(r), "f.csv", 2);
+  EXPECT_EQ(to_csv(back), to_csv(r));
+  EpisodeRow none = row(13, 4, "x", true, "timeout", std::nullopt);
+  EXPECT_FALSE(parse_episode_row(to_csv(none), "f.csv", 3).time_to_pass_s.has_value());
+  EXPECT_THROW(parse_episode_row("1,2,3", "f.csv", 4), InvalidInputError);
+  try {
+    std::string bad = to_csv(r);
+    bad.replace(bad.find("goal"), 4, "lost");
+    parse_episode_row(bad, "f.csv", 5);
+    FAIL();
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.csv:5: outcome"), std::string::npos);
+  }
+  const fs::path d = fresh_dir("csv");
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "episodes.csv");
+    f << episodes_csv_header() << '\n' << to_csv(r) << '\n' << to_csv(none).substr(0, 10);
+  }
+  bool partial = false;
+  const auto rows = read_episodes((d / "episodes.csv").string(), &partial);
+  EXPECT_TRUE(partial);
+  EXPECT_EQ(rows.size(), 1u);
+  fs::remove_all(d);
+}
+
+TEST(Agents, ArrivalTimes) {
+  EXPECT_NEAR(earliest_arrival_s(20.0, 10.0, 0.0, 14.0), 2.0, 1e-12);
+  EXPECT_NEAR(earliest_arrival_s(0.0, 10.0, 2.0, 14.0), 0.0, 1e-12);
+  // 0 -> 10 m/s takes 5 s and 25 m, then 25 m more at 10 m/s.
+  EXPECT_NEAR(earliest_arrival_s(50.0, 0.0, 2.0, 10.0), 7.5, 1e-12);
+  EXPECT_LT(earliest_arrival_s(50.0, 5.0, 2.0, 14.0), 50.0 / 5.0);
+}
+
+sim::Scenario one_vehicle(ix::Intention intention, double distance_m, double speed_mps) {
+  sim::Scenario s;
+  s.oncoming.push_back({});
+  s.oncoming[0].intention = intention;
+  s.oncoming[0].distance_m = distance_m;
+  s.oncoming[0].speed_mps = speed_mps;
+  s.budget = {50, 0.0};
+  return s;
+}
+
+TEST(Agents, GapAcceptanceWaitsForAShortGapAndGoesOnALongOne) {
+  const sim::Scenario s = one_vehicle(ix::Intention::straight, 20.0, 10.0);
+  const ix::Intersection x{s.intersection};
+  GapAcceptanceAgent agent(x, s.planner, RuleParams{}, "gap");
+  lt::PlannerInput in;
+  in.ego_s_m = -3.0;
+  in.ego_v_mps = 3.0;
+  const geom::Path route = x.route_from(ix::Arm::north, 0, ix::Intention::straight).path;
+  in.others.push_back({1, ix::Arm::north, 0, route.point_at(-20.0), 10.0, {}, std::nullopt});
+  (void)agent.decide(in);
+  ASSERT_FALSE(agent.threats().empty());
+  double stop_s = 1e9;
+  for (const Threat& t : agent.threats()) stop_s = std::min(stop_s, t.region.ego_s.begin_m - RuleParams{}.stop_margin_m);
+  EXPECT_GT(stop_s, in.ego_s_m);
+  in.ego_s_m = stop_s - 0.1;  // waiting at the stop point, the vehicle about 2 s away
+  in.ego_v_mps = 0.0;
+  EXPECT_LE(agent.decide(in).accel_mps2, 0.0);
+  in.ego_v_mps = 4.0;
+  in.ego_s_m = stop_s - 3.0;  // rolling towards it too fast to stop there comfortably
+  EXPECT_LT(agent.decide(in).accel_mps2, 0.0);
+  in.others[0].position = route.point_at(-90.0);  // 9 s away
+  const sim::AgentDecision go = agent.decide(in);
+  EXPECT_GT(go.accel_mps2, 0.0);
+  in.others.clear();
+  EXPECT_GT(agent.decide(in).accel_mps2, 0.0);
+}
+
+TEST(Agents, RuleAgentsPassWithoutCollisionAndCautiousIsSlower) {
+  for (ix::Intention it : ix::kIntentions) {
+    sim::Scenario s = one_vehicle(it, 20.0, 8.0);
+    s.seed = 5;
+    PlannerSpec gap{"gap", AgentKind::gap_acceptance};
+    PlannerSpec cautious{"cautious", AgentKind::cautious};
+    const auto g = sim::run_episode(s, *make_agent(gap, s));
+    const auto c = sim::run_episode(s, *make_agent(cautious, s));
+    EXPECT_EQ(g.outcome, sim::Outcome::goal) << ix::to_string(it);
+    EXPECT_EQ(c.outcome, sim::Outcome::goal) << ix::to_string(it);
+    ASSERT_TRUE(g.time_to_pass_s && c.time_to_pass_s);
+    EXPECT_GE(*c.time_to_pass_s, *g.time_to_pass_s - 1e-9) << ix::to_string(it);
+    EXPECT_EQ(g.path_name, "ctp1");
+  }
+  // No traffic: straight through without stopping.
+  sim::Scenario empty;
+  PlannerSpec gap{"gap", AgentKind::gap_acceptance};
+  const auto r = sim::run_episode(empty, *make_agent(gap, empty));
+  EXPECT_EQ(r.outcome, sim::Outcome::goal);
+  for (const auto& st : r.steps) EXPECT_GT(st.ego_v_mps, 0.5);
+}
+
+const char* kTiny = R"(
+name: tiny
+seed: 11
+mode: grid
+planners:
+  - {name: ctp, kind: pomdp, paths: ctp, solver: abt}
+  - {name: gap, kind: gap_acceptance}
+scenarios:
+  oncoming: [1]
+  intentions: [straight, right]
+  speeds_mps: [8]
+  gaps_m: [25]
+planner:
+  budget: {iterations: 30}
+run: {time_limit_s: 25}
+)";
+
+std::vector<std::string> sorted_rows(const fs::path& dir) {
+  std::vector<EpisodeRow> rows = read_episodes((dir / "episodes.csv").string());
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.episode < b.episode; });
+  std::vector<std::string> out;
+  for (const auto& r : rows) out.push_back(without_timing(r));
+  return out;
+}
+
+TEST(Runner, ResultsDoNotDependOnJobsAndAResumedRunCompletesTheSame) {
+  const SweepSpec s = sweep_from(kTiny);
+  ASSERT_EQ(s.num_episodes(), 4u);
+  const fs::path one = fresh_dir("one"), two = fresh_dir("two"), resumed = fresh_dir("resumed");
+  RunOptions o;
+  o.figures = false;
+  o.out_dir = one.string();
+  const RunStats a = run_sweep(s, o);
+  EXPECT_EQ(a.ran, 4u);
+  o.out_dir = two.string();
+  o.jobs = 2;
+  run_sweep(s, o);
+  EXPECT_EQ(sorted_rows(one), sorted_rows(two));
+  // Resume: one episode, then the rest; a third run has nothing to do.
+  o.out_dir = resumed.string();
+  o.max_new = 1;
+  EXPECT_EQ(run_sweep(s, o).ran, 1u);
+  o.max_new = 0;
+  const RunStats b = run_sweep(s, o);
+  EXPECT_EQ(b.skipped, 1u);
+  EXPECT_EQ(b.ran, 3u);
+  EXPECT_EQ(run_sweep(s, o).ran, 0u);
+  EXPECT_EQ(sorted_rows(one), sorted_rows(resumed));
+  // Any single episode rerun alone gives its row.
+  EXPECT_EQ(without_timing(run_sweep_episode(s, 2)), sorted_rows(one)[2]);
+  EXPECT_TRUE(fs::exists(one / "summary.csv"));
+  EXPECT_TRUE(fs::exists(one / "summary.md"));
+  // Another sweep's directory is refused.
+  SweepSpec other = s;
+  other.seed = 12;
+  o.out_dir = one.string();
+  EXPECT_THROW(run_sweep(other, o), InvalidInputError);
+  for (const auto& d : {one, two, resumed}) fs::remove_all(d);
+}
+
+TEST(Runner, ShardsMergeIntoTheWholeSweep) {
+  const SweepSpec s = sweep_from(kTiny);
+  const fs::path whole = fresh_dir("whole"), s0 = fresh_dir("s0"), s1 = fresh_dir("s1"), merged = fresh_dir("merged");
+  RunOptions o;
+  o.out_dir = whole.string();
+  o.figures = false;
+  run_sweep(s, o);
+  o.shards = 2;
+  o.shard = 0;
+  o.out_dir = s0.string();
+  EXPECT_EQ(run_sweep(s, o).total, 2u);
+  o.shard = 1;
+  o.out_dir = s1.string();
+  run_sweep(s, o);
+  EXPECT_EQ(merge_shards({s0.string(), s1.string()}, merged.string(), true), 4u);
+  EXPECT_EQ(sorted_rows(whole), sorted_rows(merged));
+  EXPECT_TRUE(fs::exists(merged / "ttp_box.png"));
+  EXPECT_TRUE(fs::exists(merged / "outcomes.png"));
+  o.shard = 2;
+  EXPECT_THROW(run_sweep(s, o), InvalidInputError);
+  for (const auto& d : {whole, s0, s1, merged}) fs::remove_all(d);
+}
+
+TEST(Progress, BarAndEstimate) {
+  EXPECT_EQ(progress_line(5, 10, 5.0, 10), "[#####.....] 5/10 episodes  1.0/s  ETA 0:00:05");
+  EXPECT_NE(progress_line(0, 10, 0.0, 10).find("--:--"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ctp::eval

@@ -1,0 +1,55 @@
+#pragma once
+/// One finished episode as a row of DIR/episodes.csv, and reading such files back (resume, merge,
+/// summaries). The CSV is the record: summaries are always recomputed from it.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctp/eval/sweep.h"
+
+namespace ctp::eval {
+
+struct EpisodeRow {
+  std::size_t episode = 0;
+  std::size_t scenario = 0;
+  std::string planner;
+  std::string kind;          ///< pomdp, gap_acceptance, cautious
+  bool oracle = false;
+  std::uint64_t seed = 0;
+  std::string intersection;
+  int oncoming = 0;
+  std::string intention;     ///< the first oncoming vehicle's (true, initial)
+  double speed_mps = 0.0;    ///< oncoming cruise speed
+  double gap_m = 0.0;        ///< first vehicle's start distance before its stop line
+  std::string behaviour;
+  std::string outcome;       ///< goal, collision, timeout
+  std::optional<double> time_to_pass_s;
+  double duration_s = 0.0;
+  double min_distance_m = 0.0;
+  std::optional<double> min_ttc_s;  ///< unset: never on a collision course
+  bool too_close = false;
+  std::string path;
+  double hardest_braking_mps2 = 0.0;
+  double max_jerk_mps3 = 0.0;
+  double planning_mean_ms = 0.0;
+  double planning_p99_ms = 0.0;
+  std::size_t decisions = 0;
+  int fallbacks = 0;
+};
+
+std::string episodes_csv_header();
+std::string to_csv(const EpisodeRow& r);
+/// Throws InvalidInputError "file:line: field: expectation" on a malformed row.
+EpisodeRow parse_episode_row(const std::string& line, const std::string& file, std::size_t line_no);
+
+/// Reads DIR/episodes.csv-style files. A last line without its newline (an interrupted write) is
+/// ignored and reported through `partial` when given; the header must match.
+std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial = nullptr);
+
+/// Runs episode `index` of the sweep (deterministic with an iteration budget) and records it.
+EpisodeRow run_sweep_episode(const SweepSpec& sweep, std::size_t index);
+EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::EpisodeResult& r);
+
+}  // namespace ctp::eval

@@ -1,0 +1,179 @@
+#include "ctp/eval/runner.h"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "ctp/common/error.h"
+
+namespace ctp::eval {
+
+namespace fs = std::filesystem;
+
+void RunOptions::validate() const {
+  if (out_dir.empty()) throw InvalidInputError("--out: expected an output directory");
+  if (jobs < 1 || jobs > 256) throw InvalidInputError("--jobs " + std::to_string(jobs) + ": expected 1 to 256");
+  if (shards < 1 || shard >= shards) {
+    throw InvalidInputError(fmt::format("--shard {}/{}: expected I/N with 0 <= I < N", shard, shards));
+  }
+}
+
+std::string progress_line(std::size_t done, std::size_t total, double seconds, int width) {
+  const double f = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+  const int fill = static_cast<int>(f * width);
+  std::string bar(static_cast<std::size_t>(fill), '#');
+  bar += std::string(static_cast<std::size_t>(width - fill), '.');
+  const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
+  std::string eta = "--:--";
+  if (rate > 0) {
+    const auto left = static_cast<long>(static_cast<double>(total - done) / rate + 0.5);
+    eta = fmt::format("{}:{:02d}:{:02d}", left / 3600, (left / 60) % 60, left % 60);
+  }
+  return fmt::format("[{}] {}/{} episodes  {:.1f}/s  ETA {}", bar, done, total, rate, eta);
+}
+
+namespace {
+
+/// Existing rows of DIR/episodes.csv; repairs an interrupted last line; checks they belong to this sweep.
+std::set<std::size_t> load_done(const SweepSpec& sweep, const fs::path& csv) {
+  std::set<std::size_t> done;
+  if (!fs::exists(csv)) return done;
+  bool partial = false;
+  const std::vector<EpisodeRow> rows = read_episodes(csv.string(), &partial);
+  if (partial) {  // rewrite without the cut line so that appends start on a fresh line
+    std::ofstream out(csv, std::ios::trunc);
+    out << episodes_csv_header() << '\n';
+    for (const EpisodeRow& r : rows) out << to_csv(r) << '\n';
+  }
+  for (const EpisodeRow& r : rows) {
+    if (r.episode >= sweep.num_episodes() || sweep.planners[r.episode % sweep.planners.size()].name != r.planner ||
+        scenario_seed(sweep.seed, r.scenario) != r.seed) {
+      throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from this sweep; use another --out",
+                                          csv.string(), r.episode, r.planner, r.seed));
+    }
+    done.insert(r.episode);
+  }
+  return done;
+}
+
+}  // namespace
+
+RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
+  o.validate();
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
+  const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
+  const std::set<std::size_t> done = load_done(sweep, csv);
+  std::vector<std::size_t> todo;
+  RunStats st;
+  for (std::size_t i = o.shard; i < sweep.num_episodes(); i += o.shards) {
+    ++st.total;
+    if (done.count(i)) {
+      ++st.skipped;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  if (o.max_new > 0 && todo.size() > o.max_new) todo.resize(o.max_new);
+  const bool fresh = !fs::exists(csv);
+  std::ofstream out(csv, std::ios::app);
+  if (!out) throw Error(csv.string() + ": cannot write the file");
+  if (fresh) out << episodes_csv_header() << '\n' << std::flush;
+
+  std::atomic<std::size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr failure;
+  std::size_t finished = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto work = [&] {
+    for (;;) {
+      {
+        std::lock_guard lock(mu);
+        if (failure) return;
+      }
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      try {
+        const EpisodeRow row = run_sweep_episode(sweep, todo[k]);
+        std::lock_guard lock(mu);
+        out << to_csv(row) << '\n' << std::flush;
+        ++finished;
+        if (o.progress) o.progress(finished, todo.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      } catch (...) {
+        std::lock_guard lock(mu);
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const auto n = static_cast<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(o.jobs), std::max<std::size_t>(todo.size(), 1)));
+  for (std::size_t j = 0; j < n; ++j) threads.emplace_back(work);
+  for (auto& t : threads) t.join();
+  out.close();
+  if (failure) std::rethrow_exception(failure);
+  st.ran = finished;
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string title = sweep.name + (o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : "");
+  write_summaries(o.out_dir, title, st.total, o.figures);
+  return st;
+}
+
+std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected,
+                                            bool figures) {
+  const std::vector<EpisodeRow> rows = read_episodes((fs::path(dir) / "episodes.csv").string());
+  const std::vector<PlannerSummary> s = summarize(rows);
+  {
+    std::ofstream f(fs::path(dir) / "summary.csv");
+    f << summary_csv(s);
+    if (!f) throw Error(dir + "/summary.csv: cannot write the file");
+  }
+  {
+    std::ofstream f(fs::path(dir) / "summary.md");
+    f << summary_markdown(s, title, expected);
+    if (!f) throw Error(dir + "/summary.md: cannot write the file");
+  }
+  if (figures && !rows.empty()) write_sweep_figures(rows, s, dir);
+  return s;
+}
+
+std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures) {
+  if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
+  std::map<std::size_t, EpisodeRow> rows;
+  for (const std::string& d : shard_dirs) {
+    const fs::path csv = fs::path(d) / "episodes.csv";
+    if (!fs::exists(csv)) throw InvalidInputError(csv.string() + ": no such file (expected a shard's output directory)");
+    for (EpisodeRow& r : read_episodes(csv.string())) {
+      const auto it = rows.find(r.episode);
+      if (it != rows.end()) {
+        if (it->second.planner != r.planner || it->second.seed != r.seed) {
+          throw InvalidInputError(fmt::format("{}: episode {} is {} seed {} here but {} seed {} in another shard", csv.string(),
+                                              r.episode, r.planner, r.seed, it->second.planner, it->second.seed));
+        }
+        continue;
+      }
+      rows.emplace(r.episode, std::move(r));
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir)) throw InvalidInputError("--out " + out_dir + ": cannot create the directory");
+  {
+    std::ofstream out(fs::path(out_dir) / "episodes.csv", std::ios::trunc);
+    out << episodes_csv_header() << '\n';
+    for (const auto& [k, r] : rows) out << to_csv(r) << '\n';
+    if (!out) throw Error(out_dir + "/episodes.csv: cannot write the file");
+  }
+  write_summaries(out_dir, "merged sweep", 0, figures);
+  return rows.size();
+}
+
+}  // namespace ctp::eval

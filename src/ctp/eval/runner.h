@@ -1,0 +1,51 @@
+#pragma once
+/// Running a sweep: episodes in parallel on std::threads, each appended (and flushed) to
+/// DIR/episodes.csv as it finishes; a rerun skips the episodes already there; a shard I/N runs the
+/// episodes whose index is I modulo N. Then DIR/summary.csv, summary.md and the figures are
+/// recomputed from episodes.csv.
+
+#include <functional>
+#include <string>
+
+#include "ctp/eval/results.h"
+#include "ctp/eval/summary.h"
+
+namespace ctp::eval {
+
+struct RunOptions {
+  std::string out_dir;
+  int jobs = 1;
+  std::size_t shard = 0;
+  std::size_t shards = 1;
+  bool figures = true;
+  /// Called (under a lock) after every finished episode: done, total to run this time, seconds so far.
+  std::function<void(std::size_t, std::size_t, double)> progress;
+  /// Stop after this many new episodes (0: all); for tests of resumption.
+  std::size_t max_new = 0;
+  void validate() const;
+};
+
+struct RunStats {
+  std::size_t total = 0;      ///< episodes in this shard
+  std::size_t skipped = 0;    ///< already in episodes.csv
+  std::size_t ran = 0;
+  double seconds = 0.0;
+  double episodes_per_minute() const { return seconds > 0 ? 60.0 * static_cast<double>(ran) / seconds : 0.0; }
+};
+
+/// Runs (or resumes) the sweep into options.out_dir and writes the summaries. Throws
+/// InvalidInputError when the directory holds episodes of a different sweep.
+RunStats run_sweep(const SweepSpec& sweep, const RunOptions& options);
+
+/// Writes summary.csv, summary.md (and the figures) of `dir` from its episodes.csv; returns the summaries.
+std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected,
+                                            bool figures);
+
+/// Joins the episodes.csv of shard directories into out_dir (duplicates must agree on the
+/// planner and seed), sorted by episode, and writes its summaries.
+std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures);
+
+/// A text progress bar: "[#####.....] 120/400 episodes  5.2/s  ETA 0:53".
+std::string progress_line(std::size_t done, std::size_t total, double seconds, int width = 30);
+
+}  // namespace ctp::eval

@@ -1,0 +1,284 @@
+#include "ctp/eval/summary.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include "ctp/viz/chart.h"
+
+namespace ctp::eval {
+
+Interval wilson(std::size_t successes, std::size_t n, double z) {
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(successes) / nn;
+  const double z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+namespace {
+
+struct MeanCi {
+  double mean = 0.0;
+  Interval ci;
+};
+
+MeanCi mean_ci(const std::vector<double>& v) {
+  MeanCi m;
+  if (v.empty()) return m;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  m.mean = sum / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - m.mean) * (x - m.mean);
+  const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  const double half = 1.96 * sd / std::sqrt(static_cast<double>(v.size()));
+  m.ci = {m.mean - half, m.mean + half};
+  return m;
+}
+
+Rate rate_of(std::size_t count, std::size_t n) {
+  return {count, n ? static_cast<double>(count) / static_cast<double>(n) : 0.0, wilson(count, n)};
+}
+
+}  // namespace
+
+std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
+  std::vector<EpisodeRow> rows = rows_in;
+  std::sort(rows.begin(), rows.end(), [](const EpisodeRow& a, const EpisodeRow& b) { return a.episode < b.episode; });
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const EpisodeRow*>> by;
+  std::string oracle;
+  for (const EpisodeRow& r : rows) {
+    if (!by.count(r.planner)) order.push_back(r.planner);
+    by[r.planner].push_back(&r);
+    if (r.oracle && oracle.empty()) oracle = r.planner;
+  }
+  std::map<std::size_t, double> oracle_ttp;  // scenario -> oracle's time to pass
+  if (!oracle.empty()) {
+    for (const EpisodeRow* r : by[oracle]) {
+      if (r->outcome == "goal" && r->time_to_pass_s) oracle_ttp[r->scenario] = *r->time_to_pass_s;
+    }
+  }
+  std::vector<PlannerSummary> out;
+  for (const std::string& name : order) {
+    const auto& rs = by[name];
+    PlannerSummary s;
+    s.planner = name;
+    s.kind = rs.front()->kind;
+    s.oracle = name == oracle;
+    s.episodes = rs.size();
+    std::size_t g = 0, c = 0, t = 0, close = 0;
+    std::vector<double> ttp, regret, mine, theirs, brake, jerk, pmean, p99;
+    s.min_distance_m = std::numeric_limits<double>::infinity();
+    for (const EpisodeRow* r : rs) {
+      g += r->outcome == "goal";
+      c += r->outcome == "collision";
+      t += r->outcome == "timeout";
+      close += r->too_close;
+      if (r->outcome == "goal" && r->time_to_pass_s) {
+        ttp.push_back(*r->time_to_pass_s);
+        const auto it = oracle_ttp.find(r->scenario);
+        if (it != oracle_ttp.end()) {
+          regret.push_back(*r->time_to_pass_s - it->second);
+          mine.push_back(*r->time_to_pass_s);
+          theirs.push_back(it->second);
+        }
+      }
+      s.min_distance_m = std::min(s.min_distance_m, r->min_distance_m);
+      brake.push_back(r->hardest_braking_mps2);
+      jerk.push_back(r->max_jerk_mps3);
+      pmean.push_back(r->planning_mean_ms);
+      p99.push_back(r->planning_p99_ms);
+    }
+    s.goal = rate_of(g, rs.size());
+    s.collision = rate_of(c, rs.size());
+    s.timeout = rate_of(t, rs.size());
+    s.too_close = rate_of(close, rs.size());
+    s.passed = ttp.size();
+    if (!ttp.empty()) {
+      const MeanCi m = mean_ci(ttp);
+      s.ttp_mean_s = m.mean;
+      s.ttp_ci = m.ci;
+      s.ttp_p10_s = percentile(ttp, 0.1);
+      s.ttp_p50_s = percentile(ttp, 0.5);
+      s.ttp_p90_s = percentile(ttp, 0.9);
+    }
+    s.paired = regret.size();
+    if (!regret.empty()) {
+      const MeanCi m = mean_ci(regret);
+      s.regret_mean_s = m.mean;
+      s.regret_ci = m.ci;
+      s.regret_ratio = mean_ci(mine).mean / mean_ci(theirs).mean - 1.0;
+    }
+    s.hardest_braking_p90_mps2 = percentile(brake, 0.9);
+    s.max_jerk_p90_mps3 = percentile(jerk, 0.9);
+    s.planning_mean_ms = mean_ci(pmean).mean;
+    s.planning_p99_ms = percentile(p99, 0.99);
+    out.push_back(s);
+  }
+  return out;
+}
+
+namespace {
+std::string num_or_empty(const std::optional<double>& v, int digits) {
+  return v ? fmt::format("{:.{}f}", *v, digits) : std::string();
+}
+}  // namespace
+
+std::string summary_csv(const std::vector<PlannerSummary>& ss) {
+  std::string out =
+      "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
+      "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"
+      "regret_mean_s,regret_lo_s,regret_hi_s,regret_ratio,min_distance_m,hardest_braking_p90_mps2,max_jerk_p90_mps3,"
+      "planning_mean_ms,planning_p99_ms\n";
+  for (const PlannerSummary& s : ss) {
+    out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},", s.planner,
+                       s.kind, s.oracle ? 1 : 0, s.episodes, s.goal.rate, s.goal.ci.lo, s.goal.ci.hi, s.collision.rate,
+                       s.collision.ci.lo, s.collision.ci.hi, s.timeout.rate, s.timeout.ci.lo, s.timeout.ci.hi,
+                       s.too_close.rate, s.passed);
+    if (s.passed) {
+      out += fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", s.ttp_mean_s, s.ttp_ci.lo, s.ttp_ci.hi, s.ttp_p10_s,
+                         s.ttp_p50_s, s.ttp_p90_s);
+    } else {
+      out += ",,,,,,";
+    }
+    out += fmt::format("{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", s.paired, num_or_empty(s.regret_mean_s, 3),
+                       s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->lo) : "",
+                       s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->hi) : "", num_or_empty(s.regret_ratio, 4),
+                       s.min_distance_m, s.hardest_braking_p90_mps2, s.max_jerk_p90_mps3, s.planning_mean_ms,
+                       s.planning_p99_ms);
+  }
+  return out;
+}
+
+std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::string& title, std::size_t expected) {
+  std::size_t n = 0;
+  for (const auto& s : ss) n += s.episodes;
+  std::string out = fmt::format("# {}\n\n", title);
+  out += fmt::format("{} episodes", n);
+  if (expected > 0) out += fmt::format(" of {}", expected);
+  out += ". Rates with Wilson 95% intervals; time to pass (TTP) over the episodes that reached the goal, mean with a "
+         "95% interval; regret: TTP minus the oracle's on the scenarios both passed.\n\n";
+  out += "| planner | episodes | success % | collision % | timeout % | TTP mean s [95% CI] | TTP p10 / p50 / p90 s | "
+         "regret vs oracle s (%) | min distance m | braking p90 m/s² | planning mean / p99 ms |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto pct = [](const Rate& r) {
+    return fmt::format("{:.1f} [{:.1f}, {:.1f}]", 100 * r.rate, 100 * r.ci.lo, 100 * r.ci.hi);
+  };
+  for (const PlannerSummary& s : ss) {
+    std::string ttp = s.passed ? fmt::format("{:.2f} [{:.2f}, {:.2f}]", s.ttp_mean_s, s.ttp_ci.lo, s.ttp_ci.hi) : "–";
+    std::string perc = s.passed ? fmt::format("{:.2f} / {:.2f} / {:.2f}", s.ttp_p10_s, s.ttp_p50_s, s.ttp_p90_s) : "–";
+    std::string reg = s.oracle ? "(reference)"
+                      : s.regret_mean_s ? fmt::format("{:+.2f} ({:+.1f}%)", *s.regret_mean_s, 100 * s.regret_ratio.value_or(0.0))
+                                        : "–";
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n", s.planner,
+                       s.episodes, pct(s.goal), pct(s.collision), pct(s.timeout), ttp, perc, reg, s.min_distance_m,
+                       s.hardest_braking_p90_mps2, s.planning_mean_ms, s.planning_p99_ms);
+  }
+  // Where a planner falls short of the targets (docs/evaluation.md).
+  std::string notes;
+  for (const PlannerSummary& s : ss) {
+    if (s.collision.count > 0) notes += fmt::format("- {}: {} collision(s) in {} episodes.\n", s.planner, s.collision.count, s.episodes);
+    if (s.goal.rate < 0.99) notes += fmt::format("- {}: success {:.1f}% is below 99%.\n", s.planner, 100 * s.goal.rate);
+    if (s.regret_ratio && *s.regret_ratio > 0.15 && !s.oracle) {
+      notes += fmt::format("- {}: time to pass {:.1f}% above the oracle's on {} paired scenarios (more than 15%).\n",
+                           s.planner, 100 * *s.regret_ratio, s.paired);
+    }
+  }
+  if (!notes.empty()) out += "\nShort of the targets (zero collisions, success above 99%, TTP within 15% of the oracle):\n\n" + notes;
+  return out;
+}
+
+void write_sweep_figures(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& ss, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::size_t> idx;
+  for (std::size_t i = 0; i < ss.size(); ++i) idx[ss[i].planner] = i;
+  std::vector<std::vector<double>> ttp(ss.size());
+  for (const EpisodeRow& r : rows) {
+    if (r.outcome == "goal" && r.time_to_pass_s && idx.count(r.planner)) ttp[idx[r.planner]].push_back(*r.time_to_pass_s);
+  }
+  {  // Box plot: box from p25 to p75, median line, whiskers to p5 and p95; x = planner number.
+    viz::Panel panel;
+    panel.y_label = "time to pass, s";
+    for (std::size_t i = 0; i < ss.size(); ++i) {
+      if (ttp[i].empty()) continue;
+      const double x = static_cast<double>(i + 1);
+      const double q1 = percentile(ttp[i], 0.25), q2 = percentile(ttp[i], 0.5), q3 = percentile(ttp[i], 0.75);
+      const double lo = percentile(ttp[i], 0.05), hi = percentile(ttp[i], 0.95);
+      const viz::Stroke st{viz::palette(i), 2.0};
+      panel.series.push_back({fmt::format("{}: {}", i + 1, ss[i].planner), {x - 0.3, x + 0.3, x + 0.3, x - 0.3, x - 0.3},
+                              {q1, q1, q3, q3, q1}, st});
+      panel.series.push_back({"", {x - 0.3, x + 0.3}, {q2, q2}, st});
+      panel.series.push_back({"", {x, x}, {q3, hi}, st});
+      panel.series.push_back({"", {x, x}, {lo, q1}, st});
+    }
+    viz::FigureSpec fig{"Time to pass per planner (box p25-p75, median, whiskers p5-p95)", "planner", 0.4,
+                        static_cast<double>(ss.size()) + 0.6, 1000, 420, {panel}};
+    if (!panel.series.empty()) viz::write_chart(fig, (fs::path(dir) / "ttp_box.png").string());
+  }
+  {  // Outcome rates: one bar group per planner.
+    viz::Panel panel;
+    panel.y_label = "rate, %";
+    panel.y_min = 0.0;
+    panel.y_max = 100.0;
+    const char* names[] = {"goal", "collision", "timeout"};
+    for (int k = 0; k < 3; ++k) {
+      for (std::size_t i = 0; i < ss.size(); ++i) {
+        const Rate& r = k == 0 ? ss[i].goal : k == 1 ? ss[i].collision : ss[i].timeout;
+        const double x = static_cast<double>(i + 1) + 0.2 * (k - 1);
+        panel.series.push_back({i == 0 ? names[k] : "", {x, x}, {0.0, 100.0 * r.rate},
+                                viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 10.0}});
+      }
+    }
+    std::string labels;
+    for (std::size_t i = 0; i < ss.size(); ++i) labels += fmt::format("{}{}={}", i ? ", " : "", i + 1, ss[i].planner);
+    viz::FigureSpec fig{"Outcome rates per planner (" + labels + ")", "planner", 0.4, static_cast<double>(ss.size()) + 0.6,
+                        1000, 420, {panel}};
+    viz::write_chart(fig, (fs::path(dir) / "outcomes.png").string());
+  }
+  {  // Time to pass against the oncoming speed, one panel per intention of the first vehicle.
+    viz::FigureSpec fig;
+    fig.title = "Time to pass against the oncoming vehicle's speed";
+    fig.x_label = "oncoming speed, m/s";
+    for (const char* intention : {"left", "straight", "right"}) {
+      viz::Panel panel;
+      panel.y_label = std::string("TTP s, ") + intention;
+      for (std::size_t i = 0; i < ss.size(); ++i) {
+        std::map<double, std::vector<double>> by_speed;
+        for (const EpisodeRow& r : rows) {
+          if (r.planner == ss[i].planner && r.intention == intention && r.outcome == "goal" && r.time_to_pass_s) {
+            by_speed[r.speed_mps].push_back(*r.time_to_pass_s);
+          }
+        }
+        if (by_speed.empty()) continue;
+        viz::Series line{ss[i].planner, {}, {}, viz::Stroke{viz::palette(i), 2.0}};
+        for (const auto& [v, ts] : by_speed) {
+          line.x.push_back(v);
+          line.y.push_back(mean_ci(ts).mean);
+        }
+        line.markers = line.x.size() == 1;
+        panel.series.push_back(line);
+      }
+      if (!panel.series.empty()) fig.panels.push_back(panel);
+    }
+    if (!fig.panels.empty()) viz::write_chart(fig, (fs::path(dir) / "ttp_vs_speed.png").string());
+  }
+}
+
+}  // namespace ctp::eval

@@ -1,0 +1,62 @@
+#pragma once
+/// Per-planner statistics of a sweep, computed from its episode rows: outcome rates with Wilson
+/// 95% intervals, time to pass (mean with a 95% interval, percentiles), regret against the oracle
+/// on the scenarios both passed, and planning time. Written as summary.csv and summary.md.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctp/eval/results.h"
+
+namespace ctp::eval {
+
+struct Interval {
+  double lo = 0.0, hi = 0.0;
+};
+
+/// Wilson score interval of a binomial proportion (95% with z = 1.96); n = 0 gives [0, 1].
+Interval wilson(std::size_t successes, std::size_t n, double z = 1.96);
+/// Linear-interpolation percentile (q in [0, 1]) of unsorted values; NaN when empty.
+double percentile(std::vector<double> values, double q);
+
+struct Rate {
+  std::size_t count = 0;
+  double rate = 0.0;
+  Interval ci;
+};
+
+struct PlannerSummary {
+  std::string planner;
+  std::string kind;
+  bool oracle = false;
+  std::size_t episodes = 0;
+  Rate goal, collision, timeout, too_close;
+  std::size_t passed = 0;  ///< episodes with a time to pass
+  double ttp_mean_s = 0.0;
+  Interval ttp_ci;         ///< 95% interval of the mean (normal approximation)
+  double ttp_p10_s = 0.0, ttp_p50_s = 0.0, ttp_p90_s = 0.0;
+  /// Against the oracle, on the scenarios both passed (unset without an oracle or pairs).
+  std::size_t paired = 0;
+  std::optional<double> regret_mean_s;
+  std::optional<Interval> regret_ci;
+  std::optional<double> regret_ratio;  ///< mean ttp / oracle's mean ttp - 1 on the pairs
+  double min_distance_m = 0.0;         ///< smallest over the episodes
+  double hardest_braking_p90_mps2 = 0.0;
+  double max_jerk_p90_mps3 = 0.0;
+  double planning_mean_ms = 0.0;       ///< mean of the episodes' means
+  double planning_p99_ms = 0.0;        ///< 99th percentile of the episodes' 99th percentiles
+};
+
+/// One summary per planner, in the order they first appear by episode index.
+std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows);
+
+std::string summary_csv(const std::vector<PlannerSummary>& s);
+/// The table a paper would print, with a note on where a planner falls short.
+std::string summary_markdown(const std::vector<PlannerSummary>& s, const std::string& title, std::size_t expected_episodes);
+
+/// Figures of a sweep: ttp_box.png (time to pass per planner), outcomes.png (outcome rates per
+/// planner) and ttp_vs_speed.png (time to pass against the oncoming speed, one panel per intention).
+void write_sweep_figures(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& s, const std::string& dir);
+
+}  // namespace ctp::eval
