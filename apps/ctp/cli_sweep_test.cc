@@ -87,9 +87,10 @@ TEST(CliSweep, WritesTheTablesAndFiguresAndResumes) {
 TEST(CliSweep, ShardsAndMerge) {
   const fs::path d = temp_dir("shards");
   const fs::path sweep = tiny_sweep(d);
-  for (int i = 0; i < 3; ++i) {
-    const Result r = run("sweep " + sweep.string() + " --quiet --no-figures --shard " + std::to_string(i) + "/3 --out " +
-                         (d / ("s" + std::to_string(i))).string());
+  const std::array<fs::path, 3> outs = {d / "s0", d / "s1", d / "s2"};
+  for (std::size_t i = 0; i < outs.size(); ++i) {
+    const std::string shard = std::to_string(i) + "/3";
+    const Result r = run("sweep " + sweep.string() + " --quiet --no-figures --shard " + shard + " --out " + outs[i].string());
     ASSERT_EQ(r.status, 0) << r.output;
   }
   const Result m = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " " + (d / "s2").string() + " --out " +
