@@ -378,3 +378,37 @@ TEST(Progress, BarAndEstimate) {
 
 }  // namespace
 }  // namespace ctp::eval
+
+namespace ctp::eval {
+namespace {
+
+TEST(ShippedSweeps, PaperAndFullCoverWhatTheyClaim) {
+  const SweepSpec paper = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/paper.yaml");
+  ASSERT_EQ(paper.planners.size(), 2u);
+  EXPECT_EQ(paper.planners[0].paths, lt::PathFamily::ctp);
+  EXPECT_EQ(paper.planners[1].paths, lt::PathFamily::baseline);
+  EXPECT_EQ(paper.space.counts, std::vector<int>{1});
+  EXPECT_EQ(paper.space.intentions.size(), 3u);
+  EXPECT_GT(paper.base.budget.iterations, 0u);
+  const SweepSpec full = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full.yaml");
+  EXPECT_GE(full.num_episodes(), 2000u);
+  ASSERT_EQ(full.planners.size(), 6u);
+  EXPECT_GE(full.oracle_index(), 0);
+  EXPECT_GT(full.base.budget.iterations, 0u);
+  EXPECT_EQ(full.base.budget.time_ms, 0.0);
+  std::set<int> kinds;
+  for (const auto& p : full.planners) kinds.insert(static_cast<int>(p.kind) * 10 + static_cast<int>(p.solver) * 2 + (p.oracle ? 1 : 0));
+  EXPECT_EQ(kinds.size(), 5u);  // the baseline differs from ours by its paths only
+  std::set<std::size_t> counts;
+  std::set<Variant> behaviours;
+  for (std::size_t k = 0; k < full.num_scenarios(); ++k) {
+    const EpisodeSpec e = make_episode(full, k * full.planners.size());
+    counts.insert(e.scenario_def.oncoming.size());
+    behaviours.insert(e.behaviour);
+  }
+  EXPECT_EQ(counts, (std::set<std::size_t>{1, 2, 3, 4}));
+  EXPECT_EQ(behaviours.size(), 5u);
+}
+
+}  // namespace
+}  // namespace ctp::eval
