@@ -345,6 +345,11 @@ TEST(Runner, ResultsDoNotDependOnJobsAndAResumedRunCompletesTheSame) {
   other.seed = 12;
   o.out_dir = one.string();
   EXPECT_THROW(run_sweep(other, o), InvalidInputError);
+  // So is the same sweep with another budget (its rows would not be comparable).
+  SweepSpec budget = s;
+  budget.base.budget.iterations = 31;
+  EXPECT_THROW(run_sweep(budget, o), InvalidInputError);
+  EXPECT_TRUE(fs::exists(one / "sweep.json"));
   for (const auto& d : {one, two, resumed}) fs::remove_all(d);
 }
 

@@ -9,9 +9,11 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "ctp/common/error.h"
+#include "ctp/io/scenario_file.h"
 
 namespace ctp::eval {
 
@@ -65,6 +67,46 @@ std::set<std::size_t> load_done(const SweepSpec& sweep, const fs::path& csv) {
 
 }  // namespace
 
+std::string sweep_fingerprint(const SweepSpec& sweep) {
+  nlohmann::json j;
+  j["name"] = sweep.name;
+  j["seed"] = sweep.seed;
+  j["episodes"] = sweep.num_episodes();
+  j["planners"] = nlohmann::json::array();
+  for (std::size_t p = 0; p < sweep.planners.size(); ++p) {
+    const PlannerSpec& ps = sweep.planners[p];
+    const RuleParams& r = ps.rule;
+    j["planners"].push_back({{"name", ps.name}, {"kind", std::string(to_string(ps.kind))},
+                             {"rule", {r.gap_s, r.path, r.go_accel_mps2, r.brake_mps2, r.stop_margin_m, r.creep_mps,
+                                       r.lateral_gate_m, r.other_accel_mps2, r.other_max_mps, r.margin_s}},
+                             {"first_episode", io::to_json(make_episode(sweep, p).scenario_def)}});
+  }
+  return j.dump(1) + "\n";
+}
+
+namespace {
+
+/// DIR/sweep.json: the resolved sweep of the episodes in DIR; a rerun must match it to resume.
+void check_fingerprint(const SweepSpec& sweep, const fs::path& dir) {
+  const fs::path f = dir / "sweep.json";
+  const std::string mine = sweep_fingerprint(sweep);
+  if (fs::exists(f)) {
+    std::ifstream in(f);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (ss.str() != mine) {
+      throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
+                              "budget or parameters differ); use another --out");
+    }
+    return;
+  }
+  std::ofstream out(f);
+  out << mine;
+  if (!out) throw Error(f.string() + ": cannot write the file");
+}
+
+}  // namespace
+
 RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   o.validate();
   std::error_code ec;
@@ -72,6 +114,7 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
   const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
   const std::set<std::size_t> done = load_done(sweep, csv);
+  check_fingerprint(sweep, o.out_dir);
   std::vector<std::size_t> todo;
   RunStats st;
   for (std::size_t i = o.shard; i < sweep.num_episodes(); i += o.shards) {

@@ -45,6 +45,9 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
 /// planner and seed), sorted by episode, and writes its summaries.
 std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures);
 
+/// The resolved sweep (planners, parameters, budget, seed, size) as written to DIR/sweep.json.
+std::string sweep_fingerprint(const SweepSpec& sweep);
+
 /// A text progress bar: "[#####.....] 120/400 episodes  5.2/s  ETA 0:53".
 std::string progress_line(std::size_t done, std::size_t total, double seconds, int width = 30);
 
