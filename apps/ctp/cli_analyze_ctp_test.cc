@@ -2,6 +2,8 @@
 // and tracks the test writes itself, and on the recorded MA scenario where the data is present.
 
 #include <gtest/gtest.h>
+
+#include "cli_test_util.h"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -21,29 +23,10 @@ namespace {
 
 namespace fx = ctp::interaction::testing;
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using ctp::clitest::Result;
+using ctp::clitest::run;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(CTP_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p) != nullptr) r.output += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ctp::clitest::read;
 
 struct Synthetic {
   std::filesystem::path dir;

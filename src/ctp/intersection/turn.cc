@@ -87,10 +87,8 @@ CriticalZone critical_zone(const TurnSpec& turn) {
   z.E = turn.exit.position;
   z.L_m = t;
   z.exit_span_m = -u;
-  const Vec2 h0 = unit(turn.start.heading_rad);
   const Vec2 h1 = unit(turn.exit.heading_rad);
   z.square = {z.A, z.C, z.C + h1 * z.L_m, z.A + h1 * z.L_m};
-  (void)h0;
   z.polygon = {z.A, z.C, z.E, z.D, z.B};
   return z;
 }

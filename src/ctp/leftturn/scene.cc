@@ -85,7 +85,6 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
   if (!(limits.lateral_accel_max_mps2 > 0.0 && limits.brake_mps2 > 0.0 && limits.max_speed_mps > 0.0)) {
     throw InvalidInputError("speed limits: expected positive lateral acceleration, braking and top speed");
   }
-  const Vec2 A = turn_.zone.A;
   const Vec2 h1 = geom::unit(intersection_.ego_turn().exit.heading_rad);
   auto make = [&](std::string name, const geom::Path& p, double turn_s) {
     EgoPath e;
@@ -97,7 +96,6 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
     // The exit: where the path passes E along the target lane (its last segment is on that lane).
     const double to_goal = (turn_.goal - turn_.zone.E).dot(h1);
     e.exit_s_m = std::max(turn_s, p.length_m() - to_goal);
-    (void)A;
     return e;
   };
   if (family == PathFamily::ctp) {
