@@ -277,4 +277,35 @@ TEST(CliMapPaths, RecordedMaMovements) {
   std::filesystem::remove_all(out);
 }
 
+// `ctp simulate` on a scenario that names a map and a movement.
+TEST(CliMapSimulate, WritesEveryOutputForAScenarioOnASyntheticMap) {
+  const auto dir = fx::temp_dir("cli_map_simulate");
+  fx::FourWaySpec spec;
+  spec.box_half_m = 12.0;
+  fx::write_file(dir / "map.osm", fx::four_way_osm(spec));
+  fx::write_file(dir / "scenario.yaml", R"(name: on_a_map
+intersection: {map: map.osm, movement: N>W}
+ego: {distance_m: 15, speed_mps: 5}
+oncoming:
+  - {approach: north, intention: straight, distance_m: 25, speed_mps: 8}
+run: {seed: 2}
+)");
+  const Result r = run("simulate " + (dir / "scenario.yaml").string() + " --iterations 200 --out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"steps.csv", "summary.json", "trajectory.png", "belief.png", "speed.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / f)) << f;
+  }
+  const auto j = nlohmann::json::parse(read(dir / "out" / "summary.json"));
+  EXPECT_EQ(j["outcome"], "goal");
+  EXPECT_FALSE(j["closer_than_safe_distance"].get<bool>());
+  EXPECT_EQ(j["parameters"]["intersection"]["movement"], "N>W");
+  // A movement the map does not have: status 2 and one line naming the file and field.
+  fx::write_file(dir / "bad.yaml", "intersection: {map: map.osm, movement: N>E}\n");
+  const Result bad = run("simulate " + (dir / "bad.yaml").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bad.yaml:1:"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("expected one of"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

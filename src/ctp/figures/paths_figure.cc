@@ -115,12 +115,20 @@ void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vecto
 std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const ix::TurnPaths& tp,
                                                const std::vector<ix::Route>& routes, const PathsFigureOptions& opt) {
   viz::Bounds view;
-  for (ix::Arm a : ix::kArms) {
-    const Vec2 u = ix::Intersection::out_direction(a);
-    view.include(u * (x.stop_line_m(a) + 8.0));
-    const auto& s = x.spec().arm(a);
-    view.include(u * x.stop_line_m(a) + u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
-    view.include(u * x.stop_line_m(a) - u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+  if (x.site() != nullptr) {
+    // A map site: the turn, and the routes from 10 m before their stop lines to 10 m past their exits.
+    for (const ix::Route& r : routes) {
+      const double end = std::max(0.0, r.path.length_m() - 20.0);
+      for (double s = -10.0; s <= end; s += 2.0) view.include(r.path.point_at(s));
+    }
+  } else {
+    for (ix::Arm a : ix::kArms) {
+      const Vec2 u = ix::Intersection::out_direction(a);
+      view.include(u * (x.stop_line_m(a) + 8.0));
+      const auto& s = x.spec().arm(a);
+      view.include(u * x.stop_line_m(a) + u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+      view.include(u * x.stop_line_m(a) - u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
+    }
   }
   for (const Vec2& p : tp.zone.square) view.include(p);
   view.include(tp.goal);
@@ -144,7 +152,8 @@ std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const 
   const ix::Arm opposite = ix::Intersection::exit_arm(x.spec().ego_approach, ix::Intention::straight);
   for (const ix::Route& r : routes) drawn.push_back({&r.path, r.intention, r.approach == opposite});
   draw_turn_overlay(c, tp, drawn, x.spec().paths.conflict_distance_m, opt,
-                    x.spec().name + " (" + std::string(ix::to_string(x.spec().traffic)) + "-hand traffic)");
+                    x.site() != nullptr ? x.site()->source
+                                        : x.spec().name + " (" + std::string(ix::to_string(x.spec().traffic)) + "-hand traffic)");
   return canvas;
 }
 

@@ -3,8 +3,8 @@ ctp_library(ctp_interaction
   DEPS ctp_geometry ctp_intersection fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE_DEPS pugixml::pugixml ${GeographicLib_LIBRARIES}
   TESTS tracks_test.cc lanelet_map_test.cc intersection_map_test.cc onset_test.cc kmeans_test.cc analysis_test.cc
-        e2e_test.cc
-  TEST_DEPS ctp_interaction_testing)
+        e2e_test.cc map_site_test.cc
+  TEST_DEPS ctp_interaction_testing ctp_leftturn)
 target_include_directories(ctp_interaction PRIVATE ${GeographicLib_INCLUDE_DIRS})
 
 if(CTP_BUILD_TESTS)

@@ -54,9 +54,9 @@ struct Gate {
 /// The lanes that enter (approach) or leave (exit road) the intersection in one direction.
 struct RoadEnd {
   int index = 0;
-  std::string name;            ///< compass name of the direction of travel reversed for approaches
-                               ///< (an approach heading south comes from the north: "N"); for exits
-                               ///< the compass direction the exit leads to
+  std::string name;            ///< compass name of the direction of travel (an approach whose traffic
+                               ///< heads south, coming from the north, is "S"; an exit leading east
+                               ///< is "E"), numbered when two share one ("N2")
   double heading_rad = 0.0;    ///< mean direction of travel
   std::vector<Gate> gates;
 };

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -57,10 +60,29 @@ const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::strin
                           (names.empty() ? std::string("(none)") : names));
 }
 
-std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Intersection& ix, const MapTurn& turn,
-                                      const IntersectionParams& params, double beyond_m) {
-  params.validate();
-  const double own = ix.approaches.at(turn.movement.approach).heading_rad;
+namespace {
+
+MapRoute make_route(const LaneletMap& map, const Intersection& ix, const Movement& m, const IntersectionParams& params,
+                    double beyond_m, const std::optional<geom::Pose2>& entry) {
+  const MovementGeometry g = movement_geometry(map, ix, m, params);
+  MapRoute r;
+  r.name = "oncoming_" + m.name + "_" + to_string(m.kind);
+  r.movement = m;
+  r.entry = entry ? *entry : geom::Pose2{g.A, g.start_heading_rad};
+  r.exit = {g.E, g.exit_heading_rad};
+  if (m.kind == TurnKind::kStraight) {
+    r.exit.heading_rad = r.entry.heading_rad;
+  }
+  try {
+    r.path = ix::route_path(r.entry, r.exit, beyond_m);
+  } catch (const GeometryError& err) {
+    r.error = err.what();
+  }
+  return r;
+}
+
+int opposite_approach(const Intersection& ix, int approach, const IntersectionParams& params) {
+  const double own = ix.approaches.at(static_cast<std::size_t>(approach)).heading_rad;
   int opposite = -1;
   double best = params.approach_heading_tolerance_rad;
   for (const RoadEnd& a : ix.approaches) {
@@ -70,27 +92,171 @@ std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Intersection&
       opposite = a.index;
     }
   }
+  return opposite;
+}
+
+}  // namespace
+
+std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Intersection& ix, const MapTurn& turn,
+                                      const IntersectionParams& params, double beyond_m) {
+  params.validate();
+  const int opposite = opposite_approach(ix, turn.movement.approach, params);
   std::vector<MapRoute> out;
   if (opposite < 0) return out;
   for (const RoadEnd& e : ix.exits) {
     const Movement m = make_movement(ix, opposite, e.index, params);
     if (m.kind == TurnKind::kUTurn) continue;
-    const MovementGeometry g = movement_geometry(map, ix, m, params);
-    MapRoute r;
-    r.name = "oncoming_" + m.name + "_" + to_string(m.kind);
-    r.movement = m;
-    r.entry = {g.A, g.start_heading_rad};
-    r.exit = {g.E, g.exit_heading_rad};
-    if (m.kind == TurnKind::kStraight) {
-      r.exit.heading_rad = r.entry.heading_rad;
-    }
-    try {
-      r.path = ix::route_path(r.entry, r.exit, beyond_m);
-    } catch (const GeometryError& err) {
-      r.error = err.what();
-    }
-    out.push_back(std::move(r));
+    out.push_back(make_route(map, ix, m, params, beyond_m, std::nullopt));
   }
+  return out;
+}
+
+namespace {
+
+// Arms counter-clockwise from east, and the compass angle each one's traffic comes from.
+constexpr std::array<ix::Arm, 4> kCcwArms{ix::Arm::east, ix::Arm::north, ix::Arm::west, ix::Arm::south};
+
+int quarter_turns(double angle_rad) {
+  const double q = std::round(geom::wrap_angle(angle_rad) / (0.5 * std::numbers::pi));
+  return ((static_cast<int>(q) % 4) + 4) % 4;
+}
+
+std::vector<geom::Vec2> near_points(const std::vector<geom::Vec2>& pts, geom::Vec2 centre, double radius_m) {
+  for (const geom::Vec2& p : pts) {
+    if ((p - centre).norm() <= radius_m) return pts;
+  }
+  return {};
+}
+
+}  // namespace
+
+MapSite build_map_site(const LaneletMap& map, const std::string& movement, const IntersectionParams& params,
+                       double beyond_m) {
+  params.validate();
+  const std::string where = "map " + map.file;
+  const std::vector<Intersection> ixs = find_intersections(map, params);
+  if (ixs.empty()) throw InvalidInputError(where + ": no intersection found (no two lanelets whose centrelines cross)");
+  const std::vector<MapTurn> turns = left_turns_of_map(map, ixs, params);
+  if (turns.empty()) throw InvalidInputError(fmt::format("{}: no left-turn movement at its {} intersection(s)", where, ixs.size()));
+  const MapTurn* turn = &turns.front();
+  if (!movement.empty()) {
+    try {
+      turn = &find_map_turn(turns, movement);
+    } catch (const InvalidInputError& e) {
+      throw InvalidInputError(where + ": " + e.what());
+    }
+  }
+  if (!turn->zone) throw InvalidInputError(fmt::format("{}: movement {}: {}", where, turn->movement.name, turn->zone_error));
+  const Intersection* ix = nullptr;
+  for (const auto& i : ixs) {
+    if (i.index == turn->intersection) ix = &i;
+  }
+  if (ix == nullptr) throw Error(fmt::format("movement {}: intersection {} not found", turn->movement.name, turn->intersection));
+
+  MapSite out;
+  out.movement = turn->movement.name;
+  out.intersection = turn->intersection;
+  out.L_m = turn->zone->L_m;
+  auto site = std::make_shared<ix::SiteGeometry>();
+  site->source = std::filesystem::path(map.file).filename().string() + " movement " + turn->movement.name;
+  site->file = map.file;
+  site->movement = turn->movement.name;
+  site->ego_turn = turn->spec;
+
+  // Arms: the ego's from its compass direction, the others at their angle from it.
+  const RoadEnd& own = ix->approaches.at(static_cast<std::size_t>(turn->movement.approach));
+  const double own_from = own.heading_rad + std::numbers::pi;
+  const int ego_q = quarter_turns(own_from);
+  out.ego_arm = kCcwArms[static_cast<std::size_t>(ego_q)];
+  site->arm_names[static_cast<int>(out.ego_arm)] = own.name;
+  std::array<int, 4> arm_approach{-1, -1, -1, -1};
+  std::array<double, 4> arm_error{1e9, 1e9, 1e9, 1e9};
+  for (const RoadEnd& a : ix->approaches) {
+    if (a.index == own.index) continue;
+    const double rel = geom::wrap_angle(a.heading_rad - own.heading_rad);
+    const int q = quarter_turns(rel);
+    const double err = std::abs(geom::wrap_angle(rel - q * 0.5 * std::numbers::pi));
+    if (q == 0) {
+      out.notes.push_back("approach " + a.name + " runs beside the ego's (" + own.name + "): not an arm of the site");
+      continue;
+    }
+    const ix::Arm arm = kCcwArms[static_cast<std::size_t>((ego_q + q) % 4)];
+    const int k = static_cast<int>(arm);
+    if (arm_approach[static_cast<std::size_t>(k)] >= 0) {
+      const bool better = err < arm_error[static_cast<std::size_t>(k)];
+      const std::string& other = ix->approaches[static_cast<std::size_t>(arm_approach[static_cast<std::size_t>(k)])].name;
+      out.notes.push_back(fmt::format("approaches {} and {} both lie on the {} arm; {} is used", a.name, other,
+                                      ix::to_string(arm), better ? a.name : other));
+      if (!better) continue;
+    }
+    arm_approach[static_cast<std::size_t>(k)] = a.index;
+    arm_error[static_cast<std::size_t>(k)] = err;
+  }
+  for (ix::Arm arm : ix::kArms) {
+    const int ai = arm_approach[static_cast<std::size_t>(arm)];
+    if (ai < 0) continue;
+    const RoadEnd& a = ix->approaches[static_cast<std::size_t>(ai)];
+    site->arm_names[static_cast<int>(arm)] = a.name;
+    // Per intention, the exit nearest its nominal turn.
+    std::array<std::optional<Movement>, 3> chosen;
+    for (const RoadEnd& e : ix->exits) {
+      const Movement m = make_movement(*ix, ai, e.index, params);
+      int it = -1;
+      double nominal = 0.0;
+      if (m.kind == TurnKind::kLeft) {
+        it = static_cast<int>(ix::Intention::left);
+        nominal = 0.5 * std::numbers::pi;
+      } else if (m.kind == TurnKind::kStraight) {
+        it = static_cast<int>(ix::Intention::straight);
+      } else if (m.kind == TurnKind::kRight) {
+        it = static_cast<int>(ix::Intention::right);
+        nominal = -0.5 * std::numbers::pi;
+      }
+      if (it < 0) continue;
+      auto& c = chosen[static_cast<std::size_t>(it)];
+      if (!c || std::abs(m.turn_angle_rad - nominal) < std::abs(c->turn_angle_rad - nominal)) c = m;
+    }
+    std::optional<geom::Pose2> entry;
+    for (int it : {1, 0, 2}) {
+      if (chosen[static_cast<std::size_t>(it)]) {
+        const MovementGeometry g = movement_geometry(map, *ix, *chosen[static_cast<std::size_t>(it)], params);
+        entry = geom::Pose2{g.A, g.start_heading_rad};
+        break;
+      }
+    }
+    for (int it = 0; it < 3; ++it) {
+      const auto& m = chosen[static_cast<std::size_t>(it)];
+      if (!m) continue;
+      const MapRoute r = make_route(map, *ix, *m, params, beyond_m, entry);
+      if (!r.path) {
+        out.notes.push_back("route " + r.name + " not built: " + r.error);
+        continue;
+      }
+      site->routes[static_cast<std::size_t>(arm)][static_cast<std::size_t>(it)] = *r.path;
+    }
+  }
+
+  // The drawing: lanelets and lines within reach of the turn.
+  const geom::Vec2 centre = turn->zone->C;
+  const double radius_m = 3.0 * turn->zone->L_m + beyond_m;
+  for (const Lanelet& l : map.lanelets) {
+    if (near_points(l.polygon, centre, radius_m).empty() || l.left.size() < 2 || l.right.size() < 2) continue;
+    const std::size_t n = std::max(l.left.size(), l.right.size());
+    const auto lb = resample_polyline(l.left, n);
+    const auto rb = resample_polyline(l.right, n);
+    for (std::size_t i = 0; i + 1 < n; ++i) site->surfaces.push_back({lb[i], lb[i + 1], rb[i + 1], rb[i]});
+  }
+  for (const MapWay& w : map.ways) {
+    if (w.points.size() < 2 || w.type.empty() || w.type == "traffic_sign" || w.type == "virtual") continue;
+    if (near_points(w.points, centre, radius_m).empty()) continue;
+    ix::Marking::Kind kind = ix::Marking::Kind::lane_line;
+    if (w.type == "stop_line") kind = ix::Marking::Kind::stop_line;
+    if (w.type == "curbstone" || w.type == "road_border" || w.type == "guard_rail") kind = ix::Marking::Kind::edge;
+    if (w.type == "line_thin" && w.subtype == "solid") kind = ix::Marking::Kind::edge;
+    for (std::size_t i = 0; i + 1 < w.points.size(); ++i) site->markings.push_back({kind, w.points[i], w.points[i + 1]});
+  }
+  site->notes = out.notes;
+  out.site = std::move(site);
   return out;
 }
 

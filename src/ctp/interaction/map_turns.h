@@ -3,6 +3,7 @@
 /// of the map as an ix::TurnSpec, with its critical zone (the same code as the parametric
 /// intersections). `ctp paths --map` and the CTP analysis both start here.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "ctp/interaction/analysis.h"
 #include "ctp/interaction/intersection_map.h"
 #include "ctp/interaction/lanelet_map.h"
+#include "ctp/intersection/intersection.h"
 #include "ctp/intersection/turn.h"
 
 namespace ctp::interaction {
@@ -54,6 +56,29 @@ struct MapRoute {
 /// road would otherwise give lines that do not meet ahead of the entry.
 std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Intersection& ix, const MapTurn& turn,
                                       const IntersectionParams& params, double beyond_m = 30.0);
+
+/// A left-turn movement of a map as an intersection the planner and the simulator can use
+/// (ix::IntersectionSpec::site): the ego's turn, and for each other approach one route per
+/// intention. Arms are assigned relative to the ego's approach: the ego's arm is the compass
+/// direction it comes from (nearest of N/E/S/W), and every other approach takes the arm at its
+/// angle from the ego's, rounded to a quarter turn (the approach opposite the ego's is the opposite
+/// arm). All routes of an arm start from one entry pose (the straight movement's, else the first
+/// one's), as the parametric intersection's routes all start in one lane, so that an approaching
+/// vehicle's position says nothing of its intention before it turns. For each intention the exit
+/// closest to the nominal turn (left +90, straight 0, right -90 deg) is taken.
+struct MapSite {
+  std::shared_ptr<const ix::SiteGeometry> site;
+  ix::Arm ego_arm = ix::Arm::south;
+  std::string movement;            ///< the ego's movement, e.g. "S>E"
+  int intersection = 0;
+  double L_m = 0.0;
+  std::vector<std::string> notes;  ///< approaches, movements and routes left out, and why
+};
+/// Throws InvalidInputError (naming the map and the movement) when the map has no intersection or
+/// no such left-turn movement, or its critical zone cannot be built. `movement` empty: the first
+/// left-turn movement listed by left_turns_of_map.
+MapSite build_map_site(const LaneletMap& map, const std::string& movement, const IntersectionParams& params = {},
+                       double beyond_m = 30.0);
 
 /// The frame for ratios: A and the approach heading of the spec, L of the zone.
 MovementFrame movement_frame(const MapTurn& turn);

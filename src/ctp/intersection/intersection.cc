@@ -69,6 +69,14 @@ TrafficSide parse_traffic_side(std::string_view text, const std::string& field) 
 }
 
 void IntersectionSpec::validate() const {
+  if (site) {
+    if (traffic != TrafficSide::right) throw InvalidInputError("traffic: a map site is right-hand traffic");
+    if (site->arm_names[static_cast<int>(ego_approach)].empty()) {
+      throw InvalidInputError("site: the ego's approach (" + std::string(to_string(ego_approach)) + ") has no name");
+    }
+    paths.validate();
+    return;
+  }
   for (Arm a : kArms) {
     const ArmSpec& s = arm(a);
     if (s.lanes_in < 0 || s.lanes_in > 8) {
@@ -106,6 +114,7 @@ void IntersectionSpec::validate() const {
 
 Intersection::Intersection(IntersectionSpec spec) : spec_(std::move(spec)) {
   spec_.validate();
+  if (spec_.site) return;  // measured geometry: no stop lines or lanes to resolve
   for (Arm a : kArms) {
     const Vec2 ua = out_direction(a);
     double edge = 0.0;
@@ -174,6 +183,7 @@ Pose2 Intersection::exit_pose(Arm arm, int lane) const {
 Vec2 Intersection::divider_point(Arm arm) const { return out_direction(arm) * stop_line_m(arm); }
 
 TurnSpec Intersection::ego_turn() const {
+  if (spec_.site) return spec_.site->ego_turn;
   const Arm target = exit_arm(spec_.ego_approach, crossing_turn());
   return {entry_pose(spec_.ego_approach, spec_.ego_lane), divider_point(spec_.ego_approach),
           exit_pose(target, spec_.ego_target_lane), divider_point(target)};
@@ -183,6 +193,15 @@ TurnPaths Intersection::ego_paths() const { return build_turn_paths(ego_turn(), 
 
 std::vector<Route> Intersection::routes() const {
   std::vector<Route> out;
+  if (spec_.site) {
+    for (Arm a : kArms) {
+      if (a == spec_.ego_approach) continue;
+      for (Intention it : kIntentions) {
+        if (has_route(a, it)) out.push_back(route_from(a, 0, it));
+      }
+    }
+    return out;
+  }
   for (Arm a : kArms) {
     if (a == spec_.ego_approach) continue;
     const ArmSpec& in = spec_.arm(a);
@@ -207,7 +226,36 @@ std::vector<Route> Intersection::routes() const {
   return out;
 }
 
+bool Intersection::has_route(Arm approach, Intention intention) const {
+  if (spec_.site) return spec_.site->routes[static_cast<int>(approach)][static_cast<int>(intention)].has_value();
+  return spec_.arm(approach).lanes_in > 0 && spec_.arm(exit_arm(approach, intention)).lanes_out > 0;
+}
+
 Route Intersection::route_from(Arm approach, int lane, Intention intention) const {
+  if (spec_.site) {
+    const SiteGeometry& g = *spec_.site;
+    const std::string& arm_name = g.arm_names[static_cast<int>(approach)];
+    const std::string where = "the " + std::string(to_string(approach)) + " arm" +
+                              (arm_name.empty() ? std::string(" (no approach of ") + g.source + ")"
+                                                : " (approach " + arm_name + " of " + g.source + ")");
+    if (lane != 0) throw InvalidInputError("lane " + std::to_string(lane) + " of " + where + ": a map arm has lane 0 only");
+    const auto& path = g.routes[static_cast<int>(approach)][static_cast<int>(intention)];
+    if (!path) {
+      std::string have;
+      for (Intention it : kIntentions) {
+        if (g.routes[static_cast<int>(approach)][static_cast<int>(it)]) have += (have.empty() ? "" : ", ") + std::string(to_string(it));
+      }
+      throw InvalidInputError("no " + std::string(to_string(intention)) + " movement from " + where + "; it has " +
+                              (have.empty() ? std::string("none") : have));
+    }
+    Route r;
+    r.name = "oncoming_" + std::string(to_string(approach)) + "_" + std::string(to_string(intention));
+    r.approach = approach;
+    r.intention = intention;
+    r.exit_arm = exit_arm(approach, intention);
+    r.path = *path;
+    return r;
+  }
   const ArmSpec& in = spec_.arm(approach);
   if (lane < 0 || lane >= in.lanes_in) {
     throw InvalidInputError("lane " + std::to_string(lane) + " of the " + std::string(to_string(approach)) +
@@ -231,6 +279,7 @@ Route Intersection::route_from(Arm approach, int lane, Intention intention) cons
 }
 
 std::vector<std::array<Vec2, 4>> Intersection::road_surfaces() const {
+  if (spec_.site) return spec_.site->surfaces;
   std::vector<std::array<Vec2, 4>> out;
   for (Arm a : kArms) {
     const ArmSpec& s = spec_.arm(a);
@@ -245,6 +294,7 @@ std::vector<std::array<Vec2, 4>> Intersection::road_surfaces() const {
 }
 
 std::vector<Marking> Intersection::markings() const {
+  if (spec_.site) return spec_.site->markings;
   std::vector<Marking> out;
   for (Arm a : kArms) {
     const ArmSpec& s = spec_.arm(a);

@@ -7,6 +7,7 @@
 /// offset flips sign through one factor (`side()`), and the turn across traffic becomes a right turn.
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -42,6 +43,31 @@ struct ArmSpec {
   std::optional<double> stop_line_m;
 };
 
+/// A straight line of the road drawing.
+struct Marking {
+  enum class Kind { centre_line, lane_line, stop_line, edge };
+  Kind kind = Kind::lane_line;
+  geom::Vec2 a, b;
+};
+
+/// An intersection given by measured geometry instead of parameters: a left-turn movement of a
+/// Lanelet2 map (built by ctp::interaction::site_from_map). The arms are labels relative to the
+/// ego's approach (the approach opposite the ego's is the opposite arm, and so on), each holding at
+/// most one route per intention; a site has one lane per arm (lane 0). Immutable once built.
+struct SiteGeometry {
+  std::string source;                  ///< what it was built from, e.g. "MA.osm movement S>E"
+  std::string file;                    ///< the map file, as given
+  std::string movement;                ///< the ego's movement in the map's names, e.g. "S>E"
+  std::vector<std::string> notes;      ///< what the builder left out, and why
+  TurnSpec ego_turn;                   ///< A, B, E, D of the ego's movement
+  /// routes[arm][intention]: the path of a vehicle arriving on that arm (s = 0 on its stop line or
+  /// entry gate); nullopt where the map has no such movement.
+  std::array<std::array<std::optional<geom::Path>, 3>, 4> routes;
+  std::array<std::string, 4> arm_names;   ///< the map's approach and movement names per arm ("" = none)
+  std::vector<std::array<geom::Vec2, 4>> surfaces;  ///< road surface (lanelet strips) for drawing
+  std::vector<Marking> markings;          ///< lane bounds and stop lines for drawing
+};
+
 /// The description read from an intersection file (docs/intersection.md).
 struct IntersectionSpec {
   std::string name = "default";
@@ -53,6 +79,9 @@ struct IntersectionSpec {
   int ego_lane = 0;                         ///< the ego's inbound lane (0: next to the centreline)
   int ego_target_lane = 0;                  ///< the outbound lane it turns into
   PathParams paths{};                       ///< CTP ratios and path parameters
+  /// Set: the intersection is this measured site (a map's movement); `arms`, `traffic`, the lanes
+  /// and stop lines above are then unused (right-hand traffic, one lane per arm).
+  std::shared_ptr<const SiteGeometry> site;
 
   const ArmSpec& arm(Arm a) const { return arms[static_cast<int>(a)]; }
   ArmSpec& arm(Arm a) { return arms[static_cast<int>(a)]; }
@@ -69,13 +98,6 @@ struct Route {
   int entry_lane = 0;
   int exit_lane = 0;
   geom::Path path;   ///< s = 0 on the approach's stop line
-};
-
-/// A straight line of the road drawing.
-struct Marking {
-  enum class Kind { centre_line, lane_line, stop_line, edge };
-  Kind kind = Kind::lane_line;
-  geom::Vec2 a, b;
 };
 
 class Intersection {
@@ -117,6 +139,10 @@ class Intersection {
   /// number on the exit arm (clamped to its outbound lanes). Throws InvalidInputError if the arm has
   /// no such inbound lane or the exit arm has no outbound lane.
   Route route_from(Arm approach, int lane, Intention intention) const;
+  /// Whether a vehicle arriving on `approach` can leave with `intention` (there is a lane to leave by).
+  bool has_route(Arm approach, Intention intention) const;
+  /// The measured site, or nullptr for a parametric intersection.
+  const SiteGeometry* site() const { return spec_.site.get(); }
 
   /// Road surface rectangles (one per arm, from the centre out) and the lane markings.
   std::vector<std::array<geom::Vec2, 4>> road_surfaces() const;

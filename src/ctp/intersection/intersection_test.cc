@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <numbers>
 #include <random>
 #include <set>
@@ -189,6 +190,86 @@ TEST(Intersection, TooSmallForTheRatiosIsAGeometryError) {
   const Intersection x{s};
   EXPECT_THROW((void)x.ego_paths(), GeometryError);
 }
+
+
+// A measured site (as built from a map): the intersection answers from its geometry.
+namespace site_tests {
+
+IntersectionSpec site_spec() {
+  // The default intersection's ego turn and two of its routes, given as measured geometry.
+  const Intersection parametric{IntersectionSpec{}};
+  auto g = std::make_shared<SiteGeometry>();
+  g->source = "hand-made site";
+  g->ego_turn = parametric.ego_turn();
+  g->arm_names[static_cast<int>(Arm::south)] = "N";
+  g->arm_names[static_cast<int>(Arm::north)] = "S";
+  g->routes[static_cast<int>(Arm::north)][static_cast<int>(Intention::straight)] =
+      parametric.route_from(Arm::north, 0, Intention::straight).path;
+  g->routes[static_cast<int>(Arm::north)][static_cast<int>(Intention::right)] =
+      parametric.route_from(Arm::north, 0, Intention::right).path;
+  g->surfaces.push_back({Vec2{0, 0}, Vec2{1, 0}, Vec2{1, 1}, Vec2{0, 1}});
+  g->markings.push_back({Marking::Kind::stop_line, Vec2{0, 0}, Vec2{1, 0}});
+  IntersectionSpec s;
+  s.name = "site";
+  s.ego_approach = Arm::south;
+  s.site = g;
+  return s;
+}
+
+TEST(Site, AnswersFromItsGeometry) {
+  const Intersection parametric{IntersectionSpec{}};
+  const Intersection x{site_spec()};
+  ASSERT_NE(x.site(), nullptr);
+  EXPECT_EQ(parametric.site(), nullptr);
+  // The same turn gives the same candidate paths.
+  const TurnPaths a = parametric.ego_paths();
+  const TurnPaths b = x.ego_paths();
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t i = 0; i < a.candidates.size(); ++i) EXPECT_DOUBLE_EQ(a.candidates[i].length_m(), b.candidates[i].length_m());
+  EXPECT_TRUE(x.has_route(Arm::north, Intention::straight));
+  EXPECT_TRUE(x.has_route(Arm::north, Intention::right));
+  EXPECT_FALSE(x.has_route(Arm::north, Intention::left));
+  EXPECT_FALSE(x.has_route(Arm::east, Intention::straight));
+  const Route r = x.route_from(Arm::north, 0, Intention::straight);
+  EXPECT_EQ(r.name, "oncoming_north_straight");
+  EXPECT_DOUBLE_EQ(r.path.length_m(), parametric.route_from(Arm::north, 0, Intention::straight).path.length_m());
+  EXPECT_EQ(x.routes().size(), 2u);
+  EXPECT_EQ(x.road_surfaces().size(), 1u);
+  EXPECT_EQ(x.markings().size(), 1u);
+}
+
+TEST(Site, MissingRoutesAndLanesAreClearErrors) {
+  const Intersection x{site_spec()};
+  try {
+    (void)x.route_from(Arm::north, 0, Intention::left);
+    FAIL() << "expected an error";
+  } catch (const InvalidInputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no left movement from the north arm (approach S of hand-made site)"), std::string::npos) << m;
+    EXPECT_NE(m.find("it has straight, right"), std::string::npos) << m;
+  }
+  EXPECT_THROW((void)x.route_from(Arm::north, 1, Intention::straight), InvalidInputError);
+  try {
+    (void)x.route_from(Arm::west, 0, Intention::straight);
+    FAIL() << "expected an error";
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("west arm (no approach of hand-made site)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Site, ValidationNamesWhatIsWrong) {
+  IntersectionSpec s = site_spec();
+  s.ego_approach = Arm::east;  // not an arm of the site
+  EXPECT_THROW(Intersection{s}, InvalidInputError);
+  s = site_spec();
+  s.traffic = TrafficSide::left;
+  EXPECT_THROW(Intersection{s}, InvalidInputError);
+  s = site_spec();
+  s.paths.ratios = {0.5, 0.4};
+  EXPECT_THROW(Intersection{s}, InvalidInputError);
+}
+
+}  // namespace site_tests
 
 }  // namespace
 }  // namespace ctp::ix

@@ -1,8 +1,11 @@
 #include "ctp/io/scenario_file.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "ctp/common/error.h"
+#include "ctp/interaction/lanelet_map.h"
+#include "ctp/interaction/map_turns.h"
 #include "ctp/io/intersection_file.h"
 
 namespace ctp::io {
@@ -17,11 +20,90 @@ lt::VehicleSize parse_size(const YamlValue& v, lt::VehicleSize size) {
   return size;
 }
 
-sim::OncomingSpec parse_oncoming(const YamlValue& v) {
+// An arm name, or for a map site also the map's name of the approach (e.g. "N2").
+ix::Arm parse_approach(const YamlValue& a, const ix::IntersectionSpec& x) {
+  const std::string t = a.as_string();
+  if (x.site) {
+    for (ix::Arm arm : ix::kArms) {
+      if (!x.site->arm_names[static_cast<int>(arm)].empty() && x.site->arm_names[static_cast<int>(arm)] == t) return arm;
+    }
+  }
+  try {
+    return ix::parse_arm(t, a.where());
+  } catch (const InvalidInputError& e) {
+    if (!x.site) throw;
+    std::string names;
+    for (ix::Arm arm : ix::kArms) {
+      const std::string& n = x.site->arm_names[static_cast<int>(arm)];
+      if (!n.empty()) names += (names.empty() ? "" : ", ") + n + " (" + std::string(ix::to_string(arm)) + ")";
+    }
+    throw InvalidInputError(std::string(e.what()) + "; or an approach of the map, named by its direction of travel: " + names);
+  }
+}
+
+}  // namespace
+
+std::string expand_variables(const std::string& text, const std::string& where) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (text.compare(i, 2, "${") != 0) {
+      out += text[i++];
+      continue;
+    }
+    const std::size_t close = text.find('}', i);
+    if (close == std::string::npos) throw InvalidInputError(where + ": '${' without a closing '}' in '" + text + "'");
+    const std::string inner = text.substr(i + 2, close - i - 2);
+    const std::size_t dash = inner.find(":-");
+    const std::string name = inner.substr(0, dash);
+    if (name.empty() || name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
+      throw InvalidInputError(where + ": '${" + inner + "}': expected ${NAME} or ${NAME:-default}");
+    }
+    const char* value = std::getenv(name.c_str());
+    if (value != nullptr && *value != '\0') {
+      out += value;
+    } else if (dash != std::string::npos) {
+      out += inner.substr(dash + 2);
+    } else {
+      throw InvalidInputError(where + ": environment variable " + name + " is not set (write ${" + name +
+                              ":-default} for a fallback)");
+    }
+    i = close + 1;
+  }
+  return out;
+}
+
+namespace {
+
+// intersection: {map: FILE.osm, movement: S>E}: a left-turn movement of a Lanelet2 map.
+ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir) {
+  x.expect_map({"map", "movement", "route_beyond_m"});
+  const YamlValue m = x.at("map");
+  std::filesystem::path f = expand_variables(m.as_string(), m.where());
+  if (f.is_relative()) f = std::filesystem::path(base_dir) / f;
+  f = f.lexically_normal();
+  if (!std::filesystem::exists(f)) m.fail("map file '" + f.string() + "' does not exist");
+  const std::string movement = x.get("movement", "");
+  const double beyond_m = x.get("route_beyond_m", 30.0);
+  if (!(beyond_m >= 5.0 && beyond_m <= 500.0)) x.fail("route_beyond_m: expected 5 to 500 m");
+  interaction::MapSite ms;
+  try {
+    ms = interaction::build_map_site(interaction::load_lanelet_map(f), movement, {}, beyond_m);
+  } catch (const InvalidInputError& e) {
+    x.fail(e.what());
+  }
+  ix::IntersectionSpec spec;
+  spec.name = f.filename().string() + " " + ms.movement;
+  spec.ego_approach = ms.ego_arm;
+  spec.site = ms.site;
+  return spec;
+}
+
+sim::OncomingSpec parse_oncoming(const YamlValue& v, const ix::IntersectionSpec& x) {
   v.expect_map({"approach", "lane", "intention", "distance_m", "speed_mps", "behaviour", "style", "appear_s",
                 "change_at_s", "change_to", "length_m", "width_m"});
   sim::OncomingSpec o;
-  if (auto a = v.find("approach")) o.approach = ix::parse_arm(a->as_string(), a->where());
+  if (auto a = v.find("approach")) o.approach = parse_approach(*a, x);
   o.lane = v.get("lane", o.lane);
   if (auto i = v.find("intention")) o.intention = ix::parse_intention(i->as_string(), i->where());
   o.distance_m = v.get("distance_m", o.distance_m);
@@ -144,7 +226,9 @@ sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir)
   sim::Scenario s;
   s.name = root.get("name", s.name.c_str());
   if (auto x = root.find("intersection")) {
-    if (x->is_map()) {
+    if (x->is_map() && x->find("map")) {
+      s.intersection = parse_map_intersection(*x, base_dir);
+    } else if (x->is_map()) {
       s.intersection = parse_intersection(*x);
     } else {
       std::filesystem::path f = x->as_string();
@@ -165,7 +249,7 @@ sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir)
     if (!o->is_sequence() && !o->is_null()) o->fail("expected a list of vehicles");
     if (o->is_sequence()) {
       if (o->size() > static_cast<std::size_t>(lt::kMaxOthers)) o->fail("at most 8 oncoming vehicles");
-      for (std::size_t i = 0; i < o->size(); ++i) s.oncoming.push_back(parse_oncoming((*o)[i]));
+      for (std::size_t i = 0; i < o->size(); ++i) s.oncoming.push_back(parse_oncoming((*o)[i], s.intersection));
     }
   }
   if (auto p = root.find("planner")) parse_planner(*p, s);
@@ -208,22 +292,44 @@ nlohmann::json to_json(const sim::Scenario& s) {
   const ix::Intersection x{s.intersection};
   json j;
   j["name"] = s.name;
-  json arms = json::object();
-  for (ix::Arm a : ix::kArms) {
-    const auto& arm = s.intersection.arm(a);
-    arms[std::string(ix::to_string(a))] = {{"lanes_in", arm.lanes_in}, {"lanes_out", arm.lanes_out},
-                                           {"lane_width_m", arm.lane_width_m}, {"stop_line_m", x.stop_line_m(a)}};
+  if (const ix::SiteGeometry* site = x.site()) {
+    json arms = json::object();
+    for (ix::Arm a : ix::kArms) {
+      if (site->arm_names[static_cast<int>(a)].empty()) continue;
+      json routes = json::array();
+      for (ix::Intention it : ix::kIntentions) {
+        if (x.has_route(a, it)) routes.push_back(std::string(ix::to_string(it)));
+      }
+      arms[std::string(ix::to_string(a))] = {{"approach", site->arm_names[static_cast<int>(a)]}, {"routes", routes}};
+    }
+    j["intersection"] = {{"name", s.intersection.name},
+                         {"map", site->file},
+                         {"movement", site->movement},
+                         {"arms", arms},
+                         {"notes", site->notes},
+                         {"ego_approach", std::string(ix::to_string(s.intersection.ego_approach))},
+                         {"ratios", s.intersection.paths.ratios},
+                         {"min_turn_radius_m", s.intersection.paths.min_turn_radius_m},
+                         {"goal_beyond_exit_m", s.intersection.paths.goal_beyond_exit_m},
+                         {"conflict_distance_m", s.intersection.paths.conflict_distance_m}};
+  } else {
+    json arms = json::object();
+    for (ix::Arm a : ix::kArms) {
+      const auto& arm = s.intersection.arm(a);
+      arms[std::string(ix::to_string(a))] = {{"lanes_in", arm.lanes_in}, {"lanes_out", arm.lanes_out},
+                                             {"lane_width_m", arm.lane_width_m}, {"stop_line_m", x.stop_line_m(a)}};
+    }
+    j["intersection"] = {{"name", s.intersection.name},
+                         {"traffic", std::string(ix::to_string(s.intersection.traffic))},
+                         {"arms", arms},
+                         {"ego_approach", std::string(ix::to_string(s.intersection.ego_approach))},
+                         {"ego_lane", s.intersection.ego_lane},
+                         {"ego_target_lane", s.intersection.ego_target_lane},
+                         {"ratios", s.intersection.paths.ratios},
+                         {"min_turn_radius_m", s.intersection.paths.min_turn_radius_m},
+                         {"goal_beyond_exit_m", s.intersection.paths.goal_beyond_exit_m},
+                         {"conflict_distance_m", s.intersection.paths.conflict_distance_m}};
   }
-  j["intersection"] = {{"name", s.intersection.name},
-                       {"traffic", std::string(ix::to_string(s.intersection.traffic))},
-                       {"arms", arms},
-                       {"ego_approach", std::string(ix::to_string(s.intersection.ego_approach))},
-                       {"ego_lane", s.intersection.ego_lane},
-                       {"ego_target_lane", s.intersection.ego_target_lane},
-                       {"ratios", s.intersection.paths.ratios},
-                       {"min_turn_radius_m", s.intersection.paths.min_turn_radius_m},
-                       {"goal_beyond_exit_m", s.intersection.paths.goal_beyond_exit_m},
-                       {"conflict_distance_m", s.intersection.paths.conflict_distance_m}};
   j["ego"] = {{"distance_m", s.ego.distance_m}, {"speed_mps", s.ego.speed_mps},
               {"length_m", s.ego.size.length_m}, {"width_m", s.ego.size.width_m}};
   j["oncoming"] = json::array();

@@ -9,13 +9,18 @@
 
 namespace ctp::io {
 
-/// Parses a scenario; `base_dir` resolves a relative `intersection:` file name. Unknown fields and
+/// Parses a scenario; `base_dir` resolves a relative `intersection:` file name (or map file). Unknown fields and
 /// impossible values throw InvalidInputError naming the file, line, field and expectation.
 sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir);
 sim::Scenario load_scenario_file(const std::string& path);
 
 /// Every parameter of the scenario, resolved (written beside results).
 nlohmann::json to_json(const sim::Scenario& s);
+
+/// `${NAME}` and `${NAME:-default}` replaced by the environment variable NAME (or the default when
+/// it is unset or empty), as in a scenario's `intersection.map`; throws InvalidInputError naming
+/// `where` for an unset variable without a default or a malformed reference.
+std::string expand_variables(const std::string& text, const std::string& where);
 
 /// Parses a planner section (also used by sweep files).
 void parse_planner(const YamlValue& v, sim::Scenario& s);

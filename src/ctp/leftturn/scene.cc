@@ -169,8 +169,7 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
   bool any = false;
   for (int i = 0; i < kIntentions; ++i) {
     const auto it = ix::kIntentions[static_cast<std::size_t>(i)];
-    const ix::Arm exit = ix::Intersection::exit_arm(approach, it);
-    if (intersection_.spec().arm(exit).lanes_out == 0) continue;
+    if (!intersection_.has_route(approach, it)) continue;
     const ix::Route r = intersection_.route_from(approach, lane, it);
     v.possible[static_cast<std::size_t>(i)] = true;
     v.routes[static_cast<std::size_t>(i)] = r.path;

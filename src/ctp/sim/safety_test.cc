@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "ctp/io/scenario_file.h"
@@ -20,18 +21,42 @@ constexpr int kRandomScenarios = 200;
 
 std::string scenario_path(const std::string& name) { return std::string(CTP_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml"; }
 
+// Two seeds at 400 iterations per decision (deterministic): the goal, never closer than the safe distance.
+void expect_goal_at_a_safe_distance(Scenario s, const std::string& name) {
+  s.budget = {400, 0.0};
+  for (std::uint64_t seed : {1ULL, 2ULL}) {
+    s.seed = seed;
+    const EpisodeResult r = run_episode(s);
+    EXPECT_EQ(r.outcome, Outcome::goal) << name << " seed " << seed;
+    EXPECT_FALSE(r.too_close) << name << " seed " << seed << ": min distance " << r.min_distance_m;
+  }
+}
+
 TEST(ShippedScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
   for (const auto& entry : std::filesystem::directory_iterator(std::string(CTP_SOURCE_DIR) + "/data/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
-    Scenario s = io::load_scenario_file(entry.path().string());
-    s.budget = {400, 0.0};
-    for (std::uint64_t seed : {1ULL, 2ULL}) {
-      s.seed = seed;
-      const EpisodeResult r = run_episode(s);
-      EXPECT_EQ(r.outcome, Outcome::goal) << entry.path().filename() << " seed " << seed;
-      EXPECT_FALSE(r.too_close) << entry.path().filename() << " seed " << seed << ": min distance " << r.min_distance_m;
-    }
+    expect_goal_at_a_safe_distance(io::load_scenario_file(entry.path().string()), entry.path().filename().string());
   }
+}
+
+// The shipped scenarios on real Lanelet2 maps (data/scenarios/maps/): the maps are read from
+// $CTP_DATA_DIR or ../shared/data beside the repository, never shipped.
+TEST(ShippedMapScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
+  std::filesystem::path data = std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') data = d;
+  if (!std::filesystem::exists(data / "interaction_trajgen" / "maps")) {
+    GTEST_SKIP() << "INTERACTION maps not found under " << data.string()
+                 << "/interaction_trajgen/maps (set CTP_DATA_DIR): the map scenarios are not run";
+  }
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(CTP_SOURCE_DIR) + "/data/scenarios/maps")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scenario s = io::load_scenario_file(entry.path().string());
+    ASSERT_NE(s.intersection.site, nullptr) << entry.path().filename();
+    expect_goal_at_a_safe_distance(s, entry.path().filename().string());
+    ++n;
+  }
+  EXPECT_GE(n, 3);
 }
 
 TEST(RandomScenarios, SeededSweepIsSafe) {

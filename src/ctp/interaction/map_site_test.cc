@@ -1,0 +1,137 @@
+// A map's left-turn movement as an intersection for the planner (build_map_site), on synthetic
+// four-way and T-junction maps at many rotations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "ctp/common/error.h"
+#include "ctp/interaction/map_turns.h"
+#include "ctp/interaction/test_fixtures.h"
+#include "ctp/leftturn/scene.h"
+
+namespace ctp::interaction {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using testing::FourWaySpec;
+
+// A crossing large enough for the default ratios (the fixture's default box gives ctp3 a radius
+// below the 4.5 m minimum).
+FourWaySpec big(FourWaySpec s = {}) {
+  s.box_half_m = 12.0;
+  return s;
+}
+
+// The name of the fixture's left turn from the south approach (heading north before rotation).
+std::string south_left_turn(const LaneletMap& map, double rotation_rad) {
+  const auto ixs = find_intersections(map);
+  for (const MapTurn& t : left_turns_of_map(map, ixs, {})) {
+    const double h = ixs[0].approaches[static_cast<std::size_t>(t.movement.approach)].heading_rad;
+    if (std::abs(geom::wrap_angle(h - 0.5 * kPi - rotation_rad)) < 0.2) return t.movement.name;
+  }
+  return "";
+}
+
+ix::Arm compass_arm(double from_rad) {
+  const double h = geom::wrap_angle(from_rad);
+  if (std::abs(h) <= kPi / 4) return ix::Arm::east;
+  if (h > kPi / 4 && h < 3 * kPi / 4) return ix::Arm::north;
+  if (h < -kPi / 4 && h > -3 * kPi / 4) return ix::Arm::south;
+  return ix::Arm::west;
+}
+
+class MapSiteRotation : public ::testing::TestWithParam<double> {};
+
+TEST_P(MapSiteRotation, ArmsFollowTheEgoAndEveryRouteLeavesItsArmTheRightWay) {
+  FourWaySpec spec = big();
+  spec.rotation_rad = GetParam();
+  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  const std::string name = south_left_turn(map, spec.rotation_rad);
+  ASSERT_FALSE(name.empty());
+  const MapSite ms = build_map_site(map, name);
+  EXPECT_EQ(ms.movement, name);
+  EXPECT_TRUE(ms.notes.empty());
+  const double ego_heading = 0.5 * kPi + spec.rotation_rad;
+  // Compass rounding at exactly 45 degrees may go either way; the fixtures avoid it.
+  EXPECT_EQ(ms.ego_arm, compass_arm(ego_heading + kPi));
+
+  ix::IntersectionSpec s;
+  s.ego_approach = ms.ego_arm;
+  s.site = ms.site;
+  const ix::Intersection x{s};
+  EXPECT_NEAR(x.ego_turn().start.heading_rad, geom::wrap_angle(ego_heading), 0.05);
+  // Each other arm: traffic from it heads at the arm's angle from the ego's heading, and each
+  // intention leaves turning the way it says; all routes of an arm start at one pose.
+  const struct {
+    ix::Intention ego_turn;  // the ego, turning this way, leaves by the arm
+    double heading_off;      // traffic from that arm heads this far from the ego's heading
+  } arms[] = {{ix::Intention::straight, kPi}, {ix::Intention::right, 0.5 * kPi}, {ix::Intention::left, -0.5 * kPi}};
+  for (const auto& a : arms) {
+    const ix::Arm arm = ix::Intersection::exit_arm(ms.ego_arm, a.ego_turn);
+    ASSERT_FALSE(ms.site->arm_names[static_cast<int>(arm)].empty()) << ix::to_string(arm);
+    std::optional<geom::Pose2> first;
+    for (ix::Intention it : ix::kIntentions) {
+      ASSERT_TRUE(x.has_route(arm, it)) << ix::to_string(arm) << " " << ix::to_string(it);
+      const geom::Path p = x.route_from(arm, 0, it).path;
+      const geom::Pose2 start = p.start_pose();
+      EXPECT_NEAR(std::abs(geom::wrap_angle(start.heading_rad - ego_heading - a.heading_off)), 0.0, 0.05)
+          << ix::to_string(arm);
+      const double turn = geom::wrap_angle(p.end_pose().heading_rad - start.heading_rad);
+      const double nominal = it == ix::Intention::left ? 0.5 * kPi : it == ix::Intention::right ? -0.5 * kPi : 0.0;
+      EXPECT_NEAR(turn, nominal, 0.1) << ix::to_string(arm) << " " << ix::to_string(it);
+      if (!first) first = start;
+      EXPECT_NEAR(geom::distance(first->position, start.position), 0.0, 1e-9);
+    }
+  }
+  EXPECT_FALSE(x.has_route(ms.ego_arm, ix::Intention::straight));
+  EXPECT_FALSE(x.road_surfaces().empty());
+  EXPECT_FALSE(x.markings().empty());
+
+  // The planner's scene: the oncoming straight route crosses every candidate path.
+  lt::Scene scene(x, lt::PathFamily::ctp);
+  const int v = scene.add_vehicle(ix::Intersection::exit_arm(ms.ego_arm, ix::Intention::straight), 0);
+  for (int p = 0; p < scene.num_paths(); ++p) {
+    EXPECT_FALSE(scene.other(v).conflicts[static_cast<std::size_t>(p)][static_cast<std::size_t>(ix::Intention::straight)].empty())
+        << "path " << p;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Rotations, MapSiteRotation, ::testing::Values(0.0, 0.3, 0.7, 1.2, -2.0, 3.0));
+
+TEST(MapSite, TJunctionHasOnlyTheMovementsOfTheMap) {
+  FourWaySpec spec = big();
+  spec.roads = {true, false, true, true};  // south, east (absent), north, west
+  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "tee.osm");
+  const MapSite ms = build_map_site(map, south_left_turn(map, 0.0));
+  EXPECT_EQ(ms.ego_arm, ix::Arm::south);
+  ix::IntersectionSpec s;
+  s.ego_approach = ms.ego_arm;
+  s.site = ms.site;
+  const ix::Intersection x{s};
+  EXPECT_TRUE(x.has_route(ix::Arm::north, ix::Intention::straight));
+  EXPECT_TRUE(x.has_route(ix::Arm::north, ix::Intention::right));   // towards the west
+  EXPECT_FALSE(x.has_route(ix::Arm::north, ix::Intention::left));   // the east road is absent
+  EXPECT_TRUE(ms.site->arm_names[static_cast<int>(ix::Arm::east)].empty());
+  try {
+    (void)x.route_from(ix::Arm::east, 0, ix::Intention::straight);
+    FAIL() << "expected an error";
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("east arm (no approach"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MapSite, UnknownMovementListsTheMovementsThatExist) {
+  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(big()), "fourway.osm");
+  try {
+    (void)build_map_site(map, "X>Y");
+    FAIL() << "expected an error";
+  } catch (const InvalidInputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("fourway.osm"), std::string::npos) << m;
+    EXPECT_NE(m.find("expected one of: "), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace ctp::interaction
