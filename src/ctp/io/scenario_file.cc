@@ -131,8 +131,8 @@ void checked(const YamlValue& v, F&& f) {
 
 }  // namespace
 
-void parse_planner(const YamlValue& p, sim::Scenario& s) {
-  p.expect_map({"paths", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "model", "filter", "abt", "pomcp"});
+void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
+  p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
   if (auto v = p.find("paths")) {
     const std::string t = v->as_string();
@@ -143,6 +143,12 @@ void parse_planner(const YamlValue& p, sim::Scenario& s) {
     } else {
       v->fail("'" + t + "'; expected ctp or baseline");
     }
+  }
+  if (auto f = p.find("paths_file")) {
+    std::filesystem::path file = f->as_string();
+    if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+    if (!std::filesystem::exists(file)) f->fail("path parameter file '" + file.string() + "' does not exist");
+    s.intersection.paths = load_path_params_file(file.string(), s.intersection.paths);
   }
   if (auto r = p.find("ratios")) s.intersection.paths.ratios = r->as_doubles();
   if (auto v = p.find("solver")) {
@@ -252,7 +258,7 @@ sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir)
       for (std::size_t i = 0; i < o->size(); ++i) s.oncoming.push_back(parse_oncoming((*o)[i], s.intersection));
     }
   }
-  if (auto p = root.find("planner")) parse_planner(*p, s);
+  if (auto p = root.find("planner")) parse_planner(*p, s, base_dir);
   if (auto r = root.find("run")) {
     r->expect_map({"seed", "time_limit_s", "physics_step_s", "safe_distance_m"});
     const int seed = r->get("seed", 1);

@@ -22,7 +22,7 @@ nlohmann::json to_json(const sim::Scenario& s);
 /// `where` for an unset variable without a default or a malformed reference.
 std::string expand_variables(const std::string& text, const std::string& where);
 
-/// Parses a planner section (also used by sweep files).
-void parse_planner(const YamlValue& v, sim::Scenario& s);
+/// Parses a planner section (also used by sweep files); `base_dir` resolves a relative `paths_file`.
+void parse_planner(const YamlValue& v, sim::Scenario& s, const std::string& base_dir);
 
 }  // namespace ctp::io

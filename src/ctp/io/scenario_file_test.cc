@@ -120,6 +120,25 @@ oncoming:
   EXPECT_NE(e.find("lane 0 only"), std::string::npos) << e;
 }
 
+TEST(MapScenario, LearntRatiosPlugInThroughAPathsFile) {
+  const MapScenario m("ctp_map_scenario_paths_file");
+  fx::write_file(m.dir / "ratios_N_to_W.yaml", "paths:\n  ratios: [0.15, 0.4, 0.55]\n  min_turn_radius_m: 4.0\n");
+  sim::Scenario s = load_scenario_file(
+      m.write("intersection: {map: maps/fourway.osm, movement: N>W}\nplanner: {paths_file: ratios_N_to_W.yaml}\n").string());
+  EXPECT_EQ(s.intersection.paths.ratios, (std::vector<double>{0.15, 0.4, 0.55}));
+  EXPECT_DOUBLE_EQ(s.intersection.paths.min_turn_radius_m, 4.0);
+  // planner.ratios still overrides the file's.
+  s = load_scenario_file(
+      m.write("intersection: {map: maps/fourway.osm, movement: N>W}\nplanner: {paths_file: ratios_N_to_W.yaml, ratios: [0.3]}\n")
+          .string());
+  EXPECT_EQ(s.intersection.paths.ratios, (std::vector<double>{0.3}));
+  fx::write_file(m.dir / "bad_ratios.yaml", "paths:\n  ratios: [0.6, 0.2]\n");
+  const std::string e =
+      error_of(m.write("intersection: {map: maps/fourway.osm, movement: N>W}\nplanner: {paths_file: bad_ratios.yaml}\n"));
+  EXPECT_NE(e.find("bad_ratios.yaml"), std::string::npos) << e;
+  EXPECT_NE(error_of(m.write("planner: {paths_file: nowhere.yaml}\n")).find("does not exist"), std::string::npos);
+}
+
 TEST(ExpandVariables, ReplacesSetVariablesAndFallsBackToDefaults) {
   ::setenv("CTP_TEST_EXPAND", "/data/here", 1);
   ::unsetenv("CTP_TEST_UNSET");
