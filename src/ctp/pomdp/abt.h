@@ -146,12 +146,28 @@ class Abt {
     }
     max_depth_seen_ = 0;
     std::uint64_t it = 0;
+    // Arenas never reallocate inside a deadline by surprise: reserve what this search is expected
+    // to add (from the last search's growth), and before each iteration check there is room for
+    // it; if not, grow only while the time left leaves ample room for the copy, else stop.
+    reserve_for(budget);
+    const Sizes before = sizes();
+    const double t_start = clock.elapsed_ms();
+    bool limited = false;
     while ((budget.iterations == 0 || it < budget.iterations) && !clock.expired()) {
+      if (!room_for_one_iteration()) {
+        if (budget.time_ms > 0.0 && clock.remaining_ms() < 2.0 * growth_copy_ms_estimate()) {
+          limited = true;
+          break;
+        }
+        grow();
+      }
       iterate();
       ++it;
     }
+    learn_growth(before, it, clock.elapsed_ms() - t_start);
     d.action = recommend();
     fill_stats(d.stats, it, clock.elapsed_ms());
+    d.stats.capacity_limited = limited;
     return d;
   }
 
@@ -586,6 +602,87 @@ class Abt {
     std::uint32_t count;
   };
 
+  struct Sizes {
+    std::size_t entries, nodes, actions, edges;
+  };
+  [[nodiscard]] Sizes sizes() const { return {entries_.size(), nodes_.size(), actions_.size(), edges_.size()}; }
+
+  /// Whether one more iteration fits in every arena without reallocating: at most max_depth + 2
+  /// entries, one node and one edge, and an expansion per level.
+  [[nodiscard]] bool room_for_one_iteration() const {
+    const std::size_t depth = params_.max_depth + 2;
+    return entries_.size() + depth <= entries_.capacity() && nodes_.size() + 1 <= nodes_.capacity() &&
+           edges_.size() + 1 <= edges_.capacity() &&
+           actions_.size() + depth * max_actions_seen_ <= std::min(actions_.capacity(), action_ids_.capacity()) &&
+           root_entries_.size() + 1 <= root_entries_.capacity();
+  }
+
+  /// Time grow() would take: copying the arenas that lack room into fresh memory twice their
+  /// size, at a conservative 2 GB/s (copy and first touch of the new pages).
+  [[nodiscard]] double growth_copy_ms_estimate() const {
+    const std::size_t depth = params_.max_depth + 2;
+    std::size_t bytes = 0;
+    if (entries_.size() + depth > entries_.capacity()) bytes += entries_.capacity() * sizeof(Entry);
+    if (nodes_.size() + 1 > nodes_.capacity()) bytes += nodes_.capacity() * sizeof(Node);
+    if (edges_.size() + 1 > edges_.capacity()) bytes += edges_.capacity() * sizeof(Edge);
+    if (actions_.size() + depth * max_actions_seen_ > actions_.capacity()) bytes += actions_.capacity() * sizeof(ActionStat);
+    if (action_ids_.size() + depth * max_actions_seen_ > action_ids_.capacity()) {
+      bytes += action_ids_.capacity() * sizeof(std::uint16_t);
+    }
+    if (root_entries_.size() + 1 > root_entries_.capacity()) bytes += root_entries_.capacity() * sizeof(std::uint32_t);
+    return 3.0 * static_cast<double>(bytes) / 2.0e6;  // old copy read, new written, new pages touched
+  }
+
+  template <class V>
+  static void reserve_at_least(V& v, std::size_t n) {
+    if (n > v.capacity()) v.reserve(n);
+  }
+
+  /// Doubles every arena that lacks room for one more iteration.
+  void grow() {
+    const std::size_t depth = params_.max_depth + 2;
+    auto twice = [](auto& v, std::size_t extra) { reserve_at_least(v, std::max<std::size_t>(2 * v.capacity(), v.size() + extra)); };
+    if (entries_.size() + depth > entries_.capacity()) twice(entries_, depth);
+    if (nodes_.size() + 1 > nodes_.capacity()) twice(nodes_, 1);
+    if (edges_.size() + 1 > edges_.capacity()) twice(edges_, 1);
+    if (actions_.size() + depth * max_actions_seen_ > actions_.capacity()) twice(actions_, depth * max_actions_seen_);
+    if (action_ids_.size() + depth * max_actions_seen_ > action_ids_.capacity()) {
+      twice(action_ids_, depth * max_actions_seen_);
+    }
+    if (root_entries_.size() + 1 > root_entries_.capacity()) twice(root_entries_, 1);
+  }
+
+  /// Reserves, before the search starts, what it is expected to add: the last search's growth
+  /// per iteration times the iterations expected (a quarter more, for the noise).
+  void reserve_for(const Budget& budget) {
+    if (iterations_per_ms_ <= 0.0 && budget.time_ms > 0.0) return;  // nothing learnt yet
+    double iterations = budget.time_ms > 0.0 ? iterations_per_ms_ * budget.time_ms : 0.0;
+    if (budget.iterations > 0) {
+      const auto n = static_cast<double>(budget.iterations);
+      iterations = budget.time_ms > 0.0 ? std::min(iterations, n) : n;
+    }
+    if (iterations <= 0.0) return;
+    auto add = [&](auto& v, double per_iteration) {
+      reserve_at_least(v, v.size() + static_cast<std::size_t>(1.25 * per_iteration * iterations) + 64);
+    };
+    add(entries_, growth_.entries);
+    add(nodes_, growth_.nodes);
+    add(actions_, growth_.actions);
+    add(action_ids_, growth_.actions);
+    add(edges_, growth_.edges);
+    add(root_entries_, 1.0);
+  }
+
+  void learn_growth(const Sizes& before, std::uint64_t iterations, double ms) {
+    if (iterations < 16) return;
+    const auto n = static_cast<double>(iterations);
+    const Sizes after = sizes();
+    auto rate = [&](std::size_t a, std::size_t b) { return b > a ? static_cast<double>(b - a) / n : 0.0; };
+    growth_ = {rate(before.entries, after.entries), rate(before.nodes, after.nodes),
+               rate(before.actions, after.actions), rate(before.edges, after.edges)};
+    if (ms > 0.0) iterations_per_ms_ = n / ms;
+  }
+
   /// Entries below the root, from the node statistics (terminal ends not counted).
   [[nodiscard]] std::size_t reachable_entries_estimate() {
     std::size_t n = 0;
@@ -648,6 +745,7 @@ class Abt {
     }
     nodes_[node].first_action = first;
     nodes_[node].num_actions = static_cast<std::uint32_t>(legal_.size());
+    max_actions_seen_ = std::max<std::size_t>(max_actions_seen_, legal_.size());
     return !legal_.empty();
   }
 
@@ -914,6 +1012,11 @@ class Abt {
   std::uint32_t root_ = 0;
   std::uint32_t max_depth_seen_ = 0;
   bool root_initial_ = true;
+  struct Growth {
+    double entries = 0.0, nodes = 0.0, actions = 0.0, edges = 0.0;  ///< per iteration, in the last search
+  } growth_;
+  double iterations_per_ms_ = 0.0;  ///< in the last search
+  std::size_t max_actions_seen_ = 1;
 };
 
 }  // namespace ctp::pomdp

@@ -316,6 +316,27 @@ TEST(Abt, NoHeapAllocationPerSimulatedStep) {
   EXPECT_GT(d.stats.history_steps, 40000U);
 }
 
+// A search reserves what it expects to add (from the last search's growth) before it starts, so a
+// search like the last one reallocates nothing inside its loop: the allocations are the up-front
+// reserves (one per arena at most) and the result's vector.
+TEST(Abt, ReservesUpFrontWhatTheSearchWillAdd) {
+  Corridor model;
+  Solver abt(model, small_params(), 22);
+  abt.search(Budget{1000, 0.0});
+  g_allocations = 0;
+  g_counting = true;
+  // 16 times the first search: growing by doubling inside the loop would reallocate each of the
+  // six arenas four or five times.
+  const Decision d = abt.search(Budget{16000, 0.0});
+  g_counting = false;
+  EXPECT_LE(g_allocations, 12) << "entries " << d.stats.history_steps;
+  EXPECT_FALSE(d.stats.capacity_limited);
+  // A time-limited search after it stays within its deadline and says whether growth stopped it.
+  const Decision t = abt.search(Budget{0, 20.0});
+  EXPECT_GT(t.stats.iterations, 0U);
+  EXPECT_LT(t.stats.time_ms, 20.0 + 5.0);
+}
+
 TEST(Abt, BadOptionsGiveClearErrors) {
   Corridor model;
   Solver abt(model, small_params(), 1);

@@ -2,6 +2,7 @@
 /// Budgets, parameters, statuses and statistics shared by the ABT and POMCP solvers.
 
 #include <chrono>
+#include <limits>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -110,6 +111,9 @@ struct SearchStats {
   std::uint64_t memory_bytes = 0;     ///< bytes held by the solver's arenas (capacity)
   double bytes_per_history_step = 0;  ///< memory_bytes / history_steps
   double root_value = 0.0;            ///< V(root)
+  /// ABT: the search stopped before its deadline because growing an arena (a copy) would not
+  /// have fitted in the time left; the next search reserves more up front.
+  bool capacity_limited = false;
   std::vector<ActionValue> root_actions;  ///< every legal root action, in the model's order
 };
 
@@ -141,6 +145,11 @@ class Deadline {
   [[nodiscard]] bool expired() const { return limited_ && std::chrono::steady_clock::now() >= end_; }
   [[nodiscard]] double elapsed_ms() const {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  }
+  /// Milliseconds left (infinity without a time limit; 0 once expired).
+  [[nodiscard]] double remaining_ms() const {
+    if (!limited_) return std::numeric_limits<double>::infinity();
+    return std::max(0.0, std::chrono::duration<double, std::milli>(end_ - std::chrono::steady_clock::now()).count());
   }
 
  private:
