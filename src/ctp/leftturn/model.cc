@@ -364,7 +364,7 @@ pomdp::Action Model::go_action(const State& s) const {
 }
 
 pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) const {
-  const int path = s.path >= 0 ? s.path : commit_path(s.ego_s_m);
+  const int path = wait_path(s);
   const double v = s.ego_v_mps;
   // Time for the ego to get from s to s_target going (accelerating at 2 m/s^2 up to v_ref).
   auto ego_time_to = [&](double s_target) {
@@ -444,6 +444,12 @@ pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) con
 bool Model::avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const {
   State x = move(s, a, &mask);
   for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask);
+  return x.status != Status::collision;
+}
+
+bool Model::clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const {
+  State x = move(s, a, &mask);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, go_action(x), &mask);
   return x.status != Status::collision;
 }
 

@@ -159,6 +159,10 @@ class Model {
   double clearance_m(const State& s) const;
   /// The path a turn flag at arc length s commits to: the next CTP ahead, else the last.
   int commit_path(double s_m) const;
+  /// The path whose conflict regions bound where the ego may wait: its own once committed; before
+  /// that the last one, whose straight part is the approach line an uncommitted ego follows (it can
+  /// creep past the earlier CTPs and still turn at a later one).
+  int wait_path(const State& s) const { return s.path >= 0 ? s.path : scene_->num_paths() - 1; }
   /// The yielding policy: stop before the first conflict region still threatened (never inside
   /// another region still to be crossed), go when clear. With a mask, against every intention the
   /// mask allows for each vehicle at once (the planner's safety shield and fallback).
@@ -166,6 +170,10 @@ class Model {
   /// True if, after `a`, one yielding continuation avoids every vehicle on every route its mask
   /// allows, over `steps` steps (constant speeds).
   bool avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const;
+  /// True if, after `a`, going on with the going policy keeps the safe distance from every vehicle
+  /// on every route its mask allows, over `steps` steps (constant speeds): the way is clear
+  /// whatever they intend.
+  bool clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const;
   /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
   pomdp::Action go_action(const State& s) const;
 

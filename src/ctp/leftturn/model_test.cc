@@ -194,6 +194,43 @@ TEST(LeftTurnModel, HeuristicSeesTheGoalAndTheDanger) {
   EXPECT_NE(x.status, Status::collision);
 }
 
+TEST(LeftTurnModel, AnUncommittedEgoWaitsOnTheApproachLineBeyondTheEarlierCtps) {
+  Fixture f;
+  State s = f.state(-10.0, 5.0, -40.0, 6.0, kStraight);
+  EXPECT_EQ(f.model.wait_path(s), f.scene.num_paths() - 1);  // uncommitted: the approach line's path
+  s.path = 0;
+  EXPECT_EQ(f.model.wait_path(s), 0);
+  // A straight-going vehicle that blocks for a long time: yielding, the uncommitted ego creeps
+  // past ctp1 and ctp2 uncommitted (it can still turn at ctp3) and stops before ctp3's conflict
+  // region.
+  pomdp::Rng rng(0);
+  State x = f.state(-10.0, 5.0, -30.0, 8.0, kStraight);
+  for (int k = 0; k < 7 && x.status == Status::running; ++k) x = f.model.next_state(x, f.model.yield_action(x), rng);
+  ASSERT_EQ(x.status, Status::running);
+  EXPECT_LT(x.ego_v_mps, 2.5);  // braking to a stop
+  EXPECT_EQ(x.path, -1);
+  EXPECT_GT(x.ego_s_m, f.scene.ego_path(1).turn_s_m);
+  double first_conflict = 1e9;
+  for (const auto& c : f.scene.other(0).conflicts[2][kStraight]) first_conflict = std::min(first_conflict, c.ego_s.begin_m);
+  EXPECT_LT(x.ego_s_m, first_conflict);
+}
+
+TEST(LeftTurnModel, ClearToGoOnlyWhenEveryPlausibleIntentionLeavesTheWayFree) {
+  Fixture f;
+  const int go = f.model.accel_index(2.0);
+  const IntentionMask all{0b111};
+  // The oncoming vehicle far away and slow: going now is clear whatever it intends.
+  EXPECT_TRUE(f.model.clear_to_go(f.state(-2.0, 6.0, -120.0, 5.0, kStraight), f.model.encode(go, true), all, 24));
+  // Close and fast: going now is not clear if it goes straight (the mask allows it) ...
+  EXPECT_FALSE(f.model.clear_to_go(f.state(-2.0, 6.0, -12.0, 9.0, kStraight), f.model.encode(go, true), all, 24));
+  // ... but is if it can only take a route that never meets ctp1 (where the turn commits to).
+  for (int k = 0; k < kIntentions; ++k) {
+    if (!f.scene.other(0).conflicts[0][static_cast<std::size_t>(k)].empty()) continue;
+    const IntentionMask only{static_cast<std::uint8_t>(1U << k)};
+    EXPECT_TRUE(f.model.clear_to_go(f.state(-2.0, 6.0, -12.0, 9.0, k), f.model.encode(go, true), only, 24)) << k;
+  }
+}
+
 TEST(LeftTurnModel, MarchingFrameIsTheApproachFrame) {
   Fixture f;
   const geom::Vec2 a = f.scene.marching_xy(f.scene.turn().zone.A);

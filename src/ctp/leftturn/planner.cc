@@ -100,7 +100,7 @@ State Planner::base_state() const {
   // Each vehicle at its plausible intention whose conflict with the ego comes first (the worst case).
   pomdp::Rng rng(0);
   State s = model_->sample_initial(rng);
-  const int path = s.path >= 0 ? s.path : model_->commit_path(s.ego_s_m);
+  const int path = model_->wait_path(s);
   for (int i = 0; i < filter_.size(); ++i) {
     const VehicleTrack& t = filter_.track(i);
     auto worst = static_cast<std::size_t>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
@@ -226,7 +226,10 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
       const auto& p = filter_.track(i).p;
       unresolved = unresolved || std::max({p[0], p[1], p[2]}) < params_.commit_min_belief;
     }
-    if (unresolved || (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance)) act = straight_on;
+    // While an intention is unresolved, commit only if the way is clear whatever every vehicle
+    // intends (going first); otherwise wait uncommitted, which keeps every later CTP open.
+    if (unresolved && !model_->clear_to_go(base_state(), act, plausible(), params_.model.heuristic_steps)) act = straight_on;
+    if (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance) act = straight_on;
   }
   if (params_.safety_shield && !is_safe(act)) {
     // The best safe action by the search's estimates; else the fallback; else the hardest braking.

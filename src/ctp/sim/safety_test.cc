@@ -89,6 +89,46 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
   EXPECT_EQ(goals, kRandomScenarios);  // and every one of them gets through within the time limit
 }
 
+// The paper's path choice behind a straight-going vehicle: when the ego has to wait for it inside
+// the intersection (the vehicle starts 40 m out instead of the shipped scenario's 28 m), it creeps
+// past the earlier CTPs, takes the furthest one, and passes sooner than on the baseline path.
+TEST(PaperBehaviour, WaitingBehindAStraightGoingVehicleTakesTheFurthestCtp) {
+  Scenario s = io::load_scenario_file(scenario_path("going_straight"));
+  s.oncoming.at(0).distance_m = 40.0;
+  s.budget = {3000, 0.0};
+  const EpisodeResult ctp = run_episode(s);
+  ASSERT_EQ(ctp.outcome, Outcome::goal);
+  EXPECT_EQ(ctp.path_name, "ctp3");
+  EXPECT_FALSE(ctp.too_close);
+  Scenario b = io::load_scenario_file(scenario_path("going_straight_baseline"));
+  b.oncoming.at(0).distance_m = 40.0;
+  b.budget = {3000, 0.0};
+  b.seed = 2;  // seed 1 goes first (before the vehicle); seed 2 waits for it, like the CTP ego
+  const EpisodeResult base = run_episode(b);
+  ASSERT_EQ(base.outcome, Outcome::goal);
+  ASSERT_TRUE(ctp.time_to_pass_s && base.time_to_pass_s);
+  EXPECT_LT(*ctp.time_to_pass_s, *base.time_to_pass_s);
+}
+
+// With the way clear whatever the oncoming vehicle intends, the ego commits before its intention
+// is known (it goes first instead of waiting for the belief to resolve).
+TEST(PaperBehaviour, GoesFirstWhenTheWayIsClearWhateverTheIntention) {
+  Scenario s = io::load_scenario_file(scenario_path("going_straight"));
+  s.oncoming.at(0).distance_m = 60.0;
+  s.budget = {3000, 0.0};
+  const EpisodeResult r = run_episode(s);
+  ASSERT_EQ(r.outcome, Outcome::goal);
+  ASSERT_TRUE(r.time_to_pass_s.has_value());
+  EXPECT_LT(*r.time_to_pass_s, 7.0);
+  int commit = -1;
+  for (std::size_t i = 0; i < r.steps.size() && commit < 0; ++i) {
+    if (r.steps[i].path >= 0) commit = static_cast<int>(i);
+  }
+  ASSERT_GE(commit, 0);
+  const auto& b = r.steps[static_cast<std::size_t>(commit)].vehicles.at(0).belief;
+  EXPECT_LT(std::max({b[0], b[1], b[2]}), 0.9);  // committed while the intention was unresolved
+}
+
 TEST(PaperBehaviour, CreepsWhileTheIntentionIsUnknownThenCommits) {
   Scenario s = io::load_scenario_file(scenario_path("going_straight"));
   s.budget = {400, 0.0};
