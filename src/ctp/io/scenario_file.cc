@@ -132,7 +132,7 @@ void checked(const YamlValue& v, F&& f) {
 }  // namespace
 
 void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
-  p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "model", "filter", "abt", "pomcp"});
+  p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
   if (auto v = p.find("paths")) {
     const std::string t = v->as_string();
@@ -170,6 +170,8 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   }
   pp.reuse_tree = p.get("reuse_tree", pp.reuse_tree);
   pp.repair_on_new_vehicle = p.get("repair_on_new_vehicle", pp.repair_on_new_vehicle);
+  pp.accel_hysteresis = p.get("accel_hysteresis", pp.accel_hysteresis);
+  if (!(pp.accel_hysteresis >= 0.0)) p.fail("accel_hysteresis: expected >= 0 (reward units)");
   if (auto m = p.find("model")) {
     m->expect_map({"step_s", "discount", "accelerations_mps2", "v_ref_mps", "max_speed_mps", "lateral_accel_max_mps2",
                    "safe_distance_m", "collision_substeps", "obs_cell_m", "obs_cell_mps", "obs_noise_m", "obs_noise_mps",
@@ -364,6 +366,7 @@ nlohmann::json to_json(const sim::Scenario& s) {
       {"budget", {{"iterations", s.budget.iterations}, {"time_ms", s.budget.time_ms}}},
       {"reuse_tree", p.reuse_tree},
       {"repair_on_new_vehicle", p.repair_on_new_vehicle},
+      {"accel_hysteresis", p.accel_hysteresis},
       {"model",
        {{"step_s", m.step_s}, {"discount", m.discount}, {"accelerations_mps2", m.accelerations_mps2},
         {"v_ref_mps", m.v_ref_mps}, {"max_speed_mps", m.max_speed_mps},

@@ -39,6 +39,8 @@ void PlannerParams::validate() const {
   abt.validate();
   pomcp.validate();
   if (!(ego_size.length_m > 0.0 && ego_size.width_m > 0.0)) throw InvalidInputError("planner.ego_size: expected > 0");
+  if (!(accel_hysteresis >= 0.0)) throw InvalidInputError("planner.accel_hysteresis: expected >= 0 (reward units)");
+  if (!(commit_tolerance >= 0.0)) throw InvalidInputError("planner.commit_tolerance: expected >= 0 (reward units)");
 }
 
 SpeedLimits speed_limits(const ModelParams& m) { return {m.lateral_accel_max_mps2, 3.0, m.max_speed_mps}; }
@@ -213,6 +215,25 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     d.fallback_reason = "search: no iteration reached the root's actions";
   }
   if (d.fallback) act = fallback_action();
+  if (!d.fallback && params_.accel_hysteresis > 0.0 && last_action_ != pomdp::kNoAction) {
+    const ActionParts best = model_->decode(act);
+    const double last_accel = model_->decode(last_action_).accel_mps2;
+    double q_best = 0.0;
+    for (const auto& av : sd.stats.root_actions) {
+      if (av.action == act) q_best = av.q;
+    }
+    double nearest = std::abs(best.accel_mps2 - last_accel);
+    for (const auto& av : sd.stats.root_actions) {
+      if (av.visits == 0 || av.q < q_best - params_.accel_hysteresis) continue;
+      const ActionParts p = model_->decode(av.action);
+      if (p.turn != best.turn) continue;
+      const double gap = std::abs(p.accel_mps2 - last_accel);
+      if (gap < nearest - 1e-9) {
+        nearest = gap;
+        act = av.action;
+      }
+    }
+  }
   if (!d.fallback && model_->decode(act).turn) {
     const pomdp::Action straight_on = act - static_cast<pomdp::Action>(params_.model.num_accels());
     double q_turn = 0.0;

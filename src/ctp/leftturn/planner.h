@@ -44,9 +44,17 @@ struct PlannerParams {
   /// a later CTP, which the search's short horizon undervalues.
   double commit_tolerance = 5.0e4;
   /// ...and no turn is taken while some vehicle's intention is unresolved (its most likely
-  /// intention below this probability): the ego creeps along the shared approach instead, keeping
-  /// every later CTP open (past the last CTP the last path is taken anyway).
+  /// intention below this probability) unless the way is clear whatever it intends
+  /// (Model::clear_to_go): the ego creeps along the shared approach instead, keeping every later
+  /// CTP open (past the last CTP the last path is taken anyway).
   double commit_min_belief = 0.9;
+  /// Comfort hysteresis: root actions (same turn flag) whose value is within this much (reward
+  /// units) of the best are taken as equally good, and the one whose acceleration is nearest the
+  /// last executed one is chosen (less jerk; the exact choice among near-equal values is search
+  /// noise). 0 (the default) turns it off. One 0.5 s step of delay costs about 8e4 at the default
+  /// goal reward. It trades time to pass for steadiness (docs/planner.md: at 3e4 the paper sweep's
+  /// mean time to pass rises from 7.08 to 7.25 s, at 8e4 to 7.93 s).
+  double accel_hysteresis = 0.0;
   double shield_min_prob = 0.02;
   /// Arena space reserved up front (ABT), so that a search never reallocates mid-deadline.
   std::size_t reserve_history_steps = 400000;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ctp/common/error.h"
+
 namespace ctp::lt {
 namespace {
 
@@ -45,6 +47,46 @@ TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
     return out;
   };
   EXPECT_EQ(run(), run());
+}
+
+TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  PlannerParams p;
+  p.accel_hysteresis = 2.0e5;
+  p.safety_shield = false;  // the property is about the choice among the search's values
+  Planner planner(x, p);
+  double ego_s = -20.0;
+  double v = 6.0;
+  double last = 0.0;
+  int acted = 0;
+  for (int k = 0; k < 10; ++k) {
+    const PlannerDecision d = planner.step(input(ego_s, v, -1, &probe, -40.0 + 4.0 * k, 1), {300, 0.0});
+    if (d.path >= 0) break;
+    if (k > 0 && !d.turn && !d.fallback) {
+      const RootActionValue* best = nullptr;
+      for (const auto& r : d.root_actions) {
+        if (r.visits > 0 && (best == nullptr || r.q > best->q)) best = &r;
+      }
+      ASSERT_NE(best, nullptr);
+      if (!best->turn) {
+        double nearest = 1e9;
+        for (const auto& r : d.root_actions) {
+          if (r.visits > 0 && !r.turn && r.q >= best->q - p.accel_hysteresis) nearest = std::min(nearest, std::abs(r.accel_mps2 - last));
+        }
+        EXPECT_DOUBLE_EQ(std::abs(d.accel_mps2 - last), nearest) << "step " << k;
+        acted += d.accel_mps2 != best->accel_mps2 ? 1 : 0;
+      }
+    }
+    last = d.accel_mps2;
+    ego_s += v * 0.5 + 0.5 * d.accel_mps2 * 0.25;
+    v = std::max(0.0, v + d.accel_mps2 * 0.5);
+  }
+  EXPECT_GT(acted, 0);  // the hysteresis changed at least one decision
+  PlannerParams q;
+  q.accel_hysteresis = -1.0;
+  EXPECT_THROW(q.validate(), InvalidInputError);
 }
 
 TEST(Planner, ReportsBeliefsAndRootValues) {
