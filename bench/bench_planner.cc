@@ -7,10 +7,14 @@
 // percentile, iterations per decision, and how often the decision (acceleration and turn flag)
 // equals the reference's. Then ABT against POMCP at equal budgets over the shipped scenarios.
 //
-//   build/release/bench/bench_planner [--quick] [SOURCE_DIR]
+//   build/release/bench/bench_planner [--quick] [--hysteresis H] [SOURCE_DIR]
+//
+// --quick: budgets 10 and 50 ms against a 200 ms reference, one seed. --hysteresis H sets
+// PlannerParams::accel_hysteresis (reward units) for every planner of the agreement study.
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -71,10 +75,13 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
 
 int main(int argc, char** argv) {
   bool quick = false;
+  double hysteresis = 0.0;
   std::string root = CTP_SOURCE_DIR;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[i], "--hysteresis") == 0 && i + 1 < argc) {
+      hysteresis = std::atof(argv[++i]);
     } else {
       root = argv[i];
     }
@@ -87,6 +94,7 @@ int main(int argc, char** argv) {
     for (std::uint64_t seed : seeds) {
       sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
       s.seed = seed;
+      s.planner.accel_hysteresis = hysteresis;
       agreement(s, budgets, ref_ms, stats);
     }
     std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
