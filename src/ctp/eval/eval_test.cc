@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -9,6 +10,8 @@
 #include "ctp/common/error.h"
 #include "ctp/eval/agents.h"
 #include "ctp/eval/runner.h"
+#include "ctp/interaction/map_turns.h"
+#include "ctp/interaction/test_fixtures.h"
 #include "ctp/io/scenario_file.h"
 
 namespace ctp::eval {
@@ -118,6 +121,48 @@ planner: {budget: {iterations: 10}}
   text.replace(text.find("seed: 3"), 7, "seed: 4");
   const SweepSpec t = sweep_from(text);
   EXPECT_NE(make_episode(s, 0).seed, make_episode(t, 0).seed);
+}
+
+// A sweep over a map's movements (a synthetic map written by the test), with the oncoming vehicles
+// on the arm opposite each ego approach; its episodes run and are safe.
+TEST(Sweep, MapMovementsWithTheOppositeApproach) {
+  const fs::path dir = fresh_dir("maps");
+  fs::create_directories(dir);
+  interaction::testing::FourWaySpec spec;
+  spec.box_half_m = 12.0;
+  spec.rotation_rad = 0.4;
+  interaction::testing::write_file(dir / "fourway.osm", interaction::testing::four_way_osm(spec));
+  const std::string movements = [&] {
+    const auto map = interaction::parse_lanelet_map(interaction::testing::four_way_osm(spec), "fourway.osm");
+    const auto turns = interaction::left_turns_of_map(map, interaction::find_intersections(map), {});
+    std::string out;
+    for (std::size_t i = 0; i < 2 && i < turns.size(); ++i) {
+      out += (out.empty() ? "" : ", ") + std::string("{map: fourway.osm, movement: \"") + turns[i].movement.name + "\"}";
+    }
+    return out;
+  }();
+  const std::string text = "name: m\nmode: grid\nplanners: [{name: ctp, kind: pomdp}]\nscenarios:\n  intersections: [" +
+                           movements + "]\n  intentions: [straight]\n  speeds_mps: [8]\n  gaps_m: [25]\n" +
+                           "planner: {budget: {iterations: 100}}\n";
+  const SweepSpec s = parse_sweep(io::YamlValue::load_string(text, "maps.yaml"), dir.string());
+  ASSERT_EQ(s.num_episodes(), 2u);
+  std::set<ix::Arm> ego_arms;
+  for (std::size_t i = 0; i < s.num_episodes(); ++i) {
+    const EpisodeSpec e = make_episode(s, i);
+    ASSERT_NE(e.scenario_def.intersection.site, nullptr);
+    const ix::Arm ego = e.scenario_def.intersection.ego_approach;
+    ego_arms.insert(ego);
+    EXPECT_EQ(e.scenario_def.oncoming.at(0).approach, ix::Intersection::exit_arm(ego, ix::Intention::straight));
+    const sim::EpisodeResult r = sim::run_episode(e.scenario_def);
+    EXPECT_EQ(r.outcome, sim::Outcome::goal) << e.intersection;
+    EXPECT_FALSE(r.too_close) << e.intersection;
+  }
+  EXPECT_EQ(ego_arms.size(), 2u);  // two movements from two approaches: two opposite arms
+  // A fixed arm that is the ego's own approach of one movement is an error naming the intersection.
+  std::string bad = text;
+  bad.replace(bad.find("  intentions"), 0, "  approach: " + std::string(ix::to_string(*ego_arms.begin())) + "\n");
+  EXPECT_THROW(parse_sweep(io::YamlValue::load_string(bad, "maps.yaml"), dir.string()), InvalidInputError);
+  fs::remove_all(dir);
 }
 
 TEST(Sweep, ErrorsNameTheFileLineAndField) {
@@ -386,6 +431,30 @@ TEST(Progress, BarAndEstimate) {
 
 namespace ctp::eval {
 namespace {
+
+// The shipped sweep on the INTERACTION MA map (read from $CTP_DATA_DIR or ../shared/data).
+TEST(ShippedSweeps, MapsSweepLoadsTheMaMovements) {
+  fs::path data = fs::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') data = d;
+  if (!fs::exists(data / "interaction_trajgen" / "maps" / "DR_USA_Intersection_MA.osm")) {
+    GTEST_SKIP() << "DR_USA_Intersection_MA.osm not found under " << data.string()
+                 << "/interaction_trajgen/maps (set CTP_DATA_DIR): data/sweeps/maps.yaml is not checked";
+  }
+  const SweepSpec maps = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps.yaml");
+  ASSERT_EQ(maps.space.intersections.size(), 3u);
+  for (const auto& x : maps.space.intersections) EXPECT_NE(x.site, nullptr);
+  EXPECT_EQ(maps.num_episodes(), 540u);
+  // The first episode of each movement runs to the goal, safely.
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < maps.num_episodes() && seen.size() < 3; ++k) {
+    const EpisodeSpec e = make_episode(maps, k);
+    if (!seen.insert(e.intersection).second) continue;
+    const sim::EpisodeResult r = sim::run_episode(e.scenario_def);
+    EXPECT_EQ(r.outcome, sim::Outcome::goal) << e.intersection;
+    EXPECT_FALSE(r.too_close) << e.intersection;
+  }
+  EXPECT_EQ(seen.size(), 3u);
+}
 
 TEST(ShippedSweeps, PaperAndFullCoverWhatTheyClaim) {
   const SweepSpec paper = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/paper.yaml");

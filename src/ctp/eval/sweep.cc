@@ -80,6 +80,10 @@ std::vector<double> doubles_of(const io::YamlValue& v, double lo, double hi, con
   return out;
 }
 
+ix::Arm oncoming_arm(const ScenarioSpace& sp, const ix::IntersectionSpec& x) {
+  return sp.approach ? *sp.approach : ix::Intersection::exit_arm(x.ego_approach, ix::Intention::straight);
+}
+
 Variant parse_variant(const std::string& t, const io::YamlValue& v) {
   for (Variant x : {Variant::constant_speed, Variant::slow_to_turn, Variant::noisy, Variant::late_appearance,
                     Variant::change_of_mind}) {
@@ -221,7 +225,9 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
     if (!x->is_sequence() || x->size() == 0) x->fail("expected a non-empty list of intersection files or maps");
     for (std::size_t i = 0; i < x->size(); ++i) {
       const io::YamlValue e = (*x)[i];
-      if (e.is_map()) {
+      if (e.is_map() && e.find("map")) {
+        sp.intersections.push_back(io::parse_map_intersection(e, base_dir));
+      } else if (e.is_map()) {
         sp.intersections.push_back(io::parse_intersection(e));
       } else {
         std::filesystem::path f = e.as_string();
@@ -265,15 +271,18 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
   sp.change_at_s = sc.get("change_at_s", sp.change_at_s);
   if (!(sp.appear_s >= 0.0 && sp.appear_s < s.base.world.time_limit_s)) sc.at("appear_s").fail("expected 0 to the time limit");
   if (!(sp.change_at_s >= 0.0)) sc.at("change_at_s").fail("expected >= 0");
-  if (auto a = sc.find("approach")) sp.approach = ix::parse_arm(a->as_string(), a->where());
+  if (auto a = sc.find("approach")) {
+    if (a->as_string() != "opposite") sp.approach = ix::parse_arm(a->as_string(), a->where() + " (or opposite)");
+  }
 
   // Every intersection must hold the oncoming routes the space asks for.
   for (std::size_t i = 0; i < sp.intersections.size(); ++i) {
     try {
       const ix::Intersection x{sp.intersections[i]};
       (void)x.ego_paths();
-      if (sp.approach == sp.intersections[i].ego_approach) throw InvalidInputError("approach: that is the ego's own approach");
-      for (ix::Intention it : ix::kIntentions) (void)x.route_from(sp.approach, 0, it);
+      const ix::Arm from = oncoming_arm(sp, sp.intersections[i]);
+      if (from == sp.intersections[i].ego_approach) throw InvalidInputError("approach: that is the ego's own approach");
+      for (ix::Intention it : ix::kIntentions) (void)x.route_from(from, 0, it);
     } catch (const InvalidInputError& e) {
       sc.fail("intersection '" + sp.intersection_names[i] + "': " + e.what());
     }
@@ -338,7 +347,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   s.oncoming.clear();
   for (int j = 0; j < count; ++j) {
     sim::OncomingSpec o;
-    o.approach = sp.approach;
+    o.approach = oncoming_arm(sp, s.intersection);
     o.lane = 0;
     o.intention = j == 0 ? intention : sp.intentions[rng.below(static_cast<std::uint32_t>(sp.intentions.size()))];
     o.distance_m = gap + headway * j;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,7 +69,9 @@ struct ScenarioSpace {
   std::vector<double> ego_distances_m{20.0};
   double appear_s = 2.0;     ///< late_appearance: when the last vehicle appears
   double change_at_s = 1.0;  ///< change_of_mind: when the first vehicle changes its intention
-  ix::Arm approach = ix::Arm::north;
+  /// The arm the oncoming vehicles arrive on; nullopt ("opposite", the default): the arm opposite
+  /// each intersection's ego approach.
+  std::optional<ix::Arm> approach;
 };
 
 enum class SweepMode { grid, random };

@@ -73,8 +73,6 @@ std::string expand_variables(const std::string& text, const std::string& where) 
   return out;
 }
 
-namespace {
-
 // intersection: {map: FILE.osm, movement: S>E}: a left-turn movement of a Lanelet2 map.
 ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir) {
   x.expect_map({"map", "movement", "route_beyond_m"});
@@ -98,6 +96,9 @@ ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::strin
   spec.site = ms.site;
   return spec;
 }
+
+namespace {
+
 
 sim::OncomingSpec parse_oncoming(const YamlValue& v, const ix::IntersectionSpec& x) {
   v.expect_map({"approach", "lane", "intention", "distance_m", "speed_mps", "behaviour", "style", "appear_s",

@@ -22,6 +22,11 @@ nlohmann::json to_json(const sim::Scenario& s);
 /// `where` for an unset variable without a default or a malformed reference.
 std::string expand_variables(const std::string& text, const std::string& where);
 
+/// `intersection: {map: FILE.osm, movement: S>E, route_beyond_m: 30}`: a left-turn movement of a
+/// Lanelet2 map as an intersection (ix::IntersectionSpec::site); `map` may hold ${VAR} references
+/// and is taken relative to `base_dir`. Errors name the file, line and field.
+ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir);
+
 /// Parses a planner section (also used by sweep files); `base_dir` resolves a relative `paths_file`.
 void parse_planner(const YamlValue& v, sim::Scenario& s, const std::string& base_dir);
 
