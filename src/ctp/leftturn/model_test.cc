@@ -231,6 +231,34 @@ TEST(LeftTurnModel, ClearToGoOnlyWhenEveryPlausibleIntentionLeavesTheWayFree) {
   }
 }
 
+TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene a(x, PathFamily::ctp);
+  a.add_vehicle(ix::Arm::north, 0);
+  a.set_appearance(0, 3, -20.0, 7.0, {0.2, 0.5, 0.3});
+  const int second = a.add_vehicle(ix::Arm::north, 0);  // copied from the first
+  Scene b(x, PathFamily::ctp);
+  b.add_vehicle(ix::Arm::north, 0);                     // computed afresh
+  const OtherVehicle& copied = a.other(second);
+  const OtherVehicle& fresh = b.other(0);
+  EXPECT_EQ(copied.appear_step, 0);                     // its own appearance, not the first's
+  EXPECT_EQ(copied.prior, fresh.prior);
+  ASSERT_EQ(copied.conflicts.size(), fresh.conflicts.size());
+  for (std::size_t p = 0; p < fresh.conflicts.size(); ++p) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
+      ASSERT_EQ(copied.conflicts[p][k].size(), fresh.conflicts[p][k].size());
+      for (std::size_t r = 0; r < fresh.conflicts[p][k].size(); ++r) {
+        EXPECT_EQ(copied.conflicts[p][k][r].ego_s.begin_m, fresh.conflicts[p][k][r].ego_s.begin_m);
+        EXPECT_EQ(copied.conflicts[p][k][r].other_s.end_m, fresh.conflicts[p][k][r].other_s.end_m);
+      }
+      EXPECT_EQ(copied.routes[k].length_m(), fresh.routes[k].length_m());
+    }
+  }
+  // A different size is computed, not copied.
+  const int big = a.add_vehicle(ix::Arm::north, 0, VehicleSize{12.0, 2.5});
+  EXPECT_NE(a.other(big).conflicts[0][1].front().ego_s.begin_m, fresh.conflicts[0][1].front().ego_s.begin_m);
+}
+
 TEST(LeftTurnModel, MarchingFrameIsTheApproachFrame) {
   Fixture f;
   const geom::Vec2 a = f.scene.marching_xy(f.scene.turn().zone.A);

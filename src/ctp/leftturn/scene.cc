@@ -161,6 +161,20 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
     throw InvalidInputError("a vehicle on the ego's own approach (" + std::string(ix::to_string(approach)) +
                             ") is not an oncoming vehicle");
   }
+  // A vehicle on the same lane with the same footprint as one already known has the same routes
+  // and conflict regions: copy them instead of sampling the footprints again (the costly part).
+  for (const OtherVehicle& known : others_) {
+    if (known.approach == approach && known.lane == lane && known.size.length_m == size.length_m &&
+        known.size.width_m == size.width_m) {
+      OtherVehicle v = known;
+      v.appear_step = 0;
+      v.appear_s_m = 0.0;
+      v.appear_v_mps = 0.0;
+      for (int i = 0; i < kIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
+      others_.push_back(std::move(v));
+      return num_others() - 1;
+    }
+  }
   OtherVehicle v;
   v.approach = approach;
   v.lane = lane;
