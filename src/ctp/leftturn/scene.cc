@@ -23,10 +23,17 @@ std::vector<Run> footprint_runs(const geom::Path& a, const VehicleSize& sa, cons
                                 double clearance_m, double spacing_m) {
   std::vector<Run> runs;
   const int n = std::max(1, static_cast<int>(std::ceil(a.length_m() / spacing_m)));
+  // Every probe point lies within half the footprint's diagonal of its centre: a centre farther
+  // than that (plus the clearance) from b's lane cannot be close, and needs one projection only.
+  const double half_diagonal = 0.5 * std::hypot(sa.length_m, sa.width_m);
   bool open = false;
   for (int i = 0; i <= n; ++i) {
     const double s = std::min(a.length_m(), i * spacing_m);
     const Vec2 c = a.point_at(s);
+    if (b.project_within(c).distance_m - 0.5 * sb.width_m - half_diagonal >= clearance_m) {
+      open = false;
+      continue;
+    }
     const Vec2 t = geom::unit(a.heading_at(s));
     const Vec2 l = t.left() * (0.5 * sa.width_m);
     const double h = 0.5 * sa.length_m;
