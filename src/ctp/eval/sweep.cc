@@ -374,6 +374,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   s.planner.oracle = p.kind == AgentKind::pomdp && p.oracle;
   s.planner.seed = e.seed;
   s.planner.ego_size = s.ego.size;
+  s.planner.precompute_lanes = false;  // identical results; most lanes never see a vehicle in an episode
   s.seed = e.seed;
   e.scenario_def = std::move(s);
   return e;

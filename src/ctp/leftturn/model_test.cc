@@ -259,6 +259,30 @@ TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
   EXPECT_NE(a.other(big).conflicts[0][1].front().ego_s.begin_m, fresh.conflicts[0][1].front().ego_s.begin_m);
 }
 
+TEST(Scene, PrecomputedLanesGiveTheSameGeometry) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene a(x, PathFamily::ctp);
+  EXPECT_EQ(a.precompute_lanes(), 6);  // three other arms, two inbound lanes each
+  EXPECT_EQ(a.precompute_lanes(), 0);  // already known
+  Scene b(x, PathFamily::ctp);
+  for (ix::Arm arm : {ix::Arm::north, ix::Arm::east, ix::Arm::west}) {
+    for (int lane : {0, 1}) {
+      const OtherVehicle& pa = a.other(a.add_vehicle(arm, lane));
+      const OtherVehicle& pb = b.other(b.add_vehicle(arm, lane));
+      for (std::size_t p = 0; p < pa.conflicts.size(); ++p) {
+        for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
+          ASSERT_EQ(pa.conflicts[p][k].size(), pb.conflicts[p][k].size());
+          for (std::size_t r = 0; r < pa.conflicts[p][k].size(); ++r) {
+            EXPECT_EQ(pa.conflicts[p][k][r].ego_s.begin_m, pb.conflicts[p][k][r].ego_s.begin_m);
+            EXPECT_EQ(pa.conflicts[p][k][r].ego_s.end_m, pb.conflicts[p][k][r].ego_s.end_m);
+          }
+        }
+      }
+      if (a.num_others() == kMaxOthers) break;
+    }
+  }
+}
+
 TEST(LeftTurnModel, MarchingFrameIsTheApproachFrame) {
   Fixture f;
   const geom::Vec2 a = f.scene.marching_xy(f.scene.turn().zone.A);

@@ -55,6 +55,7 @@ Planner::Planner(const ix::Intersection& intersection, PlannerParams params)
   params_.validate();
   scene_ = std::make_unique<Scene>(intersection, params_.paths, params_.ego_size, speed_limits(params_.model),
                                    params_.model.safe_distance_m + 0.3);
+  if (params_.precompute_lanes) scene_->precompute_lanes();
   model_ = std::make_unique<Model>(*scene_, params_.model, &belief_);
   if (params_.solver == SolverKind::abt) {
     solver_->abt = std::make_unique<pomdp::Abt<Model>>(*model_, params_.abt, params_.seed);

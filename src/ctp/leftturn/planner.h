@@ -56,6 +56,11 @@ struct PlannerParams {
   /// mean time to pass rises from 7.08 to 7.25 s, at 8e4 to 7.93 s).
   double accel_hysteresis = 0.0;
   double shield_min_prob = 0.02;
+  /// Build the conflict regions of a default-size vehicle on every inbound lane when the planner
+  /// is constructed, so that a vehicle appearing costs its decision a copy, not a few milliseconds
+  /// per new lane. Results are identical either way; batch evaluation turns it off (most lanes
+  /// never see a vehicle there, and each episode builds a planner).
+  bool precompute_lanes = true;
   /// Arena space reserved up front (ABT), so that a search never reallocates mid-deadline.
   std::size_t reserve_history_steps = 400000;
 

@@ -49,6 +49,25 @@ TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
   EXPECT_EQ(run(), run());
 }
 
+TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  auto run = [&](bool precompute) {
+    PlannerParams p;
+    p.precompute_lanes = precompute;
+    Planner planner(x, p);
+    std::vector<double> out;
+    for (int k = 0; k < 3; ++k) {
+      const PlannerDecision d = planner.step(input(-20.0 + 3.0 * k, 6.0, -1, &probe, -40.0 + 4.0 * k, 1), {300, 0.0});
+      out.push_back(d.accel_mps2);
+      out.push_back(d.stats.root_value);
+    }
+    return out;
+  };
+  EXPECT_EQ(run(true), run(false));
+}
+
 TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene probe(x, PathFamily::ctp);

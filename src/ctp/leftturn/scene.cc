@@ -168,20 +168,26 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
     throw InvalidInputError("a vehicle on the ego's own approach (" + std::string(ix::to_string(approach)) +
                             ") is not an oncoming vehicle");
   }
-  // A vehicle on the same lane with the same footprint as one already known has the same routes
-  // and conflict regions: copy them instead of sampling the footprints again (the costly part).
-  for (const OtherVehicle& known : others_) {
-    if (known.approach == approach && known.lane == lane && known.size.length_m == size.length_m &&
-        known.size.width_m == size.width_m) {
-      OtherVehicle v = known;
-      v.appear_step = 0;
-      v.appear_s_m = 0.0;
-      v.appear_v_mps = 0.0;
-      for (int i = 0; i < kIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
-      others_.push_back(std::move(v));
-      return num_others() - 1;
+  // A vehicle on a lane whose geometry is known (precomputed, or of a vehicle seen before) with the
+  // same footprint has the same routes and conflict regions: copy them instead of sampling the
+  // footprints again (the costly part).
+  const OtherVehicle* known = find_lane(approach, lane, size);
+  OtherVehicle v = known != nullptr ? *known : lane_geometry(approach, lane, size);
+  if (known == nullptr) lanes_.push_back(v);
+  others_.push_back(std::move(v));
+  return num_others() - 1;
+}
+
+const OtherVehicle* Scene::find_lane(ix::Arm approach, int lane, const VehicleSize& size) const {
+  for (const OtherVehicle& k : lanes_) {
+    if (k.approach == approach && k.lane == lane && k.size.length_m == size.length_m && k.size.width_m == size.width_m) {
+      return &k;
     }
   }
+  return nullptr;
+}
+
+OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize& size) const {
   OtherVehicle v;
   v.approach = approach;
   v.lane = lane;
@@ -203,8 +209,24 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
   }
   if (!any) throw InvalidInputError("the vehicle on the " + std::string(ix::to_string(approach)) + " arm has no exit");
   for (int i = 0; i < kIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
-  others_.push_back(std::move(v));
-  return num_others() - 1;
+  return v;
+}
+
+int Scene::precompute_lanes(const VehicleSize& size) {
+  int n = 0;
+  for (ix::Arm a : ix::kArms) {
+    if (a == intersection_.spec().ego_approach) continue;
+    const ix::SiteGeometry* site = intersection_.site();
+    const int lanes = site != nullptr ? (site->arm_names[static_cast<int>(a)].empty() ? 0 : 1) : intersection_.spec().arm(a).lanes_in;
+    for (int lane = 0; lane < lanes; ++lane) {
+      bool routes = false;
+      for (ix::Intention it : ix::kIntentions) routes = routes || intersection_.has_route(a, it);
+      if (!routes || find_lane(a, lane, size) != nullptr) continue;
+      lanes_.push_back(lane_geometry(a, lane, size));
+      ++n;
+    }
+  }
+  return n;
 }
 
 void Scene::set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kIntentions> prior) {

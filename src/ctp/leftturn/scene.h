@@ -86,6 +86,10 @@ class Scene {
   /// Adds a vehicle arriving on `approach` in inbound lane `lane`; returns its index.
   /// Throws InvalidInputError when the scene is full (kMaxOthers) or the lane does not exist.
   int add_vehicle(ix::Arm approach, int lane, VehicleSize size = {});
+  /// Computes, ahead of time, the routes and conflict regions of a vehicle of `size` on every
+  /// inbound lane of every other arm, so that add_vehicle() for such a vehicle only copies them
+  /// (building them is the costly part of a vehicle's appearance). Returns how many lanes it built.
+  int precompute_lanes(const VehicleSize& size = {});
   /// Records where vehicle `i` appeared (a model change: see Model and Planner).
   void set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kIntentions> prior);
 
@@ -132,6 +136,10 @@ class Scene {
   std::vector<std::vector<float>> limit_table_;
   std::vector<float> approach_limit_;
   std::vector<OtherVehicle> others_;
+  std::vector<OtherVehicle> lanes_;  ///< known lane geometries (templates for add_vehicle)
+
+  const OtherVehicle* find_lane(ix::Arm approach, int lane, const VehicleSize& size) const;
+  OtherVehicle lane_geometry(ix::Arm approach, int lane, const VehicleSize& size) const;
 };
 
 }  // namespace ctp::lt
