@@ -30,18 +30,31 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ctp/common/error.h"
+#include "ctp/pomdp/arena_allocator.h"
 #include "ctp/pomdp/belief_update.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
 #include "ctp/pomdp/search_types.h"
 
 namespace ctp::pomdp {
+
+/// The model's per-node data type (model.h, HasNodeData), or an empty type.
+struct NoNodeData {};
+template <class M>
+struct NodeDataOf {
+  using type = NoNodeData;
+};
+template <HasNodeData M>
+struct NodeDataOf<M> {
+  using type = typename M::NodeData;
+};
 
 /// What a call to Abt::repair did.
 struct RepairStats {
@@ -56,6 +69,7 @@ class Abt {
  public:
   using State = typename M::State;
   using Observation = typename M::Observation;
+  using NodeData = typename NodeDataOf<M>::type;
 
   static constexpr std::uint32_t kNone = 0xffffffffU;
   static constexpr std::uint16_t kNoSlot = 0xffffU;
@@ -103,6 +117,7 @@ class Abt {
   void reserve(std::size_t history_steps) {
     entries_.reserve(history_steps);
     nodes_.reserve(history_steps / 4);
+    if constexpr (HasNodeData<M>) data_.reserve(history_steps / 4);
     actions_.reserve(history_steps / 2);
     edges_.reserve(history_steps / 4);
   }
@@ -115,7 +130,9 @@ class Abt {
     action_ids_.clear();
     edges_.clear();
     root_entries_.clear();
+    data_.clear();
     nodes_.push_back(Node{});
+    if constexpr (HasNodeData<M>) data_.push_back(model_->root_data());
     last_pruned_size_ = 0;
     root_ = 0;
     root_initial_ = true;
@@ -196,8 +213,7 @@ class Abt {
       }
     }
     if (child == kNone) {
-      child = static_cast<std::uint32_t>(nodes_.size());
-      nodes_.push_back(Node{});
+      child = new_node(root_, a, obs);
     } else {
       us.reused_child = true;
     }
@@ -280,13 +296,14 @@ class Abt {
       State cut_next{};
       bool cut_terminal = false;
       bool cut_key_known = false;
+      std::optional<Observation> cut_obs_value;
       std::uint64_t cut_key = 0;
       for (std::uint32_t j = first; j <= last; ++j) {
         const std::uint32_t k = j - first;
         Entry& e = entries_[j];
         if ((e.flags & kLast) != 0) {
           if ((e.flags & kTerminalEnd) == 0 && masks_[k] != kChangeNone) {
-            e.value = evaluate_leaf(e.state, k);
+            e.value = evaluate_leaf(e.state, e.node, k);
             ++rs.entries_revised;
           }
           break;
@@ -307,7 +324,8 @@ class Abt {
           }
         }
         if ((m & (kChangeObservation | kChangeTransition)) != 0 && !next_terminal) {
-          const std::uint64_t k2 = model_->obs_key(model_->observation(e.state, a, nx.state, rng_));
+          Observation o2 = model_->observation(e.state, a, nx.state, rng_);
+          const std::uint64_t k2 = model_->obs_key(o2);
           // The history leaves its branch only if the key differs; an unchanged key keeps it.
           if (k2 != edges_[e.edge].key) {
             cut = j;
@@ -315,6 +333,7 @@ class Abt {
             cut_terminal = false;
             cut_key_known = true;
             cut_key = k2;
+            cut_obs_value = std::move(o2);
             break;
           }
         }
@@ -344,12 +363,13 @@ class Abt {
         entries_[ci].edge = kNone;
         push_terminal(cut_next);
       } else {
-        if (!cut_key_known) cut_key = model_->obs_key(model_->observation(entries_[ci].state, a, cut_next, rng_));
-        const auto [e2, created] = child_edge(nodes_[entries_[ci].node].first_action + entries_[ci].slot, cut_key);
+        const Observation cut_obs = cut_obs_value ? *cut_obs_value : model_->observation(entries_[ci].state, a, cut_next, rng_);
+        if (!cut_key_known) cut_key = model_->obs_key(cut_obs);
+        const auto [e2, created] = child_edge(entries_[ci].node, entries_[ci].slot, cut_key, cut_obs);
         entries_[ci].edge = e2;
         const std::uint32_t c = edges_[e2].child;
         if (created) {
-          const double v = evaluate_leaf(cut_next, depth);
+          const double v = evaluate_leaf(cut_next, c, depth);
           push_last(cut_next, c, v);
         } else {
           simulate_from(cut_next, c, depth);
@@ -385,13 +405,13 @@ class Abt {
         backup(first, +1);
         return;
       }
-      const std::uint64_t key = model_->obs_key(model_->observation(s, actions[j], next, rng_));
-      const auto [e, created] = child_edge(nodes_[node].first_action + slot, key);
+      const Observation o = model_->observation(s, actions[j], next, rng_);
+      const auto [e, created] = child_edge(node, slot, model_->obs_key(o), o);
       (void)created;
       push_step(s, node, slot, e, r);
       node = edges_[e].child;
     }
-    push_last(states.back(), node, evaluate_leaf(states.back(), static_cast<std::uint32_t>(actions.size())));
+    push_last(states.back(), node, evaluate_leaf(states.back(), node, static_cast<std::uint32_t>(actions.size())));
     backup(first, +1);
   }
 
@@ -460,6 +480,12 @@ class Abt {
     return out;
   }
   [[nodiscard]] double root_value() const { return nodes_[root_].value; }
+  /// The model's data of the root node (models with node data only).
+  [[nodiscard]] const NodeData& root_node_data() const
+    requires HasNodeData<M>
+  {
+    return data_[root_];
+  }
   [[nodiscard]] std::size_t stored_entries() const { return entries_.size(); }
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
   /// Bytes held by the arenas (capacities, not sizes).
@@ -471,6 +497,7 @@ class Abt {
            (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
            masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
            spare_actions_.capacity() * sizeof(ActionStat) + spare_edges_.capacity() * sizeof(Edge) +
+           (data_.capacity() + spare_data_.capacity()) * sizeof(NodeData) +
            (node_map_.capacity() + edge_map_.capacity() + order_.capacity()) * sizeof(std::uint32_t);
   }
   [[nodiscard]] const AbtParams& params() const { return params_; }
@@ -480,10 +507,10 @@ class Abt {
   void prune() {
     // Nodes, action statistics and edges are rebuilt breadth-first into the spare arenas (which
     // keep their capacity from step to step); entries are compacted in place.
-    std::vector<Node>& nn = spare_nodes_;
-    std::vector<ActionStat>& na = spare_actions_;
-    std::vector<Edge>& ne = spare_edges_;
-    std::vector<std::uint16_t>& nids = spare_action_ids_;
+    ArenaVector<Node>& nn = spare_nodes_;
+    ArenaVector<ActionStat>& na = spare_actions_;
+    ArenaVector<Edge>& ne = spare_edges_;
+    ArenaVector<std::uint16_t>& nids = spare_action_ids_;
     nn.clear();
     na.clear();
     nids.clear();
@@ -494,6 +521,10 @@ class Abt {
     order_.push_back(root_);
     node_map_[root_] = 0;
     nn.push_back(nodes_[root_]);
+    if constexpr (HasNodeData<M>) {
+      spare_data_.clear();
+      spare_data_.push_back(data_[root_]);
+    }
     for (std::size_t q = 0; q < order_.size(); ++q) {
       const Node& od = nodes_[order_[q]];
       if (od.first_action == kNone) continue;
@@ -514,6 +545,7 @@ class Abt {
           node_map_[oc] = nc;
           order_.push_back(oc);
           nn.push_back(nodes_[oc]);
+          if constexpr (HasNodeData<M>) spare_data_.push_back(data_[oc]);
           ne.push_back(Edge{edges_[e].key, nc, kNone, edges_[e].count});
           if (prev == kNone) {
             na[ai].first_edge = nei;
@@ -542,6 +574,7 @@ class Abt {
     entries_.resize(write);
     last_pruned_size_ = write;
     nodes_.swap(nn);
+    data_.swap(spare_data_);
     actions_.swap(na);
     action_ids_.swap(nids);
     edges_.swap(ne);
@@ -549,6 +582,7 @@ class Abt {
     // Bound the memory held to a few times what is in use.
     shrink_if_oversized(entries_);
     shrink_if_oversized(nodes_);
+    shrink_if_oversized(data_);
     shrink_if_oversized(actions_);
     shrink_if_oversized(action_ids_);
     shrink_if_oversized(edges_);
@@ -559,6 +593,7 @@ class Abt {
     }
     if (spare_nodes_.capacity() > 2 * std::max<std::size_t>(nodes_.size(), 4096)) {
       spare_nodes_ = {};
+      spare_data_ = {};
       spare_actions_ = {};
       spare_action_ids_ = {};
       spare_edges_ = {};
@@ -638,7 +673,11 @@ class Abt {
   bool expand(std::uint32_t node, const State& s) {
     if (nodes_[node].first_action != kNone) return nodes_[node].num_actions > 0;
     legal_.clear();
-    model_->legal_actions(s, legal_);
+    if constexpr (HasNodeActions<M>) {
+      model_->node_actions(data_[node], s, legal_);
+    } else {
+      model_->legal_actions(s, legal_);
+    }
     if (legal_.overflowed()) throw Error("model gave more than kMaxActions legal actions");
     const auto first = static_cast<std::uint32_t>(actions_.size());
     for (Action a : legal_) {
@@ -680,22 +719,38 @@ class Abt {
     return static_cast<std::uint16_t>(best_k);
   }
 
-  /// The edge of action statistic `ai` with observation key `key`, created (with a new child
-  /// node) if missing.
-  std::pair<std::uint32_t, bool> child_edge(std::uint32_t ai, std::uint64_t key) {
+  /// A new belief node, the child of `parent` after action `a` and observation `o`.
+  std::uint32_t new_node(std::uint32_t parent, Action a, const Observation& o) {
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back(Node{});
+    if constexpr (HasNodeData<M>) data_.push_back(model_->child_data(data_[parent], a, o));
+    (void)parent;
+    (void)a;
+    (void)o;
+    return id;
+  }
+
+  /// The edge of the action in `slot` at `node` with observation key `key`, created (with a new
+  /// child node, whose data follows from the observation `o`) if missing.
+  std::pair<std::uint32_t, bool> child_edge(std::uint32_t node, std::uint16_t slot, std::uint64_t key,
+                                            const Observation& o) {
+    const std::uint32_t ai = nodes_[node].first_action + slot;
     for (std::uint32_t e = actions_[ai].first_edge; e != kNone; e = edges_[e].next) {
       if (edges_[e].key == key) return {e, false};
     }
-    const auto child = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back(Node{});
+    const std::uint32_t child = new_node(node, Action{action_ids_[ai]}, o);
     const auto e = static_cast<std::uint32_t>(edges_.size());
     edges_.push_back(Edge{key, child, actions_[ai].first_edge, 0});
     actions_[ai].first_edge = e;
     return {e, true};
   }
 
-  double evaluate_leaf(const State& s, std::uint32_t depth) {
+  double evaluate_leaf(const State& s, std::uint32_t node, std::uint32_t depth) {
     if (depth >= params_.max_depth) return 0.0;
+    if constexpr (HasNodeHeuristic<M>) {
+      if (params_.leaf == LeafEvaluation::kHeuristic) return model_->node_heuristic(s, data_[node]);
+    }
+    (void)node;
     if constexpr (HasHeuristic<M>) {
       if (params_.leaf == LeafEvaluation::kHeuristic) return model_->heuristic(s);
     }
@@ -750,12 +805,12 @@ class Abt {
         push_terminal(st.next);
         return;
       }
-      const auto [e, created] = child_edge(ai, model_->obs_key(st.observation));
+      const auto [e, created] = child_edge(node, slot, model_->obs_key(st.observation), st.observation);
       push_step(s, node, slot, e, st.reward);
       const std::uint32_t child = edges_[e].child;
       if (created) {
         max_depth_seen_ = std::max(max_depth_seen_, depth + 1);
-        const double v = evaluate_leaf(st.next, depth + 1);
+        const double v = evaluate_leaf(st.next, child, depth + 1);
         push_last(st.next, child, v);
         return;
       }
@@ -891,24 +946,26 @@ class Abt {
   AbtParams params_;
   Rng rng_;
   double gamma_ = 1.0;
-  std::vector<Entry> entries_;
-  std::vector<Node> nodes_;
-  std::vector<ActionStat> actions_;
-  std::vector<std::uint16_t> action_ids_;  ///< parallel to actions_
-  std::vector<Edge> edges_;
-  std::vector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
-  std::vector<std::uint32_t> scratch_index_;
+  ArenaVector<Entry> entries_;
+  ArenaVector<Node> nodes_;
+  ArenaVector<NodeData> data_;  ///< parallel to nodes_ if the model has node data, else empty
+  ArenaVector<NodeData> spare_data_;
+  ArenaVector<ActionStat> actions_;
+  ArenaVector<std::uint16_t> action_ids_;  ///< parallel to actions_
+  ArenaVector<Edge> edges_;
+  ArenaVector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
+  ArenaVector<std::uint32_t> scratch_index_;
   std::vector<State> root_particles_;  ///< snapshot of the root particles' states for one search
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
   std::vector<ChangeMask> masks_;
-  std::vector<Node> spare_nodes_;
-  std::vector<ActionStat> spare_actions_;
-  std::vector<std::uint16_t> spare_action_ids_;
-  std::vector<Edge> spare_edges_;
-  std::vector<std::uint32_t> node_map_;
-  std::vector<std::uint32_t> edge_map_;
-  std::vector<std::uint32_t> order_;
+  ArenaVector<Node> spare_nodes_;
+  ArenaVector<ActionStat> spare_actions_;
+  ArenaVector<std::uint16_t> spare_action_ids_;
+  ArenaVector<Edge> spare_edges_;
+  ArenaVector<std::uint32_t> node_map_;
+  ArenaVector<std::uint32_t> edge_map_;
+  ArenaVector<std::uint32_t> order_;
   ActionList legal_;
   std::size_t last_pruned_size_ = 0;
   std::uint32_t root_ = 0;

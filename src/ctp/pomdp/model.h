@@ -27,6 +27,16 @@
 ///                           std::size_t count, Rng&, std::vector<State>& out) const;
 ///       // appends up to `count` particles of the child belief after a real step (default:
 ///       // bounded rejection sampling from the parent's particles)
+///   Per-node data (TAPIR's "historical data"), used by ABT:
+///     using NodeData = ...;                               // small copyable value type
+///     NodeData root_data() const;                         // data of the initial belief's node
+///     NodeData child_data(const NodeData&, Action, const Observation&) const;
+///   a deterministic summary of the action-observation history that leads to a node (e.g. the
+///   posterior of what the agent cannot see). With it, optionally:
+///     void node_actions(const NodeData&, const State&, ActionList& out) const;
+///         // the actions searched at the node (instead of legal_actions), e.g. preferred actions
+///     double node_heuristic(const State&, const NodeData&) const;
+///         // leaf value that may depend on the history (instead of heuristic)
 ///   Split step, used by ABT to repair histories after a model change:
 ///     State next_state(const State&, Action, Rng&) const;
 ///     Observation observation(const State& s, Action, const State& next, Rng&) const;
@@ -130,6 +140,26 @@ concept HasParticleGenerator =
                          std::vector<typename M::State>& out) {
       { m.generate_particles(parent, a, o, count, rng, out) } -> std::same_as<void>;
     };
+
+template <class M>
+concept HasNodeData = Model<M> && requires(const M& m, const typename M::NodeData& d, Action a,
+                                          const typename M::Observation& o) {
+  requires std::copyable<typename M::NodeData>;
+  { m.root_data() } -> std::same_as<typename M::NodeData>;
+  { m.child_data(d, a, o) } -> std::same_as<typename M::NodeData>;
+};
+
+template <class M>
+concept HasNodeActions = HasNodeData<M> && requires(const M& m, const typename M::NodeData& d,
+                                                   const typename M::State& s, ActionList& out) {
+  { m.node_actions(d, s, out) } -> std::same_as<void>;
+};
+
+template <class M>
+concept HasNodeHeuristic = HasNodeData<M> && requires(const M& m, const typename M::NodeData& d,
+                                                     const typename M::State& s) {
+  { m.node_heuristic(s, d) } -> std::convertible_to<double>;
+};
 
 template <class M>
 concept HasSplitStep = Model<M> && std::equality_comparable<typename M::State> &&
