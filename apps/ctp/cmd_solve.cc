@@ -38,8 +38,15 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--recommendation", opt->recommendation, "root action: best-mean | most-visited")
       ->default_val("best-mean");
   app.add_option("--rocksample-heuristic", opt->rocksample_heuristic,
-                 "RockSample heuristic: mdp (exact MDP, TAPIR's) | exit (walk east, DESPOT's lower bound)")
+                 "RockSample heuristic: mdp (exact MDP, TAPIR's) | exit (walk east, DESPOT's lower bound) | "
+                 "belief (expected value of the MDP route through the likely good rocks)")
       ->default_val("mdp");
+  app.add_option("--rocksample-actions", opt->rocksample_actions,
+                 "RockSample searched actions: legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)")
+      ->default_val("legal");
+  app.add_option("--tag-heuristic", opt->tag_heuristic,
+                 "Tag heuristic: tapir (chase estimate) | mdp (fully observable MDP, upper bound)")
+      ->default_val("tapir");
   app.add_option("--tag-heuristic-steps", opt->tag_heuristic_steps,
                  "Tag heuristic: steps per cell of distance (default 5 = 1/0.2, TAPIR's)");
   app.add_flag("--verbose", *verbose, "print every episode");
@@ -61,7 +68,8 @@ Runner register_solve(CLI::App& app) {
     fmt::print("mean steps per episode   {:.2f}\n", rep.mean_steps);
     fmt::print("iterations per second    {:.0f}  ({:.0f} per step)\n", rep.iterations_per_second,
                rep.mean_iterations_per_step);
-    fmt::print("time per step            mean {:.3f} ms, p99 {:.3f} ms\n", rep.step_ms_mean, rep.step_ms_p99);
+    fmt::print("time per step            mean {:.3f} ms, p99 {:.3f} ms  (update: mean {:.3f} ms, p99 {:.3f} ms)\n",
+               rep.step_ms_mean, rep.step_ms_p99, rep.update_ms_mean, rep.update_ms_p99);
     fmt::print("bytes per history step   mean {:.1f}, max {:.1f}  (peak memory {:.1f} MB)\n",
                rep.bytes_per_history_step_mean, rep.bytes_per_history_step_max, rep.peak_memory_bytes / 1e6);
     if (rep.lost_belief_runs > 0) fmt::print("episodes with a lost belief: {}\n", rep.lost_belief_runs);

@@ -1,6 +1,7 @@
 #include "ctp/problems/rocksample.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
 #include "ctp/common/error.h"
@@ -89,6 +90,157 @@ void RockSample::solve_mdp() {
       if (change < 1e-12) break;
     }
   }
+}
+
+RockSampleKnowledge::NodeData RockSampleKnowledge::child_data(const NodeData& d, pomdp::Action a,
+                                                              Observation o) const {
+  NodeData c = d;
+  const int n = params().n;
+  switch (a) {
+    case kNorth:
+      if (c.y + 1 < n) ++c.y;
+      break;
+    case kEast:
+      if (c.x + 1 < n) ++c.x;
+      break;
+    case kSouth:
+      if (c.y > 0) --c.y;
+      break;
+    case kWest:
+      if (c.x > 0) --c.x;
+      break;
+    case kSample: {
+      const int r = rock_at(c.x, c.y);
+      if (r >= 0) {
+        c.sampled = static_cast<std::uint16_t>(c.sampled | (1U << static_cast<unsigned>(r)));
+        c.log_odds[static_cast<std::size_t>(r)] = static_cast<std::int8_t>(-kCertain);
+      }
+      break;
+    }
+    default: {
+      const auto r = static_cast<int>(a - kCheck0);
+      if (r < 0 || r >= params().k) break;
+      const auto ri = static_cast<std::size_t>(r);
+      if (c.checks[ri] < 255) ++c.checks[ri];
+      int lo = c.log_odds[ri];
+      if (lo == kCertain || lo == -kCertain) break;
+      const double p = check_accuracy(c.x, c.y, r);
+      const bool good = o == kGood;
+      if (p >= 1.0) {
+        lo = good ? kCertain : -kCertain;
+      } else {
+        const auto step = static_cast<int>(std::lround(kUnitsPerNat * std::log(p / (1.0 - p))));
+        lo = std::clamp(lo + (good ? step : -step), -(kCertain - 1), kCertain - 1);
+      }
+      c.log_odds[ri] = static_cast<std::int8_t>(lo);
+      break;
+    }
+  }
+  return c;
+}
+
+double RockSampleKnowledge::probability_good(const NodeData& d, int rock) const {
+  const int lo = d.log_odds[static_cast<std::size_t>(rock)];
+  if (lo == kCertain) return 1.0;
+  if (lo == -kCertain) return 0.0;
+  return 1.0 / (1.0 + std::exp(-static_cast<double>(lo) / kUnitsPerNat));
+}
+
+double RockSampleKnowledge::belief_value(int x, int y, const NodeData& d) const {
+  const int n = params().n;
+  const int k = params().k;
+  const double g = discount();
+  std::uint16_t mask = 0;
+  for (int r = 0; r < k; ++r) {
+    if (((d.sampled >> static_cast<unsigned>(r)) & 1U) == 0 && d.log_odds[static_cast<std::size_t>(r)] > 0) {
+      mask = static_cast<std::uint16_t>(mask | (1U << static_cast<unsigned>(r)));
+    }
+  }
+  // Follow the exact-MDP policy for "the rocks in mask are good" (values strictly increase along
+  // zero-reward moves and sampling shrinks the mask, so this ends), crediting each sample with its
+  // expected reward under the posterior.
+  constexpr double kTie = 1e-9;
+  double value = 0.0;
+  double disc = 1.0;
+  const int guard = n * n * (k + 2) + 4;
+  for (int it = 0; it < guard; ++it) {
+    const double v = mdp_value(x, y, mask);
+    const int r = rock_at(x, y);
+    if (r >= 0 && ((mask >> static_cast<unsigned>(r)) & 1U) != 0) {
+      const auto m2 = static_cast<std::uint16_t>(mask & ~(1U << static_cast<unsigned>(r)));
+      if (std::abs(10.0 + g * mdp_value(x, y, m2) - v) <= kTie * std::max(1.0, v)) {
+        value += disc * 10.0 * (2.0 * probability_good(d, r) - 1.0);
+        mask = m2;
+        disc *= g;
+        continue;
+      }
+    }
+    if (x + 1 == n && std::abs(10.0 - v) <= kTie * std::max(1.0, v)) {
+      value += disc * 10.0;
+      break;
+    }
+    double best = -1.0;
+    int bx = x;
+    int by = y;
+    const int cand[4][2] = {{x + 1, y}, {x, y + 1}, {x, y - 1}, {x - 1, y}};
+    for (const auto& c : cand) {
+      if (c[0] < 0 || c[0] >= n || c[1] < 0 || c[1] >= n) continue;
+      const double w = mdp_value(c[0], c[1], mask);
+      if (w > best) {
+        best = w;
+        bx = c[0];
+        by = c[1];
+      }
+    }
+    x = bx;
+    y = by;
+    disc *= g;
+  }
+  return value;
+}
+
+void RockSampleKnowledge::node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const {
+  if (!kn_.preferred_actions) {
+    legal_actions(s, out);
+    return;
+  }
+  const int k = params().k;
+  const int here = rock_at(s.x, s.y);
+  const auto unsampled = [&](int r) { return ((d.sampled >> static_cast<unsigned>(r)) & 1U) == 0; };
+  if (here >= 0 && unsampled(here) && d.log_odds[static_cast<std::size_t>(here)] > 0) {
+    out.push_back(kSample);
+    return;
+  }
+  bool any = false;
+  bool north = false;
+  bool east = false;
+  bool south = false;
+  bool west = false;
+  for (int r = 0; r < k; ++r) {
+    if (!unsampled(r) || d.log_odds[static_cast<std::size_t>(r)] < 0) continue;
+    any = true;
+    const Cell& c = rocks()[static_cast<std::size_t>(r)];
+    north = north || c.y > s.y;
+    south = south || c.y < s.y;
+    east = east || c.x > s.x;
+    west = west || c.x < s.x;
+  }
+  if (!any) {
+    out.push_back(kEast);
+    return;
+  }
+  if (north && s.y + 1 < params().n) out.push_back(kNorth);
+  if (east) out.push_back(kEast);
+  if (south && s.y > 0) out.push_back(kSouth);
+  if (west && s.x > 0) out.push_back(kWest);
+  const int uncertain = static_cast<int>(3.0 * kUnitsPerNat);
+  for (int r = 0; r < k; ++r) {
+    const auto ri = static_cast<std::size_t>(r);
+    if (unsampled(r) && std::abs(static_cast<int>(d.log_odds[ri])) < uncertain && d.checks[ri] < 5) {
+      out.push_back(static_cast<pomdp::Action>(kCheck0 + r));
+    }
+  }
+  if (out.empty()) legal_actions(s, out);
 }
 
 }  // namespace ctp::problems

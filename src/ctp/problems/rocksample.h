@@ -16,6 +16,7 @@
 /// Heuristic: the exact value of the fully observable MDP (every rock's status known), computed
 /// once by value iteration over (position, set of good rocks): TAPIR's "exactMdp" heuristic.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -150,12 +151,24 @@ class RockSample {
     return mdp_value_[(static_cast<std::size_t>(cell_index(s.x, s.y)) << static_cast<unsigned>(p_.k)) | s.good];
   }
 
+  /// Probability that Check(rock) from (x, y) reports the rock's true status: (1 + eta) / 2.
+  [[nodiscard]] double check_accuracy(int x, int y, int rock) const {
+    return p_correct_[static_cast<std::size_t>(cell_index(x, y) * p_.k + rock)];
+  }
+
   /// Rock index at (x, y), or -1.
   [[nodiscard]] int rock_at(int x, int y) const { return rock_grid_[static_cast<std::size_t>(cell_index(x, y))]; }
 
  private:
-  [[nodiscard]] int cell_index(int x, int y) const { return y * p_.n + x; }
   void solve_mdp();
+
+ protected:
+  [[nodiscard]] int cell_index(int x, int y) const { return y * p_.n + x; }
+  [[nodiscard]] double mdp_value(int x, int y, std::uint16_t good) const {
+    return mdp_value_[(static_cast<std::size_t>(cell_index(x, y)) << static_cast<unsigned>(p_.k)) | good];
+  }
+
+ private:
 
   Params p_;
   Cell start_;
@@ -164,6 +177,68 @@ class RockSample {
   std::vector<double> p_correct_;   ///< [cell * k + rock]
   std::vector<double> mdp_value_;   ///< [cell << k | good]
   std::vector<double> exit_value_;  ///< [x]: g^(n-1-x) * 10
+};
+
+/// RockSample(n, k) with domain knowledge for the search: the same POMDP (the same states,
+/// transitions, observations, rewards and discount as RockSample). Each belief node of ABT carries
+/// (NodeData, TAPIR's "historical data") what its action-observation history says: the rover's
+/// position, the rocks already sampled, and each rock's posterior log-odds of being good (Bayes'
+/// rule for the independent rocks, quantised to 1/16 nat) and number of checks. With it, each an
+/// option (Knowledge):
+///
+/// * preferred_actions (Silver & Veness 2010, the "smart knowledge" of POMCP's RockSample, used
+///   here as the searched action set rather than as a prior): on an unsampled rock that is more
+///   likely good than bad, only Sample; if no unsampled rock is at least as likely good as bad,
+///   only East; otherwise the moves towards such rocks (never into a wall) and Check(i) of every
+///   unsampled rock whose status is still uncertain (|log-odds| < 3 nats) and that was checked
+///   fewer than 5 times; if that leaves nothing, the legal actions. Otherwise: the legal actions.
+/// * belief_heuristic: the leaf value is the expected return, under the node's posterior, of the
+///   open-loop policy "follow the exact-MDP route that samples the rocks more likely good than
+///   bad, then exit": sum over the rocks it samples of g^t * 10 * (2 P(good) - 1), plus g^T * 10
+///   for the exit. It is the value of an executable policy, so (up to the quantisation of the
+///   posterior) a lower bound on the optimal value of the belief, and it values information: a
+///   check that raises P(good) above 1/2 raises it. Otherwise: RockSample::heuristic.
+class RockSampleKnowledge : public RockSample {
+ public:
+  struct Knowledge {
+    bool preferred_actions = true;
+    bool belief_heuristic = true;
+  };
+  struct NodeData {
+    std::array<std::int8_t, 16> log_odds{};  ///< 1/16 nat; +-kCertain: known good / bad
+    std::array<std::uint8_t, 16> checks{};   ///< Check(i) actions so far (saturating)
+    std::uint16_t sampled = 0;               ///< bit i: rock i was sampled (it is bad now)
+    std::uint8_t x = 0;
+    std::uint8_t y = 0;
+    friend bool operator==(const NodeData&, const NodeData&) = default;
+  };
+  static constexpr int kCertain = 127;
+  static constexpr double kUnitsPerNat = 16.0;
+
+  RockSampleKnowledge(Params p, Knowledge kn) : RockSample(p), kn_(kn) {}
+
+  [[nodiscard]] const Knowledge& knowledge() const { return kn_; }
+
+  [[nodiscard]] NodeData root_data() const {
+    NodeData d;
+    d.x = static_cast<std::uint8_t>(start().x);
+    d.y = static_cast<std::uint8_t>(start().y);
+    return d;
+  }
+  [[nodiscard]] NodeData child_data(const NodeData& d, pomdp::Action a, Observation o) const;
+  void node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const;
+  [[nodiscard]] double node_heuristic(const State& s, const NodeData& d) const {
+    if (s.done != 0) return 0.0;
+    return kn_.belief_heuristic ? belief_value(s.x, s.y, d) : heuristic(s);
+  }
+
+  /// Posterior probability that `rock` is good given the node's history (0 once sampled).
+  [[nodiscard]] double probability_good(const NodeData& d, int rock) const;
+  /// The belief heuristic at position (x, y) (see the class comment).
+  [[nodiscard]] double belief_value(int x, int y, const NodeData& d) const;
+
+ private:
+  Knowledge kn_;
 };
 
 }  // namespace ctp::problems

@@ -76,6 +76,7 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t run, std::uint64_t s
 
 struct Accumulator {
   std::vector<double> step_ms;
+  std::vector<double> update_ms;
   double search_s = 0.0;
   double iterations = 0.0;
   double steps = 0.0;
@@ -91,9 +92,28 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
   auto s = model.sample_initial(env);
   EpisodeResult r;
   double disc = 1.0;
-  const pomdp::Budget budget{o.iterations, o.step_ms};
+  // A real step runs from the observation to the next action: the belief update of the previous
+  // step's observation, then the search. With a time budget the search gets only what the update
+  // left of the step, so the step's total stays within --step-ms.
+  bool pending = false;
+  pomdp::Action last_action = pomdp::kNoAction;
+  typename M::Observation last_obs{};
   for (int t = 0; t < o.max_steps; ++t) {
     const auto t0 = std::chrono::steady_clock::now();
+    if (pending) {
+      const pomdp::UpdateStats us = solver.update(last_action, last_obs);
+      acc.update_ms.push_back(us.time_ms);
+      if (us.status == pomdp::BeliefStatus::kDepleted) {
+        r.lost_belief = true;
+        break;
+      }
+    }
+    pomdp::Budget budget{o.iterations, o.step_ms};
+    if (o.step_ms > 0.0) {
+      const double used = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      // At least a sliver of search, so that an update that overran still yields a decision.
+      budget.time_ms = std::max(o.step_ms - used, 0.01);
+    }
     const pomdp::Decision d = solver.search(budget);
     if (d.status != pomdp::SearchStatus::kOk) {
       r.lost_belief = true;
@@ -104,24 +124,18 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
     acc.bytes_sum += d.stats.bytes_per_history_step;
     acc.bytes_max = std::max(acc.bytes_max, d.stats.bytes_per_history_step);
     acc.peak_memory = std::max(acc.peak_memory, static_cast<double>(d.stats.memory_bytes));
+    acc.step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    acc.steps += 1.0;
     const auto st = model.step(s, d.action, env);
     r.discounted_return += disc * st.reward;
     r.undiscounted_return += st.reward;
     disc *= model.discount();
     ++r.steps;
-    bool lost = false;
-    if (!st.terminal && t + 1 < o.max_steps) {
-      const pomdp::UpdateStats us = solver.update(d.action, st.observation);
-      lost = us.status == pomdp::BeliefStatus::kDepleted;
-    }
-    acc.step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    acc.steps += 1.0;
     if (st.terminal) break;
-    if (lost) {
-      r.lost_belief = true;
-      break;
-    }
     s = st.next;
+    pending = true;
+    last_action = d.action;
+    last_obs = st.observation;
   }
   return r;
 }
@@ -187,8 +201,12 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
   if (estimator != "max" && estimator != "mean")
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
-  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit")
-    throw InvalidInputError("--rocksample-heuristic must be mdp or exit, got '" + rocksample_heuristic + "'");
+  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit" && rocksample_heuristic != "belief")
+    throw InvalidInputError("--rocksample-heuristic must be mdp, exit or belief, got '" + rocksample_heuristic + "'");
+  if (tag_heuristic != "tapir" && tag_heuristic != "mdp")
+    throw InvalidInputError("--tag-heuristic must be tapir or mdp, got '" + tag_heuristic + "'");
+  if (rocksample_actions != "legal" && rocksample_actions != "preferred")
+    throw InvalidInputError("--rocksample-actions must be legal or preferred, got '" + rocksample_actions + "'");
   if (recommendation != "best-mean" && recommendation != "most-visited")
     throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
 }
@@ -204,12 +222,20 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
     case ProblemSpec::kRockSample: {
       RockSample::Params rp{spec.n, spec.k};
       if (o.rocksample_heuristic == "exit") rp.heuristic = RockSample::Params::Heuristic::kExitEast;
-      run_all(RockSample(rp), o, rep, acc, progress);
+      if (o.rocksample_actions == "preferred" || o.rocksample_heuristic == "belief") {
+        RockSampleKnowledge::Knowledge kn;
+        kn.preferred_actions = o.rocksample_actions == "preferred";
+        kn.belief_heuristic = o.rocksample_heuristic == "belief";
+        run_all(RockSampleKnowledge(rp, kn), o, rep, acc, progress);
+      } else {
+        run_all(RockSample(rp), o, rep, acc, progress);
+      }
       break;
     }
     case ProblemSpec::kTag: {
       Tag::Params tp;
       if (o.tag_heuristic_steps >= 0.0) tp.heuristic_steps_per_cell = o.tag_heuristic_steps;
+      if (o.tag_heuristic == "mdp") tp.heuristic = Tag::Params::Heuristic::kMdp;
       run_all(Tag(tp), o, rep, acc, progress);
       break;
     }
@@ -237,6 +263,10 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   for (double x : acc.step_ms) ms += x;
   rep.step_ms_mean = acc.step_ms.empty() ? 0.0 : ms / static_cast<double>(acc.step_ms.size());
   rep.step_ms_p99 = percentile(acc.step_ms, 0.99);
+  double ums = 0.0;
+  for (double x : acc.update_ms) ums += x;
+  rep.update_ms_mean = acc.update_ms.empty() ? 0.0 : ums / static_cast<double>(acc.update_ms.size());
+  rep.update_ms_p99 = percentile(acc.update_ms, 0.99);
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;
   rep.peak_memory_bytes = acc.peak_memory;
@@ -252,8 +282,9 @@ std::string report_json(const SolveReport& r) {
   j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
                   {"estimator", o.estimator}, {"max_root_histories", o.max_root_histories}, {"recommendation", o.recommendation},
-                  {"tag_heuristic_steps", o.tag_heuristic_steps},
-                  {"rocksample_heuristic", o.rocksample_heuristic}};
+                  {"tag_heuristic_steps", o.tag_heuristic_steps}, {"tag_heuristic", o.tag_heuristic},
+                  {"rocksample_heuristic", o.rocksample_heuristic},
+                  {"rocksample_actions", o.rocksample_actions}};
   j["runs"] = r.runs;
   j["mean_discounted_return"] = r.mean_discounted_return;
   j["stderr_discounted_return"] = r.stderr_discounted_return;
@@ -262,6 +293,7 @@ std::string report_json(const SolveReport& r) {
   j["iterations_per_second"] = r.iterations_per_second;
   j["mean_iterations_per_step"] = r.mean_iterations_per_step;
   j["step_ms"] = {{"mean", r.step_ms_mean}, {"p99", r.step_ms_p99}};
+  j["update_ms"] = {{"mean", r.update_ms_mean}, {"p99", r.update_ms_p99}};
   j["bytes_per_history_step"] = {{"mean", r.bytes_per_history_step_mean}, {"max", r.bytes_per_history_step_max}};
   j["peak_memory_bytes"] = r.peak_memory_bytes;
   j["lost_belief_runs"] = r.lost_belief_runs;

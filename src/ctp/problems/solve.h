@@ -26,6 +26,8 @@ struct SolveOptions {
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
   std::string recommendation = "best-mean";  ///< best-mean | most-visited
   std::string rocksample_heuristic = "mdp";  ///< mdp (exact MDP, upper bound) | exit (walk east, lower bound)
+  std::string rocksample_actions = "legal";  ///< legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)
+  std::string tag_heuristic = "tapir";  ///< tapir (chase estimate) | mdp (fully observable MDP, upper bound)
   double tag_heuristic_steps = -1.0;  ///< Tag heuristic steps per cell of distance (< 0: 5, TAPIR's)
   /// Throws ctp::InvalidInputError naming the offending option.
   void validate() const;
@@ -49,8 +51,10 @@ struct SolveReport {
   double mean_steps = 0.0;
   double iterations_per_second = 0.0;  ///< sum of iterations / sum of search time
   double mean_iterations_per_step = 0.0;
-  double step_ms_mean = 0.0;  ///< search + belief update, per real step
+  double step_ms_mean = 0.0;  ///< belief update of the previous observation + search, per real step
   double step_ms_p99 = 0.0;
+  double update_ms_mean = 0.0;  ///< belief update alone (move the root, replenish, prune)
+  double update_ms_p99 = 0.0;
   double bytes_per_history_step_mean = 0.0;  ///< memory held / stored history steps, at the end of each search
   double bytes_per_history_step_max = 0.0;
   double peak_memory_bytes = 0.0;  ///< largest memory held by the solver after a search

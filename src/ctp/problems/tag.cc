@@ -1,7 +1,11 @@
 #include "ctp/problems/tag.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <utility>
 #include <string>
 
 #include "ctp/common/error.h"
@@ -52,6 +56,62 @@ Tag::Tag(Params p) : p_(p) {
       heuristic_[static_cast<std::size_t>(a * kCells + b)] = -p_.move_cost * (1.0 - gm) / (1.0 - g) + gm * p_.tag_reward;
     }
   }
+  // Fully observable MDP by value iteration. Successors: the opponent moves (relative to the
+  // robot's current cell), then the robot.
+  std::vector<std::array<std::pair<int, double>, 5>> opp_next(static_cast<std::size_t>(kCells * kCells));
+  std::vector<int> opp_count(static_cast<std::size_t>(kCells * kCells), 0);
+  for (int r = 0; r < kCells; ++r) {
+    for (int o = 0; o < kCells; ++o) {
+      const auto i = static_cast<std::size_t>(r * kCells + o);
+      for (int to = 0; to < kCells; ++to) {
+        const double q = opponent_move_probability(r, o, to);
+        if (q > 0.0) opp_next[i][static_cast<std::size_t>(opp_count[i]++)] = {to, q};
+      }
+    }
+  }
+  mdp_.assign(static_cast<std::size_t>(kCells * kCells), 0.0);
+  for (int sweep = 0; sweep < 100000; ++sweep) {
+    double change = 0.0;
+    for (int r = 0; r < kCells; ++r) {
+      for (int o = 0; o < kCells; ++o) {
+        const auto i = static_cast<std::size_t>(r * kCells + o);
+        double best = r == o ? p_.tag_reward : -std::numeric_limits<double>::infinity();
+        constexpr int kTagAction = static_cast<int>(kTag);
+        for (int a = 0; a <= kTagAction; ++a) {
+          if (a == kTagAction && r == o) continue;
+          double ev = 0.0;
+          for (int j = 0; j < opp_count[i]; ++j) {
+            const auto [to, q] = opp_next[i][static_cast<std::size_t>(j)];
+            const int r2 = a == kTagAction ? r : moved(r, a);
+            ev += q * mdp_[static_cast<std::size_t>(r2 * kCells + to)];
+          }
+          best = std::max(best, (a == kTagAction ? -p_.failed_tag_penalty : -p_.move_cost) + g * ev);
+        }
+        change = std::max(change, std::abs(best - mdp_[i]));
+        mdp_[i] = best;
+      }
+    }
+    if (change < 1e-10) break;
+  }
+}
+
+double Tag::opponent_move_probability(int robot, int opp, int to) const {
+  const double stay = p_.opponent_stay_probability;
+  double p = opp == to ? stay : 0.0;
+  const int ri = row(robot);
+  const int oi = row(opp);
+  const int rj = col(robot);
+  const int oj = col(opp);
+  for (int pick = 0; pick < 4; ++pick) {
+    int dir;
+    if (pick < 2) {
+      dir = static_cast<int>(ri > oi ? kNorth : ri < oi ? kSouth : (pick == 0 ? kNorth : kSouth));
+    } else {
+      dir = static_cast<int>(rj > oj ? kWest : rj < oj ? kEast : (pick == 2 ? kEast : kWest));
+    }
+    if (moved(opp, dir) == to) p += (1.0 - stay) * 0.25;
+  }
+  return p;
 }
 
 int Tag::distance(int a, int b) const { return std::abs(row(a) - row(b)) + std::abs(col(a) - col(b)); }

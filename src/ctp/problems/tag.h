@@ -35,6 +35,10 @@ class Tag {
     double failed_tag_penalty = 10.0;
     double discount = 0.95;
     double heuristic_steps_per_cell = 5.0;  ///< TAPIR: 1 / opponent_stay_probability
+    /// Leaf heuristic: TAPIR's chase estimate (above), or the exact value of the fully observable
+    /// MDP (the robot sees the opponent; value iteration over robot x opponent cells): an upper
+    /// bound on the POMDP's value of any belief over these states.
+    enum class Heuristic : std::uint8_t { kTapir, kMdp } heuristic = Heuristic::kTapir;
     void validate() const;
   };
 
@@ -95,7 +99,8 @@ class Tag {
 
   [[nodiscard]] double heuristic(const State& s) const {
     if (s.tagged != 0) return 0.0;
-    return heuristic_[static_cast<std::size_t>(s.robot * kCells + s.opponent)];
+    const auto i = static_cast<std::size_t>(s.robot * kCells + s.opponent);
+    return p_.heuristic == Params::Heuristic::kMdp ? mdp_[i] : heuristic_[i];
   }
 
   /// If the opponent was seen, the belief is exact: `count` copies of that state. Otherwise
@@ -106,6 +111,15 @@ class Tag {
     const auto cell = static_cast<std::uint8_t>(o >> 1U);
     (void)a;
     for (std::size_t i = 0; i < count; ++i) out.push_back(State{cell, cell, 0});
+  }
+
+  /// Probability that the opponent moves from `opp` to `to` in one step while the robot is at
+  /// `robot` (before the robot's own move), as in next_state.
+  [[nodiscard]] double opponent_move_probability(int robot, int opp, int to) const;
+
+  /// Exact value of the fully observable MDP at (robot, opponent), not yet tagged.
+  [[nodiscard]] double mdp_value(int robot, int opp) const {
+    return mdp_[static_cast<std::size_t>(robot * kCells + opp)];
   }
 
   /// Manhattan distance between two cells.
@@ -146,6 +160,7 @@ class Tag {
   std::array<int, kCells> cols_{};
   std::array<int, kCells * 4> move_{};
   std::vector<double> heuristic_;
+  std::vector<double> mdp_;
 };
 
 }  // namespace ctp::problems

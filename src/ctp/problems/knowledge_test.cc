@@ -1,0 +1,289 @@
+// Domain knowledge of the benchmark problems: RockSample's per-node posterior, preferred actions
+// and belief heuristic (RockSampleKnowledge), Tag's exact MDP heuristic, and ABT's per-node data.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "ctp/pomdp/abt.h"
+#include "ctp/pomdp/model.h"
+#include "ctp/problems/rocksample.h"
+#include "ctp/problems/tag.h"
+
+namespace ctp::problems {
+namespace {
+
+using pomdp::ActionList;
+using pomdp::Rng;
+using K = RockSampleKnowledge;
+
+static_assert(pomdp::HasNodeData<K> && pomdp::HasNodeActions<K> && pomdp::HasNodeHeuristic<K>);
+static_assert(!pomdp::HasNodeData<RockSample> && !pomdp::HasNodeData<Tag>);
+
+// Walks a random legal trajectory of the true POMDP from the start, tracking the node data.
+struct Walk {
+  std::vector<K::NodeData> data;
+  std::vector<RockSample::State> states;
+};
+
+Walk random_walk(const K& m, Rng& rng, int steps) {
+  Walk w;
+  auto s = m.sample_initial(rng);
+  K::NodeData d = m.root_data();
+  w.data.push_back(d);
+  w.states.push_back(s);
+  for (int t = 0; t < steps; ++t) {
+    ActionList legal;
+    m.legal_actions(s, legal);
+    pomdp::Action a = legal[rng.below(static_cast<std::uint32_t>(legal.size()))];
+    if (a == RockSample::kEast && s.x + 1 == m.params().n) a = RockSample::kCheck0;  // stay inside
+    const auto st = m.step(s, a, rng);
+    d = m.child_data(d, a, st.observation);
+    s = st.next;
+    w.data.push_back(d);
+    w.states.push_back(s);
+  }
+  return w;
+}
+
+TEST(RockSampleKnowledge, PosteriorIsBayesRuleAndPositionIsTracked) {
+  const K m(RockSample::Params{}, K::Knowledge{});
+  Rng rng(11);
+  for (int ep = 0; ep < 200; ++ep) {
+    // Exact posterior log-odds of each rock from the same history, in doubles.
+    auto s = m.sample_initial(rng);
+    K::NodeData d = m.root_data();
+    std::vector<double> lo(8, 0.0);
+    std::vector<bool> known(8, false);
+    std::uint16_t sampled = 0;
+    for (int t = 0; t < 40; ++t) {
+      ActionList legal;
+      m.legal_actions(s, legal);
+      pomdp::Action a = legal[rng.below(static_cast<std::uint32_t>(legal.size()))];
+      if (a == RockSample::kEast && s.x + 1 == 7) a = RockSample::kCheck0 + 3;
+      const auto st = m.step(s, a, rng);
+      if (a >= RockSample::kCheck0) {
+        const int r = static_cast<int>(a - RockSample::kCheck0);
+        const double p = m.check_accuracy(s.x, s.y, r);
+        if (!known[static_cast<std::size_t>(r)]) {
+          if (p >= 1.0) {
+            known[static_cast<std::size_t>(r)] = true;
+            lo[static_cast<std::size_t>(r)] = st.observation == RockSample::kGood ? 1e9 : -1e9;
+          } else {
+            // The stored log-odds saturate at +-126/16 nat (clamping is 1-Lipschitz: errors do not grow).
+            lo[static_cast<std::size_t>(r)] = std::clamp(
+                lo[static_cast<std::size_t>(r)] + (st.observation == RockSample::kGood ? 1 : -1) * std::log(p / (1 - p)),
+                -126.0 / 16, 126.0 / 16);
+          }
+        }
+      } else if (a == RockSample::kSample) {
+        const int r = m.rock_at(s.x, s.y);
+        sampled = static_cast<std::uint16_t>(sampled | (1U << static_cast<unsigned>(r)));
+        known[static_cast<std::size_t>(r)] = true;
+        lo[static_cast<std::size_t>(r)] = -1e9;
+      }
+      d = m.child_data(d, a, st.observation);
+      s = st.next;
+      ASSERT_EQ(d.x, s.x);
+      ASSERT_EQ(d.y, s.y);
+      ASSERT_EQ(d.sampled, sampled);
+      for (int r = 0; r < 8; ++r) {
+        const double exact = 1.0 / (1.0 + std::exp(-lo[static_cast<std::size_t>(r)]));
+        const double clamped = lo[static_cast<std::size_t>(r)];
+        if (known[static_cast<std::size_t>(r)]) {
+          EXPECT_EQ(m.probability_good(d, r), exact) << r;
+        } else {
+          // Quantisation: at most 1/32 nat per check.
+          const int checks = d.checks[static_cast<std::size_t>(r)];
+          const double got = std::log(m.probability_good(d, r) / (1 - m.probability_good(d, r)));
+          EXPECT_NEAR(got, clamped, checks / 32.0 + 1e-9) << r;
+        }
+      }
+    }
+  }
+}
+
+TEST(RockSampleKnowledge, PreferredActionsAreLegalAndFollowTheRules) {
+  const K m(RockSample::Params{}, K::Knowledge{});
+  Rng rng(12);
+  for (int ep = 0; ep < 200; ++ep) {
+    const Walk w = random_walk(m, rng, 30);
+    for (std::size_t i = 0; i < w.data.size(); ++i) {
+      const auto& s = w.states[i];
+      const auto& d = w.data[i];
+      ActionList pref;
+      ActionList legal;
+      m.node_actions(d, s, pref);
+      m.legal_actions(s, legal);
+      ASSERT_FALSE(pref.empty());
+      for (auto a : pref) EXPECT_TRUE(legal.contains(a)) << a;
+      const int here = m.rock_at(s.x, s.y);
+      if (here >= 0 && ((d.sampled >> static_cast<unsigned>(here)) & 1U) == 0 && m.probability_good(d, here) > 0.5) {
+        EXPECT_EQ(pref.size(), 1U);
+        EXPECT_TRUE(pref.contains(RockSample::kSample));
+      }
+      // A rock believed bad is never sampled; a sampled rock is never checked again.
+      if (here >= 0 && m.probability_good(d, here) < 0.5) {
+        EXPECT_FALSE(pref.contains(RockSample::kSample));
+      }
+      for (int r = 0; r < 8; ++r) {
+        if (((d.sampled >> static_cast<unsigned>(r)) & 1U) != 0) {
+          EXPECT_FALSE(pref.contains(RockSample::kCheck0 + static_cast<pomdp::Action>(r)));
+        }
+      }
+    }
+  }
+  // Without the option, the searched actions are the legal ones.
+  const K plain(RockSample::Params{}, K::Knowledge{false, true});
+  ActionList a;
+  ActionList b;
+  plain.node_actions(plain.root_data(), plain.sample_initial(rng), a);
+  plain.legal_actions(plain.sample_initial(rng), b);
+  EXPECT_EQ(a.size(), b.size());
+}
+
+// E over the posterior of the exact MDP value (full information) bounds the belief heuristic
+// (the value of one executable policy) from above; with every rock known they coincide.
+TEST(RockSampleKnowledge, BeliefHeuristicIsBelowTheMdpValueAndExactWhenAllIsKnown) {
+  const K m(RockSample::Params{}, K::Knowledge{});
+  Rng rng(13);
+  for (int ep = 0; ep < 100; ++ep) {
+    const Walk w = random_walk(m, rng, 25);
+    for (std::size_t i = 0; i < w.data.size(); i += 5) {
+      const auto& d = w.data[i];
+      const auto& s = w.states[i];
+      if (s.done != 0) continue;
+      double upper = 0.0;
+      for (unsigned mask = 0; mask < 256; ++mask) {
+        double p = 1.0;
+        for (int r = 0; r < 8; ++r) {
+          const double g = m.probability_good(d, r);
+          p *= ((mask >> static_cast<unsigned>(r)) & 1U) != 0 ? g : 1.0 - g;
+        }
+        if (p == 0.0) continue;
+        upper += p * m.heuristic(RockSample::State{s.x, s.y, static_cast<std::uint16_t>(mask), 0});
+      }
+      const double h = m.belief_value(s.x, s.y, d);
+      EXPECT_LE(h, upper + 1e-9);
+      // At least the value of walking east at once.
+      EXPECT_GE(h, std::pow(0.95, 6 - s.x) * 10.0 - 1e-9);
+    }
+  }
+  // All rocks known: rocks 2 and 5 good, the others bad.
+  K::NodeData d = m.root_data();
+  for (int r = 0; r < 8; ++r) d.log_odds[static_cast<std::size_t>(r)] = static_cast<std::int8_t>(r == 2 || r == 5 ? K::kCertain : -K::kCertain);
+  const RockSample::State s{0, 3, (1U << 2U) | (1U << 5U), 0};
+  EXPECT_NEAR(m.belief_value(0, 3, d), m.heuristic(s), 1e-12);
+  EXPECT_EQ(m.node_heuristic(s, d), m.belief_value(0, 3, d));
+}
+
+// ABT keeps the model's node data along the tree: the root's data after a real step is the
+// child data of the step, and the root's searched actions are the node actions.
+TEST(RockSampleKnowledge, AbtCarriesNodeDataAndSearchesTheNodeActions) {
+  const K m(RockSample::Params{}, K::Knowledge{});
+  pomdp::AbtParams p;
+  p.ucb_c = 5.0;
+  p.min_particles = 200;
+  pomdp::Abt<K> abt(m, p, 3);
+  Rng env(4);
+  auto s = m.sample_initial(env);
+  K::NodeData d = m.root_data();
+  for (int t = 0; t < 10; ++t) {
+    const auto dec = abt.search(pomdp::Budget{2000, 0.0});
+    ASSERT_EQ(dec.status, pomdp::SearchStatus::kOk);
+    ActionList pref;
+    m.node_actions(d, s, pref);
+    ASSERT_EQ(dec.stats.root_actions.size(), pref.size());
+    for (std::size_t k = 0; k < pref.size(); ++k) EXPECT_EQ(dec.stats.root_actions[k].action, pref[k]);
+    const auto st = m.step(s, dec.action, env);
+    if (st.terminal) break;
+    abt.update(dec.action, st.observation);
+    d = m.child_data(d, dec.action, st.observation);
+    EXPECT_TRUE(abt.root_node_data() == d) << t;
+    abt.prune();
+    EXPECT_TRUE(abt.root_node_data() == d) << t;
+    s = st.next;
+  }
+}
+
+TEST(Tag, OpponentMoveProbabilitiesMatchTheTransition) {
+  const Tag m;
+  Rng rng(21);
+  for (int r = 0; r < Tag::kCells; r += 3) {
+    for (int o = 0; o < Tag::kCells; o += 2) {
+      double sum = 0.0;
+      for (int to = 0; to < Tag::kCells; ++to) sum += m.opponent_move_probability(r, o, to);
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+      if (r == o) continue;
+      std::vector<int> count(Tag::kCells, 0);
+      const int n = 20000;
+      for (int i = 0; i < n; ++i) {
+        const auto st = m.step(Tag::State{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(o), 0}, Tag::kTag, rng);
+        ++count[st.next.opponent];
+      }
+      for (int to = 0; to < Tag::kCells; ++to) {
+        EXPECT_NEAR(count[static_cast<std::size_t>(to)] / static_cast<double>(n), m.opponent_move_probability(r, o, to), 0.015);
+      }
+    }
+  }
+}
+
+// The exact MDP value satisfies Bellman's equation, is 10 when tagging is possible, and bounds
+// from above the return of a policy that knows the opponent's cell (greedy chase, Monte Carlo).
+TEST(Tag, MdpHeuristicIsTheFullyObservableValue) {
+  Tag::Params tp;
+  tp.heuristic = Tag::Params::Heuristic::kMdp;
+  const Tag m(tp);
+  const double g = 0.95;
+  for (int r = 0; r < Tag::kCells; ++r) {
+    for (int o = 0; o < Tag::kCells; ++o) {
+      double best = r == o ? 10.0 : -1e300;
+      for (int a = 0; a < 5; ++a) {
+        if (a == 4 && r == o) continue;
+        double ev = 0.0;
+        for (int to = 0; to < Tag::kCells; ++to) {
+          const int r2 = a == 4 ? r : m.moved(r, a);
+          ev += m.opponent_move_probability(r, o, to) * m.mdp_value(r2, to);
+        }
+        best = std::max(best, (a == 4 ? -10.0 : -1.0) + g * ev);
+      }
+      EXPECT_NEAR(m.mdp_value(r, o), best, 1e-8);
+      EXPECT_EQ(m.heuristic(Tag::State{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(o), 0}), m.mdp_value(r, o));
+    }
+  }
+  EXPECT_EQ(m.mdp_value(5, 5), 10.0);
+  Rng rng(22);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto s0 = m.sample_initial(rng);
+    double total = 0.0;
+    const int n = 300;
+    for (int i = 0; i < n; ++i) {
+      auto s = s0;
+      double disc = 1.0;
+      for (int t = 0; t < 200; ++t) {
+        pomdp::Action a = Tag::kTag;
+        if (s.robot != s.opponent) {
+          int bestd = 1000;
+          for (pomdp::Action b = 0; b < 4; ++b) {
+            const int d = m.distance(m.moved(s.robot, static_cast<int>(b)), s.opponent);
+            if (d < bestd) {
+              bestd = d;
+              a = b;
+            }
+          }
+        }
+        const auto st = m.step(s, a, rng);
+        total += disc * st.reward;
+        disc *= g;
+        if (st.terminal) break;
+        s = st.next;
+      }
+    }
+    EXPECT_LE(total / n, m.mdp_value(s0.robot, s0.opponent) + 0.3);
+  }
+}
+
+}  // namespace
+}  // namespace ctp::problems
