@@ -35,6 +35,8 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--estimator", opt->estimator, "abt belief value estimator: mean (TAPIR's) | max")->default_val("mean");
   app.add_option("--max-root-histories", opt->max_root_histories,
                  "abt: histories kept below the root after a step (0: no bound)");
+  app.add_option("--prune", opt->prune, "abt: amortised (when the entry arena doubled) | every-step | never")
+      ->default_val("amortised");
   app.add_option("--recommendation", opt->recommendation, "root action: best-mean | most-visited")
       ->default_val("best-mean");
   app.add_option("--rocksample-heuristic", opt->rocksample_heuristic,
@@ -47,6 +49,10 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--tag-heuristic", opt->tag_heuristic,
                  "Tag heuristic: tapir (chase estimate) | mdp (fully observable MDP, upper bound)")
       ->default_val("tapir");
+  app.add_option("--tag-actions", opt->tag_actions,
+                 "Tag searched actions: legal (all five) | preferred (Tag only when the opponent is seen, else "
+                 "the moves that change the cell)")
+      ->default_val("legal");
   app.add_option("--tag-heuristic-steps", opt->tag_heuristic_steps,
                  "Tag heuristic: steps per cell of distance (default 5 = 1/0.2, TAPIR's)");
   app.add_flag("--verbose", *verbose, "print every episode");

@@ -146,7 +146,8 @@ class Abt {
     Decision d;
     root_particles_.clear();
     if (!root_initial_) {
-      for (std::uint32_t idx : root_entries_) root_particles_.push_back(entries_[idx].state);
+      root_particles_.reserve(root_entries_.size());
+      for_each_root_entry([&](std::uint32_t idx) { root_particles_.push_back(entries_[idx].state); });
       if (root_particles_.empty()) {
         d.status = SearchStatus::kNoParticles;
         fill_stats(d.stats, 0, clock.elapsed_ms());
@@ -198,10 +199,10 @@ class Abt {
     }
     scratch_index_.clear();
     if (edge != kNone) {
-      for (std::uint32_t idx : root_entries_) {
+      for_each_root_entry([&](std::uint32_t idx) {
         const Entry& e = entries_[idx];
         if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) scratch_index_.push_back(idx + 1);
-      }
+      });
     }
     // The parent belief is needed only if the child's particles must be replenished.
     parent_states_.clear();
@@ -209,7 +210,7 @@ class Abt {
       if (root_initial_) {
         for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
       } else {
-        for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
+        for_each_root_entry([&](std::uint32_t idx) { parent_states_.push_back(entries_[idx].state); });
       }
     }
     if (child == kNone) {
@@ -507,10 +508,10 @@ class Abt {
   void prune() {
     // Nodes, action statistics and edges are rebuilt breadth-first into the spare arenas (which
     // keep their capacity from step to step); entries are compacted in place.
-    ArenaVector<Node>& nn = spare_nodes_;
-    ArenaVector<ActionStat>& na = spare_actions_;
-    ArenaVector<Edge>& ne = spare_edges_;
-    ArenaVector<std::uint16_t>& nids = spare_action_ids_;
+    Arena<Node>& nn = spare_nodes_;
+    Arena<ActionStat>& na = spare_actions_;
+    Arena<Edge>& ne = spare_edges_;
+    Arena<std::uint16_t>& nids = spare_action_ids_;
     nn.clear();
     na.clear();
     nids.clear();
@@ -621,6 +622,21 @@ class Abt {
     std::uint32_t count;
   };
 
+  /// Calls f(index) for every root entry, in order. The entries are one per history, far apart in
+  /// the arena: with millions of histories (Tag keeps almost all) the scan is a string of cache
+  /// misses, so the entries a few places ahead are prefetched.
+  template <class F>
+  void for_each_root_entry(F&& f) const {
+    constexpr std::size_t kAhead = 16;
+    const std::size_t n = root_entries_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+#if defined(__GNUC__)
+      if (i + kAhead < n) __builtin_prefetch(&entries_[root_entries_[i + kAhead]]);
+#endif
+      f(root_entries_[i]);
+    }
+  }
+
   /// Entries below the root, from the node statistics (terminal ends not counted).
   [[nodiscard]] std::size_t reachable_entries_estimate() {
     std::size_t n = 0;
@@ -642,10 +658,14 @@ class Abt {
   template <class V>
   static void shrink_if_oversized(V& v) {
     if (v.capacity() > 2 * std::max<std::size_t>(v.size(), 4096)) {
-      V t;
-      t.reserve(v.size() + v.size() / 2);
-      t.assign(v.begin(), v.end());
-      v.swap(t);
+      if constexpr (requires { v.shrink_to(std::size_t{0}); }) {
+        v.shrink_to(v.size() + v.size() / 2);
+      } else {
+        V t;
+        t.reserve(v.size() + v.size() / 2);
+        t.assign(v.begin(), v.end());
+        v.swap(t);
+      }
     }
   }
 
@@ -946,26 +966,26 @@ class Abt {
   AbtParams params_;
   Rng rng_;
   double gamma_ = 1.0;
-  ArenaVector<Entry> entries_;
-  ArenaVector<Node> nodes_;
-  ArenaVector<NodeData> data_;  ///< parallel to nodes_ if the model has node data, else empty
-  ArenaVector<NodeData> spare_data_;
-  ArenaVector<ActionStat> actions_;
-  ArenaVector<std::uint16_t> action_ids_;  ///< parallel to actions_
-  ArenaVector<Edge> edges_;
+  ChunkedArena<Entry> entries_;  ///< chunked: growth moves nothing (see arena_allocator.h)
+  Arena<Node> nodes_;
+  Arena<NodeData> data_;  ///< parallel to nodes_ if the model has node data, else empty
+  Arena<NodeData> spare_data_;
+  Arena<ActionStat> actions_;
+  Arena<std::uint16_t> action_ids_;  ///< parallel to actions_
+  Arena<Edge> edges_;
   ArenaVector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
   ArenaVector<std::uint32_t> scratch_index_;
   std::vector<State> root_particles_;  ///< snapshot of the root particles' states for one search
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
   std::vector<ChangeMask> masks_;
-  ArenaVector<Node> spare_nodes_;
-  ArenaVector<ActionStat> spare_actions_;
-  ArenaVector<std::uint16_t> spare_action_ids_;
-  ArenaVector<Edge> spare_edges_;
-  ArenaVector<std::uint32_t> node_map_;
-  ArenaVector<std::uint32_t> edge_map_;
-  ArenaVector<std::uint32_t> order_;
+  Arena<Node> spare_nodes_;
+  Arena<ActionStat> spare_actions_;
+  Arena<std::uint16_t> spare_action_ids_;
+  Arena<Edge> spare_edges_;
+  Arena<std::uint32_t> node_map_;
+  Arena<std::uint32_t> edge_map_;
+  Arena<std::uint32_t> order_;
   ActionList legal_;
   std::size_t last_pruned_size_ = 0;
   std::uint32_t root_ = 0;

@@ -8,10 +8,15 @@
 /// works when the system's THP mode is "madvise" or "always"): 512 times fewer faults. Smaller
 /// blocks come from std::allocator. Stateless; all instances are interchangeable.
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #if defined(__linux__)
@@ -62,5 +67,191 @@ class ArenaAllocator {
 /// A vector whose storage comes from ArenaAllocator.
 template <class T>
 using ArenaVector = std::vector<T, ArenaAllocator<T>>;
+
+/// A growable array of a trivially copyable type on malloc / realloc. A large block grows by
+/// realloc, which for blocks of mapped pages (glibc: above the mmap threshold) moves the pages
+/// (mremap) instead of copying them: growing a 700 MB arena inside a 100 ms search step then
+/// takes microseconds instead of a copy of hundreds of milliseconds. These blocks are not marked
+/// for huge pages: measured on Tag at 100 ms per step, huge pages under realloc / mremap gave
+/// searches that stalled for up to 900 ms (p99 of the step time 916 ms against 234 ms without).
+/// Only the members the solvers use.
+template <class T>
+class TrivialArena {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  using value_type = T;
+  TrivialArena() noexcept = default;
+  TrivialArena(const TrivialArena& o) { assign(o.begin(), o.end()); }
+  TrivialArena(TrivialArena&& o) noexcept { swap(o); }
+  TrivialArena& operator=(const TrivialArena& o) {
+    if (this != &o) assign(o.begin(), o.end());
+    return *this;
+  }
+  TrivialArena& operator=(TrivialArena&& o) noexcept {
+    TrivialArena t(std::move(o));
+    swap(t);
+    return *this;
+  }
+  ~TrivialArena() { std::free(p_); }
+
+  [[nodiscard]] std::size_t size() const noexcept { return n_; }
+  [[nodiscard]] std::size_t capacity() const noexcept { return cap_; }
+  [[nodiscard]] bool empty() const noexcept { return n_ == 0; }
+  T* data() noexcept { return p_; }
+  const T* data() const noexcept { return p_; }
+  T* begin() noexcept { return p_; }
+  T* end() noexcept { return p_ + n_; }
+  const T* begin() const noexcept { return p_; }
+  const T* end() const noexcept { return p_ + n_; }
+  T& operator[](std::size_t i) noexcept { return p_[i]; }
+  const T& operator[](std::size_t i) const noexcept { return p_[i]; }
+  T& back() noexcept { return p_[n_ - 1]; }
+
+  void push_back(const T& v) {
+    if (n_ == cap_) {
+      const T copy = v;  // v may live in this arena
+      grow(n_ + 1);
+      std::memcpy(static_cast<void*>(p_ + n_), &copy, sizeof(T));
+    } else {
+      std::memcpy(static_cast<void*>(p_ + n_), &v, sizeof(T));
+    }
+    ++n_;
+  }
+  void clear() noexcept { n_ = 0; }
+  void reserve(std::size_t n) {
+    if (n > cap_) reallocate(n);
+  }
+  void resize(std::size_t n) {
+    reserve(n);
+    for (std::size_t i = n_; i < n; ++i) new (p_ + i) T();
+    n_ = n;
+  }
+  void assign(std::size_t n, const T& v) {
+    n_ = 0;
+    reserve(n);
+    for (std::size_t i = 0; i < n; ++i) new (p_ + i) T(v);
+    n_ = n;
+  }
+  void assign(const T* first, const T* last) {
+    const auto n = static_cast<std::size_t>(last - first);
+    n_ = 0;
+    reserve(n);
+    if (n > 0) std::memcpy(static_cast<void*>(p_), first, n * sizeof(T));
+    n_ = n;
+  }
+  void swap(TrivialArena& o) noexcept {
+    std::swap(p_, o.p_);
+    std::swap(n_, o.n_);
+    std::swap(cap_, o.cap_);
+  }
+  /// Reduces the capacity to max(size(), cap) in place (realloc).
+  void shrink_to(std::size_t cap) {
+    cap = std::max(cap, n_);
+    if (cap < cap_ && cap > 0) reallocate(cap);
+  }
+  void shrink_to_fit() {
+    if (n_ == 0) {
+      std::free(p_);
+      p_ = nullptr;
+      cap_ = 0;
+    } else if (cap_ > n_) {
+      reallocate(n_);
+    }
+  }
+
+ private:
+  void grow(std::size_t need) { reallocate(std::max<std::size_t>({need, 2 * cap_, 64})); }
+  void reallocate(std::size_t cap) {
+    if (cap > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    void* q = std::realloc(static_cast<void*>(p_), cap * sizeof(T));
+    if (q == nullptr) throw std::bad_alloc();
+    p_ = static_cast<T*>(q);
+    cap_ = cap;
+  }
+
+  T* p_ = nullptr;
+  std::size_t n_ = 0;
+  std::size_t cap_ = 0;
+};
+
+/// A growable array in fixed chunks of at most 4 MiB (a power-of-two number of elements), each
+/// from ArenaAllocator (huge pages): growing never moves or copies an element, so a search that
+/// outgrows its arena does not stall for a copy, and elements keep their addresses. For the
+/// largest arena (ABT's history entries). Only the members the solvers use.
+template <class T>
+class ChunkedArena {
+  static_assert(std::is_trivially_copyable_v<T>);
+  static constexpr std::size_t per_chunk_log2() {
+    std::size_t k = 0;
+    while ((std::size_t{2} << k) * sizeof(T) <= (std::size_t{4} << 20U)) ++k;
+    return k;
+  }
+
+ public:
+  using value_type = T;
+  static constexpr std::size_t kShift = per_chunk_log2();
+  static constexpr std::size_t kPerChunk = std::size_t{1} << kShift;
+
+  ChunkedArena() noexcept = default;
+  ChunkedArena(const ChunkedArena&) = delete;
+  ChunkedArena& operator=(const ChunkedArena&) = delete;
+  ChunkedArena(ChunkedArena&& o) noexcept { swap(o); }
+  ChunkedArena& operator=(ChunkedArena&& o) noexcept {
+    ChunkedArena t(std::move(o));
+    swap(t);
+    return *this;
+  }
+  ~ChunkedArena() { shrink_to(0); }
+
+  [[nodiscard]] std::size_t size() const noexcept { return n_; }
+  [[nodiscard]] std::size_t capacity() const noexcept { return chunks_.size() * kPerChunk; }
+  [[nodiscard]] bool empty() const noexcept { return n_ == 0; }
+  T& operator[](std::size_t i) noexcept { return chunks_[i >> kShift][i & (kPerChunk - 1)]; }
+  const T& operator[](std::size_t i) const noexcept { return chunks_[i >> kShift][i & (kPerChunk - 1)]; }
+
+  void push_back(const T& v) {
+    if (n_ == capacity()) add_chunk();  // existing elements do not move: v stays valid
+    std::memcpy(static_cast<void*>(&(*this)[n_]), &v, sizeof(T));
+    ++n_;
+  }
+  void clear() noexcept { n_ = 0; }
+  void reserve(std::size_t n) {
+    while (capacity() < n) add_chunk();
+  }
+  /// Shrinking only drops elements; growing value-initialises the new ones.
+  void resize(std::size_t n) {
+    reserve(n);
+    for (std::size_t i = n_; i < n; ++i) new (&(*this)[i]) T();
+    n_ = n;
+  }
+  void swap(ChunkedArena& o) noexcept {
+    chunks_.swap(o.chunks_);
+    std::swap(n_, o.n_);
+  }
+  /// Frees the chunks beyond max(size(), cap) elements.
+  void shrink_to(std::size_t cap) {
+    cap = std::max(cap, n_);
+    const std::size_t keep = (cap + kPerChunk - 1) >> kShift;
+    ArenaAllocator<T> alloc;
+    while (chunks_.size() > keep) {
+      alloc.deallocate(chunks_.back(), kPerChunk);
+      chunks_.pop_back();
+    }
+  }
+
+ private:
+  void add_chunk() {
+    chunks_.reserve(chunks_.size() + 1);
+    chunks_.push_back(ArenaAllocator<T>{}.allocate(kPerChunk));
+  }
+
+  std::vector<T*> chunks_;
+  std::size_t n_ = 0;
+};
+
+/// The solvers' arena type: TrivialArena for trivially copyable element types, else ArenaVector.
+template <class T>
+using Arena = std::conditional_t<std::is_trivially_copyable_v<T>, TrivialArena<T>, ArenaVector<T>>;
 
 }  // namespace ctp::pomdp

@@ -209,6 +209,10 @@ void RockSampleKnowledge::node_actions(const NodeData& d, const State& s, pomdp:
   const auto unsampled = [&](int r) { return ((d.sampled >> static_cast<unsigned>(r)) & 1U) == 0; };
   if (here >= 0 && unsampled(here) && d.log_odds[static_cast<std::size_t>(here)] > 0) {
     out.push_back(kSample);
+    // Unlike Silver & Veness' rule: a check here is exact, so it stays preferred while in doubt.
+    if (kn_.check_here && d.log_odds[static_cast<std::size_t>(here)] < kCertain) {
+      out.push_back(static_cast<pomdp::Action>(kCheck0 + here));
+    }
     return;
   }
   bool any = false;

@@ -203,6 +203,10 @@ class RockSampleKnowledge : public RockSample {
   struct Knowledge {
     bool preferred_actions = true;
     bool belief_heuristic = true;
+    bool check_here = false;  ///< on a likely good rock not known good: Check of it preferred too
+    /// With belief_heuristic: weight of the exact-MDP value (an upper bound) mixed into the leaf
+    /// value, w * MDP + (1 - w) * belief value (0: the belief value alone).
+    double upper_weight = 0.0;
   };
   struct NodeData {
     std::array<std::int8_t, 16> log_odds{};  ///< 1/16 nat; +-kCertain: known good / bad
@@ -229,7 +233,9 @@ class RockSampleKnowledge : public RockSample {
   void node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const;
   [[nodiscard]] double node_heuristic(const State& s, const NodeData& d) const {
     if (s.done != 0) return 0.0;
-    return kn_.belief_heuristic ? belief_value(s.x, s.y, d) : heuristic(s);
+    if (!kn_.belief_heuristic) return heuristic(s);
+    const double lower = belief_value(s.x, s.y, d);
+    return kn_.upper_weight > 0.0 ? kn_.upper_weight * heuristic(s) + (1.0 - kn_.upper_weight) * lower : lower;
   }
 
   /// Posterior probability that `rock` is good given the node's history (0 once sampled).

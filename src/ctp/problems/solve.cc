@@ -96,6 +96,7 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
   // step's observation, then the search. With a time budget the search gets only what the update
   // left of the step, so the step's total stays within --step-ms.
   bool pending = false;
+  double overrun_ms = 0.0;
   pomdp::Action last_action = pomdp::kNoAction;
   typename M::Observation last_obs{};
   for (int t = 0; t < o.max_steps; ++t) {
@@ -111,10 +112,13 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
     pomdp::Budget budget{o.iterations, o.step_ms};
     if (o.step_ms > 0.0) {
       const double used = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      // At least a sliver of search, so that an update that overran still yields a decision.
-      budget.time_ms = std::max(o.step_ms - used, 0.01);
+      // The search also starts earlier by how much searches have overrun their deadline so far
+      // (running mean), and gets at least a sliver, so that an update that overran still yields
+      // a decision.
+      budget.time_ms = std::max(o.step_ms - used - overrun_ms, 0.01);
     }
     const pomdp::Decision d = solver.search(budget);
+    if (o.step_ms > 0.0) overrun_ms = std::max(0.0, 0.8 * overrun_ms + 0.2 * (d.stats.time_ms - budget.time_ms));
     if (d.status != pomdp::SearchStatus::kOk) {
       r.lost_belief = true;
       break;
@@ -159,6 +163,8 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.estimator = o.estimator == "mean" ? pomdp::ValueEstimator::kMean : pomdp::ValueEstimator::kMax;
       p.recommendation = recommendation_of(o);
       p.max_root_histories = static_cast<std::uint32_t>(o.max_root_histories);
+      p.prune_unreachable = o.prune != "never";
+      p.prune_every_step = o.prune == "every-step";
       pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     } else {
@@ -201,12 +207,19 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
   if (estimator != "max" && estimator != "mean")
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
-  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit" && rocksample_heuristic != "belief")
-    throw InvalidInputError("--rocksample-heuristic must be mdp, exit or belief, got '" + rocksample_heuristic + "'");
+  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit" && rocksample_heuristic != "belief" &&
+      rocksample_heuristic != "belief-mix")
+    throw InvalidInputError("--rocksample-heuristic must be mdp, exit, belief or belief-mix, got '" +
+                            rocksample_heuristic + "'");
+  if (prune != "amortised" && prune != "every-step" && prune != "never")
+    throw InvalidInputError("--prune must be amortised, every-step or never, got '" + prune + "'");
+  if (tag_actions != "legal" && tag_actions != "preferred")
+    throw InvalidInputError("--tag-actions must be legal or preferred, got '" + tag_actions + "'");
   if (tag_heuristic != "tapir" && tag_heuristic != "mdp")
     throw InvalidInputError("--tag-heuristic must be tapir or mdp, got '" + tag_heuristic + "'");
-  if (rocksample_actions != "legal" && rocksample_actions != "preferred")
-    throw InvalidInputError("--rocksample-actions must be legal or preferred, got '" + rocksample_actions + "'");
+  if (rocksample_actions != "legal" && rocksample_actions != "preferred" && rocksample_actions != "preferred-check")
+    throw InvalidInputError("--rocksample-actions must be legal, preferred or preferred-check, got '" +
+                            rocksample_actions + "'");
   if (recommendation != "best-mean" && recommendation != "most-visited")
     throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
 }
@@ -222,10 +235,12 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
     case ProblemSpec::kRockSample: {
       RockSample::Params rp{spec.n, spec.k};
       if (o.rocksample_heuristic == "exit") rp.heuristic = RockSample::Params::Heuristic::kExitEast;
-      if (o.rocksample_actions == "preferred" || o.rocksample_heuristic == "belief") {
+      if (o.rocksample_actions != "legal" || o.rocksample_heuristic.rfind("belief", 0) == 0) {
         RockSampleKnowledge::Knowledge kn;
-        kn.preferred_actions = o.rocksample_actions == "preferred";
-        kn.belief_heuristic = o.rocksample_heuristic == "belief";
+        kn.preferred_actions = o.rocksample_actions != "legal";
+        kn.check_here = o.rocksample_actions == "preferred-check";
+        kn.belief_heuristic = o.rocksample_heuristic.rfind("belief", 0) == 0;
+        if (o.rocksample_heuristic == "belief-mix") kn.upper_weight = 0.5;
         run_all(RockSampleKnowledge(rp, kn), o, rep, acc, progress);
       } else {
         run_all(RockSample(rp), o, rep, acc, progress);
@@ -236,7 +251,11 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
       Tag::Params tp;
       if (o.tag_heuristic_steps >= 0.0) tp.heuristic_steps_per_cell = o.tag_heuristic_steps;
       if (o.tag_heuristic == "mdp") tp.heuristic = Tag::Params::Heuristic::kMdp;
-      run_all(Tag(tp), o, rep, acc, progress);
+      if (o.tag_actions == "preferred") {
+        run_all(TagKnowledge(tp), o, rep, acc, progress);
+      } else {
+        run_all(Tag(tp), o, rep, acc, progress);
+      }
       break;
     }
   }
@@ -283,6 +302,7 @@ std::string report_json(const SolveReport& r) {
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
                   {"estimator", o.estimator}, {"max_root_histories", o.max_root_histories}, {"recommendation", o.recommendation},
                   {"tag_heuristic_steps", o.tag_heuristic_steps}, {"tag_heuristic", o.tag_heuristic},
+                  {"tag_actions", o.tag_actions}, {"prune", o.prune},
                   {"rocksample_heuristic", o.rocksample_heuristic},
                   {"rocksample_actions", o.rocksample_actions}};
   j["runs"] = r.runs;

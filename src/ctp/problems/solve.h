@@ -24,10 +24,12 @@ struct SolveOptions {
   std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
   std::string estimator = "mean"; ///< abt belief value: mean (TAPIR's default) | max
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
+  std::string prune = "amortised";  ///< abt: amortised (when the arena doubled) | every-step | never
   std::string recommendation = "best-mean";  ///< best-mean | most-visited
   std::string rocksample_heuristic = "mdp";  ///< mdp (exact MDP, upper bound) | exit (walk east, lower bound)
   std::string rocksample_actions = "legal";  ///< legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)
   std::string tag_heuristic = "tapir";  ///< tapir (chase estimate) | mdp (fully observable MDP, upper bound)
+  std::string tag_actions = "legal";  ///< legal (all five) | preferred (TagKnowledge: Tag only when seen)
   double tag_heuristic_steps = -1.0;  ///< Tag heuristic steps per cell of distance (< 0: 5, TAPIR's)
   /// Throws ctp::InvalidInputError naming the offending option.
   void validate() const;

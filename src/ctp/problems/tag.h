@@ -163,4 +163,39 @@ class Tag {
   std::vector<double> mdp_;
 };
 
+/// Tag with domain knowledge for the search: the same POMDP as Tag. Each ABT node carries its
+/// last observation (NodeData: 0 before the first one, else observation + 1), and the searched
+/// actions are (an option, preferred_actions): Tag alone if the opponent was just seen (the
+/// robot is then certainly in its cell, and tagging earns the largest reward there is); otherwise
+/// the moves that change the robot's cell (a failed Tag costs 10 for the transition of a move
+/// into a wall, which costs 1; a move into a wall leaves the robot waiting, and the opponent never
+/// comes closer). Before the first observation (robot cell unknown) the four moves.
+class TagKnowledge : public Tag {
+ public:
+  using NodeData = std::uint8_t;
+
+  TagKnowledge() : Tag() {}
+  explicit TagKnowledge(Params p) : Tag(p) {}
+
+  [[nodiscard]] NodeData root_data() const { return 0; }
+  [[nodiscard]] NodeData child_data(NodeData /*d*/, pomdp::Action /*a*/, Observation o) const {
+    return static_cast<NodeData>(o + 1U);
+  }
+  void node_actions(NodeData d, const State& /*s*/, pomdp::ActionList& out) const {
+    if (d == 0) {
+      for (pomdp::Action a = kNorth; a <= kWest; ++a) out.push_back(a);
+      return;
+    }
+    const auto o = static_cast<unsigned>(d - 1U);
+    if ((o & 1U) != 0) {
+      out.push_back(kTag);
+      return;
+    }
+    const int cell = static_cast<int>(o >> 1U);
+    for (int dir = 0; dir < 4; ++dir) {
+      if (moved(cell, dir) != cell) out.push_back(static_cast<pomdp::Action>(dir));
+    }
+  }
+};
+
 }  // namespace ctp::problems

@@ -1,0 +1,85 @@
+// The solvers' arenas (arena_allocator.h) behave like the vectors they replace.
+
+#include "ctp/pomdp/arena_allocator.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace ctp::pomdp {
+namespace {
+
+struct Item {
+  std::uint64_t a;
+  std::uint32_t b;
+  std::uint8_t c;
+};
+
+template <class A>
+void check_like_vector(A& arena, std::size_t n) {
+  std::vector<Item> ref;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Item it{i * 7, static_cast<std::uint32_t>(i), static_cast<std::uint8_t>(i)};
+    arena.push_back(it);
+    ref.push_back(it);
+    if (i % 1000 == 999) {
+      arena.push_back(arena[i / 2]);  // an element of the arena itself, across a growth
+      ref.push_back(ref[i / 2]);
+    }
+  }
+  ASSERT_EQ(arena.size(), ref.size());
+  EXPECT_GE(arena.capacity(), arena.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    ASSERT_EQ(arena[i].a, ref[i].a) << i;
+    ASSERT_EQ(arena[i].b, ref[i].b) << i;
+    ASSERT_EQ(arena[i].c, ref[i].c) << i;
+  }
+  arena.resize(ref.size() / 3);
+  ref.resize(ref.size() / 3);
+  arena.shrink_to(0);
+  EXPECT_GE(arena.capacity(), arena.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) ASSERT_EQ(arena[i].a, ref[i].a) << i;
+  arena.resize(ref.size() + 5);
+  EXPECT_EQ(arena[ref.size() + 4].a, 0U);  // value-initialised
+  A other;
+  other.push_back(Item{1, 2, 3});
+  arena.swap(other);
+  EXPECT_EQ(arena.size(), 1U);
+  EXPECT_EQ(other.size(), ref.size() + 5);
+  arena.clear();
+  EXPECT_TRUE(arena.empty());
+}
+
+TEST(Arena, ChunkedArenaCrossesChunksWithoutMovingElements) {
+  ChunkedArena<Item> a;
+  const std::size_t n = 3 * ChunkedArena<Item>::kPerChunk + 17;
+  check_like_vector(a, n);
+  ChunkedArena<Item> b;
+  b.push_back(Item{5, 6, 7});
+  const Item* first = &b[0];
+  for (std::size_t i = 0; i < 2 * ChunkedArena<Item>::kPerChunk; ++i) b.push_back(Item{i, 0, 0});
+  EXPECT_EQ(first, &b[0]);  // growth moved nothing
+  EXPECT_LE(ChunkedArena<Item>::kPerChunk * sizeof(Item), std::size_t{4} << 20U);
+}
+
+TEST(Arena, TrivialArenaGrowsByRealloc) {
+  TrivialArena<Item> a;
+  check_like_vector(a, 300000);
+  TrivialArena<Item> b;
+  b.assign(5, Item{9, 9, 9});
+  TrivialArena<Item> c(b);
+  EXPECT_EQ(c.size(), 5U);
+  EXPECT_EQ(c[4].a, 9U);
+}
+
+TEST(Arena, ArenaAllocatorServesLargeAndSmallBlocks) {
+  ArenaVector<std::uint32_t> v;
+  for (std::uint32_t i = 0; i < 3000000; ++i) v.push_back(i);
+  for (std::uint32_t i = 0; i < 3000000; i += 9973) ASSERT_EQ(v[i], i);
+  ArenaVector<std::uint32_t> small{1, 2, 3};
+  EXPECT_EQ(small[2], 3U);
+}
+
+}  // namespace
+}  // namespace ctp::pomdp
