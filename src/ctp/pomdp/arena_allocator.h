@@ -202,7 +202,10 @@ class ChunkedArena {
     swap(t);
     return *this;
   }
-  ~ChunkedArena() { shrink_to(0); }
+  ~ChunkedArena() {
+    n_ = 0;
+    shrink_to(0);  // with no element kept, every chunk is freed
+  }
 
   [[nodiscard]] std::size_t size() const noexcept { return n_; }
   [[nodiscard]] std::size_t capacity() const noexcept { return chunks_.size() * kPerChunk; }

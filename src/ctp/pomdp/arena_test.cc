@@ -61,6 +61,10 @@ TEST(Arena, ChunkedArenaCrossesChunksWithoutMovingElements) {
   for (std::size_t i = 0; i < 2 * ChunkedArena<Item>::kPerChunk; ++i) b.push_back(Item{i, 0, 0});
   EXPECT_EQ(first, &b[0]);  // growth moved nothing
   EXPECT_LE(ChunkedArena<Item>::kPerChunk * sizeof(Item), std::size_t{4} << 20U);
+  // Emptied, every chunk can be given back (the destructor does the same).
+  b.clear();
+  b.shrink_to(0);
+  EXPECT_EQ(b.capacity(), 0U);
 }
 
 TEST(Arena, TrivialArenaGrowsByRealloc) {
