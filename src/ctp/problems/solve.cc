@@ -112,13 +112,13 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
     pomdp::Budget budget{o.iterations, o.step_ms};
     if (o.step_ms > 0.0) {
       const double used = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      // The search also starts earlier by how much searches have overrun their deadline so far
-      // (running mean), and gets at least a sliver, so that an update that overran still yields
-      // a decision.
+      // The search also ends earlier by how much the searches (with the bookkeeping after them)
+      // have overrun their time so far (running mean), and gets at least a sliver, so that an
+      // update that overran still yields a decision.
       budget.time_ms = std::max(o.step_ms - used - overrun_ms, 0.01);
     }
+    const auto t_search = std::chrono::steady_clock::now();
     const pomdp::Decision d = solver.search(budget);
-    if (o.step_ms > 0.0) overrun_ms = std::max(0.0, 0.8 * overrun_ms + 0.2 * (d.stats.time_ms - budget.time_ms));
     if (d.status != pomdp::SearchStatus::kOk) {
       r.lost_belief = true;
       break;
@@ -128,7 +128,14 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
     acc.bytes_sum += d.stats.bytes_per_history_step;
     acc.bytes_max = std::max(acc.bytes_max, d.stats.bytes_per_history_step);
     acc.peak_memory = std::max(acc.peak_memory, static_cast<double>(d.stats.memory_bytes));
-    acc.step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const auto t_end = std::chrono::steady_clock::now();
+    acc.step_ms.push_back(std::chrono::duration<double, std::milli>(t_end - t0).count());
+    if (o.step_ms > 0.0) {
+      // How far the search and what follows it overran the time the search was given (the
+      // update's own overruns are not carried over to later steps).
+      const double over = std::chrono::duration<double, std::milli>(t_end - t_search).count() - budget.time_ms;
+      overrun_ms = std::max(0.0, 0.8 * overrun_ms + 0.2 * over);
+    }
     acc.steps += 1.0;
     const auto st = model.step(s, d.action, env);
     r.discounted_return += disc * st.reward;
