@@ -30,18 +30,31 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ctp/common/error.h"
+#include "ctp/pomdp/arena_allocator.h"
 #include "ctp/pomdp/belief_update.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
 #include "ctp/pomdp/search_types.h"
 
 namespace ctp::pomdp {
+
+/// The model's per-node data type (model.h, HasNodeData), or an empty type.
+struct NoNodeData {};
+template <class M>
+struct NodeDataOf {
+  using type = NoNodeData;
+};
+template <HasNodeData M>
+struct NodeDataOf<M> {
+  using type = typename M::NodeData;
+};
 
 /// What a call to Abt::repair did.
 struct RepairStats {
@@ -56,6 +69,7 @@ class Abt {
  public:
   using State = typename M::State;
   using Observation = typename M::Observation;
+  using NodeData = typename NodeDataOf<M>::type;
 
   static constexpr std::uint32_t kNone = 0xffffffffU;
   static constexpr std::uint16_t kNoSlot = 0xffffU;
@@ -103,6 +117,7 @@ class Abt {
   void reserve(std::size_t history_steps) {
     entries_.reserve(history_steps);
     nodes_.reserve(history_steps / 4);
+    if constexpr (HasNodeData<M>) data_.reserve(history_steps / 4);
     actions_.reserve(history_steps / 2);
     edges_.reserve(history_steps / 4);
   }
@@ -115,7 +130,9 @@ class Abt {
     action_ids_.clear();
     edges_.clear();
     root_entries_.clear();
+    data_.clear();
     nodes_.push_back(Node{});
+    if constexpr (HasNodeData<M>) data_.push_back(model_->root_data());
     last_pruned_size_ = 0;
     root_ = 0;
     root_initial_ = true;
@@ -129,7 +146,8 @@ class Abt {
     Decision d;
     root_particles_.clear();
     if (!root_initial_) {
-      for (std::uint32_t idx : root_entries_) root_particles_.push_back(entries_[idx].state);
+      root_particles_.reserve(root_entries_.size());
+      for_each_root_entry([&](std::uint32_t idx) { root_particles_.push_back(entries_[idx].state); });
       if (root_particles_.empty()) {
         d.status = SearchStatus::kNoParticles;
         fill_stats(d.stats, 0, clock.elapsed_ms());
@@ -146,28 +164,12 @@ class Abt {
     }
     max_depth_seen_ = 0;
     std::uint64_t it = 0;
-    // Arenas never reallocate inside a deadline by surprise: reserve what this search is expected
-    // to add (from the last search's growth), and before each iteration check there is room for
-    // it; if not, grow only while the time left leaves ample room for the copy, else stop.
-    reserve_for(budget);
-    const Sizes before = sizes();
-    const double t_start = clock.elapsed_ms();
-    bool limited = false;
     while ((budget.iterations == 0 || it < budget.iterations) && !clock.expired()) {
-      if (!room_for_one_iteration()) {
-        if (budget.time_ms > 0.0 && clock.remaining_ms() < 2.0 * growth_copy_ms_estimate()) {
-          limited = true;
-          break;
-        }
-        grow();
-      }
       iterate();
       ++it;
     }
-    learn_growth(before, it, clock.elapsed_ms() - t_start);
     d.action = recommend();
     fill_stats(d.stats, it, clock.elapsed_ms());
-    d.stats.capacity_limited = limited;
     return d;
   }
 
@@ -197,10 +199,10 @@ class Abt {
     }
     scratch_index_.clear();
     if (edge != kNone) {
-      for (std::uint32_t idx : root_entries_) {
+      for_each_root_entry([&](std::uint32_t idx) {
         const Entry& e = entries_[idx];
         if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) scratch_index_.push_back(idx + 1);
-      }
+      });
     }
     // The parent belief is needed only if the child's particles must be replenished.
     parent_states_.clear();
@@ -208,12 +210,11 @@ class Abt {
       if (root_initial_) {
         for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
       } else {
-        for (std::uint32_t idx : root_entries_) parent_states_.push_back(entries_[idx].state);
+        for_each_root_entry([&](std::uint32_t idx) { parent_states_.push_back(entries_[idx].state); });
       }
     }
     if (child == kNone) {
-      child = static_cast<std::uint32_t>(nodes_.size());
-      nodes_.push_back(Node{});
+      child = new_node(root_, a, obs);
     } else {
       us.reused_child = true;
     }
@@ -296,13 +297,14 @@ class Abt {
       State cut_next{};
       bool cut_terminal = false;
       bool cut_key_known = false;
+      std::optional<Observation> cut_obs_value;
       std::uint64_t cut_key = 0;
       for (std::uint32_t j = first; j <= last; ++j) {
         const std::uint32_t k = j - first;
         Entry& e = entries_[j];
         if ((e.flags & kLast) != 0) {
           if ((e.flags & kTerminalEnd) == 0 && masks_[k] != kChangeNone) {
-            e.value = evaluate_leaf(e.state, k);
+            e.value = evaluate_leaf(e.state, e.node, k);
             ++rs.entries_revised;
           }
           break;
@@ -323,7 +325,8 @@ class Abt {
           }
         }
         if ((m & (kChangeObservation | kChangeTransition)) != 0 && !next_terminal) {
-          const std::uint64_t k2 = model_->obs_key(model_->observation(e.state, a, nx.state, rng_));
+          Observation o2 = model_->observation(e.state, a, nx.state, rng_);
+          const std::uint64_t k2 = model_->obs_key(o2);
           // The history leaves its branch only if the key differs; an unchanged key keeps it.
           if (k2 != edges_[e.edge].key) {
             cut = j;
@@ -331,6 +334,7 @@ class Abt {
             cut_terminal = false;
             cut_key_known = true;
             cut_key = k2;
+            cut_obs_value = std::move(o2);
             break;
           }
         }
@@ -360,12 +364,13 @@ class Abt {
         entries_[ci].edge = kNone;
         push_terminal(cut_next);
       } else {
-        if (!cut_key_known) cut_key = model_->obs_key(model_->observation(entries_[ci].state, a, cut_next, rng_));
-        const auto [e2, created] = child_edge(nodes_[entries_[ci].node].first_action + entries_[ci].slot, cut_key);
+        const Observation cut_obs = cut_obs_value ? *cut_obs_value : model_->observation(entries_[ci].state, a, cut_next, rng_);
+        if (!cut_key_known) cut_key = model_->obs_key(cut_obs);
+        const auto [e2, created] = child_edge(entries_[ci].node, entries_[ci].slot, cut_key, cut_obs);
         entries_[ci].edge = e2;
         const std::uint32_t c = edges_[e2].child;
         if (created) {
-          const double v = evaluate_leaf(cut_next, depth);
+          const double v = evaluate_leaf(cut_next, c, depth);
           push_last(cut_next, c, v);
         } else {
           simulate_from(cut_next, c, depth);
@@ -401,13 +406,13 @@ class Abt {
         backup(first, +1);
         return;
       }
-      const std::uint64_t key = model_->obs_key(model_->observation(s, actions[j], next, rng_));
-      const auto [e, created] = child_edge(nodes_[node].first_action + slot, key);
+      const Observation o = model_->observation(s, actions[j], next, rng_);
+      const auto [e, created] = child_edge(node, slot, model_->obs_key(o), o);
       (void)created;
       push_step(s, node, slot, e, r);
       node = edges_[e].child;
     }
-    push_last(states.back(), node, evaluate_leaf(states.back(), static_cast<std::uint32_t>(actions.size())));
+    push_last(states.back(), node, evaluate_leaf(states.back(), node, static_cast<std::uint32_t>(actions.size())));
     backup(first, +1);
   }
 
@@ -476,6 +481,12 @@ class Abt {
     return out;
   }
   [[nodiscard]] double root_value() const { return nodes_[root_].value; }
+  /// The model's data of the root node (models with node data only).
+  [[nodiscard]] const NodeData& root_node_data() const
+    requires HasNodeData<M>
+  {
+    return data_[root_];
+  }
   [[nodiscard]] std::size_t stored_entries() const { return entries_.size(); }
   [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
   /// Bytes held by the arenas (capacities, not sizes).
@@ -487,6 +498,7 @@ class Abt {
            (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
            masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
            spare_actions_.capacity() * sizeof(ActionStat) + spare_edges_.capacity() * sizeof(Edge) +
+           (data_.capacity() + spare_data_.capacity()) * sizeof(NodeData) +
            (node_map_.capacity() + edge_map_.capacity() + order_.capacity()) * sizeof(std::uint32_t);
   }
   [[nodiscard]] const AbtParams& params() const { return params_; }
@@ -496,10 +508,10 @@ class Abt {
   void prune() {
     // Nodes, action statistics and edges are rebuilt breadth-first into the spare arenas (which
     // keep their capacity from step to step); entries are compacted in place.
-    std::vector<Node>& nn = spare_nodes_;
-    std::vector<ActionStat>& na = spare_actions_;
-    std::vector<Edge>& ne = spare_edges_;
-    std::vector<std::uint16_t>& nids = spare_action_ids_;
+    Arena<Node>& nn = spare_nodes_;
+    Arena<ActionStat>& na = spare_actions_;
+    Arena<Edge>& ne = spare_edges_;
+    Arena<std::uint16_t>& nids = spare_action_ids_;
     nn.clear();
     na.clear();
     nids.clear();
@@ -510,6 +522,10 @@ class Abt {
     order_.push_back(root_);
     node_map_[root_] = 0;
     nn.push_back(nodes_[root_]);
+    if constexpr (HasNodeData<M>) {
+      spare_data_.clear();
+      spare_data_.push_back(data_[root_]);
+    }
     for (std::size_t q = 0; q < order_.size(); ++q) {
       const Node& od = nodes_[order_[q]];
       if (od.first_action == kNone) continue;
@@ -530,6 +546,7 @@ class Abt {
           node_map_[oc] = nc;
           order_.push_back(oc);
           nn.push_back(nodes_[oc]);
+          if constexpr (HasNodeData<M>) spare_data_.push_back(data_[oc]);
           ne.push_back(Edge{edges_[e].key, nc, kNone, edges_[e].count});
           if (prev == kNone) {
             na[ai].first_edge = nei;
@@ -558,6 +575,7 @@ class Abt {
     entries_.resize(write);
     last_pruned_size_ = write;
     nodes_.swap(nn);
+    data_.swap(spare_data_);
     actions_.swap(na);
     action_ids_.swap(nids);
     edges_.swap(ne);
@@ -565,6 +583,7 @@ class Abt {
     // Bound the memory held to a few times what is in use.
     shrink_if_oversized(entries_);
     shrink_if_oversized(nodes_);
+    shrink_if_oversized(data_);
     shrink_if_oversized(actions_);
     shrink_if_oversized(action_ids_);
     shrink_if_oversized(edges_);
@@ -575,6 +594,7 @@ class Abt {
     }
     if (spare_nodes_.capacity() > 2 * std::max<std::size_t>(nodes_.size(), 4096)) {
       spare_nodes_ = {};
+      spare_data_ = {};
       spare_actions_ = {};
       spare_action_ids_ = {};
       spare_edges_ = {};
@@ -602,85 +622,19 @@ class Abt {
     std::uint32_t count;
   };
 
-  struct Sizes {
-    std::size_t entries, nodes, actions, edges;
-  };
-  [[nodiscard]] Sizes sizes() const { return {entries_.size(), nodes_.size(), actions_.size(), edges_.size()}; }
-
-  /// Whether one more iteration fits in every arena without reallocating: at most max_depth + 2
-  /// entries, one node and one edge, and an expansion per level.
-  [[nodiscard]] bool room_for_one_iteration() const {
-    const std::size_t depth = params_.max_depth + 2;
-    return entries_.size() + depth <= entries_.capacity() && nodes_.size() + 1 <= nodes_.capacity() &&
-           edges_.size() + 1 <= edges_.capacity() &&
-           actions_.size() + depth * max_actions_seen_ <= std::min(actions_.capacity(), action_ids_.capacity()) &&
-           root_entries_.size() + 1 <= root_entries_.capacity();
-  }
-
-  /// Time grow() would take: copying the arenas that lack room into fresh memory twice their
-  /// size, at a conservative 2 GB/s (copy and first touch of the new pages).
-  [[nodiscard]] double growth_copy_ms_estimate() const {
-    const std::size_t depth = params_.max_depth + 2;
-    std::size_t bytes = 0;
-    if (entries_.size() + depth > entries_.capacity()) bytes += entries_.capacity() * sizeof(Entry);
-    if (nodes_.size() + 1 > nodes_.capacity()) bytes += nodes_.capacity() * sizeof(Node);
-    if (edges_.size() + 1 > edges_.capacity()) bytes += edges_.capacity() * sizeof(Edge);
-    if (actions_.size() + depth * max_actions_seen_ > actions_.capacity()) bytes += actions_.capacity() * sizeof(ActionStat);
-    if (action_ids_.size() + depth * max_actions_seen_ > action_ids_.capacity()) {
-      bytes += action_ids_.capacity() * sizeof(std::uint16_t);
+  /// Calls f(index) for every root entry, in order. The entries are one per history, far apart in
+  /// the arena: with millions of histories (Tag keeps almost all) the scan is a string of cache
+  /// misses, so the entries a few places ahead are prefetched.
+  template <class F>
+  void for_each_root_entry(F&& f) const {
+    constexpr std::size_t kAhead = 16;
+    const std::size_t n = root_entries_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+#if defined(__GNUC__)
+      if (i + kAhead < n) __builtin_prefetch(&entries_[root_entries_[i + kAhead]]);
+#endif
+      f(root_entries_[i]);
     }
-    if (root_entries_.size() + 1 > root_entries_.capacity()) bytes += root_entries_.capacity() * sizeof(std::uint32_t);
-    return 3.0 * static_cast<double>(bytes) / 2.0e6;  // old copy read, new written, new pages touched
-  }
-
-  template <class V>
-  static void reserve_at_least(V& v, std::size_t n) {
-    if (n > v.capacity()) v.reserve(n);
-  }
-
-  /// Doubles every arena that lacks room for one more iteration.
-  void grow() {
-    const std::size_t depth = params_.max_depth + 2;
-    auto twice = [](auto& v, std::size_t extra) { reserve_at_least(v, std::max<std::size_t>(2 * v.capacity(), v.size() + extra)); };
-    if (entries_.size() + depth > entries_.capacity()) twice(entries_, depth);
-    if (nodes_.size() + 1 > nodes_.capacity()) twice(nodes_, 1);
-    if (edges_.size() + 1 > edges_.capacity()) twice(edges_, 1);
-    if (actions_.size() + depth * max_actions_seen_ > actions_.capacity()) twice(actions_, depth * max_actions_seen_);
-    if (action_ids_.size() + depth * max_actions_seen_ > action_ids_.capacity()) {
-      twice(action_ids_, depth * max_actions_seen_);
-    }
-    if (root_entries_.size() + 1 > root_entries_.capacity()) twice(root_entries_, 1);
-  }
-
-  /// Reserves, before the search starts, what it is expected to add: the last search's growth
-  /// per iteration times the iterations expected (a quarter more, for the noise).
-  void reserve_for(const Budget& budget) {
-    if (iterations_per_ms_ <= 0.0 && budget.time_ms > 0.0) return;  // nothing learnt yet
-    double iterations = budget.time_ms > 0.0 ? iterations_per_ms_ * budget.time_ms : 0.0;
-    if (budget.iterations > 0) {
-      const auto n = static_cast<double>(budget.iterations);
-      iterations = budget.time_ms > 0.0 ? std::min(iterations, n) : n;
-    }
-    if (iterations <= 0.0) return;
-    auto add = [&](auto& v, double per_iteration) {
-      reserve_at_least(v, v.size() + static_cast<std::size_t>(1.25 * per_iteration * iterations) + 64);
-    };
-    add(entries_, growth_.entries);
-    add(nodes_, growth_.nodes);
-    add(actions_, growth_.actions);
-    add(action_ids_, growth_.actions);
-    add(edges_, growth_.edges);
-    add(root_entries_, 1.0);
-  }
-
-  void learn_growth(const Sizes& before, std::uint64_t iterations, double ms) {
-    if (iterations < 16) return;
-    const auto n = static_cast<double>(iterations);
-    const Sizes after = sizes();
-    auto rate = [&](std::size_t a, std::size_t b) { return b > a ? static_cast<double>(b - a) / n : 0.0; };
-    growth_ = {rate(before.entries, after.entries), rate(before.nodes, after.nodes),
-               rate(before.actions, after.actions), rate(before.edges, after.edges)};
-    if (ms > 0.0) iterations_per_ms_ = n / ms;
   }
 
   /// Entries below the root, from the node statistics (terminal ends not counted).
@@ -704,10 +658,14 @@ class Abt {
   template <class V>
   static void shrink_if_oversized(V& v) {
     if (v.capacity() > 2 * std::max<std::size_t>(v.size(), 4096)) {
-      V t;
-      t.reserve(v.size() + v.size() / 2);
-      t.assign(v.begin(), v.end());
-      v.swap(t);
+      if constexpr (requires { v.shrink_to(std::size_t{0}); }) {
+        v.shrink_to(v.size() + v.size() / 2);
+      } else {
+        V t;
+        t.reserve(v.size() + v.size() / 2);
+        t.assign(v.begin(), v.end());
+        v.swap(t);
+      }
     }
   }
 
@@ -735,7 +693,11 @@ class Abt {
   bool expand(std::uint32_t node, const State& s) {
     if (nodes_[node].first_action != kNone) return nodes_[node].num_actions > 0;
     legal_.clear();
-    model_->legal_actions(s, legal_);
+    if constexpr (HasNodeActions<M>) {
+      model_->node_actions(data_[node], s, legal_);
+    } else {
+      model_->legal_actions(s, legal_);
+    }
     if (legal_.overflowed()) throw Error("model gave more than kMaxActions legal actions");
     const auto first = static_cast<std::uint32_t>(actions_.size());
     for (Action a : legal_) {
@@ -745,7 +707,6 @@ class Abt {
     }
     nodes_[node].first_action = first;
     nodes_[node].num_actions = static_cast<std::uint32_t>(legal_.size());
-    max_actions_seen_ = std::max<std::size_t>(max_actions_seen_, legal_.size());
     return !legal_.empty();
   }
 
@@ -778,22 +739,38 @@ class Abt {
     return static_cast<std::uint16_t>(best_k);
   }
 
-  /// The edge of action statistic `ai` with observation key `key`, created (with a new child
-  /// node) if missing.
-  std::pair<std::uint32_t, bool> child_edge(std::uint32_t ai, std::uint64_t key) {
+  /// A new belief node, the child of `parent` after action `a` and observation `o`.
+  std::uint32_t new_node(std::uint32_t parent, Action a, const Observation& o) {
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back(Node{});
+    if constexpr (HasNodeData<M>) data_.push_back(model_->child_data(data_[parent], a, o));
+    (void)parent;
+    (void)a;
+    (void)o;
+    return id;
+  }
+
+  /// The edge of the action in `slot` at `node` with observation key `key`, created (with a new
+  /// child node, whose data follows from the observation `o`) if missing.
+  std::pair<std::uint32_t, bool> child_edge(std::uint32_t node, std::uint16_t slot, std::uint64_t key,
+                                            const Observation& o) {
+    const std::uint32_t ai = nodes_[node].first_action + slot;
     for (std::uint32_t e = actions_[ai].first_edge; e != kNone; e = edges_[e].next) {
       if (edges_[e].key == key) return {e, false};
     }
-    const auto child = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back(Node{});
+    const std::uint32_t child = new_node(node, Action{action_ids_[ai]}, o);
     const auto e = static_cast<std::uint32_t>(edges_.size());
     edges_.push_back(Edge{key, child, actions_[ai].first_edge, 0});
     actions_[ai].first_edge = e;
     return {e, true};
   }
 
-  double evaluate_leaf(const State& s, std::uint32_t depth) {
+  double evaluate_leaf(const State& s, std::uint32_t node, std::uint32_t depth) {
     if (depth >= params_.max_depth) return 0.0;
+    if constexpr (HasNodeHeuristic<M>) {
+      if (params_.leaf == LeafEvaluation::kHeuristic) return model_->node_heuristic(s, data_[node]);
+    }
+    (void)node;
     if constexpr (HasHeuristic<M>) {
       if (params_.leaf == LeafEvaluation::kHeuristic) return model_->heuristic(s);
     }
@@ -848,12 +825,12 @@ class Abt {
         push_terminal(st.next);
         return;
       }
-      const auto [e, created] = child_edge(ai, model_->obs_key(st.observation));
+      const auto [e, created] = child_edge(node, slot, model_->obs_key(st.observation), st.observation);
       push_step(s, node, slot, e, st.reward);
       const std::uint32_t child = edges_[e].child;
       if (created) {
         max_depth_seen_ = std::max(max_depth_seen_, depth + 1);
-        const double v = evaluate_leaf(st.next, depth + 1);
+        const double v = evaluate_leaf(st.next, child, depth + 1);
         push_last(st.next, child, v);
         return;
       }
@@ -989,34 +966,31 @@ class Abt {
   AbtParams params_;
   Rng rng_;
   double gamma_ = 1.0;
-  std::vector<Entry> entries_;
-  std::vector<Node> nodes_;
-  std::vector<ActionStat> actions_;
-  std::vector<std::uint16_t> action_ids_;  ///< parallel to actions_
-  std::vector<Edge> edges_;
-  std::vector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
-  std::vector<std::uint32_t> scratch_index_;
+  ChunkedArena<Entry> entries_;  ///< chunked: growth moves nothing (see arena_allocator.h)
+  Arena<Node> nodes_;
+  Arena<NodeData> data_;  ///< parallel to nodes_ if the model has node data, else empty
+  Arena<NodeData> spare_data_;
+  Arena<ActionStat> actions_;
+  Arena<std::uint16_t> action_ids_;  ///< parallel to actions_
+  Arena<Edge> edges_;
+  ArenaVector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
+  ArenaVector<std::uint32_t> scratch_index_;
   std::vector<State> root_particles_;  ///< snapshot of the root particles' states for one search
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
   std::vector<ChangeMask> masks_;
-  std::vector<Node> spare_nodes_;
-  std::vector<ActionStat> spare_actions_;
-  std::vector<std::uint16_t> spare_action_ids_;
-  std::vector<Edge> spare_edges_;
-  std::vector<std::uint32_t> node_map_;
-  std::vector<std::uint32_t> edge_map_;
-  std::vector<std::uint32_t> order_;
+  Arena<Node> spare_nodes_;
+  Arena<ActionStat> spare_actions_;
+  Arena<std::uint16_t> spare_action_ids_;
+  Arena<Edge> spare_edges_;
+  Arena<std::uint32_t> node_map_;
+  Arena<std::uint32_t> edge_map_;
+  Arena<std::uint32_t> order_;
   ActionList legal_;
   std::size_t last_pruned_size_ = 0;
   std::uint32_t root_ = 0;
   std::uint32_t max_depth_seen_ = 0;
   bool root_initial_ = true;
-  struct Growth {
-    double entries = 0.0, nodes = 0.0, actions = 0.0, edges = 0.0;  ///< per iteration, in the last search
-  } growth_;
-  double iterations_per_ms_ = 0.0;  ///< in the last search
-  std::size_t max_actions_seen_ = 1;
 };
 
 }  // namespace ctp::pomdp

@@ -35,6 +35,10 @@ class Tag {
     double failed_tag_penalty = 10.0;
     double discount = 0.95;
     double heuristic_steps_per_cell = 5.0;  ///< TAPIR: 1 / opponent_stay_probability
+    /// Leaf heuristic: TAPIR's chase estimate (above), or the exact value of the fully observable
+    /// MDP (the robot sees the opponent; value iteration over robot x opponent cells): an upper
+    /// bound on the POMDP's value of any belief over these states.
+    enum class Heuristic : std::uint8_t { kTapir, kMdp } heuristic = Heuristic::kTapir;
     void validate() const;
   };
 
@@ -95,7 +99,8 @@ class Tag {
 
   [[nodiscard]] double heuristic(const State& s) const {
     if (s.tagged != 0) return 0.0;
-    return heuristic_[static_cast<std::size_t>(s.robot * kCells + s.opponent)];
+    const auto i = static_cast<std::size_t>(s.robot * kCells + s.opponent);
+    return p_.heuristic == Params::Heuristic::kMdp ? mdp_[i] : heuristic_[i];
   }
 
   /// If the opponent was seen, the belief is exact: `count` copies of that state. Otherwise
@@ -106,6 +111,15 @@ class Tag {
     const auto cell = static_cast<std::uint8_t>(o >> 1U);
     (void)a;
     for (std::size_t i = 0; i < count; ++i) out.push_back(State{cell, cell, 0});
+  }
+
+  /// Probability that the opponent moves from `opp` to `to` in one step while the robot is at
+  /// `robot` (before the robot's own move), as in next_state.
+  [[nodiscard]] double opponent_move_probability(int robot, int opp, int to) const;
+
+  /// Exact value of the fully observable MDP at (robot, opponent), not yet tagged.
+  [[nodiscard]] double mdp_value(int robot, int opp) const {
+    return mdp_[static_cast<std::size_t>(robot * kCells + opp)];
   }
 
   /// Manhattan distance between two cells.
@@ -146,6 +160,42 @@ class Tag {
   std::array<int, kCells> cols_{};
   std::array<int, kCells * 4> move_{};
   std::vector<double> heuristic_;
+  std::vector<double> mdp_;
+};
+
+/// Tag with domain knowledge for the search: the same POMDP as Tag. Each ABT node carries its
+/// last observation (NodeData: 0 before the first one, else observation + 1), and the searched
+/// actions are (an option, preferred_actions): Tag alone if the opponent was just seen (the
+/// robot is then certainly in its cell, and tagging earns the largest reward there is); otherwise
+/// the moves that change the robot's cell (a failed Tag costs 10 for the transition of a move
+/// into a wall, which costs 1; a move into a wall leaves the robot waiting, and the opponent never
+/// comes closer). Before the first observation (robot cell unknown) the four moves.
+class TagKnowledge : public Tag {
+ public:
+  using NodeData = std::uint8_t;
+
+  TagKnowledge() : Tag() {}
+  explicit TagKnowledge(Params p) : Tag(p) {}
+
+  [[nodiscard]] NodeData root_data() const { return 0; }
+  [[nodiscard]] NodeData child_data(NodeData /*d*/, pomdp::Action /*a*/, Observation o) const {
+    return static_cast<NodeData>(o + 1U);
+  }
+  void node_actions(NodeData d, const State& /*s*/, pomdp::ActionList& out) const {
+    if (d == 0) {
+      for (pomdp::Action a = kNorth; a <= kWest; ++a) out.push_back(a);
+      return;
+    }
+    const auto o = static_cast<unsigned>(d - 1U);
+    if ((o & 1U) != 0) {
+      out.push_back(kTag);
+      return;
+    }
+    const int cell = static_cast<int>(o >> 1U);
+    for (int dir = 0; dir < 4; ++dir) {
+      if (moved(cell, dir) != cell) out.push_back(static_cast<pomdp::Action>(dir));
+    }
+  }
 };
 
 }  // namespace ctp::problems
