@@ -108,26 +108,9 @@ PlannerSpec parse_planner_spec(const io::YamlValue& v) {
   } else {
     v.at("kind").fail("'" + kind + "'; expected pomdp, gap_acceptance or cautious");
   }
-  if (auto x = v.find("paths")) {
-    const std::string t = x->as_string();
-    if (t == "ctp") {
-      p.paths = lt::PathFamily::ctp;
-    } else if (t == "baseline") {
-      p.paths = lt::PathFamily::baseline;
-    } else {
-      x->fail("'" + t + "'; expected ctp or baseline");
-    }
-  }
-  if (auto x = v.find("solver")) {
-    const std::string t = x->as_string();
-    if (t == "abt") {
-      p.solver = lt::SolverKind::abt;
-    } else if (t == "pomcp") {
-      p.solver = lt::SolverKind::pomcp;
-    } else {
-      x->fail("'" + t + "'; expected abt or pomcp");
-    }
-  }
+  if (auto x = v.find("paths")) p.paths = io::parse_path_family(*x);
+  if (auto x = v.find("solver")) p.solver = io::parse_solver_kind(*x);
+
   p.oracle = v.get("oracle", false);
   const bool rule = p.kind != AgentKind::pomdp;
   for (const char* f : {"paths", "solver", "oracle"}) {

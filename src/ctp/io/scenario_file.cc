@@ -132,19 +132,24 @@ void checked(const YamlValue& v, F&& f) {
 
 }  // namespace
 
+lt::PathFamily parse_path_family(const YamlValue& v) {
+  const std::string t = v.as_string();
+  if (t == "ctp") return lt::PathFamily::ctp;
+  if (t == "baseline") return lt::PathFamily::baseline;
+  v.fail("'" + t + "'; expected ctp or baseline");
+}
+
+lt::SolverKind parse_solver_kind(const YamlValue& v) {
+  const std::string t = v.as_string();
+  if (t == "abt") return lt::SolverKind::abt;
+  if (t == "pomcp") return lt::SolverKind::pomcp;
+  v.fail("'" + t + "'; expected abt or pomcp");
+}
+
 void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
   p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
-  if (auto v = p.find("paths")) {
-    const std::string t = v->as_string();
-    if (t == "ctp") {
-      pp.paths = lt::PathFamily::ctp;
-    } else if (t == "baseline") {
-      pp.paths = lt::PathFamily::baseline;
-    } else {
-      v->fail("'" + t + "'; expected ctp or baseline");
-    }
-  }
+  if (auto v = p.find("paths")) pp.paths = parse_path_family(*v);
   if (auto f = p.find("paths_file")) {
     std::filesystem::path file = f->as_string();
     if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
@@ -152,16 +157,7 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
     s.intersection.paths = load_path_params_file(file.string(), s.intersection.paths);
   }
   if (auto r = p.find("ratios")) s.intersection.paths.ratios = r->as_doubles();
-  if (auto v = p.find("solver")) {
-    const std::string t = v->as_string();
-    if (t == "abt") {
-      pp.solver = lt::SolverKind::abt;
-    } else if (t == "pomcp") {
-      pp.solver = lt::SolverKind::pomcp;
-    } else {
-      v->fail("'" + t + "'; expected abt or pomcp");
-    }
-  }
+  if (auto v = p.find("solver")) pp.solver = parse_solver_kind(*v);
   if (auto b = p.find("budget")) {
     b->expect_map({"iterations", "time_ms"});
     s.budget.iterations = static_cast<std::uint64_t>(b->get("iterations", 0));

@@ -27,6 +27,11 @@ std::string expand_variables(const std::string& text, const std::string& where);
 /// and is taken relative to `base_dir`. Errors name the file, line and field.
 ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir);
 
+/// `paths: ctp|baseline` and `solver: abt|pomcp` (scenario and sweep files); other values fail
+/// naming the file, line and field.
+lt::PathFamily parse_path_family(const YamlValue& v);
+lt::SolverKind parse_solver_kind(const YamlValue& v);
+
 /// Parses a planner section (also used by sweep files); `base_dir` resolves a relative `paths_file`.
 void parse_planner(const YamlValue& v, sim::Scenario& s, const std::string& base_dir);
 

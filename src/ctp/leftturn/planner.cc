@@ -172,8 +172,6 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
   if (!first && params_.reuse_tree) {
     const Observation obs = make_observation(in);
     d.update = solver_->abt ? solver_->abt->update(last_action_, obs) : solver_->pomcp->update(last_action_, obs);
-    // Pruning may have given memory back: reserve again here, outside the search's deadline.
-    if (solver_->abt) solver_->abt->reserve(params_.reserve_history_steps);
   } else if (!first) {
     if (solver_->abt) solver_->abt->reset();
     if (solver_->pomcp) solver_->pomcp->reset();

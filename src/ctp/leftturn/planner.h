@@ -61,7 +61,8 @@ struct PlannerParams {
   /// per new lane. Results are identical either way; batch evaluation turns it off (most lanes
   /// never see a vehicle there, and each episode builds a planner).
   bool precompute_lanes = true;
-  /// Arena space reserved up front (ABT), so that a search never reallocates mid-deadline.
+  /// Arena space reserved when the planner is built (ABT), so that the first searches do not grow
+  /// the arenas (growth later moves no history entry: pomdp/arena_allocator.h).
   std::size_t reserve_history_steps = 400000;
 
   static pomdp::AbtParams default_abt();

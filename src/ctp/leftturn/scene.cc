@@ -218,10 +218,11 @@ int Scene::precompute_lanes(const VehicleSize& size) {
     if (a == intersection_.spec().ego_approach) continue;
     const ix::SiteGeometry* site = intersection_.site();
     const int lanes = site != nullptr ? (site->arm_names[static_cast<int>(a)].empty() ? 0 : 1) : intersection_.spec().arm(a).lanes_in;
+    bool routes = false;
+    for (ix::Intention it : ix::kIntentions) routes = routes || intersection_.has_route(a, it);
+    if (!routes) continue;
     for (int lane = 0; lane < lanes; ++lane) {
-      bool routes = false;
-      for (ix::Intention it : ix::kIntentions) routes = routes || intersection_.has_route(a, it);
-      if (!routes || find_lane(a, lane, size) != nullptr) continue;
+      if (find_lane(a, lane, size) != nullptr) continue;
       lanes_.push_back(lane_geometry(a, lane, size));
       ++n;
     }

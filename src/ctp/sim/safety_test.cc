@@ -89,20 +89,24 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
   EXPECT_EQ(goals, kRandomScenarios);  // and every one of them gets through within the time limit
 }
 
+// A shipped going-straight scenario with its vehicle starting `distance_m` out, at 3000 iterations
+// per decision (deterministic).
+Scenario going_straight_from(const std::string& name, double distance_m) {
+  Scenario s = io::load_scenario_file(scenario_path(name));
+  s.oncoming.at(0).distance_m = distance_m;
+  s.budget = {3000, 0.0};
+  return s;
+}
+
 // The paper's path choice behind a straight-going vehicle: when the ego has to wait for it inside
 // the intersection (the vehicle starts 40 m out instead of the shipped scenario's 28 m), it creeps
 // past the earlier CTPs, takes the furthest one, and passes sooner than on the baseline path.
 TEST(PaperBehaviour, WaitingBehindAStraightGoingVehicleTakesTheFurthestCtp) {
-  Scenario s = io::load_scenario_file(scenario_path("going_straight"));
-  s.oncoming.at(0).distance_m = 40.0;
-  s.budget = {3000, 0.0};
-  const EpisodeResult ctp = run_episode(s);
+  const EpisodeResult ctp = run_episode(going_straight_from("going_straight", 40.0));
   ASSERT_EQ(ctp.outcome, Outcome::goal);
   EXPECT_EQ(ctp.path_name, "ctp3");
   EXPECT_FALSE(ctp.too_close);
-  Scenario b = io::load_scenario_file(scenario_path("going_straight_baseline"));
-  b.oncoming.at(0).distance_m = 40.0;
-  b.budget = {3000, 0.0};
+  Scenario b = going_straight_from("going_straight_baseline", 40.0);
   b.seed = 2;  // seed 1 goes first (before the vehicle); seed 2 waits for it, like the CTP ego
   const EpisodeResult base = run_episode(b);
   ASSERT_EQ(base.outcome, Outcome::goal);
@@ -113,10 +117,7 @@ TEST(PaperBehaviour, WaitingBehindAStraightGoingVehicleTakesTheFurthestCtp) {
 // With the way clear whatever the oncoming vehicle intends, the ego commits before its intention
 // is known (it goes first instead of waiting for the belief to resolve).
 TEST(PaperBehaviour, GoesFirstWhenTheWayIsClearWhateverTheIntention) {
-  Scenario s = io::load_scenario_file(scenario_path("going_straight"));
-  s.oncoming.at(0).distance_m = 60.0;
-  s.budget = {3000, 0.0};
-  const EpisodeResult r = run_episode(s);
+  const EpisodeResult r = run_episode(going_straight_from("going_straight", 60.0));
   ASSERT_EQ(r.outcome, Outcome::goal);
   ASSERT_TRUE(r.time_to_pass_s.has_value());
   EXPECT_LT(*r.time_to_pass_s, 7.0);
