@@ -5,7 +5,9 @@
 // planners with 10, 20, 50, 100, 200 and 500 ms budgets (each with its own kept tree, told the
 // executed action) decide on the same input. Printed per budget: latency median and 99th
 // percentile, iterations per decision, and how often the decision (acceleration and turn flag)
-// equals the reference's. Then ABT against POMCP at equal budgets over the shipped scenarios.
+// equals the reference's, and how often its kind does (turn flag, and braking / holding / speeding
+// up). A twin of the reference (same budget, another seed) shows how repeatable the reference
+// itself is: no smaller budget can be expected to agree with it more often than that. Then ABT against POMCP at equal budgets over the shipped scenarios.
 //
 //   build/release/bench/bench_planner [--quick] [--hysteresis H] [SOURCE_DIR]
 //
@@ -39,8 +41,11 @@ struct BudgetStats {
   std::vector<double> ms;
   std::vector<double> iterations;
   int agree = 0;
+  int agree_kind = 0;  ///< same turn flag and same kind of acceleration: brake, hold or speed up
   int total = 0;
 };
+
+int accel_kind(double a) { return a < 0.0 ? -1 : (a > 0.0 ? 1 : 0); }
 
 void agreement(const sim::Scenario& base, const std::vector<double>& budgets, double ref_ms,
                std::map<double, BudgetStats>& out) {
@@ -48,8 +53,12 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
   lt::PlannerParams pp = base.planner;
   pp.seed = base.seed;
   lt::Planner reference(x, pp);
+  // The last planner is the reference's twin: the same budget, another seed. How often the two
+  // agree bounds what any smaller budget can reach against the reference.
+  std::vector<double> all = budgets;
+  all.push_back(ref_ms);
   std::vector<std::unique_ptr<lt::Planner>> others;
-  for (std::size_t i = 0; i < budgets.size(); ++i) {
+  for (std::size_t i = 0; i < all.size(); ++i) {
     lt::PlannerParams q = pp;
     q.seed = base.seed + 100 + i;
     others.push_back(std::make_unique<lt::Planner>(x, q));
@@ -58,12 +67,13 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
   while (world.outcome() == sim::Outcome::running) {
     const lt::PlannerInput in = world.perceive();
     const lt::PlannerDecision ref = reference.step(in, {0, ref_ms});
-    for (std::size_t i = 0; i < budgets.size(); ++i) {
-      const lt::PlannerDecision d = others[i]->step(in, {0, budgets[i]});
-      BudgetStats& st = out[budgets[i]];
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const lt::PlannerDecision d = others[i]->step(in, {0, all[i]});
+      BudgetStats& st = out[all[i]];
       st.ms.push_back(d.total_ms);
       st.iterations.push_back(static_cast<double>(d.stats.iterations));
       st.agree += (d.accel_mps2 == ref.accel_mps2 && d.turn == ref.turn) ? 1 : 0;
+      st.agree_kind += (accel_kind(d.accel_mps2) == accel_kind(ref.accel_mps2) && d.turn == ref.turn) ? 1 : 0;
       ++st.total;
       others[i]->set_executed(ref.accel_mps2, ref.turn);
     }
@@ -99,11 +109,13 @@ int main(int argc, char** argv) {
     }
     std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
                 io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml").oncoming.size(), ref_ms, seeds.size());
-    std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference |\n");
-    std::printf("|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | same turn flag and brake / hold / speed up |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [b, st] : stats) {
-      std::printf("| %.0f | %d | %.1f | %.1f | %.0f | %.1f %% |\n", b, st.total, percentile(st.ms, 0.5), percentile(st.ms, 0.99),
-                  percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total));
+      const std::string label = b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
+      std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile(st.ms, 0.5),
+                  percentile(st.ms, 0.99), percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
+                  100.0 * st.agree_kind / std::max(1, st.total));
     }
   }
   // A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.

@@ -41,7 +41,8 @@ Runner register_solve(CLI::App& app) {
       ->default_val("best-mean");
   app.add_option("--rocksample-heuristic", opt->rocksample_heuristic,
                  "RockSample heuristic: mdp (exact MDP, TAPIR's) | exit (walk east, DESPOT's lower bound) | "
-                 "belief (expected value of the MDP route through the likely good rocks)")
+                 "belief (expected value of the MDP route through the likely good rocks) | belief-mix (its mean with mdp) | "
+                 "belief-check (the route also checks the even rocks on arrival)")
       ->default_val("mdp");
   app.add_option("--rocksample-actions", opt->rocksample_actions,
                  "RockSample searched actions: legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)")

@@ -146,8 +146,12 @@ TEST(RockSampleKnowledge, PreferredActionsAreLegalAndFollowTheRules) {
 
 // E over the posterior of the exact MDP value (full information) bounds the belief heuristic
 // (the value of one executable policy) from above; with every rock known they coincide.
-TEST(RockSampleKnowledge, BeliefHeuristicIsBelowTheMdpValueAndExactWhenAllIsKnown) {
-  const K m(RockSample::Params{}, K::Knowledge{});
+class BeliefHeuristic : public ::testing::TestWithParam<bool> {};
+
+TEST_P(BeliefHeuristic, IsBelowTheMdpValueAndExactWhenAllIsKnown) {
+  K::Knowledge kn;
+  kn.check_on_arrival = GetParam();
+  const K m(RockSample::Params{}, kn);
   Rng rng(13);
   for (int ep = 0; ep < 100; ++ep) {
     const Walk w = random_walk(m, rng, 25);
@@ -177,6 +181,32 @@ TEST(RockSampleKnowledge, BeliefHeuristicIsBelowTheMdpValueAndExactWhenAllIsKnow
   const RockSample::State s{0, 3, (1U << 2U) | (1U << 5U), 0};
   EXPECT_NEAR(m.belief_value(0, 3, d), m.heuristic(s), 1e-12);
   EXPECT_EQ(m.node_heuristic(s, d), m.belief_value(0, 3, d));
+}
+
+INSTANTIATE_TEST_SUITE_P(RockSampleKnowledge, BeliefHeuristic, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "CheckOnArrival" : "Blind"; });
+
+// With checks on arrival, a rock still even is worth g * 10 * P(good) to the leaf value, not
+// nothing: at the start (every rock even) the value is above the blind policy's (walk east) and
+// a good check result raises it.
+TEST(RockSampleKnowledge, CheckOnArrivalCreditsTheRocksStillEven) {
+  K::Knowledge blind_kn;
+  K::Knowledge check_kn;
+  check_kn.check_on_arrival = true;
+  const K blind(RockSample::Params{}, blind_kn);
+  const K check(RockSample::Params{}, check_kn);
+  const K::NodeData d0 = check.root_data();
+  const double walk_east = 10.0 * std::pow(0.95, 6);
+  EXPECT_NEAR(blind.belief_value(0, 3, d0), walk_east, 1e-12);
+  EXPECT_GT(check.belief_value(0, 3, d0), walk_east + 1.0);
+  // Rock 0 reported good: more likely good than bad, worth more than before.
+  const K::NodeData d1 = check.child_data(d0, RockSample::kCheck0, RockSample::kGood);
+  EXPECT_GT(check.probability_good(d1, 0), 0.5);
+  EXPECT_GT(check.belief_value(0, 3, d1), check.belief_value(0, 3, d0));
+  // Every rock known bad: walk east.
+  K::NodeData bad = d0;
+  for (auto& lo : bad.log_odds) lo = static_cast<std::int8_t>(-K::kCertain);
+  EXPECT_NEAR(check.belief_value(0, 3, bad), walk_east, 1e-12);
 }
 
 // ABT keeps the model's node data along the tree: the root's data after a real step is the

@@ -1,7 +1,6 @@
 #include "ctp/problems/rocksample.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <string>
 
 #include "ctp/common/error.h"
@@ -150,9 +149,12 @@ double RockSampleKnowledge::belief_value(int x, int y, const NodeData& d) const 
   const int n = params().n;
   const int k = params().k;
   const double g = discount();
+  // Walking east at once is also an executable policy: the better of the two is still a lower bound.
+  const double walk_east = 10.0 * std::pow(g, n - 1 - x);
   std::uint16_t mask = 0;
   for (int r = 0; r < k; ++r) {
-    if (((d.sampled >> static_cast<unsigned>(r)) & 1U) == 0 && d.log_odds[static_cast<std::size_t>(r)] > 0) {
+    const int lo = d.log_odds[static_cast<std::size_t>(r)];
+    if (((d.sampled >> static_cast<unsigned>(r)) & 1U) == 0 && (lo > 0 || (kn_.check_on_arrival && lo == 0))) {
       mask = static_cast<std::uint16_t>(mask | (1U << static_cast<unsigned>(r)));
     }
   }
@@ -169,9 +171,17 @@ double RockSampleKnowledge::belief_value(int x, int y, const NodeData& d) const 
     if (r >= 0 && ((mask >> static_cast<unsigned>(r)) & 1U) != 0) {
       const auto m2 = static_cast<std::uint16_t>(mask & ~(1U << static_cast<unsigned>(r)));
       if (std::abs(10.0 + g * mdp_value(x, y, m2) - v) <= kTie * std::max(1.0, v)) {
-        value += disc * 10.0 * (2.0 * probability_good(d, r) - 1.0);
+        const double p = probability_good(d, r);
+        const double blind = 10.0 * (2.0 * p - 1.0);
+        const double checked = g * 10.0 * p;  // Check (exact here), then Sample if good
         mask = m2;
-        disc *= g;
+        if (kn_.check_on_arrival && checked > blind) {
+          value += disc * checked;
+          disc *= g * (p * g + (1.0 - p));  // the check's step, and the sample's if it is good
+        } else {
+          value += disc * blind;
+          disc *= g;
+        }
         continue;
       }
     }
@@ -196,7 +206,7 @@ double RockSampleKnowledge::belief_value(int x, int y, const NodeData& d) const 
     y = by;
     disc *= g;
   }
-  return value;
+  return kn_.check_on_arrival ? std::max(value, walk_east) : value;
 }
 
 void RockSampleKnowledge::node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const {

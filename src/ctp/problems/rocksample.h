@@ -197,7 +197,10 @@ class RockSample {
 ///   bad, then exit": sum over the rocks it samples of g^t * 10 * (2 P(good) - 1), plus g^T * 10
 ///   for the exit. It is the value of an executable policy, so (up to the quantisation of the
 ///   posterior) a lower bound on the optimal value of the belief, and it values information: a
-///   check that raises P(good) above 1/2 raises it. Otherwise: RockSample::heuristic.
+///   check that raises P(good) above 1/2 raises it. With check_on_arrival the policy also goes to
+///   the rocks still even or better and checks each one on arrival (exact at distance 0) before
+///   sampling it: a tighter lower bound that credits a rock not yet checked with g * 10 * P(good)
+///   rather than nothing. Otherwise: RockSample::heuristic.
 class RockSampleKnowledge : public RockSample {
  public:
   struct Knowledge {
@@ -207,6 +210,11 @@ class RockSampleKnowledge : public RockSample {
     /// With belief_heuristic: weight of the exact-MDP value (an upper bound) mixed into the leaf
     /// value, w * MDP + (1 - w) * belief value (0: the belief value alone).
     double upper_weight = 0.0;
+    /// With belief_heuristic: the policy behind the leaf value also visits the rocks whose status
+    /// is still even or better (P(good) >= 1/2), checks each one on arrival (at distance 0 the
+    /// sensor is exact) and samples it only if good, whenever that is worth more than sampling
+    /// blindly: each such rock is credited g * 10 * P(good) instead of 10 * (2 P(good) - 1).
+    bool check_on_arrival = false;
   };
   struct NodeData {
     std::array<std::int8_t, 16> log_odds{};  ///< 1/16 nat; +-kCertain: known good / bad

@@ -215,8 +215,8 @@ void SolveOptions::validate() const {
   if (estimator != "max" && estimator != "mean")
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
   if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit" && rocksample_heuristic != "belief" &&
-      rocksample_heuristic != "belief-mix")
-    throw InvalidInputError("--rocksample-heuristic must be mdp, exit, belief or belief-mix, got '" +
+      rocksample_heuristic != "belief-mix" && rocksample_heuristic != "belief-check")
+    throw InvalidInputError("--rocksample-heuristic must be mdp, exit, belief, belief-mix or belief-check, got '" +
                             rocksample_heuristic + "'");
   if (prune != "amortised" && prune != "every-step" && prune != "never")
     throw InvalidInputError("--prune must be amortised, every-step or never, got '" + prune + "'");
@@ -248,6 +248,7 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
         kn.check_here = o.rocksample_actions == "preferred-check";
         kn.belief_heuristic = o.rocksample_heuristic.rfind("belief", 0) == 0;
         if (o.rocksample_heuristic == "belief-mix") kn.upper_weight = 0.5;
+        kn.check_on_arrival = o.rocksample_heuristic == "belief-check";
         run_all(RockSampleKnowledge(rp, kn), o, rep, acc, progress);
       } else {
         run_all(RockSample(rp), o, rep, acc, progress);
