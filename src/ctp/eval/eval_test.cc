@@ -236,6 +236,32 @@ TEST(Summary, RatesAndRegretAgainstTheOracleOnPairedScenarios) {
   EXPECT_NE(md.find("| o |"), std::string::npos);
 }
 
+// The breakdown pairs each planner with the oracle within a group: one vehicle, planner a is 20 %
+// slower; two vehicles, 50 % slower and one collision; behaviours form a second table.
+TEST(Summary, BreakdownByOncomingCountAndBehaviour) {
+  std::vector<EpisodeRow> rows = {row(0, 0, "a", false, "goal", 6.0),      row(1, 0, "o", true, "goal", 5.0),
+                                  row(2, 1, "a", false, "goal", 6.0),      row(3, 1, "o", true, "goal", 4.0),
+                                  row(4, 2, "a", false, "collision", 3.0), row(5, 2, "o", true, "goal", 4.0)};
+  for (EpisodeRow& r : rows) {
+    r.oncoming = r.scenario == 0 ? 1 : 2;
+    r.behaviour = r.scenario == 2 ? "noisy" : "constant_speed";
+  }
+  const std::string md = breakdown_markdown(rows);
+  EXPECT_NE(md.find("### By number of oncoming vehicles"), std::string::npos);
+  EXPECT_NE(md.find("| planner | 1 | 2 |"), std::string::npos);
+  EXPECT_NE(md.find("| a | 6.00 (+20.0%) | 6.00 (+50.0%) / 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| o | 5.00 | 4.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("### By behaviour"), std::string::npos);
+  EXPECT_NE(md.find("| planner | constant_speed | noisy |"), std::string::npos);
+  EXPECT_NE(md.find("| a | 6.00 (+33.3%) | – / 1 |"), std::string::npos) << md;
+  // One group only: nothing to break down.
+  for (EpisodeRow& r : rows) {
+    r.oncoming = 1;
+    r.behaviour = "noisy";
+  }
+  EXPECT_EQ(breakdown_markdown(rows), "");
+}
+
 TEST(Results, CsvRoundTripAndInterruptedLastLine) {
   EpisodeRow r = row(12, 4, "ctp", false, "goal", 6.25);
   r.min_ttc_s = 1.5;

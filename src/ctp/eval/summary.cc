@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 
@@ -202,6 +203,43 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
     }
   }
   if (!notes.empty()) out += "\nShort of the targets (zero collisions, success above 99%, TTP within 15% of the oracle):\n\n" + notes;
+  return out;
+}
+
+std::string breakdown_markdown(const std::vector<EpisodeRow>& rows) {
+  const std::vector<PlannerSummary> all = summarize(rows);
+  const bool has_oracle = std::any_of(all.begin(), all.end(), [](const PlannerSummary& s) { return s.oracle; });
+  std::string out;
+  auto table = [&](const std::string& what, const std::function<std::string(const EpisodeRow&)>& key) {
+    std::map<std::string, std::vector<EpisodeRow>> groups;
+    for (const EpisodeRow& r : rows) groups[key(r)].push_back(r);
+    if (groups.size() < 2) return;
+    std::vector<std::pair<std::string, std::vector<PlannerSummary>>> sums;
+    for (const auto& [k, g] : groups) sums.emplace_back(k, summarize(g));
+    out += fmt::format("\n### By {}\n\nTime to pass mean s{}; collisions after the slash when there are any.\n\n| planner |", what,
+                       has_oracle ? " (regret against the oracle on the scenarios both passed in the group)" : "");
+    for (const auto& [k, g] : sums) out += fmt::format(" {} |", k);
+    out += "\n|---|";
+    for (std::size_t i = 0; i < sums.size(); ++i) out += "---:|";
+    out += "\n";
+    for (const PlannerSummary& p : all) {
+      out += fmt::format("| {} |", p.planner);
+      for (const auto& [k, g] : sums) {
+        const auto it = std::find_if(g.begin(), g.end(), [&](const PlannerSummary& s) { return s.planner == p.planner; });
+        if (it == g.end()) {
+          out += " – |";
+          continue;
+        }
+        std::string cell = it->passed ? fmt::format("{:.2f}", it->ttp_mean_s) : "–";
+        if (!it->oracle && it->regret_ratio) cell += fmt::format(" ({:+.1f}%)", 100 * *it->regret_ratio);
+        if (it->collision.count > 0) cell += fmt::format(" / {}", it->collision.count);
+        out += " " + cell + " |";
+      }
+      out += "\n";
+    }
+  };
+  table("number of oncoming vehicles", [](const EpisodeRow& r) { return std::to_string(r.oncoming); });
+  table("behaviour", [](const EpisodeRow& r) { return r.behaviour; });
   return out;
 }
 

@@ -55,6 +55,12 @@ std::string summary_csv(const std::vector<PlannerSummary>& s);
 /// The table a paper would print, with a note on where a planner falls short.
 std::string summary_markdown(const std::vector<PlannerSummary>& s, const std::string& title, std::size_t expected_episodes);
 
+/// Where the differences come from: per planner, time to pass (mean s), regret against the
+/// oracle (%, on the scenarios both passed within the group) and collisions, for each number of
+/// oncoming vehicles and for each behaviour (a table for each grouping with more than one value;
+/// empty when neither has). Appended to summary.md.
+std::string breakdown_markdown(const std::vector<EpisodeRow>& rows);
+
 /// Figures of a sweep: ttp_box.png (time to pass per planner), outcomes.png (outcome rates per
 /// planner) and ttp_vs_speed.png (time to pass against the oncoming speed, one panel per intention).
 void write_sweep_figures(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& s, const std::string& dir);
