@@ -143,6 +143,8 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(j["outcome"], "goal");
   EXPECT_FALSE(j["closer_than_safe_distance"].get<bool>());
   EXPECT_EQ(j["parameters"]["planner"]["budget"]["iterations"], 200);
+  EXPECT_EQ(j["parameters"]["planner"]["commit_min_belief"], 0.9);
+  EXPECT_EQ(j["parameters"]["planner"]["safety_shield"], true);
   const std::string csv = read(dir / "steps.csv");
   EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,o0_present", 0), 0U);
 }
@@ -162,6 +164,9 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"planner: {solver: dqn}\n", "'dqn'; expected abt or pomcp"},
       {"planner: {budget: {iterations: 0}}\n", "expected iterations > 0 or time_ms > 0"},
       {"planner: {model: {discount: 2}}\n", "planner.model.discount = 2: expected a value in (0, 1]"},
+      {"planner: {commit_min_belief: 1.5}\n", "commit_min_belief: expected a probability in [0, 1]"},
+      {"planner: {shield_min_prob: -0.1}\n", "shield_min_prob: expected a probability in [0, 1)"},
+      {"planner: {commit_tolerance: -1}\n", "commit_tolerance: expected >= 0"},
       {"intersection: missing.yaml\n", "does not exist"},
   };
   int i = 0;

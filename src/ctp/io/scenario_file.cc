@@ -147,7 +147,8 @@ lt::SolverKind parse_solver_kind(const YamlValue& v) {
 }
 
 void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
-  p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis", "model", "filter", "abt", "pomcp"});
+  p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis",
+                "safety_shield", "shield_min_prob", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
   if (auto v = p.find("paths")) pp.paths = parse_path_family(*v);
   if (auto f = p.find("paths_file")) {
@@ -169,6 +170,13 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   pp.repair_on_new_vehicle = p.get("repair_on_new_vehicle", pp.repair_on_new_vehicle);
   pp.accel_hysteresis = p.get("accel_hysteresis", pp.accel_hysteresis);
   if (!(pp.accel_hysteresis >= 0.0)) p.fail("accel_hysteresis: expected >= 0 (reward units)");
+  pp.safety_shield = p.get("safety_shield", pp.safety_shield);
+  pp.shield_min_prob = p.get("shield_min_prob", pp.shield_min_prob);
+  if (!(pp.shield_min_prob >= 0.0 && pp.shield_min_prob < 1.0)) p.fail("shield_min_prob: expected a probability in [0, 1)");
+  pp.commit_tolerance = p.get("commit_tolerance", pp.commit_tolerance);
+  if (!(pp.commit_tolerance >= 0.0)) p.fail("commit_tolerance: expected >= 0 (reward units)");
+  pp.commit_min_belief = p.get("commit_min_belief", pp.commit_min_belief);
+  if (!(pp.commit_min_belief >= 0.0 && pp.commit_min_belief <= 1.0)) p.fail("commit_min_belief: expected a probability in [0, 1]");
   if (auto m = p.find("model")) {
     m->expect_map({"step_s", "discount", "accelerations_mps2", "v_ref_mps", "max_speed_mps", "lateral_accel_max_mps2",
                    "safe_distance_m", "collision_substeps", "obs_cell_m", "obs_cell_mps", "obs_noise_m", "obs_noise_mps",
@@ -364,6 +372,10 @@ nlohmann::json to_json(const sim::Scenario& s) {
       {"reuse_tree", p.reuse_tree},
       {"repair_on_new_vehicle", p.repair_on_new_vehicle},
       {"accel_hysteresis", p.accel_hysteresis},
+      {"safety_shield", p.safety_shield},
+      {"shield_min_prob", p.shield_min_prob},
+      {"commit_tolerance", p.commit_tolerance},
+      {"commit_min_belief", p.commit_min_belief},
       {"model",
        {{"step_s", m.step_s}, {"discount", m.discount}, {"accelerations_mps2", m.accelerations_mps2},
         {"v_ref_mps", m.v_ref_mps}, {"max_speed_mps", m.max_speed_mps},

@@ -41,6 +41,10 @@ void PlannerParams::validate() const {
   if (!(ego_size.length_m > 0.0 && ego_size.width_m > 0.0)) throw InvalidInputError("planner.ego_size: expected > 0");
   if (!(accel_hysteresis >= 0.0)) throw InvalidInputError("planner.accel_hysteresis: expected >= 0 (reward units)");
   if (!(commit_tolerance >= 0.0)) throw InvalidInputError("planner.commit_tolerance: expected >= 0 (reward units)");
+  if (!(commit_min_belief >= 0.0 && commit_min_belief <= 1.0))
+    throw InvalidInputError("planner.commit_min_belief: expected a probability in [0, 1]");
+  if (!(shield_min_prob >= 0.0 && shield_min_prob < 1.0))
+    throw InvalidInputError("planner.shield_min_prob: expected a probability in [0, 1)");
 }
 
 SpeedLimits speed_limits(const ModelParams& m) { return {m.lateral_accel_max_mps2, 3.0, m.max_speed_mps}; }
