@@ -26,7 +26,9 @@ struct SolveOptions {
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
   std::string prune = "amortised";  ///< abt: amortised (when the arena doubled) | every-step | never
   std::string recommendation = "best-mean";  ///< best-mean | most-visited
-  std::string rocksample_heuristic = "mdp";  ///< mdp (exact MDP, upper bound) | exit (walk east, lower bound)
+  /// mdp (exact MDP, upper bound) | exit (walk east, lower bound) | belief | belief-mix | belief-check
+  /// (the last three: RockSampleKnowledge, docs/solvers.md)
+  std::string rocksample_heuristic = "mdp";
   std::string rocksample_actions = "legal";  ///< legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)
   std::string tag_heuristic = "tapir";  ///< tapir (chase estimate) | mdp (fully observable MDP, upper bound)
   std::string tag_actions = "legal";  ///< legal (all five) | preferred (TagKnowledge: Tag only when seen)

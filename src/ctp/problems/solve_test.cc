@@ -48,6 +48,30 @@ TEST(Solve, ReportsEveryFigureAndIsDeterministicWithAnIterationBudget) {
   }
 }
 
+// Every domain-knowledge option of the problems runs, deterministically, and reports its choice.
+TEST(Solve, EveryKnowledgeOptionRunsDeterministically) {
+  for (const char* h : {"mdp", "exit", "belief", "belief-mix", "belief-check"}) {
+    for (const char* a : {"legal", "preferred", "preferred-check"}) {
+      SolveOptions o = tiny("rocksample:5:3", "abt");
+      o.rocksample_heuristic = h;
+      o.rocksample_actions = a;
+      const SolveReport x = run_solve(o);
+      const SolveReport y = run_solve(o);
+      EXPECT_EQ(x.mean_discounted_return, y.mean_discounted_return) << h << " " << a;
+      EXPECT_EQ(x.episodes.size(), 3U);
+    }
+  }
+  for (const char* h : {"tapir", "mdp"}) {
+    for (const char* a : {"legal", "preferred"}) {
+      SolveOptions o = tiny("tag", "abt");
+      o.tag_heuristic = h;
+      o.tag_actions = a;
+      const SolveReport x = run_solve(o);
+      EXPECT_EQ(x.mean_discounted_return, run_solve(o).mean_discounted_return) << h << " " << a;
+    }
+  }
+}
+
 TEST(Solve, BadOptionsGiveClearErrors) {
   auto expect_error = [](SolveOptions o, const std::string& needle) {
     try {
@@ -71,6 +95,9 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o = tiny("tag", "abt");
   o.leaf = "oracle";
   expect_error(o, "--leaf");
+  o = tiny("rocksample:5:3", "abt");
+  o.rocksample_heuristic = "belief-checks";
+  expect_error(o, "belief-check");
 }
 
 }  // namespace
