@@ -7,7 +7,8 @@
 // percentile, iterations per decision, and how often the decision (acceleration and turn flag)
 // equals the reference's, and how often its kind does (turn flag, and braking / holding / speeding
 // up). A twin of the reference (same budget, another seed) shows how repeatable the reference
-// itself is: no smaller budget can be expected to agree with it more often than that. Then ABT against POMCP at equal budgets over the shipped scenarios.
+// itself is: no smaller budget can be expected to agree with it more often than that. Then ABT
+// against POMCP at equal budgets over the shipped scenarios.
 //
 //   build/release/bench/bench_planner [--quick] [--hysteresis H] [SOURCE_DIR]
 //

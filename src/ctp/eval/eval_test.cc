@@ -246,7 +246,7 @@ TEST(Summary, BreakdownByOncomingCountAndBehaviour) {
     r.oncoming = r.scenario == 0 ? 1 : 2;
     r.behaviour = r.scenario == 2 ? "noisy" : "constant_speed";
   }
-  const std::string md = breakdown_markdown(rows);
+  const std::string md = breakdown_markdown(rows, summarize(rows));
   EXPECT_NE(md.find("### By number of oncoming vehicles"), std::string::npos);
   EXPECT_NE(md.find("| planner | 1 | 2 |"), std::string::npos);
   EXPECT_NE(md.find("| a | 6.00 (+20.0%) | 6.00 (+50.0%) / 1 |"), std::string::npos) << md;
@@ -259,7 +259,7 @@ TEST(Summary, BreakdownByOncomingCountAndBehaviour) {
     r.oncoming = 1;
     r.behaviour = "noisy";
   }
-  EXPECT_EQ(breakdown_markdown(rows), "");
+  EXPECT_EQ(breakdown_markdown(rows, summarize(rows)), "");
 }
 
 TEST(Results, CsvRoundTripAndInterruptedLastLine) {

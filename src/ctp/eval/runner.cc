@@ -181,7 +181,7 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
   }
   {
     std::ofstream f(fs::path(dir) / "summary.md");
-    f << summary_markdown(s, title, expected) << breakdown_markdown(rows);
+    f << summary_markdown(s, title, expected) << breakdown_markdown(rows, s);
     if (!f) throw Error(dir + "/summary.md: cannot write the file");
   }
   if (figures && !rows.empty()) write_sweep_figures(rows, s, dir);

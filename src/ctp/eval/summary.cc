@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <limits>
 #include <map>
 
@@ -206,11 +205,10 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
   return out;
 }
 
-std::string breakdown_markdown(const std::vector<EpisodeRow>& rows) {
-  const std::vector<PlannerSummary> all = summarize(rows);
+std::string breakdown_markdown(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& all) {
   const bool has_oracle = std::any_of(all.begin(), all.end(), [](const PlannerSummary& s) { return s.oracle; });
   std::string out;
-  auto table = [&](const std::string& what, const std::function<std::string(const EpisodeRow&)>& key) {
+  auto table = [&](const std::string& what, auto key) {
     std::map<std::string, std::vector<EpisodeRow>> groups;
     for (const EpisodeRow& r : rows) groups[key(r)].push_back(r);
     if (groups.size() < 2) return;

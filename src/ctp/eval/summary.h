@@ -58,8 +58,9 @@ std::string summary_markdown(const std::vector<PlannerSummary>& s, const std::st
 /// Where the differences come from: per planner, time to pass (mean s), regret against the
 /// oracle (%, on the scenarios both passed within the group) and collisions, for each number of
 /// oncoming vehicles and for each behaviour (a table for each grouping with more than one value;
-/// empty when neither has). Appended to summary.md.
-std::string breakdown_markdown(const std::vector<EpisodeRow>& rows);
+/// empty when neither has). `all` is summarize(rows): the planners, in its order. Appended to
+/// summary.md.
+std::string breakdown_markdown(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& all);
 
 /// Figures of a sweep: ttp_box.png (time to pass per planner), outcomes.png (outcome rates per
 /// planner) and ttp_vs_speed.png (time to pass against the oncoming speed, one panel per intention).

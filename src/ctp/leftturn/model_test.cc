@@ -231,6 +231,23 @@ TEST(LeftTurnModel, ClearToGoOnlyWhenEveryPlausibleIntentionLeavesTheWayFree) {
   }
 }
 
+
+// The conflict regions of two vehicles, region by region: same count, same ego and other spans.
+void expect_same_conflicts(const OtherVehicle& a, const OtherVehicle& b) {
+  ASSERT_EQ(a.conflicts.size(), b.conflicts.size());
+  for (std::size_t p = 0; p < b.conflicts.size(); ++p) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
+      ASSERT_EQ(a.conflicts[p][k].size(), b.conflicts[p][k].size());
+      for (std::size_t r = 0; r < b.conflicts[p][k].size(); ++r) {
+        EXPECT_EQ(a.conflicts[p][k][r].ego_s.begin_m, b.conflicts[p][k][r].ego_s.begin_m);
+        EXPECT_EQ(a.conflicts[p][k][r].ego_s.end_m, b.conflicts[p][k][r].ego_s.end_m);
+        EXPECT_EQ(a.conflicts[p][k][r].other_s.begin_m, b.conflicts[p][k][r].other_s.begin_m);
+        EXPECT_EQ(a.conflicts[p][k][r].other_s.end_m, b.conflicts[p][k][r].other_s.end_m);
+      }
+    }
+  }
+}
+
 TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene a(x, PathFamily::ctp);
@@ -243,16 +260,9 @@ TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
   const OtherVehicle& fresh = b.other(0);
   EXPECT_EQ(copied.appear_step, 0);                     // its own appearance, not the first's
   EXPECT_EQ(copied.prior, fresh.prior);
-  ASSERT_EQ(copied.conflicts.size(), fresh.conflicts.size());
-  for (std::size_t p = 0; p < fresh.conflicts.size(); ++p) {
-    for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
-      ASSERT_EQ(copied.conflicts[p][k].size(), fresh.conflicts[p][k].size());
-      for (std::size_t r = 0; r < fresh.conflicts[p][k].size(); ++r) {
-        EXPECT_EQ(copied.conflicts[p][k][r].ego_s.begin_m, fresh.conflicts[p][k][r].ego_s.begin_m);
-        EXPECT_EQ(copied.conflicts[p][k][r].other_s.end_m, fresh.conflicts[p][k][r].other_s.end_m);
-      }
-      EXPECT_EQ(copied.routes[k].length_m(), fresh.routes[k].length_m());
-    }
+  expect_same_conflicts(copied, fresh);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
+    EXPECT_EQ(copied.routes[k].length_m(), fresh.routes[k].length_m());
   }
   // A different size is computed, not copied.
   const int big = a.add_vehicle(ix::Arm::north, 0, VehicleSize{12.0, 2.5});
@@ -269,15 +279,7 @@ TEST(Scene, PrecomputedLanesGiveTheSameGeometry) {
     for (int lane : {0, 1}) {
       const OtherVehicle& pa = a.other(a.add_vehicle(arm, lane));
       const OtherVehicle& pb = b.other(b.add_vehicle(arm, lane));
-      for (std::size_t p = 0; p < pa.conflicts.size(); ++p) {
-        for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
-          ASSERT_EQ(pa.conflicts[p][k].size(), pb.conflicts[p][k].size());
-          for (std::size_t r = 0; r < pa.conflicts[p][k].size(); ++r) {
-            EXPECT_EQ(pa.conflicts[p][k][r].ego_s.begin_m, pb.conflicts[p][k][r].ego_s.begin_m);
-            EXPECT_EQ(pa.conflicts[p][k][r].ego_s.end_m, pb.conflicts[p][k][r].ego_s.end_m);
-          }
-        }
-      }
+      expect_same_conflicts(pa, pb);
       if (a.num_others() == kMaxOthers) break;
     }
   }

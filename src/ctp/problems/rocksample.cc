@@ -149,8 +149,7 @@ double RockSampleKnowledge::belief_value(int x, int y, const NodeData& d) const 
   const int n = params().n;
   const int k = params().k;
   const double g = discount();
-  // Walking east at once is also an executable policy: the better of the two is still a lower bound.
-  const double walk_east = 10.0 * std::pow(g, n - 1 - x);
+  const int x0 = x;
   std::uint16_t mask = 0;
   for (int r = 0; r < k; ++r) {
     const int lo = d.log_odds[static_cast<std::size_t>(r)];
@@ -206,7 +205,8 @@ double RockSampleKnowledge::belief_value(int x, int y, const NodeData& d) const 
     y = by;
     disc *= g;
   }
-  return kn_.check_on_arrival ? std::max(value, walk_east) : value;
+  // Walking east at once is also an executable policy: the better of the two is still a lower bound.
+  return kn_.check_on_arrival ? std::max(value, 10.0 * std::pow(g, n - 1 - x0)) : value;
 }
 
 void RockSampleKnowledge::node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const {

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "ctp/common/error.h"
 
@@ -48,19 +50,29 @@ TEST(Solve, ReportsEveryFigureAndIsDeterministicWithAnIterationBudget) {
   }
 }
 
-// Every domain-knowledge option of the problems runs, deterministically, and reports its choice.
+// Every domain-knowledge option of the problems runs deterministically, and each option reaches
+// the search: the leaf values and the action sets give different episodes.
 TEST(Solve, EveryKnowledgeOptionRunsDeterministically) {
+  std::map<std::string, std::set<double>> by_heuristic;
+  std::map<std::string, std::set<double>> by_actions;
   for (const char* h : {"mdp", "exit", "belief", "belief-mix", "belief-check"}) {
     for (const char* a : {"legal", "preferred", "preferred-check"}) {
-      SolveOptions o = tiny("rocksample:5:3", "abt");
+      SolveOptions o = tiny("rocksample:7:8", "abt");
+      o.iterations = 400;
+      o.max_steps = 25;
+      o.runs = 4;
       o.rocksample_heuristic = h;
       o.rocksample_actions = a;
       const SolveReport x = run_solve(o);
       const SolveReport y = run_solve(o);
       EXPECT_EQ(x.mean_discounted_return, y.mean_discounted_return) << h << " " << a;
-      EXPECT_EQ(x.episodes.size(), 3U);
+      EXPECT_EQ(x.episodes.size(), 4U);
+      by_heuristic[a].insert(x.mean_discounted_return);
+      by_actions[h].insert(x.mean_discounted_return);
     }
   }
+  for (const auto& [a, returns] : by_heuristic) EXPECT_EQ(returns.size(), 5U) << "leaf values with actions " << a;
+  for (const auto& [h, returns] : by_actions) EXPECT_EQ(returns.size(), 3U) << "action sets with heuristic " << h;
   for (const char* h : {"tapir", "mdp"}) {
     for (const char* a : {"legal", "preferred"}) {
       SolveOptions o = tiny("tag", "abt");
