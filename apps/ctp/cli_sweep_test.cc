@@ -67,6 +67,25 @@ TEST(CliSweep, WritesTheTablesAndFiguresAndResumes) {
   EXPECT_NE(csv.find(row.substr(0, row.find(",ctp1,") + 6)), std::string::npos) << row;
 }
 
+TEST(CliSweep, OneEpisodeWithOutWritesItsTraceAndSummary) {
+  const fs::path d = temp_dir("trace");
+  const fs::path sweep = tiny_sweep(d);
+  const Result r = run("sweep " + sweep.string() + " --episode 1 --no-figures --out " + (d / "ep1").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string row = r.output.substr(r.output.find('\n') + 1, r.output.find('\n', r.output.find('\n') + 1) - r.output.find('\n') - 1);
+  EXPECT_EQ(row.rfind("1,0,oracle,", 0), 0u) << row;
+  const std::string steps = read(d / "ep1" / "steps.csv");
+  EXPECT_EQ(steps.rfind("t_s,ego_x_m,", 0), 0u);
+  // One line per decision: as many as the row's `decisions` field (the second last).
+  const std::string decisions = row.substr(0, row.rfind(','));
+  EXPECT_EQ(std::to_string(lines(steps) - 1), decisions.substr(decisions.rfind(',') + 1)) << row;
+  const std::string summary = read(d / "ep1" / "summary.json");
+  for (const char* key : {"\"episode\": 1", "\"planner\": \"oracle\"", "\"sweep\": \"tiny\"", "\"oracle\": true", "\"outcome\""}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  EXPECT_FALSE(fs::exists(d / "ep1" / "episodes.csv"));  // a trace, not a sweep directory
+}
+
 TEST(CliSweep, ShardsAndMerge) {
   const fs::path d = temp_dir("shards");
   const fs::path sweep = tiny_sweep(d);

@@ -146,7 +146,7 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(j["parameters"]["planner"]["commit_min_belief"], 0.9);
   EXPECT_EQ(j["parameters"]["planner"]["safety_shield"], true);
   const std::string csv = read(dir / "steps.csv");
-  EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,o0_present", 0), 0U);
+  EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,o0_present", 0), 0U);
 }
 
 TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
@@ -166,6 +166,9 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"planner: {model: {discount: 2}}\n", "planner.model.discount = 2: expected a value in (0, 1]"},
       {"planner: {commit_min_belief: 1.5}\n", "commit_min_belief: expected a probability in [0, 1]"},
       {"planner: {shield_min_prob: -0.1}\n", "shield_min_prob: expected a probability in [0, 1)"},
+      {"planner: {shield_hypotheses: -1}\n", "shield_hypotheses: expected 0 to 729"},
+      {"planner: {shield_slowing_mps2: -1}\n", "shield_slowing_mps2: expected 0 (off) to 10 m/s^2"},
+      {"planner: {oracle: maybe}\n", "oracle"},
       {"planner: {commit_tolerance: -1}\n", "commit_tolerance: expected >= 0"},
       {"intersection: missing.yaml\n", "does not exist"},
   };

@@ -10,6 +10,8 @@
 #include "commands.h"
 #include "ctp/common/error.h"
 #include "ctp/eval/runner.h"
+#include "episode_output.h"
+#include "output.h"
 
 namespace ctp::app {
 
@@ -51,8 +53,23 @@ int run_sweep_cmd(const SweepOptions& o) {
     s.base.budget.validate();
   }
   if (o.episode) {
-    const eval::EpisodeRow r = eval::run_sweep_episode(s, *o.episode);
-    std::cout << eval::episodes_csv_header() << "\n" << eval::to_csv(r) << "\n";
+    const eval::SweepEpisodeRun run = eval::run_sweep_episode_traced(s, *o.episode);
+    std::cout << eval::episodes_csv_header() << "\n" << eval::to_csv(run.row) << "\n";
+    if (!o.out.empty()) {  // the episode's own files, as `ctp simulate` writes them
+      const std::filesystem::path dir = prepare_out_dir(o.out);
+      const eval::PlannerSpec& p = s.planners[run.spec.planner];
+      const nlohmann::json extra = {{"sweep", s.name},
+                                    {"episode", run.spec.index},
+                                    {"scenario_index", run.spec.scenario},
+                                    {"seed", run.spec.seed},
+                                    {"planner", p.name},
+                                    {"kind", std::string(eval::to_string(p.kind))},
+                                    {"behaviour", run.row.behaviour}};
+      write_episode_outputs(dir, run.spec.scenario_def, run.result, !o.no_figures, extra);
+      std::cout << episode_headline(run.spec.scenario_def, run.result) << "\n";
+      std::cout << "wrote " << dir.string() << "/{steps.csv, summary.json"
+                << (o.no_figures ? "" : ", trajectory.png, belief.png, speed.png") << "}\n";
+    }
     return 0;
   }
   if (o.out.empty()) throw InvalidInputError("--out: required (except with --episode)");
@@ -102,7 +119,7 @@ Runner register_sweep(CLI::App& app) {
   app.add_option("--out", o->out, "Output directory (episodes.csv is appended to: a rerun resumes)");
   app.add_option("--jobs", o->jobs, "Episodes run in parallel")->check(CLI::Range(1, 256));
   app.add_option("--shard", o->shard, "Run shard I of N (episodes with index = I mod N), e.g. 0/4");
-  app.add_option("--episode", o->episode, "Run only this episode index and print its row (no files)");
+  app.add_option("--episode", o->episode, "Run only this episode index and print its row; with --out, write its steps.csv, summary.json and figures there");
   app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision");
   app.add_option("--time-ms", o->time_ms, "Override the budget: milliseconds per decision (latency studies)");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");

@@ -128,6 +128,8 @@ sim::AgentDecision RuleAgent::decide(const lt::PlannerInput& in) {
     d.turn = in.ego_path < 0;
     d.path = path_;
   }
+  d.search_accel_mps2 = d.accel_mps2;  // a rule has no search: its action is its recommendation
+  d.search_turn = d.turn;
   d.planning_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return d;
 }

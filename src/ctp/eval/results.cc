@@ -173,11 +173,17 @@ EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::Episo
 }
 
 EpisodeRow run_sweep_episode(const SweepSpec& sweep, std::size_t index) {
-  const EpisodeSpec e = make_episode(sweep, index);
-  const PlannerSpec& p = sweep.planners[e.planner];
-  std::unique_ptr<sim::Agent> agent = make_agent(p, e.scenario_def);
-  const sim::EpisodeResult res = sim::run_episode(e.scenario_def, *agent);
-  return make_row(e, p, res);
+  return run_sweep_episode_traced(sweep, index).row;
+}
+
+SweepEpisodeRun run_sweep_episode_traced(const SweepSpec& sweep, std::size_t index) {
+  SweepEpisodeRun run;
+  run.spec = make_episode(sweep, index);
+  const PlannerSpec& p = sweep.planners[run.spec.planner];
+  std::unique_ptr<sim::Agent> agent = make_agent(p, run.spec.scenario_def);
+  run.result = sim::run_episode(run.spec.scenario_def, *agent);
+  run.row = make_row(run.spec, p, run.result);
+  return run;
 }
 
 }  // namespace ctp::eval

@@ -50,6 +50,15 @@ std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial = n
 
 /// Runs episode `index` of the sweep (deterministic with an iteration budget) and records it.
 EpisodeRow run_sweep_episode(const SweepSpec& sweep, std::size_t index);
+
+/// An episode run alone with everything it produced: the resolved episode (its scenario), the
+/// simulator's full record (every decision step) and its row.
+struct SweepEpisodeRun {
+  EpisodeSpec spec;
+  sim::EpisodeResult result;
+  EpisodeRow row;
+};
+SweepEpisodeRun run_sweep_episode_traced(const SweepSpec& sweep, std::size_t index);
 EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::EpisodeResult& r);
 
 }  // namespace ctp::eval

@@ -179,7 +179,9 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
 
   // Shared planner and run parameters: the scenario file's sections.
   if (auto p = root.find("planner")) {
-    if (p->has("paths") || p->has("solver")) p->fail("paths and solver are chosen per planner in `planners`");
+    if (p->has("paths") || p->has("solver") || p->has("oracle")) {
+      p->fail("paths, solver and oracle are chosen per planner in `planners`");
+    }
     io::parse_planner(*p, s.base, base_dir);
   }
   {

@@ -148,7 +148,7 @@ lt::SolverKind parse_solver_kind(const YamlValue& v) {
 
 void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
   p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis",
-                "safety_shield", "shield_min_prob", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
+                "safety_shield", "shield_min_prob", "shield_hypotheses", "shield_slowing_mps2", "shield_slowing_floor_mps", "oracle", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
   if (auto v = p.find("paths")) pp.paths = parse_path_family(*v);
   if (auto f = p.find("paths_file")) {
@@ -171,8 +171,18 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   pp.accel_hysteresis = p.get("accel_hysteresis", pp.accel_hysteresis);
   if (!(pp.accel_hysteresis >= 0.0)) p.fail("accel_hysteresis: expected >= 0 (reward units)");
   pp.safety_shield = p.get("safety_shield", pp.safety_shield);
+  pp.oracle = p.get("oracle", pp.oracle);
   pp.shield_min_prob = p.get("shield_min_prob", pp.shield_min_prob);
   if (!(pp.shield_min_prob >= 0.0 && pp.shield_min_prob < 1.0)) p.fail("shield_min_prob: expected a probability in [0, 1)");
+  if (p.find("shield_hypotheses")) {
+    const int h = p.get("shield_hypotheses", pp.shield_hypotheses);
+    if (h < 0 || h > 729) p.fail("shield_hypotheses: expected 0 to 729 (joint intention hypotheses)");
+    pp.shield_hypotheses = h;
+  }
+  pp.shield_slowing_mps2 = p.get("shield_slowing_mps2", pp.shield_slowing_mps2);
+  if (!(pp.shield_slowing_mps2 >= 0.0 && pp.shield_slowing_mps2 <= 10.0)) p.fail("shield_slowing_mps2: expected 0 (off) to 10 m/s^2");
+  pp.shield_slowing_floor_mps = p.get("shield_slowing_floor_mps", pp.shield_slowing_floor_mps);
+  if (!(pp.shield_slowing_floor_mps >= 0.0)) p.fail("shield_slowing_floor_mps: expected >= 0 m/s");
   pp.commit_tolerance = p.get("commit_tolerance", pp.commit_tolerance);
   if (!(pp.commit_tolerance >= 0.0)) p.fail("commit_tolerance: expected >= 0 (reward units)");
   pp.commit_min_belief = p.get("commit_min_belief", pp.commit_min_belief);
@@ -374,6 +384,10 @@ nlohmann::json to_json(const sim::Scenario& s) {
       {"accel_hysteresis", p.accel_hysteresis},
       {"safety_shield", p.safety_shield},
       {"shield_min_prob", p.shield_min_prob},
+      {"shield_hypotheses", p.shield_hypotheses},
+      {"shield_slowing_mps2", p.shield_slowing_mps2},
+      {"shield_slowing_floor_mps", p.shield_slowing_floor_mps},
+      {"oracle", p.oracle},
       {"commit_tolerance", p.commit_tolerance},
       {"commit_min_belief", p.commit_min_belief},
       {"model",

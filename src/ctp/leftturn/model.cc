@@ -221,7 +221,20 @@ double Model::clearance_m(const State& s) const {
 
 State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) const { return move(s, a, nullptr); }
 
-State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask) const {
+namespace {
+
+/// Distance covered in `tau` by a vehicle at speed v slowing at b down to `floor` (if it is faster).
+double slowed_travel(double v, double tau, const OtherSlowing& sl) {
+  const double floor = std::min(v, sl.floor_mps);
+  if (sl.decel_mps2 <= 0.0 || v <= floor) return v * tau;
+  const double t_b = (v - floor) / sl.decel_mps2;
+  if (tau <= t_b) return v * tau - 0.5 * sl.decel_mps2 * tau * tau;
+  return (v * v - floor * floor) / (2.0 * sl.decel_mps2) + floor * (tau - t_b);
+}
+
+}  // namespace
+
+State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherSlowing* slowing) const {
   State n = s;
   if (s.status != Status::running) return n;
   ActionParts act = decode(a);
@@ -237,8 +250,9 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask) co
     n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, tau, vmax);
     if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
     for (int i = 0; i < s.n_others; ++i) {
-      n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(s.others[static_cast<std::size_t>(i)].s_m +
-                                                                     s.others[static_cast<std::size_t>(i)].v_mps * tau);
+      const OtherState& o = s.others[static_cast<std::size_t>(i)];
+      const double d = slowing != nullptr ? slowed_travel(o.v_mps, tau, *slowing) : o.v_mps * tau;
+      n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
     }
     if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m, mask)) {
       n.status = Status::collision;
@@ -249,8 +263,16 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask) co
     // Finish the step's motion so that the state is the one at the end of the step.
     n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, dt, vmax);
     for (int i = 0; i < s.n_others; ++i) {
-      n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(s.others[static_cast<std::size_t>(i)].s_m +
-                                                                     s.others[static_cast<std::size_t>(i)].v_mps * dt);
+      const OtherState& o = s.others[static_cast<std::size_t>(i)];
+      const double d = slowing != nullptr ? slowed_travel(o.v_mps, dt, *slowing) : o.v_mps * dt;
+      n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
+    }
+  }
+  if (slowing != nullptr) {
+    for (int i = 0; i < s.n_others; ++i) {
+      const double v = s.others[static_cast<std::size_t>(i)].v_mps;
+      const double floor = std::min(v, slowing->floor_mps);
+      n.others[static_cast<std::size_t>(i)].v_mps = static_cast<float>(std::max(floor, v - slowing->decel_mps2 * dt));
     }
   }
   n.ego_v_mps = speed_after(s.ego_v_mps, act.accel_mps2, dt, vmax);
@@ -363,6 +385,14 @@ pomdp::Action Model::go_action(const State& s) const {
   return encode(idx, s.path < 0 && scene_->num_paths() > 1);
 }
 
+namespace {
+/// Where the yielding policy stops when it is already past its comfortable stop point: this far
+/// before a conflict region; positions within kEdgeTol_m of a stop point count as at it (an ego
+/// that stopped exactly there must not be taken as unable to stop, which sent it on into the region).
+constexpr double kEdgeGap_m = 0.05;
+constexpr double kEdgeTol_m = 1e-3;
+}  // namespace
+
 pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) const {
   const int path = wait_path(s);
   const double v = s.ego_v_mps;
@@ -391,11 +421,14 @@ pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) con
       if (t_other > t_ego_clear + kGap_s) continue;      // the ego clears the region well before
       double target = c.ego_s.begin_m - params_.stop_margin_m;
       if (s.ego_s_m > target) {
-        // Past the comfortable stop point: stop at the region's edge if hard braking still can,
-        // else the ego is committed and the best it can do is clear the region.
+        // Past the comfortable stop point: stop at the region's edge if hard braking still can
+        // (an ego already standing at the edge can: it stays), else the ego is committed and the
+        // best it can do is clear the region.
         const double brake = -params_.accelerations_mps2.front();
-        if (s.ego_s_m + v * v / (2.0 * brake) >= c.ego_s.begin_m - 0.05) continue;
-        target = c.ego_s.begin_m - 0.05;
+        const double edge = c.ego_s.begin_m - kEdgeGap_m;
+        const double stop_s = s.ego_s_m + v * v / (2.0 * brake);
+        if (stop_s > edge + kEdgeTol_m) continue;
+        target = std::max(edge, stop_s);
       }
       stop_at = std::min(stop_at, target);
     }
@@ -414,15 +447,15 @@ pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) con
         if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
         for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
           if (o.s_m >= c.other_s.end_m) continue;
-          if (stop_at > c.ego_s.begin_m - 0.05 && stop_at < c.ego_s.end_m) {
-            stop_at = c.ego_s.begin_m - 0.05;
+          if (stop_at > c.ego_s.begin_m - kEdgeGap_m + kEdgeTol_m && stop_at < c.ego_s.end_m) {
+            stop_at = c.ego_s.begin_m - kEdgeGap_m;
             moved = true;
           }
         }
       }
     }
   }
-  if (reach > stop_at + 1e-6 && s.ego_s_m > stop_at - 0.05) return go_action(s);
+  if (reach > stop_at + kEdgeTol_m && s.ego_s_m > stop_at - kEdgeGap_m) return go_action(s);
   // The largest acceleration after which the ego can still stop before stop_at: comfortably
   // (2 m/s^2) if it can, else with the hardest braking.
   const double comfort = std::min(2.0, brake);
@@ -441,15 +474,37 @@ pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) con
   return encode(0, false);
 }
 
-bool Model::avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const {
-  State x = move(s, a, &mask);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask);
+bool Model::avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+                      const OtherSlowing* slowing) const {
+  State x = move(s, a, &mask, slowing);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask, slowing);
   return x.status != Status::collision;
 }
 
-bool Model::clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const {
-  State x = move(s, a, &mask);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, go_action(x), &mask);
+int Model::continuation(const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
+                        pomdp::Action* plan, const OtherSlowing* slowing) const {
+  int n = 0;
+  plan[n++] = a;
+  State x = move(s, a, &mask, slowing);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) {
+    const pomdp::Action next = go ? go_action(x) : yield_action(x, &mask);
+    plan[n++] = next;
+    x = move(x, next, &mask, slowing);
+  }
+  return n;
+}
+
+bool Model::survives(const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
+                     const OtherSlowing* slowing) const {
+  State x = s;
+  for (int k = 0; k < n && x.status == Status::running; ++k) x = move(x, plan[k], &mask, slowing);
+  return x.status != Status::collision;
+}
+
+bool Model::clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+                        const OtherSlowing* slowing) const {
+  State x = move(s, a, &mask, slowing);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, go_action(x), &mask, slowing);
   return x.status != Status::collision;
 }
 

@@ -109,6 +109,14 @@ struct RootBelief {
 /// Per vehicle, a bit mask of the intentions to consider (bit k: ix::kIntentions[k]).
 using IntentionMask = std::array<std::uint8_t, kMaxOthers>;
 
+/// How the planner's safety checks may move the other vehicles besides the model's constant
+/// speed: slowing at up to `decel_mps2` down to `floor_mps` (never below their current speed),
+/// as a driver does before a turn or to yield. The checks pass only if they pass both ways.
+struct OtherSlowing {
+  double decel_mps2 = 2.0;
+  double floor_mps = 4.0;
+};
+
 /// Action ids: accel index + num_accels * turn_flag.
 struct ActionParts {
   double accel_mps2 = 0.0;
@@ -169,11 +177,26 @@ class Model {
   pomdp::Action yield_action(const State& s, const IntentionMask* mask = nullptr) const;
   /// True if, after `a`, one yielding continuation avoids every vehicle on every route its mask
   /// allows, over `steps` steps (constant speeds).
-  bool avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const;
+  bool avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+                 const OtherSlowing* slowing = nullptr) const;
   /// True if, after `a`, going on with the going policy keeps the safe distance from every vehicle
   /// on every route its mask allows, over `steps` steps (constant speeds): the way is clear
   /// whatever they intend.
-  bool clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps) const;
+  bool clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+                   const OtherSlowing* slowing = nullptr) const;
+  /// The ego's actions over `steps` steps after `a` (into `plan`, which holds `steps` + 1 actions):
+  /// `a`, then the yielding policy against every intention `mask` allows (`go` false) or the going
+  /// policy (`go` true), from `s` at constant speeds. The plan depends on the mask, not on which
+  /// intention is true; returns the number of actions written (fewer if the episode ends).
+  int continuation(const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
+                   pomdp::Action* plan, const OtherSlowing* slowing = nullptr) const;
+  /// True if the ego executing `plan` (n actions) from `s` avoids every vehicle on every route `mask` allows.
+  bool survives(const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
+                const OtherSlowing* slowing = nullptr) const;
+  /// One step of the planner's checks: collisions against every route `mask` allows (null: the
+  /// state's intentions, as next_state); with `slowing`, the other vehicles slow down as it says
+  /// instead of keeping their speed.
+  State move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherSlowing* slowing = nullptr) const;
   /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
   pomdp::Action go_action(const State& s) const;
 
@@ -181,7 +204,6 @@ class Model {
   double lateral_limit_speed(int path, double s_m) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
   bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask = nullptr) const;
-  State move(const State& s, pomdp::Action a, const IntentionMask* mask) const;
   OtherState vehicle_at(const State& s, int i, double t_steps) const;
   double march_reward(int path, double s_m) const;
 

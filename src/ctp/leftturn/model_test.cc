@@ -231,6 +231,82 @@ TEST(LeftTurnModel, ClearToGoOnlyWhenEveryPlausibleIntentionLeavesTheWayFree) {
   }
 }
 
+TEST(LeftTurnModel, AContinuationPlanIsTheYieldingPolicyAndFixedAcrossHypotheses) {
+  Fixture f;
+  const IntentionMask all{0b111};
+  std::vector<pomdp::Action> plan(25);
+  int checked = 0, trapped_somewhere = 0;
+  for (double ego_s : {-12.0, -4.0, 0.0, 3.0}) {
+    for (double ego_v : {2.0, 6.0, 9.0}) {
+      for (double other_s : {-40.0, -25.0, -12.0, -5.0}) {
+        const State s = f.state(ego_s, ego_v, other_s, 11.0, kStraight);
+        pomdp::ActionList list;
+        f.model.legal_actions(s, list);
+        for (const pomdp::Action act : list) {
+          // The yielding plan replayed against every intention is avoidable() itself.
+          const int n = f.model.continuation(s, act, all, 24, false, plan.data());
+          ASSERT_GE(n, 1);
+          EXPECT_EQ(plan[0], act);
+          const bool safe_all = f.model.survives(s, plan.data(), n, all);
+          EXPECT_EQ(safe_all, f.model.avoidable(s, act, all, 24)) << ego_s << " " << ego_v << " " << other_s << " " << act;
+          // A plan that avoids every route avoids each one alone.
+          int survived = 0;
+          for (int k = 0; k < kIntentions; ++k) {
+            State h = s;
+            h.others[0].intention = static_cast<std::uint8_t>(k);
+            const bool ok = f.model.survives(h, plan.data(), n, IntentionMask{static_cast<std::uint8_t>(1U << k)});
+            if (safe_all) {
+              EXPECT_TRUE(ok) << k;
+            }
+            survived += ok ? 1 : 0;
+          }
+          trapped_somewhere += (!safe_all && survived > 0) ? 1 : 0;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+  // Some plans fail against the union yet survive some intentions: what the shield's best effort ranks.
+  EXPECT_GT(trapped_somewhere, 0);
+}
+TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
+  Fixture f;
+  const IntentionMask all{0b111};
+  const OtherSlowing slow{2.0, 4.0};
+  int differs = 0;
+  for (double other_v : {3.0, 6.0, 11.0}) {
+    for (double other_s : {-30.0, -15.0, -6.0}) {
+      for (double ego_s : {-8.0, -2.0, 2.0}) {
+        const State s = f.state(ego_s, 7.0, other_s, other_v, kStraight);
+        pomdp::ActionList list;
+        f.model.legal_actions(s, list);
+        for (const pomdp::Action a : list) {
+          // The slowed vehicle never overtakes the constant-speed one, never drops below the floor
+          // (or its own speed, if slower), and the ego moves the same either way.
+          State c = s, w = s;
+          for (int k = 0; k < 12 && c.status == Status::running && w.status == Status::running; ++k) {
+            c = f.model.move(c, a, nullptr);
+            w = f.model.move(w, a, nullptr, &slow);
+            EXPECT_LE(w.others[0].s_m, c.others[0].s_m + 1e-4F);
+            EXPECT_GE(w.others[0].v_mps, std::min(other_v, slow.floor_mps) - 1e-5);
+            EXPECT_LE(w.others[0].v_mps, other_v + 1e-5);
+            EXPECT_EQ(w.ego_s_m, c.ego_s_m);
+          }
+          const bool constant = f.model.avoidable(s, a, all, 24);
+          const bool slowing = f.model.avoidable(s, a, all, 24, &slow);
+          differs += constant != slowing ? 1 : 0;
+          // Slowing changes nothing for a vehicle already at or below the floor speed.
+          if (other_v <= slow.floor_mps) {
+            EXPECT_EQ(constant, slowing) << ego_s << " " << other_s << " " << a;
+          }
+        }
+      }
+    }
+  }
+  // Some actions are safe only if the vehicle keeps its speed (or only if it slows): the second check matters.
+  EXPECT_GT(differs, 0);
+}
 
 // The conflict regions of two vehicles, region by region: same count, same ego and other spans.
 void expect_same_conflicts(const OtherVehicle& a, const OtherVehicle& b) {

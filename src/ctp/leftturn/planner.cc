@@ -45,6 +45,11 @@ void PlannerParams::validate() const {
     throw InvalidInputError("planner.commit_min_belief: expected a probability in [0, 1]");
   if (!(shield_min_prob >= 0.0 && shield_min_prob < 1.0))
     throw InvalidInputError("planner.shield_min_prob: expected a probability in [0, 1)");
+  if (!(shield_slowing_mps2 >= 0.0 && shield_slowing_mps2 <= 10.0))
+    throw InvalidInputError("planner.shield_slowing_mps2: expected 0 (off) to 10 m/s^2");
+  if (!(shield_slowing_floor_mps >= 0.0)) throw InvalidInputError("planner.shield_slowing_floor_mps: expected >= 0 m/s");
+  if (shield_hypotheses < 0 || shield_hypotheses > 729)
+    throw InvalidInputError("planner.shield_hypotheses: expected 0 to 729 (joint intention hypotheses)");
 }
 
 SpeedLimits speed_limits(const ModelParams& m) { return {m.lateral_accel_max_mps2, 3.0, m.max_speed_mps}; }
@@ -57,6 +62,7 @@ struct Planner::Solver {
 Planner::Planner(const ix::Intersection& intersection, PlannerParams params)
     : params_(std::move(params)), filter_(params_.filter), solver_(std::make_unique<Solver>()) {
   params_.validate();
+  slowing_ = {params_.shield_slowing_mps2, params_.shield_slowing_floor_mps};
   scene_ = std::make_unique<Scene>(intersection, params_.paths, params_.ego_size, speed_limits(params_.model),
                                    params_.model.safe_distance_m + 0.3);
   if (params_.precompute_lanes) scene_->precompute_lanes();
@@ -138,8 +144,87 @@ IntentionMask Planner::plausible() const {
   return m;
 }
 
+std::vector<Planner::Hypothesis> Planner::hypotheses() const {
+  // Grown vehicle by vehicle, keeping the most probable partial hypotheses (a beam), so that the
+  // work stays bounded with many unresolved vehicles.
+  const auto cap = static_cast<std::size_t>(std::max(params_.shield_hypotheses, 1));
+  const State base = base_state();
+  std::vector<Hypothesis> hs(1);
+  hs[0].state = base;
+  hs[0].p = 1.0;
+  for (int i = 0; i < filter_.size(); ++i) {
+    const VehicleTrack& t = filter_.track(i);
+    double total = 0.0;
+    for (int k = 0; k < kIntentions; ++k) {
+      if (t.p[static_cast<std::size_t>(k)] >= params_.shield_min_prob) total += t.p[static_cast<std::size_t>(k)];
+    }
+    std::vector<Hypothesis> next;
+    for (const Hypothesis& h : hs) {
+      for (int k = 0; k < kIntentions; ++k) {
+        const double pk = t.p[static_cast<std::size_t>(k)];
+        if (pk < params_.shield_min_prob) continue;
+        Hypothesis g = h;
+        g.mask[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(1U << k);
+        g.state.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[static_cast<std::size_t>(k)]),
+                                                      static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
+        g.p = h.p * pk / total;
+        next.push_back(g);
+      }
+    }
+    std::stable_sort(next.begin(), next.end(), [](const Hypothesis& x, const Hypothesis& y) { return x.p > y.p; });
+    if (next.size() > cap) next.resize(cap);
+    hs = std::move(next);
+  }
+  return hs;
+}
+
+double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs) const {
+  // The ego's plan may not depend on which hypothesis is true: after `a`, the yielding policy
+  // against every plausible intention at once, or the going policy; each plan is then checked
+  // under every hypothesis, and the better plan counts.
+  // Each motion of the other vehicles (constant speed; slowing, if on) is a closed loop of its own
+  // (speeds are observed), so the share is the smaller of the two.
+  const int steps = params_.model.heuristic_steps;
+  std::vector<pomdp::Action> plan(static_cast<std::size_t>(steps) + 1);
+  const IntentionMask all = plausible();
+  const State base = base_state();
+  double worst = 1.0;
+  const auto m = motions();
+  for (std::size_t j = 0; j < (m[1] != nullptr ? 2U : 1U); ++j) {
+    const OtherSlowing* motion = m[j];
+    double best = 0.0;
+    for (bool go : {false, true}) {
+      const int n = model_->continuation(base, a, all, steps, go, plan.data(), motion);
+      double safe = 0.0, total = 0.0;
+      for (const Hypothesis& h : hs) {
+        total += h.p;
+        if (model_->survives(h.state, plan.data(), n, h.mask, motion)) safe += h.p;
+      }
+      if (total > 0.0) best = std::max(best, safe / total);
+    }
+    worst = std::min(worst, best);
+  }
+  return worst;
+}
+
+std::array<const OtherSlowing*, 2> Planner::motions() const {
+  return {nullptr, params_.shield_slowing_mps2 > 0.0 ? &slowing_ : nullptr};
+}
+
 bool Planner::is_safe(pomdp::Action a) const {
-  return model_->avoidable(base_state(), a, plausible(), params_.model.heuristic_steps);
+  const State base = base_state();
+  const IntentionMask mask = plausible();
+  const auto m = motions();
+  if (!model_->avoidable(base, a, mask, params_.model.heuristic_steps, m[0])) return false;
+  return m[1] == nullptr || model_->avoidable(base, a, mask, params_.model.heuristic_steps, m[1]);
+}
+
+bool Planner::clear_to_go(pomdp::Action a) const {
+  const State base = base_state();
+  const IntentionMask mask = plausible();
+  const auto m = motions();
+  if (!model_->clear_to_go(base, a, mask, params_.model.heuristic_steps, m[0])) return false;
+  return m[1] == nullptr || model_->clear_to_go(base, a, mask, params_.model.heuristic_steps, m[1]);
 }
 
 void Planner::set_executed(double accel_mps2, bool turn) {
@@ -218,6 +303,11 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     d.fallback_reason = "search: no iteration reached the root's actions";
   }
   if (d.fallback) act = fallback_action();
+  {
+    const ActionParts sp = model_->decode(act);
+    d.search_accel_mps2 = sp.accel_mps2;
+    d.search_turn = sp.turn;
+  }
   if (!d.fallback && params_.accel_hysteresis > 0.0 && last_action_ != pomdp::kNoAction) {
     const ActionParts best = model_->decode(act);
     const double last_accel = model_->decode(last_action_).accel_mps2;
@@ -252,7 +342,7 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     }
     // While an intention is unresolved, commit only if the way is clear whatever every vehicle
     // intends (going first); otherwise wait uncommitted, which keeps every later CTP open.
-    if (unresolved && !model_->clear_to_go(base_state(), act, plausible(), params_.model.heuristic_steps)) act = straight_on;
+    if (unresolved && !clear_to_go(act)) act = straight_on;
     if (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance) act = straight_on;
   }
   if (params_.safety_shield && !is_safe(act)) {
@@ -269,8 +359,28 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
         break;
       }
     }
-    // Nothing safe for every plausible intention: the yielding policy against all of them is the
-    // best effort (it keeps going to clear a region it can no longer stop before).
+    // Nothing safe for every plausible intention: the action safe under the largest share of the
+    // belief (ties: the search's order); failing that, the yielding policy against all of them
+    // (it keeps going to clear a region it can no longer stop before).
+    if (chosen == pomdp::kNoAction) {
+      d.no_safe_action = true;
+      d.safe_share = 0.0;
+      if (params_.shield_hypotheses > 0) {
+        const std::vector<Hypothesis> hs = hypotheses();
+        const pomdp::Action rule = fallback_action();
+        ranked.emplace_back(-std::numeric_limits<double>::infinity(), rule);  // considered last
+        ranked.emplace_back(-std::numeric_limits<double>::infinity(), act);
+        double best = 0.0;
+        for (const auto& [q, cand] : ranked) {
+          const double share = safe_share(cand, hs);
+          if (share > best + 1e-12) {
+            best = share;
+            chosen = cand;
+          }
+        }
+        d.safe_share = best;
+      }
+    }
     if (chosen == pomdp::kNoAction) chosen = fallback_action();
     act = chosen;
     d.shielded = true;

@@ -56,6 +56,20 @@ struct PlannerParams {
   /// mean time to pass rises from 7.08 to 7.25 s, at 8e4 to 7.93 s).
   double accel_hysteresis = 0.0;
   double shield_min_prob = 0.02;
+  /// When no action keeps every plausible intention combination avoidable (the ego is already
+  /// where some combination traps it), the shield takes the action that keeps the most probable
+  /// combinations avoidable: the belief-weighted share of the `shield_hypotheses` most probable
+  /// joint intention hypotheses (each vehicle on one plausible route) after which a yielding
+  /// continuation avoids every vehicle. 0 turns this off: the yielding policy against every
+  /// combination at once decides (which keeps going to clear a region it cannot stop before).
+  int shield_hypotheses = 27;
+  /// The shield's and clear_to_go's checks hold both with the other vehicles at constant speed
+  /// (the model's assumption) and with them slowing at up to `shield_slowing_mps2` down to
+  /// `shield_slowing_floor_mps` (a driver slowing to turn or to yield arrives later than the
+  /// constant-speed prediction, and one the ego means to pass behind clears the way later).
+  /// 0 turns the second check off.
+  double shield_slowing_mps2 = 2.0;
+  double shield_slowing_floor_mps = 4.0;
   /// Build the conflict regions of a default-size vehicle on every inbound lane when the planner
   /// is constructed, so that a vehicle appearing costs its decision a copy, not a few milliseconds
   /// per new lane. Results are identical either way; batch evaluation turns it off (most lanes
@@ -103,6 +117,12 @@ struct PlannerDecision {
   int path = -1;                         ///< committed path after this decision
   bool fallback = false;                 ///< the safe fallback decided, not the search
   bool shielded = false;                 ///< the safety shield replaced the search's action
+  /// No action kept every plausible combination avoidable; the shield took the one safe under the
+  /// largest share of the belief (`safe_share`, in [0, 1]).
+  bool no_safe_action = false;
+  double safe_share = 1.0;
+  double search_accel_mps2 = 0.0;        ///< the search's recommendation, before delayed commitment and the shield
+  bool search_turn = false;
   std::string fallback_reason;
   std::vector<int> vehicle_ids;          ///< order of `beliefs`
   std::vector<std::array<double, kIntentions>> beliefs;
@@ -132,6 +152,11 @@ class Planner {
   /// planner drove), so that its tree follows the real branch.
   void set_executed(double accel_mps2, bool turn);
 
+  /// The share of the belief (over the `shield_hypotheses` most probable joint intention
+  /// hypotheses) under which action `a` leaves a plan that avoids every vehicle; see
+  /// PlannerParams::shield_hypotheses. For the current belief (after the last step).
+  double safe_share(pomdp::Action a) const { return safe_share(a, hypotheses()); }
+
   const Scene& scene() const { return *scene_; }
   const Model& model() const { return *model_; }
   const PlannerParams& params() const { return params_; }
@@ -147,6 +172,19 @@ class Planner {
   bool is_safe(pomdp::Action a) const;
   IntentionMask plausible() const;
   State base_state() const;
+  /// The other-vehicle motions the safety checks must hold under: constant speed, then slowing (if on).
+  std::array<const OtherSlowing*, 2> motions() const;
+  bool clear_to_go(pomdp::Action a) const;
+  /// A joint intention hypothesis: one plausible intention per vehicle, with its probability.
+  struct Hypothesis {
+    IntentionMask mask{};
+    State state;
+    double p = 0.0;
+  };
+  /// The `shield_hypotheses` most probable joint hypotheses over the plausible intentions.
+  std::vector<Hypothesis> hypotheses() const;
+  /// The share of `hs`' probability under which `a` keeps the vehicles avoidable.
+  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs) const;
 
   PlannerParams params_;
   std::unique_ptr<Scene> scene_;
@@ -154,6 +192,7 @@ class Planner {
   std::unique_ptr<Model> model_;
   IntentionFilter filter_;
   std::unique_ptr<Solver> solver_;
+  OtherSlowing slowing_;
   std::vector<int> ids_;  ///< scene vehicle index -> caller's id
   int step_ = 0;
   pomdp::Action last_action_ = pomdp::kNoAction;

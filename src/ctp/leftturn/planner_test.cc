@@ -49,6 +49,43 @@ TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
   EXPECT_EQ(run(), run());
 }
 
+// A vehicle appears fast and close while the ego is already at its stop line, committed: no action
+// keeps every intention avoidable. The shield then takes the action safe under the largest share
+// of the belief, and reports that share.
+TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  int trapped = 0;
+  for (double ego_s : {-3.0, -1.0, 1.0, 3.0}) {
+    for (double ego_v : {6.0, 8.0}) {
+      for (double other_s : {-22.0, -16.0, -10.0}) {
+        PlannerParams p;
+        Planner planner(x, p);
+        PlannerInput in = input(ego_s, ego_v, 0, &probe, other_s, 1);
+        in.others[0].speed_mps = 12.0;
+        const PlannerDecision d = planner.step(in, {300, 0.0});
+        EXPECT_GE(d.safe_share, 0.0);
+        EXPECT_LE(d.safe_share, 1.0);
+        if (!d.no_safe_action) {
+          EXPECT_EQ(d.safe_share, 1.0);
+          continue;
+        }
+        ++trapped;
+        EXPECT_TRUE(d.shielded);
+        const pomdp::Action chosen = planner.model().encode(planner.model().accel_index(d.accel_mps2), false);
+        EXPECT_DOUBLE_EQ(planner.safe_share(chosen), d.safe_share);
+        for (const RootActionValue& av : d.root_actions) {
+          if (av.visits == 0) continue;
+          const pomdp::Action a = planner.model().encode(planner.model().accel_index(av.accel_mps2), av.turn);
+          EXPECT_LE(planner.safe_share(a), d.safe_share + 1e-12) << av.accel_mps2;
+        }
+      }
+    }
+  }
+  EXPECT_GT(trapped, 0) << "no configuration trapped the ego: the test checks nothing";
+}
+
 TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene probe(x, PathFamily::ctp);

@@ -12,6 +12,10 @@ AgentDecision PomdpAgent::decide(const lt::PlannerInput& input) {
   a.turn = d.turn;
   a.path = d.path;
   a.fallback = d.fallback;
+  a.shielded = d.shielded;
+  a.safe_share = d.safe_share;
+  a.search_accel_mps2 = d.search_accel_mps2;
+  a.search_turn = d.search_turn;
   a.planning_ms = d.total_ms;
   a.iterations = d.stats.iterations;
   a.vehicle_ids = d.vehicle_ids;

@@ -16,6 +16,10 @@ struct AgentDecision {
   bool turn = false;
   int path = -1;                 ///< committed path after this decision (-1: none yet)
   bool fallback = false;
+  bool shielded = false;         ///< a rule of the planner (the safety shield) replaced the search's action
+  double safe_share = 1.0;       ///< below 1: no action was safe for every plausible intention (PlannerDecision)
+  double search_accel_mps2 = 0.0;  ///< what the search itself recommended (before the planner's rules)
+  bool search_turn = false;
   double planning_ms = 0.0;
   std::uint64_t iterations = 0;
   std::vector<int> vehicle_ids;  ///< order of `beliefs` (empty for agents without beliefs)

@@ -41,6 +41,10 @@ EpisodeResult run_episode(const Scenario& sc, Agent& agent) {
     r.planning_ms = d.planning_ms;
     r.iterations = d.iterations;
     r.fallback = d.fallback;
+    r.shielded = d.shielded;
+    r.safe_share = d.safe_share;
+    r.search_accel_mps2 = d.search_accel_mps2;
+    r.search_turn = d.search_turn;
     for (const WorldVehicle& v : world.vehicles()) {
       VehicleRecord vr;
       vr.id = v.id;

@@ -42,6 +42,10 @@ struct StepRecord {
   double planning_ms = 0.0;
   std::uint64_t iterations = 0;
   bool fallback = false;
+  bool shielded = false;
+  double safe_share = 1.0;         ///< below 1: no action was safe for every plausible intention
+  double search_accel_mps2 = 0.0;  ///< the search's own recommendation (rule-based agents: the action)
+  bool search_turn = false;
   std::vector<VehicleRecord> vehicles;
 };
 

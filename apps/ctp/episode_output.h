@@ -1,0 +1,21 @@
+#pragma once
+/// The files of one closed-loop episode (`ctp simulate`, and `ctp sweep --episode K --out DIR`):
+/// DIR/steps.csv, DIR/summary.json and, unless `figures` is false, DIR/trajectory.png, belief.png
+/// and speed.png (format in docs/scenarios.md).
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "ctp/sim/episode.h"
+
+namespace ctp::app {
+
+/// Writes the episode's files into `dir` (which must exist); `extra` is merged into summary.json
+/// (for instance the sweep, episode and planner of a sweep episode).
+void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario& s, const sim::EpisodeResult& r,
+                           bool figures, const nlohmann::json& extra = nlohmann::json::object());
+
+/// "going_straight: goal via ctp1, passed the intersection at 8.4 s, ..." (one line, no newline).
+std::string episode_headline(const sim::Scenario& s, const sim::EpisodeResult& r);
+
+}  // namespace ctp::app
