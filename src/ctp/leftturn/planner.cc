@@ -178,7 +178,7 @@ std::vector<Planner::Hypothesis> Planner::hypotheses() const {
   return hs;
 }
 
-double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs) const {
+double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, double prune_at) const {
   // The ego's plan may not depend on which hypothesis is true: after `a`, the yielding policy
   // against every plausible intention at once, or the going policy; each plan is then checked
   // under every hypothesis, and the better plan counts.
@@ -203,6 +203,7 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs) c
       if (total > 0.0) best = std::max(best, safe / total);
     }
     worst = std::min(worst, best);
+    if (worst <= prune_at) break;  // the caller has one at least this good already
   }
   return worst;
 }
@@ -370,9 +371,12 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
         const pomdp::Action rule = fallback_action();
         ranked.emplace_back(-std::numeric_limits<double>::infinity(), rule);  // considered last
         ranked.emplace_back(-std::numeric_limits<double>::infinity(), act);
+        // In the search's order, so that a deadline reached part way keeps the likeliest good one.
+        const auto deadline = t0 + std::chrono::duration<double, std::milli>(budget.time_ms);
         double best = 0.0;
         for (const auto& [q, cand] : ranked) {
-          const double share = safe_share(cand, hs);
+          if (budget.time_ms > 0.0 && chosen != pomdp::kNoAction && std::chrono::steady_clock::now() >= deadline) break;
+          const double share = safe_share(cand, hs, best);
           if (share > best + 1e-12) {
             best = share;
             chosen = cand;

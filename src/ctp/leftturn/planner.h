@@ -155,7 +155,7 @@ class Planner {
   /// The share of the belief (over the `shield_hypotheses` most probable joint intention
   /// hypotheses) under which action `a` leaves a plan that avoids every vehicle; see
   /// PlannerParams::shield_hypotheses. For the current belief (after the last step).
-  double safe_share(pomdp::Action a) const { return safe_share(a, hypotheses()); }
+  double safe_share(pomdp::Action a) const { return safe_share(a, hypotheses(), -1.0); }
 
   const Scene& scene() const { return *scene_; }
   const Model& model() const { return *model_; }
@@ -183,8 +183,9 @@ class Planner {
   };
   /// The `shield_hypotheses` most probable joint hypotheses over the plausible intentions.
   std::vector<Hypothesis> hypotheses() const;
-  /// The share of `hs`' probability under which `a` keeps the vehicles avoidable.
-  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs) const;
+  /// The share of `hs`' probability under which `a` keeps the vehicles avoidable; once it is known
+  /// to be at most `prune_at`, the rest of the work is skipped and a value <= prune_at returned.
+  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, double prune_at) const;
 
   PlannerParams params_;
   std::unique_ptr<Scene> scene_;
