@@ -27,5 +27,5 @@ scenarios:
   appear_s: 2.0
   change_at_s: 1.0
 planner:
-  budget: {iterations: 300}
+  budget: {iterations: 1000}  # per decision: reproducible whatever the load; outcomes and paths match a 50 ms budget (docs/evaluation.md)
 run: {time_limit_s: 40}

@@ -18,5 +18,5 @@ scenarios:
   ego_speeds_mps: [6]
   ego_distances_m: [20]
 planner:
-  budget: {iterations: 300}   # per decision: reproducible whatever the machine's load
+  budget: {iterations: 1000}  # per decision: reproducible whatever the load; outcomes and paths match a 50 ms budget (docs/evaluation.md)
 run: {time_limit_s: 40}
