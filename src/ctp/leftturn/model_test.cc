@@ -270,6 +270,23 @@ TEST(LeftTurnModel, AContinuationPlanIsTheYieldingPolicyAndFixedAcrossHypotheses
   // Some plans fail against the union yet survive some intentions: what the shield's best effort ranks.
   EXPECT_GT(trapped_somewhere, 0);
 }
+// An ego that stopped exactly where the yielding policy stops it, at a conflict region's edge, can
+// stop there: it must wait for the vehicle about to cross, not be taken as committed and sent on.
+TEST(LeftTurnModel, AnEgoStoppedAtARegionsEdgeWaitsThere) {
+  Fixture f;
+  const auto& regions = f.scene.other(0).conflicts[0][static_cast<std::size_t>(kStraight)];
+  ASSERT_FALSE(regions.empty());
+  const ix::ConflictRegion& c = regions.front();
+  for (double gap : {0.05, 0.0505, 0.0495}) {  // at the stop point, and within its tolerance either side
+    State s = f.state(c.ego_s.begin_m - gap, 0.0, c.other_s.begin_m - 6.0, 10.0, kStraight);
+    s.path = 0;
+    const ActionParts a = f.model.decode(f.model.yield_action(s));
+    EXPECT_LE(a.accel_mps2, 0.0) << gap;
+    // And it stays clear of the vehicle while it passes.
+    EXPECT_TRUE(f.model.avoidable(s, f.model.yield_action(s), IntentionMask{1U << kStraight}, 24)) << gap;
+  }
+}
+
 TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
   Fixture f;
   const IntentionMask all{0b111};
