@@ -174,11 +174,8 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   pp.oracle = p.get("oracle", pp.oracle);
   pp.shield_min_prob = p.get("shield_min_prob", pp.shield_min_prob);
   if (!(pp.shield_min_prob >= 0.0 && pp.shield_min_prob < 1.0)) p.fail("shield_min_prob: expected a probability in [0, 1)");
-  if (p.find("shield_hypotheses")) {
-    const int h = p.get("shield_hypotheses", pp.shield_hypotheses);
-    if (h < 0 || h > 729) p.fail("shield_hypotheses: expected 0 to 729 (joint intention hypotheses)");
-    pp.shield_hypotheses = h;
-  }
+  pp.shield_hypotheses = p.get("shield_hypotheses", pp.shield_hypotheses);
+  if (pp.shield_hypotheses < 0 || pp.shield_hypotheses > 729) p.fail("shield_hypotheses: expected 0 to 729 (joint intention hypotheses)");
   pp.shield_slowing_mps2 = p.get("shield_slowing_mps2", pp.shield_slowing_mps2);
   if (!(pp.shield_slowing_mps2 >= 0.0 && pp.shield_slowing_mps2 <= 10.0)) p.fail("shield_slowing_mps2: expected 0 (off) to 10 m/s^2");
   pp.shield_slowing_floor_mps = p.get("shield_slowing_floor_mps", pp.shield_slowing_floor_mps);

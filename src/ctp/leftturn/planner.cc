@@ -212,20 +212,12 @@ std::array<const OtherSlowing*, 2> Planner::motions() const {
   return {nullptr, params_.shield_slowing_mps2 > 0.0 ? &slowing_ : nullptr};
 }
 
-bool Planner::is_safe(pomdp::Action a) const {
+bool Planner::holds(MotionCheck check, pomdp::Action a) const {
   const State base = base_state();
   const IntentionMask mask = plausible();
   const auto m = motions();
-  if (!model_->avoidable(base, a, mask, params_.model.heuristic_steps, m[0])) return false;
-  return m[1] == nullptr || model_->avoidable(base, a, mask, params_.model.heuristic_steps, m[1]);
-}
-
-bool Planner::clear_to_go(pomdp::Action a) const {
-  const State base = base_state();
-  const IntentionMask mask = plausible();
-  const auto m = motions();
-  if (!model_->clear_to_go(base, a, mask, params_.model.heuristic_steps, m[0])) return false;
-  return m[1] == nullptr || model_->clear_to_go(base, a, mask, params_.model.heuristic_steps, m[1]);
+  if (!(model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m[0])) return false;
+  return m[1] == nullptr || (model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m[1]);
 }
 
 void Planner::set_executed(double accel_mps2, bool turn) {
@@ -343,7 +335,7 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     }
     // While an intention is unresolved, commit only if the way is clear whatever every vehicle
     // intends (going first); otherwise wait uncommitted, which keeps every later CTP open.
-    if (unresolved && !clear_to_go(act)) act = straight_on;
+    if (unresolved && !holds(&Model::clear_to_go, act)) act = straight_on;
     if (keep != nullptr && keep->q >= q_turn - params_.commit_tolerance) act = straight_on;
   }
   if (params_.safety_shield && !is_safe(act)) {

@@ -168,13 +168,17 @@ class Planner {
   void sync_belief(const PlannerInput& in);
   Observation make_observation(const PlannerInput& in) const;
   pomdp::Action fallback_action() const;
-  /// True if `a` keeps every plausible intention combination avoidable (see safety_shield).
-  bool is_safe(pomdp::Action a) const;
   IntentionMask plausible() const;
   State base_state() const;
   /// The other-vehicle motions the safety checks must hold under: constant speed, then slowing (if on).
   std::array<const OtherSlowing*, 2> motions() const;
-  bool clear_to_go(pomdp::Action a) const;
+  /// A check of the model's (Model::avoidable, Model::clear_to_go) after an action.
+  using MotionCheck = bool (Model::*)(const State&, pomdp::Action, const IntentionMask&, int, const OtherSlowing*) const;
+  /// True if `check` holds after `a` from the base state, against every plausible intention,
+  /// under every motion of motions().
+  bool holds(MotionCheck check, pomdp::Action a) const;
+  /// True if `a` keeps every plausible intention combination avoidable (see safety_shield).
+  bool is_safe(pomdp::Action a) const { return holds(&Model::avoidable, a); }
   /// A joint intention hypothesis: one plausible intention per vehicle, with its probability.
   struct Hypothesis {
     IntentionMask mask{};
