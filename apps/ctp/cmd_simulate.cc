@@ -40,8 +40,7 @@ int run_simulate(const SimulateOptions& o) {
 
   write_episode_outputs(dir, s, r, !o.no_figures);
   std::cout << episode_headline(s, r) << "\n";
-  std::cout << "wrote " << dir.string() << "/{steps.csv, summary.json" << (o.no_figures ? "" : ", trajectory.png, belief.png, speed.png")
-            << "}\n";
+  std::cout << episode_files_line(dir, !o.no_figures) << "\n";
   return 0;
 }
 

@@ -67,8 +67,7 @@ int run_sweep_cmd(const SweepOptions& o) {
                                     {"behaviour", run.row.behaviour}};
       write_episode_outputs(dir, run.spec.scenario_def, run.result, !o.no_figures, extra);
       std::cout << episode_headline(run.spec.scenario_def, run.result) << "\n";
-      std::cout << "wrote " << dir.string() << "/{steps.csv, summary.json"
-                << (o.no_figures ? "" : ", trajectory.png, belief.png, speed.png") << "}\n";
+      std::cout << episode_files_line(dir, !o.no_figures) << "\n";
     }
     return 0;
   }

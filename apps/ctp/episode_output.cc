@@ -60,6 +60,10 @@ void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario
   }
 }
 
+std::string episode_files_line(const std::filesystem::path& dir, bool figures) {
+  return "wrote " + dir.string() + "/{steps.csv, summary.json" + (figures ? ", trajectory.png, belief.png, speed.png" : "") + "}";
+}
+
 std::string episode_headline(const sim::Scenario& s, const sim::EpisodeResult& r) {
   std::string line = fmt::format("{}: {} via {}", s.name, sim::to_string(r.outcome), r.path_name);
   if (r.time_to_pass_s) line += fmt::format(", passed the intersection at {:.1f} s", *r.time_to_pass_s);

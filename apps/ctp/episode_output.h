@@ -15,6 +15,9 @@ namespace ctp::app {
 void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario& s, const sim::EpisodeResult& r,
                            bool figures, const nlohmann::json& extra = nlohmann::json::object());
 
+/// "wrote DIR/{steps.csv, summary.json, ...}" (one line, no newline): the files write_episode_outputs wrote.
+std::string episode_files_line(const std::filesystem::path& dir, bool figures);
+
 /// "going_straight: goal via ctp1, passed the intersection at 8.4 s, ..." (one line, no newline).
 std::string episode_headline(const sim::Scenario& s, const sim::EpisodeResult& r);
 
