@@ -178,34 +178,37 @@ std::vector<Planner::Hypothesis> Planner::hypotheses() const {
   return hs;
 }
 
-double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, double prune_at) const {
-  // The ego's plan may not depend on which hypothesis is true: after `a`, the yielding policy
-  // against every plausible intention at once, or the going policy; each plan is then checked
-  // under every hypothesis, and the better plan counts.
-  // Each motion of the other vehicles (constant speed; slowing, if on) is a closed loop of its own
-  // (speeds are observed), so the share is the smaller of the two.
+double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan) const {
+  // The ego's plan may depend neither on which hypothesis is true nor on how the other vehicles
+  // move: after `a`, the yielding policy against every plausible intention at once, or the going
+  // policy, each as computed under each motion (constant speed; slowing, if on). A plan counts a
+  // hypothesis as safe only if it survives it under every motion: a vehicle that holds its speed
+  // now may still slow later, so the ego cannot count on learning the motion and switching plans.
+  // The best plan's share counts.
   const int steps = params_.model.heuristic_steps;
-  std::vector<pomdp::Action> plan(static_cast<std::size_t>(steps) + 1);
+  plan.resize(static_cast<std::size_t>(steps) + 1);
   const IntentionMask all = plausible();
   const State base = base_state();
-  double worst = 1.0;
   const auto m = motions();
-  for (std::size_t j = 0; j < (m[1] != nullptr ? 2U : 1U); ++j) {
-    const OtherSlowing* motion = m[j];
-    double best = 0.0;
-    for (bool go : {false, true}) {
-      const int n = model_->continuation(base, a, all, steps, go, plan.data(), motion);
-      double safe = 0.0, total = 0.0;
+  const std::size_t nm = m[1] != nullptr ? 2U : 1U;
+  double total = 0.0;
+  for (const Hypothesis& h : hs) total += h.p;
+  if (!(total > 0.0)) return 0.0;
+  double best = 0.0;
+  for (bool go : {false, true}) {
+    for (std::size_t jp = 0; jp < nm; ++jp) {
+      const int n = model_->continuation(base, a, all, steps, go, plan.data(), m[jp]);
+      double safe = 0.0;
       for (const Hypothesis& h : hs) {
-        total += h.p;
-        if (model_->survives(h.state, plan.data(), n, h.mask, motion)) safe += h.p;
+        bool ok = true;
+        for (std::size_t j = 0; j < nm && ok; ++j) ok = model_->survives(h.state, plan.data(), n, h.mask, m[j]);
+        if (ok) safe += h.p;
       }
-      if (total > 0.0) best = std::max(best, safe / total);
+      best = std::max(best, safe / total);
+      if (best >= 1.0) return 1.0;
     }
-    worst = std::min(worst, best);
-    if (worst <= prune_at) break;  // the caller has one at least this good already
   }
-  return worst;
+  return best;
 }
 
 std::array<const OtherSlowing*, 2> Planner::motions() const {
@@ -366,9 +369,10 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
         // In the search's order, so that a deadline reached part way keeps the likeliest good one.
         const auto deadline = t0 + std::chrono::duration<double, std::milli>(budget.time_ms);
         double best = 0.0;
+        std::vector<pomdp::Action> plan;
         for (const auto& [q, cand] : ranked) {
           if (budget.time_ms > 0.0 && chosen != pomdp::kNoAction && std::chrono::steady_clock::now() >= deadline) break;
-          const double share = safe_share(cand, hs, best);
+          const double share = safe_share(cand, hs, plan);
           if (share > best + 1e-12) {
             best = share;
             chosen = cand;

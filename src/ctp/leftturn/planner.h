@@ -155,7 +155,10 @@ class Planner {
   /// The share of the belief (over the `shield_hypotheses` most probable joint intention
   /// hypotheses) under which action `a` leaves a plan that avoids every vehicle; see
   /// PlannerParams::shield_hypotheses. For the current belief (after the last step).
-  double safe_share(pomdp::Action a) const { return safe_share(a, hypotheses(), -1.0); }
+  double safe_share(pomdp::Action a) const {
+    std::vector<pomdp::Action> plan;
+    return safe_share(a, hypotheses(), plan);
+  }
 
   const Scene& scene() const { return *scene_; }
   const Model& model() const { return *model_; }
@@ -187,9 +190,9 @@ class Planner {
   };
   /// The `shield_hypotheses` most probable joint hypotheses over the plausible intentions.
   std::vector<Hypothesis> hypotheses() const;
-  /// The share of `hs`' probability under which `a` keeps the vehicles avoidable; once it is known
-  /// to be at most `prune_at`, the rest of the work is skipped and a value <= prune_at returned.
-  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, double prune_at) const;
+  /// The share of `hs`' probability under which `a`, then one plan fixed across hypotheses and
+  /// motions, avoids every vehicle; `plan` is scratch space (kept by the caller between calls).
+  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan) const;
 
   PlannerParams params_;
   std::unique_ptr<Scene> scene_;

@@ -86,6 +86,39 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
   EXPECT_GT(trapped, 0) << "no configuration trapped the ego: the test checks nothing";
 }
 
+// Traced from the `full` sweep (a vehicle appearing late, 15 m before its stop line at 10 m/s,
+// while the ego on the baseline path is 1.8 m before its stop line at 7.3 m/s): no action is safe
+// for every intention. The share the shield reports must be that of one plan kept whatever the
+// other vehicle's motion; when it took the best plan under each motion separately, it claimed 2/3,
+// then found only 1/3 one step later although the vehicle did exactly what was predicted, and the
+// ego alternated between braking hard and speeding up.
+TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::baseline);
+  probe.add_vehicle(ix::Arm::north, 0);
+  PlannerParams p;
+  p.paths = PathFamily::baseline;
+  p.seed = 3;
+  Planner planner(x, p);
+  double ego_s = -1.792;
+  double ego_v = 7.336;
+  double other_s = -15.0;
+  std::vector<double> shares;
+  for (int k = 0; k < 4; ++k) {
+    PlannerInput in = input(ego_s, ego_v, 0, &probe, other_s, 1);
+    in.others[0].speed_mps = 10.0;
+    const PlannerDecision d = planner.step(in, {1000, 0.0});
+    shares.push_back(d.safe_share);
+    const double v1 = std::max(0.0, ego_v + 0.5 * d.accel_mps2);
+    ego_s += 0.25 * (ego_v + v1);
+    ego_v = v1;
+    other_s += 5.0;
+  }
+  ASSERT_EQ(shares.size(), 4U);
+  EXPECT_LT(shares[0], 1.0) << "the ego is not trapped: the test checks nothing";
+  for (std::size_t k = 1; k < shares.size(); ++k) EXPECT_GE(shares[k], shares[k - 1] - 1e-12) << "step " << k;
+}
+
 TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene probe(x, PathFamily::ctp);
