@@ -178,7 +178,8 @@ std::vector<Planner::Hypothesis> Planner::hypotheses() const {
   return hs;
 }
 
-double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan) const {
+double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
+                           std::vector<pomdp::Action>* best_plan) const {
   // The ego's plan may depend neither on which hypothesis is true nor on how the other vehicles
   // move: after `a`, the yielding policy against every plausible intention at once, or the going
   // policy, each as computed under each motion (constant speed; slowing, if on). A plan counts a
@@ -204,7 +205,10 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, s
         for (std::size_t j = 0; j < nm && ok; ++j) ok = model_->survives(h.state, plan.data(), n, h.mask, m[j]);
         if (ok) safe += h.p;
       }
-      best = std::max(best, safe / total);
+      if (safe / total > best || (best_plan != nullptr && best_plan->empty())) {
+        best = safe / total;
+        if (best_plan != nullptr) best_plan->assign(plan.begin(), plan.begin() + n);
+      }
       if (best >= 1.0) return 1.0;
     }
   }
@@ -368,23 +372,33 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
         ranked.emplace_back(-std::numeric_limits<double>::infinity(), act);
         // In the search's order, so that a deadline reached part way keeps the likeliest good one.
         const auto deadline = t0 + std::chrono::duration<double, std::milli>(budget.time_ms);
+        // The next action of the plan chosen at the last decision comes first: a plan is given up
+        // only for one with a larger share, not for another of the same share (alternating
+        // between a yielding and a going plan of equal share leaves the ego in the way of both).
+        if (trapped_plan_.size() > 1 && trapped_plan_[0] == last_action_) {
+          ranked.emplace(ranked.begin(), std::numeric_limits<double>::infinity(), trapped_plan_[1]);
+        }
         double best = 0.0;
-        std::vector<pomdp::Action> plan;
+        std::vector<pomdp::Action> plan, cand_plan, best_plan;
         for (const auto& [q, cand] : ranked) {
           if (budget.time_ms > 0.0 && chosen != pomdp::kNoAction && std::chrono::steady_clock::now() >= deadline) break;
-          const double share = safe_share(cand, hs, plan);
+          cand_plan.clear();
+          const double share = safe_share(cand, hs, plan, &cand_plan);
           if (share > best + 1e-12) {
             best = share;
             chosen = cand;
+            best_plan.swap(cand_plan);
           }
         }
         d.safe_share = best;
+        trapped_plan_.swap(best_plan);
       }
     }
     if (chosen == pomdp::kNoAction) chosen = fallback_action();
     act = chosen;
     d.shielded = true;
   }
+  if (!d.no_safe_action) trapped_plan_.clear();
   const ActionParts parts = model_->decode(act);
   d.accel_mps2 = parts.accel_mps2;
   d.turn = parts.turn && in.ego_path < 0 && scene_->num_paths() > 1;

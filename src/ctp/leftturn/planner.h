@@ -160,6 +160,10 @@ class Planner {
     return safe_share(a, hypotheses(), plan);
   }
 
+  /// The plan (this decision's action first, then one action per step) by which the last
+  /// decision's safe share was reached, when no action was safe for every intention; else empty.
+  const std::vector<pomdp::Action>& trapped_plan() const { return trapped_plan_; }
+
   const Scene& scene() const { return *scene_; }
   const Model& model() const { return *model_; }
   const PlannerParams& params() const { return params_; }
@@ -192,7 +196,9 @@ class Planner {
   std::vector<Hypothesis> hypotheses() const;
   /// The share of `hs`' probability under which `a`, then one plan fixed across hypotheses and
   /// motions, avoids every vehicle; `plan` is scratch space (kept by the caller between calls).
-  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan) const;
+  /// If `best_plan` is given, the plan with the largest share is written to it.
+  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
+                    std::vector<pomdp::Action>* best_plan = nullptr) const;
 
   PlannerParams params_;
   std::unique_ptr<Scene> scene_;
@@ -204,6 +210,9 @@ class Planner {
   std::vector<int> ids_;  ///< scene vehicle index -> caller's id
   int step_ = 0;
   pomdp::Action last_action_ = pomdp::kNoAction;
+  /// The plan the shield's best-effort branch chose at the last decision (empty if it did not
+  /// decide): its next action is tried first, so that among plans of equal share it keeps its own.
+  std::vector<pomdp::Action> trapped_plan_;
 };
 
 }  // namespace ctp::lt

@@ -91,7 +91,8 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
 // for every intention. The share the shield reports must be that of one plan kept whatever the
 // other vehicle's motion; when it took the best plan under each motion separately, it claimed 2/3,
 // then found only 1/3 one step later although the vehicle did exactly what was predicted, and the
-// ego alternated between braking hard and speeding up.
+// ego alternated between braking hard and speeding up. Among plans of equal share it keeps the one
+// it chose (it alternated between a yielding and a going plan of the same share, in the way of both).
 TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene probe(x, PathFamily::baseline);
@@ -104,11 +105,27 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
   double ego_v = 7.336;
   double other_s = -15.0;
   std::vector<double> shares;
+  std::vector<pomdp::Action> plan;  // the plan of the last trapped decision
+  int kept = 0;
   for (int k = 0; k < 4; ++k) {
     PlannerInput in = input(ego_s, ego_v, 0, &probe, other_s, 1);
     in.others[0].speed_mps = 10.0;
     const PlannerDecision d = planner.step(in, {1000, 0.0});
     shares.push_back(d.safe_share);
+    if (d.no_safe_action) {
+      const pomdp::Action a = planner.model().encode(planner.model().accel_index(d.accel_mps2), d.turn);
+      ASSERT_FALSE(planner.trapped_plan().empty());
+      EXPECT_EQ(planner.trapped_plan().front(), a);
+      // A plan is given up only for one with a larger share.
+      if (plan.size() > 1 && shares.size() > 1 && d.safe_share <= shares[shares.size() - 2] + 1e-12) {
+        EXPECT_EQ(a, plan[1]) << "step " << k << ": left a plan for another of the same share";
+        ++kept;
+      }
+      plan = planner.trapped_plan();
+    } else {
+      EXPECT_TRUE(planner.trapped_plan().empty());
+      plan.clear();
+    }
     const double v1 = std::max(0.0, ego_v + 0.5 * d.accel_mps2);
     ego_s += 0.25 * (ego_v + v1);
     ego_v = v1;
@@ -117,6 +134,7 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
   ASSERT_EQ(shares.size(), 4U);
   EXPECT_LT(shares[0], 1.0) << "the ego is not trapped: the test checks nothing";
   for (std::size_t k = 1; k < shares.size(); ++k) EXPECT_GE(shares[k], shares[k - 1] - 1e-12) << "step " << k;
+  EXPECT_GT(kept, 0) << "no trapped decision followed another: the plan check checks nothing";
 }
 
 TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
