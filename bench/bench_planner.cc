@@ -10,10 +10,13 @@
 // itself is: no smaller budget can be expected to agree with it more often than that. Then ABT
 // against POMCP at equal budgets over the shipped scenarios.
 //
-//   build/release/bench/bench_planner [--quick] [--hysteresis H] [SOURCE_DIR]
+//   build/release/bench/bench_planner [--quick] [--agreement-only] [--hysteresis H] [--ucb-c C]
+//                                     [--estimator max|mean] [--recommendation best-mean|most-visited] [SOURCE_DIR]
 //
-// --quick: budgets 10 and 50 ms against a 200 ms reference, one seed. --hysteresis H sets
-// PlannerParams::accel_hysteresis (reward units) for every planner of the agreement study.
+// --quick: budgets 10 and 50 ms against a 200 ms reference, one seed. --agreement-only: skip the
+// repair and ABT-against-POMCP parts. --hysteresis H sets PlannerParams::accel_hysteresis (reward
+// units), --ucb-c, --estimator and --recommendation ABT's parameters, for every planner of the
+// agreement study.
 
 #include <algorithm>
 #include <cstdio>
@@ -86,13 +89,25 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
 
 int main(int argc, char** argv) {
   bool quick = false;
+  bool agreement_only = false;
   double hysteresis = 0.0;
+  double ucb_c = 0.0;          // 0: the planner's default
+  std::string estimator;       // "": the planner's default
+  std::string recommendation;  // "": the planner's default
   std::string root = CTP_SOURCE_DIR;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[i], "--agreement-only") == 0) {
+      agreement_only = true;
     } else if (std::strcmp(argv[i], "--hysteresis") == 0 && i + 1 < argc) {
       hysteresis = std::atof(argv[++i]);
+    } else if (std::strcmp(argv[i], "--ucb-c") == 0 && i + 1 < argc) {
+      ucb_c = std::atof(argv[++i]);
+    } else if (std::strcmp(argv[i], "--estimator") == 0 && i + 1 < argc) {
+      estimator = argv[++i];
+    } else if (std::strcmp(argv[i], "--recommendation") == 0 && i + 1 < argc) {
+      recommendation = argv[++i];
     } else {
       root = argv[i];
     }
@@ -106,6 +121,11 @@ int main(int argc, char** argv) {
       sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
       s.seed = seed;
       s.planner.accel_hysteresis = hysteresis;
+      if (ucb_c > 0.0) s.planner.abt.ucb_c = ucb_c;
+      if (estimator == "max") s.planner.abt.estimator = pomdp::ValueEstimator::kMax;
+      if (estimator == "mean") s.planner.abt.estimator = pomdp::ValueEstimator::kMean;
+      if (recommendation == "most-visited") s.planner.abt.recommendation = pomdp::Recommendation::kMostVisited;
+      if (recommendation == "best-mean") s.planner.abt.recommendation = pomdp::Recommendation::kBestMean;
       agreement(s, budgets, ref_ms, stats);
     }
     std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
@@ -119,6 +139,7 @@ int main(int argc, char** argv) {
                   100.0 * st.agree_kind / std::max(1, st.total));
     }
   }
+  if (agreement_only) return 0;
   // A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.
   {
     std::printf("\nA vehicle appearing mid-run (late_vehicle.yaml): repair of the kept tree against a rebuild, 50 ms per decision\n");

@@ -145,6 +145,8 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(j["parameters"]["planner"]["budget"]["iterations"], 200);
   EXPECT_EQ(j["parameters"]["planner"]["commit_min_belief"], 0.9);
   EXPECT_EQ(j["parameters"]["planner"]["safety_shield"], true);
+  EXPECT_EQ(j["parameters"]["planner"]["abt"]["estimator"], "mean");
+  EXPECT_EQ(j["parameters"]["planner"]["abt"]["recommendation"], "best-mean");
   const std::string csv = read(dir / "steps.csv");
   EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,o0_present", 0), 0U);
 }
@@ -170,6 +172,9 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"planner: {shield_slowing_mps2: -1}\n", "shield_slowing_mps2: expected 0 (off) to 10 m/s^2"},
       {"planner: {oracle: maybe}\n", "oracle"},
       {"planner: {commit_tolerance: -1}\n", "commit_tolerance: expected >= 0"},
+      {"planner: {abt: {estimator: median}}\n", "'median'; expected mean or max"},
+      {"planner: {abt: {recommendation: robust}}\n", "'robust'; expected best-mean or most-visited"},
+      {"planner: {pomcp: {estimator: max}}\n", "estimator: unknown field"},
       {"intersection: missing.yaml\n", "does not exist"},
   };
   int i = 0;

@@ -225,8 +225,32 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   }
   for (const char* which : {"abt", "pomcp"}) {
     if (auto a = p.find(which)) {
-      a->expect_map({"ucb_c", "max_depth", "min_particles"});
       const bool is_abt = std::string(which) == "abt";
+      if (is_abt) {
+        a->expect_map({"ucb_c", "max_depth", "min_particles", "estimator", "recommendation"});
+        if (auto e = a->find("estimator")) {
+          const std::string t = e->as_string();
+          if (t == "mean") {
+            pp.abt.estimator = pomdp::ValueEstimator::kMean;
+          } else if (t == "max") {
+            pp.abt.estimator = pomdp::ValueEstimator::kMax;
+          } else {
+            e->fail("'" + t + "'; expected mean or max");
+          }
+        }
+        if (auto r = a->find("recommendation")) {
+          const std::string t = r->as_string();
+          if (t == "best-mean") {
+            pp.abt.recommendation = pomdp::Recommendation::kBestMean;
+          } else if (t == "most-visited") {
+            pp.abt.recommendation = pomdp::Recommendation::kMostVisited;
+          } else {
+            r->fail("'" + t + "'; expected best-mean or most-visited");
+          }
+        }
+      } else {
+        a->expect_map({"ucb_c", "max_depth", "min_particles"});
+      }
       double& c = is_abt ? pp.abt.ucb_c : pp.pomcp.ucb_c;
       std::uint32_t& depth = is_abt ? pp.abt.max_depth : pp.pomcp.max_depth;
       std::uint32_t& particles = is_abt ? pp.abt.min_particles : pp.pomcp.min_particles;
@@ -400,7 +424,12 @@ nlohmann::json to_json(const sim::Scenario& s) {
           {"lateral_weight", m.reward.lateral_weight}}}}},
       {"filter", {{"lateral_sigma_m", p.filter.lateral_sigma_m}, {"switch_prob", p.filter.switch_prob},
                   {"min_prob", p.filter.min_prob}}},
-      {"abt", {{"ucb_c", p.abt.ucb_c}, {"max_depth", p.abt.max_depth}, {"min_particles", p.abt.min_particles}}},
+      {"abt",
+       {{"ucb_c", p.abt.ucb_c},
+        {"max_depth", p.abt.max_depth},
+        {"min_particles", p.abt.min_particles},
+        {"estimator", p.abt.estimator == pomdp::ValueEstimator::kMax ? "max" : "mean"},
+        {"recommendation", p.abt.recommendation == pomdp::Recommendation::kMostVisited ? "most-visited" : "best-mean"}}},
       {"pomcp", {{"ucb_c", p.pomcp.ucb_c}, {"max_depth", p.pomcp.max_depth}, {"min_particles", p.pomcp.min_particles}}}};
   j["run"] = {{"seed", s.seed}, {"time_limit_s", s.world.time_limit_s}, {"physics_step_s", s.world.physics_step_s},
               {"safe_distance_m", s.world.safe_distance_m}};
