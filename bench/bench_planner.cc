@@ -122,10 +122,8 @@ int main(int argc, char** argv) {
       s.seed = seed;
       s.planner.accel_hysteresis = hysteresis;
       if (ucb_c > 0.0) s.planner.abt.ucb_c = ucb_c;
-      if (estimator == "max") s.planner.abt.estimator = pomdp::ValueEstimator::kMax;
-      if (estimator == "mean") s.planner.abt.estimator = pomdp::ValueEstimator::kMean;
-      if (recommendation == "most-visited") s.planner.abt.recommendation = pomdp::Recommendation::kMostVisited;
-      if (recommendation == "best-mean") s.planner.abt.recommendation = pomdp::Recommendation::kBestMean;
+      if (const auto e = pomdp::parse_value_estimator(estimator)) s.planner.abt.estimator = *e;
+      if (const auto r = pomdp::parse_recommendation(recommendation)) s.planner.abt.recommendation = *r;
       agreement(s, budgets, ref_ms, stats);
     }
     std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,

@@ -230,23 +230,15 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
         a->expect_map({"ucb_c", "max_depth", "min_particles", "estimator", "recommendation"});
         if (auto e = a->find("estimator")) {
           const std::string t = e->as_string();
-          if (t == "mean") {
-            pp.abt.estimator = pomdp::ValueEstimator::kMean;
-          } else if (t == "max") {
-            pp.abt.estimator = pomdp::ValueEstimator::kMax;
-          } else {
-            e->fail("'" + t + "'; expected mean or max");
-          }
+          const auto v = pomdp::parse_value_estimator(t);
+          if (!v) e->fail("'" + t + "'; expected mean or max");
+          pp.abt.estimator = *v;
         }
         if (auto r = a->find("recommendation")) {
           const std::string t = r->as_string();
-          if (t == "best-mean") {
-            pp.abt.recommendation = pomdp::Recommendation::kBestMean;
-          } else if (t == "most-visited") {
-            pp.abt.recommendation = pomdp::Recommendation::kMostVisited;
-          } else {
-            r->fail("'" + t + "'; expected best-mean or most-visited");
-          }
+          const auto v = pomdp::parse_recommendation(t);
+          if (!v) r->fail("'" + t + "'; expected best-mean or most-visited");
+          pp.abt.recommendation = *v;
         }
       } else {
         a->expect_map({"ucb_c", "max_depth", "min_particles"});
@@ -428,8 +420,8 @@ nlohmann::json to_json(const sim::Scenario& s) {
        {{"ucb_c", p.abt.ucb_c},
         {"max_depth", p.abt.max_depth},
         {"min_particles", p.abt.min_particles},
-        {"estimator", p.abt.estimator == pomdp::ValueEstimator::kMax ? "max" : "mean"},
-        {"recommendation", p.abt.recommendation == pomdp::Recommendation::kMostVisited ? "most-visited" : "best-mean"}}},
+        {"estimator", pomdp::to_string(p.abt.estimator)},
+        {"recommendation", pomdp::to_string(p.abt.recommendation)}}},
       {"pomcp", {{"ucb_c", p.pomcp.ucb_c}, {"max_depth", p.pomcp.max_depth}, {"min_particles", p.pomcp.min_particles}}}};
   j["run"] = {{"seed", s.seed}, {"time_limit_s", s.world.time_limit_s}, {"physics_step_s", s.world.physics_step_s},
               {"safe_distance_m", s.world.safe_distance_m}};

@@ -65,6 +65,18 @@ AbtParams small_params() {
   return p;
 }
 
+TEST(SearchTypes, EstimatorAndRecommendationNamesRoundTrip) {
+  for (ValueEstimator e : {ValueEstimator::kMax, ValueEstimator::kMean}) EXPECT_EQ(parse_value_estimator(to_string(e)), e);
+  for (Recommendation r : {Recommendation::kBestMean, Recommendation::kMostVisited}) {
+    EXPECT_EQ(parse_recommendation(to_string(r)), r);
+  }
+  EXPECT_EQ(to_string(ValueEstimator::kMean), "mean");
+  EXPECT_EQ(to_string(Recommendation::kMostVisited), "most-visited");
+  EXPECT_FALSE(parse_value_estimator("median"));
+  EXPECT_FALSE(parse_value_estimator("Max"));
+  EXPECT_FALSE(parse_recommendation("best_mean"));
+}
+
 TEST(Abt, IterationBudgetIsExactAndRootVisitsCountIterations) {
   Corridor model;
   Solver abt(model, small_params(), 1);

@@ -48,6 +48,24 @@ std::string_view to_string(SearchStatus s) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(ValueEstimator e) noexcept { return e == ValueEstimator::kMax ? "max" : "mean"; }
+
+std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept {
+  if (name == "max") return ValueEstimator::kMax;
+  if (name == "mean") return ValueEstimator::kMean;
+  return std::nullopt;
+}
+
+std::string_view to_string(Recommendation r) noexcept {
+  return r == Recommendation::kMostVisited ? "most-visited" : "best-mean";
+}
+
+std::optional<Recommendation> parse_recommendation(std::string_view name) noexcept {
+  if (name == "best-mean") return Recommendation::kBestMean;
+  if (name == "most-visited") return Recommendation::kMostVisited;
+  return std::nullopt;
+}
+
 std::string_view to_string(BeliefStatus s) noexcept {
   switch (s) {
     case BeliefStatus::kOk: return "ok";

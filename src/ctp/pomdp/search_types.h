@@ -5,6 +5,7 @@
 #include <limits>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -93,6 +94,12 @@ enum class BeliefStatus : std::uint8_t {
 
 std::string_view to_string(SearchStatus s) noexcept;
 std::string_view to_string(BeliefStatus s) noexcept;
+/// "max" | "mean", and back (nullopt for any other name).
+std::string_view to_string(ValueEstimator e) noexcept;
+std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept;
+/// "best-mean" | "most-visited", and back (nullopt for any other name).
+std::string_view to_string(Recommendation r) noexcept;
+std::optional<Recommendation> parse_recommendation(std::string_view name) noexcept;
 
 /// Statistics of one root action.
 struct ActionValue {

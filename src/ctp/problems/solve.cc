@@ -152,7 +152,7 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
 }
 
 pomdp::Recommendation recommendation_of(const SolveOptions& o) {
-  return o.recommendation == "most-visited" ? pomdp::Recommendation::kMostVisited : pomdp::Recommendation::kBestMean;
+  return pomdp::parse_recommendation(o.recommendation).value_or(pomdp::Recommendation::kBestMean);  // validated
 }
 
 template <class M>
@@ -167,7 +167,7 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.max_depth = static_cast<std::uint32_t>(o.max_depth);
       p.min_particles = static_cast<std::uint32_t>(o.min_particles);
       p.leaf = o.leaf == "rollout" ? pomdp::LeafEvaluation::kRollout : pomdp::LeafEvaluation::kHeuristic;
-      p.estimator = o.estimator == "mean" ? pomdp::ValueEstimator::kMean : pomdp::ValueEstimator::kMax;
+      p.estimator = pomdp::parse_value_estimator(o.estimator).value_or(pomdp::ValueEstimator::kMax);  // validated
       p.recommendation = recommendation_of(o);
       p.max_root_histories = static_cast<std::uint32_t>(o.max_root_histories);
       p.prune_unreachable = o.prune != "never";
@@ -212,7 +212,7 @@ void SolveOptions::validate() const {
   if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
   if (!leaf.empty() && leaf != "heuristic" && leaf != "rollout")
     throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
-  if (estimator != "max" && estimator != "mean")
+  if (!pomdp::parse_value_estimator(estimator))
     throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
   if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit" && rocksample_heuristic != "belief" &&
       rocksample_heuristic != "belief-mix" && rocksample_heuristic != "belief-check")
@@ -227,7 +227,7 @@ void SolveOptions::validate() const {
   if (rocksample_actions != "legal" && rocksample_actions != "preferred" && rocksample_actions != "preferred-check")
     throw InvalidInputError("--rocksample-actions must be legal, preferred or preferred-check, got '" +
                             rocksample_actions + "'");
-  if (recommendation != "best-mean" && recommendation != "most-visited")
+  if (!pomdp::parse_recommendation(recommendation))
     throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
 }
 
