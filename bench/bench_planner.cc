@@ -5,8 +5,9 @@
 // planners with 10, 20, 50, 100, 200 and 500 ms budgets (each with its own kept tree, told the
 // executed action) decide on the same input. Printed per budget: latency median and 99th
 // percentile, iterations per decision, and how often the decision (acceleration and turn flag)
-// equals the reference's, and how often its kind does (turn flag, and braking / holding / speeding
-// up). A twin of the reference (same budget, another seed) shows how repeatable the reference
+// equals the reference's, how often its kind does (turn flag, and braking / holding / speeding
+// up), and how often it moves the ego alike (same_motion: commands the vehicle cannot carry out,
+// such as braking at a standstill, count as what it does). A twin of the reference (same budget, another seed) shows how repeatable the reference
 // itself is: no smaller budget can be expected to agree with it more often than that. Then ABT
 // against POMCP at equal budgets over the shipped scenarios.
 //
@@ -46,10 +47,29 @@ struct BudgetStats {
   std::vector<double> iterations;
   int agree = 0;
   int agree_kind = 0;  ///< same turn flag and same kind of acceleration: brake, hold or speed up
+  int agree_motion = 0;  ///< same turn flag and the same ego motion over the step (see same_motion)
   int total = 0;
 };
 
 int accel_kind(double a) { return a < 0.0 ? -1 : (a > 0.0 ? 1 : 0); }
+
+/// True if two decisions move the ego alike over the next step: the same turn flag and, after the
+/// speed caps of the path each commits to (Scene::effective_accel) and stopping at a standstill,
+/// the same distance and end speed within 2 cm and 0.02 m/s. Commands that differ only where
+/// the vehicle cannot carry them out (braking at a standstill, more than a cap allows) count as one.
+bool same_motion(const lt::Scene& scene, const lt::ModelParams& m, const lt::PlannerInput& in,
+                 const lt::PlannerDecision& x, const lt::PlannerDecision& y) {
+  auto motion = [&](const lt::PlannerDecision& d) {
+    const double dt = m.step_s;
+    const double a = scene.effective_accel(d.path, in.ego_s_m, in.ego_v_mps, d.accel_mps2, dt, m.accelerations_mps2.front());
+    const double v1 = std::clamp(in.ego_v_mps + a * dt, 0.0, m.max_speed_mps);
+    const double t = a < 0.0 ? std::min(dt, in.ego_v_mps / -a) : dt;
+    return std::pair<double, double>{in.ego_v_mps * t + 0.5 * a * t * t, v1};
+  };
+  const auto [s1, v1] = motion(x);
+  const auto [s2, v2] = motion(y);
+  return x.turn == y.turn && std::abs(s1 - s2) < 0.02 && std::abs(v1 - v2) < 0.02;
+}
 
 void agreement(const sim::Scenario& base, const std::vector<double>& budgets, double ref_ms,
                std::map<double, BudgetStats>& out) {
@@ -77,6 +97,7 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
       st.ms.push_back(d.total_ms);
       st.iterations.push_back(static_cast<double>(d.stats.iterations));
       st.agree += (d.accel_mps2 == ref.accel_mps2 && d.turn == ref.turn) ? 1 : 0;
+      st.agree_motion += same_motion(reference.scene(), pp.model, in, d, ref) ? 1 : 0;
       st.agree_kind += (accel_kind(d.accel_mps2) == accel_kind(ref.accel_mps2) && d.turn == ref.turn) ? 1 : 0;
       ++st.total;
       others[i]->set_executed(ref.accel_mps2, ref.turn);
@@ -128,13 +149,13 @@ int main(int argc, char** argv) {
     }
     std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
                 io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml").oncoming.size(), ref_ms, seeds.size());
-    std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | same turn flag and brake / hold / speed up |\n");
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | same turn flag and brake / hold / speed up | same motion |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [b, st] : stats) {
       const std::string label = b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
-      std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile(st.ms, 0.5),
+      std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile(st.ms, 0.5),
                   percentile(st.ms, 0.99), percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
-                  100.0 * st.agree_kind / std::max(1, st.total));
+                  100.0 * st.agree_kind / std::max(1, st.total), 100.0 * st.agree_motion / std::max(1, st.total));
     }
   }
   if (agreement_only) return 0;
