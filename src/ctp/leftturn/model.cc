@@ -388,9 +388,13 @@ pomdp::Action Model::go_action(const State& s) const {
 namespace {
 /// Where the yielding policy stops when it is already past its comfortable stop point: this far
 /// before a conflict region; positions within kEdgeTol_m of a stop point count as at it (an ego
-/// that stopped exactly there must not be taken as unable to stop, which sent it on into the region).
+/// that stopped there must not be taken as unable to stop, which sent it on into the region). The
+/// tolerance is for the centimetre a real stop (or another integrator) may differ from the
+/// model's: at 1 mm, an ego the world's trapezoid integration had stopped 2 mm past the point was
+/// sent on in front of a left-turner. It stays well inside the gap, so a stop within it is still
+/// short of the region.
 constexpr double kEdgeGap_m = 0.05;
-constexpr double kEdgeTol_m = 1e-3;
+constexpr double kEdgeTol_m = 0.01;
 }  // namespace
 
 pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) const {

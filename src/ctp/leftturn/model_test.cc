@@ -277,7 +277,7 @@ TEST(LeftTurnModel, AnEgoStoppedAtARegionsEdgeWaitsThere) {
   const auto& regions = f.scene.other(0).conflicts[0][static_cast<std::size_t>(kStraight)];
   ASSERT_FALSE(regions.empty());
   const ix::ConflictRegion& c = regions.front();
-  for (double gap : {0.05, 0.0505, 0.0495}) {  // at the stop point, and within its tolerance either side
+  for (double gap : {0.05, 0.0505, 0.0495, 0.045, 0.041}) {  // at the stop point, and within its tolerance either side
     State s = f.state(c.ego_s.begin_m - gap, 0.0, c.other_s.begin_m - 6.0, 10.0, kStraight);
     s.path = 0;
     const ActionParts a = f.model.decode(f.model.yield_action(s));

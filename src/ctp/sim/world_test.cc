@@ -21,6 +21,23 @@ TEST(World, ConstantSpeedVehicleAndEgoKinematics) {
   EXPECT_EQ(w.ego_path(), -1);
 }
 
+// Braking to a standstill inside a physics step ends exactly where v^2 / (2 b) says, as in the
+// planner's model (the trapezoid rule overshot by about a millimetre, enough to put an ego that
+// the model stopped at a conflict region's edge past it).
+TEST(World, BrakingToAStandstillStopsWhereTheModelSays) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  for (double v0 : {0.281, 0.9, 1.37, 2.0}) {
+    for (double a : {-4.0, -3.0, -1.5}) {
+      World w(x, lt::PathFamily::ctp, {20.0, v0, {}}, {}, WorldParams{}, 1);
+      w.advance(a, false, -1, 0.5);
+      const double t_stop = v0 / -a;
+      const double expected = t_stop <= 0.5 ? v0 * v0 / (-2.0 * a) : v0 * 0.5 + 0.5 * a * 0.25;
+      EXPECT_NEAR(w.ego_s_m(), -20.0 + expected, 1e-12) << v0 << " " << a;
+      EXPECT_GE(w.ego_v_mps(), 0.0);
+    }
+  }
+}
+
 TEST(World, SlowToTurnBrakesBeforeItsArc) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   OncomingSpec o;
