@@ -181,7 +181,41 @@ void Model::generate_particles(std::span<const State> /*parent*/, pomdp::Action 
   for (std::size_t i = 0; i < count; ++i) out.push_back(sample_initial(rng));
 }
 
+Model::EgoMotion Model::ego_motion(const State& s, pomdp::Action a) const {
+  const ActionParts act = decode(a);
+  const int path = s.path < 0 && act.turn ? commit_path(s.ego_s_m) : s.path;
+  const double dt = params_.step_s;
+  const double acc = scene_->effective_accel(path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, dt,
+                                             params_.accelerations_mps2.front());
+  return {travel(s.ego_v_mps, acc, dt, params_.max_speed_mps), speed_after(s.ego_v_mps, acc, dt, params_.max_speed_mps)};
+}
+
+pomdp::Action Model::canonical_action(const State& s, pomdp::Action a) const {
+  const int na = params_.num_accels();
+  const ActionParts parts = decode(a);
+  const bool turn = parts.turn && s.path < 0 && scene_->num_paths() > 1;
+  const EgoMotion m = ego_motion(s, a);
+  const double achieved = (m.v_mps - s.ego_v_mps) / params_.step_s;
+  int best = accel_index(parts.accel_mps2);
+  double best_gap = std::abs(parts.accel_mps2 - achieved);
+  for (int i = 0; i < na; ++i) {
+    const pomdp::Action b = encode(i, turn);
+    if (ego_motion(s, b) != m) continue;
+    const double ai = params_.accelerations_mps2[static_cast<std::size_t>(i)];
+    const double gap = std::abs(ai - achieved);
+    // Nearest the acceleration achieved; of two as near, the gentler command.
+    if (gap < best_gap - 1e-12 || (std::abs(gap - best_gap) <= 1e-12 && std::abs(ai) < std::abs(params_.accelerations_mps2[static_cast<std::size_t>(best)]))) {
+      best = i;
+      best_gap = gap;
+    }
+  }
+  return encode(best, turn);
+}
+
 void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
+  // Every command, even those that move the ego alike (canonical_action): with the visit-weighted
+  // mean estimator a node's value depends on which actions it mixes, and offering only one of
+  // each motion changed where the ego waits (measured: docs/planner.md), so the search keeps them.
   out.clear();
   const int na = params_.num_accels();
   for (int i = 0; i < na; ++i) out.push_back(static_cast<pomdp::Action>(i));

@@ -200,6 +200,22 @@ class Model {
   /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
   pomdp::Action go_action(const State& s) const;
 
+  /// The ego's motion over one step of `a` from `s` (as next_state moves it): distance covered
+  /// and speed at the end of the step.
+  struct EgoMotion {
+    double ds_m = 0.0;
+    double v_mps = 0.0;
+    bool operator==(const EgoMotion&) const = default;
+  };
+  EgoMotion ego_motion(const State& s, pomdp::Action a) const;
+  /// The representative of the actions that move the ego exactly as `a` does from `s` (same turn
+  /// flag): the one whose commanded acceleration is nearest the acceleration achieved, so braking
+  /// at a standstill is holding (0) and more than a speed cap allows is the smallest command that
+  /// reaches the cap. Their next states are identical and the representative's reward is never
+  /// lower (only a command below a standstill draws the backwards penalty). The planner reports
+  /// and executes representatives; the search still offers every command (legal_actions).
+  pomdp::Action canonical_action(const State& s, pomdp::Action a) const;
+
  private:
   double lateral_limit_speed(int path, double s_m) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.

@@ -83,6 +83,59 @@ TEST(LeftTurnModel, LegalActionsDependOnCommitment) {
   EXPECT_EQ(list.size(), 9U);
 }
 
+// Commands that move the ego alike (braking at a standstill, more than a speed cap allows) have
+// one representative, which moves the ego exactly as each of them and is rewarded at least as
+// well; the search still offers every command.
+TEST(LeftTurnModel, EachCommandHasARepresentativeThatMovesTheEgoAlike) {
+  Fixture f;
+  const int na = f.model.params().num_accels();
+  int states = 0, collapsed = 0;
+  for (int path : {-1, 0, 1, 2}) {
+    for (double ego_s : {-30.0, -6.0, -0.5, 2.0, 4.0, 7.0, 10.0, 16.0, 25.0}) {
+      for (double ego_v : {0.0, 0.4, 1.0, 3.0, 4.2, 6.0, 6.7, 9.0, 13.9, 14.0}) {
+        State s = f.state(ego_s, ego_v, -40.0, 9.0, kStraight);
+        s.path = static_cast<std::int8_t>(path);
+        pomdp::ActionList list;
+        f.model.legal_actions(s, list);
+        const bool turn_flag = path < 0;
+        ASSERT_EQ(list.size(), static_cast<std::size_t>(turn_flag ? 2 * na : na));
+        std::set<pomdp::Action> reps;
+        for (int t = 0; t < 2; ++t) {
+          for (int i = 0; i < na; ++i) {
+            const pomdp::Action a = f.model.encode(i, t == 1);
+            const pomdp::Action c = f.model.canonical_action(s, a);
+            reps.insert(c);
+            EXPECT_EQ(f.model.decode(c).turn, t == 1 && turn_flag);
+            EXPECT_EQ(f.model.canonical_action(s, c), c);
+            pomdp::Rng r1(3), r2(3);
+            const State next_a = f.model.next_state(s, a, r1);
+            const State next_c = f.model.next_state(s, c, r2);
+            EXPECT_EQ(next_a, next_c) << path << " " << ego_s << " " << ego_v << " " << a;
+            EXPECT_GE(f.model.reward(s, c, next_c), f.model.reward(s, a, next_a));
+            // At a standstill braking is holding: the representative never brakes.
+            if (ego_v == 0.0) {
+              EXPECT_GE(f.model.decode(c).accel_mps2, 0.0);
+            }
+          }
+        }
+        // Representatives are distinct motions (with the same turn flag).
+        for (const pomdp::Action a : reps) {
+          for (const pomdp::Action b : reps) {
+            if (a < b && f.model.decode(a).turn == f.model.decode(b).turn) {
+              EXPECT_FALSE(f.model.ego_motion(s, a) == f.model.ego_motion(s, b)) << path << " " << ego_s << " " << ego_v;
+            }
+          }
+        }
+        ++states;
+        collapsed += reps.size() < list.size() ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(states, 4 * 9 * 10);
+  EXPECT_GT(collapsed, 40);      // standstills and speed caps
+  EXPECT_LT(collapsed, states);  // but most states keep every command distinct
+}
+
 TEST(LeftTurnModel, TurningCommitsToTheNextCtpAhead) {
   Fixture f;
   pomdp::Rng rng(1);

@@ -228,7 +228,7 @@ bool Planner::holds(MotionCheck check, pomdp::Action a) const {
 }
 
 void Planner::set_executed(double accel_mps2, bool turn) {
-  last_action_ = model_->encode(model_->accel_index(accel_mps2), turn);
+  last_action_ = model_->canonical_action(base_state(), model_->encode(model_->accel_index(accel_mps2), turn));
 }
 
 PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budget) {
@@ -315,12 +315,16 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     for (const auto& av : sd.stats.root_actions) {
       if (av.action == act) q_best = av.q;
     }
-    double nearest = std::abs(best.accel_mps2 - last_accel);
+    // Accelerations as the ego will carry them out (canonical_action): braking at a standstill is
+    // holding, a command above a speed cap is the cap.
+    const State now = base_state();
+    auto carried_out = [&](pomdp::Action x) { return model_->decode(model_->canonical_action(now, x)).accel_mps2; };
+    double nearest = std::abs(carried_out(act) - last_accel);
     for (const auto& av : sd.stats.root_actions) {
       if (av.visits == 0 || av.q < q_best - params_.accel_hysteresis) continue;
       const ActionParts p = model_->decode(av.action);
       if (p.turn != best.turn) continue;
-      const double gap = std::abs(p.accel_mps2 - last_accel);
+      const double gap = std::abs(carried_out(av.action) - last_accel);
       if (gap < nearest - 1e-9) {
         nearest = gap;
         act = av.action;
@@ -399,6 +403,10 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     d.shielded = true;
   }
   if (!d.no_safe_action) trapped_plan_.clear();
+  // Of the commands that move the ego alike (braking at a standstill, more than a speed cap
+  // allows), the one the tree knows: the report says what the vehicle will do.
+  act = model_->canonical_action(base_state(), act);
+  if (!trapped_plan_.empty()) trapped_plan_[0] = act;  // the plan's first action, as executed
   const ActionParts parts = model_->decode(act);
   d.accel_mps2 = parts.accel_mps2;
   d.turn = parts.turn && in.ego_path < 0 && scene_->num_paths() > 1;

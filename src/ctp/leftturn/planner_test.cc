@@ -161,7 +161,7 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
   Scene probe(x, PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   PlannerParams p;
-  p.accel_hysteresis = 2.0e5;
+  p.accel_hysteresis = 4.0e5;
   p.safety_shield = false;  // the property is about the choice among the search's values
   Planner planner(x, p);
   double ego_s = -20.0;
@@ -178,12 +178,21 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
       }
       ASSERT_NE(best, nullptr);
       if (!best->turn) {
+        // Compared as carried out: the representative of each command (braking at a standstill
+        // is holding, a command above a speed cap is the cap).
+        State now;
+        now.ego_s_m = ego_s;
+        now.ego_v_mps = v;
+        const Model& m = planner.model();
         double nearest = 1e9;
         for (const auto& r : d.root_actions) {
-          if (r.visits > 0 && !r.turn && r.q >= best->q - p.accel_hysteresis) nearest = std::min(nearest, std::abs(r.accel_mps2 - last));
+          if (r.visits > 0 && !r.turn && r.q >= best->q - p.accel_hysteresis) {
+            const double carried = m.decode(m.canonical_action(now, m.encode(m.accel_index(r.accel_mps2), false))).accel_mps2;
+            nearest = std::min(nearest, std::abs(carried - last));
+          }
         }
         EXPECT_DOUBLE_EQ(std::abs(d.accel_mps2 - last), nearest) << "step " << k;
-        acted += d.accel_mps2 != best->accel_mps2 ? 1 : 0;
+        acted += d.accel_mps2 != m.decode(m.canonical_action(now, m.encode(m.accel_index(best->accel_mps2), false))).accel_mps2 ? 1 : 0;
       }
     }
     last = d.accel_mps2;
@@ -194,6 +203,38 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
   PlannerParams q;
   q.accel_hysteresis = -1.0;
   EXPECT_THROW(q.validate(), InvalidInputError);
+}
+
+// An ego waiting at a standstill for a straight-going vehicle: braking there is holding, so the
+// decision reports holding (never a braking command it cannot carry out), and that action is the
+// one the tree knows: each next step moves the root to a kept child.
+TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  PlannerParams p;
+  p.seed = 3;
+  Planner planner(x, p);
+  double ego_s = 3.0;  // stopped past the stop line, on the approach line
+  double v = 0.0;
+  int held = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double other_s = -14.0 + 4.0 * k;  // 8 m/s towards the ego's path, going straight
+    const PlannerDecision d = planner.step(input(ego_s, v, -1, &probe, other_s, 1), {400, 0.0});
+    if (k > 0) {
+      EXPECT_TRUE(d.update.reused_child) << k;
+    }
+    if (v == 0.0) {
+      EXPECT_GE(d.accel_mps2, 0.0) << k;
+      held += d.accel_mps2 == 0.0 ? 1 : 0;
+    }
+    if (d.turn || d.path >= 0) break;
+    const double dt = 0.5;
+    const double v1 = std::max(0.0, v + d.accel_mps2 * dt);
+    ego_s += 0.5 * (v + v1) * dt;
+    v = v1;
+  }
+  EXPECT_GT(held, 0);  // it did wait
 }
 
 TEST(Planner, ReportsBeliefsAndRootValues) {
