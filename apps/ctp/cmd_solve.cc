@@ -45,7 +45,8 @@ Runner register_solve(CLI::App& app) {
                  "belief-check (the route also checks the even rocks on arrival)")
       ->default_val("mdp");
   app.add_option("--rocksample-actions", opt->rocksample_actions,
-                 "RockSample searched actions: legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)")
+                 "RockSample searched actions: legal (TAPIR's) | preferred (Silver & Veness' smart knowledge) | "
+                 "preferred-check (also Check of the rock under the rover while it is not known good)")
       ->default_val("legal");
   app.add_option("--tag-heuristic", opt->tag_heuristic,
                  "Tag heuristic: tapir (chase estimate) | mdp (fully observable MDP, upper bound)")
