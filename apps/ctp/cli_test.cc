@@ -176,6 +176,11 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"planner: {abt: {recommendation: robust}}\n", "'robust'; expected best-mean or most-visited"},
       {"planner: {pomcp: {estimator: max}}\n", "estimator: unknown field"},
       {"intersection: missing.yaml\n", "does not exist"},
+      {"ego: {distance_m: 20.0, speed_mps: 6.0, distance_m: 5}\n", "ego.distance_m: field given twice"},
+      {"? [a, b]\n: 1\n", "expected a field name"},
+      {"planner: {budget: {time_ms: 1.0e300}}\n", "budget.time_ms must be 0 (none) to 86400000 ms"},
+      {"run: {physics_step_s: 1.0e-9}\n", "run.physics_step_s: expected 0.001 to 0.5 s"},
+      {"run: {time_limit_s: 1.0e9}\n", "run.time_limit_s: expected > 0 and at most 3600 s"},
   };
   int i = 0;
   for (const Case& c : cases) {
@@ -185,6 +190,26 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
     EXPECT_EQ(r.status, 2) << c.text << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.text << r.output;
   }
+  // Options of unsigned type refuse what would wrap to 2^64 - 1 (a budget that never ends), and
+  // a time budget beyond a day is refused rather than overflowing the deadline (0 iterations).
+  const auto good = dir / "good.yaml";
+  std::ofstream(good) << "name: ok\n";
+  for (const std::string opts : {"--iterations -1", "--iterations 99999999999999999999999", "--seed -1",
+                                 "--iterations 12abc", "--step-ms 1e300", "--step-ms inf"}) {
+    const Result r = run("simulate " + good.string() + " --out " + (dir / "out").string() + " --no-figures " + opts);
+    EXPECT_EQ(r.status, 2) << opts << r.output;
+    EXPECT_TRUE(r.output.find("expected a whole number") != std::string::npos ||
+                r.output.find("budget.time_ms must be 0 (none) to 86400000 ms") != std::string::npos)
+        << opts << r.output;
+  }
+  for (const std::string opts : {"--iterations -1", "--seed -5"}) {
+    const Result r = run("solve --problem tiger --solver abt --runs 1 " + opts);
+    EXPECT_EQ(r.status, 2) << opts << r.output;
+    EXPECT_NE(r.output.find("expected a whole number"), std::string::npos) << opts << r.output;
+  }
+  const Result steps = run("solve --problem tiger --solver abt --runs 1 --iterations 10 --max-steps 2000000000");
+  EXPECT_EQ(steps.status, 2) << steps.output;
+  EXPECT_NE(steps.output.find("--max-steps must be 0"), std::string::npos) << steps.output;
 }
 
 }  // namespace

@@ -315,7 +315,9 @@ Runner register_paths(CLI::App& app) {
   app.add_option("--goal-beyond-exit", o->goal_beyond_exit_m, "Goal this far past E along the target lane, m (default 10)");
   app.add_option("--conflict-distance", o->conflict_distance_m, "Paths closer than this conflict, m (default 3.2)");
   app.add_option("--out", o->out, "Output directory")->required();
-  app.add_option("--spacing", o->spacing_m, "Sampling step of paths.csv, metres")->capture_default_str();
+  app.add_option("--spacing", o->spacing_m, "Sampling step of paths.csv, metres")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 10.0));
   app.add_flag("--no-png", o->no_png, "Write the SVG figure only");
   return [o] { return run_paths(*o); };
 }

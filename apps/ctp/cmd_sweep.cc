@@ -118,8 +118,9 @@ Runner register_sweep(CLI::App& app) {
   app.add_option("--out", o->out, "Output directory (episodes.csv is appended to: a rerun resumes)");
   app.add_option("--jobs", o->jobs, "Episodes run in parallel")->check(CLI::Range(1, 256));
   app.add_option("--shard", o->shard, "Run shard I of N (episodes with index = I mod N), e.g. 0/4");
-  app.add_option("--episode", o->episode, "Run only this episode index and print its row; with --out, write its steps.csv, summary.json and figures there");
-  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision");
+  app.add_option("--episode", o->episode, "Run only this episode index and print its row; with --out, write its steps.csv, summary.json and figures there")
+      ->check(unsigned_number());
+  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->check(unsigned_number());
   app.add_option("--time-ms", o->time_ms, "Override the budget: milliseconds per decision (latency studies)");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   app.add_flag("--quiet", o->quiet, "No progress bar");

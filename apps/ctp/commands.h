@@ -3,11 +3,29 @@
 /// the function that runs it (returning the process exit status).
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 namespace ctp::app {
 
 using Runner = std::function<int()>;
+
+/// For options of unsigned type: a whole number from 0 to 2^64 - 1, digits only. CLI11 alone
+/// would take "-1" or a number beyond 64 bits as 2^64 - 1 without a word (an iteration budget
+/// that never ends, a seed other than the one typed).
+inline CLI::Validator unsigned_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = s.data() + s.size();
+        const auto [p, ec] = std::from_chars(s.data(), end, v);
+        if (s.empty() || ec != std::errc{} || p != end) return "expected a whole number from 0 to 18446744073709551615, got '" + s + "'";
+        return {};
+      },
+      "UINT");
+}
 
 Runner register_paths(CLI::App& app);
 /// `ctp solve`: benchmark episodes of Tiger / RockSample / Tag with ABT or POMCP (cmd_solve.cc).

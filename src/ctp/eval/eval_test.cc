@@ -186,6 +186,10 @@ TEST(Sweep, ErrorsNameTheFileLineAndField) {
   EXPECT_NE(message("planners: [{name: a}, {name: a}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n").find("duplicate"),
             std::string::npos);
   EXPECT_NE(message("planners: [{name: a}]\nscenarios: {}\n").find("budget"), std::string::npos);
+  // Ratios in the shared planner section would be dropped when each scenario sets its intersection.
+  EXPECT_NE(message("planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, ratios: [0.3]}\nscenarios: {}\n")
+                .find("planner.ratios: the critical ratios come with each intersection"),
+            std::string::npos);
 }
 
 TEST(Stats, WilsonAndPercentiles) {

@@ -182,6 +182,11 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
     if (p->has("paths") || p->has("solver") || p->has("oracle")) {
       p->fail("paths, solver and oracle are chosen per planner in `planners`");
     }
+    // The candidate paths come with each intersection of scenarios.intersections; ratios given
+    // here would be dropped when the intersection is set per scenario.
+    for (const char* k : {"ratios", "paths_file"}) {
+      if (p->has(k)) p->at(k).fail("the critical ratios come with each intersection of scenarios.intersections (its `paths:` section)");
+    }
     io::parse_planner(*p, s.base, base_dir);
   }
   {

@@ -95,14 +95,18 @@ void IntersectionSpec::validate() const {
       throw InvalidInputError(arm_field(a, "lane_width_m") + " = " + num(s.lane_width_m) +
                               ": expected a lane width between 2 and 6 m");
     }
-    if (s.stop_line_m && (!(*s.stop_line_m > 0.0) || !std::isfinite(*s.stop_line_m))) {
-      throw InvalidInputError(arm_field(a, "stop_line_m") + " = " + num(*s.stop_line_m) + ": expected > 0 m");
+    // Upper bounds: an intersection is tens of metres across; lengths of kilometres are mistakes
+    // (and sampled every few centimetres they ran out of memory or time).
+    if (s.stop_line_m && (!(*s.stop_line_m > 0.0 && *s.stop_line_m <= 200.0))) {
+      throw InvalidInputError(arm_field(a, "stop_line_m") + " = " + num(*s.stop_line_m) + ": expected > 0 and at most 200 m");
     }
   }
-  if (!(stop_line_setback_m >= 0.0)) {
-    throw InvalidInputError("stop_line_setback_m = " + num(stop_line_setback_m) + ": expected >= 0 m");
+  if (!(stop_line_setback_m >= 0.0 && stop_line_setback_m <= 100.0)) {
+    throw InvalidInputError("stop_line_setback_m = " + num(stop_line_setback_m) + ": expected 0 to 100 m");
   }
-  if (!(arm_length_m > 0.0)) throw InvalidInputError("arm_length_m = " + num(arm_length_m) + ": expected > 0 m");
+  if (!(arm_length_m >= 1.0 && arm_length_m <= 1000.0)) {
+    throw InvalidInputError("arm_length_m = " + num(arm_length_m) + ": expected 1 to 1000 m");
+  }
   const ArmSpec& ego = arm(ego_approach);
   if (ego_lane < 0 || ego_lane >= ego.lanes_in) {
     throw InvalidInputError("ego.lane = " + std::to_string(ego_lane) + ": the " + std::string(to_string(ego_approach)) +

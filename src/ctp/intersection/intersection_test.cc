@@ -181,6 +181,16 @@ TEST(Intersection, BadInputNamesTheField) {
   s = {};
   s.paths.ratios = {0.5, 0.3};
   expect_invalid(s, "paths.ratios[1] = 0.3");
+  // Lengths of kilometres are mistakes (sampled finely, they ran out of memory).
+  s = {};
+  s.arm_length_m = 1e9;
+  expect_invalid(s, "arm_length_m = 1e+09: expected 1 to 1000 m");
+  s = {};
+  s.stop_line_setback_m = 1e12;
+  expect_invalid(s, "stop_line_setback_m = 1e+12: expected 0 to 100 m");
+  s = {};
+  s.paths.goal_beyond_exit_m = 1e9;
+  expect_invalid(s, "paths.goal_beyond_exit_m = 1e+09: expected 0 to 1000 m");
 }
 
 TEST(Intersection, TooSmallForTheRatiosIsAGeometryError) {

@@ -55,11 +55,11 @@ void PathParams::validate(const std::string& where) const {
   if (!(min_turn_radius_m > 0.0)) {
     throw InvalidInputError(where + ".min_turn_radius_m = " + fmt_num(min_turn_radius_m) + ": expected > 0");
   }
-  if (!(goal_beyond_exit_m >= 0.0)) {
-    throw InvalidInputError(where + ".goal_beyond_exit_m = " + fmt_num(goal_beyond_exit_m) + ": expected >= 0");
+  if (!(goal_beyond_exit_m >= 0.0 && goal_beyond_exit_m <= 1000.0)) {
+    throw InvalidInputError(where + ".goal_beyond_exit_m = " + fmt_num(goal_beyond_exit_m) + ": expected 0 to 1000 m");
   }
-  if (!(conflict_distance_m > 0.0)) {
-    throw InvalidInputError(where + ".conflict_distance_m = " + fmt_num(conflict_distance_m) + ": expected > 0");
+  if (!(conflict_distance_m > 0.0 && conflict_distance_m <= 100.0)) {
+    throw InvalidInputError(where + ".conflict_distance_m = " + fmt_num(conflict_distance_m) + ": expected > 0 and at most 100 m");
   }
 }
 

@@ -63,8 +63,14 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 void YamlValue::expect_map(std::initializer_list<std::string_view> allowed) const {
   if (is_null()) return;  // an empty section: every field takes its default
   if (!node_.IsMap()) fail("expected a map of fields");
+  std::vector<std::string> seen;
   for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) YamlValue(kv.first, file_, path_).fail("expected a field name, got a list or map as a key");
     const std::string key = kv.first.as<std::string>();
+    const YamlValue here(kv.first, file_, path_.empty() ? key : path_ + "." + key);
+    // YAML parsers keep one of two equal keys and drop the other without a word: refuse it.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) here.fail("field given twice");
+    seen.push_back(key);
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string list;
     std::string_view closest;
@@ -78,10 +84,9 @@ void YamlValue::expect_map(std::initializer_list<std::string_view> allowed) cons
         closest = a;
       }
     }
-    const YamlValue child(kv.first, file_, path_.empty() ? key : path_ + "." + key);
     std::string msg = "unknown field; expected one of: " + list;
     if (best <= 3) msg += " (did you mean '" + std::string(closest) + "'?)";
-    child.fail(msg);
+    here.fail(msg);
   }
 }
 

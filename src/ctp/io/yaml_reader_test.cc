@@ -23,6 +23,20 @@ TEST(YamlValue, UnknownFieldNamesFileLineAndSuggestion) {
   EXPECT_NE(e.find("did you mean 'lane_width_m'?"), std::string::npos) << e;
 }
 
+// A field given twice would otherwise keep one value and drop the other without a word; a key
+// that is a list or map is no field name (it used to escape as a yaml-cpp conversion error).
+TEST(YamlValue, DuplicateAndNonScalarKeysAreErrors) {
+  const auto twice = YamlValue::load_string("ego: {distance_m: 20.0, speed_mps: 6.0, distance_m: 5}\n", "d.yaml");
+  const std::string e = error_of([&] { twice.at("ego").expect_map({"distance_m", "speed_mps"}); });
+  EXPECT_NE(e.find("d.yaml:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("ego.distance_m: field given twice"), std::string::npos) << e;
+  const auto complex = YamlValue::load_string("? [a, b]\n: 1\n", "c.yaml");
+  const std::string c = error_of([&] { complex.expect_map({"a"}); });
+  EXPECT_NE(c.find("c.yaml:1:"), std::string::npos) << c;
+  EXPECT_NE(c.find("expected a field name"), std::string::npos) << c;
+  EXPECT_EQ(error_of([] { YamlValue::load_string("a: 1\nb: 2\n", "ok.yaml").expect_map({"a", "b"}); }), "(no error)");
+}
+
 TEST(YamlValue, WrongTypesNameTheField) {
   const auto v = YamlValue::load_string("outer:\n  width_m: wide\n  n: 2.5\n  list: [1, x]\n", "f.yaml");
   EXPECT_NE(error_of([&] { (void)v.at("outer").get("width_m", 1.0); }).find("f.yaml:2:12: outer.width_m: expected a number, got 'wide'"),

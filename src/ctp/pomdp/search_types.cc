@@ -23,7 +23,10 @@ void check_common(const char* who, double ucb_c, std::uint32_t max_depth, std::u
 }  // namespace
 
 void Budget::validate() const {
-  if (std::isnan(time_ms) || time_ms < 0.0) fail("budget.time_ms must be >= 0, got " + std::to_string(time_ms));
+  if (!(time_ms >= 0.0 && time_ms <= kMaxBudgetMs)) {
+    fail("budget.time_ms must be 0 (none) to " + std::to_string(static_cast<long long>(kMaxBudgetMs)) + " ms, got " +
+         std::to_string(time_ms));
+  }
   if (iterations == 0 && time_ms == 0.0)
     fail("budget: set iterations > 0 or time_ms > 0 (both are zero, the search would never end)");
 }

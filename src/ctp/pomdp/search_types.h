@@ -1,6 +1,7 @@
 #pragma once
 /// Budgets, parameters, statuses and statistics shared by the ABT and POMCP solvers.
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <cstddef>
@@ -20,7 +21,12 @@ struct Budget {
   std::uint64_t iterations = 0;  ///< number of simulated histories (0: unlimited)
   double time_ms = 0.0;          ///< wall-clock limit in milliseconds, steady_clock (0: unlimited)
 
-  /// Throws ctp::InvalidInputError naming the field if both are zero or time_ms is negative/NaN.
+  /// The largest time budget accepted: a day per step (larger values are mistakes, and beyond
+  /// about 9e12 ms the deadline would overflow the clock).
+  static constexpr double kMaxBudgetMs = 86'400'000.0;
+
+  /// Throws ctp::InvalidInputError naming the field if both are zero or time_ms is negative, NaN
+  /// or above kMaxBudgetMs.
   void validate() const;
 };
 
@@ -140,10 +146,12 @@ struct UpdateStats {
 /// Deadline helper (steady_clock). A zero budget means no deadline.
 class Deadline {
  public:
+  /// `time_ms` <= 0: no limit. Limits beyond Budget::kMaxBudgetMs are taken as that (so that the
+  /// end cannot overflow the clock and expire at once).
   explicit Deadline(double time_ms)
       : start_(std::chrono::steady_clock::now()),
         end_(time_ms > 0.0 ? start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                          std::chrono::duration<double, std::milli>(time_ms))
+                                          std::chrono::duration<double, std::milli>(std::min(time_ms, Budget::kMaxBudgetMs)))
                            : std::chrono::steady_clock::time_point::max()),
         limited_(time_ms > 0.0) {}
   [[nodiscard]] bool expired() const { return limited_ && std::chrono::steady_clock::now() >= end_; }

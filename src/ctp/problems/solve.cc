@@ -206,7 +206,7 @@ void SolveOptions::validate() const {
   if (iterations == 0 && step_ms == 0.0)
     throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");
   if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
-  if (max_steps < 0) throw InvalidInputError("--max-steps must be >= 0");
+  if (max_steps < 0 || max_steps > 100000) throw InvalidInputError("--max-steps must be 0 (the problem's default) to 100000");
   if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
   if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
   if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");

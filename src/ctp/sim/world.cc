@@ -69,8 +69,8 @@ DrivingStyle parse_style(std::string_view t, const std::string& field) {
 }
 
 void WorldParams::validate() const {
-  if (!(physics_step_s > 0.0 && physics_step_s <= 0.5)) throw InvalidInputError("run.physics_step_s: expected in (0, 0.5]");
-  if (!(time_limit_s > 0.0)) throw InvalidInputError("run.time_limit_s: expected > 0");
+  if (!(physics_step_s >= 1e-3 && physics_step_s <= 0.5)) throw InvalidInputError("run.physics_step_s: expected 0.001 to 0.5 s");
+  if (!(time_limit_s > 0.0 && time_limit_s <= 3600.0)) throw InvalidInputError("run.time_limit_s: expected > 0 and at most 3600 s");
   if (!(safe_distance_m >= 0.0)) throw InvalidInputError("run.safe_distance_m: expected >= 0");
   if (!(turn_lateral_accel_mps2 > 0.0)) throw InvalidInputError("run.turn_lateral_accel_mps2: expected > 0");
   if (!(comfort_decel_mps2 > 0.0)) throw InvalidInputError("run.comfort_decel_mps2: expected > 0");
