@@ -181,6 +181,11 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"planner: {budget: {time_ms: 1.0e300}}\n", "budget.time_ms must be 0 (none) to 86400000 ms"},
       {"run: {physics_step_s: 1.0e-9}\n", "run.physics_step_s: expected 0.001 to 0.5 s"},
       {"run: {time_limit_s: 1.0e9}\n", "run.time_limit_s: expected > 0 and at most 3600 s"},
+      {"ego: {distance_m: 1.0e308}\n", "distance_m: expected 0 to 1000"},
+      {"oncoming:\n  - {change_to: left}\n", "change_at_s and change_to: give both"},
+      {"oncoming:\n  - {change_at_s: 1.0}\n", "change_at_s and change_to: give both"},
+      {"oncoming:\n  - {change_at_s: -5, change_to: left}\n", "change_at_s: expected 0 to 3600 s"},
+      {"oncoming:\n  - {intention: left, change_at_s: 1, change_to: left}\n", "expected an intention other than the vehicle's own"},
   };
   int i = 0;
   for (const Case& c : cases) {
@@ -207,6 +212,12 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
     EXPECT_EQ(r.status, 2) << opts << r.output;
     EXPECT_NE(r.output.find("expected a whole number"), std::string::npos) << opts << r.output;
   }
+  // An output file that cannot be written is the user's path: exit 2, with the reason.
+  const auto blocked = dir / "blocked";
+  std::filesystem::create_directories(blocked / "steps.csv");
+  const Result w = run("simulate " + good.string() + " --out " + blocked.string() + " --no-figures --iterations 20");
+  EXPECT_EQ(w.status, 2) << w.output;
+  EXPECT_NE(w.output.find("steps.csv: cannot write the file: it is a directory"), std::string::npos) << w.output;
   const Result steps = run("solve --problem tiger --solver abt --runs 1 --iterations 10 --max-steps 2000000000");
   EXPECT_EQ(steps.status, 2) << steps.output;
   EXPECT_NE(steps.output.find("--max-steps must be 0"), std::string::npos) << steps.output;

@@ -22,14 +22,14 @@ inline std::filesystem::path prepare_out_dir(const std::string& dir) {
 inline void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-  if (!out) throw Error(path.string() + ": cannot write the file");
+  if (!out) throw cannot_write(path);
 }
 
-/// A CSV file written row by row; throws Error when it cannot be written.
+/// A CSV file written row by row; throws InvalidInputError (cannot_write) when it cannot be opened.
 class CsvFile {
  public:
   CsvFile(const std::filesystem::path& path, const std::string& header) : path_(path), out_(path) {
-    if (!out_) throw Error(path.string() + ": cannot write the file");
+    if (!out_) throw cannot_write(path);
     out_ << header << '\n';
   }
   void row(const std::string& line) { out_ << line << '\n'; }

@@ -2,6 +2,9 @@
 /// Error types of the project. Bad input (files, flags, impossible geometry) throws one of these;
 /// expected outcomes (timeouts, no feasible path) are status values instead.
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +21,17 @@ class InvalidInputError : public Error {
  public:
   using Error::Error;
 };
+
+/// The error for an output file that cannot be written (right after the failed open or write,
+/// while errno still says why): bad input, since the path is the user's.
+inline InvalidInputError cannot_write(const std::filesystem::path& path) {
+  const int err = errno;
+  std::error_code ec;
+  const std::string why = std::filesystem::is_directory(path, ec) ? "it is a directory"
+                          : err != 0                               ? std::strerror(err)
+                                                                   : "write failed";
+  return InvalidInputError(path.string() + ": cannot write the file: " + why);
+}
 
 /// Geometry that cannot be built (a path that cannot reach its goal, a radius too small, ...).
 class GeometryError : public Error {

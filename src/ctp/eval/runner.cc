@@ -102,7 +102,7 @@ void check_fingerprint(const SweepSpec& sweep, const fs::path& dir) {
   }
   std::ofstream out(f);
   out << mine;
-  if (!out) throw Error(f.string() + ": cannot write the file");
+  if (!out) throw cannot_write(f);
 }
 
 }  // namespace
@@ -128,7 +128,7 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   if (o.max_new > 0 && todo.size() > o.max_new) todo.resize(o.max_new);
   const bool fresh = !fs::exists(csv);
   std::ofstream out(csv, std::ios::app);
-  if (!out) throw Error(csv.string() + ": cannot write the file");
+  if (!out) throw cannot_write(csv);
   if (fresh) out << episodes_csv_header() << '\n' << std::flush;
 
   std::atomic<std::size_t> next{0};
@@ -177,12 +177,12 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
   {
     std::ofstream f(fs::path(dir) / "summary.csv");
     f << summary_csv(s);
-    if (!f) throw Error(dir + "/summary.csv: cannot write the file");
+    if (!f) throw cannot_write(dir + "/summary.csv");
   }
   {
     std::ofstream f(fs::path(dir) / "summary.md");
     f << summary_markdown(s, title, expected) << breakdown_markdown(rows, s);
-    if (!f) throw Error(dir + "/summary.md: cannot write the file");
+    if (!f) throw cannot_write(dir + "/summary.md");
   }
   if (figures && !rows.empty()) write_sweep_figures(rows, s, dir);
   return s;
@@ -213,7 +213,7 @@ std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::
     std::ofstream out(fs::path(out_dir) / "episodes.csv", std::ios::trunc);
     out << episodes_csv_header() << '\n';
     for (const auto& [k, r] : rows) out << to_csv(r) << '\n';
-    if (!out) throw Error(out_dir + "/episodes.csv: cannot write the file");
+    if (!out) throw cannot_write(out_dir + "/episodes.csv");
   }
   write_summaries(out_dir, "merged sweep", 0, figures);
   return rows.size();

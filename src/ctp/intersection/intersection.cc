@@ -108,6 +108,10 @@ void IntersectionSpec::validate() const {
     throw InvalidInputError("arm_length_m = " + num(arm_length_m) + ": expected 1 to 1000 m");
   }
   const ArmSpec& ego = arm(ego_approach);
+  if (ego.lanes_in == 0) {
+    throw InvalidInputError(arm_field(ego_approach, "lanes_in") + " = 0: the ego approaches on the " +
+                            std::string(to_string(ego_approach)) + " arm, which needs at least one inbound lane");
+  }
   if (ego_lane < 0 || ego_lane >= ego.lanes_in) {
     throw InvalidInputError("ego.lane = " + std::to_string(ego_lane) + ": the " + std::string(to_string(ego_approach)) +
                             " arm has " + std::to_string(ego.lanes_in) + " inbound lane(s); expected 0 to " +

@@ -179,6 +179,9 @@ TEST(Intersection, BadInputNamesTheField) {
   s.ego_lane = 2;
   expect_invalid(s, "ego.lane = 2");
   s = {};
+  s.arm(s.ego_approach).lanes_in = 0;
+  expect_invalid(s, "lanes_in = 0: the ego approaches on the south arm, which needs at least one inbound lane");
+  s = {};
   s.paths.ratios = {0.5, 0.3};
   expect_invalid(s, "paths.ratios[1] = 0.3");
   // Lengths of kilometres are mistakes (sampled finely, they ran out of memory).

@@ -116,8 +116,16 @@ sim::OncomingSpec parse_oncoming(const YamlValue& v, const ix::IntersectionSpec&
   if (auto c = v.find("change_to")) o.change_to = ix::parse_intention(c->as_string(), c->where());
   o.size = parse_size(v, o.size);
   if (!(o.speed_mps >= 0.0 && o.speed_mps <= 25.0)) v.fail("speed_mps = " + std::to_string(o.speed_mps) + ": expected 0 to 25");
-  if (!(o.distance_m >= 0.0)) v.fail("distance_m: expected >= 0 (metres before the stop line)");
-  if (!(o.appear_s >= 0.0)) v.fail("appear_s: expected >= 0");
+  if (!(o.distance_m >= 0.0 && o.distance_m <= 1000.0)) v.fail("distance_m: expected 0 to 1000 (metres before the stop line)");
+  if (!(o.appear_s >= 0.0 && o.appear_s <= 3600.0)) v.fail("appear_s: expected 0 to 3600 s");
+  // A change of mind needs both its time and its new intention, and must change something.
+  if (o.change_at_s.has_value() != v.has("change_to")) {
+    v.fail("change_at_s and change_to: give both (a change of mind at a time, to an intention) or neither");
+  }
+  if (o.change_at_s) {
+    if (!(*o.change_at_s >= 0.0 && *o.change_at_s <= 3600.0)) v.at("change_at_s").fail("expected 0 to 3600 s");
+    if (o.change_to == o.intention) v.at("change_to").fail("expected an intention other than the vehicle's own");
+  }
   return o;
 }
 
@@ -278,7 +286,7 @@ sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir)
     s.ego.distance_m = e->get("distance_m", s.ego.distance_m);
     s.ego.speed_mps = e->get("speed_mps", s.ego.speed_mps);
     s.ego.size = parse_size(*e, s.ego.size);
-    if (!(s.ego.distance_m >= 0.0)) e->fail("distance_m: expected >= 0 (metres before the stop line)");
+    if (!(s.ego.distance_m >= 0.0 && s.ego.distance_m <= 1000.0)) e->fail("distance_m: expected 0 to 1000 (metres before the stop line)");
     if (!(s.ego.speed_mps >= 0.0 && s.ego.speed_mps <= 20.0)) e->fail("speed_mps: expected 0 to 20");
   }
   if (auto o = root.find("oncoming")) {
