@@ -100,6 +100,15 @@ TEST(CliSweep, ShardsAndMerge) {
   ASSERT_EQ(m.status, 0) << m.output;
   EXPECT_NE(m.output.find("merged 8 episodes from 3 shard(s)"), std::string::npos) << m.output;
   EXPECT_EQ(lines(read(d / "all" / "episodes.csv")), 9u);
+  EXPECT_EQ(read(d / "all" / "sweep.json"), read(d / "s0" / "sweep.json"));
+  // A shard of another sweep (another seed) is refused: its episodes met other worlds.
+  std::string text = read(sweep);
+  text.replace(text.find("seed: 3"), 7, "seed: 4");
+  std::ofstream(d / "other.yaml") << text;
+  ASSERT_EQ(run("sweep " + (d / "other.yaml").string() + " --quiet --no-figures --shard 1/3 --out " + (d / "o1").string()).status, 0);
+  const Result bad = run("merge " + (d / "s0").string() + " " + (d / "o1").string() + " --out " + (d / "mixed").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("this shard comes from a different sweep"), std::string::npos) << bad.output;
 }
 
 TEST(CliSweep, BadInputExitsWithStatusTwoAndOneLine) {

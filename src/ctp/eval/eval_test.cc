@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -186,6 +188,8 @@ TEST(Sweep, ErrorsNameTheFileLineAndField) {
   EXPECT_NE(message("planners: [{name: a}, {name: a}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n").find("duplicate"),
             std::string::npos);
   EXPECT_NE(message("planners: [{name: a}]\nscenarios: {}\n").find("budget"), std::string::npos);
+  EXPECT_NE(message(planners + "scenarios: {intersections: [{name: \"a,b\"}]}\n").find("expected no comma, quote or line break"),
+            std::string::npos);
   // Ratios in the shared planner section would be dropped when each scenario sets its intersection.
   EXPECT_NE(message("planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, ratios: [0.3]}\nscenarios: {}\n")
                 .find("planner.ratios: the critical ratios come with each intersection"),
@@ -282,6 +286,37 @@ TEST(Results, CsvRoundTripAndInterruptedLastLine) {
     FAIL();
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find("f.csv:5: outcome"), std::string::npos);
+  }
+  // A row edited by hand or by another tool: non-finite, negative or out-of-range values are
+  // refused, not carried into the summary (nan, a negative distance, 99999999999 vehicles).
+  {
+    const std::string good = to_csv(r);
+    auto with_field = [&](std::size_t k, const std::string& v) {
+      std::vector<std::string> f;
+      std::string cur;
+      for (char c : good + ",") {
+        if (c == ',') {
+          f.push_back(cur);
+          cur.clear();
+        } else {
+          cur += c;
+        }
+      }
+      f[k] = v;
+      std::string out;
+      for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
+      return out;
+    };
+    for (const auto& [k, v, what] : std::vector<std::tuple<std::size_t, std::string, std::string>>{
+             {13, "nan", "time_to_pass_s"}, {15, "-3", "min_distance_m"}, {14, "inf", "duration_s"},
+             {7, "99999999999", "oncoming"}, {4, "7", "oracle"}, {24, "31", "fallbacks"}}) {
+      try {
+        parse_episode_row(with_field(k, v), "f.csv", 6);
+        ADD_FAILURE() << what << " = " << v << " accepted";
+      } catch (const InvalidInputError& e) {
+        EXPECT_NE(std::string(e.what()).find("f.csv:6: " + what), std::string::npos) << e.what();
+      }
+    }
   }
   const fs::path d = fresh_dir("csv");
   fs::create_directories(d);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -58,8 +59,8 @@ EpisodeRow parse_episode_row(const std::string& line, const std::string& file, s
     double v = 0.0;
     const auto* b = f[k].data();
     const auto res = std::from_chars(b, b + f[k].size(), v);
-    if (f[k].empty() || res.ec != std::errc() || res.ptr != b + f[k].size()) {
-      throw InvalidInputError(where + ": " + names[k] + ": expected a number, found '" + f[k] + "'");
+    if (f[k].empty() || res.ec != std::errc() || res.ptr != b + f[k].size() || !std::isfinite(v) || v < 0.0) {
+      throw InvalidInputError(where + ": " + names[k] + ": expected a finite number >= 0, found '" + f[k] + "'");
     }
     return v;
   };
@@ -81,10 +82,17 @@ EpisodeRow parse_episode_row(const std::string& line, const std::string& file, s
   r.scenario = uint(1);
   r.planner = f[2];
   r.kind = f[3];
-  r.oracle = uint(4) != 0;
+  auto flag = [&](std::size_t k) -> bool {
+    const std::uint64_t v = uint(k);
+    if (v > 1) throw InvalidInputError(where + ": " + names[k] + ": expected 0 or 1, found '" + f[k] + "'");
+    return v == 1;
+  };
+  r.oracle = flag(4);
   r.seed = uint(5);
   r.intersection = f[6];
-  r.oncoming = static_cast<int>(uint(7));
+  const std::uint64_t oncoming = uint(7);
+  if (oncoming > 8) throw InvalidInputError(where + ": oncoming: expected 0 to 8, found '" + f[7] + "'");
+  r.oncoming = static_cast<int>(oncoming);
   r.intention = f[8];
   r.speed_mps = num(9);
   r.gap_m = num(10);
@@ -97,14 +105,16 @@ EpisodeRow parse_episode_row(const std::string& line, const std::string& file, s
   r.duration_s = num(14);
   r.min_distance_m = num(15);
   r.min_ttc_s = optional(16);
-  r.too_close = uint(17) != 0;
+  r.too_close = flag(17);
   r.path = f[18];
   r.hardest_braking_mps2 = num(19);
   r.max_jerk_mps3 = num(20);
   r.planning_mean_ms = num(21);
   r.planning_p99_ms = num(22);
   r.decisions = uint(23);
-  r.fallbacks = static_cast<int>(uint(24));
+  const std::uint64_t fallbacks = uint(24);
+  if (fallbacks > r.decisions) throw InvalidInputError(where + ": fallbacks: expected at most the decisions, found '" + f[24] + "'");
+  r.fallbacks = static_cast<int>(fallbacks);
   return r;
 }
 

@@ -191,9 +191,25 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
 std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures) {
   if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
   std::map<std::size_t, EpisodeRow> rows;
+  std::string fingerprint;  // sweep.json of the first shard that has one
+  fs::path fingerprint_file;
   for (const std::string& d : shard_dirs) {
     const fs::path csv = fs::path(d) / "episodes.csv";
     if (!fs::exists(csv)) throw InvalidInputError(csv.string() + ": no such file (expected a shard's output directory)");
+    // Shards of one sweep share its resolved description; shards of different sweeps (another
+    // seed, planners or budget) would pair episodes that did not meet the same world.
+    if (const fs::path f = fs::path(d) / "sweep.json"; fs::exists(f)) {
+      std::ifstream in(f);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (fingerprint_file.empty()) {
+        fingerprint = ss.str();
+        fingerprint_file = f;
+      } else if (ss.str() != fingerprint) {
+        throw InvalidInputError(f.string() + ": this shard comes from a different sweep than " + fingerprint_file.string() +
+                                " (planners, seed, budget or parameters differ)");
+      }
+    }
     for (EpisodeRow& r : read_episodes(csv.string())) {
       const auto it = rows.find(r.episode);
       if (it != rows.end()) {
@@ -214,6 +230,11 @@ std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::
     out << episodes_csv_header() << '\n';
     for (const auto& [k, r] : rows) out << to_csv(r) << '\n';
     if (!out) throw cannot_write(out_dir + "/episodes.csv");
+  }
+  if (!fingerprint_file.empty() && fs::path(out_dir) / "sweep.json" != fingerprint_file) {
+    std::ofstream out(fs::path(out_dir) / "sweep.json", std::ios::trunc);
+    out << fingerprint;
+    if (!out) throw cannot_write(fs::path(out_dir) / "sweep.json");
   }
   write_summaries(out_dir, "merged sweep", 0, figures);
   return rows.size();

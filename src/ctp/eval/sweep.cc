@@ -225,6 +225,10 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
         if (!std::filesystem::exists(f)) e.fail("intersection file '" + f.string() + "' does not exist");
         sp.intersections.push_back(io::load_intersection_file(f.string()));
       }
+      // The name is a column of episodes.csv, which has no quoting.
+      if (sp.intersections.back().name.find_first_of(",\n\r\"") != std::string::npos) {
+        e.fail("intersection name '" + sp.intersections.back().name + "': expected no comma, quote or line break (it is a CSV column)");
+      }
       sp.intersection_names.push_back(sp.intersections.back().name);
     }
   } else {
