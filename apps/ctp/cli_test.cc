@@ -212,6 +212,11 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
     EXPECT_EQ(r.status, 2) << opts << r.output;
     EXPECT_NE(r.output.find("expected a whole number"), std::string::npos) << opts << r.output;
   }
+  for (const std::string opts : {"--ucb-c -5", "--ucb-c nan", "--ucb-c inf", "--tag-heuristic-steps -1"}) {
+    const Result r = run("solve --problem tag --solver abt --runs 1 --iterations 10 " + opts);
+    EXPECT_EQ(r.status, 2) << opts << r.output;
+    EXPECT_NE(r.output.find("expected a number from"), std::string::npos) << opts << r.output;
+  }
   // An output file that cannot be written is the user's path: exit 2, with the reason.
   const auto blocked = dir / "blocked";
   std::filesystem::create_directories(blocked / "steps.csv");

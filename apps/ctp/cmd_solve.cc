@@ -26,9 +26,11 @@ Runner register_solve(CLI::App& app) {
   (void)it;
   app.add_option("--runs", opt->runs, "episodes")->default_val(100);
   app.add_option("--seed", opt->seed, "seed of every generator")->default_val(1)->check(unsigned_number());
-  app.add_option("--json", *json_path, "write the report as JSON to this file");
+  app.add_option("--json", *json_path, "write the report as JSON to this file")
+      ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("expected a file name, got ''") : std::string(); }, "FILE"));
   app.add_option("--max-steps", opt->max_steps, "steps per episode (0: tiger 90, rocksample 150, tag 90)");
-  app.add_option("--ucb-c", opt->ucb_c, "UCB1 exploration constant (default: tiger 110, rocksample 5, tag 10)");
+  app.add_option("--ucb-c", opt->ucb_c, "UCB1 exploration constant (default: tiger 110, rocksample 5, tag 10)")
+      ->check(finite_number(0.0, 1e15));
   app.add_option("--max-depth", opt->max_depth, "search depth below the root")->default_val(90);
   app.add_option("--min-particles", opt->min_particles, "root particles after each step (0: tag 5000, others 1000)");
   app.add_option("--leaf", opt->leaf, "heuristic | rollout (default: abt heuristic, pomcp rollout)");
@@ -56,7 +58,8 @@ Runner register_solve(CLI::App& app) {
                  "the moves that change the cell)")
       ->default_val("legal");
   app.add_option("--tag-heuristic-steps", opt->tag_heuristic_steps,
-                 "Tag heuristic: steps per cell of distance (default 5 = 1/0.2, TAPIR's)");
+                 "Tag heuristic: steps per cell of distance (default 5 = 1/0.2, TAPIR's)")
+      ->check(finite_number(0.0, 1000.0));
   app.add_flag("--verbose", *verbose, "print every episode");
   return [opt, json_path, verbose]() -> int {
     opt->validate();  // throws InvalidInputError: one line on stderr, exit status 2

@@ -12,6 +12,21 @@ namespace ctp::app {
 
 using Runner = std::function<int()>;
 
+/// A finite number from lo to hi (CLI::Range lets NaN through).
+inline CLI::Validator finite_number(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        double v = 0.0;
+        const char* end = s.data() + s.size();
+        const auto [p, ec] = std::from_chars(s.data(), end, v);
+        if (s.empty() || ec != std::errc{} || p != end || !(v >= lo && v <= hi)) {
+          return "expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + s + "'";
+        }
+        return {};
+      },
+      "NUMBER");
+}
+
 /// For options of unsigned type: a whole number from 0 to 2^64 - 1, digits only. CLI11 alone
 /// would take "-1" or a number beyond 64 bits as 2^64 - 1 without a word (an iteration budget
 /// that never ends, a seed other than the one typed).

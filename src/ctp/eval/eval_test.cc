@@ -190,6 +190,10 @@ TEST(Sweep, ErrorsNameTheFileLineAndField) {
   EXPECT_NE(message("planners: [{name: a}]\nscenarios: {}\n").find("budget"), std::string::npos);
   EXPECT_NE(message(planners + "scenarios: {intersections: [{name: \"a,b\"}]}\n").find("expected no comma, quote or line break"),
             std::string::npos);
+  EXPECT_NE(message("planners: [{name: a, kind: pomdp, oracle: true}, {name: b, kind: pomdp, oracle: true}]\n"
+                    "planner: {budget: {iterations: 10}}\nscenarios: {}\n")
+                .find("a second oracle planner"),
+            std::string::npos);
   // Ratios in the shared planner section would be dropped when each scenario sets its intersection.
   EXPECT_NE(message("planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, ratios: [0.3]}\nscenarios: {}\n")
                 .find("planner.ratios: the critical ratios come with each intersection"),

@@ -173,6 +173,10 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
     PlannerSpec p = parse_planner_spec(planners[i]);
     for (const PlannerSpec& q : s.planners) {
       if (q.name == p.name) planners[i].at("name").fail("duplicate planner name '" + p.name + "'");
+      // Regret is measured against one oracle.
+      if (q.kind == AgentKind::pomdp && q.oracle && p.kind == AgentKind::pomdp && p.oracle) {
+        planners[i].at("oracle").fail("a second oracle planner ('" + q.name + "' is one); regret is measured against one");
+      }
     }
     s.planners.push_back(std::move(p));
   }

@@ -82,6 +82,7 @@ ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::strin
   f = f.lexically_normal();
   if (!std::filesystem::exists(f)) m.fail("map file '" + f.string() + "' does not exist");
   const std::string movement = x.get("movement", "");
+  if (x.has("movement") && movement.empty()) x.at("movement").fail("expected a movement such as S>E (omit the field for the map's first)");
   const double beyond_m = x.get("route_beyond_m", 30.0);
   if (!(beyond_m >= 5.0 && beyond_m <= 500.0)) x.fail("route_beyond_m: expected 5 to 500 m");
   interaction::MapSite ms;
@@ -187,7 +188,7 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   pp.shield_slowing_mps2 = p.get("shield_slowing_mps2", pp.shield_slowing_mps2);
   if (!(pp.shield_slowing_mps2 >= 0.0 && pp.shield_slowing_mps2 <= 10.0)) p.fail("shield_slowing_mps2: expected 0 (off) to 10 m/s^2");
   pp.shield_slowing_floor_mps = p.get("shield_slowing_floor_mps", pp.shield_slowing_floor_mps);
-  if (!(pp.shield_slowing_floor_mps >= 0.0)) p.fail("shield_slowing_floor_mps: expected >= 0 m/s");
+  if (!(pp.shield_slowing_floor_mps >= 0.0 && pp.shield_slowing_floor_mps <= 40.0)) p.fail("shield_slowing_floor_mps: expected 0 to 40 m/s");
   pp.commit_tolerance = p.get("commit_tolerance", pp.commit_tolerance);
   if (!(pp.commit_tolerance >= 0.0)) p.fail("commit_tolerance: expected >= 0 (reward units)");
   pp.commit_min_belief = p.get("commit_min_belief", pp.commit_min_belief);

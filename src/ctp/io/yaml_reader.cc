@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -10,6 +11,9 @@
 namespace ctp::io {
 
 YamlValue YamlValue::load_file(const std::string& path) {
+  // A directory opens as an empty stream, which would read as an empty document: every default.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InvalidInputError(path + ": is a directory; expected a YAML file");
   std::ifstream in(path);
   if (!in) throw InvalidInputError(path + ": cannot open the file");
   std::stringstream ss;

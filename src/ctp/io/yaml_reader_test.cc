@@ -52,6 +52,8 @@ TEST(YamlValue, SyntaxErrorHasALine) {
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("invalid YAML"), std::string::npos) << e;
   EXPECT_NE(error_of([] { (void)YamlValue::load_file("/nonexistent/x.yaml"); }).find("cannot open"), std::string::npos);
+  // A directory is no file (it read as an empty document, every field at its default).
+  EXPECT_NE(error_of([] { (void)YamlValue::load_file("/tmp"); }).find("/tmp: is a directory; expected a YAML file"), std::string::npos);
 }
 
 TEST(EditDistance, Basics) {

@@ -8,7 +8,7 @@
 namespace ctp::lt {
 
 void FilterParams::validate(const std::string& where) const {
-  if (!(lateral_sigma_m > 0.0)) throw InvalidInputError(where + ".lateral_sigma_m: expected > 0");
+  if (!(lateral_sigma_m >= 0.01 && lateral_sigma_m <= 10.0)) throw InvalidInputError(where + ".lateral_sigma_m: expected 0.01 to 10 m");
   if (!(switch_prob >= 0.0 && switch_prob < 0.5)) throw InvalidInputError(where + ".switch_prob: expected in [0, 0.5)");
   if (!(min_prob >= 0.0 && min_prob < 0.1)) throw InvalidInputError(where + ".min_prob: expected in [0, 0.1)");
 }

@@ -54,10 +54,14 @@ int sample_index(const std::array<double, kIntentions>& p, pomdp::Rng& rng) {
 }  // namespace
 
 void ModelParams::validate(const std::string& where) const {
-  auto positive = [&](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw InvalidInputError(where + "." + name + " = " + num(v) + ": expected > 0");
+  // Each value within what a road vehicle and its sensors can mean: beyond these bounds a value is
+  // a mistake (a decision step of 1e6 s, a top speed of 1e-9 m/s, a sensor cell of 1e-300 m).
+  auto within = [&](double v, double lo, double hi, const char* name, const char* unit) {
+    if (!(v >= lo && v <= hi)) {
+      throw InvalidInputError(where + "." + name + " = " + num(v) + ": expected " + num(lo) + " to " + num(hi) + " " + unit);
+    }
   };
-  positive(step_s, "step_s");
+  within(step_s, 0.01, 5.0, "step_s", "s");
   if (!(discount > 0.0 && discount <= 1.0)) {
     throw InvalidInputError(where + ".discount = " + num(discount) + ": expected a value in (0, 1]");
   }
@@ -70,26 +74,32 @@ void ModelParams::validate(const std::string& where) const {
     }
   }
   if (accelerations_mps2.front() >= 0.0) throw InvalidInputError(where + ".accelerations_mps2: expected a braking (negative) value");
-  positive(v_ref_mps, "v_ref_mps");
-  positive(max_speed_mps, "max_speed_mps");
-  positive(lateral_accel_max_mps2, "lateral_accel_max_mps2");
-  if (!(safe_distance_m >= 0.0)) throw InvalidInputError(where + ".safe_distance_m = " + num(safe_distance_m) + ": expected >= 0");
+  if (!(accelerations_mps2.front() >= -20.0 && accelerations_mps2.back() <= 20.0)) {
+    throw InvalidInputError(where + ".accelerations_mps2: expected values from -20 to 20 m/s^2");
+  }
+  within(v_ref_mps, 0.1, 40.0, "v_ref_mps", "m/s");
+  within(max_speed_mps, 0.5, 40.0, "max_speed_mps", "m/s");
+  within(lateral_accel_max_mps2, 0.1, 15.0, "lateral_accel_max_mps2", "m/s^2");
+  within(safe_distance_m, 0.0, 20.0, "safe_distance_m", "m");
   if (collision_substeps < 1 || collision_substeps > 50) {
     throw InvalidInputError(where + ".collision_substeps = " + std::to_string(collision_substeps) + ": expected 1 to 50");
   }
-  positive(obs_cell_m, "obs_cell_m");
-  positive(obs_cell_mps, "obs_cell_mps");
-  if (!(obs_noise_m >= 0.0)) throw InvalidInputError(where + ".obs_noise_m: expected >= 0");
-  if (!(obs_noise_mps >= 0.0)) throw InvalidInputError(where + ".obs_noise_mps: expected >= 0");
+  within(obs_cell_m, 0.001, 100.0, "obs_cell_m", "m");
+  within(obs_cell_mps, 0.001, 100.0, "obs_cell_mps", "m/s");
+  within(obs_noise_m, 0.0, 10.0, "obs_noise_m", "m");
+  within(obs_noise_mps, 0.0, 10.0, "obs_noise_mps", "m/s");
   if (heuristic_steps < 0 || heuristic_steps > 400) {
     throw InvalidInputError(where + ".heuristic_steps = " + std::to_string(heuristic_steps) + ": expected 0 to 400");
   }
-  if (!(stop_margin_m >= 0.0)) throw InvalidInputError(where + ".stop_margin_m: expected >= 0");
-  if (!(reward.collision <= 0.0)) throw InvalidInputError(where + ".reward.collision: expected <= 0");
-  if (!(reward.goal >= 0.0)) throw InvalidInputError(where + ".reward.goal: expected >= 0");
-  if (!(reward.speed_weight >= 0.0)) throw InvalidInputError(where + ".reward.speed_weight: expected >= 0");
-  if (!(reward.backwards <= 0.0)) throw InvalidInputError(where + ".reward.backwards: expected <= 0");
-  if (!(reward.lateral_weight >= 0.0)) throw InvalidInputError(where + ".reward.lateral_weight: expected >= 0");
+  within(stop_margin_m, 0.0, 20.0, "stop_margin_m", "m");
+  // Rewards up to 1e12 in size: returns summed over a tree stay far from overflow and precision loss.
+  within(reward.collision, -1e12, 0.0, "reward.collision", "(reward units)");
+  within(reward.goal, 0.0, 1e12, "reward.goal", "(reward units)");
+  within(reward.speed_weight, 0.0, 1e12, "reward.speed_weight", "(reward units)");
+  within(reward.backwards, -1e12, 0.0, "reward.backwards", "(reward units)");
+  within(reward.lateral_weight, 0.0, 1e12, "reward.lateral_weight", "(reward units)");
+  within(reward.march_y, -1e12, 1e12, "reward.march_y", "(reward units)");
+  within(reward.march_x, -1e12, 1e12, "reward.march_x", "(reward units)");
 }
 
 Model::Model(const Scene& scene, ModelParams params, const RootBelief* belief)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include "ctp/common/error.h"
@@ -461,8 +462,25 @@ TEST(ModelParams, BadValuesNameTheField) {
     p.validate();
     FAIL();
   } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("planner.model.step_s = 0: expected > 0"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("planner.model.step_s = 0: expected 0.01 to 5 s"), std::string::npos) << e.what();
   }
+  // Values no vehicle or sensor can mean are refused, not run (a 1e6 s step collided at once).
+  auto refused = [](const std::function<void(ModelParams&)>& set, const std::string& what) {
+    ModelParams q;
+    set(q);
+    try {
+      q.validate();
+      ADD_FAILURE() << what << " accepted";
+    } catch (const InvalidInputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused([](ModelParams& q) { q.step_s = 1e6; }, "step_s = 1e+06");
+  refused([](ModelParams& q) { q.max_speed_mps = 1e-9; }, "max_speed_mps");
+  refused([](ModelParams& q) { q.obs_cell_m = 1e-300; }, "obs_cell_m");
+  refused([](ModelParams& q) { q.reward.goal = 1e308; }, "reward.goal");
+  refused([](ModelParams& q) { q.stop_margin_m = 1e9; }, "stop_margin_m");
+  EXPECT_NO_THROW(ModelParams{}.validate());
 }
 
 }  // namespace

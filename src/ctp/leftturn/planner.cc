@@ -47,7 +47,9 @@ void PlannerParams::validate() const {
     throw InvalidInputError("planner.shield_min_prob: expected a probability in [0, 1)");
   if (!(shield_slowing_mps2 >= 0.0 && shield_slowing_mps2 <= 10.0))
     throw InvalidInputError("planner.shield_slowing_mps2: expected 0 (off) to 10 m/s^2");
-  if (!(shield_slowing_floor_mps >= 0.0)) throw InvalidInputError("planner.shield_slowing_floor_mps: expected >= 0 m/s");
+  if (!(shield_slowing_floor_mps >= 0.0 && shield_slowing_floor_mps <= 40.0)) {
+    throw InvalidInputError("planner.shield_slowing_floor_mps: expected 0 to 40 m/s");
+  }
   if (shield_hypotheses < 0 || shield_hypotheses > 729)
     throw InvalidInputError("planner.shield_hypotheses: expected 0 to 729 (joint intention hypotheses)");
 }

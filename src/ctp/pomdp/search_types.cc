@@ -13,7 +13,7 @@ namespace {
 void check_common(const char* who, double ucb_c, std::uint32_t max_depth, std::uint32_t min_particles,
                   std::uint32_t max_attempts) {
   const std::string w(who);
-  if (!std::isfinite(ucb_c) || ucb_c < 0.0) fail(w + ".ucb_c must be finite and >= 0, got " + std::to_string(ucb_c));
+  if (!(ucb_c >= 0.0 && ucb_c <= 1e15)) fail(w + ".ucb_c must be 0 to 1e15, got " + std::to_string(ucb_c));
   if (max_depth == 0) fail(w + ".max_depth must be > 0");
   if (max_depth > 100000) fail(w + ".max_depth must be <= 100000, got " + std::to_string(max_depth));
   if (min_particles == 0) fail(w + ".min_particles must be > 0");
