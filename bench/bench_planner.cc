@@ -53,22 +53,20 @@ struct BudgetStats {
 
 int accel_kind(double a) { return a < 0.0 ? -1 : (a > 0.0 ? 1 : 0); }
 
-/// True if two decisions move the ego alike over the next step: the same turn flag and, after the
-/// speed caps of the path each commits to (Scene::effective_accel) and stopping at a standstill,
-/// the same distance and end speed within 2 cm and 0.02 m/s. Commands that differ only where
-/// the vehicle cannot carry them out (braking at a standstill, more than a cap allows) count as one.
-bool same_motion(const lt::Scene& scene, const lt::ModelParams& m, const lt::PlannerInput& in,
-                 const lt::PlannerDecision& x, const lt::PlannerDecision& y) {
-  auto motion = [&](const lt::PlannerDecision& d) {
-    const double dt = m.step_s;
-    const double a = scene.effective_accel(d.path, in.ego_s_m, in.ego_v_mps, d.accel_mps2, dt, m.accelerations_mps2.front());
-    const double v1 = std::clamp(in.ego_v_mps + a * dt, 0.0, m.max_speed_mps);
-    const double t = a < 0.0 ? std::min(dt, in.ego_v_mps / -a) : dt;
-    return std::pair<double, double>{in.ego_v_mps * t + 0.5 * a * t * t, v1};
-  };
-  const auto [s1, v1] = motion(x);
-  const auto [s2, v2] = motion(y);
-  return x.turn == y.turn && std::abs(s1 - s2) < 0.02 && std::abs(v1 - v2) < 0.02;
+/// True if two decisions move the ego alike over the next step (Model::ego_motion: after the
+/// speed caps of the path each commits to, and stopping at a standstill): the same turn flag, and
+/// the same distance and end speed within 2 cm and 0.02 m/s. Commands that differ only where the
+/// vehicle cannot carry them out (braking at a standstill, more than a cap allows) count as one.
+bool same_motion(const lt::Model& m, const lt::PlannerInput& in, const lt::PlannerDecision& x,
+                 const lt::PlannerDecision& y) {
+  lt::State s;
+  s.ego_s_m = in.ego_s_m;
+  s.ego_v_mps = in.ego_v_mps;
+  s.path = static_cast<std::int8_t>(in.ego_path);
+  auto motion = [&](const lt::PlannerDecision& d) { return m.ego_motion(s, m.encode(m.accel_index(d.accel_mps2), d.turn)); };
+  const lt::Model::EgoMotion a = motion(x);
+  const lt::Model::EgoMotion b = motion(y);
+  return x.turn == y.turn && std::abs(a.ds_m - b.ds_m) < 0.02 && std::abs(a.v_mps - b.v_mps) < 0.02;
 }
 
 void agreement(const sim::Scenario& base, const std::vector<double>& budgets, double ref_ms,
@@ -97,7 +95,7 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
       st.ms.push_back(d.total_ms);
       st.iterations.push_back(static_cast<double>(d.stats.iterations));
       st.agree += (d.accel_mps2 == ref.accel_mps2 && d.turn == ref.turn) ? 1 : 0;
-      st.agree_motion += same_motion(reference.scene(), pp.model, in, d, ref) ? 1 : 0;
+      st.agree_motion += same_motion(reference.model(), in, d, ref) ? 1 : 0;
       st.agree_kind += (accel_kind(d.accel_mps2) == accel_kind(ref.accel_mps2) && d.turn == ref.turn) ? 1 : 0;
       ++st.total;
       others[i]->set_executed(ref.accel_mps2, ref.turn);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <cstdio>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -12,17 +13,24 @@ namespace ctp::app {
 
 using Runner = std::function<int()>;
 
+/// True if all of `s` is one number of type T (std::from_chars: no sign for unsigned types, no
+/// overflow, nothing left over).
+template <class T>
+bool parses_as(const std::string& s, T& v) {
+  const char* end = s.data() + s.size();
+  const auto [p, ec] = std::from_chars(s.data(), end, v);
+  return !s.empty() && ec == std::errc{} && p == end;
+}
+
 /// A finite number from lo to hi (CLI::Range lets NaN through).
 inline CLI::Validator finite_number(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& s) -> std::string {
         double v = 0.0;
-        const char* end = s.data() + s.size();
-        const auto [p, ec] = std::from_chars(s.data(), end, v);
-        if (s.empty() || ec != std::errc{} || p != end || !(v >= lo && v <= hi)) {
-          return "expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + s + "'";
-        }
-        return {};
+        if (parses_as(s, v) && v >= lo && v <= hi) return {};
+        char range[64];
+        std::snprintf(range, sizeof range, "%g to %g", lo, hi);
+        return "expected a number from " + std::string(range) + ", got '" + s + "'";
       },
       "NUMBER");
 }
@@ -34,10 +42,8 @@ inline CLI::Validator unsigned_number() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
         std::uint64_t v = 0;
-        const char* end = s.data() + s.size();
-        const auto [p, ec] = std::from_chars(s.data(), end, v);
-        if (s.empty() || ec != std::errc{} || p != end) return "expected a whole number from 0 to 18446744073709551615, got '" + s + "'";
-        return {};
+        if (parses_as(s, v)) return {};
+        return "expected a whole number from 0 to 18446744073709551615, got '" + s + "'";
       },
       "UINT");
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
+#include "ctp/leftturn/kinematics.h"
 
 namespace ctp::lt {
 
@@ -15,25 +16,6 @@ std::string num(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
-}
-
-// Distance travelled in time tau from speed v under acceleration a, the speed held in [0, vmax].
-double travel(double v, double a, double tau, double vmax) {
-  if (a < 0.0) {
-    const double t_stop = v / -a;
-    if (tau >= t_stop) return 0.5 * v * t_stop;
-  } else if (a > 0.0) {
-    if (v >= vmax) return v * tau;
-    const double t_max = (vmax - v) / a;
-    if (tau >= t_max) return 0.5 * (v + vmax) * t_max + vmax * (tau - t_max);
-  }
-  return v * tau + 0.5 * a * tau * tau;
-}
-
-double speed_after(double v, double a, double tau, double vmax) {
-  const double u = v + a * tau;
-  if (a >= 0.0 && v >= vmax) return v;
-  return std::clamp(u, 0.0, vmax);
 }
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {

@@ -5,26 +5,10 @@
 #include <limits>
 
 #include "ctp/common/error.h"
+#include "ctp/leftturn/kinematics.h"
 
 namespace ctp::sim {
 
-namespace {
-
-/// Distance covered in `dt` from speed v at constant acceleration a, the speed held within
-/// [0, vmax]: exact when the vehicle stops (or reaches vmax) inside the step, as the planner's
-/// model computes it. (The trapezoid 0.5 (v + v1) dt overshoots a stop by up to a few mm, enough
-/// to put an ego that the model stops at a region's edge past it.)
-double step_travel(double v, double a, double dt, double vmax) {
-  if (a < 0.0 && v + a * dt < 0.0) return v * v / (-2.0 * a);
-  if (a > 0.0 && v + a * dt > vmax) {
-    if (v >= vmax) return v * dt;
-    const double t1 = (vmax - v) / a;
-    return 0.5 * (v + vmax) * t1 + vmax * (dt - t1);
-  }
-  return v * dt + 0.5 * a * dt * dt;
-}
-
-}  // namespace
 
 std::string_view to_string(Behaviour b) {
   switch (b) {
@@ -203,7 +187,7 @@ void World::step_vehicle(WorldVehicle& v, double dt) {
     }
   }
   const double v1 = std::max(0.0, v.v_mps + a * dt);
-  v.s_m += step_travel(v.v_mps, a, dt, std::numeric_limits<double>::infinity());
+  v.s_m += lt::travel(v.v_mps, a, dt, std::numeric_limits<double>::infinity());
   v.v_mps = v1;
 }
 
@@ -252,8 +236,8 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
   accel_mps2 = scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2);
   const double vmax = 20.0;
   for (int k = 0; k < n && outcome_ == Outcome::running; ++k) {
-    const double v1 = std::clamp(ego_v_ + accel_mps2 * dt, 0.0, vmax);
-    ego_s_ += step_travel(ego_v_, accel_mps2, dt, vmax);
+    const double v1 = lt::speed_after(ego_v_, accel_mps2, dt, vmax);
+    ego_s_ += lt::travel(ego_v_, accel_mps2, dt, vmax);  // exact at a stop, as in the model
     ego_v_ = v1;
     if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
     for (WorldVehicle& v : vehicles_) step_vehicle(v, dt);
