@@ -145,11 +145,7 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
   root.expect_map({"name", "seed", "mode", "draws", "repeats", "planners", "scenarios", "planner", "run"});
   SweepSpec s;
   s.name = root.get("name", s.name.c_str());
-  {
-    const int seed = root.get("seed", 1);
-    if (seed < 0) root.at("seed").fail("expected >= 0");
-    s.seed = static_cast<std::uint64_t>(seed);
-  }
+  s.seed = root.get_uint64("seed", 1);
   const std::string mode = root.get("mode", "grid");
   if (mode == "grid") {
     s.mode = SweepMode::grid;
@@ -302,7 +298,7 @@ std::uint64_t scenario_seed(std::uint64_t sweep_seed, std::size_t scenario) {
   std::uint64_t x = sweep_seed * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
   const std::uint64_t a = pomdp::splitmix64(x);
   std::uint64_t y = a ^ (static_cast<std::uint64_t>(scenario) + 1) * 0xd1b54a32d192ed03ULL;
-  return pomdp::splitmix64(y) >> 1U;  // fits the scenario files' non-negative seed
+  return pomdp::splitmix64(y) >> 1U;  // 63 bits: also a valid signed 64-bit integer for other tools
 }
 
 EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {

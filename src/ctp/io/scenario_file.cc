@@ -102,6 +102,8 @@ namespace {
 
 
 sim::OncomingSpec parse_oncoming(const YamlValue& v, const ix::IntersectionSpec& x) {
+  // An empty list item (a stray "-") is more likely a slip than a wish for a default vehicle.
+  if (v.is_null()) v.fail("an empty list item; expected a vehicle's fields ({} for every default)");
   v.expect_map({"approach", "lane", "intention", "distance_m", "speed_mps", "behaviour", "style", "appear_s",
                 "change_at_s", "change_to", "length_m", "width_m"});
   sim::OncomingSpec o;
@@ -300,9 +302,7 @@ sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir)
   if (auto p = root.find("planner")) parse_planner(*p, s, base_dir);
   if (auto r = root.find("run")) {
     r->expect_map({"seed", "time_limit_s", "physics_step_s", "safe_distance_m"});
-    const int seed = r->get("seed", 1);
-    if (seed < 0) r->fail("seed: expected >= 0");
-    s.seed = static_cast<std::uint64_t>(seed);
+    s.seed = r->get_uint64("seed", 1);
     s.world.time_limit_s = r->get("time_limit_s", s.world.time_limit_s);
     s.world.physics_step_s = r->get("physics_step_s", s.world.physics_step_s);
     s.world.safe_distance_m = r->get("safe_distance_m", s.world.safe_distance_m);

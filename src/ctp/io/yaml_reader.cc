@@ -1,6 +1,7 @@
 #include "ctp/io/yaml_reader.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -134,6 +135,18 @@ int YamlValue::as_int() const {
   }
 }
 
+std::uint64_t YamlValue::as_uint64() const {
+  if (!node_.IsScalar()) fail("expected a non-negative integer");
+  const std::string& t = node_.Scalar();
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  // from_chars takes digits only (no sign, no spaces), refuses what does not fit, and must use it all.
+  if (t.empty() || ec != std::errc() || end != t.data() + t.size()) {
+    fail("expected a non-negative integer up to 18446744073709551615, got '" + t + "'");
+  }
+  return v;
+}
+
 bool YamlValue::as_bool() const {
   if (!node_.IsScalar()) fail("expected true or false");
   try {
@@ -162,6 +175,10 @@ double YamlValue::get(std::string_view key, double fallback) const {
 int YamlValue::get(std::string_view key, int fallback) const {
   auto c = find(key);
   return c ? c->as_int() : fallback;
+}
+std::uint64_t YamlValue::get_uint64(std::string_view key, std::uint64_t fallback) const {
+  auto c = find(key);
+  return c ? c->as_uint64() : fallback;
 }
 bool YamlValue::get(std::string_view key, bool fallback) const {
   auto c = find(key);

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <initializer_list>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -49,12 +50,16 @@ class YamlValue {
 
   double as_double() const;
   int as_int() const;
+  /// A non-negative integer up to 2^64 - 1 in decimal digits (a seed: the sweep's episode seeds
+  /// use all 63 bits, and a scenario file must take any of them back).
+  std::uint64_t as_uint64() const;
   bool as_bool() const;
   std::string as_string() const;
   std::vector<double> as_doubles() const;
 
   double get(std::string_view key, double fallback) const;
   int get(std::string_view key, int fallback) const;
+  std::uint64_t get_uint64(std::string_view key, std::uint64_t fallback) const;
   bool get(std::string_view key, bool fallback) const;
   std::string get(std::string_view key, const char* fallback) const;
 

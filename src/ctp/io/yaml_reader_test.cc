@@ -47,6 +47,21 @@ TEST(YamlValue, WrongTypesNameTheField) {
   EXPECT_NE(error_of([&] { (void)v.at("missing"); }).find("missing required field 'missing'"), std::string::npos);
 }
 
+// Seeds: the sweep's episode seeds use 63 bits, so a scenario file must take any 64-bit value back,
+// and nothing else (a sign, a fraction, an overflow would otherwise wrap or truncate).
+TEST(YamlValue, SeedsTakeEvery64BitValueAndNothingElse) {
+  const auto v = YamlValue::load_string("a: 18446744073709551615\nb: 9223372036854775807\nc: 0\n", "s.yaml");
+  EXPECT_EQ(v.get_uint64("a", 1), 18446744073709551615ULL);
+  EXPECT_EQ(v.get_uint64("b", 1), 9223372036854775807ULL);
+  EXPECT_EQ(v.get_uint64("c", 1), 0U);
+  EXPECT_EQ(v.get_uint64("absent", 7), 7U);
+  for (const char* bad : {"-1", "+1", "1.5", "1e3", "18446744073709551616", "0x10", "seven", "''", "[1]"}) {
+    const auto w = YamlValue::load_string(std::string("seed: ") + bad + "\n", "s.yaml");
+    const std::string e = error_of([&] { (void)w.get_uint64("seed", 1); });
+    EXPECT_NE(e.find("s.yaml:1:7: seed: expected a non-negative integer"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 TEST(YamlValue, SyntaxErrorHasALine) {
   const std::string e = error_of([] { (void)YamlValue::load_string("a: [1, 2\nb: 3\n", "bad.yaml"); });
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
