@@ -98,7 +98,7 @@ TEST(CliSweep, ShardsAndMerge) {
   const Result m = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " " + (d / "s2").string() + " --out " +
                        (d / "all").string());
   ASSERT_EQ(m.status, 0) << m.output;
-  EXPECT_NE(m.output.find("merged 8 episodes from 3 shard(s)"), std::string::npos) << m.output;
+  EXPECT_NE(m.output.find("merged 8 of 8 episodes from 3 shard(s)"), std::string::npos) << m.output;
   EXPECT_EQ(lines(read(d / "all" / "episodes.csv")), 9u);
   EXPECT_EQ(read(d / "all" / "sweep.json"), read(d / "s0" / "sweep.json"));
   // A shard of another sweep (another seed) is refused: its episodes met other worlds.

@@ -133,10 +133,19 @@ Runner register_merge(CLI::App& app) {
   app.add_option("--out", o->out, "Directory of the merged sweep")->required();
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] {
-    const std::size_t n = eval::merge_shards(o->shards, o->out, !o->no_figures);
+    const eval::MergeStats m = eval::merge_shards(o->shards, o->out, !o->no_figures);
     std::ifstream md(o->out + "/summary.md");
     std::cout << md.rdbuf() << "\n";
-    std::cout << fmt::format("merged {} episodes from {} shard(s) into {}\n", n, o->shards.size(), o->out);
+    for (const std::string& d : m.cut_shards) {
+      std::cerr << fmt::format("warning: {}/episodes.csv ends in a cut line (its run stopped while writing); that episode is "
+                               "not merged: run the shard again to complete it\n", d);
+    }
+    const std::string of = m.expected > 0 ? fmt::format(" of {}", m.expected) : std::string();
+    std::cout << fmt::format("merged {}{} episodes from {} shard(s) into {}\n", m.episodes, of, o->shards.size(), o->out);
+    if (m.expected > 0 && m.episodes < m.expected) {
+      std::cerr << fmt::format("warning: {} episode(s) missing: run the missing shards (or rerun the cut ones) and merge again\n",
+                               m.expected - m.episodes);
+    }
     return 0;
   };
 }

@@ -481,10 +481,32 @@ TEST(Runner, ShardsMergeIntoTheWholeSweep) {
   o.shard = 1;
   o.out_dir = s1.string();
   run_sweep(s, o);
-  EXPECT_EQ(merge_shards({s0.string(), s1.string()}, merged.string(), true), 4u);
+  const MergeStats ms = merge_shards({s0.string(), s1.string()}, merged.string(), true);
+  EXPECT_EQ(ms.episodes, 4u);
+  EXPECT_EQ(ms.expected, 4u);
+  EXPECT_TRUE(ms.cut_shards.empty());
   EXPECT_EQ(sorted_rows(whole), sorted_rows(merged));
   EXPECT_TRUE(fs::exists(merged / "ttp_box.png"));
   EXPECT_TRUE(fs::exists(merged / "outcomes.png"));
+  // A shard stopped while writing its last row: that episode is left out, and the merge says so.
+  const fs::path cut = fresh_dir("s1cut"), partial = fresh_dir("partial");
+  fs::create_directories(cut);
+  fs::copy_file(s1 / "sweep.json", cut / "sweep.json");
+  {
+    std::ifstream in(s1 / "episodes.csv");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text.resize(text.size() - 10);  // into the last row
+    std::ofstream(cut / "episodes.csv") << text;
+  }
+  const MergeStats mc = merge_shards({s0.string(), cut.string()}, partial.string(), false);
+  EXPECT_EQ(mc.episodes, 3u);
+  EXPECT_EQ(mc.expected, 4u);
+  ASSERT_EQ(mc.cut_shards.size(), 1u);
+  EXPECT_EQ(mc.cut_shards[0], cut.string());
+  fs::remove_all(cut);
+  fs::remove_all(partial);
   o.shard = 2;
   EXPECT_THROW(run_sweep(s, o), InvalidInputError);
   for (const auto& d : {whole, s0, s1, merged}) fs::remove_all(d);

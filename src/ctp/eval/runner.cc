@@ -188,7 +188,8 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
   return s;
 }
 
-std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures) {
+MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures) {
+  MergeStats stats;
   if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
   std::map<std::size_t, EpisodeRow> rows;
   std::string fingerprint;  // sweep.json of the first shard that has one
@@ -210,7 +211,10 @@ std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::
                                 " (planners, seed, budget or parameters differ)");
       }
     }
-    for (EpisodeRow& r : read_episodes(csv.string())) {
+    bool cut = false;
+    std::vector<EpisodeRow> shard_rows = read_episodes(csv.string(), &cut);
+    if (cut) stats.cut_shards.push_back(d);
+    for (EpisodeRow& r : shard_rows) {
       const auto it = rows.find(r.episode);
       if (it != rows.end()) {
         if (it->second.planner != r.planner || it->second.seed != r.seed) {
@@ -236,8 +240,16 @@ std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::
     out << fingerprint;
     if (!out) throw cannot_write(fs::path(out_dir) / "sweep.json");
   }
-  write_summaries(out_dir, "merged sweep", 0, figures);
-  return rows.size();
+  if (!fingerprint.empty()) {
+    try {
+      stats.expected = nlohmann::json::parse(fingerprint).at("episodes").get<std::size_t>();
+    } catch (const nlohmann::json::exception&) {
+      throw InvalidInputError(fingerprint_file.string() + ": expected a sweep.json written by ctp sweep (with its 'episodes' count)");
+    }
+  }
+  write_summaries(out_dir, "merged sweep", stats.expected, figures);
+  stats.episodes = rows.size();
+  return stats;
 }
 
 }  // namespace ctp::eval

@@ -41,9 +41,17 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& options);
 std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected,
                                             bool figures);
 
+struct MergeStats {
+  std::size_t episodes = 0;  ///< distinct episodes merged
+  std::size_t expected = 0;  ///< the sweep's size, from the shards' sweep.json (0: not known)
+  /// Shards whose episodes.csv ended in a cut line (a run stopped while writing it): that
+  /// episode is not in the merge; running the shard again completes it.
+  std::vector<std::string> cut_shards;
+};
+
 /// Joins the episodes.csv of shard directories into out_dir (duplicates must agree on the
 /// planner and seed), sorted by episode, and writes its summaries.
-std::size_t merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures);
+MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures);
 
 /// The resolved sweep (planners, parameters, budget, seed, size) as written to DIR/sweep.json.
 std::string sweep_fingerprint(const SweepSpec& sweep);
