@@ -199,9 +199,19 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 void SolveOptions::validate() const {
-  parse_problem(problem);
+  const ProblemSpec spec = parse_problem(problem);
   if (solver != "abt" && solver != "pomcp")
     throw InvalidInputError("unknown solver '" + solver + "' (expected abt or pomcp)");
+  // An option that the run would not use is refused rather than ignored: a figure measured with it
+  // would be taken for one that depends on it.
+  if (spec.kind != ProblemSpec::kRockSample && (rocksample_heuristic != "mdp" || rocksample_actions != "legal"))
+    throw InvalidInputError("--rocksample-heuristic and --rocksample-actions apply to --problem rocksample:N:K only");
+  if (spec.kind != ProblemSpec::kTag && (tag_heuristic != "tapir" || tag_actions != "legal" || tag_heuristic_steps >= 0.0))
+    throw InvalidInputError("--tag-heuristic, --tag-heuristic-steps and --tag-actions apply to --problem tag only");
+  if (solver == "pomcp" && (estimator != "mean" || prune != "amortised" || max_root_histories != 0))
+    throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
+  if (solver == "pomcp" && (rocksample_actions != "legal" || tag_actions != "legal"))
+    throw InvalidInputError("--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal actions");
   if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
   if (iterations == 0 && step_ms == 0.0)
     throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");

@@ -110,6 +110,28 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o = tiny("rocksample:5:3", "abt");
   o.rocksample_heuristic = "belief-checks";
   expect_error(o, "belief-check");
+  // Options the run would not use are refused, not ignored.
+  o = tiny("tag", "abt");
+  o.rocksample_actions = "preferred";
+  expect_error(o, "apply to --problem rocksample:N:K only");
+  o = tiny("rocksample:5:3", "abt");
+  o.tag_heuristic_steps = 2.0;
+  expect_error(o, "apply to --problem tag only");
+  o = tiny("tiger", "abt");
+  o.tag_actions = "preferred";
+  expect_error(o, "apply to --problem tag only");
+  o = tiny("tag", "pomcp");
+  o.estimator = "max";
+  expect_error(o, "are ABT's");
+  o = tiny("tag", "pomcp");
+  o.prune = "never";
+  expect_error(o, "are ABT's");
+  o = tiny("tag", "pomcp");
+  o.tag_actions = "preferred";
+  expect_error(o, "--solver pomcp searches the legal actions");
+  o = tiny("tag", "pomcp");
+  o.tag_heuristic_steps = 2.0;  // used by POMCP's heuristic leaves: accepted
+  EXPECT_NO_THROW(o.validate());
 }
 
 }  // namespace
