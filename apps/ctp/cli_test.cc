@@ -87,7 +87,8 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
        "typo.yaml:2:11: arms.north.lane_widht_m: unknown field"},
       {"paths --intersection " + (dir / "negative.yaml").string() + " --out " + dir.string(),
        "lane_width_m = -3.5: expected a width > 0 m"},
-      {"paths --intersection " + (dir / "small.yaml").string() + " --out " + dir.string(), "below paths.min_turn_radius_m"},
+      {"paths --intersection " + (dir / "small.yaml").string() + " --out " + dir.string(),
+       "small.yaml: ctp1: radius 4 m is below paths.min_turn_radius_m"},  // geometry errors name the file too
       {"paths --intersection /nonexistent.yaml --out " + dir.string(), "File does not exist"},
       {"paths", "--out is required"},
       {"frobnicate", "subcommand is required"},
@@ -127,6 +128,24 @@ TEST(CliSolve, BadOptionsExitWithStatusTwoAndOneLine) {
   }
 }
 
+// A value of the wrong type names the option, what it expects and what it got (CLI11 alone says
+// only "Could not convert").
+TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
+  const struct {
+    const char* args;
+    const char* expect;
+  } cases[] = {
+      {"solve --problem tag --solver abt --iterations 10 --runs abc", "--runs: expected an integer, got 'abc'"},
+      {"solve --problem tag --solver abt --iterations 10 --max-depth 1.5", "--max-depth: expected an integer, got '1.5'"},
+      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --step-ms fast", "--step-ms: expected a number, got 'fast'"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << r.output;
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -149,6 +168,18 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(j["parameters"]["planner"]["abt"]["recommendation"], "best-mean");
   const std::string csv = read(dir / "steps.csv");
   EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,o0_present", 0), 0U);
+}
+
+// A sweep's episode seeds use 63 bits (episodes.csv); a scenario file takes any of them back.
+TEST(CliSimulate, TakesBackA63BitEpisodeSeed) {
+  const auto dir = temp_dir("simulate_seed");
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "seed.yaml";
+  std::ofstream(file) << "name: seed\nrun: {seed: 9223372036854775807}\n";
+  const Result r = run("simulate " + file.string() + " --iterations 50 --no-figures --out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(read(dir / "out" / "summary.json"));
+  EXPECT_EQ(j["parameters"]["run"]["seed"].get<std::uint64_t>(), 9223372036854775807ULL);
 }
 
 TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
@@ -186,6 +217,9 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"oncoming:\n  - {change_at_s: 1.0}\n", "change_at_s and change_to: give both"},
       {"oncoming:\n  - {change_at_s: -5, change_to: left}\n", "change_at_s: expected 0 to 3600 s"},
       {"oncoming:\n  - {intention: left, change_at_s: 1, change_to: left}\n", "expected an intention other than the vehicle's own"},
+      {"oncoming:\n  -\n", "oncoming[0]: an empty list item; expected a vehicle's fields"},
+      {"run: {seed: -1}\n", "run.seed: expected a non-negative integer"},
+      {"run: {seed: 18446744073709551616}\n", "run.seed: expected a non-negative integer"},
   };
   int i = 0;
   for (const Case& c : cases) {

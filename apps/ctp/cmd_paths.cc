@@ -166,9 +166,18 @@ void print_summary(const std::string& name, const ix::TurnPaths& tp, const std::
 int run_parametric(const PathsOptions& o) {
   ix::IntersectionSpec spec = o.intersection.empty() ? ix::IntersectionSpec{} : io::load_intersection_file(o.intersection);
   spec.paths = resolve_path_params(o, spec.paths);
-  const ix::Intersection x{spec};
-  const ix::TurnPaths tp = x.ego_paths();
-  const std::vector<ix::Route> routes = x.routes();
+  // Geometry that cannot be built (a turn radius below the minimum, ...) names the file it came from.
+  const auto from_file = [&](auto&& build) {
+    try {
+      return build();
+    } catch (const Error& e) {
+      if (o.intersection.empty()) throw;
+      throw InvalidInputError(o.intersection + ": " + e.what());
+    }
+  };
+  const ix::Intersection x = from_file([&] { return ix::Intersection{spec}; });
+  const ix::TurnPaths tp = from_file([&] { return x.ego_paths(); });
+  const std::vector<ix::Route> routes = from_file([&] { return x.routes(); });
   const std::filesystem::path dir = prepare_out_dir(o.out);
 
   const ix::Arm opposite = ix::Intersection::exit_arm(spec.ego_approach, ix::Intention::straight);

@@ -10,6 +10,29 @@
 #include "commands.h"
 #include "ctp/common/error.h"
 
+namespace {
+
+/// "NAME: expected KIND, got 'VALUE'" for CLI11's "Could not convert: NAME = VALUE", the kind
+/// from the option's type in the subcommand being parsed (else the message as it is).
+std::string conversion_message(const CLI::App& app, const std::string& what) {
+  const std::string head = "Could not convert: ";
+  const auto eq = what.find(" = ");
+  if (what.rfind(head, 0) != 0 || eq == std::string::npos) return what;
+  const std::string name = what.substr(head.size(), eq - head.size());
+  const std::string value = what.substr(eq + 3);
+  std::string type;
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (const CLI::Option* o = sub->get_option_no_throw(name)) type = o->get_type_name();
+  }
+  static const std::map<std::string, std::string> kinds = {
+      {"INT", "an integer"}, {"UINT", "a whole number (no sign)"}, {"FLOAT", "a number"}, {"FLOAT:FLOAT", "two numbers"}};
+  const auto k = kinds.find(type);
+  const std::string expected = k != kinds.end() ? k->second : (type.empty() ? std::string("another value") : type);
+  return name + ": expected " + expected + ", got '" + value + "'";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"ctp: critical-turning-point left-turn planning at unsignalized intersections"};
   app.require_subcommand(1);
@@ -42,6 +65,10 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ConversionError& e) {
+    // CLI11 says "Could not convert: --runs = abc"; say what was expected as well.
+    std::cerr << conversion_message(app, e.what()) << "\nRun with --help for more information.\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
