@@ -101,6 +101,11 @@ TEST(CliSweep, ShardsAndMerge) {
   EXPECT_NE(m.output.find("merged 8 of 8 episodes from 3 shard(s)"), std::string::npos) << m.output;
   EXPECT_EQ(lines(read(d / "all" / "episodes.csv")), 9u);
   EXPECT_EQ(read(d / "all" / "sweep.json"), read(d / "s0" / "sweep.json"));
+  // Shards missing: the merge says how many of the sweep's episodes it has, and warns.
+  const Result part = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " --no-figures --out " + (d / "part").string());
+  ASSERT_EQ(part.status, 0) << part.output;
+  EXPECT_NE(part.output.find("of 8 episodes from 2 shard(s)"), std::string::npos) << part.output;
+  EXPECT_NE(part.output.find("episode(s) missing"), std::string::npos) << part.output;
   // A shard of another sweep (another seed) is refused: its episodes met other worlds.
   std::string text = read(sweep);
   text.replace(text.find("seed: 3"), 7, "seed: 4");

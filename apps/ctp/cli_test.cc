@@ -89,6 +89,8 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
        "lane_width_m = -3.5: expected a width > 0 m"},
       {"paths --intersection " + (dir / "small.yaml").string() + " --out " + dir.string(),
        "small.yaml: ctp1: radius 4 m is below paths.min_turn_radius_m"},  // geometry errors name the file too
+      {"paths --min-turn-radius 11 --out " + dir.string(),
+       "the default intersection with --min-turn-radius: ctp1: radius 10.2 m is below"},  // ...and the options over it
       {"paths --intersection /nonexistent.yaml --out " + dir.string(), "File does not exist"},
       {"paths", "--out is required"},
       {"frobnicate", "subcommand is required"},
@@ -138,12 +140,18 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
       {"solve --problem tag --solver abt --iterations 10 --runs abc", "--runs: expected an integer, got 'abc'"},
       {"solve --problem tag --solver abt --iterations 10 --max-depth 1.5", "--max-depth: expected an integer, got '1.5'"},
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --step-ms fast", "--step-ms: expected a number, got 'fast'"},
+      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --no-figures=maybe", "--no-figures: expected"},
+      {"solve --problem tag --solver pomcp --iterations 10 --estimator max", "are ABT's; --solver pomcp does not use them"},
   };
   for (const auto& c : cases) {
     const Result r = run(c.args);
     EXPECT_EQ(r.status, 2) << c.args << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << r.output;
   }
+  // Whole numbers are decimal as typed (CLI11 alone reads a leading 0 as octal: 010 -> 8, 09 fails).
+  const Result r = run("solve --problem tiger --solver abt --iterations 010 --runs 1 --seed 09 --max-steps 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("budget 10 iterations  runs 1  seed 9"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -170,7 +170,7 @@ Runner register_analyze_ctp(CLI::App& app) {
   app.add_option("--out", o->out, "Output directory")->required();
   app.add_option("--k", p.k, "Clusters reported as critical ratios")->capture_default_str();
   app.add_option("--k-max", p.k_max, "The fit is reported for every k from 1 to this")->capture_default_str();
-  app.add_option("--seed", p.seed, "Seed of k-means++ and the bootstrap")->capture_default_str()->check(unsigned_number());
+  app.add_option("--seed", p.seed, "Seed of k-means++ and the bootstrap")->capture_default_str()->transform(unsigned_number());
   app.add_option("--restarts", p.restarts, "k-means++ seedings per fit")->capture_default_str();
   app.add_option("--bootstrap", p.bootstrap_samples, "Bootstrap resamples for the intervals")->capture_default_str();
   app.add_option("--confidence", p.confidence, "Level of the bootstrap intervals")->capture_default_str();

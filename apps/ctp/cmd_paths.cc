@@ -166,13 +166,30 @@ void print_summary(const std::string& name, const ix::TurnPaths& tp, const std::
 int run_parametric(const PathsOptions& o) {
   ix::IntersectionSpec spec = o.intersection.empty() ? ix::IntersectionSpec{} : io::load_intersection_file(o.intersection);
   spec.paths = resolve_path_params(o, spec.paths);
-  // Geometry that cannot be built (a turn radius below the minimum, ...) names the file it came from.
+  // Geometry that cannot be built (a turn radius below the minimum, ...) names where its input
+  // came from: the intersection file and the options given over it.
+  std::string source = o.intersection;
+  {
+    std::string over;
+    auto add = [&](bool given, const std::string& what) {
+      if (given) over += (over.empty() ? "" : ", ") + what;
+    };
+    add(!o.params_file.empty(), "--paths " + o.params_file);
+    add(!o.ratios.empty(), "--ratios");
+    add(o.min_turn_radius_m.has_value(), "--min-turn-radius");
+    add(o.goal_beyond_exit_m.has_value(), "--goal-beyond-exit");
+    add(o.conflict_distance_m.has_value(), "--conflict-distance");
+    if (!over.empty()) source = (source.empty() ? "the default intersection" : source) + " with " + over;
+  }
   const auto from_file = [&](auto&& build) {
     try {
       return build();
-    } catch (const Error& e) {
-      if (o.intersection.empty()) throw;
-      throw InvalidInputError(o.intersection + ": " + e.what());
+    } catch (const InvalidInputError& e) {
+      if (source.empty()) throw;
+      throw InvalidInputError(source + ": " + e.what());
+    } catch (const GeometryError& e) {
+      if (source.empty()) throw;
+      throw InvalidInputError(source + ": " + e.what());
     }
   };
   const ix::Intersection x = from_file([&] { return ix::Intersection{spec}; });

@@ -50,9 +50,9 @@ Runner register_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   app.add_option("scenario", o->scenario, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", o->out, "Output directory")->required();
-  app.add_option("--seed", o->seed, "Override the scenario's seed")->check(unsigned_number());
+  app.add_option("--seed", o->seed, "Override the scenario's seed")->transform(unsigned_number());
   app.add_option("--step-ms", o->step_ms, "Override the budget: milliseconds per decision");
-  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->check(unsigned_number());
+  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
   app.add_option("--solver", o->solver, "Override the solver")->check(CLI::IsMember({"abt", "pomcp"}));
   app.add_option("--paths", o->paths, "Override the path family")->check(CLI::IsMember({"ctp", "baseline"}));
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");

@@ -21,11 +21,11 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--problem", opt->problem, "tiger | rocksample:N:K | tag")->required();
   app.add_option("--solver", opt->solver, "abt | pomcp")->required();
   auto* ms = app.add_option("--step-ms", opt->step_ms, "wall-clock budget per step, milliseconds");
-  auto* it = app.add_option("--iterations", opt->iterations, "iteration budget per step (bit-identical runs)")->check(unsigned_number());
+  auto* it = app.add_option("--iterations", opt->iterations, "iteration budget per step (bit-identical runs)")->transform(unsigned_number());
   (void)ms;
   (void)it;
   app.add_option("--runs", opt->runs, "episodes")->default_val(100);
-  app.add_option("--seed", opt->seed, "seed of every generator")->default_val(1)->check(unsigned_number());
+  app.add_option("--seed", opt->seed, "seed of every generator")->default_val(1)->transform(unsigned_number());
   app.add_option("--json", *json_path, "write the report as JSON to this file")
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("expected a file name, got ''") : std::string(); }, "FILE"));
   app.add_option("--max-steps", opt->max_steps, "steps per episode (0: tiger 90, rocksample 150, tag 90)");

@@ -119,8 +119,8 @@ Runner register_sweep(CLI::App& app) {
   app.add_option("--jobs", o->jobs, "Episodes run in parallel")->check(CLI::Range(1, 256));
   app.add_option("--shard", o->shard, "Run shard I of N (episodes with index = I mod N), e.g. 0/4");
   app.add_option("--episode", o->episode, "Run only this episode index and print its row; with --out, write its steps.csv, summary.json and figures there")
-      ->check(unsigned_number());
-  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->check(unsigned_number());
+      ->transform(unsigned_number());
+  app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
   app.add_option("--time-ms", o->time_ms, "Override the budget: milliseconds per decision (latency studies)");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   app.add_flag("--quiet", o->quiet, "No progress bar");
@@ -137,8 +137,8 @@ Runner register_merge(CLI::App& app) {
     std::ifstream md(o->out + "/summary.md");
     std::cout << md.rdbuf() << "\n";
     for (const std::string& d : m.cut_shards) {
-      std::cerr << fmt::format("warning: {}/episodes.csv ends in a cut line (its run stopped while writing); that episode is "
-                               "not merged: run the shard again to complete it\n", d);
+      std::cerr << fmt::format("warning: {}/episodes.csv ends in a cut row (its run stopped while writing); the row is left "
+                               "out: run the shard again to complete it\n", d);
     }
     const std::string of = m.expected > 0 ? fmt::format(" of {}", m.expected) : std::string();
     std::cout << fmt::format("merged {}{} episodes from {} shard(s) into {}\n", m.episodes, of, o->shards.size(), o->out);

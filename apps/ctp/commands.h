@@ -37,12 +37,16 @@ inline CLI::Validator finite_number(double lo, double hi) {
 
 /// For options of unsigned type: a whole number from 0 to 2^64 - 1, digits only. CLI11 alone
 /// would take "-1" or a number beyond 64 bits as 2^64 - 1 without a word (an iteration budget
-/// that never ends, a seed other than the one typed).
+/// that never ends, a seed other than the one typed), and "010" as octal 8. Attach it with
+/// `->transform(...)`: it rewrites the value in plain decimal (a `check` could not).
 inline CLI::Validator unsigned_number() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
         std::uint64_t v = 0;
-        if (parses_as(s, v)) return {};
+        if (parses_as(s, v)) {
+          s = std::to_string(v);  // decimal as typed: CLI11 would read a leading 0 as octal (010 -> 8)
+          return {};
+        }
         return "expected a whole number from 0 to 18446744073709551615, got '" + s + "'";
       },
       "UINT");

@@ -21,12 +21,17 @@ std::string conversion_message(const CLI::App& app, const std::string& what) {
   const std::string name = what.substr(head.size(), eq - head.size());
   const std::string value = what.substr(eq + 3);
   std::string type;
+  bool found = false;
   for (const CLI::App* sub : app.get_subcommands()) {
-    if (const CLI::Option* o = sub->get_option_no_throw(name)) type = o->get_type_name();
+    if (const CLI::Option* o = sub->get_option_no_throw(name)) {
+      // CLI11 appends each validator's name ("UINT:UINT", "FLOAT:NUMBER"): the type comes first.
+      type = o->get_type_name().substr(0, o->get_type_name().find(':'));
+      found = true;
+    }
   }
   static const std::map<std::string, std::string> kinds = {
-      {"INT", "an integer"}, {"UINT", "a whole number (no sign)"}, {"FLOAT", "a number"}, {"FLOAT:FLOAT", "two numbers"}};
-  const auto k = kinds.find(type);
+      {"INT", "an integer"}, {"UINT", "a whole number (no sign)"}, {"FLOAT", "a number"}, {"", "no value, or true or false (a flag)"}};
+  const auto k = found ? kinds.find(type) : kinds.end();
   const std::string expected = k != kinds.end() ? k->second : (type.empty() ? std::string("another value") : type);
   return name + ": expected " + expected + ", got '" + value + "'";
 }

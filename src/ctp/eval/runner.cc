@@ -226,6 +226,14 @@ MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::s
       rows.emplace(r.episode, std::move(r));
     }
   }
+  // Read before anything is written: a malformed sweep.json leaves --out untouched.
+  if (!fingerprint.empty()) {
+    try {
+      stats.expected = nlohmann::json::parse(fingerprint).at("episodes").get<std::size_t>();
+    } catch (const nlohmann::json::exception&) {
+      throw InvalidInputError(fingerprint_file.string() + ": expected a sweep.json written by ctp sweep (with its 'episodes' count)");
+    }
+  }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) throw InvalidInputError("--out " + out_dir + ": cannot create the directory");
@@ -239,13 +247,6 @@ MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::s
     std::ofstream out(fs::path(out_dir) / "sweep.json", std::ios::trunc);
     out << fingerprint;
     if (!out) throw cannot_write(fs::path(out_dir) / "sweep.json");
-  }
-  if (!fingerprint.empty()) {
-    try {
-      stats.expected = nlohmann::json::parse(fingerprint).at("episodes").get<std::size_t>();
-    } catch (const nlohmann::json::exception&) {
-      throw InvalidInputError(fingerprint_file.string() + ": expected a sweep.json written by ctp sweep (with its 'episodes' count)");
-    }
   }
   write_summaries(out_dir, "merged sweep", stats.expected, figures);
   stats.episodes = rows.size();

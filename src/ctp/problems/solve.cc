@@ -212,6 +212,18 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
   if (solver == "pomcp" && (rocksample_actions != "legal" || tag_actions != "legal"))
     throw InvalidInputError("--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal actions");
+  // The heuristic options choose the leaf value: they need heuristic leaves (ABT's default;
+  // POMCP's leaves are rollouts unless --leaf heuristic), and the belief leaf values need ABT's
+  // node data.
+  const bool heuristic_leaves = leaf.empty() ? solver == "abt" : leaf == "heuristic";
+  if (!heuristic_leaves && (rocksample_heuristic != "mdp" || tag_heuristic != "tapir" || tag_heuristic_steps >= 0.0))
+    throw InvalidInputError("--rocksample-heuristic, --tag-heuristic and --tag-heuristic-steps set the leaf value, and this "
+                            "run's leaves are rollouts (add --leaf heuristic)");
+  if (solver == "pomcp" && rocksample_heuristic.rfind("belief", 0) == 0)
+    throw InvalidInputError("--rocksample-heuristic " + rocksample_heuristic +
+                            " needs ABT's node data; with --solver pomcp use mdp or exit");
+  if (spec.kind == ProblemSpec::kTiger && leaf == "heuristic")
+    throw InvalidInputError("--leaf heuristic: Tiger has no heuristic (its leaves are rollouts)");
   if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
   if (iterations == 0 && step_ms == 0.0)
     throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");

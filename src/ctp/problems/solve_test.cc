@@ -130,7 +130,32 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o.tag_actions = "preferred";
   expect_error(o, "--solver pomcp searches the legal actions");
   o = tiny("tag", "pomcp");
-  o.tag_heuristic_steps = 2.0;  // used by POMCP's heuristic leaves: accepted
+  o.tag_heuristic_steps = 2.0;  // POMCP's leaves are rollouts by default: the heuristic is unused
+  expect_error(o, "this run's leaves are rollouts");
+  o.leaf = "heuristic";  // ...and used with heuristic leaves: accepted
+  EXPECT_NO_THROW(o.validate());
+  o = tiny("rocksample:5:3", "abt");
+  o.leaf = "rollout";
+  o.rocksample_heuristic = "exit";
+  expect_error(o, "this run's leaves are rollouts");
+  o = tiny("rocksample:5:3", "pomcp");
+  o.leaf = "heuristic";
+  o.rocksample_heuristic = "belief-check";
+  expect_error(o, "needs ABT's node data");
+  o = tiny("tiger", "abt");
+  o.leaf = "heuristic";
+  expect_error(o, "Tiger has no heuristic");
+  o = tiny("tag", "pomcp");
+  o.max_root_histories = 100;
+  expect_error(o, "are ABT's");
+  o = tiny("rocksample:5:3", "abt");
+  o.tag_heuristic = "mdp";
+  expect_error(o, "apply to --problem tag only");
+  o = tiny("tag", "abt");
+  o.rocksample_heuristic = "exit";
+  expect_error(o, "apply to --problem rocksample:N:K only");
+  o = tiny("tag", "pomcp");
+  o.estimator = "mean";  // a default given explicitly is accepted (the README's POMCP rows pass it)
   EXPECT_NO_THROW(o.validate());
 }
 
