@@ -116,6 +116,31 @@ TEST(CliSolve, RunsTigerAndWritesJson) {
   EXPECT_FALSE(j.empty());
 }
 
+// `ctp pool` pools the per-episode returns of runs that differ only in their seed and run count
+// (how the README's 800-run figures are formed), and refuses others.
+TEST(CliSolve, RunsOfOneConfigurationPoolAcrossSeeds) {
+  const auto dir = temp_dir("pool");
+  std::filesystem::create_directories(dir);
+  for (const char* seed : {"1", "2"}) {
+    const std::string runs = std::string(seed) == "1" ? "3" : "5";
+    const Result r = run("solve --problem tiger --solver abt --iterations 100 --runs " + runs + " --seed " + seed + " --json " +
+                         (dir / ("tiger" + std::string(seed) + ".json")).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  ASSERT_EQ(run("solve --problem tiger --solver abt --iterations 200 --runs 2 --seed 1 --json " + (dir / "other.json").string()).status, 0);
+  const Result pooled = run("pool " + (dir / "tiger1.json").string() + " " + (dir / "tiger2.json").string());
+  ASSERT_EQ(pooled.status, 0) << pooled.output;
+  EXPECT_NE(pooled.output.find("tiger1.json: 3 runs"), std::string::npos) << pooled.output;
+  EXPECT_NE(pooled.output.find("pooled: 8 runs, mean discounted return"), std::string::npos) << pooled.output;
+  const Result mixed = run("pool " + (dir / "tiger1.json").string() + " " + (dir / "other.json").string());
+  EXPECT_EQ(mixed.status, 2) << mixed.output;
+  EXPECT_NE(mixed.output.find("in more than its seed and run count"), std::string::npos) << mixed.output;
+  std::ofstream(dir / "junk.json") << "{\"runs\": 3}";
+  const Result junk = run("pool " + (dir / "junk.json").string());
+  EXPECT_EQ(junk.status, 2) << junk.output;
+  EXPECT_NE(junk.output.find("junk.json: expected a ctp solve --json report"), std::string::npos) << junk.output;
+}
+
 TEST(CliSolve, BadOptionsExitWithStatusTwoAndOneLine) {
   for (const char* args : {"solve --problem nope --solver abt --iterations 10 --runs 1",
                            "solve --problem tag --solver abt --runs 1",

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -89,6 +91,28 @@ Runner register_solve(CLI::App& app) {
       if (!out) throw InvalidInputError("--json: cannot write " + *json_path);
       out << problems::report_json(rep) << "\n";
     }
+    return 0;
+  };
+}
+
+Runner register_pool(CLI::App& app) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  app.add_option("reports", *files, "ctp solve --json reports of one configuration (seeds and run counts may differ)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  return [files]() -> int {
+    std::vector<std::pair<std::string, std::string>> docs;
+    for (const std::string& f : *files) {
+      std::ifstream in(f);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      if (!in && !in.eof()) throw InvalidInputError(f + ": cannot read the file");
+      docs.emplace_back(f, ss.str());
+    }
+    const problems::PooledReturns p = problems::pool_reports(docs);
+    for (const auto& part : p.parts) fmt::print("{}: {} runs, mean discounted return {:.3f}\n", part.name, part.runs, part.mean_discounted_return);
+    fmt::print("pooled: {} runs, mean discounted return {:.3f} +- {:.3f} (standard error)\n", p.runs, p.mean_discounted_return,
+               p.stderr_discounted_return);
     return 0;
   };
 }

@@ -55,6 +55,8 @@ inline CLI::Validator unsigned_number() {
 Runner register_paths(CLI::App& app);
 /// `ctp solve`: benchmark episodes of Tiger / RockSample / Tag with ABT or POMCP (cmd_solve.cc).
 Runner register_solve(CLI::App& app);
+/// `ctp pool`: pools the episodes of `ctp solve --json` reports of one configuration (cmd_solve.cc).
+Runner register_pool(CLI::App& app);
 /// `ctp simulate`: one closed-loop left turn from a scenario file (cmd_simulate.cc).
 Runner register_simulate(CLI::App& app);
 /// `ctp analyze-ctp`: CTP validation on recorded INTERACTION tracks (apps/ctp/cmd_analyze_ctp.cc).

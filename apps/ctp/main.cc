@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
     add(sub, ctp::app::register_solve(*sub));
   }
   {
+    auto* sub = app.add_subcommand("pool", "Pool the episodes of ctp solve --json reports that differ only in seed and runs");
+    add(sub, ctp::app::register_pool(*sub));
+  }
+  {
     auto* sub = app.add_subcommand("analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)");
     add(sub, ctp::app::register_analyze_ctp(*sub));
   }

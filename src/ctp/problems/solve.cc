@@ -355,4 +355,45 @@ std::string report_json(const SolveReport& r) {
   return j.dump(2);
 }
 
+PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>>& documents) {
+  if (documents.empty()) throw InvalidInputError("pool: expected at least one ctp solve --json report");
+  PooledReturns out;
+  std::vector<double> all;
+  nlohmann::json first_config;
+  for (const auto& [name, text] : documents) {
+    nlohmann::json config;
+    std::vector<double> returns;
+    try {
+      const nlohmann::json j = nlohmann::json::parse(text);
+      config = j.at("options");
+      config.erase("seed");
+      for (const char* key : {"problem", "solver", "budget"}) config[key] = j.at(key);
+      for (const auto& e : j.at("episodes")) returns.push_back(e.at("discounted_return").get<double>());
+    } catch (const nlohmann::json::exception& e) {
+      throw InvalidInputError(name + ": expected a ctp solve --json report (" + e.what() + ")");
+    }
+    if (returns.empty()) throw InvalidInputError(name + ": the report has no episodes");
+    if (out.parts.empty()) {
+      first_config = config;
+    } else if (config != first_config) {
+      throw InvalidInputError(name + ": differs from " + out.parts.front().name +
+                              " in more than its seed and run count (problem, solver, budget or options); not pooled");
+    }
+    double sum = 0.0;
+    for (double x : returns) sum += x;
+    out.parts.push_back({name, returns.size(), sum / static_cast<double>(returns.size())});
+    all.insert(all.end(), returns.begin(), returns.end());
+  }
+  const auto n = static_cast<double>(all.size());
+  double sum = 0.0;
+  for (double x : all) sum += x;
+  const double mean = sum / n;
+  double ss = 0.0;
+  for (double x : all) ss += (x - mean) * (x - mean);
+  out.runs = all.size();
+  out.mean_discounted_return = mean;
+  out.stderr_discounted_return = all.size() > 1 ? std::sqrt(ss / (n - 1.0)) / std::sqrt(n) : 0.0;
+  return out;
+}
+
 }  // namespace ctp::problems

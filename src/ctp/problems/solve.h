@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ctp::problems {
@@ -73,5 +74,24 @@ SolveReport run_solve(const SolveOptions& options,
 
 /// The report as a JSON document (one object).
 std::string report_json(const SolveReport& report);
+
+/// Episodes of several reports (report_json documents) of one configuration, pooled: the same
+/// problem, solver, budget and options but for the seed and the number of runs (for instance
+/// seeds run side by side or on a cluster).
+struct PooledReturns {
+  struct Part {
+    std::string name;
+    std::size_t runs = 0;
+    double mean_discounted_return = 0.0;
+  };
+  std::vector<Part> parts;
+  std::size_t runs = 0;
+  double mean_discounted_return = 0.0;
+  double stderr_discounted_return = 0.0;  ///< of the pooled per-episode returns
+};
+
+/// `documents` are (name, JSON text) pairs. Throws ctp::InvalidInputError naming the document
+/// that is not a report, or that differs from the first in more than its seed and run count.
+PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>>& documents);
 
 }  // namespace ctp::problems

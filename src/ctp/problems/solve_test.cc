@@ -84,6 +84,35 @@ TEST(Solve, EveryKnowledgeOptionRunsDeterministically) {
   }
 }
 
+// Reports of one configuration pool into the mean and standard error of all their episodes.
+TEST(Solve, ReportsOfOneConfigurationPool) {
+  SolveOptions a = tiny("tag", "abt");
+  SolveOptions b = a;
+  b.seed = 6;
+  b.runs = 4;
+  const SolveReport ra = run_solve(a);
+  const SolveReport rb = run_solve(b);
+  const PooledReturns p = pool_reports({{"a", report_json(ra)}, {"b", report_json(rb)}});
+  ASSERT_EQ(p.runs, 7U);
+  ASSERT_EQ(p.parts.size(), 2U);
+  EXPECT_NEAR(p.parts[0].mean_discounted_return, ra.mean_discounted_return, 1e-12);
+  double sum = 0.0;
+  for (const auto* r : {&ra, &rb}) {
+    for (const auto& e : r->episodes) sum += e.discounted_return;
+  }
+  EXPECT_NEAR(p.mean_discounted_return, sum / 7.0, 1e-9);
+  // One report alone pools into itself.
+  const PooledReturns one = pool_reports({{"a", report_json(ra)}});
+  EXPECT_NEAR(one.stderr_discounted_return, ra.stderr_discounted_return, 1e-9);
+  // Another budget is another configuration; a document that is no report is refused.
+  SolveOptions c = a;
+  c.iterations = 151;
+  EXPECT_THROW(pool_reports({{"a", report_json(ra)}, {"c", report_json(run_solve(c))}}), InvalidInputError);
+  EXPECT_THROW(pool_reports({{"x", "{\"runs\": 1}"}}), InvalidInputError);
+  EXPECT_THROW(pool_reports({{"x", "not json"}}), InvalidInputError);
+  EXPECT_THROW(pool_reports({}), InvalidInputError);
+}
+
 TEST(Solve, BadOptionsGiveClearErrors) {
   auto expect_error = [](SolveOptions o, const std::string& needle) {
     try {
