@@ -162,8 +162,11 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
     const char* args;
     const char* expect;
   } cases[] = {
-      {"solve --problem tag --solver abt --iterations 10 --runs abc", "--runs: expected an integer, got 'abc'"},
-      {"solve --problem tag --solver abt --iterations 10 --max-depth 1.5", "--max-depth: expected an integer, got '1.5'"},
+      {"solve --problem tag --solver abt --iterations 10 --runs abc", "--runs: expected a whole number from -2147483648 to 2147483647 in decimal, got 'abc'"},
+      {"solve --problem tag --solver abt --iterations 10 --max-depth 1.5", "--max-depth: expected a whole number"},
+      {"solve --problem tag --solver abt --iterations 10 --runs 0x10", "--runs: expected a whole number"},
+      {"solve --problem tag --solver abt --iterations 10 --runs +5", "--runs: expected a whole number"},
+      {"solve --problem tag --solver abt --iterations 10 --runs 99999999999", "--runs: expected a whole number from -2147483648"},
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --step-ms fast", "--step-ms: expected a number, got 'fast'"},
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --no-figures=maybe", "--no-figures: expected"},
       {"solve --problem tag --solver pomcp --iterations 10 --estimator max", "are ABT's; --solver pomcp does not use them"},
@@ -174,9 +177,9 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << r.output;
   }
   // Whole numbers are decimal as typed (CLI11 alone reads a leading 0 as octal: 010 -> 8, 09 fails).
-  const Result r = run("solve --problem tiger --solver abt --iterations 010 --runs 1 --seed 09 --max-steps 2");
+  const Result r = run("solve --problem tiger --solver abt --iterations 010 --runs 02 --seed 09 --max-steps 2");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("budget 10 iterations  runs 1  seed 9"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("budget 10 iterations  runs 2  seed 9"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -168,15 +168,15 @@ Runner register_analyze_ctp(CLI::App& app) {
       ->required()
       ->expected(1, -1);
   app.add_option("--out", o->out, "Output directory")->required();
-  app.add_option("--k", p.k, "Clusters reported as critical ratios")->capture_default_str();
-  app.add_option("--k-max", p.k_max, "The fit is reported for every k from 1 to this")->capture_default_str();
+  app.add_option("--k", p.k, "Clusters reported as critical ratios")->capture_default_str()->transform(integer_number());
+  app.add_option("--k-max", p.k_max, "The fit is reported for every k from 1 to this")->capture_default_str()->transform(integer_number());
   app.add_option("--seed", p.seed, "Seed of k-means++ and the bootstrap")->capture_default_str()->transform(unsigned_number());
-  app.add_option("--restarts", p.restarts, "k-means++ seedings per fit")->capture_default_str();
-  app.add_option("--bootstrap", p.bootstrap_samples, "Bootstrap resamples for the intervals")->capture_default_str();
+  app.add_option("--restarts", p.restarts, "k-means++ seedings per fit")->capture_default_str()->transform(integer_number());
+  app.add_option("--bootstrap", p.bootstrap_samples, "Bootstrap resamples for the intervals")->capture_default_str()->transform(integer_number());
   app.add_option("--confidence", p.confidence, "Level of the bootstrap intervals")->capture_default_str();
   app.add_option("--evenness-tolerance", p.evenness_tolerance, "Gaps within this fraction of their mean count as even")
       ->capture_default_str();
-  app.add_option("--min-onsets", p.min_onsets, "Movements with fewer onsets are not clustered")->capture_default_str();
+  app.add_option("--min-onsets", p.min_onsets, "Movements with fewer onsets are not clustered")->capture_default_str()->transform(integer_number());
   app.add_option("--feature", o->feature, "What k-means clusters: position (as the paper) or ratio")->capture_default_str();
   app.add_option("--signal", o->signal, "Onset signal: yaw_rate or curvature")->capture_default_str();
   app.add_option("--yaw-rate-threshold", p.onset.yaw_rate_threshold_radps, "Hard steering above this yaw rate, rad/s")

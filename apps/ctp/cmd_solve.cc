@@ -26,19 +26,22 @@ Runner register_solve(CLI::App& app) {
   auto* it = app.add_option("--iterations", opt->iterations, "iteration budget per step (bit-identical runs)")->transform(unsigned_number());
   (void)ms;
   (void)it;
-  app.add_option("--runs", opt->runs, "episodes")->default_val(100);
+  app.add_option("--runs", opt->runs, "episodes")->default_val(100)->transform(integer_number());
   app.add_option("--seed", opt->seed, "seed of every generator")->default_val(1)->transform(unsigned_number());
   app.add_option("--json", *json_path, "write the report as JSON to this file")
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("expected a file name, got ''") : std::string(); }, "FILE"));
-  app.add_option("--max-steps", opt->max_steps, "steps per episode (0: tiger 90, rocksample 150, tag 90)");
+  app.add_option("--max-steps", opt->max_steps, "steps per episode (0: tiger 90, rocksample 150, tag 90)")
+      ->transform(integer_number());
   app.add_option("--ucb-c", opt->ucb_c, "UCB1 exploration constant (default: tiger 110, rocksample 5, tag 10)")
       ->check(finite_number(0.0, 1e15));
-  app.add_option("--max-depth", opt->max_depth, "search depth below the root")->default_val(90);
-  app.add_option("--min-particles", opt->min_particles, "root particles after each step (0: tag 5000, others 1000)");
+  app.add_option("--max-depth", opt->max_depth, "search depth below the root")->default_val(90)->transform(integer_number());
+  app.add_option("--min-particles", opt->min_particles, "root particles after each step (0: tag 5000, others 1000)")
+      ->transform(integer_number());
   app.add_option("--leaf", opt->leaf, "heuristic | rollout (default: abt heuristic, pomcp rollout)");
   app.add_option("--estimator", opt->estimator, "abt belief value estimator: mean (TAPIR's) | max")->default_val("mean");
   app.add_option("--max-root-histories", opt->max_root_histories,
-                 "abt: histories kept below the root after a step (0: no bound)");
+                 "abt: histories kept below the root after a step (0: no bound)")
+      ->transform(integer_number());
   app.add_option("--prune", opt->prune, "abt: amortised (when the entry arena doubled) | every-step | never")
       ->default_val("amortised");
   app.add_option("--recommendation", opt->recommendation, "root action: best-mean | most-visited")

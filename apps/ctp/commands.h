@@ -52,6 +52,23 @@ inline CLI::Validator unsigned_number() {
       "UINT");
 }
 
+/// For options of int type: a whole number in decimal, an optional minus sign, within int's
+/// range. CLI11 alone would also take "0x10", "+5" or "010" (octal 8). Attach it with
+/// `->transform(...)` (it rewrites the value in plain decimal); the option's own range is checked
+/// where the option is used.
+inline CLI::Validator integer_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        int v = 0;
+        if (parses_as(s, v)) {
+          s = std::to_string(v);
+          return {};
+        }
+        return "expected a whole number from -2147483648 to 2147483647 in decimal, got '" + s + "'";
+      },
+      "INT");
+}
+
 Runner register_paths(CLI::App& app);
 /// `ctp solve`: benchmark episodes of Tiger / RockSample / Tag with ABT or POMCP (cmd_solve.cc).
 Runner register_solve(CLI::App& app);
