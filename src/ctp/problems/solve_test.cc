@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -140,49 +141,39 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o.rocksample_heuristic = "belief-checks";
   expect_error(o, "belief-check");
   // Options the run would not use are refused, not ignored.
-  o = tiny("tag", "abt");
-  o.rocksample_actions = "preferred";
-  expect_error(o, "apply to --problem rocksample:N:K only");
-  o = tiny("rocksample:5:3", "abt");
+  struct Unused {
+    const char* problem;
+    const char* solver;
+    std::function<void(SolveOptions&)> set;
+    const char* expect;
+  };
+  const Unused unused[] = {
+      {"tag", "abt", [](SolveOptions& x) { x.rocksample_actions = "preferred"; }, "apply to --problem rocksample:N:K only"},
+      {"tag", "abt", [](SolveOptions& x) { x.rocksample_heuristic = "exit"; }, "apply to --problem rocksample:N:K only"},
+      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "apply to --problem tag only"},
+      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_heuristic = "mdp"; }, "apply to --problem tag only"},
+      {"tiger", "abt", [](SolveOptions& x) { x.tag_actions = "preferred"; }, "apply to --problem tag only"},
+      {"tag", "pomcp", [](SolveOptions& x) { x.estimator = "max"; }, "are ABT's"},
+      {"tag", "pomcp", [](SolveOptions& x) { x.prune = "never"; }, "are ABT's"},
+      {"tag", "pomcp", [](SolveOptions& x) { x.max_root_histories = 100; }, "are ABT's"},
+      {"tag", "pomcp", [](SolveOptions& x) { x.tag_actions = "preferred"; }, "--solver pomcp searches the legal actions"},
+      // POMCP's leaves are rollouts by default, and --leaf rollout makes ABT's so: no heuristic used.
+      {"tag", "pomcp", [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "this run's leaves are rollouts"},
+      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.leaf = "rollout"; x.rocksample_heuristic = "exit"; },
+       "this run's leaves are rollouts"},
+      {"rocksample:5:3", "pomcp", [](SolveOptions& x) { x.leaf = "heuristic"; x.rocksample_heuristic = "belief-check"; },
+       "needs ABT's node data"},
+      {"tiger", "abt", [](SolveOptions& x) { x.leaf = "heuristic"; }, "Tiger has no heuristic"},
+  };
+  for (const Unused& u : unused) {
+    o = tiny(u.problem, u.solver);
+    u.set(o);
+    expect_error(o, u.expect);
+  }
+  o = tiny("tag", "pomcp");
   o.tag_heuristic_steps = 2.0;
-  expect_error(o, "apply to --problem tag only");
-  o = tiny("tiger", "abt");
-  o.tag_actions = "preferred";
-  expect_error(o, "apply to --problem tag only");
-  o = tiny("tag", "pomcp");
-  o.estimator = "max";
-  expect_error(o, "are ABT's");
-  o = tiny("tag", "pomcp");
-  o.prune = "never";
-  expect_error(o, "are ABT's");
-  o = tiny("tag", "pomcp");
-  o.tag_actions = "preferred";
-  expect_error(o, "--solver pomcp searches the legal actions");
-  o = tiny("tag", "pomcp");
-  o.tag_heuristic_steps = 2.0;  // POMCP's leaves are rollouts by default: the heuristic is unused
-  expect_error(o, "this run's leaves are rollouts");
-  o.leaf = "heuristic";  // ...and used with heuristic leaves: accepted
+  o.leaf = "heuristic";  // used with heuristic leaves: accepted
   EXPECT_NO_THROW(o.validate());
-  o = tiny("rocksample:5:3", "abt");
-  o.leaf = "rollout";
-  o.rocksample_heuristic = "exit";
-  expect_error(o, "this run's leaves are rollouts");
-  o = tiny("rocksample:5:3", "pomcp");
-  o.leaf = "heuristic";
-  o.rocksample_heuristic = "belief-check";
-  expect_error(o, "needs ABT's node data");
-  o = tiny("tiger", "abt");
-  o.leaf = "heuristic";
-  expect_error(o, "Tiger has no heuristic");
-  o = tiny("tag", "pomcp");
-  o.max_root_histories = 100;
-  expect_error(o, "are ABT's");
-  o = tiny("rocksample:5:3", "abt");
-  o.tag_heuristic = "mdp";
-  expect_error(o, "apply to --problem tag only");
-  o = tiny("tag", "abt");
-  o.rocksample_heuristic = "exit";
-  expect_error(o, "apply to --problem rocksample:N:K only");
   o = tiny("tag", "pomcp");
   o.estimator = "mean";  // a default given explicitly is accepted (the README's POMCP rows pass it)
   EXPECT_NO_THROW(o.validate());
