@@ -128,11 +128,15 @@ double YamlValue::as_double() const {
 
 int YamlValue::as_int() const {
   if (!node_.IsScalar()) fail("expected an integer");
-  try {
-    return node_.as<int>();
-  } catch (const YAML::Exception&) {
-    fail("expected an integer, got '" + node_.Scalar() + "'");
+  // Decimal digits with an optional minus sign, within int's range: yaml-cpp would also take
+  // 0x10 and read 010 as octal 8.
+  const std::string& t = node_.Scalar();
+  int v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc() || end != t.data() + t.size()) {
+    fail("expected an integer (decimal, -2147483648 to 2147483647), got '" + t + "'");
   }
+  return v;
 }
 
 std::uint64_t YamlValue::as_uint64() const {

@@ -62,6 +62,19 @@ TEST(YamlValue, SeedsTakeEvery64BitValueAndNothingElse) {
   }
 }
 
+// Integers are decimal: yaml-cpp alone takes 0x10 and reads 010 as octal 8.
+TEST(YamlValue, IntegersAreDecimalAndInRange) {
+  const auto v = YamlValue::load_string("a: 010\nb: -7\nc: 2147483647\n", "i.yaml");
+  EXPECT_EQ(v.get("a", 0), 10);
+  EXPECT_EQ(v.get("b", 0), -7);
+  EXPECT_EQ(v.get("c", 0), 2147483647);
+  for (const char* bad : {"0x10", "+1", "1.5", "2147483648", "1e3", "ten", "''"}) {
+    const auto w = YamlValue::load_string(std::string("n: ") + bad + "\n", "i.yaml");
+    const std::string e = error_of([&] { (void)w.get("n", 1); });
+    EXPECT_NE(e.find("i.yaml:1:4: n: expected an integer"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 TEST(YamlValue, SyntaxErrorHasALine) {
   const std::string e = error_of([] { (void)YamlValue::load_string("a: [1, 2\nb: 3\n", "bad.yaml"); });
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
