@@ -3,9 +3,18 @@
 #include <gtest/gtest.h>
 
 #include "ctp/common/error.h"
+#include "ctp/leftturn/kinematics.h"
 
 namespace ctp::lt {
 namespace {
+
+/// Moves the ego over one decision step as the model and the world do (lt::travel: exact when it
+/// stops inside the step).
+void move_ego(double& s_m, double& v_mps, double a_mps2) {
+  const PlannerParams p;
+  s_m += travel(v_mps, a_mps2, p.model.step_s, p.model.max_speed_mps);
+  v_mps = speed_after(v_mps, a_mps2, p.model.step_s, p.model.max_speed_mps);
+}
 
 PlannerInput input(double ego_s, double ego_v, int path, const Scene* scene_for_routes, double other_s, int intention) {
   PlannerInput in;
@@ -41,8 +50,7 @@ TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
       out.push_back(d.accel_mps2 + (d.turn ? 100.0 : 0.0));
       out.push_back(d.stats.root_value);
       path = d.path;
-      ego_s += v * 0.5 + 0.5 * d.accel_mps2 * 0.25;
-      v = std::max(0.0, v + d.accel_mps2 * 0.5);
+      move_ego(ego_s, v, d.accel_mps2);
     }
     return out;
   };
@@ -126,9 +134,7 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
       EXPECT_TRUE(planner.trapped_plan().empty());
       plan.clear();
     }
-    const double v1 = std::max(0.0, ego_v + 0.5 * d.accel_mps2);
-    ego_s += 0.25 * (ego_v + v1);
-    ego_v = v1;
+    move_ego(ego_s, ego_v, d.accel_mps2);
     other_s += 5.0;
   }
   ASSERT_EQ(shares.size(), 4U);
@@ -196,8 +202,7 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
       }
     }
     last = d.accel_mps2;
-    ego_s += v * 0.5 + 0.5 * d.accel_mps2 * 0.25;
-    v = std::max(0.0, v + d.accel_mps2 * 0.5);
+    move_ego(ego_s, v, d.accel_mps2);
   }
   EXPECT_GT(acted, 0);  // the hysteresis changed at least one decision
   PlannerParams q;
@@ -229,10 +234,7 @@ TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
       held += d.accel_mps2 == 0.0 ? 1 : 0;
     }
     if (d.turn || d.path >= 0) break;
-    const double dt = 0.5;
-    const double v1 = std::max(0.0, v + d.accel_mps2 * dt);
-    ego_s += 0.5 * (v + v1) * dt;
-    v = v1;
+    move_ego(ego_s, v, d.accel_mps2);
   }
   EXPECT_GT(held, 0);  // it did wait
 }
