@@ -56,7 +56,8 @@ Runner register_solve(CLI::App& app) {
                  "preferred-check (also Check of the rock under the rover while it is not known good)")
       ->default_val("legal");
   app.add_option("--tag-heuristic", opt->tag_heuristic,
-                 "Tag heuristic: tapir (chase estimate) | mdp (fully observable MDP, upper bound)")
+                 "Tag heuristic: tapir (chase estimate) | mdp (fully observable MDP, upper bound) | belief (expected "
+                 "return of a search policy under the node's exact posterior, then the chase estimate; ABT)")
       ->default_val("tapir");
   app.add_option("--tag-actions", opt->tag_actions,
                  "Tag searched actions: legal (all five) | preferred (Tag only when the opponent is seen, else "
@@ -65,6 +66,10 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--tag-heuristic-steps", opt->tag_heuristic_steps,
                  "Tag heuristic: steps per cell of distance (default 5 = 1/0.2, TAPIR's)")
       ->check(finite_number(0.0, 1000.0));
+  app.add_option("--tag-policy-steps", opt->tag_policy_steps,
+                 "with --tag-heuristic belief: steps of the search policy (default 12; 0: the chase estimate "
+                 "averaged over the posterior)")
+      ->transform(integer_number());
   app.add_flag("--verbose", *verbose, "print every episode");
   return [opt, json_path, verbose]() -> int {
     opt->validate();  // throws InvalidInputError: one line on stderr, exit status 2

@@ -1,8 +1,10 @@
 // Domain knowledge of the benchmark problems: RockSample's per-node posterior, preferred actions
-// and belief heuristic (RockSampleKnowledge), Tag's exact MDP heuristic, and ABT's per-node data.
+// and belief heuristic (RockSampleKnowledge), Tag's exact MDP heuristic and per-node posterior
+// (TagBelief), and ABT's per-node data.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -21,6 +23,7 @@ using K = RockSampleKnowledge;
 
 static_assert(pomdp::HasNodeData<K> && pomdp::HasNodeActions<K> && pomdp::HasNodeHeuristic<K>);
 static_assert(!pomdp::HasNodeData<RockSample> && !pomdp::HasNodeData<Tag>);
+static_assert(pomdp::HasNodeData<TagBelief> && pomdp::HasNodeActions<TagBelief> && pomdp::HasNodeHeuristic<TagBelief>);
 
 // Walks a random legal trajectory of the true POMDP from the start, tracking the node data.
 struct Walk {
@@ -312,6 +315,186 @@ TEST(Tag, MdpHeuristicIsTheFullyObservableValue) {
       }
     }
     EXPECT_LE(total / n, m.mdp_value(s0.robot, s0.opponent) + 0.3);
+  }
+}
+
+// TagBelief's node data is Bayes' posterior over the opponent's cell: along random histories of
+// the true POMDP (first actions Tag and moves included), it equals the distribution of the
+// opponent's cell among initial states that, simulated through the same actions, give the same
+// observations (rejection sampling); its leaf value is the chase table averaged over it.
+TEST(TagBelief, NodeDataIsThePosteriorOfTheOpponentsCell) {
+  Tag::Params tp;
+  tp.heuristic_steps_per_cell = 2.0;
+  const TagBelief m(tp, TagBelief::Knowledge{});
+  const Tag plain(tp);
+  Rng env(31);
+  int compared = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    auto s = m.sample_initial(env);
+    TagBelief::NodeData d = m.root_data();
+    std::vector<pomdp::Action> actions;
+    std::vector<Tag::Observation> obs;
+    for (int t = 0; t < 4; ++t) {
+      const auto a = static_cast<pomdp::Action>(t == 0 && trial % 2 == 0 ? Tag::kTag : env.below(4));
+      const auto st = m.step(s, a, env);
+      if (st.terminal) break;
+      actions.push_back(a);
+      obs.push_back(st.observation);
+      d = m.child_data(d, a, st.observation);
+      s = st.next;
+      EXPECT_EQ(d.robot, s.robot);
+      EXPECT_EQ(d.last, st.observation + 1U);
+      double sum = 0.0;
+      for (float p : d.opponent) sum += p;
+      EXPECT_NEAR(sum, 1.0, 1e-5);
+      // Rejection sampling of the same history.
+      std::vector<double> count(Tag::kCells, 0.0);
+      double accepted = 0.0;
+      Rng sim(1000U + static_cast<std::uint64_t>(trial * 10 + t));
+      for (int i = 0; i < 2000000 && accepted < 100000; ++i) {
+        auto x = m.sample_initial(sim);
+        bool ok = true;
+        for (std::size_t k = 0; k < actions.size() && ok; ++k) {
+          const auto r = m.step(x, actions[k], sim);
+          ok = !r.terminal && r.observation == obs[k];
+          x = r.next;
+        }
+        if (!ok) continue;
+        count[x.opponent] += 1.0;
+        accepted += 1.0;
+      }
+      ASSERT_GT(accepted, 2000.0);
+      for (int c = 0; c < Tag::kCells; ++c) {
+        // Five standard errors of the sampled frequency (at least 0.002).
+        const double q = count[static_cast<std::size_t>(c)] / accepted;
+        const double tol = std::max(0.002, 5.0 * std::sqrt(std::max(q, 1.0 / accepted) * (1.0 - q) / accepted));
+        EXPECT_NEAR(d.opponent[static_cast<std::size_t>(c)], q, tol)
+            << "trial " << trial << " step " << t << " cell " << c;
+      }
+      double expected = 0.0;
+      for (int c = 0; c < Tag::kCells; ++c) {
+        expected += d.opponent[static_cast<std::size_t>(c)] *
+                    plain.heuristic(Tag::State{s.robot, static_cast<std::uint8_t>(c), 0});
+      }
+      EXPECT_NEAR(m.node_heuristic(s, d), expected, 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 12);
+  // Seen: the posterior is the robot's cell.
+  const TagBelief::NodeData seen = m.child_data(m.root_data(), Tag::kEast, static_cast<Tag::Observation>(7 * 2 + 1));
+  EXPECT_EQ(seen.opponent[7], 1.0F);
+  EXPECT_EQ(m.node_heuristic(Tag::State{7, 7, 0}, seen), 10.0);
+}
+
+// TagBelief's policy value is the expected return of its search policy from the node's belief:
+// Monte Carlo of the policy against opponents drawn from the posterior, the policy tracking the
+// posterior with child_data, agrees with the exact computation; longer policies are worth more
+// than the chase estimate averaged over the posterior where the opponent is hard to find.
+TEST(TagBelief, PolicyValueIsTheSearchPolicysExpectedReturn) {
+  Tag::Params tp;
+  tp.heuristic_steps_per_cell = 2.0;
+  TagBelief::Knowledge kn;
+  kn.policy_steps = 12;
+  const TagBelief m(tp, kn);
+  const double g = tp.discount;
+  Rng env(41);
+  int compared = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    // A node a few steps into an episode.
+    auto s = m.sample_initial(env);
+    TagBelief::NodeData d = m.root_data();
+    for (int t = 0; t < 3; ++t) {
+      const auto a = static_cast<pomdp::Action>(env.below(4));
+      const auto st = m.step(s, a, env);
+      if (st.terminal || (st.observation & 1U) != 0) break;
+      d = m.child_data(d, a, st.observation);
+      s = st.next;
+    }
+    if (d.robot == TagBelief::kUnknownCell) continue;
+    ++compared;
+    const double exact = m.policy_value(d);
+    Rng sim(500U + static_cast<std::uint64_t>(trial));
+    const int n = 100000;
+    double sum = 0.0;
+    double sum2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      // The opponent's cell drawn from the posterior.
+      double u = sim.uniform();
+      int opp = 0;
+      for (; opp < Tag::kCells - 1; ++opp) {
+        u -= d.opponent[static_cast<std::size_t>(opp)];
+        if (u < 0.0) break;
+      }
+      Tag::State x{d.robot, static_cast<std::uint8_t>(opp), 0};
+      TagBelief::NodeData b = d;
+      double ret = 0.0;
+      double gt = 1.0;
+      bool caught = false;
+      for (int t = 0; t < kn.policy_steps && !caught; ++t) {
+        int target = b.robot;
+        double best = -1.0;
+        for (int c = 0; c < Tag::kCells; ++c) {
+          const double w = b.opponent[static_cast<std::size_t>(c)] * std::pow(g, m.distance(b.robot, c));
+          if (w > best) {
+            best = w;
+            target = c;
+          }
+        }
+        pomdp::Action dir = 0;
+        int nearest = 1 << 20;
+        for (pomdp::Action k = 0; k < 4; ++k) {
+          const int to = m.moved(b.robot, static_cast<int>(k));
+          if (to != b.robot && m.distance(to, target) < nearest) {
+            nearest = m.distance(to, target);
+            dir = k;
+          }
+        }
+        const auto st = m.step(x, dir, sim);
+        ret += gt * st.reward;
+        gt *= g;
+        x = st.next;
+        if ((st.observation & 1U) != 0) {
+          ret += gt * tp.tag_reward;
+          caught = true;
+        } else {
+          b = m.child_data(b, dir, st.observation);
+        }
+      }
+      if (!caught) ret += gt * m.expected_heuristic(b.robot, b);
+      sum += ret;
+      sum2 += ret * ret;
+    }
+    const double mean = sum / n;
+    const double se = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+    EXPECT_NEAR(exact, mean, 4.0 * se + 1e-3) << "trial " << trial;
+  }
+  EXPECT_GE(compared, 3);
+  // Zero steps of the policy: the averaged chase estimate.
+  TagBelief::Knowledge none;
+  const TagBelief avg(tp, none);
+  const TagBelief::NodeData d = avg.child_data(avg.root_data(), Tag::kWest, static_cast<Tag::Observation>(10 * 2));
+  EXPECT_EQ(avg.node_heuristic(Tag::State{10, 3, 0}, d), avg.expected_heuristic(10, d));
+}
+
+// With preferred actions, TagBelief searches TagKnowledge's actions; without, the legal ones.
+TEST(TagBelief, SearchesThePreferredOrTheLegalActions) {
+  TagBelief::Knowledge kn;
+  kn.preferred_actions = true;
+  const TagBelief pref(Tag::Params{}, kn);
+  const TagBelief legal;
+  const TagKnowledge knowledge;
+  const Tag::State s{3, 9, 0};
+  for (const auto o : {Tag::Observation{3 * 2}, Tag::Observation{3 * 2 + 1}, Tag::Observation{20 * 2}}) {
+    const auto d = pref.child_data(pref.root_data(), Tag::kNorth, o);
+    ActionList a;
+    ActionList b;
+    ActionList c;
+    pref.node_actions(d, s, a);
+    knowledge.node_actions(static_cast<TagKnowledge::NodeData>(o + 1U), s, b);
+    legal.node_actions(d, s, c);
+    EXPECT_EQ(std::vector<pomdp::Action>(a.begin(), a.end()), std::vector<pomdp::Action>(b.begin(), b.end()));
+    EXPECT_EQ(c.size(), 5U);
   }
 }
 

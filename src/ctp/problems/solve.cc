@@ -206,8 +206,10 @@ void SolveOptions::validate() const {
   // would be taken for one that depends on it.
   if (spec.kind != ProblemSpec::kRockSample && (rocksample_heuristic != "mdp" || rocksample_actions != "legal"))
     throw InvalidInputError("--rocksample-heuristic and --rocksample-actions apply to --problem rocksample:N:K only");
-  if (spec.kind != ProblemSpec::kTag && (tag_heuristic != "tapir" || tag_actions != "legal" || tag_heuristic_steps >= 0.0))
-    throw InvalidInputError("--tag-heuristic, --tag-heuristic-steps and --tag-actions apply to --problem tag only");
+  if (spec.kind != ProblemSpec::kTag &&
+      (tag_heuristic != "tapir" || tag_actions != "legal" || tag_heuristic_steps >= 0.0 || tag_policy_steps >= 0))
+    throw InvalidInputError(
+        "--tag-heuristic, --tag-heuristic-steps, --tag-policy-steps and --tag-actions apply to --problem tag only");
   if (solver == "pomcp" && (estimator != "mean" || prune != "amortised" || max_root_histories != 0))
     throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
   if (solver == "pomcp" && (rocksample_actions != "legal" || tag_actions != "legal"))
@@ -216,12 +218,15 @@ void SolveOptions::validate() const {
   // POMCP's leaves are rollouts unless --leaf heuristic), and the belief leaf values need ABT's
   // node data.
   const bool heuristic_leaves = leaf.empty() ? solver == "abt" : leaf == "heuristic";
-  if (!heuristic_leaves && (rocksample_heuristic != "mdp" || tag_heuristic != "tapir" || tag_heuristic_steps >= 0.0))
-    throw InvalidInputError("--rocksample-heuristic, --tag-heuristic and --tag-heuristic-steps set the leaf value, and this "
-                            "run's leaves are rollouts (add --leaf heuristic)");
+  if (!heuristic_leaves &&
+      (rocksample_heuristic != "mdp" || tag_heuristic != "tapir" || tag_heuristic_steps >= 0.0 || tag_policy_steps >= 0))
+    throw InvalidInputError("--rocksample-heuristic, --tag-heuristic, --tag-heuristic-steps and --tag-policy-steps set the "
+                            "leaf value, and this run's leaves are rollouts (add --leaf heuristic)");
   if (solver == "pomcp" && rocksample_heuristic.rfind("belief", 0) == 0)
     throw InvalidInputError("--rocksample-heuristic " + rocksample_heuristic +
                             " needs ABT's node data; with --solver pomcp use mdp or exit");
+  if (solver == "pomcp" && tag_heuristic == "belief")
+    throw InvalidInputError("--tag-heuristic belief needs ABT's node data; with --solver pomcp use tapir or mdp");
   if (spec.kind == ProblemSpec::kTiger && leaf == "heuristic")
     throw InvalidInputError("--leaf heuristic: Tiger has no heuristic (its leaves are rollouts)");
   if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
@@ -244,8 +249,11 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--prune must be amortised, every-step or never, got '" + prune + "'");
   if (tag_actions != "legal" && tag_actions != "preferred")
     throw InvalidInputError("--tag-actions must be legal or preferred, got '" + tag_actions + "'");
-  if (tag_heuristic != "tapir" && tag_heuristic != "mdp")
-    throw InvalidInputError("--tag-heuristic must be tapir or mdp, got '" + tag_heuristic + "'");
+  if (tag_heuristic != "tapir" && tag_heuristic != "mdp" && tag_heuristic != "belief")
+    throw InvalidInputError("--tag-heuristic must be tapir, mdp or belief, got '" + tag_heuristic + "'");
+  if (tag_policy_steps >= 0 && tag_heuristic != "belief")
+    throw InvalidInputError("--tag-policy-steps sets the belief leaf value: it needs --tag-heuristic belief");
+  if (tag_policy_steps > 1000) throw InvalidInputError("--tag-policy-steps must be 0 to 1000, got " + std::to_string(tag_policy_steps));
   if (rocksample_actions != "legal" && rocksample_actions != "preferred" && rocksample_actions != "preferred-check")
     throw InvalidInputError("--rocksample-actions must be legal, preferred or preferred-check, got '" +
                             rocksample_actions + "'");
@@ -281,7 +289,12 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
       Tag::Params tp;
       if (o.tag_heuristic_steps >= 0.0) tp.heuristic_steps_per_cell = o.tag_heuristic_steps;
       if (o.tag_heuristic == "mdp") tp.heuristic = Tag::Params::Heuristic::kMdp;
-      if (o.tag_actions == "preferred") {
+      if (o.tag_heuristic == "belief") {
+        TagBelief::Knowledge kn;
+        kn.preferred_actions = o.tag_actions == "preferred";
+        kn.policy_steps = o.tag_policy_steps >= 0 ? o.tag_policy_steps : kDefaultTagPolicySteps;
+        run_all(TagBelief(tp, kn), o, rep, acc, progress);
+      } else if (o.tag_actions == "preferred") {
         run_all(TagKnowledge(tp), o, rep, acc, progress);
       } else {
         run_all(Tag(tp), o, rep, acc, progress);
@@ -332,7 +345,7 @@ std::string report_json(const SolveReport& r) {
                   {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
                   {"estimator", o.estimator}, {"max_root_histories", o.max_root_histories}, {"recommendation", o.recommendation},
                   {"tag_heuristic_steps", o.tag_heuristic_steps}, {"tag_heuristic", o.tag_heuristic},
-                  {"tag_actions", o.tag_actions}, {"prune", o.prune},
+                  {"tag_actions", o.tag_actions}, {"tag_policy_steps", o.tag_policy_steps}, {"prune", o.prune},
                   {"rocksample_heuristic", o.rocksample_heuristic},
                   {"rocksample_actions", o.rocksample_actions}};
   j["runs"] = r.runs;

@@ -11,6 +11,9 @@
 namespace ctp::problems {
 
 /// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
+/// Steps of TagBelief's search policy behind the belief leaf value when not given.
+inline constexpr int kDefaultTagPolicySteps = 12;
+
 struct SolveOptions {
   std::string problem = "tag";   ///< tiger | rocksample:N:K | tag
   std::string solver = "abt";    ///< abt | pomcp
@@ -31,9 +34,14 @@ struct SolveOptions {
   /// (the last three: RockSampleKnowledge, docs/solvers.md)
   std::string rocksample_heuristic = "mdp";
   std::string rocksample_actions = "legal";  ///< legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)
-  std::string tag_heuristic = "tapir";  ///< tapir (chase estimate) | mdp (fully observable MDP, upper bound)
+  /// tapir (chase estimate) | mdp (fully observable MDP, upper bound) | belief (TagBelief: the
+  /// expected return of a search policy under the node's exact posterior; ABT)
+  std::string tag_heuristic = "tapir";
   std::string tag_actions = "legal";  ///< legal (all five) | preferred (TagKnowledge: Tag only when seen)
   double tag_heuristic_steps = -1.0;  ///< Tag heuristic steps per cell of distance (< 0: 5, TAPIR's)
+  /// With tag_heuristic "belief": steps of TagBelief's search policy behind the leaf value (< 0:
+  /// kDefaultTagPolicySteps; 0: the chase estimate averaged over the node's posterior)
+  int tag_policy_steps = -1;
   /// Throws ctp::InvalidInputError naming the offending option.
   void validate() const;
 };

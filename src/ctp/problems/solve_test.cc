@@ -164,6 +164,11 @@ TEST(Solve, BadOptionsGiveClearErrors) {
       {"rocksample:5:3", "pomcp", [](SolveOptions& x) { x.leaf = "heuristic"; x.rocksample_heuristic = "belief-check"; },
        "needs ABT's node data"},
       {"tiger", "abt", [](SolveOptions& x) { x.leaf = "heuristic"; }, "Tiger has no heuristic"},
+      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_policy_steps = 4; }, "apply to --problem tag only"},
+      {"tag", "abt", [](SolveOptions& x) { x.tag_policy_steps = 4; }, "needs --tag-heuristic belief"},
+      {"tag", "abt", [](SolveOptions& x) { x.tag_heuristic = "belief"; x.tag_policy_steps = 1001; }, "0 to 1000"},
+      {"tag", "pomcp", [](SolveOptions& x) { x.leaf = "heuristic"; x.tag_heuristic = "belief"; }, "needs ABT's node data"},
+      {"tag", "abt", [](SolveOptions& x) { x.leaf = "rollout"; x.tag_heuristic = "belief"; }, "this run's leaves are rollouts"},
   };
   for (const Unused& u : unused) {
     o = tiny(u.problem, u.solver);

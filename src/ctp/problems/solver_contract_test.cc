@@ -43,11 +43,17 @@ template <>
 Tag make_model<Tag>() {
   return Tag{};
 }
+template <>
+TagBelief make_model<TagBelief>() {  // node data and node heuristic (ABT); the legal actions
+  TagBelief::Knowledge kn;
+  kn.policy_steps = 12;
+  return TagBelief(Tag::Params{}, kn);
+}
 
 template <class C>
 class SolverContract : public ::testing::Test {};
 using Cases = ::testing::Types<Case<Tiger, AbtT>, Case<Tiger, PomcpT>, Case<RockSample, AbtT>,
-                               Case<RockSample, PomcpT>, Case<Tag, AbtT>, Case<Tag, PomcpT>>;
+                               Case<RockSample, PomcpT>, Case<Tag, AbtT>, Case<Tag, PomcpT>, Case<TagBelief, AbtT>>;
 TYPED_TEST_SUITE(SolverContract, Cases);
 
 template <class Solver>

@@ -114,6 +114,128 @@ double Tag::opponent_move_probability(int robot, int opp, int to) const {
   return p;
 }
 
+TagBelief::TagBelief(Params p, Knowledge kn) : Tag(p), kn_(kn), preferred_(p) {
+  moves_.resize(static_cast<std::size_t>(kCells * kCells));
+  table_.resize(static_cast<std::size_t>(kCells * kCells));
+  for (int r = 0; r < kCells; ++r) {
+    for (int o = 0; o < kCells; ++o) {
+      Moves& m = moves_[static_cast<std::size_t>(r * kCells + o)];
+      for (int to = 0; to < kCells; ++to) {
+        const double q = opponent_move_probability(r, o, to);
+        if (q <= 0.0) continue;
+        m.to[m.n] = static_cast<std::uint8_t>(to);
+        m.p[m.n] = static_cast<float>(q);
+        ++m.n;
+      }
+      table_[static_cast<std::size_t>(r * kCells + o)] =
+          heuristic(State{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(o), 0});
+      reach_.push_back(std::pow(p.discount, distance(r, o)));
+    }
+  }
+}
+
+TagBelief::NodeData TagBelief::child_data(const NodeData& d, pomdp::Action a, Observation o) const {
+  NodeData c;
+  c.last = static_cast<std::uint8_t>(o + 1U);
+  const int robot = static_cast<int>(o >> 1U);
+  c.robot = static_cast<std::uint8_t>(robot);
+  if ((o & 1U) != 0) {  // seen: the opponent is in the robot's cell
+    c.opponent[static_cast<std::size_t>(robot)] = 1.0F;
+    return c;
+  }
+  // The robot's cells before the action: its known cell, or (first step) every cell from which
+  // the action leads to the observed one, equally likely.
+  std::array<std::uint8_t, kCells> before{};
+  int n_before = 0;
+  if (d.robot != kUnknownCell) {
+    before[0] = d.robot;
+    n_before = 1;
+  } else {
+    for (int cell = 0; cell < kCells; ++cell) {
+      const int after = a == kTag ? cell : moved(cell, static_cast<int>(a));
+      if (after == robot) before[static_cast<std::size_t>(n_before++)] = static_cast<std::uint8_t>(cell);
+    }
+  }
+  std::array<double, kCells> next{};
+  for (int i = 0; i < n_before; ++i) {
+    const int r = before[static_cast<std::size_t>(i)];
+    for (int from = 0; from < kCells; ++from) {
+      // At the first step a Tag from the opponent's cell would have ended the episode.
+      const bool tagged = d.robot == kUnknownCell && a == kTag && from == r;
+      const double pf = tagged ? 0.0 : d.opponent[static_cast<std::size_t>(from)];
+      if (pf == 0.0) continue;
+      const Moves& m = moves_[static_cast<std::size_t>(r * kCells + from)];
+      for (int j = 0; j < m.n; ++j) next[m.to[static_cast<std::size_t>(j)]] += pf * m.p[static_cast<std::size_t>(j)];
+    }
+  }
+  next[static_cast<std::size_t>(robot)] = 0.0;  // not seen
+  double total = 0.0;
+  for (double v : next) total += v;
+  if (!(total > 0.0)) {  // an observation the history makes impossible: keep the prediction's support
+    c.opponent.fill(1.0F / static_cast<float>(kCells - 1));
+    c.opponent[static_cast<std::size_t>(robot)] = 0.0F;
+    return c;
+  }
+  for (int cell = 0; cell < kCells; ++cell)
+    c.opponent[static_cast<std::size_t>(cell)] = static_cast<float>(next[static_cast<std::size_t>(cell)] / total);
+  return c;
+}
+
+double TagBelief::policy_value(const NodeData& d) const {
+  const double g = params().discount;
+  std::array<double, kCells> u{};  // P(not seen yet, opponent in cell)
+  for (int c = 0; c < kCells; ++c) u[static_cast<std::size_t>(c)] = d.opponent[static_cast<std::size_t>(c)];
+  int robot = d.robot;
+  double value = 0.0;
+  double gt = 1.0;  // g^t
+  for (int t = 0; t < kn_.policy_steps; ++t) {
+    double alive = 0.0;
+    int target = robot;
+    double best = -1.0;
+    const double* reach = reach_.data() + static_cast<std::ptrdiff_t>(robot) * kCells;
+    for (int c = 0; c < kCells; ++c) {
+      const double m = u[static_cast<std::size_t>(c)];
+      alive += m;
+      if (m * reach[c] > best) {
+        best = m * reach[c];
+        target = c;
+      }
+    }
+    if (alive < 1e-9) return value;
+    // The move (never into a wall) that brings the robot nearest the target.
+    int next = robot;
+    int nearest = 1 << 20;
+    for (int dir = 0; dir < 4; ++dir) {
+      const int to = moved(robot, dir);
+      if (to == robot) continue;
+      const int dist = distance(to, target);
+      if (dist < nearest) {
+        nearest = dist;
+        next = to;
+      }
+    }
+    std::array<double, kCells> v{};
+    for (int from = 0; from < kCells; ++from) {
+      const double m = u[static_cast<std::size_t>(from)];
+      if (m == 0.0) continue;
+      const Moves& mv = moves_[static_cast<std::size_t>(robot * kCells + from)];
+      for (int j = 0; j < mv.n; ++j) v[mv.to[static_cast<std::size_t>(j)]] += m * mv.p[static_cast<std::size_t>(j)];
+    }
+    value -= gt * params().move_cost * alive;
+    gt *= g;
+    robot = next;
+    const double caught = v[static_cast<std::size_t>(robot)];
+    value += gt * caught * params().tag_reward;  // tagged at step t + 1
+    v[static_cast<std::size_t>(robot)] = 0.0;
+    u = v;
+  }
+  // What is still unseen: the chase estimate from where the robot is.
+  const double* h = table_.data() + static_cast<std::ptrdiff_t>(robot) * kCells;
+  double tail = 0.0;
+  for (int c = 0; c < kCells; ++c) tail += u[static_cast<std::size_t>(c)] * h[c];
+  return value + gt * tail;
+}
+
 int Tag::distance(int a, int b) const { return std::abs(row(a) - row(b)) + std::abs(col(a) - col(b)); }
 
 }  // namespace ctp::problems

@@ -181,12 +181,15 @@ class TagKnowledge : public Tag {
   [[nodiscard]] NodeData child_data(NodeData /*d*/, pomdp::Action /*a*/, Observation o) const {
     return static_cast<NodeData>(o + 1U);
   }
-  void node_actions(NodeData d, const State& /*s*/, pomdp::ActionList& out) const {
-    if (d == 0) {
+  void node_actions(NodeData d, const State& /*s*/, pomdp::ActionList& out) const { preferred_actions(d, out); }
+
+  /// The preferred actions after `last` (0 before the first observation, else observation + 1).
+  void preferred_actions(std::uint8_t last, pomdp::ActionList& out) const {
+    if (last == 0) {
       for (pomdp::Action a = kNorth; a <= kWest; ++a) out.push_back(a);
       return;
     }
-    const auto o = static_cast<unsigned>(d - 1U);
+    const auto o = static_cast<unsigned>(last - 1U);
     if ((o & 1U) != 0) {
       out.push_back(kTag);
       return;
@@ -196,6 +199,88 @@ class TagKnowledge : public Tag {
       if (moved(cell, dir) != cell) out.push_back(static_cast<pomdp::Action>(dir));
     }
   }
+};
+
+/// Tag with the exact belief at each ABT node: the same POMDP as Tag. A node's data is the
+/// posterior over the opponent's cell given the node's action-observation history (Bayes' filter:
+/// the opponent's move relative to the robot's cell before the action, then the observation; at
+/// the first step the robot's cell before the action is any cell from which the action reaches the
+/// observed one, uniformly, as the initial belief is uniform and independent), with the last
+/// observation. The leaf value is the chase estimate (Tag's heuristic table, `heuristic` and
+/// `heuristic_steps_per_cell`) averaged over that posterior, E_b[h(robot, opponent)], instead of
+/// its value at the history's own, unobserved, opponent cell: the same value in expectation over
+/// the node's particles, without the noise of which cell each history happened to draw, and the
+/// same for every history that reaches the node (a leaf value that depends only on what the robot
+/// knows). Optionally the preferred actions of TagKnowledge.
+class TagBelief : public Tag {
+ public:
+  struct Knowledge {
+    bool preferred_actions = false;  ///< search TagKnowledge's preferred actions
+    /// > 0: the leaf value is instead the exact expected return, under the node's posterior, of
+    /// the policy "move towards the cell of largest P(opponent) * g^distance; Tag when seen" for
+    /// this many steps, then the averaged chase estimate of the posterior left (policy_value).
+    int policy_steps = 0;
+  };
+  static constexpr std::uint8_t kUnknownCell = 0xFF;
+  struct NodeData {
+    std::array<float, kCells> opponent{};  ///< P(opponent in cell | history), sums to 1
+    std::uint8_t robot = kUnknownCell;     ///< the robot's cell (known after the first step)
+    std::uint8_t last = 0;                 ///< 0 before the first observation, else observation + 1
+    friend bool operator==(const NodeData&, const NodeData&) = default;
+  };
+
+  TagBelief() : TagBelief(Params{}, Knowledge{}) {}
+  TagBelief(Params p, Knowledge kn);
+
+  [[nodiscard]] const Knowledge& knowledge() const { return kn_; }
+
+  [[nodiscard]] NodeData root_data() const {
+    NodeData d;
+    d.opponent.fill(1.0F / static_cast<float>(kCells));
+    return d;
+  }
+  [[nodiscard]] NodeData child_data(const NodeData& d, pomdp::Action a, Observation o) const;
+  void node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const {
+    if (kn_.preferred_actions) {
+      preferred_.preferred_actions(d.last, out);
+    } else {
+      legal_actions(s, out);
+    }
+  }
+  [[nodiscard]] double node_heuristic(const State& s, const NodeData& d) const {
+    if (s.tagged != 0) return 0.0;
+    if (d.robot == kUnknownCell) return heuristic(s);
+    return kn_.policy_steps > 0 ? policy_value(d) : expected_heuristic(d.robot, d);
+  }
+  /// The expected return from the node's belief of the search policy of Knowledge::policy_steps.
+  /// Its actions depend only on the observations, which until the opponent is seen are all "not
+  /// seen": so it is one sequence of moves, and its value is computed exactly by carrying the
+  /// probability mass of "not seen yet" through the opponent's moves (no sampling): each step
+  /// costs -1 times the mass still unseen, and the mass that the robot's new cell catches is
+  /// tagged at the next step (+10, discounted). An executable policy's value: up to the chase
+  /// estimate at its end, a lower bound on the belief's optimal value, and one that accounts
+  /// for the robot not knowing where the opponent is.
+  [[nodiscard]] double policy_value(const NodeData& d) const;
+  /// E_b[h(robot, opponent)] under the node's posterior.
+  [[nodiscard]] double expected_heuristic(int robot, const NodeData& d) const {
+    const double* h = table_.data() + static_cast<std::ptrdiff_t>(robot) * kCells;
+    double v = 0.0;
+    for (int c = 0; c < kCells; ++c) v += static_cast<double>(d.opponent[static_cast<std::size_t>(c)]) * h[c];
+    return v;
+  }
+
+ private:
+  /// The opponent's moves from one cell with the robot at another: up to 5 successors.
+  struct Moves {
+    std::array<std::uint8_t, 5> to{};
+    std::array<float, 5> p{};
+    std::uint8_t n = 0;
+  };
+  Knowledge kn_;
+  TagKnowledge preferred_;
+  std::vector<Moves> moves_;   ///< [robot * kCells + opponent]
+  std::vector<double> table_;  ///< the leaf table, [robot * kCells + opponent]
+  std::vector<double> reach_;  ///< g^distance, [cell * kCells + cell]
 };
 
 }  // namespace ctp::problems
