@@ -196,7 +196,8 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
     }
   }
   if (auto r = root.find("run")) {
-    r->expect_map({"time_limit_s", "physics_step_s", "safe_distance_m"});
+    r->expect_map({"time_limit_s", "physics_step_s", "safe_distance_m", "car_following"});
+    s.base.world.car_following = r->get("car_following", s.base.world.car_following);
     s.base.world.time_limit_s = r->get("time_limit_s", s.base.world.time_limit_s);
     s.base.world.physics_step_s = r->get("physics_step_s", s.base.world.physics_step_s);
     s.base.world.safe_distance_m = r->get("safe_distance_m", s.base.world.safe_distance_m);

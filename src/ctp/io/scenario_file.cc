@@ -301,8 +301,9 @@ sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir)
   }
   if (auto p = root.find("planner")) parse_planner(*p, s, base_dir);
   if (auto r = root.find("run")) {
-    r->expect_map({"seed", "time_limit_s", "physics_step_s", "safe_distance_m"});
+    r->expect_map({"seed", "time_limit_s", "physics_step_s", "safe_distance_m", "car_following"});
     s.seed = r->get_uint64("seed", 1);
+    s.world.car_following = r->get("car_following", s.world.car_following);
     s.world.time_limit_s = r->get("time_limit_s", s.world.time_limit_s);
     s.world.physics_step_s = r->get("physics_step_s", s.world.physics_step_s);
     s.world.safe_distance_m = r->get("safe_distance_m", s.world.safe_distance_m);
@@ -433,7 +434,7 @@ nlohmann::json to_json(const sim::Scenario& s) {
         {"recommendation", pomdp::to_string(p.abt.recommendation)}}},
       {"pomcp", {{"ucb_c", p.pomcp.ucb_c}, {"max_depth", p.pomcp.max_depth}, {"min_particles", p.pomcp.min_particles}}}};
   j["run"] = {{"seed", s.seed}, {"time_limit_s", s.world.time_limit_s}, {"physics_step_s", s.world.physics_step_s},
-              {"safe_distance_m", s.world.safe_distance_m}};
+              {"safe_distance_m", s.world.safe_distance_m}, {"car_following", s.world.car_following}};
   return j;
 }
 

@@ -60,6 +60,8 @@ void WorldParams::validate() const {
   if (!(comfort_decel_mps2 > 0.0)) throw InvalidInputError("run.comfort_decel_mps2: expected > 0");
   if (!(comfort_accel_mps2 > 0.0)) throw InvalidInputError("run.comfort_accel_mps2: expected > 0");
   if (!(ego_max_brake_mps2 > 0.0)) throw InvalidInputError("run.ego_max_brake_mps2: expected > 0");
+  if (!(follow_min_gap_m >= 0.0 && follow_reaction_s >= 0.0 && follow_brake_mps2 > 0.0 && follow_max_brake_mps2 > 0.0))
+    throw InvalidInputError("car following: expected gap and reaction time >= 0, braking > 0");
 }
 
 World::World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
@@ -140,8 +142,7 @@ lt::PlannerInput World::perceive() const {
   return in;
 }
 
-void World::step_vehicle(WorldVehicle& v, double dt) {
-  if (!v.present) return;
+double World::behaviour_accel(WorldVehicle& v, double dt) {
   if (v.spec.change_at_s && !v.changed && t_s_ >= *v.spec.change_at_s && v.s_m < 0.0) {
     v.changed = true;
     v.intention = v.spec.change_to;
@@ -149,7 +150,10 @@ void World::step_vehicle(WorldVehicle& v, double dt) {
   }
   double a = 0.0;
   switch (v.spec.behaviour) {
-    case Behaviour::constant_speed: break;
+    case Behaviour::constant_speed:
+      // Its cruise speed (only car following ever takes it off it).
+      a = std::clamp((v.cruise_mps - v.v_mps) / dt, -params_.comfort_decel_mps2, params_.comfort_accel_mps2);
+      break;
     case Behaviour::slow_to_turn: {
       double target = v.cruise_mps;
       if (v.intention != ix::Intention::straight) {
@@ -186,9 +190,49 @@ void World::step_vehicle(WorldVehicle& v, double dt) {
       break;
     }
   }
-  const double v1 = std::max(0.0, v.v_mps + a * dt);
-  v.s_m += lt::travel(v.v_mps, a, dt, std::numeric_limits<double>::infinity());
-  v.v_mps = v1;
+  return a;
+}
+
+std::optional<double> World::following_accel(const WorldVehicle& v, double dt) const {
+  // The nearest vehicle ahead in the same lane whose body is still on v's route: routes from one
+  // lane coincide up to the stop line (s = 0) and diverge after it, so a leader on another route
+  // counts until its rear is kDivergedM past the stop line (where a turn has taken it aside).
+  const WorldVehicle* lead = nullptr;
+  for (const WorldVehicle& l : vehicles_) {
+    if (&l == &v || !l.present || l.spec.approach != v.spec.approach || l.spec.lane != v.spec.lane) continue;
+    if (l.s_m <= v.s_m) continue;
+    constexpr double kDivergedM = 3.0;
+    const bool on_route = l.intention == v.intention || l.s_m - 0.5 * l.spec.size.length_m <= kDivergedM;
+    if (on_route && (lead == nullptr || l.s_m < lead->s_m)) lead = &l;
+  }
+  if (lead == nullptr) return std::nullopt;
+  const double gap = lead->s_m - 0.5 * lead->spec.size.length_m - (v.s_m + 0.5 * v.spec.size.length_m);
+  const double b = params_.follow_brake_mps2;
+  const double room = gap - params_.follow_min_gap_m - v.v_mps * params_.follow_reaction_s;
+  const double v_safe = std::sqrt(std::max(0.0, 2.0 * b * room + lead->v_mps * lead->v_mps));
+  return std::max(-params_.follow_max_brake_mps2, (v_safe - v.v_mps) / dt);
+}
+
+void World::step_vehicles(double dt) {
+  // Every acceleration from the same instant, then every vehicle moves.
+  accel_.resize(vehicles_.size());
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    WorldVehicle& v = vehicles_[i];
+    if (!v.present) continue;
+    double a = behaviour_accel(v, dt);
+    if (params_.car_following) {
+      if (const auto f = following_accel(v, dt)) a = std::min(a, *f);
+    }
+    accel_[i] = a;
+  }
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    WorldVehicle& v = vehicles_[i];
+    if (!v.present) continue;
+    const double a = accel_[i];
+    const double v1 = std::max(0.0, v.v_mps + a * dt);
+    v.s_m += lt::travel(v.v_mps, a, dt, std::numeric_limits<double>::infinity());
+    v.v_mps = v1;
+  }
 }
 
 void World::measure() {
@@ -240,7 +284,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
     ego_s_ += lt::travel(ego_v_, accel_mps2, dt, vmax);  // exact at a stop, as in the model
     ego_v_ = v1;
     if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
-    for (WorldVehicle& v : vehicles_) step_vehicle(v, dt);
+    step_vehicles(dt);
     t_s_ += dt;
     for (WorldVehicle& v : vehicles_) {
       if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;

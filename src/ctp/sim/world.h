@@ -56,6 +56,16 @@ struct WorldParams {
   double comfort_decel_mps2 = 2.0;  ///< slow_to_turn braking
   double comfort_accel_mps2 = 1.5;
   double ego_max_brake_mps2 = 4.0;  ///< the ego's controller may brake this hard to respect its speed envelope
+  /// Car following among the other vehicles: a vehicle behind another in its lane, on its route,
+  /// keeps to the speed from which it could stop behind it were the leader to brake
+  /// (`follow_brake_mps2` both, after `follow_reaction_s`, leaving `follow_min_gap_m` bumper to
+  /// bumper): v_safe = sqrt(2 b (gap - min_gap - v t_r) + v_leader^2), braking at up to
+  /// `follow_max_brake_mps2`. Off: vehicles ignore each other (and may overlap).
+  bool car_following = true;
+  double follow_min_gap_m = 1.0;
+  double follow_reaction_s = 0.3;
+  double follow_brake_mps2 = 3.0;
+  double follow_max_brake_mps2 = 6.0;
   void validate() const;
 };
 
@@ -111,7 +121,11 @@ class World {
   double max_lateral_accel_mps2() const { return max_lat_; }
 
  private:
-  void step_vehicle(WorldVehicle& v, double dt);
+  /// The acceleration of v's own behaviour over the next dt (draws its noise).
+  double behaviour_accel(WorldVehicle& v, double dt);
+  /// The acceleration that car following allows v behind its leader, if it has one.
+  std::optional<double> following_accel(const WorldVehicle& v, double dt) const;
+  void step_vehicles(double dt);
   void measure();
   geom::Footprint ego_footprint() const;
   geom::Footprint vehicle_footprint(const WorldVehicle& v) const;
@@ -126,6 +140,7 @@ class World {
   WorldParams params_;
   pomdp::Rng rng_;
   std::vector<WorldVehicle> vehicles_;
+  std::vector<double> accel_;  // per vehicle, within a physics step
   double t_s_ = 0.0;
   double ego_s_ = 0.0;
   double ego_v_ = 0.0;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "ctp/common/error.h"
 
 namespace ctp::sim {
@@ -53,6 +56,101 @@ TEST(World, SlowToTurnBrakesBeforeItsArc) {
   }
   EXPECT_LT(min_v, 6.0);                        // sqrt(2.5 * 9.25) = 4.8 m/s on the arc
   EXPECT_GT(w.vehicles()[0].v_mps, min_v + 1.0);  // and speeds up again after it
+}
+
+// A world with the ego parked far from the intersection.
+World parked_ego(const ix::Intersection& x, std::vector<OncomingSpec> others, WorldParams params = {}) {
+  return World(x, lt::PathFamily::ctp, EgoStart{80.0, 0.0, {}}, std::move(others), params, 7);
+}
+
+// The smallest footprint distance between any two other vehicles over the next `seconds`.
+double closest_between_vehicles(World& w, double seconds) {
+  double closest = 1e9;
+  for (int k = 0; k < static_cast<int>(seconds / 0.05); ++k) {
+    w.advance(0.0, false, -1, 0.05);
+    const auto& vs = w.vehicles();
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      for (std::size_t j = i + 1; j < vs.size(); ++j) {
+        const auto f = [&](const WorldVehicle& v) {
+          return geom::Footprint{v.route.point_at(v.s_m), geom::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m,
+                                 v.spec.size.width_m};
+        };
+        closest = std::min(closest, geom::distance(f(vs[i]), f(vs[j])));
+      }
+    }
+  }
+  return closest;
+}
+
+// A vehicle behind another in its lane keeps clear of it whatever the leader does (slows for its
+// turn, drives noisily); without car following the same traffic overlaps.
+TEST(World, AFollowerNeverRunsIntoItsLeader) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  struct Case {
+    ix::Intention lead_intention;
+    Behaviour lead_behaviour;
+    ix::Intention follow_intention;
+  };
+  const Case cases[] = {{ix::Intention::right, Behaviour::slow_to_turn, ix::Intention::straight},
+                        {ix::Intention::right, Behaviour::slow_to_turn, ix::Intention::right},
+                        {ix::Intention::left, Behaviour::slow_to_turn, ix::Intention::left},
+                        {ix::Intention::straight, Behaviour::noisy, ix::Intention::straight}};
+  for (const Case& c : cases) {
+    OncomingSpec lead;
+    lead.intention = c.lead_intention;
+    lead.behaviour = c.lead_behaviour;
+    lead.style = DrivingStyle::aggressive;
+    lead.distance_m = 20.0;
+    lead.speed_mps = 12.0;
+    OncomingSpec follow;
+    follow.intention = c.follow_intention;
+    follow.distance_m = 35.0;  // 15 m behind
+    follow.speed_mps = 12.0;
+    World with_following = parked_ego(x, {lead, follow});
+    const double with = closest_between_vehicles(with_following, 12.0);
+    EXPECT_GE(with, 0.9) << static_cast<int>(c.lead_intention) << " " << static_cast<int>(c.follow_intention);
+    if (c.lead_behaviour == Behaviour::slow_to_turn && c.follow_intention == c.lead_intention) {
+      WorldParams off;
+      off.car_following = false;
+      World without = parked_ego(x, {lead, follow}, off);
+      EXPECT_LT(closest_between_vehicles(without, 12.0), 0.01);  // they overlap
+    }
+  }
+}
+
+// Car following leaves a platoon alone that drives at one speed with room to stop, and a vehicle
+// that had to slow behind a turning leader takes its cruise speed again once the leader has left
+// its route.
+TEST(World, CarFollowingLeavesFreeTrafficAloneAndLetsAFollowerResume) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  std::vector<OncomingSpec> platoon(3);
+  for (std::size_t i = 0; i < platoon.size(); ++i) {
+    platoon[i].intention = i == 1 ? ix::Intention::right : ix::Intention::straight;
+    platoon[i].distance_m = 20.0 + 15.0 * static_cast<double>(i);
+    platoon[i].speed_mps = 10.0;
+  }
+  World w = parked_ego(x, platoon);
+  EXPECT_GT(closest_between_vehicles(w, 3.0), 10.0);
+  for (std::size_t i = 0; i < platoon.size(); ++i) {
+    EXPECT_NEAR(w.vehicles()[i].s_m, -platoon[i].distance_m + 30.0, 1e-6) << i;
+    EXPECT_NEAR(w.vehicles()[i].v_mps, 10.0, 1e-9) << i;
+  }
+  OncomingSpec lead;
+  lead.intention = ix::Intention::right;
+  lead.behaviour = Behaviour::slow_to_turn;
+  lead.distance_m = 15.0;
+  lead.speed_mps = 10.0;
+  OncomingSpec follow;
+  follow.distance_m = 27.0;
+  follow.speed_mps = 10.0;
+  double slowest = 1e9;
+  World v = parked_ego(x, {lead, follow});
+  for (int k = 0; k < 200; ++k) {
+    v.advance(0.0, false, -1, 0.05);
+    slowest = std::min(slowest, v.vehicles()[1].v_mps);
+  }
+  EXPECT_LT(slowest, 8.0);                         // it slowed behind the turning leader
+  EXPECT_NEAR(v.vehicles()[1].v_mps, 10.0, 1e-6);  // and is back at its cruise speed
 }
 
 TEST(World, CollisionIsAnOverlapAndEndsTheEpisode) {
