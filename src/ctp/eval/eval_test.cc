@@ -89,6 +89,11 @@ TEST(Sweep, GridEnumeratesEveryCombinationWithPairedSeeds) {
   EXPECT_EQ(seeds.size(), s.num_scenarios());
   // The same index resolves to the same episode every time.
   EXPECT_EQ(io::to_json(make_episode(s, 17).scenario_def), io::to_json(make_episode(s, 17).scenario_def));
+  // The other vehicles follow one another unless the sweep's run block says not.
+  EXPECT_TRUE(make_episode(s, 0).scenario_def.world.car_following);
+  std::string off = kGrid;
+  off.replace(off.find("run: {time_limit_s: 30}"), 23, "run: {time_limit_s: 30, car_following: false}");
+  EXPECT_FALSE(make_episode(sweep_from(off), 0).scenario_def.world.car_following);
   EXPECT_THROW(make_episode(s, s.num_episodes()), InvalidInputError);
 }
 

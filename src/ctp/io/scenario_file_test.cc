@@ -72,6 +72,19 @@ run: {seed: 3, time_limit_s: 40}
   EXPECT_NE(j["intersection"]["map"].get<std::string>().find("fourway.osm"), std::string::npos);
 }
 
+// `run.car_following` (on unless the file says false) reaches the world and the resolved
+// parameters; anything but a boolean is an error naming the field.
+TEST(ScenarioFile, CarFollowingIsARunField) {
+  const MapScenario m("ctp_car_following");
+  sim::Scenario s = load_scenario_file(m.write("name: cf\nrun: {car_following: false}\n").string());
+  EXPECT_FALSE(s.world.car_following);
+  EXPECT_EQ(to_json(s)["run"]["car_following"], false);
+  s = load_scenario_file(m.write("name: cf\n").string());
+  EXPECT_TRUE(s.world.car_following);
+  EXPECT_EQ(to_json(s)["run"]["car_following"], true);
+  EXPECT_NE(error_of(m.write("name: cf\nrun: {car_following: maybe}\n")).find("car_following"), std::string::npos);
+}
+
 TEST(MapScenario, AnApproachMayBeNamedAsTheMapNamesIt) {
   const MapScenario m("ctp_map_scenario_names");
   const auto p = m.write(R"(intersection: {map: maps/fourway.osm, movement: N>W}

@@ -470,6 +470,13 @@ TEST(TagBelief, PolicyValueIsTheSearchPolicysExpectedReturn) {
     EXPECT_NEAR(exact, mean, 4.0 * se + 1e-3) << "trial " << trial;
   }
   EXPECT_GE(compared, 3);
+  // A node whose observation saw the opponent: Tag at once, +10 (at the first step and later).
+  const TagBelief::NodeData seen_first = m.child_data(m.root_data(), Tag::kEast, static_cast<Tag::Observation>(7 * 2 + 1));
+  EXPECT_DOUBLE_EQ(m.node_heuristic(Tag::State{7, 7, 0}, seen_first), 10.0);
+  const TagBelief::NodeData unseen = m.child_data(m.root_data(), Tag::kEast, static_cast<Tag::Observation>(12 * 2));
+  const TagBelief::NodeData seen_later = m.child_data(unseen, Tag::kEast, static_cast<Tag::Observation>(13 * 2 + 1));
+  EXPECT_DOUBLE_EQ(m.node_heuristic(Tag::State{13, 13, 0}, seen_later), 10.0);
+  EXPECT_LT(m.node_heuristic(Tag::State{12, 3, 0}, unseen), 10.0);
   // Zero steps of the policy: the averaged chase estimate.
   TagBelief::Knowledge none;
   const TagBelief avg(tp, none);

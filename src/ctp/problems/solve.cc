@@ -65,6 +65,7 @@ SolveOptions resolve(const SolveOptions& in) {
   if (o.ucb_c < 0.0) o.ucb_c = spec.kind == ProblemSpec::kTiger ? 110.0 : spec.kind == ProblemSpec::kRockSample ? 5.0 : 10.0;
   if (o.min_particles <= 0) o.min_particles = spec.kind == ProblemSpec::kTag ? 5000 : 1000;
   if (o.leaf.empty()) o.leaf = o.solver == "abt" ? "heuristic" : "rollout";
+  if (o.tag_heuristic == "belief" && o.tag_policy_steps < 0) o.tag_policy_steps = kDefaultTagPolicySteps;
   return o;
 }
 
@@ -253,7 +254,8 @@ void SolveOptions::validate() const {
     throw InvalidInputError("--tag-heuristic must be tapir, mdp or belief, got '" + tag_heuristic + "'");
   if (tag_policy_steps >= 0 && tag_heuristic != "belief")
     throw InvalidInputError("--tag-policy-steps sets the belief leaf value: it needs --tag-heuristic belief");
-  if (tag_policy_steps > 1000) throw InvalidInputError("--tag-policy-steps must be 0 to 1000, got " + std::to_string(tag_policy_steps));
+  if (tag_policy_steps < -1 || tag_policy_steps > 1000)  // -1: not given
+    throw InvalidInputError("--tag-policy-steps must be 0 to 1000, got " + std::to_string(tag_policy_steps));
   if (rocksample_actions != "legal" && rocksample_actions != "preferred" && rocksample_actions != "preferred-check")
     throw InvalidInputError("--rocksample-actions must be legal, preferred or preferred-check, got '" +
                             rocksample_actions + "'");

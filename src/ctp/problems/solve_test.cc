@@ -74,15 +74,25 @@ TEST(Solve, EveryKnowledgeOptionRunsDeterministically) {
   }
   for (const auto& [a, returns] : by_heuristic) EXPECT_EQ(returns.size(), 5U) << "leaf values with actions " << a;
   for (const auto& [h, returns] : by_actions) EXPECT_EQ(returns.size(), 3U) << "action sets with heuristic " << h;
-  for (const char* h : {"tapir", "mdp"}) {
+  std::set<double> tag_returns;
+  for (const char* h : {"tapir", "mdp", "belief"}) {
     for (const char* a : {"legal", "preferred"}) {
       SolveOptions o = tiny("tag", "abt");
+      o.max_steps = 30;
       o.tag_heuristic = h;
       o.tag_actions = a;
       const SolveReport x = run_solve(o);
       EXPECT_EQ(x.mean_discounted_return, run_solve(o).mean_discounted_return) << h << " " << a;
+      tag_returns.insert(x.mean_discounted_return);
+      // The belief leaf's policy length is resolved to its default, as the report records it.
+      EXPECT_EQ(x.options.tag_policy_steps, std::string(h) == "belief" ? kDefaultTagPolicySteps : -1) << h;
     }
   }
+  EXPECT_GE(tag_returns.size(), 5U);
+  SolveOptions avg = tiny("tag", "abt");
+  avg.tag_heuristic = "belief";
+  avg.tag_policy_steps = 0;
+  EXPECT_EQ(run_solve(avg).options.tag_policy_steps, 0);
 }
 
 // Reports of one configuration pool into the mean and standard error of all their episodes.
@@ -167,6 +177,8 @@ TEST(Solve, BadOptionsGiveClearErrors) {
       {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_policy_steps = 4; }, "apply to --problem tag only"},
       {"tag", "abt", [](SolveOptions& x) { x.tag_policy_steps = 4; }, "needs --tag-heuristic belief"},
       {"tag", "abt", [](SolveOptions& x) { x.tag_heuristic = "belief"; x.tag_policy_steps = 1001; }, "0 to 1000"},
+      {"tag", "abt", [](SolveOptions& x) { x.tag_heuristic = "belief"; x.tag_policy_steps = -3; }, "0 to 1000"},
+      {"tag", "abt", [](SolveOptions& x) { x.tag_policy_steps = -3; }, "0 to 1000"},
       {"tag", "pomcp", [](SolveOptions& x) { x.leaf = "heuristic"; x.tag_heuristic = "belief"; }, "needs ABT's node data"},
       {"tag", "abt", [](SolveOptions& x) { x.leaf = "rollout"; x.tag_heuristic = "belief"; }, "this run's leaves are rollouts"},
   };

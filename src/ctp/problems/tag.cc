@@ -186,7 +186,9 @@ double TagBelief::policy_value(const NodeData& d) const {
   std::array<double, kCells> u{};  // P(not seen yet, opponent in cell)
   for (int c = 0; c < kCells; ++c) u[static_cast<std::size_t>(c)] = d.opponent[static_cast<std::size_t>(c)];
   int robot = d.robot;
-  double value = 0.0;
+  // The opponent seen in the robot's cell: Tag now.
+  double value = u[static_cast<std::size_t>(robot)] * params().tag_reward;
+  u[static_cast<std::size_t>(robot)] = 0.0;
   double gt = 1.0;  // g^t
   for (int t = 0; t < kn_.policy_steps; ++t) {
     double alive = 0.0;

@@ -252,7 +252,8 @@ class TagBelief : public Tag {
     if (d.robot == kUnknownCell) return heuristic(s);
     return kn_.policy_steps > 0 ? policy_value(d) : expected_heuristic(d.robot, d);
   }
-  /// The expected return from the node's belief of the search policy of Knowledge::policy_steps.
+  /// The expected return from the node's belief of the search policy of Knowledge::policy_steps
+  /// (Tag at once if the node's observation saw the opponent, +10).
   /// Its actions depend only on the observations, which until the opponent is seen are all "not
   /// seen": so it is one sequence of moves, and its value is computed exactly by carrying the
   /// probability mass of "not seen yet" through the opponent's moves (no sampling): each step
