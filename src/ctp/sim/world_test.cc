@@ -118,6 +118,34 @@ TEST(World, AFollowerNeverRunsIntoItsLeader) {
   }
 }
 
+// A platoon of four behind a leader slowing for its turn, with a late vehicle appearing close
+// behind and one changing its mind, keeps clear bumper to bumper all along.
+TEST(World, APlatoonBehindASlowingLeaderKeepsClear) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  for (const ix::Intention turn : {ix::Intention::right, ix::Intention::left}) {
+    std::vector<OncomingSpec> v(5);
+    v[0].intention = turn;
+    v[0].behaviour = Behaviour::slow_to_turn;
+    v[0].distance_m = 10.0;
+    v[0].speed_mps = 12.0;
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      v[i].distance_m = 10.0 + 11.0 * static_cast<double>(i);  // 11 m headways at 12 m/s
+      v[i].speed_mps = 12.0;
+      v[i].intention = i % 2 == 1 ? turn : ix::Intention::straight;
+    }
+    v[2].change_at_s = 0.5;  // straight, then the leader's turn
+    v[2].change_to = turn;
+    v[4].appear_s = 1.0;  // appears 11 m behind the one ahead of it, wherever that is by then
+    v[4].behaviour = Behaviour::noisy;
+    World w = parked_ego(x, v);
+    EXPECT_GE(closest_between_vehicles(w, 15.0), 0.5) << static_cast<int>(turn);
+    WorldParams off;
+    off.car_following = false;
+    World without = parked_ego(x, v, off);
+    EXPECT_LT(closest_between_vehicles(without, 15.0), 0.01) << static_cast<int>(turn);  // they overlap
+  }
+}
+
 // Car following leaves a platoon alone that drives at one speed with room to stop, and a vehicle
 // that had to slow behind a turning leader takes its cruise speed again once the leader has left
 // its route.
