@@ -325,7 +325,9 @@ TEST(Tag, MdpHeuristicIsTheFullyObservableValue) {
 TEST(TagBelief, NodeDataIsThePosteriorOfTheOpponentsCell) {
   Tag::Params tp;
   tp.heuristic_steps_per_cell = 2.0;
-  const TagBelief m(tp, TagBelief::Knowledge{});
+  TagBelief::Knowledge averaged;
+  averaged.policy_steps = 0;  // the leaf value checked below is the averaged chase estimate
+  const TagBelief m(tp, averaged);
   const Tag plain(tp);
   Rng env(31);
   int compared = 0;
@@ -479,6 +481,7 @@ TEST(TagBelief, PolicyValueIsTheSearchPolicysExpectedReturn) {
   EXPECT_LT(m.node_heuristic(Tag::State{12, 3, 0}, unseen), 10.0);
   // Zero steps of the policy: the averaged chase estimate.
   TagBelief::Knowledge none;
+  none.policy_steps = 0;
   const TagBelief avg(tp, none);
   const TagBelief::NodeData d = avg.child_data(avg.root_data(), Tag::kWest, static_cast<Tag::Observation>(10 * 2));
   EXPECT_EQ(avg.node_heuristic(Tag::State{10, 3, 0}, d), avg.expected_heuristic(10, d));

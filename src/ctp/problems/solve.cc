@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "ctp/common/error.h"
@@ -190,6 +192,17 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
   }
 }
 
+/// Mean of the per-episode returns and its standard error (sample standard deviation / sqrt n).
+std::pair<double, double> mean_and_stderr(const std::vector<double>& x) {
+  const auto n = static_cast<double>(x.size());
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  const double mean = sum / n;
+  double ss = 0.0;
+  for (double v : x) ss += (v - mean) * (v - mean);
+  return {mean, x.size() > 1 ? std::sqrt(ss / (n - 1.0)) / std::sqrt(n) : 0.0};
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -294,7 +307,7 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
       if (o.tag_heuristic == "belief") {
         TagBelief::Knowledge kn;
         kn.preferred_actions = o.tag_actions == "preferred";
-        kn.policy_steps = o.tag_policy_steps >= 0 ? o.tag_policy_steps : kDefaultTagPolicySteps;
+        kn.policy_steps = o.tag_policy_steps;  // resolved: the default filled in
         run_all(TagBelief(tp, kn), o, rep, acc, progress);
       } else if (o.tag_actions == "preferred") {
         run_all(TagKnowledge(tp), o, rep, acc, progress);
@@ -306,21 +319,18 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   }
   rep.runs = static_cast<int>(rep.episodes.size());
   const double n = static_cast<double>(rep.runs);
-  double sum = 0.0;
+  std::vector<double> returns;
   double sum_u = 0.0;
   double steps = 0.0;
   for (const auto& e : rep.episodes) {
-    sum += e.discounted_return;
+    returns.push_back(e.discounted_return);
     sum_u += e.undiscounted_return;
     steps += e.steps;
     rep.lost_belief_runs += e.lost_belief ? 1 : 0;
   }
-  rep.mean_discounted_return = sum / n;
+  std::tie(rep.mean_discounted_return, rep.stderr_discounted_return) = mean_and_stderr(returns);
   rep.mean_undiscounted_return = sum_u / n;
   rep.mean_steps = steps / n;
-  double var = 0.0;
-  for (const auto& e : rep.episodes) var += (e.discounted_return - rep.mean_discounted_return) * (e.discounted_return - rep.mean_discounted_return);
-  rep.stderr_discounted_return = rep.runs > 1 ? std::sqrt(var / (n - 1.0)) / std::sqrt(n) : 0.0;
   rep.iterations_per_second = acc.search_s > 0.0 ? acc.iterations / acc.search_s : 0.0;
   rep.mean_iterations_per_step = acc.steps > 0.0 ? acc.iterations / acc.steps : 0.0;
   double ms = 0.0;
@@ -394,20 +404,11 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
       throw InvalidInputError(name + ": differs from " + out.parts.front().name +
                               " in more than its seed and run count (problem, solver, budget or options); not pooled");
     }
-    double sum = 0.0;
-    for (double x : returns) sum += x;
-    out.parts.push_back({name, returns.size(), sum / static_cast<double>(returns.size())});
+    out.parts.push_back({name, returns.size(), mean_and_stderr(returns).first});
     all.insert(all.end(), returns.begin(), returns.end());
   }
-  const auto n = static_cast<double>(all.size());
-  double sum = 0.0;
-  for (double x : all) sum += x;
-  const double mean = sum / n;
-  double ss = 0.0;
-  for (double x : all) ss += (x - mean) * (x - mean);
   out.runs = all.size();
-  out.mean_discounted_return = mean;
-  out.stderr_discounted_return = all.size() > 1 ? std::sqrt(ss / (n - 1.0)) / std::sqrt(n) : 0.0;
+  std::tie(out.mean_discounted_return, out.stderr_discounted_return) = mean_and_stderr(all);
   return out;
 }
 

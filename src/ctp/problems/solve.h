@@ -8,12 +8,14 @@
 #include <utility>
 #include <vector>
 
+#include "ctp/problems/tag.h"
+
 namespace ctp::problems {
 
-/// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
 /// Steps of TagBelief's search policy behind the belief leaf value when not given.
-inline constexpr int kDefaultTagPolicySteps = 12;
+inline constexpr int kDefaultTagPolicySteps = TagBelief::Knowledge{}.policy_steps;
 
+/// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
 struct SolveOptions {
   std::string problem = "tag";   ///< tiger | rocksample:N:K | tag
   std::string solver = "abt";    ///< abt | pomcp

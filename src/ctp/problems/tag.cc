@@ -114,7 +114,7 @@ double Tag::opponent_move_probability(int robot, int opp, int to) const {
   return p;
 }
 
-TagBelief::TagBelief(Params p, Knowledge kn) : Tag(p), kn_(kn), preferred_(p) {
+TagBelief::TagBelief(Params p, Knowledge kn) : Tag(p), kn_(kn) {
   moves_.resize(static_cast<std::size_t>(kCells * kCells));
   table_.resize(static_cast<std::size_t>(kCells * kCells));
   for (int r = 0; r < kCells; ++r) {

@@ -125,6 +125,24 @@ class Tag {
   /// Manhattan distance between two cells.
   [[nodiscard]] int distance(int a, int b) const;
 
+  /// TagKnowledge's preferred actions after `last` (0 before the first observation, else the
+  /// observation + 1): see TagKnowledge.
+  void preferred_actions(std::uint8_t last, pomdp::ActionList& out) const {
+    if (last == 0) {
+      for (pomdp::Action a = kNorth; a <= kWest; ++a) out.push_back(a);
+      return;
+    }
+    const auto o = static_cast<unsigned>(last - 1U);
+    if ((o & 1U) != 0) {
+      out.push_back(kTag);
+      return;
+    }
+    const int cell = static_cast<int>(o >> 1U);
+    for (int dir = 0; dir < 4; ++dir) {
+      if (moved(cell, dir) != cell) out.push_back(static_cast<pomdp::Action>(dir));
+    }
+  }
+
  private:
   int move_opponent(int robot, int opp, pomdp::Rng& rng) const {
     if (rng.bernoulli(p_.opponent_stay_probability)) return opp;
@@ -182,23 +200,6 @@ class TagKnowledge : public Tag {
     return static_cast<NodeData>(o + 1U);
   }
   void node_actions(NodeData d, const State& /*s*/, pomdp::ActionList& out) const { preferred_actions(d, out); }
-
-  /// The preferred actions after `last` (0 before the first observation, else observation + 1).
-  void preferred_actions(std::uint8_t last, pomdp::ActionList& out) const {
-    if (last == 0) {
-      for (pomdp::Action a = kNorth; a <= kWest; ++a) out.push_back(a);
-      return;
-    }
-    const auto o = static_cast<unsigned>(last - 1U);
-    if ((o & 1U) != 0) {
-      out.push_back(kTag);
-      return;
-    }
-    const int cell = static_cast<int>(o >> 1U);
-    for (int dir = 0; dir < 4; ++dir) {
-      if (moved(cell, dir) != cell) out.push_back(static_cast<pomdp::Action>(dir));
-    }
-  }
 };
 
 /// Tag with the exact belief at each ABT node: the same POMDP as Tag. A node's data is the
@@ -206,20 +207,20 @@ class TagKnowledge : public Tag {
 /// the opponent's move relative to the robot's cell before the action, then the observation; at
 /// the first step the robot's cell before the action is any cell from which the action reaches the
 /// observed one, uniformly, as the initial belief is uniform and independent), with the last
-/// observation. The leaf value is the chase estimate (Tag's heuristic table, `heuristic` and
-/// `heuristic_steps_per_cell`) averaged over that posterior, E_b[h(robot, opponent)], instead of
-/// its value at the history's own, unobserved, opponent cell: the same value in expectation over
-/// the node's particles, without the noise of which cell each history happened to draw, and the
-/// same for every history that reaches the node (a leaf value that depends only on what the robot
-/// knows). Optionally the preferred actions of TagKnowledge.
+/// observation. The leaf value depends only on what the robot knows, not on the history's own,
+/// unobserved, opponent cell: the expected return under the posterior of a search policy
+/// (policy_value, Knowledge::policy_steps), or with policy_steps 0 the chase estimate (Tag's
+/// heuristic table, `heuristic` and `heuristic_steps_per_cell`) averaged over the posterior,
+/// E_b[h(robot, opponent)]. Optionally the preferred actions of TagKnowledge.
 class TagBelief : public Tag {
  public:
   struct Knowledge {
     bool preferred_actions = false;  ///< search TagKnowledge's preferred actions
-    /// > 0: the leaf value is instead the exact expected return, under the node's posterior, of
-    /// the policy "move towards the cell of largest P(opponent) * g^distance; Tag when seen" for
-    /// this many steps, then the averaged chase estimate of the posterior left (policy_value).
-    int policy_steps = 0;
+    /// > 0: the leaf value is the exact expected return, under the node's posterior, of the
+    /// policy "move towards the cell of largest P(opponent) * g^distance; Tag when seen" for this
+    /// many steps, then the averaged chase estimate of the posterior left (policy_value); 0: the
+    /// averaged chase estimate alone. 12: docs/solvers.md, "Tag: a leaf value from the posterior".
+    int policy_steps = 12;
   };
   static constexpr std::uint8_t kUnknownCell = 0xFF;
   struct NodeData {
@@ -242,7 +243,7 @@ class TagBelief : public Tag {
   [[nodiscard]] NodeData child_data(const NodeData& d, pomdp::Action a, Observation o) const;
   void node_actions(const NodeData& d, const State& s, pomdp::ActionList& out) const {
     if (kn_.preferred_actions) {
-      preferred_.preferred_actions(d.last, out);
+      preferred_actions(d.last, out);
     } else {
       legal_actions(s, out);
     }
@@ -278,7 +279,6 @@ class TagBelief : public Tag {
     std::uint8_t n = 0;
   };
   Knowledge kn_;
-  TagKnowledge preferred_;
   std::vector<Moves> moves_;   ///< [robot * kCells + opponent]
   std::vector<double> table_;  ///< the leaf table, [robot * kCells + opponent]
   std::vector<double> reach_;  ///< g^distance, [cell * kCells + cell]
