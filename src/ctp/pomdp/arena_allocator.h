@@ -7,6 +7,14 @@
 /// 2 MiB-aligned and, on Linux, marked for transparent huge pages (madvise(MADV_HUGEPAGE), which
 /// works when the system's THP mode is "madvise" or "always"): 512 times fewer faults. Smaller
 /// blocks come from std::allocator. Stateless; all instances are interchangeable.
+///
+/// A huge page the kernel has to assemble afresh is expensive: with THP defrag "madvise" (Debian's
+/// default) the fault compacts memory first; on the 2-core machine of docs/solvers.md the first
+/// touch of fresh huge pages ran at about 460 MB/s (4 to 6 ms per 2 MiB, inside a search), against
+/// 6-7 GB/s for huge pages the process had freed and taken again. Freed large blocks are therefore
+/// kept in a process-wide BlockCache (bounded, default 1 GiB) and handed out again before anything
+/// new is asked of the kernel: an arena that shrinks after a prune, or a solver built for the next
+/// episode, reuses pages that are already mapped and zeroed.
 
 #include <algorithm>
 #include <cstddef>
@@ -14,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <type_traits>
 #include <utility>
@@ -23,7 +32,97 @@
 #include <sys/mman.h>
 #endif
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/asan_interface.h>
+#define CTP_ARENA_POISON(p, n) ASAN_POISON_MEMORY_REGION((p), (n))
+#define CTP_ARENA_UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION((p), (n))
+#else
+#define CTP_ARENA_POISON(p, n) ((void)(p), (void)(n))
+#define CTP_ARENA_UNPOISON(p, n) ((void)(p), (void)(n))
+#endif
+
 namespace ctp::pomdp {
+
+/// The process-wide cache of freed large arena blocks (see the file comment). Thread-safe (one
+/// mutex; it is taken once per block of 2 MiB or more, never per element). Blocks are matched by
+/// exact size; the arenas' blocks come in few sizes (ChunkedArena's all have one). Under
+/// AddressSanitizer a cached block is poisoned, so a use after free is still reported.
+class BlockCache {
+ public:
+  static constexpr std::size_t kDefaultLimitBytes = std::size_t{1} << 30U;
+
+  static BlockCache& instance() {
+    static BlockCache cache;
+    return cache;
+  }
+  BlockCache(const BlockCache&) = delete;
+  BlockCache& operator=(const BlockCache&) = delete;
+
+  /// A cached block of exactly `bytes`, or nullptr (the caller then allocates).
+  void* take(std::size_t bytes) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = blocks_.size(); i-- > 0;) {
+      if (blocks_[i].bytes != bytes) continue;
+      void* p = blocks_[i].p;
+      blocks_[i] = blocks_.back();
+      blocks_.pop_back();
+      held_bytes_ -= bytes;
+      ++hits_;
+      CTP_ARENA_UNPOISON(p, bytes);
+      return p;
+    }
+    ++misses_;
+    return nullptr;
+  }
+  /// Keeps the block if the cache stays within its limit (true); else the caller frees it.
+  bool give(void* p, std::size_t bytes) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (held_bytes_ + bytes > limit_bytes_) return false;
+    blocks_.push_back(Block{p, bytes});
+    held_bytes_ += bytes;
+    CTP_ARENA_POISON(p, bytes);
+    return true;
+  }
+  /// Sets the most the cache may hold (0: cache nothing) and frees what is above it.
+  void set_limit_bytes(std::size_t bytes) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    limit_bytes_ = bytes;
+    while (held_bytes_ > limit_bytes_) {
+      CTP_ARENA_UNPOISON(blocks_.back().p, blocks_.back().bytes);
+      std::free(blocks_.back().p);
+      held_bytes_ -= blocks_.back().bytes;
+      blocks_.pop_back();
+    }
+  }
+  [[nodiscard]] std::size_t limit_bytes() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return limit_bytes_;
+  }
+  /// Bytes held in the cache now (allocated from the system, not in use by any arena).
+  [[nodiscard]] std::size_t held_bytes() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return held_bytes_;
+  }
+  /// Requests served from the cache, and requests it could not serve, since the start.
+  [[nodiscard]] std::pair<std::uint64_t, std::uint64_t> hits_and_misses() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return {hits_, misses_};
+  }
+
+ private:
+  BlockCache() = default;
+  ~BlockCache() { set_limit_bytes(0); }
+  struct Block {
+    void* p;
+    std::size_t bytes;
+  };
+  mutable std::mutex mutex_;
+  std::vector<Block> blocks_;
+  std::size_t held_bytes_ = 0;
+  std::size_t limit_bytes_ = kDefaultLimitBytes;
+  std::uint64_t hits_ = 0;
+  std::uint64_t misses_ = 0;
+};
 
 template <class T>
 class ArenaAllocator {
@@ -39,6 +138,7 @@ class ArenaAllocator {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kHugePage) return std::allocator<T>{}.allocate(n);
+    if (void* c = BlockCache::instance().take(rounded(bytes))) return static_cast<T*>(c);
     void* p = std::aligned_alloc(kHugePage, rounded(bytes));
     if (p == nullptr) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -50,7 +150,7 @@ class ArenaAllocator {
   void deallocate(T* p, std::size_t n) noexcept {
     if (n * sizeof(T) < kHugePage) {
       std::allocator<T>{}.deallocate(p, n);
-    } else {
+    } else if (!BlockCache::instance().give(p, rounded(n * sizeof(T)))) {
       std::free(p);
     }
   }
@@ -68,13 +168,15 @@ class ArenaAllocator {
 template <class T>
 using ArenaVector = std::vector<T, ArenaAllocator<T>>;
 
-/// A growable array of a trivially copyable type on malloc / realloc. A large block grows by
-/// realloc, which for blocks of mapped pages (glibc: above the mmap threshold) moves the pages
-/// (mremap) instead of copying them: growing a 700 MB arena inside a 100 ms search step then
-/// takes microseconds instead of a copy of hundreds of milliseconds. These blocks are not marked
-/// for huge pages: measured on Tag at 100 ms per step, huge pages under realloc / mremap gave
-/// searches that stalled for up to 900 ms (p99 of the step time 916 ms against 234 ms without).
-/// Only the members the solvers use.
+/// A growable array of a trivially copyable type. Small blocks live on malloc / realloc; from
+/// 1 MiB on (Linux) a block is mapped directly and grows by mremap, which moves its pages instead
+/// of copying them: growing a 700 MB arena inside a 100 ms search step then takes microseconds
+/// instead of a copy of hundreds of milliseconds. (glibc's realloc does this only for blocks above
+/// its mmap threshold, which it raises, up to 32 MiB, each time a mapped block is freed, so the
+/// solvers' node arenas ended up on the heap and were copied: perf on Tag counted 46 % of the
+/// page faults in realloc's copies.) These blocks are not marked for huge pages: measured on Tag
+/// at 100 ms per step, huge pages under realloc / mremap gave searches that stalled for up to
+/// 900 ms (p99 of the step time 916 ms against 234 ms without). Only the members the solvers use.
 template <class T>
 class TrivialArena {
   static_assert(std::is_trivially_copyable_v<T>);
@@ -93,7 +195,7 @@ class TrivialArena {
     swap(t);
     return *this;
   }
-  ~TrivialArena() { std::free(p_); }
+  ~TrivialArena() { release(); }
 
   [[nodiscard]] std::size_t size() const noexcept { return n_; }
   [[nodiscard]] std::size_t capacity() const noexcept { return cap_; }
@@ -152,9 +254,7 @@ class TrivialArena {
   }
   void shrink_to_fit() {
     if (n_ == 0) {
-      std::free(p_);
-      p_ = nullptr;
-      cap_ = 0;
+      release();
     } else if (cap_ > n_) {
       reallocate(n_);
     }
@@ -162,12 +262,59 @@ class TrivialArena {
 
  private:
   void grow(std::size_t need) { reallocate(std::max<std::size_t>({need, 2 * cap_, 64})); }
+  static constexpr std::size_t kMapBytes = std::size_t{1} << 20U;  ///< blocks this large are mapped
+  static constexpr std::size_t kPage = 4096;
+  static bool mapped(std::size_t bytes) {
+#if defined(__linux__)
+    return bytes >= kMapBytes;
+#else
+    (void)bytes;
+    return false;
+#endif
+  }
+  static std::size_t page_rounded(std::size_t bytes) { return (bytes + kPage - 1) / kPage * kPage; }
+
   void reallocate(std::size_t cap) {
-    if (cap > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
-    void* q = std::realloc(static_cast<void*>(p_), cap * sizeof(T));
-    if (q == nullptr) throw std::bad_alloc();
+    if (cap > static_cast<std::size_t>(-1) / sizeof(T) - kPage) throw std::bad_array_new_length();
+    const std::size_t old_bytes = cap_ * sizeof(T);
+    std::size_t new_bytes = cap * sizeof(T);
+    void* q = nullptr;
+#if defined(__linux__)
+    if (mapped(new_bytes)) {
+      new_bytes = page_rounded(new_bytes);
+      if (mapped(old_bytes)) {
+        q = ::mremap(static_cast<void*>(p_), old_bytes, new_bytes, MREMAP_MAYMOVE);
+      } else {
+        q = ::mmap(nullptr, new_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (q != MAP_FAILED && n_ > 0) std::memcpy(q, static_cast<const void*>(p_), n_ * sizeof(T));
+        if (q != MAP_FAILED) std::free(p_);
+      }
+      if (q == MAP_FAILED) throw std::bad_alloc();
+    } else if (mapped(old_bytes)) {
+      q = std::malloc(new_bytes);
+      if (q == nullptr) throw std::bad_alloc();
+      if (n_ > 0) std::memcpy(q, static_cast<const void*>(p_), n_ * sizeof(T));
+      ::munmap(static_cast<void*>(p_), old_bytes);
+    } else
+#endif
+    {
+      q = std::realloc(static_cast<void*>(p_), new_bytes);
+      if (q == nullptr) throw std::bad_alloc();
+    }
     p_ = static_cast<T*>(q);
-    cap_ = cap;
+    cap_ = new_bytes / sizeof(T);
+  }
+  void release() noexcept {
+#if defined(__linux__)
+    if (mapped(cap_ * sizeof(T))) {
+      ::munmap(static_cast<void*>(p_), cap_ * sizeof(T));
+    } else
+#endif
+    {
+      std::free(p_);
+    }
+    p_ = nullptr;
+    cap_ = 0;
   }
 
   T* p_ = nullptr;

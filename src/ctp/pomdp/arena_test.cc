@@ -77,6 +77,58 @@ TEST(Arena, TrivialArenaGrowsByRealloc) {
   EXPECT_EQ(c[4].a, 9U);
 }
 
+TEST(Arena, TrivialArenaMovesBetweenHeapAndMappedBlocks) {
+  // 1 MiB is where a block becomes a mapping of its own: grow across it, copy a mapped arena,
+  // shrink it back onto the heap, and empty it; every element survives each move.
+  constexpr std::size_t kBig = 3 * (std::size_t{1} << 20U) / sizeof(Item);
+  TrivialArena<Item> a;
+  for (std::size_t i = 0; i < kBig; ++i) a.push_back(Item{i, static_cast<std::uint32_t>(i), 1});
+  ASSERT_GE(a.capacity() * sizeof(Item), std::size_t{1} << 20U);
+  TrivialArena<Item> copy(a);
+  ASSERT_EQ(copy.size(), kBig);
+  a.resize(100);
+  a.shrink_to(0);  // back below 1 MiB: onto the heap
+  EXPECT_LT(a.capacity() * sizeof(Item), std::size_t{1} << 20U);
+  for (std::size_t i = 0; i < 100; ++i) ASSERT_EQ(a[i].a, i) << i;
+  for (std::size_t i = 0; i < kBig; i += 977) ASSERT_EQ(copy[i].b, i) << i;
+  a.reserve(kBig);  // and mapped again
+  for (std::size_t i = 0; i < 100; ++i) ASSERT_EQ(a[i].a, i) << i;
+  copy.clear();
+  copy.shrink_to_fit();
+  EXPECT_EQ(copy.capacity(), 0U);
+}
+
+TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
+  BlockCache& cache = BlockCache::instance();
+  const std::size_t limit = cache.limit_bytes();
+  cache.set_limit_bytes(0);  // start empty
+  cache.set_limit_bytes(std::size_t{64} << 20U);
+  const void* first = nullptr;
+  {
+    ChunkedArena<Item> a;
+    a.push_back(Item{1, 2, 3});
+    first = &a[0];
+  }  // the chunk goes to the cache ...
+  const std::size_t chunk_bytes = cache.held_bytes();
+  EXPECT_GE(chunk_bytes, ChunkedArena<Item>::kPerChunk * sizeof(Item));
+  {
+    ChunkedArena<Item> b;
+    b.push_back(Item{4, 5, 6});
+    EXPECT_EQ(&b[0], first);  // ... and comes back for the next arena
+    EXPECT_EQ(cache.held_bytes(), 0U);
+    EXPECT_EQ(b[0].a, 4U);
+  }
+  // Beyond the limit blocks go back to the system.
+  cache.set_limit_bytes(chunk_bytes - 1);
+  EXPECT_EQ(cache.held_bytes(), 0U);
+  {
+    ChunkedArena<Item> c;
+    c.push_back(Item{7, 8, 9});
+  }
+  EXPECT_EQ(cache.held_bytes(), 0U);
+  cache.set_limit_bytes(limit);
+}
+
 TEST(Arena, ArenaAllocatorServesLargeAndSmallBlocks) {
   ArenaVector<std::uint32_t> v;
   for (std::uint32_t i = 0; i < 3000000; ++i) v.push_back(i);
