@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 #include "ctp/problems/solve.h"
 
 namespace ctp::app {
@@ -111,11 +112,7 @@ Runner register_pool(CLI::App& app) {
   return [files]() -> int {
     std::vector<std::pair<std::string, std::string>> docs;
     for (const std::string& f : *files) {
-      std::ifstream in(f);
-      std::stringstream ss;
-      ss << in.rdbuf();
-      if (!in && !in.eof()) throw InvalidInputError(f + ": cannot read the file");
-      docs.emplace_back(f, ss.str());
+      docs.emplace_back(f, read_text_file(f, "a ctp solve --json report"));
     }
     const problems::PooledReturns p = problems::pool_reports(docs);
     for (const auto& part : p.parts) fmt::print("{}: {} runs, mean discounted return {:.3f}\n", part.name, part.runs, part.mean_discounted_return);

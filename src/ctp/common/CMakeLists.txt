@@ -1,2 +1,5 @@
 add_library(ctp_common INTERFACE)
 target_include_directories(ctp_common INTERFACE ${PROJECT_SOURCE_DIR}/src)
+if(CTP_BUILD_TESTS)
+  ctp_test(ctp_common_test SOURCES text_file_test.cc DEPS ctp_common)
+endif()

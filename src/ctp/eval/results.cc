@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 
 namespace ctp::eval {
 
@@ -119,11 +120,7 @@ EpisodeRow parse_episode_row(const std::string& line, const std::string& file, s
 }
 
 std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInputError(path + ": cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = read_text_file(path, "an episodes.csv file");
   bool cut = false;
   if (!text.empty() && text.back() != '\n') {
     const auto nl = text.rfind('\n');

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 #include "ctp/io/scenario_file.h"
 
 namespace ctp::eval {
@@ -91,10 +92,7 @@ void check_fingerprint(const SweepSpec& sweep, const fs::path& dir) {
   const fs::path f = dir / "sweep.json";
   const std::string mine = sweep_fingerprint(sweep);
   if (fs::exists(f)) {
-    std::ifstream in(f);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    if (ss.str() != mine) {
+    if (read_text_file(f, "the sweep's description") != mine) {
       throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
                               "budget or parameters differ); use another --out");
     }
@@ -200,13 +198,11 @@ MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::s
     // Shards of one sweep share its resolved description; shards of different sweeps (another
     // seed, planners or budget) would pair episodes that did not meet the same world.
     if (const fs::path f = fs::path(d) / "sweep.json"; fs::exists(f)) {
-      std::ifstream in(f);
-      std::stringstream ss;
-      ss << in.rdbuf();
+      std::string text = read_text_file(f, "the shard's sweep description");
       if (fingerprint_file.empty()) {
-        fingerprint = ss.str();
+        fingerprint = std::move(text);
         fingerprint_file = f;
-      } else if (ss.str() != fingerprint) {
+      } else if (text != fingerprint) {
         throw InvalidInputError(f.string() + ": this shard comes from a different sweep than " + fingerprint_file.string() +
                                 " (planners, seed, budget or parameters differ)");
       }

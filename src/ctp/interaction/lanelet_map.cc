@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 
 namespace ctp::interaction {
 namespace {
@@ -334,11 +335,7 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
 }
 
 LaneletMap load_lanelet_map(const std::filesystem::path& file, const UtmProjector& projector) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InvalidInputError(file.string() + ": cannot open the map file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_lanelet_map(ss.str(), file.string(), projector);
+  return parse_lanelet_map(read_text_file(file, "the map file (a Lanelet2 .osm)"), file.string(), projector);
 }
 
 }  // namespace ctp::interaction

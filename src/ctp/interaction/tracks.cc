@@ -12,6 +12,7 @@
 #include <unordered_set>
 
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 
 namespace ctp::interaction {
 namespace {
@@ -143,11 +144,7 @@ std::vector<Track> parse_tracks(const std::string& text, const std::string& name
 }
 
 std::vector<Track> load_track_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InvalidInputError(file.string() + ": cannot open the track file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_tracks(ss.str(), file.string());
+  return parse_tracks(read_text_file(file, "the track file (an INTERACTION .csv)"), file.string());
 }
 
 std::vector<std::filesystem::path> expand_track_paths(const std::vector<std::filesystem::path>& paths) {

@@ -8,18 +8,12 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 
 namespace ctp::io {
 
 YamlValue YamlValue::load_file(const std::string& path) {
-  // A directory opens as an empty stream, which would read as an empty document: every default.
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InvalidInputError(path + ": is a directory; expected a YAML file");
-  std::ifstream in(path);
-  if (!in) throw InvalidInputError(path + ": cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_string(ss.str(), path);
+  return load_string(read_text_file(path, "a YAML file"), path);
 }
 
 YamlValue YamlValue::load_string(const std::string& text, const std::string& name) {
