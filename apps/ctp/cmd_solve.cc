@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <fstream>
-#include <sstream>
 #include <vector>
 #include <memory>
 #include <string>

@@ -6,8 +6,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <cstddef>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -28,10 +28,12 @@ inline std::string read_text_file(const std::filesystem::path& path, const std::
     const int err = errno;
     throw InvalidInputError(path.string() + ": cannot open " + what + (err != 0 ? std::string(": ") + std::strerror(err) : ""));
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  char buf[1 << 16];
+  // in.read sets badbit on an I/O error (a stream insertion of rdbuf() would swallow it).
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) text.append(buf, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw InvalidInputError(path.string() + ": cannot read " + what);
-  return std::move(ss).str();
+  return text;
 }
 
 }  // namespace ctp

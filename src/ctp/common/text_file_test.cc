@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace ctp {
 namespace {
 
@@ -21,12 +23,14 @@ std::string error_of(const std::filesystem::path& p) {
 }
 
 TEST(TextFile, ReadsEveryByteAndNamesThePathOnError) {
-  const auto dir = std::filesystem::temp_directory_path() / ("ctp_text_file_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  // Per process: a release and a sanitizer run of the tests may run at once.
+  const auto dir = std::filesystem::temp_directory_path() / ("ctp_text_file_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / "x.txt";
   std::string content = "line one\r\nline two\n";
   content.push_back('\0');  // binary-safe: nothing is translated or cut
   content += "tail without newline";
+  content += std::string(200000, 'x');  // longer than one read
   {
     std::ofstream out(file, std::ios::binary);
     out << content;

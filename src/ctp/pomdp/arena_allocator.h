@@ -13,8 +13,8 @@
 /// touch of fresh huge pages ran at about 460 MB/s (4 to 6 ms per 2 MiB, inside a search), against
 /// 6-7 GB/s for huge pages the process had freed and taken again. Freed large blocks are therefore
 /// kept in a process-wide BlockCache (bounded, default 1 GiB) and handed out again before anything
-/// new is asked of the kernel: an arena that shrinks after a prune, or a solver built for the next
-/// episode, reuses pages that are already mapped and zeroed.
+/// new is asked of the kernel: the history chunks a prune frees, or the next episode's solver,
+/// reuse pages that are already mapped (they hold old data: arenas never rely on zeroed memory).
 
 #include <algorithm>
 #include <cstddef>
@@ -45,15 +45,19 @@ namespace ctp::pomdp {
 
 /// The process-wide cache of freed large arena blocks (see the file comment). Thread-safe (one
 /// mutex; it is taken once per block of 2 MiB or more, never per element). Blocks are matched by
-/// exact size; the arenas' blocks come in few sizes (ChunkedArena's all have one). Under
-/// AddressSanitizer a cached block is poisoned, so a use after free is still reported.
+/// exact size; the arenas' blocks come in few sizes (ChunkedArena's all have one). When a block
+/// does not fit under the limit, the oldest cached blocks are freed to make room, so blocks of a
+/// size nobody asks for again do not keep the others out. Under AddressSanitizer a cached block
+/// is poisoned, so a use after free is still reported.
 class BlockCache {
  public:
   static constexpr std::size_t kDefaultLimitBytes = std::size_t{1} << 30U;
 
+  /// The one cache. It is never destroyed, so that arenas destroyed at exit, after it would
+  /// have been (static objects, threads still running), can still give their blocks back.
   static BlockCache& instance() {
-    static BlockCache cache;
-    return cache;
+    static BlockCache* const cache = new BlockCache();  // NOLINT(cppcoreguidelines-owning-memory)
+    return *cache;
   }
   BlockCache(const BlockCache&) = delete;
   BlockCache& operator=(const BlockCache&) = delete;
@@ -74,11 +78,22 @@ class BlockCache {
     ++misses_;
     return nullptr;
   }
-  /// Keeps the block if the cache stays within its limit (true); else the caller frees it.
-  bool give(void* p, std::size_t bytes) {
+  /// Keeps the block (true), freeing the oldest cached ones if it would not fit under the limit;
+  /// false if it is larger than the limit (or the list cannot grow): the caller frees it.
+  bool give(void* p, std::size_t bytes) noexcept {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (held_bytes_ + bytes > limit_bytes_) return false;
-    blocks_.push_back(Block{p, bytes});
+    if (bytes > limit_bytes_) return false;
+    std::size_t drop = 0;
+    std::size_t held = held_bytes_;
+    while (held + bytes > limit_bytes_) held -= blocks_[drop++].bytes;
+    for (std::size_t i = 0; i < drop; ++i) free_block(blocks_[i]);
+    blocks_.erase(blocks_.begin(), blocks_.begin() + static_cast<std::ptrdiff_t>(drop));
+    held_bytes_ = held;
+    try {
+      blocks_.push_back(Block{p, bytes});
+    } catch (...) {  // out of memory for the list itself: let the caller free the block
+      return false;
+    }
     held_bytes_ += bytes;
     CTP_ARENA_POISON(p, bytes);
     return true;
@@ -87,12 +102,10 @@ class BlockCache {
   void set_limit_bytes(std::size_t bytes) {
     const std::lock_guard<std::mutex> lock(mutex_);
     limit_bytes_ = bytes;
-    while (held_bytes_ > limit_bytes_) {
-      CTP_ARENA_UNPOISON(blocks_.back().p, blocks_.back().bytes);
-      std::free(blocks_.back().p);
-      held_bytes_ -= blocks_.back().bytes;
-      blocks_.pop_back();
-    }
+    std::size_t drop = 0;
+    while (held_bytes_ > limit_bytes_) held_bytes_ -= blocks_[drop++].bytes;  // the oldest first
+    for (std::size_t i = 0; i < drop; ++i) free_block(blocks_[i]);
+    blocks_.erase(blocks_.begin(), blocks_.begin() + static_cast<std::ptrdiff_t>(drop));
   }
   [[nodiscard]] std::size_t limit_bytes() const {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -111,11 +124,15 @@ class BlockCache {
 
  private:
   BlockCache() = default;
-  ~BlockCache() { set_limit_bytes(0); }
+  ~BlockCache() = default;
   struct Block {
     void* p;
     std::size_t bytes;
   };
+  static void free_block(const Block& b) noexcept {
+    CTP_ARENA_UNPOISON(b.p, b.bytes);
+    std::free(b.p);  // back to the C library (which may keep it for later mallocs)
+  }
   mutable std::mutex mutex_;
   std::vector<Block> blocks_;
   std::size_t held_bytes_ = 0;
@@ -180,6 +197,7 @@ using ArenaVector = std::vector<T, ArenaAllocator<T>>;
 template <class T>
 class TrivialArena {
   static_assert(std::is_trivially_copyable_v<T>);
+  static_assert(alignof(T) <= alignof(std::max_align_t), "malloc / mmap alignment");
 
  public:
   using value_type = T;
@@ -247,7 +265,8 @@ class TrivialArena {
     std::swap(n_, o.n_);
     std::swap(cap_, o.cap_);
   }
-  /// Reduces the capacity to max(size(), cap) in place (realloc).
+  /// Reduces the capacity to max(size(), cap) (mremap, realloc, or a copy onto the heap when the
+  /// block falls below 1 MiB).
   void shrink_to(std::size_t cap) {
     cap = std::max(cap, n_);
     if (cap < cap_ && cap > 0) reallocate(cap);
@@ -265,10 +284,10 @@ class TrivialArena {
   static constexpr std::size_t kMapBytes = std::size_t{1} << 20U;  ///< blocks this large are mapped
   static constexpr std::size_t kPage = 4096;
   static bool mapped(std::size_t bytes) {
-#if defined(__linux__)
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
     return bytes >= kMapBytes;
 #else
-    (void)bytes;
+    (void)bytes;  // elsewhere, and under AddressSanitizer (which checks heap blocks only), realloc
     return false;
 #endif
   }
@@ -286,8 +305,14 @@ class TrivialArena {
         q = ::mremap(static_cast<void*>(p_), old_bytes, new_bytes, MREMAP_MAYMOVE);
       } else {
         q = ::mmap(nullptr, new_bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-        if (q != MAP_FAILED && n_ > 0) std::memcpy(q, static_cast<const void*>(p_), n_ * sizeof(T));
-        if (q != MAP_FAILED) std::free(p_);
+        if (q != MAP_FAILED) {
+#if defined(MADV_NOHUGEPAGE)
+          // Not on huge pages even where THP is "always": see the class comment.
+          (void)::madvise(q, new_bytes, MADV_NOHUGEPAGE);
+#endif
+          if (n_ > 0) std::memcpy(q, static_cast<const void*>(p_), n_ * sizeof(T));
+          std::free(p_);
+        }
       }
       if (q == MAP_FAILED) throw std::bad_alloc();
     } else if (mapped(old_bytes)) {

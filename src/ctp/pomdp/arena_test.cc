@@ -98,6 +98,28 @@ TEST(Arena, TrivialArenaMovesBetweenHeapAndMappedBlocks) {
   EXPECT_EQ(copy.capacity(), 0U);
 }
 
+TEST(Arena, MappedArenasOfAnElementSizeThatDoesNotDivideAPageGrowAndShrink) {
+  struct Odd {  // 24 bytes: 4096 is not a multiple, so capacities end inside a page
+    std::uint64_t a;
+    std::uint64_t b;
+    std::uint64_t c;
+  };
+  static_assert(sizeof(Odd) == 24);
+  TrivialArena<Odd> a;
+  const std::size_t n = 5 * (std::size_t{1} << 20U) / sizeof(Odd) + 7;  // about 5 MiB
+  for (std::size_t i = 0; i < n; ++i) a.push_back(Odd{i, 2 * i, 3 * i});
+  a.resize(n / 2);
+  a.shrink_to(0);  // mapped to a smaller mapping
+  EXPECT_GE(a.capacity() * sizeof(Odd), std::size_t{1} << 20U);
+  for (std::size_t i = 0; i < n / 2; i += 101) ASSERT_EQ(a[i].c, 3 * i) << i;
+  for (std::size_t i = n / 2; i < n; ++i) a.push_back(Odd{i, 0, 7});  // and grown again
+  for (std::size_t i = 0; i < n / 2; i += 101) ASSERT_EQ(a[i].b, 2 * i) << i;
+  for (std::size_t i = n / 2; i < n; i += 101) ASSERT_EQ(a[i].c, 7U) << i;
+  TrivialArena<Odd> moved(std::move(a));
+  EXPECT_EQ(moved.size(), n);
+  EXPECT_EQ(moved[n - 1].a, n - 1);
+}
+
 TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
   BlockCache& cache = BlockCache::instance();
   const std::size_t limit = cache.limit_bytes();
@@ -118,7 +140,20 @@ TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
     EXPECT_EQ(cache.held_bytes(), 0U);
     EXPECT_EQ(b[0].a, 4U);
   }
-  // Beyond the limit blocks go back to the system.
+  // A block that does not fit makes room by freeing the oldest ones (here one of another size,
+  // which nobody might ask for again).
+  cache.set_limit_bytes(std::size_t{6} << 20U);
+  {
+    ArenaVector<std::uint32_t> big;
+    big.reserve((std::size_t{5} << 20U) / sizeof(std::uint32_t));  // a 6 MiB block when rounded
+  }
+  EXPECT_EQ(cache.held_bytes(), std::size_t{6} << 20U);
+  {
+    ChunkedArena<Item> d;
+    d.push_back(Item{1, 1, 1});
+  }
+  EXPECT_EQ(cache.held_bytes(), chunk_bytes);  // the 6 MiB block made way for the chunk
+  // A block larger than the limit goes back to the system.
   cache.set_limit_bytes(chunk_bytes - 1);
   EXPECT_EQ(cache.held_bytes(), 0U);
   {
