@@ -197,20 +197,80 @@ std::optional<double> World::following_accel(const WorldVehicle& v, double dt) c
   // The nearest vehicle ahead in the same lane whose body is still on v's route: routes from one
   // lane coincide up to the stop line (s = 0) and diverge after it, so a leader on another route
   // counts until its rear is kDivergedM past the stop line (where a turn has taken it aside).
+  // After that, while the two bodies are still near, v keeps the room to stop short of where,
+  // both driving on at their speeds, its footprint would come within follow_min_gap_m of the
+  // leader's (a left-turner cutting behind a slow straight-going leader, a right-turner swinging
+  // close to one).
+  const double b = params_.follow_brake_mps2;
+  const auto safe_speed = [&](double gap_m, double lead_v_mps) {
+    const double room = gap_m - params_.follow_min_gap_m - v.v_mps * params_.follow_reaction_s;
+    return std::sqrt(std::max(0.0, 2.0 * b * room + lead_v_mps * lead_v_mps));
+  };
   const WorldVehicle* lead = nullptr;
+  double v_safe = std::numeric_limits<double>::infinity();
   for (const WorldVehicle& l : vehicles_) {
     if (&l == &v || !l.present || l.spec.approach != v.spec.approach || l.spec.lane != v.spec.lane) continue;
     if (l.s_m <= v.s_m) continue;
     constexpr double kDivergedM = 3.0;
     const bool on_route = l.intention == v.intention || l.s_m - 0.5 * l.spec.size.length_m <= kDivergedM;
-    if (on_route && (lead == nullptr || l.s_m < lead->s_m)) lead = &l;
+    if (on_route) {
+      if (lead == nullptr || l.s_m < lead->s_m) lead = &l;
+    } else if (const double free = free_distance_to(v, l); std::isfinite(free)) {
+      // Where the two would meet: v must be able to stop short of it.
+      v_safe = std::min(v_safe, safe_speed(free + params_.follow_min_gap_m, 0.0));
+    }
   }
-  if (lead == nullptr) return std::nullopt;
-  const double gap = lead->s_m - 0.5 * lead->spec.size.length_m - (v.s_m + 0.5 * v.spec.size.length_m);
-  const double b = params_.follow_brake_mps2;
-  const double room = gap - params_.follow_min_gap_m - v.v_mps * params_.follow_reaction_s;
-  const double v_safe = std::sqrt(std::max(0.0, 2.0 * b * room + lead->v_mps * lead->v_mps));
+  if (lead != nullptr) {
+    const double gap = lead->s_m - 0.5 * lead->spec.size.length_m - (v.s_m + 0.5 * v.spec.size.length_m);
+    v_safe = std::min(v_safe, safe_speed(gap, lead->v_mps));
+  }
+  if (!std::isfinite(v_safe)) return std::nullopt;
   return std::max(-params_.follow_max_brake_mps2, (v_safe - v.v_mps) / dt);
+}
+
+double World::free_distance_to(const WorldVehicle& v, const WorldVehicle& other) const {
+  // Both at their present speeds along their routes (v at least kMinSpeedMps, so that a stopped v
+  // still looks ahead): the first advance of v, in steps of kStepM as far as v could need to stop
+  // (at least kMinLookM), at which v's footprint would come within follow_min_gap_m of the
+  // other's at the same instant; infinity if none.
+  constexpr double kStepM = 0.25;
+  constexpr double kMinLookM = 10.0;
+  constexpr double kMinSpeedMps = 1.0;
+  const double look = std::max(kMinLookM, v.v_mps * params_.follow_reaction_s +
+                                              v.v_mps * v.v_mps / (2.0 * params_.follow_brake_mps2) + params_.follow_min_gap_m);
+  // Too far apart to matter within that advance: skip the scan.
+  const double reach = look + other.v_mps * look / std::max(v.v_mps, kMinSpeedMps) +
+                       0.5 * (v.spec.size.length_m + other.spec.size.length_m) + v.spec.size.width_m + other.spec.size.width_m;
+  if ((other.route.point_at(other.s_m) - v.route.point_at(v.s_m)).norm() > reach) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const auto footprint = [](const WorldVehicle& w, double s) {
+    return geom::Footprint{w.route.point_at(s), geom::unit(w.route.heading_at(s)), w.spec.size.length_m, w.spec.size.width_m};
+  };
+  const auto distance_after = [&](double d) {
+    const double t = d / std::max(v.v_mps, kMinSpeedMps);
+    return geom::distance(footprint(v, v.s_m + d), footprint(other, other.s_m + other.v_mps * t));
+  };
+  // Already closer than the gap (side by side as the routes part): only coming closer counts.
+  const double limit = std::min(params_.follow_min_gap_m, 0.9 * distance_after(0.0));
+  // Per metre v advances, the bodies close by at most kCloseRate (1 + v_other / v): a point of a
+  // footprint moves at most twice as fast as its centre on arcs of radius above its half-diagonal
+  // (about 2.5 m), so the scan may skip ahead by what the present distance leaves.
+  const double close_rate = 2.0 * (1.0 + other.v_mps / std::max(v.v_mps, kMinSpeedMps));
+  double prev = 0.0;
+  for (double d = kStepM; d <= look;) {
+    const double dist = distance_after(d);
+    if (dist < limit) {
+      // The first kStepM sample past the last clear one that is not clear.
+      for (double e = prev + kStepM; e < d; e += kStepM) {
+        if (distance_after(e) < limit) return e - kStepM;
+      }
+      return d - kStepM;
+    }
+    prev = d;
+    d += std::max(kStepM, (dist - limit) / close_rate);
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 void World::step_vehicles(double dt) {

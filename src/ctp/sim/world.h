@@ -125,6 +125,9 @@ class World {
   double behaviour_accel(WorldVehicle& v, double dt);
   /// The acceleration that car following allows v behind its leader, if it has one.
   std::optional<double> following_accel(const WorldVehicle& v, double dt) const;
+  /// How far `v` can move along its route before its footprint comes within follow_min_gap_m of
+  /// `other`'s, both driving on at their speeds (infinity if not within v's stopping distance).
+  double free_distance_to(const WorldVehicle& v, const WorldVehicle& other) const;
   void step_vehicles(double dt);
   void measure();
   geom::Footprint ego_footprint() const;

@@ -118,6 +118,51 @@ TEST(World, AFollowerNeverRunsIntoItsLeader) {
   }
 }
 
+// A follower released by a leader that turns off its route (once the leader's rear is 3 m past
+// the stop line) does not clip it: over leaders turning left, right or going straight, slowing to
+// turn or at constant speed (3 to 12 m/s), followers on the other routes at 8 or 12 m/s, 5 to 15 m
+// behind, wherever the same follower keeps 0.9 m from a leader that stays on its route at the
+// same speed, it keeps 0.5 m from the one that leaves. (Closer starts, which neither case can
+// survive at 6 m/s^2 of braking, are left out.)
+TEST(World, AFollowerReleasedByALeaderLeavingItsRouteDoesNotClipIt) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  const ix::Intention intentions[] = {ix::Intention::left, ix::Intention::straight, ix::Intention::right};
+  int feasible = 0;
+  for (const ix::Intention li : intentions) {
+    for (const ix::Intention fi : intentions) {
+      if (li == fi) continue;
+      for (const Behaviour beh : {Behaviour::slow_to_turn, Behaviour::constant_speed}) {
+        for (const double lead_v : {3.0, 6.0, 9.0, 12.0}) {
+          for (const double headway : {5.0, 6.0, 8.0, 10.0, 12.0, 15.0}) {
+            for (const double follow_v : {8.0, 12.0}) {
+              OncomingSpec lead;
+              lead.intention = li;
+              lead.behaviour = beh;
+              lead.distance_m = 15.0;
+              lead.speed_mps = lead_v;
+              OncomingSpec follow;
+              follow.intention = fi;
+              follow.distance_m = 15.0 + headway;
+              follow.speed_mps = follow_v;
+              OncomingSpec staying = lead;
+              staying.intention = fi;
+              staying.behaviour = Behaviour::constant_speed;
+              World same = parked_ego(x, {staying, follow});
+              if (closest_between_vehicles(same, 15.0) < 0.9) continue;
+              ++feasible;
+              World w = parked_ego(x, {lead, follow});
+              EXPECT_GE(closest_between_vehicles(w, 15.0), 0.5)
+                  << "leader " << ix::to_string(li) << " at " << lead_v << " m/s, behaviour " << static_cast<int>(beh)
+                  << ", follower " << ix::to_string(fi) << " at " << follow_v << " m/s, " << headway << " m behind";
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(feasible, 150);  // most of the grid is a start the follower can survive
+}
+
 // A platoon of four behind a leader slowing for its turn, with a late vehicle appearing close
 // behind and one changing its mind, keeps clear bumper to bumper all along.
 TEST(World, APlatoonBehindASlowingLeaderKeepsClear) {
