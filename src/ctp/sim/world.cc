@@ -253,9 +253,9 @@ double World::free_distance_to(const WorldVehicle& v, const WorldVehicle& other)
   };
   // Already closer than the gap (side by side as the routes part): only coming closer counts.
   const double limit = std::min(params_.follow_min_gap_m, 0.9 * distance_after(0.0));
-  // Per metre v advances, the bodies close by at most kCloseRate (1 + v_other / v): a point of a
-  // footprint moves at most twice as fast as its centre on arcs of radius above its half-diagonal
-  // (about 2.5 m), so the scan may skip ahead by what the present distance leaves.
+  // Per metre v advances, the bodies close by at most close_rate = 2 (1 + v_other / v): a point of
+  // a footprint moves at most twice as fast as its centre on arcs of radius above its
+  // half-diagonal (about 2.5 m), so the scan may skip ahead by what the present distance leaves.
   const double close_rate = 2.0 * (1.0 + other.v_mps / std::max(v.v_mps, kMinSpeedMps));
   double prev = 0.0;
   for (double d = kStepM; d <= look;) {
