@@ -4,9 +4,9 @@
 /// naming the path, what was expected and why).
 
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 #include <filesystem>
-#include <cstddef>
 #include <fstream>
 #include <string>
 #include <system_error>

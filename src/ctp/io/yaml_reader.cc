@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"

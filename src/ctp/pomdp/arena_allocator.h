@@ -71,11 +71,9 @@ class BlockCache {
       blocks_[i] = blocks_.back();
       blocks_.pop_back();
       held_bytes_ -= bytes;
-      ++hits_;
       CTP_ARENA_UNPOISON(p, bytes);
       return p;
     }
-    ++misses_;
     return nullptr;
   }
   /// Keeps the block (true), freeing the oldest cached ones if it would not fit under the limit;
@@ -116,11 +114,6 @@ class BlockCache {
     const std::lock_guard<std::mutex> lock(mutex_);
     return held_bytes_;
   }
-  /// Requests served from the cache, and requests it could not serve, since the start.
-  [[nodiscard]] std::pair<std::uint64_t, std::uint64_t> hits_and_misses() const {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return {hits_, misses_};
-  }
 
  private:
   BlockCache() = default;
@@ -137,8 +130,6 @@ class BlockCache {
   std::vector<Block> blocks_;
   std::size_t held_bytes_ = 0;
   std::size_t limit_bytes_ = kDefaultLimitBytes;
-  std::uint64_t hits_ = 0;
-  std::uint64_t misses_ = 0;
 };
 
 template <class T>
