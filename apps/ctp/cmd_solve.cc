@@ -42,8 +42,10 @@ Runner register_solve(CLI::App& app) {
   app.add_option("--max-root-histories", opt->max_root_histories,
                  "abt: histories kept below the root after a step (0: no bound)")
       ->transform(integer_number());
-  app.add_option("--prune", opt->prune, "abt: amortised (when the entry arena doubled) | every-step | never")
-      ->default_val("amortised");
+  app.add_option("--prune", opt->prune,
+                 "abt: incremental (a bounded share each step) | amortised (all at once when the entry arena doubled) | "
+                 "every-step | never")
+      ->default_val("incremental");
   app.add_option("--recommendation", opt->recommendation, "root action: best-mean | most-visited")
       ->default_val("best-mean");
   app.add_option("--rocksample-heuristic", opt->rocksample_heuristic,

@@ -22,9 +22,12 @@
 ///
 /// Between real steps the tree is kept: the matching child becomes the root, its particles are
 /// replenished (model generator, else bounded rejection sampling), and the unreachable rest is
-/// pruned (compacted). `repair` revises only the histories whose states a model change affects.
+/// reclaimed (AbtParams::prune: by default a bounded share per step into free lists, and the
+/// oldest live histories moved so that the entry chunks they leave can be freed; or compacted
+/// all at once). `repair` revises only the histories whose states a model change affects.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -73,6 +76,11 @@ class Abt {
 
   static constexpr std::uint32_t kNone = 0xffffffffU;
   static constexpr std::uint16_t kNoSlot = 0xffffU;
+  /// PruneMode::kIncremental: a full compaction renumbers the entries once their index passes
+  /// this (2^31; they are 32-bit); the least work per step (nodes walked, entries moved).
+  static constexpr std::size_t kIndexLimit = std::size_t{1} << 31U;
+  static constexpr std::size_t kMinNodeWalk = 4096;
+  static constexpr std::size_t kMinEntryMove = 65536;
 
   /// One step of a stored history.
   struct Entry {
@@ -87,6 +95,12 @@ class Abt {
   static constexpr std::uint8_t kDead = 2;         ///< replaced by a repair, dropped by the next prune
   static constexpr std::uint8_t kParticle = 4;     ///< a replenished particle (a one-entry history, no statistics)
   static constexpr std::uint8_t kTerminalEnd = 8;  ///< the entry's state is terminal (not in any node)
+
+  /// The stored part of one history below the root: entries first..last (last has kLast).
+  struct Run {
+    std::uint32_t first;
+    std::uint32_t last;
+  };
 
   /// Per-node statistics as seen by tests and tools (see snapshot()).
   struct ActionSummary {
@@ -131,9 +145,13 @@ class Abt {
     edges_.clear();
     root_entries_.clear();
     data_.clear();
+    clear_free_lists();
     nodes_.push_back(Node{});
     if constexpr (HasNodeData<M>) data_.push_back(model_->root_data());
     last_pruned_size_ = 0;
+    live_entries_ = 0;
+    nodes_made_ = 0;
+    entries_at_update_ = 0;
     root_ = 0;
     root_initial_ = true;
   }
@@ -147,7 +165,7 @@ class Abt {
     root_particles_.clear();
     if (!root_initial_) {
       root_particles_.reserve(root_entries_.size());
-      for_each_root_entry([&](std::uint32_t idx) { root_particles_.push_back(entries_[idx].state); });
+      for_each_root_entry([&](const Run& run) { root_particles_.push_back(entries_[run.first].state); });
       if (root_particles_.empty()) {
         d.status = SearchStatus::kNoParticles;
         fill_stats(d.stats, 0, clock.elapsed_ms());
@@ -175,8 +193,7 @@ class Abt {
 
   /// Moves the root after the real action `a` and observation `obs`: the matching child (with its
   /// statistics) becomes the root, its particles are replenished up to min_particles, and the
-  /// unreachable rest of the tree is pruned if params.prune_unreachable (amortised: when the
-  /// entry arena has doubled since the last prune, or always if params.prune_every_step).
+  /// unreachable rest of the tree is reclaimed as params.prune says (PruneMode).
   UpdateStats update(Action a, const Observation& obs) {
     Deadline clock(0.0);
     UpdateStats us;
@@ -198,19 +215,24 @@ class Abt {
       }
     }
     scratch_index_.clear();
+    std::size_t kept_entries = 0;
     if (edge != kNone) {
-      for_each_root_entry([&](std::uint32_t idx) {
-        const Entry& e = entries_[idx];
-        if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) scratch_index_.push_back(idx + 1);
+      for_each_root_entry([&](const Run& run) {
+        const Entry& e = entries_[run.first];
+        if ((e.flags & (kLast | kDead)) == 0 && e.edge == edge) {
+          scratch_index_.push_back(Run{run.first + 1, run.last});
+          kept_entries += run.last - run.first;
+        }
       });
     }
+    const std::uint32_t old_root = root_;
     // The parent belief is needed only if the child's particles must be replenished.
     parent_states_.clear();
     if (scratch_index_.size() < params_.min_particles) {
       if (root_initial_) {
         for (std::uint32_t i = 0; i < params_.min_particles; ++i) parent_states_.push_back(model_->sample_initial(rng_));
       } else {
-        for_each_root_entry([&](std::uint32_t idx) { parent_states_.push_back(entries_[idx].state); });
+        for_each_root_entry([&](const Run& run) { parent_states_.push_back(entries_[run.first].state); });
       }
     }
     if (child == kNone) {
@@ -221,24 +243,29 @@ class Abt {
     root_ = child;
     root_initial_ = false;
     root_entries_.swap(scratch_index_);
+    live_entries_ = kept_entries;
     if (root_entries_.size() < params_.min_particles) {
       scratch_states_.clear();
       const std::size_t need = params_.min_particles - root_entries_.size();
       replenish_particles(*model_, std::span<const State>(parent_states_), a, obs, need,
                           params_.max_replenish_attempts, rng_, scratch_states_);
       for (auto& s : scratch_states_) {
-        root_entries_.push_back(static_cast<std::uint32_t>(entries_.size()));
+        const auto idx = static_cast<std::uint32_t>(entries_.size());
+        root_entries_.push_back(Run{idx, idx});
         entries_.push_back(Entry{0.0, root_, kNone, kNoSlot, static_cast<std::uint8_t>(kLast | kParticle), s});
+        ++live_entries_;
       }
       us.added_particles = scratch_states_.size();
     }
     bool evicted = false;
     if (params_.max_root_histories > 0 && root_entries_.size() > params_.max_root_histories) {
       // Drop the oldest histories (lowest entries): remove them from the statistics first.
-      std::sort(root_entries_.begin(), root_entries_.end());
+      sort_runs();
       const std::size_t drop = root_entries_.size() - params_.max_root_histories;
       for (std::size_t i = 0; i < drop; ++i) {
-        if ((entries_[root_entries_[i]].flags & kParticle) == 0) backup(root_entries_[i], -1);
+        const Run& run = root_entries_[i];
+        if ((entries_[run.first].flags & kParticle) == 0) backup(run.first, -1);
+        live_entries_ -= run.last - run.first + 1;
       }
       root_entries_.erase(root_entries_.begin(), root_entries_.begin() + static_cast<std::ptrdiff_t>(drop));
       evicted = true;
@@ -251,18 +278,34 @@ class Abt {
     } else {
       us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
     }
-    if (params_.prune_unreachable) {
-      if (params_.prune_every_step || evicted) {
-        prune();
-      } else if (entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024)) {
-        // Amortised: compact only if a good part of the arena has become unreachable.
-        if (reachable_entries_estimate() < entries_.size() - entries_.size() / 4) {
-          prune();
+    switch (params_.prune) {
+      case PruneMode::kIncremental:
+        if (evicted || entries_.size() > kIndexLimit) {
+          prune();  // eviction drops histories anywhere; indices near their 32-bit limit: renumber
         } else {
-          last_pruned_size_ = entries_.size();
+          reclaim(old_root, child, us);
         }
-      }
+        break;
+      case PruneMode::kEveryStep:
+        prune();
+        break;
+      case PruneMode::kAmortised:
+        if (evicted) {
+          prune();
+        } else if (entries_.size() >= 2 * std::max<std::size_t>(last_pruned_size_, 1024)) {
+          // Compact only if a good part of the arena has become unreachable.
+          if (reachable_entries_estimate() < entries_.size() - entries_.size() / 4) {
+            prune();
+          } else {
+            last_pruned_size_ = entries_.size();
+          }
+        }
+        break;
+      case PruneMode::kNever:
+        break;
     }
+    nodes_made_ = 0;
+    entries_at_update_ = entries_.size();
     us.time_ms = clock.elapsed_ms();
     return us;
   }
@@ -278,11 +321,12 @@ class Abt {
     requires HasSplitStep<M>
   RepairStats repair(F&& affected) {
     RepairStats rs;
+    bool moved = false;
     for (std::size_t r = 0; r < root_entries_.size(); ++r) {
-      const std::uint32_t first = root_entries_[r];
+      const std::uint32_t first = root_entries_[r].first;
       if ((entries_[first].flags & kParticle) != 0) continue;
       ++rs.histories_checked;
-      const std::uint32_t last = last_of(first);
+      const std::uint32_t last = root_entries_[r].last;
       masks_.clear();
       ChangeMask any = kChangeNone;
       for (std::uint32_t j = first; j <= last; ++j) {
@@ -377,8 +421,12 @@ class Abt {
         }
       }
       backup(new_first, +1);
-      root_entries_[r] = new_first;
+      const auto new_last = static_cast<std::uint32_t>(entries_.size() - 1);
+      live_entries_ = live_entries_ - (last - first + 1) + (new_last - new_first + 1);
+      root_entries_[r] = Run{new_first, new_last};
+      moved = true;
     }
+    if (moved) sort_runs();  // the reclaimer relies on the runs being in storage order
     return rs;
   }
 
@@ -391,7 +439,6 @@ class Abt {
   {
     if (states.size() != actions.size() + 1) throw InvalidInputError("insert_history: need one more state than actions");
     const auto first = static_cast<std::uint32_t>(entries_.size());
-    root_entries_.push_back(first);
     std::uint32_t node = root_;
     for (std::size_t j = 0; j < actions.size(); ++j) {
       const State& s = states[j];
@@ -403,7 +450,7 @@ class Abt {
       if (model_->is_terminal(next)) {
         push_step(s, node, slot, kNone, r);
         push_terminal(next);
-        backup(first, +1);
+        add_run(first);
         return;
       }
       const Observation o = model_->observation(s, actions[j], next, rng_);
@@ -413,7 +460,7 @@ class Abt {
       node = edges_[e].child;
     }
     push_last(states.back(), node, evaluate_leaf(states.back(), node, static_cast<std::uint32_t>(actions.size())));
-    backup(first, +1);
+    add_run(first);
   }
 
   /// Calls f(states, actions, ends_terminal) for every history below the root (particle-only
@@ -422,7 +469,8 @@ class Abt {
   void for_each_history(F&& f) const {
     std::vector<State> states;
     std::vector<Action> acts;
-    for (std::uint32_t first : root_entries_) {
+    for (const Run& run : root_entries_) {
+      const std::uint32_t first = run.first;
       if ((entries_[first].flags & kParticle) != 0) continue;
       states.clear();
       acts.clear();
@@ -477,7 +525,7 @@ class Abt {
   /// The states of the root belief's particles.
   [[nodiscard]] std::vector<State> root_particles() const {
     std::vector<State> out;
-    for (std::uint32_t idx : root_entries_) out.push_back(entries_[idx].state);
+    for (const Run& run : root_entries_) out.push_back(entries_[run.first].state);
     return out;
   }
   [[nodiscard]] double root_value() const { return nodes_[root_].value; }
@@ -487,14 +535,20 @@ class Abt {
   {
     return data_[root_];
   }
-  [[nodiscard]] std::size_t stored_entries() const { return entries_.size(); }
-  [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
+  /// History entries held in memory (from the first chunk not yet given back).
+  [[nodiscard]] std::size_t stored_entries() const { return entries_.size() - entries_.front(); }
+  /// Entries the root reaches (its histories from the root entry on, replenished particles included).
+  [[nodiscard]] std::size_t live_entries() const { return live_entries_; }
+  /// Belief nodes held (not on the free list; unreachable ones still waiting to be freed count).
+  [[nodiscard]] std::size_t node_count() const { return nodes_.size() - free_nodes_.size(); }
   /// Bytes held by the arenas (capacities, not sizes).
   [[nodiscard]] std::uint64_t memory_bytes() const {
-    return entries_.capacity() * sizeof(Entry) + nodes_.capacity() * sizeof(Node) +
+    return entries_.held_capacity() * sizeof(Entry) + nodes_.capacity() * sizeof(Node) +
            actions_.capacity() * sizeof(ActionStat) + edges_.capacity() * sizeof(Edge) +
            (action_ids_.capacity() + spare_action_ids_.capacity()) * sizeof(std::uint16_t) +
-           (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(std::uint32_t) +
+           (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(Run) +
+           (free_nodes_.capacity() + free_edges_.capacity() + garbage_.capacity()) * sizeof(std::uint32_t) +
+           free_blocks_bytes() +
            (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
            masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
            spare_actions_.capacity() * sizeof(ActionStat) + spare_edges_.capacity() * sizeof(Edge) +
@@ -507,7 +561,9 @@ class Abt {
   /// compacts the arenas. Statistics below the root are unchanged.
   void prune() {
     // Nodes, action statistics and edges are rebuilt breadth-first into the spare arenas (which
-    // keep their capacity from step to step); entries are compacted in place.
+    // keep their capacity from step to step); entries are compacted in place. Whatever the free
+    // lists hold, and the unreachable nodes not yet freed, is simply not copied.
+    clear_free_lists();
     Arena<Node>& nn = spare_nodes_;
     Arena<ActionStat>& na = spare_actions_;
     Arena<Edge>& ne = spare_edges_;
@@ -559,18 +615,18 @@ class Abt {
     }
     // Histories are disjoint runs of entries: in increasing order of their root entry, each kept
     // suffix moves down (never up), so the compaction can be done in place.
-    std::sort(root_entries_.begin(), root_entries_.end());
+    sort_runs();
+    entries_.restore_front();  // the compaction writes from index 0 on
     std::size_t write = 0;
-    for (std::uint32_t& first : root_entries_) {
-      const std::uint32_t last = last_of(first);
+    for (Run& run : root_entries_) {
       const auto nf = static_cast<std::uint32_t>(write);
-      for (std::uint32_t j = first; j <= last; ++j) {
+      for (std::uint32_t j = run.first; j <= run.last; ++j) {
         Entry e = entries_[j];
         e.node = e.node == kNone ? kNone : node_map_[e.node];
         e.edge = e.edge == kNone ? kNone : edge_map_[e.edge];
         entries_[write++] = std::move(e);
       }
-      first = nf;
+      run = Run{nf, static_cast<std::uint32_t>(write - 1)};
     }
     entries_.resize(write);
     last_pruned_size_ = write;
@@ -622,7 +678,7 @@ class Abt {
     std::uint32_t count;
   };
 
-  /// Calls f(index) for every root entry, in order. The entries are one per history, far apart in
+  /// Calls f(run) for every history at the root, in order. Their root entries are far apart in
   /// the arena: with millions of histories (Tag keeps almost all) the scan is a string of cache
   /// misses, so the entries a few places ahead are prefetched.
   template <class F>
@@ -631,10 +687,93 @@ class Abt {
     const std::size_t n = root_entries_.size();
     for (std::size_t i = 0; i < n; ++i) {
 #if defined(__GNUC__)
-      if (i + kAhead < n) __builtin_prefetch(&entries_[root_entries_[i + kAhead]]);
+      if (i + kAhead < n) __builtin_prefetch(&entries_[root_entries_[i + kAhead].first]);
 #endif
       f(root_entries_[i]);
     }
+  }
+
+  void sort_runs() {
+    std::sort(root_entries_.begin(), root_entries_.end(), [](const Run& a, const Run& b) { return a.first < b.first; });
+  }
+
+  /// Records the history stored from `first` to the last entry and backs it up.
+  void add_run(std::uint32_t first) {
+    const auto last = static_cast<std::uint32_t>(entries_.size() - 1);
+    root_entries_.push_back(Run{first, last});
+    live_entries_ += last - first + 1;
+    backup(first, +1);
+  }
+
+  void clear_free_lists() {
+    free_nodes_.clear();
+    free_edges_.clear();
+    garbage_.clear();
+    for (auto& b : free_blocks_) b.clear();
+  }
+  [[nodiscard]] std::uint64_t free_blocks_bytes() const {
+    std::uint64_t n = 0;
+    for (const auto& b : free_blocks_) n += b.capacity() * sizeof(std::uint32_t);
+    return n;
+  }
+
+  /// Puts `id`'s node, action block and edges on the free lists and its children other than
+  /// `keep` on the list of unreachable subtrees still to be freed.
+  void free_node(std::uint32_t id, std::uint32_t keep) {
+    const Node& nd = nodes_[id];
+    if (nd.first_action != kNone && nd.num_actions > 0) {
+      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
+        for (std::uint32_t e = actions_[nd.first_action + k].first_edge; e != kNone;) {
+          const std::uint32_t next = edges_[e].next;
+          if (edges_[e].child != keep) garbage_.push_back(edges_[e].child);
+          free_edges_.push_back(e);
+          e = next;
+        }
+      }
+      free_blocks_[nd.num_actions].push_back(nd.first_action);
+    }
+    free_nodes_.push_back(id);
+  }
+
+  /// PruneMode::kIncremental, after the root moved from `old_root` to `new_root`: a bounded share
+  /// of the work each step, so that no step pays for a pass over the whole tree.
+  void reclaim(std::uint32_t old_root, std::uint32_t new_root, UpdateStats& us) {
+    // Nodes: every node but the new root's subtree is unreachable; those not freed this step wait
+    // on garbage_. Walk at most twice as many as the last search made (at least kMinNodeWalk),
+    // so the backlog shrinks whenever the tree stops growing.
+    free_node(old_root, new_root);
+    const std::size_t walk = std::max<std::size_t>(kMinNodeWalk, 2 * nodes_made_);
+    std::size_t i = 0;
+    for (; i < walk && !garbage_.empty(); ++i) {
+      const std::uint32_t id = garbage_.back();
+      garbage_.pop_back();
+      free_node(id, kNone);
+    }
+    us.freed_nodes = i + 1;
+    // Entries: histories are runs in storage order; everything below the first run is dead. While
+    // the runs' span is more than twice what they hold, move the oldest runs to the end (at most
+    // as many entries as were stored since the last step, at least kMinEntryMove) and give back
+    // the chunks left below the first run.
+    const std::size_t end = entries_.size();
+    const std::size_t base = root_entries_.empty() ? end : root_entries_[0].first;
+    if (end - base > 2 * live_entries_ + decltype(entries_)::kPerChunk) {
+      const std::size_t quota = std::max<std::size_t>(kMinEntryMove, end - entries_at_update_);
+      std::size_t moved = 0;
+      std::size_t k = 0;
+      const std::size_t n = root_entries_.size();
+      for (; k < n && moved < quota; ++k) {
+        Run& run = root_entries_[k];
+        const auto nf = static_cast<std::uint32_t>(entries_.size());
+        for (std::uint32_t j = run.first; j <= run.last; ++j) entries_.push_back(entries_[j]);
+        moved += run.last - run.first + 1;
+        run = Run{nf, static_cast<std::uint32_t>(entries_.size() - 1)};
+      }
+      std::rotate(root_entries_.begin(), root_entries_.begin() + static_cast<std::ptrdiff_t>(k), root_entries_.end());
+      us.moved_entries = moved;
+    }
+    const std::size_t front = entries_.front();
+    entries_.release_before(root_entries_.empty() ? entries_.size() : root_entries_[0].first);
+    us.released_entries = entries_.front() - front;
   }
 
   /// Entries below the root, from the node statistics (terminal ends not counted).
@@ -699,11 +838,24 @@ class Abt {
       model_->legal_actions(s, legal_);
     }
     if (legal_.overflowed()) throw Error("model gave more than kMaxActions legal actions");
-    const auto first = static_cast<std::uint32_t>(actions_.size());
     for (Action a : legal_) {
       if (a >= kMaxActionId) throw Error("model gave an action id >= kMaxActionId");
-      actions_.push_back(ActionStat{0.0, 0, kNone});
-      action_ids_.push_back(static_cast<std::uint16_t>(a));
+    }
+    std::uint32_t first;
+    auto& spare = free_blocks_[legal_.size()];
+    if (!spare.empty()) {
+      first = spare.back();
+      spare.pop_back();
+      for (std::size_t k = 0; k < legal_.size(); ++k) {
+        actions_[first + k] = ActionStat{0.0, 0, kNone};
+        action_ids_[first + k] = static_cast<std::uint16_t>(legal_[k]);
+      }
+    } else {
+      first = static_cast<std::uint32_t>(actions_.size());
+      for (Action a : legal_) {
+        actions_.push_back(ActionStat{0.0, 0, kNone});
+        action_ids_.push_back(static_cast<std::uint16_t>(a));
+      }
     }
     nodes_[node].first_action = first;
     nodes_[node].num_actions = static_cast<std::uint32_t>(legal_.size());
@@ -741,6 +893,14 @@ class Abt {
 
   /// A new belief node, the child of `parent` after action `a` and observation `o`.
   std::uint32_t new_node(std::uint32_t parent, Action a, const Observation& o) {
+    ++nodes_made_;
+    if (!free_nodes_.empty()) {
+      const std::uint32_t id = free_nodes_.back();
+      free_nodes_.pop_back();
+      nodes_[id] = Node{};
+      if constexpr (HasNodeData<M>) data_[id] = model_->child_data(data_[parent], a, o);
+      return id;
+    }
     const auto id = static_cast<std::uint32_t>(nodes_.size());
     nodes_.push_back(Node{});
     if constexpr (HasNodeData<M>) data_.push_back(model_->child_data(data_[parent], a, o));
@@ -759,8 +919,15 @@ class Abt {
       if (edges_[e].key == key) return {e, false};
     }
     const std::uint32_t child = new_node(node, Action{action_ids_[ai]}, o);
-    const auto e = static_cast<std::uint32_t>(edges_.size());
-    edges_.push_back(Edge{key, child, actions_[ai].first_edge, 0});
+    std::uint32_t e;
+    if (!free_edges_.empty()) {
+      e = free_edges_.back();
+      free_edges_.pop_back();
+      edges_[e] = Edge{key, child, actions_[ai].first_edge, 0};
+    } else {
+      e = static_cast<std::uint32_t>(edges_.size());
+      edges_.push_back(Edge{key, child, actions_[ai].first_edge, 0});
+    }
     actions_[ai].first_edge = e;
     return {e, true};
   }
@@ -842,13 +1009,12 @@ class Abt {
 
   void iterate() {
     const auto first = static_cast<std::uint32_t>(entries_.size());
-    root_entries_.push_back(first);
     if (root_initial_) {
       simulate_from(model_->sample_initial(rng_), root_, 0);
     } else {
       simulate_from(root_particles_[rng_.below(static_cast<std::uint32_t>(root_particles_.size()))], root_, 0);
     }
-    backup(first, +1);
+    add_run(first);
   }
 
   void recompute(Node& nd) const {
@@ -943,13 +1109,13 @@ class Abt {
 
   void fill_stats(SearchStats& st, std::uint64_t iterations, double ms) const {
     st.iterations = iterations;
-    st.tree_nodes = nodes_.size();
-    st.history_steps = entries_.size();
+    st.tree_nodes = node_count();
+    st.history_steps = stored_entries();
     st.max_depth = max_depth_seen_;
     st.time_ms = ms;
     st.memory_bytes = memory_bytes();
     st.bytes_per_history_step =
-        entries_.empty() ? 0.0 : static_cast<double>(st.memory_bytes) / static_cast<double>(entries_.size());
+        st.history_steps == 0 ? 0.0 : static_cast<double>(st.memory_bytes) / static_cast<double>(st.history_steps);
     const Node& nd = nodes_[root_];
     st.root_value = nd.value;
     st.root_actions.clear();
@@ -973,8 +1139,12 @@ class Abt {
   Arena<ActionStat> actions_;
   Arena<std::uint16_t> action_ids_;  ///< parallel to actions_
   Arena<Edge> edges_;
-  ArenaVector<std::uint32_t> root_entries_;  ///< entries at the root: the root belief's particles
-  ArenaVector<std::uint32_t> scratch_index_;
+  ArenaVector<Run> root_entries_;  ///< histories at the root (their entries there: the root belief's particles), in storage order
+  ArenaVector<Run> scratch_index_;
+  Arena<std::uint32_t> free_nodes_;  ///< PruneMode::kIncremental: nodes, edges and action blocks to reuse
+  Arena<std::uint32_t> free_edges_;
+  std::array<Arena<std::uint32_t>, kMaxActions + 1> free_blocks_;  ///< first action of free blocks, by block size
+  Arena<std::uint32_t> garbage_;     ///< roots of unreachable subtrees not yet freed
   std::vector<State> root_particles_;  ///< snapshot of the root particles' states for one search
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
@@ -988,6 +1158,9 @@ class Abt {
   Arena<std::uint32_t> order_;
   ActionList legal_;
   std::size_t last_pruned_size_ = 0;
+  std::size_t live_entries_ = 0;       ///< entries of the runs at the root
+  std::size_t nodes_made_ = 0;         ///< nodes created since the last update
+  std::size_t entries_at_update_ = 0;  ///< entries_.size() after the last update
   std::uint32_t root_ = 0;
   std::uint32_t max_depth_seen_ = 0;
   bool root_initial_ = true;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <map>
 #include <new>
+#include <tuple>
 #include <vector>
 
 #include "ctp/common/error.h"
@@ -132,12 +133,12 @@ TEST(Abt, SameSeedAndIterationBudgetGiveBitIdenticalResults) {
 }
 
 TEST(Abt, TreeReuseKeepsTheChildStatistics) {
-  for (const bool prune : {true, false}) {
+  for (const PruneMode prune : {PruneMode::kIncremental, PruneMode::kAmortised, PruneMode::kEveryStep, PruneMode::kNever}) {
+    SCOPED_TRACE(std::string(to_string(prune)));
     Corridor model;
     AbtParams p = small_params();
     p.min_particles = 1;
-    p.prune_unreachable = prune;
-    p.prune_every_step = prune;
+    p.prune = prune;
     Solver abt(model, p, 5);
     abt.search(Budget{5000, 0.0});
     const Snapshot before = abt.snapshot();
@@ -363,6 +364,135 @@ TEST(Abt, TimeBudgetEndsTheSearch) {
   // Both limits: the iteration limit ends this one first.
   const Decision e = abt.search(Budget{10, 10000.0});
   EXPECT_EQ(e.stats.iterations, 10U);
+}
+
+// One real step of the corridor: the true state moves under `a` and gives the observation.
+Corridor::Observation real_step(const Corridor& model, Corridor::State& truth, Action a, Rng& rng) {
+  const auto st = model.step(truth, a, rng);
+  truth = st.next;
+  return st.observation;
+}
+
+TEST(Abt, EveryPruneModeGivesTheSameEpisode) {
+  // How the unreachable part is given back must not change what the search does: with the
+  // storage order untouched (trees small enough that no history is moved), the four modes make
+  // the same decisions and statistics bit for bit, although the incremental one reuses freed
+  // nodes, edges and action blocks for the new ones.
+  Corridor model(12);
+  struct Run {
+    std::vector<Action> actions;
+    std::vector<double> values;
+    std::size_t nodes = 0;
+  };
+  std::vector<Run> runs;
+  for (const PruneMode mode : {PruneMode::kIncremental, PruneMode::kAmortised, PruneMode::kEveryStep, PruneMode::kNever}) {
+    AbtParams p = small_params();
+    p.prune = mode;
+    Solver abt(model, p, 77);
+    Rng world(5);
+    Corridor::State truth{0, 0};
+    Run r;
+    for (int step = 0; step < 10; ++step) {
+      const Decision d = abt.search(Budget{1000, 0.0});
+      ASSERT_EQ(d.status, SearchStatus::kOk);
+      r.actions.push_back(d.action);
+      for (const auto& av : d.stats.root_actions) r.values.push_back(av.q);
+      const Action real = step % 3 == 2 ? Corridor::kLeft : Corridor::kRight;  // keep the episode going
+      abt.update(real, real_step(model, truth, real, world));
+    }
+    r.nodes = abt.node_count();
+    runs.push_back(std::move(r));
+  }
+  for (std::size_t m = 1; m < runs.size(); ++m) {
+    EXPECT_EQ(runs[m].actions, runs[0].actions) << "mode " << m;
+    EXPECT_EQ(runs[m].values, runs[0].values) << "mode " << m;  // exactly
+  }
+  EXPECT_LT(runs[0].nodes, runs[3].nodes);  // incremental holds fewer nodes than "never"
+}
+
+TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
+  // Over an episode long enough for the oldest histories to be moved and the entry chunks below
+  // them given back: after every real step the root's histories are exactly the suffixes of the
+  // histories that went through (action, observation), the subtree's statistics are unchanged,
+  // the live count is theirs, and less is held than by a solver that keeps everything.
+  Corridor model(12);
+  AbtParams p = small_params();
+  p.max_depth = 30;
+  p.min_particles = 1;
+  p.prune = PruneMode::kIncremental;
+  Solver abt(model, p, 3);
+  AbtParams pn = p;
+  pn.prune = PruneMode::kNever;
+  Solver never(model, pn, 3);
+  Rng world(9);
+  Corridor::State truth{0, 0};
+  using History = std::tuple<std::vector<Corridor::State>, std::vector<Action>, bool>;
+  auto histories = [](const Solver& s) {
+    std::vector<History> out;
+    s.for_each_history([&](const auto& states, const auto& acts, bool terminal) {
+      out.emplace_back(std::vector<Corridor::State>(states.begin(), states.end()), std::vector<Action>(acts.begin(), acts.end()), terminal);
+    });
+    return out;
+  };
+  auto less = [](const History& x, const History& y) {
+    const auto& [xs, xa, xt] = x;
+    const auto& [ys, ya, yt] = y;
+    auto key = [](const std::vector<Corridor::State>& v) {
+      std::vector<int> k;
+      for (const auto& st : v) k.push_back(st.pos * 2 + st.done);
+      return k;
+    };
+    return std::tie(xa, xt) < std::tie(ya, yt) || (std::tie(xa, xt) == std::tie(ya, yt) && key(xs) < key(ys));
+  };
+  bool gave_back = false;
+  std::uint64_t moved = 0;
+  std::uint64_t freed = 0;
+  for (int step = 0; step < 14; ++step) {
+    SCOPED_TRACE(step);
+    ASSERT_EQ(abt.search(Budget{20000, 0.0}).status, SearchStatus::kOk);
+    never.search(Budget{20000, 0.0});
+    const Action real = step % 3 == 2 ? Corridor::kLeft : Corridor::kRight;
+    const Corridor::Observation o = real_step(model, truth, real, world);
+    // What the new root must hold: the suffixes of the histories through (real, o).
+    std::vector<History> expected;
+    Rng unused(1);
+    for (auto& [states, acts, terminal] : histories(abt)) {
+      if (acts.empty() || acts[0] != real || (terminal && states.size() == 2)) continue;
+      if (model.observation(states[0], real, states[1], unused) != o) continue;
+      expected.emplace_back(std::vector<Corridor::State>(states.begin() + 1, states.end()),
+                            std::vector<Action>(acts.begin() + 1, acts.end()), terminal);
+    }
+    Snapshot sub;
+    for (const auto& [path, sum] : abt.snapshot()) {
+      if (!path.empty() && path[0] == std::make_pair(Action{real}, std::uint64_t{o})) {
+        sub.emplace(Solver::Path(path.begin() + 1, path.end()), sum);
+      }
+    }
+    const std::size_t held_before = abt.stored_entries();
+    const UpdateStats us = abt.update(real, o);
+    never.update(real, o);
+    moved += us.moved_entries;
+    freed += us.freed_nodes;
+    if (us.released_entries > 0) {
+      gave_back = true;
+      EXPECT_LT(abt.stored_entries(), held_before + us.moved_entries + 1);
+    }
+    std::vector<History> got = histories(abt);
+    std::sort(expected.begin(), expected.end(), less);
+    std::sort(got.begin(), got.end(), less);
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_TRUE(got == expected);
+    if (!expected.empty()) expect_same_statistics(abt.snapshot(), sub);
+    std::size_t live = abt.root_particle_count() - got.size();  // replenished one-entry particles
+    for (const auto& h : got) live += std::get<0>(h).size();
+    EXPECT_EQ(abt.live_entries(), live);
+  }
+  EXPECT_TRUE(gave_back);
+  EXPECT_GT(moved, 0U);
+  EXPECT_GT(freed, 0U);
+  EXPECT_LT(abt.stored_entries(), never.stored_entries());
+  EXPECT_LT(abt.memory_bytes(), never.memory_bytes());
+  EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
 }
 
 }  // namespace

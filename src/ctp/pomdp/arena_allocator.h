@@ -218,6 +218,7 @@ class TrivialArena {
   T& operator[](std::size_t i) noexcept { return p_[i]; }
   const T& operator[](std::size_t i) const noexcept { return p_[i]; }
   T& back() noexcept { return p_[n_ - 1]; }
+  void pop_back() noexcept { --n_; }
 
   void push_back(const T& v) {
     if (n_ == cap_) {
@@ -342,6 +343,10 @@ class TrivialArena {
 /// from ArenaAllocator (huge pages): growing never moves or copies an element, so a search that
 /// outgrows its arena does not stall for a copy, and elements keep their addresses. For the
 /// largest arena (ABT's history entries). Only the members the solvers use.
+///
+/// The oldest chunks can be given back while the rest stay where they are (`release_before`):
+/// indices keep counting from where they were, and the elements below `front()` must not be
+/// touched again. `clear()` and `restore_front()` make the whole index range usable again.
 template <class T>
 class ChunkedArena {
   static_assert(std::is_trivially_copyable_v<T>);
@@ -371,7 +376,12 @@ class ChunkedArena {
   }
 
   [[nodiscard]] std::size_t size() const noexcept { return n_; }
+  /// The index range the chunks cover, released ones included (growth starts past it).
   [[nodiscard]] std::size_t capacity() const noexcept { return chunks_.size() * kPerChunk; }
+  /// Elements the held chunks have room for (what the arena holds in memory).
+  [[nodiscard]] std::size_t held_capacity() const noexcept { return (chunks_.size() - released_) * kPerChunk; }
+  /// The first index still backed by memory (0 unless chunks were released).
+  [[nodiscard]] std::size_t front() const noexcept { return released_ * kPerChunk; }
   [[nodiscard]] bool empty() const noexcept { return n_ == 0; }
   T& operator[](std::size_t i) noexcept { return chunks_[i >> kShift][i & (kPerChunk - 1)]; }
   const T& operator[](std::size_t i) const noexcept { return chunks_[i >> kShift][i & (kPerChunk - 1)]; }
@@ -381,9 +391,32 @@ class ChunkedArena {
     std::memcpy(static_cast<void*>(&(*this)[n_]), &v, sizeof(T));
     ++n_;
   }
-  void clear() noexcept { n_ = 0; }
+  /// Drops every element; released chunks' slots are closed up, so index 0 is usable again.
+  void clear() noexcept {
+    n_ = 0;
+    if (released_ > 0) {
+      chunks_.erase(chunks_.begin(), chunks_.begin() + static_cast<std::ptrdiff_t>(released_));
+      released_ = 0;
+    }
+  }
   void reserve(std::size_t n) {
     while (capacity() < n) add_chunk();
+  }
+  /// Gives back every chunk whose elements all lie below `index` (at most size()); the elements
+  /// from front() on stay where they are.
+  void release_before(std::size_t index) noexcept {
+    index = std::min(index, n_);
+    ArenaAllocator<T> alloc;
+    while (released_ < chunks_.size() && (released_ + 1) * kPerChunk <= index) {
+      alloc.deallocate(chunks_[released_], kPerChunk);
+      chunks_[released_] = nullptr;
+      ++released_;
+    }
+  }
+  /// Backs the released range with memory again (its contents are unspecified).
+  void restore_front() {
+    for (std::size_t i = 0; i < released_; ++i) chunks_[i] = ArenaAllocator<T>{}.allocate(kPerChunk);
+    released_ = 0;
   }
   /// Shrinking only drops elements; growing value-initialises the new ones.
   void resize(std::size_t n) {
@@ -394,16 +427,18 @@ class ChunkedArena {
   void swap(ChunkedArena& o) noexcept {
     chunks_.swap(o.chunks_);
     std::swap(n_, o.n_);
+    std::swap(released_, o.released_);
   }
   /// Frees the chunks beyond max(size(), cap) elements.
   void shrink_to(std::size_t cap) {
     cap = std::max(cap, n_);
-    const std::size_t keep = (cap + kPerChunk - 1) >> kShift;
+    const std::size_t keep = std::max((cap + kPerChunk - 1) >> kShift, released_);
     ArenaAllocator<T> alloc;
     while (chunks_.size() > keep) {
       alloc.deallocate(chunks_.back(), kPerChunk);
       chunks_.pop_back();
     }
+    if (n_ == 0 && cap == 0) clear();  // the released slots too: nothing is left
   }
 
  private:
@@ -412,8 +447,9 @@ class ChunkedArena {
     chunks_.push_back(ArenaAllocator<T>{}.allocate(kPerChunk));
   }
 
-  std::vector<T*> chunks_;
+  std::vector<T*> chunks_;  ///< nullptr for the released_ first ones
   std::size_t n_ = 0;
+  std::size_t released_ = 0;
 };
 
 /// The solvers' arena type: TrivialArena for trivially copyable element types, else ArenaVector.

@@ -67,6 +67,44 @@ TEST(Arena, ChunkedArenaCrossesChunksWithoutMovingElements) {
   EXPECT_EQ(b.capacity(), 0U);
 }
 
+TEST(Arena, ChunkedArenaGivesBackItsOldestChunksAndKeepsTheRestInPlace) {
+  using A = ChunkedArena<Item>;
+  constexpr std::size_t kPer = A::kPerChunk;
+  A a;
+  for (std::size_t i = 0; i < 3 * kPer + 10; ++i) a.push_back(Item{i, 0, 0});
+  const Item* kept = &a[2 * kPer + 5];
+  a.release_before(2 * kPer + 5);  // two whole chunks lie below; the third is in use
+  EXPECT_EQ(a.front(), 2 * kPer);
+  EXPECT_EQ(a.held_capacity(), 2 * kPer);
+  EXPECT_EQ(a.capacity(), 4 * kPer);
+  EXPECT_EQ(&a[2 * kPer + 5], kept);
+  EXPECT_EQ(a[2 * kPer + 5].a, 2 * kPer + 5);
+  a.release_before(2 * kPer + 7);  // nothing more lies wholly below
+  EXPECT_EQ(a.front(), 2 * kPer);
+  for (std::size_t i = 0; i < kPer; ++i) a.push_back(Item{7, 7, 7});  // growth past the end
+  EXPECT_EQ(a.size(), 4 * kPer + 10);
+  EXPECT_EQ(a[4 * kPer + 9].a, 7U);
+  EXPECT_EQ(a[3 * kPer + 9].a, 3 * kPer + 9);
+  A b;
+  b.swap(a);  // the released range goes with the chunks
+  EXPECT_EQ(b.front(), 2 * kPer);
+  EXPECT_EQ(a.front(), 0U);
+  b.restore_front();  // the whole index range is writable again
+  EXPECT_EQ(b.front(), 0U);
+  b[0] = Item{1, 2, 3};
+  EXPECT_EQ(b[0].c, 3U);
+  EXPECT_EQ(b[3 * kPer + 9].a, 3 * kPer + 9);
+  b.release_before(b.size());
+  EXPECT_EQ(b.front(), 4 * kPer);
+  b.clear();  // index 0 is usable again, on the chunks still held
+  EXPECT_EQ(b.front(), 0U);
+  EXPECT_EQ(b.held_capacity(), b.capacity());
+  b.push_back(Item{4, 5, 6});
+  EXPECT_EQ(b[0].b, 5U);
+  b.release_before(1);  // less than a chunk: nothing to give back
+  EXPECT_EQ(b.front(), 0U);
+}
+
 TEST(Arena, TrivialArenaGrowsByRealloc) {
   TrivialArena<Item> a;
   check_like_vector(a, 300000);

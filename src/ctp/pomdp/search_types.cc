@@ -51,6 +51,24 @@ std::string_view to_string(SearchStatus s) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(PruneMode m) noexcept {
+  switch (m) {
+    case PruneMode::kIncremental: return "incremental";
+    case PruneMode::kAmortised: return "amortised";
+    case PruneMode::kEveryStep: return "every-step";
+    case PruneMode::kNever: return "never";
+  }
+  return "unknown";
+}
+
+std::optional<PruneMode> parse_prune_mode(std::string_view name) noexcept {
+  if (name == "incremental") return PruneMode::kIncremental;
+  if (name == "amortised") return PruneMode::kAmortised;
+  if (name == "every-step") return PruneMode::kEveryStep;
+  if (name == "never") return PruneMode::kNever;
+  return std::nullopt;
+}
+
 std::string_view to_string(ValueEstimator e) noexcept { return e == ValueEstimator::kMax ? "max" : "mean"; }
 
 std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept {

@@ -48,6 +48,21 @@ enum class LeafEvaluation : std::uint8_t {
   kRollout,    ///< always a rollout with the model's rollout policy (or uniform legal actions)
 };
 
+/// How ABT gives back the part of its tree that the root can no longer reach after a real step.
+enum class PruneMode : std::uint8_t {
+  /// A bounded share per step, never a pass over the whole tree: the unreachable nodes go to free
+  /// lists that the search reuses (a walk of at most twice as many nodes as the last search made),
+  /// and the oldest live histories are moved to the end of the entry arena (at most as many entries
+  /// as the last search stored) so that the chunks they leave can be freed, while the entries span
+  /// more than twice what the root reaches.
+  kIncremental,
+  kAmortised,  ///< compact everything when the entry arena has doubled since the last prune
+  kEveryStep,  ///< compact everything after every real step
+  kNever,      ///< keep everything (memory grows for the whole episode)
+};
+[[nodiscard]] std::string_view to_string(PruneMode m) noexcept;
+[[nodiscard]] std::optional<PruneMode> parse_prune_mode(std::string_view name) noexcept;
+
 /// Parameters of ABT (Kurniawati & Yadav 2013) as implemented in abt.h.
 struct AbtParams {
   double ucb_c = 1.0;                 ///< UCB1 exploration constant, in reward units
@@ -57,11 +72,8 @@ struct AbtParams {
   ValueEstimator estimator = ValueEstimator::kMean;  ///< TAPIR's default (measured better, docs/solvers.md)
   Recommendation recommendation = Recommendation::kBestMean;
   LeafEvaluation leaf = LeafEvaluation::kHeuristic;
-  /// Drop the part of the tree that the root cannot reach after a real step, when the entry
-  /// arena has doubled since the last prune (amortised cost), or after every step if
-  /// prune_every_step.
-  bool prune_unreachable = true;
-  bool prune_every_step = false;
+  /// What happens to the part of the tree that the root cannot reach after a real step.
+  PruneMode prune = PruneMode::kIncremental;
   /// Bound on the histories kept below the root after a real step (0: no bound). Beyond it the
   /// oldest are removed from the statistics and dropped, to bound memory and time per step.
   std::uint32_t max_root_histories = 0;
@@ -140,6 +152,11 @@ struct UpdateStats {
   std::uint64_t particles = 0;        ///< particles of the new root after the update
   std::uint64_t added_particles = 0;  ///< particles added by replenishment
   bool reused_child = false;          ///< the new root existed in the tree (statistics kept)
+  /// ABT, PruneMode::kIncremental: unreachable nodes freed, history entries moved, and entries
+  /// whose memory was given back, in this update.
+  std::uint64_t freed_nodes = 0;
+  std::uint64_t moved_entries = 0;
+  std::uint64_t released_entries = 0;
   double time_ms = 0.0;
 };
 

@@ -173,8 +173,7 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
       p.estimator = pomdp::parse_value_estimator(o.estimator).value_or(pomdp::ValueEstimator::kMax);  // validated
       p.recommendation = recommendation_of(o);
       p.max_root_histories = static_cast<std::uint32_t>(o.max_root_histories);
-      p.prune_unreachable = o.prune != "never";
-      p.prune_every_step = o.prune == "every-step";
+      p.prune = pomdp::parse_prune_mode(o.prune).value_or(pomdp::PruneMode::kIncremental);  // validated
       pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     } else {
@@ -224,7 +223,7 @@ void SolveOptions::validate() const {
       (tag_heuristic != "tapir" || tag_actions != "legal" || tag_heuristic_steps >= 0.0 || tag_policy_steps >= 0))
     throw InvalidInputError(
         "--tag-heuristic, --tag-heuristic-steps, --tag-policy-steps and --tag-actions apply to --problem tag only");
-  if (solver == "pomcp" && (estimator != "mean" || prune != "amortised" || max_root_histories != 0))
+  if (solver == "pomcp" && (estimator != "mean" || prune != "incremental" || max_root_histories != 0))
     throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
   if (solver == "pomcp" && (rocksample_actions != "legal" || tag_actions != "legal"))
     throw InvalidInputError("--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal actions");
@@ -259,8 +258,8 @@ void SolveOptions::validate() const {
       rocksample_heuristic != "belief-mix" && rocksample_heuristic != "belief-check")
     throw InvalidInputError("--rocksample-heuristic must be mdp, exit, belief, belief-mix or belief-check, got '" +
                             rocksample_heuristic + "'");
-  if (prune != "amortised" && prune != "every-step" && prune != "never")
-    throw InvalidInputError("--prune must be amortised, every-step or never, got '" + prune + "'");
+  if (!pomdp::parse_prune_mode(prune))
+    throw InvalidInputError("--prune must be incremental, amortised, every-step or never, got '" + prune + "'");
   if (tag_actions != "legal" && tag_actions != "preferred")
     throw InvalidInputError("--tag-actions must be legal or preferred, got '" + tag_actions + "'");
   if (tag_heuristic != "tapir" && tag_heuristic != "mdp" && tag_heuristic != "belief")

@@ -30,7 +30,7 @@ struct SolveOptions {
   std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
   std::string estimator = "mean"; ///< abt belief value: mean (TAPIR's default) | max
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
-  std::string prune = "amortised";  ///< abt: amortised (when the arena doubled) | every-step | never
+  std::string prune = "incremental";  ///< abt: incremental | amortised (when the arena doubled) | every-step | never (PruneMode)
   std::string recommendation = "best-mean";  ///< best-mean | most-visited
   /// mdp (exact MDP, upper bound) | exit (walk east, lower bound) | belief | belief-mix | belief-check
   /// (the last three: RockSampleKnowledge, docs/solvers.md)
