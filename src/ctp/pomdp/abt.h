@@ -259,7 +259,8 @@ class Abt {
     }
     bool evicted = false;
     if (params_.max_root_histories > 0 && root_entries_.size() > params_.max_root_histories) {
-      // Drop the oldest histories (lowest entries): remove them from the statistics first.
+      // Drop the histories stored longest ago (lowest entries; a move by reclaim() stores one
+      // anew): remove them from the statistics first.
       sort_runs();
       const std::size_t drop = root_entries_.size() - params_.max_root_histories;
       for (std::size_t i = 0; i < drop; ++i) {
@@ -280,10 +281,10 @@ class Abt {
     }
     switch (params_.prune) {
       case PruneMode::kIncremental:
-        if (evicted || entries_.size() > kIndexLimit) {
-          prune();  // eviction drops histories anywhere; indices near their 32-bit limit: renumber
+        if (entries_.size() > kIndexLimit) {
+          prune();  // indices near their 32-bit limit: renumber
         } else {
-          reclaim(old_root, child, us);
+          reclaim(old_root, child, us);  // evicted histories are dead entries like any other
         }
         break;
       case PruneMode::kEveryStep:
@@ -616,7 +617,10 @@ class Abt {
     // Histories are disjoint runs of entries: in increasing order of their root entry, each kept
     // suffix moves down (never up), so the compaction can be done in place.
     sort_runs();
-    entries_.restore_front();  // the compaction writes from index 0 on
+    // Renumber past the chunks given back (PruneMode::kIncremental), so the compaction writes from 0.
+    const auto shift = static_cast<std::uint32_t>(entries_.front());
+    entries_.drop_front();
+    for (Run& run : root_entries_) run = Run{run.first - shift, run.last - shift};
     std::size_t write = 0;
     for (Run& run : root_entries_) {
       const auto nf = static_cast<std::uint32_t>(write);
@@ -630,6 +634,7 @@ class Abt {
     }
     entries_.resize(write);
     last_pruned_size_ = write;
+    entries_at_update_ = write;
     nodes_.swap(nn);
     data_.swap(spare_data_);
     actions_.swap(na);
@@ -752,12 +757,13 @@ class Abt {
     us.freed_nodes = i + 1;
     // Entries: histories are runs in storage order; everything below the first run is dead. While
     // the runs' span is more than twice what they hold, move the oldest runs to the end (at most
-    // as many entries as were stored since the last step, at least kMinEntryMove) and give back
-    // the chunks left below the first run.
+    // as many entries as were stored since the last step, at least kMinEntryMove, give or take
+    // the last run) and give back the chunks left below the first run.
     const std::size_t end = entries_.size();
     const std::size_t base = root_entries_.empty() ? end : root_entries_[0].first;
     if (end - base > 2 * live_entries_ + decltype(entries_)::kPerChunk) {
-      const std::size_t quota = std::max<std::size_t>(kMinEntryMove, end - entries_at_update_);
+      const std::size_t stored = end > entries_at_update_ ? end - entries_at_update_ : 0;
+      const std::size_t quota = std::max<std::size_t>(kMinEntryMove, stored);
       std::size_t moved = 0;
       std::size_t k = 0;
       const std::size_t n = root_entries_.size();

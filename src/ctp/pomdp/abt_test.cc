@@ -492,6 +492,17 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
   EXPECT_GT(freed, 0U);
   EXPECT_LT(abt.stored_entries(), never.stored_entries());
   EXPECT_LT(abt.memory_bytes(), never.memory_bytes());
+  // A full compaction after chunks were given back renumbers from 0 and keeps everything live.
+  std::vector<History> before = histories(abt);
+  const Snapshot stats = abt.snapshot();
+  const std::size_t live = abt.live_entries();
+  abt.prune();
+  std::vector<History> after = histories(abt);
+  std::sort(before.begin(), before.end(), less);
+  std::sort(after.begin(), after.end(), less);
+  EXPECT_TRUE(after == before);
+  expect_same_statistics(abt.snapshot(), stats);
+  EXPECT_EQ(abt.stored_entries(), live);
   EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
 }
 

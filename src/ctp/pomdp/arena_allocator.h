@@ -24,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <new>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -346,7 +347,8 @@ class TrivialArena {
 ///
 /// The oldest chunks can be given back while the rest stay where they are (`release_before`):
 /// indices keep counting from where they were, and the elements below `front()` must not be
-/// touched again. `clear()` and `restore_front()` make the whole index range usable again.
+/// touched again. `drop_front()` renumbers the rest from 0 (index i becomes i - front());
+/// `clear()` makes the whole index range usable again.
 template <class T>
 class ChunkedArena {
   static_assert(std::is_trivially_copyable_v<T>);
@@ -413,13 +415,16 @@ class ChunkedArena {
       ++released_;
     }
   }
-  /// Backs the released range with memory again (its contents are unspecified).
-  void restore_front() {
-    for (std::size_t i = 0; i < released_; ++i) chunks_[i] = ArenaAllocator<T>{}.allocate(kPerChunk);
+  /// Closes up the released range: element i is then at index i - front() (as it was before the
+  /// call), and front() is 0. Allocates nothing.
+  void drop_front() noexcept {
+    n_ -= front();
+    chunks_.erase(chunks_.begin(), chunks_.begin() + static_cast<std::ptrdiff_t>(released_));
     released_ = 0;
   }
-  /// Shrinking only drops elements; growing value-initialises the new ones.
+  /// Shrinking only drops elements (not below front()); growing value-initialises the new ones.
   void resize(std::size_t n) {
+    if (n < front()) throw std::logic_error("ChunkedArena::resize below the released range");
     reserve(n);
     for (std::size_t i = n_; i < n; ++i) new (&(*this)[i]) T();
     n_ = n;

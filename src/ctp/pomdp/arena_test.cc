@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace ctp::pomdp {
@@ -89,13 +90,18 @@ TEST(Arena, ChunkedArenaGivesBackItsOldestChunksAndKeepsTheRestInPlace) {
   b.swap(a);  // the released range goes with the chunks
   EXPECT_EQ(b.front(), 2 * kPer);
   EXPECT_EQ(a.front(), 0U);
-  b.restore_front();  // the whole index range is writable again
+  const Item* moved = &b[3 * kPer + 9];
+  EXPECT_THROW(b.resize(kPer), std::logic_error);  // below the released range
+  b.drop_front();  // renumbered from 0, nothing moved in memory
   EXPECT_EQ(b.front(), 0U);
-  b[0] = Item{1, 2, 3};
-  EXPECT_EQ(b[0].c, 3U);
-  EXPECT_EQ(b[3 * kPer + 9].a, 3 * kPer + 9);
+  EXPECT_EQ(b.size(), 2 * kPer + 10);
+  EXPECT_EQ(&b[kPer + 9], moved);
+  EXPECT_EQ(b[kPer + 9].a, 3 * kPer + 9);
+  EXPECT_EQ(b[5].a, 2 * kPer + 5);
+  EXPECT_EQ(b.held_capacity(), b.capacity());
+  b.resize(kPer + 10);
   b.release_before(b.size());
-  EXPECT_EQ(b.front(), 4 * kPer);
+  EXPECT_EQ(b.front(), kPer);
   b.clear();  // index 0 is usable again, on the chunks still held
   EXPECT_EQ(b.front(), 0U);
   EXPECT_EQ(b.held_capacity(), b.capacity());

@@ -51,10 +51,10 @@ enum class LeafEvaluation : std::uint8_t {
 /// How ABT gives back the part of its tree that the root can no longer reach after a real step.
 enum class PruneMode : std::uint8_t {
   /// A bounded share per step, never a pass over the whole tree: the unreachable nodes go to free
-  /// lists that the search reuses (a walk of at most twice as many nodes as the last search made),
-  /// and the oldest live histories are moved to the end of the entry arena (at most as many entries
-  /// as the last search stored) so that the chunks they leave can be freed, while the entries span
-  /// more than twice what the root reaches.
+  /// lists that the search reuses (a walk of at most twice as many nodes as the last search made,
+  /// at least 4,096), and the oldest live histories are moved to the end of the entry arena (about
+  /// as many entries as were stored since the last step, at least 65,536) so that the chunks they
+  /// leave can be freed, while the entries span more than twice what the root reaches.
   kIncremental,
   kAmortised,  ///< compact everything when the entry arena has doubled since the last prune
   kEveryStep,  ///< compact everything after every real step
@@ -74,8 +74,9 @@ struct AbtParams {
   LeafEvaluation leaf = LeafEvaluation::kHeuristic;
   /// What happens to the part of the tree that the root cannot reach after a real step.
   PruneMode prune = PruneMode::kIncremental;
-  /// Bound on the histories kept below the root after a real step (0: no bound). Beyond it the
-  /// oldest are removed from the statistics and dropped, to bound memory and time per step.
+  /// Bound on the histories kept below the root after a real step (0: no bound). Beyond it those
+  /// stored longest ago (the lowest in the entry arena: with kIncremental a moved history counts
+  /// as stored when it was moved) are removed from the statistics and dropped.
   std::uint32_t max_root_histories = 0;
 
   /// Throws ctp::InvalidInputError naming the offending field.
