@@ -80,7 +80,7 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
     std::ofstream(dir / "small.yaml") << "arms:\n  all: {lanes_in: 1, lanes_out: 1, lane_width_m: 3.0}\nstop_line_setback_m: 0.5\n";
   }
   const Case cases[] = {
-      {"paths --ratios 0.2,1.4 --out " + dir.string(), "--ratios.ratios[1] = 1.4: expected a critical ratio in (0, 1)"},
+      {"paths --ratios 0.2,1.4 --out " + dir.string(), "--ratios.ratios[1] = 1.4: expected a critical ratio in [0, 1)"},
       {"paths --ratios 0.5,0.3 --out " + dir.string(), "strictly increasing"},
       {"paths --ratios 0.2,abc --out " + dir.string(), "'abc' is not a number"},
       {"paths --intersection " + (dir / "typo.yaml").string() + " --out " + dir.string(),

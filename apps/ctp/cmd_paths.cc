@@ -336,7 +336,7 @@ Runner register_paths(CLI::App& app) {
                  "Path parameter file: YAML with a paths: section (ratios, min_turn_radius_m, goal_beyond_exit_m, "
                  "conflict_distance_m), e.g. a ratios_<movement>.yaml of analyze-ctp")
       ->check(CLI::ExistingFile);
-  app.add_option("--ratios", o->ratios, "Critical ratios, comma-separated and increasing in (0, 1), e.g. 0.2,0.4,0.6");
+  app.add_option("--ratios", o->ratios, "Critical ratios, comma-separated and increasing in [0, 1), e.g. 0.2,0.4,0.6 (0: a CTP at the start of the turn, the baseline's path)");
   app.add_option("--min-turn-radius", o->min_turn_radius_m, "Smallest radius of the ego's paths, m (default 4.5)");
   app.add_option("--goal-beyond-exit", o->goal_beyond_exit_m, "Goal this far past E along the target lane, m (default 10)");
   app.add_option("--conflict-distance", o->conflict_distance_m, "Paths closer than this conflict, m (default 3.2)");

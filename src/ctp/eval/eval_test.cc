@@ -522,6 +522,40 @@ TEST(Progress, BarAndEstimate) {
   EXPECT_NE(progress_line(0, 10, 0.0, 10).find("--:--"), std::string::npos);
 }
 
+TEST(ShippedSweeps, TheStopLineCtpSweepDrawsFullsScenariosWithAFourthCtp) {
+  // full_stop_line_ctp.yaml compares ours with the baseline on `full`'s scenarios: the same
+  // vehicles, behaviours and seeds, the intersection the same but for a CTP at ratio 0.
+  const SweepSpec full = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full.yaml");
+  const SweepSpec four = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full_stop_line_ctp.yaml");
+  ASSERT_EQ(four.num_scenarios(), full.num_scenarios());
+  ASSERT_EQ(four.planners.size(), 3u);
+  EXPECT_EQ(four.planners[1].paths, lt::PathFamily::baseline);
+  EXPECT_GE(four.oracle_index(), 0);
+  for (std::size_t k = 0; k < full.num_scenarios(); ++k) {
+    const EpisodeSpec a = make_episode(full, k * full.planners.size());
+    const EpisodeSpec b = make_episode(four, k * four.planners.size());
+    ASSERT_EQ(a.seed, b.seed) << k;
+    EXPECT_EQ(a.behaviour, b.behaviour) << k;
+    const auto& oa = a.scenario_def.oncoming;
+    const auto& ob = b.scenario_def.oncoming;
+    ASSERT_EQ(oa.size(), ob.size()) << k;
+    for (std::size_t i = 0; i < oa.size(); ++i) {
+      EXPECT_EQ(oa[i].approach, ob[i].approach);
+      EXPECT_EQ(oa[i].intention, ob[i].intention);
+      EXPECT_EQ(oa[i].distance_m, ob[i].distance_m);
+      EXPECT_EQ(oa[i].speed_mps, ob[i].speed_mps);
+      EXPECT_EQ(oa[i].appear_s, ob[i].appear_s);
+    }
+    EXPECT_EQ(a.scenario_def.ego.speed_mps, b.scenario_def.ego.speed_mps);
+    const std::vector<double> ra = a.scenario_def.intersection.paths.ratios;
+    std::vector<double> rb = b.scenario_def.intersection.paths.ratios;
+    ASSERT_FALSE(rb.empty());
+    EXPECT_EQ(rb.front(), 0.0);
+    rb.erase(rb.begin());
+    EXPECT_EQ(rb, ra);
+  }
+}
+
 }  // namespace
 }  // namespace ctp::eval
 

@@ -105,7 +105,7 @@ void write_clusters_json(const std::string& path, const CtpAnalysis& a, const An
                          const std::string& map_file, const std::vector<std::string>& track_inputs);
 /// A planner parameter file (YAML `paths:` section, as in the intersection and scenario files)
 /// with the movement's learnt ratios. Returns false (and writes nothing) if they are not valid
-/// planner ratios (strictly increasing in (0, 1)); `why` says why.
+/// planner ratios (strictly increasing in [0, 1)); `why` says why.
 bool write_ratio_params(const std::string& path, const MovementResult& m, std::string* why);
 
 }  // namespace ctp::interaction

@@ -43,9 +43,9 @@ void PathParams::validate(const std::string& where) const {
   if (ratios.empty()) throw InvalidInputError(where + ".ratios: expected at least one critical ratio");
   for (std::size_t i = 0; i < ratios.size(); ++i) {
     const double c = ratios[i];
-    if (!(c > 0.0 && c < 1.0)) {
+    if (!(c >= 0.0 && c < 1.0)) {
       throw InvalidInputError(where + ".ratios[" + std::to_string(i) + "] = " + fmt_num(c) +
-                              ": expected a critical ratio in (0, 1)");
+                              ": expected a critical ratio in [0, 1)");
     }
     if (i > 0 && !(c > ratios[i - 1])) {
       throw InvalidInputError(where + ".ratios[" + std::to_string(i) + "] = " + fmt_num(c) +

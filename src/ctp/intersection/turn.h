@@ -24,7 +24,9 @@ struct TurnSpec {
 
 /// Parameters of the candidate paths. Defaults and their reasons: docs/paper-to-code.md.
 struct PathParams {
-  std::vector<double> ratios{0.2, 0.4, 0.6};  ///< critical ratios c_i, strictly increasing in (0, 1)
+  /// Critical ratios c_i, strictly increasing in [0, 1). A ratio of 0 puts a CTP at the start of
+  /// the turn: its path is the road-geometry quarter circle (the baseline path).
+  std::vector<double> ratios{0.2, 0.4, 0.6};
   double min_turn_radius_m = 4.5;              ///< smallest radius the ego's path may have
   double goal_beyond_exit_m = 10.0;            ///< goal: this far past E along the target lane
   double conflict_distance_m = 3.2;            ///< two paths conflict where they come closer than this

@@ -97,12 +97,26 @@ TEST(PathParams, RejectsBadRatios) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  expect_error({0.2, 1.0}, "ratios[1] = 1: expected a critical ratio in (0, 1)");
-  expect_error({0.0}, "ratios[0] = 0");
+  expect_error({0.2, 1.0}, "ratios[1] = 1: expected a critical ratio in [0, 1)");
   expect_error({-0.1, 0.5}, "ratios[0] = -0.1");
+  expect_error({0.0, 0.0}, "strictly increasing");
   expect_error({0.4, 0.2}, "strictly increasing");
   expect_error({0.4, 0.4}, "strictly increasing");
   expect_error({}, "at least one");
+}
+
+TEST(TurnPaths, ACtpAtTheStartOfTheTurnGivesTheBaselinePath) {
+  PathParams p;
+  p.ratios = {0.0, 0.4};
+  const TurnPaths tp = build_turn_paths(square_turn(), p);
+  ASSERT_EQ(tp.candidates.size(), 2U);
+  const geom::Path& c0 = tp.candidates[0];
+  EXPECT_NEAR(tp.ctps[0].radius_m, tp.baseline_radius_m, 1e-9);
+  EXPECT_NEAR(tp.ctps[0].distance_m, 0.0, 1e-12);
+  ASSERT_NEAR(c0.length_m(), tp.baseline.length_m(), 1e-9);
+  for (double s = 0.0; s <= c0.length_m(); s += 0.25) {
+    EXPECT_LT(geom::distance(c0.point_at(s), tp.baseline.point_at(s)), 1e-9) << s;
+  }
 }
 
 TEST(TurnPaths, RadiusBelowMinimumIsAnError) {

@@ -67,7 +67,7 @@ TEST(IntersectionFile, BadInputGetsAClearError) {
   EXPECT_NE(error_of("arms:\n  east: {lane_width_m: -3}\n").find("t.yaml: arms.east.lane_width_m = -3: expected a width > 0 m"),
             std::string::npos)
       << error_of("arms:\n  east: {lane_width_m: -3}\n");
-  EXPECT_NE(error_of("paths: {ratios: [0.2, 1.2]}\n").find("paths.ratios[1] = 1.2: expected a critical ratio in (0, 1)"),
+  EXPECT_NE(error_of("paths: {ratios: [0.2, 1.2]}\n").find("paths.ratios[1] = 1.2: expected a critical ratio in [0, 1)"),
             std::string::npos);
   EXPECT_NE(error_of("paths: {ratios: [0.6, 0.4]}\n").find("strictly increasing"), std::string::npos);
   EXPECT_NE(error_of("ego: {approach: up}\n").find("ego.approach: 'up' is not an arm"), std::string::npos);
