@@ -265,7 +265,7 @@ class Abt {
       const std::size_t drop = root_entries_.size() - params_.max_root_histories;
       for (std::size_t i = 0; i < drop; ++i) {
         const Run& run = root_entries_[i];
-        if ((entries_[run.first].flags & kParticle) == 0) backup(run.first, -1);
+        if ((entries_[run.first].flags & kParticle) == 0) backup(run.first, run.last, -1);
         live_entries_ -= run.last - run.first + 1;
       }
       root_entries_.erase(root_entries_.begin(), root_entries_.begin() + static_cast<std::ptrdiff_t>(drop));
@@ -337,7 +337,7 @@ class Abt {
       }
       if (any == kChangeNone) continue;
       ++rs.histories_affected;
-      backup(first, -1);
+      backup(first, last, -1);
       std::uint32_t cut = kNone;
       State cut_next{};
       bool cut_terminal = false;
@@ -389,7 +389,7 @@ class Abt {
         }
       }
       if (cut == kNone) {
-        backup(first, +1);
+        backup(first, last, +1);
         continue;
       }
       ++rs.histories_truncated;
@@ -421,8 +421,8 @@ class Abt {
           simulate_from(cut_next, c, depth);
         }
       }
-      backup(new_first, +1);
       const auto new_last = static_cast<std::uint32_t>(entries_.size() - 1);
+      backup(new_first, new_last, +1);
       live_entries_ = live_entries_ - (last - first + 1) + (new_last - new_first + 1);
       root_entries_[r] = Run{new_first, new_last};
       moved = true;
@@ -707,7 +707,7 @@ class Abt {
     const auto last = static_cast<std::uint32_t>(entries_.size() - 1);
     root_entries_.push_back(Run{first, last});
     live_entries_ += last - first + 1;
-    backup(first, +1);
+    backup(first, last, +1);
   }
 
   void clear_free_lists() {
@@ -816,12 +816,6 @@ class Abt {
 
   static void add_count(std::uint32_t& x, int sign) {
     x = static_cast<std::uint32_t>(static_cast<std::int64_t>(x) + sign);
-  }
-
-  [[nodiscard]] std::uint32_t last_of(std::uint32_t first) const {
-    std::uint32_t j = first;
-    while ((entries_[j].flags & kLast) == 0) ++j;
-    return j;
   }
 
   [[nodiscard]] Action action_of(const Entry& e) const { return action_ids_[nodes_[e.node].first_action + e.slot]; }
@@ -1050,9 +1044,9 @@ class Abt {
     }
   }
 
-  /// Adds (sign = +1) or removes (sign = -1) the contribution of the history starting at `first`.
-  void backup(std::uint32_t first, int sign) {
-    const std::uint32_t last = last_of(first);
+  /// Adds (sign = +1) or removes (sign = -1) the contribution of the history stored in entries
+  /// first..last.
+  void backup(std::uint32_t first, std::uint32_t last, int sign) {
     double child_old = 0.0;
     double child_new = 0.0;
     const double s = static_cast<double>(sign);
