@@ -20,6 +20,12 @@ pomdp::AbtParams PlannerParams::default_abt() {
   // nodes of a mixed belief (a lucky pair of samples of the benign intentions looks like a safe plan).
   p.estimator = pomdp::ValueEstimator::kMean;
   p.max_replenish_attempts = 20000;
+  // The whole-tree compaction, not the solver's incremental default: this planner's trees are
+  // small (about 12,000 entries of 152 bytes per decision), and the incremental mode's moves (at
+  // least 65,536 entries' worth of span) then fetch a fresh 2.5 MB entry chunk every other step:
+  // going_straight at 100 ms took 25-33 ms in such updates and up to 458-533 ms in its last
+  // decisions, against at most 98.6 ms with this mode (docs/planner.md).
+  p.prune = pomdp::PruneMode::kAmortised;
   return p;
 }
 
