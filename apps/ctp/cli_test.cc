@@ -116,6 +116,34 @@ TEST(CliSolve, RunsTigerAndWritesJson) {
   EXPECT_FALSE(j.empty());
 }
 
+// The arenas are on 4 KiB pages unless --huge-pages (before or after the command) asks for huge
+// ones; the report says which, and the returns at an iteration budget do not depend on it.
+TEST(CliSolve, HugePagesAreAskedForOnTheCommandLineAndReported) {
+  const auto dir = temp_dir("pages");
+  std::filesystem::create_directories(dir);
+  const std::string args = "--problem tag --solver abt --iterations 2000 --runs 2 --seed 3 --json ";
+  const Result small = run("solve " + args + (dir / "small.json").string());
+  ASSERT_EQ(small.status, 0) << small.output;
+  EXPECT_NE(small.output.find("4 KiB pages"), std::string::npos) << small.output;
+  const Result before = run("--huge-pages solve " + args + (dir / "before.json").string());
+  ASSERT_EQ(before.status, 0) << before.output;
+  const Result after = run("solve " + args + (dir / "after.json").string() + " --huge-pages");
+  ASSERT_EQ(after.status, 0) << after.output;
+  EXPECT_NE(after.output.find("huge pages"), std::string::npos) << after.output;
+  const auto js = nlohmann::json::parse(read(dir / "small.json"));
+  EXPECT_EQ(js.at("arena_pages"), "small");
+  for (const char* name : {"before.json", "after.json"}) {
+    const auto jh = nlohmann::json::parse(read(dir / name));
+    EXPECT_EQ(jh.at("arena_pages"), "huge") << name;
+    EXPECT_EQ(jh.at("mean_discounted_return"), js.at("mean_discounted_return")) << name;
+  }
+  // Time-budget figures depend on the pages, so reports on different pages do not pool.
+  const Result mixed = run("pool " + (dir / "small.json").string() + " " + (dir / "after.json").string());
+  EXPECT_EQ(mixed.status, 2) << mixed.output;
+  EXPECT_NE(mixed.output.find("arena pages"), std::string::npos) << mixed.output;
+  EXPECT_EQ(run("pool " + (dir / "before.json").string() + " " + (dir / "after.json").string()).status, 0);
+}
+
 // `ctp pool` pools the per-episode returns of runs that differ only in their seed and run count
 // (how the README's 800-run figures are formed), and refuses others.
 TEST(CliSolve, RunsOfOneConfigurationPoolAcrossSeeds) {

@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "ctp/common/error.h"
+#include "ctp/pomdp/arena_allocator.h"
 
 namespace {
 
@@ -42,6 +43,11 @@ int main(int argc, char** argv) {
   CLI::App app{"ctp: critical-turning-point left-turn planning at unsignalized intersections"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ctp 0.1.0");
+  bool huge_pages = false;
+  app.add_flag("--huge-pages", huge_pages,
+               "Put the solvers' large arenas on transparent huge pages (default: 4 KiB pages, whose first touch "
+               "never stalls a search; docs/solvers.md, \"Page size\"); allowed before or after the command");
+  app.fallthrough();
   std::map<CLI::App*, ctp::app::Runner> runners;
   auto add = [&](CLI::App* sub, ctp::app::Runner run) { runners.emplace(sub, std::move(run)); };
   {
@@ -82,6 +88,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (huge_pages) ctp::pomdp::BlockCache::instance().set_pages(ctp::pomdp::ArenaPages::kHuge);
   try {
     for (auto& [sub, run] : runners) {
       if (sub->parsed()) return run();

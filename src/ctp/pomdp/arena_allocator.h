@@ -1,20 +1,24 @@
 #pragma once
 /// Allocator of the solvers' large arenas (history entries, nodes, statistics).
 ///
-/// A search writes hundreds of megabytes of fresh arena per episode; with 4 KiB pages every first
-/// touch is a page fault, and on a virtual machine those faults took a quarter of ABT's time on
-/// Tag (measured with perf, docs/solvers.md). Blocks of at least 2 MiB are therefore allocated
-/// 2 MiB-aligned and, on Linux, marked for transparent huge pages (madvise(MADV_HUGEPAGE), which
-/// works when the system's THP mode is "madvise" or "always"): 512 times fewer faults. Smaller
-/// blocks come from std::allocator. Stateless; all instances are interchangeable.
+/// Blocks of at least 2 MiB are allocated 2 MiB-aligned, in sizes rounded to 2 MiB, and kept when
+/// freed in a process-wide BlockCache (bounded, default 1 GiB) that hands them out again before
+/// anything new is asked of the kernel: the history chunks a prune frees, or the next episode's
+/// solver, reuse pages that are already mapped (they hold old data: arenas never rely on zeroed
+/// memory). Smaller blocks come from std::allocator. Stateless; all instances are interchangeable.
 ///
-/// A huge page the kernel has to assemble afresh is expensive: with THP defrag "madvise" (Debian's
-/// default) the fault compacts memory first; on the 2-core machine of docs/solvers.md the first
-/// touch of fresh huge pages ran at about 460 MB/s (4 to 6 ms per 2 MiB, inside a search), against
-/// 6-7 GB/s for huge pages the process had freed and taken again. Freed large blocks are therefore
-/// kept in a process-wide BlockCache (bounded, default 1 GiB) and handed out again before anything
-/// new is asked of the kernel: the history chunks a prune frees, or the next episode's solver,
-/// reuse pages that are already mapped (they hold old data: arenas never rely on zeroed memory).
+/// Which pages new blocks get is a process-wide choice (ArenaPages, BlockCache::set_pages):
+/// - kSmall (the default): 4 KiB pages (madvise(MADV_NOHUGEPAGE), so also where the system's THP
+///   mode is "always"). Each first touch is a fault of 4 KiB, so the cost of fresh memory is
+///   spread over the iterations that use it.
+/// - kHuge: transparent huge pages (madvise(MADV_HUGEPAGE), effective where THP is "madvise" or
+///   "always"): 512 times fewer faults, but each fault fills a whole 2 MiB page inside one
+///   iteration, and its cost depends on the machine: on the 2-core virtual machine of
+///   docs/solvers.md fresh huge pages arrived at about 460 MB/s (4-6 ms per 2 MiB) on one day and
+///   at about 100 MB/s (up to 96 ms per 2 MiB) on another, 4 KiB pages at 2.3-2.8 GB/s (at most
+///   2.3 ms per 2 MiB). Searches at 100 ms per step then overran their deadline by 20 to 90 ms
+///   on huge pages, never on small ones (docs/solvers.md, "Page size"). Huge pages the process
+///   has freed and takes again from the cache are fast either way.
 
 #include <algorithm>
 #include <cstddef>
@@ -43,6 +47,12 @@
 #endif
 
 namespace ctp::pomdp {
+
+/// The pages of the arenas' large blocks (see the file comment).
+enum class ArenaPages : std::uint8_t {
+  kSmall,  ///< 4 KiB pages: fresh memory costs a little per first touch (the default)
+  kHuge,   ///< transparent huge pages: fewer faults, each a whole 2 MiB page at once
+};
 
 /// The process-wide cache of freed large arena blocks (see the file comment). Thread-safe (one
 /// mutex; it is taken once per block of 2 MiB or more, never per element). Blocks are matched by
@@ -106,6 +116,21 @@ class BlockCache {
     for (std::size_t i = 0; i < drop; ++i) free_block(blocks_[i]);
     blocks_.erase(blocks_.begin(), blocks_.begin() + static_cast<std::ptrdiff_t>(drop));
   }
+  /// The pages the next new blocks get. Changing it frees the cached blocks, so that none of
+  /// the other kind is handed out again; blocks in use keep their pages. Set it before the
+  /// solvers are built (the command line's --huge-pages does).
+  void set_pages(ArenaPages pages) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (pages == pages_) return;
+    pages_ = pages;
+    for (const Block& b : blocks_) free_block(b);
+    blocks_.clear();
+    held_bytes_ = 0;
+  }
+  [[nodiscard]] ArenaPages pages() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return pages_;
+  }
   [[nodiscard]] std::size_t limit_bytes() const {
     const std::lock_guard<std::mutex> lock(mutex_);
     return limit_bytes_;
@@ -131,6 +156,7 @@ class BlockCache {
   std::vector<Block> blocks_;
   std::size_t held_bytes_ = 0;
   std::size_t limit_bytes_ = kDefaultLimitBytes;
+  ArenaPages pages_ = ArenaPages::kSmall;
 };
 
 template <class T>
@@ -147,11 +173,13 @@ class ArenaAllocator {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kHugePage) return std::allocator<T>{}.allocate(n);
-    if (void* c = BlockCache::instance().take(rounded(bytes))) return static_cast<T*>(c);
+    BlockCache& cache = BlockCache::instance();
+    if (void* c = cache.take(rounded(bytes))) return static_cast<T*>(c);
     void* p = std::aligned_alloc(kHugePage, rounded(bytes));
     if (p == nullptr) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    (void)::madvise(p, rounded(bytes), MADV_HUGEPAGE);  // advisory: failure only costs speed
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(MADV_NOHUGEPAGE)
+    // Advisory: a failure only costs speed.
+    (void)::madvise(p, rounded(bytes), cache.pages() == ArenaPages::kHuge ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
 #endif
     return static_cast<T*>(p);
   }
@@ -341,7 +369,7 @@ class TrivialArena {
 };
 
 /// A growable array in fixed chunks of at most 4 MiB (a power-of-two number of elements), each
-/// from ArenaAllocator (huge pages): growing never moves or copies an element, so a search that
+/// from ArenaAllocator (2 MiB-aligned, pages as ArenaPages says): growing never moves or copies an element, so a search that
 /// outgrows its arena does not stall for a copy, and elements keep their addresses. For the
 /// largest arena (ABT's history entries). Only the members the solvers use.
 ///

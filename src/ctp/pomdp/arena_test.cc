@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace ctp::pomdp {
@@ -205,6 +209,62 @@ TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
     c.push_back(Item{7, 8, 9});
   }
   EXPECT_EQ(cache.held_bytes(), 0U);
+  cache.set_limit_bytes(limit);
+}
+
+#if defined(__linux__)
+/// The VmFlags line of the mapping in /proc/self/smaps that holds `p` ("" if none is found).
+std::string vm_flags_at(const void* p) {
+  std::ifstream smaps("/proc/self/smaps");
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t lo = 0;
+    std::uintptr_t hi = 0;
+    char dash = 0;
+    std::istringstream head(line);
+    if (head >> std::hex >> lo >> dash >> hi && dash == '-') {
+      inside = lo <= at && at < hi;
+    } else if (inside && line.rfind("VmFlags:", 0) == 0) {
+      return line;
+    }
+  }
+  return "";
+}
+#endif
+
+// New large blocks get the pages BlockCache::pages() says (the kernel records the advice as the
+// mapping's "nh" / "hg" flag), the default is 4 KiB pages, and changing the kind empties the cache
+// so that no block of the other kind is handed out again.
+TEST(Arena, LargeBlocksGetThePagesAskedForAndAChangeEmptiesTheCache) {
+  BlockCache& cache = BlockCache::instance();
+  ASSERT_EQ(cache.pages(), ArenaPages::kSmall);  // the default
+  const std::size_t limit = cache.limit_bytes();
+  cache.set_limit_bytes(std::size_t{64} << 20U);
+  ArenaAllocator<char> alloc;
+  const std::size_t bytes = std::size_t{4} << 20U;
+  for (const ArenaPages kind : {ArenaPages::kHuge, ArenaPages::kSmall}) {
+    char* keep = alloc.allocate(bytes);
+    alloc.deallocate(alloc.allocate(bytes), bytes);  // one block in the cache
+    EXPECT_EQ(cache.held_bytes(), bytes);
+    cache.set_pages(cache.pages());  // no change: the cache keeps it
+    EXPECT_EQ(cache.held_bytes(), bytes);
+    cache.set_pages(kind);
+    EXPECT_EQ(cache.pages(), kind);
+    EXPECT_EQ(cache.held_bytes(), 0U);  // freed: it had the other kind of pages
+    char* fresh = alloc.allocate(bytes);
+    fresh[0] = 1;
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+    const std::string flags = vm_flags_at(fresh);
+    ASSERT_FALSE(flags.empty()) << "no mapping in /proc/self/smaps holds the block";
+    EXPECT_NE(flags.find(kind == ArenaPages::kHuge ? " hg" : " nh"), std::string::npos) << flags;
+#endif
+    alloc.deallocate(fresh, bytes);
+    alloc.deallocate(keep, bytes);
+  }
+  EXPECT_EQ(cache.pages(), ArenaPages::kSmall);
+  cache.set_limit_bytes(0);
   cache.set_limit_bytes(limit);
 }
 

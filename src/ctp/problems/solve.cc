@@ -13,6 +13,7 @@
 
 #include "ctp/common/error.h"
 #include "ctp/pomdp/abt.h"
+#include "ctp/pomdp/arena_allocator.h"
 #include "ctp/pomdp/pomcp.h"
 #include "ctp/pomdp/rng.h"
 #include "ctp/problems/rocksample.h"
@@ -343,6 +344,7 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;
   rep.peak_memory_bytes = acc.peak_memory;
+  rep.arena_pages = pomdp::BlockCache::instance().pages() == pomdp::ArenaPages::kHuge ? "huge" : "small";
   return rep;
 }
 
@@ -370,6 +372,7 @@ std::string report_json(const SolveReport& r) {
   j["update_ms"] = {{"mean", r.update_ms_mean}, {"p99", r.update_ms_p99}};
   j["bytes_per_history_step"] = {{"mean", r.bytes_per_history_step_mean}, {"max", r.bytes_per_history_step_max}};
   j["peak_memory_bytes"] = r.peak_memory_bytes;
+  j["arena_pages"] = r.arena_pages;
   j["lost_belief_runs"] = r.lost_belief_runs;
   nlohmann::json eps = nlohmann::json::array();
   for (const auto& e : r.episodes) {
@@ -392,6 +395,8 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
       config = j.at("options");
       config.erase("seed");
       for (const char* key : {"problem", "solver", "budget"}) config[key] = j.at(key);
+      // Reports from before the field existed were all on huge pages.
+      config["arena_pages"] = j.value("arena_pages", std::string("huge"));
       for (const auto& e : j.at("episodes")) returns.push_back(e.at("discounted_return").get<double>());
     } catch (const nlohmann::json::exception& e) {
       throw InvalidInputError(name + ": expected a ctp solve --json report (" + e.what() + ")");
@@ -401,7 +406,7 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
       first_config = config;
     } else if (config != first_config) {
       throw InvalidInputError(name + ": differs from " + out.parts.front().name +
-                              " in more than its seed and run count (problem, solver, budget or options); not pooled");
+                              " in more than its seed and run count (problem, solver, budget, options or arena pages); not pooled");
     }
     out.parts.push_back({name, returns.size(), mean_and_stderr(returns).first});
     all.insert(all.end(), returns.begin(), returns.end());
