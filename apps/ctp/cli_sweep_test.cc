@@ -67,6 +67,28 @@ TEST(CliSweep, WritesTheTablesAndFiguresAndResumes) {
   EXPECT_NE(csv.find(row.substr(0, row.find(",ctp1,") + 6)), std::string::npos) << row;
 }
 
+// With a time budget the results depend on the arenas' pages: a rerun on the other kind is
+// refused; with an iteration budget it resumes.
+TEST(CliSweep, ATimeBudgetSweepResumesOnlyOnTheSamePages) {
+  const fs::path d = temp_dir("pages");
+  const fs::path timed = d / "timed.yaml";
+  std::ofstream(timed) << "name: timed\nseed: 3\nmode: grid\nplanners:\n  - {name: gap, kind: gap_acceptance}\n"
+                          "scenarios: {intentions: [straight], speeds_mps: [6]}\n"
+                          "planner: {budget: {time_ms: 5}}\nrun: {time_limit_s: 25}\n";
+  const std::string out = " --out " + (d / "timed").string() + " --quiet --no-figures";
+  ASSERT_EQ(run("sweep " + timed.string() + out).status, 0);
+  const Result other = run("--huge-pages sweep " + timed.string() + out);
+  EXPECT_EQ(other.status, 2) << other.output;
+  EXPECT_NE(other.output.find("different sweep"), std::string::npos) << other.output;
+  EXPECT_EQ(run("sweep " + timed.string() + out).status, 0);
+  const fs::path sweep = tiny_sweep(d);
+  const std::string iter_out = " --out " + (d / "iter").string() + " --quiet --no-figures";
+  ASSERT_EQ(run("sweep " + sweep.string() + iter_out).status, 0);
+  const Result resumed = run("sweep " + sweep.string() + iter_out + " --huge-pages");
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("ran 0 episodes (8 already done)"), std::string::npos) << resumed.output;
+}
+
 TEST(CliSweep, OneEpisodeWithOutWritesItsTraceAndSummary) {
   const fs::path d = temp_dir("trace");
   const fs::path sweep = tiny_sweep(d);

@@ -137,11 +137,20 @@ TEST(CliSolve, HugePagesAreAskedForOnTheCommandLineAndReported) {
     EXPECT_EQ(jh.at("arena_pages"), "huge") << name;
     EXPECT_EQ(jh.at("mean_discounted_return"), js.at("mean_discounted_return")) << name;
   }
-  // Time-budget figures depend on the pages, so reports on different pages do not pool.
-  const Result mixed = run("pool " + (dir / "small.json").string() + " " + (dir / "after.json").string());
+  // Iteration-budget reports pool whatever their pages; time-budget figures depend on the pages,
+  // so those reports pool only with reports on the same pages.
+  EXPECT_EQ(run("pool " + (dir / "small.json").string() + " " + (dir / "after.json").string()).status, 0);
+  const std::string timed = "--problem tiger --solver abt --step-ms 2 --max-steps 3 --runs 2 --seed 4 --json ";
+  ASSERT_EQ(run("solve " + timed + (dir / "t_small.json").string()).status, 0);
+  ASSERT_EQ(run("--huge-pages solve " + timed + (dir / "t_huge.json").string()).status, 0);
+  ASSERT_EQ(run("solve " + timed + (dir / "t_small2.json").string()).status, 0);
+  const Result mixed = run("pool " + (dir / "t_small.json").string() + " " + (dir / "t_huge.json").string());
   EXPECT_EQ(mixed.status, 2) << mixed.output;
   EXPECT_NE(mixed.output.find("arena pages"), std::string::npos) << mixed.output;
-  EXPECT_EQ(run("pool " + (dir / "before.json").string() + " " + (dir / "after.json").string()).status, 0);
+  EXPECT_EQ(run("pool " + (dir / "t_small.json").string() + " " + (dir / "t_small2.json").string()).status, 0);
+  // A bad value for ctp's own flag says what was expected.
+  const Result bad = run("--huge-pages=maybe solve " + args + (dir / "bad.json").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
 }
 
 // `ctp pool` pools the per-episode returns of runs that differ only in their seed and run count

@@ -4,6 +4,7 @@
 
 #include "ctp/figures/sim_figures.h"
 #include "ctp/io/scenario_file.h"
+#include "ctp/pomdp/arena_allocator.h"
 #include "output.h"
 
 namespace ctp::app {
@@ -48,6 +49,7 @@ void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario
   j["planning_mean_ms"] = r.planning_mean_ms;
   j["planning_p99_ms"] = r.planning_p99_ms;
   j["planning_max_ms"] = r.planning_max_ms;
+  j["arena_pages"] = pomdp::to_string(pomdp::BlockCache::instance().pages());
   j["decisions"] = r.steps.size();
   j["fallbacks"] = r.fallbacks;
   for (const auto& [k, v] : extra.items()) j[k] = v;

@@ -23,6 +23,10 @@ std::string conversion_message(const CLI::App& app, const std::string& what) {
   const std::string value = what.substr(eq + 3);
   std::string type;
   bool found = false;
+  if (const CLI::Option* o = app.get_option_no_throw(name)) {  // ctp's own options (--huge-pages)
+    type = o->get_type_name().substr(0, o->get_type_name().find(':'));
+    found = true;
+  }
   for (const CLI::App* sub : app.get_subcommands()) {
     if (const CLI::Option* o = sub->get_option_no_throw(name)) {
       // CLI11 appends each validator's name ("UINT:UINT", "FLOAT:NUMBER"): the type comes first.

@@ -14,6 +14,7 @@
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
 #include "ctp/io/scenario_file.h"
+#include "ctp/pomdp/arena_allocator.h"
 
 namespace ctp::eval {
 
@@ -72,6 +73,11 @@ std::string sweep_fingerprint(const SweepSpec& sweep) {
   j["name"] = sweep.name;
   j["seed"] = sweep.seed;
   j["episodes"] = sweep.num_episodes();
+  // With a time budget the results depend on the arenas' pages (docs/solvers.md, "Page size"):
+  // a rerun or a shard on the other kind is another sweep. Iteration budgets do not.
+  if (sweep.base.budget.time_ms > 0.0) {
+    j["arena_pages"] = pomdp::to_string(pomdp::BlockCache::instance().pages());
+  }
   j["planners"] = nlohmann::json::array();
   for (std::size_t p = 0; p < sweep.planners.size(); ++p) {
     const PlannerSpec& ps = sweep.planners[p];

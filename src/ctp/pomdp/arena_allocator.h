@@ -16,9 +16,10 @@
 ///   iteration, and its cost depends on the machine: on the 2-core virtual machine of
 ///   docs/solvers.md fresh huge pages arrived at about 460 MB/s (4-6 ms per 2 MiB) on one day and
 ///   at about 100 MB/s (up to 96 ms per 2 MiB) on another, 4 KiB pages at 2.3-2.8 GB/s (at most
-///   2.3 ms per 2 MiB). Searches at 100 ms per step then overran their deadline by 20 to 90 ms
-///   on huge pages, never on small ones (docs/solvers.md, "Page size"). Huge pages the process
-///   has freed and takes again from the cache are fast either way.
+///   2.3 ms per 2 MiB). At 100 ms per step the left-turn planner's decisions then overran by up
+///   to 32 ms, Tag's steps by 27-87 ms at the 99th percentile, on huge pages, and never by more
+///   than 0.1 ms on small ones (docs/solvers.md, "Page size"). Blocks the process has freed and
+///   takes again from the cache are fast either way.
 
 #include <algorithm>
 #include <cstddef>
@@ -29,6 +30,7 @@
 #include <mutex>
 #include <new>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -54,15 +56,25 @@ enum class ArenaPages : std::uint8_t {
   kHuge,   ///< transparent huge pages: fewer faults, each a whole 2 MiB page at once
 };
 
-/// The process-wide cache of freed large arena blocks (see the file comment). Thread-safe (one
-/// mutex; it is taken once per block of 2 MiB or more, never per element). Blocks are matched by
-/// exact size; the arenas' blocks come in few sizes (ChunkedArena's all have one). When a block
-/// does not fit under the limit, the oldest cached blocks are freed to make room, so blocks of a
-/// size nobody asks for again do not keep the others out. Under AddressSanitizer a cached block
-/// is poisoned, so a use after free is still reported.
+/// "small" or "huge", as reports name the kind.
+[[nodiscard]] inline const char* to_string(ArenaPages pages) noexcept {
+  return pages == ArenaPages::kHuge ? "huge" : "small";
+}
+
+/// The process-wide source of the arenas' large blocks and cache of freed ones (see the file
+/// comment). Thread-safe (one mutex; it is taken once per block of 2 MiB or more, never per
+/// element). Blocks are matched by exact size; the arenas' blocks come in few sizes (ChunkedArena's
+/// all have one). When a block does not fit under the limit, the oldest cached blocks are freed to
+/// make room, so blocks of a size nobody asks for again do not keep the others out. Under
+/// AddressSanitizer a cached block is poisoned, so a use after free is still reported.
+///
+/// On Linux (without AddressSanitizer, which checks heap blocks only) each new block is a mapping
+/// of its own, advised before its first touch: memory from the C library's heap may have been
+/// touched already, or be on huge pages already, whatever the advice says afterwards.
 class BlockCache {
  public:
   static constexpr std::size_t kDefaultLimitBytes = std::size_t{1} << 30U;
+  static constexpr std::size_t kAlignBytes = std::size_t{2} << 20U;  ///< blocks' alignment and size unit
 
   /// The one cache. It is never destroyed, so that arenas destroyed at exit, after it would
   /// have been (static objects, threads still running), can still give their blocks back.
@@ -73,25 +85,42 @@ class BlockCache {
   BlockCache(const BlockCache&) = delete;
   BlockCache& operator=(const BlockCache&) = delete;
 
-  /// A cached block of exactly `bytes`, or nullptr (the caller then allocates).
-  void* take(std::size_t bytes) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    for (std::size_t i = blocks_.size(); i-- > 0;) {
-      if (blocks_[i].bytes != bytes) continue;
-      void* p = blocks_[i].p;
-      blocks_[i] = blocks_.back();
-      blocks_.pop_back();
-      held_bytes_ -= bytes;
-      CTP_ARENA_UNPOISON(p, bytes);
-      return p;
+  /// A block of `bytes` (a multiple of kAlignBytes), kAlignBytes-aligned: a cached one of that
+  /// size, else a new one on the pages pages() says. Throws std::bad_alloc.
+  void* acquire(std::size_t bytes) {
+    ArenaPages pages = ArenaPages::kSmall;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      ++live_blocks_;
+      for (std::size_t i = blocks_.size(); i-- > 0;) {
+        if (blocks_[i].bytes != bytes) continue;
+        void* p = blocks_[i].p;
+        blocks_[i] = blocks_.back();
+        blocks_.pop_back();
+        held_bytes_ -= bytes;
+        CTP_ARENA_UNPOISON(p, bytes);
+        return p;
+      }
+      pages = pages_;
     }
-    return nullptr;
+    try {
+      return new_block(bytes, pages);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      --live_blocks_;
+      throw;
+    }
   }
-  /// Keeps the block (true), freeing the oldest cached ones if it would not fit under the limit;
-  /// false if it is larger than the limit (or the list cannot grow): the caller frees it.
-  bool give(void* p, std::size_t bytes) noexcept {
+  /// Takes back a block from acquire(): keeps it, freeing the oldest cached ones if it would not
+  /// fit under the limit, or gives it back to the system if it is larger than the limit (or the
+  /// list cannot grow).
+  void release(void* p, std::size_t bytes) noexcept {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (bytes > limit_bytes_) return false;
+    --live_blocks_;
+    if (bytes > limit_bytes_) {
+      free_block(Block{p, bytes});
+      return;
+    }
     std::size_t drop = 0;
     std::size_t held = held_bytes_;
     while (held + bytes > limit_bytes_) held -= blocks_[drop++].bytes;
@@ -100,12 +129,12 @@ class BlockCache {
     held_bytes_ = held;
     try {
       blocks_.push_back(Block{p, bytes});
-    } catch (...) {  // out of memory for the list itself: let the caller free the block
-      return false;
+    } catch (...) {  // out of memory for the list itself
+      free_block(Block{p, bytes});
+      return;
     }
     held_bytes_ += bytes;
     CTP_ARENA_POISON(p, bytes);
-    return true;
   }
   /// Sets the most the cache may hold (0: cache nothing) and frees what is above it.
   void set_limit_bytes(std::size_t bytes) {
@@ -116,12 +145,17 @@ class BlockCache {
     for (std::size_t i = 0; i < drop; ++i) free_block(blocks_[i]);
     blocks_.erase(blocks_.begin(), blocks_.begin() + static_cast<std::ptrdiff_t>(drop));
   }
-  /// The pages the next new blocks get. Changing it frees the cached blocks, so that none of
-  /// the other kind is handed out again; blocks in use keep their pages. Set it before the
-  /// solvers are built (the command line's --huge-pages does).
+  /// The pages new blocks get. A change frees the cached blocks (so that every block handed out
+  /// afterwards has the new kind) and is allowed only while no block is in use: choose it before
+  /// building any solver (the command line's --huge-pages does). Throws std::logic_error if
+  /// blocks are in use and `pages` differs from pages().
   void set_pages(ArenaPages pages) {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (pages == pages_) return;
+    if (live_blocks_ > 0) {
+      throw std::logic_error("BlockCache::set_pages: " + std::to_string(live_blocks_) +
+                             " arena blocks are in use; choose the pages before building any solver");
+    }
     pages_ = pages;
     for (const Block& b : blocks_) free_block(b);
     blocks_.clear();
@@ -140,6 +174,11 @@ class BlockCache {
     const std::lock_guard<std::mutex> lock(mutex_);
     return held_bytes_;
   }
+  /// Blocks handed out by acquire() and not yet released.
+  [[nodiscard]] std::size_t live_blocks() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return live_blocks_;
+  }
 
  private:
   BlockCache() = default;
@@ -148,14 +187,47 @@ class BlockCache {
     void* p;
     std::size_t bytes;
   };
+  static void advise(void* p, std::size_t bytes, ArenaPages pages) noexcept {
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(MADV_NOHUGEPAGE)
+    // Advisory: a failure (no THP in this kernel) only costs speed.
+    (void)::madvise(p, bytes, pages == ArenaPages::kHuge ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
+#else
+    (void)p, (void)bytes, (void)pages;
+#endif
+  }
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+  static void* new_block(std::size_t bytes, ArenaPages pages) {
+    // Map one alignment unit more than asked, then unmap the ends around the aligned block.
+    const std::size_t span = bytes + kAlignBytes;
+    void* raw = ::mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const auto lo = reinterpret_cast<std::uintptr_t>(raw);
+    const std::uintptr_t start = (lo + kAlignBytes - 1) / kAlignBytes * kAlignBytes;
+    const std::uintptr_t end = start + bytes;
+    if (start > lo) (void)::munmap(raw, start - lo);
+    if (lo + span > end) (void)::munmap(reinterpret_cast<void*>(end), lo + span - end);
+    void* p = reinterpret_cast<void*>(start);
+    advise(p, bytes, pages);
+    return p;
+  }
+  static void free_block(const Block& b) noexcept { (void)::munmap(b.p, b.bytes); }
+#else
+  static void* new_block(std::size_t bytes, ArenaPages pages) {
+    void* p = std::aligned_alloc(kAlignBytes, bytes);
+    if (p == nullptr) throw std::bad_alloc();
+    advise(p, bytes, pages);
+    return p;
+  }
   static void free_block(const Block& b) noexcept {
     CTP_ARENA_UNPOISON(b.p, b.bytes);
-    std::free(b.p);  // back to the C library (which may keep it for later mallocs)
+    std::free(b.p);
   }
+#endif
   mutable std::mutex mutex_;
   std::vector<Block> blocks_;
   std::size_t held_bytes_ = 0;
   std::size_t limit_bytes_ = kDefaultLimitBytes;
+  std::size_t live_blocks_ = 0;
   ArenaPages pages_ = ArenaPages::kSmall;
 };
 
@@ -163,32 +235,25 @@ template <class T>
 class ArenaAllocator {
  public:
   using value_type = T;
-  static constexpr std::size_t kHugePage = std::size_t{2} << 20U;
+  static constexpr std::size_t kHugePage = BlockCache::kAlignBytes;
 
   ArenaAllocator() noexcept = default;
   template <class U>
   ArenaAllocator(const ArenaAllocator<U>& /*other*/) noexcept {}  // NOLINT(google-explicit-constructor)
 
   T* allocate(std::size_t n) {
-    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    // Rounding up, and the mapping's extra alignment unit, must not overflow.
+    if (n > (static_cast<std::size_t>(-1) - 2 * kHugePage) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kHugePage) return std::allocator<T>{}.allocate(n);
-    BlockCache& cache = BlockCache::instance();
-    if (void* c = cache.take(rounded(bytes))) return static_cast<T*>(c);
-    void* p = std::aligned_alloc(kHugePage, rounded(bytes));
-    if (p == nullptr) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(MADV_NOHUGEPAGE)
-    // Advisory: a failure only costs speed.
-    (void)::madvise(p, rounded(bytes), cache.pages() == ArenaPages::kHuge ? MADV_HUGEPAGE : MADV_NOHUGEPAGE);
-#endif
-    return static_cast<T*>(p);
+    return static_cast<T*>(BlockCache::instance().acquire(rounded(bytes)));
   }
 
   void deallocate(T* p, std::size_t n) noexcept {
     if (n * sizeof(T) < kHugePage) {
       std::allocator<T>{}.deallocate(p, n);
-    } else if (!BlockCache::instance().give(p, rounded(n * sizeof(T)))) {
-      std::free(p);
+    } else {
+      BlockCache::instance().release(p, rounded(n * sizeof(T)));
     }
   }
 

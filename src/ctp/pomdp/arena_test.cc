@@ -235,37 +235,63 @@ std::string vm_flags_at(const void* p) {
 #endif
 
 // New large blocks get the pages BlockCache::pages() says (the kernel records the advice as the
-// mapping's "nh" / "hg" flag), the default is 4 KiB pages, and changing the kind empties the cache
-// so that no block of the other kind is handed out again.
+// mapping's "nh" / "hg" flag), the default is 4 KiB pages, a change empties the cache so that no
+// block of the other kind is handed out again, and a change while blocks are in use is refused.
 TEST(Arena, LargeBlocksGetThePagesAskedForAndAChangeEmptiesTheCache) {
   BlockCache& cache = BlockCache::instance();
   ASSERT_EQ(cache.pages(), ArenaPages::kSmall);  // the default
-  const std::size_t limit = cache.limit_bytes();
+  ASSERT_EQ(cache.live_blocks(), 0U) << "another test left arena blocks in use";
+  struct Restore {  // whatever happens below: the default pages, an empty cache, the old limit
+    std::size_t limit = BlockCache::instance().limit_bytes();
+    Restore() = default;
+    Restore(const Restore&) = delete;
+    Restore& operator=(const Restore&) = delete;
+    ~Restore() {
+      BlockCache& c = BlockCache::instance();
+      c.set_limit_bytes(0);
+      try {
+        c.set_pages(ArenaPages::kSmall);
+      } catch (const std::logic_error&) {  // a failed check left a block in use; nothing to undo
+      }
+      c.set_limit_bytes(limit);
+    }
+  } restore;
+  cache.set_limit_bytes(0);  // start empty
   cache.set_limit_bytes(std::size_t{64} << 20U);
+#if defined(__linux__)
+  [[maybe_unused]] const bool thp = std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled").good();
+#endif
   ArenaAllocator<char> alloc;
   const std::size_t bytes = std::size_t{4} << 20U;
   for (const ArenaPages kind : {ArenaPages::kHuge, ArenaPages::kSmall}) {
-    char* keep = alloc.allocate(bytes);
+    const ArenaPages before = cache.pages();
     alloc.deallocate(alloc.allocate(bytes), bytes);  // one block in the cache
     EXPECT_EQ(cache.held_bytes(), bytes);
-    cache.set_pages(cache.pages());  // no change: the cache keeps it
+    cache.set_pages(before);  // no change: the cache keeps it
     EXPECT_EQ(cache.held_bytes(), bytes);
+    char* in_use = alloc.allocate(bytes);
+    EXPECT_EQ(cache.live_blocks(), 1U);
+    EXPECT_THROW(cache.set_pages(kind), std::logic_error);
+    EXPECT_EQ(cache.pages(), before);
+    alloc.deallocate(in_use, bytes);
+    EXPECT_EQ(cache.live_blocks(), 0U);
     cache.set_pages(kind);
     EXPECT_EQ(cache.pages(), kind);
     EXPECT_EQ(cache.held_bytes(), 0U);  // freed: it had the other kind of pages
     char* fresh = alloc.allocate(bytes);
     fresh[0] = 1;
+    fresh[bytes - 1] = 2;
 #if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
-    const std::string flags = vm_flags_at(fresh);
-    ASSERT_FALSE(flags.empty()) << "no mapping in /proc/self/smaps holds the block";
-    EXPECT_NE(flags.find(kind == ArenaPages::kHuge ? " hg" : " nh"), std::string::npos) << flags;
+    if (thp) {
+      const std::string flags = vm_flags_at(fresh);
+      EXPECT_FALSE(flags.empty()) << "no mapping in /proc/self/smaps holds the block";
+      EXPECT_NE(flags.find(kind == ArenaPages::kHuge ? " hg" : " nh"), std::string::npos) << flags;
+    }
 #endif
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(fresh) % BlockCache::kAlignBytes, 0U);
     alloc.deallocate(fresh, bytes);
-    alloc.deallocate(keep, bytes);
   }
   EXPECT_EQ(cache.pages(), ArenaPages::kSmall);
-  cache.set_limit_bytes(0);
-  cache.set_limit_bytes(limit);
 }
 
 TEST(Arena, ArenaAllocatorServesLargeAndSmallBlocks) {

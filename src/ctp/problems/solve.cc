@@ -344,7 +344,7 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;
   rep.peak_memory_bytes = acc.peak_memory;
-  rep.arena_pages = pomdp::BlockCache::instance().pages() == pomdp::ArenaPages::kHuge ? "huge" : "small";
+  rep.arena_pages = pomdp::to_string(pomdp::BlockCache::instance().pages());
   return rep;
 }
 
@@ -395,8 +395,11 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
       config = j.at("options");
       config.erase("seed");
       for (const char* key : {"problem", "solver", "budget"}) config[key] = j.at(key);
-      // Reports from before the field existed were all on huge pages.
-      config["arena_pages"] = j.value("arena_pages", std::string("huge"));
+      // Time-budget figures depend on the arenas' pages (iteration budgets do not); a report
+      // without the field is from a build before the choice existed.
+      if (j.at("budget").at("step_ms").get<double>() > 0.0) {
+        config["arena_pages"] = j.value("arena_pages", std::string("unrecorded"));
+      }
       for (const auto& e : j.at("episodes")) returns.push_back(e.at("discounted_return").get<double>());
     } catch (const nlohmann::json::exception& e) {
       throw InvalidInputError(name + ": expected a ctp solve --json report (" + e.what() + ")");
