@@ -212,7 +212,7 @@ TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
   cache.set_limit_bytes(limit);
 }
 
-#if defined(__linux__)
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
 /// The VmFlags line of the mapping in /proc/self/smaps that holds `p` ("" if none is found).
 std::string vm_flags_at(const void* p) {
   std::ifstream smaps("/proc/self/smaps");
