@@ -12,23 +12,28 @@
 // against POMCP at equal budgets over the shipped scenarios.
 //
 //   build/release/bench/bench_planner [--quick] [--agreement-only] [--hysteresis H] [--ucb-c C]
-//                                     [--estimator max|mean] [--recommendation best-mean|most-visited] [SOURCE_DIR]
+//                                     [--estimator max|mean] [--recommendation best-mean|most-visited]
+//                                     [--huge-pages] [SOURCE_DIR]
 //
 // --quick: budgets 10 and 50 ms against a 200 ms reference, one seed. --agreement-only: skip the
 // repair and ABT-against-POMCP parts. --hysteresis H sets PlannerParams::accel_hysteresis (reward
 // units), --ucb-c, --estimator and --recommendation ABT's parameters, for every planner of the
-// agreement study.
+// agreement study. --huge-pages: the arenas on transparent huge pages (docs/solvers.md, "Page
+// size"). Bad options exit with status 2.
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "ctp/common/error.h"
 #include "ctp/io/scenario_file.h"
+#include "ctp/pomdp/arena_allocator.h"
 #include "ctp/sim/episode.h"
 
 using namespace ctp;
@@ -106,7 +111,12 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
 
 }  // namespace
 
-int main(int argc, char** argv) {
+constexpr const char* kUsage =
+    "usage: bench_planner [--quick] [--agreement-only] [--hysteresis H] [--ucb-c C] [--estimator max|mean]\n"
+    "                     [--recommendation best-mean|most-visited] [--huge-pages] [SOURCE_DIR]\n"
+    "SOURCE_DIR: the repository, whose data/scenarios are read (default: the one built from)\n";
+
+int run(int argc, char** argv) {
   bool quick = false;
   bool agreement_only = false;
   double hysteresis = 0.0;
@@ -127,6 +137,14 @@ int main(int argc, char** argv) {
       estimator = argv[++i];
     } else if (std::strcmp(argv[i], "--recommendation") == 0 && i + 1 < argc) {
       recommendation = argv[++i];
+    } else if (std::strcmp(argv[i], "--huge-pages") == 0) {
+      pomdp::BlockCache::instance().set_pages(pomdp::ArenaPages::kHuge);
+    } else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "bench_planner: unknown option or missing value: %s\n%s", argv[i], kUsage);
+      return 2;
     } else {
       root = argv[i];
     }
@@ -234,4 +252,16 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const ctp::InvalidInputError& e) {
+    std::fprintf(stderr, "bench_planner: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_planner: failed: %s\n", e.what());
+    return 1;
+  }
 }
