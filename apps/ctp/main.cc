@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "ctp 0.1.0");
   bool huge_pages = false;
   app.add_flag("--huge-pages", huge_pages,
-               "Put the solvers' large arenas on transparent huge pages (default: 4 KiB pages, whose first touch "
-               "never stalls a search; docs/solvers.md, \"Page size\"); allowed before or after the command");
+               "Put the solvers' large arenas on transparent huge pages (default: 4 KiB pages, whose first touches "
+               "cost a search little at a time; docs/solvers.md, \"Page size\"); allowed before or after the command");
   app.fallthrough();
   std::map<CLI::App*, ctp::app::Runner> runners;
   auto add = [&](CLI::App* sub, ctp::app::Runner run) { runners.emplace(sub, std::move(run)); };

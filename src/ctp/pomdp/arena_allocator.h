@@ -17,8 +17,8 @@
 ///   docs/solvers.md fresh huge pages arrived at about 460 MB/s (4-6 ms per 2 MiB) on one day and
 ///   at about 100 MB/s (up to 96 ms per 2 MiB) on another, 4 KiB pages at 2.3-2.8 GB/s (at most
 ///   2.3 ms per 2 MiB). At 100 ms per step the left-turn planner's decisions then overran by up
-///   to 32 ms, Tag's steps by 27-87 ms at the 99th percentile, on huge pages, and never by more
-///   than 0.1 ms on small ones (docs/solvers.md, "Page size"). Blocks the process has freed and
+///   to 32 ms, Tag's steps by 27-87 ms at the 99th percentile, on huge pages, and by at most
+///   0.7 ms (p99) on small ones (docs/solvers.md, "Page size"). Blocks the process has freed and
 ///   takes again from the cache are fast either way.
 
 #include <algorithm>
