@@ -95,7 +95,7 @@ Runner register_solve(CLI::App& app) {
                rep.step_ms_mean, rep.step_ms_p99, rep.update_ms_mean, rep.update_ms_p99);
     fmt::print("bytes per history step   mean {:.1f}, max {:.1f}  (peak memory {:.1f} MB, {} pages)\n",
                rep.bytes_per_history_step_mean, rep.bytes_per_history_step_max, rep.peak_memory_bytes / 1e6,
-               rep.arena_pages == "huge" ? "huge" : "4 KiB");
+               rep.arena_pages == pomdp::ArenaPages::kHuge ? "huge" : "4 KiB");
     if (rep.lost_belief_runs > 0) fmt::print("episodes with a lost belief: {}\n", rep.lost_belief_runs);
     if (!json_path->empty()) {
       std::ofstream out(*json_path);

@@ -20,11 +20,10 @@ pomdp::AbtParams PlannerParams::default_abt() {
   // nodes of a mixed belief (a lucky pair of samples of the benign intentions looks like a safe plan).
   p.estimator = pomdp::ValueEstimator::kMean;
   p.max_replenish_attempts = 20000;
-  // The whole-tree compaction, not the solver's incremental default: this planner's trees are
-  // small (about 12,000 entries of 152 bytes per decision), and the incremental mode's moves (at
-  // least 65,536 entries' worth of span) then fetch a fresh 2.5 MB entry chunk every other step:
-  // going_straight at 100 ms took 25-33 ms in such updates and up to 458-533 ms in its last
-  // decisions, against at most 98.6 ms with this mode (docs/planner.md).
+  // The whole-tree compaction, not the solver's incremental default. Chosen when the arenas were
+  // on huge pages, where the incremental mode's moves into fresh pages made going_straight's last
+  // decisions at 100 ms take 458-533 ms; on 4 KiB pages both modes keep the budget and switching
+  // gained nothing measured, so the sweeps' figures stay comparable (docs/planner.md, `abt.prune`).
   p.prune = pomdp::PruneMode::kAmortised;
   return p;
 }

@@ -344,7 +344,7 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;
   rep.peak_memory_bytes = acc.peak_memory;
-  rep.arena_pages = pomdp::to_string(pomdp::BlockCache::instance().pages());
+  rep.arena_pages = pomdp::BlockCache::instance().pages();
   return rep;
 }
 
@@ -372,7 +372,7 @@ std::string report_json(const SolveReport& r) {
   j["update_ms"] = {{"mean", r.update_ms_mean}, {"p99", r.update_ms_p99}};
   j["bytes_per_history_step"] = {{"mean", r.bytes_per_history_step_mean}, {"max", r.bytes_per_history_step_max}};
   j["peak_memory_bytes"] = r.peak_memory_bytes;
-  j["arena_pages"] = r.arena_pages;
+  j["arena_pages"] = pomdp::to_string(r.arena_pages);
   j["lost_belief_runs"] = r.lost_belief_runs;
   nlohmann::json eps = nlohmann::json::array();
   for (const auto& e : r.episodes) {

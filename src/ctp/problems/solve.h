@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "ctp/pomdp/arena_allocator.h"
 #include "ctp/problems/tag.h"
 
 namespace ctp::problems {
@@ -73,7 +74,7 @@ struct SolveReport {
   double bytes_per_history_step_mean = 0.0;  ///< memory held / stored history steps, at the end of each search
   double bytes_per_history_step_max = 0.0;
   double peak_memory_bytes = 0.0;  ///< largest memory held by the solver after a search
-  std::string arena_pages;         ///< the pages of the arenas' large blocks: "small" (4 KiB) or "huge"
+  pomdp::ArenaPages arena_pages = pomdp::ArenaPages::kSmall;  ///< the pages of the arenas' large blocks
   int lost_belief_runs = 0;
   std::vector<EpisodeResult> episodes;
 };
