@@ -166,43 +166,52 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene probe(x, PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
-  PlannerParams p;
-  p.accel_hysteresis = 4.0e5;
-  p.safety_shield = false;  // the property is about the choice among the search's values
-  Planner planner(x, p);
-  double ego_s = -20.0;
-  double v = 6.0;
-  double last = 0.0;
   int acted = 0;
-  for (int k = 0; k < 10; ++k) {
-    const PlannerDecision d = planner.step(input(ego_s, v, -1, &probe, -40.0 + 4.0 * k, 1), {300, 0.0});
-    if (d.path >= 0) break;
-    if (k > 0 && !d.turn && !d.fallback) {
-      const RootActionValue* best = nullptr;
-      for (const auto& r : d.root_actions) {
-        if (r.visits > 0 && (best == nullptr || r.q > best->q)) best = &r;
-      }
-      ASSERT_NE(best, nullptr);
-      if (!best->turn) {
-        // Compared as carried out: the representative of each command (braking at a standstill
-        // is holding, a command above a speed cap is the cap).
-        State now;
-        now.ego_s_m = ego_s;
-        now.ego_v_mps = v;
-        const Model& m = planner.model();
-        double nearest = 1e9;
+  // Over a few seeded episodes: in one of them the best value may always be the nearest.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    PlannerParams p;
+    p.accel_hysteresis = 4.0e5;
+    p.safety_shield = false;  // the property is about the choice among the search's values
+    p.seed = seed;
+    Planner planner(x, p);
+    double ego_s = -20.0;
+    double v = 6.0;
+    double last = 0.0;
+    for (int k = 0; k < 10; ++k) {
+      const PlannerDecision d = planner.step(input(ego_s, v, -1, &probe, -40.0 + 4.0 * k, 1), {300, 0.0});
+      if (d.path >= 0) break;
+      if (k > 0 && !d.turn && !d.fallback) {
+        const RootActionValue* best = nullptr;
         for (const auto& r : d.root_actions) {
-          if (r.visits > 0 && !r.turn && r.q >= best->q - p.accel_hysteresis) {
-            const double carried = m.decode(m.canonical_action(now, m.encode(m.accel_index(r.accel_mps2), false))).accel_mps2;
-            nearest = std::min(nearest, std::abs(carried - last));
-          }
+          if (r.visits > 0 && (best == nullptr || r.q > best->q)) best = &r;
         }
-        EXPECT_DOUBLE_EQ(std::abs(d.accel_mps2 - last), nearest) << "step " << k;
-        acted += d.accel_mps2 != m.decode(m.canonical_action(now, m.encode(m.accel_index(best->accel_mps2), false))).accel_mps2 ? 1 : 0;
+        ASSERT_NE(best, nullptr);
+        if (!best->turn) {
+          // Compared as carried out: the representative of each command (braking at a standstill
+          // is holding, a command above a speed cap is the cap).
+          State now;
+          now.ego_s_m = ego_s;
+          now.ego_v_mps = v;
+          const Model& m = planner.model();
+          double nearest = 1e9;
+          for (const auto& r : d.root_actions) {
+            if (r.visits > 0 && !r.turn && r.q >= best->q - p.accel_hysteresis) {
+              const double carried =
+                  m.decode(m.canonical_action(now, m.encode(m.accel_index(r.accel_mps2), false))).accel_mps2;
+              nearest = std::min(nearest, std::abs(carried - last));
+            }
+          }
+          EXPECT_DOUBLE_EQ(std::abs(d.accel_mps2 - last), nearest) << "seed " << seed << ", step " << k;
+          acted +=
+              d.accel_mps2 !=
+                      m.decode(m.canonical_action(now, m.encode(m.accel_index(best->accel_mps2), false))).accel_mps2
+                  ? 1
+                  : 0;
+        }
       }
+      last = d.accel_mps2;
+      move_ego(ego_s, v, d.accel_mps2);
     }
-    last = d.accel_mps2;
-    move_ego(ego_s, v, d.accel_mps2);
   }
   EXPECT_GT(acted, 0);  // the hysteresis changed at least one decision
   PlannerParams q;

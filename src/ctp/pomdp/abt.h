@@ -118,7 +118,8 @@ class Abt {
   using Path = std::vector<std::pair<Action, std::uint64_t>>;  ///< (action, observation key) from the root
 
   /// `model` must outlive the solver; a model change is made on it by the caller, then `repair`.
-  Abt(const M& model, AbtParams params, std::uint64_t seed) : model_(&model), params_(params), rng_(seed) {
+  Abt(const M& model, AbtParams params, std::uint64_t seed)
+      : model_(&model), params_(params), rng_(seed), start_rng_(start_stream_seed(seed)) {
     params_.validate();
     const double g = model.discount();
     if (!(g > 0.0 && g <= 1.0)) throw InvalidInputError("model.discount() must be in (0, 1], got " + std::to_string(g));
@@ -162,18 +163,18 @@ class Abt {
     budget.validate();
     Deadline clock(budget.time_ms);
     Decision d;
-    root_particles_.clear();
-    if (!root_initial_) {
-      root_particles_.reserve(root_entries_.size());
-      for_each_root_entry([&](const Run& run) { root_particles_.push_back(entries_[run.first].state); });
-      if (root_particles_.empty()) {
-        d.status = SearchStatus::kNoParticles;
-        fill_stats(d.stats, 0, clock.elapsed_ms());
-        return d;
-      }
+    // The start states are the root's particles as they are when the search begins: the histories
+    // it adds are not drawn from. They are read where they are stored, not copied first (a copy
+    // cost time in proportion to the particles, about 1 s for 716,000 left-turn states, before
+    // the first iteration).
+    const auto particles = static_cast<std::uint32_t>(root_initial_ ? 0 : root_entries_.size());
+    if (!root_initial_ && particles == 0) {
+      d.status = SearchStatus::kNoParticles;
+      fill_stats(d.stats, 0, clock.elapsed_ms());
+      return d;
     }
     {
-      const State probe = root_initial_ ? model_->sample_initial(rng_) : root_particles_.front();
+      const State probe = root_initial_ ? model_->sample_initial(rng_) : entries_[root_entries_.front().first].state;
       if (!expand(root_, probe)) {
         d.status = SearchStatus::kNoLegalActions;
         fill_stats(d.stats, 0, clock.elapsed_ms());
@@ -182,9 +183,38 @@ class Abt {
     }
     max_depth_seen_ = 0;
     std::uint64_t it = 0;
-    while ((budget.iterations == 0 || it < budget.iterations) && !clock.expired()) {
-      iterate();
-      ++it;
+    if (root_initial_) {
+      while ((budget.iterations == 0 || it < budget.iterations) && !clock.expired()) {
+        const auto first = static_cast<std::uint32_t>(entries_.size());
+        simulate_from(model_->sample_initial(rng_), root_, 0);
+        add_run(first);
+        ++it;
+      }
+    } else {
+      // The start particles are drawn from a stream of their own, two iterations ahead, so that
+      // the root entry a start is read from (far from the others in the arena: a cache miss) is
+      // already in the cache when its iteration begins: its place in root_entries_ is prefetched
+      // two iterations ahead, the entry itself one iteration ahead.
+      std::uint32_t cur = start_rng_.below(particles);
+      std::uint32_t nxt = start_rng_.below(particles);
+      prefetch_entry(root_entries_[cur].first);
+#if defined(__GNUC__)
+      __builtin_prefetch(&root_entries_[nxt]);
+#endif
+      while ((budget.iterations == 0 || it < budget.iterations) && !clock.expired()) {
+        const std::uint32_t start = root_entries_[cur].first;
+        const std::uint32_t after = start_rng_.below(particles);
+#if defined(__GNUC__)
+        __builtin_prefetch(&root_entries_[after]);
+#endif
+        prefetch_entry(root_entries_[nxt].first);
+        const auto first = static_cast<std::uint32_t>(entries_.size());
+        simulate_from(entries_[start].state, root_, 0);
+        add_run(first);
+        ++it;
+        cur = nxt;
+        nxt = after;
+      }
     }
     d.action = recommend();
     fill_stats(d.stats, it, clock.elapsed_ms());
@@ -550,7 +580,7 @@ class Abt {
            (root_entries_.capacity() + scratch_index_.capacity()) * sizeof(Run) +
            (free_nodes_.capacity() + free_edges_.capacity() + garbage_.capacity()) * sizeof(std::uint32_t) +
            free_blocks_bytes() +
-           (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
+           (parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State) +
            masks_.capacity() * sizeof(ChangeMask) + spare_nodes_.capacity() * sizeof(Node) +
            spare_actions_.capacity() * sizeof(ActionStat) + spare_edges_.capacity() * sizeof(Edge) +
            (data_.capacity() + spare_data_.capacity()) * sizeof(NodeData) +
@@ -663,6 +693,11 @@ class Abt {
   }
 
  private:
+  /// The start-particle stream's seed: another SplitMix64 expansion of the solver's seed.
+  static constexpr std::uint64_t start_stream_seed(std::uint64_t seed) noexcept {
+    std::uint64_t x = seed ^ 0xa0761d6478bd642fULL;
+    return splitmix64(x);
+  }
   struct Node {
     double value = 0.0;
     double leaf_sum = 0.0;
@@ -1007,14 +1042,13 @@ class Abt {
     }
   }
 
-  void iterate() {
-    const auto first = static_cast<std::uint32_t>(entries_.size());
-    if (root_initial_) {
-      simulate_from(model_->sample_initial(rng_), root_, 0);
-    } else {
-      simulate_from(root_particles_[rng_.below(static_cast<std::uint32_t>(root_particles_.size()))], root_, 0);
-    }
-    add_run(first);
+  /// Asks the cache for the entry at `index` (all of its lines) ahead of its use.
+  void prefetch_entry([[maybe_unused]] std::uint32_t index) const {
+#if defined(__GNUC__)
+    const auto* p = reinterpret_cast<const char*>(&entries_[index]);
+    for (std::size_t off = 0; off < sizeof(Entry); off += 64) __builtin_prefetch(p + off);
+    __builtin_prefetch(p + sizeof(Entry) - 1);
+#endif
   }
 
   void recompute(Node& nd) const {
@@ -1131,6 +1165,7 @@ class Abt {
   const M* model_;
   AbtParams params_;
   Rng rng_;
+  Rng start_rng_;  ///< draws each search iteration's start particle from the root's (see search())
   double gamma_ = 1.0;
   ChunkedArena<Entry> entries_;  ///< chunked: growth moves nothing (see arena_allocator.h)
   Arena<Node> nodes_;
@@ -1145,7 +1180,6 @@ class Abt {
   Arena<std::uint32_t> free_edges_;
   std::array<Arena<std::uint32_t>, kMaxActions + 1> free_blocks_;  ///< first action of free blocks, by block size
   Arena<std::uint32_t> garbage_;     ///< roots of unreachable subtrees not yet freed
-  std::vector<State> root_particles_;  ///< snapshot of the root particles' states for one search
   std::vector<State> parent_states_;
   std::vector<State> scratch_states_;
   std::vector<ChangeMask> masks_;
