@@ -20,11 +20,12 @@ pomdp::AbtParams PlannerParams::default_abt() {
   // nodes of a mixed belief (a lucky pair of samples of the benign intentions looks like a safe plan).
   p.estimator = pomdp::ValueEstimator::kMean;
   p.max_replenish_attempts = 20000;
-  // The whole-tree compaction, not the solver's incremental default. Chosen when the arenas were
-  // on huge pages, where the incremental mode's moves into fresh pages made going_straight's last
-  // decisions at 100 ms take 458-533 ms; on 4 KiB pages both modes keep the budget and switching
-  // gained nothing measured, so the sweeps' figures stay comparable (docs/planner.md, `abt.prune`).
-  p.prune = pomdp::PruneMode::kAmortised;
+  // The solver's incremental reclaim: each update moves a bounded share of the kept histories.
+  // With the whole-tree compaction (kAmortised, the planner's mode until then) bench_planner's
+  // one-vehicle decisions at 500 and 1000 ms still overran by up to 100 and 57 ms late in the
+  // episode, when every history stays under the new root; with this mode they kept within 0.3 ms
+  // (docs/planner.md, `abt.prune`).
+  p.prune = pomdp::PruneMode::kIncremental;
   return p;
 }
 
