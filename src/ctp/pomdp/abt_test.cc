@@ -67,7 +67,8 @@ AbtParams small_params() {
 }
 
 TEST(SearchTypes, EstimatorAndRecommendationNamesRoundTrip) {
-  for (ValueEstimator e : {ValueEstimator::kMax, ValueEstimator::kMean}) EXPECT_EQ(parse_value_estimator(to_string(e)), e);
+  for (ValueEstimator e : {ValueEstimator::kMax, ValueEstimator::kMean})
+    EXPECT_EQ(parse_value_estimator(to_string(e)), e);
   for (Recommendation r : {Recommendation::kBestMean, Recommendation::kMostVisited}) {
     EXPECT_EQ(parse_recommendation(to_string(r)), r);
   }
@@ -133,7 +134,8 @@ TEST(Abt, SameSeedAndIterationBudgetGiveBitIdenticalResults) {
 }
 
 TEST(Abt, TreeReuseKeepsTheChildStatistics) {
-  for (const PruneMode prune : {PruneMode::kIncremental, PruneMode::kAmortised, PruneMode::kEveryStep, PruneMode::kNever}) {
+  for (const PruneMode prune :
+       {PruneMode::kIncremental, PruneMode::kAmortised, PruneMode::kEveryStep, PruneMode::kNever}) {
     SCOPED_TRACE(std::string(to_string(prune)));
     Corridor model;
     AbtParams p = small_params();
@@ -177,6 +179,56 @@ TEST(Abt, TreeReuseKeepsTheChildStatistics) {
     EXPECT_EQ(abt.root_particle_count(), expected.begin()->second.visits + expected.begin()->second.leaf_count);
     // Searching on from the reused root works.
     EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
+  }
+}
+
+// A model whose every particle is told apart by its id, which never changes: one action, one
+// observation, no reward. What a search's histories start from is then seen in the root's
+// particles after it.
+struct Tagged {
+  struct State {
+    std::uint32_t id = 0;
+  };
+  using Observation = std::uint8_t;
+  State sample_initial(Rng& rng) const { return State{static_cast<std::uint32_t>(rng())}; }
+  StepResult<State, Observation> step(const State& s, Action /*a*/, Rng& /*rng*/) const { return {s, 0, 0.0, false}; }
+  void legal_actions(const State& /*s*/, ActionList& out) const { out.push_back(0); }
+  [[nodiscard]] double discount() const { return 0.95; }
+  [[nodiscard]] std::uint64_t obs_key(Observation o) const { return o; }
+};
+
+TEST(Abt, SearchStartsAreDrawnUniformlyFromTheParticlesTheRootHadWhenItBegan) {
+  constexpr std::uint32_t kParticles = 400;
+  constexpr std::uint32_t kDraws = 20 * kParticles;
+  for (const std::uint64_t seed : {1ULL, 2ULL, 3ULL}) {
+    SCOPED_TRACE(seed);
+    AbtParams p = small_params();
+    p.min_particles = 1;
+    const Tagged model;
+    Abt<Tagged> abt(model, p, seed);
+    abt.search(Budget{kParticles, 0.0});
+    ASSERT_EQ(abt.update(0, 0).status, BeliefStatus::kOk);
+    const auto before = abt.root_particles();
+    ASSERT_EQ(before.size(), kParticles);
+    std::map<std::uint32_t, std::uint32_t> drawn;  // id -> times drawn
+    for (const auto& s : before) drawn[s.id] = 0;
+    ASSERT_EQ(drawn.size(), kParticles);  // distinct ids
+    abt.search(Budget{kDraws, 0.0});
+    const auto after = abt.root_particles();
+    ASSERT_EQ(after.size(), kParticles + kDraws);
+    for (std::size_t i = 0; i < kParticles; ++i) EXPECT_EQ(after[i].id, before[i].id);
+    for (std::size_t i = kParticles; i < after.size(); ++i) {
+      const auto it = drawn.find(after[i].id);
+      ASSERT_NE(it, drawn.end()) << "history " << i << " started from a state the root did not have";
+      ++it->second;
+    }
+    // Uniform draws with replacement: counts about Poisson(20), so the dispersion statistic is
+    // about kParticles +- sqrt(2 kParticles) (28). Drawing from the histories the search adds
+    // as well (a Polya urn) would make it about 20 times larger.
+    const double mean = static_cast<double>(kDraws) / kParticles;
+    double chi2 = 0.0;
+    for (const auto& [id, n] : drawn) chi2 += (n - mean) * (n - mean) / mean;
+    EXPECT_LT(std::abs(chi2 - kParticles), 6.0 * std::sqrt(2.0 * kParticles)) << "chi2 " << chi2;
   }
 }
 
@@ -385,7 +437,8 @@ TEST(Abt, EveryPruneModeGivesTheSameEpisode) {
     std::size_t nodes = 0;
   };
   std::vector<Run> runs;
-  for (const PruneMode mode : {PruneMode::kIncremental, PruneMode::kAmortised, PruneMode::kEveryStep, PruneMode::kNever}) {
+  for (const PruneMode mode :
+       {PruneMode::kIncremental, PruneMode::kAmortised, PruneMode::kEveryStep, PruneMode::kNever}) {
     AbtParams p = small_params();
     p.prune = mode;
     Solver abt(model, p, 77);
@@ -430,7 +483,8 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
   auto histories = [](const Solver& s) {
     std::vector<History> out;
     s.for_each_history([&](const auto& states, const auto& acts, bool terminal) {
-      out.emplace_back(std::vector<Corridor::State>(states.begin(), states.end()), std::vector<Action>(acts.begin(), acts.end()), terminal);
+      out.emplace_back(std::vector<Corridor::State>(states.begin(), states.end()),
+                       std::vector<Action>(acts.begin(), acts.end()), terminal);
     });
     return out;
   };
