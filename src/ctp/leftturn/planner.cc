@@ -23,7 +23,7 @@ pomdp::AbtParams PlannerParams::default_abt() {
   // The solver's incremental reclaim: each update moves a bounded share of the kept histories.
   // With the whole-tree compaction (kAmortised, the planner's mode until then) bench_planner's
   // one-vehicle decisions at 500 and 1000 ms still overran by up to 100 and 57 ms late in the
-  // episode, when every history stays under the new root; with this mode they kept within 0.3 ms
+  // episode, when every history stays under the new root; with this mode every p99 was below the budget
   // (docs/planner.md, `abt.prune`).
   p.prune = pomdp::PruneMode::kIncremental;
   return p;
