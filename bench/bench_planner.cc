@@ -8,15 +8,19 @@
 // equals the reference's, how often its kind does (turn flag, and braking / holding / speeding
 // up), and how often it moves the ego alike (same_motion: commands the vehicle cannot carry out,
 // such as braking at a standstill, count as what it does). A twin of the reference (same budget, another seed) shows how repeatable the reference
-// itself is: no smaller budget can be expected to agree with it more often than that. Then ABT
+// itself is; --ceiling K estimates how often any planner can agree with it at most. Then ABT
 // against POMCP at equal budgets over the shipped scenarios.
 //
-//   build/release/bench/bench_planner [--quick] [--agreement-only] [--hysteresis H] [--ucb-c C]
-//                                     [--estimator max|mean] [--recommendation best-mean|most-visited]
-//                                     [--huge-pages] [SOURCE_DIR]
+//   build/release/bench/bench_planner [--quick] [--agreement-only] [--ceiling K] [--scenario NAME]
+//                                     [--hysteresis H] [--ucb-c C] [--estimator max|mean]
+//                                     [--recommendation best-mean|most-visited] [--huge-pages] [SOURCE_DIR]
 //
 // --quick: budgets 10 and 50 ms against a 200 ms reference, one seed. --agreement-only: skip the
-// repair and ABT-against-POMCP parts. --hysteresis H sets PlannerParams::accel_hysteresis (reward
+// repair and ABT-against-POMCP parts. --ceiling K: K more planners with the reference's budget
+// decide at every step too, and the share of the most common of these K + 1 decisions is printed:
+// the most any planner can agree with a reference that is itself random (struct Ceiling). K = 9
+// makes the agreement study about six times as long. --scenario NAME: only going_straight or only
+// four_vehicles (to run the two side by side, one per core). --hysteresis H sets PlannerParams::accel_hysteresis (reward
 // units), --ucb-c, --estimator and --recommendation ABT's parameters, for every planner of the
 // agreement study. --huge-pages: the arenas on transparent huge pages (docs/solvers.md, "Page
 // size"). Bad options exit with status 2.
@@ -56,6 +60,21 @@ struct BudgetStats {
   int total = 0;
 };
 
+/// What any planner can reach against a reference that is itself random (`--ceiling K`): at each
+/// step, K more planners with the reference's budget (other seeds, each with its own kept tree)
+/// decide on the same input, and the share of the most common decision among these K + 1 is
+/// recorded. A planner whose decisions do not depend on the reference's random stream agrees with
+/// it, at a step, with probability sum_a q_a p_a <= max_a p_a, p the reference's decision
+/// distribution; the mean of the per-step shares estimates the mean of max_a p_a, biased upwards
+/// for a finite K (the largest of K + 1 frequencies tends to exceed the largest probability), so
+/// it is an upper bound on the agreement reachable, on average, not a lower one.
+struct Ceiling {
+  double decision = 0.0;  ///< summed over steps: the most common decision's share
+  double kind = 0.0;      ///< the same for the turn flag and brake / hold / speed up
+  int steps = 0;
+  int k = 0;
+};
+
 int accel_kind(double a) { return a < 0.0 ? -1 : (a > 0.0 ? 1 : 0); }
 
 /// True if two decisions move the ego alike over the next step (Model::ego_motion: after the
@@ -75,13 +94,14 @@ bool same_motion(const lt::Model& m, const lt::PlannerInput& in, const lt::Plann
 }
 
 void agreement(const sim::Scenario& base, const std::vector<double>& budgets, double ref_ms,
-               std::map<double, BudgetStats>& out) {
+               std::map<double, BudgetStats>& out, int ceiling_k, Ceiling& ceiling) {
   const ix::Intersection x{base.intersection};
   lt::PlannerParams pp = base.planner;
   pp.seed = base.seed;
   lt::Planner reference(x, pp);
   // The last planner is the reference's twin: the same budget, another seed. How often the two
-  // agree bounds what any smaller budget can reach against the reference.
+  // agree shows how repeatable the reference is (the bound on any planner's agreement is the
+  // share of its most likely decision: struct Ceiling).
   std::vector<double> all = budgets;
   all.push_back(ref_ms);
   std::vector<std::unique_ptr<lt::Planner>> others;
@@ -90,6 +110,13 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
     q.seed = base.seed + 100 + i;
     others.push_back(std::make_unique<lt::Planner>(x, q));
   }
+  std::vector<std::unique_ptr<lt::Planner>> extra;
+  for (int j = 0; j < ceiling_k; ++j) {
+    lt::PlannerParams q = pp;
+    q.seed = base.seed + 200 + static_cast<std::uint64_t>(j);
+    extra.push_back(std::make_unique<lt::Planner>(x, q));
+  }
+  ceiling.k = ceiling_k;
   sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, lt::speed_limits(pp.model));
   while (world.outcome() == sim::Outcome::running) {
     const lt::PlannerInput in = world.perceive();
@@ -105,6 +132,29 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
       ++st.total;
       others[i]->set_executed(ref.accel_mps2, ref.turn);
     }
+    if (ceiling_k > 0) {
+      std::vector<lt::PlannerDecision> ds{ref};
+      for (auto& e : extra) {
+        ds.push_back(e->step(in, {0, ref_ms}));
+        e->set_executed(ref.accel_mps2, ref.turn);
+      }
+      auto share = [&](auto same) {
+        int best = 0;
+        for (const auto& a : ds) {
+          int n = 0;
+          for (const auto& b : ds) n += same(a, b) ? 1 : 0;
+          best = std::max(best, n);
+        }
+        return static_cast<double>(best) / static_cast<double>(ds.size());
+      };
+      ceiling.decision += share([](const lt::PlannerDecision& a, const lt::PlannerDecision& b) {
+        return a.accel_mps2 == b.accel_mps2 && a.turn == b.turn;
+      });
+      ceiling.kind += share([](const lt::PlannerDecision& a, const lt::PlannerDecision& b) {
+        return accel_kind(a.accel_mps2) == accel_kind(b.accel_mps2) && a.turn == b.turn;
+      });
+      ++ceiling.steps;
+    }
     world.advance(ref.accel_mps2, ref.turn, ref.path, pp.model.step_s);
   }
 }
@@ -112,8 +162,8 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
 }  // namespace
 
 constexpr const char* kUsage =
-    "usage: bench_planner [--quick] [--agreement-only] [--hysteresis H] [--ucb-c C] [--estimator max|mean]\n"
-    "                     [--recommendation best-mean|most-visited] [--huge-pages] [SOURCE_DIR]\n"
+    "usage: bench_planner [--quick] [--agreement-only] [--ceiling K] [--scenario NAME] [--hysteresis H] [--ucb-c C]\n"
+    "                     [--estimator max|mean] [--recommendation best-mean|most-visited] [--huge-pages] [SOURCE_DIR]\n"
     "SOURCE_DIR: the repository, whose data/scenarios are read (default: the one built from)\n";
 
 int run(int argc, char** argv) {
@@ -124,11 +174,26 @@ int run(int argc, char** argv) {
   std::string estimator;       // "": the planner's default
   std::string recommendation;  // "": the planner's default
   std::string root = CTP_SOURCE_DIR;
+  int ceiling_k = 0;
+  std::vector<std::string> scenarios{"going_straight", "four_vehicles"};
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
     } else if (std::strcmp(argv[i], "--agreement-only") == 0) {
       agreement_only = true;
+    } else if (std::strcmp(argv[i], "--ceiling") == 0 && i + 1 < argc) {
+      ceiling_k = std::atoi(argv[++i]);
+      if (ceiling_k < 1 || ceiling_k > 100) {
+        std::fprintf(stderr, "bench_planner: --ceiling: expected 1 to 100 more reference planners, got %s\n", argv[i]);
+        return 2;
+      }
+    } else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
+      const std::string name = argv[++i];
+      if (name != "going_straight" && name != "four_vehicles") {
+        std::fprintf(stderr, "bench_planner: --scenario: expected going_straight or four_vehicles, got %s\n", name.c_str());
+        return 2;
+      }
+      scenarios = {name};
     } else if (std::strcmp(argv[i], "--hysteresis") == 0 && i + 1 < argc) {
       hysteresis = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--ucb-c") == 0 && i + 1 < argc) {
@@ -152,8 +217,10 @@ int run(int argc, char** argv) {
   const std::vector<double> budgets = quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500};
   const double ref_ms = quick ? 200.0 : 1000.0;
   const std::vector<std::uint64_t> seeds = quick ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3};
-  for (const char* name : {"going_straight", "four_vehicles"}) {
+  for (const std::string& scenario : scenarios) {
+    const char* name = scenario.c_str();
     std::map<double, BudgetStats> stats;
+    Ceiling ceiling;
     for (std::uint64_t seed : seeds) {
       sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
       s.seed = seed;
@@ -161,7 +228,7 @@ int run(int argc, char** argv) {
       if (ucb_c > 0.0) s.planner.abt.ucb_c = ucb_c;
       if (const auto e = pomdp::parse_value_estimator(estimator)) s.planner.abt.estimator = *e;
       if (const auto r = pomdp::parse_recommendation(recommendation)) s.planner.abt.recommendation = *r;
-      agreement(s, budgets, ref_ms, stats);
+      agreement(s, budgets, ref_ms, stats, ceiling_k, ceiling);
     }
     std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
                 io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml").oncoming.size(), ref_ms, seeds.size());
@@ -173,6 +240,14 @@ int run(int argc, char** argv) {
                   percentile(st.ms, 0.99), percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
                   100.0 * st.agree_kind / std::max(1, st.total), 100.0 * st.agree_motion / std::max(1, st.total));
     }
+    if (ceiling.steps > 0) {
+      std::printf("Ceiling (--ceiling %d): over %d steps, the most common of %d decisions at %.0f ms (the reference and %d more seeds) "
+                  "takes on average %.1f %% of them (same turn flag and brake / hold / speed up: %.1f %%); no planner independent of "
+                  "the reference's random stream can be expected to agree with it more often (an estimate biased upwards)\n",
+                  ceiling.k, ceiling.steps, ceiling.k + 1, ref_ms, ceiling.k, 100.0 * ceiling.decision / ceiling.steps,
+                  100.0 * ceiling.kind / ceiling.steps);
+    }
+    std::fflush(stdout);
   }
   if (agreement_only) return 0;
   // A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.
