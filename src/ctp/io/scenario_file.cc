@@ -159,7 +159,7 @@ lt::SolverKind parse_solver_kind(const YamlValue& v) {
 
 void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
   p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis",
-                "safety_shield", "shield_min_prob", "shield_hypotheses", "shield_slowing_mps2", "shield_slowing_floor_mps", "oracle", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
+                "safety_shield", "shield_min_prob", "shield_hypotheses", "shield_slowing_mps2", "shield_slowing_floor_mps", "shield_speeding_mps2", "shield_speeding_gain_mps", "oracle", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
   if (auto v = p.find("paths")) pp.paths = parse_path_family(*v);
   if (auto f = p.find("paths_file")) {
@@ -191,6 +191,10 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   if (!(pp.shield_slowing_mps2 >= 0.0 && pp.shield_slowing_mps2 <= 10.0)) p.fail("shield_slowing_mps2: expected 0 (off) to 10 m/s^2");
   pp.shield_slowing_floor_mps = p.get("shield_slowing_floor_mps", pp.shield_slowing_floor_mps);
   if (!(pp.shield_slowing_floor_mps >= 0.0 && pp.shield_slowing_floor_mps <= 40.0)) p.fail("shield_slowing_floor_mps: expected 0 to 40 m/s");
+  pp.shield_speeding_mps2 = p.get("shield_speeding_mps2", pp.shield_speeding_mps2);
+  if (!(pp.shield_speeding_mps2 >= 0.0 && pp.shield_speeding_mps2 <= 10.0)) p.fail("shield_speeding_mps2: expected 0 (off) to 10 m/s^2");
+  pp.shield_speeding_gain_mps = p.get("shield_speeding_gain_mps", pp.shield_speeding_gain_mps);
+  if (!(pp.shield_speeding_gain_mps >= 0.0 && pp.shield_speeding_gain_mps <= 40.0)) p.fail("shield_speeding_gain_mps: expected 0 to 40 m/s");
   pp.commit_tolerance = p.get("commit_tolerance", pp.commit_tolerance);
   if (!(pp.commit_tolerance >= 0.0)) p.fail("commit_tolerance: expected >= 0 (reward units)");
   pp.commit_min_belief = p.get("commit_min_belief", pp.commit_min_belief);
@@ -410,6 +414,8 @@ nlohmann::json to_json(const sim::Scenario& s) {
       {"shield_hypotheses", p.shield_hypotheses},
       {"shield_slowing_mps2", p.shield_slowing_mps2},
       {"shield_slowing_floor_mps", p.shield_slowing_floor_mps},
+      {"shield_speeding_mps2", p.shield_speeding_mps2},
+      {"shield_speeding_gain_mps", p.shield_speeding_gain_mps},
       {"oracle", p.oracle},
       {"commit_tolerance", p.commit_tolerance},
       {"commit_min_belief", p.commit_min_belief},

@@ -249,18 +249,31 @@ State Model::next_state(const State& s, pomdp::Action a, pomdp::Rng& /*rng*/) co
 
 namespace {
 
-/// Distance covered in `tau` by a vehicle at speed v slowing at b down to `floor` (if it is faster).
-double slowed_travel(double v, double tau, const OtherSlowing& sl) {
-  const double floor = std::min(v, sl.floor_mps);
-  if (sl.decel_mps2 <= 0.0 || v <= floor) return v * tau;
-  const double t_b = (v - floor) / sl.decel_mps2;
-  if (tau <= t_b) return v * tau - 0.5 * sl.decel_mps2 * tau * tau;
-  return (v * v - floor * floor) / (2.0 * sl.decel_mps2) + floor * (tau - t_b);
+/// Distance covered in `tau` by a vehicle at speed v changing speed at `a` until `limit`.
+double moved_travel(double v, double tau, double a, double limit) {
+  if (a == 0.0 || (a < 0.0 ? v <= limit : v >= limit)) return v * tau;
+  const double t_b = (limit - v) / a;
+  if (tau <= t_b) return v * tau + 0.5 * a * tau * tau;
+  return (limit * limit - v * v) / (2.0 * a) + limit * (tau - t_b);
 }
 
 }  // namespace
 
-State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherSlowing* slowing) const {
+OtherMotion OtherMotion::slowing(const State& s, double decel_mps2, double floor_mps) {
+  OtherMotion m;
+  m.accel_mps2 = -decel_mps2;
+  for (int i = 0; i < s.n_others; ++i) m.limit_mps[static_cast<std::size_t>(i)] = std::min<double>(s.others[static_cast<std::size_t>(i)].v_mps, floor_mps);
+  return m;
+}
+
+OtherMotion OtherMotion::speeding(const State& s, double accel_mps2, double gain_mps) {
+  OtherMotion m;
+  m.accel_mps2 = accel_mps2;
+  for (int i = 0; i < s.n_others; ++i) m.limit_mps[static_cast<std::size_t>(i)] = s.others[static_cast<std::size_t>(i)].v_mps + gain_mps;
+  return m;
+}
+
+State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion) const {
   State n = s;
   if (s.status != Status::running) return n;
   ActionParts act = decode(a);
@@ -277,7 +290,7 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
     if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
-      const double d = slowing != nullptr ? slowed_travel(o.v_mps, tau, *slowing) : o.v_mps * tau;
+      const double d = motion != nullptr ? moved_travel(o.v_mps, tau, motion->accel_mps2, motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * tau;
       n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
     }
     if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m, mask)) {
@@ -290,15 +303,18 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
     n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, dt, vmax);
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
-      const double d = slowing != nullptr ? slowed_travel(o.v_mps, dt, *slowing) : o.v_mps * dt;
+      const double d = motion != nullptr ? moved_travel(o.v_mps, dt, motion->accel_mps2, motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * dt;
       n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
     }
   }
-  if (slowing != nullptr) {
+  if (motion != nullptr) {
     for (int i = 0; i < s.n_others; ++i) {
       const double v = s.others[static_cast<std::size_t>(i)].v_mps;
-      const double floor = std::min(v, slowing->floor_mps);
-      n.others[static_cast<std::size_t>(i)].v_mps = static_cast<float>(std::max(floor, v - slowing->decel_mps2 * dt));
+      const double limit = motion->limit_mps[static_cast<std::size_t>(i)];
+      const double acc = motion->accel_mps2;
+      if (acc == 0.0 || (acc < 0.0 ? v <= limit : v >= limit)) continue;
+      n.others[static_cast<std::size_t>(i)].v_mps =
+          static_cast<float>(acc < 0.0 ? std::max(limit, v + acc * dt) : std::min(limit, v + acc * dt));
     }
   }
   n.ego_v_mps = speed_after(s.ego_v_mps, act.accel_mps2, dt, vmax);
@@ -505,36 +521,36 @@ pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) con
 }
 
 bool Model::avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                      const OtherSlowing* slowing) const {
-  State x = move(s, a, &mask, slowing);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask, slowing);
+                      const OtherMotion* motion) const {
+  State x = move(s, a, &mask, motion);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask, motion);
   return x.status != Status::collision;
 }
 
 int Model::continuation(const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
-                        pomdp::Action* plan, const OtherSlowing* slowing) const {
+                        pomdp::Action* plan, const OtherMotion* motion) const {
   int n = 0;
   plan[n++] = a;
-  State x = move(s, a, &mask, slowing);
+  State x = move(s, a, &mask, motion);
   for (int k = 0; k < steps && x.status == Status::running; ++k) {
     const pomdp::Action next = go ? go_action(x) : yield_action(x, &mask);
     plan[n++] = next;
-    x = move(x, next, &mask, slowing);
+    x = move(x, next, &mask, motion);
   }
   return n;
 }
 
 bool Model::survives(const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
-                     const OtherSlowing* slowing) const {
+                     const OtherMotion* motion) const {
   State x = s;
-  for (int k = 0; k < n && x.status == Status::running; ++k) x = move(x, plan[k], &mask, slowing);
+  for (int k = 0; k < n && x.status == Status::running; ++k) x = move(x, plan[k], &mask, motion);
   return x.status != Status::collision;
 }
 
 bool Model::clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                        const OtherSlowing* slowing) const {
-  State x = move(s, a, &mask, slowing);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, go_action(x), &mask, slowing);
+                        const OtherMotion* motion) const {
+  State x = move(s, a, &mask, motion);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, go_action(x), &mask, motion);
   return x.status != Status::collision;
 }
 

@@ -110,11 +110,18 @@ struct RootBelief {
 using IntentionMask = std::array<std::uint8_t, kMaxOthers>;
 
 /// How the planner's safety checks may move the other vehicles besides the model's constant
-/// speed: slowing at up to `decel_mps2` down to `floor_mps` (never below their current speed),
-/// as a driver does before a turn or to yield. The checks pass only if they pass both ways.
-struct OtherSlowing {
-  double decel_mps2 = 2.0;
-  double floor_mps = 4.0;
+/// speed: changing speed at `accel_mps2` until each vehicle reaches its limit, then keeping it.
+/// Slowing (`accel_mps2` < 0, limits at or below the speeds), as a driver does before a turn or to
+/// yield; speeding up (> 0, limits at or above the speeds), as an aggressive driver or one whose
+/// speed drifts does. The planner's checks pass only if they pass under every motion it uses.
+struct OtherMotion {
+  double accel_mps2 = -2.0;
+  std::array<double, kMaxOthers> limit_mps{};  ///< per vehicle: the floor (slowing) or ceiling (speeding up)
+
+  /// Slowing at `decel_mps2` down to `floor_mps`, never below a vehicle's speed in `s`.
+  static OtherMotion slowing(const State& s, double decel_mps2, double floor_mps);
+  /// Speeding up at `accel_mps2` by at most `gain_mps` above each vehicle's speed in `s`.
+  static OtherMotion speeding(const State& s, double accel_mps2, double gain_mps);
 };
 
 /// Action ids: accel index + num_accels * turn_flag.
@@ -178,25 +185,25 @@ class Model {
   /// True if, after `a`, one yielding continuation avoids every vehicle on every route its mask
   /// allows, over `steps` steps (constant speeds).
   bool avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                 const OtherSlowing* slowing = nullptr) const;
+                 const OtherMotion* motion = nullptr) const;
   /// True if, after `a`, going on with the going policy keeps the safe distance from every vehicle
   /// on every route its mask allows, over `steps` steps (constant speeds): the way is clear
   /// whatever they intend.
   bool clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                   const OtherSlowing* slowing = nullptr) const;
+                   const OtherMotion* motion = nullptr) const;
   /// The ego's actions over `steps` steps after `a` (into `plan`, which holds `steps` + 1 actions):
   /// `a`, then the yielding policy against every intention `mask` allows (`go` false) or the going
   /// policy (`go` true), from `s` at constant speeds. The plan depends on the mask, not on which
   /// intention is true; returns the number of actions written (fewer if the episode ends).
   int continuation(const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
-                   pomdp::Action* plan, const OtherSlowing* slowing = nullptr) const;
+                   pomdp::Action* plan, const OtherMotion* motion = nullptr) const;
   /// True if the ego executing `plan` (n actions) from `s` avoids every vehicle on every route `mask` allows.
   bool survives(const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
-                const OtherSlowing* slowing = nullptr) const;
+                const OtherMotion* motion = nullptr) const;
   /// One step of the planner's checks: collisions against every route `mask` allows (null: the
-  /// state's intentions, as next_state); with `slowing`, the other vehicles slow down as it says
-  /// instead of keeping their speed.
-  State move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherSlowing* slowing = nullptr) const;
+  /// state's intentions, as next_state); with `motion`, the other vehicles change speed as it says
+  /// instead of keeping it.
+  State move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion = nullptr) const;
   /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
   pomdp::Action go_action(const State& s) const;
 

@@ -344,12 +344,13 @@ TEST(LeftTurnModel, AnEgoStoppedAtARegionsEdgeWaitsThere) {
 TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
   Fixture f;
   const IntentionMask all{0b111};
-  const OtherSlowing slow{2.0, 4.0};
+  const double floor_mps = 4.0;
   int differs = 0;
   for (double other_v : {3.0, 6.0, 11.0}) {
     for (double other_s : {-30.0, -15.0, -6.0}) {
       for (double ego_s : {-8.0, -2.0, 2.0}) {
         const State s = f.state(ego_s, 7.0, other_s, other_v, kStraight);
+        const OtherMotion slow = OtherMotion::slowing(s, 2.0, floor_mps);
         pomdp::ActionList list;
         f.model.legal_actions(s, list);
         for (const pomdp::Action a : list) {
@@ -360,7 +361,7 @@ TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
             c = f.model.move(c, a, nullptr);
             w = f.model.move(w, a, nullptr, &slow);
             EXPECT_LE(w.others[0].s_m, c.others[0].s_m + 1e-4F);
-            EXPECT_GE(w.others[0].v_mps, std::min(other_v, slow.floor_mps) - 1e-5);
+            EXPECT_GE(w.others[0].v_mps, std::min(other_v, floor_mps) - 1e-5);
             EXPECT_LE(w.others[0].v_mps, other_v + 1e-5);
             EXPECT_EQ(w.ego_s_m, c.ego_s_m);
           }
@@ -368,7 +369,7 @@ TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
           const bool slowing = f.model.avoidable(s, a, all, 24, &slow);
           differs += constant != slowing ? 1 : 0;
           // Slowing changes nothing for a vehicle already at or below the floor speed.
-          if (other_v <= slow.floor_mps) {
+          if (other_v <= floor_mps) {
             EXPECT_EQ(constant, slowing) << ego_s << " " << other_s << " " << a;
           }
         }
@@ -376,6 +377,40 @@ TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
     }
   }
   // Some actions are safe only if the vehicle keeps its speed (or only if it slows): the second check matters.
+  EXPECT_GT(differs, 0);
+}
+
+// Speeding up (the shield's third motion): the vehicle is never behind the constant-speed one,
+// never faster than its speed plus the gain, reaches that ceiling at the given acceleration, and
+// the check sees it: some actions are avoidable at constant speed and not when it speeds up.
+TEST(LeftTurnModel, SpeedingOtherVehiclesMoveFurtherAndTheChecksSeeIt) {
+  Fixture f;
+  const IntentionMask all{0b111};
+  int differs = 0;
+  for (double other_v : {3.0, 6.0, 11.0}) {
+    for (double other_s : {-30.0, -15.0, -6.0}) {
+      for (double ego_s : {-8.0, -2.0, 2.0}) {
+        const State s = f.state(ego_s, 7.0, other_s, other_v, kStraight);
+        const OtherMotion fast = OtherMotion::speeding(s, 1.0, 3.0);
+        pomdp::ActionList list;
+        f.model.legal_actions(s, list);
+        for (const pomdp::Action a : list) {
+          State c = s, w = s;
+          for (int k = 0; k < 12 && c.status == Status::running && w.status == Status::running; ++k) {
+            c = f.model.move(c, a, nullptr);
+            w = f.model.move(w, a, nullptr, &fast);
+            EXPECT_GE(w.others[0].s_m, c.others[0].s_m - 1e-4F);
+            EXPECT_LE(w.others[0].v_mps, other_v + 3.0 + 1e-5);
+            EXPECT_NEAR(w.others[0].v_mps, std::min(other_v + 3.0, other_v + 1.0 * 0.5 * (k + 1)), 1e-4);
+            EXPECT_EQ(w.ego_s_m, c.ego_s_m);
+          }
+          const bool constant = f.model.avoidable(s, a, all, 24);
+          const bool speeding = f.model.avoidable(s, a, all, 24, &fast);
+          differs += constant != speeding ? 1 : 0;
+        }
+      }
+    }
+  }
   EXPECT_GT(differs, 0);
 }
 

@@ -56,6 +56,10 @@ void PlannerParams::validate() const {
   if (!(shield_slowing_floor_mps >= 0.0 && shield_slowing_floor_mps <= 40.0)) {
     throw InvalidInputError("planner.shield_slowing_floor_mps: expected 0 to 40 m/s");
   }
+  if (!(shield_speeding_mps2 >= 0.0 && shield_speeding_mps2 <= 10.0))
+    throw InvalidInputError("planner.shield_speeding_mps2: expected 0 (off) to 10 m/s^2");
+  if (!(shield_speeding_gain_mps >= 0.0 && shield_speeding_gain_mps <= 40.0))
+    throw InvalidInputError("planner.shield_speeding_gain_mps: expected 0 to 40 m/s");
   if (shield_hypotheses < 0 || shield_hypotheses > 729)
     throw InvalidInputError("planner.shield_hypotheses: expected 0 to 729 (joint intention hypotheses)");
 }
@@ -70,7 +74,6 @@ struct Planner::Solver {
 Planner::Planner(const ix::Intersection& intersection, PlannerParams params)
     : params_(std::move(params)), filter_(params_.filter), solver_(std::make_unique<Solver>()) {
   params_.validate();
-  slowing_ = {params_.shield_slowing_mps2, params_.shield_slowing_floor_mps};
   scene_ = std::make_unique<Scene>(intersection, params_.paths, params_.ego_size, speed_limits(params_.model),
                                    params_.model.safe_distance_m + 0.3);
   if (params_.precompute_lanes) scene_->precompute_lanes();
@@ -190,7 +193,7 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, s
                            std::vector<pomdp::Action>* best_plan) const {
   // The ego's plan may depend neither on which hypothesis is true nor on how the other vehicles
   // move: after `a`, the yielding policy against every plausible intention at once, or the going
-  // policy, each as computed under each motion (constant speed; slowing, if on). A plan counts a
+  // policy, each as computed under each motion (constant speed; slowing, speeding up, if on). A plan counts a
   // hypothesis as safe only if it survives it under every motion: a vehicle that holds its speed
   // now may still slow later, so the ego cannot count on learning the motion and switching plans.
   // The best plan's share counts.
@@ -198,8 +201,12 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, s
   plan.resize(static_cast<std::size_t>(steps) + 1);
   const IntentionMask all = plausible();
   const State base = base_state();
-  const auto m = motions();
-  const std::size_t nm = m[1] != nullptr ? 2U : 1U;
+  const auto on = motions();
+  std::array<const OtherMotion*, 3> m{};  // the motions that are on, constant speed (null) first
+  std::size_t nm = 0;
+  for (std::size_t j = 0; j < on.size(); ++j) {
+    if (j == 0 || on[j] != nullptr) m[nm++] = on[j];
+  }
   double total = 0.0;
   for (const Hypothesis& h : hs) total += h.p;
   if (!(total > 0.0)) return 0.0;
@@ -223,16 +230,20 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, s
   return best;
 }
 
-std::array<const OtherSlowing*, 2> Planner::motions() const {
-  return {nullptr, params_.shield_slowing_mps2 > 0.0 ? &slowing_ : nullptr};
+std::array<const OtherMotion*, 3> Planner::motions() const {
+  return {nullptr, params_.shield_slowing_mps2 > 0.0 ? &slowing_ : nullptr,
+          params_.shield_speeding_mps2 > 0.0 && params_.shield_speeding_gain_mps > 0.0 ? &speeding_ : nullptr};
 }
 
 bool Planner::holds(MotionCheck check, pomdp::Action a) const {
   const State base = base_state();
   const IntentionMask mask = plausible();
   const auto m = motions();
-  if (!(model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m[0])) return false;
-  return m[1] == nullptr || (model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m[1]);
+  for (std::size_t j = 0; j < m.size(); ++j) {
+    if (j > 0 && m[j] == nullptr) continue;  // a motion that is off (m[0], null, is constant speed)
+    if (!(model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m[j])) return false;
+  }
+  return true;
 }
 
 void Planner::set_executed(double accel_mps2, bool turn) {
@@ -264,6 +275,11 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     }
   }
   sync_belief(in);
+  {
+    const State now = base_state();
+    slowing_ = OtherMotion::slowing(now, params_.shield_slowing_mps2, params_.shield_slowing_floor_mps);
+    speeding_ = OtherMotion::speeding(now, params_.shield_speeding_mps2, params_.shield_speeding_gain_mps);
+  }
   // 2. Move the tree's root to the child of the real action and observation.
   const bool first = last_action_ == pomdp::kNoAction;
   if (!first && params_.reuse_tree) {

@@ -70,6 +70,14 @@ struct PlannerParams {
   /// 0 turns the second check off.
   double shield_slowing_mps2 = 2.0;
   double shield_slowing_floor_mps = 4.0;
+  /// ...and with them speeding up at up to `shield_speeding_mps2` by at most
+  /// `shield_speeding_gain_mps` above their current speed (a driver's speed drifts: the world's
+  /// driving-style noise has an aggressive driver's acceleration vary by about 1 m/s^2; one who
+  /// speeds up reaches the conflict sooner than predicted). 0 (the default) turns this third
+  /// check off: at 1 m/s^2 and 3 m/s it cost 1.9 s of mean time to pass over `full`
+  /// (docs/planner.md, "The shield against drivers who speed up").
+  double shield_speeding_mps2 = 0.0;
+  double shield_speeding_gain_mps = 3.0;
   /// Build the conflict regions of a default-size vehicle on every inbound lane when the planner
   /// is constructed, so that a vehicle appearing costs its decision a copy, not a few milliseconds
   /// per new lane. Results are identical either way; batch evaluation turns it off (most lanes
@@ -160,6 +168,11 @@ class Planner {
     return safe_share(a, hypotheses(), plan);
   }
 
+  /// The shield's test of `a` for the current belief (after the last step): true if after `a` one
+  /// yielding continuation avoids every vehicle on every plausible route, under every motion the
+  /// shield uses (constant speed; slowing and speeding up, if on). See safety_shield.
+  bool is_safe(pomdp::Action a) const { return holds(&Model::avoidable, a); }
+
   /// The plan (this decision's action first, then one action per step) by which the last
   /// decision's safe share was reached, when no action was safe for every intention; else empty.
   const std::vector<pomdp::Action>& trapped_plan() const { return trapped_plan_; }
@@ -177,15 +190,14 @@ class Planner {
   pomdp::Action fallback_action() const;
   IntentionMask plausible() const;
   State base_state() const;
-  /// The other-vehicle motions the safety checks must hold under: constant speed, then slowing (if on).
-  std::array<const OtherSlowing*, 2> motions() const;
+  /// The other-vehicle motions the safety checks must hold under: constant speed (null), then
+  /// slowing and speeding up (each null if off), for the vehicles of the last step.
+  std::array<const OtherMotion*, 3> motions() const;
   /// A check of the model's (Model::avoidable, Model::clear_to_go) after an action.
-  using MotionCheck = bool (Model::*)(const State&, pomdp::Action, const IntentionMask&, int, const OtherSlowing*) const;
+  using MotionCheck = bool (Model::*)(const State&, pomdp::Action, const IntentionMask&, int, const OtherMotion*) const;
   /// True if `check` holds after `a` from the base state, against every plausible intention,
   /// under every motion of motions().
   bool holds(MotionCheck check, pomdp::Action a) const;
-  /// True if `a` keeps every plausible intention combination avoidable (see safety_shield).
-  bool is_safe(pomdp::Action a) const { return holds(&Model::avoidable, a); }
   /// A joint intention hypothesis: one plausible intention per vehicle, with its probability.
   struct Hypothesis {
     IntentionMask mask{};
@@ -206,7 +218,8 @@ class Planner {
   std::unique_ptr<Model> model_;
   IntentionFilter filter_;
   std::unique_ptr<Solver> solver_;
-  OtherSlowing slowing_;
+  OtherMotion slowing_;   ///< set each step from the vehicles' speeds
+  OtherMotion speeding_;
   std::vector<int> ids_;  ///< scene vehicle index -> caller's id
   int step_ = 0;
   pomdp::Action last_action_ = pomdp::kNoAction;

@@ -94,6 +94,46 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
   EXPECT_GT(trapped, 0) << "no configuration trapped the ego: the test checks nothing";
 }
 
+// The shield's third motion (PlannerParams::shield_speeding_mps2): an action the shield passes
+// with it on it also passes with it off (one more motion every continuation must survive), and for
+// some configurations of a vehicle that could reach the conflict sooner by speeding up, an action
+// passes only with it off.
+TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  int removed = 0;
+  for (double ego_s : {-4.0, -1.0, 2.0}) {
+    for (double other_s : {-30.0, -24.0, -18.0}) {
+      for (double other_v : {5.0, 8.0}) {
+        PlannerParams off;
+        PlannerParams on;
+        on.shield_speeding_mps2 = 1.0;
+        on.shield_speeding_gain_mps = 3.0;
+        Planner a(x, off);
+        Planner b(x, on);
+        PlannerInput in = input(ego_s, 7.0, -1, &probe, other_s, 1);
+        in.others[0].speed_mps = other_v;
+        (void)a.step(in, {50, 0.0});
+        (void)b.step(in, {50, 0.0});
+        for (int k = 0; k < a.model().params().num_accels(); ++k) {
+          for (bool turn : {false, true}) {
+            const pomdp::Action act = a.model().encode(k, turn);
+            if (b.is_safe(act)) {
+              EXPECT_TRUE(a.is_safe(act)) << ego_s << " " << other_s << " " << other_v << " " << k << " " << turn;
+            }
+            removed += a.is_safe(act) && !b.is_safe(act) ? 1 : 0;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(removed, 0) << "the speeding check removed no action: the test checks nothing";
+  PlannerParams bad;
+  bad.shield_speeding_mps2 = -1.0;
+  EXPECT_THROW(bad.validate(), InvalidInputError);
+}
+
 // Traced from the `full` sweep (a vehicle appearing late, 15 m before its stop line at 10 m/s,
 // while the ego on the baseline path is 1.8 m before its stop line at 7.3 m/s): no action is safe
 // for every intention. The share the shield reports must be that of one plan kept whatever the
