@@ -341,41 +341,48 @@ TEST(LeftTurnModel, AnEgoStoppedAtARegionsEdgeWaitsThere) {
   }
 }
 
+/// Calls `check(s, a, other_v)` for a grid of one straight-going vehicle's speed and distance and
+/// of the ego's distance (7 m/s), and every legal action `a` from the state `s`.
+template <typename Check>
+void for_each_configuration(Fixture& f, Check check) {
+  for (double other_v : {3.0, 6.0, 11.0}) {
+    for (double other_s : {-30.0, -15.0, -6.0}) {
+      for (double ego_s : {-8.0, -2.0, 2.0}) {
+        const State s = f.state(ego_s, 7.0, other_s, other_v, kStraight);
+        pomdp::ActionList list;
+        f.model.legal_actions(s, list);
+        for (const pomdp::Action a : list) check(s, a, other_v);
+      }
+    }
+  }
+}
+
 TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
   Fixture f;
   const IntentionMask all{0b111};
   const double floor_mps = 4.0;
   int differs = 0;
-  for (double other_v : {3.0, 6.0, 11.0}) {
-    for (double other_s : {-30.0, -15.0, -6.0}) {
-      for (double ego_s : {-8.0, -2.0, 2.0}) {
-        const State s = f.state(ego_s, 7.0, other_s, other_v, kStraight);
-        const OtherMotion slow = OtherMotion::slowing(s, 2.0, floor_mps);
-        pomdp::ActionList list;
-        f.model.legal_actions(s, list);
-        for (const pomdp::Action a : list) {
-          // The slowed vehicle never overtakes the constant-speed one, never drops below the floor
-          // (or its own speed, if slower), and the ego moves the same either way.
-          State c = s, w = s;
-          for (int k = 0; k < 12 && c.status == Status::running && w.status == Status::running; ++k) {
-            c = f.model.move(c, a, nullptr);
-            w = f.model.move(w, a, nullptr, &slow);
-            EXPECT_LE(w.others[0].s_m, c.others[0].s_m + 1e-4F);
-            EXPECT_GE(w.others[0].v_mps, std::min(other_v, floor_mps) - 1e-5);
-            EXPECT_LE(w.others[0].v_mps, other_v + 1e-5);
-            EXPECT_EQ(w.ego_s_m, c.ego_s_m);
-          }
-          const bool constant = f.model.avoidable(s, a, all, 24);
-          const bool slowing = f.model.avoidable(s, a, all, 24, &slow);
-          differs += constant != slowing ? 1 : 0;
-          // Slowing changes nothing for a vehicle already at or below the floor speed.
-          if (other_v <= floor_mps) {
-            EXPECT_EQ(constant, slowing) << ego_s << " " << other_s << " " << a;
-          }
-        }
-      }
+  for_each_configuration(f, [&](const State& s, pomdp::Action a, double other_v) {
+    const OtherMotion slow = OtherMotion::slowing(s, 2.0, floor_mps);
+    // The slowed vehicle never overtakes the constant-speed one, never drops below the floor
+    // (or its own speed, if slower), and the ego moves the same either way.
+    State c = s, w = s;
+    for (int k = 0; k < 12 && c.status == Status::running && w.status == Status::running; ++k) {
+      c = f.model.move(c, a, nullptr);
+      w = f.model.move(w, a, nullptr, &slow);
+      EXPECT_LE(w.others[0].s_m, c.others[0].s_m + 1e-4F);
+      EXPECT_GE(w.others[0].v_mps, std::min(other_v, floor_mps) - 1e-5);
+      EXPECT_LE(w.others[0].v_mps, other_v + 1e-5);
+      EXPECT_EQ(w.ego_s_m, c.ego_s_m);
     }
-  }
+    const bool constant = f.model.avoidable(s, a, all, 24);
+    const bool slowing = f.model.avoidable(s, a, all, 24, &slow);
+    differs += constant != slowing ? 1 : 0;
+    // Slowing changes nothing for a vehicle already at or below the floor speed.
+    if (other_v <= floor_mps) {
+      EXPECT_EQ(constant, slowing) << s.ego_s_m << " " << s.others[0].s_m << " " << a;
+    }
+  });
   // Some actions are safe only if the vehicle keeps its speed (or only if it slows): the second check matters.
   EXPECT_GT(differs, 0);
 }
@@ -387,30 +394,19 @@ TEST(LeftTurnModel, SpeedingOtherVehiclesMoveFurtherAndTheChecksSeeIt) {
   Fixture f;
   const IntentionMask all{0b111};
   int differs = 0;
-  for (double other_v : {3.0, 6.0, 11.0}) {
-    for (double other_s : {-30.0, -15.0, -6.0}) {
-      for (double ego_s : {-8.0, -2.0, 2.0}) {
-        const State s = f.state(ego_s, 7.0, other_s, other_v, kStraight);
-        const OtherMotion fast = OtherMotion::speeding(s, 1.0, 3.0);
-        pomdp::ActionList list;
-        f.model.legal_actions(s, list);
-        for (const pomdp::Action a : list) {
-          State c = s, w = s;
-          for (int k = 0; k < 12 && c.status == Status::running && w.status == Status::running; ++k) {
-            c = f.model.move(c, a, nullptr);
-            w = f.model.move(w, a, nullptr, &fast);
-            EXPECT_GE(w.others[0].s_m, c.others[0].s_m - 1e-4F);
-            EXPECT_LE(w.others[0].v_mps, other_v + 3.0 + 1e-5);
-            EXPECT_NEAR(w.others[0].v_mps, std::min(other_v + 3.0, other_v + 1.0 * 0.5 * (k + 1)), 1e-4);
-            EXPECT_EQ(w.ego_s_m, c.ego_s_m);
-          }
-          const bool constant = f.model.avoidable(s, a, all, 24);
-          const bool speeding = f.model.avoidable(s, a, all, 24, &fast);
-          differs += constant != speeding ? 1 : 0;
-        }
-      }
+  for_each_configuration(f, [&](const State& s, pomdp::Action a, double other_v) {
+    const OtherMotion fast = OtherMotion::speeding(s, 1.0, 3.0);
+    State c = s, w = s;
+    for (int k = 0; k < 12 && c.status == Status::running && w.status == Status::running; ++k) {
+      c = f.model.move(c, a, nullptr);
+      w = f.model.move(w, a, nullptr, &fast);
+      EXPECT_GE(w.others[0].s_m, c.others[0].s_m - 1e-4F);
+      EXPECT_LE(w.others[0].v_mps, other_v + 3.0 + 1e-5);
+      EXPECT_NEAR(w.others[0].v_mps, std::min(other_v + 3.0, other_v + 1.0 * 0.5 * (k + 1)), 1e-4);
+      EXPECT_EQ(w.ego_s_m, c.ego_s_m);
     }
-  }
+    differs += f.model.avoidable(s, a, all, 24) != f.model.avoidable(s, a, all, 24, &fast) ? 1 : 0;
+  });
   EXPECT_GT(differs, 0);
 }
 
