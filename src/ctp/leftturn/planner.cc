@@ -201,12 +201,8 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, s
   plan.resize(static_cast<std::size_t>(steps) + 1);
   const IntentionMask all = plausible();
   const State base = base_state();
-  const auto on = motions();
-  std::array<const OtherMotion*, 3> m{};  // the motions that are on, constant speed (null) first
-  std::size_t nm = 0;
-  for (std::size_t j = 0; j < on.size(); ++j) {
-    if (j == 0 || on[j] != nullptr) m[nm++] = on[j];
-  }
+  const Motions m = motions();
+  const std::size_t nm = m.n;
   double total = 0.0;
   for (const Hypothesis& h : hs) total += h.p;
   if (!(total > 0.0)) return 0.0;
@@ -230,18 +226,19 @@ double Planner::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, s
   return best;
 }
 
-std::array<const OtherMotion*, 3> Planner::motions() const {
-  return {nullptr, params_.shield_slowing_mps2 > 0.0 ? &slowing_ : nullptr,
-          params_.shield_speeding_mps2 > 0.0 && params_.shield_speeding_gain_mps > 0.0 ? &speeding_ : nullptr};
+Planner::Motions Planner::motions() const {
+  Motions out;
+  out.m[out.n++] = nullptr;  // constant speed
+  if (params_.shield_slowing_mps2 > 0.0) out.m[out.n++] = &slowing_;
+  if (params_.shield_speeding_mps2 > 0.0 && params_.shield_speeding_gain_mps > 0.0) out.m[out.n++] = &speeding_;
+  return out;
 }
 
 bool Planner::holds(MotionCheck check, pomdp::Action a) const {
   const State base = base_state();
   const IntentionMask mask = plausible();
-  const auto m = motions();
-  for (std::size_t j = 0; j < m.size(); ++j) {
-    if (j > 0 && m[j] == nullptr) continue;  // a motion that is off (m[0], null, is constant speed)
-    if (!(model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m[j])) return false;
+  for (const OtherMotion* m : motions()) {
+    if (!(model_.get()->*check)(base, a, mask, params_.model.heuristic_steps, m)) return false;
   }
   return true;
 }

@@ -190,9 +190,16 @@ class Planner {
   pomdp::Action fallback_action() const;
   IntentionMask plausible() const;
   State base_state() const;
-  /// The other-vehicle motions the safety checks must hold under: constant speed (null), then
-  /// slowing and speeding up (each null if off), for the vehicles of the last step.
-  std::array<const OtherMotion*, 3> motions() const;
+  /// The other-vehicle motions the safety checks must hold under, those that are on: constant
+  /// speed (null, always first), then slowing and speeding up, for the vehicles of the last step.
+  struct Motions {
+    std::array<const OtherMotion*, 3> m{};
+    std::size_t n = 0;
+    const OtherMotion* operator[](std::size_t j) const { return m[j]; }
+    const OtherMotion* const* begin() const { return m.data(); }
+    const OtherMotion* const* end() const { return m.data() + n; }
+  };
+  Motions motions() const;
   /// A check of the model's (Model::avoidable, Model::clear_to_go) after an action.
   using MotionCheck = bool (Model::*)(const State&, pomdp::Action, const IntentionMask&, int, const OtherMotion*) const;
   /// True if `check` holds after `a` from the base state, against every plausible intention,
