@@ -237,6 +237,7 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(j["parameters"]["planner"]["budget"]["iterations"], 200);
   EXPECT_EQ(j["parameters"]["planner"]["commit_min_belief"], 0.9);
   EXPECT_EQ(j["parameters"]["planner"]["safety_shield"], true);
+  EXPECT_TRUE(j["parameters"]["planner"]["told_within_m"].is_null());
   EXPECT_EQ(j["parameters"]["planner"]["abt"]["estimator"], "mean");
   EXPECT_EQ(j["parameters"]["planner"]["abt"]["recommendation"], "best-mean");
   const std::string csv = read(dir / "steps.csv");
@@ -275,6 +276,8 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
       {"planner: {shield_hypotheses: -1}\n", "shield_hypotheses: expected 0 to 729"},
       {"planner: {shield_slowing_mps2: -1}\n", "shield_slowing_mps2: expected 0 (off) to 10 m/s^2"},
       {"planner: {oracle: maybe}\n", "oracle"},
+      {"planner: {told_within_m: -2}\n", "told_within_m: expected 0 to 1000 m"},
+      {"planner: {oracle: true, told_within_m: 10}\n", "told_within_m: not with oracle: true"},
       {"planner: {commit_tolerance: -1}\n", "commit_tolerance: expected >= 0"},
       {"planner: {abt: {estimator: median}}\n", "'median'; expected mean or max"},
       {"planner: {abt: {recommendation: robust}}\n", "'robust'; expected best-mean or most-visited"},

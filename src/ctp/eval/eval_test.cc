@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -199,6 +200,30 @@ TEST(Sweep, ErrorsNameTheFileLineAndField) {
                     "planner: {budget: {iterations: 10}}\nscenarios: {}\n")
                 .find("a second oracle planner"),
             std::string::npos);
+  // An oracle of limited foresight: per POMDP planner, a distance, and not an oracle too.
+  EXPECT_NE(message("planners: [{name: a, kind: pomdp, told_within_m: -3}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n")
+                .find("told_within_m: expected 0 to 1000 m"),
+            std::string::npos);
+  EXPECT_NE(message("planners: [{name: a, kind: pomdp, oracle: true, told_within_m: 5}]\nplanner: {budget: {iterations: 10}}\n"
+                    "scenarios: {}\n")
+                .find("not with oracle: true"),
+            std::string::npos);
+  EXPECT_NE(message("planners: [{name: a, kind: cautious, told_within_m: 5}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n")
+                .find("only for kind: pomdp"),
+            std::string::npos);
+  EXPECT_NE(message("planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, told_within_m: 5}\nscenarios: {}\n")
+                .find("chosen per planner"),
+            std::string::npos);
+  {
+    const SweepSpec sw = sweep_from("planners: [{name: a, kind: pomdp, told_within_m: 12.5}, {name: o, kind: pomdp, oracle: true}]\n"
+                                    "planner: {budget: {iterations: 10}}\nscenarios: {}\n");
+    EXPECT_EQ(sw.oracle_index(), 1);  // the reference stays the oracle
+    const EpisodeSpec e = make_episode(sw, 0);
+    ASSERT_TRUE(e.scenario_def.planner.told_within_m.has_value());
+    EXPECT_EQ(*e.scenario_def.planner.told_within_m, 12.5);
+    EXPECT_FALSE(e.scenario_def.planner.oracle);
+    EXPECT_FALSE(make_episode(sw, 1).scenario_def.planner.told_within_m.has_value());
+  }
   // Ratios in the shared planner section would be dropped when each scenario sets its intersection.
   EXPECT_NE(message("planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, ratios: [0.3]}\nscenarios: {}\n")
                 .find("planner.ratios: the critical ratios come with each intersection"),
@@ -522,22 +547,18 @@ TEST(Progress, BarAndEstimate) {
   EXPECT_NE(progress_line(0, 10, 0.0, 10).find("--:--"), std::string::npos);
 }
 
-TEST(ShippedSweeps, TheStopLineCtpSweepDrawsFullsScenariosWithAFourthCtp) {
-  // full_stop_line_ctp.yaml compares ours with the baseline on `full`'s scenarios: the same
-  // vehicles, behaviours and seeds, the intersection the same but for a CTP at ratio 0.
-  const SweepSpec full = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full.yaml");
-  const SweepSpec four = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full_stop_line_ctp.yaml");
-  ASSERT_EQ(four.num_scenarios(), full.num_scenarios());
-  ASSERT_EQ(four.planners.size(), 3u);
-  EXPECT_EQ(four.planners[1].paths, lt::PathFamily::baseline);
-  EXPECT_GE(four.oracle_index(), 0);
-  for (std::size_t k = 0; k < full.num_scenarios(); ++k) {
-    const EpisodeSpec a = make_episode(full, k * full.planners.size());
-    const EpisodeSpec b = make_episode(four, k * four.planners.size());
-    ASSERT_EQ(a.seed, b.seed) << k;
-    EXPECT_EQ(a.behaviour, b.behaviour) << k;
-    const auto& oa = a.scenario_def.oncoming;
-    const auto& ob = b.scenario_def.oncoming;
+// Sweep `b` draws the scenarios of sweep `a`: the same seeds, behaviours, vehicles and ego; `check`
+// sees each pair of episodes too.
+void expect_same_scenarios(const SweepSpec& a, const SweepSpec& b,
+                           const std::function<void(const EpisodeSpec&, const EpisodeSpec&)>& check = {}) {
+  ASSERT_EQ(b.num_scenarios(), a.num_scenarios());
+  for (std::size_t k = 0; k < a.num_scenarios(); ++k) {
+    const EpisodeSpec ea = make_episode(a, k * a.planners.size());
+    const EpisodeSpec eb = make_episode(b, k * b.planners.size());
+    ASSERT_EQ(ea.seed, eb.seed) << k;
+    EXPECT_EQ(ea.behaviour, eb.behaviour) << k;
+    const auto& oa = ea.scenario_def.oncoming;
+    const auto& ob = eb.scenario_def.oncoming;
     ASSERT_EQ(oa.size(), ob.size()) << k;
     for (std::size_t i = 0; i < oa.size(); ++i) {
       EXPECT_EQ(oa[i].approach, ob[i].approach);
@@ -546,14 +567,47 @@ TEST(ShippedSweeps, TheStopLineCtpSweepDrawsFullsScenariosWithAFourthCtp) {
       EXPECT_EQ(oa[i].speed_mps, ob[i].speed_mps);
       EXPECT_EQ(oa[i].appear_s, ob[i].appear_s);
     }
-    EXPECT_EQ(a.scenario_def.ego.speed_mps, b.scenario_def.ego.speed_mps);
+    EXPECT_EQ(ea.scenario_def.ego.speed_mps, eb.scenario_def.ego.speed_mps);
+    if (check) check(ea, eb);
+  }
+}
+
+TEST(ShippedSweeps, TheStopLineCtpSweepDrawsFullsScenariosWithAFourthCtp) {
+  // full_stop_line_ctp.yaml compares ours with the baseline on `full`'s scenarios: the same
+  // vehicles, behaviours and seeds, the intersection the same but for a CTP at ratio 0.
+  const SweepSpec full = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full.yaml");
+  const SweepSpec four = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full_stop_line_ctp.yaml");
+  ASSERT_EQ(four.planners.size(), 3u);
+  EXPECT_EQ(four.planners[1].paths, lt::PathFamily::baseline);
+  EXPECT_GE(four.oracle_index(), 0);
+  expect_same_scenarios(full, four, [](const EpisodeSpec& a, const EpisodeSpec& b) {
     const std::vector<double> ra = a.scenario_def.intersection.paths.ratios;
     std::vector<double> rb = b.scenario_def.intersection.paths.ratios;
     ASSERT_FALSE(rb.empty());
     EXPECT_EQ(rb.front(), 0.0);
     rb.erase(rb.begin());
     EXPECT_EQ(rb, ra);
+  });
+}
+
+TEST(ShippedSweeps, TheForesightSweepDrawsFullsScenariosForOraclesOfLimitedForesight) {
+  // full_foresight.yaml: ours, oracles told the intentions from 0, 10, 20 and 30 m before the stop
+  // line, and the oracle (the regret reference), on `full`'s scenarios and intersection.
+  const SweepSpec full = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full.yaml");
+  const SweepSpec told = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/full_foresight.yaml");
+  ASSERT_EQ(told.planners.size(), 6u);
+  EXPECT_FALSE(told.planners.front().told_within_m.has_value());
+  EXPECT_EQ(told.oracle_index(), 5);
+  for (std::size_t i = 1; i < 5; ++i) {
+    ASSERT_TRUE(told.planners[i].told_within_m.has_value()) << i;
+    EXPECT_EQ(*told.planners[i].told_within_m, 10.0 * static_cast<double>(i - 1));
+    EXPECT_FALSE(told.planners[i].oracle);
+    EXPECT_EQ(told.planners[i].paths, lt::PathFamily::ctp);
   }
+  expect_same_scenarios(full, told, [](const EpisodeSpec& a, const EpisodeSpec& b) {
+    EXPECT_EQ(a.scenario_def.intersection.paths.ratios, b.scenario_def.intersection.paths.ratios);
+    EXPECT_EQ(a.intersection, b.intersection);
+  });
 }
 
 }  // namespace

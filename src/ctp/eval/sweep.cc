@@ -93,7 +93,7 @@ Variant parse_variant(const std::string& t, const io::YamlValue& v) {
 }
 
 PlannerSpec parse_planner_spec(const io::YamlValue& v) {
-  v.expect_map({"name", "kind", "paths", "solver", "oracle", "gap_s", "path", "go_accel_mps2", "brake_mps2",
+  v.expect_map({"name", "kind", "paths", "solver", "oracle", "told_within_m", "gap_s", "path", "go_accel_mps2", "brake_mps2",
                 "stop_margin_m", "creep_mps", "lateral_gate_m", "other_accel_mps2", "other_max_mps", "margin_s"});
   PlannerSpec p;
   p.name = v.at("name").as_string();
@@ -112,8 +112,13 @@ PlannerSpec parse_planner_spec(const io::YamlValue& v) {
   if (auto x = v.find("solver")) p.solver = io::parse_solver_kind(*x);
 
   p.oracle = v.get("oracle", false);
+  if (v.has("told_within_m")) {
+    p.told_within_m = v.get("told_within_m", 0.0);
+    if (!(*p.told_within_m >= 0.0 && *p.told_within_m <= 1000.0)) v.at("told_within_m").fail("expected 0 to 1000 m");
+    if (p.oracle) v.at("told_within_m").fail("not with oracle: true (an oracle is told every intention already)");
+  }
   const bool rule = p.kind != AgentKind::pomdp;
-  for (const char* f : {"paths", "solver", "oracle"}) {
+  for (const char* f : {"paths", "solver", "oracle", "told_within_m"}) {
     if (rule && v.has(f)) v.at(f).fail(std::string("only for kind: pomdp (rule-based agents drive one CTP path, see `path`)"));
   }
   for (const char* f : {"gap_s", "path", "go_accel_mps2", "brake_mps2", "stop_margin_m", "creep_mps", "lateral_gate_m",
@@ -179,8 +184,8 @@ SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir) {
 
   // Shared planner and run parameters: the scenario file's sections.
   if (auto p = root.find("planner")) {
-    if (p->has("paths") || p->has("solver") || p->has("oracle")) {
-      p->fail("paths, solver and oracle are chosen per planner in `planners`");
+    if (p->has("paths") || p->has("solver") || p->has("oracle") || p->has("told_within_m")) {
+      p->fail("paths, solver, oracle and told_within_m are chosen per planner in `planners`");
     }
     // The candidate paths come with each intersection of scenarios.intersections; ratios given
     // here would be dropped when the intersection is set per scenario.
@@ -367,6 +372,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   s.planner.paths = p.kind == AgentKind::pomdp ? p.paths : lt::PathFamily::ctp;
   s.planner.solver = p.solver;
   s.planner.oracle = p.kind == AgentKind::pomdp && p.oracle;
+  s.planner.told_within_m = p.kind == AgentKind::pomdp ? p.told_within_m : std::nullopt;
   s.planner.seed = e.seed;
   s.planner.ego_size = s.ego.size;
   s.planner.precompute_lanes = false;  // identical results; most lanes never see a vehicle in an episode

@@ -48,6 +48,9 @@ struct PlannerSpec {
   lt::PathFamily paths = lt::PathFamily::ctp;
   lt::SolverKind solver = lt::SolverKind::abt;
   bool oracle = false;
+  /// kind pomdp: told each vehicle's true intention once it is within this distance of its stop
+  /// line (lt::PlannerParams::told_within_m); not the regret reference.
+  std::optional<double> told_within_m{};
   RuleParams rule{};
 };
 

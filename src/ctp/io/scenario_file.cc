@@ -159,7 +159,7 @@ lt::SolverKind parse_solver_kind(const YamlValue& v) {
 
 void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base_dir) {
   p.expect_map({"paths", "paths_file", "ratios", "solver", "budget", "reuse_tree", "repair_on_new_vehicle", "accel_hysteresis",
-                "safety_shield", "shield_min_prob", "shield_hypotheses", "shield_slowing_mps2", "shield_slowing_floor_mps", "shield_speeding_mps2", "shield_speeding_gain_mps", "oracle", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
+                "safety_shield", "shield_min_prob", "shield_hypotheses", "shield_slowing_mps2", "shield_slowing_floor_mps", "shield_speeding_mps2", "shield_speeding_gain_mps", "oracle", "told_within_m", "commit_tolerance", "commit_min_belief", "model", "filter", "abt", "pomcp"});
   lt::PlannerParams& pp = s.planner;
   if (auto v = p.find("paths")) pp.paths = parse_path_family(*v);
   if (auto f = p.find("paths_file")) {
@@ -183,6 +183,11 @@ void parse_planner(const YamlValue& p, sim::Scenario& s, const std::string& base
   if (!(pp.accel_hysteresis >= 0.0)) p.fail("accel_hysteresis: expected >= 0 (reward units)");
   pp.safety_shield = p.get("safety_shield", pp.safety_shield);
   pp.oracle = p.get("oracle", pp.oracle);
+  if (p.has("told_within_m")) {
+    pp.told_within_m = p.get("told_within_m", 0.0);
+    if (!(*pp.told_within_m >= 0.0 && *pp.told_within_m <= 1000.0)) p.fail("told_within_m: expected 0 to 1000 m");
+    if (pp.oracle) p.fail("told_within_m: not with oracle: true (an oracle is told every intention already)");
+  }
   pp.shield_min_prob = p.get("shield_min_prob", pp.shield_min_prob);
   if (!(pp.shield_min_prob >= 0.0 && pp.shield_min_prob < 1.0)) p.fail("shield_min_prob: expected a probability in [0, 1)");
   pp.shield_hypotheses = p.get("shield_hypotheses", pp.shield_hypotheses);
@@ -417,6 +422,7 @@ nlohmann::json to_json(const sim::Scenario& s) {
       {"shield_speeding_mps2", p.shield_speeding_mps2},
       {"shield_speeding_gain_mps", p.shield_speeding_gain_mps},
       {"oracle", p.oracle},
+      {"told_within_m", p.told_within_m ? nlohmann::json(*p.told_within_m) : nlohmann::json(nullptr)},
       {"commit_tolerance", p.commit_tolerance},
       {"commit_min_belief", p.commit_min_belief},
       {"model",

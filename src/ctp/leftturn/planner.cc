@@ -56,6 +56,10 @@ void PlannerParams::validate() const {
   if (!(shield_slowing_floor_mps >= 0.0 && shield_slowing_floor_mps <= 40.0)) {
     throw InvalidInputError("planner.shield_slowing_floor_mps: expected 0 to 40 m/s");
   }
+  if (told_within_m) {
+    if (!(*told_within_m >= 0.0 && *told_within_m <= 1000.0)) throw InvalidInputError("planner.told_within_m: expected 0 to 1000 m");
+    if (oracle) throw InvalidInputError("planner.told_within_m: an oracle is told every intention already (oracle: true)");
+  }
   if (!(shield_speeding_mps2 >= 0.0 && shield_speeding_mps2 <= 10.0))
     throw InvalidInputError("planner.shield_speeding_mps2: expected 0 (off) to 10 m/s^2");
   if (!(shield_speeding_gain_mps >= 0.0 && shield_speeding_gain_mps <= 40.0))
@@ -265,10 +269,13 @@ PlannerDecision Planner::step(const PlannerInput& in, const pomdp::Budget& budge
     } else {
       filter_.update(*scene_, static_cast<int>(it - ids_.begin()), pv.position, pv.speed_mps, dt);
     }
-    if (params_.oracle) {
+    if (params_.oracle || params_.told_within_m) {
       if (!pv.true_intention) throw InvalidInputError("oracle planner: the input lacks the vehicles' true intentions");
       const auto i = static_cast<int>(std::find(ids_.begin(), ids_.end(), pv.id) - ids_.begin());
-      filter_.set_certain(i, static_cast<int>(*pv.true_intention));
+      // Limited foresight: told once within the distance of its stop line (s = 0 on every route).
+      if (params_.oracle || filter_.approach_s_m(i) >= -*params_.told_within_m) {
+        filter_.set_certain(i, static_cast<int>(*pv.true_intention));
+      }
     }
   }
   sync_belief(in);

@@ -39,6 +39,12 @@ struct PlannerParams {
   /// Oracle: the planner is told every vehicle's true intention (PerceivedVehicle::true_intention);
   /// the bound on what knowing intentions is worth.
   bool oracle = false;
+  /// An oracle of limited foresight: the planner is told a vehicle's true intention once the
+  /// vehicle is within this distance of its stop line (or past it), and before that knows only
+  /// what the intention filter reads from its motion. 0: told at the stop line. Unset (the
+  /// default): never told, unless `oracle`. What an intention predictor that reads cues this far
+  /// ahead (indicator, lane, deceleration) would be worth (docs/evaluation.md).
+  std::optional<double> told_within_m{};
   /// Delayed commitment: a turn is not taken now if the same acceleration without turning is
   /// worth within this much (reward units) by the search; committing early forfeits the option of
   /// a later CTP, which the search's short horizon undervalues.

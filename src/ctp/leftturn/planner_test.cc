@@ -288,6 +288,47 @@ TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
   EXPECT_GT(held, 0);  // it did wait
 }
 
+// An oracle of limited foresight: told the true intention from `told_within_m` before the stop
+// line on, and until then believing exactly what a planner told nothing believes.
+TEST(Planner, AnOracleOfLimitedForesightIsToldOnlyWithinItsDistance) {
+  const ix::Intersection x{ix::IntersectionSpec{}};
+  Scene probe(x, PathFamily::ctp);
+  probe.add_vehicle(ix::Arm::north, 0);
+  for (double within : {0.0, 12.0, 25.0}) {
+    for (int truth = 0; truth < kIntentions; ++truth) {
+      PlannerParams told;
+      told.told_within_m = within;
+      Planner a(x, told);
+      Planner b(x, PlannerParams{});
+      int told_steps = 0;
+      for (double other_s = -40.0; other_s <= 4.0; other_s += 4.0) {
+        PlannerInput in = input(-30.0, 0.0, -1, &probe, other_s, truth);
+        in.others[0].true_intention = ix::kIntentions[static_cast<std::size_t>(truth)];
+        const PlannerDecision da = a.step(in, {50, 0.0});
+        const PlannerDecision db = b.step(in, {50, 0.0});
+        if (other_s >= -within) {
+          ++told_steps;
+          EXPECT_EQ(da.beliefs[0][static_cast<std::size_t>(truth)], 1.0) << within << " " << truth << " " << other_s;
+        } else {
+          EXPECT_EQ(da.beliefs[0], db.beliefs[0]) << within << " " << truth << " " << other_s;
+          EXPECT_LT(da.beliefs[0][static_cast<std::size_t>(truth)], 0.5) << within << " " << truth << " " << other_s;
+        }
+      }
+      EXPECT_GT(told_steps, 0);
+    }
+  }
+  // It needs the true intentions, and is no oracle of its own.
+  PlannerParams p;
+  p.told_within_m = 10.0;
+  Planner a(x, p);
+  EXPECT_THROW(a.step(input(-30.0, 0.0, -1, &probe, -5.0, 1), {50, 0.0}), InvalidInputError);
+  p.oracle = true;
+  EXPECT_THROW(Planner(x, p), InvalidInputError);
+  p.oracle = false;
+  p.told_within_m = -1.0;
+  EXPECT_THROW(Planner(x, p), InvalidInputError);
+}
+
 TEST(Planner, ReportsBeliefsAndRootValues) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   Scene probe(x, PathFamily::ctp);
