@@ -201,19 +201,15 @@ TEST(Sweep, ErrorsNameTheFileLineAndField) {
                 .find("a second oracle planner"),
             std::string::npos);
   // An oracle of limited foresight: per POMDP planner, a distance, and not an oracle too.
-  EXPECT_NE(message("planners: [{name: a, kind: pomdp, told_within_m: -3}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n")
-                .find("told_within_m: expected 0 to 1000 m"),
-            std::string::npos);
-  EXPECT_NE(message("planners: [{name: a, kind: pomdp, oracle: true, told_within_m: 5}]\nplanner: {budget: {iterations: 10}}\n"
-                    "scenarios: {}\n")
-                .find("not with oracle: true"),
-            std::string::npos);
-  EXPECT_NE(message("planners: [{name: a, kind: cautious, told_within_m: 5}]\nplanner: {budget: {iterations: 10}}\nscenarios: {}\n")
-                .find("only for kind: pomdp"),
-            std::string::npos);
-  EXPECT_NE(message("planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, told_within_m: 5}\nscenarios: {}\n")
-                .find("chosen per planner"),
-            std::string::npos);
+  const std::string budget = "planner: {budget: {iterations: 10}}\nscenarios: {}\n";
+  for (const auto& [text, what] : std::vector<std::pair<std::string, std::string>>{
+           {"planners: [{name: a, kind: pomdp, told_within_m: -3}]\n" + budget, "told_within_m: expected 0 to 1000 m"},
+           {"planners: [{name: a, kind: pomdp, oracle: true, told_within_m: 5}]\n" + budget, "not with oracle: true"},
+           {"planners: [{name: a, kind: cautious, told_within_m: 5}]\n" + budget, "only for kind: pomdp"},
+           {"planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}, told_within_m: 5}\nscenarios: {}\n",
+            "chosen per planner"}}) {
+    EXPECT_NE(message(text).find(what), std::string::npos) << text << " -> " << message(text);
+  }
   {
     const SweepSpec sw = sweep_from("planners: [{name: a, kind: pomdp, told_within_m: 12.5}, {name: o, kind: pomdp, oracle: true}]\n"
                                     "planner: {budget: {iterations: 10}}\nscenarios: {}\n");
