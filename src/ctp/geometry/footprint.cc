@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ctp::geom {
 
@@ -20,11 +21,13 @@ double half_extent(const Footprint& r, Vec2 n) {
   return 0.5 * r.length_m * std::abs(r.axis.dot(n)) + 0.5 * r.width_m * std::abs(r.axis.left().dot(n));
 }
 
-double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+// Squared: the caller takes one square root of the smallest (the planner's collision checks call
+// distance() millions of times per episode, and a hypot per candidate pair was 40 % of a sweep).
+double point_segment_squared_distance(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
   const double len2 = ab.squared_norm();
   const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + ab * t)).norm();
+  return (p - (a + ab * t)).squared_norm();
 }
 
 }  // namespace
@@ -42,15 +45,15 @@ double distance(const Footprint& a, const Footprint& b) {
   // Disjoint convex polygons: the distance is attained between a vertex of one and an edge of the other.
   const auto ca = a.corners();
   const auto cb = b.corners();
-  double best = 1e300;
+  double best2 = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 4; ++i) {
     const int j = (i + 1) % 4;
     for (int k = 0; k < 4; ++k) {
-      best = std::min(best, point_segment_distance(ca[k], cb[i], cb[j]));
-      best = std::min(best, point_segment_distance(cb[k], ca[i], ca[j]));
+      best2 = std::min(best2, point_segment_squared_distance(ca[k], cb[i], cb[j]));
+      best2 = std::min(best2, point_segment_squared_distance(cb[k], ca[i], ca[j]));
     }
   }
-  return best;
+  return std::sqrt(best2);
 }
 
 }  // namespace ctp::geom

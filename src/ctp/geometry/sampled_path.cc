@@ -33,7 +33,11 @@ Vec2 SampledPath::tangent_at(double s_m) const {
   const double u = s_m * inv_spacing_;
   const auto i = std::min(static_cast<std::size_t>(u), samples_.size() - 2);
   const double f = u - static_cast<double>(i);
-  return (samples_[i].t + (samples_[i + 1].t - samples_[i].t) * f).normalized();
+  // Normalised with a plain square root: hypot's care for overflow is not needed for a vector
+  // near unit length, and it was a tenth of a sweep's time.
+  const Vec2 t = samples_[i].t + (samples_[i + 1].t - samples_[i].t) * f;
+  const double n = std::sqrt(t.squared_norm());
+  return n > 0.0 ? Vec2{t.x / n, t.y / n} : Vec2{};
 }
 
 double SampledPath::curvature_at(double s_m) const {

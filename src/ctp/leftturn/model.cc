@@ -218,11 +218,11 @@ void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
 
 bool Model::too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask) const {
   const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
-  const double re = ego.bounding_radius_m();
+  const double re = scene_->ego_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle_at(s, i, t_steps);
     const OtherVehicle& ov = scene_->other(i);
-    const double ro = 0.5 * std::hypot(ov.size.length_m, ov.size.width_m);
+    const double ro = ov.radius_m;
     for (int k = 0; k < kIntentions; ++k) {
       if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
       const auto& table = ov.tables[static_cast<std::size_t>(k)];

@@ -87,11 +87,13 @@ std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const V
 
 Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size, SpeedLimits limits,
              double conflict_clearance_m)
-    : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size), limits_(limits),
+    : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size),
+      ego_radius_m_(0.5 * std::hypot(ego_size.length_m, ego_size.width_m)), limits_(limits),
       conflict_clearance_m_(conflict_clearance_m) {
   if (!(limits.lateral_accel_max_mps2 > 0.0 && limits.brake_mps2 > 0.0 && limits.max_speed_mps > 0.0)) {
     throw InvalidInputError("speed limits: expected positive lateral acceleration, braking and top speed");
   }
+  approach_dir_ = geom::unit(intersection_.ego_turn().start.heading_rad);
   const Vec2 h1 = geom::unit(intersection_.ego_turn().exit.heading_rad);
   auto make = [&](std::string name, const geom::Path& p, double turn_s) {
     EgoPath e;
@@ -192,6 +194,7 @@ OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize&
   v.approach = approach;
   v.lane = lane;
   v.size = size;
+  v.radius_m = 0.5 * std::hypot(size.length_m, size.width_m);
   v.conflicts.resize(ego_.size());
   bool any = false;
   for (int i = 0; i < kIntentions; ++i) {
@@ -267,8 +270,7 @@ geom::Footprint Scene::other_footprint(int vehicle, int intention, double s_m) c
 }
 
 Vec2 Scene::marching_xy(Vec2 world) const {
-  const geom::Pose2 start = intersection_.ego_turn().start;
-  const Vec2 fwd = geom::unit(start.heading_rad);
+  const Vec2 fwd = approach_dir_;
   const Vec2 rel = world - turn_.zone.A;
   // -x is the side the ego turns to: its left for a left turn.
   const double turn_sign = turn_.zone.turn_angle_rad > 0.0 ? 1.0 : -1.0;

@@ -50,6 +50,7 @@ struct OtherVehicle {
   ix::Arm approach = ix::Arm::north;
   int lane = 0;
   VehicleSize size{};
+  double radius_m = 0.0;                               ///< half its diagonal (Footprint::bounding_radius_m)
   std::array<bool, kIntentions> possible{};            ///< intentions whose exit arm has a lane
   std::array<geom::Path, kIntentions> routes;
   std::array<geom::SampledPath, kIntentions> tables;
@@ -100,6 +101,9 @@ class Scene {
   const EgoPath& ego_path(int i) const { return ego_[static_cast<std::size_t>(i)]; }
   int num_paths() const { return static_cast<int>(ego_.size()); }
   const VehicleSize& ego_size() const { return ego_size_; }
+  /// Half the ego's diagonal (its footprint's bounding_radius_m), kept: the collision checks need it
+  /// at every substep.
+  double ego_radius_m() const { return ego_radius_m_; }
   int num_others() const { return static_cast<int>(others_.size()); }
   const OtherVehicle& other(int i) const { return others_[static_cast<std::size_t>(i)]; }
 
@@ -127,6 +131,8 @@ class Scene {
   ix::TurnPaths turn_;
   PathFamily family_;
   VehicleSize ego_size_;
+  double ego_radius_m_ = 0.0;
+  geom::Vec2 approach_dir_;  ///< the ego's approach heading (the marching frame's +y), kept for the reward
   SpeedLimits limits_;
   double conflict_clearance_m_ = 1.3;
   std::vector<EgoPath> ego_;
