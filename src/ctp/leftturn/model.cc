@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "ctp/common/error.h"
@@ -217,7 +218,10 @@ void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
 }
 
 bool Model::too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask) const {
-  const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
+  // The ego's heading only once some vehicle is within the bounding circles (most checks end
+  // before: the footprint's tangent was a seventh of a sweep's time).
+  const geom::Vec2 centre = scene_->ego_point(s.path, s.ego_s_m);
+  std::optional<geom::Footprint> ego;
   const double re = scene_->ego_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle_at(s, i, t_steps);
@@ -227,9 +231,10 @@ bool Model::too_close(const State& s, double t_steps, double margin_m, const Int
       if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
       const auto& table = ov.tables[static_cast<std::size_t>(k)];
       const geom::Vec2 c = table.point_at(o.s_m);
-      if ((c - ego.centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
+      if ((c - centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
+      if (!ego) ego = scene_->ego_footprint(s.path, s.ego_s_m);
       const geom::Footprint f{c, table.tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
-      if (geom::distance(ego, f) < margin_m) return true;
+      if (geom::distance(*ego, f) < margin_m) return true;
     }
   }
   return false;
