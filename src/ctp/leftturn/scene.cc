@@ -25,7 +25,7 @@ std::vector<Run> footprint_runs(const geom::Path& a, const VehicleSize& sa, cons
   const int n = std::max(1, static_cast<int>(std::ceil(a.length_m() / spacing_m)));
   // Every probe point lies within half the footprint's diagonal of its centre: a centre farther
   // than that (plus the clearance) from b's lane cannot be close, and needs one projection only.
-  const double half_diagonal = 0.5 * std::hypot(sa.length_m, sa.width_m);
+  const double half_diagonal = sa.radius_m();
   bool open = false;
   for (int i = 0; i <= n; ++i) {
     const double s = std::min(a.length_m(), i * spacing_m);
@@ -88,7 +88,7 @@ std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const V
 Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size, SpeedLimits limits,
              double conflict_clearance_m)
     : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size),
-      ego_radius_m_(0.5 * std::hypot(ego_size.length_m, ego_size.width_m)), limits_(limits),
+      ego_radius_m_(ego_size.radius_m()), limits_(limits),
       conflict_clearance_m_(conflict_clearance_m) {
   if (!(limits.lateral_accel_max_mps2 > 0.0 && limits.brake_mps2 > 0.0 && limits.max_speed_mps > 0.0)) {
     throw InvalidInputError("speed limits: expected positive lateral acceleration, braking and top speed");
@@ -194,7 +194,7 @@ OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize&
   v.approach = approach;
   v.lane = lane;
   v.size = size;
-  v.radius_m = 0.5 * std::hypot(size.length_m, size.width_m);
+  v.radius_m = size.radius_m();
   v.conflicts.resize(ego_.size());
   bool any = false;
   for (int i = 0; i < kIntentions; ++i) {

@@ -5,6 +5,7 @@
 /// ego path. Immutable once built, except that vehicles can be added (a new vehicle appearing).
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ enum class PathFamily { ctp, baseline };
 struct VehicleSize {
   double length_m = 4.6;
   double width_m = 1.85;
+  /// Half the diagonal: the radius of the circle around the footprint (Footprint::bounding_radius_m).
+  double radius_m() const { return 0.5 * std::hypot(length_m, width_m); }
 };
 
 /// Regions where a vehicle of `size_a` on path `a` and one of `size_b` on path `b` can come closer
@@ -50,7 +53,7 @@ struct OtherVehicle {
   ix::Arm approach = ix::Arm::north;
   int lane = 0;
   VehicleSize size{};
-  double radius_m = 0.0;                               ///< half its diagonal (Footprint::bounding_radius_m)
+  double radius_m = 0.0;                               ///< size.radius_m(), kept for the collision checks
   std::array<bool, kIntentions> possible{};            ///< intentions whose exit arm has a lane
   std::array<geom::Path, kIntentions> routes;
   std::array<geom::SampledPath, kIntentions> tables;
@@ -101,8 +104,7 @@ class Scene {
   const EgoPath& ego_path(int i) const { return ego_[static_cast<std::size_t>(i)]; }
   int num_paths() const { return static_cast<int>(ego_.size()); }
   const VehicleSize& ego_size() const { return ego_size_; }
-  /// Half the ego's diagonal (its footprint's bounding_radius_m), kept: the collision checks need it
-  /// at every substep.
+  /// ego_size().radius_m(), kept: the collision checks need it at every substep.
   double ego_radius_m() const { return ego_radius_m_; }
   int num_others() const { return static_cast<int>(others_.size()); }
   const OtherVehicle& other(int i) const { return others_[static_cast<std::size_t>(i)]; }
