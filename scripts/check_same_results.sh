@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Checks that a change of structure changed no result a user sees: runs the shipped sweeps (full,
+# paper, maps) and every shipped scenario at --iterations 3000 with a reference build and with this
+# tree's build, and compares episodes.csv row for row and steps.csv line for line, timing columns
+# aside (planning_ms, planning_mean_ms, planning_p99_ms).
+#
+#   bash scripts/check_same_results.sh REF              REF: a commit (built in build/ref-tree)
+#   bash scripts/check_same_results.sh --ref-out DIR    compare with outputs produced earlier
+#   bash scripts/check_same_results.sh --produce BIN DIR   only produce outputs of binary BIN
+#
+# The maps sweep and scenarios read the INTERACTION maps from $CTP_DATA_DIR or ../shared/data; they
+# are skipped, with a line saying so, where the data is absent. Takes about 15 minutes on 2 cores
+# (plus the reference build). Exit status 0 when every output is the same, 1 otherwise.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+jobs="${CTP_JOBS:-$(nproc)}"
+
+if [ -z "${CTP_DATA_DIR:-}" ] && [ -d "$root/../shared/data/interaction_trajgen" ]; then
+  CTP_DATA_DIR="$(cd "$root/../shared/data" && pwd)"
+fi
+export CTP_DATA_DIR="${CTP_DATA_DIR:-}"
+
+# produce BIN DATA_ROOT OUT: every output the check compares, written under OUT.
+produce() {
+  local bin=$1 data=$2 out=$3
+  mkdir -p "$out"
+  for sweep in full paper maps; do
+    if [ "$sweep" = maps ] && [ ! -d "$CTP_DATA_DIR/interaction_trajgen" ]; then
+      echo "check: no INTERACTION data (set CTP_DATA_DIR): the maps sweep is not compared"
+      continue
+    fi
+    rm -rf "$out/$sweep"
+    "$bin" sweep "$data/data/sweeps/$sweep.yaml" --out "$out/$sweep" --jobs "$jobs" --no-figures --quiet >/dev/null
+  done
+  local f name
+  while IFS= read -r f; do
+    name=${f#"$data/data/scenarios/"}
+    name=${name%.yaml}
+    case "$name" in maps/*) [ -d "$CTP_DATA_DIR/interaction_trajgen" ] || continue ;; esac
+    rm -rf "$out/scenarios/$name"
+    "$bin" simulate "$f" --out "$out/scenarios/$name" --iterations 3000 --no-figures >/dev/null
+  done < <(find "$data/data/scenarios" -name '*.yaml' | sort)
+}
+
+# compare A B: 0 when every compared file of B equals A's, timing columns aside.
+compare() {
+  /usr/bin/python3 - "$1" "$2" <<'EOF'
+import csv, pathlib, sys
+TIMING = {"planning_ms", "planning_mean_ms", "planning_p99_ms"}
+a, b = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+
+def rows(path, key):
+    with open(path, newline="") as f:
+        r = csv.DictReader(f)
+        cols = [c for c in r.fieldnames if c not in TIMING]
+        data = [tuple(row[c] for c in cols) for row in r]
+    if key:
+        i = cols.index(key)
+        data.sort(key=lambda t: int(t[i]))
+    return cols, data
+
+files = sorted(p.relative_to(a) for p in a.rglob("*.csv") if p.name in ("episodes.csv", "steps.csv"))
+bad = 0
+for rel in files:
+    key = "episode" if rel.name == "episodes.csv" else None
+    if not (b / rel).exists():
+        print(f"check: {rel}: missing in {b}"); bad += 1; continue
+    ca, ra = rows(a / rel, key)
+    cb, rb = rows(b / rel, key)
+    if ca != cb:
+        print(f"check: {rel}: columns differ: {ca} / {cb}"); bad += 1; continue
+    diff = [i for i, (x, y) in enumerate(zip(ra, rb)) if x != y]
+    if len(ra) != len(rb) or diff:
+        first = diff[0] if diff else min(len(ra), len(rb))
+        print(f"check: {rel}: {len(ra)} / {len(rb)} rows, {len(diff)} differ; first at row {first + 1}")
+        bad += 1
+    else:
+        print(f"check: {rel}: {len(ra)} rows identical")
+print(f"check: {len(files) - bad} of {len(files)} files identical")
+sys.exit(1 if bad or not files else 0)
+EOF
+}
+
+case "${1:-}" in
+  --produce) produce "$(realpath "$2")" "$root" "$3"; exit 0 ;;
+  --ref-out) ref_out=$(realpath "$2") ;;
+  "" | -h | --help) sed -n '2,14p' "$0"; exit 2 ;;
+  *)
+    ref=$1
+    git worktree remove --force build/ref-tree 2>/dev/null || true
+    git worktree add --detach build/ref-tree "$ref" >/dev/null
+    cmake -S build/ref-tree -B build/ref -DCMAKE_BUILD_TYPE=Release -DCTP_BUILD_TESTS=OFF \
+      -DCTP_BUILD_BENCHMARKS=OFF >/dev/null
+    cmake --build build/ref -j "$jobs" --target ctp >/dev/null
+    ref_out=$root/build/same-results/ref
+    produce "$root/build/ref/ctp" "$root/build/ref-tree" "$ref_out"
+    ;;
+esac
+
+cmake --build build/release -j "$jobs" --target ctp >/dev/null
+produce "$root/build/release/ctp" "$root" "$root/build/same-results/new"
+compare "$ref_out" "$root/build/same-results/new"
