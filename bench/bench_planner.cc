@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "ctp/common/error.h"
+#include "ctp/common/stats.h"
 #include "ctp/io/scenario_file.h"
 #include "ctp/pomdp/arena_allocator.h"
 #include "ctp/sim/episode.h"
@@ -44,12 +45,6 @@ using namespace ctp;
 
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-  return v[std::min(i, v.size() - 1)];
-}
 
 struct BudgetStats {
   std::vector<double> ms;
@@ -81,7 +76,7 @@ int accel_kind(double a) { return a < 0.0 ? -1 : (a > 0.0 ? 1 : 0); }
 /// speed caps of the path each commits to, and stopping at a standstill): the same turn flag, and
 /// the same distance and end speed within 2 cm and 0.02 m/s. Commands that differ only where the
 /// vehicle cannot carry them out (braking at a standstill, more than a cap allows) count as one.
-bool same_motion(const lt::Model& m, const lt::PlannerInput& in, const lt::PlannerDecision& x,
+bool same_motion(const lt::Model& m, const scene::Perception& in, const lt::PlannerDecision& x,
                  const lt::PlannerDecision& y) {
   lt::State s;
   s.ego_s_m = in.ego_s_m;
@@ -93,7 +88,7 @@ bool same_motion(const lt::Model& m, const lt::PlannerInput& in, const lt::Plann
   return x.turn == y.turn && std::abs(a.ds_m - b.ds_m) < 0.02 && std::abs(a.v_mps - b.v_mps) < 0.02;
 }
 
-void agreement(const sim::Scenario& base, const std::vector<double>& budgets, double ref_ms,
+void agreement(const eval::Scenario& base, const std::vector<double>& budgets, double ref_ms,
                std::map<double, BudgetStats>& out, int ceiling_k, Ceiling& ceiling) {
   const ix::Intersection x{base.intersection};
   lt::PlannerParams pp = base.planner;
@@ -119,12 +114,12 @@ void agreement(const sim::Scenario& base, const std::vector<double>& budgets, do
   ceiling.k = ceiling_k;
   sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, lt::speed_limits(pp.model));
   while (world.outcome() == sim::Outcome::running) {
-    const lt::PlannerInput in = world.perceive();
+    const scene::Perception in = world.perceive();
     const lt::PlannerDecision ref = reference.step(in, {0, ref_ms});
     for (std::size_t i = 0; i < all.size(); ++i) {
       const lt::PlannerDecision d = others[i]->step(in, {0, all[i]});
       BudgetStats& st = out[all[i]];
-      st.ms.push_back(d.total_ms);
+      st.ms.push_back(d.planning_ms);
       st.iterations.push_back(static_cast<double>(d.stats.iterations));
       st.agree += (d.accel_mps2 == ref.accel_mps2 && d.turn == ref.turn) ? 1 : 0;
       st.agree_motion += same_motion(reference.model(), in, d, ref) ? 1 : 0;
@@ -222,7 +217,7 @@ int run(int argc, char** argv) {
     std::map<double, BudgetStats> stats;
     Ceiling ceiling;
     for (std::uint64_t seed : seeds) {
-      sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
+      eval::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
       s.seed = seed;
       s.planner.accel_hysteresis = hysteresis;
       if (ucb_c > 0.0) s.planner.abt.ucb_c = ucb_c;
@@ -236,8 +231,8 @@ int run(int argc, char** argv) {
     std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [b, st] : stats) {
       const std::string label = b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
-      std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile(st.ms, 0.5),
-                  percentile(st.ms, 0.99), percentile(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
+      std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile_nearest_rank(st.ms, 0.5),
+                  percentile_nearest_rank(st.ms, 0.99), percentile_nearest_rank(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
                   100.0 * st.agree_kind / std::max(1, st.total), 100.0 * st.agree_motion / std::max(1, st.total));
     }
     if (ceiling.steps > 0) {
@@ -257,7 +252,7 @@ int run(int argc, char** argv) {
     std::printf("|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
     for (bool repair : {true, false}) {
       for (std::uint64_t seed : seeds) {
-        sim::Scenario s = io::load_scenario_file(root + "/data/scenarios/late_vehicle.yaml");
+        eval::Scenario s = io::load_scenario_file(root + "/data/scenarios/late_vehicle.yaml");
         s.seed = seed;
         s.budget = {0, 50.0};
         s.planner.repair_on_new_vehicle = repair;
@@ -270,7 +265,7 @@ int run(int argc, char** argv) {
         std::uint64_t checked = 0, revised = 0, truncated = 0, kept = 0;
         std::size_t seen = 0;
         while (world.outcome() == sim::Outcome::running) {
-          const lt::PlannerInput in = world.perceive();
+          const scene::Perception in = world.perceive();
           const bool appears = in.others.size() > seen && seen > 0;
           seen = in.others.size();
           const lt::PlannerDecision d = planner.step(in, s.budget);
@@ -309,21 +304,21 @@ int run(int argc, char** argv) {
       double pass = 0.0;
       int passed = 0;
       for (std::uint64_t seed : seeds) {
-        sim::Scenario s = io::load_scenario_file(f);
+        eval::Scenario s = io::load_scenario_file(f);
         s.seed = seed;
         s.budget = {0, eq_ms};
         s.planner.solver = solver;
-        const sim::EpisodeResult r = sim::run_episode(s);
-        goals += r.outcome == sim::Outcome::goal ? 1 : 0;
-        collisions += r.outcome == sim::Outcome::collision ? 1 : 0;
-        close += r.too_close ? 1 : 0;
-        if (r.time_to_pass_s) {
-          pass += *r.time_to_pass_s;
+        const sim::EpisodeResult r = eval::run_scenario(s);
+        goals += r.metrics.outcome == sim::Outcome::goal ? 1 : 0;
+        collisions += r.metrics.outcome == sim::Outcome::collision ? 1 : 0;
+        close += r.metrics.too_close ? 1 : 0;
+        if (r.metrics.time_to_pass_s) {
+          pass += *r.metrics.time_to_pass_s;
           ++passed;
         }
       }
       std::printf("| %s | %s | %d | %d | %d | %.2f |\n", std::filesystem::path(f).stem().c_str(),
-                  solver == lt::SolverKind::abt ? "abt" : "pomcp", goals, collisions, close, passed ? pass / passed : 0.0);
+                  std::string(name_of(solver)).c_str(), goals, collisions, close, passed ? pass / passed : 0.0);
     }
   }
   return 0;

@@ -9,7 +9,8 @@
 #   bash scripts/check_same_results.sh --produce BIN DIR   only produce outputs of binary BIN
 #
 # The maps sweep and scenarios read the INTERACTION maps from $CTP_DATA_DIR or ../shared/data; they
-# are skipped, with a line saying so, where the data is absent. Takes about 15 minutes on 2 cores
+# are skipped, with a line saying so, where the data is absent. This tree's build is build/release
+# (or $CTP_BUILD_DIR). Takes about 15 minutes on 2 cores
 # (plus the reference build). Exit status 0 when every output is the same, 1 otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -98,6 +99,7 @@ case "${1:-}" in
     ;;
 esac
 
-cmake --build build/release -j "$jobs" --target ctp >/dev/null
-produce "$root/build/release/ctp" "$root" "$root/build/same-results/new"
+build="${CTP_BUILD_DIR:-build/release}"
+cmake --build "$build" -j "$jobs" --target ctp >/dev/null
+produce "$root/$build/ctp" "$root" "$root/build/same-results/new"
 compare "$ref_out" "$root/build/same-results/new"

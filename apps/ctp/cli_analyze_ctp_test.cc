@@ -229,7 +229,7 @@ TEST(CliMapPaths, BadMovementsAndImpossibleGeometryExitWithStatus2AndOneLine) {
   EXPECT_NE(r.output.find("min_turn_radius_m"), std::string::npos) << r.output;
   r = run("paths --map " + map + " --movement 'N>W' --min-turn-radius -1" + out);
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("min_turn_radius_m = -1: expected > 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--min-turn-radius: paths.min_turn_radius_m = -1: expected in (0, 1000] m"), std::string::npos) << r.output;
   fx::FourWaySpec road;  // one straight road: no crossing lanelets
   road.roads = {true, false, true, false};
   fx::write_file(s.dir / "road.osm", fx::four_way_osm(road));

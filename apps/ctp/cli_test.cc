@@ -80,13 +80,13 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
     std::ofstream(dir / "small.yaml") << "arms:\n  all: {lanes_in: 1, lanes_out: 1, lane_width_m: 3.0}\nstop_line_setback_m: 0.5\n";
   }
   const Case cases[] = {
-      {"paths --ratios 0.2,1.4 --out " + dir.string(), "--ratios.ratios[1] = 1.4: expected a critical ratio in [0, 1)"},
+      {"paths --ratios 0.2,1.4 --out " + dir.string(), "--ratios: paths.ratios[1] = 1.4: expected in [0, 1)"},
       {"paths --ratios 0.5,0.3 --out " + dir.string(), "strictly increasing"},
       {"paths --ratios 0.2,abc --out " + dir.string(), "'abc' is not a number"},
       {"paths --intersection " + (dir / "typo.yaml").string() + " --out " + dir.string(),
        "typo.yaml:2:11: arms.north.lane_widht_m: unknown field"},
       {"paths --intersection " + (dir / "negative.yaml").string() + " --out " + dir.string(),
-       "lane_width_m = -3.5: expected a width > 0 m"},
+       "negative.yaml:2:3: arms.north.lane_width_m = -3.5: expected 2 to 6 m"},
       {"paths --intersection " + (dir / "small.yaml").string() + " --out " + dir.string(),
        "small.yaml: ctp1: radius 4 m is below paths.min_turn_radius_m"},  // geometry errors name the file too
       {"paths --min-turn-radius 11 --out " + dir.string(),
@@ -266,32 +266,32 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
   const Case cases[] = {
       {"ego: {speed: 3}\n", "ego.speed: unknown field"},
       {"oncoming:\n  - {approach: south}\n", "the ego's own approach"},
-      {"oncoming:\n  - {intention: sideways}\n", "'sideways' is not an intention"},
+      {"oncoming:\n  - {intention: sideways}\n", "oncoming[0].intention: 'sideways'; expected left, straight or right"},
       {"oncoming:\n  - {speed_mps: 40}\n", "expected 0 to 25"},
       {"planner: {solver: dqn}\n", "'dqn'; expected abt or pomcp"},
-      {"planner: {budget: {iterations: 0}}\n", "expected iterations > 0 or time_ms > 0"},
-      {"planner: {model: {discount: 2}}\n", "planner.model.discount = 2: expected a value in (0, 1]"},
-      {"planner: {commit_min_belief: 1.5}\n", "commit_min_belief: expected a probability in [0, 1]"},
-      {"planner: {shield_min_prob: -0.1}\n", "shield_min_prob: expected a probability in [0, 1)"},
-      {"planner: {shield_hypotheses: -1}\n", "shield_hypotheses: expected 0 to 729"},
-      {"planner: {shield_slowing_mps2: -1}\n", "shield_slowing_mps2: expected 0 (off) to 10 m/s^2"},
+      {"planner: {budget: {iterations: 0}}\n", "planner.budget: set iterations > 0 or time_ms > 0"},
+      {"planner: {model: {discount: 2}}\n", "planner.model.discount = 2: expected in (0, 1]"},
+      {"planner: {commit_min_belief: 1.5}\n", "planner.commit_min_belief = 1.5: expected 0 to 1"},
+      {"planner: {shield_min_prob: -0.1}\n", "planner.shield_min_prob = -0.1: expected in [0, 1)"},
+      {"planner: {shield_hypotheses: -1}\n", "planner.shield_hypotheses = -1: expected 0 to 729"},
+      {"planner: {shield_slowing_mps2: -1}\n", "planner.shield_slowing_mps2 = -1: expected 0 to 10 m/s^2"},
       {"planner: {oracle: maybe}\n", "oracle"},
-      {"planner: {told_within_m: -2}\n", "told_within_m: expected 0 to 1000 m"},
-      {"planner: {oracle: true, told_within_m: 10}\n", "told_within_m: not with oracle: true"},
-      {"planner: {commit_tolerance: -1}\n", "commit_tolerance: expected >= 0"},
-      {"planner: {abt: {estimator: median}}\n", "'median'; expected mean or max"},
+      {"planner: {told_within_m: -2}\n", "planner.told_within_m = -2: expected 0 to 1000 m"},
+      {"planner: {oracle: true, told_within_m: 10}\n", "planner.told_within_m: an oracle is told every intention already"},
+      {"planner: {commit_tolerance: -1}\n", "planner.commit_tolerance = -1: expected >= 0 (reward units)"},
+      {"planner: {abt: {estimator: median}}\n", "planner.abt.estimator: 'median'; expected max or mean"},
       {"planner: {abt: {recommendation: robust}}\n", "'robust'; expected best-mean or most-visited"},
       {"planner: {pomcp: {estimator: max}}\n", "estimator: unknown field"},
       {"intersection: missing.yaml\n", "does not exist"},
       {"ego: {distance_m: 20.0, speed_mps: 6.0, distance_m: 5}\n", "ego.distance_m: field given twice"},
       {"? [a, b]\n: 1\n", "expected a field name"},
-      {"planner: {budget: {time_ms: 1.0e300}}\n", "budget.time_ms must be 0 (none) to 86400000 ms"},
-      {"run: {physics_step_s: 1.0e-9}\n", "run.physics_step_s: expected 0.001 to 0.5 s"},
-      {"run: {time_limit_s: 1.0e9}\n", "run.time_limit_s: expected > 0 and at most 3600 s"},
-      {"ego: {distance_m: 1.0e308}\n", "distance_m: expected 0 to 1000"},
+      {"planner: {budget: {time_ms: 1.0e300}}\n", "planner.budget.time_ms = 1e+300: expected 0 to 86400000 ms"},
+      {"run: {physics_step_s: 1.0e-9}\n", "run.physics_step_s = 1e-09: expected 0.001 to 0.5 s"},
+      {"run: {time_limit_s: 1.0e9}\n", "run.time_limit_s = 1e+09: expected in (0, 3600] s"},
+      {"ego: {distance_m: 1.0e308}\n", "ego.distance_m = 1e+308: expected 0 to 1000 m"},
       {"oncoming:\n  - {change_to: left}\n", "change_at_s and change_to: give both"},
       {"oncoming:\n  - {change_at_s: 1.0}\n", "change_at_s and change_to: give both"},
-      {"oncoming:\n  - {change_at_s: -5, change_to: left}\n", "change_at_s: expected 0 to 3600 s"},
+      {"oncoming:\n  - {change_at_s: -5, change_to: left}\n", "oncoming[0].change_at_s = -5: expected 0 to 3600 s"},
       {"oncoming:\n  - {intention: left, change_at_s: 1, change_to: left}\n", "expected an intention other than the vehicle's own"},
       {"oncoming:\n  -\n", "oncoming[0]: an empty list item; expected a vehicle's fields"},
       {"run: {seed: -1}\n", "run.seed: expected a non-negative integer"},
@@ -314,7 +314,7 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
     const Result r = run("simulate " + good.string() + " --out " + (dir / "out").string() + " --no-figures " + opts);
     EXPECT_EQ(r.status, 2) << opts << r.output;
     EXPECT_TRUE(r.output.find("expected a whole number") != std::string::npos ||
-                r.output.find("budget.time_ms must be 0 (none) to 86400000 ms") != std::string::npos)
+                r.output.find("--step-ms: budget.time_ms = ") != std::string::npos)
         << opts << r.output;
   }
   for (const std::string opts : {"--iterations -1", "--seed -5"}) {

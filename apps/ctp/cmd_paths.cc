@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include <tuple>
+
 #include "commands.h"
 #include "ctp/common/error.h"
 #include "ctp/figures/map_figure.h"
@@ -54,16 +56,25 @@ struct OutRoute {
 /// The path parameters: `base` (the intersection file's or the defaults), then the --paths file,
 /// then --ratios and the single-value flags; validated.
 ix::PathParams resolve_path_params(const PathsOptions& o, ix::PathParams p) {
-  std::string where = "paths";
   if (!o.params_file.empty()) p = io::load_path_params_file(o.params_file, p);
-  if (!o.ratios.empty()) {
-    p.ratios = io::parse_ratio_list(o.ratios, "--ratios");
-    where = "--ratios";
-  }
+  if (!o.ratios.empty()) p.ratios = io::parse_ratio_list(o.ratios, "--ratios");
   if (o.min_turn_radius_m) p.min_turn_radius_m = *o.min_turn_radius_m;
   if (o.goal_beyond_exit_m) p.goal_beyond_exit_m = *o.goal_beyond_exit_m;
   if (o.conflict_distance_m) p.conflict_distance_m = *o.conflict_distance_m;
-  p.validate(where);
+  try {
+    p.validate("paths");
+  } catch (const FieldError& e) {
+    // A value a flag gave is named by its flag.
+    const std::tuple<const char*, const char*, bool> flags[] = {
+        {"paths.ratios", "--ratios", !o.ratios.empty()},
+        {"paths.min_turn_radius_m", "--min-turn-radius", o.min_turn_radius_m.has_value()},
+        {"paths.goal_beyond_exit_m", "--goal-beyond-exit", o.goal_beyond_exit_m.has_value()},
+        {"paths.conflict_distance_m", "--conflict-distance", o.conflict_distance_m.has_value()}};
+    for (const auto& [field, flag, given] : flags) {
+      if (given && e.field().starts_with(field)) throw InvalidInputError(std::string(flag) + ": " + e.what());
+    }
+    throw;
+  }
   return p;
 }
 

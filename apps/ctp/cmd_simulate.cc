@@ -27,16 +27,20 @@ struct SimulateOptions {
 };
 
 int run_simulate(const SimulateOptions& o) {
-  sim::Scenario s = io::load_scenario_file(o.scenario);
+  eval::Scenario s = io::load_scenario_file(o.scenario);
   if (o.seed) s.seed = *o.seed;
   if (o.step_ms || o.iterations) {
     s.budget = {o.iterations.value_or(0), o.step_ms.value_or(0.0)};
-    s.budget.validate();
+    try {
+      s.budget.validate();
+    } catch (const FieldError& e) {
+      throw InvalidInputError(std::string(o.step_ms ? "--step-ms" : "--iterations") + ": " + e.what());
+    }
   }
-  if (!o.solver.empty()) s.planner.solver = o.solver == "pomcp" ? lt::SolverKind::pomcp : lt::SolverKind::abt;
-  if (!o.paths.empty()) s.planner.paths = o.paths == "baseline" ? lt::PathFamily::baseline : lt::PathFamily::ctp;
+  if (!o.solver.empty()) s.planner.solver = parse_named<lt::SolverKind>(o.solver, "--solver");
+  if (!o.paths.empty()) s.planner.paths = parse_named<scene::PathFamily>(o.paths, "--paths");
   const std::filesystem::path dir = prepare_out_dir(o.out);
-  const sim::EpisodeResult r = sim::run_episode(s);
+  const sim::EpisodeResult r = eval::run_scenario(s);
 
   write_episode_outputs(dir, s, r, !o.no_figures);
   std::cout << episode_headline(s, r) << "\n";

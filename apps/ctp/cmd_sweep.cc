@@ -10,6 +10,8 @@
 #include "commands.h"
 #include "ctp/common/error.h"
 #include "ctp/eval/runner.h"
+#include "ctp/figures/sweep_figures.h"
+#include "ctp/io/sweep_file.h"
 #include "episode_output.h"
 #include "output.h"
 
@@ -47,7 +49,7 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
 }
 
 int run_sweep_cmd(const SweepOptions& o) {
-  eval::SweepSpec s = eval::load_sweep_file(o.sweep);
+  eval::SweepSpec s = io::load_sweep_file(o.sweep);
   if (o.iterations || o.time_ms) {
     s.base.budget = {o.iterations.value_or(0), o.time_ms.value_or(0.0)};
     s.base.budget.validate();
@@ -76,7 +78,6 @@ int run_sweep_cmd(const SweepOptions& o) {
   ro.out_dir = o.out;
   ro.jobs = o.jobs;
   if (!o.shard.empty()) std::tie(ro.shard, ro.shards) = parse_shard(o.shard);
-  ro.figures = !o.no_figures;
   const bool tty = isatty(fileno(stderr)) != 0;
   double last = -1e9;
   if (!o.quiet) {
@@ -95,6 +96,7 @@ int run_sweep_cmd(const SweepOptions& o) {
     };
   }
   const eval::RunStats st = eval::run_sweep(s, ro);
+  if (!o.no_figures) figures::write_sweep_figures(o.out);
   std::ifstream md(std::string(o.out) + "/summary.md");
   std::cout << md.rdbuf() << "\n";
   std::cout << fmt::format("{}: ran {} episodes ({} already done) of {} in this shard in {:.1f} s: {:.0f} episodes/min with {} job(s)\n",
@@ -133,7 +135,8 @@ Runner register_merge(CLI::App& app) {
   app.add_option("--out", o->out, "Directory of the merged sweep")->required();
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] {
-    const eval::MergeStats m = eval::merge_shards(o->shards, o->out, !o->no_figures);
+    const eval::MergeStats m = eval::merge_shards(o->shards, o->out);
+    if (!o->no_figures) figures::write_sweep_figures(o->out);
     std::ifstream md(o->out + "/summary.md");
     std::cout << md.rdbuf() << "\n";
     for (const std::string& d : m.cut_shards) {

@@ -3,13 +3,14 @@
 #include <fmt/format.h>
 
 #include "ctp/figures/sim_figures.h"
-#include "ctp/io/scenario_file.h"
+#include "ctp/eval/scenario.h"
+#include "ctp/intersection/turn.h"
 #include "ctp/pomdp/arena_allocator.h"
 #include "output.h"
 
 namespace ctp::app {
 
-void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario& s, const sim::EpisodeResult& r,
+void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
                            bool figures, const nlohmann::json& extra) {
   const std::size_t nv = s.oncoming.size();
   std::string header =
@@ -20,13 +21,12 @@ void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario
   {
     CsvFile csv(dir / "steps.csv", header);
     for (const sim::StepRecord& st : r.steps) {
+      const scene::Decision& d = st.decision;
+      const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : ix::ctp_path_name(d.path);
       std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{}", st.t_s,
-                                     st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, st.accel_mps2, st.turn ? 1 : 0,
-                                     st.path >= 0 ? (s.planner.paths == lt::PathFamily::baseline ? std::string("baseline")
-                                                                                                 : "ctp" + std::to_string(st.path + 1))
-                                                  : std::string("none"),
-                                     st.march_ratio, st.planning_ms, st.iterations, st.fallback ? 1 : 0,
-                                     st.shielded ? 1 : 0, st.safe_share, st.search_accel_mps2, st.search_turn ? 1 : 0);
+                                     st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
+                                     st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,
+                                     d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0);
       for (const sim::VehicleRecord& v : st.vehicles) {
         line += fmt::format(",{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.4f},{:.4f}", v.present ? 1 : 0, v.x_m, v.y_m, v.v_mps,
                             ix::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
@@ -36,24 +36,26 @@ void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario
   }
   nlohmann::json j;
   j["scenario"] = s.name;
-  j["outcome"] = std::string(sim::to_string(r.outcome));
-  j["time_to_pass_s"] = r.time_to_pass_s ? nlohmann::json(*r.time_to_pass_s) : nlohmann::json(nullptr);
-  j["duration_s"] = r.duration_s;
-  j["min_distance_m"] = r.min_distance_m >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r.min_distance_m);
-  j["min_ttc_s"] = r.min_ttc_s >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r.min_ttc_s);
-  j["closer_than_safe_distance"] = r.too_close;
-  j["path"] = r.path_name;
-  j["hardest_braking_mps2"] = r.hardest_braking_mps2;
-  j["max_jerk_mps3"] = r.max_jerk_mps3;
+  const sim::EpisodeMetrics& m = r.metrics;
+  const auto maybe = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  j["outcome"] = std::string(sim::to_string(m.outcome));
+  j["time_to_pass_s"] = maybe(m.time_to_pass_s);
+  j["duration_s"] = m.duration_s;
+  j["min_distance_m"] = maybe(m.min_distance_m);
+  j["min_ttc_s"] = maybe(m.min_ttc_s);
+  j["closer_than_safe_distance"] = m.too_close;
+  j["path"] = m.path_name;
+  j["hardest_braking_mps2"] = m.hardest_braking_mps2;
+  j["max_jerk_mps3"] = m.max_jerk_mps3;
   j["max_lateral_accel_mps2"] = r.max_lateral_accel_mps2;
-  j["planning_mean_ms"] = r.planning_mean_ms;
-  j["planning_p99_ms"] = r.planning_p99_ms;
+  j["planning_mean_ms"] = m.planning_mean_ms;
+  j["planning_p99_ms"] = m.planning_p99_ms;
   j["planning_max_ms"] = r.planning_max_ms;
   j["arena_pages"] = pomdp::to_string(pomdp::BlockCache::instance().pages());
-  j["decisions"] = r.steps.size();
-  j["fallbacks"] = r.fallbacks;
+  j["decisions"] = m.decisions;
+  j["fallbacks"] = m.fallbacks;
   for (const auto& [k, v] : extra.items()) j[k] = v;
-  j["parameters"] = io::to_json(s);
+  j["parameters"] = eval::to_json(s);
   write_text(dir / "summary.json", j.dump(2) + "\n");
   if (figures) {
     figures::write_trajectory_figure(s, r, (dir / "trajectory.png").string());
@@ -67,11 +69,12 @@ std::string episode_files_line(const std::filesystem::path& dir, bool figures) {
 }
 
 std::string episode_headline(const sim::Scenario& s, const sim::EpisodeResult& r) {
-  std::string line = fmt::format("{}: {} via {}", s.name, sim::to_string(r.outcome), r.path_name);
-  if (r.time_to_pass_s) line += fmt::format(", passed the intersection at {:.1f} s", *r.time_to_pass_s);
-  if (r.min_distance_m < 1e8) line += fmt::format(", min distance {:.2f} m", r.min_distance_m);
-  line += fmt::format(", planning {:.1f} ms mean / {:.1f} ms p99 over {} decisions", r.planning_mean_ms,
-                      r.planning_p99_ms, r.steps.size());
+  const sim::EpisodeMetrics& m = r.metrics;
+  std::string line = fmt::format("{}: {} via {}", s.name, sim::to_string(m.outcome), m.path_name);
+  if (m.time_to_pass_s) line += fmt::format(", passed the intersection at {:.1f} s", *m.time_to_pass_s);
+  if (m.min_distance_m) line += fmt::format(", min distance {:.2f} m", *m.min_distance_m);
+  line += fmt::format(", planning {:.1f} ms mean / {:.1f} ms p99 over {} decisions", m.planning_mean_ms, m.planning_p99_ms,
+                      m.decisions);
   return line;
 }
 

@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "ctp/sim/episode.h"
+#include "ctp/eval/scenario.h"
 
 namespace ctp::app {
 
 /// Writes the episode's files into `dir` (which must exist); `extra` is merged into summary.json
 /// (for instance the sweep, episode and planner of a sweep episode).
-void write_episode_outputs(const std::filesystem::path& dir, const sim::Scenario& s, const sim::EpisodeResult& r,
+void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
                            bool figures, const nlohmann::json& extra = nlohmann::json::object());
 
 /// "wrote DIR/{steps.csv, summary.json, ...}" (one line, no newline): the files write_episode_outputs wrote.

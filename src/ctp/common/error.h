@@ -22,6 +22,22 @@ class InvalidInputError : public Error {
   using Error::Error;
 };
 
+/// A parameter outside what it may be: names the field by its path (`planner.model.step_s`), the
+/// value given and what was expected. A file reader catches it to add the file, line and column of
+/// that field.
+class FieldError : public InvalidInputError {
+ public:
+  FieldError(std::string field, const std::string& expectation)
+      : InvalidInputError(field + ": " + expectation), field_(std::move(field)) {}
+  FieldError(std::string field, const std::string& value, const std::string& expectation)
+      : InvalidInputError(field + " = " + value + ": " + expectation), field_(std::move(field)) {}
+  /// The field's path, e.g. `planner.model.step_s` or `oncoming[1].speed_mps`.
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
 /// The error for an output file that cannot be written (right after the failed open or write,
 /// while errno still says why): bad input, since the path is the user's.
 inline InvalidInputError cannot_write(const std::filesystem::path& path) {

@@ -1,5 +1,4 @@
 ctp_library(ctp_eval
-  SOURCES sweep.cc agents.cc results.cc summary.cc runner.cc
-  DEPS ctp_io ctp_sim ctp_viz fmt::fmt Threads::Threads
-  TESTS eval_test.cc
-  TEST_DEPS ctp_interaction_testing)
+  SOURCES scenario.cc sweep.cc results.cc summary.cc runner.cc
+  DEPS ctp_leftturn ctp_sim ctp_baselines fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  TESTS eval_test.cc scenario_test.cc)

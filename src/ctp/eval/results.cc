@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <iterator>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -12,11 +14,6 @@
 namespace ctp::eval {
 
 namespace {
-constexpr const char* kHeader =
-    "episode,scenario,planner,kind,oracle,seed,intersection,oncoming,intention,speed_mps,gap_m,behaviour,outcome,"
-    "time_to_pass_s,duration_s,min_distance_m,min_ttc_s,too_close,path,hardest_braking_mps2,max_jerk_mps3,"
-    "planning_mean_ms,planning_p99_ms,decisions,fallbacks";
-constexpr std::size_t kColumns = 25;
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -36,85 +33,121 @@ std::vector<std::string> split(const std::string& line) {
 std::string opt(const std::optional<double>& v, int digits) {
   return v ? fmt::format("{:.{}f}", *v, digits) : std::string();
 }
+
+/// One cell of a row being read, with what a message about it names.
+struct Cell {
+  const std::string& text;
+  const std::string& where;  ///< file:line
+  std::string_view column;
+
+  [[noreturn]] void fail(const std::string& expected) const {
+    throw InvalidInputError(where + ": " + std::string(column) + ": expected " + expected + ", found '" + text + "'");
+  }
+  double number() const {
+    double v = 0.0;
+    const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || res.ec != std::errc() || res.ptr != text.data() + text.size() || !std::isfinite(v) || v < 0.0) {
+      fail("a finite number >= 0");
+    }
+    return v;
+  }
+  std::uint64_t count(std::uint64_t max = std::numeric_limits<std::uint64_t>::max()) const {
+    std::uint64_t v = 0;
+    const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || res.ec != std::errc() || res.ptr != text.data() + text.size()) fail("a non-negative integer");
+    if (v > max) fail("at most " + std::to_string(max));
+    return v;
+  }
+  bool flag() const { return count(1) == 1; }
+  std::optional<double> maybe() const { return text.empty() ? std::nullopt : std::optional<double>(number()); }
+};
+
+/// A column of episodes.csv: its name, how a row writes it and how it is read back.
+struct Column {
+  std::string_view name;
+  std::string (*write)(const EpisodeRow&);
+  void (*read)(EpisodeRow&, const Cell&);
+};
+
+// The columns, in file order. The numbers' precision is part of the format (a resumed or merged
+// sweep compares rows as text).
+constexpr Column kColumns[] = {
+    {"episode", [](const EpisodeRow& r) { return std::to_string(r.episode); }, [](EpisodeRow& r, const Cell& c) { r.episode = c.count(); }},
+    {"scenario", [](const EpisodeRow& r) { return std::to_string(r.scenario); }, [](EpisodeRow& r, const Cell& c) { r.scenario = c.count(); }},
+    {"planner", [](const EpisodeRow& r) { return r.planner; }, [](EpisodeRow& r, const Cell& c) { r.planner = c.text; }},
+    {"kind", [](const EpisodeRow& r) { return r.kind; }, [](EpisodeRow& r, const Cell& c) { r.kind = c.text; }},
+    {"oracle", [](const EpisodeRow& r) { return std::string(r.oracle ? "1" : "0"); }, [](EpisodeRow& r, const Cell& c) { r.oracle = c.flag(); }},
+    {"seed", [](const EpisodeRow& r) { return std::to_string(r.seed); }, [](EpisodeRow& r, const Cell& c) { r.seed = c.count(); }},
+    {"intersection", [](const EpisodeRow& r) { return r.intersection; }, [](EpisodeRow& r, const Cell& c) { r.intersection = c.text; }},
+    {"oncoming", [](const EpisodeRow& r) { return std::to_string(r.oncoming); },
+     [](EpisodeRow& r, const Cell& c) { r.oncoming = static_cast<int>(c.count(scene::kMaxOthers)); }},
+    {"intention", [](const EpisodeRow& r) { return r.intention; }, [](EpisodeRow& r, const Cell& c) { r.intention = c.text; }},
+    {"speed_mps", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.speed_mps); }, [](EpisodeRow& r, const Cell& c) { r.speed_mps = c.number(); }},
+    {"gap_m", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.gap_m); }, [](EpisodeRow& r, const Cell& c) { r.gap_m = c.number(); }},
+    {"behaviour", [](const EpisodeRow& r) { return r.behaviour; }, [](EpisodeRow& r, const Cell& c) { r.behaviour = c.text; }},
+    {"outcome", [](const EpisodeRow& r) { return std::string(sim::to_string(r.metrics.outcome)); },
+     [](EpisodeRow& r, const Cell& c) {
+       const auto o = find_named<sim::Outcome>(c.text);
+       if (!o || *o == sim::Outcome::running) c.fail("goal, collision or timeout");
+       r.metrics.outcome = *o;
+     }},
+    {"time_to_pass_s", [](const EpisodeRow& r) { return opt(r.metrics.time_to_pass_s, 3); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.time_to_pass_s = c.maybe(); }},
+    {"duration_s", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.duration_s); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.duration_s = c.number(); }},
+    // Without another vehicle, and beyond 1 km, the distance is written as 1000 m.
+    {"min_distance_m", [](const EpisodeRow& r) { return fmt::format("{:.4f}", std::min(r.metrics.min_distance_m.value_or(1e3), 1e3)); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.min_distance_m = c.number(); }},
+    {"min_ttc_s", [](const EpisodeRow& r) { return opt(r.metrics.min_ttc_s, 4); }, [](EpisodeRow& r, const Cell& c) { r.metrics.min_ttc_s = c.maybe(); }},
+    {"too_close", [](const EpisodeRow& r) { return std::string(r.metrics.too_close ? "1" : "0"); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.too_close = c.flag(); }},
+    {"path", [](const EpisodeRow& r) { return r.metrics.path_name; }, [](EpisodeRow& r, const Cell& c) { r.metrics.path_name = c.text; }},
+    {"hardest_braking_mps2", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.hardest_braking_mps2); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.hardest_braking_mps2 = c.number(); }},
+    {"max_jerk_mps3", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.max_jerk_mps3); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.max_jerk_mps3 = c.number(); }},
+    {"planning_mean_ms", [](const EpisodeRow& r) { return fmt::format("{:.4f}", r.metrics.planning_mean_ms); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.planning_mean_ms = c.number(); }},
+    {"planning_p99_ms", [](const EpisodeRow& r) { return fmt::format("{:.4f}", r.metrics.planning_p99_ms); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.planning_p99_ms = c.number(); }},
+    {"decisions", [](const EpisodeRow& r) { return std::to_string(r.metrics.decisions); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.decisions = c.count(); }},
+    {"fallbacks", [](const EpisodeRow& r) { return std::to_string(r.metrics.fallbacks); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (c.count() > r.metrics.decisions) c.fail("at most the decisions");
+       r.metrics.fallbacks = static_cast<int>(c.count());
+     }},
+};
+constexpr std::size_t kNumColumns = std::size(kColumns);
+
 }  // namespace
 
-std::string episodes_csv_header() { return kHeader; }
+std::string episodes_csv_header() {
+  std::string h;
+  for (const Column& c : kColumns) {
+    if (!h.empty()) h += ',';
+    h += c.name;
+  }
+  return h;
+}
 
 std::string to_csv(const EpisodeRow& r) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{},{},{},{:.3f},{:.4f},{},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{},{}",
-                     r.episode, r.scenario, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.intersection, r.oncoming,
-                     r.intention, r.speed_mps, r.gap_m, r.behaviour, r.outcome, opt(r.time_to_pass_s, 3), r.duration_s,
-                     r.min_distance_m, opt(r.min_ttc_s, 4), r.too_close ? 1 : 0, r.path, r.hardest_braking_mps2,
-                     r.max_jerk_mps3, r.planning_mean_ms, r.planning_p99_ms, r.decisions, r.fallbacks);
+  std::string line;
+  for (const Column& c : kColumns) {
+    if (!line.empty()) line += ',';
+    line += c.write(r);
+  }
+  return line;
 }
 
 EpisodeRow parse_episode_row(const std::string& line, const std::string& file, std::size_t line_no) {
   const std::vector<std::string> f = split(line);
   const std::string where = file + ":" + std::to_string(line_no);
-  if (f.size() != kColumns) {
-    throw InvalidInputError(fmt::format("{}: expected {} comma-separated fields, found {}", where, kColumns, f.size()));
+  if (f.size() != kNumColumns) {
+    throw InvalidInputError(fmt::format("{}: expected {} comma-separated fields, found {}", where, kNumColumns, f.size()));
   }
-  static const std::vector<std::string> names = split(kHeader);
-  auto num = [&](std::size_t k) -> double {
-    double v = 0.0;
-    const auto* b = f[k].data();
-    const auto res = std::from_chars(b, b + f[k].size(), v);
-    if (f[k].empty() || res.ec != std::errc() || res.ptr != b + f[k].size() || !std::isfinite(v) || v < 0.0) {
-      throw InvalidInputError(where + ": " + names[k] + ": expected a finite number >= 0, found '" + f[k] + "'");
-    }
-    return v;
-  };
-  auto uint = [&](std::size_t k) -> std::uint64_t {
-    std::uint64_t v = 0;
-    const auto* b = f[k].data();
-    const auto res = std::from_chars(b, b + f[k].size(), v);
-    if (f[k].empty() || res.ec != std::errc() || res.ptr != b + f[k].size()) {
-      throw InvalidInputError(where + ": " + names[k] + ": expected a non-negative integer, found '" + f[k] + "'");
-    }
-    return v;
-  };
-  auto optional = [&](std::size_t k) -> std::optional<double> {
-    if (f[k].empty()) return std::nullopt;
-    return num(k);
-  };
   EpisodeRow r;
-  r.episode = uint(0);
-  r.scenario = uint(1);
-  r.planner = f[2];
-  r.kind = f[3];
-  auto flag = [&](std::size_t k) -> bool {
-    const std::uint64_t v = uint(k);
-    if (v > 1) throw InvalidInputError(where + ": " + names[k] + ": expected 0 or 1, found '" + f[k] + "'");
-    return v == 1;
-  };
-  r.oracle = flag(4);
-  r.seed = uint(5);
-  r.intersection = f[6];
-  const std::uint64_t oncoming = uint(7);
-  if (oncoming > 8) throw InvalidInputError(where + ": oncoming: expected 0 to 8, found '" + f[7] + "'");
-  r.oncoming = static_cast<int>(oncoming);
-  r.intention = f[8];
-  r.speed_mps = num(9);
-  r.gap_m = num(10);
-  r.behaviour = f[11];
-  r.outcome = f[12];
-  if (r.outcome != "goal" && r.outcome != "collision" && r.outcome != "timeout") {
-    throw InvalidInputError(where + ": outcome: expected goal, collision or timeout, found '" + r.outcome + "'");
-  }
-  r.time_to_pass_s = optional(13);
-  r.duration_s = num(14);
-  r.min_distance_m = num(15);
-  r.min_ttc_s = optional(16);
-  r.too_close = flag(17);
-  r.path = f[18];
-  r.hardest_braking_mps2 = num(19);
-  r.max_jerk_mps3 = num(20);
-  r.planning_mean_ms = num(21);
-  r.planning_p99_ms = num(22);
-  r.decisions = uint(23);
-  const std::uint64_t fallbacks = uint(24);
-  if (fallbacks > r.decisions) throw InvalidInputError(where + ": fallbacks: expected at most the decisions, found '" + f[24] + "'");
-  r.fallbacks = static_cast<int>(fallbacks);
+  for (std::size_t k = 0; k < kNumColumns; ++k) kColumns[k].read(r, Cell{f[k], where, kColumns[k].name});
   return r;
 }
 
@@ -135,7 +168,7 @@ std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {
     ++no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (no == 1) {
-      if (line != kHeader) throw InvalidInputError(path + ":1: expected the episodes.csv header '" + std::string(kHeader) + "'");
+      if (line != episodes_csv_header()) throw InvalidInputError(path + ":1: expected the episodes.csv header '" + episodes_csv_header() + "'");
       continue;
     }
     if (line.empty()) continue;
@@ -150,7 +183,7 @@ EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::Episo
   r.episode = e.index;
   r.scenario = e.scenario;
   r.planner = p.name;
-  r.kind = std::string(to_string(p.kind));
+  r.kind = std::string(name_of(p.kind));
   r.oracle = p.kind == AgentKind::pomdp && p.oracle;
   r.seed = e.seed;
   r.intersection = e.intersection;
@@ -161,20 +194,8 @@ EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::Episo
     r.speed_mps = s.oncoming.front().speed_mps;
     r.gap_m = s.oncoming.front().distance_m;
   }
-  r.behaviour = std::string(to_string(e.behaviour));
-  r.outcome = std::string(sim::to_string(res.outcome));
-  r.time_to_pass_s = res.time_to_pass_s;
-  r.duration_s = res.duration_s;
-  r.min_distance_m = std::min(res.min_distance_m, 1e3);
-  if (res.min_ttc_s < 1e8) r.min_ttc_s = res.min_ttc_s;
-  r.too_close = res.too_close;
-  r.path = res.path_name;
-  r.hardest_braking_mps2 = res.hardest_braking_mps2;
-  r.max_jerk_mps3 = res.max_jerk_mps3;
-  r.planning_mean_ms = res.planning_mean_ms;
-  r.planning_p99_ms = res.planning_p99_ms;
-  r.decisions = res.steps.size();
-  r.fallbacks = res.fallbacks;
+  r.behaviour = std::string(name_of(e.behaviour));
+  r.metrics = res.metrics;
   return r;
 }
 
@@ -186,8 +207,8 @@ SweepEpisodeRun run_sweep_episode_traced(const SweepSpec& sweep, std::size_t ind
   SweepEpisodeRun run;
   run.spec = make_episode(sweep, index);
   const PlannerSpec& p = sweep.planners[run.spec.planner];
-  std::unique_ptr<sim::Agent> agent = make_agent(p, run.spec.scenario_def);
-  run.result = sim::run_episode(run.spec.scenario_def, *agent);
+  std::unique_ptr<scene::Agent> agent = make_agent(p, run.spec.scenario_def);
+  run.result = run_scenario(run.spec.scenario_def, *agent);
   run.row = make_row(run.spec, p, run.result);
   return run;
 }

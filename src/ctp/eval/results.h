@@ -1,6 +1,7 @@
 #pragma once
 /// One finished episode as a row of DIR/episodes.csv, and reading such files back (resume, merge,
-/// summaries). The CSV is the record: summaries are always recomputed from it.
+/// summaries). The CSV is the record: summaries are always recomputed from it. The columns are
+/// declared once (results.cc), for writing and reading alike.
 
 #include <cstdint>
 #include <optional>
@@ -12,6 +13,7 @@
 namespace ctp::eval {
 
 struct EpisodeRow {
+  // What the episode was.
   std::size_t episode = 0;
   std::size_t scenario = 0;
   std::string planner;
@@ -24,19 +26,8 @@ struct EpisodeRow {
   double speed_mps = 0.0;    ///< oncoming cruise speed
   double gap_m = 0.0;        ///< first vehicle's start distance before its stop line
   std::string behaviour;
-  std::string outcome;       ///< goal, collision, timeout
-  std::optional<double> time_to_pass_s;
-  double duration_s = 0.0;
-  double min_distance_m = 0.0;
-  std::optional<double> min_ttc_s;  ///< unset: never on a collision course
-  bool too_close = false;
-  std::string path;
-  double hardest_braking_mps2 = 0.0;
-  double max_jerk_mps3 = 0.0;
-  double planning_mean_ms = 0.0;
-  double planning_p99_ms = 0.0;
-  std::size_t decisions = 0;
-  int fallbacks = 0;
+  // What happened (the simulator's own record of the episode).
+  sim::EpisodeMetrics metrics;
 };
 
 std::string episodes_csv_header();

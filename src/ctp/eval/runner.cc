@@ -13,7 +13,8 @@
 
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
-#include "ctp/io/scenario_file.h"
+#include "ctp/common/params_json.h"
+#include "ctp/eval/scenario.h"
 #include "ctp/pomdp/arena_allocator.h"
 
 namespace ctp::eval {
@@ -81,11 +82,9 @@ std::string sweep_fingerprint(const SweepSpec& sweep) {
   j["planners"] = nlohmann::json::array();
   for (std::size_t p = 0; p < sweep.planners.size(); ++p) {
     const PlannerSpec& ps = sweep.planners[p];
-    const RuleParams& r = ps.rule;
     j["planners"].push_back({{"name", ps.name}, {"kind", std::string(to_string(ps.kind))},
-                             {"rule", {r.gap_s, r.path, r.go_accel_mps2, r.brake_mps2, r.stop_margin_m, r.creep_mps,
-                                       r.lateral_gate_m, r.other_accel_mps2, r.other_max_mps, r.margin_s}},
-                             {"first_episode", io::to_json(make_episode(sweep, p).scenario_def)}});
+                             {"rule", params::params_json(ps.rule)},
+                             {"first_episode", to_json(make_episode(sweep, p).scenario_def)}});
   }
   return j.dump(1) + "\n";
 }
@@ -169,12 +168,11 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   st.ran = finished;
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string title = sweep.name + (o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : "");
-  write_summaries(o.out_dir, title, st.total, o.figures);
+  write_summaries(o.out_dir, title, st.total);
   return st;
 }
 
-std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected,
-                                            bool figures) {
+std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected) {
   const std::vector<EpisodeRow> rows = read_episodes((fs::path(dir) / "episodes.csv").string());
   const std::vector<PlannerSummary> s = summarize(rows);
   {
@@ -187,11 +185,10 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
     f << summary_markdown(s, title, expected) << breakdown_markdown(rows, s);
     if (!f) throw cannot_write(dir + "/summary.md");
   }
-  if (figures && !rows.empty()) write_sweep_figures(rows, s, dir);
   return s;
 }
 
-MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures) {
+MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   MergeStats stats;
   if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
   std::map<std::size_t, EpisodeRow> rows;
@@ -249,7 +246,7 @@ MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::s
     out << fingerprint;
     if (!out) throw cannot_write(fs::path(out_dir) / "sweep.json");
   }
-  write_summaries(out_dir, "merged sweep", stats.expected, figures);
+  write_summaries(out_dir, "merged sweep", stats.expected);
   stats.episodes = rows.size();
   return stats;
 }

@@ -17,7 +17,6 @@ struct RunOptions {
   int jobs = 1;
   std::size_t shard = 0;
   std::size_t shards = 1;
-  bool figures = true;
   /// Called (under a lock) after every finished episode: done, total to run this time, seconds so far.
   std::function<void(std::size_t, std::size_t, double)> progress;
   /// Stop after this many new episodes (0: all); for tests of resumption.
@@ -37,9 +36,9 @@ struct RunStats {
 /// InvalidInputError when the directory holds episodes of a different sweep.
 RunStats run_sweep(const SweepSpec& sweep, const RunOptions& options);
 
-/// Writes summary.csv, summary.md (and the figures) of `dir` from its episodes.csv; returns the summaries.
-std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected,
-                                            bool figures);
+/// Writes summary.csv and summary.md of `dir` from its episodes.csv; returns the summaries (the
+/// figures are figures::write_sweep_figures).
+std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected);
 
 struct MergeStats {
   std::size_t episodes = 0;  ///< distinct episodes merged
@@ -51,7 +50,7 @@ struct MergeStats {
 
 /// Joins the episodes.csv of shard directories into out_dir (duplicates must agree on the
 /// planner and seed), sorted by episode, and writes its summaries.
-MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir, bool figures);
+MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
 /// The resolved sweep (planners, parameters, budget, seed, size) as written to DIR/sweep.json.
 std::string sweep_fingerprint(const SweepSpec& sweep);

@@ -8,7 +8,7 @@
 #include <limits>
 #include <map>
 
-#include "ctp/viz/chart.h"
+#include "ctp/common/stats.h"
 
 namespace ctp::eval {
 
@@ -20,15 +20,6 @@ Interval wilson(std::size_t successes, std::size_t n, double z) {
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 namespace {
@@ -72,7 +63,7 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
   std::map<std::size_t, double> oracle_ttp;  // scenario -> oracle's time to pass
   if (!oracle.empty()) {
     for (const EpisodeRow* r : by[oracle]) {
-      if (r->outcome == "goal" && r->time_to_pass_s) oracle_ttp[r->scenario] = *r->time_to_pass_s;
+      if (r->metrics.outcome == sim::Outcome::goal && r->metrics.time_to_pass_s) oracle_ttp[r->scenario] = *r->metrics.time_to_pass_s;
     }
   }
   std::vector<PlannerSummary> out;
@@ -87,24 +78,24 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
     std::vector<double> ttp, regret, mine, theirs, brake, jerk, pmean, p99;
     s.min_distance_m = std::numeric_limits<double>::infinity();
     for (const EpisodeRow* r : rs) {
-      g += r->outcome == "goal";
-      c += r->outcome == "collision";
-      t += r->outcome == "timeout";
-      close += r->too_close;
-      if (r->outcome == "goal" && r->time_to_pass_s) {
-        ttp.push_back(*r->time_to_pass_s);
+      g += r->metrics.outcome == sim::Outcome::goal;
+      c += r->metrics.outcome == sim::Outcome::collision;
+      t += r->metrics.outcome == sim::Outcome::timeout;
+      close += r->metrics.too_close;
+      if (r->metrics.outcome == sim::Outcome::goal && r->metrics.time_to_pass_s) {
+        ttp.push_back(*r->metrics.time_to_pass_s);
         const auto it = oracle_ttp.find(r->scenario);
         if (it != oracle_ttp.end()) {
-          regret.push_back(*r->time_to_pass_s - it->second);
-          mine.push_back(*r->time_to_pass_s);
+          regret.push_back(*r->metrics.time_to_pass_s - it->second);
+          mine.push_back(*r->metrics.time_to_pass_s);
           theirs.push_back(it->second);
         }
       }
-      s.min_distance_m = std::min(s.min_distance_m, r->min_distance_m);
-      brake.push_back(r->hardest_braking_mps2);
-      jerk.push_back(r->max_jerk_mps3);
-      pmean.push_back(r->planning_mean_ms);
-      p99.push_back(r->planning_p99_ms);
+      s.min_distance_m = std::min(s.min_distance_m, r->metrics.min_distance_m.value_or(1e3));
+      brake.push_back(r->metrics.hardest_braking_mps2);
+      jerk.push_back(r->metrics.max_jerk_mps3);
+      pmean.push_back(r->metrics.planning_mean_ms);
+      p99.push_back(r->metrics.planning_p99_ms);
     }
     s.goal = rate_of(g, rs.size());
     s.collision = rate_of(c, rs.size());
@@ -239,82 +230,6 @@ std::string breakdown_markdown(const std::vector<EpisodeRow>& rows, const std::v
   table("number of oncoming vehicles", [](const EpisodeRow& r) { return std::to_string(r.oncoming); });
   table("behaviour", [](const EpisodeRow& r) { return r.behaviour; });
   return out;
-}
-
-void write_sweep_figures(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& ss, const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::map<std::string, std::size_t> idx;
-  for (std::size_t i = 0; i < ss.size(); ++i) idx[ss[i].planner] = i;
-  std::vector<std::vector<double>> ttp(ss.size());
-  for (const EpisodeRow& r : rows) {
-    if (r.outcome == "goal" && r.time_to_pass_s && idx.count(r.planner)) ttp[idx[r.planner]].push_back(*r.time_to_pass_s);
-  }
-  {  // Box plot: box from p25 to p75, median line, whiskers to p5 and p95; x = planner number.
-    viz::Panel panel;
-    panel.y_label = "time to pass, s";
-    for (std::size_t i = 0; i < ss.size(); ++i) {
-      if (ttp[i].empty()) continue;
-      const double x = static_cast<double>(i + 1);
-      const double q1 = percentile(ttp[i], 0.25), q2 = percentile(ttp[i], 0.5), q3 = percentile(ttp[i], 0.75);
-      const double lo = percentile(ttp[i], 0.05), hi = percentile(ttp[i], 0.95);
-      const viz::Stroke st{viz::palette(i), 2.0};
-      panel.series.push_back({fmt::format("{}: {}", i + 1, ss[i].planner), {x - 0.3, x + 0.3, x + 0.3, x - 0.3, x - 0.3},
-                              {q1, q1, q3, q3, q1}, st});
-      panel.series.push_back({"", {x - 0.3, x + 0.3}, {q2, q2}, st});
-      panel.series.push_back({"", {x, x}, {q3, hi}, st});
-      panel.series.push_back({"", {x, x}, {lo, q1}, st});
-    }
-    viz::FigureSpec fig{"Time to pass per planner (box p25-p75, median, whiskers p5-p95)", "planner", 0.4,
-                        static_cast<double>(ss.size()) + 0.6, 1000, 420, {panel}};
-    if (!panel.series.empty()) viz::write_chart(fig, (fs::path(dir) / "ttp_box.png").string());
-  }
-  {  // Outcome rates: one bar group per planner.
-    viz::Panel panel;
-    panel.y_label = "rate, %";
-    panel.y_min = 0.0;
-    panel.y_max = 100.0;
-    const char* names[] = {"goal", "collision", "timeout"};
-    for (int k = 0; k < 3; ++k) {
-      for (std::size_t i = 0; i < ss.size(); ++i) {
-        const Rate& r = k == 0 ? ss[i].goal : k == 1 ? ss[i].collision : ss[i].timeout;
-        const double x = static_cast<double>(i + 1) + 0.2 * (k - 1);
-        panel.series.push_back({i == 0 ? names[k] : "", {x, x}, {0.0, 100.0 * r.rate},
-                                viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 10.0}});
-      }
-    }
-    std::string labels;
-    for (std::size_t i = 0; i < ss.size(); ++i) labels += fmt::format("{}{}={}", i ? ", " : "", i + 1, ss[i].planner);
-    viz::FigureSpec fig{"Outcome rates per planner (" + labels + ")", "planner", 0.4, static_cast<double>(ss.size()) + 0.6,
-                        1000, 420, {panel}};
-    viz::write_chart(fig, (fs::path(dir) / "outcomes.png").string());
-  }
-  {  // Time to pass against the oncoming speed, one panel per intention of the first vehicle.
-    viz::FigureSpec fig;
-    fig.title = "Time to pass against the oncoming vehicle's speed";
-    fig.x_label = "oncoming speed, m/s";
-    for (const char* intention : {"left", "straight", "right"}) {
-      viz::Panel panel;
-      panel.y_label = std::string("TTP s, ") + intention;
-      for (std::size_t i = 0; i < ss.size(); ++i) {
-        std::map<double, std::vector<double>> by_speed;
-        for (const EpisodeRow& r : rows) {
-          if (r.planner == ss[i].planner && r.intention == intention && r.outcome == "goal" && r.time_to_pass_s) {
-            by_speed[r.speed_mps].push_back(*r.time_to_pass_s);
-          }
-        }
-        if (by_speed.empty()) continue;
-        viz::Series line{ss[i].planner, {}, {}, viz::Stroke{viz::palette(i), 2.0}};
-        for (const auto& [v, ts] : by_speed) {
-          line.x.push_back(v);
-          line.y.push_back(mean_ci(ts).mean);
-        }
-        line.markers = line.x.size() == 1;
-        panel.series.push_back(line);
-      }
-      if (!panel.series.empty()) fig.panels.push_back(panel);
-    }
-    if (!fig.panels.empty()) viz::write_chart(fig, (fs::path(dir) / "ttp_vs_speed.png").string());
-  }
 }
 
 }  // namespace ctp::eval

@@ -17,8 +17,6 @@ struct Interval {
 
 /// Wilson score interval of a binomial proportion (95% with z = 1.96); n = 0 gives [0, 1].
 Interval wilson(std::size_t successes, std::size_t n, double z = 1.96);
-/// Linear-interpolation percentile (q in [0, 1]) of unsorted values; NaN when empty.
-double percentile(std::vector<double> values, double q);
 
 struct Rate {
   std::size_t count = 0;
@@ -61,9 +59,5 @@ std::string summary_markdown(const std::vector<PlannerSummary>& s, const std::st
 /// empty when neither has). `all` is summarize(rows): the planners, in its order. Appended to
 /// summary.md.
 std::string breakdown_markdown(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& all);
-
-/// Figures of a sweep: ttp_box.png (time to pass per planner), outcomes.png (outcome rates per
-/// planner) and ttp_vs_speed.png (time to pass against the oncoming speed, one panel per intention).
-void write_sweep_figures(const std::vector<EpisodeRow>& rows, const std::vector<PlannerSummary>& s, const std::string& dir);
 
 }  // namespace ctp::eval

@@ -5,58 +5,62 @@
 /// planner meets the same world (a paired comparison) and any episode can be rerun by itself.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "ctp/baselines/rules.h"
+#include "ctp/common/enum_names.h"
+#include "ctp/common/params.h"
+#include "ctp/eval/scenario.h"
 #include "ctp/intersection/intersection.h"
-#include "ctp/io/yaml_reader.h"
-#include "ctp/sim/episode.h"
 
 namespace ctp::eval {
 
 enum class AgentKind { pomdp, gap_acceptance, cautious };
-std::string_view to_string(AgentKind k);
-
-/// Parameters of the rule-based agents (gap acceptance and cautious).
-struct RuleParams {
-  /// Gap acceptance: go when every conflicting vehicle is at least this far in time from the
-  /// conflict region (measured as if the ego were at its stop point). Drivers accept gaps of about
-  /// 4 to 5 s and more (critical gaps of left turns from the major road, HCM 2010 Ch. 19: 4.1 s
-  /// base; field studies 4-5 s).
-  double gap_s = 4.5;
-  /// The one candidate path the agent drives (0: the first CTP).
-  int path = 0;
-  double go_accel_mps2 = 2.0;    ///< acceleration when going (up to the model's v_ref and the speed envelope)
-  double brake_mps2 = 3.0;       ///< comfortable braking towards the stop point
-  double stop_margin_m = 1.0;    ///< stop this far before the first threatened conflict region
-  double creep_mps = 2.0;        ///< speed towards the stop point while waiting
-  double lateral_gate_m = 1.75;  ///< an intention is ruled out once the vehicle is this far off its route
-  /// Cautious: an oncoming vehicle can reach a region if it could, accelerating at other_accel_mps2
-  /// up to other_max_mps, before the ego (going now) has cleared the region plus margin_s.
-  double other_accel_mps2 = 2.0;
-  double other_max_mps = 14.0;
-  double margin_s = 1.0;
-  /// Throws InvalidInputError naming `field`.
-  void validate(const std::string& field) const;
-};
+inline constexpr NamedValue<AgentKind> kAgentKindNames[] = {
+    {AgentKind::pomdp, "pomdp"}, {AgentKind::gap_acceptance, "gap_acceptance"}, {AgentKind::cautious, "cautious"}};
+constexpr std::span<const NamedValue<AgentKind>> enum_names(AgentKind) { return kAgentKindNames; }
+inline std::string_view to_string(AgentKind k) { return name_of(k); }
 
 struct PlannerSpec {
   std::string name;
   AgentKind kind = AgentKind::pomdp;
-  lt::PathFamily paths = lt::PathFamily::ctp;
+  scene::PathFamily paths = scene::PathFamily::ctp;
   lt::SolverKind solver = lt::SolverKind::abt;
   bool oracle = false;
   /// kind pomdp: told each vehicle's true intention once it is within this distance of its stop
   /// line (lt::PlannerParams::told_within_m); not the regret reference.
   std::optional<double> told_within_m{};
-  RuleParams rule{};
+  baselines::RuleParams rule{};
+
+  template <typename V>
+  void describe(V& v) {
+    v.field(name, {.name = "name", .doc = "the planner's name in the tables (no spaces or commas)"});
+    v.field(kind, {.name = "kind", .doc = "the POMDP planner, or a rule-based one"});
+    v.field(paths, {.name = "paths", .doc = "pomdp: the candidate paths"});
+    v.field(solver, {.name = "solver", .doc = "pomdp: the online solver"});
+    v.field(oracle, {.name = "oracle", .doc = "pomdp: told every intention (the regret reference; at most one per sweep)"});
+    v.field(told_within_m, {.name = "told_within_m", .unit = "m", .doc = "pomdp: told each intention within this distance of the stop line",
+                            .range = params::between(0.0, 1000.0), .unset = "never told"});
+    v.flatten(rule);
+  }
+  /// A name fit for a CSV column; rule-based kinds without POMDP fields and the reverse.
+  void check_relations(const std::string& where) const;
+  void validate(const std::string& where) const { params::validate(*this, where); }
 };
 
 /// How a scenario's vehicles behave (one per scenario, applied as documented in docs/evaluation.md).
 enum class Variant { constant_speed, slow_to_turn, noisy, late_appearance, change_of_mind };
-std::string_view to_string(Variant v);
+inline constexpr NamedValue<Variant> kVariantNames[] = {{Variant::constant_speed, "constant_speed"},
+                                                        {Variant::slow_to_turn, "slow_to_turn"},
+                                                        {Variant::noisy, "noisy"},
+                                                        {Variant::late_appearance, "late_appearance"},
+                                                        {Variant::change_of_mind, "change_of_mind"}};
+constexpr std::span<const NamedValue<Variant>> enum_names(Variant) { return kVariantNames; }
+inline std::string_view to_string(Variant v) { return name_of(v); }
 
 struct ScenarioSpace {
   std::vector<std::string> intersection_names;
@@ -75,9 +79,29 @@ struct ScenarioSpace {
   /// The arm the oncoming vehicles arrive on; nullopt ("opposite", the default): the arm opposite
   /// each intersection's ego approach.
   std::optional<ix::Arm> approach;
+
+  /// The lists and values of a sweep file's `scenarios:` section but `intersections` and
+  /// `approach` (the sweep reader resolves those).
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(counts, {.name = "oncoming", .doc = "numbers of oncoming vehicles", .range = between(1, scene::kMaxOthers), .min_items = 1, .max_items = 64});
+    v.field(intentions, {.name = "intentions", .doc = "the first vehicle's intentions (the others draw theirs from this list)", .min_items = 1, .max_items = 3});
+    v.field(speeds_mps, {.name = "speeds_mps", .unit = "m/s", .doc = "oncoming cruise speeds", .range = between(0.0, 25.0), .min_items = 1, .max_items = 1000});
+    v.field(gaps_m, {.name = "gaps_m", .unit = "m", .doc = "the first vehicle's start before its stop line", .range = between(0.0, 200.0), .min_items = 1, .max_items = 1000});
+    v.field(headways_m, {.name = "headways_m", .unit = "m", .doc = "distance between successive vehicles", .range = between(6.0, 200.0), .min_items = 1, .max_items = 1000});
+    v.field(behaviours, {.name = "behaviours", .doc = "how the vehicles behave (one per scenario)", .min_items = 1, .max_items = 16});
+    v.field(styles, {.name = "styles", .doc = "driving styles, drawn per vehicle", .min_items = 1, .max_items = 16});
+    v.field(ego_speeds_mps, {.name = "ego_speeds_mps", .unit = "m/s", .doc = "the ego's start speeds", .range = between(0.0, 20.0), .min_items = 1, .max_items = 1000});
+    v.field(ego_distances_m, {.name = "ego_distances_m", .unit = "m", .doc = "the ego's start before its stop line", .range = between(0.0, 200.0), .min_items = 1, .max_items = 1000});
+    v.field(appear_s, {.name = "appear_s", .unit = "s", .doc = "late_appearance: when the last vehicle appears", .range = between(0.0, 3600.0)});
+    v.field(change_at_s, {.name = "change_at_s", .unit = "s", .doc = "change_of_mind: when the first vehicle changes its intention", .range = between(0.0, 3600.0)});
+  }
 };
 
 enum class SweepMode { grid, random };
+inline constexpr NamedValue<SweepMode> kSweepModeNames[] = {{SweepMode::grid, "grid"}, {SweepMode::random, "random"}};
+constexpr std::span<const NamedValue<SweepMode>> enum_names(SweepMode) { return kSweepModeNames; }
 
 struct SweepSpec {
   std::string name = "sweep";
@@ -87,10 +111,25 @@ struct SweepSpec {
   std::size_t repeats = 1;  ///< grid mode: seeds per grid point
   ScenarioSpace space;
   std::vector<PlannerSpec> planners;
-  sim::Scenario base;       ///< planner parameters, budget, world parameters shared by every episode
+  Scenario base;            ///< planner parameters, budget, world parameters shared by every episode
 
+  template <typename V>
+  void describe(V& v) {
+    v.field(name, {.name = "name", .doc = "the sweep's name"});
+    v.field(seed, {.name = "seed", .doc = "seeds every scenario (with its index)"});
+    v.field(mode, {.name = "mode", .doc = "every combination of the lists (grid), or random draws from them"});
+    v.field(draws, {.name = "draws", .doc = "random mode: number of scenarios", .range = params::between(0, 10000000)});
+    v.field(repeats, {.name = "repeats", .doc = "grid mode: seeds per grid point", .range = params::between(1, 1000000)});
+  }
+
+  /// The number of scenarios (saturates at SIZE_MAX instead of wrapping).
   std::size_t num_scenarios() const;
-  std::size_t num_episodes() const { return num_scenarios() * planners.size(); }
+  /// Scenarios times planners (saturates at SIZE_MAX instead of wrapping).
+  std::size_t num_episodes() const {
+    const std::size_t n = num_scenarios();
+    if (!planners.empty() && n > std::numeric_limits<std::size_t>::max() / planners.size()) return std::numeric_limits<std::size_t>::max();
+    return n * planners.size();
+  }
   /// Index of the oracle planner (the regret reference), or -1.
   int oracle_index() const;
 };
@@ -103,19 +142,17 @@ struct EpisodeSpec {
   std::uint64_t seed = 0;
   std::string intersection;
   Variant behaviour = Variant::constant_speed;
-  sim::Scenario scenario_def;
+  Scenario scenario_def;
 };
-
-/// Strict parse (unknown fields and impossible values throw InvalidInputError with file:line:col).
-SweepSpec parse_sweep(const io::YamlValue& root, const std::string& base_dir);
-SweepSpec load_sweep_file(const std::string& path);
 
 /// The seed of scenario k of a sweep (shared by its planners).
 std::uint64_t scenario_seed(std::uint64_t sweep_seed, std::size_t scenario);
 /// Resolves episode `index` (< num_episodes()); throws InvalidInputError when out of range.
 EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index);
 
-/// The agent that runs planner `p` in `episode`.
-std::unique_ptr<sim::Agent> make_agent(const PlannerSpec& p, const sim::Scenario& scenario);
+/// The agent that runs planner `p` in `scenario`.
+std::unique_ptr<scene::Agent> make_agent(const PlannerSpec& p, const Scenario& scenario);
+/// What a rule-based agent knows of the ego, from a scenario's planner parameters.
+baselines::RuleEgo rule_ego(const lt::PlannerParams& pp);
 
 }  // namespace ctp::eval

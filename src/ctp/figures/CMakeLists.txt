@@ -1,3 +1,3 @@
 ctp_library(ctp_figures
-  SOURCES paths_figure.cc sim_figures.cc map_figure.cc
-  DEPS ctp_intersection ctp_interaction ctp_sim ctp_viz)
+  SOURCES paths_figure.cc sim_figures.cc sweep_figures.cc map_figure.cc
+  DEPS ctp_intersection ctp_interaction ctp_eval ctp_viz)

@@ -47,8 +47,8 @@ void write_trajectory_figure(const sim::Scenario& s, const sim::EpisodeResult& r
   c.text_px({x0 + 200.0, y0 + 18.0}, fmt1(vmax) + " m/s", 11.0, Color::hex(0x222222), viz::Anchor::right);
   c.text_px({x0 + 100.0, y0 + 34.0}, "speed (ego: black ring)", 11.0, Color::hex(0x222222), viz::Anchor::centre);
   c.text_px({12.0, static_cast<double>(c.height_px()) - 12.0},
-            s.name + ": " + std::string(sim::to_string(r.outcome)) + ", path " + r.path_name +
-                (r.time_to_pass_s ? ", passed at " + fmt1(*r.time_to_pass_s) + " s" : ""),
+            s.name + ": " + std::string(sim::to_string(r.metrics.outcome)) + ", path " + r.metrics.path_name +
+                (r.metrics.time_to_pass_s ? ", passed at " + fmt1(*r.metrics.time_to_pass_s) + " s" : ""),
             13.0, Color::hex(0x111111), viz::Anchor::left, true);
   c.write_png(png_path);
 }
@@ -91,10 +91,10 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
   acc.stroke = {Color::hex(0xd62728), 2.0, {}};
   acc.steps = true;
   acc.x = t;
-  for (const auto& st : r.steps) acc.y.push_back(st.accel_mps2);
+  for (const auto& st : r.steps) acc.y.push_back(st.decision.accel_mps2);
   a.series.push_back(acc);
   for (const auto& st : r.steps) {
-    if (st.turn) a.vlines.emplace_back(st.t_s, "turn: ctp" + std::to_string(st.path + 1));
+    if (st.decision.turn) a.vlines.emplace_back(st.t_s, "turn: " + ix::ctp_path_name(st.decision.path));
   }
   f.panels.push_back(a);
   viz::write_chart(f, png_path);
@@ -132,9 +132,9 @@ void write_speed_figure(const sim::Scenario& s, const sim::EpisodeResult& r, con
   for (const auto& st : r.steps) m.y.push_back(st.march_ratio);
   mr.series.push_back(m);
   mr.vlines.emplace_back(0.0, "");
-  if (r.time_to_pass_s) {
-    sp.vlines.emplace_back(*r.time_to_pass_s, "left the intersection");
-    mr.vlines.emplace_back(*r.time_to_pass_s, "left the intersection");
+  if (r.metrics.time_to_pass_s) {
+    sp.vlines.emplace_back(*r.metrics.time_to_pass_s, "left the intersection");
+    mr.vlines.emplace_back(*r.metrics.time_to_pass_s, "left the intersection");
   }
   f.panels.push_back(sp);
   f.panels.push_back(mr);

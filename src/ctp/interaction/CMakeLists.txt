@@ -4,7 +4,7 @@ ctp_library(ctp_interaction
   PRIVATE_DEPS pugixml::pugixml ${GeographicLib_LIBRARIES}
   TESTS tracks_test.cc lanelet_map_test.cc intersection_map_test.cc onset_test.cc kmeans_test.cc analysis_test.cc
         e2e_test.cc map_site_test.cc
-  TEST_DEPS ctp_interaction_testing ctp_leftturn)
+  TEST_DEPS ctp_interaction_testing ctp_scene)
 target_include_directories(ctp_interaction PRIVATE ${GeographicLib_INCLUDE_DIRS})
 
 if(CTP_BUILD_TESTS)

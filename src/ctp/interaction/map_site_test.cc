@@ -8,7 +8,7 @@
 #include "ctp/common/error.h"
 #include "ctp/interaction/map_turns.h"
 #include "ctp/interaction/test_fixtures.h"
-#include "ctp/leftturn/scene.h"
+#include "ctp/scene/scene.h"
 
 namespace ctp::interaction {
 namespace {
@@ -89,7 +89,7 @@ TEST_P(MapSiteRotation, ArmsFollowTheEgoAndEveryRouteLeavesItsArmTheRightWay) {
   EXPECT_FALSE(x.markings().empty());
 
   // The planner's scene: the oncoming straight route crosses every candidate path.
-  lt::Scene scene(x, lt::PathFamily::ctp);
+  scene::Scene scene(x, scene::PathFamily::ctp);
   const int v = scene.add_vehicle(ix::Intersection::exit_arm(ms.ego_arm, ix::Intention::straight), 0);
   for (int p = 0; p < scene.num_paths(); ++p) {
     EXPECT_FALSE(scene.other(v).conflicts[static_cast<std::size_t>(p)][static_cast<std::size_t>(ix::Intention::straight)].empty())

@@ -27,97 +27,33 @@ double heading_of(Vec2 v) { return std::atan2(v.y, v.x); }
 
 }  // namespace
 
-std::string_view to_string(Arm arm) {
-  switch (arm) {
-    case Arm::north: return "north";
-    case Arm::east: return "east";
-    case Arm::south: return "south";
-    case Arm::west: return "west";
-  }
-  return "?";
+void ArmSpec::check_relations(const std::string& where) const {
+  if (lanes_in + lanes_out == 0) throw FieldError(where, "expected at least one lane");
 }
 
-std::string_view to_string(Intention intention) {
-  switch (intention) {
-    case Intention::left: return "left";
-    case Intention::straight: return "straight";
-    case Intention::right: return "right";
-  }
-  return "?";
-}
-
-std::string_view to_string(TrafficSide side) { return side == TrafficSide::right ? "right" : "left"; }
-
-Arm parse_arm(std::string_view text, const std::string& field) {
-  for (Arm a : kArms) {
-    if (text == to_string(a)) return a;
-  }
-  throw InvalidInputError(field + ": '" + std::string(text) + "' is not an arm; expected north, east, south or west");
-}
-
-Intention parse_intention(std::string_view text, const std::string& field) {
-  for (Intention i : kIntentions) {
-    if (text == to_string(i)) return i;
-  }
-  throw InvalidInputError(field + ": '" + std::string(text) + "' is not an intention; expected left, straight or right");
-}
-
-TrafficSide parse_traffic_side(std::string_view text, const std::string& field) {
-  if (text == "right") return TrafficSide::right;
-  if (text == "left") return TrafficSide::left;
-  throw InvalidInputError(field + ": '" + std::string(text) + "'; expected right (right-hand traffic) or left");
-}
-
-void IntersectionSpec::validate() const {
+void IntersectionSpec::validate(const std::string& where) const {
+  const auto at = [&](const std::string& field) { return params::join_path(where, field); };
   if (site) {
-    if (traffic != TrafficSide::right) throw InvalidInputError("traffic: a map site is right-hand traffic");
+    if (traffic != TrafficSide::right) throw FieldError(at("traffic"), "a map site is right-hand traffic");
     if (site->arm_names[static_cast<int>(ego_approach)].empty()) {
-      throw InvalidInputError("site: the ego's approach (" + std::string(to_string(ego_approach)) + ") has no name");
+      throw FieldError(at("site"), "the ego's approach (" + std::string(to_string(ego_approach)) + ") has no name");
     }
-    paths.validate();
+    paths.validate(at("paths"));
     return;
   }
-  for (Arm a : kArms) {
-    const ArmSpec& s = arm(a);
-    if (s.lanes_in < 0 || s.lanes_in > 8) {
-      throw InvalidInputError(arm_field(a, "lanes_in") + " = " + std::to_string(s.lanes_in) + ": expected 0 to 8");
-    }
-    if (s.lanes_out < 0 || s.lanes_out > 8) {
-      throw InvalidInputError(arm_field(a, "lanes_out") + " = " + std::to_string(s.lanes_out) + ": expected 0 to 8");
-    }
-    if (s.lanes_in + s.lanes_out == 0) {
-      throw InvalidInputError(std::string("arms.") + std::string(to_string(a)) + ": expected at least one lane");
-    }
-    if (!(s.lane_width_m > 0.0) || !std::isfinite(s.lane_width_m)) {
-      throw InvalidInputError(arm_field(a, "lane_width_m") + " = " + num(s.lane_width_m) + ": expected a width > 0 m");
-    }
-    if (s.lane_width_m < 2.0 || s.lane_width_m > 6.0) {
-      throw InvalidInputError(arm_field(a, "lane_width_m") + " = " + num(s.lane_width_m) +
-                              ": expected a lane width between 2 and 6 m");
-    }
-    // Upper bounds: an intersection is tens of metres across; lengths of kilometres are mistakes
-    // (and sampled every few centimetres they ran out of memory or time).
-    if (s.stop_line_m && (!(*s.stop_line_m > 0.0 && *s.stop_line_m <= 200.0))) {
-      throw InvalidInputError(arm_field(a, "stop_line_m") + " = " + num(*s.stop_line_m) + ": expected > 0 and at most 200 m");
-    }
-  }
-  if (!(stop_line_setback_m >= 0.0 && stop_line_setback_m <= 100.0)) {
-    throw InvalidInputError("stop_line_setback_m = " + num(stop_line_setback_m) + ": expected 0 to 100 m");
-  }
-  if (!(arm_length_m >= 1.0 && arm_length_m <= 1000.0)) {
-    throw InvalidInputError("arm_length_m = " + num(arm_length_m) + ": expected 1 to 1000 m");
-  }
+  for (Arm a : kArms) params::validate(arm(a), at("arms." + std::string(to_string(a))));
+  params::validate(*this, where);
   const ArmSpec& ego = arm(ego_approach);
   if (ego.lanes_in == 0) {
-    throw InvalidInputError(arm_field(ego_approach, "lanes_in") + " = 0: the ego approaches on the " +
-                            std::string(to_string(ego_approach)) + " arm, which needs at least one inbound lane");
+    throw FieldError(at(arm_field(ego_approach, "lanes_in")), "0",
+                     "the ego approaches on the " + std::string(to_string(ego_approach)) + " arm, which needs at least one inbound lane");
   }
   if (ego_lane < 0 || ego_lane >= ego.lanes_in) {
-    throw InvalidInputError("ego.lane = " + std::to_string(ego_lane) + ": the " + std::string(to_string(ego_approach)) +
-                            " arm has " + std::to_string(ego.lanes_in) + " inbound lane(s); expected 0 to " +
-                            std::to_string(ego.lanes_in - 1));
+    throw FieldError(at("ego.lane"), std::to_string(ego_lane),
+                     "the " + std::string(to_string(ego_approach)) + " arm has " + std::to_string(ego.lanes_in) +
+                         " inbound lane(s); expected 0 to " + std::to_string(ego.lanes_in - 1));
   }
-  paths.validate();
+  paths.validate(at("paths"));
 }
 
 Intersection::Intersection(IntersectionSpec spec) : spec_(std::move(spec)) {

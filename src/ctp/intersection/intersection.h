@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
+#include "ctp/common/params.h"
 #include "ctp/geometry/path.h"
 #include "ctp/intersection/turn.h"
 
@@ -25,13 +27,23 @@ enum class TrafficSide { right, left };
 inline constexpr std::array<Arm, 4> kArms{Arm::north, Arm::east, Arm::south, Arm::west};
 inline constexpr std::array<Intention, 3> kIntentions{Intention::left, Intention::straight, Intention::right};
 
-std::string_view to_string(Arm arm);
-std::string_view to_string(Intention intention);
-std::string_view to_string(TrafficSide side);
+inline constexpr NamedValue<Arm> kArmNames[] = {{Arm::north, "north"}, {Arm::east, "east"}, {Arm::south, "south"}, {Arm::west, "west"}};
+constexpr std::span<const NamedValue<Arm>> enum_names(Arm) { return kArmNames; }
+inline constexpr NamedValue<Intention> kIntentionNames[] = {
+    {Intention::left, "left"}, {Intention::straight, "straight"}, {Intention::right, "right"}};
+constexpr std::span<const NamedValue<Intention>> enum_names(Intention) { return kIntentionNames; }
+inline constexpr NamedValue<TrafficSide> kTrafficSideNames[] = {{TrafficSide::right, "right"}, {TrafficSide::left, "left"}};
+constexpr std::span<const NamedValue<TrafficSide>> enum_names(TrafficSide) { return kTrafficSideNames; }
+
+inline std::string_view to_string(Arm arm) { return name_of(arm); }
+inline std::string_view to_string(Intention intention) { return name_of(intention); }
+inline std::string_view to_string(TrafficSide side) { return name_of(side); }
 /// Throw InvalidInputError naming `field` and the accepted values.
-Arm parse_arm(std::string_view text, const std::string& field);
-Intention parse_intention(std::string_view text, const std::string& field);
-TrafficSide parse_traffic_side(std::string_view text, const std::string& field);
+inline Arm parse_arm(std::string_view text, const std::string& field) { return parse_named<Arm>(text, field); }
+inline Intention parse_intention(std::string_view text, const std::string& field) { return parse_named<Intention>(text, field); }
+inline TrafficSide parse_traffic_side(std::string_view text, const std::string& field) {
+  return parse_named<TrafficSide>(text, field);
+}
 
 /// One arm of the intersection. Lanes are counted from the road centreline outwards (0 innermost).
 struct ArmSpec {
@@ -41,6 +53,19 @@ struct ArmSpec {
   /// Distance of the stop line from the intersection centre; unset: the crossing road's edge
   /// plus IntersectionSpec::stop_line_setback_m.
   std::optional<double> stop_line_m;
+
+  template <typename V>
+  void describe(V& v) {
+    v.field(lanes_in, {.name = "lanes_in", .doc = "lanes towards the intersection", .range = params::between(0, 8)});
+    v.field(lanes_out, {.name = "lanes_out", .doc = "lanes away from it", .range = params::between(0, 8)});
+    v.field(lane_width_m, {.name = "lane_width_m", .unit = "m", .doc = "lane width", .range = params::between(2.0, 6.0)});
+    // Upper bound: an intersection is tens of metres across (kilometres sampled every few
+    // centimetres ran out of memory or time).
+    v.field(stop_line_m, {.name = "stop_line_m", .unit = "m", .doc = "distance of the stop line from the intersection centre",
+                          .range = params::above_to(0.0, 200.0), .unset = "the crossing road's edge plus stop_line_setback_m"});
+  }
+  /// At least one lane.
+  void check_relations(const std::string& where) const;
 };
 
 /// A straight line of the road drawing.
@@ -85,8 +110,32 @@ struct IntersectionSpec {
 
   const ArmSpec& arm(Arm a) const { return arms[static_cast<int>(a)]; }
   ArmSpec& arm(Arm a) { return arms[static_cast<int>(a)]; }
-  /// Throws InvalidInputError naming the field and what was expected.
-  void validate() const;
+
+  /// The top-level fields of an intersection file; its sections `arms`, `ego` and `paths` are
+  /// ArmSpec, EgoLaneFields and PathParams.
+  template <typename V>
+  void describe(V& v) {
+    v.field(name, {.name = "name", .doc = "the intersection's name (a column of episodes.csv)"});
+    v.field(traffic, {.name = "traffic", .doc = "right- or left-hand traffic"});
+    v.field(stop_line_setback_m, {.name = "stop_line_setback_m", .unit = "m",
+                                  .doc = "default stop line: the crossing road's edge plus this (crosswalk and margin)",
+                                  .range = params::between(0.0, 100.0)});
+    v.field(arm_length_m, {.name = "arm_length_m", .unit = "m", .doc = "drawn length of each arm past its stop line; routes run this far out",
+                           .range = params::between(1.0, 1000.0)});
+  }
+  /// Throws FieldError naming the field (prefixed by `where`, the section's path in its file) and
+  /// what was expected.
+  void validate(const std::string& where = "") const;
+};
+
+/// The `ego` section of an intersection file.
+struct EgoLaneFields {
+  template <typename V>
+  static void describe(V& v, IntersectionSpec& x) {
+    v.field(x.ego_approach, {.name = "approach", .doc = "the arm the ego arrives on"});
+    v.field(x.ego_lane, {.name = "lane", .doc = "the ego's inbound lane (0: next to the centreline)", .range = params::between(0, 7)});
+    v.field(x.ego_target_lane, {.name = "target_lane", .doc = "the outbound lane it turns into", .range = params::between(0, 7)});
+  }
 };
 
 /// The route of another vehicle for one approach and intention.

@@ -165,7 +165,7 @@ void expect_invalid(const IntersectionSpec& s, const std::string& fragment) {
 TEST(Intersection, BadInputNamesTheField) {
   IntersectionSpec s;
   s.arm(Arm::east).lane_width_m = -3.5;
-  expect_invalid(s, "arms.east.lane_width_m = -3.5: expected a width > 0 m");
+  expect_invalid(s, "arms.east.lane_width_m = -3.5: expected 2 to 6 m");
   s = {};
   s.arm(Arm::north).lanes_in = -1;
   expect_invalid(s, "arms.north.lanes_in = -1");

@@ -39,29 +39,16 @@ std::pair<double, double> line_meet(Vec2 p, double a, Vec2 q, double b) {
 
 }  // namespace
 
-void PathParams::validate(const std::string& where) const {
-  if (ratios.empty()) throw InvalidInputError(where + ".ratios: expected at least one critical ratio");
-  for (std::size_t i = 0; i < ratios.size(); ++i) {
-    const double c = ratios[i];
-    if (!(c >= 0.0 && c < 1.0)) {
-      throw InvalidInputError(where + ".ratios[" + std::to_string(i) + "] = " + fmt_num(c) +
-                              ": expected a critical ratio in [0, 1)");
+void PathParams::check_relations(const std::string& where) const {
+  for (std::size_t i = 1; i < ratios.size(); ++i) {
+    if (!(ratios[i] > ratios[i - 1])) {
+      throw FieldError(where + ".ratios[" + std::to_string(i) + "]", params::format_number(ratios[i]),
+                       "expected ratios strictly increasing (previous " + params::format_number(ratios[i - 1]) + ")");
     }
-    if (i > 0 && !(c > ratios[i - 1])) {
-      throw InvalidInputError(where + ".ratios[" + std::to_string(i) + "] = " + fmt_num(c) +
-                              ": expected ratios strictly increasing (previous " + fmt_num(ratios[i - 1]) + ")");
-    }
-  }
-  if (!(min_turn_radius_m > 0.0)) {
-    throw InvalidInputError(where + ".min_turn_radius_m = " + fmt_num(min_turn_radius_m) + ": expected > 0");
-  }
-  if (!(goal_beyond_exit_m >= 0.0 && goal_beyond_exit_m <= 1000.0)) {
-    throw InvalidInputError(where + ".goal_beyond_exit_m = " + fmt_num(goal_beyond_exit_m) + ": expected 0 to 1000 m");
-  }
-  if (!(conflict_distance_m > 0.0 && conflict_distance_m <= 100.0)) {
-    throw InvalidInputError(where + ".conflict_distance_m = " + fmt_num(conflict_distance_m) + ": expected > 0 and at most 100 m");
   }
 }
+
+std::string ctp_path_name(int index) { return "ctp" + std::to_string(index + 1); }
 
 CriticalZone critical_zone(const TurnSpec& turn) {
   CriticalZone z;
@@ -129,7 +116,7 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
     ctp.ratio = c;
     ctp.distance_m = c * z.L_m;
     ctp.position = z.A + h0 * ctp.distance_m;
-    auto [path, radius] = make(ctp.distance_m, (1.0 - c) * z.L_m, "ctp" + std::to_string(ctp.index));
+    auto [path, radius] = make(ctp.distance_m, (1.0 - c) * z.L_m, ctp_path_name(ctp.index - 1));
     ctp.radius_m = radius;
     out.ctps.push_back(ctp);
     out.candidates.push_back(std::move(path));

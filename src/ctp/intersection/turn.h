@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ctp/common/params.h"
 #include "ctp/geometry/path.h"
 #include "ctp/geometry/vec2.h"
 
@@ -30,8 +31,22 @@ struct PathParams {
   double min_turn_radius_m = 4.5;              ///< smallest radius the ego's path may have
   double goal_beyond_exit_m = 10.0;            ///< goal: this far past E along the target lane
   double conflict_distance_m = 3.2;            ///< two paths conflict where they come closer than this
-  /// Throws InvalidInputError naming the field (prefixed by `where`) and what was expected.
-  void validate(const std::string& where = "paths") const;
+
+  template <typename V>
+  void describe(V& v) {
+    v.field(ratios, {.name = "ratios", .doc = "critical ratios c_i, strictly increasing; 0 puts a CTP at the start of the turn (the baseline path)",
+                     .range = params::from_below(0.0, 1.0), .min_items = 1, .max_items = 32});
+    v.field(min_turn_radius_m, {.name = "min_turn_radius_m", .unit = "m", .doc = "smallest radius the ego's path may have",
+                                .range = params::above_to(0.0, 1000.0)});
+    v.field(goal_beyond_exit_m, {.name = "goal_beyond_exit_m", .unit = "m", .doc = "the goal: this far past E along the target lane",
+                                 .range = params::between(0.0, 1000.0)});
+    v.field(conflict_distance_m, {.name = "conflict_distance_m", .unit = "m", .doc = "two paths conflict where they come closer than this",
+                                  .range = params::above_to(0.0, 100.0)});
+  }
+  /// Ratios strictly increasing.
+  void check_relations(const std::string& where) const;
+  /// Throws FieldError naming the field (prefixed by `where`) and what was expected.
+  void validate(const std::string& where = "paths") const { params::validate(*this, where); }
 };
 
 /// The critical zone (paper, Fig. 1 (a)): the region every left-turn path covers.
@@ -51,6 +66,9 @@ struct CriticalZone {
 /// Throws GeometryError if the two lines do not meet ahead of A and behind E, or the turn is not
 /// between 30 and 150 degrees.
 CriticalZone critical_zone(const TurnSpec& turn);
+
+/// The name of candidate path `index` (from 0): ctp1, ctp2, ... (CTP i + 1 of the paper).
+std::string ctp_path_name(int index);
 
 /// A critical turning point.
 struct Ctp {

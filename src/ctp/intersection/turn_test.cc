@@ -97,12 +97,12 @@ TEST(PathParams, RejectsBadRatios) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  expect_error({0.2, 1.0}, "ratios[1] = 1: expected a critical ratio in [0, 1)");
+  expect_error({0.2, 1.0}, "ratios[1] = 1: expected in [0, 1)");
   expect_error({-0.1, 0.5}, "ratios[0] = -0.1");
   expect_error({0.0, 0.0}, "strictly increasing");
   expect_error({0.4, 0.2}, "strictly increasing");
   expect_error({0.4, 0.4}, "strictly increasing");
-  expect_error({}, "at least one");
+  expect_error({}, "ratios = 0 entries: expected 1 to 32 entries");
 }
 
 TEST(TurnPaths, ACtpAtTheStartOfTheTurnGivesTheBaselinePath) {

@@ -3,74 +3,79 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
+#include "ctp/io/params_yaml.h"
 
 namespace ctp::io {
 
 namespace {
 
-ix::ArmSpec parse_arm(const YamlValue& v, ix::ArmSpec arm) {
-  v.expect_map({"lanes_in", "lanes_out", "lane_width_m", "stop_line_m"});
-  arm.lanes_in = v.get("lanes_in", arm.lanes_in);
-  arm.lanes_out = v.get("lanes_out", arm.lanes_out);
-  arm.lane_width_m = v.get("lane_width_m", arm.lane_width_m);
-  if (auto s = v.find("stop_line_m")) arm.stop_line_m = s->as_double();
-  return arm;
-}
+/// An intersection file's `ego` section (its fields are IntersectionSpec members).
+struct EgoLaneView {
+  ix::IntersectionSpec& x;
+  template <typename V>
+  void describe(V& v) {
+    ix::EgoLaneFields::describe(v, x);
+  }
+};
 
-// Runs a validation and prefixes its message with the file name.
-template <typename F>
-void with_file(const YamlValue& root, F&& f) {
-  try {
-    f();
-  } catch (const InvalidInputError& e) {
-    throw InvalidInputError(root.file() + ": " + (root.path().empty() ? "" : root.path() + ".") + e.what());
+void read_arms(const YamlValue& arms, ix::IntersectionSpec& spec, FieldLocations& where) {
+  arms.expect_map({"all", "north", "east", "south", "west"});
+  ix::ArmSpec base;
+  if (auto all = arms.find("all")) {
+    where.record(*all);
+    YamlParamReader::read_section(*all, base, where);
+  }
+  for (ix::Arm a : ix::kArms) {
+    spec.arm(a) = base;
+    if (auto one = arms.find(ix::to_string(a))) {
+      where.record(*one);
+      YamlParamReader::read_section(*one, spec.arm(a), where);
+    }
   }
 }
 
 }  // namespace
 
 ix::IntersectionSpec parse_intersection(const YamlValue& root) {
-  root.expect_map({"name", "traffic", "stop_line_setback_m", "arm_length_m", "arms", "ego", "paths"});
   ix::IntersectionSpec spec;
-  spec.name = root.get("name", spec.name.c_str());
-  if (auto t = root.find("traffic")) spec.traffic = ix::parse_traffic_side(t->as_string(), t->where());
-  spec.stop_line_setback_m = root.get("stop_line_setback_m", spec.stop_line_setback_m);
-  spec.arm_length_m = root.get("arm_length_m", spec.arm_length_m);
+  FieldLocations where;
+  where.record(root);
+  YamlParamReader::read_section(root, spec, where, {"arms", "ego", "paths"});
   if (auto arms = root.find("arms")) {
-    arms->expect_map({"all", "north", "east", "south", "west"});
-    ix::ArmSpec base;
-    if (auto all = arms->find("all")) base = parse_arm(*all, base);
-    for (ix::Arm a : ix::kArms) {
-      spec.arm(a) = base;
-      if (auto one = arms->find(ix::to_string(a))) spec.arm(a) = parse_arm(*one, base);
-    }
+    where.record(*arms);
+    read_arms(*arms, spec, where);
   }
   if (auto ego = root.find("ego")) {
-    ego->expect_map({"approach", "lane", "target_lane"});
-    if (auto a = ego->find("approach")) spec.ego_approach = ix::parse_arm(a->as_string(), a->where());
-    spec.ego_lane = ego->get("lane", spec.ego_lane);
-    spec.ego_target_lane = ego->get("target_lane", spec.ego_target_lane);
+    where.record(*ego);
+    EgoLaneView view{spec};
+    YamlParamReader::read_section(*ego, view, where);
   }
-  if (auto p = root.find("paths")) spec.paths = parse_path_params(*p, spec.paths);
-  with_file(root, [&] { ix::Intersection check{spec}; });
+  if (auto p = root.find("paths")) {
+    where.record(*p);
+    YamlParamReader::read_section(*p, spec.paths, where);
+  }
+  try {
+    spec.validate(root.path());
+    const ix::Intersection check{spec};
+  } catch (const FieldError& e) {
+    where.fail(e, root);
+  } catch (const Error& e) {
+    throw InvalidInputError(root.location() + ": " + e.what());
+  }
   return spec;
 }
 
 ix::PathParams parse_path_params(const YamlValue& p, ix::PathParams base) {
-  p.expect_map({"ratios", "min_turn_radius_m", "goal_beyond_exit_m", "conflict_distance_m"});
-  if (auto r = p.find("ratios")) base.ratios = r->as_doubles();
-  base.min_turn_radius_m = p.get("min_turn_radius_m", base.min_turn_radius_m);
-  base.goal_beyond_exit_m = p.get("goal_beyond_exit_m", base.goal_beyond_exit_m);
-  base.conflict_distance_m = p.get("conflict_distance_m", base.conflict_distance_m);
+  FieldLocations where;
+  YamlParamReader::read_section(p, base, where);
   return base;
 }
 
 ix::PathParams load_path_params_file(const std::string& path, ix::PathParams base) {
   const YamlValue root = YamlValue::load_file(path);
   root.expect_map({"paths"});
-  const ix::PathParams out = parse_path_params(root.at("paths"), base);
-  with_file(root, [&] { out.validate("paths"); });
-  return out;
+  read_params(root.at("paths"), base);
+  return base;
 }
 
 ix::IntersectionSpec load_intersection_file(const std::string& path) { return parse_intersection(YamlValue::load_file(path)); }

@@ -64,13 +64,13 @@ TEST(IntersectionFile, BadInputGetsAClearError) {
       << error_of("arms:\n  north: {lane_width: 3}\n");
   EXPECT_NE(error_of("nmae: x\n").find("did you mean 'name'"), std::string::npos);
   EXPECT_NE(error_of("traffic: middle\n").find("traffic: 'middle'"), std::string::npos);
-  EXPECT_NE(error_of("arms:\n  east: {lane_width_m: -3}\n").find("t.yaml: arms.east.lane_width_m = -3: expected a width > 0 m"),
+  EXPECT_NE(error_of("arms:\n  east: {lane_width_m: -3}\n").find("t.yaml:2:24: arms.east.lane_width_m = -3: expected 2 to 6 m"),
             std::string::npos)
       << error_of("arms:\n  east: {lane_width_m: -3}\n");
-  EXPECT_NE(error_of("paths: {ratios: [0.2, 1.2]}\n").find("paths.ratios[1] = 1.2: expected a critical ratio in [0, 1)"),
+  EXPECT_NE(error_of("paths: {ratios: [0.2, 1.2]}\n").find("paths.ratios[1] = 1.2: expected in [0, 1)"),
             std::string::npos);
   EXPECT_NE(error_of("paths: {ratios: [0.6, 0.4]}\n").find("strictly increasing"), std::string::npos);
-  EXPECT_NE(error_of("ego: {approach: up}\n").find("ego.approach: 'up' is not an arm"), std::string::npos);
+  EXPECT_NE(error_of("ego: {approach: up}\n").find("ego.approach: 'up'; expected north, east, south or west"), std::string::npos);
   EXPECT_NE(error_of("arms:\n  south: {stop_line_m: 3}\n").find("arms.south.stop_line_m = 3: expected at least 7 m"),
             std::string::npos);
 }
@@ -101,7 +101,7 @@ TEST(PathParamsFile, ReadsThePathsSectionOverTheBaseAndValidates) {
   EXPECT_NE(error_of_file("k.yaml", "paths:\n  ratio: [0.2]\n").find("k.yaml:2"), std::string::npos);
   EXPECT_NE(error_of_file("top.yaml", "name: x\npaths: {}\n").find("name: unknown field"), std::string::npos);
   const std::string bad = error_of_file("r.yaml", "paths:\n  ratios: [0.6, 0.2]\n");
-  EXPECT_NE(bad.find("r.yaml: paths.ratios[1]"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("r.yaml:2:17: paths.ratios[1] = 0.2"), std::string::npos) << bad;
   std::filesystem::remove_all(dir);
 }
 

@@ -1,21 +1,19 @@
 #pragma once
 /// Scenario files (YAML) for `ctp simulate`: format in docs/scenarios.md.
 
-#include <nlohmann/json.hpp>
 #include <string>
 
+#include "ctp/eval/scenario.h"
+#include "ctp/io/params_yaml.h"
 #include "ctp/io/yaml_reader.h"
-#include "ctp/sim/episode.h"
 
 namespace ctp::io {
 
-/// Parses a scenario; `base_dir` resolves a relative `intersection:` file name (or map file). Unknown fields and
-/// impossible values throw InvalidInputError naming the file, line, field and expectation.
-sim::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir);
-sim::Scenario load_scenario_file(const std::string& path);
-
-/// Every parameter of the scenario, resolved (written beside results).
-nlohmann::json to_json(const sim::Scenario& s);
+/// Parses a scenario; `base_dir` resolves a relative `intersection:` file name (or map file).
+/// Unknown fields and impossible values throw InvalidInputError naming the file, line, field and
+/// expectation.
+eval::Scenario parse_scenario(const YamlValue& root, const std::string& base_dir);
+eval::Scenario load_scenario_file(const std::string& path);
 
 /// `${NAME}` and `${NAME:-default}` replaced by the environment variable NAME (or the default when
 /// it is unset or empty), as in a scenario's `intersection.map`; throws InvalidInputError naming
@@ -27,12 +25,17 @@ std::string expand_variables(const std::string& text, const std::string& where);
 /// and is taken relative to `base_dir`. Errors name the file, line and field.
 ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir);
 
-/// `paths: ctp|baseline` and `solver: abt|pomcp` (scenario and sweep files); other values fail
-/// naming the file, line and field.
-lt::PathFamily parse_path_family(const YamlValue& v);
-lt::SolverKind parse_solver_kind(const YamlValue& v);
+/// An `intersection:` entry of a scenario or sweep file: a file name, a map movement or an inline
+/// intersection.
+ix::IntersectionSpec parse_intersection_entry(const YamlValue& x, const std::string& base_dir);
 
-/// Parses a planner section (also used by sweep files); `base_dir` resolves a relative `paths_file`.
-void parse_planner(const YamlValue& v, sim::Scenario& s, const std::string& base_dir);
+/// Reads a `planner:` section (also used by sweep files) into `s.planner`, `s.budget` and (for
+/// `ratios` and `paths_file`) `s.intersection.paths`, recording where each field was; `base_dir`
+/// resolves a relative `paths_file`. Not validated: the caller validates the whole file.
+void read_planner(const YamlValue& v, eval::Scenario& s, const std::string& base_dir, FieldLocations& where);
+
+/// The checks of a whole scenario: each section's fields, then that the intersection can be built
+/// and holds every vehicle's routes. Throws FieldError (or InvalidInputError, GeometryError).
+void validate_scenario(const eval::Scenario& s);
 
 }  // namespace ctp::io

@@ -58,15 +58,15 @@ oncoming:
 planner: {budget: {iterations: 300}}
 run: {seed: 3, time_limit_s: 40}
 )");
-  const sim::Scenario s = load_scenario_file(p.string());
+  const eval::Scenario s = load_scenario_file(p.string());
   ASSERT_NE(s.intersection.site, nullptr);
   EXPECT_EQ(s.intersection.ego_approach, ix::Arm::south);
-  const sim::EpisodeResult r = sim::run_episode(s);
-  EXPECT_EQ(r.outcome, sim::Outcome::goal);
-  EXPECT_FALSE(r.too_close) << r.min_distance_m;
-  ASSERT_TRUE(r.time_to_pass_s.has_value());
+  const sim::EpisodeResult r = eval::run_scenario(s);
+  EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal);
+  EXPECT_FALSE(r.metrics.too_close) << r.metrics.min_distance_m.value_or(-1.0);
+  ASSERT_TRUE(r.metrics.time_to_pass_s.has_value());
   // The resolved parameters say which map and movement, and which approach each arm is.
-  const nlohmann::json j = to_json(s);
+  const nlohmann::json j = eval::to_json(s);
   EXPECT_EQ(j["intersection"]["movement"], "N>W");
   EXPECT_EQ(j["intersection"]["arms"]["north"]["approach"], "S");
   EXPECT_NE(j["intersection"]["map"].get<std::string>().find("fourway.osm"), std::string::npos);
@@ -76,12 +76,12 @@ run: {seed: 3, time_limit_s: 40}
 // parameters; anything but a boolean is an error naming the field.
 TEST(ScenarioFile, CarFollowingIsARunField) {
   const MapScenario m("ctp_car_following");
-  sim::Scenario s = load_scenario_file(m.write("name: cf\nrun: {car_following: false}\n").string());
+  eval::Scenario s = load_scenario_file(m.write("name: cf\nrun: {car_following: false}\n").string());
   EXPECT_FALSE(s.world.car_following);
-  EXPECT_EQ(to_json(s)["run"]["car_following"], false);
+  EXPECT_EQ(eval::to_json(s)["run"]["car_following"], false);
   s = load_scenario_file(m.write("name: cf\n").string());
   EXPECT_TRUE(s.world.car_following);
-  EXPECT_EQ(to_json(s)["run"]["car_following"], true);
+  EXPECT_EQ(eval::to_json(s)["run"]["car_following"], true);
   EXPECT_NE(error_of(m.write("name: cf\nrun: {car_following: maybe}\n")).find("car_following"), std::string::npos);
 }
 
@@ -93,7 +93,7 @@ oncoming:
   - {approach: W, intention: straight, distance_m: 30, speed_mps: 6}
 planner: {budget: {iterations: 50}}
 )");
-  const sim::Scenario s = load_scenario_file(p.string());
+  const eval::Scenario s = load_scenario_file(p.string());
   ASSERT_EQ(s.oncoming.size(), 2u);
   EXPECT_EQ(s.oncoming[0].approach, ix::Arm::north);  // the southbound approach comes from the north
   EXPECT_EQ(s.oncoming[1].approach, ix::Arm::east);   // the westbound one from the east
@@ -136,7 +136,7 @@ oncoming:
 TEST(MapScenario, LearntRatiosPlugInThroughAPathsFile) {
   const MapScenario m("ctp_map_scenario_paths_file");
   fx::write_file(m.dir / "ratios_N_to_W.yaml", "paths:\n  ratios: [0.15, 0.4, 0.55]\n  min_turn_radius_m: 4.0\n");
-  sim::Scenario s = load_scenario_file(
+  eval::Scenario s = load_scenario_file(
       m.write("intersection: {map: maps/fourway.osm, movement: N>W}\nplanner: {paths_file: ratios_N_to_W.yaml}\n").string());
   EXPECT_EQ(s.intersection.paths.ratios, (std::vector<double>{0.15, 0.4, 0.55}));
   EXPECT_DOUBLE_EQ(s.intersection.paths.min_turn_radius_m, 4.0);

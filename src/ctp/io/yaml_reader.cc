@@ -25,7 +25,7 @@ YamlValue YamlValue::load_string(const std::string& text, const std::string& nam
 YamlValue::YamlValue(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
-std::string YamlValue::where() const {
+std::string YamlValue::location() const {
   std::string out = file_;
   if (node_ && node_.Mark().line >= 0) {
     // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on ":" + std::to_string(...).
@@ -34,6 +34,11 @@ std::string YamlValue::where() const {
     out += ':';
     out += std::to_string(node_.Mark().column + 1);
   }
+  return out;
+}
+
+std::string YamlValue::where() const {
+  std::string out = location();
   out += ": ";
   out += path_.empty() ? "(document)" : path_;
   return out;
@@ -57,6 +62,10 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 void YamlValue::expect_map(std::initializer_list<std::string_view> allowed) const {
+  expect_map(std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+void YamlValue::expect_map(std::span<const std::string_view> allowed) const {
   if (is_null()) return;  // an empty section: every field takes its default
   if (!node_.IsMap()) fail("expected a map of fields");
   std::vector<std::string> seen;

@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,12 +35,15 @@ class YamlValue {
 
   /// "file:line:col: field": the place to name in a message.
   std::string where() const;
+  /// "file:line:col" (just "file" for a node without a position).
+  std::string location() const;
   /// Throws InvalidInputError "where: what".
   [[noreturn]] void fail(const std::string& what) const;
 
   /// Requires a map whose keys are all in `allowed`; an unknown key is an error naming the
   /// accepted keys (and the closest one, for a misspelling).
   void expect_map(std::initializer_list<std::string_view> allowed) const;
+  void expect_map(std::span<const std::string_view> allowed) const;
   bool has(std::string_view key) const;
   /// A child that must exist.
   YamlValue at(std::string_view key) const;

@@ -7,30 +7,24 @@
 
 namespace ctp::lt {
 
-void FilterParams::validate(const std::string& where) const {
-  if (!(lateral_sigma_m >= 0.01 && lateral_sigma_m <= 10.0)) throw InvalidInputError(where + ".lateral_sigma_m: expected 0.01 to 10 m");
-  if (!(switch_prob >= 0.0 && switch_prob < 0.5)) throw InvalidInputError(where + ".switch_prob: expected in [0, 0.5)");
-  if (!(min_prob >= 0.0 && min_prob < 0.1)) throw InvalidInputError(where + ".min_prob: expected in [0, 0.1)");
-}
-
 IntentionFilter::IntentionFilter(FilterParams params) : params_(params) { params_.validate(); }
 
 namespace {
-void normalise(std::array<double, kIntentions>& p, const OtherVehicle& v, double floor) {
+void normalise(std::array<double, scene::kNumIntentions>& p, const scene::OtherVehicle& v, double floor) {
   double sum = 0.0;
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < scene::kNumIntentions; ++k) {
     if (!v.possible[static_cast<std::size_t>(k)]) p[static_cast<std::size_t>(k)] = 0.0;
     sum += p[static_cast<std::size_t>(k)];
   }
   if (!(sum > 0.0)) {
-    for (int k = 0; k < kIntentions; ++k) p[static_cast<std::size_t>(k)] = v.possible[static_cast<std::size_t>(k)] ? 1.0 : 0.0;
+    for (int k = 0; k < scene::kNumIntentions; ++k) p[static_cast<std::size_t>(k)] = v.possible[static_cast<std::size_t>(k)] ? 1.0 : 0.0;
     sum = 0.0;
     for (double x : p) sum += x;
   }
   for (double& x : p) x /= sum;
   // Floor every possible intention, then renormalise once.
   sum = 0.0;
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < scene::kNumIntentions; ++k) {
     auto& x = p[static_cast<std::size_t>(k)];
     if (v.possible[static_cast<std::size_t>(k)]) x = std::max(x, floor);
     sum += x;
@@ -39,28 +33,28 @@ void normalise(std::array<double, kIntentions>& p, const OtherVehicle& v, double
 }
 }  // namespace
 
-void IntentionFilter::add(const Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, kIntentions> prior) {
+void IntentionFilter::add(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior) {
   if (i != size()) throw Error("intention filter: vehicles must be added in scene order");
-  const OtherVehicle& v = scene.other(i);
+  const scene::OtherVehicle& v = scene.other(i);
   VehicleTrack t;
   t.p = prior;
   normalise(t.p, v, params_.min_prob);
   t.v_mps = v_mps;
   t.position = xy;
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < scene::kNumIntentions; ++k) {
     if (!v.possible[static_cast<std::size_t>(k)]) continue;
     t.s_m[static_cast<std::size_t>(k)] = v.routes[static_cast<std::size_t>(k)].to_frenet(xy).s_m;
   }
   tracks_.push_back(t);
 }
 
-void IntentionFilter::update(const Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s) {
+void IntentionFilter::update(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s) {
   VehicleTrack& t = tracks_.at(static_cast<std::size_t>(i));
-  const OtherVehicle& v = scene.other(i);
+  const scene::OtherVehicle& v = scene.other(i);
   const double n_possible = static_cast<double>(std::count(v.possible.begin(), v.possible.end(), true));
-  std::array<double, kIntentions> loglik{};
+  std::array<double, scene::kNumIntentions> loglik{};
   double best = -1e300;
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < scene::kNumIntentions; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     if (!v.possible[ku]) continue;
     const double seed = t.s_m[ku] + 0.5 * (t.v_mps + v_mps) * dt_s;
@@ -69,7 +63,7 @@ void IntentionFilter::update(const Scene& scene, int i, geom::Vec2 xy, double v_
     loglik[ku] = -0.5 * (f.d_m / params_.lateral_sigma_m) * (f.d_m / params_.lateral_sigma_m);
     best = std::max(best, loglik[ku]);
   }
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < scene::kNumIntentions; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     if (!v.possible[ku]) continue;
     const double predicted = (1.0 - params_.switch_prob) * t.p[ku] + params_.switch_prob / n_possible;

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "ctp/leftturn/scene.h"
+#include "ctp/common/params.h"
+#include "ctp/scene/scene.h"
 
 namespace ctp::lt {
 
@@ -17,13 +18,22 @@ struct FilterParams {
   double lateral_sigma_m = 0.5;  ///< spread of the observed position around a route
   double switch_prob = 0.005;    ///< probability per step that the intention changes
   double min_prob = 1e-4;        ///< no possible intention falls below this
-  /// Throws InvalidInputError naming the field.
-  void validate(const std::string& where = "planner.filter") const;
+
+  template <typename V>
+  void describe(V& v) {
+    v.field(lateral_sigma_m, {.name = "lateral_sigma_m", .unit = "m", .doc = "spread of the observed position around a route",
+                              .range = params::between(0.01, 10.0)});
+    v.field(switch_prob, {.name = "switch_prob", .doc = "probability per step that the intention changes (a change of mind)",
+                          .range = params::from_below(0.0, 0.5)});
+    v.field(min_prob, {.name = "min_prob", .doc = "no possible intention falls below this", .range = params::from_below(0.0, 0.1)});
+  }
+  /// Throws FieldError naming the field.
+  void validate(const std::string& where = "planner.filter") const { params::validate(*this, where); }
 };
 
 struct VehicleTrack {
-  std::array<double, kIntentions> p{};    ///< belief over intentions (sums to 1 over possible ones)
-  std::array<double, kIntentions> s_m{};  ///< arc length on each route
+  std::array<double, scene::kNumIntentions> p{};    ///< belief over intentions (sums to 1 over possible ones)
+  std::array<double, scene::kNumIntentions> s_m{};  ///< arc length on each route
   double v_mps = 0.0;
   geom::Vec2 position;
 };
@@ -33,9 +43,9 @@ class IntentionFilter {
   explicit IntentionFilter(FilterParams params = {});
   /// Starts tracking scene vehicle `i` (its index must be the next one), with `prior` over the
   /// possible intentions (renormalised).
-  void add(const Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, kIntentions> prior);
+  void add(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior);
   /// Folds one observation of vehicle `i` in, `dt_s` after the previous one.
-  void update(const Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s);
+  void update(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s);
   /// Makes the belief of vehicle i certain of intention k (an oracle's knowledge).
   void set_certain(int i, int k);
   const VehicleTrack& track(int i) const { return tracks_[static_cast<std::size_t>(i)]; }

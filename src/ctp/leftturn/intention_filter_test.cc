@@ -7,9 +7,9 @@ namespace {
 
 TEST(IntentionFilter, StaysAtThePriorWhileApproachingThenResolves) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene scene(x, PathFamily::ctp);
+  scene::Scene scene(x, scene::PathFamily::ctp);
   const int i = scene.add_vehicle(ix::Arm::north, 0);
-  for (int truth = 0; truth < kIntentions; ++truth) {
+  for (int truth = 0; truth < scene::kNumIntentions; ++truth) {
     IntentionFilter f;
     const geom::Path& route = scene.other(i).routes[static_cast<std::size_t>(truth)];
     double s = -30.0;
@@ -31,7 +31,7 @@ TEST(IntentionFilter, StaysAtThePriorWhileApproachingThenResolves) {
 
 TEST(IntentionFilter, FollowsAChangeOfMind) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene scene(x, PathFamily::ctp);
+  scene::Scene scene(x, scene::PathFamily::ctp);
   const int i = scene.add_vehicle(ix::Arm::north, 0);
   IntentionFilter f;
   f.add(scene, i, scene.other(i).routes[2].point_at(-20.0), 6.0, {0.05, 0.05, 0.9});  // confident: right

@@ -7,17 +7,15 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
-#include "ctp/leftturn/kinematics.h"
+#include "ctp/leftturn/policies.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::lt {
 
-namespace {
+using scene::speed_after;
+using scene::travel;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+namespace {
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6U) + (h >> 2U);
@@ -27,7 +25,7 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 
 std::uint64_t cell(double v, double size) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size))); }
 
-int sample_index(const std::array<double, kIntentions>& p, pomdp::Rng& rng) {
+int sample_index(const std::array<double, scene::kNumIntentions>& p, pomdp::Rng& rng) {
   const double u = rng.uniform() * (p[0] + p[1] + p[2]);
   if (u < p[0]) return 0;
   if (u < p[0] + p[1]) return 1;
@@ -36,56 +34,19 @@ int sample_index(const std::array<double, kIntentions>& p, pomdp::Rng& rng) {
 
 }  // namespace
 
-void ModelParams::validate(const std::string& where) const {
-  // Each value within what a road vehicle and its sensors can mean: beyond these bounds a value is
-  // a mistake (a decision step of 1e6 s, a top speed of 1e-9 m/s, a sensor cell of 1e-300 m).
-  auto within = [&](double v, double lo, double hi, const char* name, const char* unit) {
-    if (!(v >= lo && v <= hi)) {
-      throw InvalidInputError(where + "." + name + " = " + num(v) + ": expected " + num(lo) + " to " + num(hi) + " " + unit);
-    }
-  };
-  within(step_s, 0.01, 5.0, "step_s", "s");
-  if (!(discount > 0.0 && discount <= 1.0)) {
-    throw InvalidInputError(where + ".discount = " + num(discount) + ": expected a value in (0, 1]");
-  }
-  if (accelerations_mps2.empty() || accelerations_mps2.size() > 32) {
-    throw InvalidInputError(where + ".accelerations_mps2: expected 1 to 32 values");
-  }
+void ModelParams::check_relations(const std::string& where) const {
   for (std::size_t i = 1; i < accelerations_mps2.size(); ++i) {
     if (!(accelerations_mps2[i] > accelerations_mps2[i - 1])) {
-      throw InvalidInputError(where + ".accelerations_mps2[" + std::to_string(i) + "]: expected increasing values");
+      throw FieldError(where + ".accelerations_mps2[" + std::to_string(i) + "]", params::format_number(accelerations_mps2[i]),
+                       "expected increasing values");
     }
   }
-  if (accelerations_mps2.front() >= 0.0) throw InvalidInputError(where + ".accelerations_mps2: expected a braking (negative) value");
-  if (!(accelerations_mps2.front() >= -20.0 && accelerations_mps2.back() <= 20.0)) {
-    throw InvalidInputError(where + ".accelerations_mps2: expected values from -20 to 20 m/s^2");
+  if (accelerations_mps2.front() >= 0.0) {
+    throw FieldError(where + ".accelerations_mps2[0]", params::format_number(accelerations_mps2.front()), "expected a braking (negative) value");
   }
-  within(v_ref_mps, 0.1, 40.0, "v_ref_mps", "m/s");
-  within(max_speed_mps, 0.5, 40.0, "max_speed_mps", "m/s");
-  within(lateral_accel_max_mps2, 0.1, 15.0, "lateral_accel_max_mps2", "m/s^2");
-  within(safe_distance_m, 0.0, 20.0, "safe_distance_m", "m");
-  if (collision_substeps < 1 || collision_substeps > 50) {
-    throw InvalidInputError(where + ".collision_substeps = " + std::to_string(collision_substeps) + ": expected 1 to 50");
-  }
-  within(obs_cell_m, 0.001, 100.0, "obs_cell_m", "m");
-  within(obs_cell_mps, 0.001, 100.0, "obs_cell_mps", "m/s");
-  within(obs_noise_m, 0.0, 10.0, "obs_noise_m", "m");
-  within(obs_noise_mps, 0.0, 10.0, "obs_noise_mps", "m/s");
-  if (heuristic_steps < 0 || heuristic_steps > 400) {
-    throw InvalidInputError(where + ".heuristic_steps = " + std::to_string(heuristic_steps) + ": expected 0 to 400");
-  }
-  within(stop_margin_m, 0.0, 20.0, "stop_margin_m", "m");
-  // Rewards up to 1e12 in size: returns summed over a tree stay far from overflow and precision loss.
-  within(reward.collision, -1e12, 0.0, "reward.collision", "(reward units)");
-  within(reward.goal, 0.0, 1e12, "reward.goal", "(reward units)");
-  within(reward.speed_weight, 0.0, 1e12, "reward.speed_weight", "(reward units)");
-  within(reward.backwards, -1e12, 0.0, "reward.backwards", "(reward units)");
-  within(reward.lateral_weight, 0.0, 1e12, "reward.lateral_weight", "(reward units)");
-  within(reward.march_y, -1e12, 1e12, "reward.march_y", "(reward units)");
-  within(reward.march_x, -1e12, 1e12, "reward.march_x", "(reward units)");
 }
 
-Model::Model(const Scene& scene, ModelParams params, const RootBelief* belief)
+Model::Model(const scene::Scene& scene, ModelParams params, const RootBelief* belief)
     : scene_(&scene), params_(std::move(params)), belief_(belief) {
   params_.validate();
 }
@@ -120,7 +81,7 @@ int Model::commit_path(double s_m) const {
 
 OtherState Model::vehicle_at(const State& s, int i, double t_steps) const {
   if (i < s.n_others) return s.others[static_cast<std::size_t>(i)];
-  const OtherVehicle& v = scene_->other(i);
+  const scene::OtherVehicle& v = scene_->other(i);
   // The intention of an implicit vehicle: a fixed function of the particle id and the vehicle.
   std::uint64_t h = mix(mix(0x9e3779b97f4a7c15ULL, s.id), static_cast<std::uint64_t>(i));
   const double u = static_cast<double>(h >> 11U) * 0x1.0p-53 * (v.prior[0] + v.prior[1] + v.prior[2]);
@@ -133,7 +94,7 @@ OtherState Model::vehicle(const State& s, int i) const { return vehicle_at(s, i,
 
 pomdp::ChangeMask Model::change_for_new_vehicle(const State& s, int i) const {
   if (i < s.n_others) return pomdp::kChangeNone;
-  const OtherVehicle& v = scene_->other(i);
+  const scene::OtherVehicle& v = scene_->other(i);
   const OtherState o = vehicle(s, i);
   // Nearest approach of any of its routes to any ego path, in its own s.
   double first_conflict = std::numeric_limits<double>::infinity();
@@ -225,9 +186,9 @@ bool Model::too_close(const State& s, double t_steps, double margin_m, const Int
   const double re = scene_->ego_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle_at(s, i, t_steps);
-    const OtherVehicle& ov = scene_->other(i);
+    const scene::OtherVehicle& ov = scene_->other(i);
     const double ro = ov.radius_m;
-    for (int k = 0; k < kIntentions; ++k) {
+    for (int k = 0; k < scene::kNumIntentions; ++k) {
       if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
       const auto& table = ov.tables[static_cast<std::size_t>(k)];
       const geom::Vec2 c = table.point_at(o.s_m);
@@ -415,150 +376,6 @@ double Model::lateral_limit_speed(int path, double s_m) const {
   return k > 0.0 ? std::sqrt(params_.lateral_accel_max_mps2 / k) : std::numeric_limits<double>::infinity();
 }
 
-pomdp::Action Model::go_action(const State& s) const {
-  const int path = s.path >= 0 ? s.path : commit_path(s.ego_s_m);
-  double target = std::min({params_.v_ref_mps, params_.max_speed_mps, lateral_limit_speed(path, s.ego_s_m)});
-  // Brake early enough for the arc ahead.
-  const EgoPath& p = scene_->ego_path(path);
-  if (s.ego_s_m < p.turn_s_m) {
-    const double v_arc = std::min(target, lateral_limit_speed(path, p.turn_s_m));
-    const double dist = p.turn_s_m - s.ego_s_m;
-    target = std::min(std::max(target, 0.0), std::sqrt(v_arc * v_arc + 2.0 * 2.0 * dist));
-  }
-  const double a = std::clamp((target - s.ego_v_mps) / params_.step_s, params_.accelerations_mps2.front(), 2.0);
-  // Round towards the gentler action so that the target is not overshot.
-  int idx = accel_index(a);
-  if (params_.accelerations_mps2[static_cast<std::size_t>(idx)] > a && idx > 0) --idx;
-  return encode(idx, s.path < 0 && scene_->num_paths() > 1);
-}
-
-namespace {
-/// Where the yielding policy stops when it is already past its comfortable stop point: this far
-/// before a conflict region; positions within kEdgeTol_m of a stop point count as at it (an ego
-/// that stopped there must not be taken as unable to stop, which sent it on into the region). The
-/// tolerance is for the centimetre a real stop (or another integrator) may differ from the
-/// model's: at 1 mm, an ego the world's trapezoid integration had stopped 2 mm past the point was
-/// sent on in front of a left-turner. It stays well inside the gap, so a stop within it is still
-/// short of the region.
-constexpr double kEdgeGap_m = 0.05;
-constexpr double kEdgeTol_m = 0.01;
-}  // namespace
-
-pomdp::Action Model::yield_action(const State& s, const IntentionMask* mask) const {
-  const int path = wait_path(s);
-  const double v = s.ego_v_mps;
-  // Time for the ego to get from s to s_target going (accelerating at 2 m/s^2 up to v_ref).
-  auto ego_time_to = [&](double s_target) {
-    const double d = std::max(0.0, s_target - s.ego_s_m);
-    const double vr = std::max(params_.v_ref_mps, v);
-    const double t_acc = (vr - v) / 2.0;
-    const double d_acc = v * t_acc + t_acc * t_acc;
-    if (d <= d_acc) return (-v + std::sqrt(v * v + 4.0 * d)) / 2.0;
-    return t_acc + (d - d_acc) / vr;
-  };
-  constexpr double kGap_s = 1.5;
-  double stop_at = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < scene_->num_others(); ++i) {
-    const OtherState o = vehicle(s, i);
-    for (int k = 0; k < kIntentions; ++k) {
-    if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
-    for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
-      if (s.ego_s_m >= c.ego_s.end_m) continue;          // the ego is past this region
-      if (o.s_m >= c.other_s.end_m) continue;            // the other vehicle has cleared it
-      const double t_other = o.s_m >= c.other_s.begin_m ? 0.0
-                             : o.v_mps > 1e-6          ? (c.other_s.begin_m - o.s_m) / o.v_mps
-                                                       : std::numeric_limits<double>::infinity();
-      const double t_ego_clear = ego_time_to(c.ego_s.end_m + 0.5 * scene_->ego_size().length_m);
-      if (t_other > t_ego_clear + kGap_s) continue;      // the ego clears the region well before
-      double target = c.ego_s.begin_m - params_.stop_margin_m;
-      if (s.ego_s_m > target) {
-        // Past the comfortable stop point: stop at the region's edge if hard braking still can
-        // (an ego already standing at the edge can: it stays), else the ego is committed and the
-        // best it can do is clear the region.
-        const double brake = -params_.accelerations_mps2.front();
-        const double edge = c.ego_s.begin_m - kEdgeGap_m;
-        const double stop_s = s.ego_s_m + v * v / (2.0 * brake);
-        if (stop_s > edge + kEdgeTol_m) continue;
-        target = std::max(edge, stop_s);
-      }
-      stop_at = std::min(stop_at, target);
-    }
-    }
-  }
-  if (!std::isfinite(stop_at)) return go_action(s);
-  // Never wait inside another region that some vehicle has still to cross: move the stop point
-  // back before it if braking allows, else keep going and clear the regions.
-  const double brake = -params_.accelerations_mps2.front();
-  const double reach = s.ego_s_m + v * v / (2.0 * brake);
-  for (bool moved = true; moved;) {
-    moved = false;
-    for (int i = 0; i < scene_->num_others(); ++i) {
-      const OtherState o = vehicle(s, i);
-      for (int k = 0; k < kIntentions; ++k) {
-        if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
-        for (const ix::ConflictRegion& c : scene_->other(i).conflicts[static_cast<std::size_t>(path)][static_cast<std::size_t>(k)]) {
-          if (o.s_m >= c.other_s.end_m) continue;
-          if (stop_at > c.ego_s.begin_m - kEdgeGap_m + kEdgeTol_m && stop_at < c.ego_s.end_m) {
-            stop_at = c.ego_s.begin_m - kEdgeGap_m;
-            moved = true;
-          }
-        }
-      }
-    }
-  }
-  if (reach > stop_at + kEdgeTol_m && s.ego_s_m > stop_at - kEdgeGap_m) return go_action(s);
-  // The largest acceleration after which the ego can still stop before stop_at: comfortably
-  // (2 m/s^2) if it can, else with the hardest braking.
-  const double comfort = std::min(2.0, brake);
-  const double dt = params_.step_s;
-  const int path_now = s.path;
-  for (double b : {comfort, brake}) {
-    for (int i = params_.num_accels() - 1; i >= 0; --i) {
-      const double a_cmd = params_.accelerations_mps2[static_cast<std::size_t>(i)];
-      if (a_cmd > 1.0) continue;  // creeping, not launching
-      const double a = scene_->effective_accel(path_now, s.ego_s_m, v, a_cmd, dt, params_.accelerations_mps2.front());
-      const double s1 = s.ego_s_m + travel(v, a, dt, params_.max_speed_mps);
-      const double v1 = speed_after(v, a, dt, params_.max_speed_mps);
-      if (s1 + v1 * v1 / (2.0 * b) <= stop_at + 1e-6) return encode(i, false);
-    }
-  }
-  return encode(0, false);
-}
-
-bool Model::avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                      const OtherMotion* motion) const {
-  State x = move(s, a, &mask, motion);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, yield_action(x, &mask), &mask, motion);
-  return x.status != Status::collision;
-}
-
-int Model::continuation(const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
-                        pomdp::Action* plan, const OtherMotion* motion) const {
-  int n = 0;
-  plan[n++] = a;
-  State x = move(s, a, &mask, motion);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) {
-    const pomdp::Action next = go ? go_action(x) : yield_action(x, &mask);
-    plan[n++] = next;
-    x = move(x, next, &mask, motion);
-  }
-  return n;
-}
-
-bool Model::survives(const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
-                     const OtherMotion* motion) const {
-  State x = s;
-  for (int k = 0; k < n && x.status == Status::running; ++k) x = move(x, plan[k], &mask, motion);
-  return x.status != Status::collision;
-}
-
-bool Model::clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                        const OtherMotion* motion) const {
-  State x = move(s, a, &mask, motion);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = move(x, go_action(x), &mask, motion);
-  return x.status != Status::collision;
-}
-
 double Model::heuristic(const State& s) const {
   if (s.status != Status::running) return 0.0;
   pomdp::Rng unused(0);
@@ -568,7 +385,7 @@ double Model::heuristic(const State& s) const {
     double value = 0.0;
     double g = 1.0;
     for (int k = 0; k < params_.heuristic_steps && x.status == Status::running; ++k) {
-      const pomdp::Action a = policy == 0 ? go_action(x) : yield_action(x);
+      const pomdp::Action a = policy == 0 ? go_action(*this, x) : yield_action(*this, x);
       const State n = next_state(x, a, unused);
       value += g * reward(x, a, n);
       g *= params_.discount;

@@ -10,13 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "ctp/leftturn/scene.h"
+#include "ctp/common/params.h"
+#include "ctp/scene/scene.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
 
 namespace ctp::lt {
 
 /// Reward weights (paper, Section III.C): R = R_c + R_g + R_v + R_m + R_r, plus a comfort term.
+/// Up to 1e12 in size: returns summed over a tree stay far from overflow and precision loss.
 struct RewardParams {
   double collision = -4.0e6;       ///< R_c, when the footprints come closer than safe_distance_m
   double goal = 4.0e6;             ///< R_g, when s passes the goal
@@ -25,8 +27,23 @@ struct RewardParams {
   double march_x = -10.0;
   double backwards = -3.0e4;       ///< R_r, when an action would take the speed below zero
   double lateral_weight = 1.0e3;   ///< comfort: -lateral_weight (v^2 kappa - lateral_accel_max)^2 above the limit
+
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(collision, {.name = "collision", .unit = "reward", .doc = "R_c: footprints closer than safe_distance_m", .range = between(-1e12, 0.0)});
+    v.field(goal, {.name = "goal", .unit = "reward", .doc = "R_g: the ego reaches its goal", .range = between(0.0, 1e12)});
+    v.field(speed_weight, {.name = "speed_weight", .unit = "reward", .doc = "R_v = -speed_weight (v - v_ref)^2", .range = between(0.0, 1e12)});
+    v.field(march_y, {.name = "march_y", .unit = "reward", .doc = "R_m = march_y y + march_x x in the marching frame", .range = between(-1e12, 1e12)});
+    v.field(march_x, {.name = "march_x", .unit = "reward", .doc = "see march_y", .range = between(-1e12, 1e12)});
+    v.field(backwards, {.name = "backwards", .unit = "reward", .doc = "R_r: an action that would take the speed below zero", .range = between(-1e12, 0.0)});
+    v.field(lateral_weight, {.name = "lateral_weight", .unit = "reward",
+                             .doc = "comfort: -lateral_weight (v^2 kappa - lateral_accel_max)^2 above the limit", .range = between(0.0, 1e12)});
+  }
 };
 
+/// Each bound is what a road vehicle and its sensors can mean: beyond it a value is a mistake (a
+/// decision step of 1e6 s, a top speed of 1e-9 m/s, a sensor cell of 1e-300 m).
 struct ModelParams {
   double step_s = 0.5;                    ///< decision period (2 Hz, as in the authors' later work)
   double discount = 0.98;                 ///< per step
@@ -45,8 +62,34 @@ struct ModelParams {
   RewardParams reward{};
 
   int num_accels() const { return static_cast<int>(accelerations_mps2.size()); }
-  /// Throws InvalidInputError naming the field (prefixed by `where`).
-  void validate(const std::string& where = "planner.model") const;
+
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(step_s, {.name = "step_s", .unit = "s", .doc = "decision period (2 Hz, as in the authors' later work)", .range = between(0.01, 5.0)});
+    v.field(discount, {.name = "discount", .doc = "per step", .range = params::above_to(0.0, 1.0)});
+    v.field(accelerations_mps2, {.name = "accelerations_mps2", .unit = "m/s^2",
+                                 .doc = "the ego's commands, increasing, the first a braking one (action id = index + count x turn flag)",
+                                 .range = between(-20.0, 20.0), .min_items = 1, .max_items = 32});
+    v.field(v_ref_mps, {.name = "v_ref_mps", .unit = "m/s", .doc = "desired speed through the turn", .range = between(0.1, 40.0)});
+    v.field(max_speed_mps, {.name = "max_speed_mps", .unit = "m/s", .doc = "the ego's top speed", .range = between(0.5, 40.0)});
+    v.field(lateral_accel_max_mps2, {.name = "lateral_accel_max_mps2", .unit = "m/s^2",
+                                     .doc = "comfortable lateral acceleration on the arcs (the curve-speed limit)", .range = between(0.1, 15.0)});
+    v.field(safe_distance_m, {.name = "safe_distance_m", .unit = "m",
+                              .doc = "footprint clearance below which R_c applies (0.5 m over the world's 0.5 m)", .range = between(0.0, 20.0)});
+    v.field(collision_substeps, {.name = "collision_substeps", .doc = "clearance checked this many times per step", .range = between(1, 50)});
+    v.field(obs_cell_m, {.name = "obs_cell_m", .unit = "m", .doc = "observation cell for branching: position", .range = between(0.001, 100.0)});
+    v.field(obs_cell_mps, {.name = "obs_cell_mps", .unit = "m/s", .doc = "observation cell for branching: speed", .range = between(0.001, 100.0)});
+    v.field(obs_noise_m, {.name = "obs_noise_m", .unit = "m", .doc = "observation noise of the model: position (robustness runs)", .range = between(0.0, 10.0)});
+    v.field(obs_noise_mps, {.name = "obs_noise_mps", .unit = "m/s", .doc = "observation noise of the model: speed", .range = between(0.0, 10.0)});
+    v.field(heuristic_steps, {.name = "heuristic_steps", .doc = "look-ahead of the leaf heuristic and the shield's checks (steps)", .range = between(0, 400)});
+    v.field(stop_margin_m, {.name = "stop_margin_m", .unit = "m", .doc = "the yielding policy stops this far before a conflict region", .range = between(0.0, 20.0)});
+    v.group(reward, {.name = "reward", .doc = "reward weights"});
+  }
+  /// The accelerations increasing, the first a braking one.
+  void check_relations(const std::string& where) const;
+  /// Throws FieldError naming the field (prefixed by `where`).
+  void validate(const std::string& where = "planner.model") const { params::validate(*this, where); }
 };
 
 enum class Status : std::uint8_t { running = 0, goal = 1, collision = 2 };
@@ -71,7 +114,7 @@ struct State {
   Status status = Status::running;
   std::uint16_t step = 0;       ///< decision step of the episode this state is at
   std::uint32_t id = 0;         ///< particle id, kept along a history
-  std::array<OtherState, kMaxOthers> others{};
+  std::array<OtherState, scene::kMaxOthers> others{};
   bool operator==(const State&) const = default;
 };
 
@@ -86,7 +129,7 @@ struct ObservedVehicle {
 struct Observation {
   std::int8_t ego_path = -1;
   std::uint8_t n_others = 0;
-  std::array<ObservedVehicle, kMaxOthers> others{};
+  std::array<ObservedVehicle, scene::kMaxOthers> others{};
   bool operator==(const Observation&) const = default;
 };
 
@@ -99,15 +142,15 @@ struct RootBelief {
   std::int8_t path = -1;
   std::uint8_t n_others = 0;
   struct Vehicle {
-    std::array<double, kIntentions> p{};
-    std::array<double, kIntentions> s_m{};
+    std::array<double, scene::kNumIntentions> p{};
+    std::array<double, scene::kNumIntentions> s_m{};
     double v_mps = 0.0;
   };
-  std::array<Vehicle, kMaxOthers> others{};
+  std::array<Vehicle, scene::kMaxOthers> others{};
 };
 
-/// Per vehicle, a bit mask of the intentions to consider (bit k: ix::kIntentions[k]).
-using IntentionMask = std::array<std::uint8_t, kMaxOthers>;
+/// Per vehicle, a bit mask of the intentions to consider (bit k: ix::scene::kNumIntentions[k]).
+using IntentionMask = std::array<std::uint8_t, scene::kMaxOthers>;
 
 /// How the planner's safety checks may move the other vehicles besides the model's constant
 /// speed: changing speed at `accel_mps2` until each vehicle reaches its limit, then keeping it.
@@ -116,7 +159,7 @@ using IntentionMask = std::array<std::uint8_t, kMaxOthers>;
 /// speed drifts does. The planner's checks pass only if they pass under every motion it uses.
 struct OtherMotion {
   double accel_mps2 = -2.0;
-  std::array<double, kMaxOthers> limit_mps{};  ///< per vehicle: the floor (slowing) or ceiling (speeding up)
+  std::array<double, scene::kMaxOthers> limit_mps{};  ///< per vehicle: the floor (slowing) or ceiling (speeding up)
 
   /// Slowing at `decel_mps2` down to `floor_mps`, never below a vehicle's speed in `s`.
   static OtherMotion slowing(const State& s, double decel_mps2, double floor_mps);
@@ -137,10 +180,10 @@ class Model {
 
   /// `scene` and `belief` must outlive the model; the belief is read by sample_initial and
   /// generate_particles (the planner updates it before each real step).
-  Model(const Scene& scene, ModelParams params, const RootBelief* belief);
+  Model(const scene::Scene& scene, ModelParams params, const RootBelief* belief);
 
   const ModelParams& params() const { return params_; }
-  const Scene& scene() const { return *scene_; }
+  const scene::Scene& scene() const { return *scene_; }
   ActionParts decode(pomdp::Action a) const;
   pomdp::Action encode(int accel_index, bool turn) const;
   /// The accel index whose value is nearest `accel_mps2`.
@@ -178,34 +221,13 @@ class Model {
   /// that the last one, whose straight part is the approach line an uncommitted ego follows (it can
   /// creep past the earlier CTPs and still turn at a later one).
   int wait_path(const State& s) const { return s.path >= 0 ? s.path : scene_->num_paths() - 1; }
-  /// The yielding policy: stop before the first conflict region still threatened (never inside
-  /// another region still to be crossed), go when clear. With a mask, against every intention the
-  /// mask allows for each vehicle at once (the planner's safety shield and fallback).
-  pomdp::Action yield_action(const State& s, const IntentionMask* mask = nullptr) const;
-  /// True if, after `a`, one yielding continuation avoids every vehicle on every route its mask
-  /// allows, over `steps` steps (constant speeds).
-  bool avoidable(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                 const OtherMotion* motion = nullptr) const;
-  /// True if, after `a`, going on with the going policy keeps the safe distance from every vehicle
-  /// on every route its mask allows, over `steps` steps (constant speeds): the way is clear
-  /// whatever they intend.
-  bool clear_to_go(const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
-                   const OtherMotion* motion = nullptr) const;
-  /// The ego's actions over `steps` steps after `a` (into `plan`, which holds `steps` + 1 actions):
-  /// `a`, then the yielding policy against every intention `mask` allows (`go` false) or the going
-  /// policy (`go` true), from `s` at constant speeds. The plan depends on the mask, not on which
-  /// intention is true; returns the number of actions written (fewer if the episode ends).
-  int continuation(const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
-                   pomdp::Action* plan, const OtherMotion* motion = nullptr) const;
-  /// True if the ego executing `plan` (n actions) from `s` avoids every vehicle on every route `mask` allows.
-  bool survives(const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
-                const OtherMotion* motion = nullptr) const;
   /// One step of the planner's checks: collisions against every route `mask` allows (null: the
   /// state's intentions, as next_state); with `motion`, the other vehicles change speed as it says
   /// instead of keeping it.
   State move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion = nullptr) const;
-  /// The going policy: commit and accelerate towards v_ref (within the comfort limit).
-  pomdp::Action go_action(const State& s) const;
+  /// The curve speed ahead: sqrt(lateral_accel_max / kappa) for the sharpest curvature within 6 m
+  /// past s on `path` (infinity on a straight).
+  double lateral_limit_speed(int path, double s_m) const;
 
   /// The ego's motion over one step of `a` from `s` (as next_state moves it): distance covered
   /// and speed at the end of the step.
@@ -224,13 +246,12 @@ class Model {
   pomdp::Action canonical_action(const State& s, pomdp::Action a) const;
 
  private:
-  double lateral_limit_speed(int path, double s_m) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
   bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask = nullptr) const;
   OtherState vehicle_at(const State& s, int i, double t_steps) const;
   double march_reward(int path, double s_m) const;
 
-  const Scene* scene_;
+  const scene::Scene* scene_;
   ModelParams params_;
   const RootBelief* belief_;
 };

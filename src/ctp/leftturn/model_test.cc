@@ -1,4 +1,6 @@
 #include "ctp/leftturn/model.h"
+#include "ctp/leftturn/policies.h"
+#include "ctp/leftturn/shield.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +15,7 @@ namespace {
 
 struct Fixture {
   ix::Intersection x{ix::IntersectionSpec{}};
-  Scene scene{x, PathFamily::ctp};
+  scene::Scene scene{x, scene::PathFamily::ctp};
   RootBelief belief{};
   Model model{scene, ModelParams{}, &belief};
 
@@ -74,7 +76,7 @@ TEST(LeftTurnModel, LegalActionsDependOnCommitment) {
   f.model.legal_actions(s, list);
   EXPECT_EQ(list.size(), 9U);  // once committed the turn flag is gone: no duplicate actions
   // The baseline has one path: never a turn flag.
-  Scene base(f.x, PathFamily::baseline);
+  scene::Scene base(f.x, scene::PathFamily::baseline);
   RootBelief b;
   Model m(base, ModelParams{}, &b);
   pomdp::Rng rng(0);
@@ -244,7 +246,7 @@ TEST(LeftTurnModel, HeuristicSeesTheGoalAndTheDanger) {
   EXPECT_GT(f.model.heuristic(blocked), 0.0);
   pomdp::Rng rng(0);
   State x = blocked;
-  for (int k = 0; k < 40 && x.status == Status::running; ++k) x = f.model.next_state(x, f.model.yield_action(x), rng);
+  for (int k = 0; k < 40 && x.status == Status::running; ++k) x = f.model.next_state(x, yield_action(f.model, x), rng);
   EXPECT_NE(x.status, Status::collision);
 }
 
@@ -259,7 +261,7 @@ TEST(LeftTurnModel, AnUncommittedEgoWaitsOnTheApproachLineBeyondTheEarlierCtps) 
   // region.
   pomdp::Rng rng(0);
   State x = f.state(-10.0, 5.0, -30.0, 8.0, kStraight);
-  for (int k = 0; k < 7 && x.status == Status::running; ++k) x = f.model.next_state(x, f.model.yield_action(x), rng);
+  for (int k = 0; k < 7 && x.status == Status::running; ++k) x = f.model.next_state(x, yield_action(f.model, x), rng);
   ASSERT_EQ(x.status, Status::running);
   EXPECT_LT(x.ego_v_mps, 2.5);  // braking to a stop
   EXPECT_EQ(x.path, -1);
@@ -274,14 +276,14 @@ TEST(LeftTurnModel, ClearToGoOnlyWhenEveryPlausibleIntentionLeavesTheWayFree) {
   const int go = f.model.accel_index(2.0);
   const IntentionMask all{0b111};
   // The oncoming vehicle far away and slow: going now is clear whatever it intends.
-  EXPECT_TRUE(f.model.clear_to_go(f.state(-2.0, 6.0, -120.0, 5.0, kStraight), f.model.encode(go, true), all, 24));
+  EXPECT_TRUE(clear_to_go(f.model, f.state(-2.0, 6.0, -120.0, 5.0, kStraight), f.model.encode(go, true), all, 24));
   // Close and fast: going now is not clear if it goes straight (the mask allows it) ...
-  EXPECT_FALSE(f.model.clear_to_go(f.state(-2.0, 6.0, -12.0, 9.0, kStraight), f.model.encode(go, true), all, 24));
+  EXPECT_FALSE(clear_to_go(f.model, f.state(-2.0, 6.0, -12.0, 9.0, kStraight), f.model.encode(go, true), all, 24));
   // ... but is if it can only take a route that never meets ctp1 (where the turn commits to).
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < scene::kNumIntentions; ++k) {
     if (!f.scene.other(0).conflicts[0][static_cast<std::size_t>(k)].empty()) continue;
     const IntentionMask only{static_cast<std::uint8_t>(1U << k)};
-    EXPECT_TRUE(f.model.clear_to_go(f.state(-2.0, 6.0, -12.0, 9.0, k), f.model.encode(go, true), only, 24)) << k;
+    EXPECT_TRUE(clear_to_go(f.model, f.state(-2.0, 6.0, -12.0, 9.0, k), f.model.encode(go, true), only, 24)) << k;
   }
 }
 
@@ -298,17 +300,17 @@ TEST(LeftTurnModel, AContinuationPlanIsTheYieldingPolicyAndFixedAcrossHypotheses
         f.model.legal_actions(s, list);
         for (const pomdp::Action act : list) {
           // The yielding plan replayed against every intention is avoidable() itself.
-          const int n = f.model.continuation(s, act, all, 24, false, plan.data());
+          const int n = continuation(f.model, s, act, all, 24, false, plan.data());
           ASSERT_GE(n, 1);
           EXPECT_EQ(plan[0], act);
-          const bool safe_all = f.model.survives(s, plan.data(), n, all);
-          EXPECT_EQ(safe_all, f.model.avoidable(s, act, all, 24)) << ego_s << " " << ego_v << " " << other_s << " " << act;
+          const bool safe_all = survives(f.model, s, plan.data(), n, all);
+          EXPECT_EQ(safe_all, avoidable(f.model, s, act, all, 24)) << ego_s << " " << ego_v << " " << other_s << " " << act;
           // A plan that avoids every route avoids each one alone.
           int survived = 0;
-          for (int k = 0; k < kIntentions; ++k) {
+          for (int k = 0; k < scene::kNumIntentions; ++k) {
             State h = s;
             h.others[0].intention = static_cast<std::uint8_t>(k);
-            const bool ok = f.model.survives(h, plan.data(), n, IntentionMask{static_cast<std::uint8_t>(1U << k)});
+            const bool ok = survives(f.model, h, plan.data(), n, IntentionMask{static_cast<std::uint8_t>(1U << k)});
             if (safe_all) {
               EXPECT_TRUE(ok) << k;
             }
@@ -334,10 +336,10 @@ TEST(LeftTurnModel, AnEgoStoppedAtARegionsEdgeWaitsThere) {
   for (double gap : {0.05, 0.0505, 0.0495, 0.045, 0.041}) {  // at the stop point, and within its tolerance either side
     State s = f.state(c.ego_s.begin_m - gap, 0.0, c.other_s.begin_m - 6.0, 10.0, kStraight);
     s.path = 0;
-    const ActionParts a = f.model.decode(f.model.yield_action(s));
+    const ActionParts a = f.model.decode(yield_action(f.model, s));
     EXPECT_LE(a.accel_mps2, 0.0) << gap;
     // And it stays clear of the vehicle while it passes.
-    EXPECT_TRUE(f.model.avoidable(s, f.model.yield_action(s), IntentionMask{1U << kStraight}, 24)) << gap;
+    EXPECT_TRUE(avoidable(f.model, s, yield_action(f.model, s), IntentionMask{1U << kStraight}, 24)) << gap;
   }
 }
 
@@ -375,8 +377,8 @@ TEST(LeftTurnModel, SlowingOtherVehiclesMoveLessAndTheChecksSeeIt) {
       EXPECT_LE(w.others[0].v_mps, other_v + 1e-5);
       EXPECT_EQ(w.ego_s_m, c.ego_s_m);
     }
-    const bool constant = f.model.avoidable(s, a, all, 24);
-    const bool slowing = f.model.avoidable(s, a, all, 24, &slow);
+    const bool constant = avoidable(f.model, s, a, all, 24);
+    const bool slowing = avoidable(f.model, s, a, all, 24, &slow);
     differs += constant != slowing ? 1 : 0;
     // Slowing changes nothing for a vehicle already at or below the floor speed.
     if (other_v <= floor_mps) {
@@ -405,79 +407,9 @@ TEST(LeftTurnModel, SpeedingOtherVehiclesMoveFurtherAndTheChecksSeeIt) {
       EXPECT_NEAR(w.others[0].v_mps, std::min(other_v + 3.0, other_v + 1.0 * 0.5 * (k + 1)), 1e-4);
       EXPECT_EQ(w.ego_s_m, c.ego_s_m);
     }
-    differs += f.model.avoidable(s, a, all, 24) != f.model.avoidable(s, a, all, 24, &fast) ? 1 : 0;
+    differs += avoidable(f.model, s, a, all, 24) != avoidable(f.model, s, a, all, 24, &fast) ? 1 : 0;
   });
   EXPECT_GT(differs, 0);
-}
-
-// The conflict regions of two vehicles, region by region: same count, same ego and other spans.
-void expect_same_conflicts(const OtherVehicle& a, const OtherVehicle& b) {
-  ASSERT_EQ(a.conflicts.size(), b.conflicts.size());
-  for (std::size_t p = 0; p < b.conflicts.size(); ++p) {
-    for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
-      ASSERT_EQ(a.conflicts[p][k].size(), b.conflicts[p][k].size());
-      for (std::size_t r = 0; r < b.conflicts[p][k].size(); ++r) {
-        EXPECT_EQ(a.conflicts[p][k][r].ego_s.begin_m, b.conflicts[p][k][r].ego_s.begin_m);
-        EXPECT_EQ(a.conflicts[p][k][r].ego_s.end_m, b.conflicts[p][k][r].ego_s.end_m);
-        EXPECT_EQ(a.conflicts[p][k][r].other_s.begin_m, b.conflicts[p][k][r].other_s.begin_m);
-        EXPECT_EQ(a.conflicts[p][k][r].other_s.end_m, b.conflicts[p][k][r].other_s.end_m);
-      }
-    }
-  }
-}
-
-TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene a(x, PathFamily::ctp);
-  a.add_vehicle(ix::Arm::north, 0);
-  a.set_appearance(0, 3, -20.0, 7.0, {0.2, 0.5, 0.3});
-  const int second = a.add_vehicle(ix::Arm::north, 0);  // copied from the first
-  Scene b(x, PathFamily::ctp);
-  b.add_vehicle(ix::Arm::north, 0);                     // computed afresh
-  const OtherVehicle& copied = a.other(second);
-  const OtherVehicle& fresh = b.other(0);
-  EXPECT_EQ(copied.appear_step, 0);                     // its own appearance, not the first's
-  EXPECT_EQ(copied.prior, fresh.prior);
-  expect_same_conflicts(copied, fresh);
-  for (std::size_t k = 0; k < static_cast<std::size_t>(kIntentions); ++k) {
-    EXPECT_EQ(copied.routes[k].length_m(), fresh.routes[k].length_m());
-  }
-  // A different size is computed, not copied.
-  const int big = a.add_vehicle(ix::Arm::north, 0, VehicleSize{12.0, 2.5});
-  EXPECT_NE(a.other(big).conflicts[0][1].front().ego_s.begin_m, fresh.conflicts[0][1].front().ego_s.begin_m);
-}
-
-TEST(Scene, PrecomputedLanesGiveTheSameGeometry) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene a(x, PathFamily::ctp);
-  EXPECT_EQ(a.precompute_lanes(), 6);  // three other arms, two inbound lanes each
-  EXPECT_EQ(a.precompute_lanes(), 0);  // already known
-  Scene b(x, PathFamily::ctp);
-  for (ix::Arm arm : {ix::Arm::north, ix::Arm::east, ix::Arm::west}) {
-    for (int lane : {0, 1}) {
-      const OtherVehicle& pa = a.other(a.add_vehicle(arm, lane));
-      const OtherVehicle& pb = b.other(b.add_vehicle(arm, lane));
-      expect_same_conflicts(pa, pb);
-      if (a.num_others() == kMaxOthers) break;
-    }
-  }
-}
-
-TEST(LeftTurnModel, MarchingFrameIsTheApproachFrame) {
-  Fixture f;
-  const geom::Vec2 a = f.scene.marching_xy(f.scene.turn().zone.A);
-  EXPECT_NEAR(a.x, 0.0, 1e-12);
-  EXPECT_NEAR(a.y, 0.0, 1e-12);
-  const geom::Vec2 goal = f.scene.marching_xy(f.scene.turn().goal);
-  EXPECT_NEAR(goal.y, 12.75, 1e-9);
-  EXPECT_LT(goal.x, -20.0);  // the turn goes towards -x
-  ix::IntersectionSpec lhs;
-  lhs.traffic = ix::TrafficSide::left;
-  const ix::Intersection lx{lhs};
-  const Scene ls(lx, PathFamily::ctp);
-  const geom::Vec2 lgoal = ls.marching_xy(ls.turn().goal);
-  EXPECT_NEAR(lgoal.x, goal.x, 1e-9);  // mirrored traffic: the same marching coordinates
-  EXPECT_NEAR(lgoal.y, goal.y, 1e-9);
 }
 
 TEST(ModelParams, BadValuesNameTheField) {
@@ -522,7 +454,7 @@ namespace {
 
 TEST(LeftTurnModel, AVehicleThatAppearsLaterIsImplicitInOlderStates) {
   ix::Intersection x{ix::IntersectionSpec{}};
-  Scene scene(x, PathFamily::ctp);
+  scene::Scene scene(x, scene::PathFamily::ctp);
   RootBelief belief;
   belief.ego_s_m = -20.0;
   belief.ego_v_mps = 5.0;

@@ -3,26 +3,26 @@
 #include <gtest/gtest.h>
 
 #include "ctp/common/error.h"
-#include "ctp/leftturn/kinematics.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::lt {
 namespace {
 
-/// Moves the ego over one decision step as the model and the world do (lt::travel: exact when it
+/// Moves the ego over one decision step as the model and the world do (scene::travel: exact when it
 /// stops inside the step).
 void move_ego(double& s_m, double& v_mps, double a_mps2) {
   const PlannerParams p;
-  s_m += travel(v_mps, a_mps2, p.model.step_s, p.model.max_speed_mps);
-  v_mps = speed_after(v_mps, a_mps2, p.model.step_s, p.model.max_speed_mps);
+  s_m += scene::travel(v_mps, a_mps2, p.model.step_s, p.model.max_speed_mps);
+  v_mps = scene::speed_after(v_mps, a_mps2, p.model.step_s, p.model.max_speed_mps);
 }
 
-PlannerInput input(double ego_s, double ego_v, int path, const Scene* scene_for_routes, double other_s, int intention) {
-  PlannerInput in;
+scene::Perception input(double ego_s, double ego_v, int path, const scene::Scene* scene_for_routes, double other_s, int intention) {
+  scene::Perception in;
   in.ego_s_m = ego_s;
   in.ego_v_mps = ego_v;
   in.ego_path = path;
   if (scene_for_routes != nullptr) {
-    PerceivedVehicle v;
+    scene::PerceivedVehicle v;
     v.id = 7;
     v.approach = ix::Arm::north;
     v.lane = 0;
@@ -35,7 +35,7 @@ PlannerInput input(double ego_s, double ego_v, int path, const Scene* scene_for_
 
 TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   auto run = [&] {
     PlannerParams p;
@@ -62,7 +62,7 @@ TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
 // of the belief, and reports that share.
 TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   int trapped = 0;
   for (double ego_s : {-3.0, -1.0, 1.0, 3.0}) {
@@ -70,7 +70,7 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
       for (double other_s : {-22.0, -16.0, -10.0}) {
         PlannerParams p;
         Planner planner(x, p);
-        PlannerInput in = input(ego_s, ego_v, 0, &probe, other_s, 1);
+        scene::Perception in = input(ego_s, ego_v, 0, &probe, other_s, 1);
         in.others[0].speed_mps = 12.0;
         const PlannerDecision d = planner.step(in, {300, 0.0});
         EXPECT_GE(d.safe_share, 0.0);
@@ -82,11 +82,11 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
         ++trapped;
         EXPECT_TRUE(d.shielded);
         const pomdp::Action chosen = planner.model().encode(planner.model().accel_index(d.accel_mps2), false);
-        EXPECT_DOUBLE_EQ(planner.safe_share(chosen), d.safe_share);
+        EXPECT_DOUBLE_EQ(planner.shield().safe_share(chosen), d.safe_share);
         for (const RootActionValue& av : d.root_actions) {
           if (av.visits == 0) continue;
           const pomdp::Action a = planner.model().encode(planner.model().accel_index(av.accel_mps2), av.turn);
-          EXPECT_LE(planner.safe_share(a), d.safe_share + 1e-12) << av.accel_mps2;
+          EXPECT_LE(planner.shield().safe_share(a), d.safe_share + 1e-12) << av.accel_mps2;
         }
       }
     }
@@ -100,7 +100,7 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
 // passes only with it off.
 TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   int removed = 0;
   for (double ego_s : {-4.0, -1.0, 2.0}) {
@@ -108,21 +108,21 @@ TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
       for (double other_v : {5.0, 8.0}) {
         PlannerParams off;
         PlannerParams on;
-        on.shield_speeding_mps2 = 1.0;
-        on.shield_speeding_gain_mps = 3.0;
+        on.shield.speeding_mps2 = 1.0;
+        on.shield.speeding_gain_mps = 3.0;
         Planner a(x, off);
         Planner b(x, on);
-        PlannerInput in = input(ego_s, 7.0, -1, &probe, other_s, 1);
+        scene::Perception in = input(ego_s, 7.0, -1, &probe, other_s, 1);
         in.others[0].speed_mps = other_v;
         (void)a.step(in, {50, 0.0});
         (void)b.step(in, {50, 0.0});
         for (int k = 0; k < a.model().params().num_accels(); ++k) {
           for (bool turn : {false, true}) {
             const pomdp::Action act = a.model().encode(k, turn);
-            if (b.is_safe(act)) {
-              EXPECT_TRUE(a.is_safe(act)) << ego_s << " " << other_s << " " << other_v << " " << k << " " << turn;
+            if (b.shield().is_safe(act)) {
+              EXPECT_TRUE(a.shield().is_safe(act)) << ego_s << " " << other_s << " " << other_v << " " << k << " " << turn;
             }
-            removed += a.is_safe(act) && !b.is_safe(act) ? 1 : 0;
+            removed += a.shield().is_safe(act) && !b.shield().is_safe(act) ? 1 : 0;
           }
         }
       }
@@ -130,7 +130,7 @@ TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
   }
   EXPECT_GT(removed, 0) << "the speeding check removed no action: the test checks nothing";
   PlannerParams bad;
-  bad.shield_speeding_mps2 = -1.0;
+  bad.shield.speeding_mps2 = -1.0;
   EXPECT_THROW(bad.validate(), InvalidInputError);
 }
 
@@ -143,10 +143,10 @@ TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
 // it chose (it alternated between a yielding and a going plan of the same share, in the way of both).
 TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::baseline);
+  scene::Scene probe(x, scene::PathFamily::baseline);
   probe.add_vehicle(ix::Arm::north, 0);
   PlannerParams p;
-  p.paths = PathFamily::baseline;
+  p.paths = scene::PathFamily::baseline;
   p.seed = 3;
   Planner planner(x, p);
   double ego_s = -1.792;
@@ -156,22 +156,22 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
   std::vector<pomdp::Action> plan;  // the plan of the last trapped decision
   int kept = 0;
   for (int k = 0; k < 4; ++k) {
-    PlannerInput in = input(ego_s, ego_v, 0, &probe, other_s, 1);
+    scene::Perception in = input(ego_s, ego_v, 0, &probe, other_s, 1);
     in.others[0].speed_mps = 10.0;
     const PlannerDecision d = planner.step(in, {1000, 0.0});
     shares.push_back(d.safe_share);
     if (d.no_safe_action) {
       const pomdp::Action a = planner.model().encode(planner.model().accel_index(d.accel_mps2), d.turn);
-      ASSERT_FALSE(planner.trapped_plan().empty());
-      EXPECT_EQ(planner.trapped_plan().front(), a);
+      ASSERT_FALSE(planner.shield().trapped_plan().empty());
+      EXPECT_EQ(planner.shield().trapped_plan().front(), a);
       // A plan is given up only for one with a larger share.
       if (plan.size() > 1 && shares.size() > 1 && d.safe_share <= shares[shares.size() - 2] + 1e-12) {
         EXPECT_EQ(a, plan[1]) << "step " << k << ": left a plan for another of the same share";
         ++kept;
       }
-      plan = planner.trapped_plan();
+      plan = planner.shield().trapped_plan();
     } else {
-      EXPECT_TRUE(planner.trapped_plan().empty());
+      EXPECT_TRUE(planner.shield().trapped_plan().empty());
       plan.clear();
     }
     move_ego(ego_s, ego_v, d.accel_mps2);
@@ -185,7 +185,7 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
 
 TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   auto run = [&](bool precompute) {
     PlannerParams p;
@@ -204,14 +204,14 @@ TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
 
 TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   int acted = 0;
   // Over a few seeded episodes: in one of them the best value may always be the nearest.
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     PlannerParams p;
     p.accel_hysteresis = 4.0e5;
-    p.safety_shield = false;  // the property is about the choice among the search's values
+    p.shield.enabled = false;  // the property is about the choice among the search's values
     p.seed = seed;
     Planner planner(x, p);
     double ego_s = -20.0;
@@ -264,7 +264,7 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
 // one the tree knows: each next step moves the root to a kept child.
 TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   PlannerParams p;
   p.seed = 3;
@@ -292,17 +292,17 @@ TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
 // line on, and until then believing exactly what a planner told nothing believes.
 TEST(Planner, AnOracleOfLimitedForesightIsToldOnlyWithinItsDistance) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   for (double within : {0.0, 12.0, 25.0}) {
-    for (int truth = 0; truth < kIntentions; ++truth) {
+    for (int truth = 0; truth < scene::kNumIntentions; ++truth) {
       PlannerParams told;
       told.told_within_m = within;
       Planner a(x, told);
       Planner b(x, PlannerParams{});
       int told_steps = 0;
       for (double other_s = -40.0; other_s <= 4.0; other_s += 4.0) {
-        PlannerInput in = input(-30.0, 0.0, -1, &probe, other_s, truth);
+        scene::Perception in = input(-30.0, 0.0, -1, &probe, other_s, truth);
         in.others[0].true_intention = ix::kIntentions[static_cast<std::size_t>(truth)];
         const PlannerDecision da = a.step(in, {50, 0.0});
         const PlannerDecision db = b.step(in, {50, 0.0});
@@ -331,7 +331,7 @@ TEST(Planner, AnOracleOfLimitedForesightIsToldOnlyWithinItsDistance) {
 
 TEST(Planner, ReportsBeliefsAndRootValues) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   const PlannerParams params;
   Planner planner(x, params);
@@ -346,18 +346,18 @@ TEST(Planner, ReportsBeliefsAndRootValues) {
 
 TEST(Planner, TinyTimeBudgetStillAnswers) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   const PlannerParams params;
   Planner planner(x, params);
   const PlannerDecision d = planner.step(input(-20.0, 6.0, -1, &probe, -30.0, 1), {0, 0.01});
   EXPECT_TRUE(std::isfinite(d.accel_mps2));
-  EXPECT_LT(d.total_ms, 50.0);
+  EXPECT_LT(d.planning_ms, 50.0);
 }
 
 TEST(Planner, RepairsTheTreeWhenAVehicleAppears) {
   const ix::Intersection x{ix::IntersectionSpec{}};
-  Scene probe(x, PathFamily::ctp);
+  scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(ix::Arm::north, 0);
   const PlannerParams params;
   Planner planner(x, params);

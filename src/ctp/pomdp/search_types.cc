@@ -6,40 +6,17 @@
 #include "ctp/common/error.h"
 
 namespace ctp::pomdp {
-namespace {
-
-[[noreturn]] void fail(const std::string& what) { throw InvalidInputError(what); }
-
-void check_common(const char* who, double ucb_c, std::uint32_t max_depth, std::uint32_t min_particles,
-                  std::uint32_t max_attempts) {
-  const std::string w(who);
-  if (!(ucb_c >= 0.0 && ucb_c <= 1e15)) fail(w + ".ucb_c must be 0 to 1e15, got " + std::to_string(ucb_c));
-  if (max_depth == 0) fail(w + ".max_depth must be > 0");
-  if (max_depth > 100000) fail(w + ".max_depth must be <= 100000, got " + std::to_string(max_depth));
-  if (min_particles == 0) fail(w + ".min_particles must be > 0");
-  if (max_attempts == 0) fail(w + ".max_replenish_attempts must be > 0");
-}
-
-}  // namespace
-
-void Budget::validate() const {
-  if (!(time_ms >= 0.0 && time_ms <= kMaxBudgetMs)) {
-    fail("budget.time_ms must be 0 (none) to " + std::to_string(static_cast<long long>(kMaxBudgetMs)) + " ms, got " +
-         std::to_string(time_ms));
+void Budget::check_relations(const std::string& where) const {
+  if (iterations == 0 && time_ms == 0.0) {
+    throw FieldError(where, "set iterations > 0 or time_ms > 0 (both are zero, the search would never end)");
   }
-  if (iterations == 0 && time_ms == 0.0)
-    fail("budget: set iterations > 0 or time_ms > 0 (both are zero, the search would never end)");
 }
 
-void AbtParams::validate() const {
-  check_common("abt", ucb_c, max_depth, min_particles, max_replenish_attempts);
-  if (max_root_histories != 0 && max_root_histories < min_particles)
-    fail("abt.max_root_histories must be 0 (no bound) or >= min_particles (" + std::to_string(min_particles) +
-         "), got " + std::to_string(max_root_histories));
-}
-
-void PomcpParams::validate() const {
-  check_common("pomcp", ucb_c, max_depth, min_particles, max_replenish_attempts);
+void AbtParams::check_relations(const std::string& where) const {
+  if (max_root_histories != 0 && max_root_histories < min_particles) {
+    throw FieldError(where + ".max_root_histories", std::to_string(max_root_histories),
+                     "expected 0 (no bound) or >= min_particles (" + std::to_string(min_particles) + ")");
+  }
 }
 
 std::string_view to_string(SearchStatus s) noexcept {
@@ -49,42 +26,6 @@ std::string_view to_string(SearchStatus s) noexcept {
     case SearchStatus::kNoLegalActions: return "no_legal_actions";
   }
   return "unknown";
-}
-
-std::string_view to_string(PruneMode m) noexcept {
-  switch (m) {
-    case PruneMode::kIncremental: return "incremental";
-    case PruneMode::kAmortised: return "amortised";
-    case PruneMode::kEveryStep: return "every-step";
-    case PruneMode::kNever: return "never";
-  }
-  return "unknown";
-}
-
-std::optional<PruneMode> parse_prune_mode(std::string_view name) noexcept {
-  if (name == "incremental") return PruneMode::kIncremental;
-  if (name == "amortised") return PruneMode::kAmortised;
-  if (name == "every-step") return PruneMode::kEveryStep;
-  if (name == "never") return PruneMode::kNever;
-  return std::nullopt;
-}
-
-std::string_view to_string(ValueEstimator e) noexcept { return e == ValueEstimator::kMax ? "max" : "mean"; }
-
-std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept {
-  if (name == "max") return ValueEstimator::kMax;
-  if (name == "mean") return ValueEstimator::kMean;
-  return std::nullopt;
-}
-
-std::string_view to_string(Recommendation r) noexcept {
-  return r == Recommendation::kMostVisited ? "most-visited" : "best-mean";
-}
-
-std::optional<Recommendation> parse_recommendation(std::string_view name) noexcept {
-  if (name == "best-mean") return Recommendation::kBestMean;
-  if (name == "most-visited") return Recommendation::kMostVisited;
-  return std::nullopt;
 }
 
 std::string_view to_string(BeliefStatus s) noexcept {

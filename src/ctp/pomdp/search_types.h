@@ -7,9 +7,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
+#include "ctp/common/params.h"
 #include "ctp/pomdp/model.h"
 
 namespace ctp::pomdp {
@@ -25,9 +29,17 @@ struct Budget {
   /// about 9e12 ms the deadline would overflow the clock).
   static constexpr double kMaxBudgetMs = 86'400'000.0;
 
-  /// Throws ctp::InvalidInputError naming the field if both are zero or time_ms is negative, NaN
-  /// or above kMaxBudgetMs.
-  void validate() const;
+  template <typename V>
+  void describe(V& v) {
+    v.field(iterations, {.name = "iterations", .doc = "search iterations per decision (0: no limit); reproducible whatever the load"});
+    v.field(time_ms, {.name = "time_ms", .unit = "ms", .doc = "wall-clock limit per decision (0: no limit)",
+                      .range = params::between(0.0, kMaxBudgetMs)});
+  }
+  /// At least one limit set.
+  void check_relations(const std::string& where) const;
+  /// Throws ctp::FieldError naming the field if both are zero or time_ms is negative, NaN or
+  /// above kMaxBudgetMs.
+  void validate(const std::string& where = "budget") const { params::validate(*this, where); }
 };
 
 /// How a belief node's value V(b) is estimated from its action values Q(b, a).
@@ -60,8 +72,22 @@ enum class PruneMode : std::uint8_t {
   kEveryStep,  ///< compact everything after every real step
   kNever,      ///< keep everything (memory grows for the whole episode)
 };
-[[nodiscard]] std::string_view to_string(PruneMode m) noexcept;
-[[nodiscard]] std::optional<PruneMode> parse_prune_mode(std::string_view name) noexcept;
+inline constexpr NamedValue<ValueEstimator> kValueEstimatorNames[] = {{ValueEstimator::kMax, "max"}, {ValueEstimator::kMean, "mean"}};
+constexpr std::span<const NamedValue<ValueEstimator>> enum_names(ValueEstimator) { return kValueEstimatorNames; }
+inline constexpr NamedValue<Recommendation> kRecommendationNames[] = {{Recommendation::kBestMean, "best-mean"},
+                                                                      {Recommendation::kMostVisited, "most-visited"}};
+constexpr std::span<const NamedValue<Recommendation>> enum_names(Recommendation) { return kRecommendationNames; }
+inline constexpr NamedValue<LeafEvaluation> kLeafEvaluationNames[] = {{LeafEvaluation::kHeuristic, "heuristic"},
+                                                                      {LeafEvaluation::kRollout, "rollout"}};
+constexpr std::span<const NamedValue<LeafEvaluation>> enum_names(LeafEvaluation) { return kLeafEvaluationNames; }
+inline constexpr NamedValue<PruneMode> kPruneModeNames[] = {{PruneMode::kIncremental, "incremental"},
+                                                            {PruneMode::kAmortised, "amortised"},
+                                                            {PruneMode::kEveryStep, "every-step"},
+                                                            {PruneMode::kNever, "never"}};
+constexpr std::span<const NamedValue<PruneMode>> enum_names(PruneMode) { return kPruneModeNames; }
+
+[[nodiscard]] inline std::string_view to_string(PruneMode m) noexcept { return name_of(m); }
+[[nodiscard]] inline std::optional<PruneMode> parse_prune_mode(std::string_view name) noexcept { return find_named<PruneMode>(name); }
 
 /// Parameters of ABT (Kurniawati & Yadav 2013) as implemented in abt.h.
 struct AbtParams {
@@ -79,8 +105,24 @@ struct AbtParams {
   /// as stored when it was moved) are removed from the statistics and dropped.
   std::uint32_t max_root_histories = 0;
 
-  /// Throws ctp::InvalidInputError naming the offending field.
-  void validate() const;
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(ucb_c, {.name = "ucb_c", .unit = "reward", .doc = "UCB1 exploration constant", .range = between(0.0, 1e15)});
+    v.field(max_depth, {.name = "max_depth", .doc = "histories stop this many steps below the current root", .range = between(1, 100000)});
+    v.field(min_particles, {.name = "min_particles", .doc = "the root belief is replenished up to this count", .range = between(1, 10000000)});
+    v.field(max_replenish_attempts,
+            {.name = "max_replenish_attempts", .doc = "bound on rejection-sampling attempts per step", .range = between(1, 1000000000)});
+    v.field(estimator, {.name = "estimator", .doc = "a belief node's value: the visit-weighted mean of its action values, or their max"});
+    v.field(recommendation, {.name = "recommendation", .doc = "the root action recommended"});
+    v.field(leaf, {.name = "leaf", .doc = "how a new leaf is valued: the model's heuristic, or a rollout"});
+    v.field(prune, {.name = "prune", .doc = "how the part of the tree the root cannot reach after a step is given back"});
+    v.field(max_root_histories, {.name = "max_root_histories",
+                                 .doc = "bound on the histories kept below the root after a step (0: none; else >= min_particles)"});
+  }
+  void check_relations(const std::string& where) const;
+  /// Throws ctp::FieldError naming the offending field.
+  void validate(const std::string& where = "abt") const { params::validate(*this, where); }
 };
 
 /// Parameters of POMCP (Silver & Veness 2010) as implemented in pomcp.h.
@@ -92,8 +134,19 @@ struct PomcpParams {
   Recommendation recommendation = Recommendation::kBestMean;
   LeafEvaluation leaf = LeafEvaluation::kRollout;
 
-  /// Throws ctp::InvalidInputError naming the offending field.
-  void validate() const;
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(ucb_c, {.name = "ucb_c", .unit = "reward", .doc = "UCB1 exploration constant", .range = between(0.0, 1e15)});
+    v.field(max_depth, {.name = "max_depth", .doc = "simulations (and rollouts) stop this deep below the root", .range = between(1, 100000)});
+    v.field(min_particles, {.name = "min_particles", .doc = "particle reinvigoration up to this count after a step", .range = between(1, 10000000)});
+    v.field(max_replenish_attempts,
+            {.name = "max_replenish_attempts", .doc = "bound on rejection-sampling attempts per step", .range = between(1, 1000000000)});
+    v.field(recommendation, {.name = "recommendation", .doc = "the root action recommended"});
+    v.field(leaf, {.name = "leaf", .doc = "how a new leaf is valued: the model's heuristic, or a rollout"});
+  }
+  /// Throws ctp::FieldError naming the offending field.
+  void validate(const std::string& where = "pomcp") const { params::validate(*this, where); }
 };
 
 /// Outcome of a search.
@@ -114,11 +167,11 @@ enum class BeliefStatus : std::uint8_t {
 std::string_view to_string(SearchStatus s) noexcept;
 std::string_view to_string(BeliefStatus s) noexcept;
 /// "max" | "mean", and back (nullopt for any other name).
-std::string_view to_string(ValueEstimator e) noexcept;
-std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept;
+inline std::string_view to_string(ValueEstimator e) noexcept { return name_of(e); }
+inline std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept { return find_named<ValueEstimator>(name); }
 /// "best-mean" | "most-visited", and back (nullopt for any other name).
-std::string_view to_string(Recommendation r) noexcept;
-std::optional<Recommendation> parse_recommendation(std::string_view name) noexcept;
+inline std::string_view to_string(Recommendation r) noexcept { return name_of(r); }
+inline std::optional<Recommendation> parse_recommendation(std::string_view name) noexcept { return find_named<Recommendation>(name); }
 
 /// Statistics of one root action.
 struct ActionValue {

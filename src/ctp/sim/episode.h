@@ -1,27 +1,34 @@
 #pragma once
-/// One closed-loop episode: the planner decides every step_s, the world integrates in between,
-/// until the goal, a collision or the time limit. Records every step and the episode's metrics.
+/// One closed-loop episode: an agent decides every decision period, the world integrates in
+/// between, until the goal, a collision or the time limit. Records every step and the episode's
+/// metrics. The agent may be any planner behind scene::Agent.
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "ctp/leftturn/planner.h"
-#include "ctp/sim/agent.h"
+#include "ctp/scene/agent.h"
 #include "ctp/sim/world.h"
 
 namespace ctp::sim {
 
-/// A whole scenario: what `ctp simulate` reads from a scenario file.
+/// The world of an episode: the intersection, the ego's start, the other vehicles, the world's
+/// parameters and the seed of its behaviours' noise.
 struct Scenario {
   std::string name = "scenario";
   ix::IntersectionSpec intersection{};
   EgoStart ego{};
   std::vector<OncomingSpec> oncoming;
-  lt::PlannerParams planner{};
-  pomdp::Budget budget{0, 100.0};  ///< per decision
   WorldParams world{};
   std::uint64_t seed = 1;          ///< seeds the planner and the world's behaviours
+};
+
+/// How the ego carries decisions out: the geometry of its paths, its speed envelope and how often
+/// it decides (its planner's).
+struct EgoControl {
+  scene::PathFamily paths = scene::PathFamily::ctp;
+  scene::SpeedLimits limits{};
+  double decision_step_s = 0.5;
 };
 
 struct VehicleRecord {
@@ -29,49 +36,44 @@ struct VehicleRecord {
   bool present = false;
   double x_m = 0.0, y_m = 0.0, v_mps = 0.0;
   ix::Intention intention = ix::Intention::straight;
-  std::array<double, lt::kIntentions> belief{};  ///< the planner's, when it has seen the vehicle
+  std::array<double, scene::kNumIntentions> belief{};  ///< the agent's, when it has seen the vehicle
 };
 
 struct StepRecord {
   double t_s = 0.0;
   double ego_x_m = 0.0, ego_y_m = 0.0, ego_s_m = 0.0, ego_v_mps = 0.0;
-  double accel_mps2 = 0.0;
-  bool turn = false;
-  int path = -1;
   double march_ratio = 0.0;  ///< s / path length (the paper's marching ratio; negative before the stop line)
-  double planning_ms = 0.0;
-  std::uint64_t iterations = 0;
-  bool fallback = false;
-  bool shielded = false;
-  double safe_share = 1.0;         ///< below 1: no action was safe for every plausible intention
-  double search_accel_mps2 = 0.0;  ///< the search's own recommendation (rule-based agents: the action)
-  bool search_turn = false;
+  scene::Decision decision;  ///< what the agent decided at this step, and why
   std::vector<VehicleRecord> vehicles;
 };
 
-struct EpisodeResult {
+/// An episode's measures, as a sweep's episodes.csv carries them.
+struct EpisodeMetrics {
   Outcome outcome = Outcome::running;
   std::optional<double> time_to_pass_s;  ///< when the ego left the intersection (passed E)
   double duration_s = 0.0;
-  double min_distance_m = 0.0;           ///< smallest footprint clearance
-  double min_ttc_s = 0.0;
+  std::optional<double> min_distance_m;  ///< smallest footprint clearance (unset: no other vehicle)
+  std::optional<double> min_ttc_s;       ///< smallest time to collision (unset: never on a collision course)
   bool too_close = false;                ///< came closer than the safe distance
-  int path = -1;
-  std::string path_name;
+  std::string path_name;                 ///< the path taken (ctp1..., baseline; none)
   double hardest_braking_mps2 = 0.0;     ///< most negative commanded acceleration (as a positive number)
   double max_jerk_mps3 = 0.0;            ///< largest change of commanded acceleration per second
-  double max_lateral_accel_mps2 = 0.0;
   double planning_mean_ms = 0.0;
   double planning_p99_ms = 0.0;
-  double planning_max_ms = 0.0;
+  std::size_t decisions = 0;
   int fallbacks = 0;
+};
+
+struct EpisodeResult {
+  EpisodeMetrics metrics;
+  int path = -1;                          ///< index of the path taken (-1: none)
+  double max_lateral_accel_mps2 = 0.0;
+  double planning_max_ms = 0.0;
   std::vector<StepRecord> steps;
 };
 
-/// Runs one episode with the scenario's POMDP planner. Throws InvalidInputError/GeometryError for
-/// impossible scenarios.
-EpisodeResult run_episode(const Scenario& scenario);
-/// Runs one episode with any agent (its decisions every scenario.planner.model.step_s).
-EpisodeResult run_episode(const Scenario& scenario, Agent& agent);
+/// Runs one episode of `scenario` with `agent`, deciding every control.decision_step_s. Throws
+/// InvalidInputError/GeometryError for impossible scenarios.
+EpisodeResult run_episode(const Scenario& scenario, scene::Agent& agent, const EgoControl& control);
 
 }  // namespace ctp::sim

@@ -2,45 +2,81 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace ctp::sim {
 namespace {
 
-Scenario one_vehicle(ix::Intention it, double speed) {
-  Scenario s;
-  s.budget = {400, 0.0};
-  OncomingSpec o;
-  o.intention = it;
-  o.speed_mps = speed;
-  o.distance_m = 25.0;
-  s.oncoming = {o};
-  return s;
-}
+/// An agent that plays a fixed list of accelerations (the last one repeated), turning at once.
+class ScriptedAgent : public scene::Agent {
+ public:
+  explicit ScriptedAgent(std::vector<double> accel_mps2) : accel_(std::move(accel_mps2)) {}
+  scene::Decision decide(const scene::Perception& in) override {
+    scene::Decision d;
+    d.accel_mps2 = accel_[std::min(k_++, accel_.size() - 1)];
+    d.turn = in.ego_path < 0;
+    d.path = 0;
+    d.planning_ms = static_cast<double>(k_);  // 1, 2, 3, ...: the metrics' input, known exactly
+    return d;
+  }
+  std::string name() const override { return "scripted"; }
 
-TEST(Episode, NoTrafficReachesTheGoal) {
-  Scenario s;
-  s.budget = {300, 0.0};
-  const EpisodeResult r = run_episode(s);
-  EXPECT_EQ(r.outcome, Outcome::goal);
-  ASSERT_TRUE(r.time_to_pass_s.has_value());
-  EXPECT_LT(*r.time_to_pass_s, 12.0);
-}
+ private:
+  std::vector<double> accel_;
+  std::size_t k_ = 0;
+};
 
-TEST(Episode, DeterministicWithAnIterationBudget) {
-  const Scenario s = one_vehicle(ix::Intention::straight, 9.0);
-  const EpisodeResult a = run_episode(s);
-  const EpisodeResult b = run_episode(s);
-  ASSERT_EQ(a.steps.size(), b.steps.size());
-  for (std::size_t i = 0; i < a.steps.size(); ++i) {
-    EXPECT_EQ(a.steps[i].accel_mps2, b.steps[i].accel_mps2);
-    EXPECT_EQ(a.steps[i].ego_s_m, b.steps[i].ego_s_m);
+TEST(Episode, RecordsEveryDecisionAndTheMetricsOfTheCommands) {
+  Scenario s;  // no other traffic
+  ScriptedAgent agent({1.0, -2.0, 1.0, 0.0});
+  const EpisodeResult r = run_episode(s, agent, EgoControl{});
+  ASSERT_EQ(r.metrics.outcome, Outcome::goal);
+  ASSERT_GE(r.steps.size(), 4U);
+  EXPECT_EQ(r.metrics.decisions, r.steps.size());
+  EXPECT_EQ(r.steps[1].decision.accel_mps2, -2.0);
+  EXPECT_DOUBLE_EQ(r.metrics.hardest_braking_mps2, 2.0);
+  EXPECT_DOUBLE_EQ(r.metrics.max_jerk_mps3, 3.0 / 0.5);  // +1 -> -2 in one 0.5 s step
+  const auto n = static_cast<double>(r.steps.size());
+  EXPECT_DOUBLE_EQ(r.metrics.planning_mean_ms, (n + 1.0) / 2.0);
+  EXPECT_DOUBLE_EQ(r.planning_max_ms, n);
+  EXPECT_FALSE(r.metrics.min_distance_m.has_value());  // nobody else on the road
+  EXPECT_FALSE(r.metrics.min_ttc_s.has_value());
+  EXPECT_EQ(r.metrics.path_name, "ctp1");
+  for (std::size_t i = 1; i < r.steps.size(); ++i) {
+    EXPECT_NEAR(r.steps[i].t_s - r.steps[i - 1].t_s, 0.5, 1e-9);
+    EXPECT_GE(r.steps[i].ego_s_m, r.steps[i - 1].ego_s_m);  // never backwards
   }
 }
 
-TEST(Episode, SafeAgainstEachIntention) {
-  for (ix::Intention it : ix::kIntentions) {
-    const EpisodeResult r = run_episode(one_vehicle(it, 9.0));
-    EXPECT_EQ(r.outcome, Outcome::goal) << ix::to_string(it);
-    EXPECT_FALSE(r.too_close) << ix::to_string(it) << " min distance " << r.min_distance_m;
+TEST(Episode, AnEgoThatNeverMovesTimesOut) {
+  Scenario s;
+  s.world.time_limit_s = 5.0;
+  s.ego.speed_mps = 0.0;
+  ScriptedAgent agent({0.0});
+  const EpisodeResult r = run_episode(s, agent, EgoControl{});
+  EXPECT_EQ(r.metrics.outcome, Outcome::timeout);
+  EXPECT_FALSE(r.metrics.time_to_pass_s.has_value());
+  EXPECT_NEAR(r.metrics.duration_s, 5.0, 1e-9);
+  EXPECT_EQ(r.metrics.path_name, "ctp1");  // committed at once, never got far
+}
+
+TEST(Episode, DrivingIntoAStraightGoingVehicleIsACollision) {
+  Scenario s;
+  OncomingSpec o;
+  o.intention = ix::Intention::straight;
+  o.distance_m = 20.0;
+  o.speed_mps = 8.0;
+  s.oncoming = {o};
+  ScriptedAgent agent({2.0});
+  const EpisodeResult r = run_episode(s, agent, EgoControl{});
+  EXPECT_EQ(r.metrics.outcome, Outcome::collision);
+  ASSERT_TRUE(r.metrics.min_distance_m.has_value());
+  EXPECT_EQ(*r.metrics.min_distance_m, 0.0);
+  EXPECT_TRUE(r.metrics.too_close);
+  // Every step records the vehicle, with its true intention.
+  for (const StepRecord& st : r.steps) {
+    ASSERT_EQ(st.vehicles.size(), 1U);
+    EXPECT_EQ(st.vehicles[0].intention, ix::Intention::straight);
   }
 }
 

@@ -3,74 +3,26 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "ctp/common/error.h"
-#include "ctp/leftturn/kinematics.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::sim {
 
 
-std::string_view to_string(Behaviour b) {
-  switch (b) {
-    case Behaviour::constant_speed: return "constant_speed";
-    case Behaviour::slow_to_turn: return "slow_to_turn";
-    case Behaviour::noisy: return "noisy";
+void OncomingSpec::check_relations(const std::string& where) const {
+  if (change_at_s && change_to == intention) {
+    throw FieldError(where + ".change_to", "expected an intention other than the vehicle's own");
   }
-  return "?";
 }
 
-std::string_view to_string(DrivingStyle s) {
-  switch (s) {
-    case DrivingStyle::aggressive: return "aggressive";
-    case DrivingStyle::neutral: return "neutral";
-    case DrivingStyle::conservative: return "conservative";
-  }
-  return "?";
-}
-
-std::string_view to_string(Outcome o) {
-  switch (o) {
-    case Outcome::running: return "running";
-    case Outcome::goal: return "goal";
-    case Outcome::collision: return "collision";
-    case Outcome::timeout: return "timeout";
-  }
-  return "?";
-}
-
-Behaviour parse_behaviour(std::string_view t, const std::string& field) {
-  for (Behaviour b : {Behaviour::constant_speed, Behaviour::slow_to_turn, Behaviour::noisy}) {
-    if (t == to_string(b)) return b;
-  }
-  throw InvalidInputError(field + ": '" + std::string(t) + "'; expected constant_speed, slow_to_turn or noisy");
-}
-
-DrivingStyle parse_style(std::string_view t, const std::string& field) {
-  for (DrivingStyle s : {DrivingStyle::aggressive, DrivingStyle::neutral, DrivingStyle::conservative}) {
-    if (t == to_string(s)) return s;
-  }
-  throw InvalidInputError(field + ": '" + std::string(t) + "'; expected aggressive, neutral or conservative");
-}
-
-void WorldParams::validate() const {
-  if (!(physics_step_s >= 1e-3 && physics_step_s <= 0.5)) throw InvalidInputError("run.physics_step_s: expected 0.001 to 0.5 s");
-  if (!(time_limit_s > 0.0 && time_limit_s <= 3600.0)) throw InvalidInputError("run.time_limit_s: expected > 0 and at most 3600 s");
-  if (!(safe_distance_m >= 0.0)) throw InvalidInputError("run.safe_distance_m: expected >= 0");
-  if (!(turn_lateral_accel_mps2 > 0.0)) throw InvalidInputError("run.turn_lateral_accel_mps2: expected > 0");
-  if (!(comfort_decel_mps2 > 0.0)) throw InvalidInputError("run.comfort_decel_mps2: expected > 0");
-  if (!(comfort_accel_mps2 > 0.0)) throw InvalidInputError("run.comfort_accel_mps2: expected > 0");
-  if (!(ego_max_brake_mps2 > 0.0)) throw InvalidInputError("run.ego_max_brake_mps2: expected > 0");
-  if (!(follow_min_gap_m >= 0.0 && follow_reaction_s >= 0.0 && follow_brake_mps2 > 0.0 && follow_max_brake_mps2 > 0.0))
-    throw InvalidInputError("car following: expected gap and reaction time >= 0, braking > 0");
-}
-
-World::World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
-             WorldParams params, std::uint64_t seed, lt::SpeedLimits limits)
+World::World(const ix::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
+             WorldParams params, std::uint64_t seed, scene::SpeedLimits limits)
     : x_(&x), scene_(x, paths, ego.size, limits), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed) {
   params_.validate();
-  if (!(ego.distance_m >= 0.0)) throw InvalidInputError("ego.distance_m: expected >= 0 (metres before the stop line)");
-  if (!(ego.speed_mps >= 0.0 && ego.speed_mps <= 20.0)) throw InvalidInputError("ego.speed_mps: expected 0 to 20");
-  if (paths == lt::PathFamily::ctp) {
+  ego.validate();
+  if (paths == scene::PathFamily::ctp) {
     paths_ = turn_.candidates;
     for (const auto& c : turn_.ctps) turn_s_.push_back(c.distance_m);
   } else {
@@ -83,9 +35,7 @@ World::World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std:
   int id = 0;
   for (OncomingSpec& o : others) {
     const std::string f = "oncoming[" + std::to_string(id) + "]";
-    if (!(o.speed_mps >= 0.0 && o.speed_mps <= 25.0)) throw InvalidInputError(f + ".speed_mps: expected 0 to 25");
-    if (!(o.distance_m >= 0.0)) throw InvalidInputError(f + ".distance_m: expected >= 0 (metres before its stop line)");
-    if (!(o.appear_s >= 0.0)) throw InvalidInputError(f + ".appear_s: expected >= 0");
+    o.validate(f);
     if (o.approach == x.spec().ego_approach) throw InvalidInputError(f + ".approach: the ego's own approach");
     WorldVehicle v;
     v.id = id;
@@ -130,8 +80,8 @@ geom::Footprint World::vehicle_footprint(const WorldVehicle& v) const {
   return {v.route.point_at(v.s_m), geom::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m, v.spec.size.width_m};
 }
 
-lt::PlannerInput World::perceive() const {
-  lt::PlannerInput in;
+scene::Perception World::perceive() const {
+  scene::Perception in;
   in.ego_s_m = ego_s_;
   in.ego_v_mps = ego_v_;
   in.ego_path = path_;
@@ -290,7 +240,7 @@ void World::step_vehicles(double dt) {
     if (!v.present) continue;
     const double a = accel_[i];
     const double v1 = std::max(0.0, v.v_mps + a * dt);
-    v.s_m += lt::travel(v.v_mps, a, dt, std::numeric_limits<double>::infinity());
+    v.s_m += scene::travel(v.v_mps, a, dt, std::numeric_limits<double>::infinity());
     v.v_mps = v1;
   }
 }
@@ -340,8 +290,8 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
   accel_mps2 = scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2);
   const double vmax = 20.0;
   for (int k = 0; k < n && outcome_ == Outcome::running; ++k) {
-    const double v1 = lt::speed_after(ego_v_, accel_mps2, dt, vmax);
-    ego_s_ += lt::travel(ego_v_, accel_mps2, dt, vmax);  // exact at a stop, as in the model
+    const double v1 = scene::speed_after(ego_v_, accel_mps2, dt, vmax);
+    ego_s_ += scene::travel(ego_v_, accel_mps2, dt, vmax);  // exact at a stop, as in the model
     ego_v_ = v1;
     if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
     step_vehicles(dt);

@@ -8,10 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
+#include "ctp/common/params.h"
 #include "ctp/geometry/footprint.h"
 #include "ctp/intersection/intersection.h"
-#include "ctp/leftturn/planner.h"
 #include "ctp/pomdp/rng.h"
+#include "ctp/scene/perception.h"
+#include "ctp/scene/scene.h"
 
 namespace ctp::sim {
 
@@ -21,16 +24,34 @@ enum class Behaviour {
   noisy,           ///< random acceleration around its cruise speed, by driving style
 };
 enum class DrivingStyle { aggressive, neutral, conservative };
+inline constexpr NamedValue<Behaviour> kBehaviourNames[] = {
+    {Behaviour::constant_speed, "constant_speed"}, {Behaviour::slow_to_turn, "slow_to_turn"}, {Behaviour::noisy, "noisy"}};
+constexpr std::span<const NamedValue<Behaviour>> enum_names(Behaviour) { return kBehaviourNames; }
+inline constexpr NamedValue<DrivingStyle> kDrivingStyleNames[] = {
+    {DrivingStyle::aggressive, "aggressive"}, {DrivingStyle::neutral, "neutral"}, {DrivingStyle::conservative, "conservative"}};
+constexpr std::span<const NamedValue<DrivingStyle>> enum_names(DrivingStyle) { return kDrivingStyleNames; }
 
-std::string_view to_string(Behaviour b);
-std::string_view to_string(DrivingStyle s);
-Behaviour parse_behaviour(std::string_view text, const std::string& field);
-DrivingStyle parse_style(std::string_view text, const std::string& field);
+/// A vehicle's size as scenario files give it.
+struct SizeFields {
+  template <typename V>
+  static void describe(V& v, scene::VehicleSize& size) {
+    v.field(size.length_m, {.name = "length_m", .unit = "m", .doc = "length of the footprint", .range = params::above_to(1.0, 20.0)});
+    v.field(size.width_m, {.name = "width_m", .unit = "m", .doc = "width of the footprint", .range = params::above_to(0.5, 4.0)});
+  }
+};
 
 struct EgoStart {
   double distance_m = 20.0;  ///< before the stop line (positive)
   double speed_mps = 6.0;
-  lt::VehicleSize size{};
+  scene::VehicleSize size{};
+
+  template <typename V>
+  void describe(V& v) {
+    v.field(distance_m, {.name = "distance_m", .unit = "m", .doc = "the ego's start, before its stop line", .range = params::between(0.0, 1000.0)});
+    v.field(speed_mps, {.name = "speed_mps", .unit = "m/s", .doc = "the ego's start speed", .range = params::between(0.0, 20.0)});
+    SizeFields::describe(v, size);
+  }
+  void validate(const std::string& where = "ego") const { params::validate(*this, where); }
 };
 
 struct OncomingSpec {
@@ -45,7 +66,27 @@ struct OncomingSpec {
   /// Optional change of mind: while still before its stop line, at this time it switches to `change_to`.
   std::optional<double> change_at_s;
   ix::Intention change_to = ix::Intention::straight;
-  lt::VehicleSize size{};
+  scene::VehicleSize size{};
+
+  /// The fields of a scenario file's vehicle but its approach (an arm, or on a map the map's name
+  /// of one: the scenario reader resolves it).
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(lane, {.name = "lane", .doc = "inbound lane it arrives in (0: next to the centreline)", .range = between(0, 15)});
+    v.field(intention, {.name = "intention", .doc = "where it goes"});
+    v.field(distance_m, {.name = "distance_m", .unit = "m", .doc = "before its stop line when it appears", .range = between(0.0, 1000.0)});
+    v.field(speed_mps, {.name = "speed_mps", .unit = "m/s", .doc = "its cruise speed", .range = between(0.0, 25.0)});
+    v.field(behaviour, {.name = "behaviour", .doc = "how it drives"});
+    v.field(style, {.name = "style", .doc = "driving style (the noise of `noisy`)"});
+    v.field(appear_s, {.name = "appear_s", .unit = "s", .doc = "when it appears (exists and is seen)", .range = between(0.0, 3600.0)});
+    v.field(change_at_s, {.name = "change_at_s", .unit = "s", .doc = "a change of mind: while still before its stop line, at this time it switches to change_to",
+                          .range = between(0.0, 3600.0), .unset = "no change of mind"});
+    v.field(change_to, {.name = "change_to", .doc = "the intention of a change of mind"});
+    SizeFields::describe(v, size);
+  }
+  void check_relations(const std::string& where) const;
+  void validate(const std::string& where = "oncoming") const { params::validate(*this, where); }
 };
 
 struct WorldParams {
@@ -66,11 +107,33 @@ struct WorldParams {
   double follow_reaction_s = 0.3;
   double follow_brake_mps2 = 3.0;
   double follow_max_brake_mps2 = 6.0;
-  void validate() const;
+
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(time_limit_s, {.name = "time_limit_s", .unit = "s", .doc = "an episode that has not ended by then is a timeout", .range = params::above_to(0.0, 3600.0)});
+    v.field(physics_step_s, {.name = "physics_step_s", .unit = "s", .doc = "integration step of the world", .range = between(1e-3, 0.5)});
+    v.field(safe_distance_m, {.name = "safe_distance_m", .unit = "m", .doc = "footprint clearance reported as too close", .range = between(0.0, 20.0)});
+    v.field(car_following, {.name = "car_following", .doc = "the other vehicles keep a safe distance behind the one ahead on their route"});
+    v.field(turn_lateral_accel_mps2, {.name = "turn_lateral_accel_mps2", .unit = "m/s^2", .doc = "slow_to_turn: curve speed sqrt(a R)", .range = params::above_to(0.0, 15.0)});
+    v.field(comfort_decel_mps2, {.name = "comfort_decel_mps2", .unit = "m/s^2", .doc = "the other vehicles' comfortable braking", .range = params::above_to(0.0, 15.0)});
+    v.field(comfort_accel_mps2, {.name = "comfort_accel_mps2", .unit = "m/s^2", .doc = "the other vehicles' comfortable acceleration", .range = params::above_to(0.0, 15.0)});
+    v.field(ego_max_brake_mps2, {.name = "ego_max_brake_mps2", .unit = "m/s^2", .doc = "the ego's controller brakes at most this hard to respect its speed envelope", .range = params::above_to(0.0, 15.0)});
+    v.field(follow_min_gap_m, {.name = "follow_min_gap_m", .unit = "m", .doc = "car following: gap kept bumper to bumper", .range = between(0.0, 50.0)});
+    v.field(follow_reaction_s, {.name = "follow_reaction_s", .unit = "s", .doc = "car following: reaction time", .range = between(0.0, 5.0)});
+    v.field(follow_brake_mps2, {.name = "follow_brake_mps2", .unit = "m/s^2", .doc = "car following: braking both are assumed capable of", .range = params::above_to(0.0, 15.0)});
+    v.field(follow_max_brake_mps2, {.name = "follow_max_brake_mps2", .unit = "m/s^2", .doc = "car following: hardest braking applied", .range = params::above_to(0.0, 15.0)});
+  }
+  void validate(const std::string& where = "run") const { params::validate(*this, where); }
 };
 
 enum class Outcome { running, goal, collision, timeout };
-std::string_view to_string(Outcome o);
+inline constexpr NamedValue<Outcome> kOutcomeNames[] = {
+    {Outcome::running, "running"}, {Outcome::goal, "goal"}, {Outcome::collision, "collision"}, {Outcome::timeout, "timeout"}};
+constexpr std::span<const NamedValue<Outcome>> enum_names(Outcome) { return kOutcomeNames; }
+inline std::string_view to_string(Outcome o) { return name_of(o); }
+inline std::string_view to_string(Behaviour b) { return name_of(b); }
+inline std::string_view to_string(DrivingStyle s) { return name_of(s); }
 
 /// One other vehicle's true state.
 struct WorldVehicle {
@@ -89,11 +152,11 @@ struct WorldVehicle {
 class World {
  public:
   /// `paths` is the ego's path family (its own plan geometry); `seed` drives the behaviours' noise.
-  World(const ix::Intersection& x, lt::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
-        WorldParams params, std::uint64_t seed, lt::SpeedLimits limits = {});
+  World(const ix::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
+        WorldParams params, std::uint64_t seed, scene::SpeedLimits limits = {});
 
   /// What the planner perceives now: the ego's own state and the vehicles that have appeared.
-  lt::PlannerInput perceive() const;
+  scene::Perception perceive() const;
   /// Applies a decision for `duration_s`, integrating at physics_step_s; stops early at the end of
   /// the episode (goal, collision).
   void advance(double accel_mps2, bool turn, int committed_path, double duration_s);
@@ -134,9 +197,9 @@ class World {
   geom::Footprint vehicle_footprint(const WorldVehicle& v) const;
 
   const ix::Intersection* x_;
-  lt::Scene scene_;  // the ego's paths and speed envelope
+  scene::Scene scene_;  // the ego's paths and speed envelope
   ix::TurnPaths turn_;
-  lt::PathFamily family_;
+  scene::PathFamily family_;
   std::vector<geom::Path> paths_;
   std::vector<double> turn_s_;
   EgoStart ego_start_;

@@ -15,7 +15,7 @@ TEST(World, ConstantSpeedVehicleAndEgoKinematics) {
   OncomingSpec o;
   o.distance_m = 30.0;
   o.speed_mps = 8.0;
-  World w(x, lt::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1);
+  World w(x, scene::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1);
   w.advance(1.0, false, -1, 1.0);
   EXPECT_NEAR(w.ego_s_m(), -20.0 + 5.0 + 0.5, 1e-9);
   EXPECT_NEAR(w.ego_v_mps(), 6.0, 1e-9);
@@ -31,7 +31,7 @@ TEST(World, BrakingToAStandstillStopsWhereTheModelSays) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   for (double v0 : {0.281, 0.9, 1.37, 2.0}) {
     for (double a : {-4.0, -3.0, -1.5}) {
-      World w(x, lt::PathFamily::ctp, {20.0, v0, {}}, {}, WorldParams{}, 1);
+      World w(x, scene::PathFamily::ctp, {20.0, v0, {}}, {}, WorldParams{}, 1);
       w.advance(a, false, -1, 0.5);
       const double t_stop = v0 / -a;
       const double expected = t_stop <= 0.5 ? v0 * v0 / (-2.0 * a) : v0 * 0.5 + 0.5 * a * 0.25;
@@ -48,7 +48,7 @@ TEST(World, SlowToTurnBrakesBeforeItsArc) {
   o.behaviour = Behaviour::slow_to_turn;
   o.distance_m = 20.0;
   o.speed_mps = 10.0;
-  World w(x, lt::PathFamily::ctp, {40.0, 0.0, {}}, {o}, WorldParams{}, 1);
+  World w(x, scene::PathFamily::ctp, {40.0, 0.0, {}}, {o}, WorldParams{}, 1);
   double min_v = 1e9;
   for (int k = 0; k < 20; ++k) {
     w.advance(0.0, false, -1, 0.5);
@@ -60,7 +60,7 @@ TEST(World, SlowToTurnBrakesBeforeItsArc) {
 
 // A world with the ego parked far from the intersection.
 World parked_ego(const ix::Intersection& x, std::vector<OncomingSpec> others, WorldParams params = {}) {
-  return World(x, lt::PathFamily::ctp, EgoStart{80.0, 0.0, {}}, std::move(others), params, 7);
+  return World(x, scene::PathFamily::ctp, EgoStart{80.0, 0.0, {}}, std::move(others), params, 7);
 }
 
 // The smallest footprint distance between any two other vehicles over the next `seconds`.
@@ -232,7 +232,7 @@ TEST(World, CollisionIsAnOverlapAndEndsTheEpisode) {
   OncomingSpec o;
   o.distance_m = 45.0;
   o.speed_mps = 10.0;
-  World w(x, lt::PathFamily::ctp, {0.0, 0.0, {}}, {o}, WorldParams{}, 1);
+  World w(x, scene::PathFamily::ctp, {0.0, 0.0, {}}, {o}, WorldParams{}, 1);
   w.advance(1.0, true, 0, 4.0);   // drive onto the arc...
   w.advance(-4.0, false, 0, 1.0);  // ...and stop in the oncoming lane (s = 10 m)
   EXPECT_NEAR(w.ego_s_m(), 10.0, 0.05);
@@ -246,7 +246,7 @@ TEST(World, LateVehicleIsInvisibleUntilItAppears) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   OncomingSpec o;
   o.appear_s = 2.0;
-  World w(x, lt::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1);
+  World w(x, scene::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1);
   EXPECT_TRUE(w.perceive().others.empty());
   w.advance(0.0, false, -1, 2.0);
   EXPECT_EQ(w.perceive().others.size(), 1U);
@@ -257,13 +257,13 @@ TEST(World, BadSpecsAreErrors) {
   const ix::Intersection x{ix::IntersectionSpec{}};
   OncomingSpec o;
   o.approach = ix::Arm::south;
-  EXPECT_THROW(World(x, lt::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
+  EXPECT_THROW(World(x, scene::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
   o = {};
   o.lane = 5;
-  EXPECT_THROW(World(x, lt::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
+  EXPECT_THROW(World(x, scene::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
   o = {};
   o.speed_mps = -1;
-  EXPECT_THROW(World(x, lt::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
+  EXPECT_THROW(World(x, scene::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
 }
 
 }  // namespace

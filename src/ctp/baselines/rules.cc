@@ -1,4 +1,4 @@
-#include "ctp/eval/agents.h"
+#include "ctp/baselines/rules.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,13 +7,13 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::eval {
+namespace ctp::baselines {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
-GoProfile::GoProfile(const lt::Scene& scene, int path, double s_m, double v_mps, double v_ref_mps, double accel_mps2,
+GoProfile::GoProfile(const scene::Scene& scene, int path, double s_m, double v_mps, double v_ref_mps, double accel_mps2,
                      double horizon_s) {
   const double dt = 0.05;
   double t = 0.0;
@@ -51,38 +51,38 @@ double earliest_arrival_s(double distance_m, double v_mps, double accel_mps2, do
   return (vmax_mps - v_mps) / accel_mps2 + (distance_m - d_acc) / vmax_mps;
 }
 
-RuleAgent::RuleAgent(const ix::Intersection& x, const lt::PlannerParams& pp, RuleParams rule, std::string name)
-    : scene_(x, lt::PathFamily::ctp, pp.ego_size, lt::speed_limits(pp.model), pp.model.safe_distance_m + 0.3),
+RuleAgent::RuleAgent(const ix::Intersection& x, const RuleEgo& ego, RuleParams rule, std::string name)
+    : scene_(x, scene::PathFamily::ctp, ego.size, ego.limits, ego.conflict_clearance_m),
       rule_(rule),
-      model_(pp.model),
+      ego_(ego),
       name_(std::move(name)) {
   rule_.validate(name_);
-  if (rule_.path >= scene_.num_paths()) {
-    throw InvalidInputError(name_ + ".path: " + std::to_string(rule_.path + 1) + " but the intersection has " +
-                            std::to_string(scene_.num_paths()) + " candidate paths");
+  if (rule_.path > scene_.num_paths()) {
+    throw FieldError(name_ + ".path", std::to_string(rule_.path),
+                     "the intersection has " + std::to_string(scene_.num_paths()) + " candidate paths");
   }
-  path_ = rule_.path;
+  path_ = rule_.path - 1;
 }
 
-sim::AgentDecision RuleAgent::decide(const lt::PlannerInput& in) {
+scene::Decision RuleAgent::decide(const scene::Perception& in) {
   const auto t0 = std::chrono::steady_clock::now();
   const double s = in.ego_s_m;
   const double v = in.ego_v_mps;
   threats_.clear();
-  for (const lt::PerceivedVehicle& pv : in.others) {
+  for (const scene::PerceivedVehicle& pv : in.others) {
     auto it = index_.find(pv.id);
     if (it == index_.end()) it = index_.emplace(pv.id, scene_.add_vehicle(pv.approach, pv.lane, pv.size)).first;
-    const lt::OtherVehicle& o = scene_.other(it->second);
-    std::array<geom::FrenetPoint, lt::kIntentions> f{};
-    std::array<bool, lt::kIntentions> plausible{};
+    const scene::OtherVehicle& o = scene_.other(it->second);
+    std::array<geom::FrenetPoint, scene::kNumIntentions> f{};
+    std::array<bool, scene::kNumIntentions> plausible{};
     bool any = false;
-    for (int i = 0; i < lt::kIntentions; ++i) {
+    for (int i = 0; i < scene::kNumIntentions; ++i) {
       if (!o.possible[static_cast<std::size_t>(i)]) continue;
       f[static_cast<std::size_t>(i)] = o.routes[static_cast<std::size_t>(i)].to_frenet(pv.position);
       plausible[static_cast<std::size_t>(i)] = std::abs(f[static_cast<std::size_t>(i)].d_m) <= rule_.lateral_gate_m;
       any = any || plausible[static_cast<std::size_t>(i)];
     }
-    for (int i = 0; i < lt::kIntentions; ++i) {
+    for (int i = 0; i < scene::kNumIntentions; ++i) {
       const auto k = static_cast<std::size_t>(i);
       if (!o.possible[k] || (any && !plausible[k])) continue;
       for (const ix::ConflictRegion& c : o.conflicts[static_cast<std::size_t>(path_)][k]) {
@@ -102,25 +102,25 @@ sim::AgentDecision RuleAgent::decide(const lt::PlannerInput& in) {
       stop_s = std::min(stop_s, t.region.ego_s.begin_m - rule_.stop_margin_m);
     }
   }
-  const GoProfile go(scene_, path_, s, v, model_.v_ref_mps, rule_.go_accel_mps2);
+  const GoProfile go(scene_, path_, s, v, ego_.v_ref_mps, rule_.go_accel_mps2);
   // Committed once it can no longer stop before the stop point, or once inside a region.
   const double hard_brake = 4.0;
   const bool cannot_stop = s + v * v / (2.0 * hard_brake) > stop_s + 0.5 * rule_.stop_margin_m;
   const bool go_now = threats_.empty() || inside || cannot_stop || clear(threats_, stop_s, go);
-  const double dt = model_.step_s;
+  const double dt = ego_.step_s;
   double target = 0.0;
   if (go_now) {
-    target = std::min(model_.v_ref_mps, scene_.speed_limit(path_, s + v * dt));
+    target = std::min(ego_.v_ref_mps, scene_.speed_limit(path_, s + v * dt));
   } else {
     // Towards the stop point: no faster than stopping there at brake_mps2 allows, looking one
     // decision ahead; at least creep_mps while more than 2 m away; stopped within 0.3 m of it.
     const double room = stop_s - s - v * dt;
     if (room > 0.3) {
-      target = std::min({model_.v_ref_mps, scene_.speed_limit(path_, s + v * dt), std::sqrt(2.0 * rule_.brake_mps2 * room)});
-      if (room > 2.0) target = std::max(target, std::min(rule_.creep_mps, model_.v_ref_mps));
+      target = std::min({ego_.v_ref_mps, scene_.speed_limit(path_, s + v * dt), std::sqrt(2.0 * rule_.brake_mps2 * room)});
+      if (room > 2.0) target = std::max(target, std::min(rule_.creep_mps, ego_.v_ref_mps));
     }
   }
-  sim::AgentDecision d;
+  scene::Decision d;
   d.accel_mps2 = std::clamp((target - v) / dt, -hard_brake, rule_.go_accel_mps2);
   // The driven path is straight up to its CTP like the approach: commit when reaching it.
   const double turn_s = scene_.ego_path(path_).turn_s_m;
@@ -154,4 +154,4 @@ bool CautiousAgent::clear(const std::vector<Threat>& threats, double /*stop_s_m*
   return true;
 }
 
-}  // namespace ctp::eval
+}  // namespace ctp::baselines

@@ -8,9 +8,9 @@
 
 #include "ctp/io/scenario_file.h"
 #include "ctp/pomdp/rng.h"
-#include "ctp/sim/episode.h"
+#include "ctp/eval/scenario.h"
 
-namespace ctp::sim {
+namespace ctp::io {
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -22,21 +22,24 @@ constexpr int kRandomScenarios = 200;
 std::string scenario_path(const std::string& name) { return std::string(CTP_SOURCE_DIR) + "/data/scenarios/" + name + ".yaml"; }
 
 // Two seeds at 400 iterations per decision (deterministic): the goal, never closer than the safe distance.
-void expect_goal_at_a_safe_distance(Scenario s, const std::string& name) {
+void expect_goal_at_a_safe_distance(eval::Scenario s, const std::string& name) {
   s.budget = {400, 0.0};
   for (std::uint64_t seed : {1ULL, 2ULL}) {
     s.seed = seed;
-    const EpisodeResult r = run_episode(s);
-    EXPECT_EQ(r.outcome, Outcome::goal) << name << " seed " << seed;
-    EXPECT_FALSE(r.too_close) << name << " seed " << seed << ": min distance " << r.min_distance_m;
+    const sim::EpisodeResult r = eval::run_scenario(s);
+    EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal) << name << " seed " << seed;
+    EXPECT_FALSE(r.metrics.too_close) << name << " seed " << seed << ": min distance " << r.metrics.min_distance_m.value_or(-1.0);
   }
 }
 
 TEST(ShippedScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
+  int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(CTP_SOURCE_DIR) + "/data/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
-    expect_goal_at_a_safe_distance(io::load_scenario_file(entry.path().string()), entry.path().filename().string());
+    expect_goal_at_a_safe_distance(load_scenario_file(entry.path().string()), entry.path().filename().string());
+    ++n;
   }
+  EXPECT_GE(n, 10) << "shipped scenarios found in data/scenarios";
 }
 
 // The shipped scenarios on real Lanelet2 maps (data/scenarios/maps/): the maps are read from
@@ -51,7 +54,7 @@ TEST(ShippedMapScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(CTP_SOURCE_DIR) + "/data/scenarios/maps")) {
     if (entry.path().extension() != ".yaml") continue;
-    const Scenario s = io::load_scenario_file(entry.path().string());
+    const eval::Scenario s = load_scenario_file(entry.path().string());
     ASSERT_NE(s.intersection.site, nullptr) << entry.path().filename();
     expect_goal_at_a_safe_distance(s, entry.path().filename().string());
     ++n;
@@ -63,7 +66,7 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
   pomdp::Rng rng(20261212);
   int goals = 0;
   for (int k = 0; k < kRandomScenarios; ++k) {
-    Scenario s;
+    eval::Scenario s;
     s.name = "random" + std::to_string(k);
     s.budget = {200, 0.0};
     s.seed = static_cast<std::uint64_t>(k) + 1;
@@ -72,7 +75,7 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
     const int n = 1 + static_cast<int>(rng.below(2));
     double gap = 0.0;
     for (int i = 0; i < n; ++i) {
-      OncomingSpec o;
+      sim::OncomingSpec o;
       o.approach = ix::Arm::north;
       o.lane = 0;
       o.intention = ix::kIntentions[rng.below(3)];
@@ -81,18 +84,18 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
       o.distance_m = gap;
       s.oncoming.push_back(o);
     }
-    const EpisodeResult r = run_episode(s);
-    ASSERT_NE(r.outcome, Outcome::collision) << s.name;
-    EXPECT_FALSE(r.too_close) << s.name << ": min distance " << r.min_distance_m;
-    goals += r.outcome == Outcome::goal ? 1 : 0;
+    const sim::EpisodeResult r = eval::run_scenario(s);
+    ASSERT_NE(r.metrics.outcome, sim::Outcome::collision) << s.name;
+    EXPECT_FALSE(r.metrics.too_close) << s.name << ": min distance " << r.metrics.min_distance_m.value_or(-1.0);
+    goals += r.metrics.outcome == sim::Outcome::goal ? 1 : 0;
   }
   EXPECT_EQ(goals, kRandomScenarios);  // and every one of them gets through within the time limit
 }
 
 // A shipped going-straight scenario with its vehicle starting `distance_m` out, at 3000 iterations
 // per decision (deterministic).
-Scenario going_straight_from(const std::string& name, double distance_m) {
-  Scenario s = io::load_scenario_file(scenario_path(name));
+eval::Scenario going_straight_from(const std::string& name, double distance_m) {
+  eval::Scenario s = load_scenario_file(scenario_path(name));
   s.oncoming.at(0).distance_m = distance_m;
   s.budget = {3000, 0.0};
   return s;
@@ -102,28 +105,28 @@ Scenario going_straight_from(const std::string& name, double distance_m) {
 // the intersection (the vehicle starts 40 m out instead of the shipped scenario's 28 m), it creeps
 // past the earlier CTPs, takes the furthest one, and passes sooner than on the baseline path.
 TEST(PaperBehaviour, WaitingBehindAStraightGoingVehicleTakesTheFurthestCtp) {
-  const EpisodeResult ctp = run_episode(going_straight_from("going_straight", 40.0));
-  ASSERT_EQ(ctp.outcome, Outcome::goal);
-  EXPECT_EQ(ctp.path_name, "ctp3");
-  EXPECT_FALSE(ctp.too_close);
-  Scenario b = going_straight_from("going_straight_baseline", 40.0);
+  const sim::EpisodeResult ctp = eval::run_scenario(going_straight_from("going_straight", 40.0));
+  ASSERT_EQ(ctp.metrics.outcome, sim::Outcome::goal);
+  EXPECT_EQ(ctp.metrics.path_name, "ctp3");
+  EXPECT_FALSE(ctp.metrics.too_close);
+  eval::Scenario b = going_straight_from("going_straight_baseline", 40.0);
   b.seed = 2;  // seed 1 goes first (before the vehicle); seed 2 waits for it, like the CTP ego
-  const EpisodeResult base = run_episode(b);
-  ASSERT_EQ(base.outcome, Outcome::goal);
-  ASSERT_TRUE(ctp.time_to_pass_s && base.time_to_pass_s);
-  EXPECT_LT(*ctp.time_to_pass_s, *base.time_to_pass_s);
+  const sim::EpisodeResult base = eval::run_scenario(b);
+  ASSERT_EQ(base.metrics.outcome, sim::Outcome::goal);
+  ASSERT_TRUE(ctp.metrics.time_to_pass_s && base.metrics.time_to_pass_s);
+  EXPECT_LT(*ctp.metrics.time_to_pass_s, *base.metrics.time_to_pass_s);
 }
 
 // With the way clear whatever the oncoming vehicle intends, the ego commits before its intention
 // is known (it goes first instead of waiting for the belief to resolve).
 TEST(PaperBehaviour, GoesFirstWhenTheWayIsClearWhateverTheIntention) {
-  const EpisodeResult r = run_episode(going_straight_from("going_straight", 60.0));
-  ASSERT_EQ(r.outcome, Outcome::goal);
-  ASSERT_TRUE(r.time_to_pass_s.has_value());
-  EXPECT_LT(*r.time_to_pass_s, 7.0);
+  const sim::EpisodeResult r = eval::run_scenario(going_straight_from("going_straight", 60.0));
+  ASSERT_EQ(r.metrics.outcome, sim::Outcome::goal);
+  ASSERT_TRUE(r.metrics.time_to_pass_s.has_value());
+  EXPECT_LT(*r.metrics.time_to_pass_s, 7.0);
   int commit = -1;
   for (std::size_t i = 0; i < r.steps.size() && commit < 0; ++i) {
-    if (r.steps[i].path >= 0) commit = static_cast<int>(i);
+    if (r.steps[i].decision.path >= 0) commit = static_cast<int>(i);
   }
   ASSERT_GE(commit, 0);
   const auto& b = r.steps[static_cast<std::size_t>(commit)].vehicles.at(0).belief;
@@ -131,10 +134,10 @@ TEST(PaperBehaviour, GoesFirstWhenTheWayIsClearWhateverTheIntention) {
 }
 
 TEST(PaperBehaviour, CreepsWhileTheIntentionIsUnknownThenCommits) {
-  Scenario s = io::load_scenario_file(scenario_path("going_straight"));
+  eval::Scenario s = load_scenario_file(scenario_path("going_straight"));
   s.budget = {400, 0.0};
-  const EpisodeResult r = run_episode(s);
-  ASSERT_EQ(r.outcome, Outcome::goal);
+  const sim::EpisodeResult r = eval::run_scenario(s);
+  ASSERT_EQ(r.metrics.outcome, sim::Outcome::goal);
   // While the oncoming vehicle's intention is unresolved (max belief < 0.9), the ego is slower
   // than it started and has not committed to a path.
   bool slowed = false;
@@ -146,7 +149,7 @@ TEST(PaperBehaviour, CreepsWhileTheIntentionIsUnknownThenCommits) {
     const double pmax = std::max({b[0], b[1], b[2]});
     if (resolved < 0 && pmax > 0.9) resolved = static_cast<int>(i);
     if (resolved < 0 && st.ego_v_mps < s.ego.speed_mps - 1.0) slowed = true;
-    if (first_commit < 0 && st.path >= 0) first_commit = static_cast<int>(i);
+    if (first_commit < 0 && st.decision.path >= 0) first_commit = static_cast<int>(i);
   }
   EXPECT_TRUE(slowed);
   ASSERT_GE(resolved, 0);
@@ -154,4 +157,4 @@ TEST(PaperBehaviour, CreepsWhileTheIntentionIsUnknownThenCommits) {
 }
 
 }  // namespace
-}  // namespace ctp::sim
+}  // namespace ctp::io

@@ -14,22 +14,9 @@
 #include "ctp/geometry/sampled_path.h"
 #include "ctp/intersection/conflict.h"
 #include "ctp/intersection/intersection.h"
+#include "ctp/scene/vehicle.h"
 
-namespace ctp::lt {
-
-/// Most other vehicles a state holds (fixed capacity: states stay small value types).
-inline constexpr int kMaxOthers = 8;
-inline constexpr int kIntentions = 3;  ///< left, straight, right (ix::Intention order)
-
-/// Which path family the ego plans over.
-enum class PathFamily { ctp, baseline };
-
-struct VehicleSize {
-  double length_m = 4.6;
-  double width_m = 1.85;
-  /// Half the diagonal: the radius of the circle around the footprint (Footprint::bounding_radius_m).
-  double radius_m() const { return 0.5 * std::hypot(length_m, width_m); }
-};
+namespace ctp::scene {
 
 /// Regions where a vehicle of `size_a` on path `a` and one of `size_b` on path `b` can come closer
 /// than `clearance_m` (footprint to the other's swept lane), as s intervals on both paths, from
@@ -54,30 +41,21 @@ struct OtherVehicle {
   int lane = 0;
   VehicleSize size{};
   double radius_m = 0.0;                               ///< size.radius_m(), kept for the collision checks
-  std::array<bool, kIntentions> possible{};            ///< intentions whose exit arm has a lane
-  std::array<geom::Path, kIntentions> routes;
-  std::array<geom::SampledPath, kIntentions> tables;
+  std::array<bool, kNumIntentions> possible{};            ///< intentions whose exit arm has a lane
+  std::array<geom::Path, kNumIntentions> routes;
+  std::array<geom::SampledPath, kNumIntentions> tables;
   /// conflicts[p][i]: regions of ego path p with route i where the two footprints can come closer
   /// than the scene's conflict clearance (empty: they never do). Footprint-aware, unlike the
   /// centreline regions of ix::conflict_regions: a stop before `ego_s.begin_m` keeps the ego's
   /// corners clear of the other vehicle's swept lane.
-  std::vector<std::array<std::vector<ix::ConflictRegion>, kIntentions>> conflicts;
+  std::vector<std::array<std::vector<ix::ConflictRegion>, kNumIntentions>> conflicts;
   /// Where the vehicle was first seen, for states stored before it appeared (see Model): at
   /// decision step `appear_step`, at `appear_s_m` (on its approach, where all its routes agree)
   /// with speed `appear_v_mps`, and the prior over its intentions.
   int appear_step = 0;
   double appear_s_m = 0.0;
   double appear_v_mps = 0.0;
-  std::array<double, kIntentions> prior{1.0, 1.0, 1.0};
-};
-
-/// The ego's speed envelope: the curve speed sqrt(a_lat / kappa) on the arcs, reached from behind
-/// with a comfortable deceleration, and a top speed. Both the planner's model and the simulated
-/// ego's low-level controller respect it (a controller does not take a curve faster than it can).
-struct SpeedLimits {
-  double lateral_accel_max_mps2 = 3.5;
-  double brake_mps2 = 3.0;
-  double max_speed_mps = 14.0;
+  std::array<double, kNumIntentions> prior{1.0, 1.0, 1.0};
 };
 
 class Scene {
@@ -95,7 +73,7 @@ class Scene {
   /// (building them is the costly part of a vehicle's appearance). Returns how many lanes it built.
   int precompute_lanes(const VehicleSize& size = {});
   /// Records where vehicle `i` appeared (a model change: see Model and Planner).
-  void set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kIntentions> prior);
+  void set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kNumIntentions> prior);
 
   const ix::Intersection& intersection() const { return intersection_; }
   const ix::TurnPaths& turn() const { return turn_; }
@@ -150,4 +128,4 @@ class Scene {
   OtherVehicle lane_geometry(ix::Arm approach, int lane, const VehicleSize& size) const;
 };
 
-}  // namespace ctp::lt
+}  // namespace ctp::scene

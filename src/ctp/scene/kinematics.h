@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-namespace ctp::lt {
+namespace ctp::scene {
 
 /// Distance covered in time tau from speed v under acceleration a.
 inline double travel(double v, double a, double tau, double vmax) {
@@ -26,4 +26,4 @@ inline double speed_after(double v, double a, double tau, double vmax) {
   return std::clamp(v + a * tau, 0.0, vmax);
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::scene

@@ -1,11 +1,11 @@
-#include "ctp/leftturn/scene.h"
+#include "ctp/scene/scene.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "ctp/common/error.h"
 
-namespace ctp::lt {
+namespace ctp::scene {
 
 using geom::Vec2;
 
@@ -109,7 +109,7 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
   };
   if (family == PathFamily::ctp) {
     for (std::size_t i = 0; i < turn_.candidates.size(); ++i) {
-      ego_.push_back(make("ctp" + std::to_string(i + 1), turn_.candidates[i], turn_.ctps[i].distance_m));
+      ego_.push_back(make(ix::ctp_path_name(static_cast<int>(i)), turn_.candidates[i], turn_.ctps[i].distance_m));
     }
   } else {
     ego_.push_back(make("baseline", turn_.baseline, 0.0));
@@ -197,7 +197,7 @@ OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize&
   v.radius_m = size.radius_m();
   v.conflicts.resize(ego_.size());
   bool any = false;
-  for (int i = 0; i < kIntentions; ++i) {
+  for (int i = 0; i < kNumIntentions; ++i) {
     const auto it = ix::kIntentions[static_cast<std::size_t>(i)];
     if (!intersection_.has_route(approach, it)) continue;
     const ix::Route r = intersection_.route_from(approach, lane, it);
@@ -211,7 +211,7 @@ OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize&
     any = true;
   }
   if (!any) throw InvalidInputError("the vehicle on the " + std::string(ix::to_string(approach)) + " arm has no exit");
-  for (int i = 0; i < kIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
+  for (int i = 0; i < kNumIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
   return v;
 }
 
@@ -233,12 +233,12 @@ int Scene::precompute_lanes(const VehicleSize& size) {
   return n;
 }
 
-void Scene::set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kIntentions> prior) {
+void Scene::set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kNumIntentions> prior) {
   OtherVehicle& v = others_.at(static_cast<std::size_t>(i));
   v.appear_step = step;
   v.appear_s_m = s_m;
   v.appear_v_mps = v_mps;
-  for (int k = 0; k < kIntentions; ++k) {
+  for (int k = 0; k < kNumIntentions; ++k) {
     v.prior[static_cast<std::size_t>(k)] = v.possible[static_cast<std::size_t>(k)] ? prior[static_cast<std::size_t>(k)] : 0.0;
   }
 }
@@ -277,4 +277,4 @@ Vec2 Scene::marching_xy(Vec2 world) const {
   return {-turn_sign * fwd.left().dot(rel), fwd.dot(rel)};
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::scene

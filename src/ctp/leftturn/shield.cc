@@ -1,0 +1,237 @@
+#include "ctp/leftturn/shield.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "ctp/leftturn/policies.h"
+
+namespace ctp::lt {
+
+bool avoidable(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+               const OtherMotion* motion) {
+  State x = m.move(s, a, &mask, motion);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = m.move(x, yield_action(m, x, &mask), &mask, motion);
+  return x.status != Status::collision;
+}
+
+int continuation(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
+                 pomdp::Action* plan, const OtherMotion* motion) {
+  int n = 0;
+  plan[n++] = a;
+  State x = m.move(s, a, &mask, motion);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) {
+    const pomdp::Action next = go ? go_action(m, x) : yield_action(m, x, &mask);
+    plan[n++] = next;
+    x = m.move(x, next, &mask, motion);
+  }
+  return n;
+}
+
+bool survives(const Model& m, const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
+              const OtherMotion* motion) {
+  State x = s;
+  for (int k = 0; k < n && x.status == Status::running; ++k) x = m.move(x, plan[k], &mask, motion);
+  return x.status != Status::collision;
+}
+
+bool clear_to_go(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+                 const OtherMotion* motion) {
+  State x = m.move(s, a, &mask, motion);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = m.move(x, go_action(m, x), &mask, motion);
+  return x.status != Status::collision;
+}
+
+Shield::Shield(const Model& model, const IntentionFilter& filter, ShieldParams params)
+    : model_(&model), filter_(&filter), params_(params) {}
+
+void Shield::observe() {
+  const State now = base_state();
+  slowing_ = OtherMotion::slowing(now, params_.slowing_mps2, params_.slowing_floor_mps);
+  speeding_ = OtherMotion::speeding(now, params_.speeding_mps2, params_.speeding_gain_mps);
+}
+
+State Shield::base_state() const {
+  pomdp::Rng rng(0);
+  State s = model_->sample_initial(rng);
+  const int path = model_->wait_path(s);
+  for (int i = 0; i < filter_->size(); ++i) {
+    const VehicleTrack& t = filter_->track(i);
+    auto worst = static_cast<std::size_t>(std::max_element(t.p.begin(), t.p.end()) - t.p.begin());
+    double earliest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < static_cast<std::size_t>(scene::kNumIntentions); ++k) {
+      if (t.p[k] < params_.min_prob) continue;
+      for (const auto& c : model_->scene().other(i).conflicts[static_cast<std::size_t>(path)][k]) {
+        if (c.ego_s.begin_m < earliest) {
+          earliest = c.ego_s.begin_m;
+          worst = k;
+        }
+      }
+    }
+    s.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[worst]), static_cast<float>(t.v_mps),
+                                             static_cast<std::uint8_t>(worst)};
+  }
+  return s;
+}
+
+IntentionMask Shield::plausible() const {
+  IntentionMask m{};
+  for (int i = 0; i < filter_->size(); ++i) {
+    const VehicleTrack& t = filter_->track(i);
+    for (int k = 0; k < scene::kNumIntentions; ++k) {
+      if (t.p[static_cast<std::size_t>(k)] >= params_.min_prob) m[static_cast<std::size_t>(i)] |= static_cast<std::uint8_t>(1U << k);
+    }
+  }
+  return m;
+}
+
+pomdp::Action Shield::fallback_action() const {
+  const IntentionMask m = plausible();
+  return yield_action(*model_, base_state(), &m);
+}
+
+Shield::Motions Shield::motions() const {
+  Motions out;
+  out.m[out.n++] = nullptr;  // constant speed
+  if (params_.slowing_mps2 > 0.0) out.m[out.n++] = &slowing_;
+  if (params_.speeding_mps2 > 0.0 && params_.speeding_gain_mps > 0.0) out.m[out.n++] = &speeding_;
+  return out;
+}
+
+bool Shield::holds(Check check, pomdp::Action a) const {
+  const State base = base_state();
+  const IntentionMask mask = plausible();
+  for (const OtherMotion* m : motions()) {
+    if (!check(*model_, base, a, mask, model_->params().heuristic_steps, m)) return false;
+  }
+  return true;
+}
+
+std::vector<Shield::Hypothesis> Shield::hypotheses() const {
+  // Grown vehicle by vehicle, keeping the most probable partial hypotheses (a beam), so that the
+  // work stays bounded with many unresolved vehicles.
+  const auto cap = static_cast<std::size_t>(std::max(params_.hypotheses, 1));
+  std::vector<Hypothesis> hs(1);
+  hs[0].state = base_state();
+  hs[0].p = 1.0;
+  for (int i = 0; i < filter_->size(); ++i) {
+    const VehicleTrack& t = filter_->track(i);
+    double total = 0.0;
+    for (double pk : t.p) {
+      if (pk >= params_.min_prob) total += pk;
+    }
+    std::vector<Hypothesis> next;
+    for (const Hypothesis& h : hs) {
+      for (int k = 0; k < scene::kNumIntentions; ++k) {
+        const double pk = t.p[static_cast<std::size_t>(k)];
+        if (pk < params_.min_prob) continue;
+        Hypothesis g = h;
+        g.mask[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(1U << k);
+        g.state.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[static_cast<std::size_t>(k)]),
+                                                      static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
+        g.p = h.p * pk / total;
+        next.push_back(g);
+      }
+    }
+    std::stable_sort(next.begin(), next.end(), [](const Hypothesis& x, const Hypothesis& y) { return x.p > y.p; });
+    if (next.size() > cap) next.resize(cap);
+    hs = std::move(next);
+  }
+  return hs;
+}
+
+double Shield::safe_share(pomdp::Action a) const {
+  std::vector<pomdp::Action> plan;
+  return safe_share(a, hypotheses(), plan, nullptr);
+}
+
+double Shield::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
+                          std::vector<pomdp::Action>* best_plan) const {
+  // The ego's plan may depend neither on which hypothesis is true nor on how the other vehicles
+  // move: after `a`, the yielding policy against every plausible intention at once, or the going
+  // policy, each as computed under each motion. A plan counts a hypothesis as safe only if it
+  // survives it under every motion: a vehicle that holds its speed now may still slow later, so
+  // the ego cannot count on learning the motion and switching plans. The best plan's share counts.
+  const int steps = model_->params().heuristic_steps;
+  plan.resize(static_cast<std::size_t>(steps) + 1);
+  const IntentionMask all = plausible();
+  const State base = base_state();
+  const Motions m = motions();
+  double total = 0.0;
+  for (const Hypothesis& h : hs) total += h.p;
+  if (!(total > 0.0)) return 0.0;
+  double best = 0.0;
+  for (bool go : {false, true}) {
+    for (std::size_t jp = 0; jp < m.n; ++jp) {
+      const int n = continuation(*model_, base, a, all, steps, go, plan.data(), m[jp]);
+      double safe = 0.0;
+      for (const Hypothesis& h : hs) {
+        bool ok = true;
+        for (std::size_t j = 0; j < m.n && ok; ++j) ok = survives(*model_, h.state, plan.data(), n, h.mask, m[j]);
+        if (ok) safe += h.p;
+      }
+      if (safe / total > best || (best_plan != nullptr && best_plan->empty())) {
+        best = safe / total;
+        if (best_plan != nullptr) best_plan->assign(plan.begin(), plan.begin() + n);
+      }
+      if (best >= 1.0) return 1.0;
+    }
+  }
+  return best;
+}
+
+ShieldVerdict Shield::enforce(pomdp::Action act, std::span<const pomdp::ActionValue> root, pomdp::Action last_action,
+                              std::optional<Clock::time_point> deadline) {
+  if (!params_.enabled || is_safe(act)) return {act, false, false, 1.0};
+  // The best safe action by the search's estimates; else the one safe under the largest share.
+  std::vector<std::pair<double, pomdp::Action>> ranked;
+  for (const auto& av : root) {
+    if (av.visits > 0 && av.action != act) ranked.emplace_back(av.q, av.action);
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (const auto& [q, cand] : ranked) {
+    if (is_safe(cand)) return {cand, true, false, 1.0};
+  }
+  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0};
+  if (params_.hypotheses > 0) v = best_share(std::move(ranked), act, last_action, deadline);
+  // Failing that, the yielding policy against all of them (it keeps going to clear a region it
+  // can no longer stop before).
+  if (v.action == pomdp::kNoAction) v.action = fallback_action();
+  return v;
+}
+
+ShieldVerdict Shield::best_share(std::vector<std::pair<double, pomdp::Action>> ranked, pomdp::Action act,
+                                 pomdp::Action last_action, std::optional<Clock::time_point> deadline) {
+  const std::vector<Hypothesis> hs = hypotheses();
+  // The next action of the plan chosen at the last decision comes first: a plan is given up only
+  // for one with a larger share, not for another of the same share (alternating between a
+  // yielding and a going plan of equal share leaves the ego in the way of both). Then the
+  // search's order, then the fallback and the action given.
+  std::vector<pomdp::Action> order;
+  order.reserve(ranked.size() + 3);
+  if (trapped_plan_.size() > 1 && trapped_plan_[0] == last_action) order.push_back(trapped_plan_[1]);
+  for (const auto& qa : ranked) order.push_back(qa.second);
+  order.push_back(fallback_action());
+  order.push_back(act);
+  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0};
+  std::vector<pomdp::Action> plan, cand_plan, best_plan;
+  // In the search's order, so that a deadline reached part way keeps the likeliest good one.
+  for (const pomdp::Action cand : order) {
+    if (deadline && v.action != pomdp::kNoAction && Clock::now() >= *deadline) break;
+    cand_plan.clear();
+    const double share = safe_share(cand, hs, plan, &cand_plan);
+    if (share > v.safe_share + 1e-12) {
+      v.safe_share = share;
+      v.action = cand;
+      best_plan.swap(cand_plan);
+    }
+  }
+  trapped_plan_.swap(best_plan);
+  return v;
+}
+
+void Shield::executed(pomdp::Action act, bool no_safe_action) {
+  if (!no_safe_action) trapped_plan_.clear();
+  if (!trapped_plan_.empty()) trapped_plan_[0] = act;  // the plan's first action, as executed
+}
+
+}  // namespace ctp::lt

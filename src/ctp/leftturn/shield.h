@@ -1,0 +1,155 @@
+#pragma once
+/// The planner's safety shield: an action is taken only if, for every plausible intention of every
+/// vehicle (belief >= min_prob), a yielding continuation still avoids every vehicle after it, under
+/// every motion the shield predicts (constant speed; slowing; optionally speeding up); else the
+/// best safe action by the search's values is. When no action is safe for every plausible
+/// intention, the one safe under the largest share of the belief is taken. The checks are free
+/// functions of the model, usable on their own.
+
+#include <array>
+#include <chrono>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "ctp/common/params.h"
+#include "ctp/leftturn/intention_filter.h"
+#include "ctp/leftturn/model.h"
+#include "ctp/pomdp/search_types.h"
+
+namespace ctp::lt {
+
+struct ShieldParams {
+  bool enabled = true;
+  double min_prob = 0.02;
+  int hypotheses = 27;
+  double slowing_mps2 = 2.0;
+  double slowing_floor_mps = 4.0;
+  double speeding_mps2 = 0.0;
+  double speeding_gain_mps = 3.0;
+
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(enabled, {.name = "safety_shield",
+                      .doc = "take an action only if a yielding continuation still avoids every vehicle on every plausible route after it"});
+    v.field(min_prob, {.name = "shield_min_prob", .doc = "an intention is plausible (checked by the shield) from this belief on",
+                       .range = params::from_below(0.0, 1.0)});
+    v.field(hypotheses, {.name = "shield_hypotheses",
+                         .doc = "when no action is safe for every plausible intention: the most probable joint hypotheses weighed to find the action safe under the largest share of the belief (0: off)",
+                         .range = between(0, 729)});
+    v.field(slowing_mps2, {.name = "shield_slowing_mps2", .unit = "m/s^2",
+                           .doc = "the checks also hold with the other vehicles slowing at this rate (a driver slowing to turn or to yield; 0: off)",
+                           .range = between(0.0, 10.0)});
+    v.field(slowing_floor_mps, {.name = "shield_slowing_floor_mps", .unit = "m/s",
+                                .doc = "...down to this speed", .range = between(0.0, 40.0)});
+    v.field(speeding_mps2, {.name = "shield_speeding_mps2", .unit = "m/s^2",
+                            .doc = "the checks also hold with the other vehicles speeding up at this rate (0: off; at 1 m/s^2 it cost 1.9 s of mean time to pass over `full`)",
+                            .range = between(0.0, 10.0)});
+    v.field(speeding_gain_mps, {.name = "shield_speeding_gain_mps", .unit = "m/s",
+                                .doc = "...by at most this much above their current speed", .range = between(0.0, 40.0)});
+  }
+};
+
+/// True if, after `a`, the yielding policy against every route `mask` allows avoids every vehicle
+/// on those routes over `steps` steps (with `motion`, the vehicles change speed as it says).
+bool avoidable(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+               const OtherMotion* motion = nullptr);
+/// True if, after `a`, the going policy keeps the safe distance from every vehicle on every route
+/// `mask` allows, over `steps` steps: the way is clear whatever they intend.
+bool clear_to_go(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
+                 const OtherMotion* motion = nullptr);
+/// The ego's actions over `steps` steps after `a` (into `plan`, which holds `steps` + 1 actions):
+/// `a`, then the yielding policy against every intention `mask` allows (`go` false) or the going
+/// policy (`go` true). The plan depends on the mask, not on which intention is true; returns the
+/// number of actions written (fewer if the episode ends).
+int continuation(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps, bool go,
+                 pomdp::Action* plan, const OtherMotion* motion = nullptr);
+/// True if the ego executing `plan` (n actions) from `s` avoids every vehicle on every route `mask` allows.
+bool survives(const Model& m, const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
+              const OtherMotion* motion = nullptr);
+
+/// What the shield made of an action.
+struct ShieldVerdict {
+  pomdp::Action action = pomdp::kNoAction;
+  bool shielded = false;        ///< another action replaced the one given
+  bool no_safe_action = false;  ///< none was safe for every plausible intention
+  double safe_share = 1.0;      ///< the belief share under which the action taken is safe
+};
+
+class Shield {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// `model` and `filter` must outlive the shield; it reads the filter's current beliefs.
+  Shield(const Model& model, const IntentionFilter& filter, ShieldParams params);
+
+  const ShieldParams& params() const { return params_; }
+  /// After the filter has folded in this step's observation: the limits of the predicted motions
+  /// from the vehicles' current speeds.
+  void observe();
+
+  /// Each vehicle at its plausible intention whose conflict with the ego comes first (the worst case).
+  State base_state() const;
+  /// Per vehicle, the intentions whose belief is at least min_prob.
+  IntentionMask plausible() const;
+  /// True if after `a` one yielding continuation avoids every vehicle on every plausible route,
+  /// under every motion the shield predicts.
+  bool is_safe(pomdp::Action a) const { return holds(&avoidable, a); }
+  /// True if the way is clear after `a` whatever every vehicle intends, under every motion.
+  bool clear_whatever_intended(pomdp::Action a) const { return holds(&lt::clear_to_go, a); }
+  /// The share of the belief (over the `hypotheses` most probable joint intention hypotheses)
+  /// under which `a` leaves a plan that avoids every vehicle.
+  double safe_share(pomdp::Action a) const;
+  /// The yielding policy against every plausible intention at once.
+  pomdp::Action fallback_action() const;
+
+  /// The shield's stage of a decision: `act` if it is safe; else the safe root action the search
+  /// values most (`root`: its values); else the action safe under the largest share of the belief,
+  /// weighed until `deadline` once one is found. `last_action`: the action executed last step.
+  ShieldVerdict enforce(pomdp::Action act, std::span<const pomdp::ActionValue> root, pomdp::Action last_action,
+                        std::optional<Clock::time_point> deadline);
+  /// Records the action executed, as the ego carries it out (the plan chosen when no action was
+  /// safe starts with it).
+  void executed(pomdp::Action act, bool no_safe_action);
+  /// The plan by which the last decision's safe share was reached, when no action was safe for
+  /// every intention; else empty.
+  const std::vector<pomdp::Action>& trapped_plan() const { return trapped_plan_; }
+
+ private:
+  /// The motions the checks must hold under, those that are on: constant speed (null, first),
+  /// then slowing and speeding up.
+  struct Motions {
+    std::array<const OtherMotion*, 3> m{};
+    std::size_t n = 0;
+    const OtherMotion* operator[](std::size_t j) const { return m[j]; }
+    const OtherMotion* const* begin() const { return m.data(); }
+    const OtherMotion* const* end() const { return m.data() + n; }
+  };
+  Motions motions() const;
+  using Check = bool (*)(const Model&, const State&, pomdp::Action, const IntentionMask&, int, const OtherMotion*);
+  bool holds(Check check, pomdp::Action a) const;
+  /// A joint intention hypothesis: one plausible intention per vehicle, with its probability.
+  struct Hypothesis {
+    IntentionMask mask{};
+    State state;
+    double p = 0.0;
+  };
+  std::vector<Hypothesis> hypotheses() const;
+  double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
+                    std::vector<pomdp::Action>* best_plan) const;
+  /// No action is safe for every intention: the candidate safe under the largest share.
+  ShieldVerdict best_share(std::vector<std::pair<double, pomdp::Action>> ranked, pomdp::Action act,
+                           pomdp::Action last_action, std::optional<Clock::time_point> deadline);
+
+  const Model* model_;
+  const IntentionFilter* filter_;
+  ShieldParams params_;
+  OtherMotion slowing_;
+  OtherMotion speeding_;
+  /// The plan the best-share branch chose at the last decision (empty if it did not decide): its
+  /// next action is tried first, so that among plans of equal share it keeps its own.
+  std::vector<pomdp::Action> trapped_plan_;
+};
+
+}  // namespace ctp::lt

@@ -1,0 +1,42 @@
+#pragma once
+/// The one planner interface: anything that turns what the ego perceives into an acceleration and
+/// a turn flag. The POMDP planner (leftturn/agent.h) is one; the rule-based baselines
+/// (baselines/) are others. The simulator and the evaluation drive any of them alike.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ctp/scene/perception.h"
+
+namespace ctp::scene {
+
+/// One decision and why it was taken: the record the planner returns, the simulator keeps per
+/// step and the outputs print (steps.csv, summary.json).
+struct Decision {
+  double accel_mps2 = 0.0;
+  bool turn = false;
+  int path = -1;                   ///< committed path after this decision (-1: none yet)
+  bool fallback = false;           ///< the safe fallback decided, not the search
+  bool shielded = false;           ///< the safety shield replaced the search's action
+  /// No action kept every plausible intention combination avoidable; the shield took the one safe
+  /// under the largest share of the belief (`safe_share`, in [0, 1]).
+  bool no_safe_action = false;
+  double safe_share = 1.0;
+  double search_accel_mps2 = 0.0;  ///< the search's own recommendation, before the planner's rules (rule-based agents: the action)
+  bool search_turn = false;
+  double planning_ms = 0.0;        ///< the whole decision, wall time
+  std::uint64_t iterations = 0;    ///< search iterations (0 for rule-based agents)
+  std::vector<int> vehicle_ids;    ///< order of `beliefs` (empty for agents without beliefs)
+  std::vector<std::array<double, kNumIntentions>> beliefs;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  virtual Decision decide(const Perception& input) = 0;
+  virtual std::string name() const = 0;
+};
+
+}  // namespace ctp::scene
