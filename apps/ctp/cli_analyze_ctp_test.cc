@@ -16,12 +16,13 @@
 #include <sstream>
 #include <string>
 
-#include "ctp/interaction/lanelet_map.h"
 #include "ctp/interaction/test_fixtures.h"
+#include "ctp/maps/lanelet_map.h"
 
 namespace {
 
-namespace fx = ctp::interaction::testing;
+namespace fx = ctp::maps::testing;
+namespace tfx = ctp::interaction::testing;
 
 using ctp::clitest::Result;
 using ctp::clitest::run;
@@ -40,14 +41,14 @@ struct Synthetic {
       std::vector<ctp::interaction::Track> tracks;
       for (double y : {-7.5, -5.0, -2.5}) {
         for (int i = 0; i < 8; ++i) {
-          fx::LeftTurnTrack lt;
+          tfx::LeftTurnTrack lt;
           lt.onset_y_m = y + 0.03 * i;
-          tracks.push_back(fx::left_turn_track(spec, lt, id++));
+          tracks.push_back(tfx::left_turn_track(spec, lt, id++));
         }
       }
-      tracks.push_back(fx::straight_track(spec, 5.0, id++));
+      tracks.push_back(tfx::straight_track(spec, 5.0, id++));
       fx::write_file(dir / "tracks" / ("vehicle_tracks_00" + std::to_string(file) + ".csv"),
-                     fx::tracks_csv(tracks, file == 0 ? "\n" : "\r\n"));
+                     tfx::tracks_csv(tracks, file == 0 ? "\n" : "\r\n"));
     }
   }
   ~Synthetic() { std::filesystem::remove_all(dir); }
@@ -249,7 +250,7 @@ TEST(CliMapPaths, RecordedMaMovements) {
                        (out / "first").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto movements = nlohmann::json::parse(read(out / "first" / "zone.json"))["movements"];
-  const ctp::interaction::LaneletMap lanelets = ctp::interaction::load_lanelet_map(map);
+  const ctp::maps::LaneletMap lanelets = ctp::maps::load_lanelet_map(map);
   EXPECT_GE(movements.size(), 4U);
   for (std::size_t i = 0; i < movements.size(); ++i) {
     const std::string name = movements[i].get<std::string>();

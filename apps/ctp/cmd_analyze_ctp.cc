@@ -1,6 +1,6 @@
 // ctp analyze-ctp: the paper's CTP validation (Section II.A.2, Fig. 3) on recorded INTERACTION
-// tracks and their Lanelet2 map. The analysis lives in ctp_interaction; this file parses flags,
-// writes the files and draws fig3.
+// tracks and their Lanelet2 map. The analysis lives in ctp_interaction (the map's junctions and
+// turns in ctp_maps); this file parses flags, writes the files and draws fig3.
 
 #include <fmt/format.h>
 
@@ -14,7 +14,8 @@
 #include "commands.h"
 #include "ctp/common/error.h"
 #include "ctp/figures/map_figure.h"
-#include "ctp/interaction/map_turns.h"
+#include "ctp/interaction/ctp_analysis.h"
+#include "ctp/maps/lanelet_map.h"
 #include "ctp/viz/canvas.h"
 #include "output.h"
 
@@ -48,10 +49,10 @@ std::string file_safe(const std::string& movement) {
   return s;
 }
 
-void draw_fig3(const std::filesystem::path& dir, const interaction::LaneletMap& map,
+void draw_fig3(const std::filesystem::path& dir, const maps::LaneletMap& map,
                const std::vector<interaction::Track>& tracks, const interaction::CtpAnalysis& a) {
   using geom::Vec2;
-  viz::Bounds b = figures::intersection_bounds(map, a.intersections);
+  viz::Bounds b = figures::junction_bounds(map, a.junctions);
   b.pad(18.0);
   auto inside = [&](Vec2 p) { return p.x >= b.min_x && p.x <= b.max_x && p.y >= b.min_y && p.y <= b.max_y; };
   viz::Canvas c(b, 1100);
@@ -110,8 +111,8 @@ int run_analyze(AnalyzeOptions& o) {
   }
   o.params.validate();
   const auto t0 = clock::now();
-  const interaction::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
-  const interaction::LaneletMap map = interaction::load_lanelet_map(o.map, proj);
+  const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
+  const maps::LaneletMap map = maps::load_lanelet_map(o.map, proj);
   std::vector<std::filesystem::path> inputs(o.tracks.begin(), o.tracks.end());
   const auto files = interaction::expand_track_paths(inputs);
   const std::vector<interaction::Track> tracks = interaction::load_tracks(inputs);
@@ -136,13 +137,14 @@ int run_analyze(AnalyzeOptions& o) {
   const double load_s = std::chrono::duration<double>(t1 - t0).count();
   const double total_s = std::chrono::duration<double>(t2 - t0).count();
 
-  std::cout << fmt::format("map {}: {} lanelets, {} intersection(s)\n", o.map, map.lanelets.size(), a.intersections.size());
-  for (const auto& ix : a.intersections) {
+  std::cout << fmt::format("map {}: {} lanelets, {} intersection(s)\n", o.map, map.lanelets.size(), a.junctions.size());
+  for (const auto& junction : a.junctions) {
     std::string ap, ex;
-    for (const auto& e : ix.approaches) ap += " " + e.name;
-    for (const auto& e : ix.exits) ex += " " + e.name;
-    std::cout << fmt::format("  intersection {} ({}; {} area lanelets): approaches{}; exits{}\n", ix.index,
-                             ix.control.empty() ? "no regulatory element" : ix.control, ix.area.size(), ap, ex);
+    for (const auto& e : junction.approaches) ap += " " + e.name;
+    for (const auto& e : junction.exits) ex += " " + e.name;
+    std::cout << fmt::format("  intersection {} ({}; {} area lanelets): approaches{}; exits{}\n", junction.index,
+                             junction.control.empty() ? "no regulatory element" : junction.control,
+                             junction.area.size(), ap, ex);
   }
   std::cout << fmt::format("tracks: {} in {} file(s), {} positions, {} inside a lanelet ({:.1f} %)\n", tracks.size(),
                            files.size(), a.coverage.positions, a.coverage.inside, 100.0 * a.coverage.fraction());

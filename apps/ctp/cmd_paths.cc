@@ -16,9 +16,9 @@
 #include "ctp/common/error.h"
 #include "ctp/figures/map_figure.h"
 #include "ctp/figures/paths_figure.h"
-#include "ctp/interaction/map_turns.h"
 #include "ctp/intersection/conflict.h"
 #include "ctp/io/intersection_file.h"
+#include "ctp/maps/map_turns.h"
 #include "output.h"
 
 namespace ctp::app {
@@ -220,29 +220,30 @@ int run_parametric(const PathsOptions& o) {
   return 0;
 }
 
-ix::Intention intention_of(interaction::TurnKind k) {
+ix::Intention intention_of(maps::TurnKind k) {
   switch (k) {
-    case interaction::TurnKind::kLeft: return ix::Intention::left;
-    case interaction::TurnKind::kRight: return ix::Intention::right;
+    case maps::TurnKind::kLeft: return ix::Intention::left;
+    case maps::TurnKind::kRight: return ix::Intention::right;
     default: return ix::Intention::straight;
   }
 }
 
 int run_map(const PathsOptions& o) {
-  const interaction::IntersectionParams ixp;
-  const interaction::LaneletMap map = interaction::load_lanelet_map(o.map);
-  const std::vector<interaction::Intersection> ixs = interaction::find_intersections(map, ixp);
-  if (ixs.empty()) {
+  const maps::JunctionParams jp;
+  const maps::LaneletMap map = maps::load_lanelet_map(o.map);
+  const std::vector<maps::Junction> junctions = maps::find_junctions(map, jp);
+  if (junctions.empty()) {
     throw InvalidInputError("--map " + o.map + ": no intersection found (no two lanelets whose centrelines cross)");
   }
-  const std::vector<interaction::MapTurn> turns = interaction::left_turns_of_map(map, ixs, ixp);
+  const std::vector<maps::MapTurn> turns = maps::left_turns_of_map(map, junctions, jp);
   if (turns.empty()) {
-    throw InvalidInputError(fmt::format("--map {}: no left-turn movement at its {} intersection(s)", o.map, ixs.size()));
+    throw InvalidInputError(
+        fmt::format("--map {}: no left-turn movement at its {} intersection(s)", o.map, junctions.size()));
   }
-  const interaction::MapTurn* turn = &turns.front();
+  const maps::MapTurn* turn = &turns.front();
   if (!o.movement.empty()) {
     try {
-      turn = &interaction::find_map_turn(turns, o.movement);
+      turn = &maps::find_map_turn(turns, o.movement);
     } catch (const InvalidInputError& e) {
       throw InvalidInputError("--movement: " + std::string(e.what()) + " (in " + o.map + ")");
     }
@@ -259,15 +260,15 @@ int run_map(const PathsOptions& o) {
                                         o.map, name, turn->zone->L_m, e.what()));
   }
 
-  const interaction::Intersection* ix = nullptr;
-  for (const auto& i : ixs) {
-    if (i.index == turn->intersection) ix = &i;
+  const maps::Junction* junction = nullptr;
+  for (const auto& j : junctions) {
+    if (j.index == turn->junction) junction = &j;
   }
-  if (ix == nullptr) throw Error(fmt::format("movement {}: intersection {} not found", name, turn->intersection));
-  const std::vector<interaction::MapRoute> map_routes = interaction::oncoming_routes(map, *ix, *turn, ixp);
+  if (junction == nullptr) throw Error(fmt::format("movement {}: intersection {} not found", name, turn->junction));
+  const std::vector<maps::MapRoute> map_routes = maps::oncoming_routes(map, *junction, *turn, jp);
   std::vector<OutRoute> routes;
   nlohmann::json not_built = nlohmann::json::array();
-  for (const interaction::MapRoute& r : map_routes) {
+  for (const maps::MapRoute& r : map_routes) {
     if (!r.path) {
       not_built.push_back({{"name", r.name}, {"error", r.error}});
       continue;
@@ -277,7 +278,7 @@ int run_map(const PathsOptions& o) {
                       intention_of(r.movement.kind),
                       true,
                       {{"movement", r.movement.name},
-                       {"kind", std::string(interaction::to_string(r.movement.kind))},
+                       {"kind", std::string(maps::to_string(r.movement.kind))},
                        {"entry_pose", pose(r.entry)},
                        {"exit_pose", pose(r.exit)}}});
   }
@@ -286,7 +287,7 @@ int run_map(const PathsOptions& o) {
   const auto lanelet_id = [&](int index) { return index < 0 ? -1 : map.lanelets[static_cast<std::size_t>(index)].id; };
   const nlohmann::json head = {{"map", o.map},
                                {"movement", name},
-                               {"intersection", turn->intersection},
+                               {"intersection", turn->junction},
                                {"movements", [&] {
                                   nlohmann::json names = nlohmann::json::array();
                                   for (const auto& t : turns) names.push_back(t.movement.name);
@@ -297,13 +298,13 @@ int run_map(const PathsOptions& o) {
                                {"A_on_stop_line", turn->geometry.on_stop_line},
                                {"routes_not_built", not_built}};
   write_path_files(dir, tp, routes, params, o.spacing_m, head);
-  const std::string caption =
-      fmt::format("{} movement {} (intersection {})", std::filesystem::path(o.map).filename().string(), name, turn->intersection);
+  const std::string caption = fmt::format("{} movement {} (intersection {})",
+                                          std::filesystem::path(o.map).filename().string(), name, turn->junction);
   write_figure(dir, *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
                o.no_png);
   std::cout << fmt::format("map {}: {} lanelets, {} intersection(s); left-turn movements:", o.map, map.lanelets.size(),
-                           ixs.size());
-  for (const interaction::MapTurn& t : turns) {
+                           junctions.size());
+  for (const maps::MapTurn& t : turns) {
     std::cout << " " << t.movement.name << (t.zone ? fmt::format(" (L = {:.2f} m)", t.zone->L_m) : std::string(" (no zone)"));
   }
   std::cout << "\n";

@@ -13,9 +13,9 @@
 #include "ctp/common/error.h"
 #include "ctp/eval/agents.h"
 #include "ctp/eval/runner.h"
-#include "ctp/interaction/map_turns.h"
-#include "ctp/interaction/test_fixtures.h"
 #include "ctp/io/scenario_file.h"
+#include "ctp/maps/map_turns.h"
+#include "ctp/maps/test_fixtures.h"
 
 namespace ctp::eval {
 namespace {
@@ -136,13 +136,13 @@ planner: {budget: {iterations: 10}}
 TEST(Sweep, MapMovementsWithTheOppositeApproach) {
   const fs::path dir = fresh_dir("maps");
   fs::create_directories(dir);
-  interaction::testing::FourWaySpec spec;
+  maps::testing::FourWaySpec spec;
   spec.box_half_m = 12.0;
   spec.rotation_rad = 0.4;
-  interaction::testing::write_file(dir / "fourway.osm", interaction::testing::four_way_osm(spec));
+  maps::testing::write_file(dir / "fourway.osm", maps::testing::four_way_osm(spec));
   const std::string movements = [&] {
-    const auto map = interaction::parse_lanelet_map(interaction::testing::four_way_osm(spec), "fourway.osm");
-    const auto turns = interaction::left_turns_of_map(map, interaction::find_intersections(map), {});
+    const auto map = maps::parse_lanelet_map(maps::testing::four_way_osm(spec), "fourway.osm");
+    const auto turns = maps::left_turns_of_map(map, maps::find_junctions(map), {});
     std::string out;
     for (std::size_t i = 0; i < 2 && i < turns.size(); ++i) {
       out += (out.empty() ? "" : ", ") + std::string("{map: fourway.osm, movement: \"") + turns[i].movement.name + "\"}";

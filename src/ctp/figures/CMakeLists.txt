@@ -1,3 +1,3 @@
 ctp_library(ctp_figures
   SOURCES paths_figure.cc sim_figures.cc map_figure.cc
-  DEPS ctp_intersection ctp_interaction ctp_sim ctp_viz)
+  DEPS ctp_intersection ctp_maps ctp_sim ctp_viz)

@@ -6,7 +6,7 @@ using geom::Vec2;
 using viz::Color;
 using viz::Stroke;
 
-void draw_lanelet_map(viz::Canvas& c, const interaction::LaneletMap& map, const LaneletMapStyle& style) {
+void draw_lanelet_map(viz::Canvas& c, const maps::LaneletMap& map, const LaneletMapStyle& style) {
   if (style.lanelet_fill) {
     for (const auto& l : map.lanelets) {
       if (l.polygon.size() >= 3) c.polygon(l.polygon, *style.lanelet_fill);
@@ -28,10 +28,10 @@ void draw_lanelet_map(viz::Canvas& c, const interaction::LaneletMap& map, const 
   }
 }
 
-viz::Bounds intersection_bounds(const interaction::LaneletMap& map, const std::vector<interaction::Intersection>& ixs) {
+viz::Bounds junction_bounds(const maps::LaneletMap& map, const std::vector<maps::Junction>& junctions) {
   viz::Bounds b;
-  for (const auto& ix : ixs) {
-    for (int li : ix.area) {
+  for (const auto& junction : junctions) {
+    for (int li : junction.area) {
       for (const Vec2& p : map.lanelets[static_cast<std::size_t>(li)].polygon) b.include(p);
     }
   }
@@ -43,7 +43,7 @@ viz::Bounds intersection_bounds(const interaction::LaneletMap& map, const std::v
   return b;
 }
 
-std::unique_ptr<viz::Canvas> draw_map_paths_figure(const interaction::LaneletMap& map, const ix::TurnPaths& tp,
+std::unique_ptr<viz::Canvas> draw_map_paths_figure(const maps::LaneletMap& map, const ix::TurnPaths& tp,
                                                    const std::vector<FigureRoute>& routes, double conflict_distance_m,
                                                    const std::string& caption, const PathsFigureOptions& opt) {
   viz::Bounds view;

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "ctp/figures/paths_figure.h"
-#include "ctp/interaction/intersection_map.h"
-#include "ctp/interaction/lanelet_map.h"
+#include "ctp/maps/junctions.h"
+#include "ctp/maps/lanelet_map.h"
 #include "ctp/viz/canvas.h"
 
 namespace ctp::figures {
@@ -21,15 +21,15 @@ struct LaneletMapStyle {
 
 /// Bound lines (curbstones darker, virtual lines dashed), stop lines thick; traffic signs and ways
 /// without a type are skipped.
-void draw_lanelet_map(viz::Canvas& c, const interaction::LaneletMap& map, const LaneletMapStyle& style = {});
+void draw_lanelet_map(viz::Canvas& c, const maps::LaneletMap& map, const LaneletMapStyle& style = {});
 
-/// The area lanelets of the intersections (every lanelet if there are none), not padded.
-viz::Bounds intersection_bounds(const interaction::LaneletMap& map, const std::vector<interaction::Intersection>& ixs);
+/// The area lanelets of the junctions (every lanelet if there are none), not padded.
+viz::Bounds junction_bounds(const maps::LaneletMap& map, const std::vector<maps::Junction>& junctions);
 
 /// Fig. 1 for one movement of a map: the lanes of `map` around the critical zone, then the zone,
 /// the CTPs, the candidates, the baseline, the oncoming routes and their conflict regions.
 /// `caption` names the map and the movement.
-std::unique_ptr<viz::Canvas> draw_map_paths_figure(const interaction::LaneletMap& map, const ix::TurnPaths& paths,
+std::unique_ptr<viz::Canvas> draw_map_paths_figure(const maps::LaneletMap& map, const ix::TurnPaths& paths,
                                                    const std::vector<FigureRoute>& routes, double conflict_distance_m,
                                                    const std::string& caption, const PathsFigureOptions& opt = {});
 

@@ -1,15 +1,12 @@
 ctp_library(ctp_interaction
-  SOURCES tracks.cc lanelet_map.cc intersection_map.cc onset.cc kmeans.cc analysis.cc map_turns.cc
-  DEPS ctp_geometry ctp_intersection fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE_DEPS pugixml::pugixml ${GeographicLib_LIBRARIES}
-  TESTS tracks_test.cc lanelet_map_test.cc intersection_map_test.cc onset_test.cc kmeans_test.cc analysis_test.cc
-        e2e_test.cc map_site_test.cc
-  TEST_DEPS ctp_interaction_testing ctp_leftturn)
-target_include_directories(ctp_interaction PRIVATE ${GeographicLib_INCLUDE_DIRS})
+  SOURCES tracks.cc passage.cc onset.cc kmeans.cc analysis.cc ctp_analysis.cc
+  DEPS ctp_maps ctp_geometry fmt::fmt nlohmann_json::nlohmann_json
+  TESTS tracks_test.cc passage_test.cc onset_test.cc kmeans_test.cc analysis_test.cc e2e_test.cc
+  TEST_DEPS ctp_interaction_testing)
 
 if(CTP_BUILD_TESTS)
-  # Synthetic maps and tracks for the tests (library and CLI); never built into the tool.
+  # Synthetic tracks on the synthetic maps of ctp_maps_testing; never built into the tool.
   add_library(ctp_interaction_testing STATIC test_fixtures.cc)
-  target_link_libraries(ctp_interaction_testing PUBLIC ctp_interaction fmt::fmt)
+  target_link_libraries(ctp_interaction_testing PUBLIC ctp_interaction ctp_maps_testing fmt::fmt)
   ctp_set_warnings(ctp_interaction_testing)
 endif()

@@ -12,7 +12,7 @@
 namespace ctp::interaction {
 
 void AnalysisParams::validate() const {
-  intersection.validate();
+  junction.validate();
   onset.validate();
   auto check = [](bool ok, const std::string& field, const std::string& expected, const std::string& got) {
     if (!ok) throw InvalidInputError("analysis." + field + ": expected " + expected + ", got " + got);
@@ -27,19 +27,19 @@ void AnalysisParams::validate() const {
   check(min_onsets >= 1, "min_onsets", "an integer >= 1", std::to_string(min_onsets));
 }
 
-std::vector<LeftTurn> find_left_turns(const std::vector<Intersection>& intersections, const std::vector<Track>& tracks,
+std::vector<LeftTurn> find_left_turns(const std::vector<maps::Junction>& junctions, const std::vector<Track>& tracks,
                                       const AnalysisParams& params) {
   params.validate();
   std::vector<LeftTurn> out;
   for (std::size_t t = 0; t < tracks.size(); ++t) {
-    for (const Intersection& ix : intersections) {
-      const auto passage = find_passage(tracks[t], ix, params.intersection);
+    for (const maps::Junction& junction : junctions) {
+      const auto passage = find_passage(tracks[t], junction, params.junction);
       if (!passage) continue;
-      const Movement m = make_movement(ix, passage->approach, passage->exit, params.intersection);
-      if (m.kind != TurnKind::kLeft) continue;
+      const maps::Movement m = maps::make_movement(junction, passage->approach, passage->exit, params.junction);
+      if (m.kind != maps::TurnKind::kLeft) continue;
       LeftTurn lt;
       lt.track = t;
-      lt.intersection = ix.index;
+      lt.junction = junction.index;
       lt.movement = m;
       lt.passage = *passage;
       const std::size_t begin = sample_before(tracks[t], passage->entry_sample, params.onset.search_before_entry_m);
@@ -50,14 +50,14 @@ std::vector<LeftTurn> find_left_turns(const std::vector<Intersection>& intersect
   return out;
 }
 
-std::vector<MovementCount> count_movements(const std::vector<Intersection>& intersections,
-                                           const std::vector<Track>& tracks, const IntersectionParams& params) {
+std::vector<MovementCount> count_movements(const std::vector<maps::Junction>& junctions,
+                                           const std::vector<Track>& tracks, const maps::JunctionParams& params) {
   std::map<std::string, MovementCount> counts;
   for (const Track& t : tracks) {
-    for (const Intersection& ix : intersections) {
-      const auto passage = find_passage(t, ix, params);
+    for (const maps::Junction& junction : junctions) {
+      const auto passage = find_passage(t, junction, params);
       if (!passage) continue;
-      const Movement m = make_movement(ix, passage->approach, passage->exit, params);
+      const maps::Movement m = maps::make_movement(junction, passage->approach, passage->exit, params);
       auto& c = counts[m.name];
       c.name = m.name;
       c.kind = m.kind;
@@ -134,12 +134,12 @@ double relative_deviation(const std::vector<double>& centres) {
 
 }  // namespace
 
-MovementResult analyze_movement(const std::string& name, int intersection, const MovementFrame& frame, int left_turns,
+MovementResult analyze_movement(const std::string& name, int junction, const MovementFrame& frame, int left_turns,
                                 std::vector<TurnPoint>& points, const AnalysisParams& params) {
   params.validate();
   MovementResult res;
   res.name = name;
-  res.intersection = intersection;
+  res.junction = junction;
   res.frame = frame;
   res.left_turns = left_turns;
   res.onsets = static_cast<int>(points.size());
@@ -278,7 +278,7 @@ MovementResult analyze_movement(const std::string& name, int intersection, const
   return res;
 }
 
-LaneletCoverage lanelet_coverage(const LaneletMap& map, const std::vector<Track>& tracks) {
+LaneletCoverage lanelet_coverage(const maps::LaneletMap& map, const std::vector<Track>& tracks) {
   LaneletCoverage c;
   for (const Track& t : tracks) {
     for (const TrackSample& s : t.samples) {

@@ -5,8 +5,8 @@
 /// the fit of every k, bootstrap intervals of the centres and a test of even spacing.
 ///
 /// This layer does not know how L is measured: the caller passes each movement's frame (A, the
-/// approach heading and L), which ctp_interaction's turn_geometry.h computes with
-/// ix::critical_zone.
+/// approach heading and L), which movement_frame() (ctp_analysis.h) takes from the map's turn and
+/// its ix::critical_zone.
 
 #include <cstdint>
 #include <optional>
@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "ctp/geometry/vec2.h"
-#include "ctp/interaction/intersection_map.h"
 #include "ctp/interaction/kmeans.h"
-#include "ctp/interaction/lanelet_map.h"
 #include "ctp/interaction/onset.h"
+#include "ctp/interaction/passage.h"
 #include "ctp/interaction/tracks.h"
+#include "ctp/maps/junctions.h"
+#include "ctp/maps/lanelet_map.h"
 
 namespace ctp::interaction {
 
@@ -27,7 +28,7 @@ enum class ClusterFeature { kPosition, kRatio };
 
 /// Parameters of the analysis. Defaults and reasons: docs/interaction.md.
 struct AnalysisParams {
-  IntersectionParams intersection;
+  maps::JunctionParams junction;   ///< `intersection` in clusters.json and the docs
   OnsetParams onset;
   ClusterFeature feature = ClusterFeature::kPosition;
   int k = 3;                       ///< clusters reported as critical ratios (the paper's three CTPs)
@@ -49,27 +50,27 @@ struct MovementFrame {
   double L_m = 0.0;
 };
 
-/// One left turn of one track through one intersection.
+/// One left turn of one track through one junction.
 struct LeftTurn {
   std::size_t track = 0;        ///< index into the analysed tracks
-  int intersection = 0;
-  Movement movement;
+  int junction = 0;             ///< maps::Junction::index
+  maps::Movement movement;
   TrackPassage passage;
   std::optional<Onset> onset;   ///< nullopt: the yaw signal never reached the threshold
 };
 
-/// Every left turn of every track through every intersection, with its onset.
-std::vector<LeftTurn> find_left_turns(const std::vector<Intersection>& intersections, const std::vector<Track>& tracks,
+/// Every left turn of every track through every junction, with its onset.
+std::vector<LeftTurn> find_left_turns(const std::vector<maps::Junction>& junctions, const std::vector<Track>& tracks,
                                       const AnalysisParams& params);
 
 /// Movement counts of all kinds (for the report), keyed by movement name.
 struct MovementCount {
   std::string name;
-  TurnKind kind = TurnKind::kStraight;
+  maps::TurnKind kind = maps::TurnKind::kStraight;
   int tracks = 0;
 };
-std::vector<MovementCount> count_movements(const std::vector<Intersection>& intersections,
-                                           const std::vector<Track>& tracks, const IntersectionParams& params);
+std::vector<MovementCount> count_movements(const std::vector<maps::Junction>& junctions,
+                                           const std::vector<Track>& tracks, const maps::JunctionParams& params);
 
 /// A turn onset measured in its movement's frame.
 struct TurnPoint {
@@ -113,7 +114,7 @@ struct Spacing {
 /// The result for one movement.
 struct MovementResult {
   std::string name;
-  int intersection = 0;
+  int junction = 0;               ///< maps::Junction::index
   MovementFrame frame;
   int left_turns = 0;             ///< tracks that made this movement
   int onsets = 0;                 ///< of which an onset was found
@@ -126,7 +127,7 @@ struct MovementResult {
 };
 
 /// Clusters the movement's turn points (sets their `cluster`) and reports the result.
-MovementResult analyze_movement(const std::string& name, int intersection, const MovementFrame& frame, int left_turns,
+MovementResult analyze_movement(const std::string& name, int junction, const MovementFrame& frame, int left_turns,
                                 std::vector<TurnPoint>& points, const AnalysisParams& params);
 
 /// Recorded positions inside some lanelet.
@@ -135,6 +136,6 @@ struct LaneletCoverage {
   std::size_t inside = 0;
   double fraction() const { return positions == 0 ? 0.0 : static_cast<double>(inside) / static_cast<double>(positions); }
 };
-LaneletCoverage lanelet_coverage(const LaneletMap& map, const std::vector<Track>& tracks);
+LaneletCoverage lanelet_coverage(const maps::LaneletMap& map, const std::vector<Track>& tracks);
 
 }  // namespace ctp::interaction

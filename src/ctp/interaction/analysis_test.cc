@@ -8,14 +8,13 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
-#include "ctp/interaction/map_turns.h"
+#include "ctp/interaction/ctp_analysis.h"
 #include "ctp/interaction/test_fixtures.h"
-#include "ctp/intersection/conflict.h"
 
 namespace ctp::interaction {
 namespace {
 
-using testing::FourWaySpec;
+using maps::testing::FourWaySpec;
 
 // Left turns from the south approach with onsets drawn around `onset_groups` (local y, metres),
 // each jittered by up to +-jitter, plus straight tracks that must not count.
@@ -41,7 +40,7 @@ class SyntheticCtp : public ::testing::TestWithParam<double> {};
 TEST_P(SyntheticCtp, RecoversTheRatiosOfKnownOnsets) {
   FourWaySpec spec;
   spec.rotation_rad = GetParam();
-  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  const maps::LaneletMap map = maps::parse_lanelet_map(maps::testing::four_way_osm(spec), "fourway.osm");
   // A on the stop line at local y = -9; C at y = +1.75 (the west exit lane's centre): L = 10.75 m.
   const std::vector<double> groups = {-7.5, -5.0, -2.5};
   const auto tracks = synthetic_tracks(spec, groups, 20, 0.2, 5);
@@ -86,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(Rotations, SyntheticCtp, ::testing::Values(0.0, 1.1));
 
 TEST(SyntheticCtp, UnevenSpacingIsReportedAsSuch) {
   const FourWaySpec spec;
-  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  const maps::LaneletMap map = maps::parse_lanelet_map(maps::testing::four_way_osm(spec), "fourway.osm");
   const auto tracks = synthetic_tracks(spec, {-8.0, -7.0, -2.0}, 20, 0.1, 9);
   AnalysisParams p;
   p.bootstrap_samples = 200;
@@ -99,7 +98,7 @@ TEST(SyntheticCtp, UnevenSpacingIsReportedAsSuch) {
 
 TEST(SyntheticCtp, TooFewOnsetsAreNotClustered) {
   const FourWaySpec spec;
-  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  const maps::LaneletMap map = maps::parse_lanelet_map(maps::testing::four_way_osm(spec), "fourway.osm");
   const auto tracks = synthetic_tracks(spec, {-5.0}, 4, 0.1, 2);
   const CtpAnalysis a = analyze_ctp(map, tracks, AnalysisParams{});
   ASSERT_EQ(a.movements.size(), 1U);
@@ -109,12 +108,12 @@ TEST(SyntheticCtp, TooFewOnsetsAreNotClustered) {
 
 TEST(SyntheticCtp, OutputFiles) {
   const FourWaySpec spec;
-  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  const maps::LaneletMap map = maps::parse_lanelet_map(maps::testing::four_way_osm(spec), "fourway.osm");
   const auto tracks = synthetic_tracks(spec, {-7.5, -5.0, -2.5}, 12, 0.2, 3);
   AnalysisParams p;
   p.bootstrap_samples = 50;
   const CtpAnalysis a = analyze_ctp(map, tracks, p);
-  const auto dir = testing::temp_dir("analysis_out");
+  const auto dir = maps::testing::temp_dir("analysis_out");
   write_turn_points_csv((dir / "turn_points.csv").string(), a.points);
   write_clusters_json((dir / "clusters.json").string(), a, p, "fourway.osm", {"synthetic"});
   std::ifstream csv(dir / "turn_points.csv");
@@ -142,55 +141,6 @@ TEST(SyntheticCtp, OutputFiles) {
   EXPECT_FALSE(write_ratio_params((dir / "bad.yaml").string(), bad, &why));
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.yaml"));
   std::filesystem::remove_all(dir);
-}
-
-TEST(MapTurns, FindByNameListsTheAlternatives) {
-  const FourWaySpec spec;
-  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
-  const auto ixs = find_intersections(map);
-  const auto turns = left_turns_of_map(map, ixs, {});
-  ASSERT_EQ(turns.size(), 4U);
-  for (const MapTurn& t : turns) {
-    ASSERT_TRUE(t.zone.has_value()) << t.zone_error;
-    EXPECT_NEAR(t.zone->L_m, 10.75, 0.01);  // symmetric: every left turn has the same zone
-  }
-  EXPECT_EQ(find_map_turn(turns, "N>W").movement.name, "N>W");
-  try {
-    find_map_turn(turns, "X>Y");
-    FAIL();
-  } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected one of: "), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("N>W"), std::string::npos);
-  }
-}
-
-TEST(MapTurns, OncomingRoutesAndTheCandidatePathsFromTheMap) {
-  FourWaySpec spec;
-  spec.rotation_rad = 0.7;
-  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
-  const auto ixs = find_intersections(map);
-  const auto turns = left_turns_of_map(map, ixs, {});
-  const MapTurn& t = turns.front();
-  const auto routes = oncoming_routes(map, ixs[0], t, {});
-  ASSERT_EQ(routes.size(), 3U);  // straight, right and left of the opposite approach
-  int straight = 0;
-  for (const MapRoute& r : routes) {
-    ASSERT_TRUE(r.path.has_value()) << r.name << ": " << r.error;
-    // The opposite approach heads against the turn's approach.
-    EXPECT_NEAR(std::abs(geom::wrap_angle(r.entry.heading_rad - t.spec.start.heading_rad)), 3.14159265, 0.01);
-    if (r.movement.kind == TurnKind::kStraight) ++straight;
-  }
-  EXPECT_EQ(straight, 1);
-  // The map's TurnSpec feeds the planner's own path builder; its candidates cross the oncoming
-  // straight route.
-  ix::PathParams pp;
-  pp.min_turn_radius_m = 2.0;
-  const ix::TurnPaths paths = ix::build_turn_paths(t.spec, pp);
-  ASSERT_EQ(paths.candidates.size(), 3U);
-  for (const MapRoute& r : routes) {
-    if (r.movement.kind != TurnKind::kStraight) continue;
-    for (const auto& c : paths.candidates) EXPECT_FALSE(ix::conflict_regions(c, *r.path, 3.2).empty());
-  }
 }
 
 TEST(AnalysisParams, ValidateNamesTheField) {

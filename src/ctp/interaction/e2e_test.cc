@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "ctp/interaction/map_turns.h"
+#include "ctp/interaction/ctp_analysis.h"
 
 namespace ctp::interaction {
 namespace {
@@ -26,7 +26,7 @@ TEST(EndToEnd, DR_USA_Intersection_MA) {
                  << " (set CTP_DATA_DIR to the folder holding interaction_trajgen/)";
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const LaneletMap map = load_lanelet_map(map_file);
+  const maps::LaneletMap map = maps::load_lanelet_map(map_file);
   const auto tracks = load_tracks({tracks_dir});
   AnalysisParams p;
   p.bootstrap_samples = 200;
@@ -38,14 +38,14 @@ TEST(EndToEnd, DR_USA_Intersection_MA) {
   // wrong origin puts metres of offset in and drops this well below 90 %).
   EXPECT_GT(a.coverage.fraction(), 0.95);
   // An all-way stop with four approaches and four exits, and four left-turn movements.
-  ASSERT_FALSE(a.intersections.empty());
-  EXPECT_EQ(a.intersections[0].approaches.size(), 4U);
-  EXPECT_EQ(a.intersections[0].exits.size(), 4U);
-  EXPECT_EQ(a.intersections[0].control, "all_way_stop");
+  ASSERT_FALSE(a.junctions.empty());
+  EXPECT_EQ(a.junctions[0].approaches.size(), 4U);
+  EXPECT_EQ(a.junctions[0].exits.size(), 4U);
+  EXPECT_EQ(a.junctions[0].control, "all_way_stop");
   int left = 0;
   int analysed = 0;
   for (const MovementResult& m : a.movements) {
-    if (m.intersection != 0) continue;
+    if (m.junction != 0) continue;
     ++analysed;
     left += m.left_turns;
     EXPECT_GT(m.left_turns, 50) << m.name;

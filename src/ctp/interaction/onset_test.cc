@@ -10,7 +10,7 @@
 namespace ctp::interaction {
 namespace {
 
-using testing::FourWaySpec;
+using maps::testing::FourWaySpec;
 
 TEST(Onset, FindsTheStartOfAConstantYawRateTurn) {
   const FourWaySpec spec;
@@ -25,7 +25,7 @@ TEST(Onset, FindsTheStartOfAConstantYawRateTurn) {
     p.yaw_rate_threshold_radps = yaw_rate / 2.0;
     const auto o = detect_onset(t, 0, t.samples.size() - 1, true, p);
     ASSERT_TRUE(o.has_value());
-    EXPECT_NEAR(geom::distance(o->position, testing::to_map(spec, {1.75, onset_y})), 0.0, 0.1) << onset_y;
+    EXPECT_NEAR(geom::distance(o->position, maps::testing::to_map(spec, {1.75, onset_y})), 0.0, 0.1) << onset_y;
     EXPECT_NEAR(o->peak_signal, yaw_rate, 0.02);
     // The default threshold finds it within the smoothing blur (half a window of travel).
     const auto d = detect_onset(t, 0, t.samples.size() - 1, true, OnsetParams{});
@@ -89,7 +89,7 @@ TEST(Onset, HeadingIsUnwrappedAcrossPi) {
 }
 
 TEST(Onset, SampleBefore) {
-  const Track s = testing::straight_track(testing::FourWaySpec{}, 5.0, 1);  // 0.5 m per sample
+  const Track s = testing::straight_track(FourWaySpec{}, 5.0, 1);  // 0.5 m per sample
   EXPECT_EQ(sample_before(s, 100, 10.0), 80U);
   EXPECT_EQ(sample_before(s, 10, 100.0), 0U);
 }

@@ -43,7 +43,7 @@ TEST(Tracks, ParsesColumnsAndSplitsTracks) {
 }
 
 TEST(Tracks, CrlfAndLfGiveTheSameTracks) {
-  testing::FourWaySpec spec;
+  maps::testing::FourWaySpec spec;
   const std::vector<Track> in = {testing::left_turn_track(spec, {}, 3), testing::straight_track(spec, 5.0, 4)};
   const auto lf = parse_tracks(testing::tracks_csv(in, "\n"), "lf");
   const auto crlf = parse_tracks(testing::tracks_csv(in, "\r\n"), "crlf");
@@ -92,12 +92,13 @@ TEST(Tracks, MalformedInputNamesFileLineAndColumn) {
 }
 
 TEST(Tracks, FilesAndDirectories) {
-  const auto dir = testing::temp_dir("tracks");
-  testing::FourWaySpec spec;
-  testing::write_file(dir / "vehicle_tracks_001.csv", testing::tracks_csv({testing::straight_track(spec, 5.0, 1)}));
-  testing::write_file(dir / "vehicle_tracks_000.csv",
-                      testing::tracks_csv({testing::straight_track(spec, 5.0, 1), testing::straight_track(spec, 4.0, 2)}));
-  testing::write_file(dir / "notes.txt", "not a track file");
+  const auto dir = maps::testing::temp_dir("tracks");
+  maps::testing::FourWaySpec spec;
+  maps::testing::write_file(dir / "vehicle_tracks_001.csv",
+                            testing::tracks_csv({testing::straight_track(spec, 5.0, 1)}));
+  maps::testing::write_file(dir / "vehicle_tracks_000.csv", testing::tracks_csv({testing::straight_track(spec, 5.0, 1),
+                                                                                 testing::straight_track(spec, 4.0, 2)}));
+  maps::testing::write_file(dir / "notes.txt", "not a track file");
   const auto files = expand_track_paths({dir});
   ASSERT_EQ(files.size(), 2U);
   EXPECT_EQ(files[0].filename(), "vehicle_tracks_000.csv");
@@ -106,9 +107,9 @@ TEST(Tracks, FilesAndDirectories) {
   EXPECT_EQ(tracks[2].track_id, 1);
   EXPECT_NE(tracks[0].file, tracks[2].file);
   EXPECT_THROW(expand_track_paths({dir / "missing.csv"}), InvalidInputError);
-  const auto empty = testing::temp_dir("tracks_empty");
+  const auto empty = maps::testing::temp_dir("tracks_empty");
   EXPECT_THROW(expand_track_paths({empty}), InvalidInputError);
-  testing::write_file(dir / "vehicle_tracks_002.csv", kHeader + "1,1,100,car,1,2,0,0,0,4\n");
+  maps::testing::write_file(dir / "vehicle_tracks_002.csv", kHeader + "1,1,100,car,1,2,0,0,0,4\n");
   try {
     load_tracks({dir});
     FAIL() << "expected an error";

@@ -51,7 +51,7 @@ struct Marking {
 };
 
 /// An intersection given by measured geometry instead of parameters: a left-turn movement of a
-/// Lanelet2 map (built by ctp::interaction::site_from_map). The arms are labels relative to the
+/// Lanelet2 map (built by ctp::maps::build_map_site). The arms are labels relative to the
 /// ego's approach (the approach opposite the ego's is the opposite arm, and so on), each holding at
 /// most one route per intention; a site has one lane per arm (lane 0). Immutable once built.
 struct SiteGeometry {

@@ -4,9 +4,9 @@
 #include <filesystem>
 
 #include "ctp/common/error.h"
-#include "ctp/interaction/lanelet_map.h"
-#include "ctp/interaction/map_turns.h"
 #include "ctp/io/intersection_file.h"
+#include "ctp/maps/lanelet_map.h"
+#include "ctp/maps/map_site.h"
 
 namespace ctp::io {
 
@@ -85,9 +85,9 @@ ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::strin
   if (x.has("movement") && movement.empty()) x.at("movement").fail("expected a movement such as S>E (omit the field for the map's first)");
   const double beyond_m = x.get("route_beyond_m", 30.0);
   if (!(beyond_m >= 5.0 && beyond_m <= 500.0)) x.fail("route_beyond_m: expected 5 to 500 m");
-  interaction::MapSite ms;
+  maps::MapSite ms;
   try {
-    ms = interaction::build_map_site(interaction::load_lanelet_map(f), movement, {}, beyond_m);
+    ms = maps::build_map_site(maps::load_lanelet_map(f), movement, {}, beyond_m);
   } catch (const InvalidInputError& e) {
     x.fail(e.what());
   }

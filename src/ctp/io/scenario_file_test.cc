@@ -8,12 +8,12 @@
 #include <filesystem>
 
 #include "ctp/common/error.h"
-#include "ctp/interaction/test_fixtures.h"
+#include "ctp/maps/test_fixtures.h"
 
 namespace ctp::io {
 namespace {
 
-namespace fx = ctp::interaction::testing;
+namespace fx = ctp::maps::testing;
 
 // A crossing large enough for the default ratios.
 fx::FourWaySpec big() {

@@ -1,4 +1,4 @@
-#include "ctp/interaction/lanelet_map.h"
+#include "ctp/maps/lanelet_map.h"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <string>
 
 #include "ctp/common/error.h"
-#include "ctp/interaction/test_fixtures.h"
+#include "ctp/maps/test_fixtures.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 namespace {
 
 TEST(UtmProjector, DatasetOriginAndIndependentScale) {
@@ -57,10 +57,6 @@ TEST(LaneletMap, LoadsTheSyntheticFourWay) {
   EXPECT_FALSE(in.contains(testing::to_map(spec, {1.75, -7.0})));
   EXPECT_EQ(map.find_lanelet(testing::to_map(spec, {1.75, -20.0})), 0);
   EXPECT_EQ(map.find_lanelet(testing::to_map(spec, {30.0, 30.0})), -1);
-  // Every sample of a straight and a left-turn track lies in some lanelet.
-  for (const Track& t : {testing::straight_track(spec, 5.0, 1), testing::left_turn_track(spec, {}, 2)}) {
-    for (const auto& s : t.samples) EXPECT_GE(map.find_lanelet(s.position), 0) << s.position.x << "," << s.position.y;
-  }
 }
 
 const std::string kNodes =
@@ -141,4 +137,4 @@ TEST(LaneletMap, MalformedMapsGiveClearErrors) {
 }
 
 }  // namespace
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

@@ -1,4 +1,4 @@
-#include "ctp/interaction/lanelet_map.h"
+#include "ctp/maps/lanelet_map.h"
 
 #include <GeographicLib/UTMUPS.hpp>
 #include <pugixml.hpp>
@@ -12,7 +12,7 @@
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 namespace {
 
 struct Context {
@@ -336,4 +336,4 @@ LaneletMap load_lanelet_map(const std::filesystem::path& file, const UtmProjecto
   return parse_lanelet_map(read_text_file(file, "the map file (a Lanelet2 .osm)"), file.string(), projector);
 }
 
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

@@ -1,18 +1,16 @@
-#include "ctp/interaction/intersection_map.h"
+#include "ctp/maps/junctions.h"
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
-#include <queue>
 #include <set>
 
 #include "ctp/common/error.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 namespace {
 
 using geom::Vec2;
@@ -73,7 +71,7 @@ struct UnionFind {
 };
 
 /// Groups gates into road ends by heading and distance (single linkage), ordered by heading.
-std::vector<RoadEnd> group_gates(const std::vector<Gate>& gates, const IntersectionParams& p) {
+std::vector<RoadEnd> group_gates(const std::vector<Gate>& gates, const JunctionParams& p) {
   UnionFind uf(gates.size());
   for (std::size_t i = 0; i < gates.size(); ++i) {
     for (std::size_t j = i + 1; j < gates.size(); ++j) {
@@ -112,7 +110,7 @@ double left_offset(Vec2 p, Vec2 origin, double h) { return (p - origin).dot(geom
 
 }  // namespace
 
-void IntersectionParams::validate() const {
+void JunctionParams::validate() const {
   auto positive = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v)) {
       throw InvalidInputError(std::string("intersection.") + name + ": expected a positive finite value, got " +
@@ -166,122 +164,159 @@ LaneletGraph build_lanelet_graph(const LaneletMap& map, double join_tolerance_m)
   return g;
 }
 
-std::vector<Intersection> find_intersections(const LaneletMap& map, const IntersectionParams& params) {
-  params.validate();
-  const std::size_t n = map.lanelets.size();
-  const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
-  auto linked = [&](std::size_t a, std::size_t b) {
-    const auto& s = g.successors[a];
-    const auto& p = g.predecessors[a];
-    return std::find(s.begin(), s.end(), static_cast<int>(b)) != s.end() ||
-           std::find(p.begin(), p.end(), static_cast<int>(b)) != p.end();
-  };
-  UnionFind uf(n);
-  std::vector<bool> in_area(n, false);
-  for (std::size_t a = 0; a < n; ++a) {
-    const Lanelet& la = map.lanelets[a];
-    for (std::size_t b = a + 1; b < n; ++b) {
-      const Lanelet& lb = map.lanelets[b];
-      if (linked(a, b)) continue;
-      if (la.bbox_max.x < lb.bbox_min.x || lb.bbox_max.x < la.bbox_min.x || la.bbox_max.y < lb.bbox_min.y ||
-          lb.bbox_max.y < la.bbox_min.y) {
-        continue;
-      }
-      const double tol = params.join_tolerance_m;
-      if (geom::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) continue;  // split
-      if (geom::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) continue;    // merge
-      bool crossing = false;
-      for (std::size_t i = 1; i < la.centreline.size() && !crossing; ++i) {
-        const Vec2 p0 = la.centreline[i - 1];
-        const Vec2 p1 = la.centreline[i];
-        for (std::size_t j = 1; j < lb.centreline.size(); ++j) {
-          const Vec2 q0 = lb.centreline[j - 1];
-          const Vec2 q1 = lb.centreline[j];
-          if (!segment_crossing(p0, p1, q0, q1)) continue;
-          const Vec2 r = (p1 - p0).normalized();
-          const Vec2 s = (q1 - q0).normalized();
-          const double angle = std::abs(std::atan2(r.cross(s), r.dot(s)));
-          if (angle >= params.min_crossing_angle_rad && angle <= kPi - params.min_crossing_angle_rad) {
-            crossing = true;
-            break;
-          }
-        }
-      }
-      if (crossing) {
-        in_area[a] = in_area[b] = true;
-        uf.unite(static_cast<int>(a), static_cast<int>(b));
-      }
+namespace {
+
+/// Whether two lanelets conflict: their centrelines cross steeply enough and they are not
+/// successor and predecessor, a split (same start) or a merge (same end).
+bool conflicting(const LaneletGraph& g, std::size_t a, std::size_t b, const LaneletMap& map,
+                 const JunctionParams& params) {
+  const auto& succ = g.successors[a];
+  const auto& pred = g.predecessors[a];
+  if (std::find(succ.begin(), succ.end(), static_cast<int>(b)) != succ.end() ||
+      std::find(pred.begin(), pred.end(), static_cast<int>(b)) != pred.end()) {
+    return false;
+  }
+  const Lanelet& la = map.lanelets[a];
+  const Lanelet& lb = map.lanelets[b];
+  if (la.bbox_max.x < lb.bbox_min.x || lb.bbox_max.x < la.bbox_min.x || la.bbox_max.y < lb.bbox_min.y ||
+      lb.bbox_max.y < la.bbox_min.y) {
+    return false;
+  }
+  const double tol = params.join_tolerance_m;
+  if (geom::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) return false;  // split
+  if (geom::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) return false;    // merge
+  for (std::size_t i = 1; i < la.centreline.size(); ++i) {
+    const Vec2 p0 = la.centreline[i - 1];
+    const Vec2 p1 = la.centreline[i];
+    for (std::size_t j = 1; j < lb.centreline.size(); ++j) {
+      const Vec2 q0 = lb.centreline[j - 1];
+      const Vec2 q1 = lb.centreline[j];
+      if (!segment_crossing(p0, p1, q0, q1)) continue;
+      const Vec2 r = (p1 - p0).normalized();
+      const Vec2 s = (q1 - q0).normalized();
+      const double angle = std::abs(std::atan2(r.cross(s), r.dot(s)));
+      if (angle >= params.min_crossing_angle_rad && angle <= kPi - params.min_crossing_angle_rad) return true;
     }
   }
-  // Lanelets between two area lanelets belong to the area too.
+  return false;
+}
+
+/// The lanelets of some junction area, and which of them belong to one junction (one root of `sets`).
+struct AreaLanelets {
+  std::vector<bool> in_area;
+  UnionFind sets;
+  explicit AreaLanelets(std::size_t n) : in_area(n, false), sets(n) {}
+};
+
+AreaLanelets area_lanelets(const LaneletMap& map, const LaneletGraph& g, const JunctionParams& params) {
+  const std::size_t n = map.lanelets.size();
+  AreaLanelets area(n);
   for (std::size_t a = 0; a < n; ++a) {
-    if (in_area[a]) continue;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (!conflicting(g, a, b, map, params)) continue;
+      area.in_area[a] = area.in_area[b] = true;
+      area.sets.unite(static_cast<int>(a), static_cast<int>(b));
+    }
+  }
+  // Lanelets between two area lanelets of one junction belong to it too (in lanelet order: one
+  // added here can make the next one a lanelet between two).
+  for (std::size_t a = 0; a < n; ++a) {
+    if (area.in_area[a]) continue;
     for (int p : g.predecessors[a]) {
       for (int s : g.successors[a]) {
-        if (in_area[p] && in_area[s] && uf.find(p) == uf.find(s)) {
-          in_area[a] = true;
-          uf.unite(static_cast<int>(a), p);
+        if (area.in_area[p] && area.in_area[s] && area.sets.find(p) == area.sets.find(s)) {
+          area.in_area[a] = true;
+          area.sets.unite(static_cast<int>(a), p);
         }
       }
     }
   }
   for (std::size_t a = 0; a < n; ++a) {
-    if (!in_area[a]) continue;
+    if (!area.in_area[a]) continue;
     for (int s : g.successors[a]) {
-      if (in_area[s]) uf.unite(static_cast<int>(a), s);
+      if (area.in_area[s]) area.sets.unite(static_cast<int>(a), s);
     }
   }
+  return area;
+}
+
+/// The entry gate of area lanelet `li`; its heading is the approach's (the predecessor's last
+/// metres) if there is a predecessor.
+Gate entry_gate(const LaneletMap& map, const LaneletGraph& g, int li, const JunctionParams& params) {
+  const Lanelet& ll = map.lanelets[li];
+  double h = polyline_heading(ll.centreline, true, params.heading_window_m);
+  if (!g.predecessors[li].empty()) {
+    h = polyline_heading(map.lanelets[g.predecessors[li].front()].centreline, false, params.heading_window_m);
+  }
+  return {li, ll.left.front(), ll.right.front(), ll.centreline.front(), h};
+}
+
+/// The exit gate of area lanelet `li`, heading along its successor's first metres if it has one.
+Gate exit_gate(const LaneletMap& map, const LaneletGraph& g, int li, const JunctionParams& params) {
+  const Lanelet& ll = map.lanelets[li];
+  double h = polyline_heading(ll.centreline, false, params.heading_window_m);
+  if (!g.successors[li].empty()) {
+    h = polyline_heading(map.lanelets[g.successors[li].front()].centreline, true, params.heading_window_m);
+  }
+  return {li, ll.left.back(), ll.right.back(), ll.centreline.back(), h};
+}
+
+/// The regulatory elements of the area lanelets and their predecessors (the approach lanes carry
+/// the stop signs in Lanelet2 maps), speed limits aside, sorted and comma-separated.
+std::string junction_control(const LaneletMap& map, const LaneletGraph& g, const std::vector<int>& members) {
+  std::set<std::string> control;
+  for (int li : members) {
+    std::vector<int> related = {li};
+    related.insert(related.end(), g.predecessors[li].begin(), g.predecessors[li].end());
+    for (int r : related) {
+      for (std::int64_t reg_id : map.lanelets[r].regulatory_elements) {
+        for (const auto& re : map.regulatory_elements) {
+          if (re.id == reg_id && re.subtype != "speed_limit" && !re.subtype.empty()) control.insert(re.subtype);
+        }
+      }
+    }
+  }
+  std::string out;
+  for (const auto& c : control) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+Junction make_junction(const LaneletMap& map, const LaneletGraph& g, const std::vector<int>& members,
+                       const JunctionParams& params) {
+  Junction junction;
+  junction.area = members;
+  const std::set<int> area(members.begin(), members.end());
+  const auto in_area = [&](int i) { return area.contains(i); };
+  std::vector<Gate> entries;
+  std::vector<Gate> exits;
+  for (int li : members) {
+    if (std::none_of(g.predecessors[li].begin(), g.predecessors[li].end(), in_area)) {
+      entries.push_back(entry_gate(map, g, li, params));
+    }
+    if (std::none_of(g.successors[li].begin(), g.successors[li].end(), in_area)) {
+      exits.push_back(exit_gate(map, g, li, params));
+    }
+  }
+  junction.approaches = group_gates(entries, params);
+  junction.exits = group_gates(exits, params);
+  junction.control = junction_control(map, g, members);
+  return junction;
+}
+
+}  // namespace
+
+std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams& params) {
+  params.validate();
+  const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
+  AreaLanelets area = area_lanelets(map, g, params);
   std::map<int, std::vector<int>> components;
-  for (std::size_t a = 0; a < n; ++a) {
-    if (in_area[a]) components[uf.find(static_cast<int>(a))].push_back(static_cast<int>(a));
+  for (std::size_t a = 0; a < map.lanelets.size(); ++a) {
+    if (area.in_area[a]) components[area.sets.find(static_cast<int>(a))].push_back(static_cast<int>(a));
   }
-  std::vector<Intersection> out;
-  for (auto& [root, members] : components) {
-    Intersection ix;
-    ix.area = members;
-    std::set<int> area(members.begin(), members.end());
-    std::vector<Gate> entries;
-    std::vector<Gate> exits;
-    std::set<std::string> control;
-    for (int li : members) {
-      const Lanelet& ll = map.lanelets[li];
-      const bool has_area_pred = std::any_of(g.predecessors[li].begin(), g.predecessors[li].end(),
-                                             [&](int p) { return area.contains(p); });
-      const bool has_area_succ = std::any_of(g.successors[li].begin(), g.successors[li].end(),
-                                             [&](int s) { return area.contains(s); });
-      if (!has_area_pred) {
-        // Direction of the approach: the predecessor's last metres if there is one.
-        double h = polyline_heading(ll.centreline, true, params.heading_window_m);
-        if (!g.predecessors[li].empty()) {
-          h = polyline_heading(map.lanelets[g.predecessors[li].front()].centreline, false, params.heading_window_m);
-        }
-        entries.push_back({li, ll.left.front(), ll.right.front(), ll.centreline.front(), h});
-      }
-      if (!has_area_succ) {
-        double h = polyline_heading(ll.centreline, false, params.heading_window_m);
-        if (!g.successors[li].empty()) {
-          h = polyline_heading(map.lanelets[g.successors[li].front()].centreline, true, params.heading_window_m);
-        }
-        exits.push_back({li, ll.left.back(), ll.right.back(), ll.centreline.back(), h});
-      }
-      // The predecessors (approach lanes) carry the stop signs in Lanelet2 maps; collect both.
-      std::vector<int> related = {li};
-      related.insert(related.end(), g.predecessors[li].begin(), g.predecessors[li].end());
-      for (int r : related) {
-        for (std::int64_t reg_id : map.lanelets[r].regulatory_elements) {
-          for (const auto& re : map.regulatory_elements) {
-            if (re.id == reg_id && re.subtype != "speed_limit" && !re.subtype.empty()) control.insert(re.subtype);
-          }
-        }
-      }
-    }
-    ix.approaches = group_gates(entries, params);
-    ix.exits = group_gates(exits, params);
-    for (const auto& c : control) ix.control += (ix.control.empty() ? "" : ",") + c;
-    out.push_back(std::move(ix));
-  }
+  std::vector<Junction> out;
+  for (const auto& [root, members] : components) out.push_back(make_junction(map, g, members, params));
   std::stable_sort(out.begin(), out.end(),
-                   [](const Intersection& a, const Intersection& b) { return a.area.size() > b.area.size(); });
+                   [](const Junction& a, const Junction& b) { return a.area.size() > b.area.size(); });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].index = static_cast<int>(i);
   return out;
 }
@@ -296,7 +331,7 @@ const char* to_string(TurnKind k) {
   return "?";
 }
 
-TurnKind classify_turn(double turn_angle_rad, const IntersectionParams& p) {
+TurnKind classify_turn(double turn_angle_rad, const JunctionParams& p) {
   const double a = geom::wrap_angle(turn_angle_rad);
   if (a >= p.left_turn_min_rad && a <= p.left_turn_max_rad) return TurnKind::kLeft;
   if (-a >= p.left_turn_min_rad && -a <= p.left_turn_max_rad) return TurnKind::kRight;
@@ -304,66 +339,24 @@ TurnKind classify_turn(double turn_angle_rad, const IntersectionParams& p) {
   return TurnKind::kUTurn;
 }
 
-Movement make_movement(const Intersection& ix, int approach, int exit, const IntersectionParams& params) {
+Movement make_movement(const Junction& junction, int approach, int exit, const JunctionParams& params) {
   Movement m;
   m.approach = approach;
   m.exit = exit;
-  m.turn_angle_rad = geom::wrap_angle(ix.exits.at(exit).heading_rad - ix.approaches.at(approach).heading_rad);
+  const RoadEnd& from = junction.approaches.at(approach);
+  const RoadEnd& to = junction.exits.at(exit);
+  m.turn_angle_rad = geom::wrap_angle(to.heading_rad - from.heading_rad);
   m.kind = classify_turn(m.turn_angle_rad, params);
-  m.name = (ix.index > 0 ? "ix" + std::to_string(ix.index) + ":" : "") + ix.approaches[approach].name + ">" +
-           ix.exits[exit].name;
+  m.name = (junction.index > 0 ? "ix" + std::to_string(junction.index) + ":" : "") + from.name + ">" + to.name;
   return m;
 }
 
-namespace {
-
-/// First crossing of any gate of `ends`, moving along it, from sample `from` on.
-struct Crossing {
-  int end = -1;
-  int lanelet = -1;
-  std::size_t sample = 0;
-};
-std::optional<Crossing> first_crossing(const Track& t, const std::vector<RoadEnd>& ends, std::size_t from, double margin) {
-  for (std::size_t i = from + 1; i < t.samples.size(); ++i) {
-    const Vec2 p0 = t.samples[i - 1].position;
-    const Vec2 p1 = t.samples[i].position;
-    if (p0 == p1) continue;
-    for (const RoadEnd& e : ends) {
-      for (const Gate& gate : e.gates) {
-        const Vec2 dir = (gate.right - gate.left).normalized();
-        if ((p1 - p0).dot(geom::unit(gate.heading_rad)) <= 0.0) continue;
-        if (segment_crossing(p0, p1, gate.left - dir * margin, gate.right + dir * margin)) {
-          return Crossing{e.index, gate.lanelet, i};
-        }
-      }
-    }
-  }
-  return std::nullopt;
-}
-
-}  // namespace
-
-std::optional<TrackPassage> find_passage(const Track& track, const Intersection& ix, const IntersectionParams& params) {
-  const auto in = first_crossing(track, ix.approaches, 0, params.gate_margin_m);
-  if (!in) return std::nullopt;
-  const auto out = first_crossing(track, ix.exits, in->sample, params.gate_margin_m);
-  if (!out) return std::nullopt;
-  TrackPassage p;
-  p.approach = in->end;
-  p.exit = out->end;
-  p.entry_gate_lanelet = in->lanelet;
-  p.exit_gate_lanelet = out->lanelet;
-  p.entry_sample = in->sample - 1;
-  p.exit_sample = out->sample;
-  return p;
-}
-
-MovementGeometry movement_geometry(const LaneletMap& map, const Intersection& ix, const Movement& m,
-                                   const IntersectionParams& params) {
-  const RoadEnd& ap = ix.approaches.at(m.approach);
-  const RoadEnd& ex = ix.exits.at(m.exit);
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params) {
+  const RoadEnd& ap = junction.approaches.at(m.approach);
+  const RoadEnd& ex = junction.exits.at(m.exit);
   const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
-  const std::set<int> area(ix.area.begin(), ix.area.end());
+  const std::set<int> area(junction.area.begin(), junction.area.end());
   // Reachability through the area from each entry lanelet.
   auto reaches = [&](int from, int to) {
     std::vector<int> stack{from};
@@ -436,4 +429,4 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Intersection& ix
   return mg;
 }
 
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

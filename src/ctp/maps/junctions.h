@@ -1,14 +1,16 @@
 #pragma once
-/// The intersections of a Lanelet2 map, found from the map's topology and geometry alone (no ids,
-/// coordinates or stop-line positions of particular scenarios).
+/// The junctions of a Lanelet2 map (where lanes cross), found from the map's topology and geometry
+/// alone (no ids, coordinates or stop-line positions of particular scenarios). Not to be confused
+/// with ix::Intersection, the planner's intersection, which build_map_site (map_site.h) makes of
+/// one left-turn movement of a junction.
 ///
 /// Method (docs/interaction.md):
 ///  1. Lanelet B succeeds A when A's bounds end where B's bounds start (shared nodes, or end points
 ///     within `join_tolerance_m`).
 ///  2. Two lanelets conflict when their centrelines cross at an angle of at least
 ///     `min_crossing_angle_rad` and they are not successor/predecessor, do not start together
-///     (a split) and do not end together (a merge). Conflicting lanelets are the intersection area;
-///     conflicts and successor links between such lanelets join them into one intersection (a map
+///     (a split) and do not end together (a merge). Conflicting lanelets are the junction area;
+///     conflicts and successor links between such lanelets join them into one junction (a map
 ///     may hold several), and a lanelet between two of them (predecessor and successor both in
 ///     the area) is added too.
 ///  3. Entry gates are the start edges of area lanelets without a predecessor in the area; exit
@@ -22,13 +24,13 @@
 #include <vector>
 
 #include "ctp/geometry/vec2.h"
-#include "ctp/interaction/lanelet_map.h"
-#include "ctp/interaction/tracks.h"
+#include "ctp/maps/lanelet_map.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 
-/// Thresholds of the intersection finder. Defaults and reasons: docs/interaction.md.
-struct IntersectionParams {
+/// Thresholds of the junction finder. Defaults and reasons: docs/interaction.md, where (as in
+/// clusters.json and the messages of validate()) they are named `intersection.<field>`.
+struct JunctionParams {
   double join_tolerance_m = 0.3;                     ///< bound ends closer than this join lanelets
   double min_crossing_angle_rad = 0.35;              ///< 20 deg: shallower crossings are lane changes, not conflicts
   double approach_heading_tolerance_rad = 0.61;      ///< 35 deg: gates of one approach point the same way
@@ -51,7 +53,7 @@ struct Gate {
   double heading_rad = 0.0;    ///< direction of travel through the gate
 };
 
-/// The lanes that enter (approach) or leave (exit road) the intersection in one direction.
+/// The lanes that enter (approach) or leave (exit road) the junction in one direction.
 struct RoadEnd {
   int index = 0;
   std::string name;            ///< compass name of the direction of travel (an approach whose traffic
@@ -61,10 +63,10 @@ struct RoadEnd {
   std::vector<Gate> gates;
 };
 
-/// One intersection of a map.
-struct Intersection {
+/// One junction of a map.
+struct Junction {
   int index = 0;
-  std::vector<int> area;       ///< lanelet indices of the intersection area
+  std::vector<int> area;       ///< lanelet indices of the junction area
   std::vector<RoadEnd> approaches;
   std::vector<RoadEnd> exits;
   std::string control;         ///< regulatory elements of its lanelets: all_way_stop, right_of_way, ... ("" if none)
@@ -77,13 +79,13 @@ struct LaneletGraph {
 };
 LaneletGraph build_lanelet_graph(const LaneletMap& map, double join_tolerance_m);
 
-/// All intersections of the map, largest area first. May be empty (a map without conflicts).
-std::vector<Intersection> find_intersections(const LaneletMap& map, const IntersectionParams& params = {});
+/// All junctions of the map, largest area first. May be empty (a map without conflicts).
+std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams& params = {});
 
 /// Kind of a movement, from its turn angle.
 enum class TurnKind { kLeft, kRight, kStraight, kUTurn };
 const char* to_string(TurnKind k);
-TurnKind classify_turn(double turn_angle_rad, const IntersectionParams& params);
+TurnKind classify_turn(double turn_angle_rad, const JunctionParams& params);
 
 /// A movement: from an approach to an exit road.
 struct Movement {
@@ -91,29 +93,16 @@ struct Movement {
   int exit = -1;
   double turn_angle_rad = 0.0;  ///< exit heading minus approach heading, wrapped
   TurnKind kind = TurnKind::kStraight;
-  std::string name;             ///< e.g. "S>W" (approach name > exit name)
+  std::string name;             ///< e.g. "S>W" (approach name > exit name), "ix1:S>W" at junction 1
 };
-Movement make_movement(const Intersection& ix, int approach, int exit, const IntersectionParams& params);
-
-/// Where a track passes through an intersection.
-struct TrackPassage {
-  int approach = -1;
-  int exit = -1;
-  int entry_gate_lanelet = -1;
-  int exit_gate_lanelet = -1;
-  std::size_t entry_sample = 0;  ///< sample before the entry crossing
-  std::size_t exit_sample = 0;   ///< sample after the exit crossing
-};
-/// The first entry-gate crossing (moving along the gate) and the first exit-gate crossing after it;
-/// nullopt if the track does not both enter and leave the intersection.
-std::optional<TrackPassage> find_passage(const Track& track, const Intersection& ix, const IntersectionParams& params);
+Movement make_movement(const Junction& junction, int approach, int exit, const JunctionParams& params);
 
 /// Where one movement's turn starts and ends, from the map: the data of ix::TurnSpec.
 struct MovementGeometry {
   geom::Vec2 A;               ///< entry lane centreline on its stop line (or its gate if no stop line)
   double start_heading_rad = 0.0;
   geom::Vec2 B;               ///< the entry road's divider (left bound of its leftmost entry lane) on that line
-  geom::Vec2 E;               ///< exit lane centreline where it leaves the intersection
+  geom::Vec2 E;               ///< exit lane centreline where it leaves the junction
   double exit_heading_rad = 0.0;
   geom::Vec2 D;               ///< the exit road's divider at E
   int entry_lanelet = -1;
@@ -122,10 +111,10 @@ struct MovementGeometry {
 };
 /// Chooses the entry and exit lanelets of the movement (connected through the area if the map
 /// connects them; the leftmost such pair) and measures A, B, D, E and the headings.
-MovementGeometry movement_geometry(const LaneletMap& map, const Intersection& ix, const Movement& m,
-                                   const IntersectionParams& params);
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params);
 
-/// Intersection of segments p0-p1 and q0-q1: the fraction along p, or nullopt.
+/// Where segments p0-p1 and q0-q1 cross: the fraction along p, or nullopt.
 std::optional<double> segment_crossing(geom::Vec2 p0, geom::Vec2 p1, geom::Vec2 q0, geom::Vec2 q1);
 
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

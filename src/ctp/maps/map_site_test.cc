@@ -6,11 +6,12 @@
 #include <numbers>
 
 #include "ctp/common/error.h"
-#include "ctp/interaction/map_turns.h"
-#include "ctp/interaction/test_fixtures.h"
 #include "ctp/leftturn/scene.h"
+#include "ctp/maps/map_site.h"
+#include "ctp/maps/map_turns.h"
+#include "ctp/maps/test_fixtures.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -25,9 +26,9 @@ FourWaySpec big(FourWaySpec s = {}) {
 
 // The name of the fixture's left turn from the south approach (heading north before rotation).
 std::string south_left_turn(const LaneletMap& map, double rotation_rad) {
-  const auto ixs = find_intersections(map);
-  for (const MapTurn& t : left_turns_of_map(map, ixs, {})) {
-    const double h = ixs[0].approaches[static_cast<std::size_t>(t.movement.approach)].heading_rad;
+  const auto junctions = find_junctions(map);
+  for (const MapTurn& t : left_turns_of_map(map, junctions, {})) {
+    const double h = junctions[0].approaches[static_cast<std::size_t>(t.movement.approach)].heading_rad;
     if (std::abs(geom::wrap_angle(h - 0.5 * kPi - rotation_rad)) < 0.2) return t.movement.name;
   }
   return "";
@@ -134,4 +135,4 @@ TEST(MapSite, UnknownMovementListsTheMovementsThatExist) {
 }
 
 }  // namespace
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

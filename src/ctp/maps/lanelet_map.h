@@ -15,7 +15,7 @@
 
 #include "ctp/geometry/vec2.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 
 /// Latitude/longitude (degrees) to map-frame metres.
 class UtmProjector {
@@ -105,4 +105,4 @@ std::vector<geom::Vec2> resample_polyline(const std::vector<geom::Vec2>& line, s
 /// Length of a polyline, metres.
 double polyline_length(const std::vector<geom::Vec2>& line);
 
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

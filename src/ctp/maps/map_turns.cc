@@ -1,0 +1,106 @@
+#include "ctp/maps/map_turns.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "ctp/common/error.h"
+
+namespace ctp::maps {
+
+ix::TurnSpec turn_spec(const MovementGeometry& g) {
+  ix::TurnSpec s;
+  s.start = {g.A, g.start_heading_rad};
+  s.start_divider = g.B;
+  s.exit = {g.E, g.exit_heading_rad};
+  s.exit_divider = g.D;
+  return s;
+}
+
+std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<Junction>& junctions,
+                                       const JunctionParams& params) {
+  params.validate();
+  std::vector<MapTurn> out;
+  for (const Junction& junction : junctions) {
+    for (const RoadEnd& a : junction.approaches) {
+      for (const RoadEnd& e : junction.exits) {
+        const Movement m = make_movement(junction, a.index, e.index, params);
+        if (m.kind != TurnKind::kLeft) continue;
+        MapTurn t;
+        t.junction = junction.index;
+        t.movement = m;
+        t.geometry = movement_geometry(map, junction, m, params);
+        t.spec = turn_spec(t.geometry);
+        try {
+          t.zone = ix::critical_zone(t.spec);
+        } catch (const GeometryError& err) {
+          t.zone_error = err.what();
+        }
+        out.push_back(std::move(t));
+      }
+    }
+  }
+  return out;
+}
+
+const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::string& name) {
+  std::string names;
+  for (const MapTurn& t : turns) {
+    if (t.movement.name == name) return t;
+    names += (names.empty() ? "" : ", ") + t.movement.name;
+  }
+  throw InvalidInputError("movement '" + name + "': not a left-turn movement of the map; expected one of: " +
+                          (names.empty() ? std::string("(none)") : names));
+}
+
+MapRoute make_route(const LaneletMap& map, const Junction& junction, const Movement& m, const JunctionParams& params,
+                    double beyond_m, const std::optional<geom::Pose2>& entry) {
+  const MovementGeometry g = movement_geometry(map, junction, m, params);
+  MapRoute r;
+  r.name = "oncoming_" + m.name + "_" + to_string(m.kind);
+  r.movement = m;
+  r.entry = entry ? *entry : geom::Pose2{g.A, g.start_heading_rad};
+  r.exit = {g.E, g.exit_heading_rad};
+  if (m.kind == TurnKind::kStraight) {
+    r.exit.heading_rad = r.entry.heading_rad;
+  }
+  try {
+    r.path = ix::route_path(r.entry, r.exit, beyond_m);
+  } catch (const GeometryError& err) {
+    r.error = err.what();
+  }
+  return r;
+}
+
+namespace {
+
+int opposite_approach(const Junction& junction, int approach, const JunctionParams& params) {
+  const double own = junction.approaches.at(static_cast<std::size_t>(approach)).heading_rad;
+  int opposite = -1;
+  double best = params.approach_heading_tolerance_rad;
+  for (const RoadEnd& a : junction.approaches) {
+    const double off = std::abs(geom::wrap_angle(a.heading_rad - own - std::numbers::pi));
+    if (off <= best) {
+      best = off;
+      opposite = a.index;
+    }
+  }
+  return opposite;
+}
+
+}  // namespace
+
+std::vector<MapRoute> oncoming_routes(const LaneletMap& map, const Junction& junction, const MapTurn& turn,
+                                      const JunctionParams& params, double beyond_m) {
+  params.validate();
+  const int opposite = opposite_approach(junction, turn.movement.approach, params);
+  std::vector<MapRoute> out;
+  if (opposite < 0) return out;
+  for (const RoadEnd& e : junction.exits) {
+    const Movement m = make_movement(junction, opposite, e.index, params);
+    if (m.kind == TurnKind::kUTurn) continue;
+    out.push_back(make_route(map, junction, m, params, beyond_m, std::nullopt));
+  }
+  return out;
+}
+
+}  // namespace ctp::maps
