@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "ctp/common/error.h"
+#include "ctp/common/stats.h"
 
 namespace ctp::interaction {
 
@@ -223,15 +224,15 @@ MovementResult analyze_movement(const std::string& name, int junction, const Mov
   }
   const double alpha = (1.0 - params.confidence) / 2.0;
   for (std::size_t j = 0; j < k; ++j) {
-    res.clusters[j].ci_low = boot[j].empty() ? res.clusters[j].centre_ratio : quantile(boot[j], alpha);
-    res.clusters[j].ci_high = boot[j].empty() ? res.clusters[j].centre_ratio : quantile(boot[j], 1.0 - alpha);
+    res.clusters[j].ci_low = boot[j].empty() ? res.clusters[j].centre_ratio : percentile(boot[j], alpha);
+    res.clusters[j].ci_high = boot[j].empty() ? res.clusters[j].centre_ratio : percentile(boot[j], 1.0 - alpha);
   }
   if (k >= 3) {
     Spacing sp;
     for (std::size_t j = 1; j < k; ++j) sp.gaps.push_back(res.clusters[j].centre_ratio - res.clusters[j - 1].centre_ratio);
     sp.relative_deviation = relative_deviation(centres);
-    sp.ci_low = boot_dev.empty() ? sp.relative_deviation : quantile(boot_dev, alpha);
-    sp.ci_high = boot_dev.empty() ? sp.relative_deviation : quantile(boot_dev, 1.0 - alpha);
+    sp.ci_low = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, alpha);
+    sp.ci_high = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, 1.0 - alpha);
     if (sp.ci_high <= params.evenness_tolerance) {
       sp.verdict = "even";
     } else if (sp.ci_low > params.evenness_tolerance) {

@@ -49,7 +49,4 @@ class Rng {
   std::uint64_t state_;
 };
 
-/// The q-quantile (0..1) of values (linear interpolation); values need not be sorted.
-double quantile(std::vector<double> values, double q);
-
 }  // namespace ctp::interaction

@@ -96,12 +96,6 @@ TEST(KMeans, RejectsBadInput) {
   EXPECT_THROW(kmeans(s, p), InvalidInputError);
 }
 
-TEST(Quantile, Interpolates) {
-  EXPECT_DOUBLE_EQ(quantile({3.0, 1.0, 2.0, 4.0}, 0.5), 2.5);
-  EXPECT_DOUBLE_EQ(quantile({3.0, 1.0, 2.0, 4.0}, 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(quantile({3.0, 1.0, 2.0, 4.0}, 1.0), 4.0);
-}
-
 TEST(Rng, DeterministicAndUniform) {
   Rng a(5);
   Rng b(5);
