@@ -164,20 +164,25 @@ int LaneletMap::find_lanelet(geom::Vec2 p) const {
   return -1;
 }
 
-LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, const UtmProjector& projector) {
-  pugi::xml_document doc;
+namespace {
+
+using WayIndex = std::unordered_map<std::int64_t, std::size_t>;
+
+/// The <osm> root of the document; throws for XML that does not parse or has another root.
+pugi::xml_node osm_root(pugi::xml_document& doc, const std::string& xml, const std::string& name) {
   const pugi::xml_parse_result res = doc.load_buffer(xml.data(), xml.size());
   if (!res) {
-    const auto line = 1 + std::count(xml.begin(), xml.begin() + std::min<std::ptrdiff_t>(res.offset, static_cast<std::ptrdiff_t>(xml.size())), '\n');
+    const auto end = std::min<std::ptrdiff_t>(res.offset, static_cast<std::ptrdiff_t>(xml.size()));
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + end, '\n');
     throw InvalidInputError(name + ":" + std::to_string(line) + ": not well-formed XML (" + res.description() +
                             "); expected an OSM XML Lanelet2 map");
   }
   const pugi::xml_node osm = doc.child("osm");
   if (!osm) throw InvalidInputError(name + ": no <osm> root element; expected an OSM XML Lanelet2 map");
-  const Context ctx{name, xml};
+  return osm;
+}
 
-  LaneletMap map;
-  map.file = name;
+void read_nodes(const Context& ctx, const pugi::xml_node& osm, const UtmProjector& projector, LaneletMap& map) {
   for (const auto& n : osm.children("node")) {
     const std::int64_t id = parse_id(ctx, n, "id");
     const double lat = parse_deg(ctx, n, "lat", 90.0);
@@ -186,7 +191,11 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
       throw InvalidInputError(ctx.at(n) + ": duplicate node id; expected unique ids");
     }
   }
-  std::unordered_map<std::int64_t, std::size_t> way_index;
+}
+
+/// The ways, in file order; returns the index of each way id in map.ways.
+WayIndex read_ways(const Context& ctx, const pugi::xml_node& osm, LaneletMap& map) {
+  WayIndex way_index;
   for (const auto& w : osm.children("way")) {
     MapWay way;
     way.id = parse_id(ctx, w, "id");
@@ -206,118 +215,135 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
     }
     map.ways.push_back(std::move(way));
   }
-  std::vector<std::int64_t> relation_ids;
-  for (const auto& r : osm.children("relation")) relation_ids.push_back(parse_id(ctx, r, "id"));
+  return way_index;
+}
 
-  for (const auto& r : osm.children("relation")) {
-    const std::string type = tag(r, "type");
-    const std::int64_t id = parse_id(ctx, r, "id");
-    if (type == "lanelet") {
-      Lanelet ll;
-      ll.id = id;
-      ll.subtype = tag(r, "subtype");
-      int n_left = 0;
-      int n_right = 0;
-      for (const auto& m : r.children("member")) {
-        const std::string role = m.attribute("role").value();
-        const std::string mtype = m.attribute("type").value();
-        const std::int64_t ref = parse_id(ctx, m, "ref");
-        if (role == "left" || role == "right") {
-          const auto it = way_index.find(ref);
-          if (mtype != "way" || it == way_index.end()) {
-            throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to " + mtype + " " +
-                                    std::to_string(ref) + ", which is not a way of the map; expected a bound way");
-          }
-          const MapWay& bw = map.ways[it->second];
-          if (bw.points.size() < 2) {
-            throw InvalidInputError(ctx.at(r) + ": " + role + " bound way " + std::to_string(ref) + " has " +
-                                    std::to_string(bw.points.size()) + " point(s); expected at least 2");
-          }
-          if (role == "left") {
-            ++n_left;
-            ll.left_way = ref;
-            ll.left = bw.points;
-            ll.left_nodes = bw.node_ids;
-          } else {
-            ++n_right;
-            ll.right_way = ref;
-            ll.right = bw.points;
-            ll.right_nodes = bw.node_ids;
-          }
-        } else if (role == "regulatory_element") {
-          ll.regulatory_elements.push_back(ref);
-        }
-      }
-      if (n_left != 1 || n_right != 1) {
-        throw InvalidInputError(ctx.at(r) + ": lanelet has " + std::to_string(n_left) + " left and " +
-                                std::to_string(n_right) + " right bound(s); expected exactly one of each");
-      }
-      // Lanelet2 lets a bound way point against the direction of travel; the left bound defines it.
-      const double same = geom::distance(ll.left.front(), ll.right.front()) + geom::distance(ll.left.back(), ll.right.back());
-      const double flipped = geom::distance(ll.left.front(), ll.right.back()) + geom::distance(ll.left.back(), ll.right.front());
-      if (flipped < same) {
-        std::reverse(ll.right.begin(), ll.right.end());
-        std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
-      }
-      // The bounds' roles fix the direction of travel: the left bound lies on the left. A lanelet
-      // whose ways are both drawn against its direction of travel is turned around.
-      {
-        const auto l2 = resample_polyline(ll.left, 16);
-        const auto r2 = resample_polyline(ll.right, 16);
-        double side = 0.0;
-        for (std::size_t i = 0; i + 1 < l2.size(); ++i) {
-          const geom::Vec2 dir = (l2[i + 1] + r2[i + 1] - l2[i] - r2[i]) * 0.5;
-          side += dir.cross(l2[i] - r2[i]);
-        }
-        if (side < 0.0) {
-          std::reverse(ll.left.begin(), ll.left.end());
-          std::reverse(ll.left_nodes.begin(), ll.left_nodes.end());
-          std::reverse(ll.right.begin(), ll.right.end());
-          std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
-        }
-      }
-      const std::size_t n = std::max<std::size_t>(
-          {ll.left.size(), ll.right.size(),
-           static_cast<std::size_t>(std::ceil(std::max(polyline_length(ll.left), polyline_length(ll.right)) / 0.5)) + 1});
-      const auto l = resample_polyline(ll.left, n);
-      const auto rr = resample_polyline(ll.right, n);
-      for (std::size_t i = 0; i < n; ++i) ll.centreline.push_back((l[i] + rr[i]) * 0.5);
-      ll.polygon = ll.left;
-      ll.polygon.insert(ll.polygon.end(), ll.right.rbegin(), ll.right.rend());
-      ll.bbox_min = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-      ll.bbox_max = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
-      for (const auto& p : ll.polygon) {
-        ll.bbox_min = {std::min(ll.bbox_min.x, p.x), std::min(ll.bbox_min.y, p.y)};
-        ll.bbox_max = {std::max(ll.bbox_max.x, p.x), std::max(ll.bbox_max.y, p.y)};
-      }
-      map.lanelets.push_back(std::move(ll));
-    } else if (type == "regulatory_element") {
-      RegulatoryElement re;
-      re.id = id;
-      re.subtype = tag(r, "subtype");
-      for (const auto& m : r.children("member")) {
-        const std::string role = m.attribute("role").value();
-        const std::string mtype = m.attribute("type").value();
-        const std::int64_t ref = parse_id(ctx, m, "ref");
-        const bool is_way = mtype == "way";
-        if (is_way && !way_index.contains(ref)) {
-          throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to way " + std::to_string(ref) +
-                                  ", which is not in the map");
-        }
-        if (role == "ref_line" && is_way) {
-          if (std::find(re.ref_lines.begin(), re.ref_lines.end(), ref) == re.ref_lines.end()) re.ref_lines.push_back(ref);
-        } else if (role == "refers" && is_way) {
-          re.refers.push_back(ref);
-        } else if (role == "yield") {
-          re.yield_lanelets.push_back(ref);
-        } else if (role == "right_of_way") {
-          re.right_of_way_lanelets.push_back(ref);
-        }
-      }
-      map.regulatory_elements.push_back(std::move(re));
+/// The left and right bound ways and the regulatory elements of lanelet relation `r`.
+void read_lanelet_members(const Context& ctx, const pugi::xml_node& r, const LaneletMap& map,
+                          const WayIndex& way_index, Lanelet& ll) {
+  int n_left = 0;
+  int n_right = 0;
+  for (const auto& m : r.children("member")) {
+    const std::string role = m.attribute("role").value();
+    const std::string mtype = m.attribute("type").value();
+    const std::int64_t ref = parse_id(ctx, m, "ref");
+    if (role == "regulatory_element") {
+      ll.regulatory_elements.push_back(ref);
+      continue;
+    }
+    if (role != "left" && role != "right") continue;
+    const auto it = way_index.find(ref);
+    if (mtype != "way" || it == way_index.end()) {
+      throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to " + mtype + " " +
+                              std::to_string(ref) + ", which is not a way of the map; expected a bound way");
+    }
+    const MapWay& bw = map.ways[it->second];
+    if (bw.points.size() < 2) {
+      throw InvalidInputError(ctx.at(r) + ": " + role + " bound way " + std::to_string(ref) + " has " +
+                              std::to_string(bw.points.size()) + " point(s); expected at least 2");
+    }
+    if (role == "left") {
+      ++n_left;
+      ll.left_way = ref;
+      ll.left = bw.points;
+      ll.left_nodes = bw.node_ids;
+    } else {
+      ++n_right;
+      ll.right_way = ref;
+      ll.right = bw.points;
+      ll.right_nodes = bw.node_ids;
     }
   }
-  // Every relation member that names a relation must exist.
+  if (n_left != 1 || n_right != 1) {
+    throw InvalidInputError(ctx.at(r) + ": lanelet has " + std::to_string(n_left) + " left and " +
+                            std::to_string(n_right) + " right bound(s); expected exactly one of each");
+  }
+}
+
+/// Lanelet2 lets a bound way point against the direction of travel: the right bound is turned to
+/// run the same way as the left one, then both are turned around if the left bound does not lie
+/// on the left (the bounds' roles fix the direction of travel).
+void orient_bounds(Lanelet& ll) {
+  const double same = geom::distance(ll.left.front(), ll.right.front()) + geom::distance(ll.left.back(), ll.right.back());
+  const double flipped = geom::distance(ll.left.front(), ll.right.back()) + geom::distance(ll.left.back(), ll.right.front());
+  if (flipped < same) {
+    std::reverse(ll.right.begin(), ll.right.end());
+    std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
+  }
+  const auto l2 = resample_polyline(ll.left, 16);
+  const auto r2 = resample_polyline(ll.right, 16);
+  double side = 0.0;
+  for (std::size_t i = 0; i + 1 < l2.size(); ++i) {
+    const geom::Vec2 dir = (l2[i + 1] + r2[i + 1] - l2[i] - r2[i]) * 0.5;
+    side += dir.cross(l2[i] - r2[i]);
+  }
+  if (side < 0.0) {
+    std::reverse(ll.left.begin(), ll.left.end());
+    std::reverse(ll.left_nodes.begin(), ll.left_nodes.end());
+    std::reverse(ll.right.begin(), ll.right.end());
+    std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
+  }
+}
+
+/// Centreline (about every 0.5 m), polygon and bounding box from the oriented bounds.
+void derive_geometry(Lanelet& ll) {
+  const std::size_t n = std::max<std::size_t>(
+      {ll.left.size(), ll.right.size(),
+       static_cast<std::size_t>(std::ceil(std::max(polyline_length(ll.left), polyline_length(ll.right)) / 0.5)) + 1});
+  const auto l = resample_polyline(ll.left, n);
+  const auto rr = resample_polyline(ll.right, n);
+  for (std::size_t i = 0; i < n; ++i) ll.centreline.push_back((l[i] + rr[i]) * 0.5);
+  ll.polygon = ll.left;
+  ll.polygon.insert(ll.polygon.end(), ll.right.rbegin(), ll.right.rend());
+  ll.bbox_min = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+  ll.bbox_max = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+  for (const auto& p : ll.polygon) {
+    ll.bbox_min = {std::min(ll.bbox_min.x, p.x), std::min(ll.bbox_min.y, p.y)};
+    ll.bbox_max = {std::max(ll.bbox_max.x, p.x), std::max(ll.bbox_max.y, p.y)};
+  }
+}
+
+Lanelet read_lanelet(const Context& ctx, const pugi::xml_node& r, std::int64_t id, const LaneletMap& map,
+                     const WayIndex& way_index) {
+  Lanelet ll;
+  ll.id = id;
+  ll.subtype = tag(r, "subtype");
+  read_lanelet_members(ctx, r, map, way_index, ll);
+  orient_bounds(ll);
+  derive_geometry(ll);
+  return ll;
+}
+
+RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_node& r, std::int64_t id,
+                                          const WayIndex& way_index) {
+  RegulatoryElement re;
+  re.id = id;
+  re.subtype = tag(r, "subtype");
+  for (const auto& m : r.children("member")) {
+    const std::string role = m.attribute("role").value();
+    const std::string mtype = m.attribute("type").value();
+    const std::int64_t ref = parse_id(ctx, m, "ref");
+    const bool is_way = mtype == "way";
+    if (is_way && !way_index.contains(ref)) {
+      throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to way " + std::to_string(ref) +
+                              ", which is not in the map");
+    }
+    if (role == "ref_line" && is_way) {
+      if (std::find(re.ref_lines.begin(), re.ref_lines.end(), ref) == re.ref_lines.end()) re.ref_lines.push_back(ref);
+    } else if (role == "refers" && is_way) {
+      re.refers.push_back(ref);
+    } else if (role == "yield") {
+      re.yield_lanelets.push_back(ref);
+    } else if (role == "right_of_way") {
+      re.right_of_way_lanelets.push_back(ref);
+    }
+  }
+  return re;
+}
+
+/// Every relation member that names a relation must exist.
+void check_relation_members(const Context& ctx, const pugi::xml_node& osm,
+                            const std::vector<std::int64_t>& relation_ids) {
   for (const auto& r : osm.children("relation")) {
     for (const auto& m : r.children("member")) {
       if (std::string(m.attribute("type").value()) != "relation") continue;
@@ -328,6 +354,30 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
       }
     }
   }
+}
+
+}  // namespace
+
+LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, const UtmProjector& projector) {
+  pugi::xml_document doc;
+  const pugi::xml_node osm = osm_root(doc, xml, name);
+  const Context ctx{name, xml};
+  LaneletMap map;
+  map.file = name;
+  read_nodes(ctx, osm, projector, map);
+  const WayIndex way_index = read_ways(ctx, osm, map);
+  std::vector<std::int64_t> relation_ids;
+  for (const auto& r : osm.children("relation")) relation_ids.push_back(parse_id(ctx, r, "id"));
+  for (const auto& r : osm.children("relation")) {
+    const std::string type = tag(r, "type");
+    const std::int64_t id = parse_id(ctx, r, "id");
+    if (type == "lanelet") {
+      map.lanelets.push_back(read_lanelet(ctx, r, id, map, way_index));
+    } else if (type == "regulatory_element") {
+      map.regulatory_elements.push_back(read_regulatory_element(ctx, r, id, way_index));
+    }
+  }
+  check_relation_members(ctx, osm, relation_ids);
   if (map.lanelets.empty()) throw InvalidInputError(name + ": the map has no lanelet relation; expected a Lanelet2 map");
   return map;
 }
