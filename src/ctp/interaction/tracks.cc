@@ -48,6 +48,97 @@ double parse_double(std::string_view f, const std::string& name, std::size_t lin
   return v;
 }
 
+using Fields = std::array<std::string_view, kColumns.size()>;
+
+void check_header(std::string_view line, const std::string& name, std::size_t line_no) {
+  std::string expected;
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    if (i > 0) expected += ',';
+    expected += kColumns[i];
+  }
+  if (line != expected) {
+    throw InvalidInputError(where(name, line_no) + ": expected the header '" + expected + "', got '" +
+                            std::string(line.substr(0, 200)) + "'");
+  }
+}
+
+void split_fields(std::string_view line, const std::string& name, std::size_t line_no, Fields& fields) {
+  std::size_t n = 0;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    if (n == fields.size()) {
+      throw InvalidInputError(where(name, line_no) + ": more than " + std::to_string(fields.size()) +
+                              " fields; expected exactly " + std::to_string(fields.size()));
+    }
+    fields[n++] = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  if (n != fields.size()) {
+    throw InvalidInputError(where(name, line_no) + ": " + std::to_string(n) + " fields; expected " +
+                            std::to_string(fields.size()) + " (missing " + column_name(n) + ")");
+  }
+}
+
+/// One row's values, each checked on its own (add_row checks them against the track so far).
+struct Row {
+  std::int64_t track_id = 0;
+  TrackSample sample;
+  double length_m = 0.0;
+  double width_m = 0.0;
+};
+
+Row parse_row(const Fields& fields, const std::string& name, std::size_t line_no) {
+  Row r;
+  r.track_id = parse_int(fields[0], name, line_no, 0);
+  TrackSample& s = r.sample;
+  s.frame_id = parse_int(fields[1], name, line_no, 1);
+  s.timestamp_ms = parse_int(fields[2], name, line_no, 2);
+  if (fields[3].empty()) fail_field(name, line_no, 3, fields[3], "an agent type such as 'car'");
+  s.position = {parse_double(fields[4], name, line_no, 4), parse_double(fields[5], name, line_no, 5)};
+  s.velocity = {parse_double(fields[6], name, line_no, 6), parse_double(fields[7], name, line_no, 7)};
+  s.psi_rad = parse_double(fields[8], name, line_no, 8);
+  r.length_m = parse_double(fields[9], name, line_no, 9);
+  r.width_m = parse_double(fields[10], name, line_no, 10);
+  if (r.length_m <= 0.0) fail_field(name, line_no, 9, fields[9], "a positive length in metres");
+  if (r.width_m <= 0.0) fail_field(name, line_no, 10, fields[10], "a positive width in metres");
+  if (std::abs(s.psi_rad) > 2.0 * std::numbers::pi + 1e-9) {
+    fail_field(name, line_no, 8, fields[8], "a heading in radians within [-2 pi, 2 pi]");
+  }
+  return r;
+}
+
+/// Appends the row to the last track, or starts a new one; checks that tracks do not reappear
+/// and that frames and timestamps of a track follow each other.
+void add_row(const Row& r, const Fields& fields, const std::string& name, std::size_t line_no,
+             std::unordered_set<std::int64_t>& seen_ids, std::vector<Track>& tracks) {
+  if (tracks.empty() || tracks.back().track_id != r.track_id) {
+    if (!seen_ids.insert(r.track_id).second) {
+      throw InvalidInputError(where(name, line_no) + ": " + column_name(0) + ": track " + std::to_string(r.track_id) +
+                              " appears again after other tracks; expected rows sorted by track_id");
+    }
+    Track t;
+    t.file = name;
+    t.track_id = r.track_id;
+    t.agent_type = std::string(fields[3]);
+    t.length_m = r.length_m;
+    t.width_m = r.width_m;
+    tracks.push_back(std::move(t));
+  } else {
+    const TrackSample& prev = tracks.back().samples.back();
+    if (r.sample.frame_id != prev.frame_id + 1) {
+      fail_field(name, line_no, 1, fields[1],
+                 "frame " + std::to_string(prev.frame_id + 1) + " (frames of a track increase by exactly 1)");
+    }
+    if (r.sample.timestamp_ms != prev.timestamp_ms + 100) {
+      fail_field(name, line_no, 2, fields[2],
+                 std::to_string(prev.timestamp_ms + 100) + " (10 Hz: timestamps 100 ms apart)");
+    }
+  }
+  tracks.back().samples.push_back(r.sample);
+}
+
 }  // namespace
 
 std::vector<Track> parse_tracks(const std::string& text, const std::string& name) {
@@ -56,7 +147,7 @@ std::vector<Track> parse_tracks(const std::string& text, const std::string& name
   std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;  // a UTF-8 byte-order mark
   std::size_t line_no = 0;
   bool header_done = false;
-  std::array<std::string_view, kColumns.size()> fields;
+  Fields fields;
   while (pos < text.size()) {
     std::size_t eol = text.find('\n', pos);
     if (eol == std::string::npos) eol = text.size();
@@ -65,15 +156,7 @@ std::vector<Track> parse_tracks(const std::string& text, const std::string& name
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (!header_done) {
-      std::string expected;
-      for (std::size_t i = 0; i < kColumns.size(); ++i) {
-        if (i > 0) expected += ',';
-        expected += kColumns[i];
-      }
-      if (line != expected) {
-        throw InvalidInputError(where(name, line_no) + ": expected the header '" + expected + "', got '" +
-                                std::string(line.substr(0, 200)) + "'");
-      }
+      check_header(line, name, line_no);
       header_done = true;
       continue;
     }
@@ -82,60 +165,8 @@ std::vector<Track> parse_tracks(const std::string& text, const std::string& name
       throw InvalidInputError(where(name, line_no) + ": empty line; expected " +
                               std::to_string(kColumns.size()) + " comma-separated fields");
     }
-    std::size_t n = 0;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = line.find(',', start);
-      if (n == fields.size()) {
-        throw InvalidInputError(where(name, line_no) + ": more than " + std::to_string(fields.size()) +
-                                " fields; expected exactly " + std::to_string(fields.size()));
-      }
-      fields[n++] = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
-    if (n != fields.size()) {
-      throw InvalidInputError(where(name, line_no) + ": " + std::to_string(n) + " fields; expected " +
-                              std::to_string(fields.size()) + " (missing " + column_name(n) + ")");
-    }
-    const std::int64_t track_id = parse_int(fields[0], name, line_no, 0);
-    TrackSample s;
-    s.frame_id = parse_int(fields[1], name, line_no, 1);
-    s.timestamp_ms = parse_int(fields[2], name, line_no, 2);
-    if (fields[3].empty()) fail_field(name, line_no, 3, fields[3], "an agent type such as 'car'");
-    s.position = {parse_double(fields[4], name, line_no, 4), parse_double(fields[5], name, line_no, 5)};
-    s.velocity = {parse_double(fields[6], name, line_no, 6), parse_double(fields[7], name, line_no, 7)};
-    s.psi_rad = parse_double(fields[8], name, line_no, 8);
-    const double length_m = parse_double(fields[9], name, line_no, 9);
-    const double width_m = parse_double(fields[10], name, line_no, 10);
-    if (length_m <= 0.0) fail_field(name, line_no, 9, fields[9], "a positive length in metres");
-    if (width_m <= 0.0) fail_field(name, line_no, 10, fields[10], "a positive width in metres");
-    if (std::abs(s.psi_rad) > 2.0 * std::numbers::pi + 1e-9) fail_field(name, line_no, 8, fields[8], "a heading in radians within [-2 pi, 2 pi]");
-
-    if (tracks.empty() || tracks.back().track_id != track_id) {
-      if (!seen_ids.insert(track_id).second) {
-        throw InvalidInputError(where(name, line_no) + ": " + column_name(0) + ": track " + std::to_string(track_id) +
-                                " appears again after other tracks; expected rows sorted by track_id");
-      }
-      Track t;
-      t.file = name;
-      t.track_id = track_id;
-      t.agent_type = std::string(fields[3]);
-      t.length_m = length_m;
-      t.width_m = width_m;
-      tracks.push_back(std::move(t));
-    } else {
-      const TrackSample& prev = tracks.back().samples.back();
-      if (s.frame_id != prev.frame_id + 1) {
-        fail_field(name, line_no, 1, fields[1],
-                   "frame " + std::to_string(prev.frame_id + 1) + " (frames of a track increase by exactly 1)");
-      }
-      if (s.timestamp_ms != prev.timestamp_ms + 100) {
-        fail_field(name, line_no, 2, fields[2],
-                   std::to_string(prev.timestamp_ms + 100) + " (10 Hz: timestamps 100 ms apart)");
-      }
-    }
-    tracks.back().samples.push_back(s);
+    split_fields(line, name, line_no, fields);
+    add_row(parse_row(fields, name, line_no), fields, name, line_no, seen_ids, tracks);
   }
   if (!header_done) throw InvalidInputError(name + ": empty file; expected a header line and track rows");
   return tracks;
