@@ -35,16 +35,16 @@ double sq_dist(const double* a, const double* b, std::size_t dim) {
   return s;
 }
 
-KMeansResult lloyd(const PointSet& pts, int k, Rng& rng, int max_iterations) {
+/// k-means++ seeding: `k` centres (row by row), the first a uniform pick, each next one a point
+/// drawn with probability proportional to its squared distance to the nearest centre so far.
+std::vector<double> seed_centres(const PointSet& pts, std::size_t k, Rng& rng) {
   const std::size_t n = pts.size();
   const std::size_t dim = pts.dim;
-  const auto ku = static_cast<std::size_t>(k);
-  std::vector<double> c(ku * dim);
-  // k-means++ seeding.
+  std::vector<double> c(k * dim);
   std::vector<double> d2(n, std::numeric_limits<double>::infinity());
   std::size_t first = rng.below(n);
   std::copy(pts[first], pts[first] + dim, c.begin());
-  for (std::size_t j = 1; j < ku; ++j) {
+  for (std::size_t j = 1; j < k; ++j) {
     double total = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       d2[i] = std::min(d2[i], sq_dist(pts[i], &c[(j - 1) * dim], dim));
@@ -63,50 +63,73 @@ KMeansResult lloyd(const PointSet& pts, int k, Rng& rng, int max_iterations) {
     }
     std::copy(pts[pick], pts[pick] + dim, c.begin() + static_cast<std::ptrdiff_t>(j * dim));
   }
+  return c;
+}
+
+/// Labels each point with its nearest centre (the first of equals); true if a label changed.
+bool assign_labels(const PointSet& pts, const std::vector<double>& c, std::size_t k, std::vector<int>& labels) {
+  bool changed = false;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    int best = 0;
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < k; ++j) {
+      const double d = sq_dist(pts[i], &c[j * pts.dim], pts.dim);
+      if (d < bd) {
+        bd = d;
+        best = static_cast<int>(j);
+      }
+    }
+    if (labels[i] != best) {
+      labels[i] = best;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+/// Moves each centre, in order, to the mean of its points. An empty cluster takes the point
+/// farthest from its centre (measured against the centres moved so far); true if one did.
+bool move_centres(const PointSet& pts, const std::vector<int>& labels, std::size_t k, std::vector<double>& c) {
+  const std::size_t n = pts.size();
+  const std::size_t dim = pts.dim;
+  std::vector<double> sum(k * dim, 0.0);
+  std::vector<int> count(k, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto j = static_cast<std::size_t>(labels[i]);
+    ++count[j];
+    for (std::size_t d = 0; d < dim; ++d) sum[j * dim + d] += pts[i][d];
+  }
+  bool refilled = false;
+  for (std::size_t j = 0; j < k; ++j) {
+    if (count[j] == 0) {
+      std::size_t far = 0;
+      double fd = -1.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double d = sq_dist(pts[i], &c[static_cast<std::size_t>(labels[i]) * dim], dim);
+        if (d > fd) {
+          fd = d;
+          far = i;
+        }
+      }
+      std::copy(pts[far], pts[far] + dim, c.begin() + static_cast<std::ptrdiff_t>(j * dim));
+      refilled = true;
+      continue;
+    }
+    for (std::size_t d = 0; d < dim; ++d) c[j * dim + d] = sum[j * dim + d] / count[j];
+  }
+  return refilled;
+}
+
+KMeansResult lloyd(const PointSet& pts, int k, Rng& rng, int max_iterations) {
+  const std::size_t n = pts.size();
+  const std::size_t dim = pts.dim;
+  const auto ku = static_cast<std::size_t>(k);
+  std::vector<double> c = seed_centres(pts, ku, rng);
   std::vector<int> labels(n, -1);
   for (int it = 0; it < max_iterations; ++it) {
-    bool changed = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      int best = 0;
-      double bd = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < ku; ++j) {
-        const double d = sq_dist(pts[i], &c[j * dim], dim);
-        if (d < bd) {
-          bd = d;
-          best = static_cast<int>(j);
-        }
-      }
-      if (labels[i] != best) {
-        labels[i] = best;
-        changed = true;
-      }
-    }
-    std::vector<double> sum(ku * dim, 0.0);
-    std::vector<int> count(ku, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto j = static_cast<std::size_t>(labels[i]);
-      ++count[j];
-      for (std::size_t d = 0; d < dim; ++d) sum[j * dim + d] += pts[i][d];
-    }
-    for (std::size_t j = 0; j < ku; ++j) {
-      if (count[j] == 0) {
-        // An empty cluster takes the point farthest from its centre.
-        std::size_t far = 0;
-        double fd = -1.0;
-        for (std::size_t i = 0; i < n; ++i) {
-          const double d = sq_dist(pts[i], &c[static_cast<std::size_t>(labels[i]) * dim], dim);
-          if (d > fd) {
-            fd = d;
-            far = i;
-          }
-        }
-        std::copy(pts[far], pts[far] + dim, c.begin() + static_cast<std::ptrdiff_t>(j * dim));
-        changed = true;
-        continue;
-      }
-      for (std::size_t d = 0; d < dim; ++d) c[j * dim + d] = sum[j * dim + d] / count[j];
-    }
-    if (!changed && it > 0) break;
+    const bool relabelled = assign_labels(pts, c, ku, labels);
+    const bool refilled = move_centres(pts, labels, ku, c);
+    if (!relabelled && !refilled && it > 0) break;
   }
   KMeansResult r;
   r.labels = labels;
