@@ -133,33 +133,15 @@ double relative_deviation(const std::vector<double>& centres) {
   return mean > 0.0 ? dev / mean : std::numeric_limits<double>::infinity();
 }
 
-}  // namespace
-
-MovementResult analyze_movement(const std::string& name, int junction, const MovementFrame& frame, int left_turns,
-                                std::vector<TurnPoint>& points, const AnalysisParams& params) {
-  params.validate();
-  MovementResult res;
-  res.name = name;
-  res.junction = junction;
-  res.frame = frame;
-  res.left_turns = left_turns;
-  res.onsets = static_cast<int>(points.size());
-  const std::size_t n = points.size();
-  if (n < static_cast<std::size_t>(std::max(params.min_onsets, params.k))) {
-    res.summary = fmt::format("{}: {} left turn(s), {} onset(s): too few to cluster (need {}).", name, left_turns, n,
-                              std::max(params.min_onsets, params.k));
-    return res;
-  }
-  res.clustered = true;
-  std::vector<std::size_t> all(n);
-  std::iota(all.begin(), all.end(), 0);
-  const PointSet feats = features(points, all, params.feature);
+/// k-means for every k from 1 to k_max (at most the number of points): the fit of each in
+/// res.fits, the k of the highest silhouette in res.best_k; returns the fit of params.k.
+KMeansResult fit_every_k(const PointSet& feats, const AnalysisParams& params, MovementResult& res) {
   KMeansParams kp;
   kp.seed = params.seed;
   kp.restarts = params.restarts;
   KMeansResult main_fit;
   double best_sil = -2.0;
-  for (int k = 1; k <= params.k_max && static_cast<std::size_t>(k) <= n; ++k) {
+  for (int k = 1; k <= params.k_max && static_cast<std::size_t>(k) <= feats.size(); ++k) {
     kp.k = k;
     KMeansResult r = kmeans(feats, kp);
     FitForK f;
@@ -175,13 +157,20 @@ MovementResult analyze_movement(const std::string& name, int junction, const Mov
     res.fits.push_back(f);
     if (k == params.k) main_fit = std::move(r);
   }
-  // Clusters of the chosen k, ordered by ratio.
+  return main_fit;
+}
+
+/// The clusters of `fit`, ordered by ratio: sets each point's cluster and fills res.clusters
+/// (centres, sizes, spreads). Returns the centre ratios in that order.
+std::vector<double> describe_clusters(const KMeansResult& fit, std::vector<TurnPoint>& points, MovementResult& res) {
+  std::vector<std::size_t> all(points.size());
+  std::iota(all.begin(), all.end(), 0);
   std::vector<int> order;
-  const std::vector<double> centres = sorted_centre_ratios(points, all, main_fit, &order);
+  const std::vector<double> centres = sorted_centre_ratios(points, all, fit, &order);
   std::vector<int> rank(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) rank[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
   res.clusters.resize(centres.size());
-  for (std::size_t i = 0; i < n; ++i) points[i].cluster = rank[static_cast<std::size_t>(main_fit.labels[i])];
+  for (std::size_t i = 0; i < points.size(); ++i) points[i].cluster = rank[static_cast<std::size_t>(fit.labels[i])];
   for (std::size_t c = 0; c < res.clusters.size(); ++c) {
     ClusterStat& s = res.clusters[c];
     double sr = 0.0, sr2 = 0.0, sd = 0.0, sd2 = 0.0;
@@ -202,12 +191,25 @@ MovementResult analyze_movement(const std::string& name, int junction, const Mov
     s.spread_ratio = std::sqrt(std::max(0.0, sr2 / m - s.centre_ratio * s.centre_ratio));
     s.spread_m = std::sqrt(std::max(0.0, sd2 / m - s.centre_distance_m * s.centre_distance_m));
   }
-  // Bootstrap: resample the onsets, re-cluster, sort the centres by ratio.
-  const std::size_t k = res.clusters.size();
-  std::vector<std::vector<double>> boot(k);
-  std::vector<double> boot_dev;
+  return centres;
+}
+
+/// Sorted centre ratios of the resampled fits (centres[j]: the j-th centre of every fit whose
+/// clusters are all non-empty) and, for k >= 3, the relative deviation of their gaps.
+struct Bootstrap {
+  std::vector<std::vector<double>> centres;
+  std::vector<double> deviations;
+};
+
+/// Resamples the onsets with replacement and re-clusters them with k = params.k (at most 3
+/// restarts), from its own generator seeded by params.seed.
+Bootstrap bootstrap(const std::vector<TurnPoint>& points, const AnalysisParams& params) {
+  const std::size_t n = points.size();
+  const auto k = static_cast<std::size_t>(params.k);
+  Bootstrap out;
+  out.centres.resize(k);
   Rng rng(params.seed ^ 0x5DEECE66DULL);
-  KMeansParams bp = kp;
+  KMeansParams bp;
   bp.k = params.k;
   bp.restarts = std::min(params.restarts, 3);
   for (int b = 0; b < params.bootstrap_samples; ++b) {
@@ -219,32 +221,36 @@ MovementResult analyze_movement(const std::string& name, int junction, const Mov
     bool ok = true;
     for (double v : c) ok = ok && std::isfinite(v);
     if (!ok) continue;
-    for (std::size_t j = 0; j < k; ++j) boot[j].push_back(c[j]);
-    if (k >= 3) boot_dev.push_back(relative_deviation(c));
+    for (std::size_t j = 0; j < k; ++j) out.centres[j].push_back(c[j]);
+    if (k >= 3) out.deviations.push_back(relative_deviation(c));
   }
-  const double alpha = (1.0 - params.confidence) / 2.0;
-  for (std::size_t j = 0; j < k; ++j) {
-    res.clusters[j].ci_low = boot[j].empty() ? res.clusters[j].centre_ratio : percentile(boot[j], alpha);
-    res.clusters[j].ci_high = boot[j].empty() ? res.clusters[j].centre_ratio : percentile(boot[j], 1.0 - alpha);
+  return out;
+}
+
+/// Evenness of the centres' spacing (k >= 3), its interval from the bootstrap deviations.
+Spacing spacing(const std::vector<ClusterStat>& clusters, const std::vector<double>& centres,
+                const std::vector<double>& boot_dev, double alpha, double evenness_tolerance) {
+  Spacing sp;
+  for (std::size_t j = 1; j < clusters.size(); ++j) {
+    sp.gaps.push_back(clusters[j].centre_ratio - clusters[j - 1].centre_ratio);
   }
-  if (k >= 3) {
-    Spacing sp;
-    for (std::size_t j = 1; j < k; ++j) sp.gaps.push_back(res.clusters[j].centre_ratio - res.clusters[j - 1].centre_ratio);
-    sp.relative_deviation = relative_deviation(centres);
-    sp.ci_low = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, alpha);
-    sp.ci_high = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, 1.0 - alpha);
-    if (sp.ci_high <= params.evenness_tolerance) {
-      sp.verdict = "even";
-    } else if (sp.ci_low > params.evenness_tolerance) {
-      sp.verdict = "uneven";
-    } else {
-      sp.verdict = "inconclusive";
-    }
-    res.spacing = sp;
+  sp.relative_deviation = relative_deviation(centres);
+  sp.ci_low = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, alpha);
+  sp.ci_high = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, 1.0 - alpha);
+  if (sp.ci_high <= evenness_tolerance) {
+    sp.verdict = "even";
+  } else if (sp.ci_low > evenness_tolerance) {
+    sp.verdict = "uneven";
+  } else {
+    sp.verdict = "inconclusive";
   }
-  // Plain words.
-  std::string s = fmt::format("{}: {} left turn(s), {} onset(s), L = {:.1f} m. k = {} critical ratios:", name,
-                              left_turns, n, frame.L_m, params.k);
+  return sp;
+}
+
+/// What the result shows, in plain words: the ratios, the silhouettes, the spacing.
+std::string summary_text(const MovementResult& res, const AnalysisParams& params) {
+  std::string s = fmt::format("{}: {} left turn(s), {} onset(s), L = {:.1f} m. k = {} critical ratios:", res.name,
+                              res.left_turns, res.onsets, res.frame.L_m, params.k);
   for (const auto& c : res.clusters) {
     s += fmt::format(" {:.2f} [{:.2f}, {:.2f}] (n = {})", c.centre_ratio, c.ci_low, c.ci_high, c.size);
   }
@@ -275,7 +281,42 @@ MovementResult analyze_movement(const std::string& name, int junction, const Mov
                      : res.spacing->verdict == "uneven" ? "not evenly spaced"
                                                         : "the data cannot tell whether the spacing is even");
   }
-  res.summary = s;
+  return s;
+}
+
+}  // namespace
+
+MovementResult analyze_movement(const std::string& name, int junction, const MovementFrame& frame, int left_turns,
+                                std::vector<TurnPoint>& points, const AnalysisParams& params) {
+  params.validate();
+  MovementResult res;
+  res.name = name;
+  res.junction = junction;
+  res.frame = frame;
+  res.left_turns = left_turns;
+  res.onsets = static_cast<int>(points.size());
+  const std::size_t n = points.size();
+  if (n < static_cast<std::size_t>(std::max(params.min_onsets, params.k))) {
+    res.summary = fmt::format("{}: {} left turn(s), {} onset(s): too few to cluster (need {}).", name, left_turns, n,
+                              std::max(params.min_onsets, params.k));
+    return res;
+  }
+  res.clustered = true;
+  std::vector<std::size_t> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  const KMeansResult main_fit = fit_every_k(features(points, all, params.feature), params, res);
+  const std::vector<double> centres = describe_clusters(main_fit, points, res);
+  const Bootstrap boot = bootstrap(points, params);
+  const double alpha = (1.0 - params.confidence) / 2.0;
+  for (std::size_t j = 0; j < res.clusters.size(); ++j) {
+    ClusterStat& c = res.clusters[j];
+    c.ci_low = boot.centres[j].empty() ? c.centre_ratio : percentile(boot.centres[j], alpha);
+    c.ci_high = boot.centres[j].empty() ? c.centre_ratio : percentile(boot.centres[j], 1.0 - alpha);
+  }
+  if (res.clusters.size() >= 3) {
+    res.spacing = spacing(res.clusters, centres, boot.deviations, alpha, params.evenness_tolerance);
+  }
+  res.summary = summary_text(res, params);
   return res;
 }
 
