@@ -7,6 +7,7 @@
 #include <numbers>
 #include <numeric>
 #include <set>
+#include <utility>
 
 #include "ctp/common/error.h"
 
@@ -351,33 +352,45 @@ Movement make_movement(const Junction& junction, int approach, int exit, const J
   return m;
 }
 
-MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
-                                   const JunctionParams& params) {
+namespace {
+
+/// Whether lanelet `to` can be reached from `from` through lanelets of `area`.
+bool reaches_through(const LaneletGraph& g, const std::set<int>& area, int from, int to) {
+  std::vector<int> stack{from};
+  std::set<int> seen{from};
+  while (!stack.empty()) {
+    const int c = stack.back();
+    stack.pop_back();
+    if (c == to) return true;
+    for (int s : g.successors[c]) {
+      if (area.contains(s) && seen.insert(s).second) stack.push_back(s);
+    }
+  }
+  return false;
+}
+
+const Gate* leftmost_gate(const RoadEnd& e) {
+  const Gate* b = &e.gates.front();
+  for (const Gate& gt : e.gates) {
+    if (left_offset(gt.centre, b->centre, e.heading_rad) > 0.0) b = &gt;
+  }
+  return b;
+}
+
+/// The entry and exit gates of a movement: the leftmost pair that the area connects (largest left
+/// offsets relative to their own headings), or the leftmost gates if the map does not connect them.
+std::pair<const Gate*, const Gate*> turn_gates(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                               const JunctionParams& params) {
   const RoadEnd& ap = junction.approaches.at(m.approach);
   const RoadEnd& ex = junction.exits.at(m.exit);
   const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
   const std::set<int> area(junction.area.begin(), junction.area.end());
-  // Reachability through the area from each entry lanelet.
-  auto reaches = [&](int from, int to) {
-    std::vector<int> stack{from};
-    std::set<int> seen{from};
-    while (!stack.empty()) {
-      const int c = stack.back();
-      stack.pop_back();
-      if (c == to) return true;
-      for (int s : g.successors[c]) {
-        if (area.contains(s) && seen.insert(s).second) stack.push_back(s);
-      }
-    }
-    return false;
-  };
   const Gate* best_in = nullptr;
   const Gate* best_out = nullptr;
   double best_score = -std::numeric_limits<double>::infinity();
   for (const Gate& gi : ap.gates) {
     for (const Gate& go : ex.gates) {
-      if (!reaches(gi.lanelet, go.lanelet)) continue;
-      // Leftmost pair: largest left offsets relative to their own headings.
+      if (!reaches_through(g, area, gi.lanelet, go.lanelet)) continue;
       const double score = left_offset(gi.centre, ap.gates.front().centre, ap.heading_rad) +
                            left_offset(go.centre, ex.gates.front().centre, ex.heading_rad);
       if (score > best_score) {
@@ -387,43 +400,46 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
       }
     }
   }
-  auto leftmost = [](const RoadEnd& e) {
-    const Gate* b = &e.gates.front();
-    for (const Gate& gt : e.gates) {
-      if (left_offset(gt.centre, b->centre, e.heading_rad) > 0.0) b = &gt;
-    }
-    return b;
-  };
-  if (best_in == nullptr) {  // the map does not connect them: use the leftmost lanes
-    best_in = leftmost(ap);
-    best_out = leftmost(ex);
-  }
-  MovementGeometry mg;
-  mg.entry_lanelet = best_in->lanelet;
-  mg.exit_lanelet = best_out->lanelet;
-  mg.start_heading_rad = best_in->heading_rad;
-  mg.exit_heading_rad = best_out->heading_rad;
-  mg.A = best_in->centre;
-  mg.E = best_out->centre;
-  // A stop line near the gate moves A onto it.
-  const Vec2 u = geom::unit(mg.start_heading_rad);
+  if (best_in == nullptr) return {leftmost_gate(ap), leftmost_gate(ex)};
+  return {best_in, best_out};
+}
+
+/// Signed distance along `u` from `centre` to the nearest stop line crossing the lane's line
+/// within `search_m` of it; nullopt if there is none.
+std::optional<double> stop_line_offset(const LaneletMap& map, Vec2 centre, Vec2 u, double search_m) {
   double best_t = std::numeric_limits<double>::infinity();
   for (const MapWay* w : map.ways_of_type("stop_line")) {
     for (std::size_t i = 1; i < w->points.size(); ++i) {
-      const auto t = segment_crossing(best_in->centre - u * params.stop_line_search_m,
-                                      best_in->centre + u * params.stop_line_search_m, w->points[i - 1], w->points[i]);
+      const auto t = segment_crossing(centre - u * search_m, centre + u * search_m, w->points[i - 1], w->points[i]);
       if (!t) continue;
-      const double signed_m = (*t * 2.0 - 1.0) * params.stop_line_search_m;
+      const double signed_m = (*t * 2.0 - 1.0) * search_m;
       if (std::abs(signed_m) < std::abs(best_t)) best_t = signed_m;
     }
   }
-  if (std::isfinite(best_t)) {
-    mg.A = best_in->centre + u * best_t;
+  if (!std::isfinite(best_t)) return std::nullopt;
+  return best_t;
+}
+
+}  // namespace
+
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params) {
+  const auto [in, out] = turn_gates(map, junction, m, params);
+  MovementGeometry mg;
+  mg.entry_lanelet = in->lanelet;
+  mg.exit_lanelet = out->lanelet;
+  mg.start_heading_rad = in->heading_rad;
+  mg.exit_heading_rad = out->heading_rad;
+  mg.A = in->centre;
+  mg.E = out->centre;
+  const Vec2 u = geom::unit(mg.start_heading_rad);
+  if (const auto t = stop_line_offset(map, in->centre, u, params.stop_line_search_m)) {
+    mg.A = in->centre + u * *t;
     mg.on_stop_line = true;
   }
-  const Gate* div_in = leftmost(ap);
+  const Gate* div_in = leftmost_gate(junction.approaches.at(m.approach));
   mg.B = mg.A + u.left() * left_offset(div_in->left, mg.A, mg.start_heading_rad);
-  const Gate* div_out = leftmost(ex);
+  const Gate* div_out = leftmost_gate(junction.exits.at(m.exit));
   const Vec2 ue = geom::unit(mg.exit_heading_rad);
   mg.D = mg.E + ue.left() * left_offset(div_out->left, mg.E, mg.exit_heading_rad);
   return mg;
