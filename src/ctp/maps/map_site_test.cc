@@ -6,11 +6,12 @@
 #include <numbers>
 
 #include "ctp/common/error.h"
-#include "ctp/interaction/map_turns.h"
-#include "ctp/interaction/test_fixtures.h"
-#include "ctp/scene/scene.h"
+#include "ctp/maps/map_site.h"
+#include "ctp/maps/map_turns.h"
+#include "ctp/maps/test_fixtures.h"
+#include "ctp/intersection/conflict.h"
 
-namespace ctp::interaction {
+namespace ctp::maps {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -25,9 +26,9 @@ FourWaySpec big(FourWaySpec s = {}) {
 
 // The name of the fixture's left turn from the south approach (heading north before rotation).
 std::string south_left_turn(const LaneletMap& map, double rotation_rad) {
-  const auto ixs = find_intersections(map);
-  for (const MapTurn& t : left_turns_of_map(map, ixs, {})) {
-    const double h = ixs[0].approaches[static_cast<std::size_t>(t.movement.approach)].heading_rad;
+  const auto junctions = find_junctions(map);
+  for (const MapTurn& t : left_turns_of_map(map, junctions, {})) {
+    const double h = junctions[0].approaches[static_cast<std::size_t>(t.movement.approach)].heading_rad;
     if (std::abs(geom::wrap_angle(h - 0.5 * kPi - rotation_rad)) < 0.2) return t.movement.name;
   }
   return "";
@@ -88,12 +89,11 @@ TEST_P(MapSiteRotation, ArmsFollowTheEgoAndEveryRouteLeavesItsArmTheRightWay) {
   EXPECT_FALSE(x.road_surfaces().empty());
   EXPECT_FALSE(x.markings().empty());
 
-  // The planner's scene: the oncoming straight route crosses every candidate path.
-  scene::Scene scene(x, scene::PathFamily::ctp);
-  const int v = scene.add_vehicle(ix::Intersection::exit_arm(ms.ego_arm, ix::Intention::straight), 0);
-  for (int p = 0; p < scene.num_paths(); ++p) {
-    EXPECT_FALSE(scene.other(v).conflicts[static_cast<std::size_t>(p)][static_cast<std::size_t>(ix::Intention::straight)].empty())
-        << "path " << p;
+  // The oncoming straight route crosses every candidate path.
+  const ix::TurnPaths tp = x.ego_paths();
+  const geom::Path oncoming = x.route_from(ix::Intersection::exit_arm(ms.ego_arm, ix::Intention::straight), 0, ix::Intention::straight).path;
+  for (std::size_t p = 0; p < tp.candidates.size(); ++p) {
+    EXPECT_FALSE(ix::conflict_regions(tp.candidates[p], oncoming, s.paths.conflict_distance_m).empty()) << "path " << p;
   }
 }
 
@@ -134,4 +134,4 @@ TEST(MapSite, UnknownMovementListsTheMovementsThatExist) {
 }
 
 }  // namespace
-}  // namespace ctp::interaction
+}  // namespace ctp::maps

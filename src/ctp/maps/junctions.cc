@@ -1,0 +1,448 @@
+#include "ctp/maps/junctions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <set>
+#include <utility>
+
+#include "ctp/common/error.h"
+
+namespace ctp::maps {
+namespace {
+
+using geom::Vec2;
+
+constexpr double kPi = std::numbers::pi;
+
+bool same_point(std::int64_t id_a, Vec2 a, std::int64_t id_b, Vec2 b, double tol) {
+  return id_a == id_b || geom::distance(a, b) <= tol;
+}
+
+/// Direction of a polyline over its first (from_start) or last `window_m` metres.
+double polyline_heading(const std::vector<Vec2>& line, bool from_start, double window_m) {
+  if (line.size() < 2) return 0.0;
+  if (from_start) {
+    const Vec2 a = line.front();
+    Vec2 b = line[1];
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      b = line[i];
+      if (geom::distance(a, b) >= window_m) break;
+    }
+    return std::atan2(b.y - a.y, b.x - a.x);
+  }
+  const Vec2 b = line.back();
+  Vec2 a = line[line.size() - 2];
+  for (std::size_t i = line.size() - 1; i-- > 0;) {
+    a = line[i];
+    if (geom::distance(a, b) >= window_m) break;
+  }
+  return std::atan2(b.y - a.y, b.x - a.x);
+}
+
+std::string compass(double heading_rad) {
+  const double h = geom::wrap_angle(heading_rad);
+  if (std::abs(h) <= kPi / 4) return "E";
+  if (h > kPi / 4 && h < 3 * kPi / 4) return "N";
+  if (h < -kPi / 4 && h > -3 * kPi / 4) return "S";
+  return "W";
+}
+
+double circular_mean(const std::vector<double>& angles) {
+  double sx = 0.0;
+  double sy = 0.0;
+  for (double a : angles) {
+    sx += std::cos(a);
+    sy += std::sin(a);
+  }
+  return std::atan2(sy, sx);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+/// Groups gates into road ends by heading and distance (single linkage), ordered by heading.
+std::vector<RoadEnd> group_gates(const std::vector<Gate>& gates, const JunctionParams& p) {
+  UnionFind uf(gates.size());
+  for (std::size_t i = 0; i < gates.size(); ++i) {
+    for (std::size_t j = i + 1; j < gates.size(); ++j) {
+      if (std::abs(geom::wrap_angle(gates[i].heading_rad - gates[j].heading_rad)) <= p.approach_heading_tolerance_rad &&
+          geom::distance(gates[i].centre, gates[j].centre) <= p.approach_gap_m) {
+        uf.unite(static_cast<int>(i), static_cast<int>(j));
+      }
+    }
+  }
+  std::map<int, RoadEnd> groups;
+  for (std::size_t i = 0; i < gates.size(); ++i) groups[uf.find(static_cast<int>(i))].gates.push_back(gates[i]);
+  std::vector<RoadEnd> out;
+  for (auto& [root, g] : groups) {
+    std::vector<double> hs;
+    for (const auto& gate : g.gates) hs.push_back(gate.heading_rad);
+    g.heading_rad = circular_mean(hs);
+    out.push_back(std::move(g));
+  }
+  // Deterministic order: by heading from east, counter-clockwise.
+  std::sort(out.begin(), out.end(), [](const RoadEnd& a, const RoadEnd& b) {
+    auto key = [](double h) { return h < -1e-9 ? h + 2 * kPi : h; };
+    return key(a.heading_rad) < key(b.heading_rad);
+  });
+  std::map<std::string, int> used;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].index = static_cast<int>(i);
+    const std::string c = compass(out[i].heading_rad);
+    const int n = ++used[c];
+    out[i].name = n == 1 ? c : c + std::to_string(n);
+  }
+  return out;
+}
+
+/// Lateral position of p to the left of the line through `origin` with heading h.
+double left_offset(Vec2 p, Vec2 origin, double h) { return (p - origin).dot(geom::unit(h).left()); }
+
+}  // namespace
+
+void JunctionParams::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw InvalidInputError(std::string("intersection.") + name + ": expected a positive finite value, got " +
+                              std::to_string(v));
+    }
+  };
+  positive(join_tolerance_m, "join_tolerance_m");
+  positive(min_crossing_angle_rad, "min_crossing_angle_rad");
+  positive(approach_heading_tolerance_rad, "approach_heading_tolerance_rad");
+  positive(approach_gap_m, "approach_gap_m");
+  positive(heading_window_m, "heading_window_m");
+  positive(stop_line_search_m, "stop_line_search_m");
+  positive(left_turn_min_rad, "left_turn_min_rad");
+  if (gate_margin_m < 0.0 || !std::isfinite(gate_margin_m)) {
+    throw InvalidInputError("intersection.gate_margin_m: expected a finite value >= 0, got " + std::to_string(gate_margin_m));
+  }
+  if (!(left_turn_max_rad > left_turn_min_rad) || left_turn_max_rad >= kPi) {
+    throw InvalidInputError("intersection.left_turn_max_rad: expected a value above left_turn_min_rad and below pi, got " +
+                            std::to_string(left_turn_max_rad));
+  }
+}
+
+std::optional<double> segment_crossing(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1) {
+  const Vec2 r = p1 - p0;
+  const Vec2 s = q1 - q0;
+  const double denom = r.cross(s);
+  if (std::abs(denom) < 1e-12) return std::nullopt;
+  const double t = (q0 - p0).cross(s) / denom;
+  const double u = (q0 - p0).cross(r) / denom;
+  if (t < 0.0 || t > 1.0 || u < 0.0 || u > 1.0) return std::nullopt;
+  return t;
+}
+
+LaneletGraph build_lanelet_graph(const LaneletMap& map, double join_tolerance_m) {
+  const std::size_t n = map.lanelets.size();
+  LaneletGraph g;
+  g.successors.resize(n);
+  g.predecessors.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const Lanelet& la = map.lanelets[a];
+    for (std::size_t b = 0; b < n; ++b) {
+      if (a == b) continue;
+      const Lanelet& lb = map.lanelets[b];
+      if (same_point(la.left_nodes.back(), la.left.back(), lb.left_nodes.front(), lb.left.front(), join_tolerance_m) &&
+          same_point(la.right_nodes.back(), la.right.back(), lb.right_nodes.front(), lb.right.front(), join_tolerance_m)) {
+        g.successors[a].push_back(static_cast<int>(b));
+        g.predecessors[b].push_back(static_cast<int>(a));
+      }
+    }
+  }
+  return g;
+}
+
+namespace {
+
+/// Whether two lanelets conflict: their centrelines cross steeply enough and they are not
+/// successor and predecessor, a split (same start) or a merge (same end).
+bool conflicting(const LaneletGraph& g, std::size_t a, std::size_t b, const LaneletMap& map,
+                 const JunctionParams& params) {
+  const auto& succ = g.successors[a];
+  const auto& pred = g.predecessors[a];
+  if (std::find(succ.begin(), succ.end(), static_cast<int>(b)) != succ.end() ||
+      std::find(pred.begin(), pred.end(), static_cast<int>(b)) != pred.end()) {
+    return false;
+  }
+  const Lanelet& la = map.lanelets[a];
+  const Lanelet& lb = map.lanelets[b];
+  if (la.bbox_max.x < lb.bbox_min.x || lb.bbox_max.x < la.bbox_min.x || la.bbox_max.y < lb.bbox_min.y ||
+      lb.bbox_max.y < la.bbox_min.y) {
+    return false;
+  }
+  const double tol = params.join_tolerance_m;
+  if (geom::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) return false;  // split
+  if (geom::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) return false;    // merge
+  for (std::size_t i = 1; i < la.centreline.size(); ++i) {
+    const Vec2 p0 = la.centreline[i - 1];
+    const Vec2 p1 = la.centreline[i];
+    for (std::size_t j = 1; j < lb.centreline.size(); ++j) {
+      const Vec2 q0 = lb.centreline[j - 1];
+      const Vec2 q1 = lb.centreline[j];
+      if (!segment_crossing(p0, p1, q0, q1)) continue;
+      const Vec2 r = (p1 - p0).normalized();
+      const Vec2 s = (q1 - q0).normalized();
+      const double angle = std::abs(std::atan2(r.cross(s), r.dot(s)));
+      if (angle >= params.min_crossing_angle_rad && angle <= kPi - params.min_crossing_angle_rad) return true;
+    }
+  }
+  return false;
+}
+
+/// The lanelets of some junction area, and which of them belong to one junction (one root of `sets`).
+struct AreaLanelets {
+  std::vector<bool> in_area;
+  UnionFind sets;
+  explicit AreaLanelets(std::size_t n) : in_area(n, false), sets(n) {}
+};
+
+AreaLanelets area_lanelets(const LaneletMap& map, const LaneletGraph& g, const JunctionParams& params) {
+  const std::size_t n = map.lanelets.size();
+  AreaLanelets area(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (!conflicting(g, a, b, map, params)) continue;
+      area.in_area[a] = area.in_area[b] = true;
+      area.sets.unite(static_cast<int>(a), static_cast<int>(b));
+    }
+  }
+  // Lanelets between two area lanelets of one junction belong to it too (in lanelet order: one
+  // added here can make the next one a lanelet between two).
+  for (std::size_t a = 0; a < n; ++a) {
+    if (area.in_area[a]) continue;
+    for (int p : g.predecessors[a]) {
+      for (int s : g.successors[a]) {
+        if (area.in_area[p] && area.in_area[s] && area.sets.find(p) == area.sets.find(s)) {
+          area.in_area[a] = true;
+          area.sets.unite(static_cast<int>(a), p);
+        }
+      }
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!area.in_area[a]) continue;
+    for (int s : g.successors[a]) {
+      if (area.in_area[s]) area.sets.unite(static_cast<int>(a), s);
+    }
+  }
+  return area;
+}
+
+/// The entry gate of area lanelet `li`; its heading is the approach's (the predecessor's last
+/// metres) if there is a predecessor.
+Gate entry_gate(const LaneletMap& map, const LaneletGraph& g, int li, const JunctionParams& params) {
+  const Lanelet& ll = map.lanelets[li];
+  double h = polyline_heading(ll.centreline, true, params.heading_window_m);
+  if (!g.predecessors[li].empty()) {
+    h = polyline_heading(map.lanelets[g.predecessors[li].front()].centreline, false, params.heading_window_m);
+  }
+  return {li, ll.left.front(), ll.right.front(), ll.centreline.front(), h};
+}
+
+/// The exit gate of area lanelet `li`, heading along its successor's first metres if it has one.
+Gate exit_gate(const LaneletMap& map, const LaneletGraph& g, int li, const JunctionParams& params) {
+  const Lanelet& ll = map.lanelets[li];
+  double h = polyline_heading(ll.centreline, false, params.heading_window_m);
+  if (!g.successors[li].empty()) {
+    h = polyline_heading(map.lanelets[g.successors[li].front()].centreline, true, params.heading_window_m);
+  }
+  return {li, ll.left.back(), ll.right.back(), ll.centreline.back(), h};
+}
+
+/// The regulatory elements of the area lanelets and their predecessors (the approach lanes carry
+/// the stop signs in Lanelet2 maps), speed limits aside, sorted and comma-separated.
+std::string junction_control(const LaneletMap& map, const LaneletGraph& g, const std::vector<int>& members) {
+  std::set<std::string> control;
+  for (int li : members) {
+    std::vector<int> related = {li};
+    related.insert(related.end(), g.predecessors[li].begin(), g.predecessors[li].end());
+    for (int r : related) {
+      for (std::int64_t reg_id : map.lanelets[r].regulatory_elements) {
+        for (const auto& re : map.regulatory_elements) {
+          if (re.id == reg_id && re.subtype != "speed_limit" && !re.subtype.empty()) control.insert(re.subtype);
+        }
+      }
+    }
+  }
+  std::string out;
+  for (const auto& c : control) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+Junction make_junction(const LaneletMap& map, const LaneletGraph& g, const std::vector<int>& members,
+                       const JunctionParams& params) {
+  Junction junction;
+  junction.area = members;
+  const std::set<int> area(members.begin(), members.end());
+  const auto in_area = [&](int i) { return area.contains(i); };
+  std::vector<Gate> entries;
+  std::vector<Gate> exits;
+  for (int li : members) {
+    if (std::none_of(g.predecessors[li].begin(), g.predecessors[li].end(), in_area)) {
+      entries.push_back(entry_gate(map, g, li, params));
+    }
+    if (std::none_of(g.successors[li].begin(), g.successors[li].end(), in_area)) {
+      exits.push_back(exit_gate(map, g, li, params));
+    }
+  }
+  junction.approaches = group_gates(entries, params);
+  junction.exits = group_gates(exits, params);
+  junction.control = junction_control(map, g, members);
+  return junction;
+}
+
+}  // namespace
+
+std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams& params) {
+  params.validate();
+  const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
+  AreaLanelets area = area_lanelets(map, g, params);
+  std::map<int, std::vector<int>> components;
+  for (std::size_t a = 0; a < map.lanelets.size(); ++a) {
+    if (area.in_area[a]) components[area.sets.find(static_cast<int>(a))].push_back(static_cast<int>(a));
+  }
+  std::vector<Junction> out;
+  for (const auto& [root, members] : components) out.push_back(make_junction(map, g, members, params));
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Junction& a, const Junction& b) { return a.area.size() > b.area.size(); });
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].index = static_cast<int>(i);
+  return out;
+}
+
+const char* to_string(TurnKind k) {
+  switch (k) {
+    case TurnKind::kLeft: return "left";
+    case TurnKind::kRight: return "right";
+    case TurnKind::kStraight: return "straight";
+    case TurnKind::kUTurn: return "u-turn";
+  }
+  return "?";
+}
+
+TurnKind classify_turn(double turn_angle_rad, const JunctionParams& p) {
+  const double a = geom::wrap_angle(turn_angle_rad);
+  if (a >= p.left_turn_min_rad && a <= p.left_turn_max_rad) return TurnKind::kLeft;
+  if (-a >= p.left_turn_min_rad && -a <= p.left_turn_max_rad) return TurnKind::kRight;
+  if (std::abs(a) < p.left_turn_min_rad) return TurnKind::kStraight;
+  return TurnKind::kUTurn;
+}
+
+Movement make_movement(const Junction& junction, int approach, int exit, const JunctionParams& params) {
+  Movement m;
+  m.approach = approach;
+  m.exit = exit;
+  const RoadEnd& from = junction.approaches.at(approach);
+  const RoadEnd& to = junction.exits.at(exit);
+  m.turn_angle_rad = geom::wrap_angle(to.heading_rad - from.heading_rad);
+  m.kind = classify_turn(m.turn_angle_rad, params);
+  m.name = (junction.index > 0 ? "ix" + std::to_string(junction.index) + ":" : "") + from.name + ">" + to.name;
+  return m;
+}
+
+namespace {
+
+/// Whether lanelet `to` can be reached from `from` through lanelets of `area`.
+bool reaches_through(const LaneletGraph& g, const std::set<int>& area, int from, int to) {
+  std::vector<int> stack{from};
+  std::set<int> seen{from};
+  while (!stack.empty()) {
+    const int c = stack.back();
+    stack.pop_back();
+    if (c == to) return true;
+    for (int s : g.successors[c]) {
+      if (area.contains(s) && seen.insert(s).second) stack.push_back(s);
+    }
+  }
+  return false;
+}
+
+const Gate* leftmost_gate(const RoadEnd& e) {
+  const Gate* b = &e.gates.front();
+  for (const Gate& gt : e.gates) {
+    if (left_offset(gt.centre, b->centre, e.heading_rad) > 0.0) b = &gt;
+  }
+  return b;
+}
+
+/// The entry and exit gates of a movement: the leftmost pair that the area connects (largest left
+/// offsets relative to their own headings), or the leftmost gates if the map does not connect them.
+std::pair<const Gate*, const Gate*> turn_gates(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                               const JunctionParams& params) {
+  const RoadEnd& ap = junction.approaches.at(m.approach);
+  const RoadEnd& ex = junction.exits.at(m.exit);
+  const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
+  const std::set<int> area(junction.area.begin(), junction.area.end());
+  const Gate* best_in = nullptr;
+  const Gate* best_out = nullptr;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (const Gate& gi : ap.gates) {
+    for (const Gate& go : ex.gates) {
+      if (!reaches_through(g, area, gi.lanelet, go.lanelet)) continue;
+      const double score = left_offset(gi.centre, ap.gates.front().centre, ap.heading_rad) +
+                           left_offset(go.centre, ex.gates.front().centre, ex.heading_rad);
+      if (score > best_score) {
+        best_score = score;
+        best_in = &gi;
+        best_out = &go;
+      }
+    }
+  }
+  if (best_in == nullptr) return {leftmost_gate(ap), leftmost_gate(ex)};
+  return {best_in, best_out};
+}
+
+/// Signed distance along `u` from `centre` to the nearest stop line crossing the lane's line
+/// within `search_m` of it; nullopt if there is none.
+std::optional<double> stop_line_offset(const LaneletMap& map, Vec2 centre, Vec2 u, double search_m) {
+  double best_t = std::numeric_limits<double>::infinity();
+  for (const MapWay* w : map.ways_of_type("stop_line")) {
+    for (std::size_t i = 1; i < w->points.size(); ++i) {
+      const auto t = segment_crossing(centre - u * search_m, centre + u * search_m, w->points[i - 1], w->points[i]);
+      if (!t) continue;
+      const double signed_m = (*t * 2.0 - 1.0) * search_m;
+      if (std::abs(signed_m) < std::abs(best_t)) best_t = signed_m;
+    }
+  }
+  if (!std::isfinite(best_t)) return std::nullopt;
+  return best_t;
+}
+
+}  // namespace
+
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params) {
+  const auto [in, out] = turn_gates(map, junction, m, params);
+  MovementGeometry mg;
+  mg.entry_lanelet = in->lanelet;
+  mg.exit_lanelet = out->lanelet;
+  mg.start_heading_rad = in->heading_rad;
+  mg.exit_heading_rad = out->heading_rad;
+  mg.A = in->centre;
+  mg.E = out->centre;
+  const Vec2 u = geom::unit(mg.start_heading_rad);
+  if (const auto t = stop_line_offset(map, in->centre, u, params.stop_line_search_m)) {
+    mg.A = in->centre + u * *t;
+    mg.on_stop_line = true;
+  }
+  const Gate* div_in = leftmost_gate(junction.approaches.at(m.approach));
+  mg.B = mg.A + u.left() * left_offset(div_in->left, mg.A, mg.start_heading_rad);
+  const Gate* div_out = leftmost_gate(junction.exits.at(m.exit));
+  const Vec2 ue = geom::unit(mg.exit_heading_rad);
+  mg.D = mg.E + ue.left() * left_offset(div_out->left, mg.E, mg.exit_heading_rad);
+  return mg;
+}
+
+}  // namespace ctp::maps
