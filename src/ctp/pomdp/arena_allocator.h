@@ -50,6 +50,10 @@
 
 namespace ctp::pomdp {
 
+namespace testing {
+class BlockCacheInspector;
+}  // namespace testing
+
 /// The pages of the arenas' large blocks (see the file comment).
 enum class ArenaPages : std::uint8_t {
   kSmall,  ///< 4 KiB pages: fresh memory costs a little per first touch (the default)
@@ -169,18 +173,10 @@ class BlockCache {
     const std::lock_guard<std::mutex> lock(mutex_);
     return limit_bytes_;
   }
-  /// Bytes held in the cache now (allocated from the system, not in use by any arena).
-  [[nodiscard]] std::size_t held_bytes() const {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return held_bytes_;
-  }
-  /// Blocks handed out by acquire() and not yet released.
-  [[nodiscard]] std::size_t live_blocks() const {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return live_blocks_;
-  }
 
  private:
+  friend class testing::BlockCacheInspector;  // the counters below (testing/arena_inspector.h)
+
   BlockCache() = default;
   ~BlockCache() = default;
   struct Block {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "ctp/pomdp/testing/arena_inspector.h"
+
 namespace ctp::pomdp {
 namespace {
 
@@ -178,13 +180,13 @@ TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
     a.push_back(Item{1, 2, 3});
     first = &a[0];
   }  // the chunk goes to the cache ...
-  const std::size_t chunk_bytes = cache.held_bytes();
+  const std::size_t chunk_bytes = testing::inspect(cache).held_bytes();
   EXPECT_GE(chunk_bytes, ChunkedArena<Item>::kPerChunk * sizeof(Item));
   {
     ChunkedArena<Item> b;
     b.push_back(Item{4, 5, 6});
     EXPECT_EQ(&b[0], first);  // ... and comes back for the next arena
-    EXPECT_EQ(cache.held_bytes(), 0U);
+    EXPECT_EQ(testing::inspect(cache).held_bytes(), 0U);
     EXPECT_EQ(b[0].a, 4U);
   }
   // A block that does not fit makes room by freeing the oldest ones (here one of another size,
@@ -194,20 +196,20 @@ TEST(Arena, FreedLargeBlocksAreReusedWithinTheCachesLimit) {
     ArenaVector<std::uint32_t> big;
     big.reserve((std::size_t{5} << 20U) / sizeof(std::uint32_t));  // a 6 MiB block when rounded
   }
-  EXPECT_EQ(cache.held_bytes(), std::size_t{6} << 20U);
+  EXPECT_EQ(testing::inspect(cache).held_bytes(), std::size_t{6} << 20U);
   {
     ChunkedArena<Item> d;
     d.push_back(Item{1, 1, 1});
   }
-  EXPECT_EQ(cache.held_bytes(), chunk_bytes);  // the 6 MiB block made way for the chunk
+  EXPECT_EQ(testing::inspect(cache).held_bytes(), chunk_bytes);  // the 6 MiB block made way for the chunk
   // A block larger than the limit goes back to the system.
   cache.set_limit_bytes(chunk_bytes - 1);
-  EXPECT_EQ(cache.held_bytes(), 0U);
+  EXPECT_EQ(testing::inspect(cache).held_bytes(), 0U);
   {
     ChunkedArena<Item> c;
     c.push_back(Item{7, 8, 9});
   }
-  EXPECT_EQ(cache.held_bytes(), 0U);
+  EXPECT_EQ(testing::inspect(cache).held_bytes(), 0U);
   cache.set_limit_bytes(limit);
 }
 
@@ -239,7 +241,7 @@ std::string vm_flags_at(const void* p) {
 TEST(Arena, LargeBlocksGetThePagesAskedForAndAChangeEmptiesTheCache) {
   BlockCache& cache = BlockCache::instance();
   ASSERT_EQ(cache.pages(), ArenaPages::kSmall);  // the default
-  ASSERT_EQ(cache.live_blocks(), 0U) << "another test left arena blocks in use";
+  ASSERT_EQ(testing::inspect(cache).live_blocks(), 0U) << "another test left arena blocks in use";
   struct Restore {  // whatever happens below: the default pages, an empty cache, the old limit
     std::size_t limit = BlockCache::instance().limit_bytes();
     Restore() = default;
@@ -265,18 +267,18 @@ TEST(Arena, LargeBlocksGetThePagesAskedForAndAChangeEmptiesTheCache) {
   for (const ArenaPages kind : {ArenaPages::kHuge, ArenaPages::kSmall}) {
     const ArenaPages before = cache.pages();
     alloc.deallocate(alloc.allocate(bytes), bytes);  // one block in the cache
-    EXPECT_EQ(cache.held_bytes(), bytes);
+    EXPECT_EQ(testing::inspect(cache).held_bytes(), bytes);
     cache.set_pages(before);  // no change: the cache keeps it
-    EXPECT_EQ(cache.held_bytes(), bytes);
+    EXPECT_EQ(testing::inspect(cache).held_bytes(), bytes);
     char* in_use = alloc.allocate(bytes);
-    EXPECT_EQ(cache.live_blocks(), 1U);
+    EXPECT_EQ(testing::inspect(cache).live_blocks(), 1U);
     EXPECT_THROW(cache.set_pages(kind), std::logic_error);
     EXPECT_EQ(cache.pages(), before);
     alloc.deallocate(in_use, bytes);
-    EXPECT_EQ(cache.live_blocks(), 0U);
+    EXPECT_EQ(testing::inspect(cache).live_blocks(), 0U);
     cache.set_pages(kind);
     EXPECT_EQ(cache.pages(), kind);
-    EXPECT_EQ(cache.held_bytes(), 0U);  // freed: it had the other kind of pages
+    EXPECT_EQ(testing::inspect(cache).held_bytes(), 0U);  // freed: it had the other kind of pages
     char* fresh = alloc.allocate(bytes);
     fresh[0] = 1;
     fresh[bytes - 1] = 2;
