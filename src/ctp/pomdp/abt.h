@@ -48,17 +48,6 @@
 
 namespace ctp::pomdp {
 
-/// The model's per-node data type (model.h, HasNodeData), or an empty type.
-struct NoNodeData {};
-template <class M>
-struct NodeDataOf {
-  using type = NoNodeData;
-};
-template <HasNodeData M>
-struct NodeDataOf<M> {
-  using type = typename M::NodeData;
-};
-
 /// What a call to Abt::repair did.
 struct RepairStats {
   std::uint64_t histories_checked = 0;    ///< histories below the root examined

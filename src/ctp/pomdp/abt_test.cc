@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ctp/common/error.h"
-#include "ctp/pomdp/corridor_test_model.h"
+#include "ctp/pomdp/testing/corridor_model.h"
 
 // Counts heap allocations made while `g_counting` is set (to check the search loop's arenas).
 namespace {

@@ -1,5 +1,6 @@
 #pragma once
-/// Particle replenishment after a real step, shared by ABT and POMCP.
+/// Particle replenishment after a real step, and the resulting belief status, shared by ABT and
+/// POMCP.
 
 #include <cstddef>
 #include <cstdint>
@@ -8,6 +9,7 @@
 
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
+#include "ctp/pomdp/search_types.h"
 
 namespace ctp::pomdp {
 
@@ -34,6 +36,14 @@ std::size_t replenish_particles(const M& model, std::span<const typename M::Stat
     if (!st.terminal && model.obs_key(st.observation) == key) out.push_back(std::move(st.next));
   }
   return out.size() - before;
+}
+
+/// The status of a belief of `particles` particles after a step whose replenishment added `added`
+/// of them, for a solver that replenishes up to `min_particles`.
+[[nodiscard]] inline BeliefStatus belief_status(std::size_t particles, std::size_t min_particles, std::size_t added) {
+  if (particles == 0) return BeliefStatus::kDepleted;
+  if (particles < min_particles) return BeliefStatus::kLowParticles;
+  return added > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
 }
 
 }  // namespace ctp::pomdp

@@ -149,6 +149,17 @@ concept HasNodeData = Model<M> && requires(const M& m, const typename M::NodeDat
   { m.child_data(d, a, o) } -> std::same_as<typename M::NodeData>;
 };
 
+/// The model's per-node data type (HasNodeData), or an empty type.
+struct NoNodeData {};
+template <class M>
+struct NodeDataOf {
+  using type = NoNodeData;
+};
+template <HasNodeData M>
+struct NodeDataOf<M> {
+  using type = typename M::NodeData;
+};
+
 template <class M>
 concept HasNodeActions = HasNodeData<M> && requires(const M& m, const typename M::NodeData& d,
                                                    const typename M::State& s, ActionList& out) {

@@ -9,14 +9,13 @@
 /// After a real step the matching child becomes the root (tree reuse), its particles are
 /// reinvigorated up to min_particles (model generator, else bounded rejection sampling), and the
 /// rest of the tree is dropped. Nodes, action statistics, edges and particles are arenas.
+/// UCB1 and the recommendation are those of ucb.h, the leaf values those of rollout.h, as in ABT.
+/// Tests look inside through testing/pomcp_inspector.h.
 
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <span>
-#include <string>
 #include <utility>
 #include <vector>
 
@@ -24,10 +23,19 @@
 #include "ctp/pomdp/belief_update.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
+#include "ctp/pomdp/rollout.h"
 #include "ctp/pomdp/search_types.h"
+#include "ctp/pomdp/ucb.h"
 
 namespace ctp::pomdp {
 
+namespace testing {
+template <Model M>
+class PomcpInspector;
+}  // namespace testing
+
+/// The POMCP solver over the model `M` (see the file comment): search, then update after each
+/// real step.
 template <Model M>
 class Pomcp {
  public:
@@ -35,12 +43,14 @@ class Pomcp {
   using Observation = typename M::Observation;
   static constexpr std::uint32_t kNone = 0xffffffffU;
 
-  /// `model` must outlive the solver.
-  Pomcp(const M& model, PomcpParams params, std::uint64_t seed) : model_(&model), params_(params), rng_(seed) {
-    params_.validate();
-    const double g = model.discount();
-    if (!(g > 0.0 && g <= 1.0)) throw InvalidInputError("model.discount() must be in (0, 1], got " + std::to_string(g));
-    gamma_ = g;
+  /// `model` must outlive the solver. Throws InvalidInputError naming the field on bad parameters
+  /// or a discount outside (0, 1].
+  Pomcp(const M& model, PomcpParams params, std::uint64_t seed)
+      : model_(&model),
+        params_(validated(params)),
+        gamma_(checked_discount(model.discount())),
+        rng_(seed),
+        leaf_(model, params_.max_depth, params_.leaf, gamma_) {
     reset();
   }
 
@@ -142,72 +152,14 @@ class Pomcp {
       us.added_particles = scratch_states_.size();
     }
     us.particles = nodes_[root_].num_particles;
-    if (us.particles == 0) {
-      us.status = BeliefStatus::kDepleted;
-    } else if (us.particles < params_.min_particles) {
-      us.status = BeliefStatus::kLowParticles;
-    } else {
-      us.status = us.added_particles > 0 ? BeliefStatus::kReplenished : BeliefStatus::kOk;
-    }
+    us.status = belief_status(us.particles, params_.min_particles, us.added_particles);
     us.time_ms = clock.elapsed_ms();
     return us;
   }
 
-  [[nodiscard]] double root_value() const {
-    const Node& nd = nodes_[root_];
-    double best = 0.0;
-    bool any = false;
-    for (std::uint32_t k = 0; nd.first_action != kNone && k < nd.num_actions; ++k) {
-      const ActionStat& as = actions_[nd.first_action + k];
-      if (as.n == 0) continue;
-      if (!any || as.q > best) best = as.q;
-      any = true;
-    }
-    return best;
-  }
-  [[nodiscard]] std::size_t root_particle_count() const { return root_initial_ ? 0 : nodes_[root_].num_particles; }
-  [[nodiscard]] std::size_t node_count() const { return nodes_.size(); }
-  /// Root action statistics: (action, visits, mean return).
-  [[nodiscard]] std::vector<ActionValue> root_actions() const {
-    std::vector<ActionValue> out;
-    const Node& nd = nodes_[root_];
-    for (std::uint32_t k = 0; nd.first_action != kNone && k < nd.num_actions; ++k) {
-      const ActionStat& as = actions_[nd.first_action + k];
-      out.push_back(ActionValue{as.action, as.n, as.q});
-    }
-    return out;
-  }
-  /// Action statistics of the root's child reached by (a, key); empty if there is none.
-  [[nodiscard]] std::vector<ActionValue> child_actions(Action a, std::uint64_t key) const {
-    std::vector<ActionValue> out;
-    const Node& r = nodes_[root_];
-    for (std::uint32_t k = 0; r.first_action != kNone && k < r.num_actions; ++k) {
-      if (actions_[r.first_action + k].action != a) continue;
-      for (std::uint32_t e = actions_[r.first_action + k].first_edge; e != kNone; e = edges_[e].next) {
-        if (edges_[e].key != key) continue;
-        const Node& c = nodes_[edges_[e].child];
-        for (std::uint32_t j = 0; c.first_action != kNone && j < c.num_actions; ++j) {
-          const ActionStat& as = actions_[c.first_action + j];
-          out.push_back(ActionValue{as.action, as.n, as.q});
-        }
-      }
-    }
-    return out;
-  }
-  /// States of the root belief's particles.
-  [[nodiscard]] std::vector<State> root_particles() const {
-    std::vector<State> out;
-    for (std::uint32_t p = nodes_[root_].first_particle; p != kNone; p = particles_[p].next) out.push_back(particles_[p].state);
-    return out;
-  }
-  [[nodiscard]] std::uint64_t memory_bytes() const {
-    return nodes_.capacity() * sizeof(Node) + actions_.capacity() * sizeof(ActionStat) +
-           edges_.capacity() * sizeof(Edge) + particles_.capacity() * sizeof(Particle) +
-           path_.capacity() * sizeof(PathStep) +
-           (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State);
-  }
-
  private:
+  friend class testing::PomcpInspector<M>;
+
   struct Node {
     std::uint32_t visits = 0;
     std::uint32_t first_action = kNone;
@@ -235,6 +187,10 @@ class Pomcp {
     std::uint32_t node;
     double reward;
   };
+  /// Q(b, a) of an action.
+  struct MeanQ {
+    double operator()(const ActionStat& s) const { return s.q; }
+  };
 
   void add_particle(std::uint32_t node, const State& s) {
     particles_.push_back(Particle{s, nodes_[node].first_particle});
@@ -256,30 +212,7 @@ class Pomcp {
 
   std::uint32_t select(std::uint32_t node) {
     const Node& nd = nodes_[node];
-    const ActionStat* as = actions_.data() + nd.first_action;
-    std::uint32_t untried = 0;
-    for (std::uint32_t k = 0; k < nd.num_actions; ++k) untried += as[k].n == 0 ? 1U : 0U;
-    if (untried > 0) {
-      std::uint32_t pick = rng_.below(untried);
-      for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
-        if (as[k].n == 0) {
-          if (pick == 0) return k;
-          --pick;
-        }
-      }
-    }
-    const double log_n = std::log(static_cast<double>(nd.visits));
-    double best = -std::numeric_limits<double>::infinity();
-    std::uint32_t best_k = 0;
-    for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
-      const double n = static_cast<double>(as[k].n);
-      const double u = as[k].q + params_.ucb_c * std::sqrt(log_n / n);
-      if (u > best) {
-        best = u;
-        best_k = k;
-      }
-    }
-    return best_k;
+    return select_ucb1(actions_.data() + nd.first_action, nd.num_actions, nd.visits, params_.ucb_c, rng_, MeanQ{});
   }
 
   std::pair<std::uint32_t, bool> child_of(std::uint32_t ai, std::uint64_t key) {
@@ -291,36 +224,6 @@ class Pomcp {
     edges_.push_back(Edge{key, child, actions_[ai].first_edge});
     actions_[ai].first_edge = static_cast<std::uint32_t>(edges_.size() - 1);
     return {child, true};
-  }
-
-  double rollout(State s, std::uint32_t depth) {
-    double ret = 0.0;
-    double disc = 1.0;
-    for (std::uint32_t d = depth; d < params_.max_depth; ++d) {
-      Action a;
-      if constexpr (HasRolloutPolicy<M>) {
-        a = model_->rollout_action(s, rng_);
-      } else {
-        legal_.clear();
-        model_->legal_actions(s, legal_);
-        if (legal_.empty()) break;
-        a = legal_[rng_.below(static_cast<std::uint32_t>(std::min(legal_.size(), kMaxActions)))];
-      }
-      auto st = model_->step(s, a, rng_);
-      ret += disc * st.reward;
-      disc *= gamma_;
-      if (st.terminal) break;
-      s = std::move(st.next);
-    }
-    return ret;
-  }
-
-  double evaluate_leaf(const State& s, std::uint32_t depth) {
-    if (depth >= params_.max_depth) return 0.0;
-    if constexpr (HasHeuristic<M>) {
-      if (params_.leaf == LeafEvaluation::kHeuristic) return model_->heuristic(s);
-    }
-    return rollout(s, depth);
   }
 
   void simulate(State s) {
@@ -339,7 +242,7 @@ class Pomcp {
       if (depth == 0) add_particle(child, st.next);
       if (created) {
         max_depth_seen_ = std::max(max_depth_seen_, depth + 1);
-        leaf = evaluate_leaf(st.next, depth + 1);
+        leaf = leaf_(st.next, depth + 1, rng_);
         break;
       }
       s = std::move(st.next);
@@ -411,38 +314,52 @@ class Pomcp {
     const Node& nd = nodes_[root_];
     if (nd.first_action == kNone || nd.num_actions == 0) return kNoAction;
     const ActionStat* as = actions_.data() + nd.first_action;
-    std::uint32_t best = kNone;
-    for (std::uint32_t k = 0; k < nd.num_actions; ++k) {
-      if (as[k].n == 0) continue;
-      if (best == kNone) {
-        best = k;
-      } else if (params_.recommendation == Recommendation::kBestMean) {
-        if (as[k].q > as[best].q) best = k;
-      } else if (as[k].n > as[best].n || (as[k].n == as[best].n && as[k].q > as[best].q)) {
-        best = k;
-      }
+    return as[recommended_index(as, nd.num_actions, params_.recommendation, MeanQ{})].action;
+  }
+
+  [[nodiscard]] double root_value() const {
+    const Node& nd = nodes_[root_];
+    double best = 0.0;
+    bool any = false;
+    for (std::uint32_t k = 0; nd.first_action != kNone && k < nd.num_actions; ++k) {
+      const ActionStat& as = actions_[nd.first_action + k];
+      if (as.n == 0) continue;
+      if (!any || as.q > best) best = as.q;
+      any = true;
     }
-    return best == kNone ? as[0].action : as[best].action;
+    return best;
+  }
+  /// Root action statistics: (action, visits, mean return).
+  [[nodiscard]] std::vector<ActionValue> root_actions() const {
+    std::vector<ActionValue> out;
+    const Node& nd = nodes_[root_];
+    for (std::uint32_t k = 0; nd.first_action != kNone && k < nd.num_actions; ++k) {
+      const ActionStat& as = actions_[nd.first_action + k];
+      out.push_back(ActionValue{as.action, as.n, as.q});
+    }
+    return out;
+  }
+  [[nodiscard]] std::uint64_t memory_bytes() const {
+    return nodes_.capacity() * sizeof(Node) + actions_.capacity() * sizeof(ActionStat) +
+           edges_.capacity() * sizeof(Edge) + particles_.capacity() * sizeof(Particle) +
+           path_.capacity() * sizeof(PathStep) +
+           (root_particles_.capacity() + parent_states_.capacity() + scratch_states_.capacity()) * sizeof(State);
   }
 
   void fill_stats(SearchStats& st, std::uint64_t iterations, double ms) const {
-    st.iterations = iterations;
-    st.tree_nodes = nodes_.size();
     // POMCP stores one tree step per node below the root (plus the depth-1 particles).
-    st.history_steps = nodes_.size() + particles_.size();
+    fill_storage_stats(st, iterations, nodes_.size(), nodes_.size() + particles_.size(), memory_bytes());
     st.max_depth = max_depth_seen_;
     st.time_ms = ms;
-    st.memory_bytes = memory_bytes();
-    st.bytes_per_history_step =
-        st.history_steps == 0 ? 0.0 : static_cast<double>(st.memory_bytes) / static_cast<double>(st.history_steps);
     st.root_value = root_value();
     st.root_actions = root_actions();
   }
 
   const M* model_;
   PomcpParams params_;
+  double gamma_;
   Rng rng_;
-  double gamma_ = 1.0;
+  LeafEvaluator<M> leaf_;
   std::vector<Node> nodes_;
   std::vector<ActionStat> actions_;
   std::vector<Edge> edges_;

@@ -6,12 +6,14 @@
 #include <vector>
 
 #include "ctp/common/error.h"
-#include "ctp/pomdp/corridor_test_model.h"
+#include "ctp/pomdp/testing/corridor_model.h"
+#include "ctp/pomdp/testing/pomcp_inspector.h"
 
 namespace ctp::pomdp {
 namespace {
 
 using testing::Corridor;
+using testing::inspect;
 using Solver = Pomcp<Corridor>;
 
 PomcpParams small_params() {
@@ -66,11 +68,11 @@ TEST(Pomcp, TreeReuseKeepsTheChildStatistics) {
   p.min_particles = 1;
   Solver pomcp(model, p, 5);
   pomcp.search(Budget{5000, 0.0});
-  const auto child = pomcp.child_actions(Corridor::kRight, 1);
+  const auto child = inspect(pomcp).child_actions(Corridor::kRight, 1);
   ASSERT_FALSE(child.empty());
   const UpdateStats us = pomcp.update(Corridor::kRight, 1);
   EXPECT_TRUE(us.reused_child);
-  const auto root = pomcp.root_actions();
+  const auto root = inspect(pomcp).root_actions();
   ASSERT_EQ(child.size(), root.size());
   for (std::size_t k = 0; k < root.size(); ++k) {
     EXPECT_EQ(child[k].action, root[k].action);
@@ -78,8 +80,8 @@ TEST(Pomcp, TreeReuseKeepsTheChildStatistics) {
     EXPECT_EQ(child[k].q, root[k].q);
   }
   // The particles are the states of the simulations through (Right, 1): all consistent.
-  ASSERT_GT(pomcp.root_particle_count(), 0U);
-  for (const auto& s : pomcp.root_particles()) EXPECT_EQ(model.sensor[static_cast<std::size_t>(s.pos)], 1);
+  ASSERT_GT(inspect(pomcp).root_particle_count(), 0U);
+  for (const auto& s : inspect(pomcp).root_particles()) EXPECT_EQ(model.sensor[static_cast<std::size_t>(s.pos)], 1);
 }
 
 TEST(Pomcp, ReinvigoratesParticlesAndReportsDepletion) {
@@ -91,8 +93,8 @@ TEST(Pomcp, ReinvigoratesParticlesAndReportsDepletion) {
     pomcp.search(Budget{200, 0.0});
     const UpdateStats us = pomcp.update(Corridor::kRight, 2);
     EXPECT_EQ(us.status, BeliefStatus::kReplenished);
-    EXPECT_EQ(pomcp.root_particle_count(), 3000U);
-    for (const auto& s : pomcp.root_particles()) EXPECT_EQ(model.sensor[static_cast<std::size_t>(s.pos)], 2);
+    EXPECT_EQ(inspect(pomcp).root_particle_count(), 3000U);
+    for (const auto& s : inspect(pomcp).root_particles()) EXPECT_EQ(model.sensor[static_cast<std::size_t>(s.pos)], 2);
   }
   {
     Solver pomcp(model, p, 8);

@@ -42,6 +42,21 @@ void PomcpParams::validate() const {
   check_common("pomcp", ucb_c, max_depth, min_particles, max_replenish_attempts);
 }
 
+double checked_discount(double discount) {
+  if (!(discount > 0.0 && discount <= 1.0)) fail("model.discount() must be in (0, 1], got " + std::to_string(discount));
+  return discount;
+}
+
+void fill_storage_stats(SearchStats& st, std::uint64_t iterations, std::uint64_t tree_nodes,
+                        std::uint64_t history_steps, std::uint64_t memory_bytes) {
+  st.iterations = iterations;
+  st.tree_nodes = tree_nodes;
+  st.history_steps = history_steps;
+  st.memory_bytes = memory_bytes;
+  st.bytes_per_history_step =
+      history_steps == 0 ? 0.0 : static_cast<double>(memory_bytes) / static_cast<double>(history_steps);
+}
+
 std::string_view to_string(SearchStatus s) noexcept {
   switch (s) {
     case SearchStatus::kOk: return "ok";

@@ -161,6 +161,21 @@ struct UpdateStats {
   double time_ms = 0.0;
 };
 
+/// `params` after params.validate(), which throws ctp::InvalidInputError naming a bad field.
+template <class Params>
+[[nodiscard]] Params validated(Params params) {
+  params.validate();
+  return params;
+}
+
+/// `discount` (a model's discount()) if it is in (0, 1]; else throws ctp::InvalidInputError.
+double checked_discount(double discount);
+
+/// Sets the fields of `st` that describe the search's size: iterations, tree_nodes,
+/// history_steps, memory_bytes and bytes_per_history_step (0 without history steps).
+void fill_storage_stats(SearchStats& st, std::uint64_t iterations, std::uint64_t tree_nodes,
+                        std::uint64_t history_steps, std::uint64_t memory_bytes);
+
 /// Deadline helper (steady_clock). A zero budget means no deadline.
 class Deadline {
  public:
