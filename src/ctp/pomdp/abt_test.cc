@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ctp/common/error.h"
+#include "ctp/pomdp/testing/abt_inspector.h"
 #include "ctp/pomdp/testing/corridor_model.h"
 
 // Counts heap allocations made while `g_counting` is set (to check the search loop's arenas).
@@ -33,8 +34,11 @@ namespace ctp::pomdp {
 namespace {
 
 using testing::Corridor;
+using testing::insert_history;
+using testing::inspect;
 using Solver = Abt<Corridor>;
-using Snapshot = std::map<Solver::Path, Solver::NodeSummary>;
+using Inspector = testing::AbtInspector<Corridor>;
+using Snapshot = Inspector::Snapshot;
 
 double tol(double x) { return 1e-9 * (1.0 + std::abs(x)); }
 
@@ -143,7 +147,7 @@ TEST(Abt, TreeReuseKeepsTheChildStatistics) {
     p.prune = prune;
     Solver abt(model, p, 5);
     abt.search(Budget{5000, 0.0});
-    const Snapshot before = abt.snapshot();
+    const Snapshot before = inspect(abt).snapshot();
     // The most visited child of (Right, o).
     std::uint64_t key = 0;
     std::uint32_t best = 0;
@@ -160,10 +164,10 @@ TEST(Abt, TreeReuseKeepsTheChildStatistics) {
     Snapshot expected;
     for (const auto& [path, sum] : before) {
       if (!path.empty() && path[0] == std::make_pair(Action{Corridor::kRight}, key)) {
-        expected.emplace(Solver::Path(path.begin() + 1, path.end()), sum);
+        expected.emplace(Inspector::Path(path.begin() + 1, path.end()), sum);
       }
     }
-    const Snapshot after = abt.snapshot();
+    const Snapshot after = inspect(abt).snapshot();
     ASSERT_EQ(expected.size(), after.size());
     auto ia = after.begin();
     for (auto ie = expected.begin(); ie != expected.end(); ++ie, ++ia) {
@@ -176,7 +180,8 @@ TEST(Abt, TreeReuseKeepsTheChildStatistics) {
       }
     }
     // Particles of the new root: the states of the histories through (Right, o).
-    EXPECT_EQ(abt.root_particle_count(), expected.begin()->second.visits + expected.begin()->second.leaf_count);
+    EXPECT_EQ(inspect(abt).root_particle_count(),
+              expected.begin()->second.visits + expected.begin()->second.leaf_count);
     // Searching on from the reused root works.
     EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
   }
@@ -208,13 +213,13 @@ TEST(Abt, SearchStartsAreDrawnUniformlyFromTheParticlesTheRootHadWhenItBegan) {
     Abt<Tagged> abt(model, p, seed);
     abt.search(Budget{kParticles, 0.0});
     ASSERT_EQ(abt.update(0, 0).status, BeliefStatus::kOk);
-    const auto before = abt.root_particles();
+    const auto before = inspect(abt).root_particles();
     ASSERT_EQ(before.size(), kParticles);
     std::map<std::uint32_t, std::uint32_t> drawn;  // id -> times drawn
     for (const auto& s : before) drawn[s.id] = 0;
     ASSERT_EQ(drawn.size(), kParticles);  // distinct ids
     abt.search(Budget{kDraws, 0.0});
-    const auto after = abt.root_particles();
+    const auto after = inspect(abt).root_particles();
     ASSERT_EQ(after.size(), kParticles + kDraws);
     for (std::size_t i = 0; i < kParticles; ++i) EXPECT_EQ(after[i].id, before[i].id);
     for (std::size_t i = kParticles; i < after.size(); ++i) {
@@ -241,8 +246,8 @@ TEST(Abt, ReplenishesTheRootBeliefWithConsistentParticles) {
   const UpdateStats us = abt.update(Corridor::kRight, 1);
   EXPECT_EQ(us.status, BeliefStatus::kReplenished);
   EXPECT_GT(us.added_particles, 0U);
-  ASSERT_EQ(abt.root_particle_count(), 3000U);
-  for (const auto& s : abt.root_particles()) {
+  ASSERT_EQ(inspect(abt).root_particle_count(), 3000U);
+  for (const auto& s : inspect(abt).root_particles()) {
     EXPECT_EQ(model.sensor[static_cast<std::size_t>(s.pos)], 1);
     EXPECT_EQ(s.done, 0);
   }
@@ -304,12 +309,13 @@ TEST(AbtRepair, StatisticsEqualThoseOfTheSameHistoriesSimulatedFromScratchUnderT
 
     Solver scratch(model, small_params(), 99);
     std::size_t n = 0;
-    abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
-      scratch.insert_history(states, actions);
-      ++n;
-    });
+    inspect(abt).for_each_history(
+        [&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
+          insert_history(scratch, states, actions);
+          ++n;
+        });
     EXPECT_EQ(n, rs.histories_checked);
-    expect_same_statistics(abt.snapshot(), scratch.snapshot());
+    expect_same_statistics(inspect(abt).snapshot(), inspect(scratch).snapshot());
     // And the search goes on.
     EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
   }
@@ -323,16 +329,17 @@ TEST(Abt, BoundedHistoriesAfterAStepKeepConsistentStatistics) {
   abt.search(Budget{4000, 0.0});
   const UpdateStats us = abt.update(Corridor::kRight, 1);
   EXPECT_NE(us.status, BeliefStatus::kDepleted);
-  EXPECT_LE(abt.root_particle_count(), 300U);
+  EXPECT_LE(inspect(abt).root_particle_count(), 300U);
   // The statistics are those of the histories that were kept.
   Solver scratch(model, p, 99);
   std::size_t n = 0;
-  abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
-    scratch.insert_history(states, actions);
-    ++n;
-  });
+  inspect(abt).for_each_history(
+      [&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
+        insert_history(scratch, states, actions);
+        ++n;
+      });
   EXPECT_GT(n, 0U);
-  expect_same_statistics(abt.snapshot(), scratch.snapshot());
+  expect_same_statistics(inspect(abt).snapshot(), inspect(scratch).snapshot());
   p.max_root_histories = 10;  // below min_particles
   EXPECT_THROW(Solver(model, p, 1), InvalidInputError);
 }
@@ -343,11 +350,11 @@ TEST(AbtRepair, AnUnchangedObservationKeepsItsBranch) {
   Corridor model;
   Solver abt(model, small_params(), 12);
   abt.search(Budget{3000, 0.0});
-  const Snapshot before = abt.snapshot();
+  const Snapshot before = inspect(abt).snapshot();
   const RepairStats rs = abt.repair([](const Corridor::State&) { return ChangeMask{kChangeObservation}; });
   EXPECT_EQ(rs.histories_affected, rs.histories_checked);
   EXPECT_EQ(rs.histories_truncated, 0U);
-  expect_same_statistics(before, abt.snapshot());
+  expect_same_statistics(before, inspect(abt).snapshot());
 }
 
 TEST(AbtRepair, AChangedObservationMovesTheHistoryToTheNewBranch) {
@@ -357,14 +364,13 @@ TEST(AbtRepair, AChangedObservationMovesTheHistoryToTheNewBranch) {
   for (auto& s : model.sensor) s = 0;  // the sensor goes blind: every observation is 0 (exit: 9)
   const RepairStats rs = abt.repair([](const Corridor::State&) { return ChangeMask{kChangeObservation}; });
   EXPECT_GT(rs.histories_truncated, 0U);
-  for (const auto& [path, sum] : abt.snapshot()) {
+  for (const auto& [path, sum] : inspect(abt).snapshot()) {
     for (const auto& [a, key] : path) EXPECT_TRUE(key == 0 || key == 9) << key;
   }
   Solver scratch(model, small_params(), 99);
-  abt.for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions, bool) {
-    scratch.insert_history(states, actions);
-  });
-  expect_same_statistics(abt.snapshot(), scratch.snapshot());
+  inspect(abt).for_each_history([&](const std::vector<Corridor::State>& states, const std::vector<Action>& actions,
+                                    bool) { insert_history(scratch, states, actions); });
+  expect_same_statistics(inspect(abt).snapshot(), inspect(scratch).snapshot());
 }
 
 TEST(Abt, NoHeapAllocationPerSimulatedStep) {
@@ -453,7 +459,7 @@ TEST(Abt, EveryPruneModeGivesTheSameEpisode) {
       const Action real = step % 3 == 2 ? Corridor::kLeft : Corridor::kRight;  // keep the episode going
       abt.update(real, real_step(model, truth, real, world));
     }
-    r.nodes = abt.node_count();
+    r.nodes = inspect(abt).node_count();
     runs.push_back(std::move(r));
   }
   for (std::size_t m = 1; m < runs.size(); ++m) {
@@ -482,7 +488,7 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
   using History = std::tuple<std::vector<Corridor::State>, std::vector<Action>, bool>;
   auto histories = [](const Solver& s) {
     std::vector<History> out;
-    s.for_each_history([&](const auto& states, const auto& acts, bool terminal) {
+    inspect(s).for_each_history([&](const auto& states, const auto& acts, bool terminal) {
       out.emplace_back(std::vector<Corridor::State>(states.begin(), states.end()),
                        std::vector<Action>(acts.begin(), acts.end()), terminal);
     });
@@ -517,46 +523,46 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
                             std::vector<Action>(acts.begin() + 1, acts.end()), terminal);
     }
     Snapshot sub;
-    for (const auto& [path, sum] : abt.snapshot()) {
+    for (const auto& [path, sum] : inspect(abt).snapshot()) {
       if (!path.empty() && path[0] == std::make_pair(Action{real}, std::uint64_t{o})) {
-        sub.emplace(Solver::Path(path.begin() + 1, path.end()), sum);
+        sub.emplace(Inspector::Path(path.begin() + 1, path.end()), sum);
       }
     }
-    const std::size_t held_before = abt.stored_entries();
+    const std::size_t held_before = inspect(abt).stored_entries();
     const UpdateStats us = abt.update(real, o);
     never.update(real, o);
     moved += us.moved_entries;
     freed += us.freed_nodes;
     if (us.released_entries > 0) {
       gave_back = true;
-      EXPECT_LT(abt.stored_entries(), held_before + us.moved_entries + 1);
+      EXPECT_LT(inspect(abt).stored_entries(), held_before + us.moved_entries + 1);
     }
     std::vector<History> got = histories(abt);
     std::sort(expected.begin(), expected.end(), less);
     std::sort(got.begin(), got.end(), less);
     ASSERT_EQ(got.size(), expected.size());
     EXPECT_TRUE(got == expected);
-    if (!expected.empty()) expect_same_statistics(abt.snapshot(), sub);
-    std::size_t live = abt.root_particle_count() - got.size();  // replenished one-entry particles
+    if (!expected.empty()) expect_same_statistics(inspect(abt).snapshot(), sub);
+    std::size_t live = inspect(abt).root_particle_count() - got.size();  // replenished one-entry particles
     for (const auto& h : got) live += std::get<0>(h).size();
-    EXPECT_EQ(abt.live_entries(), live);
+    EXPECT_EQ(inspect(abt).live_entries(), live);
   }
   EXPECT_TRUE(gave_back);
   EXPECT_GT(moved, 0U);
   EXPECT_GT(freed, 0U);
-  EXPECT_LT(abt.stored_entries(), never.stored_entries());
-  EXPECT_LT(abt.memory_bytes(), never.memory_bytes());
+  EXPECT_LT(inspect(abt).stored_entries(), inspect(never).stored_entries());
+  EXPECT_LT(inspect(abt).memory_bytes(), inspect(never).memory_bytes());
   // A full compaction after chunks were given back renumbers from 0 and keeps everything live.
   std::vector<History> before = histories(abt);
-  const Snapshot stats = abt.snapshot();
-  const std::size_t live = abt.live_entries();
+  const Snapshot stats = inspect(abt).snapshot();
+  const std::size_t live = inspect(abt).live_entries();
   abt.prune();
   std::vector<History> after = histories(abt);
   std::sort(before.begin(), before.end(), less);
   std::sort(after.begin(), after.end(), less);
   EXPECT_TRUE(after == before);
-  expect_same_statistics(abt.snapshot(), stats);
-  EXPECT_EQ(abt.stored_entries(), live);
+  expect_same_statistics(inspect(abt).snapshot(), stats);
+  EXPECT_EQ(inspect(abt).stored_entries(), live);
   EXPECT_EQ(abt.search(Budget{500, 0.0}).status, SearchStatus::kOk);
 }
 

@@ -11,6 +11,7 @@
 
 #include "ctp/pomdp/abt.h"
 #include "ctp/pomdp/model.h"
+#include "ctp/pomdp/testing/abt_inspector.h"
 #include "ctp/problems/rocksample.h"
 #include "ctp/problems/tag.h"
 
@@ -234,9 +235,9 @@ TEST(RockSampleKnowledge, AbtCarriesNodeDataAndSearchesTheNodeActions) {
     if (st.terminal) break;
     abt.update(dec.action, st.observation);
     d = m.child_data(d, dec.action, st.observation);
-    EXPECT_TRUE(abt.root_node_data() == d) << t;
+    EXPECT_TRUE(pomdp::testing::inspect(abt).root_node_data() == d) << t;
     abt.prune();
-    EXPECT_TRUE(abt.root_node_data() == d) << t;
+    EXPECT_TRUE(pomdp::testing::inspect(abt).root_node_data() == d) << t;
     s = st.next;
   }
 }
