@@ -469,6 +469,30 @@ TEST(Abt, EveryPruneModeGivesTheSameEpisode) {
   EXPECT_LT(runs[0].nodes, runs[3].nodes);  // incremental holds fewer nodes than "never"
 }
 
+// A stored history as for_each_history gives it: states, actions, whether it ends terminal.
+using History = std::tuple<std::vector<Corridor::State>, std::vector<Action>, bool>;
+
+std::vector<History> histories(const Solver& s) {
+  std::vector<History> out;
+  inspect(s).for_each_history([&](const auto& states, const auto& acts, bool terminal) {
+    out.emplace_back(std::vector<Corridor::State>(states.begin(), states.end()),
+                     std::vector<Action>(acts.begin(), acts.end()), terminal);
+  });
+  return out;
+}
+
+// An order of histories, to compare two sets of them.
+bool history_less(const History& x, const History& y) {
+  const auto& [xs, xa, xt] = x;
+  const auto& [ys, ya, yt] = y;
+  auto key = [](const std::vector<Corridor::State>& v) {
+    std::vector<int> k;
+    for (const auto& st : v) k.push_back(st.pos * 2 + st.done);
+    return k;
+  };
+  return std::tie(xa, xt) < std::tie(ya, yt) || (std::tie(xa, xt) == std::tie(ya, yt) && key(xs) < key(ys));
+}
+
 TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
   // Over an episode long enough for the oldest histories to be moved and the entry chunks below
   // them given back: after every real step the root's histories are exactly the suffixes of the
@@ -485,25 +509,6 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
   Solver never(model, pn, 3);
   Rng world(9);
   Corridor::State truth{0, 0};
-  using History = std::tuple<std::vector<Corridor::State>, std::vector<Action>, bool>;
-  auto histories = [](const Solver& s) {
-    std::vector<History> out;
-    inspect(s).for_each_history([&](const auto& states, const auto& acts, bool terminal) {
-      out.emplace_back(std::vector<Corridor::State>(states.begin(), states.end()),
-                       std::vector<Action>(acts.begin(), acts.end()), terminal);
-    });
-    return out;
-  };
-  auto less = [](const History& x, const History& y) {
-    const auto& [xs, xa, xt] = x;
-    const auto& [ys, ya, yt] = y;
-    auto key = [](const std::vector<Corridor::State>& v) {
-      std::vector<int> k;
-      for (const auto& st : v) k.push_back(st.pos * 2 + st.done);
-      return k;
-    };
-    return std::tie(xa, xt) < std::tie(ya, yt) || (std::tie(xa, xt) == std::tie(ya, yt) && key(xs) < key(ys));
-  };
   bool gave_back = false;
   std::uint64_t moved = 0;
   std::uint64_t freed = 0;
@@ -538,8 +543,8 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
       EXPECT_LT(inspect(abt).stored_entries(), held_before + us.moved_entries + 1);
     }
     std::vector<History> got = histories(abt);
-    std::sort(expected.begin(), expected.end(), less);
-    std::sort(got.begin(), got.end(), less);
+    std::sort(expected.begin(), expected.end(), history_less);
+    std::sort(got.begin(), got.end(), history_less);
     ASSERT_EQ(got.size(), expected.size());
     EXPECT_TRUE(got == expected);
     if (!expected.empty()) expect_same_statistics(inspect(abt).snapshot(), sub);
@@ -558,8 +563,8 @@ TEST(Abt, IncrementalReclaimKeepsEveryLiveHistoryAndGivesBackTheRest) {
   const std::size_t live = inspect(abt).live_entries();
   abt.prune();
   std::vector<History> after = histories(abt);
-  std::sort(before.begin(), before.end(), less);
-  std::sort(after.begin(), after.end(), less);
+  std::sort(before.begin(), before.end(), history_less);
+  std::sort(after.begin(), after.end(), history_less);
   EXPECT_TRUE(after == before);
   expect_same_statistics(inspect(abt).snapshot(), stats);
   EXPECT_EQ(inspect(abt).stored_entries(), live);
