@@ -6,6 +6,7 @@
 #include "ctp/common/error.h"
 
 namespace ctp::pomdp {
+
 void Budget::check_relations(const std::string& where) const {
   if (iterations == 0 && time_ms == 0.0) {
     throw FieldError(where, "set iterations > 0 or time_ms > 0 (both are zero, the search would never end)");
@@ -20,7 +21,9 @@ void AbtParams::check_relations(const std::string& where) const {
 }
 
 double checked_discount(double discount) {
-  if (!(discount > 0.0 && discount <= 1.0)) fail("model.discount() must be in (0, 1], got " + std::to_string(discount));
+  if (!(discount > 0.0 && discount <= 1.0)) {
+    throw InvalidInputError("model.discount() must be in (0, 1], got " + std::to_string(discount));
+  }
   return discount;
 }
 
