@@ -12,9 +12,9 @@
 
 namespace {
 
-using ctp::geom::Path;
-using ctp::geom::PathBuilder;
-using ctp::geom::Vec2;
+using ctp::geometry::Path;
+using ctp::geometry::PathBuilder;
+using ctp::geometry::Vec2;
 
 Path candidate() {
   // The default intersection's ctp2: 5.1 m straight, R = 7.65 m quarter circle, 15.1 m straight.

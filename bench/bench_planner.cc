@@ -76,48 +76,48 @@ int accel_kind(double a) { return a < 0.0 ? -1 : (a > 0.0 ? 1 : 0); }
 /// speed caps of the path each commits to, and stopping at a standstill): the same turn flag, and
 /// the same distance and end speed within 2 cm and 0.02 m/s. Commands that differ only where the
 /// vehicle cannot carry them out (braking at a standstill, more than a cap allows) count as one.
-bool same_motion(const lt::Model& m, const scene::Perception& in, const lt::PlannerDecision& x,
-                 const lt::PlannerDecision& y) {
-  lt::State s;
+bool same_motion(const leftturn::Model& m, const scene::Perception& in, const leftturn::PlannerDecision& x,
+                 const leftturn::PlannerDecision& y) {
+  leftturn::State s;
   s.ego_s_m = in.ego_s_m;
   s.ego_v_mps = in.ego_v_mps;
   s.path = static_cast<std::int8_t>(in.ego_path);
-  auto motion = [&](const lt::PlannerDecision& d) { return m.ego_motion(s, m.encode(m.accel_index(d.accel_mps2), d.turn)); };
-  const lt::Model::EgoMotion a = motion(x);
-  const lt::Model::EgoMotion b = motion(y);
+  auto motion = [&](const leftturn::PlannerDecision& d) { return m.ego_motion(s, m.encode(m.accel_index(d.accel_mps2), d.turn)); };
+  const leftturn::Model::EgoMotion a = motion(x);
+  const leftturn::Model::EgoMotion b = motion(y);
   return x.turn == y.turn && std::abs(a.ds_m - b.ds_m) < 0.02 && std::abs(a.v_mps - b.v_mps) < 0.02;
 }
 
 void agreement(const eval::Scenario& base, const std::vector<double>& budgets, double ref_ms,
                std::map<double, BudgetStats>& out, int ceiling_k, Ceiling& ceiling) {
-  const ix::Intersection x{base.intersection};
-  lt::PlannerParams pp = base.planner;
+  const intersection::Intersection x{base.intersection};
+  leftturn::PlannerParams pp = base.planner;
   pp.seed = base.seed;
-  lt::Planner reference(x, pp);
+  leftturn::Planner reference(x, pp);
   // The last planner is the reference's twin: the same budget, another seed. How often the two
   // agree shows how repeatable the reference is (the bound on any planner's agreement is the
   // share of its most likely decision: struct Ceiling).
   std::vector<double> all = budgets;
   all.push_back(ref_ms);
-  std::vector<std::unique_ptr<lt::Planner>> others;
+  std::vector<std::unique_ptr<leftturn::Planner>> others;
   for (std::size_t i = 0; i < all.size(); ++i) {
-    lt::PlannerParams q = pp;
+    leftturn::PlannerParams q = pp;
     q.seed = base.seed + 100 + i;
-    others.push_back(std::make_unique<lt::Planner>(x, q));
+    others.push_back(std::make_unique<leftturn::Planner>(x, q));
   }
-  std::vector<std::unique_ptr<lt::Planner>> extra;
+  std::vector<std::unique_ptr<leftturn::Planner>> extra;
   for (int j = 0; j < ceiling_k; ++j) {
-    lt::PlannerParams q = pp;
+    leftturn::PlannerParams q = pp;
     q.seed = base.seed + 200 + static_cast<std::uint64_t>(j);
-    extra.push_back(std::make_unique<lt::Planner>(x, q));
+    extra.push_back(std::make_unique<leftturn::Planner>(x, q));
   }
   ceiling.k = ceiling_k;
-  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, lt::speed_limits(pp.model));
+  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, leftturn::speed_limits(pp.model));
   while (world.outcome() == sim::Outcome::running) {
     const scene::Perception in = world.perceive();
-    const lt::PlannerDecision ref = reference.step(in, {0, ref_ms});
+    const leftturn::PlannerDecision ref = reference.step(in, {0, ref_ms});
     for (std::size_t i = 0; i < all.size(); ++i) {
-      const lt::PlannerDecision d = others[i]->step(in, {0, all[i]});
+      const leftturn::PlannerDecision d = others[i]->step(in, {0, all[i]});
       BudgetStats& st = out[all[i]];
       st.ms.push_back(d.planning_ms);
       st.iterations.push_back(static_cast<double>(d.stats.iterations));
@@ -128,7 +128,7 @@ void agreement(const eval::Scenario& base, const std::vector<double>& budgets, d
       others[i]->set_executed(ref.accel_mps2, ref.turn);
     }
     if (ceiling_k > 0) {
-      std::vector<lt::PlannerDecision> ds{ref};
+      std::vector<leftturn::PlannerDecision> ds{ref};
       for (auto& e : extra) {
         ds.push_back(e->step(in, {0, ref_ms}));
         e->set_executed(ref.accel_mps2, ref.turn);
@@ -142,10 +142,10 @@ void agreement(const eval::Scenario& base, const std::vector<double>& budgets, d
         }
         return static_cast<double>(best) / static_cast<double>(ds.size());
       };
-      ceiling.decision += share([](const lt::PlannerDecision& a, const lt::PlannerDecision& b) {
+      ceiling.decision += share([](const leftturn::PlannerDecision& a, const leftturn::PlannerDecision& b) {
         return a.accel_mps2 == b.accel_mps2 && a.turn == b.turn;
       });
-      ceiling.kind += share([](const lt::PlannerDecision& a, const lt::PlannerDecision& b) {
+      ceiling.kind += share([](const leftturn::PlannerDecision& a, const leftturn::PlannerDecision& b) {
         return accel_kind(a.accel_mps2) == accel_kind(b.accel_mps2) && a.turn == b.turn;
       });
       ++ceiling.steps;
@@ -256,11 +256,11 @@ int run(int argc, char** argv) {
         s.seed = seed;
         s.budget = {0, 50.0};
         s.planner.repair_on_new_vehicle = repair;
-        const ix::Intersection x{s.intersection};
-        lt::PlannerParams pp = s.planner;
+        const intersection::Intersection x{s.intersection};
+        leftturn::PlannerParams pp = s.planner;
         pp.seed = seed;
-        lt::Planner planner(x, pp);
-        sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, lt::speed_limits(pp.model));
+        leftturn::Planner planner(x, pp);
+        sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::speed_limits(pp.model));
         double repair_ms = 0.0;
         std::uint64_t checked = 0, revised = 0, truncated = 0, kept = 0;
         std::size_t seen = 0;
@@ -268,7 +268,7 @@ int run(int argc, char** argv) {
           const scene::Perception in = world.perceive();
           const bool appears = in.others.size() > seen && seen > 0;
           seen = in.others.size();
-          const lt::PlannerDecision d = planner.step(in, s.budget);
+          const leftturn::PlannerDecision d = planner.step(in, s.budget);
           if (appears) {
             repair_ms = d.repair_ms;
             if (d.repair) {
@@ -299,7 +299,7 @@ int run(int argc, char** argv) {
   }
   std::sort(files.begin(), files.end());
   for (const std::string& f : files) {
-    for (lt::SolverKind solver : {lt::SolverKind::abt, lt::SolverKind::pomcp}) {
+    for (leftturn::SolverKind solver : {leftturn::SolverKind::abt, leftturn::SolverKind::pomcp}) {
       int goals = 0, collisions = 0, close = 0;
       double pass = 0.0;
       int passed = 0;

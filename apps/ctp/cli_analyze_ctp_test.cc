@@ -271,7 +271,7 @@ TEST(CliMapPaths, RecordedMaMovements) {
     EXPECT_FALSE(z["routes"].empty()) << name;
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / "paths.png")) << name;
     // The CTPs and the goal lie on the map's lanes.
-    auto at = [](const nlohmann::json& p) { return ctp::geom::Vec2{p[0].get<double>(), p[1].get<double>()}; };
+    auto at = [](const nlohmann::json& p) { return ctp::geometry::Vec2{p[0].get<double>(), p[1].get<double>()}; };
     for (const auto& c : z["ctps"]) EXPECT_GE(lanelets.find_lanelet(at(c["position"])), 0) << name << " ctp" << c["index"];
     EXPECT_GE(lanelets.find_lanelet(at(z["goal"])), 0) << name << " goal";
   }

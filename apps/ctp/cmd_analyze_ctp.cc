@@ -51,7 +51,7 @@ std::string file_safe(const std::string& movement) {
 
 void draw_fig3(const std::filesystem::path& dir, const maps::LaneletMap& map,
                const std::vector<interaction::Track>& tracks, const interaction::CtpAnalysis& a) {
-  using geom::Vec2;
+  using geometry::Vec2;
   viz::Bounds b = figures::junction_bounds(map, a.junctions);
   b.pad(18.0);
   auto inside = [&](Vec2 p) { return p.x >= b.min_x && p.x <= b.max_x && p.y >= b.min_y && p.y <= b.max_y; };

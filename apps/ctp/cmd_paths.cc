@@ -1,6 +1,6 @@
 // ctp paths: the high-level planner's output for one intersection (paper, Section II.A), either a
 // parametric intersection (--intersection) or a left-turn movement of a Lanelet2 map (--map). Both
-// modes build the paths with ix::build_turn_paths and write the same files with the same code.
+// modes build the paths with intersection::build_turn_paths and write the same files with the same code.
 
 #include <filesystem>
 #include <fstream>
@@ -41,21 +41,21 @@ struct PathsOptions {
   bool no_png = false;
 };
 
-nlohmann::json xy(geom::Vec2 p) { return nlohmann::json::array({p.x, p.y}); }
-nlohmann::json pose(const geom::Pose2& p) { return nlohmann::json::array({p.position.x, p.position.y, p.heading_rad}); }
+nlohmann::json xy(geometry::Vec2 p) { return nlohmann::json::array({p.x, p.y}); }
+nlohmann::json pose(const geometry::Pose2& p) { return nlohmann::json::array({p.position.x, p.position.y, p.heading_rad}); }
 
 /// A route of another vehicle as written (paths.csv, conflicts.csv, zone.json) and drawn.
 struct OutRoute {
   std::string name;
-  const geom::Path* path = nullptr;
-  ix::Intention intention = ix::Intention::straight;
+  const geometry::Path* path = nullptr;
+  intersection::Intention intention = intersection::Intention::straight;
   bool opposite = false;  ///< from the approach the ego turns across (its conflicts are drawn)
   nlohmann::json info;    ///< the mode's description of the route (zone.json "routes")
 };
 
 /// The path parameters: `base` (the intersection file's or the defaults), then the --paths file,
 /// then --ratios and the single-value flags; validated.
-ix::PathParams resolve_path_params(const PathsOptions& o, ix::PathParams p) {
+intersection::PathParams resolve_path_params(const PathsOptions& o, intersection::PathParams p) {
   if (!o.params_file.empty()) p = io::load_path_params_file(o.params_file, p);
   if (!o.ratios.empty()) p.ratios = io::parse_ratio_list(o.ratios, "--ratios");
   if (o.min_turn_radius_m) p.min_turn_radius_m = *o.min_turn_radius_m;
@@ -82,13 +82,13 @@ std::string path_name(std::size_t i) { return "ctp" + std::to_string(i + 1); }
 
 /// paths.csv, conflicts.csv and zone.json (`zone` holds the mode's own fields, e.g. the
 /// intersection or the map and movement).
-void write_path_files(const std::filesystem::path& dir, const ix::TurnPaths& tp, const std::vector<OutRoute>& routes,
-                      const ix::PathParams& params, double spacing_m, nlohmann::json zone) {
+void write_path_files(const std::filesystem::path& dir, const intersection::TurnPaths& tp, const std::vector<OutRoute>& routes,
+                      const intersection::PathParams& params, double spacing_m, nlohmann::json zone) {
   // paths.csv: every path sampled from s = 0 (its stop line) to its end.
   {
     CsvFile csv(dir / "paths.csv", "path,s_m,x_m,y_m,heading_rad,curvature_1pm");
-    auto write = [&](const std::string& name, const geom::Path& p) {
-      for (const geom::PathSample& s : p.sample(spacing_m)) {
+    auto write = [&](const std::string& name, const geometry::Path& p) {
+      for (const geometry::PathSample& s : p.sample(spacing_m)) {
         csv.row(fmt::format("{},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f}", name, s.s_m, s.point.x, s.point.y, s.heading_rad,
                             s.curvature_1pm));
       }
@@ -102,9 +102,9 @@ void write_path_files(const std::filesystem::path& dir, const ix::TurnPaths& tp,
   nlohmann::json conflicts = nlohmann::json::array();
   {
     CsvFile csv(dir / "conflicts.csv", "path,route,ego_s_begin_m,ego_s_end_m,other_s_begin_m,other_s_end_m,min_distance_m");
-    auto write = [&](const std::string& name, const geom::Path& p) {
+    auto write = [&](const std::string& name, const geometry::Path& p) {
       for (const OutRoute& r : routes) {
-        for (const ix::ConflictRegion& c : ix::conflict_regions(p, *r.path, params.conflict_distance_m)) {
+        for (const intersection::ConflictRegion& c : intersection::conflict_regions(p, *r.path, params.conflict_distance_m)) {
           csv.row(fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}", name, r.name, c.ego_s.begin_m, c.ego_s.end_m,
                               c.other_s.begin_m, c.other_s.end_m, c.min_distance_m));
           conflicts.push_back({{"path", name},
@@ -130,7 +130,7 @@ void write_path_files(const std::filesystem::path& dir, const ix::TurnPaths& tp,
   z["goal"] = xy(tp.goal);
   z["ctps"] = nlohmann::json::array();
   for (std::size_t i = 0; i < tp.ctps.size(); ++i) {
-    const ix::Ctp& c = tp.ctps[i];
+    const intersection::Ctp& c = tp.ctps[i];
     z["ctps"].push_back({{"index", c.index},
                          {"ratio", c.ratio},
                          {"distance_m", c.distance_m},
@@ -166,16 +166,16 @@ std::vector<figures::FigureRoute> figure_routes(const std::vector<OutRoute>& rou
   return out;
 }
 
-void print_summary(const std::string& name, const ix::TurnPaths& tp, const std::filesystem::path& dir,
+void print_summary(const std::string& name, const intersection::TurnPaths& tp, const std::filesystem::path& dir,
                    const std::string& extra_files, bool no_png) {
   std::cout << fmt::format("{}: L = {:.2f} m, {} CTPs", name, tp.zone.L_m, tp.ctps.size());
-  for (const ix::Ctp& c : tp.ctps) std::cout << fmt::format(" | ctp{} c={:.2f} l={:.2f} m R={:.2f} m", c.index, c.ratio, c.distance_m, c.radius_m);
+  for (const intersection::Ctp& c : tp.ctps) std::cout << fmt::format(" | ctp{} c={:.2f} l={:.2f} m R={:.2f} m", c.index, c.ratio, c.distance_m, c.radius_m);
   std::cout << fmt::format("\nwrote {}/{{paths.csv, conflicts.csv, zone.json{}, paths.svg{}}}\n", dir.string(), extra_files,
                            no_png ? "" : ", paths.png");
 }
 
 int run_parametric(const PathsOptions& o) {
-  ix::IntersectionSpec spec = o.intersection.empty() ? ix::IntersectionSpec{} : io::load_intersection_file(o.intersection);
+  intersection::IntersectionSpec spec = o.intersection.empty() ? intersection::IntersectionSpec{} : io::load_intersection_file(o.intersection);
   spec.paths = resolve_path_params(o, spec.paths);
   // Geometry that cannot be built (a turn radius below the minimum, ...) names where its input
   // came from: the intersection file and the options given over it.
@@ -203,27 +203,27 @@ int run_parametric(const PathsOptions& o) {
       throw InvalidInputError(source + ": " + e.what());
     }
   };
-  const ix::Intersection x = from_file([&] { return ix::Intersection{spec}; });
-  const ix::TurnPaths tp = from_file([&] { return x.ego_paths(); });
-  const std::vector<ix::Route> routes = from_file([&] { return x.routes(); });
+  const intersection::Intersection x = from_file([&] { return intersection::Intersection{spec}; });
+  const intersection::TurnPaths tp = from_file([&] { return x.ego_paths(); });
+  const std::vector<intersection::Route> routes = from_file([&] { return x.routes(); });
   const std::filesystem::path dir = prepare_out_dir(o.out);
 
-  const ix::Arm opposite = ix::Intersection::exit_arm(spec.ego_approach, ix::Intention::straight);
+  const intersection::Arm opposite = intersection::Intersection::exit_arm(spec.ego_approach, intersection::Intention::straight);
   std::vector<OutRoute> out_routes;
-  for (const ix::Route& r : routes) {
+  for (const intersection::Route& r : routes) {
     out_routes.push_back({r.name,
                           &r.path,
                           r.intention,
                           r.approach == opposite,
-                          {{"approach", std::string(ix::to_string(r.approach))},
-                           {"intention", std::string(ix::to_string(r.intention))},
-                           {"exit", std::string(ix::to_string(r.exit_arm))},
+                          {{"approach", std::string(intersection::to_string(r.approach))},
+                           {"intention", std::string(intersection::to_string(r.intention))},
+                           {"exit", std::string(intersection::to_string(r.exit_arm))},
                            {"entry_lane", r.entry_lane},
                            {"exit_lane", r.exit_lane}}});
   }
   const nlohmann::json head = {{"intersection", spec.name},
-                               {"traffic", std::string(ix::to_string(spec.traffic))},
-                               {"ego_approach", std::string(ix::to_string(spec.ego_approach))}};
+                               {"traffic", std::string(intersection::to_string(spec.traffic))},
+                               {"ego_approach", std::string(intersection::to_string(spec.ego_approach))}};
   write_path_files(dir, tp, out_routes, spec.paths, o.spacing_m, head);
   write_text(dir / "intersection.yaml", "# fully resolved input of this run\n" + io::to_yaml(x));
   write_figure(dir, *figures::draw_paths_figure(x, tp, routes), o.no_png);
@@ -231,11 +231,11 @@ int run_parametric(const PathsOptions& o) {
   return 0;
 }
 
-ix::Intention intention_of(maps::TurnKind k) {
+intersection::Intention intention_of(maps::TurnKind k) {
   switch (k) {
-    case maps::TurnKind::kLeft: return ix::Intention::left;
-    case maps::TurnKind::kRight: return ix::Intention::right;
-    default: return ix::Intention::straight;
+    case maps::TurnKind::kLeft: return intersection::Intention::left;
+    case maps::TurnKind::kRight: return intersection::Intention::right;
+    default: return intersection::Intention::straight;
   }
 }
 
@@ -261,10 +261,10 @@ int run_map(const PathsOptions& o) {
   }
   const std::string& name = turn->movement.name;
   if (!turn->zone) throw InvalidInputError(fmt::format("--map {}: movement {}: {}", o.map, name, turn->zone_error));
-  const ix::PathParams params = resolve_path_params(o, ix::PathParams{});
-  ix::TurnPaths tp;
+  const intersection::PathParams params = resolve_path_params(o, intersection::PathParams{});
+  intersection::TurnPaths tp;
   try {
-    tp = ix::build_turn_paths(turn->spec, params);
+    tp = intersection::build_turn_paths(turn->spec, params);
   } catch (const GeometryError& e) {
     throw InvalidInputError(fmt::format("--map {}: movement {} (L = {:.2f} m): {}; set --min-turn-radius, "
                                         "--goal-beyond-exit or --ratios (or a --paths file)",

@@ -37,7 +37,7 @@ int run_simulate(const SimulateOptions& o) {
       throw InvalidInputError(std::string(o.step_ms ? "--step-ms" : "--iterations") + ": " + e.what());
     }
   }
-  if (!o.solver.empty()) s.planner.solver = parse_named<lt::SolverKind>(o.solver, "--solver");
+  if (!o.solver.empty()) s.planner.solver = parse_named<leftturn::SolverKind>(o.solver, "--solver");
   if (!o.paths.empty()) s.planner.paths = parse_named<scene::PathFamily>(o.paths, "--paths");
   const std::filesystem::path dir = prepare_out_dir(o.out);
   const sim::EpisodeResult r = eval::run_scenario(s);

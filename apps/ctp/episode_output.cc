@@ -22,14 +22,14 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
     CsvFile csv(dir / "steps.csv", header);
     for (const sim::StepRecord& st : r.steps) {
       const scene::Decision& d = st.decision;
-      const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : ix::ctp_path_name(d.path);
+      const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(d.path);
       std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{}", st.t_s,
                                      st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
                                      st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,
                                      d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0);
       for (const sim::VehicleRecord& v : st.vehicles) {
         line += fmt::format(",{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.4f},{:.4f}", v.present ? 1 : 0, v.x_m, v.y_m, v.v_mps,
-                            ix::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
+                            intersection::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
       }
       csv.row(line);
     }

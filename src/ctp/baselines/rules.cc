@@ -51,7 +51,7 @@ double earliest_arrival_s(double distance_m, double v_mps, double accel_mps2, do
   return (vmax_mps - v_mps) / accel_mps2 + (distance_m - d_acc) / vmax_mps;
 }
 
-RuleAgent::RuleAgent(const ix::Intersection& x, const RuleEgo& ego, RuleParams rule, std::string name)
+RuleAgent::RuleAgent(const intersection::Intersection& x, const RuleEgo& ego, RuleParams rule, std::string name)
     : scene_(x, scene::PathFamily::ctp, ego.size, ego.limits, ego.conflict_clearance_m),
       rule_(rule),
       ego_(ego),
@@ -73,7 +73,7 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
     auto it = index_.find(pv.id);
     if (it == index_.end()) it = index_.emplace(pv.id, scene_.add_vehicle(pv.approach, pv.lane, pv.size)).first;
     const scene::OtherVehicle& o = scene_.other(it->second);
-    std::array<geom::FrenetPoint, scene::kNumIntentions> f{};
+    std::array<geometry::FrenetPoint, scene::kNumIntentions> f{};
     std::array<bool, scene::kNumIntentions> plausible{};
     bool any = false;
     for (int i = 0; i < scene::kNumIntentions; ++i) {
@@ -85,7 +85,7 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
     for (int i = 0; i < scene::kNumIntentions; ++i) {
       const auto k = static_cast<std::size_t>(i);
       if (!o.possible[k] || (any && !plausible[k])) continue;
-      for (const ix::ConflictRegion& c : o.conflicts[static_cast<std::size_t>(path_)][k]) {
+      for (const intersection::ConflictRegion& c : o.conflicts[static_cast<std::size_t>(path_)][k]) {
         if (f[k].s_m > c.other_s.end_m) continue;  // the vehicle has passed it
         if (s > c.ego_s.end_m) continue;           // the ego has
         threats_.push_back({it->second, i, f[k].s_m, pv.speed_mps, c});

@@ -70,7 +70,7 @@ struct Threat {
   int intention = 0;
   double other_s_m = 0.0;  ///< the vehicle's arc length on that route
   double other_v_mps = 0.0;
-  ix::ConflictRegion region;
+  intersection::ConflictRegion region;
 };
 
 /// The ego's "go now" profile: times at which it reaches arc lengths when accelerating at
@@ -89,7 +89,7 @@ class GoProfile {
 class RuleAgent : public scene::Agent {
  public:
   /// Throws InvalidInputError for a path the intersection does not have.
-  RuleAgent(const ix::Intersection& x, const RuleEgo& ego, RuleParams rule, std::string name);
+  RuleAgent(const intersection::Intersection& x, const RuleEgo& ego, RuleParams rule, std::string name);
   scene::Decision decide(const scene::Perception& input) override;
   std::string name() const override { return name_; }
   int path() const { return path_; }

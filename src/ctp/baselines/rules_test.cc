@@ -16,7 +16,7 @@ TEST(Rules, ParametersNameTheField) {
   } catch (const FieldError& e) {
     EXPECT_EQ(e.field(), "planners[2].path");
   }
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   RuleParams far;
   far.path = 9;  // the default intersection has three candidate paths
   EXPECT_THROW(CautiousAgent(x, RuleEgo{}, far, "c"), InvalidInputError);
@@ -31,13 +31,13 @@ TEST(Agents, ArrivalTimes) {
 }
 
 TEST(Agents, GapAcceptanceWaitsForAShortGapAndGoesOnALongOne) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   GapAcceptanceAgent agent(x, RuleEgo{}, RuleParams{}, "gap");
   scene::Perception in;
   in.ego_s_m = -3.0;
   in.ego_v_mps = 3.0;
-  const geom::Path route = x.route_from(ix::Arm::north, 0, ix::Intention::straight).path;
-  in.others.push_back({1, ix::Arm::north, 0, route.point_at(-20.0), 10.0, {}, std::nullopt});
+  const geometry::Path route = x.route_from(intersection::Arm::north, 0, intersection::Intention::straight).path;
+  in.others.push_back({1, intersection::Arm::north, 0, route.point_at(-20.0), 10.0, {}, std::nullopt});
   (void)agent.decide(in);
   ASSERT_FALSE(agent.threats().empty());
   double stop_s = 1e9;

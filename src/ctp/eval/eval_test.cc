@@ -156,7 +156,7 @@ TEST(Results, CsvRoundTripAndInterruptedLastLine) {
   fs::remove_all(d);
 }
 
-Scenario one_vehicle(ix::Intention intention, double distance_m, double speed_mps) {
+Scenario one_vehicle(intersection::Intention intention, double distance_m, double speed_mps) {
   Scenario s;
   s.oncoming.push_back({});
   s.oncoming[0].intention = intention;
@@ -167,17 +167,17 @@ Scenario one_vehicle(ix::Intention intention, double distance_m, double speed_mp
 }
 
 TEST(Agents, RuleAgentsPassWithoutCollisionAndCautiousIsSlower) {
-  for (ix::Intention it : ix::kIntentions) {
+  for (intersection::Intention it : intersection::kIntentions) {
     Scenario s = one_vehicle(it, 20.0, 8.0);
     s.seed = 5;
     PlannerSpec gap{"gap", AgentKind::gap_acceptance};
     PlannerSpec cautious{"cautious", AgentKind::cautious};
     const auto g = run_scenario(s, *make_agent(gap, s));
     const auto c = run_scenario(s, *make_agent(cautious, s));
-    EXPECT_EQ(g.metrics.outcome, sim::Outcome::goal) << ix::to_string(it);
-    EXPECT_EQ(c.metrics.outcome, sim::Outcome::goal) << ix::to_string(it);
+    EXPECT_EQ(g.metrics.outcome, sim::Outcome::goal) << intersection::to_string(it);
+    EXPECT_EQ(c.metrics.outcome, sim::Outcome::goal) << intersection::to_string(it);
     ASSERT_TRUE(g.metrics.time_to_pass_s && c.metrics.time_to_pass_s);
-    EXPECT_GE(*c.metrics.time_to_pass_s, *g.metrics.time_to_pass_s - 1e-9) << ix::to_string(it);
+    EXPECT_GE(*c.metrics.time_to_pass_s, *g.metrics.time_to_pass_s - 1e-9) << intersection::to_string(it);
     EXPECT_EQ(g.metrics.path_name, "ctp1");
   }
   // No traffic: straight through without stopping.

@@ -190,7 +190,7 @@ EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::Episo
   const sim::Scenario& s = e.scenario_def;
   r.oncoming = static_cast<int>(s.oncoming.size());
   if (!s.oncoming.empty()) {
-    r.intention = std::string(ix::to_string(s.oncoming.front().intention));
+    r.intention = std::string(intersection::to_string(s.oncoming.front().intention));
     r.speed_mps = s.oncoming.front().speed_mps;
     r.gap_m = s.oncoming.front().distance_m;
   }

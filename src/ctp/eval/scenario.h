@@ -11,14 +11,14 @@
 namespace ctp::eval {
 
 struct Scenario : sim::Scenario {
-  lt::PlannerParams planner{};
+  leftturn::PlannerParams planner{};
   pomdp::Budget budget{0, 100.0};  ///< per decision
 };
 
 /// The planner's parameters as a scenario runs them: its seed and the ego's size from the scenario.
-lt::PlannerParams planner_params(const Scenario& s);
+leftturn::PlannerParams planner_params(const Scenario& s);
 /// How the ego carries out its planner's decisions: its paths, speed envelope and decision period.
-sim::EgoControl ego_control(const lt::PlannerParams& p);
+sim::EgoControl ego_control(const leftturn::PlannerParams& p);
 
 /// Runs the scenario with its POMDP planner. Throws InvalidInputError/GeometryError for impossible
 /// scenarios.

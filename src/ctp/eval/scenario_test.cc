@@ -5,7 +5,7 @@
 namespace ctp::eval {
 namespace {
 
-Scenario one_vehicle(ix::Intention it, double speed) {
+Scenario one_vehicle(intersection::Intention it, double speed) {
   Scenario s;
   s.budget = {400, 0.0};
   sim::OncomingSpec o;
@@ -26,7 +26,7 @@ TEST(Scenario, NoTrafficReachesTheGoal) {
 }
 
 TEST(Scenario, DeterministicWithAnIterationBudget) {
-  const Scenario s = one_vehicle(ix::Intention::straight, 9.0);
+  const Scenario s = one_vehicle(intersection::Intention::straight, 9.0);
   const sim::EpisodeResult a = run_scenario(s);
   const sim::EpisodeResult b = run_scenario(s);
   ASSERT_EQ(a.steps.size(), b.steps.size());
@@ -37,10 +37,10 @@ TEST(Scenario, DeterministicWithAnIterationBudget) {
 }
 
 TEST(Scenario, SafeAgainstEachIntention) {
-  for (ix::Intention it : ix::kIntentions) {
+  for (intersection::Intention it : intersection::kIntentions) {
     const sim::EpisodeResult r = run_scenario(one_vehicle(it, 9.0));
-    EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal) << ix::to_string(it);
-    EXPECT_FALSE(r.metrics.too_close) << ix::to_string(it) << " min distance " << r.metrics.min_distance_m.value_or(-1.0);
+    EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal) << intersection::to_string(it);
+    EXPECT_FALSE(r.metrics.too_close) << intersection::to_string(it) << " min distance " << r.metrics.min_distance_m.value_or(-1.0);
   }
 }
 

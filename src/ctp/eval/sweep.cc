@@ -29,8 +29,8 @@ int SweepSpec::oracle_index() const {
 
 namespace {
 
-ix::Arm oncoming_arm(const ScenarioSpace& sp, const ix::IntersectionSpec& x) {
-  return sp.approach ? *sp.approach : ix::Intersection::exit_arm(x.ego_approach, ix::Intention::straight);
+intersection::Arm oncoming_arm(const ScenarioSpace& sp, const intersection::IntersectionSpec& x) {
+  return sp.approach ? *sp.approach : intersection::Intersection::exit_arm(x.ego_approach, intersection::Intention::straight);
 }
 
 }  // namespace
@@ -73,7 +73,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   };
   const std::size_t xi = pick(sp.intersections.size());
   const int count = sp.counts[pick(sp.counts.size())];
-  const ix::Intention intention = sp.intentions[pick(sp.intentions.size())];
+  const intersection::Intention intention = sp.intentions[pick(sp.intentions.size())];
   const double speed = sp.speeds_mps[pick(sp.speeds_mps.size())];
   const double gap = sp.gaps_m[pick(sp.gaps_m.size())];
   const double headway = sp.headways_m[pick(sp.headways_m.size())];
@@ -108,7 +108,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
     if (variant == Variant::change_of_mind && j == 0) {
       o.change_at_s = sp.change_at_s;
       const auto other = 1 + rng.below(2);  // one of the two other intentions
-      o.change_to = static_cast<ix::Intention>((static_cast<int>(o.intention) + static_cast<int>(other)) % 3);
+      o.change_to = static_cast<intersection::Intention>((static_cast<int>(o.intention) + static_cast<int>(other)) % 3);
     }
     s.oncoming.push_back(o);
   }
@@ -125,14 +125,14 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   return e;
 }
 
-baselines::RuleEgo rule_ego(const lt::PlannerParams& pp) {
-  return {pp.ego_size, lt::speed_limits(pp.model), pp.model.safe_distance_m + 0.3, pp.model.v_ref_mps, pp.model.step_s};
+baselines::RuleEgo rule_ego(const leftturn::PlannerParams& pp) {
+  return {pp.ego_size, leftturn::speed_limits(pp.model), pp.model.safe_distance_m + 0.3, pp.model.v_ref_mps, pp.model.step_s};
 }
 
 std::unique_ptr<scene::Agent> make_agent(const PlannerSpec& p, const Scenario& s) {
-  const ix::Intersection x{s.intersection};
+  const intersection::Intersection x{s.intersection};
   switch (p.kind) {
-    case AgentKind::pomdp: return std::make_unique<lt::PomdpAgent>(x, s.planner, s.budget, p.name);
+    case AgentKind::pomdp: return std::make_unique<leftturn::PomdpAgent>(x, s.planner, s.budget, p.name);
     case AgentKind::gap_acceptance: return std::make_unique<baselines::GapAcceptanceAgent>(x, rule_ego(s.planner), p.rule, p.name);
     case AgentKind::cautious: return std::make_unique<baselines::CautiousAgent>(x, rule_ego(s.planner), p.rule, p.name);
   }

@@ -29,10 +29,10 @@ struct PlannerSpec {
   std::string name;
   AgentKind kind = AgentKind::pomdp;
   scene::PathFamily paths = scene::PathFamily::ctp;
-  lt::SolverKind solver = lt::SolverKind::abt;
+  leftturn::SolverKind solver = leftturn::SolverKind::abt;
   bool oracle = false;
   /// kind pomdp: told each vehicle's true intention once it is within this distance of its stop
-  /// line (lt::PlannerParams::told_within_m); not the regret reference.
+  /// line (leftturn::PlannerParams::told_within_m); not the regret reference.
   std::optional<double> told_within_m{};
   baselines::RuleParams rule{};
 
@@ -64,9 +64,9 @@ inline std::string_view to_string(Variant v) { return name_of(v); }
 
 struct ScenarioSpace {
   std::vector<std::string> intersection_names;
-  std::vector<ix::IntersectionSpec> intersections;
+  std::vector<intersection::IntersectionSpec> intersections;
   std::vector<int> counts{1};                       ///< oncoming vehicles, 1..8
-  std::vector<ix::Intention> intentions{ix::Intention::left, ix::Intention::straight, ix::Intention::right};
+  std::vector<intersection::Intention> intentions{intersection::Intention::left, intersection::Intention::straight, intersection::Intention::right};
   std::vector<double> speeds_mps{8.0};              ///< oncoming cruise speed
   std::vector<double> gaps_m{30.0};                 ///< first vehicle's distance before its stop line
   std::vector<double> headways_m{20.0};             ///< distance between successive vehicles
@@ -78,7 +78,7 @@ struct ScenarioSpace {
   double change_at_s = 1.0;  ///< change_of_mind: when the first vehicle changes its intention
   /// The arm the oncoming vehicles arrive on; nullopt ("opposite", the default): the arm opposite
   /// each intersection's ego approach.
-  std::optional<ix::Arm> approach;
+  std::optional<intersection::Arm> approach;
 
   /// The lists and values of a sweep file's `scenarios:` section but `intersections` and
   /// `approach` (the sweep reader resolves those).
@@ -153,6 +153,6 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index);
 /// The agent that runs planner `p` in `scenario`.
 std::unique_ptr<scene::Agent> make_agent(const PlannerSpec& p, const Scenario& scenario);
 /// What a rule-based agent knows of the ego, from a scenario's planner parameters.
-baselines::RuleEgo rule_ego(const lt::PlannerParams& pp);
+baselines::RuleEgo rule_ego(const leftturn::PlannerParams& pp);
 
 }  // namespace ctp::eval

@@ -2,7 +2,7 @@
 
 namespace ctp::figures {
 
-using geom::Vec2;
+using geometry::Vec2;
 using viz::Color;
 using viz::Stroke;
 
@@ -43,7 +43,7 @@ viz::Bounds junction_bounds(const maps::LaneletMap& map, const std::vector<maps:
   return b;
 }
 
-std::unique_ptr<viz::Canvas> draw_map_paths_figure(const maps::LaneletMap& map, const ix::TurnPaths& tp,
+std::unique_ptr<viz::Canvas> draw_map_paths_figure(const maps::LaneletMap& map, const intersection::TurnPaths& tp,
                                                    const std::vector<FigureRoute>& routes, double conflict_distance_m,
                                                    const std::string& caption, const PathsFigureOptions& opt) {
   viz::Bounds view;

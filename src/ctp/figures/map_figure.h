@@ -29,7 +29,7 @@ viz::Bounds junction_bounds(const maps::LaneletMap& map, const std::vector<maps:
 /// Fig. 1 for one movement of a map: the lanes of `map` around the critical zone, then the zone,
 /// the CTPs, the candidates, the baseline, the oncoming routes and their conflict regions.
 /// `caption` names the map and the movement.
-std::unique_ptr<viz::Canvas> draw_map_paths_figure(const maps::LaneletMap& map, const ix::TurnPaths& paths,
+std::unique_ptr<viz::Canvas> draw_map_paths_figure(const maps::LaneletMap& map, const intersection::TurnPaths& paths,
                                                    const std::vector<FigureRoute>& routes, double conflict_distance_m,
                                                    const std::string& caption, const PathsFigureOptions& opt = {});
 

@@ -7,11 +7,11 @@
 
 namespace ctp::figures {
 
-using geom::Vec2;
+using geometry::Vec2;
 using viz::Color;
 using viz::Stroke;
 
-std::vector<Vec2> polyline_of(const geom::Path& p, double spacing_m, double before_m) {
+std::vector<Vec2> polyline_of(const geometry::Path& p, double spacing_m, double before_m) {
   std::vector<Vec2> pts;
   if (before_m > 0.0) pts.push_back(p.point_at(-before_m));
   for (const auto& s : p.sample(spacing_m)) pts.push_back(s.point);
@@ -28,7 +28,7 @@ std::string fixed(double v, int digits) {
 }
 }  // namespace
 
-void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vector<FigureRoute>& routes,
+void draw_turn_overlay(viz::Canvas& c, const intersection::TurnPaths& tp, const std::vector<FigureRoute>& routes,
                        double conflict_distance_m, const PathsFigureOptions& opt, const std::string& caption) {
   // Critical zone (orange) and its bounding square.
   c.polygon(tp.zone.polygon, Color::hex(0xff9f1c, 0.35), Stroke{Color::hex(0xe07b00), 1.5, {}});
@@ -39,12 +39,12 @@ void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vecto
   std::vector<viz::Canvas::LegendEntry> legend;
   if (opt.show_routes) {
     const struct {
-      ix::Intention intention;
+      intersection::Intention intention;
       Color colour;
       const char* label;
-    } kinds[] = {{ix::Intention::straight, Color::hex(0x444444), "oncoming routes: straight"},
-                 {ix::Intention::left, Color::hex(0x6a3d9a), "oncoming routes: left"},
-                 {ix::Intention::right, Color::hex(0x1b9e77), "oncoming routes: right"}};
+    } kinds[] = {{intersection::Intention::straight, Color::hex(0x444444), "oncoming routes: straight"},
+                 {intersection::Intention::left, Color::hex(0x6a3d9a), "oncoming routes: left"},
+                 {intersection::Intention::right, Color::hex(0x1b9e77), "oncoming routes: right"}};
     for (const auto& k : kinds) {
       bool any = false;
       for (const FigureRoute& r : routes) {
@@ -59,10 +59,10 @@ void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vecto
   // Conflict regions with the opposite approach (the potential collision area, Fig. 1 (b)).
   const bool any_opposite = std::any_of(routes.begin(), routes.end(), [](const FigureRoute& r) { return r.opposite; });
   if (opt.show_conflicts && any_opposite) {
-    for (const geom::Path& p : tp.candidates) {
+    for (const geometry::Path& p : tp.candidates) {
       for (const FigureRoute& r : routes) {
         if (!r.opposite) continue;
-        for (const auto& cr : ix::conflict_regions(p, *r.path, conflict_distance_m)) {
+        for (const auto& cr : intersection::conflict_regions(p, *r.path, conflict_distance_m)) {
           std::vector<Vec2> pts;
           for (double s = cr.ego_s.begin_m; s <= cr.ego_s.end_m; s += 0.1) pts.push_back(p.point_at(s));
           c.polyline(pts, {Color::hex(0xd62728, 0.25), 9.0, {}});
@@ -112,18 +112,18 @@ void draw_turn_overlay(viz::Canvas& c, const ix::TurnPaths& tp, const std::vecto
             12.0, Color::hex(0x333333), viz::Anchor::right);
 }
 
-std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const ix::TurnPaths& tp,
-                                               const std::vector<ix::Route>& routes, const PathsFigureOptions& opt) {
+std::unique_ptr<viz::Canvas> draw_paths_figure(const intersection::Intersection& x, const intersection::TurnPaths& tp,
+                                               const std::vector<intersection::Route>& routes, const PathsFigureOptions& opt) {
   viz::Bounds view;
   if (x.site() != nullptr) {
     // A map site: the turn, and the routes from 10 m before their stop lines to 10 m past their exits.
-    for (const ix::Route& r : routes) {
+    for (const intersection::Route& r : routes) {
       const double end = std::max(0.0, r.path.length_m() - 20.0);
       for (double s = -10.0; s <= end; s += 2.0) view.include(r.path.point_at(s));
     }
   } else {
-    for (ix::Arm a : ix::kArms) {
-      const Vec2 u = ix::Intersection::out_direction(a);
+    for (intersection::Arm a : intersection::kArms) {
+      const Vec2 u = intersection::Intersection::out_direction(a);
       view.include(u * (x.stop_line_m(a) + 8.0));
       const auto& s = x.spec().arm(a);
       view.include(u * x.stop_line_m(a) + u.left() * (std::max(s.lanes_in, s.lanes_out) * s.lane_width_m));
@@ -139,21 +139,21 @@ std::unique_ptr<viz::Canvas> draw_paths_figure(const ix::Intersection& x, const 
 
   // Roads.
   for (const auto& quad : x.road_surfaces()) c.polygon(quad, Color::hex(0x9a9a9a));
-  for (const ix::Marking& m : x.markings()) {
+  for (const intersection::Marking& m : x.markings()) {
     switch (m.kind) {
-      case ix::Marking::Kind::centre_line: c.segment(m.a, m.b, {Color::hex(0xf2c300), 2.0, {}}); break;
-      case ix::Marking::Kind::lane_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 1.5, {10.0, 10.0}}); break;
-      case ix::Marking::Kind::edge: c.segment(m.a, m.b, {Color::hex(0xffffff), 2.0, {}}); break;
-      case ix::Marking::Kind::stop_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 5.0, {}}); break;
+      case intersection::Marking::Kind::centre_line: c.segment(m.a, m.b, {Color::hex(0xf2c300), 2.0, {}}); break;
+      case intersection::Marking::Kind::lane_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 1.5, {10.0, 10.0}}); break;
+      case intersection::Marking::Kind::edge: c.segment(m.a, m.b, {Color::hex(0xffffff), 2.0, {}}); break;
+      case intersection::Marking::Kind::stop_line: c.segment(m.a, m.b, {Color::hex(0xffffff), 5.0, {}}); break;
     }
   }
 
   std::vector<FigureRoute> drawn;
-  const ix::Arm opposite = ix::Intersection::exit_arm(x.spec().ego_approach, ix::Intention::straight);
-  for (const ix::Route& r : routes) drawn.push_back({&r.path, r.intention, r.approach == opposite});
+  const intersection::Arm opposite = intersection::Intersection::exit_arm(x.spec().ego_approach, intersection::Intention::straight);
+  for (const intersection::Route& r : routes) drawn.push_back({&r.path, r.intention, r.approach == opposite});
   draw_turn_overlay(c, tp, drawn, x.spec().paths.conflict_distance_m, opt,
                     x.site() != nullptr ? x.site()->source
-                                        : x.spec().name + " (" + std::string(ix::to_string(x.spec().traffic)) + "-hand traffic)");
+                                        : x.spec().name + " (" + std::string(intersection::to_string(x.spec().traffic)) + "-hand traffic)");
   return canvas;
 }
 

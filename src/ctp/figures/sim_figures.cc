@@ -20,9 +20,9 @@ std::string fmt1(double v) {
 }  // namespace
 
 void write_trajectory_figure(const sim::Scenario& s, const sim::EpisodeResult& r, const std::string& png_path) {
-  const ix::Intersection x{s.intersection};
-  const ix::TurnPaths tp = x.ego_paths();
-  std::vector<ix::Route> routes;
+  const intersection::Intersection x{s.intersection};
+  const intersection::TurnPaths tp = x.ego_paths();
+  std::vector<intersection::Route> routes;
   for (const auto& o : s.oncoming) routes.push_back(x.route_from(o.approach, o.lane, o.intention));
   PathsFigureOptions opt;
   opt.show_conflicts = false;
@@ -65,7 +65,7 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
   for (std::size_t i = 0; i < nv; ++i) {
     viz::Panel p;
     p.y_label = "vehicle " + std::to_string(i) + " (true: " +
-                std::string(ix::to_string(r.steps.back().vehicles[i].intention)) + ")";
+                std::string(intersection::to_string(r.steps.back().vehicles[i].intention)) + ")";
     p.y_min = 0.0;
     p.y_max = 1.0;
     for (int k = 0; k < 3; ++k) {
@@ -94,7 +94,7 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
   for (const auto& st : r.steps) acc.y.push_back(st.decision.accel_mps2);
   a.series.push_back(acc);
   for (const auto& st : r.steps) {
-    if (st.decision.turn) a.vlines.emplace_back(st.t_s, "turn: " + ix::ctp_path_name(st.decision.path));
+    if (st.decision.turn) a.vlines.emplace_back(st.t_s, "turn: " + intersection::ctp_path_name(st.decision.path));
   }
   f.panels.push_back(a);
   viz::write_chart(f, png_path);

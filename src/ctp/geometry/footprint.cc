@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 std::array<Vec2, 4> Footprint::corners() const {
   const Vec2 l = axis * (0.5 * length_m);
@@ -56,4 +56,4 @@ double distance(const Footprint& a, const Footprint& b) {
   return std::sqrt(best2);
 }
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

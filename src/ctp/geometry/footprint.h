@@ -5,7 +5,7 @@
 
 #include "ctp/geometry/vec2.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 /// An oriented rectangle: centre, unit direction of its length, full length and width (metres).
 struct Footprint {
@@ -24,4 +24,4 @@ bool overlaps(const Footprint& a, const Footprint& b);
 /// Distance between the rectangles: 0 when they overlap.
 double distance(const Footprint& a, const Footprint& b);
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

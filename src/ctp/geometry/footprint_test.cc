@@ -5,7 +5,7 @@
 #include <numbers>
 #include <random>
 
-namespace ctp::geom {
+namespace ctp::geometry {
 namespace {
 
 TEST(Footprint, AxisAlignedDistances) {
@@ -63,4 +63,4 @@ TEST(Footprint, OverlapAgreesWithPointSampling) {
 }
 
 }  // namespace
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -6,7 +6,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 Path::Path(std::vector<Segment> segments) : segments_(std::move(segments)) {
   if (segments_.empty()) throw GeometryError("path: needs at least one segment");
@@ -149,4 +149,4 @@ PathBuilder& PathBuilder::arc(double radius_m, double sweep_rad) {
 
 Path PathBuilder::build() const { return Path(segments_); }
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

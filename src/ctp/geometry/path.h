@@ -11,7 +11,7 @@
 #include "ctp/geometry/segment.h"
 #include "ctp/geometry/vec2.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 /// Frenet coordinates on a path: arc length and signed lateral offset (left positive), metres.
 struct FrenetPoint {
@@ -95,4 +95,4 @@ class PathBuilder {
   std::vector<Segment> segments_;
 };
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -7,7 +7,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -135,4 +135,4 @@ TEST(Path, RejectsSegmentsThatDoNotJoin) {
 }
 
 }  // namespace
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -4,7 +4,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 SampledPath::SampledPath(const Path& path, double spacing_m) : length_m_(path.length_m()) {
   if (!(spacing_m > 0.0)) throw InvalidInputError("sampled path: spacing_m must be > 0");
@@ -46,4 +46,4 @@ double SampledPath::curvature_at(double s_m) const {
   return samples_[i].k;
 }
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

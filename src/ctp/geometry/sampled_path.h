@@ -7,7 +7,7 @@
 
 #include "ctp/geometry/path.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 class SampledPath {
  public:
@@ -34,4 +34,4 @@ class SampledPath {
   double length_m_ = 0.0;
 };
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -4,7 +4,7 @@
 
 #include <numbers>
 
-namespace ctp::geom {
+namespace ctp::geometry {
 namespace {
 
 TEST(SampledPath, MatchesTheExactPathWithinTheChordError) {
@@ -21,4 +21,4 @@ TEST(SampledPath, MatchesTheExactPathWithinTheChordError) {
 }
 
 }  // namespace
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -8,7 +8,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 Segment Segment::line(const Pose2& start, double length_m) {
   if (!(length_m >= 0.0) || !std::isfinite(length_m)) {
@@ -83,4 +83,4 @@ Projection Segment::project(Vec2 p, double lo_m, double hi_m) const {
   return {s, side >= 0.0 ? dist : -dist, dist};
 }
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -3,7 +3,7 @@
 
 #include "ctp/geometry/vec2.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 /// The foot of a point's projection onto a segment or path.
 struct Projection {
@@ -55,4 +55,4 @@ class Segment {
   Pose2 end_;
 };
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

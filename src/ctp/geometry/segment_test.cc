@@ -7,7 +7,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::geom {
+namespace ctp::geometry {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -73,4 +73,4 @@ TEST(Segment, RejectsBadParameters) {
 }
 
 }  // namespace
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace ctp::geom {
+namespace ctp::geometry {
 
 /// A 2-D point or vector, metres.
 struct Vec2 {
@@ -88,4 +88,4 @@ struct Transform2 {
   Pose2 apply(const Pose2& p) const { return {apply(p.position), apply_heading(p.heading_rad)}; }
 };
 
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <random>
 
-namespace ctp::geom {
+namespace ctp::geometry {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -58,4 +58,4 @@ TEST(Transform2, HeadingFollowsTransformedDirection) {
 }
 
 }  // namespace
-}  // namespace ctp::geom
+}  // namespace ctp::geometry

@@ -77,7 +77,7 @@ TurnPoint measure_turn_point(const Track& track, const LeftTurn& turn, const Mov
   p.track_id = track.track_id;
   p.movement = turn.movement.name;
   p.onset = turn.onset->position;
-  p.distance_m = (p.onset - frame.A).dot(geom::unit(frame.heading_rad));
+  p.distance_m = (p.onset - frame.A).dot(geometry::unit(frame.heading_rad));
   p.ratio = frame.L_m > 0.0 ? p.distance_m / frame.L_m : 0.0;
   p.time_s = turn.onset->time_s;
   p.peak_yaw_rate_radps = turn.onset->peak_signal;
@@ -174,7 +174,7 @@ std::vector<double> describe_clusters(const KMeansResult& fit, std::vector<TurnP
   for (std::size_t c = 0; c < res.clusters.size(); ++c) {
     ClusterStat& s = res.clusters[c];
     double sr = 0.0, sr2 = 0.0, sd = 0.0, sd2 = 0.0;
-    geom::Vec2 pos;
+    geometry::Vec2 pos;
     for (const TurnPoint& p : points) {
       if (p.cluster != static_cast<int>(c)) continue;
       ++s.size;

@@ -6,7 +6,7 @@
 ///
 /// This layer does not know how L is measured: the caller passes each movement's frame (A, the
 /// approach heading and L), which movement_frame() (ctp_analysis.h) takes from the map's turn and
-/// its ix::critical_zone.
+/// its intersection::critical_zone.
 
 #include <cstdint>
 #include <optional>
@@ -45,7 +45,7 @@ struct AnalysisParams {
 
 /// A movement's frame for the ratios: A, the approach direction and the critical-zone size L.
 struct MovementFrame {
-  geom::Vec2 A;
+  geometry::Vec2 A;
   double heading_rad = 0.0;
   double L_m = 0.0;
 };
@@ -77,7 +77,7 @@ struct TurnPoint {
   std::string file;
   std::int64_t track_id = 0;
   std::string movement;
-  geom::Vec2 onset;
+  geometry::Vec2 onset;
   double distance_m = 0.0;    ///< (onset - A) . unit(heading)
   double ratio = 0.0;         ///< distance / L
   double time_s = 0.0;        ///< onset time from the track's first sample
@@ -89,7 +89,7 @@ TurnPoint measure_turn_point(const Track& track, const LeftTurn& turn, const Mov
 struct ClusterStat {
   double centre_ratio = 0.0;
   double centre_distance_m = 0.0;
-  geom::Vec2 centre_position;
+  geometry::Vec2 centre_position;
   int size = 0;
   double spread_ratio = 0.0;   ///< standard deviation of the members' ratios
   double spread_m = 0.0;       ///< standard deviation of the members' distances

@@ -80,7 +80,7 @@ std::ofstream open_out(const std::string& path) {
   return out;
 }
 
-json v2(geom::Vec2 p) { return json::array({p.x, p.y}); }
+json v2(geometry::Vec2 p) { return json::array({p.x, p.y}); }
 
 json parameters_json(const AnalysisParams& params) {
   json p;
@@ -220,7 +220,7 @@ void write_clusters_json(const std::string& path, const CtpAnalysis& a, const An
 }
 
 bool write_ratio_params(const std::string& path, const MovementResult& m, std::string* why) {
-  ix::PathParams pp;
+  intersection::PathParams pp;
   pp.ratios.clear();
   for (const ClusterStat& c : m.clusters) pp.ratios.push_back(c.centre_ratio);
   try {

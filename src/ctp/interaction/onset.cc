@@ -29,7 +29,7 @@ YawProfile yaw_profile(const Track& track, double smoothing_window_s) {
   std::vector<double> raw(n);
   for (std::size_t i = 0; i < n; ++i) {
     raw[i] = i == 0 ? track.samples[0].psi_rad
-                    : raw[i - 1] + geom::wrap_angle(track.samples[i].psi_rad - track.samples[i - 1].psi_rad);
+                    : raw[i - 1] + geometry::wrap_angle(track.samples[i].psi_rad - track.samples[i - 1].psi_rad);
   }
   const auto half = static_cast<std::size_t>(std::floor(smoothing_window_s / kTrackDt_s / 2.0 + 1e-9));
   p.heading_rad.resize(n);
@@ -56,7 +56,7 @@ std::size_t sample_before(const Track& track, std::size_t sample, double distanc
   double travelled = 0.0;
   std::size_t i = std::min(sample, track.samples.size() - 1);
   while (i > 0 && travelled < distance_m) {
-    travelled += geom::distance(track.samples[i].position, track.samples[i - 1].position);
+    travelled += geometry::distance(track.samples[i].position, track.samples[i - 1].position);
     --i;
   }
   return i;
@@ -96,8 +96,8 @@ std::optional<Onset> detect_onset(const Track& track, std::size_t begin, std::si
   }
   const auto k = static_cast<std::size_t>(std::floor(o.sample));
   const double frac = o.sample - static_cast<double>(k);
-  const geom::Vec2 a = track.samples[k].position;
-  const geom::Vec2 b = track.samples[std::min(k + 1, track.samples.size() - 1)].position;
+  const geometry::Vec2 a = track.samples[k].position;
+  const geometry::Vec2 b = track.samples[std::min(k + 1, track.samples.size() - 1)].position;
   o.position = a + (b - a) * frac;
   o.time_s = o.sample * kTrackDt_s;
   return o;

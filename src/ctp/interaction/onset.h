@@ -37,7 +37,7 @@ struct OnsetParams {
 /// A detected onset.
 struct Onset {
   double sample = 0.0;        ///< fractional sample index of the onset
-  geom::Vec2 position;        ///< interpolated position
+  geometry::Vec2 position;        ///< interpolated position
   double time_s = 0.0;        ///< from the track's first sample
   double peak_signal = 0.0;   ///< largest signal of the turn (rad/s or 1/m), signed
   std::size_t peak_sample = 0;

@@ -25,7 +25,7 @@ TEST(Onset, FindsTheStartOfAConstantYawRateTurn) {
     p.yaw_rate_threshold_radps = yaw_rate / 2.0;
     const auto o = detect_onset(t, 0, t.samples.size() - 1, true, p);
     ASSERT_TRUE(o.has_value());
-    EXPECT_NEAR(geom::distance(o->position, maps::testing::to_map(spec, {1.75, onset_y})), 0.0, 0.1) << onset_y;
+    EXPECT_NEAR(geometry::distance(o->position, maps::testing::to_map(spec, {1.75, onset_y})), 0.0, 0.1) << onset_y;
     EXPECT_NEAR(o->peak_signal, yaw_rate, 0.02);
     // The default threshold finds it within the smoothing blur (half a window of travel).
     const auto d = detect_onset(t, 0, t.samples.size() - 1, true, OnsetParams{});
@@ -65,7 +65,7 @@ TEST(Onset, PeakIsSearchedInsideTheIntersectionOnly) {
   const std::size_t bend = 30;  // 1.2 s of a sharper left swerve well before the turn
   for (std::size_t i = bend; i < t.samples.size(); ++i) {
     const double extra = i < bend + 6 ? 0.12 * static_cast<double>(i - bend) : (i < bend + 12 ? 0.12 * static_cast<double>(bend + 12 - i) : 0.0);
-    t.samples[i].psi_rad = geom::wrap_angle(t.samples[i].psi_rad + extra);
+    t.samples[i].psi_rad = geometry::wrap_angle(t.samples[i].psi_rad + extra);
   }
   const auto whole = detect_onset(t, 0, t.samples.size() - 1, true, {});
   ASSERT_TRUE(whole.has_value());

@@ -5,7 +5,7 @@
 namespace ctp::interaction {
 namespace {
 
-using geom::Vec2;
+using geometry::Vec2;
 
 /// First crossing of any gate of `ends`, moving along it, from sample `from` on.
 struct Crossing {
@@ -22,7 +22,7 @@ std::optional<Crossing> first_crossing(const Track& t, const std::vector<maps::R
     for (const maps::RoadEnd& e : ends) {
       for (const maps::Gate& gate : e.gates) {
         const Vec2 dir = (gate.right - gate.left).normalized();
-        if ((p1 - p0).dot(geom::unit(gate.heading_rad)) <= 0.0) continue;
+        if ((p1 - p0).dot(geometry::unit(gate.heading_rad)) <= 0.0) continue;
         if (maps::segment_crossing(p0, p1, gate.left - dir * margin, gate.right + dir * margin)) {
           return Crossing{e.index, gate.lanelet, i};
         }

@@ -24,13 +24,13 @@ struct Fixture {
   }
   int approach_heading(double local_heading) const {
     for (const auto& a : junctions[0].approaches) {
-      if (std::abs(geom::wrap_angle(a.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return a.index;
+      if (std::abs(geometry::wrap_angle(a.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return a.index;
     }
     return -1;
   }
   int exit_heading(double local_heading) const {
     for (const auto& e : junctions[0].exits) {
-      if (std::abs(geom::wrap_angle(e.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return e.index;
+      if (std::abs(geometry::wrap_angle(e.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return e.index;
     }
     return -1;
   }

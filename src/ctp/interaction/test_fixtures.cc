@@ -7,7 +7,7 @@
 
 namespace ctp::interaction::testing {
 
-using geom::Vec2;
+using geometry::Vec2;
 using maps::testing::FourWaySpec;
 using maps::testing::to_map;
 
@@ -30,8 +30,8 @@ Track make_track(const FourWaySpec& spec, std::int64_t id, const std::vector<std
     s.timestamp_ms = 100 * frame;
     ++frame;
     s.position = to_map(spec, p);
-    const double psi = geom::wrap_angle(h + spec.rotation_rad);
-    s.velocity = geom::unit(psi) * speed_mps;
+    const double psi = geometry::wrap_angle(h + spec.rotation_rad);
+    s.velocity = geometry::unit(psi) * speed_mps;
     s.psi_rad = psi;
     t.samples.push_back(s);
   }
@@ -54,7 +54,7 @@ Track left_turn_track(const FourWaySpec& spec, const LeftTurnTrack& lt, std::int
     } else if (s < len1 + arc_len) {
       const double a = (s - len1) / radius;
       const Vec2 c{lane_c - radius, lt.onset_y_m};
-      states.push_back({c + geom::unit(a) * radius, kPi / 2 + a});
+      states.push_back({c + geometry::unit(a) * radius, kPi / 2 + a});
     } else {
       states.push_back({{lane_c - radius - (s - len1 - arc_len), lane_c}, kPi});
     }

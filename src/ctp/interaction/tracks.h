@@ -20,8 +20,8 @@ namespace ctp::interaction {
 struct TrackSample {
   std::int64_t frame_id = 0;
   std::int64_t timestamp_ms = 0;
-  geom::Vec2 position;     ///< x, y, metres
-  geom::Vec2 velocity;     ///< vx, vy, m/s
+  geometry::Vec2 position;     ///< x, y, metres
+  geometry::Vec2 velocity;     ///< vx, vy, m/s
   double psi_rad = 0.0;    ///< heading, counter-clockwise from +x, in (-pi, pi]
 };
 

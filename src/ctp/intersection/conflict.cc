@@ -5,7 +5,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 
 namespace {
 
@@ -16,7 +16,7 @@ struct Run {
 };
 
 // Runs of s on `a` where the distance to `b` is below the threshold, with bisected ends.
-std::vector<Run> close_runs(const geom::Path& a, const geom::Path& b, double threshold_m, double spacing_m) {
+std::vector<Run> close_runs(const geometry::Path& a, const geometry::Path& b, double threshold_m, double spacing_m) {
   auto dist = [&](double s) { return b.project_within(a.point_at(s)).distance_m; };
   auto refine = [&](double inside, double outside) {
     for (int i = 0; i < 30 && std::abs(outside - inside) > 1e-5; ++i) {
@@ -32,7 +32,7 @@ std::vector<Run> close_runs(const geom::Path& a, const geom::Path& b, double thr
   double prev_s = 0.0;
   for (int i = 0; i <= n; ++i) {
     const double s = std::min(len, i * spacing_m);
-    const geom::Projection pr = b.project_within(a.point_at(s));
+    const geometry::Projection pr = b.project_within(a.point_at(s));
     const bool close = pr.distance_m < threshold_m;
     if (close && !open) {
       runs.push_back({{i == 0 ? 0.0 : refine(s, prev_s), s}, pr.distance_m, pr.s_m});
@@ -57,7 +57,7 @@ std::vector<Run> close_runs(const geom::Path& a, const geom::Path& b, double thr
 
 }  // namespace
 
-std::vector<ConflictRegion> conflict_regions(const geom::Path& ego, const geom::Path& other, double distance_m,
+std::vector<ConflictRegion> conflict_regions(const geometry::Path& ego, const geometry::Path& other, double distance_m,
                                              double spacing_m) {
   if (!(distance_m > 0.0)) throw InvalidInputError("conflict distance_m must be > 0");
   if (!(spacing_m > 0.0)) throw InvalidInputError("conflict spacing_m must be > 0");
@@ -83,4 +83,4 @@ std::vector<ConflictRegion> conflict_regions(const geom::Path& ego, const geom::
   return out;
 }
 
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

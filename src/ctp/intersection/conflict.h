@@ -5,7 +5,7 @@
 
 #include "ctp/geometry/path.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 
 /// A closed interval of arc length, metres.
 struct SInterval {
@@ -25,7 +25,7 @@ struct ConflictRegion {
 /// to `other`, between s = 0 and the end of each path. Interval ends are located to within
 /// about 1e-4 m. `spacing_m` is the sampling step used to find them (regions shorter than
 /// that can be missed).
-std::vector<ConflictRegion> conflict_regions(const geom::Path& ego, const geom::Path& other, double distance_m,
+std::vector<ConflictRegion> conflict_regions(const geometry::Path& ego, const geometry::Path& other, double distance_m,
                                              double spacing_m = 0.05);
 
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

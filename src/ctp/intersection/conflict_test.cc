@@ -6,14 +6,14 @@
 
 #include "ctp/intersection/intersection.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
 TEST(Conflict, PerpendicularCrossingGivesOneRegionOfTwiceTheThreshold) {
-  const geom::Path a = geom::PathBuilder({{0.0, -10.0}, kPi / 2}).line(20.0).build();   // x = 0, north
-  const geom::Path b = geom::PathBuilder({{-10.0, 3.0}, 0.0}).line(20.0).build();       // y = 3, east
+  const geometry::Path a = geometry::PathBuilder({{0.0, -10.0}, kPi / 2}).line(20.0).build();   // x = 0, north
+  const geometry::Path b = geometry::PathBuilder({{-10.0, 3.0}, 0.0}).line(20.0).build();       // y = 3, east
   const auto regions = conflict_regions(a, b, 2.0);
   ASSERT_EQ(regions.size(), 1U);
   EXPECT_NEAR(regions[0].ego_s.begin_m, 11.0, 1e-3);
@@ -24,8 +24,8 @@ TEST(Conflict, PerpendicularCrossingGivesOneRegionOfTwiceTheThreshold) {
 }
 
 TEST(Conflict, ParallelLanesFartherThanTheThresholdDoNotConflict) {
-  const geom::Path a = geom::PathBuilder({{0.0, 0.0}, 0.0}).line(20.0).build();
-  const geom::Path b = geom::PathBuilder({{0.0, 3.5}, 0.0}).line(20.0).build();
+  const geometry::Path a = geometry::PathBuilder({{0.0, 0.0}, 0.0}).line(20.0).build();
+  const geometry::Path b = geometry::PathBuilder({{0.0, 3.5}, 0.0}).line(20.0).build();
   EXPECT_TRUE(conflict_regions(a, b, 3.2).empty());
   EXPECT_EQ(conflict_regions(a, b, 3.6).size(), 1U);
 }
@@ -40,9 +40,9 @@ TEST(Conflict, EgoPathsCrossOncomingStraightButNotOncomingRight) {
     }
     throw std::runtime_error("no route " + name);
   };
-  const geom::Path straight = route("oncoming_north_straight");
-  const geom::Path right = route("oncoming_north_right");
-  for (const geom::Path& p : tp.candidates) {
+  const geometry::Path straight = route("oncoming_north_straight");
+  const geometry::Path right = route("oncoming_north_right");
+  for (const geometry::Path& p : tp.candidates) {
     const auto cs = conflict_regions(p, straight, 3.2);
     ASSERT_EQ(cs.size(), 1U);
     // Inside the region the ego is closer than 3.2 m to the oncoming lane (x = -1.75), outside it is not.
@@ -59,4 +59,4 @@ TEST(Conflict, EgoPathsCrossOncomingStraightButNotOncomingRight) {
 }
 
 }  // namespace
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

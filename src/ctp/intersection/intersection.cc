@@ -7,10 +7,10 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 
-using geom::Pose2;
-using geom::Vec2;
+using geometry::Pose2;
+using geometry::Vec2;
 
 namespace {
 
@@ -260,4 +260,4 @@ std::vector<Marking> Intersection::markings() const {
   return out;
 }
 
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

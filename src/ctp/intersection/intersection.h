@@ -18,7 +18,7 @@
 #include "ctp/geometry/path.h"
 #include "ctp/intersection/turn.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 
 enum class Arm { north = 0, east = 1, south = 2, west = 3 };
 enum class Intention { left = 0, straight = 1, right = 2 };
@@ -72,7 +72,7 @@ struct ArmSpec {
 struct Marking {
   enum class Kind { centre_line, lane_line, stop_line, edge };
   Kind kind = Kind::lane_line;
-  geom::Vec2 a, b;
+  geometry::Vec2 a, b;
 };
 
 /// An intersection given by measured geometry instead of parameters: a left-turn movement of a
@@ -87,9 +87,9 @@ struct SiteGeometry {
   TurnSpec ego_turn;                   ///< A, B, E, D of the ego's movement
   /// routes[arm][intention]: the path of a vehicle arriving on that arm (s = 0 on its stop line or
   /// entry gate); nullopt where the map has no such movement.
-  std::array<std::array<std::optional<geom::Path>, 3>, 4> routes;
+  std::array<std::array<std::optional<geometry::Path>, 3>, 4> routes;
   std::array<std::string, 4> arm_names;   ///< the map's approach and movement names per arm ("" = none)
-  std::vector<std::array<geom::Vec2, 4>> surfaces;  ///< road surface (lanelet strips) for drawing
+  std::vector<std::array<geometry::Vec2, 4>> surfaces;  ///< road surface (lanelet strips) for drawing
   std::vector<Marking> markings;          ///< lane bounds and stop lines for drawing
 };
 
@@ -146,7 +146,7 @@ struct Route {
   Arm exit_arm = Arm::south;
   int entry_lane = 0;
   int exit_lane = 0;
-  geom::Path path;   ///< s = 0 on the approach's stop line
+  geometry::Path path;   ///< s = 0 on the approach's stop line
 };
 
 class Intersection {
@@ -161,7 +161,7 @@ class Intersection {
   Intention crossing_turn() const { return spec_.traffic == TrafficSide::right ? Intention::left : Intention::right; }
 
   /// Unit vector from the centre out along the arm.
-  static geom::Vec2 out_direction(Arm arm);
+  static geometry::Vec2 out_direction(Arm arm);
   /// Resolved stop-line distance from the centre.
   double stop_line_m(Arm arm) const { return stop_line_m_[static_cast<int>(arm)]; }
   /// Distance from the centre to the near edge of the crossing road, seen from this arm.
@@ -170,11 +170,11 @@ class Intersection {
   static Arm exit_arm(Arm from, Intention intention);
 
   /// Centre of inbound lane `lane` on the arm's stop line, heading into the intersection.
-  geom::Pose2 entry_pose(Arm arm, int lane) const;
+  geometry::Pose2 entry_pose(Arm arm, int lane) const;
   /// Centre of outbound lane `lane` at the arm's stop-line distance, heading out.
-  geom::Pose2 exit_pose(Arm arm, int lane) const;
+  geometry::Pose2 exit_pose(Arm arm, int lane) const;
   /// Where the arm's road centreline meets its stop line.
-  geom::Vec2 divider_point(Arm arm) const;
+  geometry::Vec2 divider_point(Arm arm) const;
 
   /// The ego's turn across traffic (A to E), from the spec's approach and lanes.
   TurnSpec ego_turn() const;
@@ -194,7 +194,7 @@ class Intersection {
   const SiteGeometry* site() const { return spec_.site.get(); }
 
   /// Road surface rectangles (one per arm, from the centre out) and the lane markings.
-  std::vector<std::array<geom::Vec2, 4>> road_surfaces() const;
+  std::vector<std::array<geometry::Vec2, 4>> road_surfaces() const;
   std::vector<Marking> markings() const;
 
  private:
@@ -203,4 +203,4 @@ class Intersection {
   std::array<double, 4> crossing_edge_m_{};
 };
 
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

@@ -9,11 +9,11 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-using geom::Vec2;
+using geometry::Vec2;
 
 IntersectionSpec asymmetric_spec() {
   IntersectionSpec s;
@@ -25,10 +25,10 @@ IntersectionSpec asymmetric_spec() {
   return s;
 }
 
-void expect_on_lane_heading_along(const geom::Path& p, const geom::Pose2& lane) {
-  const geom::Pose2 end = p.end_pose();
-  EXPECT_NEAR(std::abs(geom::wrap_angle(end.heading_rad - lane.heading_rad)), 0.0, 1e-9);
-  EXPECT_NEAR(geom::unit(lane.heading_rad).cross(end.position - lane.position), 0.0, 1e-9);
+void expect_on_lane_heading_along(const geometry::Path& p, const geometry::Pose2& lane) {
+  const geometry::Pose2 end = p.end_pose();
+  EXPECT_NEAR(std::abs(geometry::wrap_angle(end.heading_rad - lane.heading_rad)), 0.0, 1e-9);
+  EXPECT_NEAR(geometry::unit(lane.heading_rad).cross(end.position - lane.position), 0.0, 1e-9);
 }
 
 TEST(Intersection, DefaultSymmetricGeometry) {
@@ -82,7 +82,7 @@ TEST(Intersection, LeftHandTrafficIsTheMirrorImage) {
   const TurnPaths pl = l.ego_paths();
   EXPECT_NEAR(pl.zone.L_m, pr.zone.L_m, 1e-12);
   EXPECT_LT(pl.zone.turn_angle_rad, 0.0);
-  const geom::Transform2 mirror{0.0, true, {}};
+  const geometry::Transform2 mirror{0.0, true, {}};
   for (std::size_t i = 0; i < pr.candidates.size(); ++i) {
     for (double s = -3.0; s < pr.candidates[i].length_m() + 3.0; s += 0.37) {
       const Vec2 a = mirror.apply(pr.candidates[i].point_at(s));
@@ -106,9 +106,9 @@ TEST(Intersection, EveryApproachAndIntentionHasARoute) {
   for (const Route& r : routes) {
     names.insert(r.name);
     expect_on_lane_heading_along(r.path, x.exit_pose(r.exit_arm, r.exit_lane));
-    const geom::Pose2 start = r.path.start_pose();
-    const geom::Pose2 entry = x.entry_pose(r.approach, r.entry_lane);
-    EXPECT_LT(geom::distance(start.position, entry.position), 1e-9);
+    const geometry::Pose2 start = r.path.start_pose();
+    const geometry::Pose2 entry = x.entry_pose(r.approach, r.entry_lane);
+    EXPECT_LT(geometry::distance(start.position, entry.position), 1e-9);
   }
   EXPECT_TRUE(names.count("oncoming_north_straight"));
   EXPECT_TRUE(names.count("oncoming_north_right"));
@@ -285,4 +285,4 @@ TEST(Site, ValidationNamesWhatIsWrong) {
 }  // namespace site_tests
 
 }  // namespace
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

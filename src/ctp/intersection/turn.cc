@@ -7,14 +7,14 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 
-using geom::Path;
-using geom::PathBuilder;
-using geom::Pose2;
-using geom::unit;
-using geom::Vec2;
-using geom::wrap_angle;
+using geometry::Path;
+using geometry::PathBuilder;
+using geometry::Pose2;
+using geometry::unit;
+using geometry::Vec2;
+using geometry::wrap_angle;
 
 namespace {
 
@@ -159,4 +159,4 @@ Path route_path(const Pose2& entry, const Pose2& exit, double beyond_m) {
   return b.build();
 }
 
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

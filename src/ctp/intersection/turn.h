@@ -13,14 +13,14 @@
 #include "ctp/geometry/path.h"
 #include "ctp/geometry/vec2.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 
 /// One turn across traffic, in world coordinates (metres, radians).
 struct TurnSpec {
-  geom::Pose2 start;         ///< A: entry lane centreline on its stop line, heading into the intersection
-  geom::Vec2 start_divider;  ///< B: the entry road's centreline (between in- and outbound lanes) on that stop line
-  geom::Pose2 exit;          ///< E: target lane centreline where it leaves the intersection, heading away from it
-  geom::Vec2 exit_divider;   ///< D: the target road's centreline at the same place
+  geometry::Pose2 start;         ///< A: entry lane centreline on its stop line, heading into the intersection
+  geometry::Vec2 start_divider;  ///< B: the entry road's centreline (between in- and outbound lanes) on that stop line
+  geometry::Pose2 exit;          ///< E: target lane centreline where it leaves the intersection, heading away from it
+  geometry::Vec2 exit_divider;   ///< D: the target road's centreline at the same place
 };
 
 /// Parameters of the candidate paths. Defaults and their reasons: docs/paper-to-code.md.
@@ -55,12 +55,12 @@ struct PathParams {
 /// is the side of the square bounding box anchored at A. Every path of the family ends on the
 /// target lane exactly because L is measured this way (see docs/intersection.md).
 struct CriticalZone {
-  geom::Vec2 A, B, C, D, E;
+  geometry::Vec2 A, B, C, D, E;
   double L_m = 0.0;             ///< |AC| along the approach
   double exit_span_m = 0.0;     ///< |CE| along the target lane (equals L on a symmetric intersection)
   double turn_angle_rad = 0.0;  ///< signed, exit heading minus start heading: + left, - right
-  std::array<geom::Vec2, 4> square{};  ///< the L x L bounding square: A, C, C + L*h1, A + L*h1
-  std::vector<geom::Vec2> polygon;     ///< the zone's outline A, C, E, D, B
+  std::array<geometry::Vec2, 4> square{};  ///< the L x L bounding square: A, C, C + L*h1, A + L*h1
+  std::vector<geometry::Vec2> polygon;     ///< the zone's outline A, C, E, D, B
 };
 
 /// Throws GeometryError if the two lines do not meet ahead of A and behind E, or the turn is not
@@ -75,7 +75,7 @@ struct Ctp {
   int index = 0;            ///< 1-based, as in the paper (ctp1 is the earliest)
   double ratio = 0.0;       ///< c_i
   double distance_m = 0.0;  ///< l_i = c_i L, from A along the approach
-  geom::Vec2 position;
+  geometry::Vec2 position;
   double radius_m = 0.0;    ///< R_i = (1 - c_i) L / tan(|turn| / 2); (1 - c_i) L for a right-angle turn
 };
 
@@ -83,9 +83,9 @@ struct Ctp {
 struct TurnPaths {
   CriticalZone zone;
   std::vector<Ctp> ctps;
-  std::vector<geom::Path> candidates;  ///< one per CTP, s = 0 at A
-  geom::Path baseline;                 ///< the paper's baseline: one arc from A (c = 0), then straight
-  geom::Vec2 goal;                     ///< where every path ends
+  std::vector<geometry::Path> candidates;  ///< one per CTP, s = 0 at A
+  geometry::Path baseline;                 ///< the paper's baseline: one arc from A (c = 0), then straight
+  geometry::Vec2 goal;                     ///< where every path ends
   double baseline_radius_m = 0.0;
 };
 
@@ -97,6 +97,6 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params);
 /// widest arc that fits between the two (tangent length min(|entry C|, |C exit|)), continued
 /// `beyond_m` past `exit`. s = 0 at `entry`. Straight-through movements use turn_angle 0 and an
 /// S-bend of two arcs when the lanes are offset.
-geom::Path route_path(const geom::Pose2& entry, const geom::Pose2& exit, double beyond_m);
+geometry::Path route_path(const geometry::Pose2& entry, const geometry::Pose2& exit, double beyond_m);
 
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

@@ -7,20 +7,20 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::ix {
+namespace ctp::intersection {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-using geom::Vec2;
+using geometry::Vec2;
 
 // The default intersection's turn: A = (1.75, -11) heading north, E = (-11, 1.75) heading west.
 TurnSpec square_turn() { return {{{1.75, -11.0}, kPi / 2}, {0.0, -11.0}, {{-11.0, 1.75}, kPi}, {-11.0, 0.0}}; }
 
-void expect_ends_on_target_lane(const geom::Path& p, const TurnSpec& t, const Vec2& goal) {
-  const geom::Pose2 end = p.end_pose();
-  EXPECT_NEAR(std::abs(geom::wrap_angle(end.heading_rad - t.exit.heading_rad)), 0.0, 1e-9);
-  EXPECT_NEAR(geom::unit(t.exit.heading_rad).cross(end.position - t.exit.position), 0.0, 1e-9);
-  EXPECT_LT(geom::distance(end.position, goal), 1e-9);
+void expect_ends_on_target_lane(const geometry::Path& p, const TurnSpec& t, const Vec2& goal) {
+  const geometry::Pose2 end = p.end_pose();
+  EXPECT_NEAR(std::abs(geometry::wrap_angle(end.heading_rad - t.exit.heading_rad)), 0.0, 1e-9);
+  EXPECT_NEAR(geometry::unit(t.exit.heading_rad).cross(end.position - t.exit.position), 0.0, 1e-9);
+  EXPECT_LT(geometry::distance(end.position, goal), 1e-9);
 }
 
 TEST(CriticalZone, SquareTurnPointsAndL) {
@@ -44,7 +44,7 @@ TEST(TurnPaths, PaperDistancesAndRadii) {
     EXPECT_NEAR(tp.ctps[i].distance_m, c[i] * L, 1e-12);
     EXPECT_NEAR(tp.ctps[i].radius_m, (1 - c[i]) * L, 1e-9);
     EXPECT_NEAR(tp.ctps[i].position.y, -11.0 + c[i] * L, 1e-12);
-    const geom::Path& p = tp.candidates[i];
+    const geometry::Path& p = tp.candidates[i];
     ASSERT_EQ(p.segments().size(), 3U);
     EXPECT_NEAR(p.segments()[0].length_m(), c[i] * L, 1e-12);
     EXPECT_NEAR(p.segments()[1].radius_m(), (1 - c[i]) * L, 1e-9);
@@ -71,16 +71,16 @@ TEST(TurnPaths, RandomTurnsAlwaysEndOnTheTargetLane) {
     const double theta = sign * ang(rng) * kPi / 180.0;
     const double heading = h0(rng);
     const Vec2 A{3.0, -4.0};
-    const Vec2 C = A + geom::unit(heading) * len(rng);
-    const double exit_heading = geom::wrap_angle(heading + theta);
-    const Vec2 E = C + geom::unit(exit_heading) * len(rng);
+    const Vec2 C = A + geometry::unit(heading) * len(rng);
+    const double exit_heading = geometry::wrap_angle(heading + theta);
+    const Vec2 E = C + geometry::unit(exit_heading) * len(rng);
     const TurnSpec t{{A, heading}, A, {E, exit_heading}, E};
     PathParams params;
     params.min_turn_radius_m = 1.0;
     params.goal_beyond_exit_m = 40.0;
     const TurnPaths tp = build_turn_paths(t, params);
-    for (const geom::Path& p : tp.candidates) expect_ends_on_target_lane(p, t, tp.goal);
-    EXPECT_NEAR(tp.zone.L_m, geom::distance(A, C), 1e-9);
+    for (const geometry::Path& p : tp.candidates) expect_ends_on_target_lane(p, t, tp.goal);
+    EXPECT_NEAR(tp.zone.L_m, geometry::distance(A, C), 1e-9);
     ++built;
   }
   EXPECT_EQ(built, 300);
@@ -110,12 +110,12 @@ TEST(TurnPaths, ACtpAtTheStartOfTheTurnGivesTheBaselinePath) {
   p.ratios = {0.0, 0.4};
   const TurnPaths tp = build_turn_paths(square_turn(), p);
   ASSERT_EQ(tp.candidates.size(), 2U);
-  const geom::Path& c0 = tp.candidates[0];
+  const geometry::Path& c0 = tp.candidates[0];
   EXPECT_NEAR(tp.ctps[0].radius_m, tp.baseline_radius_m, 1e-9);
   EXPECT_NEAR(tp.ctps[0].distance_m, 0.0, 1e-12);
   ASSERT_NEAR(c0.length_m(), tp.baseline.length_m(), 1e-9);
   for (double s = 0.0; s <= c0.length_m(); s += 0.25) {
-    EXPECT_LT(geom::distance(c0.point_at(s), tp.baseline.point_at(s)), 1e-9) << s;
+    EXPECT_LT(geometry::distance(c0.point_at(s), tp.baseline.point_at(s)), 1e-9) << s;
   }
 }
 
@@ -148,19 +148,19 @@ TEST(CriticalZone, RejectsTurnsThatDoNotMeetAhead) {
 
 TEST(RoutePath, RightAngleTurnUsesTheWidestArcThatFits) {
   // From (-1.75, 11) heading south, turning left into the eastbound lane at (11, -1.75).
-  const geom::Path p = route_path({{-1.75, 11.0}, -kPi / 2}, {{11.0, -1.75}, 0.0}, 40.0);
+  const geometry::Path p = route_path({{-1.75, 11.0}, -kPi / 2}, {{11.0, -1.75}, 0.0}, 40.0);
   EXPECT_NEAR(p.segments().front().radius_m(), 12.75, 1e-9);
   EXPECT_NEAR(p.end_pose().position.x, 51.0, 1e-9);
   EXPECT_NEAR(p.end_pose().position.y, -1.75, 1e-9);
 }
 
 TEST(RoutePath, StraightWithOffsetIsAnSBend) {
-  const geom::Path p = route_path({{-1.5, 10.0}, -kPi / 2}, {{-1.75, -10.0}, -kPi / 2}, 5.0);
+  const geometry::Path p = route_path({{-1.5, 10.0}, -kPi / 2}, {{-1.75, -10.0}, -kPi / 2}, 5.0);
   EXPECT_NEAR(p.end_pose().position.x, -1.75, 1e-9);
   EXPECT_NEAR(p.end_pose().position.y, -15.0, 1e-9);
-  EXPECT_NEAR(std::abs(geom::wrap_angle(p.end_pose().heading_rad + kPi / 2)), 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(geometry::wrap_angle(p.end_pose().heading_rad + kPi / 2)), 0.0, 1e-9);
   EXPECT_EQ(p.segments().size(), 3U);
 }
 
 }  // namespace
-}  // namespace ctp::ix
+}  // namespace ctp::intersection

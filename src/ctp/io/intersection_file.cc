@@ -11,23 +11,23 @@ namespace {
 
 /// An intersection file's `ego` section (its fields are IntersectionSpec members).
 struct EgoLaneView {
-  ix::IntersectionSpec& x;
+  intersection::IntersectionSpec& x;
   template <typename V>
   void describe(V& v) {
-    ix::EgoLaneFields::describe(v, x);
+    intersection::EgoLaneFields::describe(v, x);
   }
 };
 
-void read_arms(const YamlValue& arms, ix::IntersectionSpec& spec, FieldLocations& where) {
+void read_arms(const YamlValue& arms, intersection::IntersectionSpec& spec, FieldLocations& where) {
   arms.expect_map({"all", "north", "east", "south", "west"});
-  ix::ArmSpec base;
+  intersection::ArmSpec base;
   if (auto all = arms.find("all")) {
     where.record(*all);
     YamlParamReader::read_section(*all, base, where);
   }
-  for (ix::Arm a : ix::kArms) {
+  for (intersection::Arm a : intersection::kArms) {
     spec.arm(a) = base;
-    if (auto one = arms.find(ix::to_string(a))) {
+    if (auto one = arms.find(intersection::to_string(a))) {
       where.record(*one);
       YamlParamReader::read_section(*one, spec.arm(a), where);
     }
@@ -36,8 +36,8 @@ void read_arms(const YamlValue& arms, ix::IntersectionSpec& spec, FieldLocations
 
 }  // namespace
 
-ix::IntersectionSpec parse_intersection(const YamlValue& root) {
-  ix::IntersectionSpec spec;
+intersection::IntersectionSpec parse_intersection(const YamlValue& root) {
+  intersection::IntersectionSpec spec;
   FieldLocations where;
   where.record(root);
   YamlParamReader::read_section(root, spec, where, {"arms", "ego", "paths"});
@@ -56,7 +56,7 @@ ix::IntersectionSpec parse_intersection(const YamlValue& root) {
   }
   try {
     spec.validate(root.path());
-    const ix::Intersection check{spec};
+    const intersection::Intersection check{spec};
   } catch (const FieldError& e) {
     where.fail(e, root);
   } catch (const Error& e) {
@@ -65,33 +65,33 @@ ix::IntersectionSpec parse_intersection(const YamlValue& root) {
   return spec;
 }
 
-ix::PathParams parse_path_params(const YamlValue& p, ix::PathParams base) {
+intersection::PathParams parse_path_params(const YamlValue& p, intersection::PathParams base) {
   FieldLocations where;
   YamlParamReader::read_section(p, base, where);
   return base;
 }
 
-ix::PathParams load_path_params_file(const std::string& path, ix::PathParams base) {
+intersection::PathParams load_path_params_file(const std::string& path, intersection::PathParams base) {
   const YamlValue root = YamlValue::load_file(path);
   root.expect_map({"paths"});
   read_params(root.at("paths"), base);
   return base;
 }
 
-ix::IntersectionSpec load_intersection_file(const std::string& path) { return parse_intersection(YamlValue::load_file(path)); }
+intersection::IntersectionSpec load_intersection_file(const std::string& path) { return parse_intersection(YamlValue::load_file(path)); }
 
-std::string to_yaml(const ix::Intersection& x) {
-  const ix::IntersectionSpec& s = x.spec();
+std::string to_yaml(const intersection::Intersection& x) {
+  const intersection::IntersectionSpec& s = x.spec();
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << s.name;
-  out << YAML::Key << "traffic" << YAML::Value << std::string(ix::to_string(s.traffic));
+  out << YAML::Key << "traffic" << YAML::Value << std::string(intersection::to_string(s.traffic));
   out << YAML::Key << "stop_line_setback_m" << YAML::Value << s.stop_line_setback_m;
   out << YAML::Key << "arm_length_m" << YAML::Value << s.arm_length_m;
   out << YAML::Key << "arms" << YAML::Value << YAML::BeginMap;
-  for (ix::Arm a : ix::kArms) {
-    const ix::ArmSpec& arm = s.arm(a);
-    out << YAML::Key << std::string(ix::to_string(a)) << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (intersection::Arm a : intersection::kArms) {
+    const intersection::ArmSpec& arm = s.arm(a);
+    out << YAML::Key << std::string(intersection::to_string(a)) << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "lanes_in" << YAML::Value << arm.lanes_in;
     out << YAML::Key << "lanes_out" << YAML::Value << arm.lanes_out;
     out << YAML::Key << "lane_width_m" << YAML::Value << arm.lane_width_m;
@@ -100,7 +100,7 @@ std::string to_yaml(const ix::Intersection& x) {
   }
   out << YAML::EndMap;
   out << YAML::Key << "ego" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "approach" << YAML::Value << std::string(ix::to_string(s.ego_approach));
+  out << YAML::Key << "approach" << YAML::Value << std::string(intersection::to_string(s.ego_approach));
   out << YAML::Key << "lane" << YAML::Value << s.ego_lane;
   out << YAML::Key << "target_lane" << YAML::Value << s.ego_target_lane;
   out << YAML::EndMap;

@@ -24,37 +24,37 @@ std::string error_of(const std::string& text) {
 
 TEST(IntersectionFile, ShippedFilesLoadAndBuildPaths) {
   for (const char* name : {"default.yaml", "asymmetric.yaml", "left_hand.yaml"}) {
-    const ix::Intersection x{load_intersection_file(shipped(name))};
-    const ix::TurnPaths tp = x.ego_paths();
+    const intersection::Intersection x{load_intersection_file(shipped(name))};
+    const intersection::TurnPaths tp = x.ego_paths();
     EXPECT_EQ(tp.candidates.size(), x.spec().paths.ratios.size()) << name;
     EXPECT_FALSE(x.routes().empty());
   }
-  const ix::Intersection d{load_intersection_file(shipped("default.yaml"))};
+  const intersection::Intersection d{load_intersection_file(shipped("default.yaml"))};
   EXPECT_NEAR(d.ego_paths().zone.L_m, 12.75, 1e-12);
-  const ix::Intersection l{load_intersection_file(shipped("left_hand.yaml"))};
-  EXPECT_EQ(l.spec().traffic, ix::TrafficSide::left);
+  const intersection::Intersection l{load_intersection_file(shipped("left_hand.yaml"))};
+  EXPECT_EQ(l.spec().traffic, intersection::TrafficSide::left);
   EXPECT_LT(l.ego_paths().zone.turn_angle_rad, 0.0);
 }
 
 TEST(IntersectionFile, EmptyDocumentIsTheDefault) {
-  const ix::IntersectionSpec s = parse_intersection(YamlValue::load_string("{}", "e.yaml"));
-  EXPECT_EQ(s.arm(ix::Arm::north).lanes_in, 2);
+  const intersection::IntersectionSpec s = parse_intersection(YamlValue::load_string("{}", "e.yaml"));
+  EXPECT_EQ(s.arm(intersection::Arm::north).lanes_in, 2);
   EXPECT_EQ(s.paths.ratios.size(), 3U);
 }
 
 TEST(IntersectionFile, AllSetsEveryArmAndArmsOverride) {
   const auto s = parse_intersection(
       YamlValue::load_string("arms:\n  all: {lanes_in: 1, lanes_out: 1, lane_width_m: 3.25}\n  north: {lanes_in: 3}\n", "a.yaml"));
-  EXPECT_EQ(s.arm(ix::Arm::south).lanes_in, 1);
-  EXPECT_DOUBLE_EQ(s.arm(ix::Arm::east).lane_width_m, 3.25);
-  EXPECT_EQ(s.arm(ix::Arm::north).lanes_in, 3);
-  EXPECT_EQ(s.arm(ix::Arm::north).lanes_out, 1);
+  EXPECT_EQ(s.arm(intersection::Arm::south).lanes_in, 1);
+  EXPECT_DOUBLE_EQ(s.arm(intersection::Arm::east).lane_width_m, 3.25);
+  EXPECT_EQ(s.arm(intersection::Arm::north).lanes_in, 3);
+  EXPECT_EQ(s.arm(intersection::Arm::north).lanes_out, 1);
 }
 
 TEST(IntersectionFile, RoundTripThroughYaml) {
-  const ix::Intersection a{load_intersection_file(shipped("asymmetric.yaml"))};
-  const ix::Intersection b{parse_intersection(YamlValue::load_string(to_yaml(a), "rt.yaml"))};
-  for (ix::Arm arm : ix::kArms) EXPECT_DOUBLE_EQ(a.stop_line_m(arm), b.stop_line_m(arm));
+  const intersection::Intersection a{load_intersection_file(shipped("asymmetric.yaml"))};
+  const intersection::Intersection b{parse_intersection(YamlValue::load_string(to_yaml(a), "rt.yaml"))};
+  for (intersection::Arm arm : intersection::kArms) EXPECT_DOUBLE_EQ(a.stop_line_m(arm), b.stop_line_m(arm));
   EXPECT_DOUBLE_EQ(a.ego_paths().zone.L_m, b.ego_paths().zone.L_m);
 }
 
@@ -82,9 +82,9 @@ TEST(PathParamsFile, ReadsThePathsSectionOverTheBaseAndValidates) {
     std::ofstream(dir / name) << text;
     return (dir / name).string();
   };
-  ix::PathParams base;
+  intersection::PathParams base;
   base.conflict_distance_m = 2.0;
-  const ix::PathParams p =
+  const intersection::PathParams p =
       load_path_params_file(write("ok.yaml", "# learnt\npaths:\n  ratios: [0.3, 0.5]\n  min_turn_radius_m: 3\n"), base);
   EXPECT_EQ(p.ratios, (std::vector<double>{0.3, 0.5}));
   EXPECT_EQ(p.min_turn_radius_m, 3.0);

@@ -14,21 +14,21 @@ namespace ctp::io {
 namespace {
 
 // An arm name, or for a map site also the map's name of the approach (e.g. "N2").
-ix::Arm parse_approach(const YamlValue& a, const ix::IntersectionSpec& x) {
+intersection::Arm parse_approach(const YamlValue& a, const intersection::IntersectionSpec& x) {
   const std::string t = a.as_string();
   if (x.site) {
-    for (ix::Arm arm : ix::kArms) {
+    for (intersection::Arm arm : intersection::kArms) {
       if (!x.site->arm_names[static_cast<int>(arm)].empty() && x.site->arm_names[static_cast<int>(arm)] == t) return arm;
     }
   }
   try {
-    return ix::parse_arm(t, a.where());
+    return intersection::parse_arm(t, a.where());
   } catch (const InvalidInputError& e) {
     if (!x.site) throw;
     std::string names;
-    for (ix::Arm arm : ix::kArms) {
+    for (intersection::Arm arm : intersection::kArms) {
       const std::string& n = x.site->arm_names[static_cast<int>(arm)];
-      if (!n.empty()) names += (names.empty() ? "" : ", ") + n + " (" + std::string(ix::to_string(arm)) + ")";
+      if (!n.empty()) names += (names.empty() ? "" : ", ") + n + " (" + std::string(intersection::to_string(arm)) + ")";
     }
     throw InvalidInputError(std::string(e.what()) + "; or an approach of the map, named by its direction of travel: " + names);
   }
@@ -67,7 +67,7 @@ std::string expand_variables(const std::string& text, const std::string& where) 
 }
 
 // intersection: {map: FILE.osm, movement: S>E}: a left-turn movement of a Lanelet2 map.
-ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir) {
+intersection::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir) {
   x.expect_map({"map", "movement", "route_beyond_m"});
   const YamlValue m = x.at("map");
   std::filesystem::path f = expand_variables(m.as_string(), m.where());
@@ -84,14 +84,14 @@ ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::strin
   } catch (const InvalidInputError& e) {
     x.fail(e.what());
   }
-  ix::IntersectionSpec spec;
+  intersection::IntersectionSpec spec;
   spec.name = f.filename().string() + " " + ms.movement;
   spec.ego_approach = ms.ego_arm;
   spec.site = ms.site;
   return spec;
 }
 
-ix::IntersectionSpec parse_intersection_entry(const YamlValue& x, const std::string& base_dir) {
+intersection::IntersectionSpec parse_intersection_entry(const YamlValue& x, const std::string& base_dir) {
   if (x.is_map() && x.find("map")) return parse_map_intersection(x, base_dir);
   if (x.is_map()) return parse_intersection(x);
   std::filesystem::path f = x.as_string();
@@ -102,7 +102,7 @@ ix::IntersectionSpec parse_intersection_entry(const YamlValue& x, const std::str
 
 namespace {
 
-sim::OncomingSpec read_oncoming(const YamlValue& v, const ix::IntersectionSpec& x, FieldLocations& where) {
+sim::OncomingSpec read_oncoming(const YamlValue& v, const intersection::IntersectionSpec& x, FieldLocations& where) {
   // An empty list item (a stray "-") is more likely a slip than a wish for a default vehicle.
   if (v.is_null()) v.fail("an empty list item; expected a vehicle's fields ({} for every default)");
   where.record(v);
@@ -151,7 +151,7 @@ void validate_scenario(const eval::Scenario& s) {
   s.budget.validate("planner.budget");
   s.world.validate("run");
   s.intersection.paths.validate("planner");
-  const ix::Intersection x{s.intersection};
+  const intersection::Intersection x{s.intersection};
   (void)x.ego_paths();
   for (std::size_t i = 0; i < s.oncoming.size(); ++i) {
     const auto& o = s.oncoming[i];

@@ -21,13 +21,13 @@ eval::Scenario load_scenario_file(const std::string& path);
 std::string expand_variables(const std::string& text, const std::string& where);
 
 /// `intersection: {map: FILE.osm, movement: S>E, route_beyond_m: 30}`: a left-turn movement of a
-/// Lanelet2 map as an intersection (ix::IntersectionSpec::site); `map` may hold ${VAR} references
+/// Lanelet2 map as an intersection (intersection::IntersectionSpec::site); `map` may hold ${VAR} references
 /// and is taken relative to `base_dir`. Errors name the file, line and field.
-ix::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir);
+intersection::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir);
 
 /// An `intersection:` entry of a scenario or sweep file: a file name, a map movement or an inline
 /// intersection.
-ix::IntersectionSpec parse_intersection_entry(const YamlValue& x, const std::string& base_dir);
+intersection::IntersectionSpec parse_intersection_entry(const YamlValue& x, const std::string& base_dir);
 
 /// Reads a `planner:` section (also used by sweep files) into `s.planner`, `s.budget` and (for
 /// `ratios` and `paths_file`) `s.intersection.paths`, recording where each field was; `base_dir`

@@ -60,7 +60,7 @@ run: {seed: 3, time_limit_s: 40}
 )");
   const eval::Scenario s = load_scenario_file(p.string());
   ASSERT_NE(s.intersection.site, nullptr);
-  EXPECT_EQ(s.intersection.ego_approach, ix::Arm::south);
+  EXPECT_EQ(s.intersection.ego_approach, intersection::Arm::south);
   const sim::EpisodeResult r = eval::run_scenario(s);
   EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal);
   EXPECT_FALSE(r.metrics.too_close) << r.metrics.min_distance_m.value_or(-1.0);
@@ -95,8 +95,8 @@ planner: {budget: {iterations: 50}}
 )");
   const eval::Scenario s = load_scenario_file(p.string());
   ASSERT_EQ(s.oncoming.size(), 2u);
-  EXPECT_EQ(s.oncoming[0].approach, ix::Arm::north);  // the southbound approach comes from the north
-  EXPECT_EQ(s.oncoming[1].approach, ix::Arm::east);   // the westbound one from the east
+  EXPECT_EQ(s.oncoming[0].approach, intersection::Arm::north);  // the southbound approach comes from the north
+  EXPECT_EQ(s.oncoming[1].approach, intersection::Arm::east);   // the westbound one from the east
 }
 
 TEST(MapScenario, BadMapReferencesAreClearErrors) {

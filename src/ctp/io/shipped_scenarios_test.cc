@@ -76,9 +76,9 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
     double gap = 0.0;
     for (int i = 0; i < n; ++i) {
       sim::OncomingSpec o;
-      o.approach = ix::Arm::north;
+      o.approach = intersection::Arm::north;
       o.lane = 0;
-      o.intention = ix::kIntentions[rng.below(3)];
+      o.intention = intersection::kIntentions[rng.below(3)];
       o.speed_mps = 5.0 + 7.0 * rng.uniform();
       gap += 5.0 + 35.0 * rng.uniform();
       o.distance_m = gap;

@@ -90,7 +90,7 @@ void read_scenarios(const YamlValue& sc, SweepSpec& s, const std::string& base_d
   YamlParamReader::read_section(sc, sp, where, {"intersections", "approach"});
   read_intersections(sc, s, base_dir);
   if (auto a = sc.find("approach")) {
-    if (a->as_string() != "opposite") sp.approach = ix::parse_arm(a->as_string(), a->where() + " (or opposite)");
+    if (a->as_string() != "opposite") sp.approach = intersection::parse_arm(a->as_string(), a->where() + " (or opposite)");
   }
   if (!(sp.appear_s < s.base.world.time_limit_s)) {
     const auto a = sc.find("appear_s");
@@ -99,11 +99,11 @@ void read_scenarios(const YamlValue& sc, SweepSpec& s, const std::string& base_d
   // Every intersection must hold the oncoming routes the space asks for.
   for (std::size_t i = 0; i < sp.intersections.size(); ++i) {
     try {
-      const ix::Intersection x{sp.intersections[i]};
+      const intersection::Intersection x{sp.intersections[i]};
       (void)x.ego_paths();
-      const ix::Arm from = sp.approach ? *sp.approach : ix::Intersection::exit_arm(sp.intersections[i].ego_approach, ix::Intention::straight);
+      const intersection::Arm from = sp.approach ? *sp.approach : intersection::Intersection::exit_arm(sp.intersections[i].ego_approach, intersection::Intention::straight);
       if (from == sp.intersections[i].ego_approach) throw InvalidInputError("approach: that is the ego's own approach");
-      for (ix::Intention it : ix::kIntentions) (void)x.route_from(from, 0, it);
+      for (intersection::Intention it : intersection::kIntentions) (void)x.route_from(from, 0, it);
     } catch (const Error& e) {
       sc.fail("intersection '" + sp.intersection_names[i] + "': " + e.what());
     }

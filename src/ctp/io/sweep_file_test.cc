@@ -154,13 +154,13 @@ TEST(Sweep, MapMovementsWithTheOppositeApproach) {
                            "planner: {budget: {iterations: 100}}\n";
   const SweepSpec s = parse_sweep(io::YamlValue::load_string(text, "maps.yaml"), dir.string());
   ASSERT_EQ(s.num_episodes(), 2u);
-  std::set<ix::Arm> ego_arms;
+  std::set<intersection::Arm> ego_arms;
   for (std::size_t i = 0; i < s.num_episodes(); ++i) {
     const EpisodeSpec e = make_episode(s, i);
     ASSERT_NE(e.scenario_def.intersection.site, nullptr);
-    const ix::Arm ego = e.scenario_def.intersection.ego_approach;
+    const intersection::Arm ego = e.scenario_def.intersection.ego_approach;
     ego_arms.insert(ego);
-    EXPECT_EQ(e.scenario_def.oncoming.at(0).approach, ix::Intersection::exit_arm(ego, ix::Intention::straight));
+    EXPECT_EQ(e.scenario_def.oncoming.at(0).approach, intersection::Intersection::exit_arm(ego, intersection::Intention::straight));
     const sim::EpisodeResult r = eval::run_scenario(e.scenario_def);
     EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal) << e.intersection;
     EXPECT_FALSE(r.metrics.too_close) << e.intersection;
@@ -168,7 +168,7 @@ TEST(Sweep, MapMovementsWithTheOppositeApproach) {
   EXPECT_EQ(ego_arms.size(), 2u);  // two movements from two approaches: two opposite arms
   // A fixed arm that is the ego's own approach of one movement is an error naming the intersection.
   std::string bad = text;
-  bad.replace(bad.find("  intentions"), 0, "  approach: " + std::string(ix::to_string(*ego_arms.begin())) + "\n");
+  bad.replace(bad.find("  intentions"), 0, "  approach: " + std::string(intersection::to_string(*ego_arms.begin())) + "\n");
   EXPECT_THROW(parse_sweep(io::YamlValue::load_string(bad, "maps.yaml"), dir.string()), InvalidInputError);
   fs::remove_all(dir);
 }

@@ -7,11 +7,11 @@
 #include "ctp/leftturn/planner.h"
 #include "ctp/scene/agent.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 class PomdpAgent : public scene::Agent {
  public:
-  PomdpAgent(const ix::Intersection& x, PlannerParams params, pomdp::Budget budget, std::string name = "pomdp");
+  PomdpAgent(const intersection::Intersection& x, PlannerParams params, pomdp::Budget budget, std::string name = "pomdp");
   scene::Decision decide(const scene::Perception& input) override { return planner_.step(input, budget_); }
   std::string name() const override { return name_; }
   const Planner& planner() const { return planner_; }
@@ -22,4 +22,4 @@ class PomdpAgent : public scene::Agent {
   std::string name_;
 };
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -5,7 +5,7 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 IntentionFilter::IntentionFilter(FilterParams params) : params_(params) { params_.validate(); }
 
@@ -33,7 +33,7 @@ void normalise(std::array<double, scene::kNumIntentions>& p, const scene::OtherV
 }
 }  // namespace
 
-void IntentionFilter::add(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior) {
+void IntentionFilter::add(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior) {
   if (i != size()) throw Error("intention filter: vehicles must be added in scene order");
   const scene::OtherVehicle& v = scene.other(i);
   VehicleTrack t;
@@ -48,7 +48,7 @@ void IntentionFilter::add(const scene::Scene& scene, int i, geom::Vec2 xy, doubl
   tracks_.push_back(t);
 }
 
-void IntentionFilter::update(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s) {
+void IntentionFilter::update(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, double dt_s) {
   VehicleTrack& t = tracks_.at(static_cast<std::size_t>(i));
   const scene::OtherVehicle& v = scene.other(i);
   const double n_possible = static_cast<double>(std::count(v.possible.begin(), v.possible.end(), true));
@@ -58,7 +58,7 @@ void IntentionFilter::update(const scene::Scene& scene, int i, geom::Vec2 xy, do
     const auto ku = static_cast<std::size_t>(k);
     if (!v.possible[ku]) continue;
     const double seed = t.s_m[ku] + 0.5 * (t.v_mps + v_mps) * dt_s;
-    const geom::FrenetPoint f = v.routes[ku].to_frenet(xy, seed, 3.0 + 2.0 * v_mps * dt_s);
+    const geometry::FrenetPoint f = v.routes[ku].to_frenet(xy, seed, 3.0 + 2.0 * v_mps * dt_s);
     t.s_m[ku] = f.s_m;
     loglik[ku] = -0.5 * (f.d_m / params_.lateral_sigma_m) * (f.d_m / params_.lateral_sigma_m);
     best = std::max(best, loglik[ku]);
@@ -86,4 +86,4 @@ double IntentionFilter::approach_s_m(int i) const {
   return t.s_m[k];
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -12,7 +12,7 @@
 #include "ctp/common/params.h"
 #include "ctp/scene/scene.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 struct FilterParams {
   double lateral_sigma_m = 0.5;  ///< spread of the observed position around a route
@@ -35,7 +35,7 @@ struct VehicleTrack {
   std::array<double, scene::kNumIntentions> p{};    ///< belief over intentions (sums to 1 over possible ones)
   std::array<double, scene::kNumIntentions> s_m{};  ///< arc length on each route
   double v_mps = 0.0;
-  geom::Vec2 position;
+  geometry::Vec2 position;
 };
 
 class IntentionFilter {
@@ -43,9 +43,9 @@ class IntentionFilter {
   explicit IntentionFilter(FilterParams params = {});
   /// Starts tracking scene vehicle `i` (its index must be the next one), with `prior` over the
   /// possible intentions (renormalised).
-  void add(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior);
+  void add(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior);
   /// Folds one observation of vehicle `i` in, `dt_s` after the previous one.
-  void update(const scene::Scene& scene, int i, geom::Vec2 xy, double v_mps, double dt_s);
+  void update(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, double dt_s);
   /// Makes the belief of vehicle i certain of intention k (an oracle's knowledge).
   void set_certain(int i, int k);
   const VehicleTrack& track(int i) const { return tracks_[static_cast<std::size_t>(i)]; }
@@ -58,4 +58,4 @@ class IntentionFilter {
   std::vector<VehicleTrack> tracks_;
 };
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

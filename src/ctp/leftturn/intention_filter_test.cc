@@ -2,16 +2,16 @@
 
 #include <gtest/gtest.h>
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 namespace {
 
 TEST(IntentionFilter, StaysAtThePriorWhileApproachingThenResolves) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene scene(x, scene::PathFamily::ctp);
-  const int i = scene.add_vehicle(ix::Arm::north, 0);
+  const int i = scene.add_vehicle(intersection::Arm::north, 0);
   for (int truth = 0; truth < scene::kNumIntentions; ++truth) {
     IntentionFilter f;
-    const geom::Path& route = scene.other(i).routes[static_cast<std::size_t>(truth)];
+    const geometry::Path& route = scene.other(i).routes[static_cast<std::size_t>(truth)];
     double s = -30.0;
     const double v = 8.0;
     f.add(scene, i, route.point_at(s), v, {1.0, 1.0, 1.0});
@@ -30,13 +30,13 @@ TEST(IntentionFilter, StaysAtThePriorWhileApproachingThenResolves) {
 }
 
 TEST(IntentionFilter, FollowsAChangeOfMind) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene scene(x, scene::PathFamily::ctp);
-  const int i = scene.add_vehicle(ix::Arm::north, 0);
+  const int i = scene.add_vehicle(intersection::Arm::north, 0);
   IntentionFilter f;
   f.add(scene, i, scene.other(i).routes[2].point_at(-20.0), 6.0, {0.05, 0.05, 0.9});  // confident: right
   double s = -20.0;
-  const geom::Path& straight = scene.other(i).routes[1];
+  const geometry::Path& straight = scene.other(i).routes[1];
   for (int k = 0; k < 12; ++k) {
     s += 3.0;
     f.update(scene, i, straight.point_at(s), 6.0, 0.5);
@@ -45,4 +45,4 @@ TEST(IntentionFilter, FollowsAChangeOfMind) {
 }
 
 }  // namespace
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -10,7 +10,7 @@
 #include "ctp/leftturn/policies.h"
 #include "ctp/scene/kinematics.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 using scene::speed_after;
 using scene::travel;
@@ -181,8 +181,8 @@ void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
 bool Model::too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask) const {
   // The ego's heading only once some vehicle is within the bounding circles (most checks end
   // before: the footprint's tangent was a seventh of a sweep's time).
-  const geom::Vec2 centre = scene_->ego_point(s.path, s.ego_s_m);
-  std::optional<geom::Footprint> ego;
+  const geometry::Vec2 centre = scene_->ego_point(s.path, s.ego_s_m);
+  std::optional<geometry::Footprint> ego;
   const double re = scene_->ego_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle_at(s, i, t_steps);
@@ -191,22 +191,22 @@ bool Model::too_close(const State& s, double t_steps, double margin_m, const Int
     for (int k = 0; k < scene::kNumIntentions; ++k) {
       if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
       const auto& table = ov.tables[static_cast<std::size_t>(k)];
-      const geom::Vec2 c = table.point_at(o.s_m);
+      const geometry::Vec2 c = table.point_at(o.s_m);
       if ((c - centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
       if (!ego) ego = scene_->ego_footprint(s.path, s.ego_s_m);
-      const geom::Footprint f{c, table.tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
-      if (geom::distance(*ego, f) < margin_m) return true;
+      const geometry::Footprint f{c, table.tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
+      if (geometry::distance(*ego, f) < margin_m) return true;
     }
   }
   return false;
 }
 
 double Model::clearance_m(const State& s) const {
-  const geom::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
+  const geometry::Footprint ego = scene_->ego_footprint(s.path, s.ego_s_m);
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState o = vehicle(s, i);
-    best = std::min(best, geom::distance(ego, scene_->other_footprint(i, o.intention, o.s_m)));
+    best = std::min(best, geometry::distance(ego, scene_->other_footprint(i, o.intention, o.s_m)));
   }
   return best;
 }
@@ -293,7 +293,7 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
 }
 
 double Model::march_reward(int path, double s_m) const {
-  const geom::Vec2 m = scene_->marching_xy(scene_->ego_point(path, s_m));
+  const geometry::Vec2 m = scene_->marching_xy(scene_->ego_point(path, s_m));
   return params_.reward.march_y * m.y + params_.reward.march_x * m.x;
 }
 
@@ -322,7 +322,7 @@ Observation Model::observe(const State& s) const {
   o.n_others = static_cast<std::uint8_t>(scene_->num_others());
   for (int i = 0; i < scene_->num_others(); ++i) {
     const OtherState v = vehicle(s, i);
-    const geom::Vec2 p = scene_->other(i).tables[v.intention].point_at(v.s_m);
+    const geometry::Vec2 p = scene_->other(i).tables[v.intention].point_at(v.s_m);
     o.others[static_cast<std::size_t>(i)] = {p.x, p.y, v.v_mps, v.s_m >= 0.0};
   }
   return o;
@@ -396,4 +396,4 @@ double Model::heuristic(const State& s) const {
   return best;
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

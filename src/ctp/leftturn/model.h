@@ -15,7 +15,7 @@
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 /// Reward weights (paper, Section III.C): R = R_c + R_g + R_v + R_m + R_r, plus a comfort term.
 /// Up to 1e12 in size: returns summed over a tree stay far from overflow and precision loss.
@@ -97,7 +97,7 @@ enum class Status : std::uint8_t { running = 0, goal = 1, collision = 2 };
 struct OtherState {
   float s_m = 0.0F;    ///< single precision keeps states small (the tree stores one per history step)
   float v_mps = 0.0F;
-  std::uint8_t intention = 1;  ///< index into ix::kIntentions
+  std::uint8_t intention = 1;  ///< index into intersection::kIntentions
   bool operator==(const OtherState&) const = default;
 };
 
@@ -149,7 +149,7 @@ struct RootBelief {
   std::array<Vehicle, scene::kMaxOthers> others{};
 };
 
-/// Per vehicle, a bit mask of the intentions to consider (bit k: ix::scene::kNumIntentions[k]).
+/// Per vehicle, a bit mask of the intentions to consider (bit k: intersection::scene::kNumIntentions[k]).
 using IntentionMask = std::array<std::uint8_t, scene::kMaxOthers>;
 
 /// How the planner's safety checks may move the other vehicles besides the model's constant
@@ -175,8 +175,8 @@ struct ActionParts {
 
 class Model {
  public:
-  using State = lt::State;
-  using Observation = lt::Observation;
+  using State = leftturn::State;
+  using Observation = leftturn::Observation;
 
   /// `scene` and `belief` must outlive the model; the belief is read by sample_initial and
   /// generate_particles (the planner updates it before each real step).
@@ -256,4 +256,4 @@ class Model {
   const RootBelief* belief_;
 };
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -10,17 +10,17 @@
 
 #include "ctp/common/error.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 namespace {
 
 struct Fixture {
-  ix::Intersection x{ix::IntersectionSpec{}};
+  intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene scene{x, scene::PathFamily::ctp};
   RootBelief belief{};
   Model model{scene, ModelParams{}, &belief};
 
   Fixture() {
-    scene.add_vehicle(ix::Arm::north, 0);
+    scene.add_vehicle(intersection::Arm::north, 0);
     // Mutating the scene after the model was built is fine: the model holds a pointer.
   }
   State state(double ego_s, double ego_v, double other_s, double other_v, int intention) const {
@@ -332,7 +332,7 @@ TEST(LeftTurnModel, AnEgoStoppedAtARegionsEdgeWaitsThere) {
   Fixture f;
   const auto& regions = f.scene.other(0).conflicts[0][static_cast<std::size_t>(kStraight)];
   ASSERT_FALSE(regions.empty());
-  const ix::ConflictRegion& c = regions.front();
+  const intersection::ConflictRegion& c = regions.front();
   for (double gap : {0.05, 0.0505, 0.0495, 0.045, 0.041}) {  // at the stop point, and within its tolerance either side
     State s = f.state(c.ego_s.begin_m - gap, 0.0, c.other_s.begin_m - 6.0, 10.0, kStraight);
     s.path = 0;
@@ -447,13 +447,13 @@ TEST(ModelParams, BadValuesNameTheField) {
 }
 
 }  // namespace
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 namespace {
 
 TEST(LeftTurnModel, AVehicleThatAppearsLaterIsImplicitInOlderStates) {
-  ix::Intersection x{ix::IntersectionSpec{}};
+  intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene scene(x, scene::PathFamily::ctp);
   RootBelief belief;
   belief.ego_s_m = -20.0;
@@ -464,7 +464,7 @@ TEST(LeftTurnModel, AVehicleThatAppearsLaterIsImplicitInOlderStates) {
   for (int i = 0; i < 300; ++i) states.push_back(model.sample_initial(rng));
   const State before = model.next_state(states[0], model.encode(4, false), rng);
   // A vehicle appears on the north arm at decision step 0, 30 m out at 8 m/s.
-  const int id = scene.add_vehicle(ix::Arm::north, 0);
+  const int id = scene.add_vehicle(intersection::Arm::north, 0);
   scene.set_appearance(id, 0, -30.0, 8.0, {1.0, 1.0, 1.0});
   // Stored states and transitions are unchanged...
   EXPECT_EQ(model.next_state(states[0], model.encode(4, false), rng), before);
@@ -488,4 +488,4 @@ TEST(LeftTurnModel, AVehicleThatAppearsLaterIsImplicitInOlderStates) {
 }
 
 }  // namespace
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -9,7 +9,7 @@
 #include "ctp/pomdp/abt.h"
 #include "ctp/pomdp/pomcp.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 pomdp::AbtParams PlannerParams::default_abt() {
   pomdp::AbtParams p;
@@ -58,7 +58,7 @@ PlannerParams validated(PlannerParams p) {
   return p;
 }
 
-std::unique_ptr<scene::Scene> make_scene(const ix::Intersection& x, const PlannerParams& p) {
+std::unique_ptr<scene::Scene> make_scene(const intersection::Intersection& x, const PlannerParams& p) {
   auto s = std::make_unique<scene::Scene>(x, p.paths, p.ego_size, speed_limits(p.model), p.model.safe_distance_m + 0.3);
   if (p.precompute_lanes) s->precompute_lanes();
   return s;
@@ -66,7 +66,7 @@ std::unique_ptr<scene::Scene> make_scene(const ix::Intersection& x, const Planne
 
 }  // namespace
 
-Planner::Planner(const ix::Intersection& intersection, PlannerParams params)
+Planner::Planner(const intersection::Intersection& intersection, PlannerParams params)
     : params_(validated(std::move(params))),
       scene_(make_scene(intersection, params_)),
       model_(std::make_unique<Model>(*scene_, params_.model, &belief_)),
@@ -303,4 +303,4 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   return d;
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -23,7 +23,7 @@
 #include "ctp/scene/agent.h"
 #include "ctp/scene/scene.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 enum class SolverKind { abt, pomcp };
 inline constexpr NamedValue<SolverKind> kSolverKindNames[] = {{SolverKind::abt, "abt"}, {SolverKind::pomcp, "pomcp"}};
@@ -141,7 +141,7 @@ scene::SpeedLimits speed_limits(const ModelParams& m);
 class Planner {
  public:
   /// Throws InvalidInputError / GeometryError for bad parameters or geometry.
-  Planner(const ix::Intersection& intersection, PlannerParams params);
+  Planner(const intersection::Intersection& intersection, PlannerParams params);
   ~Planner();
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
@@ -192,4 +192,4 @@ class Planner {
   pomdp::Action last_action_ = pomdp::kNoAction;
 };
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -5,7 +5,7 @@
 #include "ctp/common/error.h"
 #include "ctp/scene/kinematics.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 namespace {
 
 /// Moves the ego over one decision step as the model and the world do (scene::travel: exact when it
@@ -24,7 +24,7 @@ scene::Perception input(double ego_s, double ego_v, int path, const scene::Scene
   if (scene_for_routes != nullptr) {
     scene::PerceivedVehicle v;
     v.id = 7;
-    v.approach = ix::Arm::north;
+    v.approach = intersection::Arm::north;
     v.lane = 0;
     v.position = scene_for_routes->other(0).routes[static_cast<std::size_t>(intention)].point_at(other_s);
     v.speed_mps = 8.0;
@@ -34,9 +34,9 @@ scene::Perception input(double ego_s, double ego_v, int path, const scene::Scene
 }
 
 TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   auto run = [&] {
     PlannerParams p;
     p.seed = 5;
@@ -61,9 +61,9 @@ TEST(Planner, SameSeedAndIterationsGiveTheSameDecisions) {
 // keeps every intention avoidable. The shield then takes the action safe under the largest share
 // of the belief, and reports that share.
 TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   int trapped = 0;
   for (double ego_s : {-3.0, -1.0, 1.0, 3.0}) {
     for (double ego_v : {6.0, 8.0}) {
@@ -99,9 +99,9 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
 // some configurations of a vehicle that could reach the conflict sooner by speeding up, an action
 // passes only with it off.
 TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   int removed = 0;
   for (double ego_s : {-4.0, -1.0, 2.0}) {
     for (double other_s : {-30.0, -24.0, -18.0}) {
@@ -142,9 +142,9 @@ TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
 // ego alternated between braking hard and speeding up. Among plans of equal share it keeps the one
 // it chose (it alternated between a yielding and a going plan of the same share, in the way of both).
 TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::baseline);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   PlannerParams p;
   p.paths = scene::PathFamily::baseline;
   p.seed = 3;
@@ -184,9 +184,9 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
 }
 
 TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   auto run = [&](bool precompute) {
     PlannerParams p;
     p.precompute_lanes = precompute;
@@ -203,9 +203,9 @@ TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
 }
 
 TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   int acted = 0;
   // Over a few seeded episodes: in one of them the best value may always be the nearest.
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -263,9 +263,9 @@ TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
 // decision reports holding (never a braking command it cannot carry out), and that action is the
 // one the tree knows: each next step moves the root to a kept child.
 TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   PlannerParams p;
   p.seed = 3;
   Planner planner(x, p);
@@ -291,9 +291,9 @@ TEST(Planner, AWaitingEgoReportsHoldingAndKeepsItsTree) {
 // An oracle of limited foresight: told the true intention from `told_within_m` before the stop
 // line on, and until then believing exactly what a planner told nothing believes.
 TEST(Planner, AnOracleOfLimitedForesightIsToldOnlyWithinItsDistance) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   for (double within : {0.0, 12.0, 25.0}) {
     for (int truth = 0; truth < scene::kNumIntentions; ++truth) {
       PlannerParams told;
@@ -303,7 +303,7 @@ TEST(Planner, AnOracleOfLimitedForesightIsToldOnlyWithinItsDistance) {
       int told_steps = 0;
       for (double other_s = -40.0; other_s <= 4.0; other_s += 4.0) {
         scene::Perception in = input(-30.0, 0.0, -1, &probe, other_s, truth);
-        in.others[0].true_intention = ix::kIntentions[static_cast<std::size_t>(truth)];
+        in.others[0].true_intention = intersection::kIntentions[static_cast<std::size_t>(truth)];
         const PlannerDecision da = a.step(in, {50, 0.0});
         const PlannerDecision db = b.step(in, {50, 0.0});
         if (other_s >= -within) {
@@ -330,9 +330,9 @@ TEST(Planner, AnOracleOfLimitedForesightIsToldOnlyWithinItsDistance) {
 }
 
 TEST(Planner, ReportsBeliefsAndRootValues) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   const PlannerParams params;
   Planner planner(x, params);
   const PlannerDecision d = planner.step(input(-20.0, 6.0, -1, &probe, -30.0, 1), {500, 0.0});
@@ -345,9 +345,9 @@ TEST(Planner, ReportsBeliefsAndRootValues) {
 }
 
 TEST(Planner, TinyTimeBudgetStillAnswers) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   const PlannerParams params;
   Planner planner(x, params);
   const PlannerDecision d = planner.step(input(-20.0, 6.0, -1, &probe, -30.0, 1), {0, 0.01});
@@ -356,9 +356,9 @@ TEST(Planner, TinyTimeBudgetStillAnswers) {
 }
 
 TEST(Planner, RepairsTheTreeWhenAVehicleAppears) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(ix::Arm::north, 0);
+  probe.add_vehicle(intersection::Arm::north, 0);
   const PlannerParams params;
   Planner planner(x, params);
   PlannerDecision d = planner.step(input(-25.0, 6.0, -1, nullptr, 0.0, 0), {800, 0.0});
@@ -373,4 +373,4 @@ TEST(Planner, RepairsTheTreeWhenAVehicleAppears) {
 }
 
 }  // namespace
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -6,7 +6,7 @@
 
 #include "ctp/scene/kinematics.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 using scene::speed_after;
 using scene::travel;
@@ -56,7 +56,7 @@ void for_each_region(const Model& m, const State& s, const IntentionMask* mask, 
     const OtherState o = m.vehicle(s, i);
     for (int k = 0; k < scene::kNumIntentions; ++k) {
       if (!considered(mask, i, k, o)) continue;
-      for (const ix::ConflictRegion& c : sc.other(i).conflicts[path][static_cast<std::size_t>(k)]) f(o, c);
+      for (const intersection::ConflictRegion& c : sc.other(i).conflicts[path][static_cast<std::size_t>(k)]) f(o, c);
     }
   }
 }
@@ -80,7 +80,7 @@ double first_stop(const Model& m, const State& s, const IntentionMask* mask) {
   constexpr double kGap_s = 1.5;
   const double v = s.ego_v_mps;
   double stop_at = std::numeric_limits<double>::infinity();
-  for_each_region(m, s, mask, [&](const OtherState& o, const ix::ConflictRegion& c) {
+  for_each_region(m, s, mask, [&](const OtherState& o, const intersection::ConflictRegion& c) {
     if (s.ego_s_m >= c.ego_s.end_m) return;          // the ego is past this region
     if (o.s_m >= c.other_s.end_m) return;            // the other vehicle has cleared it
     const double t_other = o.s_m >= c.other_s.begin_m ? 0.0
@@ -109,7 +109,7 @@ double first_stop(const Model& m, const State& s, const IntentionMask* mask) {
 double out_of_regions(const Model& m, const State& s, const IntentionMask* mask, double stop_at) {
   for (bool moved = true; moved;) {
     moved = false;
-    for_each_region(m, s, mask, [&](const OtherState& o, const ix::ConflictRegion& c) {
+    for_each_region(m, s, mask, [&](const OtherState& o, const intersection::ConflictRegion& c) {
       if (o.s_m >= c.other_s.end_m) return;
       if (stop_at > c.ego_s.begin_m - kEdgeGap_m + kEdgeTol_m && stop_at < c.ego_s.end_m) {
         stop_at = c.ego_s.begin_m - kEdgeGap_m;
@@ -155,4 +155,4 @@ pomdp::Action yield_action(const Model& m, const State& s, const IntentionMask* 
   return stop_before(m, s, stop_at);
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

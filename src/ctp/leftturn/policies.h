@@ -6,7 +6,7 @@
 
 #include "ctp/leftturn/model.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 /// The going policy: commit and accelerate towards v_ref (within the comfort limit), braking early
 /// enough for the arc ahead.
@@ -18,4 +18,4 @@ pomdp::Action go_action(const Model& m, const State& s);
 /// each vehicle's intention in `s`.
 pomdp::Action yield_action(const Model& m, const State& s, const IntentionMask* mask = nullptr);
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

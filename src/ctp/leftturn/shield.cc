@@ -5,7 +5,7 @@
 
 #include "ctp/leftturn/policies.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 bool avoidable(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
                const OtherMotion* motion) {
@@ -234,4 +234,4 @@ void Shield::executed(pomdp::Action act, bool no_safe_action) {
   if (!trapped_plan_.empty()) trapped_plan_[0] = act;  // the plan's first action, as executed
 }
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -17,7 +17,7 @@
 #include "ctp/leftturn/model.h"
 #include "ctp/pomdp/search_types.h"
 
-namespace ctp::lt {
+namespace ctp::leftturn {
 
 struct ShieldParams {
   bool enabled = true;
@@ -97,7 +97,7 @@ class Shield {
   /// under every motion the shield predicts.
   bool is_safe(pomdp::Action a) const { return holds(&avoidable, a); }
   /// True if the way is clear after `a` whatever every vehicle intends, under every motion.
-  bool clear_whatever_intended(pomdp::Action a) const { return holds(&lt::clear_to_go, a); }
+  bool clear_whatever_intended(pomdp::Action a) const { return holds(&leftturn::clear_to_go, a); }
   /// The share of the belief (over the `hypotheses` most probable joint intention hypotheses)
   /// under which `a` leaves a plan that avoids every vehicle.
   double safe_share(pomdp::Action a) const;
@@ -152,4 +152,4 @@ class Shield {
   std::vector<pomdp::Action> trapped_plan_;
 };
 
-}  // namespace ctp::lt
+}  // namespace ctp::leftturn

@@ -14,12 +14,12 @@
 namespace ctp::maps {
 namespace {
 
-using geom::Vec2;
+using geometry::Vec2;
 
 constexpr double kPi = std::numbers::pi;
 
 bool same_point(std::int64_t id_a, Vec2 a, std::int64_t id_b, Vec2 b, double tol) {
-  return id_a == id_b || geom::distance(a, b) <= tol;
+  return id_a == id_b || geometry::distance(a, b) <= tol;
 }
 
 /// Direction of a polyline over its first (from_start) or last `window_m` metres.
@@ -30,7 +30,7 @@ double polyline_heading(const std::vector<Vec2>& line, bool from_start, double w
     Vec2 b = line[1];
     for (std::size_t i = 1; i < line.size(); ++i) {
       b = line[i];
-      if (geom::distance(a, b) >= window_m) break;
+      if (geometry::distance(a, b) >= window_m) break;
     }
     return std::atan2(b.y - a.y, b.x - a.x);
   }
@@ -38,13 +38,13 @@ double polyline_heading(const std::vector<Vec2>& line, bool from_start, double w
   Vec2 a = line[line.size() - 2];
   for (std::size_t i = line.size() - 1; i-- > 0;) {
     a = line[i];
-    if (geom::distance(a, b) >= window_m) break;
+    if (geometry::distance(a, b) >= window_m) break;
   }
   return std::atan2(b.y - a.y, b.x - a.x);
 }
 
 std::string compass(double heading_rad) {
-  const double h = geom::wrap_angle(heading_rad);
+  const double h = geometry::wrap_angle(heading_rad);
   if (std::abs(h) <= kPi / 4) return "E";
   if (h > kPi / 4 && h < 3 * kPi / 4) return "N";
   if (h < -kPi / 4 && h > -3 * kPi / 4) return "S";
@@ -76,8 +76,8 @@ std::vector<RoadEnd> group_gates(const std::vector<Gate>& gates, const JunctionP
   UnionFind uf(gates.size());
   for (std::size_t i = 0; i < gates.size(); ++i) {
     for (std::size_t j = i + 1; j < gates.size(); ++j) {
-      if (std::abs(geom::wrap_angle(gates[i].heading_rad - gates[j].heading_rad)) <= p.approach_heading_tolerance_rad &&
-          geom::distance(gates[i].centre, gates[j].centre) <= p.approach_gap_m) {
+      if (std::abs(geometry::wrap_angle(gates[i].heading_rad - gates[j].heading_rad)) <= p.approach_heading_tolerance_rad &&
+          geometry::distance(gates[i].centre, gates[j].centre) <= p.approach_gap_m) {
         uf.unite(static_cast<int>(i), static_cast<int>(j));
       }
     }
@@ -107,7 +107,7 @@ std::vector<RoadEnd> group_gates(const std::vector<Gate>& gates, const JunctionP
 }
 
 /// Lateral position of p to the left of the line through `origin` with heading h.
-double left_offset(Vec2 p, Vec2 origin, double h) { return (p - origin).dot(geom::unit(h).left()); }
+double left_offset(Vec2 p, Vec2 origin, double h) { return (p - origin).dot(geometry::unit(h).left()); }
 
 }  // namespace
 
@@ -184,8 +184,8 @@ bool conflicting(const LaneletGraph& g, std::size_t a, std::size_t b, const Lane
     return false;
   }
   const double tol = params.join_tolerance_m;
-  if (geom::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) return false;  // split
-  if (geom::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) return false;    // merge
+  if (geometry::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) return false;  // split
+  if (geometry::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) return false;    // merge
   for (std::size_t i = 1; i < la.centreline.size(); ++i) {
     const Vec2 p0 = la.centreline[i - 1];
     const Vec2 p1 = la.centreline[i];
@@ -333,7 +333,7 @@ const char* to_string(TurnKind k) {
 }
 
 TurnKind classify_turn(double turn_angle_rad, const JunctionParams& p) {
-  const double a = geom::wrap_angle(turn_angle_rad);
+  const double a = geometry::wrap_angle(turn_angle_rad);
   if (a >= p.left_turn_min_rad && a <= p.left_turn_max_rad) return TurnKind::kLeft;
   if (-a >= p.left_turn_min_rad && -a <= p.left_turn_max_rad) return TurnKind::kRight;
   if (std::abs(a) < p.left_turn_min_rad) return TurnKind::kStraight;
@@ -346,7 +346,7 @@ Movement make_movement(const Junction& junction, int approach, int exit, const J
   m.exit = exit;
   const RoadEnd& from = junction.approaches.at(approach);
   const RoadEnd& to = junction.exits.at(exit);
-  m.turn_angle_rad = geom::wrap_angle(to.heading_rad - from.heading_rad);
+  m.turn_angle_rad = geometry::wrap_angle(to.heading_rad - from.heading_rad);
   m.kind = classify_turn(m.turn_angle_rad, params);
   m.name = (junction.index > 0 ? "ix" + std::to_string(junction.index) + ":" : "") + from.name + ">" + to.name;
   return m;
@@ -432,7 +432,7 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
   mg.exit_heading_rad = out->heading_rad;
   mg.A = in->centre;
   mg.E = out->centre;
-  const Vec2 u = geom::unit(mg.start_heading_rad);
+  const Vec2 u = geometry::unit(mg.start_heading_rad);
   if (const auto t = stop_line_offset(map, in->centre, u, params.stop_line_search_m)) {
     mg.A = in->centre + u * *t;
     mg.on_stop_line = true;
@@ -440,7 +440,7 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
   const Gate* div_in = leftmost_gate(junction.approaches.at(m.approach));
   mg.B = mg.A + u.left() * left_offset(div_in->left, mg.A, mg.start_heading_rad);
   const Gate* div_out = leftmost_gate(junction.exits.at(m.exit));
-  const Vec2 ue = geom::unit(mg.exit_heading_rad);
+  const Vec2 ue = geometry::unit(mg.exit_heading_rad);
   mg.D = mg.E + ue.left() * left_offset(div_out->left, mg.E, mg.exit_heading_rad);
   return mg;
 }

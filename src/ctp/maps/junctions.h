@@ -1,7 +1,7 @@
 #pragma once
 /// The junctions of a Lanelet2 map (where lanes cross), found from the map's topology and geometry
 /// alone (no ids, coordinates or stop-line positions of particular scenarios). Not to be confused
-/// with ix::Intersection, the planner's intersection, which build_map_site (map_site.h) makes of
+/// with intersection::Intersection, the planner's intersection, which build_map_site (map_site.h) makes of
 /// one left-turn movement of a junction.
 ///
 /// Method (docs/interaction.md):
@@ -48,8 +48,8 @@ struct JunctionParams {
 /// of an area lanelet.
 struct Gate {
   int lanelet = -1;            ///< index into LaneletMap::lanelets
-  geom::Vec2 left, right;      ///< bound points
-  geom::Vec2 centre;           ///< centreline point
+  geometry::Vec2 left, right;      ///< bound points
+  geometry::Vec2 centre;           ///< centreline point
   double heading_rad = 0.0;    ///< direction of travel through the gate
 };
 
@@ -97,14 +97,14 @@ struct Movement {
 };
 Movement make_movement(const Junction& junction, int approach, int exit, const JunctionParams& params);
 
-/// Where one movement's turn starts and ends, from the map: the data of ix::TurnSpec.
+/// Where one movement's turn starts and ends, from the map: the data of intersection::TurnSpec.
 struct MovementGeometry {
-  geom::Vec2 A;               ///< entry lane centreline on its stop line (or its gate if no stop line)
+  geometry::Vec2 A;               ///< entry lane centreline on its stop line (or its gate if no stop line)
   double start_heading_rad = 0.0;
-  geom::Vec2 B;               ///< the entry road's divider (left bound of its leftmost entry lane) on that line
-  geom::Vec2 E;               ///< exit lane centreline where it leaves the junction
+  geometry::Vec2 B;               ///< the entry road's divider (left bound of its leftmost entry lane) on that line
+  geometry::Vec2 E;               ///< exit lane centreline where it leaves the junction
   double exit_heading_rad = 0.0;
-  geom::Vec2 D;               ///< the exit road's divider at E
+  geometry::Vec2 D;               ///< the exit road's divider at E
   int entry_lanelet = -1;
   int exit_lanelet = -1;
   bool on_stop_line = false;  ///< A was placed on a stop line of the map
@@ -115,6 +115,6 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
                                    const JunctionParams& params);
 
 /// Where segments p0-p1 and q0-q1 cross: the fraction along p, or nullopt.
-std::optional<double> segment_crossing(geom::Vec2 p0, geom::Vec2 p1, geom::Vec2 q0, geom::Vec2 q1);
+std::optional<double> segment_crossing(geometry::Vec2 p0, geometry::Vec2 p1, geometry::Vec2 q0, geometry::Vec2 q1);
 
 }  // namespace ctp::maps

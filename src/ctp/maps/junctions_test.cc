@@ -22,13 +22,13 @@ struct Fixture {
   }
   int approach_heading(double local_heading) const {
     for (const auto& a : junctions[0].approaches) {
-      if (std::abs(geom::wrap_angle(a.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return a.index;
+      if (std::abs(geometry::wrap_angle(a.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return a.index;
     }
     return -1;
   }
   int exit_heading(double local_heading) const {
     for (const auto& e : junctions[0].exits) {
-      if (std::abs(geom::wrap_angle(e.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return e.index;
+      if (std::abs(geometry::wrap_angle(e.heading_rad - local_heading - spec.rotation_rad)) < 0.1) return e.index;
     }
     return -1;
   }
@@ -70,12 +70,12 @@ TEST_P(FourWay, MovementGeometryPutsAOnTheStopLine) {
   const Movement m = make_movement(f.junctions[0], f.approach_heading(kPi / 2), f.exit_heading(kPi), {});
   const MovementGeometry g = movement_geometry(f.map, f.junctions[0], m, {});
   EXPECT_TRUE(g.on_stop_line);
-  EXPECT_LT(geom::distance(g.A, testing::to_map(spec, {1.75, -9.0})), 0.01);
-  EXPECT_LT(geom::distance(g.B, testing::to_map(spec, {0.0, -9.0})), 0.01);
-  EXPECT_LT(geom::distance(g.E, testing::to_map(spec, {-8.0, 1.75})), 0.01);
-  EXPECT_LT(geom::distance(g.D, testing::to_map(spec, {-8.0, 0.0})), 0.01);
-  EXPECT_NEAR(geom::wrap_angle(g.start_heading_rad - spec.rotation_rad - kPi / 2), 0.0, 1e-6);
-  EXPECT_NEAR(geom::wrap_angle(g.exit_heading_rad - spec.rotation_rad - kPi), 0.0, 1e-6);
+  EXPECT_LT(geometry::distance(g.A, testing::to_map(spec, {1.75, -9.0})), 0.01);
+  EXPECT_LT(geometry::distance(g.B, testing::to_map(spec, {0.0, -9.0})), 0.01);
+  EXPECT_LT(geometry::distance(g.E, testing::to_map(spec, {-8.0, 1.75})), 0.01);
+  EXPECT_LT(geometry::distance(g.D, testing::to_map(spec, {-8.0, 0.0})), 0.01);
+  EXPECT_NEAR(geometry::wrap_angle(g.start_heading_rad - spec.rotation_rad - kPi / 2), 0.0, 1e-6);
+  EXPECT_NEAR(geometry::wrap_angle(g.exit_heading_rad - spec.rotation_rad - kPi), 0.0, 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Rotations, FourWay, ::testing::Values(0.0, 0.4, -2.5));
@@ -90,7 +90,7 @@ TEST(FourWayNoStopLines, AIsWhereTheLaneEntersTheJunction) {
   const Movement m = make_movement(f.junctions[0], f.approach_heading(kPi / 2), f.exit_heading(kPi), {});
   const MovementGeometry g = movement_geometry(f.map, f.junctions[0], m, {});
   EXPECT_FALSE(g.on_stop_line);
-  EXPECT_LT(geom::distance(g.A, testing::to_map(spec, {1.75, -8.0})), 0.01);
+  EXPECT_LT(geometry::distance(g.A, testing::to_map(spec, {1.75, -8.0})), 0.01);
 }
 
 TEST(TJunction, ThreeApproachesAndTheTwoLeftTurnsThatExist) {
@@ -110,8 +110,8 @@ TEST(TJunction, ThreeApproachesAndTheTwoLeftTurnsThatExist) {
       const MovementGeometry g = movement_geometry(f.map, f.junctions[0], m, {});
       EXPECT_TRUE(g.on_stop_line) << m.name;
       // Every left turn of this symmetric layout starts 1.75 m right of the divider.
-      EXPECT_NEAR(geom::distance(g.A, g.B), 1.75, 0.01) << m.name;
-      EXPECT_NEAR(geom::distance(g.E, g.D), 1.75, 0.01) << m.name;
+      EXPECT_NEAR(geometry::distance(g.A, g.B), 1.75, 0.01) << m.name;
+      EXPECT_NEAR(geometry::distance(g.E, g.D), 1.75, 0.01) << m.name;
     }
   }
   // Northbound to west and westbound to south; eastbound would turn into the missing road.
@@ -131,10 +131,10 @@ TEST(TwoLanesEachWay, GatesGroupIntoOneApproachAndTheTurnStartsInTheInnerLane) {
   const Movement m = make_movement(f.junctions[0], f.approach_heading(kPi / 2), f.exit_heading(kPi), {});
   ASSERT_EQ(m.kind, TurnKind::kLeft);
   const MovementGeometry g = movement_geometry(f.map, f.junctions[0], m, {});
-  EXPECT_LT(geom::distance(g.A, testing::to_map(spec, {1.75, -9.0})), 0.01);
-  EXPECT_LT(geom::distance(g.B, testing::to_map(spec, {0.0, -9.0})), 0.01);
-  EXPECT_LT(geom::distance(g.E, testing::to_map(spec, {-8.0, 1.75})), 0.01);
-  EXPECT_LT(geom::distance(g.D, testing::to_map(spec, {-8.0, 0.0})), 0.01);
+  EXPECT_LT(geometry::distance(g.A, testing::to_map(spec, {1.75, -9.0})), 0.01);
+  EXPECT_LT(geometry::distance(g.B, testing::to_map(spec, {0.0, -9.0})), 0.01);
+  EXPECT_LT(geometry::distance(g.E, testing::to_map(spec, {-8.0, 1.75})), 0.01);
+  EXPECT_LT(geometry::distance(g.D, testing::to_map(spec, {-8.0, 0.0})), 0.01);
 }
 
 TEST(LaneletGraph, SuccessorsShareBoundEnds) {

@@ -76,7 +76,7 @@ UtmProjector::UtmProjector(double origin_lat_deg, double origin_lon_deg) {
   origin_ = {x, y};
 }
 
-geom::Vec2 UtmProjector::forward(double lat_deg, double lon_deg) const {
+geometry::Vec2 UtmProjector::forward(double lat_deg, double lon_deg) const {
   double x = 0.0;
   double y = 0.0;
   int zone = 0;
@@ -87,21 +87,21 @@ geom::Vec2 UtmProjector::forward(double lat_deg, double lon_deg) const {
   return {x - origin_.x, y - origin_.y};
 }
 
-std::pair<double, double> UtmProjector::reverse(geom::Vec2 p) const {
+std::pair<double, double> UtmProjector::reverse(geometry::Vec2 p) const {
   double lat = 0.0;
   double lon = 0.0;
   GeographicLib::UTMUPS::Reverse(zone_, north_, p.x + origin_.x, p.y + origin_.y, lat, lon, /*mgrslimits=*/false);
   return {lat, lon};
 }
 
-double polyline_length(const std::vector<geom::Vec2>& line) {
+double polyline_length(const std::vector<geometry::Vec2>& line) {
   double len = 0.0;
-  for (std::size_t i = 1; i < line.size(); ++i) len += geom::distance(line[i - 1], line[i]);
+  for (std::size_t i = 1; i < line.size(); ++i) len += geometry::distance(line[i - 1], line[i]);
   return len;
 }
 
-std::vector<geom::Vec2> resample_polyline(const std::vector<geom::Vec2>& line, std::size_t n) {
-  std::vector<geom::Vec2> out;
+std::vector<geometry::Vec2> resample_polyline(const std::vector<geometry::Vec2>& line, std::size_t n) {
+  std::vector<geometry::Vec2> out;
   if (line.empty() || n < 2) return line;
   const double total = polyline_length(line);
   out.reserve(n);
@@ -109,24 +109,24 @@ std::vector<geom::Vec2> resample_polyline(const std::vector<geom::Vec2>& line, s
   double seg_start = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const double s = total * static_cast<double>(k) / static_cast<double>(n - 1);
-    while (seg + 2 < line.size() && seg_start + geom::distance(line[seg], line[seg + 1]) < s) {
-      seg_start += geom::distance(line[seg], line[seg + 1]);
+    while (seg + 2 < line.size() && seg_start + geometry::distance(line[seg], line[seg + 1]) < s) {
+      seg_start += geometry::distance(line[seg], line[seg + 1]);
       ++seg;
     }
-    const double seg_len = line.size() > 1 ? geom::distance(line[seg], line[seg + 1]) : 0.0;
+    const double seg_len = line.size() > 1 ? geometry::distance(line[seg], line[seg + 1]) : 0.0;
     const double t = seg_len > 0.0 ? std::clamp((s - seg_start) / seg_len, 0.0, 1.0) : 0.0;
     out.push_back(line.size() > 1 ? line[seg] + (line[seg + 1] - line[seg]) * t : line[0]);
   }
   return out;
 }
 
-bool Lanelet::contains(geom::Vec2 p) const {
+bool Lanelet::contains(geometry::Vec2 p) const {
   if (p.x < bbox_min.x || p.y < bbox_min.y || p.x > bbox_max.x || p.y > bbox_max.y) return false;
   bool inside = false;
   const std::size_t n = polygon.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const geom::Vec2 a = polygon[i];
-    const geom::Vec2 b = polygon[j];
+    const geometry::Vec2 a = polygon[i];
+    const geometry::Vec2 b = polygon[j];
     if ((a.y > p.y) != (b.y > p.y)) {
       const double x_cross = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
       if (p.x < x_cross) inside = !inside;
@@ -157,7 +157,7 @@ std::vector<const MapWay*> LaneletMap::ways_of_type(const std::string& type) con
   return out;
 }
 
-int LaneletMap::find_lanelet(geom::Vec2 p) const {
+int LaneletMap::find_lanelet(geometry::Vec2 p) const {
   for (std::size_t i = 0; i < lanelets.size(); ++i) {
     if (lanelets[i].contains(p)) return static_cast<int>(i);
   }
@@ -264,8 +264,8 @@ void read_lanelet_members(const Context& ctx, const pugi::xml_node& r, const Lan
 /// run the same way as the left one, then both are turned around if the left bound does not lie
 /// on the left (the bounds' roles fix the direction of travel).
 void orient_bounds(Lanelet& ll) {
-  const double same = geom::distance(ll.left.front(), ll.right.front()) + geom::distance(ll.left.back(), ll.right.back());
-  const double flipped = geom::distance(ll.left.front(), ll.right.back()) + geom::distance(ll.left.back(), ll.right.front());
+  const double same = geometry::distance(ll.left.front(), ll.right.front()) + geometry::distance(ll.left.back(), ll.right.back());
+  const double flipped = geometry::distance(ll.left.front(), ll.right.back()) + geometry::distance(ll.left.back(), ll.right.front());
   if (flipped < same) {
     std::reverse(ll.right.begin(), ll.right.end());
     std::reverse(ll.right_nodes.begin(), ll.right_nodes.end());
@@ -274,7 +274,7 @@ void orient_bounds(Lanelet& ll) {
   const auto r2 = resample_polyline(ll.right, 16);
   double side = 0.0;
   for (std::size_t i = 0; i + 1 < l2.size(); ++i) {
-    const geom::Vec2 dir = (l2[i + 1] + r2[i + 1] - l2[i] - r2[i]) * 0.5;
+    const geometry::Vec2 dir = (l2[i + 1] + r2[i + 1] - l2[i] - r2[i]) * 0.5;
     side += dir.cross(l2[i] - r2[i]);
   }
   if (side < 0.0) {

@@ -24,17 +24,17 @@ class UtmProjector {
   /// the UTM latitude band [-80, 84].
   explicit UtmProjector(double origin_lat_deg = 0.0, double origin_lon_deg = 0.0);
   /// Map-frame metres of a latitude/longitude in degrees.
-  geom::Vec2 forward(double lat_deg, double lon_deg) const;
+  geometry::Vec2 forward(double lat_deg, double lon_deg) const;
   /// Inverse of forward(): latitude and longitude, degrees.
-  std::pair<double, double> reverse(geom::Vec2 p) const;
+  std::pair<double, double> reverse(geometry::Vec2 p) const;
   int zone() const { return zone_; }
   bool north() const { return north_; }
-  geom::Vec2 origin_utm() const { return origin_; }
+  geometry::Vec2 origin_utm() const { return origin_; }
 
  private:
   int zone_ = 0;
   bool north_ = true;
-  geom::Vec2 origin_;
+  geometry::Vec2 origin_;
 };
 
 /// An OSM way (a polyline of nodes) with its Lanelet2 `type`/`subtype` tags.
@@ -43,7 +43,7 @@ struct MapWay {
   std::string type;     ///< e.g. line_thin, curbstone, virtual, stop_line, traffic_sign
   std::string subtype;  ///< e.g. solid, dashed
   std::vector<std::int64_t> node_ids;
-  std::vector<geom::Vec2> points;
+  std::vector<geometry::Vec2> points;
 };
 
 /// A lanelet: a lane piece between a left and a right bound that point the same way.
@@ -52,16 +52,16 @@ struct Lanelet {
   std::string subtype;                  ///< e.g. road
   std::int64_t left_way = 0;
   std::int64_t right_way = 0;
-  std::vector<geom::Vec2> left;         ///< left bound, in the direction of travel
-  std::vector<geom::Vec2> right;        ///< right bound, in the direction of travel
+  std::vector<geometry::Vec2> left;         ///< left bound, in the direction of travel
+  std::vector<geometry::Vec2> right;        ///< right bound, in the direction of travel
   std::vector<std::int64_t> left_nodes, right_nodes;
-  std::vector<geom::Vec2> centreline;   ///< mean of the two bounds resampled by arc-length fraction
-  std::vector<geom::Vec2> polygon;      ///< left bound then the right bound reversed
+  std::vector<geometry::Vec2> centreline;   ///< mean of the two bounds resampled by arc-length fraction
+  std::vector<geometry::Vec2> polygon;      ///< left bound then the right bound reversed
   std::vector<std::int64_t> regulatory_elements;
-  geom::Vec2 bbox_min, bbox_max;
+  geometry::Vec2 bbox_min, bbox_max;
 
   /// Point in the lanelet's polygon (even-odd rule; points on the boundary may go either way).
-  bool contains(geom::Vec2 p) const;
+  bool contains(geometry::Vec2 p) const;
 };
 
 /// A regulatory element relation (all_way_stop, right_of_way, speed_limit, traffic_sign, ...).
@@ -77,7 +77,7 @@ struct RegulatoryElement {
 /// A loaded map. Ways and lanelets keep the file's order.
 struct LaneletMap {
   std::string file;
-  std::map<std::int64_t, geom::Vec2> nodes;
+  std::map<std::int64_t, geometry::Vec2> nodes;
   std::vector<MapWay> ways;
   std::vector<Lanelet> lanelets;
   std::vector<RegulatoryElement> regulatory_elements;
@@ -87,7 +87,7 @@ struct LaneletMap {
   /// Ways of the given type (e.g. "stop_line").
   std::vector<const MapWay*> ways_of_type(const std::string& type) const;
   /// Index of the first lanelet whose polygon holds p, or -1.
-  int find_lanelet(geom::Vec2 p) const;
+  int find_lanelet(geometry::Vec2 p) const;
 };
 
 /// Loads a Lanelet2 OSM file. Throws InvalidInputError naming the file, the element (and its
@@ -101,8 +101,8 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name,
                              const UtmProjector& projector = UtmProjector());
 
 /// Resamples a polyline at `n` >= 2 points evenly spaced in arc length.
-std::vector<geom::Vec2> resample_polyline(const std::vector<geom::Vec2>& line, std::size_t n);
+std::vector<geometry::Vec2> resample_polyline(const std::vector<geometry::Vec2>& line, std::size_t n);
 /// Length of a polyline, metres.
-double polyline_length(const std::vector<geom::Vec2>& line);
+double polyline_length(const std::vector<geometry::Vec2>& line);
 
 }  // namespace ctp::maps

@@ -24,7 +24,7 @@ TEST(UtmProjector, DatasetOriginAndIndependentScale) {
   EXPECT_NEAR(proj.forward(0.01, 0.0).y, 1106.83, 0.1);
   EXPECT_NEAR(proj.forward(0.0, 0.01).x, 1114.27, 0.1);
   // Not a flat scaling: the y of a point near the dataset's maps differs from lat * 111 km.
-  const geom::Vec2 p = proj.forward(0.0094, 0.0085);
+  const geometry::Vec2 p = proj.forward(0.0094, 0.0085);
   EXPECT_GT(std::abs(p.y - 0.0094 * 110574.3), 1.0);
   const auto [lat, lon] = proj.reverse(p);
   EXPECT_NEAR(lat, 0.0094, 1e-10);
@@ -49,8 +49,8 @@ TEST(LaneletMap, LoadsTheSyntheticFourWay) {
   // The south inbound lane: its centreline starts 58 m south of the centre, on the lane's middle.
   const Lanelet& in = map.lanelets[0];
   EXPECT_EQ(in.regulatory_elements.size(), 1U);
-  const geom::Vec2 expected = testing::to_map(spec, {1.75, -58.0});
-  EXPECT_NEAR(geom::distance(in.centreline.front(), expected), 0.0, 2e-3);  // projection round trip
+  const geometry::Vec2 expected = testing::to_map(spec, {1.75, -58.0});
+  EXPECT_NEAR(geometry::distance(in.centreline.front(), expected), 0.0, 2e-3);  // projection round trip
   EXPECT_TRUE(in.contains(testing::to_map(spec, {1.75, -20.0})));
   EXPECT_TRUE(in.contains(testing::to_map(spec, {0.1, -20.0})));
   EXPECT_FALSE(in.contains(testing::to_map(spec, {-0.1, -20.0})));

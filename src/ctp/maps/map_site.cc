@@ -15,15 +15,15 @@ namespace ctp::maps {
 namespace {
 
 // Arms counter-clockwise from east, and the compass angle each one's traffic comes from.
-constexpr std::array<ix::Arm, 4> kCcwArms{ix::Arm::east, ix::Arm::north, ix::Arm::west, ix::Arm::south};
+constexpr std::array<intersection::Arm, 4> kCcwArms{intersection::Arm::east, intersection::Arm::north, intersection::Arm::west, intersection::Arm::south};
 
 int quarter_turns(double angle_rad) {
-  const double q = std::round(geom::wrap_angle(angle_rad) / (0.5 * std::numbers::pi));
+  const double q = std::round(geometry::wrap_angle(angle_rad) / (0.5 * std::numbers::pi));
   return ((static_cast<int>(q) % 4) + 4) % 4;
 }
 
-bool any_near(const std::vector<geom::Vec2>& pts, geom::Vec2 centre, double radius_m) {
-  for (const geom::Vec2& p : pts) {
+bool any_near(const std::vector<geometry::Vec2>& pts, geometry::Vec2 centre, double radius_m) {
+  for (const geometry::Vec2& p : pts) {
     if ((p - centre).norm() <= radius_m) return true;
   }
   return false;
@@ -71,7 +71,7 @@ ChosenTurn choose_turn(const LaneletMap& map, const std::string& movement, const
 
 /// The ego's arm from its compass direction and every other approach's arm from its angle to the
 /// ego's approach (the approach index per arm, -1 for none); notes say which were left out.
-std::array<int, 4> assign_arms(const Junction& junction, const RoadEnd& own, MapSite& out, ix::SiteGeometry& site) {
+std::array<int, 4> assign_arms(const Junction& junction, const RoadEnd& own, MapSite& out, intersection::SiteGeometry& site) {
   const int ego_q = quarter_turns(own.heading_rad + std::numbers::pi);
   out.ego_arm = kCcwArms[static_cast<std::size_t>(ego_q)];
   site.arm_names[static_cast<int>(out.ego_arm)] = own.name;
@@ -79,20 +79,20 @@ std::array<int, 4> assign_arms(const Junction& junction, const RoadEnd& own, Map
   std::array<double, 4> arm_error{1e9, 1e9, 1e9, 1e9};
   for (const RoadEnd& a : junction.approaches) {
     if (a.index == own.index) continue;
-    const double rel = geom::wrap_angle(a.heading_rad - own.heading_rad);
+    const double rel = geometry::wrap_angle(a.heading_rad - own.heading_rad);
     const int q = quarter_turns(rel);
-    const double err = std::abs(geom::wrap_angle(rel - q * 0.5 * std::numbers::pi));
+    const double err = std::abs(geometry::wrap_angle(rel - q * 0.5 * std::numbers::pi));
     if (q == 0) {
       out.notes.push_back("approach " + a.name + " runs beside the ego's (" + own.name + "): not an arm of the site");
       continue;
     }
-    const ix::Arm arm = kCcwArms[static_cast<std::size_t>((ego_q + q) % 4)];
+    const intersection::Arm arm = kCcwArms[static_cast<std::size_t>((ego_q + q) % 4)];
     const auto k = static_cast<std::size_t>(arm);
     if (arm_approach[k] >= 0) {
       const bool better = err < arm_error[k];
       const std::string& other = junction.approaches[static_cast<std::size_t>(arm_approach[k])].name;
       out.notes.push_back(fmt::format("approaches {} and {} both lie on the {} arm; {} is used", a.name, other,
-                                      ix::to_string(arm), better ? a.name : other));
+                                      intersection::to_string(arm), better ? a.name : other));
       if (!better) continue;
     }
     arm_approach[k] = a.index;
@@ -101,7 +101,7 @@ std::array<int, 4> assign_arms(const Junction& junction, const RoadEnd& own, Map
   return arm_approach;
 }
 
-/// Per intention (indexed by ix::Intention), the movement from `approach` whose turn is nearest
+/// Per intention (indexed by intersection::Intention), the movement from `approach` whose turn is nearest
 /// the intention's nominal turn.
 std::array<std::optional<Movement>, 3> movements_per_intention(const Junction& junction, int approach,
                                                                 const JunctionParams& params) {
@@ -111,12 +111,12 @@ std::array<std::optional<Movement>, 3> movements_per_intention(const Junction& j
     int it = -1;
     double nominal = 0.0;
     if (m.kind == TurnKind::kLeft) {
-      it = static_cast<int>(ix::Intention::left);
+      it = static_cast<int>(intersection::Intention::left);
       nominal = 0.5 * std::numbers::pi;
     } else if (m.kind == TurnKind::kStraight) {
-      it = static_cast<int>(ix::Intention::straight);
+      it = static_cast<int>(intersection::Intention::straight);
     } else if (m.kind == TurnKind::kRight) {
-      it = static_cast<int>(ix::Intention::right);
+      it = static_cast<int>(intersection::Intention::right);
       nominal = -0.5 * std::numbers::pi;
     }
     if (it < 0) continue;
@@ -128,15 +128,15 @@ std::array<std::optional<Movement>, 3> movements_per_intention(const Junction& j
 
 /// The routes of one arm (approach `approach`), all from one entry pose: the straight movement's,
 /// else the first one's in the order left, right.
-void add_arm_routes(const LaneletMap& map, const Junction& junction, ix::Arm arm, int approach,
-                    const JunctionParams& params, double beyond_m, MapSite& out, ix::SiteGeometry& site) {
+void add_arm_routes(const LaneletMap& map, const Junction& junction, intersection::Arm arm, int approach,
+                    const JunctionParams& params, double beyond_m, MapSite& out, intersection::SiteGeometry& site) {
   site.arm_names[static_cast<int>(arm)] = junction.approaches[static_cast<std::size_t>(approach)].name;
   const std::array<std::optional<Movement>, 3> chosen = movements_per_intention(junction, approach, params);
-  std::optional<geom::Pose2> entry;
+  std::optional<geometry::Pose2> entry;
   for (int it : {1, 0, 2}) {
     if (chosen[static_cast<std::size_t>(it)]) {
       const MovementGeometry g = movement_geometry(map, junction, *chosen[static_cast<std::size_t>(it)], params);
-      entry = geom::Pose2{g.A, g.start_heading_rad};
+      entry = geometry::Pose2{g.A, g.start_heading_rad};
       break;
     }
   }
@@ -153,7 +153,7 @@ void add_arm_routes(const LaneletMap& map, const Junction& junction, ix::Arm arm
 }
 
 /// The drawing: lanelets and lines within `radius_m` of `centre`.
-void add_drawing(const LaneletMap& map, geom::Vec2 centre, double radius_m, ix::SiteGeometry& site) {
+void add_drawing(const LaneletMap& map, geometry::Vec2 centre, double radius_m, intersection::SiteGeometry& site) {
   for (const Lanelet& l : map.lanelets) {
     if (!any_near(l.polygon, centre, radius_m) || l.left.size() < 2 || l.right.size() < 2) continue;
     const std::size_t n = std::max(l.left.size(), l.right.size());
@@ -164,10 +164,10 @@ void add_drawing(const LaneletMap& map, geom::Vec2 centre, double radius_m, ix::
   for (const MapWay& w : map.ways) {
     if (w.points.size() < 2 || w.type.empty() || w.type == "traffic_sign" || w.type == "virtual") continue;
     if (!any_near(w.points, centre, radius_m)) continue;
-    ix::Marking::Kind kind = ix::Marking::Kind::lane_line;
-    if (w.type == "stop_line") kind = ix::Marking::Kind::stop_line;
-    if (w.type == "curbstone" || w.type == "road_border" || w.type == "guard_rail") kind = ix::Marking::Kind::edge;
-    if (w.type == "line_thin" && w.subtype == "solid") kind = ix::Marking::Kind::edge;
+    intersection::Marking::Kind kind = intersection::Marking::Kind::lane_line;
+    if (w.type == "stop_line") kind = intersection::Marking::Kind::stop_line;
+    if (w.type == "curbstone" || w.type == "road_border" || w.type == "guard_rail") kind = intersection::Marking::Kind::edge;
+    if (w.type == "line_thin" && w.subtype == "solid") kind = intersection::Marking::Kind::edge;
     for (std::size_t i = 0; i + 1 < w.points.size(); ++i) site.markings.push_back({kind, w.points[i], w.points[i + 1]});
   }
 }
@@ -184,14 +184,14 @@ MapSite build_map_site(const LaneletMap& map, const std::string& movement, const
   out.movement = turn.movement.name;
   out.junction = turn.junction;
   out.L_m = turn.zone->L_m;
-  auto site = std::make_shared<ix::SiteGeometry>();
+  auto site = std::make_shared<intersection::SiteGeometry>();
   site->source = std::filesystem::path(map.file).filename().string() + " movement " + turn.movement.name;
   site->file = map.file;
   site->movement = turn.movement.name;
   site->ego_turn = turn.spec;
   const RoadEnd& own = junction.approaches.at(static_cast<std::size_t>(turn.movement.approach));
   const std::array<int, 4> arm_approach = assign_arms(junction, own, out, *site);
-  for (ix::Arm arm : ix::kArms) {
+  for (intersection::Arm arm : intersection::kArms) {
     const int approach = arm_approach[static_cast<std::size_t>(arm)];
     if (approach >= 0) add_arm_routes(map, junction, arm, approach, params, beyond_m, out, *site);
   }

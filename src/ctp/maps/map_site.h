@@ -1,6 +1,6 @@
 #pragma once
 /// A left-turn movement of a Lanelet2 map as an intersection the planner and the simulator can use
-/// (ix::IntersectionSpec::site): scenario files and sweeps that name a map and a movement.
+/// (intersection::IntersectionSpec::site): scenario files and sweeps that name a map and a movement.
 
 #include <memory>
 #include <string>
@@ -21,8 +21,8 @@ namespace ctp::maps {
 /// nothing of its intention before it turns. For each intention the exit closest to the nominal
 /// turn (left +90, straight 0, right -90 deg) is taken.
 struct MapSite {
-  std::shared_ptr<const ix::SiteGeometry> site;
-  ix::Arm ego_arm = ix::Arm::south;
+  std::shared_ptr<const intersection::SiteGeometry> site;
+  intersection::Arm ego_arm = intersection::Arm::south;
   std::string movement;            ///< the ego's movement, e.g. "S>E"
   int junction = 0;                ///< Junction::index of the movement
   double L_m = 0.0;

@@ -29,17 +29,17 @@ std::string south_left_turn(const LaneletMap& map, double rotation_rad) {
   const auto junctions = find_junctions(map);
   for (const MapTurn& t : left_turns_of_map(map, junctions, {})) {
     const double h = junctions[0].approaches[static_cast<std::size_t>(t.movement.approach)].heading_rad;
-    if (std::abs(geom::wrap_angle(h - 0.5 * kPi - rotation_rad)) < 0.2) return t.movement.name;
+    if (std::abs(geometry::wrap_angle(h - 0.5 * kPi - rotation_rad)) < 0.2) return t.movement.name;
   }
   return "";
 }
 
-ix::Arm compass_arm(double from_rad) {
-  const double h = geom::wrap_angle(from_rad);
-  if (std::abs(h) <= kPi / 4) return ix::Arm::east;
-  if (h > kPi / 4 && h < 3 * kPi / 4) return ix::Arm::north;
-  if (h < -kPi / 4 && h > -3 * kPi / 4) return ix::Arm::south;
-  return ix::Arm::west;
+intersection::Arm compass_arm(double from_rad) {
+  const double h = geometry::wrap_angle(from_rad);
+  if (std::abs(h) <= kPi / 4) return intersection::Arm::east;
+  if (h > kPi / 4 && h < 3 * kPi / 4) return intersection::Arm::north;
+  if (h < -kPi / 4 && h > -3 * kPi / 4) return intersection::Arm::south;
+  return intersection::Arm::west;
 }
 
 class MapSiteRotation : public ::testing::TestWithParam<double> {};
@@ -57,43 +57,43 @@ TEST_P(MapSiteRotation, ArmsFollowTheEgoAndEveryRouteLeavesItsArmTheRightWay) {
   // Compass rounding at exactly 45 degrees may go either way; the fixtures avoid it.
   EXPECT_EQ(ms.ego_arm, compass_arm(ego_heading + kPi));
 
-  ix::IntersectionSpec s;
+  intersection::IntersectionSpec s;
   s.ego_approach = ms.ego_arm;
   s.site = ms.site;
-  const ix::Intersection x{s};
-  EXPECT_NEAR(x.ego_turn().start.heading_rad, geom::wrap_angle(ego_heading), 0.05);
+  const intersection::Intersection x{s};
+  EXPECT_NEAR(x.ego_turn().start.heading_rad, geometry::wrap_angle(ego_heading), 0.05);
   // Each other arm: traffic from it heads at the arm's angle from the ego's heading, and each
   // intention leaves turning the way it says; all routes of an arm start at one pose.
   const struct {
-    ix::Intention ego_turn;  // the ego, turning this way, leaves by the arm
+    intersection::Intention ego_turn;  // the ego, turning this way, leaves by the arm
     double heading_off;      // traffic from that arm heads this far from the ego's heading
-  } arms[] = {{ix::Intention::straight, kPi}, {ix::Intention::right, 0.5 * kPi}, {ix::Intention::left, -0.5 * kPi}};
+  } arms[] = {{intersection::Intention::straight, kPi}, {intersection::Intention::right, 0.5 * kPi}, {intersection::Intention::left, -0.5 * kPi}};
   for (const auto& a : arms) {
-    const ix::Arm arm = ix::Intersection::exit_arm(ms.ego_arm, a.ego_turn);
-    ASSERT_FALSE(ms.site->arm_names[static_cast<int>(arm)].empty()) << ix::to_string(arm);
-    std::optional<geom::Pose2> first;
-    for (ix::Intention it : ix::kIntentions) {
-      ASSERT_TRUE(x.has_route(arm, it)) << ix::to_string(arm) << " " << ix::to_string(it);
-      const geom::Path p = x.route_from(arm, 0, it).path;
-      const geom::Pose2 start = p.start_pose();
-      EXPECT_NEAR(std::abs(geom::wrap_angle(start.heading_rad - ego_heading - a.heading_off)), 0.0, 0.05)
-          << ix::to_string(arm);
-      const double turn = geom::wrap_angle(p.end_pose().heading_rad - start.heading_rad);
-      const double nominal = it == ix::Intention::left ? 0.5 * kPi : it == ix::Intention::right ? -0.5 * kPi : 0.0;
-      EXPECT_NEAR(turn, nominal, 0.1) << ix::to_string(arm) << " " << ix::to_string(it);
+    const intersection::Arm arm = intersection::Intersection::exit_arm(ms.ego_arm, a.ego_turn);
+    ASSERT_FALSE(ms.site->arm_names[static_cast<int>(arm)].empty()) << intersection::to_string(arm);
+    std::optional<geometry::Pose2> first;
+    for (intersection::Intention it : intersection::kIntentions) {
+      ASSERT_TRUE(x.has_route(arm, it)) << intersection::to_string(arm) << " " << intersection::to_string(it);
+      const geometry::Path p = x.route_from(arm, 0, it).path;
+      const geometry::Pose2 start = p.start_pose();
+      EXPECT_NEAR(std::abs(geometry::wrap_angle(start.heading_rad - ego_heading - a.heading_off)), 0.0, 0.05)
+          << intersection::to_string(arm);
+      const double turn = geometry::wrap_angle(p.end_pose().heading_rad - start.heading_rad);
+      const double nominal = it == intersection::Intention::left ? 0.5 * kPi : it == intersection::Intention::right ? -0.5 * kPi : 0.0;
+      EXPECT_NEAR(turn, nominal, 0.1) << intersection::to_string(arm) << " " << intersection::to_string(it);
       if (!first) first = start;
-      EXPECT_NEAR(geom::distance(first->position, start.position), 0.0, 1e-9);
+      EXPECT_NEAR(geometry::distance(first->position, start.position), 0.0, 1e-9);
     }
   }
-  EXPECT_FALSE(x.has_route(ms.ego_arm, ix::Intention::straight));
+  EXPECT_FALSE(x.has_route(ms.ego_arm, intersection::Intention::straight));
   EXPECT_FALSE(x.road_surfaces().empty());
   EXPECT_FALSE(x.markings().empty());
 
   // The oncoming straight route crosses every candidate path.
-  const ix::TurnPaths tp = x.ego_paths();
-  const geom::Path oncoming = x.route_from(ix::Intersection::exit_arm(ms.ego_arm, ix::Intention::straight), 0, ix::Intention::straight).path;
+  const intersection::TurnPaths tp = x.ego_paths();
+  const geometry::Path oncoming = x.route_from(intersection::Intersection::exit_arm(ms.ego_arm, intersection::Intention::straight), 0, intersection::Intention::straight).path;
   for (std::size_t p = 0; p < tp.candidates.size(); ++p) {
-    EXPECT_FALSE(ix::conflict_regions(tp.candidates[p], oncoming, s.paths.conflict_distance_m).empty()) << "path " << p;
+    EXPECT_FALSE(intersection::conflict_regions(tp.candidates[p], oncoming, s.paths.conflict_distance_m).empty()) << "path " << p;
   }
 }
 
@@ -104,17 +104,17 @@ TEST(MapSite, TJunctionHasOnlyTheMovementsOfTheMap) {
   spec.roads = {true, false, true, true};  // south, east (absent), north, west
   const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "tee.osm");
   const MapSite ms = build_map_site(map, south_left_turn(map, 0.0));
-  EXPECT_EQ(ms.ego_arm, ix::Arm::south);
-  ix::IntersectionSpec s;
+  EXPECT_EQ(ms.ego_arm, intersection::Arm::south);
+  intersection::IntersectionSpec s;
   s.ego_approach = ms.ego_arm;
   s.site = ms.site;
-  const ix::Intersection x{s};
-  EXPECT_TRUE(x.has_route(ix::Arm::north, ix::Intention::straight));
-  EXPECT_TRUE(x.has_route(ix::Arm::north, ix::Intention::right));   // towards the west
-  EXPECT_FALSE(x.has_route(ix::Arm::north, ix::Intention::left));   // the east road is absent
-  EXPECT_TRUE(ms.site->arm_names[static_cast<int>(ix::Arm::east)].empty());
+  const intersection::Intersection x{s};
+  EXPECT_TRUE(x.has_route(intersection::Arm::north, intersection::Intention::straight));
+  EXPECT_TRUE(x.has_route(intersection::Arm::north, intersection::Intention::right));   // towards the west
+  EXPECT_FALSE(x.has_route(intersection::Arm::north, intersection::Intention::left));   // the east road is absent
+  EXPECT_TRUE(ms.site->arm_names[static_cast<int>(intersection::Arm::east)].empty());
   try {
-    (void)x.route_from(ix::Arm::east, 0, ix::Intention::straight);
+    (void)x.route_from(intersection::Arm::east, 0, intersection::Intention::straight);
     FAIL() << "expected an error";
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find("east arm (no approach"), std::string::npos) << e.what();

@@ -7,8 +7,8 @@
 
 namespace ctp::maps {
 
-ix::TurnSpec turn_spec(const MovementGeometry& g) {
-  ix::TurnSpec s;
+intersection::TurnSpec turn_spec(const MovementGeometry& g) {
+  intersection::TurnSpec s;
   s.start = {g.A, g.start_heading_rad};
   s.start_divider = g.B;
   s.exit = {g.E, g.exit_heading_rad};
@@ -31,7 +31,7 @@ std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<
         t.geometry = movement_geometry(map, junction, m, params);
         t.spec = turn_spec(t.geometry);
         try {
-          t.zone = ix::critical_zone(t.spec);
+          t.zone = intersection::critical_zone(t.spec);
         } catch (const GeometryError& err) {
           t.zone_error = err.what();
         }
@@ -53,18 +53,18 @@ const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::strin
 }
 
 MapRoute make_route(const LaneletMap& map, const Junction& junction, const Movement& m, const JunctionParams& params,
-                    double beyond_m, const std::optional<geom::Pose2>& entry) {
+                    double beyond_m, const std::optional<geometry::Pose2>& entry) {
   const MovementGeometry g = movement_geometry(map, junction, m, params);
   MapRoute r;
   r.name = "oncoming_" + m.name + "_" + to_string(m.kind);
   r.movement = m;
-  r.entry = entry ? *entry : geom::Pose2{g.A, g.start_heading_rad};
+  r.entry = entry ? *entry : geometry::Pose2{g.A, g.start_heading_rad};
   r.exit = {g.E, g.exit_heading_rad};
   if (m.kind == TurnKind::kStraight) {
     r.exit.heading_rad = r.entry.heading_rad;
   }
   try {
-    r.path = ix::route_path(r.entry, r.exit, beyond_m);
+    r.path = intersection::route_path(r.entry, r.exit, beyond_m);
   } catch (const GeometryError& err) {
     r.error = err.what();
   }
@@ -78,7 +78,7 @@ int opposite_approach(const Junction& junction, int approach, const JunctionPara
   int opposite = -1;
   double best = params.approach_heading_tolerance_rad;
   for (const RoadEnd& a : junction.approaches) {
-    const double off = std::abs(geom::wrap_angle(a.heading_rad - own - std::numbers::pi));
+    const double off = std::abs(geometry::wrap_angle(a.heading_rad - own - std::numbers::pi));
     if (off <= best) {
       best = off;
       opposite = a.index;

@@ -1,6 +1,6 @@
 #pragma once
 /// From a Lanelet2 map to the planner's geometry: every left-turn movement of every junction of
-/// the map as an ix::TurnSpec, with its critical zone (the same code as the parametric
+/// the map as an intersection::TurnSpec, with its critical zone (the same code as the parametric
 /// intersections), and the routes of the traffic coming the other way. `ctp paths --map`, the map
 /// sites (map_site.h) and the CTP analysis all start here.
 
@@ -15,15 +15,15 @@
 namespace ctp::maps {
 
 /// The TurnSpec of a movement measured on the map.
-ix::TurnSpec turn_spec(const MovementGeometry& g);
+intersection::TurnSpec turn_spec(const MovementGeometry& g);
 
 /// One left-turn movement of a map.
 struct MapTurn {
   int junction = 0;                      ///< Junction::index
   Movement movement;
   MovementGeometry geometry;
-  ix::TurnSpec spec;
-  std::optional<ix::CriticalZone> zone;  ///< nullopt when critical_zone() rejects the geometry
+  intersection::TurnSpec spec;
+  std::optional<intersection::CriticalZone> zone;  ///< nullopt when critical_zone() rejects the geometry
   std::string zone_error;                ///< its message then
 };
 
@@ -41,18 +41,18 @@ const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::strin
 struct MapRoute {
   std::string name;                ///< oncoming_<movement>_<kind>, e.g. oncoming_S>S_straight
   Movement movement;
-  geom::Pose2 entry;               ///< on its stop line (or gate), heading into the junction
-  geom::Pose2 exit;                ///< where it leaves the junction
-  std::optional<geom::Path> path;  ///< ix::route_path(entry, exit, beyond_m); nullopt if it cannot be built
+  geometry::Pose2 entry;               ///< on its stop line (or gate), heading into the junction
+  geometry::Pose2 exit;                ///< where it leaves the junction
+  std::optional<geometry::Path> path;  ///< intersection::route_path(entry, exit, beyond_m); nullopt if it cannot be built
   std::string error;               ///< why not, then
 };
 /// The route of movement `m` from `entry` (default: the movement's own A and start heading) to
-/// its exit, with ix::route_path. A straight movement is built straight through, with
-/// ix::route_path's S-bend absorbing the lateral offset: the headings of a map's lanes are never
+/// its exit, with intersection::route_path. A straight movement is built straight through, with
+/// intersection::route_path's S-bend absorbing the lateral offset: the headings of a map's lanes are never
 /// exactly parallel, and a slightly bent road would otherwise give lines that do not meet ahead of
 /// the entry.
 MapRoute make_route(const LaneletMap& map, const Junction& junction, const Movement& m, const JunctionParams& params,
-                    double beyond_m, const std::optional<geom::Pose2>& entry = std::nullopt);
+                    double beyond_m, const std::optional<geometry::Pose2>& entry = std::nullopt);
 /// The opposite approach is the one heading most nearly against the turn's approach (within
 /// approach_heading_tolerance_rad of the reverse); every exit it can reach but a U-turn gives one
 /// route (make_route). Empty when no approach comes the other way.

@@ -47,19 +47,19 @@ TEST(MapTurns, OncomingRoutesAndTheCandidatePathsFromTheMap) {
   for (const MapRoute& r : routes) {
     ASSERT_TRUE(r.path.has_value()) << r.name << ": " << r.error;
     // The opposite approach heads against the turn's approach.
-    EXPECT_NEAR(std::abs(geom::wrap_angle(r.entry.heading_rad - t.spec.start.heading_rad)), 3.14159265, 0.01);
+    EXPECT_NEAR(std::abs(geometry::wrap_angle(r.entry.heading_rad - t.spec.start.heading_rad)), 3.14159265, 0.01);
     if (r.movement.kind == TurnKind::kStraight) ++straight;
   }
   EXPECT_EQ(straight, 1);
   // The map's TurnSpec feeds the planner's own path builder; its candidates cross the oncoming
   // straight route.
-  ix::PathParams pp;
+  intersection::PathParams pp;
   pp.min_turn_radius_m = 2.0;
-  const ix::TurnPaths paths = ix::build_turn_paths(t.spec, pp);
+  const intersection::TurnPaths paths = intersection::build_turn_paths(t.spec, pp);
   ASSERT_EQ(paths.candidates.size(), 3U);
   for (const MapRoute& r : routes) {
     if (r.movement.kind != TurnKind::kStraight) continue;
-    for (const auto& c : paths.candidates) EXPECT_FALSE(ix::conflict_regions(c, *r.path, 3.2).empty());
+    for (const auto& c : paths.candidates) EXPECT_FALSE(intersection::conflict_regions(c, *r.path, 3.2).empty());
   }
 }
 

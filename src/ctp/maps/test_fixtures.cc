@@ -13,7 +13,7 @@
 namespace ctp::maps::testing {
 namespace {
 
-using geom::Vec2;
+using geometry::Vec2;
 constexpr double kPi = std::numbers::pi;
 
 struct OsmWriter {
@@ -62,7 +62,7 @@ std::vector<Vec2> arc(Vec2 centre, double radius, double from_rad, double to_rad
   std::vector<Vec2> pts;
   for (int i = 0; i <= n; ++i) {
     const double a = from_rad + (to_rad - from_rad) * i / n;
-    pts.push_back(centre + geom::unit(a) * radius);
+    pts.push_back(centre + geometry::unit(a) * radius);
   }
   return pts;
 }

@@ -13,7 +13,7 @@ namespace ctp::maps::testing {
 
 /// A right-hand-traffic four-way crossing of two straight roads, one lane each way.
 struct FourWaySpec {
-  geom::Vec2 centre{1000.0, 1000.0};  ///< map-frame centre, metres
+  geometry::Vec2 centre{1000.0, 1000.0};  ///< map-frame centre, metres
   double rotation_rad = 0.0;          ///< whole map rotated by this about the centre
   double lane_width_m = 3.5;
   double box_half_m = 8.0;            ///< the intersection area spans +-box_half around the centre
@@ -29,7 +29,7 @@ struct FourWaySpec {
 std::string four_way_osm(const FourWaySpec& spec);
 
 /// The point (x, y) of the unrotated local frame in the map frame.
-geom::Vec2 to_map(const FourWaySpec& spec, geom::Vec2 local);
+geometry::Vec2 to_map(const FourWaySpec& spec, geometry::Vec2 local);
 
 /// A fresh empty directory under the system temp directory.
 std::filesystem::path temp_dir(const std::string& name);

@@ -15,13 +15,13 @@ namespace ctp::scene {
 /// One other vehicle as perceived this step.
 struct PerceivedVehicle {
   int id = 0;                  ///< a stable track id chosen by the caller
-  ix::Arm approach = ix::Arm::north;
+  intersection::Arm approach = intersection::Arm::north;
   int lane = 0;                ///< inbound lane it arrives in
-  geom::Vec2 position;         ///< centre, world frame
+  geometry::Vec2 position;         ///< centre, world frame
   double speed_mps = 0.0;
   VehicleSize size{};
   /// The true intention, known only to a simulator; used only by an oracle planner.
-  std::optional<ix::Intention> true_intention;
+  std::optional<intersection::Intention> true_intention;
 };
 
 struct Perception {

@@ -7,19 +7,19 @@
 
 namespace ctp::scene {
 
-using geom::Vec2;
+using geometry::Vec2;
 
 namespace {
 
 struct Run {
-  ix::SInterval s;
+  intersection::SInterval s;
   double min_gap_m;
   double foot_s_m;
 };
 
 // Runs of s on `a` where a's footprint comes within `clearance_m` of b's lane (b's centreline
 // widened by half of b's width).
-std::vector<Run> footprint_runs(const geom::Path& a, const VehicleSize& sa, const geom::Path& b, const VehicleSize& sb,
+std::vector<Run> footprint_runs(const geometry::Path& a, const VehicleSize& sa, const geometry::Path& b, const VehicleSize& sb,
                                 double clearance_m, double spacing_m) {
   std::vector<Run> runs;
   const int n = std::max(1, static_cast<int>(std::ceil(a.length_m() / spacing_m)));
@@ -34,14 +34,14 @@ std::vector<Run> footprint_runs(const geom::Path& a, const VehicleSize& sa, cons
       open = false;
       continue;
     }
-    const Vec2 t = geom::unit(a.heading_at(s));
+    const Vec2 t = geometry::unit(a.heading_at(s));
     const Vec2 l = t.left() * (0.5 * sa.width_m);
     const double h = 0.5 * sa.length_m;
     double gap = 1e18;
     double foot = 0.0;
     for (double u : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
       for (double w : {-1.0, 0.0, 1.0}) {
-        const geom::Projection pr = b.project_within(c + t * (u * h) + l * w);
+        const geometry::Projection pr = b.project_within(c + t * (u * h) + l * w);
         const double g = pr.distance_m - 0.5 * sb.width_m;
         if (g < gap) {
           gap = g;
@@ -65,11 +65,11 @@ std::vector<Run> footprint_runs(const geom::Path& a, const VehicleSize& sa, cons
 
 }  // namespace
 
-std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const VehicleSize& size_a, const geom::Path& b,
+std::vector<intersection::ConflictRegion> footprint_conflicts(const geometry::Path& a, const VehicleSize& size_a, const geometry::Path& b,
                                                     const VehicleSize& size_b, double clearance_m, double spacing_m) {
   const auto on_a = footprint_runs(a, size_a, b, size_b, clearance_m, spacing_m);
   const auto on_b = footprint_runs(b, size_b, a, size_a, clearance_m, spacing_m);
-  std::vector<ix::ConflictRegion> out;
+  std::vector<intersection::ConflictRegion> out;
   for (const Run& r : on_a) {
     const Run* best = nullptr;
     double best_gap = 1e18;
@@ -85,7 +85,7 @@ std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const V
   return out;
 }
 
-Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size, SpeedLimits limits,
+Scene::Scene(const intersection::Intersection& intersection, PathFamily family, VehicleSize ego_size, SpeedLimits limits,
              double conflict_clearance_m)
     : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size),
       ego_radius_m_(ego_size.radius_m()), limits_(limits),
@@ -93,13 +93,13 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
   if (!(limits.lateral_accel_max_mps2 > 0.0 && limits.brake_mps2 > 0.0 && limits.max_speed_mps > 0.0)) {
     throw InvalidInputError("speed limits: expected positive lateral acceleration, braking and top speed");
   }
-  approach_dir_ = geom::unit(intersection_.ego_turn().start.heading_rad);
-  const Vec2 h1 = geom::unit(intersection_.ego_turn().exit.heading_rad);
-  auto make = [&](std::string name, const geom::Path& p, double turn_s) {
+  approach_dir_ = geometry::unit(intersection_.ego_turn().start.heading_rad);
+  const Vec2 h1 = geometry::unit(intersection_.ego_turn().exit.heading_rad);
+  auto make = [&](std::string name, const geometry::Path& p, double turn_s) {
     EgoPath e;
     e.name = std::move(name);
     e.path = p;
-    e.table = geom::SampledPath(p, 0.25);
+    e.table = geometry::SampledPath(p, 0.25);
     e.turn_s_m = turn_s;
     e.goal_s_m = p.length_m();
     // The exit: where the path passes E along the target lane (its last segment is on that lane).
@@ -109,7 +109,7 @@ Scene::Scene(const ix::Intersection& intersection, PathFamily family, VehicleSiz
   };
   if (family == PathFamily::ctp) {
     for (std::size_t i = 0; i < turn_.candidates.size(); ++i) {
-      ego_.push_back(make(ix::ctp_path_name(static_cast<int>(i)), turn_.candidates[i], turn_.ctps[i].distance_m));
+      ego_.push_back(make(intersection::ctp_path_name(static_cast<int>(i)), turn_.candidates[i], turn_.ctps[i].distance_m));
     }
   } else {
     ego_.push_back(make("baseline", turn_.baseline, 0.0));
@@ -162,12 +162,12 @@ double Scene::effective_accel(int path, double s_m, double v_mps, double accel_m
   return std::max(min_accel_mps2, std::min(accel_mps2, cap));
 }
 
-int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
+int Scene::add_vehicle(intersection::Arm approach, int lane, VehicleSize size) {
   if (num_others() >= kMaxOthers) {
     throw InvalidInputError("at most " + std::to_string(kMaxOthers) + " other vehicles are supported");
   }
   if (approach == intersection_.spec().ego_approach) {
-    throw InvalidInputError("a vehicle on the ego's own approach (" + std::string(ix::to_string(approach)) +
+    throw InvalidInputError("a vehicle on the ego's own approach (" + std::string(intersection::to_string(approach)) +
                             ") is not an oncoming vehicle");
   }
   // A vehicle on a lane whose geometry is known (precomputed, or of a vehicle seen before) with the
@@ -180,7 +180,7 @@ int Scene::add_vehicle(ix::Arm approach, int lane, VehicleSize size) {
   return num_others() - 1;
 }
 
-const OtherVehicle* Scene::find_lane(ix::Arm approach, int lane, const VehicleSize& size) const {
+const OtherVehicle* Scene::find_lane(intersection::Arm approach, int lane, const VehicleSize& size) const {
   for (const OtherVehicle& k : lanes_) {
     if (k.approach == approach && k.lane == lane && k.size.length_m == size.length_m && k.size.width_m == size.width_m) {
       return &k;
@@ -189,7 +189,7 @@ const OtherVehicle* Scene::find_lane(ix::Arm approach, int lane, const VehicleSi
   return nullptr;
 }
 
-OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize& size) const {
+OtherVehicle Scene::lane_geometry(intersection::Arm approach, int lane, const VehicleSize& size) const {
   OtherVehicle v;
   v.approach = approach;
   v.lane = lane;
@@ -198,31 +198,31 @@ OtherVehicle Scene::lane_geometry(ix::Arm approach, int lane, const VehicleSize&
   v.conflicts.resize(ego_.size());
   bool any = false;
   for (int i = 0; i < kNumIntentions; ++i) {
-    const auto it = ix::kIntentions[static_cast<std::size_t>(i)];
+    const auto it = intersection::kIntentions[static_cast<std::size_t>(i)];
     if (!intersection_.has_route(approach, it)) continue;
-    const ix::Route r = intersection_.route_from(approach, lane, it);
+    const intersection::Route r = intersection_.route_from(approach, lane, it);
     v.possible[static_cast<std::size_t>(i)] = true;
     v.routes[static_cast<std::size_t>(i)] = r.path;
-    v.tables[static_cast<std::size_t>(i)] = geom::SampledPath(r.path, 0.25);
+    v.tables[static_cast<std::size_t>(i)] = geometry::SampledPath(r.path, 0.25);
     for (std::size_t p = 0; p < ego_.size(); ++p) {
       v.conflicts[p][static_cast<std::size_t>(i)] =
           footprint_conflicts(ego_[p].path, ego_size_, r.path, size, conflict_clearance_m_, 0.1);
     }
     any = true;
   }
-  if (!any) throw InvalidInputError("the vehicle on the " + std::string(ix::to_string(approach)) + " arm has no exit");
+  if (!any) throw InvalidInputError("the vehicle on the " + std::string(intersection::to_string(approach)) + " arm has no exit");
   for (int i = 0; i < kNumIntentions; ++i) v.prior[static_cast<std::size_t>(i)] = v.possible[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
   return v;
 }
 
 int Scene::precompute_lanes(const VehicleSize& size) {
   int n = 0;
-  for (ix::Arm a : ix::kArms) {
+  for (intersection::Arm a : intersection::kArms) {
     if (a == intersection_.spec().ego_approach) continue;
-    const ix::SiteGeometry* site = intersection_.site();
+    const intersection::SiteGeometry* site = intersection_.site();
     const int lanes = site != nullptr ? (site->arm_names[static_cast<int>(a)].empty() ? 0 : 1) : intersection_.spec().arm(a).lanes_in;
     bool routes = false;
-    for (ix::Intention it : ix::kIntentions) routes = routes || intersection_.has_route(a, it);
+    for (intersection::Intention it : intersection::kIntentions) routes = routes || intersection_.has_route(a, it);
     if (!routes) continue;
     for (int lane = 0; lane < lanes; ++lane) {
       if (find_lane(a, lane, size) != nullptr) continue;
@@ -259,11 +259,11 @@ double Scene::ego_curvature(int path, double s_m) const {
   return ego_[static_cast<std::size_t>(path)].table.curvature_at(s_m);
 }
 
-geom::Footprint Scene::ego_footprint(int path, double s_m) const {
+geometry::Footprint Scene::ego_footprint(int path, double s_m) const {
   return {ego_point(path, s_m), ego_tangent(path, s_m), ego_size_.length_m, ego_size_.width_m};
 }
 
-geom::Footprint Scene::other_footprint(int vehicle, int intention, double s_m) const {
+geometry::Footprint Scene::other_footprint(int vehicle, int intention, double s_m) const {
   const OtherVehicle& v = others_[static_cast<std::size_t>(vehicle)];
   const auto& t = v.tables[static_cast<std::size_t>(intention)];
   return {t.point_at(s_m), t.tangent_at(s_m), v.size.length_m, v.size.width_m};

@@ -21,15 +21,15 @@ namespace ctp::scene {
 /// Regions where a vehicle of `size_a` on path `a` and one of `size_b` on path `b` can come closer
 /// than `clearance_m` (footprint to the other's swept lane), as s intervals on both paths, from
 /// s = 0 to each path's end; sampled every `spacing_m`.
-std::vector<ix::ConflictRegion> footprint_conflicts(const geom::Path& a, const VehicleSize& size_a, const geom::Path& b,
+std::vector<intersection::ConflictRegion> footprint_conflicts(const geometry::Path& a, const VehicleSize& size_a, const geometry::Path& b,
                                                     const VehicleSize& size_b, double clearance_m,
                                                     double spacing_m = 0.1);
 
 /// One ego path.
 struct EgoPath {
   std::string name;          ///< ctp1..ctpN or baseline
-  geom::Path path;
-  geom::SampledPath table;
+  geometry::Path path;
+  geometry::SampledPath table;
   double turn_s_m = 0.0;     ///< where the arc starts (the CTP; 0 for the baseline)
   double exit_s_m = 0.0;     ///< where the path crosses the target arm's stop-line distance (point E)
   double goal_s_m = 0.0;     ///< the path's end
@@ -37,18 +37,18 @@ struct EgoPath {
 
 /// One other vehicle's possible routes.
 struct OtherVehicle {
-  ix::Arm approach = ix::Arm::north;
+  intersection::Arm approach = intersection::Arm::north;
   int lane = 0;
   VehicleSize size{};
   double radius_m = 0.0;                               ///< size.radius_m(), kept for the collision checks
   std::array<bool, kNumIntentions> possible{};            ///< intentions whose exit arm has a lane
-  std::array<geom::Path, kNumIntentions> routes;
-  std::array<geom::SampledPath, kNumIntentions> tables;
+  std::array<geometry::Path, kNumIntentions> routes;
+  std::array<geometry::SampledPath, kNumIntentions> tables;
   /// conflicts[p][i]: regions of ego path p with route i where the two footprints can come closer
   /// than the scene's conflict clearance (empty: they never do). Footprint-aware, unlike the
-  /// centreline regions of ix::conflict_regions: a stop before `ego_s.begin_m` keeps the ego's
+  /// centreline regions of intersection::conflict_regions: a stop before `ego_s.begin_m` keeps the ego's
   /// corners clear of the other vehicle's swept lane.
-  std::vector<std::array<std::vector<ix::ConflictRegion>, kNumIntentions>> conflicts;
+  std::vector<std::array<std::vector<intersection::ConflictRegion>, kNumIntentions>> conflicts;
   /// Where the vehicle was first seen, for states stored before it appeared (see Model): at
   /// decision step `appear_step`, at `appear_s_m` (on its approach, where all its routes agree)
   /// with speed `appear_v_mps`, and the prior over its intentions.
@@ -62,12 +62,12 @@ class Scene {
  public:
   /// Throws GeometryError/InvalidInputError from the path construction.
   /// `conflict_clearance_m`: footprint clearance that defines the conflict regions.
-  Scene(const ix::Intersection& intersection, PathFamily family, VehicleSize ego_size = {}, SpeedLimits limits = {},
+  Scene(const intersection::Intersection& intersection, PathFamily family, VehicleSize ego_size = {}, SpeedLimits limits = {},
         double conflict_clearance_m = 1.3);
 
   /// Adds a vehicle arriving on `approach` in inbound lane `lane`; returns its index.
   /// Throws InvalidInputError when the scene is full (kMaxOthers) or the lane does not exist.
-  int add_vehicle(ix::Arm approach, int lane, VehicleSize size = {});
+  int add_vehicle(intersection::Arm approach, int lane, VehicleSize size = {});
   /// Computes, ahead of time, the routes and conflict regions of a vehicle of `size` on every
   /// inbound lane of every other arm, so that add_vehicle() for such a vehicle only copies them
   /// (building them is the costly part of a vehicle's appearance). Returns how many lanes it built.
@@ -75,8 +75,8 @@ class Scene {
   /// Records where vehicle `i` appeared (a model change: see Model and Planner).
   void set_appearance(int i, int step, double s_m, double v_mps, std::array<double, kNumIntentions> prior);
 
-  const ix::Intersection& intersection() const { return intersection_; }
-  const ix::TurnPaths& turn() const { return turn_; }
+  const intersection::Intersection& intersection() const { return intersection_; }
+  const intersection::TurnPaths& turn() const { return turn_; }
   PathFamily family() const { return family_; }
   const std::vector<EgoPath>& ego_paths() const { return ego_; }
   const EgoPath& ego_path(int i) const { return ego_[static_cast<std::size_t>(i)]; }
@@ -88,11 +88,11 @@ class Scene {
   const OtherVehicle& other(int i) const { return others_[static_cast<std::size_t>(i)]; }
 
   /// The ego's position for arc length s on path `path` (-1: not committed, on the approach line).
-  geom::Vec2 ego_point(int path, double s_m) const;
-  geom::Vec2 ego_tangent(int path, double s_m) const;
+  geometry::Vec2 ego_point(int path, double s_m) const;
+  geometry::Vec2 ego_tangent(int path, double s_m) const;
   double ego_curvature(int path, double s_m) const;
-  geom::Footprint ego_footprint(int path, double s_m) const;
-  geom::Footprint other_footprint(int vehicle, int intention, double s_m) const;
+  geometry::Footprint ego_footprint(int path, double s_m) const;
+  geometry::Footprint other_footprint(int vehicle, int intention, double s_m) const;
 
   /// The speed envelope at arc length s on `path` (-1: uncommitted, the tightest of the paths the
   /// ego can still take from s).
@@ -104,15 +104,15 @@ class Scene {
 
   /// The marching frame of the paper's reward R_m = 300 y - 10 x: origin at A, +y along the approach,
   /// -x towards the turn (whatever the real heading or traffic side).
-  geom::Vec2 marching_xy(geom::Vec2 world) const;
+  geometry::Vec2 marching_xy(geometry::Vec2 world) const;
 
  private:
-  ix::Intersection intersection_;
-  ix::TurnPaths turn_;
+  intersection::Intersection intersection_;
+  intersection::TurnPaths turn_;
   PathFamily family_;
   VehicleSize ego_size_;
   double ego_radius_m_ = 0.0;
-  geom::Vec2 approach_dir_;  ///< the ego's approach heading (the marching frame's +y), kept for the reward
+  geometry::Vec2 approach_dir_;  ///< the ego's approach heading (the marching frame's +y), kept for the reward
   SpeedLimits limits_;
   double conflict_clearance_m_ = 1.3;
   std::vector<EgoPath> ego_;
@@ -124,8 +124,8 @@ class Scene {
   std::vector<OtherVehicle> others_;
   std::vector<OtherVehicle> lanes_;  ///< known lane geometries (templates for add_vehicle)
 
-  const OtherVehicle* find_lane(ix::Arm approach, int lane, const VehicleSize& size) const;
-  OtherVehicle lane_geometry(ix::Arm approach, int lane, const VehicleSize& size) const;
+  const OtherVehicle* find_lane(intersection::Arm approach, int lane, const VehicleSize& size) const;
+  OtherVehicle lane_geometry(intersection::Arm approach, int lane, const VehicleSize& size) const;
 };
 
 }  // namespace ctp::scene

@@ -22,13 +22,13 @@ void expect_same_conflicts(const OtherVehicle& a, const OtherVehicle& b) {
 }
 
 TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   Scene a(x, PathFamily::ctp);
-  a.add_vehicle(ix::Arm::north, 0);
+  a.add_vehicle(intersection::Arm::north, 0);
   a.set_appearance(0, 3, -20.0, 7.0, {0.2, 0.5, 0.3});
-  const int second = a.add_vehicle(ix::Arm::north, 0);  // copied from the first
+  const int second = a.add_vehicle(intersection::Arm::north, 0);  // copied from the first
   Scene b(x, PathFamily::ctp);
-  b.add_vehicle(ix::Arm::north, 0);                     // computed afresh
+  b.add_vehicle(intersection::Arm::north, 0);                     // computed afresh
   const OtherVehicle& copied = a.other(second);
   const OtherVehicle& fresh = b.other(0);
   EXPECT_EQ(copied.appear_step, 0);                     // its own appearance, not the first's
@@ -38,17 +38,17 @@ TEST(Scene, AVehicleOnAKnownLaneReusesItsGeometry) {
     EXPECT_EQ(copied.routes[k].length_m(), fresh.routes[k].length_m());
   }
   // A different size is computed, not copied.
-  const int big = a.add_vehicle(ix::Arm::north, 0, VehicleSize{12.0, 2.5});
+  const int big = a.add_vehicle(intersection::Arm::north, 0, VehicleSize{12.0, 2.5});
   EXPECT_NE(a.other(big).conflicts[0][1].front().ego_s.begin_m, fresh.conflicts[0][1].front().ego_s.begin_m);
 }
 
 TEST(Scene, PrecomputedLanesGiveTheSameGeometry) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   Scene a(x, PathFamily::ctp);
   EXPECT_EQ(a.precompute_lanes(), 6);  // three other arms, two inbound lanes each
   EXPECT_EQ(a.precompute_lanes(), 0);  // already known
   Scene b(x, PathFamily::ctp);
-  for (ix::Arm arm : {ix::Arm::north, ix::Arm::east, ix::Arm::west}) {
+  for (intersection::Arm arm : {intersection::Arm::north, intersection::Arm::east, intersection::Arm::west}) {
     for (int lane : {0, 1}) {
       const OtherVehicle& pa = a.other(a.add_vehicle(arm, lane));
       const OtherVehicle& pb = b.other(b.add_vehicle(arm, lane));
@@ -59,19 +59,19 @@ TEST(Scene, PrecomputedLanesGiveTheSameGeometry) {
 }
 
 TEST(Scene, MarchingFrameIsTheApproachFrame) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   const Scene scene(x, PathFamily::ctp);
-  const geom::Vec2 a = scene.marching_xy(scene.turn().zone.A);
+  const geometry::Vec2 a = scene.marching_xy(scene.turn().zone.A);
   EXPECT_NEAR(a.x, 0.0, 1e-12);
   EXPECT_NEAR(a.y, 0.0, 1e-12);
-  const geom::Vec2 goal = scene.marching_xy(scene.turn().goal);
+  const geometry::Vec2 goal = scene.marching_xy(scene.turn().goal);
   EXPECT_NEAR(goal.y, 12.75, 1e-9);
   EXPECT_LT(goal.x, -20.0);  // the turn goes towards -x
-  ix::IntersectionSpec lhs;
-  lhs.traffic = ix::TrafficSide::left;
-  const ix::Intersection lx{lhs};
+  intersection::IntersectionSpec lhs;
+  lhs.traffic = intersection::TrafficSide::left;
+  const intersection::Intersection lx{lhs};
   const scene::Scene ls(lx, scene::PathFamily::ctp);
-  const geom::Vec2 lgoal = ls.marching_xy(ls.turn().goal);
+  const geometry::Vec2 lgoal = ls.marching_xy(ls.turn().goal);
   EXPECT_NEAR(lgoal.x, goal.x, 1e-9);  // mirrored traffic: the same marching coordinates
   EXPECT_NEAR(lgoal.y, goal.y, 1e-9);
 }

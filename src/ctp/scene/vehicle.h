@@ -11,7 +11,7 @@ namespace ctp::scene {
 
 /// Most other vehicles a planner state holds (fixed capacity: states stay small value types).
 inline constexpr int kMaxOthers = 8;
-/// The intentions of another vehicle: left, straight, right (the order of ix::kIntentions).
+/// The intentions of another vehicle: left, straight, right (the order of intersection::kIntentions).
 inline constexpr int kNumIntentions = 3;
 
 /// Which path family the ego plans over: the CTP candidate paths, or the road-geometry baseline

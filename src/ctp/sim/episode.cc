@@ -13,7 +13,7 @@ namespace {
 StepRecord record_step(const World& world, const scene::Decision& d) {
   StepRecord r;
   r.t_s = world.time_s();
-  const geom::Vec2 p = world.ego_position();
+  const geometry::Vec2 p = world.ego_position();
   r.ego_x_m = p.x;
   r.ego_y_m = p.y;
   r.ego_s_m = world.ego_s_m();
@@ -25,7 +25,7 @@ StepRecord record_step(const World& world, const scene::Decision& d) {
     VehicleRecord vr;
     vr.id = v.id;
     vr.present = v.present;
-    const geom::Vec2 q = world.vehicle_position(v);
+    const geometry::Vec2 q = world.vehicle_position(v);
     vr.x_m = q.x;
     vr.y_m = q.y;
     vr.v_mps = v.v_mps;
@@ -61,7 +61,7 @@ void command_metrics(const std::vector<StepRecord>& steps, double dt, EpisodeRes
 }  // namespace
 
 EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoControl& control) {
-  const ix::Intersection x{sc.intersection};
+  const intersection::Intersection x{sc.intersection};
   World world(x, control.paths, sc.ego, sc.oncoming, sc.world, sc.seed ^ 0x5bd1e995ULL, control.limits);
   EpisodeResult res;
   const double dt = control.decision_step_s;
@@ -78,7 +78,7 @@ EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoCont
   if (world.min_ttc_s() < 1e8) m.min_ttc_s = world.min_ttc_s();
   m.too_close = world.came_too_close();
   res.path = world.ego_path();
-  m.path_name = res.path < 0 ? "none" : control.paths == scene::PathFamily::baseline ? "baseline" : ix::ctp_path_name(res.path);
+  m.path_name = res.path < 0 ? "none" : control.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(res.path);
   res.max_lateral_accel_mps2 = world.max_lateral_accel_mps2();
   command_metrics(res.steps, dt, res);
   return res;

@@ -16,7 +16,7 @@ namespace ctp::sim {
 /// parameters and the seed of its behaviours' noise.
 struct Scenario {
   std::string name = "scenario";
-  ix::IntersectionSpec intersection{};
+  intersection::IntersectionSpec intersection{};
   EgoStart ego{};
   std::vector<OncomingSpec> oncoming;
   WorldParams world{};
@@ -35,7 +35,7 @@ struct VehicleRecord {
   int id = 0;
   bool present = false;
   double x_m = 0.0, y_m = 0.0, v_mps = 0.0;
-  ix::Intention intention = ix::Intention::straight;
+  intersection::Intention intention = intersection::Intention::straight;
   std::array<double, scene::kNumIntentions> belief{};  ///< the agent's, when it has seen the vehicle
 };
 

@@ -63,7 +63,7 @@ TEST(Episode, AnEgoThatNeverMovesTimesOut) {
 TEST(Episode, DrivingIntoAStraightGoingVehicleIsACollision) {
   Scenario s;
   OncomingSpec o;
-  o.intention = ix::Intention::straight;
+  o.intention = intersection::Intention::straight;
   o.distance_m = 20.0;
   o.speed_mps = 8.0;
   s.oncoming = {o};
@@ -76,7 +76,7 @@ TEST(Episode, DrivingIntoAStraightGoingVehicleIsACollision) {
   // Every step records the vehicle, with its true intention.
   for (const StepRecord& st : r.steps) {
     ASSERT_EQ(st.vehicles.size(), 1U);
-    EXPECT_EQ(st.vehicles[0].intention, ix::Intention::straight);
+    EXPECT_EQ(st.vehicles[0].intention, intersection::Intention::straight);
   }
 }
 

@@ -17,7 +17,7 @@ void OncomingSpec::check_relations(const std::string& where) const {
   }
 }
 
-World::World(const ix::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
+World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
              WorldParams params, std::uint64_t seed, scene::SpeedLimits limits)
     : x_(&x), scene_(x, paths, ego.size, limits), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed) {
   params_.validate();
@@ -57,27 +57,27 @@ World::World(const ix::Intersection& x, scene::PathFamily paths, EgoStart ego, s
 }
 
 double World::exit_s_m(int p) const {
-  const geom::Path& path = paths_[static_cast<std::size_t>(p)];
-  const geom::Vec2 h1 = geom::unit(x_->ego_turn().exit.heading_rad);
+  const geometry::Path& path = paths_[static_cast<std::size_t>(p)];
+  const geometry::Vec2 h1 = geometry::unit(x_->ego_turn().exit.heading_rad);
   return path.length_m() - (turn_.goal - turn_.zone.E).dot(h1);
 }
 
-geom::Vec2 World::ego_position() const {
-  const geom::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
+geometry::Vec2 World::ego_position() const {
+  const geometry::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
   return p.point_at(ego_s_);
 }
 
 double World::ego_heading_rad() const {
-  const geom::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
+  const geometry::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
   return p.heading_at(ego_s_);
 }
 
-geom::Footprint World::ego_footprint() const {
-  return {ego_position(), geom::unit(ego_heading_rad()), ego_start_.size.length_m, ego_start_.size.width_m};
+geometry::Footprint World::ego_footprint() const {
+  return {ego_position(), geometry::unit(ego_heading_rad()), ego_start_.size.length_m, ego_start_.size.width_m};
 }
 
-geom::Footprint World::vehicle_footprint(const WorldVehicle& v) const {
-  return {v.route.point_at(v.s_m), geom::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m, v.spec.size.width_m};
+geometry::Footprint World::vehicle_footprint(const WorldVehicle& v) const {
+  return {v.route.point_at(v.s_m), geometry::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m, v.spec.size.width_m};
 }
 
 scene::Perception World::perceive() const {
@@ -106,7 +106,7 @@ double World::behaviour_accel(WorldVehicle& v, double dt) {
       break;
     case Behaviour::slow_to_turn: {
       double target = v.cruise_mps;
-      if (v.intention != ix::Intention::straight) {
+      if (v.intention != intersection::Intention::straight) {
         // The arc: the first segment with curvature.
         double arc_s = 0.0;
         double radius = 1e9;
@@ -195,11 +195,11 @@ double World::free_distance_to(const WorldVehicle& v, const WorldVehicle& other)
     return std::numeric_limits<double>::infinity();
   }
   const auto footprint = [](const WorldVehicle& w, double s) {
-    return geom::Footprint{w.route.point_at(s), geom::unit(w.route.heading_at(s)), w.spec.size.length_m, w.spec.size.width_m};
+    return geometry::Footprint{w.route.point_at(s), geometry::unit(w.route.heading_at(s)), w.spec.size.length_m, w.spec.size.width_m};
   };
   const auto distance_after = [&](double d) {
     const double t = d / std::max(v.v_mps, kMinSpeedMps);
-    return geom::distance(footprint(v, v.s_m + d), footprint(other, other.s_m + other.v_mps * t));
+    return geometry::distance(footprint(v, v.s_m + d), footprint(other, other.s_m + other.v_mps * t));
   };
   // Already closer than the gap (side by side as the routes part): only coming closer counts.
   const double limit = std::min(params_.follow_min_gap_m, 0.9 * distance_after(0.0));
@@ -246,17 +246,17 @@ void World::step_vehicles(double dt) {
 }
 
 void World::measure() {
-  const geom::Footprint e = ego_footprint();
-  const geom::Vec2 ve = geom::unit(ego_heading_rad()) * ego_v_;
+  const geometry::Footprint e = ego_footprint();
+  const geometry::Vec2 ve = geometry::unit(ego_heading_rad()) * ego_v_;
   for (const WorldVehicle& v : vehicles_) {
     if (!v.present) continue;
-    const geom::Footprint f = vehicle_footprint(v);
-    const double d = geom::distance(e, f);
+    const geometry::Footprint f = vehicle_footprint(v);
+    const double d = geometry::distance(e, f);
     min_distance_m_ = std::min(min_distance_m_, d);
-    if (geom::overlaps(e, f)) outcome_ = Outcome::collision;
+    if (geometry::overlaps(e, f)) outcome_ = Outcome::collision;
     // Time to collision of the two centres at constant velocity, against the sum of half-widths.
-    const geom::Vec2 rel = f.centre - e.centre;
-    const geom::Vec2 vrel = geom::unit(v.route.heading_at(v.s_m)) * v.v_mps - ve;
+    const geometry::Vec2 rel = f.centre - e.centre;
+    const geometry::Vec2 vrel = geometry::unit(v.route.heading_at(v.s_m)) * v.v_mps - ve;
     const double r = 0.5 * (e.width_m + f.width_m);
     const double a = vrel.squared_norm();
     const double b = 2.0 * rel.dot(vrel);
@@ -300,7 +300,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
       if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;
     }
     if (path_ >= 0) {
-      const geom::Path& p = paths_[static_cast<std::size_t>(path_)];
+      const geometry::Path& p = paths_[static_cast<std::size_t>(path_)];
       max_lat_ = std::max(max_lat_, ego_v_ * ego_v_ * std::abs(p.curvature_at(ego_s_)));
       if (!pass_time_s_ && ego_s_ >= exit_s_m(path_)) pass_time_s_ = t_s_;
     }

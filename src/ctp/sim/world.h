@@ -55,9 +55,9 @@ struct EgoStart {
 };
 
 struct OncomingSpec {
-  ix::Arm approach = ix::Arm::north;
+  intersection::Arm approach = intersection::Arm::north;
   int lane = 0;
-  ix::Intention intention = ix::Intention::straight;
+  intersection::Intention intention = intersection::Intention::straight;
   double distance_m = 30.0;   ///< before its stop line when it appears (positive)
   double speed_mps = 8.0;
   Behaviour behaviour = Behaviour::constant_speed;
@@ -65,7 +65,7 @@ struct OncomingSpec {
   double appear_s = 0.0;      ///< time it appears (exists and is seen), seconds from the start
   /// Optional change of mind: while still before its stop line, at this time it switches to `change_to`.
   std::optional<double> change_at_s;
-  ix::Intention change_to = ix::Intention::straight;
+  intersection::Intention change_to = intersection::Intention::straight;
   scene::VehicleSize size{};
 
   /// The fields of a scenario file's vehicle but its approach (an arm, or on a map the map's name
@@ -139,8 +139,8 @@ inline std::string_view to_string(DrivingStyle s) { return name_of(s); }
 struct WorldVehicle {
   int id = 0;
   OncomingSpec spec;
-  ix::Intention intention = ix::Intention::straight;  ///< true, current
-  geom::Path route;
+  intersection::Intention intention = intersection::Intention::straight;  ///< true, current
+  geometry::Path route;
   double s_m = 0.0;
   double v_mps = 0.0;
   double cruise_mps = 0.0;
@@ -152,7 +152,7 @@ struct WorldVehicle {
 class World {
  public:
   /// `paths` is the ego's path family (its own plan geometry); `seed` drives the behaviours' noise.
-  World(const ix::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
+  World(const intersection::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
         WorldParams params, std::uint64_t seed, scene::SpeedLimits limits = {});
 
   /// What the planner perceives now: the ego's own state and the vehicles that have appeared.
@@ -166,13 +166,13 @@ class World {
   double ego_s_m() const { return ego_s_; }
   double ego_v_mps() const { return ego_v_; }
   int ego_path() const { return path_; }
-  geom::Vec2 ego_position() const;
+  geometry::Vec2 ego_position() const;
   double ego_heading_rad() const;
   const std::vector<WorldVehicle>& vehicles() const { return vehicles_; }
-  geom::Vec2 vehicle_position(const WorldVehicle& v) const { return v.route.point_at(v.s_m); }
+  geometry::Vec2 vehicle_position(const WorldVehicle& v) const { return v.route.point_at(v.s_m); }
 
-  const ix::TurnPaths& turn() const { return turn_; }
-  const std::vector<geom::Path>& ego_paths() const { return paths_; }
+  const intersection::TurnPaths& turn() const { return turn_; }
+  const std::vector<geometry::Path>& ego_paths() const { return paths_; }
   /// Arc length of path p where it passes E (leaves the intersection).
   double exit_s_m(int p) const;
 
@@ -193,14 +193,14 @@ class World {
   double free_distance_to(const WorldVehicle& v, const WorldVehicle& other) const;
   void step_vehicles(double dt);
   void measure();
-  geom::Footprint ego_footprint() const;
-  geom::Footprint vehicle_footprint(const WorldVehicle& v) const;
+  geometry::Footprint ego_footprint() const;
+  geometry::Footprint vehicle_footprint(const WorldVehicle& v) const;
 
-  const ix::Intersection* x_;
+  const intersection::Intersection* x_;
   scene::Scene scene_;  // the ego's paths and speed envelope
-  ix::TurnPaths turn_;
+  intersection::TurnPaths turn_;
   scene::PathFamily family_;
-  std::vector<geom::Path> paths_;
+  std::vector<geometry::Path> paths_;
   std::vector<double> turn_s_;
   EgoStart ego_start_;
   WorldParams params_;

@@ -11,7 +11,7 @@ namespace ctp::sim {
 namespace {
 
 TEST(World, ConstantSpeedVehicleAndEgoKinematics) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   OncomingSpec o;
   o.distance_m = 30.0;
   o.speed_mps = 8.0;
@@ -28,7 +28,7 @@ TEST(World, ConstantSpeedVehicleAndEgoKinematics) {
 // planner's model (the trapezoid rule overshot by about a millimetre, enough to put an ego that
 // the model stopped at a conflict region's edge past it).
 TEST(World, BrakingToAStandstillStopsWhereTheModelSays) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   for (double v0 : {0.281, 0.9, 1.37, 2.0}) {
     for (double a : {-4.0, -3.0, -1.5}) {
       World w(x, scene::PathFamily::ctp, {20.0, v0, {}}, {}, WorldParams{}, 1);
@@ -42,9 +42,9 @@ TEST(World, BrakingToAStandstillStopsWhereTheModelSays) {
 }
 
 TEST(World, SlowToTurnBrakesBeforeItsArc) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   OncomingSpec o;
-  o.intention = ix::Intention::right;
+  o.intention = intersection::Intention::right;
   o.behaviour = Behaviour::slow_to_turn;
   o.distance_m = 20.0;
   o.speed_mps = 10.0;
@@ -59,7 +59,7 @@ TEST(World, SlowToTurnBrakesBeforeItsArc) {
 }
 
 // A world with the ego parked far from the intersection.
-World parked_ego(const ix::Intersection& x, std::vector<OncomingSpec> others, WorldParams params = {}) {
+World parked_ego(const intersection::Intersection& x, std::vector<OncomingSpec> others, WorldParams params = {}) {
   return World(x, scene::PathFamily::ctp, EgoStart{80.0, 0.0, {}}, std::move(others), params, 7);
 }
 
@@ -72,10 +72,10 @@ double closest_between_vehicles(World& w, double seconds) {
     for (std::size_t i = 0; i < vs.size(); ++i) {
       for (std::size_t j = i + 1; j < vs.size(); ++j) {
         const auto f = [&](const WorldVehicle& v) {
-          return geom::Footprint{v.route.point_at(v.s_m), geom::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m,
+          return geometry::Footprint{v.route.point_at(v.s_m), geometry::unit(v.route.heading_at(v.s_m)), v.spec.size.length_m,
                                  v.spec.size.width_m};
         };
-        closest = std::min(closest, geom::distance(f(vs[i]), f(vs[j])));
+        closest = std::min(closest, geometry::distance(f(vs[i]), f(vs[j])));
       }
     }
   }
@@ -85,16 +85,16 @@ double closest_between_vehicles(World& w, double seconds) {
 // A vehicle behind another in its lane keeps clear of it whatever the leader does (slows for its
 // turn, drives noisily); without car following the same traffic overlaps.
 TEST(World, AFollowerNeverRunsIntoItsLeader) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   struct Case {
-    ix::Intention lead_intention;
+    intersection::Intention lead_intention;
     Behaviour lead_behaviour;
-    ix::Intention follow_intention;
+    intersection::Intention follow_intention;
   };
-  const Case cases[] = {{ix::Intention::right, Behaviour::slow_to_turn, ix::Intention::straight},
-                        {ix::Intention::right, Behaviour::slow_to_turn, ix::Intention::right},
-                        {ix::Intention::left, Behaviour::slow_to_turn, ix::Intention::left},
-                        {ix::Intention::straight, Behaviour::noisy, ix::Intention::straight}};
+  const Case cases[] = {{intersection::Intention::right, Behaviour::slow_to_turn, intersection::Intention::straight},
+                        {intersection::Intention::right, Behaviour::slow_to_turn, intersection::Intention::right},
+                        {intersection::Intention::left, Behaviour::slow_to_turn, intersection::Intention::left},
+                        {intersection::Intention::straight, Behaviour::noisy, intersection::Intention::straight}};
   for (const Case& c : cases) {
     OncomingSpec lead;
     lead.intention = c.lead_intention;
@@ -125,11 +125,11 @@ TEST(World, AFollowerNeverRunsIntoItsLeader) {
 // same speed, it keeps 0.5 m from the one that leaves. (Closer starts, which neither case can
 // survive at 6 m/s^2 of braking, are left out.)
 TEST(World, AFollowerReleasedByALeaderLeavingItsRouteDoesNotClipIt) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
-  const ix::Intention intentions[] = {ix::Intention::left, ix::Intention::straight, ix::Intention::right};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  const intersection::Intention intentions[] = {intersection::Intention::left, intersection::Intention::straight, intersection::Intention::right};
   int feasible = 0;
-  for (const ix::Intention li : intentions) {
-    for (const ix::Intention fi : intentions) {
+  for (const intersection::Intention li : intentions) {
+    for (const intersection::Intention fi : intentions) {
       if (li == fi) continue;
       for (const Behaviour beh : {Behaviour::slow_to_turn, Behaviour::constant_speed}) {
         for (const double lead_v : {3.0, 6.0, 9.0, 12.0}) {
@@ -152,8 +152,8 @@ TEST(World, AFollowerReleasedByALeaderLeavingItsRouteDoesNotClipIt) {
               ++feasible;
               World w = parked_ego(x, {lead, follow});
               EXPECT_GE(closest_between_vehicles(w, 15.0), 0.5)
-                  << "leader " << ix::to_string(li) << " at " << lead_v << " m/s, behaviour " << static_cast<int>(beh)
-                  << ", follower " << ix::to_string(fi) << " at " << follow_v << " m/s, " << headway << " m behind";
+                  << "leader " << intersection::to_string(li) << " at " << lead_v << " m/s, behaviour " << static_cast<int>(beh)
+                  << ", follower " << intersection::to_string(fi) << " at " << follow_v << " m/s, " << headway << " m behind";
             }
           }
         }
@@ -166,8 +166,8 @@ TEST(World, AFollowerReleasedByALeaderLeavingItsRouteDoesNotClipIt) {
 // A platoon of four behind a leader slowing for its turn, with a late vehicle appearing close
 // behind and one changing its mind, keeps clear bumper to bumper all along.
 TEST(World, APlatoonBehindASlowingLeaderKeepsClear) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
-  for (const ix::Intention turn : {ix::Intention::right, ix::Intention::left}) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  for (const intersection::Intention turn : {intersection::Intention::right, intersection::Intention::left}) {
     std::vector<OncomingSpec> v(5);
     v[0].intention = turn;
     v[0].behaviour = Behaviour::slow_to_turn;
@@ -176,7 +176,7 @@ TEST(World, APlatoonBehindASlowingLeaderKeepsClear) {
     for (std::size_t i = 1; i < v.size(); ++i) {
       v[i].distance_m = 10.0 + 11.0 * static_cast<double>(i);  // 11 m headways at 12 m/s
       v[i].speed_mps = 12.0;
-      v[i].intention = i % 2 == 1 ? turn : ix::Intention::straight;
+      v[i].intention = i % 2 == 1 ? turn : intersection::Intention::straight;
     }
     v[2].change_at_s = 0.5;  // straight, then the leader's turn
     v[2].change_to = turn;
@@ -195,10 +195,10 @@ TEST(World, APlatoonBehindASlowingLeaderKeepsClear) {
 // that had to slow behind a turning leader takes its cruise speed again once the leader has left
 // its route.
 TEST(World, CarFollowingLeavesFreeTrafficAloneAndLetsAFollowerResume) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   std::vector<OncomingSpec> platoon(3);
   for (std::size_t i = 0; i < platoon.size(); ++i) {
-    platoon[i].intention = i == 1 ? ix::Intention::right : ix::Intention::straight;
+    platoon[i].intention = i == 1 ? intersection::Intention::right : intersection::Intention::straight;
     platoon[i].distance_m = 20.0 + 15.0 * static_cast<double>(i);
     platoon[i].speed_mps = 10.0;
   }
@@ -209,7 +209,7 @@ TEST(World, CarFollowingLeavesFreeTrafficAloneAndLetsAFollowerResume) {
     EXPECT_NEAR(w.vehicles()[i].v_mps, 10.0, 1e-9) << i;
   }
   OncomingSpec lead;
-  lead.intention = ix::Intention::right;
+  lead.intention = intersection::Intention::right;
   lead.behaviour = Behaviour::slow_to_turn;
   lead.distance_m = 15.0;
   lead.speed_mps = 10.0;
@@ -227,7 +227,7 @@ TEST(World, CarFollowingLeavesFreeTrafficAloneAndLetsAFollowerResume) {
 }
 
 TEST(World, CollisionIsAnOverlapAndEndsTheEpisode) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   // The ego parked on ctp1 across the oncoming lane; a straight-going vehicle runs into it.
   OncomingSpec o;
   o.distance_m = 45.0;
@@ -243,7 +243,7 @@ TEST(World, CollisionIsAnOverlapAndEndsTheEpisode) {
 }
 
 TEST(World, LateVehicleIsInvisibleUntilItAppears) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   OncomingSpec o;
   o.appear_s = 2.0;
   World w(x, scene::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1);
@@ -254,9 +254,9 @@ TEST(World, LateVehicleIsInvisibleUntilItAppears) {
 }
 
 TEST(World, BadSpecsAreErrors) {
-  const ix::Intersection x{ix::IntersectionSpec{}};
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
   OncomingSpec o;
-  o.approach = ix::Arm::south;
+  o.approach = intersection::Arm::south;
   EXPECT_THROW(World(x, scene::PathFamily::ctp, {}, {o}, WorldParams{}, 1), InvalidInputError);
   o = {};
   o.lane = 5;

@@ -39,7 +39,7 @@ Color palette(std::size_t i) {
   return Color::hex(kTab10[i % kTab10.size()]);
 }
 
-void Bounds::include(geom::Vec2 p) {
+void Bounds::include(geometry::Vec2 p) {
   min_x = std::min(min_x, p.x);
   min_y = std::min(min_y, p.y);
   max_x = std::max(max_x, p.x);
@@ -81,7 +81,7 @@ Canvas::~Canvas() {
   if (impl_->recording != nullptr) cairo_surface_destroy(impl_->recording);
 }
 
-geom::Vec2 Canvas::to_px(geom::Vec2 w) const {
+geometry::Vec2 Canvas::to_px(geometry::Vec2 w) const {
   return {margin_px_ + (w.x - world_.min_x) * scale_, margin_px_ + (world_.max_y - w.y) * scale_};
 }
 
@@ -90,11 +90,11 @@ void Canvas::fill_background(Color c) {
   cairo_paint(impl_->cr);
 }
 
-void Canvas::trace(std::span<const geom::Vec2> pts) {
+void Canvas::trace(std::span<const geometry::Vec2> pts) {
   cairo_t* cr = impl_->cr;
   cairo_new_path(cr);
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const geom::Vec2 p = to_px(pts[i]);
+    const geometry::Vec2 p = to_px(pts[i]);
     if (i == 0) {
       cairo_move_to(cr, p.x, p.y);
     } else {
@@ -103,7 +103,7 @@ void Canvas::trace(std::span<const geom::Vec2> pts) {
   }
 }
 
-void Canvas::polyline(std::span<const geom::Vec2> pts, const Stroke& s) {
+void Canvas::polyline(std::span<const geometry::Vec2> pts, const Stroke& s) {
   if (pts.size() < 2) return;
   cairo_t* cr = impl_->cr;
   trace(pts);
@@ -111,7 +111,7 @@ void Canvas::polyline(std::span<const geom::Vec2> pts, const Stroke& s) {
   cairo_stroke(cr);
 }
 
-void Canvas::polygon(std::span<const geom::Vec2> pts, std::optional<Color> fill, std::optional<Stroke> outline) {
+void Canvas::polygon(std::span<const geometry::Vec2> pts, std::optional<Color> fill, std::optional<Stroke> outline) {
   if (pts.size() < 3) return;
   cairo_t* cr = impl_->cr;
   trace(pts);
@@ -127,14 +127,14 @@ void Canvas::polygon(std::span<const geom::Vec2> pts, std::optional<Color> fill,
   cairo_new_path(cr);
 }
 
-void Canvas::segment(geom::Vec2 a, geom::Vec2 b, const Stroke& s) {
-  const std::array<geom::Vec2, 2> pts{a, b};
+void Canvas::segment(geometry::Vec2 a, geometry::Vec2 b, const Stroke& s) {
+  const std::array<geometry::Vec2, 2> pts{a, b};
   polyline(pts, s);
 }
 
-void Canvas::circle(geom::Vec2 centre, double radius_px, std::optional<Color> fill, std::optional<Stroke> outline) {
+void Canvas::circle(geometry::Vec2 centre, double radius_px, std::optional<Color> fill, std::optional<Stroke> outline) {
   cairo_t* cr = impl_->cr;
-  const geom::Vec2 p = to_px(centre);
+  const geometry::Vec2 p = to_px(centre);
   cairo_new_path(cr);
   cairo_arc(cr, p.x, p.y, radius_px, 0.0, 2.0 * std::numbers::pi);
   if (fill) {
@@ -148,14 +148,14 @@ void Canvas::circle(geom::Vec2 centre, double radius_px, std::optional<Color> fi
   cairo_new_path(cr);
 }
 
-void Canvas::fill_rect_px(geom::Vec2 o, double w, double h, Color c) {
+void Canvas::fill_rect_px(geometry::Vec2 o, double w, double h, Color c) {
   cairo_new_path(impl_->cr);
   cairo_rectangle(impl_->cr, o.x, o.y, w, h);
   set_color(impl_->cr, c);
   cairo_fill(impl_->cr);
 }
 
-void Canvas::text_px(geom::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor, bool bold) {
+void Canvas::text_px(geometry::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor, bool bold) {
   cairo_t* cr = impl_->cr;
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size_px);
@@ -170,9 +170,9 @@ void Canvas::text_px(geom::Vec2 at, const std::string& s, double size_px, Color 
   cairo_new_path(cr);
 }
 
-void Canvas::text(geom::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor, geom::Vec2 offset_px,
+void Canvas::text(geometry::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor, geometry::Vec2 offset_px,
                   bool halo) {
-  const geom::Vec2 p = to_px(at) + offset_px;
+  const geometry::Vec2 p = to_px(at) + offset_px;
   if (halo) {
     cairo_t* cr = impl_->cr;
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -192,7 +192,7 @@ void Canvas::text(geom::Vec2 at, const std::string& s, double size_px, Color c, 
   text_px(p, s, size_px, c, anchor);
 }
 
-void Canvas::legend(const std::vector<LegendEntry>& entries, geom::Vec2 at) {
+void Canvas::legend(const std::vector<LegendEntry>& entries, geometry::Vec2 at) {
   if (entries.empty()) return;
   cairo_t* cr = impl_->cr;
   constexpr double kRow = 18.0;

@@ -33,7 +33,7 @@ struct Stroke {
 
 struct Bounds {
   double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
-  void include(geom::Vec2 p);
+  void include(geometry::Vec2 p);
   void pad(double m);
   bool valid() const { return max_x > min_x && max_y > min_y; }
   double width() const { return max_x - min_x; }
@@ -54,20 +54,20 @@ class Canvas {
   int height_px() const { return height_px_; }
   double px_per_m() const { return scale_; }
   /// World to pixel coordinates (y down).
-  geom::Vec2 to_px(geom::Vec2 world) const;
+  geometry::Vec2 to_px(geometry::Vec2 world) const;
 
   void fill_background(Color c);
-  void polyline(std::span<const geom::Vec2> pts, const Stroke& s);
-  void polygon(std::span<const geom::Vec2> pts, std::optional<Color> fill, std::optional<Stroke> outline = std::nullopt);
-  void segment(geom::Vec2 a, geom::Vec2 b, const Stroke& s);
-  void circle(geom::Vec2 centre, double radius_px, std::optional<Color> fill, std::optional<Stroke> outline = std::nullopt);
+  void polyline(std::span<const geometry::Vec2> pts, const Stroke& s);
+  void polygon(std::span<const geometry::Vec2> pts, std::optional<Color> fill, std::optional<Stroke> outline = std::nullopt);
+  void segment(geometry::Vec2 a, geometry::Vec2 b, const Stroke& s);
+  void circle(geometry::Vec2 centre, double radius_px, std::optional<Color> fill, std::optional<Stroke> outline = std::nullopt);
   /// Text at a world point, offset in pixels, with a white halo for legibility over drawings.
-  void text(geom::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor = Anchor::left,
-            geom::Vec2 offset_px = {}, bool halo = true);
+  void text(geometry::Vec2 at, const std::string& s, double size_px, Color c, Anchor anchor = Anchor::left,
+            geometry::Vec2 offset_px = {}, bool halo = true);
   /// A filled rectangle in pixel coordinates (colour bars).
-  void fill_rect_px(geom::Vec2 origin_px, double w_px, double h_px, Color c);
+  void fill_rect_px(geometry::Vec2 origin_px, double w_px, double h_px, Color c);
   /// Text at a pixel position (titles, legends).
-  void text_px(geom::Vec2 at_px, const std::string& s, double size_px, Color c, Anchor anchor = Anchor::left,
+  void text_px(geometry::Vec2 at_px, const std::string& s, double size_px, Color c, Anchor anchor = Anchor::left,
                bool bold = false);
   /// A legend box in the top-left corner: one row per entry (colour line + label).
   struct LegendEntry {
@@ -75,7 +75,7 @@ class Canvas {
     Stroke stroke;
     bool marker = false;
   };
-  void legend(const std::vector<LegendEntry>& entries, geom::Vec2 at_px = {12.0, 12.0});
+  void legend(const std::vector<LegendEntry>& entries, geometry::Vec2 at_px = {12.0, 12.0});
 
   /// Throw ctp::Error when the file cannot be written.
   void write_png(const std::string& path) const;
@@ -83,7 +83,7 @@ class Canvas {
 
  private:
   // Starts a new cairo path through the points (world coordinates).
-  void trace(std::span<const geom::Vec2> pts);
+  void trace(std::span<const geometry::Vec2> pts);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Bounds world_;

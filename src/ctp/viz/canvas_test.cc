@@ -19,10 +19,10 @@ TEST(Canvas, WorldToPixelKeepsAspectAndFlipsY) {
   const Canvas c(b, 220, 10.0);
   EXPECT_DOUBLE_EQ(c.px_per_m(), 20.0);
   EXPECT_EQ(c.height_px(), 120);
-  const geom::Vec2 origin = c.to_px({0.0, 0.0});
+  const geometry::Vec2 origin = c.to_px({0.0, 0.0});
   EXPECT_DOUBLE_EQ(origin.x, 10.0);
   EXPECT_DOUBLE_EQ(origin.y, 110.0);
-  const geom::Vec2 top_right = c.to_px({10.0, 5.0});
+  const geometry::Vec2 top_right = c.to_px({10.0, 5.0});
   EXPECT_DOUBLE_EQ(top_right.x, 210.0);
   EXPECT_DOUBLE_EQ(top_right.y, 10.0);
 }
@@ -33,7 +33,7 @@ TEST(Canvas, WritesPngAndSvgOfTheSameSize) {
   b.include({5.0, 5.0});
   Canvas c(b, 200);
   c.fill_background(Color::hex(0xffffff));
-  const std::array<geom::Vec2, 3> tri{geom::Vec2{-4, -4}, geom::Vec2{4, -4}, geom::Vec2{0, 4}};
+  const std::array<geometry::Vec2, 3> tri{geometry::Vec2{-4, -4}, geometry::Vec2{4, -4}, geometry::Vec2{0, 4}};
   c.polygon(tri, Color::hex(0xff8800, 0.5), Stroke{Color::hex(0x000000), 2.0, {}});
   c.text({0.0, 0.0}, "CTP", 12.0, Color::hex(0xd62728), Anchor::centre);
   const auto dir = std::filesystem::temp_directory_path() / "ctp_canvas_test";
