@@ -11,7 +11,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libpugixml-dev libgeographiclib-dev libeigen3-dev libcairo2-dev fonts-dejavu-core
+  libpugixml-dev libgeographiclib-dev libcairo2-dev fonts-dejavu-core python3
 )
 
 if [ "${CTP_SKIP_APT:-0}" != "1" ]; then

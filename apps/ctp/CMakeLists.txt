@@ -1,4 +1,4 @@
-add_executable(ctp main.cc episode_output.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc)
+add_executable(ctp main.cc episode_output.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc cmd_params.cc)
 target_link_libraries(ctp PRIVATE ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 ctp_set_warnings(ctp)
 set_target_properties(ctp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -93,7 +93,7 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
        "the default intersection with --min-turn-radius: ctp1: radius 10.2 m is below"},  // ...and the options over it
       {"paths --intersection /nonexistent.yaml --out " + dir.string(), "File does not exist"},
       {"paths", "--out is required"},
-      {"frobnicate", "subcommand is required"},
+      {"frobnicate", "unknown command 'frobnicate'; expected one of"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);
@@ -336,6 +336,31 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
   const Result steps = run("solve --problem tiger --solver abt --runs 1 --iterations 10 --max-steps 2000000000");
   EXPECT_EQ(steps.status, 2) << steps.output;
   EXPECT_NE(steps.output.find("--max-steps must be 0"), std::string::npos) << steps.output;
+}
+
+// The reference tables of docs/scenarios.md are `ctp params` as it is now: a changed declaration
+// fails this test until `bash scripts/update_param_docs.sh` rewrites them.
+TEST(CliParams, TheDocsHoldTheCurrentParameterReference) {
+  const Result r = run("params");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("| `planner.model.step_s` | s | 0.5 | 0.01 to 5 |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| `planners[].gap_s` | s | 4.5 |"), std::string::npos);
+  EXPECT_NE(r.output.find("| `arms.<arm>.lane_width_m` | m | 3.5 | 2 to 6 |"), std::string::npos);
+  const std::string doc = read(std::filesystem::path(CTP_SOURCE_DIR) / "docs" / "scenarios.md");
+  const std::string begin = "<!-- ctp params: begin -->\n", end = "<!-- ctp params: end -->";
+  const auto a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  std::string tables = r.output;
+  while (!tables.empty() && tables.back() == '\n') tables.pop_back();
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), tables + "\n\n")
+      << "docs/scenarios.md is stale: run bash scripts/update_param_docs.sh";
+}
+
+TEST(Cli, AnUnknownCommandListsTheKnownOnes) {
+  const Result r = run("frobnicate");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("unknown command 'frobnicate'; expected one of: paths, simulate, solve"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // Exit status: 0 success, 1 runtime failure, 2 bad input (flags, files, impossible geometry).
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <exception>
+#include <iterator>
 #include <iostream>
 #include <map>
 #include <string>
@@ -52,35 +54,40 @@ int main(int argc, char** argv) {
                "Put the solvers' large arenas on transparent huge pages (default: 4 KiB pages, whose first touches "
                "cost a search little at a time; docs/solvers.md, \"Page size\"); allowed before or after the command");
   app.fallthrough();
+  struct Command {
+    const char* name;
+    const char* what;
+    ctp::app::Runner (*registrar)(CLI::App&);
+  };
+  const Command commands[] = {
+      {"paths", "Critical zone, CTPs, candidate paths and oncoming routes of an intersection", ctp::app::register_paths},
+      {"simulate", "A closed-loop left turn from a scenario file, with its figures", ctp::app::register_simulate},
+      {"solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP", ctp::app::register_solve},
+      {"pool", "Pool the episodes of ctp solve --json reports that differ only in seed and runs", ctp::app::register_pool},
+      {"analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)", ctp::app::register_analyze_ctp},
+      {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", ctp::app::register_sweep},
+      {"merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)", ctp::app::register_merge},
+      {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
+       ctp::app::register_params},
+  };
   std::map<CLI::App*, ctp::app::Runner> runners;
-  auto add = [&](CLI::App* sub, ctp::app::Runner run) { runners.emplace(sub, std::move(run)); };
-  {
-    auto* sub = app.add_subcommand("paths", "Critical zone, CTPs, candidate paths and oncoming routes of an intersection");
-    add(sub, ctp::app::register_paths(*sub));
+  std::string known;
+  for (const Command& c : commands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.what);
+    runners.emplace(sub, c.registrar(*sub));
+    known += (known.empty() ? "" : ", ") + std::string(c.name);
   }
-  {
-    auto* sub = app.add_subcommand("simulate", "A closed-loop left turn from a scenario file, with its figures");
-    add(sub, ctp::app::register_simulate(*sub));
-  }
-  {
-    auto* sub = app.add_subcommand("solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP");
-    add(sub, ctp::app::register_solve(*sub));
-  }
-  {
-    auto* sub = app.add_subcommand("pool", "Pool the episodes of ctp solve --json reports that differ only in seed and runs");
-    add(sub, ctp::app::register_pool(*sub));
-  }
-  {
-    auto* sub = app.add_subcommand("analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)");
-    add(sub, ctp::app::register_analyze_ctp(*sub));
-  }
-  {
-    auto* sub = app.add_subcommand("sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)");
-    add(sub, ctp::app::register_sweep(*sub));
-  }
-  {
-    auto* sub = app.add_subcommand("merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)");
-    add(sub, ctp::app::register_merge(*sub));
+  // The first word that is not an option names the command: an unknown one is named, with the
+  // commands there are (CLI11 would only say that a subcommand is required).
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') continue;
+    const bool is_command = std::any_of(std::begin(commands), std::end(commands), [&](const Command& c) { return word == c.name; });
+    if (!is_command) {
+      std::cerr << "ctp: error: unknown command '" << word << "'; expected one of: " << known << "\n";
+      return 2;
+    }
+    break;
   }
   try {
     app.parse(argc, argv);

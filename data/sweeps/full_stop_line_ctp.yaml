@@ -1,7 +1,7 @@
 # `full`'s 400 scenarios (the same seed, draws and scenario space) for ours, the baseline path and
 # the oracle, on the default intersection with a fourth CTP at the start of the turn (ratio 0):
 # ours and the oracle then have the baseline's quarter circle among their candidate paths.
-# Format: docs/evaluation.md; what it shows: README, "With a CTP at the start of the turn".
+# Format: docs/evaluation.md; what it shows: docs/results.md, "With a CTP at the start of the turn".
 # Run: ctp sweep data/sweeps/full_stop_line_ctp.yaml --out out/full_stop_line_ctp --jobs 2
 name: full_stop_line_ctp
 seed: 5

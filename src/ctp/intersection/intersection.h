@@ -112,7 +112,7 @@ struct IntersectionSpec {
   ArmSpec& arm(Arm a) { return arms[static_cast<int>(a)]; }
 
   /// The top-level fields of an intersection file; its sections `arms`, `ego` and `paths` are
-  /// ArmSpec, EgoLaneFields and PathParams.
+  /// ArmSpec, EgoLaneSection and PathParams.
   template <typename V>
   void describe(V& v) {
     v.field(name, {.name = "name", .doc = "the intersection's name (a column of episodes.csv)"});
@@ -128,10 +128,11 @@ struct IntersectionSpec {
   void validate(const std::string& where = "") const;
 };
 
-/// The `ego` section of an intersection file.
-struct EgoLaneFields {
+/// The `ego` section of an intersection file (its fields are IntersectionSpec members).
+struct EgoLaneSection {
+  IntersectionSpec& x;
   template <typename V>
-  static void describe(V& v, IntersectionSpec& x) {
+  void describe(V& v) {
     v.field(x.ego_approach, {.name = "approach", .doc = "the arm the ego arrives on"});
     v.field(x.ego_lane, {.name = "lane", .doc = "the ego's inbound lane (0: next to the centreline)", .range = params::between(0, 7)});
     v.field(x.ego_target_lane, {.name = "target_lane", .doc = "the outbound lane it turns into", .range = params::between(0, 7)});

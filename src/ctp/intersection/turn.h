@@ -23,7 +23,7 @@ struct TurnSpec {
   geometry::Vec2 exit_divider;   ///< D: the target road's centreline at the same place
 };
 
-/// Parameters of the candidate paths. Defaults and their reasons: docs/paper-to-code.md.
+/// Parameters of the candidate paths. Defaults and their reasons: docs/intersection.md.
 struct PathParams {
   /// Critical ratios c_i, strictly increasing in [0, 1). A ratio of 0 puts a CTP at the start of
   /// the turn: its path is the road-geometry quarter circle (the baseline path).

@@ -9,15 +9,6 @@ namespace ctp::io {
 
 namespace {
 
-/// An intersection file's `ego` section (its fields are IntersectionSpec members).
-struct EgoLaneView {
-  intersection::IntersectionSpec& x;
-  template <typename V>
-  void describe(V& v) {
-    intersection::EgoLaneFields::describe(v, x);
-  }
-};
-
 void read_arms(const YamlValue& arms, intersection::IntersectionSpec& spec, FieldLocations& where) {
   arms.expect_map({"all", "north", "east", "south", "west"});
   intersection::ArmSpec base;
@@ -47,7 +38,7 @@ intersection::IntersectionSpec parse_intersection(const YamlValue& root) {
   }
   if (auto ego = root.find("ego")) {
     where.record(*ego);
-    EgoLaneView view{spec};
+    intersection::EgoLaneSection view{spec};
     YamlParamReader::read_section(*ego, view, where);
   }
   if (auto p = root.find("paths")) {

@@ -118,6 +118,9 @@ struct State {
   bool operator==(const State&) const = default;
 };
 
+// docs/planner.md gives a state's size (the tree stores one per history step).
+static_assert(sizeof(State) == 128, "a planner state is 128 bytes (docs/planner.md)");
+
 struct ObservedVehicle {
   double x_m = 0.0;
   double y_m = 0.0;

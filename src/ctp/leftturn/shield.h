@@ -44,7 +44,7 @@ struct ShieldParams {
     v.field(slowing_floor_mps, {.name = "shield_slowing_floor_mps", .unit = "m/s",
                                 .doc = "...down to this speed", .range = between(0.0, 40.0)});
     v.field(speeding_mps2, {.name = "shield_speeding_mps2", .unit = "m/s^2",
-                            .doc = "the checks also hold with the other vehicles speeding up at this rate (0: off; at 1 m/s^2 it cost 1.9 s of mean time to pass over `full`)",
+                            .doc = "the checks also hold with the other vehicles speeding up at this rate (0, the default: off; it costs time to pass, docs/planner.md)",
                             .range = between(0.0, 10.0)});
     v.field(speeding_gain_mps, {.name = "shield_speeding_gain_mps", .unit = "m/s",
                                 .doc = "...by at most this much above their current speed", .range = between(0.0, 40.0)});

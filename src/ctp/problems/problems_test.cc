@@ -6,6 +6,7 @@
 #include <set>
 
 #include "ctp/common/error.h"
+#include "ctp/pomdp/abt_tree.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/problems/rocksample.h"
 #include "ctp/problems/tag.h"
@@ -13,6 +14,12 @@
 
 namespace ctp::problems {
 namespace {
+
+// The sizes docs/solvers.md gives: a stored history step of each problem, Tag's posterior.
+static_assert(sizeof(pomdp::AbtTree<Tag>::Entry) == 24, "a Tag history entry is 24 bytes (docs/solvers.md)");
+static_assert(sizeof(pomdp::AbtTree<Tiger>::Entry) == 24, "a Tiger history entry is 24 bytes (docs/solvers.md)");
+static_assert(sizeof(pomdp::AbtTree<RockSample>::Entry) == 32, "a RockSample history entry is 32 bytes (docs/solvers.md)");
+static_assert(sizeof(TagBelief::NodeData) == 120, "TagBelief's node data is 120 bytes (docs/solvers.md)");
 
 using pomdp::ActionList;
 using pomdp::Rng;
