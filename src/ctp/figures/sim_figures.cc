@@ -60,8 +60,7 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
   std::vector<double> t;
   for (const auto& st : r.steps) t.push_back(st.t_s);
   const std::size_t nv = r.steps.empty() ? 0 : r.steps.front().vehicles.size();
-  static const char* kNames[3] = {"left", "straight", "right"};
-  static const unsigned kColours[3] = {0x6a3d9a, 0x444444, 0x1b9e77};
+  static const unsigned kColours[3] = {0x6a3d9a, 0x444444, 0x1b9e77};  // per intersection::kIntentions
   for (std::size_t i = 0; i < nv; ++i) {
     viz::Panel p;
     p.y_label = "vehicle " + std::to_string(i) + " (true: " +
@@ -70,7 +69,7 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
     p.y_max = 1.0;
     for (int k = 0; k < 3; ++k) {
       viz::Series se;
-      se.label = std::string("P(") + kNames[k] + ")";
+      se.label = "P(" + std::string(intersection::to_string(intersection::kIntentions[static_cast<std::size_t>(k)])) + ")";
       se.stroke = {Color::hex(kColours[k]), 2.0, {}};
       se.x = t;
       for (const auto& st : r.steps) {

@@ -238,11 +238,11 @@ Spacing spacing(const std::vector<ClusterStat>& clusters, const std::vector<doub
   sp.ci_low = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, alpha);
   sp.ci_high = boot_dev.empty() ? sp.relative_deviation : percentile(boot_dev, 1.0 - alpha);
   if (sp.ci_high <= evenness_tolerance) {
-    sp.verdict = "even";
+    sp.verdict = SpacingVerdict::kEven;
   } else if (sp.ci_low > evenness_tolerance) {
-    sp.verdict = "uneven";
+    sp.verdict = SpacingVerdict::kUneven;
   } else {
-    sp.verdict = "inconclusive";
+    sp.verdict = SpacingVerdict::kInconclusive;
   }
   return sp;
 }
@@ -277,9 +277,9 @@ std::string summary_text(const MovementResult& res, const AnalysisParams& params
     s += fmt::format(" Spacing: relative deviation of the gaps {:.2f} [{:.2f}, {:.2f}] against a tolerance of {:.2f}: {}.",
                      res.spacing->relative_deviation, res.spacing->ci_low, res.spacing->ci_high,
                      params.evenness_tolerance,
-                     res.spacing->verdict == "even"     ? "evenly spaced (the paper's isometric pattern)"
-                     : res.spacing->verdict == "uneven" ? "not evenly spaced"
-                                                        : "the data cannot tell whether the spacing is even");
+                     res.spacing->verdict == SpacingVerdict::kEven     ? "evenly spaced (the paper's isometric pattern)"
+                     : res.spacing->verdict == SpacingVerdict::kUneven ? "not evenly spaced"
+                                                                       : "the data cannot tell whether the spacing is even");
   }
   return s;
 }

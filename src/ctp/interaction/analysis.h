@@ -10,9 +10,11 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/geometry/vec2.h"
 #include "ctp/interaction/kmeans.h"
 #include "ctp/interaction/onset.h"
@@ -25,6 +27,9 @@ namespace ctp::interaction {
 
 /// What k-means clusters: the onsets' map positions (as the paper does) or their ratios.
 enum class ClusterFeature { kPosition, kRatio };
+inline constexpr NamedValue<ClusterFeature> kClusterFeatureNames[] = {{ClusterFeature::kPosition, "position"},
+                                                                      {ClusterFeature::kRatio, "ratio"}};
+constexpr std::span<const NamedValue<ClusterFeature>> enum_names(ClusterFeature) { return kClusterFeatureNames; }
 
 /// Parameters of the analysis. Defaults and reasons: docs/interaction.md.
 struct AnalysisParams {
@@ -103,12 +108,19 @@ struct FitForK {
   std::optional<double> silhouette;   ///< undefined for k = 1
 };
 
+/// Whether the centres are evenly spaced: the bootstrap interval of the gaps' relative deviation
+/// lies within the tolerance (even), above it (uneven), or straddles it (inconclusive).
+enum class SpacingVerdict { kEven, kUneven, kInconclusive };
+inline constexpr NamedValue<SpacingVerdict> kSpacingVerdictNames[] = {
+    {SpacingVerdict::kEven, "even"}, {SpacingVerdict::kUneven, "uneven"}, {SpacingVerdict::kInconclusive, "inconclusive"}};
+constexpr std::span<const NamedValue<SpacingVerdict>> enum_names(SpacingVerdict) { return kSpacingVerdictNames; }
+
 /// Evenness of the centres' spacing (the paper's "isometric sequential pattern"), k >= 3.
 struct Spacing {
   std::vector<double> gaps;                ///< differences of consecutive centre ratios
   double relative_deviation = 0.0;         ///< max |gap - mean gap| / mean gap
   double ci_low = 0.0, ci_high = 0.0;      ///< its bootstrap interval
-  std::string verdict;                     ///< "even", "uneven" or "inconclusive"
+  SpacingVerdict verdict = SpacingVerdict::kInconclusive;
 };
 
 /// The result for one movement.

@@ -71,7 +71,7 @@ TEST_P(SyntheticCtp, RecoversTheRatiosOfKnownOnsets) {
   EXPECT_GT(*m.fits[2].silhouette, 0.7);
   for (std::size_t i = 1; i < m.fits.size(); ++i) EXPECT_LE(m.fits[i].inertia, m.fits[i - 1].inertia + 1e-9);
   ASSERT_TRUE(m.spacing.has_value());
-  EXPECT_EQ(m.spacing->verdict, "even");
+  EXPECT_EQ(m.spacing->verdict, SpacingVerdict::kEven);
   // Every onset's ratio: the distance along the approach over L.
   ASSERT_EQ(a.points.size(), 60U);
   for (const TurnPoint& tp : a.points) {
@@ -92,7 +92,7 @@ TEST(SyntheticCtp, UnevenSpacingIsReportedAsSuch) {
   const CtpAnalysis a = analyze_ctp(map, tracks, p);
   ASSERT_EQ(a.movements.size(), 1U);
   ASSERT_TRUE(a.movements[0].spacing.has_value());
-  EXPECT_EQ(a.movements[0].spacing->verdict, "uneven");
+  EXPECT_EQ(a.movements[0].spacing->verdict, SpacingVerdict::kUneven);
   EXPECT_NE(a.movements[0].summary.find("not evenly spaced"), std::string::npos) << a.movements[0].summary;
 }
 

@@ -84,7 +84,7 @@ json v2(geometry::Vec2 p) { return json::array({p.x, p.y}); }
 
 json parameters_json(const AnalysisParams& params) {
   json p;
-  p["feature"] = params.feature == ClusterFeature::kPosition ? "position" : "ratio";
+  p["feature"] = name_of(params.feature);
   p["k"] = params.k;
   p["k_max"] = params.k_max;
   p["seed"] = params.seed;
@@ -93,7 +93,7 @@ json parameters_json(const AnalysisParams& params) {
   p["confidence"] = params.confidence;
   p["evenness_tolerance"] = params.evenness_tolerance;
   p["min_onsets"] = params.min_onsets;
-  p["onset"] = {{"signal", params.onset.signal == OnsetSignal::kYawRate ? "yaw_rate" : "curvature"},
+  p["onset"] = {{"signal", name_of(params.onset.signal)},
                 {"smoothing_window_s", params.onset.smoothing_window_s},
                 {"yaw_rate_threshold_radps", params.onset.yaw_rate_threshold_radps},
                 {"curvature_threshold_1pm", params.onset.curvature_threshold_1pm},
@@ -176,7 +176,7 @@ json movement_json(const MovementResult& m, const std::vector<maps::MapTurn>& ma
                      {"relative_deviation", m.spacing->relative_deviation},
                      {"ci_low", m.spacing->ci_low},
                      {"ci_high", m.spacing->ci_high},
-                     {"verdict", m.spacing->verdict}};
+                     {"verdict", name_of(m.spacing->verdict)}};
   }
   jm["summary"] = m.summary;
   return jm;

@@ -12,15 +12,20 @@
 /// whose peak stays below the threshold has no onset.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/geometry/vec2.h"
 #include "ctp/interaction/tracks.h"
 
 namespace ctp::interaction {
 
 enum class OnsetSignal { kYawRate, kCurvature };
+inline constexpr NamedValue<OnsetSignal> kOnsetSignalNames[] = {{OnsetSignal::kYawRate, "yaw_rate"},
+                                                                {OnsetSignal::kCurvature, "curvature"}};
+constexpr std::span<const NamedValue<OnsetSignal>> enum_names(OnsetSignal) { return kOnsetSignalNames; }
 
 /// Thresholds of onset detection. Defaults and reasons: docs/interaction.md.
 struct OnsetParams {

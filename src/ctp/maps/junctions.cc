@@ -322,16 +322,6 @@ std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams
   return out;
 }
 
-const char* to_string(TurnKind k) {
-  switch (k) {
-    case TurnKind::kLeft: return "left";
-    case TurnKind::kRight: return "right";
-    case TurnKind::kStraight: return "straight";
-    case TurnKind::kUTurn: return "u-turn";
-  }
-  return "?";
-}
-
 TurnKind classify_turn(double turn_angle_rad, const JunctionParams& p) {
   const double a = geometry::wrap_angle(turn_angle_rad);
   if (a >= p.left_turn_min_rad && a <= p.left_turn_max_rad) return TurnKind::kLeft;

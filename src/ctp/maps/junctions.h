@@ -20,9 +20,12 @@
 ///  4. A movement is (approach, exit road); its turn is the exit heading minus the approach heading.
 
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/geometry/vec2.h"
 #include "ctp/maps/lanelet_map.h"
 
@@ -84,7 +87,10 @@ std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams
 
 /// Kind of a movement, from its turn angle.
 enum class TurnKind { kLeft, kRight, kStraight, kUTurn };
-const char* to_string(TurnKind k);
+inline constexpr NamedValue<TurnKind> kTurnKindNames[] = {
+    {TurnKind::kLeft, "left"}, {TurnKind::kRight, "right"}, {TurnKind::kStraight, "straight"}, {TurnKind::kUTurn, "u-turn"}};
+constexpr std::span<const NamedValue<TurnKind>> enum_names(TurnKind) { return kTurnKindNames; }
+inline std::string_view to_string(TurnKind k) { return name_of(k); }
 TurnKind classify_turn(double turn_angle_rad, const JunctionParams& params);
 
 /// A movement: from an approach to an exit road.

@@ -56,7 +56,7 @@ MapRoute make_route(const LaneletMap& map, const Junction& junction, const Movem
                     double beyond_m, const std::optional<geometry::Pose2>& entry) {
   const MovementGeometry g = movement_geometry(map, junction, m, params);
   MapRoute r;
-  r.name = "oncoming_" + m.name + "_" + to_string(m.kind);
+  r.name = "oncoming_" + m.name + "_" + std::string(to_string(m.kind));
   r.movement = m;
   r.entry = entry ? *entry : geometry::Pose2{g.A, g.start_heading_rad};
   r.exit = {g.E, g.exit_heading_rad};

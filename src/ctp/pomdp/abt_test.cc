@@ -70,7 +70,7 @@ AbtParams small_params() {
   return p;
 }
 
-TEST(SearchTypes, EstimatorAndRecommendationNamesRoundTrip) {
+TEST(SearchTypes, NamesRoundTrip) {
   for (ValueEstimator e : {ValueEstimator::kMax, ValueEstimator::kMean})
     EXPECT_EQ(parse_value_estimator(to_string(e)), e);
   for (Recommendation r : {Recommendation::kBestMean, Recommendation::kMostVisited}) {
@@ -81,6 +81,11 @@ TEST(SearchTypes, EstimatorAndRecommendationNamesRoundTrip) {
   EXPECT_FALSE(parse_value_estimator("median"));
   EXPECT_FALSE(parse_value_estimator("Max"));
   EXPECT_FALSE(parse_recommendation("best_mean"));
+  // The statuses' names, as the planner's fallback reasons and the reports spell them.
+  EXPECT_EQ(to_string(SearchStatus::kNoLegalActions), "no_legal_actions");
+  EXPECT_EQ(to_string(BeliefStatus::kLowParticles), "low_particles");
+  EXPECT_EQ(to_string(ArenaPages::kSmall), "small");
+  EXPECT_EQ(find_named<BeliefStatus>("depleted"), BeliefStatus::kDepleted);
 }
 
 TEST(Abt, IterationBudgetIsExactAndRootVisitsCountIterations) {

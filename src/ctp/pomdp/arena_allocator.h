@@ -29,11 +29,15 @@
 #include <memory>
 #include <mutex>
 #include <new>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "ctp/common/enum_names.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -60,10 +64,10 @@ enum class ArenaPages : std::uint8_t {
   kHuge,   ///< transparent huge pages: fewer faults, each a whole 2 MiB page at once
 };
 
+inline constexpr NamedValue<ArenaPages> kArenaPagesNames[] = {{ArenaPages::kSmall, "small"}, {ArenaPages::kHuge, "huge"}};
+constexpr std::span<const NamedValue<ArenaPages>> enum_names(ArenaPages) { return kArenaPagesNames; }
 /// "small" or "huge", as reports name the kind.
-[[nodiscard]] inline const char* to_string(ArenaPages pages) noexcept {
-  return pages == ArenaPages::kHuge ? "huge" : "small";
-}
+[[nodiscard]] inline std::string_view to_string(ArenaPages pages) noexcept { return name_of(pages); }
 
 /// The process-wide source of the arenas' large blocks and cache of freed ones (see the file
 /// comment). Thread-safe (one mutex; it is taken once per block of 2 MiB or more, never per

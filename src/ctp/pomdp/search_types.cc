@@ -37,23 +37,4 @@ void fill_storage_stats(SearchStats& st, std::uint64_t iterations, std::uint64_t
       history_steps == 0 ? 0.0 : static_cast<double>(memory_bytes) / static_cast<double>(history_steps);
 }
 
-std::string_view to_string(SearchStatus s) noexcept {
-  switch (s) {
-    case SearchStatus::kOk: return "ok";
-    case SearchStatus::kNoParticles: return "no_particles";
-    case SearchStatus::kNoLegalActions: return "no_legal_actions";
-  }
-  return "unknown";
-}
-
-std::string_view to_string(BeliefStatus s) noexcept {
-  switch (s) {
-    case BeliefStatus::kOk: return "ok";
-    case BeliefStatus::kReplenished: return "replenished";
-    case BeliefStatus::kLowParticles: return "low_particles";
-    case BeliefStatus::kDepleted: return "depleted";
-  }
-  return "unknown";
-}
-
 }  // namespace ctp::pomdp

@@ -164,8 +164,18 @@ enum class BeliefStatus : std::uint8_t {
   kDepleted,      ///< no particle is consistent with the step: the belief is lost
 };
 
-std::string_view to_string(SearchStatus s) noexcept;
-std::string_view to_string(BeliefStatus s) noexcept;
+inline constexpr NamedValue<SearchStatus> kSearchStatusNames[] = {{SearchStatus::kOk, "ok"},
+                                                                  {SearchStatus::kNoParticles, "no_particles"},
+                                                                  {SearchStatus::kNoLegalActions, "no_legal_actions"}};
+constexpr std::span<const NamedValue<SearchStatus>> enum_names(SearchStatus) { return kSearchStatusNames; }
+inline constexpr NamedValue<BeliefStatus> kBeliefStatusNames[] = {{BeliefStatus::kOk, "ok"},
+                                                                  {BeliefStatus::kReplenished, "replenished"},
+                                                                  {BeliefStatus::kLowParticles, "low_particles"},
+                                                                  {BeliefStatus::kDepleted, "depleted"}};
+constexpr std::span<const NamedValue<BeliefStatus>> enum_names(BeliefStatus) { return kBeliefStatusNames; }
+
+[[nodiscard]] inline std::string_view to_string(SearchStatus s) noexcept { return name_of(s); }
+[[nodiscard]] inline std::string_view to_string(BeliefStatus s) noexcept { return name_of(s); }
 /// "max" | "mean", and back (nullopt for any other name).
 inline std::string_view to_string(ValueEstimator e) noexcept { return name_of(e); }
 inline std::optional<ValueEstimator> parse_value_estimator(std::string_view name) noexcept { return find_named<ValueEstimator>(name); }
