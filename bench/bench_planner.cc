@@ -28,10 +28,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,7 +44,6 @@
 using namespace ctp;
 
 namespace {
-
 
 struct BudgetStats {
   std::vector<double> ms;
@@ -154,147 +153,174 @@ void agreement(const eval::Scenario& base, const std::vector<double>& budgets, d
   }
 }
 
-}  // namespace
-
 constexpr const char* kUsage =
     "usage: bench_planner [--quick] [--agreement-only] [--ceiling K] [--scenario NAME] [--hysteresis H] [--ucb-c C]\n"
     "                     [--estimator max|mean] [--recommendation best-mean|most-visited] [--huge-pages] [SOURCE_DIR]\n"
     "SOURCE_DIR: the repository, whose data/scenarios are read (default: the one built from)\n";
 
-int run(int argc, char** argv) {
+struct BenchOptions {
   bool quick = false;
   bool agreement_only = false;
   double hysteresis = 0.0;
-  double ucb_c = 0.0;          // 0: the planner's default
-  std::string estimator;       // "": the planner's default
-  std::string recommendation;  // "": the planner's default
+  double ucb_c = 0.0;                                    ///< 0: the planner's default
+  std::optional<pomdp::ValueEstimator> estimator;        ///< unset: the planner's default
+  std::optional<pomdp::Recommendation> recommendation;  ///< unset: the planner's default
   std::string root = CTP_SOURCE_DIR;
   int ceiling_k = 0;
   std::vector<std::string> scenarios{"going_straight", "four_vehicles"};
+
+  std::vector<double> budgets() const { return quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500}; }
+  double ref_ms() const { return quick ? 200.0 : 1000.0; }
+  std::vector<std::uint64_t> seeds() const { return quick ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3}; }
+  std::string scenario_file(const std::string& name) const { return root + "/data/scenarios/" + name + ".yaml"; }
+};
+
+/// False after --help; throws InvalidInputError naming a bad option.
+bool parse_args(int argc, char** argv, BenchOptions& o) {
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--quick") == 0) {
-      quick = true;
-    } else if (std::strcmp(argv[i], "--agreement-only") == 0) {
-      agreement_only = true;
-    } else if (std::strcmp(argv[i], "--ceiling") == 0 && i + 1 < argc) {
-      ceiling_k = std::atoi(argv[++i]);
-      if (ceiling_k < 1 || ceiling_k > 100) {
-        std::fprintf(stderr, "bench_planner: --ceiling: expected 1 to 100 more reference planners, got %s\n", argv[i]);
-        return 2;
-      }
-    } else if (std::strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--quick") {
+      o.quick = true;
+    } else if (arg == "--agreement-only") {
+      o.agreement_only = true;
+    } else if (arg == "--ceiling" && has_value) {
+      o.ceiling_k = std::atoi(argv[++i]);
+      if (o.ceiling_k < 1 || o.ceiling_k > 100)
+        throw InvalidInputError(std::string("--ceiling: expected 1 to 100 more reference planners, got ") + argv[i]);
+    } else if (arg == "--scenario" && has_value) {
       const std::string name = argv[++i];
-      if (name != "going_straight" && name != "four_vehicles") {
-        std::fprintf(stderr, "bench_planner: --scenario: expected going_straight or four_vehicles, got %s\n", name.c_str());
-        return 2;
-      }
-      scenarios = {name};
-    } else if (std::strcmp(argv[i], "--hysteresis") == 0 && i + 1 < argc) {
-      hysteresis = std::atof(argv[++i]);
-    } else if (std::strcmp(argv[i], "--ucb-c") == 0 && i + 1 < argc) {
-      ucb_c = std::atof(argv[++i]);
-    } else if (std::strcmp(argv[i], "--estimator") == 0 && i + 1 < argc) {
-      estimator = argv[++i];
-    } else if (std::strcmp(argv[i], "--recommendation") == 0 && i + 1 < argc) {
-      recommendation = argv[++i];
-    } else if (std::strcmp(argv[i], "--huge-pages") == 0) {
+      if (name != "going_straight" && name != "four_vehicles")
+        throw InvalidInputError("--scenario: expected going_straight or four_vehicles, got " + name);
+      o.scenarios = {name};
+    } else if (arg == "--hysteresis" && has_value) {
+      o.hysteresis = std::atof(argv[++i]);
+    } else if (arg == "--ucb-c" && has_value) {
+      o.ucb_c = std::atof(argv[++i]);
+    } else if (arg == "--estimator" && has_value) {
+      o.estimator = parse_named<pomdp::ValueEstimator>(argv[++i], "--estimator");
+    } else if (arg == "--recommendation" && has_value) {
+      o.recommendation = parse_named<pomdp::Recommendation>(argv[++i], "--recommendation");
+    } else if (arg == "--huge-pages") {
       pomdp::BlockCache::instance().set_pages(pomdp::ArenaPages::kHuge);
-    } else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+    } else if (arg == "--help" || arg == "-h") {
       std::fputs(kUsage, stdout);
-      return 0;
-    } else if (argv[i][0] == '-') {
-      std::fprintf(stderr, "bench_planner: unknown option or missing value: %s\n%s", argv[i], kUsage);
-      return 2;
+      return false;
+    } else if (arg[0] == '-') {
+      throw InvalidInputError("unknown option or missing value: " + arg + "\n" + kUsage);
     } else {
-      root = argv[i];
+      o.root = arg;
     }
   }
-  const std::vector<double> budgets = quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500};
-  const double ref_ms = quick ? 200.0 : 1000.0;
-  const std::vector<std::uint64_t> seeds = quick ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3};
-  for (const std::string& scenario : scenarios) {
-    const char* name = scenario.c_str();
+  return true;
+}
+
+void print_agreement(const std::string& name, std::size_t oncoming, const BenchOptions& o,
+                     const std::map<double, BudgetStats>& stats, const Ceiling& ceiling) {
+  const double ref_ms = o.ref_ms();
+  std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name.c_str(), oncoming, ref_ms, o.seeds().size());
+  std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | same turn flag and brake / hold / speed up | same motion |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& [b, st] : stats) {
+    const std::string label = b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
+    std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile_nearest_rank(st.ms, 0.5),
+                percentile_nearest_rank(st.ms, 0.99), percentile_nearest_rank(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
+                100.0 * st.agree_kind / std::max(1, st.total), 100.0 * st.agree_motion / std::max(1, st.total));
+  }
+  if (ceiling.steps > 0) {
+    std::printf("Ceiling (--ceiling %d): over %d steps, the most common of %d decisions at %.0f ms (the reference and %d more seeds) "
+                "takes on average %.1f %% of them (same turn flag and brake / hold / speed up: %.1f %%); no planner independent of "
+                "the reference's random stream can be expected to agree with it more often (an estimate biased upwards)\n",
+                ceiling.k, ceiling.steps, ceiling.k + 1, ref_ms, ceiling.k, 100.0 * ceiling.decision / ceiling.steps,
+                100.0 * ceiling.kind / ceiling.steps);
+  }
+  std::fflush(stdout);
+}
+
+/// Planners with smaller budgets against the reference, per scenario.
+void agreement_study(const BenchOptions& o) {
+  for (const std::string& name : o.scenarios) {
     std::map<double, BudgetStats> stats;
     Ceiling ceiling;
-    for (std::uint64_t seed : seeds) {
-      eval::Scenario s = io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml");
+    for (std::uint64_t seed : o.seeds()) {
+      eval::Scenario s = io::load_scenario_file(o.scenario_file(name));
       s.seed = seed;
-      s.planner.accel_hysteresis = hysteresis;
-      if (ucb_c > 0.0) s.planner.abt.ucb_c = ucb_c;
-      if (const auto e = pomdp::parse_value_estimator(estimator)) s.planner.abt.estimator = *e;
-      if (const auto r = pomdp::parse_recommendation(recommendation)) s.planner.abt.recommendation = *r;
-      agreement(s, budgets, ref_ms, stats, ceiling_k, ceiling);
+      s.planner.accel_hysteresis = o.hysteresis;
+      if (o.ucb_c > 0.0) s.planner.abt.ucb_c = o.ucb_c;
+      if (o.estimator) s.planner.abt.estimator = *o.estimator;
+      if (o.recommendation) s.planner.abt.recommendation = *o.recommendation;
+      agreement(s, o.budgets(), o.ref_ms(), stats, o.ceiling_k, ceiling);
     }
-    std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name,
-                io::load_scenario_file(root + "/data/scenarios/" + name + ".yaml").oncoming.size(), ref_ms, seeds.size());
-    std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | same turn flag and brake / hold / speed up | same motion |\n");
-    std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-    for (const auto& [b, st] : stats) {
-      const std::string label = b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
-      std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile_nearest_rank(st.ms, 0.5),
-                  percentile_nearest_rank(st.ms, 0.99), percentile_nearest_rank(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
-                  100.0 * st.agree_kind / std::max(1, st.total), 100.0 * st.agree_motion / std::max(1, st.total));
-    }
-    if (ceiling.steps > 0) {
-      std::printf("Ceiling (--ceiling %d): over %d steps, the most common of %d decisions at %.0f ms (the reference and %d more seeds) "
-                  "takes on average %.1f %% of them (same turn flag and brake / hold / speed up: %.1f %%); no planner independent of "
-                  "the reference's random stream can be expected to agree with it more often (an estimate biased upwards)\n",
-                  ceiling.k, ceiling.steps, ceiling.k + 1, ref_ms, ceiling.k, 100.0 * ceiling.decision / ceiling.steps,
-                  100.0 * ceiling.kind / ceiling.steps);
-    }
-    std::fflush(stdout);
+    print_agreement(name, io::load_scenario_file(o.scenario_file(name)).oncoming.size(), o, stats, ceiling);
   }
-  if (agreement_only) return 0;
-  // A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.
-  {
-    std::printf("\nA vehicle appearing mid-run (late_vehicle.yaml): repair of the kept tree against a rebuild, 50 ms per decision\n");
-    std::printf("| mode | seed | repair ms | histories checked | histories revised | truncated | histories kept for the next search | outcome | time to pass s |\n");
-    std::printf("|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
-    for (bool repair : {true, false}) {
-      for (std::uint64_t seed : seeds) {
-        eval::Scenario s = io::load_scenario_file(root + "/data/scenarios/late_vehicle.yaml");
-        s.seed = seed;
-        s.budget = {0, 50.0};
-        s.planner.repair_on_new_vehicle = repair;
-        const intersection::Intersection x{s.intersection};
-        leftturn::PlannerParams pp = s.planner;
-        pp.seed = seed;
-        leftturn::Planner planner(x, pp);
-        sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::speed_limits(pp.model));
-        double repair_ms = 0.0;
-        std::uint64_t checked = 0, revised = 0, truncated = 0, kept = 0;
-        std::size_t seen = 0;
-        while (world.outcome() == sim::Outcome::running) {
-          const scene::Perception in = world.perceive();
-          const bool appears = in.others.size() > seen && seen > 0;
-          seen = in.others.size();
-          const leftturn::PlannerDecision d = planner.step(in, s.budget);
-          if (appears) {
-            repair_ms = d.repair_ms;
-            if (d.repair) {
-              checked = d.repair->histories_checked;
-              revised = d.repair->histories_affected;
-              truncated = d.repair->histories_truncated;
-            }
-            kept = d.repair ? d.repair->histories_checked - d.repair->histories_truncated : 0;
-          }
-          world.advance(d.accel_mps2, d.turn, d.path, pp.model.step_s);
-        }
-        std::printf("| %s | %llu | %.2f | %llu | %llu | %llu | %llu | %s | %.2f |\n", repair ? "repair" : "rebuild",
-                    static_cast<unsigned long long>(seed), repair_ms, static_cast<unsigned long long>(checked),
-                    static_cast<unsigned long long>(revised), static_cast<unsigned long long>(truncated),
-                    static_cast<unsigned long long>(kept), std::string(sim::to_string(world.outcome())).c_str(),
-                    world.time_to_pass_s().value_or(0.0));
+}
+
+/// What the repair of one episode's kept tree did when the late vehicle appeared.
+struct RepairRow {
+  double repair_ms = 0.0;
+  std::uint64_t checked = 0, revised = 0, truncated = 0, kept = 0;
+  sim::Outcome outcome = sim::Outcome::running;
+  double time_to_pass_s = 0.0;
+};
+
+RepairRow late_vehicle_episode(const BenchOptions& o, bool repair, std::uint64_t seed) {
+  eval::Scenario s = io::load_scenario_file(o.scenario_file("late_vehicle"));
+  s.seed = seed;
+  s.budget = {0, 50.0};
+  s.planner.repair_on_new_vehicle = repair;
+  const intersection::Intersection x{s.intersection};
+  leftturn::PlannerParams pp = s.planner;
+  pp.seed = seed;
+  leftturn::Planner planner(x, pp);
+  sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::speed_limits(pp.model));
+  RepairRow row;
+  std::size_t seen = 0;
+  while (world.outcome() == sim::Outcome::running) {
+    const scene::Perception in = world.perceive();
+    const bool appears = in.others.size() > seen && seen > 0;
+    seen = in.others.size();
+    const leftturn::PlannerDecision d = planner.step(in, s.budget);
+    if (appears) {
+      row.repair_ms = d.repair_ms;
+      if (d.repair) {
+        row.checked = d.repair->histories_checked;
+        row.revised = d.repair->histories_affected;
+        row.truncated = d.repair->histories_truncated;
       }
+      row.kept = d.repair ? d.repair->histories_checked - d.repair->histories_truncated : 0;
+    }
+    world.advance(d.accel_mps2, d.turn, d.path, pp.model.step_s);
+  }
+  row.outcome = world.outcome();
+  row.time_to_pass_s = world.time_to_pass_s().value_or(0.0);
+  return row;
+}
+
+/// A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.
+void repair_study(const BenchOptions& o) {
+  std::printf("\nA vehicle appearing mid-run (late_vehicle.yaml): repair of the kept tree against a rebuild, 50 ms per decision\n");
+  std::printf("| mode | seed | repair ms | histories checked | histories revised | truncated | histories kept for the next search | outcome | time to pass s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
+  for (bool repair : {true, false}) {
+    for (std::uint64_t seed : o.seeds()) {
+      const RepairRow r = late_vehicle_episode(o, repair, seed);
+      std::printf("| %s | %llu | %.2f | %llu | %llu | %llu | %llu | %s | %.2f |\n", repair ? "repair" : "rebuild",
+                  static_cast<unsigned long long>(seed), r.repair_ms, static_cast<unsigned long long>(r.checked),
+                  static_cast<unsigned long long>(r.revised), static_cast<unsigned long long>(r.truncated),
+                  static_cast<unsigned long long>(r.kept), std::string(sim::to_string(r.outcome)).c_str(), r.time_to_pass_s);
     }
   }
-  // ABT against POMCP at equal budgets.
-  const double eq_ms = quick ? 20.0 : 50.0;
+}
+
+/// ABT against POMCP at equal budgets over the shipped scenarios.
+void solver_comparison(const BenchOptions& o) {
+  const double eq_ms = o.quick ? 20.0 : 50.0;
+  const std::vector<std::uint64_t> seeds = o.seeds();
   std::printf("\nABT against POMCP at %.0f ms per decision, shipped scenarios, seeds", eq_ms);
   for (auto sd : seeds) std::printf(" %llu", static_cast<unsigned long long>(sd));
   std::printf("\n| scenario | solver | goals | collisions | closer than safe distance | time to pass mean s |\n|---|---|---:|---:|---:|---:|\n");
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(root + "/data/scenarios")) {
+  for (const auto& e : std::filesystem::directory_iterator(o.root + "/data/scenarios")) {
     if (e.path().extension() == ".yaml" && e.path().stem() != "default") files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());
@@ -321,6 +347,17 @@ int run(int argc, char** argv) {
                   std::string(name_of(solver)).c_str(), goals, collisions, close, passed ? pass / passed : 0.0);
     }
   }
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  BenchOptions o;
+  if (!parse_args(argc, argv, o)) return 0;
+  agreement_study(o);
+  if (o.agreement_only) return 0;
+  repair_study(o);
+  solver_comparison(o);
   return 0;
 }
 

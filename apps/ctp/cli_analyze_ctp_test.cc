@@ -115,7 +115,11 @@ TEST(CliAnalyzeCtp, BadInputExitsWithStatus2AndOneLine) {
   r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "tracks").string() + " --out " +
           (s.dir / "o").string() + " --feature colour");
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("--feature colour: expected 'position' or 'ratio'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--feature: expected position or ratio, got 'colour'"), std::string::npos) << r.output;
+  r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "tracks").string() + " --out " +
+          (s.dir / "o").string() + " --signal yaw-rate");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--signal: expected yaw_rate or curvature, got 'yaw-rate'"), std::string::npos) << r.output;
 }
 
 std::filesystem::path recorded_root() {

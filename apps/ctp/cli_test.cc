@@ -116,6 +116,26 @@ TEST(CliSolve, RunsTigerAndWritesJson) {
   EXPECT_FALSE(j.empty());
 }
 
+// Each named option reaches the run: the report gives back the names typed.
+TEST(CliSolve, NamedOptionsReachTheReport) {
+  const auto dir = temp_dir("solve_named");
+  std::filesystem::create_directories(dir);
+  const Result r = run("solve --problem rocksample:5:3 --solver abt --iterations 50 --runs 1 --max-steps 3 --leaf heuristic "
+                       "--estimator max --prune every-step --recommendation most-visited --rocksample-heuristic belief-mix "
+                       "--rocksample-actions preferred-check --json " + (dir / "r.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(read(dir / "r.json"));
+  EXPECT_EQ(j["solver"], "abt");
+  const auto& o = j["options"];
+  EXPECT_EQ(o["leaf"], "heuristic");
+  EXPECT_EQ(o["estimator"], "max");
+  EXPECT_EQ(o["prune"], "every-step");
+  EXPECT_EQ(o["recommendation"], "most-visited");
+  EXPECT_EQ(o["rocksample_heuristic"], "belief-mix");
+  EXPECT_EQ(o["rocksample_actions"], "preferred-check");
+  EXPECT_EQ(o["tag_heuristic"], "tapir");
+}
+
 // The arenas are on 4 KiB pages unless --huge-pages (before or after the command) asks for huge
 // ones; the report says which, and the returns at an iteration budget do not depend on it.
 TEST(CliSolve, HugePagesAreAskedForOnTheCommandLineAndReported) {
@@ -207,6 +227,13 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --step-ms fast", "--step-ms: expected a number, got 'fast'"},
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --no-figures=maybe", "--no-figures: expected"},
       {"solve --problem tag --solver pomcp --iterations 10 --estimator max", "are ABT's; --solver pomcp does not use them"},
+      // Names are spelt exactly as listed.
+      {"solve --problem tag --solver ABT --iterations 10", "--solver: expected abt or pomcp, got 'ABT'"},
+      {"solve --problem tag --solver abt --iterations 10 --leaf oracle", "--leaf: expected heuristic or rollout, got 'oracle'"},
+      {"solve --problem rocksample:5:3 --solver abt --iterations 10 --rocksample-heuristic belief-checks",
+       "--rocksample-heuristic: expected mdp, exit, belief, belief-mix or belief-check, got 'belief-checks'"},
+      {"solve --problem tag --solver abt --iterations 10 --prune every_step", "--prune: expected incremental, amortised, every-step or never"},
+      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --paths ctp1", "--paths: expected ctp or baseline, got 'ctp1'"},
   };
   for (const auto& c : cases) {
     const Result r = run(c.args);
@@ -317,6 +344,16 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
                 r.output.find("--step-ms: budget.time_ms = ") != std::string::npos)
         << opts << r.output;
   }
+  // An output file that cannot be written is the user's path: exit 2, with the reason.
+  const auto blocked = dir / "blocked";
+  std::filesystem::create_directories(blocked / "steps.csv");
+  const Result w = run("simulate " + good.string() + " --out " + blocked.string() + " --no-figures --iterations 20");
+  EXPECT_EQ(w.status, 2) << w.output;
+  EXPECT_NE(w.output.find("steps.csv: cannot write the file: it is a directory"), std::string::npos) << w.output;
+}
+
+// Numbers out of an option's range are refused, not wrapped or taken as infinite.
+TEST(CliSolve, OutOfRangeNumbersExitWithStatusTwo) {
   for (const std::string opts : {"--iterations -1", "--seed -5"}) {
     const Result r = run("solve --problem tiger --solver abt --runs 1 " + opts);
     EXPECT_EQ(r.status, 2) << opts << r.output;
@@ -327,12 +364,6 @@ TEST(CliSimulate, BadScenariosExitWithStatusTwo) {
     EXPECT_EQ(r.status, 2) << opts << r.output;
     EXPECT_NE(r.output.find("expected a number from"), std::string::npos) << opts << r.output;
   }
-  // An output file that cannot be written is the user's path: exit 2, with the reason.
-  const auto blocked = dir / "blocked";
-  std::filesystem::create_directories(blocked / "steps.csv");
-  const Result w = run("simulate " + good.string() + " --out " + blocked.string() + " --no-figures --iterations 20");
-  EXPECT_EQ(w.status, 2) << w.output;
-  EXPECT_NE(w.output.find("steps.csv: cannot write the file: it is a directory"), std::string::npos) << w.output;
   const Result steps = run("solve --problem tiger --solver abt --runs 1 --iterations 10 --max-steps 2000000000");
   EXPECT_EQ(steps.status, 2) << steps.output;
   EXPECT_NE(steps.output.find("--max-steps must be 0"), std::string::npos) << steps.output;

@@ -27,8 +27,6 @@ struct AnalyzeOptions {
   std::string map;
   std::vector<std::string> tracks;
   std::string out;
-  std::string feature = "position";
-  std::string signal = "yaw_rate";
   double origin_lat_deg = 0.0;
   double origin_lon_deg = 0.0;
   bool no_figure = false;
@@ -93,22 +91,8 @@ void draw_fig3(const std::filesystem::path& dir, const maps::LaneletMap& map,
   c.write_svg((dir / "fig3.svg").string());
 }
 
-int run_analyze(AnalyzeOptions& o) {
+int run_analyze(const AnalyzeOptions& o) {
   using clock = std::chrono::steady_clock;
-  if (o.feature == "position") {
-    o.params.feature = interaction::ClusterFeature::kPosition;
-  } else if (o.feature == "ratio") {
-    o.params.feature = interaction::ClusterFeature::kRatio;
-  } else {
-    throw InvalidInputError("--feature " + o.feature + ": expected 'position' or 'ratio'");
-  }
-  if (o.signal == "yaw_rate") {
-    o.params.onset.signal = interaction::OnsetSignal::kYawRate;
-  } else if (o.signal == "curvature") {
-    o.params.onset.signal = interaction::OnsetSignal::kCurvature;
-  } else {
-    throw InvalidInputError("--signal " + o.signal + ": expected 'yaw_rate' or 'curvature'");
-  }
   o.params.validate();
   const auto t0 = clock::now();
   const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
@@ -179,8 +163,8 @@ Runner register_analyze_ctp(CLI::App& app) {
   app.add_option("--evenness-tolerance", p.evenness_tolerance, "Gaps within this fraction of their mean count as even")
       ->capture_default_str();
   app.add_option("--min-onsets", p.min_onsets, "Movements with fewer onsets are not clustered")->capture_default_str()->transform(integer_number());
-  app.add_option("--feature", o->feature, "What k-means clusters: position (as the paper) or ratio")->capture_default_str();
-  app.add_option("--signal", o->signal, "Onset signal: yaw_rate or curvature")->capture_default_str();
+  add_named_option(app, "--feature", p.feature, "What k-means clusters: position (as the paper) or ratio");
+  add_named_option(app, "--signal", p.onset.signal, "Onset signal: yaw_rate or curvature");
   app.add_option("--yaw-rate-threshold", p.onset.yaw_rate_threshold_radps, "Hard steering above this yaw rate, rad/s")
       ->capture_default_str();
   app.add_option("--curvature-threshold", p.onset.curvature_threshold_1pm, "Hard steering above this curvature, 1/m")

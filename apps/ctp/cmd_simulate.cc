@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "commands.h"
 #include "ctp/common/error.h"
@@ -21,8 +22,8 @@ struct SimulateOptions {
   std::optional<std::uint64_t> seed;
   std::optional<double> step_ms;
   std::optional<std::uint64_t> iterations;
-  std::string solver;
-  std::string paths;
+  std::optional<leftturn::SolverKind> solver;
+  std::optional<scene::PathFamily> paths;
   bool no_figures = false;
 };
 
@@ -37,8 +38,8 @@ int run_simulate(const SimulateOptions& o) {
       throw InvalidInputError(std::string(o.step_ms ? "--step-ms" : "--iterations") + ": " + e.what());
     }
   }
-  if (!o.solver.empty()) s.planner.solver = parse_named<leftturn::SolverKind>(o.solver, "--solver");
-  if (!o.paths.empty()) s.planner.paths = parse_named<scene::PathFamily>(o.paths, "--paths");
+  if (o.solver) s.planner.solver = *o.solver;
+  if (o.paths) s.planner.paths = *o.paths;
   const std::filesystem::path dir = prepare_out_dir(o.out);
   const sim::EpisodeResult r = eval::run_scenario(s);
 
@@ -57,8 +58,8 @@ Runner register_simulate(CLI::App& app) {
   app.add_option("--seed", o->seed, "Override the scenario's seed")->transform(unsigned_number());
   app.add_option("--step-ms", o->step_ms, "Override the budget: milliseconds per decision");
   app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
-  app.add_option("--solver", o->solver, "Override the solver")->check(CLI::IsMember({"abt", "pomcp"}));
-  app.add_option("--paths", o->paths, "Override the path family")->check(CLI::IsMember({"ctp", "baseline"}));
+  add_named_option(app, "--solver", o->solver, "Override the solver");
+  add_named_option(app, "--paths", o->paths, "Override the path family");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] { return run_simulate(*o); };
 }

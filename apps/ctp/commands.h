@@ -7,7 +7,11 @@
 #include <cstdio>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <type_traits>
+
+#include "ctp/common/enum_names.h"
 
 namespace ctp::app {
 
@@ -67,6 +71,41 @@ inline CLI::Validator integer_number() {
         return "expected a whole number from -2147483648 to 2147483647 in decimal, got '" + s + "'";
       },
       "INT");
+}
+
+/// One of the names of enum E (its table, common/enum_names.h), spelt exactly.
+template <class E>
+CLI::Validator named_value() {
+  std::string names;
+  for (const auto& n : names_of<E>()) names += (names.empty() ? "" : "|") + std::string(n.name);
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        return find_named<E>(s) ? std::string() : "expected " + choices_of<E>() + ", got '" + s + "'";
+      },
+      names);
+}
+
+template <class T>
+struct EnumOf {
+  using type = T;
+};
+template <class E>
+struct EnumOf<std::optional<E>> {
+  using type = E;
+};
+
+/// An option that sets `target` (an enum, or an optional one left unset when the option is not
+/// given) from one of the enum's names; any other word is refused while parsing, naming the
+/// option and the names (exit status 2). --help shows the names and a plain enum's default.
+template <class T>
+CLI::Option* add_named_option(CLI::App& app, const std::string& flag, T& target, const std::string& help) {
+  constexpr bool kOptional = !std::is_enum_v<T>;
+  using E = typename EnumOf<T>::type;
+  CLI::Option* opt = app.add_option_function<std::string>(
+      flag, [&target](const std::string& s) { target = *find_named<E>(s); }, help);
+  opt->check(named_value<E>());
+  if constexpr (!kOptional) opt->default_str(std::string(name_of(target)));
+  return opt;
 }
 
 Runner register_paths(CLI::App& app);

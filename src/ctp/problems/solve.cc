@@ -23,8 +23,13 @@
 namespace ctp::problems {
 namespace {
 
+enum class ProblemKind { kTiger, kRockSample, kTag };
+inline constexpr NamedValue<ProblemKind> kProblemKindNames[] = {
+    {ProblemKind::kTiger, "tiger"}, {ProblemKind::kRockSample, "rocksample"}, {ProblemKind::kTag, "tag"}};
+constexpr std::span<const NamedValue<ProblemKind>> enum_names(ProblemKind) { return kProblemKindNames; }
+
 struct ProblemSpec {
-  enum Kind { kTiger, kRockSample, kTag } kind = kTag;
+  ProblemKind kind = ProblemKind::kTag;
   int n = 7;
   int k = 8;
 };
@@ -37,38 +42,41 @@ int parse_int(std::string_view s, const std::string& what) {
   return v;
 }
 
+/// "tiger", "tag", "rocksample" (7:8) or "rocksample:N:K".
 ProblemSpec parse_problem(const std::string& name) {
-  ProblemSpec spec;
-  if (name == "tiger") {
-    spec.kind = ProblemSpec::kTiger;
-  } else if (name == "tag") {
-    spec.kind = ProblemSpec::kTag;
-  } else if (name == "rocksample") {
-    spec.kind = ProblemSpec::kRockSample;
-  } else if (name.rfind("rocksample:", 0) == 0) {
-    spec.kind = ProblemSpec::kRockSample;
-    const std::string_view rest = std::string_view(name).substr(11);
-    const auto colon = rest.find(':');
-    if (colon == std::string_view::npos)
-      throw InvalidInputError("--problem " + name + ": expected rocksample:N:K (e.g. rocksample:7:8)");
-    spec.n = parse_int(rest.substr(0, colon), "--problem rocksample N");
-    spec.k = parse_int(rest.substr(colon + 1), "--problem rocksample K");
-    RockSample::Params{spec.n, spec.k}.validate();
-  } else {
+  const auto colon = name.find(':');
+  const auto kind = find_named<ProblemKind>(std::string_view(name).substr(0, colon));
+  if (!kind || (colon != std::string::npos && *kind != ProblemKind::kRockSample)) {
     throw InvalidInputError("unknown problem '" + name + "' (expected tiger, rocksample:N:K or tag)");
   }
+  ProblemSpec spec;
+  spec.kind = *kind;
+  if (colon != std::string::npos) {
+    const std::string_view rest = std::string_view(name).substr(colon + 1);
+    const auto second = rest.find(':');
+    if (second == std::string_view::npos)
+      throw InvalidInputError("--problem " + name + ": expected rocksample:N:K (e.g. rocksample:7:8)");
+    spec.n = parse_int(rest.substr(0, second), "--problem rocksample N");
+    spec.k = parse_int(rest.substr(second + 1), "--problem rocksample K");
+    RockSample::Params{spec.n, spec.k}.validate();
+  }
   return spec;
+}
+
+/// The RockSample leaf values that need RockSampleKnowledge's node data.
+bool belief_leaf(RockSampleHeuristic h) {
+  return h == RockSampleHeuristic::kBelief || h == RockSampleHeuristic::kBeliefMix || h == RockSampleHeuristic::kBeliefCheck;
 }
 
 SolveOptions resolve(const SolveOptions& in) {
   in.validate();
   SolveOptions o = in;
   const ProblemSpec spec = parse_problem(o.problem);
-  if (o.max_steps <= 0) o.max_steps = spec.kind == ProblemSpec::kRockSample ? 150 : 90;
-  if (o.ucb_c < 0.0) o.ucb_c = spec.kind == ProblemSpec::kTiger ? 110.0 : spec.kind == ProblemSpec::kRockSample ? 5.0 : 10.0;
-  if (o.min_particles <= 0) o.min_particles = spec.kind == ProblemSpec::kTag ? 5000 : 1000;
-  if (o.leaf.empty()) o.leaf = o.solver == "abt" ? "heuristic" : "rollout";
-  if (o.tag_heuristic == "belief" && o.tag_policy_steps < 0) o.tag_policy_steps = kDefaultTagPolicySteps;
+  if (o.max_steps <= 0) o.max_steps = spec.kind == ProblemKind::kRockSample ? 150 : 90;
+  if (o.ucb_c < 0.0) o.ucb_c = spec.kind == ProblemKind::kTiger ? 110.0 : spec.kind == ProblemKind::kRockSample ? 5.0 : 10.0;
+  if (o.min_particles <= 0) o.min_particles = spec.kind == ProblemKind::kTag ? 5000 : 1000;
+  if (!o.leaf) o.leaf = o.solver == Solver::kAbt ? pomdp::LeafEvaluation::kHeuristic : pomdp::LeafEvaluation::kRollout;
+  if (o.tag_heuristic == TagHeuristic::kBelief && o.tag_policy_steps < 0) o.tag_policy_steps = kDefaultTagPolicySteps;
   return o;
 }
 
@@ -155,8 +163,16 @@ EpisodeResult run_episode(const M& model, Solver& solver, std::uint64_t env_seed
   return r;
 }
 
-pomdp::Recommendation recommendation_of(const SolveOptions& o) {
-  return pomdp::parse_recommendation(o.recommendation).value_or(pomdp::Recommendation::kBestMean);  // validated
+/// The parameters ABT and POMCP share, from resolved options.
+template <class Params>
+Params search_params(const SolveOptions& o) {
+  Params p;
+  p.ucb_c = o.ucb_c;
+  p.max_depth = static_cast<std::uint32_t>(o.max_depth);
+  p.min_particles = static_cast<std::uint32_t>(o.min_particles);
+  p.leaf = o.leaf.value_or(pomdp::LeafEvaluation::kHeuristic);  // resolved
+  p.recommendation = o.recommendation;
+  return p;
 }
 
 template <class M>
@@ -165,25 +181,15 @@ void run_all(const M& model, const SolveOptions& o, SolveReport& rep, Accumulato
   for (int run = 0; run < o.runs; ++run) {
     const auto ru = static_cast<std::uint64_t>(run);
     EpisodeResult r;
-    if (o.solver == "abt") {
-      pomdp::AbtParams p;
-      p.ucb_c = o.ucb_c;
-      p.max_depth = static_cast<std::uint32_t>(o.max_depth);
-      p.min_particles = static_cast<std::uint32_t>(o.min_particles);
-      p.leaf = o.leaf == "rollout" ? pomdp::LeafEvaluation::kRollout : pomdp::LeafEvaluation::kHeuristic;
-      p.estimator = pomdp::parse_value_estimator(o.estimator).value_or(pomdp::ValueEstimator::kMax);  // validated
-      p.recommendation = recommendation_of(o);
+    if (o.solver == Solver::kAbt) {
+      pomdp::AbtParams p = search_params<pomdp::AbtParams>(o);
+      p.estimator = o.estimator;
       p.max_root_histories = static_cast<std::uint32_t>(o.max_root_histories);
-      p.prune = pomdp::parse_prune_mode(o.prune).value_or(pomdp::PruneMode::kIncremental);  // validated
+      p.prune = o.prune;
       pomdp::Abt<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     } else {
-      pomdp::PomcpParams p;
-      p.ucb_c = o.ucb_c;
-      p.max_depth = static_cast<std::uint32_t>(o.max_depth);
-      p.min_particles = static_cast<std::uint32_t>(o.min_particles);
-      p.leaf = o.leaf == "heuristic" ? pomdp::LeafEvaluation::kHeuristic : pomdp::LeafEvaluation::kRollout;
-      p.recommendation = recommendation_of(o);
+      const auto p = search_params<pomdp::PomcpParams>(o);
       pomdp::Pomcp<M> solver(model, p, derive_seed(o.seed, ru, 1));
       r = run_episode(model, solver, derive_seed(o.seed, ru, 2), o, acc);
     }
@@ -210,106 +216,37 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(idx, v.size() - 1)];
 }
 
-}  // namespace
-
-void SolveOptions::validate() const {
-  const ProblemSpec spec = parse_problem(problem);
-  if (solver != "abt" && solver != "pomcp")
-    throw InvalidInputError("unknown solver '" + solver + "' (expected abt or pomcp)");
-  // An option that the run would not use is refused rather than ignored: a figure measured with it
-  // would be taken for one that depends on it.
-  if (spec.kind != ProblemSpec::kRockSample && (rocksample_heuristic != "mdp" || rocksample_actions != "legal"))
-    throw InvalidInputError("--rocksample-heuristic and --rocksample-actions apply to --problem rocksample:N:K only");
-  if (spec.kind != ProblemSpec::kTag &&
-      (tag_heuristic != "tapir" || tag_actions != "legal" || tag_heuristic_steps >= 0.0 || tag_policy_steps >= 0))
-    throw InvalidInputError(
-        "--tag-heuristic, --tag-heuristic-steps, --tag-policy-steps and --tag-actions apply to --problem tag only");
-  if (solver == "pomcp" && (estimator != "mean" || prune != "incremental" || max_root_histories != 0))
-    throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
-  if (solver == "pomcp" && (rocksample_actions != "legal" || tag_actions != "legal"))
-    throw InvalidInputError("--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal actions");
-  // The heuristic options choose the leaf value: they need heuristic leaves (ABT's default;
-  // POMCP's leaves are rollouts unless --leaf heuristic), and the belief leaf values need ABT's
-  // node data.
-  const bool heuristic_leaves = leaf.empty() ? solver == "abt" : leaf == "heuristic";
-  if (!heuristic_leaves &&
-      (rocksample_heuristic != "mdp" || tag_heuristic != "tapir" || tag_heuristic_steps >= 0.0 || tag_policy_steps >= 0))
-    throw InvalidInputError("--rocksample-heuristic, --tag-heuristic, --tag-heuristic-steps and --tag-policy-steps set the "
-                            "leaf value, and this run's leaves are rollouts (add --leaf heuristic)");
-  if (solver == "pomcp" && rocksample_heuristic.rfind("belief", 0) == 0)
-    throw InvalidInputError("--rocksample-heuristic " + rocksample_heuristic +
-                            " needs ABT's node data; with --solver pomcp use mdp or exit");
-  if (solver == "pomcp" && tag_heuristic == "belief")
-    throw InvalidInputError("--tag-heuristic belief needs ABT's node data; with --solver pomcp use tapir or mdp");
-  if (spec.kind == ProblemSpec::kTiger && leaf == "heuristic")
-    throw InvalidInputError("--leaf heuristic: Tiger has no heuristic (its leaves are rollouts)");
-  if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
-  if (iterations == 0 && step_ms == 0.0)
-    throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");
-  if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
-  if (max_steps < 0 || max_steps > 100000) throw InvalidInputError("--max-steps must be 0 (the problem's default) to 100000");
-  if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
-  if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
-  if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
-  if (!leaf.empty() && leaf != "heuristic" && leaf != "rollout")
-    throw InvalidInputError("--leaf must be heuristic or rollout, got '" + leaf + "'");
-  if (!pomdp::parse_value_estimator(estimator))
-    throw InvalidInputError("--estimator must be max or mean, got '" + estimator + "'");
-  if (rocksample_heuristic != "mdp" && rocksample_heuristic != "exit" && rocksample_heuristic != "belief" &&
-      rocksample_heuristic != "belief-mix" && rocksample_heuristic != "belief-check")
-    throw InvalidInputError("--rocksample-heuristic must be mdp, exit, belief, belief-mix or belief-check, got '" +
-                            rocksample_heuristic + "'");
-  if (!pomdp::parse_prune_mode(prune))
-    throw InvalidInputError("--prune must be incremental, amortised, every-step or never, got '" + prune + "'");
-  if (tag_actions != "legal" && tag_actions != "preferred")
-    throw InvalidInputError("--tag-actions must be legal or preferred, got '" + tag_actions + "'");
-  if (tag_heuristic != "tapir" && tag_heuristic != "mdp" && tag_heuristic != "belief")
-    throw InvalidInputError("--tag-heuristic must be tapir, mdp or belief, got '" + tag_heuristic + "'");
-  if (tag_policy_steps >= 0 && tag_heuristic != "belief")
-    throw InvalidInputError("--tag-policy-steps sets the belief leaf value: it needs --tag-heuristic belief");
-  if (tag_policy_steps < -1 || tag_policy_steps > 1000)  // -1: not given
-    throw InvalidInputError("--tag-policy-steps must be 0 to 1000, got " + std::to_string(tag_policy_steps));
-  if (rocksample_actions != "legal" && rocksample_actions != "preferred" && rocksample_actions != "preferred-check")
-    throw InvalidInputError("--rocksample-actions must be legal, preferred or preferred-check, got '" +
-                            rocksample_actions + "'");
-  if (!pomdp::parse_recommendation(recommendation))
-    throw InvalidInputError("--recommendation must be best-mean or most-visited, got '" + recommendation + "'");
-}
-
-SolveReport run_solve(const SolveOptions& options, const std::function<void(int, const EpisodeResult&)>& progress) {
-  SolveReport rep;
-  rep.options = resolve(options);
-  const SolveOptions& o = rep.options;
-  const ProblemSpec spec = parse_problem(o.problem);
-  Accumulator acc;
+/// Runs the episodes on the model the options choose.
+void run_problem(const ProblemSpec& spec, const SolveOptions& o, SolveReport& rep, Accumulator& acc,
+                 const std::function<void(int, const EpisodeResult&)>& progress) {
   switch (spec.kind) {
-    case ProblemSpec::kTiger: run_all(Tiger{}, o, rep, acc, progress); break;
-    case ProblemSpec::kRockSample: {
+    case ProblemKind::kTiger: run_all(Tiger{}, o, rep, acc, progress); break;
+    case ProblemKind::kRockSample: {
       RockSample::Params rp{spec.n, spec.k};
-      if (o.rocksample_heuristic == "exit") rp.heuristic = RockSample::Params::Heuristic::kExitEast;
-      if (o.rocksample_actions != "legal" || o.rocksample_heuristic.rfind("belief", 0) == 0) {
+      if (o.rocksample_heuristic == RockSampleHeuristic::kExit) rp.heuristic = RockSample::Params::Heuristic::kExitEast;
+      if (o.rocksample_actions != RockSampleActions::kLegal || belief_leaf(o.rocksample_heuristic)) {
         RockSampleKnowledge::Knowledge kn;
-        kn.preferred_actions = o.rocksample_actions != "legal";
-        kn.check_here = o.rocksample_actions == "preferred-check";
-        kn.belief_heuristic = o.rocksample_heuristic.rfind("belief", 0) == 0;
-        if (o.rocksample_heuristic == "belief-mix") kn.upper_weight = 0.5;
-        kn.check_on_arrival = o.rocksample_heuristic == "belief-check";
+        kn.preferred_actions = o.rocksample_actions != RockSampleActions::kLegal;
+        kn.check_here = o.rocksample_actions == RockSampleActions::kPreferredCheck;
+        kn.belief_heuristic = belief_leaf(o.rocksample_heuristic);
+        if (o.rocksample_heuristic == RockSampleHeuristic::kBeliefMix) kn.upper_weight = 0.5;
+        kn.check_on_arrival = o.rocksample_heuristic == RockSampleHeuristic::kBeliefCheck;
         run_all(RockSampleKnowledge(rp, kn), o, rep, acc, progress);
       } else {
         run_all(RockSample(rp), o, rep, acc, progress);
       }
       break;
     }
-    case ProblemSpec::kTag: {
+    case ProblemKind::kTag: {
       Tag::Params tp;
       if (o.tag_heuristic_steps >= 0.0) tp.heuristic_steps_per_cell = o.tag_heuristic_steps;
-      if (o.tag_heuristic == "mdp") tp.heuristic = Tag::Params::Heuristic::kMdp;
-      if (o.tag_heuristic == "belief") {
+      if (o.tag_heuristic == TagHeuristic::kMdp) tp.heuristic = Tag::Params::Heuristic::kMdp;
+      if (o.tag_heuristic == TagHeuristic::kBelief) {
         TagBelief::Knowledge kn;
-        kn.preferred_actions = o.tag_actions == "preferred";
+        kn.preferred_actions = o.tag_actions == TagActions::kPreferred;
         kn.policy_steps = o.tag_policy_steps;  // resolved: the default filled in
         run_all(TagBelief(tp, kn), o, rep, acc, progress);
-      } else if (o.tag_actions == "preferred") {
+      } else if (o.tag_actions == TagActions::kPreferred) {
         run_all(TagKnowledge(tp), o, rep, acc, progress);
       } else {
         run_all(Tag(tp), o, rep, acc, progress);
@@ -317,6 +254,16 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
       break;
     }
   }
+}
+
+double mean_of(const std::vector<double>& x) {
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  return x.empty() ? 0.0 : sum / static_cast<double>(x.size());
+}
+
+/// The report's figures from its episodes and what the searches measured.
+void summarize(const Accumulator& acc, SolveReport& rep) {
   rep.runs = static_cast<int>(rep.episodes.size());
   const double n = static_cast<double>(rep.runs);
   std::vector<double> returns;
@@ -333,18 +280,68 @@ SolveReport run_solve(const SolveOptions& options, const std::function<void(int,
   rep.mean_steps = steps / n;
   rep.iterations_per_second = acc.search_s > 0.0 ? acc.iterations / acc.search_s : 0.0;
   rep.mean_iterations_per_step = acc.steps > 0.0 ? acc.iterations / acc.steps : 0.0;
-  double ms = 0.0;
-  for (double x : acc.step_ms) ms += x;
-  rep.step_ms_mean = acc.step_ms.empty() ? 0.0 : ms / static_cast<double>(acc.step_ms.size());
+  rep.step_ms_mean = mean_of(acc.step_ms);
   rep.step_ms_p99 = percentile(acc.step_ms, 0.99);
-  double ums = 0.0;
-  for (double x : acc.update_ms) ums += x;
-  rep.update_ms_mean = acc.update_ms.empty() ? 0.0 : ums / static_cast<double>(acc.update_ms.size());
+  rep.update_ms_mean = mean_of(acc.update_ms);
   rep.update_ms_p99 = percentile(acc.update_ms, 0.99);
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;
   rep.peak_memory_bytes = acc.peak_memory;
   rep.arena_pages = pomdp::BlockCache::instance().pages();
+}
+
+}  // namespace
+
+void SolveOptions::validate() const {
+  const ProblemSpec spec = parse_problem(problem);
+  const bool pomcp = solver == Solver::kPomcp;
+  const bool rocksample_default = rocksample_heuristic == RockSampleHeuristic::kMdp && rocksample_actions == RockSampleActions::kLegal;
+  const bool tag_leaf_default = tag_heuristic == TagHeuristic::kTapir && !(tag_heuristic_steps >= 0.0) && tag_policy_steps < 0;
+  // An option that the run would not use is refused rather than ignored: a figure measured with it
+  // would be taken for one that depends on it.
+  if (spec.kind != ProblemKind::kRockSample && !rocksample_default)
+    throw InvalidInputError("--rocksample-heuristic and --rocksample-actions apply to --problem rocksample:N:K only");
+  if (spec.kind != ProblemKind::kTag && !(tag_leaf_default && tag_actions == TagActions::kLegal))
+    throw InvalidInputError(
+        "--tag-heuristic, --tag-heuristic-steps, --tag-policy-steps and --tag-actions apply to --problem tag only");
+  if (pomcp && (estimator != pomdp::ValueEstimator::kMean || prune != pomdp::PruneMode::kIncremental || max_root_histories != 0))
+    throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
+  if (pomcp && (rocksample_actions != RockSampleActions::kLegal || tag_actions != TagActions::kLegal))
+    throw InvalidInputError("--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal actions");
+  // The heuristic options choose the leaf value: they need heuristic leaves (ABT's default;
+  // POMCP's leaves are rollouts unless --leaf heuristic), and the belief leaf values need ABT's
+  // node data.
+  const bool heuristic_leaves = leaf ? *leaf == pomdp::LeafEvaluation::kHeuristic : !pomcp;
+  if (!heuristic_leaves && !(rocksample_heuristic == RockSampleHeuristic::kMdp && tag_leaf_default))
+    throw InvalidInputError("--rocksample-heuristic, --tag-heuristic, --tag-heuristic-steps and --tag-policy-steps set the "
+                            "leaf value, and this run's leaves are rollouts (add --leaf heuristic)");
+  if (pomcp && belief_leaf(rocksample_heuristic))
+    throw InvalidInputError("--rocksample-heuristic " + std::string(name_of(rocksample_heuristic)) +
+                            " needs ABT's node data; with --solver pomcp use mdp or exit");
+  if (pomcp && tag_heuristic == TagHeuristic::kBelief)
+    throw InvalidInputError("--tag-heuristic belief needs ABT's node data; with --solver pomcp use tapir or mdp");
+  if (spec.kind == ProblemKind::kTiger && leaf == pomdp::LeafEvaluation::kHeuristic)
+    throw InvalidInputError("--leaf heuristic: Tiger has no heuristic (its leaves are rollouts)");
+  if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
+  if (iterations == 0 && step_ms == 0.0)
+    throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");
+  if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
+  if (max_steps < 0 || max_steps > 100000) throw InvalidInputError("--max-steps must be 0 (the problem's default) to 100000");
+  if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
+  if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
+  if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
+  if (tag_policy_steps >= 0 && tag_heuristic != TagHeuristic::kBelief)
+    throw InvalidInputError("--tag-policy-steps sets the belief leaf value: it needs --tag-heuristic belief");
+  if (tag_policy_steps < -1 || tag_policy_steps > 1000)  // -1: not given
+    throw InvalidInputError("--tag-policy-steps must be 0 to 1000, got " + std::to_string(tag_policy_steps));
+}
+
+SolveReport run_solve(const SolveOptions& options, const std::function<void(int, const EpisodeResult&)>& progress) {
+  SolveReport rep;
+  rep.options = resolve(options);
+  Accumulator acc;
+  run_problem(parse_problem(rep.options.problem), rep.options, rep, acc, progress);
+  summarize(acc, rep);
   return rep;
 }
 
@@ -352,15 +349,16 @@ std::string report_json(const SolveReport& r) {
   const SolveOptions& o = r.options;
   nlohmann::json j;
   j["problem"] = o.problem;
-  j["solver"] = o.solver;
+  j["solver"] = name_of(o.solver);
   j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
   j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
-                  {"max_depth", o.max_depth}, {"min_particles", o.min_particles}, {"leaf", o.leaf},
-                  {"estimator", o.estimator}, {"max_root_histories", o.max_root_histories}, {"recommendation", o.recommendation},
-                  {"tag_heuristic_steps", o.tag_heuristic_steps}, {"tag_heuristic", o.tag_heuristic},
-                  {"tag_actions", o.tag_actions}, {"tag_policy_steps", o.tag_policy_steps}, {"prune", o.prune},
-                  {"rocksample_heuristic", o.rocksample_heuristic},
-                  {"rocksample_actions", o.rocksample_actions}};
+                  {"max_depth", o.max_depth}, {"min_particles", o.min_particles},
+                  {"leaf", o.leaf ? name_of(*o.leaf) : ""}, {"estimator", name_of(o.estimator)},
+                  {"max_root_histories", o.max_root_histories}, {"recommendation", name_of(o.recommendation)},
+                  {"tag_heuristic_steps", o.tag_heuristic_steps}, {"tag_heuristic", name_of(o.tag_heuristic)},
+                  {"tag_actions", name_of(o.tag_actions)}, {"tag_policy_steps", o.tag_policy_steps}, {"prune", name_of(o.prune)},
+                  {"rocksample_heuristic", name_of(o.rocksample_heuristic)},
+                  {"rocksample_actions", name_of(o.rocksample_actions)}};
   j["runs"] = r.runs;
   j["mean_discounted_return"] = r.mean_discounted_return;
   j["stderr_discounted_return"] = r.stderr_discounted_return;

@@ -4,11 +4,15 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/pomdp/arena_allocator.h"
+#include "ctp/pomdp/search_types.h"
 #include "ctp/problems/tag.h"
 
 namespace ctp::problems {
@@ -16,10 +20,45 @@ namespace ctp::problems {
 /// Steps of TagBelief's search policy behind the belief leaf value when not given.
 inline constexpr int kDefaultTagPolicySteps = TagBelief::Knowledge{}.policy_steps;
 
+/// The solver a benchmark run uses.
+enum class Solver : std::uint8_t { kAbt, kPomcp };
+/// RockSample's leaf value: the exact MDP (upper bound, TAPIR's), walking east to the exit (lower
+/// bound, DESPOT's), or RockSampleKnowledge's belief values (docs/solvers.md): the expected value
+/// of the MDP route through the likely good rocks, its mean with the MDP value, or the route that
+/// also checks the even rocks on arrival.
+enum class RockSampleHeuristic : std::uint8_t { kMdp, kExit, kBelief, kBeliefMix, kBeliefCheck };
+/// RockSample's searched actions: the legal ones (TAPIR's), Silver & Veness' preferred ones, or
+/// those and Check of the rock under the rover while it is not known good.
+enum class RockSampleActions : std::uint8_t { kLegal, kPreferred, kPreferredCheck };
+/// Tag's leaf value: TAPIR's chase estimate, the fully observable MDP (upper bound), or TagBelief's
+/// expected return of a search policy under the node's exact posterior (ABT).
+enum class TagHeuristic : std::uint8_t { kTapir, kMdp, kBelief };
+/// Tag's searched actions: all five, or TagKnowledge's (Tag only when the opponent is seen).
+enum class TagActions : std::uint8_t { kLegal, kPreferred };
+
+inline constexpr NamedValue<Solver> kSolverNames[] = {{Solver::kAbt, "abt"}, {Solver::kPomcp, "pomcp"}};
+constexpr std::span<const NamedValue<Solver>> enum_names(Solver) { return kSolverNames; }
+inline constexpr NamedValue<RockSampleHeuristic> kRockSampleHeuristicNames[] = {
+    {RockSampleHeuristic::kMdp, "mdp"},
+    {RockSampleHeuristic::kExit, "exit"},
+    {RockSampleHeuristic::kBelief, "belief"},
+    {RockSampleHeuristic::kBeliefMix, "belief-mix"},
+    {RockSampleHeuristic::kBeliefCheck, "belief-check"}};
+constexpr std::span<const NamedValue<RockSampleHeuristic>> enum_names(RockSampleHeuristic) { return kRockSampleHeuristicNames; }
+inline constexpr NamedValue<RockSampleActions> kRockSampleActionsNames[] = {{RockSampleActions::kLegal, "legal"},
+                                                                            {RockSampleActions::kPreferred, "preferred"},
+                                                                            {RockSampleActions::kPreferredCheck, "preferred-check"}};
+constexpr std::span<const NamedValue<RockSampleActions>> enum_names(RockSampleActions) { return kRockSampleActionsNames; }
+inline constexpr NamedValue<TagHeuristic> kTagHeuristicNames[] = {
+    {TagHeuristic::kTapir, "tapir"}, {TagHeuristic::kMdp, "mdp"}, {TagHeuristic::kBelief, "belief"}};
+constexpr std::span<const NamedValue<TagHeuristic>> enum_names(TagHeuristic) { return kTagHeuristicNames; }
+inline constexpr NamedValue<TagActions> kTagActionsNames[] = {{TagActions::kLegal, "legal"}, {TagActions::kPreferred, "preferred"}};
+constexpr std::span<const NamedValue<TagActions>> enum_names(TagActions) { return kTagActionsNames; }
+
 /// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
 struct SolveOptions {
   std::string problem = "tag";   ///< tiger | rocksample:N:K | tag
-  std::string solver = "abt";    ///< abt | pomcp
+  Solver solver = Solver::kAbt;
   double step_ms = 0.0;          ///< wall-clock budget per step, ms (0: none)
   std::uint64_t iterations = 0;  ///< iteration budget per step (0: none); at least one budget is required
   int runs = 100;                ///< episodes
@@ -28,21 +67,17 @@ struct SolveOptions {
   double ucb_c = -1.0;           ///< UCB1 constant (< 0: tiger 110, rocksample 5, tag 10)
   int max_depth = 90;            ///< search depth below the root
   int min_particles = 0;         ///< root particles after a step (0: tag 5000, others 1000)
-  std::string leaf = "";         ///< heuristic | rollout ("": abt heuristic, pomcp rollout)
-  std::string estimator = "mean"; ///< abt belief value: mean (TAPIR's default) | max
+  std::optional<pomdp::LeafEvaluation> leaf;  ///< unset: abt heuristic, pomcp rollout
+  pomdp::ValueEstimator estimator = pomdp::ValueEstimator::kMean;  ///< abt belief value (mean: TAPIR's default)
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
-  std::string prune = "incremental";  ///< abt: incremental | amortised (when the arena doubled) | every-step | never (PruneMode)
-  std::string recommendation = "best-mean";  ///< best-mean | most-visited
-  /// mdp (exact MDP, upper bound) | exit (walk east, lower bound) | belief | belief-mix | belief-check
-  /// (the last three: RockSampleKnowledge, docs/solvers.md)
-  std::string rocksample_heuristic = "mdp";
-  std::string rocksample_actions = "legal";  ///< legal (TAPIR's) | preferred (Silver & Veness' smart knowledge)
-  /// tapir (chase estimate) | mdp (fully observable MDP, upper bound) | belief (TagBelief: the
-  /// expected return of a search policy under the node's exact posterior; ABT)
-  std::string tag_heuristic = "tapir";
-  std::string tag_actions = "legal";  ///< legal (all five) | preferred (TagKnowledge: Tag only when seen)
+  pomdp::PruneMode prune = pomdp::PruneMode::kIncremental;  ///< abt
+  pomdp::Recommendation recommendation = pomdp::Recommendation::kBestMean;
+  RockSampleHeuristic rocksample_heuristic = RockSampleHeuristic::kMdp;
+  RockSampleActions rocksample_actions = RockSampleActions::kLegal;
+  TagHeuristic tag_heuristic = TagHeuristic::kTapir;
+  TagActions tag_actions = TagActions::kLegal;
   double tag_heuristic_steps = -1.0;  ///< Tag heuristic steps per cell of distance (< 0: 5, TAPIR's)
-  /// With tag_heuristic "belief": steps of TagBelief's search policy behind the leaf value (< 0:
+  /// With TagHeuristic::kBelief: steps of TagBelief's search policy behind the leaf value (< 0:
   /// kDefaultTagPolicySteps; 0: the chase estimate averaged over the node's posterior)
   int tag_policy_steps = -1;
   /// Throws ctp::InvalidInputError naming the offending option.
@@ -80,7 +115,7 @@ struct SolveReport {
 };
 
 /// Runs `options.runs` episodes. `progress(run, result)` is called after each (may be empty).
-/// Throws ctp::InvalidInputError on bad options (unknown problem or solver, no budget, ...).
+/// Throws ctp::InvalidInputError on bad options (unknown problem, no budget, ...).
 SolveReport run_solve(const SolveOptions& options,
                       const std::function<void(int, const EpisodeResult&)>& progress = {});
 

@@ -12,7 +12,7 @@
 namespace ctp::problems {
 namespace {
 
-SolveOptions tiny(const std::string& problem, const std::string& solver) {
+SolveOptions tiny(const std::string& problem, Solver solver) {
   SolveOptions o;
   o.problem = problem;
   o.solver = solver;
@@ -26,12 +26,12 @@ SolveOptions tiny(const std::string& problem, const std::string& solver) {
 
 TEST(Solve, ReportsEveryFigureAndIsDeterministicWithAnIterationBudget) {
   for (const char* problem : {"tiger", "rocksample:5:3", "tag"}) {
-    for (const char* solver : {"abt", "pomcp"}) {
+    for (const auto& [solver, name] : kSolverNames) {
       const SolveReport a = run_solve(tiny(problem, solver));
       const SolveReport b = run_solve(tiny(problem, solver));
       EXPECT_EQ(a.runs, 3);
       ASSERT_EQ(a.episodes.size(), 3U);
-      EXPECT_EQ(a.mean_discounted_return, b.mean_discounted_return) << problem << " " << solver;
+      EXPECT_EQ(a.mean_discounted_return, b.mean_discounted_return) << problem << " " << name;
       EXPECT_GT(a.mean_steps, 0.0);
       EXPECT_LE(a.mean_steps, 10.0);
       EXPECT_GT(a.iterations_per_second, 0.0);
@@ -43,6 +43,14 @@ TEST(Solve, ReportsEveryFigureAndIsDeterministicWithAnIterationBudget) {
       const auto j = nlohmann::json::parse(report_json(a));
       EXPECT_EQ(j["runs"], 3);
       EXPECT_EQ(j["problem"], problem);
+      EXPECT_EQ(j["solver"], name);
+      // The options by name, the leaf resolved to the solver's default.
+      EXPECT_EQ(j["options"]["leaf"], solver == Solver::kAbt ? "heuristic" : "rollout");
+      EXPECT_EQ(j["options"]["estimator"], "mean");
+      EXPECT_EQ(j["options"]["prune"], "incremental");
+      EXPECT_EQ(j["options"]["recommendation"], "best-mean");
+      EXPECT_EQ(j["options"]["rocksample_heuristic"], "mdp");
+      EXPECT_EQ(j["options"]["tag_actions"], "legal");
       EXPECT_DOUBLE_EQ(j["mean_discounted_return"].get<double>(), a.mean_discounted_return);
       EXPECT_TRUE(j.contains("stderr_discounted_return"));
       EXPECT_TRUE(j["step_ms"].contains("p99"));
@@ -54,16 +62,16 @@ TEST(Solve, ReportsEveryFigureAndIsDeterministicWithAnIterationBudget) {
 // Every domain-knowledge option of the problems runs deterministically, and each option reaches
 // the search: the leaf values and the action sets give different episodes.
 TEST(Solve, EveryKnowledgeOptionRunsDeterministically) {
-  std::map<std::string, std::set<double>> by_heuristic;
-  std::map<std::string, std::set<double>> by_actions;
-  for (const char* h : {"mdp", "exit", "belief", "belief-mix", "belief-check"}) {
-    for (const char* a : {"legal", "preferred", "preferred-check"}) {
-      SolveOptions o = tiny("rocksample:7:8", "abt");
+  std::map<std::string_view, std::set<double>> by_heuristic;
+  std::map<std::string_view, std::set<double>> by_actions;
+  for (const auto& [heuristic, h] : kRockSampleHeuristicNames) {
+    for (const auto& [actions, a] : kRockSampleActionsNames) {
+      SolveOptions o = tiny("rocksample:7:8", Solver::kAbt);
       o.iterations = 400;
       o.max_steps = 25;
       o.runs = 4;
-      o.rocksample_heuristic = h;
-      o.rocksample_actions = a;
+      o.rocksample_heuristic = heuristic;
+      o.rocksample_actions = actions;
       const SolveReport x = run_solve(o);
       const SolveReport y = run_solve(o);
       EXPECT_EQ(x.mean_discounted_return, y.mean_discounted_return) << h << " " << a;
@@ -75,29 +83,29 @@ TEST(Solve, EveryKnowledgeOptionRunsDeterministically) {
   for (const auto& [a, returns] : by_heuristic) EXPECT_EQ(returns.size(), 5U) << "leaf values with actions " << a;
   for (const auto& [h, returns] : by_actions) EXPECT_EQ(returns.size(), 3U) << "action sets with heuristic " << h;
   std::set<double> tag_returns;
-  for (const char* h : {"tapir", "mdp", "belief"}) {
-    for (const char* a : {"legal", "preferred"}) {
-      SolveOptions o = tiny("tag", "abt");
+  for (const auto& [heuristic, h] : kTagHeuristicNames) {
+    for (const auto& [actions, a] : kTagActionsNames) {
+      SolveOptions o = tiny("tag", Solver::kAbt);
       o.max_steps = 30;
-      o.tag_heuristic = h;
-      o.tag_actions = a;
+      o.tag_heuristic = heuristic;
+      o.tag_actions = actions;
       const SolveReport x = run_solve(o);
       EXPECT_EQ(x.mean_discounted_return, run_solve(o).mean_discounted_return) << h << " " << a;
       tag_returns.insert(x.mean_discounted_return);
       // The belief leaf's policy length is resolved to its default, as the report records it.
-      EXPECT_EQ(x.options.tag_policy_steps, std::string(h) == "belief" ? kDefaultTagPolicySteps : -1) << h;
+      EXPECT_EQ(x.options.tag_policy_steps, heuristic == TagHeuristic::kBelief ? kDefaultTagPolicySteps : -1) << h;
     }
   }
   EXPECT_GE(tag_returns.size(), 5U);
-  SolveOptions avg = tiny("tag", "abt");
-  avg.tag_heuristic = "belief";
+  SolveOptions avg = tiny("tag", Solver::kAbt);
+  avg.tag_heuristic = TagHeuristic::kBelief;
   avg.tag_policy_steps = 0;
   EXPECT_EQ(run_solve(avg).options.tag_policy_steps, 0);
 }
 
 // Reports of one configuration pool into the mean and standard error of all their episodes.
 TEST(Solve, ReportsOfOneConfigurationPool) {
-  SolveOptions a = tiny("tag", "abt");
+  SolveOptions a = tiny("tag", Solver::kAbt);
   SolveOptions b = a;
   b.seed = 6;
   b.runs = 4;
@@ -133,66 +141,61 @@ TEST(Solve, BadOptionsGiveClearErrors) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  SolveOptions o = tiny("tag", "abt");
+  SolveOptions o = tiny("tag", Solver::kAbt);
   o.iterations = 0;
   expect_error(o, "budget");
-  expect_error(tiny("chess", "abt"), "unknown problem");
-  expect_error(tiny("tag", "dqn"), "unknown solver");
-  expect_error(tiny("rocksample:7", "abt"), "rocksample:N:K");
-  expect_error(tiny("rocksample:7:x", "abt"), "not an integer");
-  expect_error(tiny("rocksample:7:20", "abt"), "rocksample.k");
-  o = tiny("tag", "abt");
+  expect_error(tiny("chess", Solver::kAbt), "unknown problem");
+  expect_error(tiny("tiger:1", Solver::kAbt), "unknown problem");
+  expect_error(tiny("rocksample:7", Solver::kAbt), "rocksample:N:K");
+  expect_error(tiny("rocksample:7:x", Solver::kAbt), "not an integer");
+  expect_error(tiny("rocksample:7:20", Solver::kAbt), "rocksample.k");
+  EXPECT_NO_THROW(tiny("rocksample", Solver::kAbt).validate());
+  o = tiny("tag", Solver::kAbt);
   o.runs = 0;
   expect_error(o, "--runs");
-  o = tiny("tag", "abt");
-  o.leaf = "oracle";
-  expect_error(o, "--leaf");
-  o = tiny("rocksample:5:3", "abt");
-  o.rocksample_heuristic = "belief-checks";
-  expect_error(o, "belief-check");
   // Options the run would not use are refused, not ignored.
   struct Unused {
     const char* problem;
-    const char* solver;
+    Solver solver;
     std::function<void(SolveOptions&)> set;
     const char* expect;
   };
   const Unused unused[] = {
-      {"tag", "abt", [](SolveOptions& x) { x.rocksample_actions = "preferred"; }, "apply to --problem rocksample:N:K only"},
-      {"tag", "abt", [](SolveOptions& x) { x.rocksample_heuristic = "exit"; }, "apply to --problem rocksample:N:K only"},
-      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "apply to --problem tag only"},
-      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_heuristic = "mdp"; }, "apply to --problem tag only"},
-      {"tiger", "abt", [](SolveOptions& x) { x.tag_actions = "preferred"; }, "apply to --problem tag only"},
-      {"tag", "pomcp", [](SolveOptions& x) { x.estimator = "max"; }, "are ABT's"},
-      {"tag", "pomcp", [](SolveOptions& x) { x.prune = "never"; }, "are ABT's"},
-      {"tag", "pomcp", [](SolveOptions& x) { x.max_root_histories = 100; }, "are ABT's"},
-      {"tag", "pomcp", [](SolveOptions& x) { x.tag_actions = "preferred"; }, "--solver pomcp searches the legal actions"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.rocksample_actions = RockSampleActions::kPreferred; }, "apply to --problem rocksample:N:K only"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.rocksample_heuristic = RockSampleHeuristic::kExit; }, "apply to --problem rocksample:N:K only"},
+      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "apply to --problem tag only"},
+      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kMdp; }, "apply to --problem tag only"},
+      {"tiger", Solver::kAbt, [](SolveOptions& x) { x.tag_actions = TagActions::kPreferred; }, "apply to --problem tag only"},
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.estimator = pomdp::ValueEstimator::kMax; }, "are ABT's"},
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.prune = pomdp::PruneMode::kNever; }, "are ABT's"},
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.max_root_histories = 100; }, "are ABT's"},
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.tag_actions = TagActions::kPreferred; }, "--solver pomcp searches the legal actions"},
       // POMCP's leaves are rollouts by default, and --leaf rollout makes ABT's so: no heuristic used.
-      {"tag", "pomcp", [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "this run's leaves are rollouts"},
-      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.leaf = "rollout"; x.rocksample_heuristic = "exit"; },
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "this run's leaves are rollouts"},
+      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kRollout; x.rocksample_heuristic = RockSampleHeuristic::kExit; },
        "this run's leaves are rollouts"},
-      {"rocksample:5:3", "pomcp", [](SolveOptions& x) { x.leaf = "heuristic"; x.rocksample_heuristic = "belief-check"; },
+      {"rocksample:5:3", Solver::kPomcp, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; x.rocksample_heuristic = RockSampleHeuristic::kBeliefCheck; },
        "needs ABT's node data"},
-      {"tiger", "abt", [](SolveOptions& x) { x.leaf = "heuristic"; }, "Tiger has no heuristic"},
-      {"rocksample:5:3", "abt", [](SolveOptions& x) { x.tag_policy_steps = 4; }, "apply to --problem tag only"},
-      {"tag", "abt", [](SolveOptions& x) { x.tag_policy_steps = 4; }, "needs --tag-heuristic belief"},
-      {"tag", "abt", [](SolveOptions& x) { x.tag_heuristic = "belief"; x.tag_policy_steps = 1001; }, "0 to 1000"},
-      {"tag", "abt", [](SolveOptions& x) { x.tag_heuristic = "belief"; x.tag_policy_steps = -3; }, "0 to 1000"},
-      {"tag", "abt", [](SolveOptions& x) { x.tag_policy_steps = -3; }, "0 to 1000"},
-      {"tag", "pomcp", [](SolveOptions& x) { x.leaf = "heuristic"; x.tag_heuristic = "belief"; }, "needs ABT's node data"},
-      {"tag", "abt", [](SolveOptions& x) { x.leaf = "rollout"; x.tag_heuristic = "belief"; }, "this run's leaves are rollouts"},
+      {"tiger", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; }, "Tiger has no heuristic"},
+      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_policy_steps = 4; }, "apply to --problem tag only"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_policy_steps = 4; }, "needs --tag-heuristic belief"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kBelief; x.tag_policy_steps = 1001; }, "0 to 1000"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kBelief; x.tag_policy_steps = -3; }, "0 to 1000"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_policy_steps = -3; }, "0 to 1000"},
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; x.tag_heuristic = TagHeuristic::kBelief; }, "needs ABT's node data"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kRollout; x.tag_heuristic = TagHeuristic::kBelief; }, "this run's leaves are rollouts"},
   };
   for (const Unused& u : unused) {
     o = tiny(u.problem, u.solver);
     u.set(o);
     expect_error(o, u.expect);
   }
-  o = tiny("tag", "pomcp");
+  o = tiny("tag", Solver::kPomcp);
   o.tag_heuristic_steps = 2.0;
-  o.leaf = "heuristic";  // used with heuristic leaves: accepted
+  o.leaf = pomdp::LeafEvaluation::kHeuristic;  // used with heuristic leaves: accepted
   EXPECT_NO_THROW(o.validate());
-  o = tiny("tag", "pomcp");
-  o.estimator = "mean";  // a default given explicitly is accepted (the README's POMCP rows pass it)
+  o = tiny("tag", Solver::kPomcp);
+  o.estimator = pomdp::ValueEstimator::kMean;  // a default given explicitly is accepted (the README's POMCP rows pass it)
   EXPECT_NO_THROW(o.validate());
 }
 
