@@ -78,7 +78,7 @@ intersection::PathParams resolve_path_params(const PathsOptions& o, intersection
   return p;
 }
 
-std::string path_name(std::size_t i) { return "ctp" + std::to_string(i + 1); }
+std::string path_name(std::size_t i) { return intersection::ctp_path_name(static_cast<int>(i)); }
 
 /// paths.csv, conflicts.csv and zone.json (`zone` holds the mode's own fields, e.g. the
 /// intersection or the map and movement).
@@ -239,18 +239,8 @@ intersection::Intention intention_of(maps::TurnKind k) {
   }
 }
 
-int run_map(const PathsOptions& o) {
-  const maps::JunctionParams jp;
-  const maps::LaneletMap map = maps::load_lanelet_map(o.map);
-  const std::vector<maps::Junction> junctions = maps::find_junctions(map, jp);
-  if (junctions.empty()) {
-    throw InvalidInputError("--map " + o.map + ": no intersection found (no two lanelets whose centrelines cross)");
-  }
-  const std::vector<maps::MapTurn> turns = maps::left_turns_of_map(map, junctions, jp);
-  if (turns.empty()) {
-    throw InvalidInputError(
-        fmt::format("--map {}: no left-turn movement at its {} intersection(s)", o.map, junctions.size()));
-  }
+/// The movement --movement names (the first one listed if none), with its critical zone.
+const maps::MapTurn& chosen_turn(const std::vector<maps::MapTurn>& turns, const PathsOptions& o) {
   const maps::MapTurn* turn = &turns.front();
   if (!o.movement.empty()) {
     try {
@@ -259,26 +249,26 @@ int run_map(const PathsOptions& o) {
       throw InvalidInputError("--movement: " + std::string(e.what()) + " (in " + o.map + ")");
     }
   }
-  const std::string& name = turn->movement.name;
-  if (!turn->zone) throw InvalidInputError(fmt::format("--map {}: movement {}: {}", o.map, name, turn->zone_error));
-  const intersection::PathParams params = resolve_path_params(o, intersection::PathParams{});
-  intersection::TurnPaths tp;
+  if (!turn->zone) {
+    throw InvalidInputError(fmt::format("--map {}: movement {}: {}", o.map, turn->movement.name, turn->zone_error));
+  }
+  return *turn;
+}
+
+intersection::TurnPaths map_turn_paths(const maps::MapTurn& turn, const intersection::PathParams& params,
+                                       const PathsOptions& o) {
   try {
-    tp = intersection::build_turn_paths(turn->spec, params);
+    return intersection::build_turn_paths(turn.spec, params);
   } catch (const GeometryError& e) {
     throw InvalidInputError(fmt::format("--map {}: movement {} (L = {:.2f} m): {}; set --min-turn-radius, "
                                         "--goal-beyond-exit or --ratios (or a --paths file)",
-                                        o.map, name, turn->zone->L_m, e.what()));
+                                        o.map, turn.movement.name, turn.zone->L_m, e.what()));
   }
+}
 
-  const maps::Junction* junction = nullptr;
-  for (const auto& j : junctions) {
-    if (j.index == turn->junction) junction = &j;
-  }
-  if (junction == nullptr) throw Error(fmt::format("movement {}: intersection {} not found", name, turn->junction));
-  const std::vector<maps::MapRoute> map_routes = maps::oncoming_routes(map, *junction, *turn, jp);
+/// The oncoming routes that could be built, as written and drawn; the others go to `not_built`.
+std::vector<OutRoute> map_out_routes(const std::vector<maps::MapRoute>& map_routes, nlohmann::json& not_built) {
   std::vector<OutRoute> routes;
-  nlohmann::json not_built = nlohmann::json::array();
   for (const maps::MapRoute& r : map_routes) {
     if (!r.path) {
       not_built.push_back({{"name", r.name}, {"error", r.error}});
@@ -293,36 +283,57 @@ int run_map(const PathsOptions& o) {
                        {"entry_pose", pose(r.entry)},
                        {"exit_pose", pose(r.exit)}}});
   }
+  return routes;
+}
 
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+/// zone.json's fields of the map mode.
+nlohmann::json map_zone_head(const PathsOptions& o, const maps::LaneletMap& map, const maps::MapTurns& all,
+                             const maps::MapTurn& turn, const nlohmann::json& not_built) {
   const auto lanelet_id = [&](int index) { return index < 0 ? -1 : map.lanelets[static_cast<std::size_t>(index)].id; };
-  const nlohmann::json head = {{"map", o.map},
-                               {"movement", name},
-                               {"intersection", turn->junction},
-                               {"movements", [&] {
-                                  nlohmann::json names = nlohmann::json::array();
-                                  for (const auto& t : turns) names.push_back(t.movement.name);
-                                  return names;
-                                }()},
-                               {"entry_lanelet", lanelet_id(turn->geometry.entry_lanelet)},
-                               {"exit_lanelet", lanelet_id(turn->geometry.exit_lanelet)},
-                               {"A_on_stop_line", turn->geometry.on_stop_line},
-                               {"routes_not_built", not_built}};
-  write_path_files(dir, tp, routes, params, o.spacing_m, head);
-  const std::string caption = fmt::format("{} movement {} (intersection {})",
-                                          std::filesystem::path(o.map).filename().string(), name, turn->junction);
-  write_figure(dir, *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
-               o.no_png);
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& t : all.turns) names.push_back(t.movement.name);
+  return {{"map", o.map},
+          {"movement", turn.movement.name},
+          {"intersection", turn.junction},
+          {"movements", names},
+          {"entry_lanelet", lanelet_id(turn.geometry.entry_lanelet)},
+          {"exit_lanelet", lanelet_id(turn.geometry.exit_lanelet)},
+          {"A_on_stop_line", turn.geometry.on_stop_line},
+          {"routes_not_built", not_built}};
+}
+
+void print_map_summary(const PathsOptions& o, const maps::LaneletMap& map, const maps::MapTurns& all,
+                       const nlohmann::json& not_built) {
   std::cout << fmt::format("map {}: {} lanelets, {} intersection(s); left-turn movements:", o.map, map.lanelets.size(),
-                           junctions.size());
-  for (const maps::MapTurn& t : turns) {
+                           all.junctions.size());
+  for (const maps::MapTurn& t : all.turns) {
     std::cout << " " << t.movement.name << (t.zone ? fmt::format(" (L = {:.2f} m)", t.zone->L_m) : std::string(" (no zone)"));
   }
   std::cout << "\n";
   for (const auto& r : not_built) {
     std::cout << fmt::format("  route {} not built: {}\n", r["name"].get<std::string>(), r["error"].get<std::string>());
   }
-  print_summary(name, tp, dir, "", o.no_png);
+}
+
+int run_map(const PathsOptions& o) {
+  const maps::JunctionParams jp;
+  const maps::LaneletMap map = maps::load_lanelet_map(o.map);
+  const maps::MapTurns all = maps::find_map_turns(map, jp, "--map " + o.map);
+  const maps::MapTurn& turn = chosen_turn(all.turns, o);
+  const intersection::PathParams params = resolve_path_params(o, intersection::PathParams{});
+  const intersection::TurnPaths tp = map_turn_paths(turn, params, o);
+  const std::vector<maps::MapRoute> map_routes = maps::oncoming_routes(map, maps::junction_of(all.junctions, turn), turn, jp);
+  nlohmann::json not_built = nlohmann::json::array();
+  const std::vector<OutRoute> routes = map_out_routes(map_routes, not_built);
+
+  const std::filesystem::path dir = prepare_out_dir(o.out);
+  write_path_files(dir, tp, routes, params, o.spacing_m, map_zone_head(o, map, all, turn, not_built));
+  const std::string caption = fmt::format("{} movement {} (intersection {})",
+                                          std::filesystem::path(o.map).filename().string(), turn.movement.name, turn.junction);
+  write_figure(dir, *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
+               o.no_png);
+  print_map_summary(o, map, all, not_built);
+  print_summary(turn.movement.name, tp, dir, "", o.no_png);
   return 0;
 }
 

@@ -19,6 +19,9 @@ std::vector<Vec2> polyline_of(const geometry::Path& p, double spacing_m, double 
 }
 
 namespace {
+
+using Legend = std::vector<viz::Canvas::LegendEntry>;
+
 std::string fixed(double v, int digits) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
@@ -26,53 +29,53 @@ std::string fixed(double v, int digits) {
   os << v;
   return os.str();
 }
-}  // namespace
 
-void draw_turn_overlay(viz::Canvas& c, const intersection::TurnPaths& tp, const std::vector<FigureRoute>& routes,
-                       double conflict_distance_m, const PathsFigureOptions& opt, const std::string& caption) {
-  // Critical zone (orange) and its bounding square.
+/// The critical zone (orange) and its bounding square.
+void draw_zone(viz::Canvas& c, const intersection::TurnPaths& tp) {
   c.polygon(tp.zone.polygon, Color::hex(0xff9f1c, 0.35), Stroke{Color::hex(0xe07b00), 1.5, {}});
   c.polygon(std::vector<Vec2>(tp.zone.square.begin(), tp.zone.square.end()), std::nullopt,
             Stroke{Color::hex(0xe07b00), 1.0, {4.0, 4.0}});
+}
 
-  // Routes of the other vehicles.
-  std::vector<viz::Canvas::LegendEntry> legend;
-  if (opt.show_routes) {
-    const struct {
-      intersection::Intention intention;
-      Color colour;
-      const char* label;
-    } kinds[] = {{intersection::Intention::straight, Color::hex(0x444444), "oncoming routes: straight"},
-                 {intersection::Intention::left, Color::hex(0x6a3d9a), "oncoming routes: left"},
-                 {intersection::Intention::right, Color::hex(0x1b9e77), "oncoming routes: right"}};
-    for (const auto& k : kinds) {
-      bool any = false;
-      for (const FigureRoute& r : routes) {
-        if (r.intention != k.intention) continue;
-        c.polyline(polyline_of(*r.path, 0.25, 8.0), {k.colour.with_alpha(0.75), 1.5, {2.0, 4.0}});
-        any = true;
+/// The routes of the other vehicles, coloured by intention.
+void draw_routes(viz::Canvas& c, const std::vector<FigureRoute>& routes, Legend& legend) {
+  const struct {
+    intersection::Intention intention;
+    Color colour;
+    const char* label;
+  } kinds[] = {{intersection::Intention::straight, Color::hex(0x444444), "oncoming routes: straight"},
+               {intersection::Intention::left, Color::hex(0x6a3d9a), "oncoming routes: left"},
+               {intersection::Intention::right, Color::hex(0x1b9e77), "oncoming routes: right"}};
+  for (const auto& k : kinds) {
+    bool any = false;
+    for (const FigureRoute& r : routes) {
+      if (r.intention != k.intention) continue;
+      c.polyline(polyline_of(*r.path, 0.25, 8.0), {k.colour.with_alpha(0.75), 1.5, {2.0, 4.0}});
+      any = true;
+    }
+    if (any) legend.push_back({k.label, {k.colour, 1.5, {2.0, 4.0}}});
+  }
+}
+
+/// The candidates' conflict regions with the opposite approach's routes (the potential collision
+/// area, Fig. 1 (b)).
+void draw_conflicts(viz::Canvas& c, const intersection::TurnPaths& tp, const std::vector<FigureRoute>& routes,
+                    double conflict_distance_m, Legend& legend) {
+  for (const geometry::Path& p : tp.candidates) {
+    for (const FigureRoute& r : routes) {
+      if (!r.opposite) continue;
+      for (const auto& cr : intersection::conflict_regions(p, *r.path, conflict_distance_m)) {
+        std::vector<Vec2> pts;
+        for (double s = cr.ego_s.begin_m; s <= cr.ego_s.end_m; s += 0.1) pts.push_back(p.point_at(s));
+        c.polyline(pts, {Color::hex(0xd62728, 0.25), 9.0, {}});
       }
-      if (any) legend.push_back({k.label, {k.colour, 1.5, {2.0, 4.0}}});
     }
   }
+  legend.push_back({"conflict with opposite approach", {Color::hex(0xd62728, 0.4), 9.0, {}}});
+}
 
-  // Conflict regions with the opposite approach (the potential collision area, Fig. 1 (b)).
-  const bool any_opposite = std::any_of(routes.begin(), routes.end(), [](const FigureRoute& r) { return r.opposite; });
-  if (opt.show_conflicts && any_opposite) {
-    for (const geometry::Path& p : tp.candidates) {
-      for (const FigureRoute& r : routes) {
-        if (!r.opposite) continue;
-        for (const auto& cr : intersection::conflict_regions(p, *r.path, conflict_distance_m)) {
-          std::vector<Vec2> pts;
-          for (double s = cr.ego_s.begin_m; s <= cr.ego_s.end_m; s += 0.1) pts.push_back(p.point_at(s));
-          c.polyline(pts, {Color::hex(0xd62728, 0.25), 9.0, {}});
-        }
-      }
-    }
-    legend.push_back({"conflict with opposite approach", {Color::hex(0xd62728, 0.4), 9.0, {}}});
-  }
-
-  // Baseline and candidate paths.
+/// The baseline and the candidate paths, and the CTPs.
+void draw_ego_paths(viz::Canvas& c, const intersection::TurnPaths& tp, Legend& legend) {
   c.polyline(polyline_of(tp.baseline, 0.25, 6.0), {Color::hex(0x000000), 2.0, {8.0, 5.0}});
   const bool quarter = std::abs(std::abs(tp.zone.turn_angle_rad) - std::numbers::pi / 2.0) < 0.02;
   legend.push_back({std::string("baseline (") + (quarter ? "one quarter circle" : "one arc") + ", R = " +
@@ -92,8 +95,10 @@ void draw_turn_overlay(viz::Canvas& c, const intersection::TurnPaths& tp, const 
     c.text(tp.ctps[i].position, "CTP" + std::to_string(tp.ctps[i].index), 12.0, Color::hex(0xd62728),
            side > 0 ? viz::Anchor::left : viz::Anchor::right, {side * 9.0, 4.0});
   }
+}
 
-  // Points A to E.
+/// The points A to E and the goal.
+void draw_zone_points(viz::Canvas& c, const intersection::TurnPaths& tp, Legend& legend) {
   const struct {
     Vec2 p;
     const char* name;
@@ -105,7 +110,19 @@ void draw_turn_overlay(viz::Canvas& c, const intersection::TurnPaths& tp, const 
   c.circle(tp.goal, 5.0, Color::hex(0x2ca02c), Stroke{Color::hex(0xffffff), 1.5, {}});
   c.text(tp.goal, "goal", 12.0, Color::hex(0x1a6b1a), viz::Anchor::centre, {0.0, -10.0});
   legend.push_back({"critical zone, L = " + fixed(tp.zone.L_m, 2) + " m", {Color::hex(0xff9f1c, 0.8), 8.0, {}}});
+}
 
+}  // namespace
+
+void draw_turn_overlay(viz::Canvas& c, const intersection::TurnPaths& tp, const std::vector<FigureRoute>& routes,
+                       double conflict_distance_m, const PathsFigureOptions& opt, const std::string& caption) {
+  draw_zone(c, tp);
+  Legend legend;
+  if (opt.show_routes) draw_routes(c, routes, legend);
+  const bool any_opposite = std::any_of(routes.begin(), routes.end(), [](const FigureRoute& r) { return r.opposite; });
+  if (opt.show_conflicts && any_opposite) draw_conflicts(c, tp, routes, conflict_distance_m, legend);
+  draw_ego_paths(c, tp, legend);
+  draw_zone_points(c, tp, legend);
   c.legend(legend);
   c.text_px({static_cast<double>(c.width_px()) - 12.0, static_cast<double>(c.height_px()) - 12.0},
             caption + ", 1 px = " + fixed(1.0 / c.px_per_m(), 3) + " m",

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "ctp/common/stats.h"
+#include "ctp/intersection/intersection.h"
 #include "ctp/viz/chart.h"
 
 namespace ctp::figures {
@@ -71,9 +72,10 @@ void write_sweep_figures(const std::vector<eval::EpisodeRow>& rows, const std::v
     viz::FigureSpec fig;
     fig.title = "Time to pass against the oncoming vehicle's speed";
     fig.x_label = "oncoming speed, m/s";
-    for (const char* intention : {"left", "straight", "right"}) {
+    for (const intersection::Intention it : intersection::kIntentions) {
+      const std::string intention(intersection::to_string(it));
       viz::Panel panel;
-      panel.y_label = std::string("TTP s, ") + intention;
+      panel.y_label = "TTP s, " + intention;
       for (std::size_t i = 0; i < ss.size(); ++i) {
         std::map<double, std::vector<double>> by_speed;
         for (const eval::EpisodeRow& r : rows) {

@@ -29,44 +29,20 @@ bool any_near(const std::vector<geometry::Vec2>& pts, geometry::Vec2 centre, dou
   return false;
 }
 
-/// The movement asked for and its junction, with everything found on the way to it.
-struct ChosenTurn {
-  std::vector<Junction> junctions;
-  std::vector<MapTurn> turns;
-  const MapTurn* turn = nullptr;
-  const Junction* junction = nullptr;
-};
-
-ChosenTurn choose_turn(const LaneletMap& map, const std::string& movement, const JunctionParams& params) {
-  const std::string where = "map " + map.file;
-  ChosenTurn c;
-  c.junctions = find_junctions(map, params);
-  if (c.junctions.empty()) {
-    throw InvalidInputError(where + ": no intersection found (no two lanelets whose centrelines cross)");
-  }
-  c.turns = left_turns_of_map(map, c.junctions, params);
-  if (c.turns.empty()) {
-    throw InvalidInputError(
-        fmt::format("{}: no left-turn movement at its {} intersection(s)", where, c.junctions.size()));
-  }
-  c.turn = &c.turns.front();
+/// The movement asked for (the first one listed if none), with its critical zone.
+const MapTurn& choose_turn(const MapTurns& all, const std::string& movement, const std::string& where) {
+  const MapTurn* turn = &all.turns.front();
   if (!movement.empty()) {
     try {
-      c.turn = &find_map_turn(c.turns, movement);
+      turn = &find_map_turn(all.turns, movement);
     } catch (const InvalidInputError& e) {
       throw InvalidInputError(where + ": " + e.what());
     }
   }
-  if (!c.turn->zone) {
-    throw InvalidInputError(fmt::format("{}: movement {}: {}", where, c.turn->movement.name, c.turn->zone_error));
+  if (!turn->zone) {
+    throw InvalidInputError(fmt::format("{}: movement {}: {}", where, turn->movement.name, turn->zone_error));
   }
-  for (const Junction& j : c.junctions) {
-    if (j.index == c.turn->junction) c.junction = &j;
-  }
-  if (c.junction == nullptr) {
-    throw Error(fmt::format("movement {}: intersection {} not found", c.turn->movement.name, c.turn->junction));
-  }
-  return c;
+  return *turn;
 }
 
 /// The ego's arm from its compass direction and every other approach's arm from its angle to the
@@ -177,9 +153,10 @@ void add_drawing(const LaneletMap& map, geometry::Vec2 centre, double radius_m, 
 MapSite build_map_site(const LaneletMap& map, const std::string& movement, const JunctionParams& params,
                        double beyond_m) {
   params.validate();
-  const ChosenTurn c = choose_turn(map, movement, params);
-  const MapTurn& turn = *c.turn;
-  const Junction& junction = *c.junction;
+  const std::string where = "map " + map.file;
+  const MapTurns all = find_map_turns(map, params, where);
+  const MapTurn& turn = choose_turn(all, movement, where);
+  const Junction& junction = junction_of(all.junctions, turn);
   MapSite out;
   out.movement = turn.movement.name;
   out.junction = turn.junction;

@@ -52,6 +52,27 @@ const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::strin
                           (names.empty() ? std::string("(none)") : names));
 }
 
+MapTurns find_map_turns(const LaneletMap& map, const JunctionParams& params, const std::string& where) {
+  MapTurns out;
+  out.junctions = find_junctions(map, params);
+  if (out.junctions.empty()) {
+    throw InvalidInputError(where + ": no intersection found (no two lanelets whose centrelines cross)");
+  }
+  out.turns = left_turns_of_map(map, out.junctions, params);
+  if (out.turns.empty()) {
+    throw InvalidInputError(where + ": no left-turn movement at its " + std::to_string(out.junctions.size()) +
+                            " intersection(s)");
+  }
+  return out;
+}
+
+const Junction& junction_of(const std::vector<Junction>& junctions, const MapTurn& turn) {
+  for (const Junction& j : junctions) {
+    if (j.index == turn.junction) return j;
+  }
+  throw Error("movement " + turn.movement.name + ": intersection " + std::to_string(turn.junction) + " not found");
+}
+
 MapRoute make_route(const LaneletMap& map, const Junction& junction, const Movement& m, const JunctionParams& params,
                     double beyond_m, const std::optional<geometry::Pose2>& entry) {
   const MovementGeometry g = movement_geometry(map, junction, m, params);

@@ -36,6 +36,19 @@ std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<
 /// names that exist.
 const MapTurn& find_map_turn(const std::vector<MapTurn>& turns, const std::string& name);
 
+/// A map's junctions and every left-turn movement of them.
+struct MapTurns {
+  std::vector<Junction> junctions;  ///< find_junctions
+  std::vector<MapTurn> turns;       ///< left_turns_of_map
+};
+/// Throws InvalidInputError, its message starting with `where` (e.g. "map FILE"), when the map has
+/// no junction or no left-turn movement.
+MapTurns find_map_turns(const LaneletMap& map, const JunctionParams& params, const std::string& where);
+
+/// The junction of `turn` (Junction::index); throws ctp::Error if `junctions`, the ones the turn
+/// was found at, do not hold it.
+const Junction& junction_of(const std::vector<Junction>& junctions, const MapTurn& turn);
+
 /// A route of a vehicle coming the other way (from the approach opposite the turn's), for the
 /// conflict regions of the candidate paths.
 struct MapRoute {

@@ -390,6 +390,67 @@ TEST(TagBelief, NodeDataIsThePosteriorOfTheOpponentsCell) {
   EXPECT_EQ(m.node_heuristic(Tag::State{7, 7, 0}, seen), 10.0);
 }
 
+/// The cell the search policy heads for: the most likely cell discounted by its distance.
+int policy_target(const TagBelief& m, const TagBelief::NodeData& b, double g) {
+  int target = b.robot;
+  double best = -1.0;
+  for (int c = 0; c < Tag::kCells; ++c) {
+    const double w = b.opponent[static_cast<std::size_t>(c)] * std::pow(g, m.distance(b.robot, c));
+    if (w > best) {
+      best = w;
+      target = c;
+    }
+  }
+  return target;
+}
+
+/// The first move (in action order) that changes the cell and ends nearest `target`.
+pomdp::Action policy_move(const TagBelief& m, int robot, int target) {
+  pomdp::Action dir = 0;
+  int nearest = 1 << 20;
+  for (pomdp::Action k = 0; k < 4; ++k) {
+    const int to = m.moved(robot, static_cast<int>(k));
+    if (to != robot && m.distance(to, target) < nearest) {
+      nearest = m.distance(to, target);
+      dir = k;
+    }
+  }
+  return dir;
+}
+
+/// A cell drawn from the posterior.
+int draw_cell(const TagBelief::NodeData& d, Rng& rng) {
+  double u = rng.uniform();
+  int opp = 0;
+  for (; opp < Tag::kCells - 1; ++opp) {
+    u -= d.opponent[static_cast<std::size_t>(opp)];
+    if (u < 0.0) break;
+  }
+  return opp;
+}
+
+/// One return of the search policy written out here, against an opponent drawn from the node's
+/// posterior, the policy tracking the posterior with child_data; the chase estimate after its
+/// last step unless it caught the opponent.
+double sampled_policy_return(const TagBelief& m, const Tag::Params& tp, int policy_steps, const TagBelief::NodeData& d,
+                             Rng& rng) {
+  const double g = tp.discount;
+  Tag::State x{d.robot, static_cast<std::uint8_t>(draw_cell(d, rng)), 0};
+  TagBelief::NodeData b = d;
+  double ret = 0.0;
+  double gt = 1.0;
+  for (int t = 0; t < policy_steps; ++t) {
+    const pomdp::Action dir = policy_move(m, b.robot, policy_target(m, b, g));
+    const auto st = m.step(x, dir, rng);
+    ret += gt * st.reward;
+    gt *= g;
+    x = st.next;
+    if ((st.observation & 1U) != 0) return ret + gt * tp.tag_reward;
+    b = m.child_data(b, dir, st.observation);
+  }
+  return ret + gt * m.expected_heuristic(b.robot, b);
+}
+
 // TagBelief's policy value is the expected return of its search policy from the node's belief:
 // Monte Carlo of the policy against opponents drawn from the posterior, the policy tracking the
 // posterior with child_data, agrees with the exact computation; longer policies are worth more
@@ -400,7 +461,6 @@ TEST(TagBelief, PolicyValueIsTheSearchPolicysExpectedReturn) {
   TagBelief::Knowledge kn;
   kn.policy_steps = 12;
   const TagBelief m(tp, kn);
-  const double g = tp.discount;
   Rng env(41);
   int compared = 0;
   for (int trial = 0; trial < 4; ++trial) {
@@ -422,49 +482,7 @@ TEST(TagBelief, PolicyValueIsTheSearchPolicysExpectedReturn) {
     double sum = 0.0;
     double sum2 = 0.0;
     for (int i = 0; i < n; ++i) {
-      // The opponent's cell drawn from the posterior.
-      double u = sim.uniform();
-      int opp = 0;
-      for (; opp < Tag::kCells - 1; ++opp) {
-        u -= d.opponent[static_cast<std::size_t>(opp)];
-        if (u < 0.0) break;
-      }
-      Tag::State x{d.robot, static_cast<std::uint8_t>(opp), 0};
-      TagBelief::NodeData b = d;
-      double ret = 0.0;
-      double gt = 1.0;
-      bool caught = false;
-      for (int t = 0; t < kn.policy_steps && !caught; ++t) {
-        int target = b.robot;
-        double best = -1.0;
-        for (int c = 0; c < Tag::kCells; ++c) {
-          const double w = b.opponent[static_cast<std::size_t>(c)] * std::pow(g, m.distance(b.robot, c));
-          if (w > best) {
-            best = w;
-            target = c;
-          }
-        }
-        pomdp::Action dir = 0;
-        int nearest = 1 << 20;
-        for (pomdp::Action k = 0; k < 4; ++k) {
-          const int to = m.moved(b.robot, static_cast<int>(k));
-          if (to != b.robot && m.distance(to, target) < nearest) {
-            nearest = m.distance(to, target);
-            dir = k;
-          }
-        }
-        const auto st = m.step(x, dir, sim);
-        ret += gt * st.reward;
-        gt *= g;
-        x = st.next;
-        if ((st.observation & 1U) != 0) {
-          ret += gt * tp.tag_reward;
-          caught = true;
-        } else {
-          b = m.child_data(b, dir, st.observation);
-        }
-      }
-      if (!caught) ret += gt * m.expected_heuristic(b.robot, b);
+      const double ret = sampled_policy_return(m, tp, kn.policy_steps, d, sim);
       sum += ret;
       sum2 += ret * ret;
     }

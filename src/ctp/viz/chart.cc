@@ -54,146 +54,176 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size, An
   cairo_new_path(cr);
 }
 
+constexpr double kLeft = 70, kRight = 20, kTop = 36, kGap = 30;
+
+struct Range {
+  double lo = 1e300, hi = -1e300;
+  void include(const std::vector<double>& values) {
+    for (double v : values) {
+      if (std::isfinite(v)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+  }
+};
+
+/// The x range every panel shares: the data's, unless the figure fixes an end.
+Range x_range(const FigureSpec& f) {
+  Range r;
+  for (const Panel& p : f.panels) {
+    for (const Series& s : p.series) r.include(s.x);
+  }
+  if (f.x_min) r.lo = *f.x_min;
+  if (f.x_max) r.hi = *f.x_max;
+  if (!(r.hi > r.lo)) r = {0, 1};
+  return r;
+}
+
+/// A panel's y range: the data's with a 5 % margin at each end the panel does not fix.
+Range y_range(const Panel& p) {
+  Range r;
+  for (const Series& s : p.series) r.include(s.y);
+  if (p.y_min) r.lo = *p.y_min;
+  if (p.y_max) r.hi = *p.y_max;
+  if (!(r.hi > r.lo)) {
+    r.lo -= 1;
+    r.hi += 1;
+  } else if (!p.y_min || !p.y_max) {
+    const double pad = 0.05 * (r.hi - r.lo);
+    if (!p.y_min) r.lo -= pad;
+    if (!p.y_max) r.hi += pad;
+  }
+  return r;
+}
+
+/// Where a panel is drawn (pixels) and the data ranges it shows.
+struct PanelFrame {
+  double top = 0, pw = 0, ph = 0;
+  Range x, y;
+  double X(double v) const { return kLeft + (v - x.lo) / (x.hi - x.lo) * pw; }
+  double Y(double v) const { return top + ph - (v - y.lo) / (y.hi - y.lo) * ph; }
+};
+
+/// Grid lines with their tick labels (x labels under the bottom panel only), the frame and the
+/// y label.
+void draw_axes(cairo_t* cr, const PanelFrame& fr, const Panel& p, bool bottom) {
+  cairo_set_line_width(cr, 1.0);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  for (double t : nice_ticks(fr.y.lo, fr.y.hi, 5)) {
+    cairo_set_source_rgba(cr, 0.88, 0.88, 0.88, 1);
+    cairo_move_to(cr, kLeft, fr.Y(t));
+    cairo_line_to(cr, kLeft + fr.pw, fr.Y(t));
+    cairo_stroke(cr);
+    set_color(cr, Color{0.2, 0.2, 0.2, 1});
+    text(cr, kLeft - 6, fr.Y(t) + 4, label_of(t), 11, Anchor::right);
+  }
+  for (double t : nice_ticks(fr.x.lo, fr.x.hi, 10)) {
+    cairo_set_source_rgba(cr, 0.92, 0.92, 0.92, 1);
+    cairo_move_to(cr, fr.X(t), fr.top);
+    cairo_line_to(cr, fr.X(t), fr.top + fr.ph);
+    cairo_stroke(cr);
+    if (bottom) {
+      set_color(cr, Color{0.2, 0.2, 0.2, 1});
+      text(cr, fr.X(t), fr.top + fr.ph + 16, label_of(t), 11, Anchor::centre);
+    }
+  }
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  cairo_rectangle(cr, kLeft, fr.top, fr.pw, fr.ph);
+  cairo_stroke(cr);
+  set_color(cr, Color{0.1, 0.1, 0.1, 1});
+  text(cr, 18, fr.top + fr.ph / 2, p.y_label, 12, Anchor::centre, false, true);
+}
+
+void draw_vlines(cairo_t* cr, const PanelFrame& fr, const Panel& p) {
+  for (const auto& [x, label] : p.vlines) {
+    cairo_set_source_rgba(cr, 0.2, 0.3, 0.8, 0.8);
+    const double dash[] = {5.0, 4.0};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_move_to(cr, fr.X(x), fr.top);
+    cairo_line_to(cr, fr.X(x), fr.top + fr.ph);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    text(cr, fr.X(x) + 3, fr.top + 12, label, 10, Anchor::left);
+  }
+}
+
+/// Dots, or a line (a staircase with `steps`) broken where y is not finite.
+void draw_series(cairo_t* cr, const PanelFrame& fr, const Series& s) {
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  if (s.markers) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(s.y[i])) continue;
+      set_color(cr, i < s.marker_colors.size() ? s.marker_colors[i] : s.stroke.color);
+      cairo_arc(cr, fr.X(s.x[i]), fr.Y(s.y[i]), std::max(2.0, s.stroke.width_px), 0, 2 * std::numbers::pi);
+      cairo_fill(cr);
+    }
+    return;
+  }
+  set_color(cr, s.stroke.color);
+  cairo_set_line_width(cr, s.stroke.width_px);
+  cairo_set_dash(cr, s.stroke.dash_px.empty() ? nullptr : s.stroke.dash_px.data(), static_cast<int>(s.stroke.dash_px.size()), 0);
+  bool pen = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(s.y[i])) {
+      pen = false;
+      continue;
+    }
+    if (!pen) {
+      cairo_move_to(cr, fr.X(s.x[i]), fr.Y(s.y[i]));
+      pen = true;
+    } else {
+      if (s.steps) cairo_line_to(cr, fr.X(s.x[i]), fr.Y(s.y[i - 1]));
+      cairo_line_to(cr, fr.X(s.x[i]), fr.Y(s.y[i]));
+    }
+  }
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+}
+
+/// The labelled series, top right of the panel.
+void draw_legend(cairo_t* cr, const PanelFrame& fr, const Panel& p) {
+  double ly = fr.top + 14;
+  for (const Series& s : p.series) {
+    if (s.label.empty()) continue;
+    set_color(cr, s.stroke.color);
+    if (s.markers) {
+      cairo_arc(cr, kLeft + fr.pw - 150, ly - 4, 3.5, 0, 2 * std::numbers::pi);
+      cairo_fill(cr);
+    } else {
+      cairo_set_line_width(cr, std::max(2.0, s.stroke.width_px));
+      cairo_move_to(cr, kLeft + fr.pw - 162, ly - 4);
+      cairo_line_to(cr, kLeft + fr.pw - 140, ly - 4);
+      cairo_stroke(cr);
+    }
+    set_color(cr, Color{0.1, 0.1, 0.1, 1});
+    text(cr, kLeft + fr.pw - 134, ly, s.label, 11, Anchor::left);
+    ly += 15;
+  }
+}
+
+void draw_panel(cairo_t* cr, const PanelFrame& fr, const Panel& p, bool bottom) {
+  draw_axes(cr, fr, p, bottom);
+  cairo_save(cr);  // the data, clipped to the panel
+  cairo_rectangle(cr, kLeft, fr.top, fr.pw, fr.ph);
+  cairo_clip(cr);
+  draw_vlines(cr, fr, p);
+  for (const Series& s : p.series) draw_series(cr, fr, s);
+  cairo_restore(cr);
+  draw_legend(cr, fr, p);
+}
+
 void draw(cairo_t* cr, const FigureSpec& f, int height) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  constexpr double kLeft = 70, kRight = 20, kTop = 36, kGap = 30;
   const double pw = f.width_px - kLeft - kRight;
   const double ph = f.panel_height_px - kGap;
   set_color(cr, Color{0.1, 0.1, 0.1, 1});
   text(cr, f.width_px / 2.0, 22, f.title, 15, Anchor::centre, true);
-  // Shared x range.
-  double xlo = 1e300, xhi = -1e300;
-  for (const Panel& p : f.panels) {
-    for (const Series& s : p.series) {
-      for (double v : s.x) {
-        if (std::isfinite(v)) {
-          xlo = std::min(xlo, v);
-          xhi = std::max(xhi, v);
-        }
-      }
-    }
-  }
-  if (f.x_min) xlo = *f.x_min;
-  if (f.x_max) xhi = *f.x_max;
-  if (!(xhi > xlo)) {
-    xlo = 0;
-    xhi = 1;
-  }
+  const Range x = x_range(f);
   for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
-    const Panel& p = f.panels[pi];
-    const double top = kTop + static_cast<double>(pi) * f.panel_height_px;
-    double ylo = 1e300, yhi = -1e300;
-    for (const Series& s : p.series) {
-      for (double v : s.y) {
-        if (std::isfinite(v)) {
-          ylo = std::min(ylo, v);
-          yhi = std::max(yhi, v);
-        }
-      }
-    }
-    if (p.y_min) ylo = *p.y_min;
-    if (p.y_max) yhi = *p.y_max;
-    if (!(yhi > ylo)) {
-      ylo -= 1;
-      yhi += 1;
-    } else if (!p.y_min || !p.y_max) {
-      const double pad = 0.05 * (yhi - ylo);
-      if (!p.y_min) ylo -= pad;
-      if (!p.y_max) yhi += pad;
-    }
-    auto X = [&](double v) { return kLeft + (v - xlo) / (xhi - xlo) * pw; };
-    auto Y = [&](double v) { return top + ph - (v - ylo) / (yhi - ylo) * ph; };
-    // Frame, grid and ticks.
-    cairo_set_line_width(cr, 1.0);
-    cairo_set_dash(cr, nullptr, 0, 0);
-    for (double t : nice_ticks(ylo, yhi, 5)) {
-      cairo_set_source_rgba(cr, 0.88, 0.88, 0.88, 1);
-      cairo_move_to(cr, kLeft, Y(t));
-      cairo_line_to(cr, kLeft + pw, Y(t));
-      cairo_stroke(cr);
-      set_color(cr, Color{0.2, 0.2, 0.2, 1});
-      text(cr, kLeft - 6, Y(t) + 4, label_of(t), 11, Anchor::right);
-    }
-    for (double t : nice_ticks(xlo, xhi, 10)) {
-      cairo_set_source_rgba(cr, 0.92, 0.92, 0.92, 1);
-      cairo_move_to(cr, X(t), top);
-      cairo_line_to(cr, X(t), top + ph);
-      cairo_stroke(cr);
-      if (pi + 1 == f.panels.size()) {
-        set_color(cr, Color{0.2, 0.2, 0.2, 1});
-        text(cr, X(t), top + ph + 16, label_of(t), 11, Anchor::centre);
-      }
-    }
-    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    cairo_rectangle(cr, kLeft, top, pw, ph);
-    cairo_stroke(cr);
-    set_color(cr, Color{0.1, 0.1, 0.1, 1});
-    text(cr, 18, top + ph / 2, p.y_label, 12, Anchor::centre, false, true);
-    // Data, clipped to the panel.
-    cairo_save(cr);
-    cairo_rectangle(cr, kLeft, top, pw, ph);
-    cairo_clip(cr);
-    for (const auto& [x, label] : p.vlines) {
-      cairo_set_source_rgba(cr, 0.2, 0.3, 0.8, 0.8);
-      const double dash[] = {5.0, 4.0};
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_move_to(cr, X(x), top);
-      cairo_line_to(cr, X(x), top + ph);
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-      text(cr, X(x) + 3, top + 12, label, 10, Anchor::left);
-    }
-    for (const Series& s : p.series) {
-      const std::size_t n = std::min(s.x.size(), s.y.size());
-      if (s.markers) {
-        for (std::size_t i = 0; i < n; ++i) {
-          if (!std::isfinite(s.y[i])) continue;
-          set_color(cr, i < s.marker_colors.size() ? s.marker_colors[i] : s.stroke.color);
-          cairo_arc(cr, X(s.x[i]), Y(s.y[i]), std::max(2.0, s.stroke.width_px), 0, 2 * std::numbers::pi);
-          cairo_fill(cr);
-        }
-        continue;
-      }
-      set_color(cr, s.stroke.color);
-      cairo_set_line_width(cr, s.stroke.width_px);
-      cairo_set_dash(cr, s.stroke.dash_px.empty() ? nullptr : s.stroke.dash_px.data(), static_cast<int>(s.stroke.dash_px.size()), 0);
-      bool pen = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(s.y[i])) {
-          pen = false;
-          continue;
-        }
-        if (!pen) {
-          cairo_move_to(cr, X(s.x[i]), Y(s.y[i]));
-          pen = true;
-        } else {
-          if (s.steps) cairo_line_to(cr, X(s.x[i]), Y(s.y[i - 1]));
-          cairo_line_to(cr, X(s.x[i]), Y(s.y[i]));
-        }
-      }
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-    }
-    cairo_restore(cr);
-    // Legend (top right of the panel).
-    double ly = top + 14;
-    for (const Series& s : p.series) {
-      if (s.label.empty()) continue;
-      set_color(cr, s.stroke.color);
-      if (s.markers) {
-        cairo_arc(cr, kLeft + pw - 150, ly - 4, 3.5, 0, 2 * std::numbers::pi);
-        cairo_fill(cr);
-      } else {
-        cairo_set_line_width(cr, std::max(2.0, s.stroke.width_px));
-        cairo_move_to(cr, kLeft + pw - 162, ly - 4);
-        cairo_line_to(cr, kLeft + pw - 140, ly - 4);
-        cairo_stroke(cr);
-      }
-      set_color(cr, Color{0.1, 0.1, 0.1, 1});
-      text(cr, kLeft + pw - 134, ly, s.label, 11, Anchor::left);
-      ly += 15;
-    }
+    const PanelFrame fr{kTop + static_cast<double>(pi) * f.panel_height_px, pw, ph, x, y_range(f.panels[pi])};
+    draw_panel(cr, fr, f.panels[pi], pi + 1 == f.panels.size());
   }
   set_color(cr, Color{0.1, 0.1, 0.1, 1});
   text(cr, kLeft + pw / 2, height - 10, f.x_label, 12, Anchor::centre);
