@@ -95,31 +95,24 @@ TEST(CliAnalyzeCtp, BadInputExitsWithStatus2AndOneLine) {
   const Synthetic s;
   fx::write_file(s.dir / "bad.csv",
                  "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n1,1,100,car,1,2,0,zz,0,4,2\n");
-  Result r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "bad.csv").string() +
-                 " --out " + (s.dir / "o").string());
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.csv:2: column 8 'vy': expected a finite number, got 'zz'"), std::string::npos) << r.output;
   fx::write_file(s.dir / "bad.osm", "<osm><node id=\"1\" lat=\"0\"/></osm>");
-  r = run("analyze-ctp --map " + (s.dir / "bad.osm").string() + " --tracks " + (s.dir / "tracks").string() + " --out " +
-          (s.dir / "o").string());
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.osm:1: <node id=\"1\">: attribute 'lon'"), std::string::npos) << r.output;
-  r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "nothing").string() + " --out " +
-          (s.dir / "o").string());
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("no such track file or directory"), std::string::npos) << r.output;
-  r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "tracks").string() + " --out " +
-          (s.dir / "o").string() + " --k 0");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("analysis.k"), std::string::npos) << r.output;
-  r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "tracks").string() + " --out " +
-          (s.dir / "o").string() + " --feature colour");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("--feature: expected position or ratio, got 'colour'"), std::string::npos) << r.output;
-  r = run("analyze-ctp --map " + (s.dir / "map.osm").string() + " --tracks " + (s.dir / "tracks").string() + " --out " +
-          (s.dir / "o").string() + " --signal yaw-rate");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("--signal: expected yaw_rate or curvature, got 'yaw-rate'"), std::string::npos) << r.output;
+  const struct {
+    std::string map, tracks, extra;
+    const char* expect;
+  } cases[] = {
+      {"map.osm", "bad.csv", "", "bad.csv:2: column 8 'vy': expected a finite number, got 'zz'"},
+      {"bad.osm", "tracks", "", "bad.osm:1: <node id=\"1\">: attribute 'lon'"},
+      {"map.osm", "nothing", "", "no such track file or directory"},
+      {"map.osm", "tracks", " --k 0", "analysis.k"},
+      {"map.osm", "tracks", " --feature colour", "--feature: expected position or ratio, got 'colour'"},
+      {"map.osm", "tracks", " --signal yaw-rate", "--signal: expected yaw_rate or curvature, got 'yaw-rate'"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run("analyze-ctp --map " + (s.dir / c.map).string() + " --tracks " + (s.dir / c.tracks).string() +
+                         " --out " + (s.dir / "o").string() + c.extra);
+    EXPECT_EQ(r.status, 2) << c.expect << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
+  }
 }
 
 std::filesystem::path recorded_root() {

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "commands.h"
-#include "ctp/common/error.h"
 #include "ctp/figures/map_figure.h"
 #include "ctp/interaction/ctp_analysis.h"
 #include "ctp/maps/lanelet_map.h"

@@ -17,6 +17,20 @@ std::string fmt1(double v) {
   std::snprintf(b, sizeof b, "%.1f", v);
   return b;
 }
+
+/// A chart against the episode's time, without panels yet.
+viz::FigureSpec time_figure(const std::string& title) {
+  viz::FigureSpec f;
+  f.title = title;
+  f.x_label = "time (s)";
+  return f;
+}
+
+std::vector<double> step_times(const sim::EpisodeResult& r) {
+  std::vector<double> t;
+  for (const auto& st : r.steps) t.push_back(st.t_s);
+  return t;
+}
 }  // namespace
 
 void write_trajectory_figure(const sim::Scenario& s, const sim::EpisodeResult& r, const std::string& png_path) {
@@ -54,11 +68,8 @@ void write_trajectory_figure(const sim::Scenario& s, const sim::EpisodeResult& r
 }
 
 void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, const std::string& png_path) {
-  viz::FigureSpec f;
-  f.title = s.name + ": belief over each oncoming vehicle's intention, and the ego's acceleration";
-  f.x_label = "time (s)";
-  std::vector<double> t;
-  for (const auto& st : r.steps) t.push_back(st.t_s);
+  viz::FigureSpec f = time_figure(s.name + ": belief over each oncoming vehicle's intention, and the ego's acceleration");
+  const std::vector<double> t = step_times(r);
   const std::size_t nv = r.steps.empty() ? 0 : r.steps.front().vehicles.size();
   static const unsigned kColours[3] = {0x6a3d9a, 0x444444, 0x1b9e77};  // per intersection::kIntentions
   for (std::size_t i = 0; i < nv; ++i) {
@@ -100,11 +111,8 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
 }
 
 void write_speed_figure(const sim::Scenario& s, const sim::EpisodeResult& r, const std::string& png_path) {
-  viz::FigureSpec f;
-  f.title = s.name + ": speed and marching ratio of the ego";
-  f.x_label = "time (s)";
-  std::vector<double> t;
-  for (const auto& st : r.steps) t.push_back(st.t_s);
+  viz::FigureSpec f = time_figure(s.name + ": speed and marching ratio of the ego");
+  const std::vector<double> t = step_times(r);
   viz::Panel sp;
   sp.y_label = "speed (m/s)";
   sp.y_min = 0.0;

@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 #include <tuple>
 #include <utility>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/common/error.h"
 #include "ctp/pomdp/abt.h"
 #include "ctp/pomdp/arena_allocator.h"
