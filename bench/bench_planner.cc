@@ -162,16 +162,20 @@ struct BenchOptions {
   bool quick = false;
   bool agreement_only = false;
   double hysteresis = 0.0;
-  double ucb_c = 0.0;                                    ///< 0: the planner's default
-  std::optional<pomdp::ValueEstimator> estimator;        ///< unset: the planner's default
+  double ucb_c = 0.0;                                   ///< 0: the planner's default
+  std::optional<pomdp::ValueEstimator> estimator;       ///< unset: the planner's default
   std::optional<pomdp::Recommendation> recommendation;  ///< unset: the planner's default
   std::string root = CTP_SOURCE_DIR;
   int ceiling_k = 0;
   std::vector<std::string> scenarios{"going_straight", "four_vehicles"};
 
-  std::vector<double> budgets() const { return quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500}; }
+  std::vector<double> budgets() const {
+    return quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500};
+  }
   double ref_ms() const { return quick ? 200.0 : 1000.0; }
-  std::vector<std::uint64_t> seeds() const { return quick ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3}; }
+  std::vector<std::uint64_t> seeds() const {
+    return quick ? std::vector<std::uint64_t>{1} : std::vector<std::uint64_t>{1, 2, 3};
+  }
   std::string scenario_file(const std::string& name) const { return root + "/data/scenarios/" + name + ".yaml"; }
 };
 
@@ -218,21 +222,29 @@ bool parse_args(int argc, char** argv, BenchOptions& o) {
 void print_agreement(const std::string& name, std::size_t oncoming, const BenchOptions& o,
                      const std::map<double, BudgetStats>& stats, const Ceiling& ceiling) {
   const double ref_ms = o.ref_ms();
-  std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name.c_str(), oncoming, ref_ms, o.seeds().size());
-  std::printf("| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | same turn flag and brake / hold / speed up | same motion |\n");
+  std::printf("\n%s (%zu oncoming), reference budget %.0f ms, %zu episodes\n", name.c_str(), oncoming, ref_ms,
+              o.seeds().size());
+  std::printf(
+      "| budget ms | decisions | latency median ms | latency p99 ms | iterations median | same decision as reference | "
+      "same turn flag and brake / hold / speed up | same motion |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [b, st] : stats) {
-    const std::string label = b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
-    std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total, percentile_nearest_rank(st.ms, 0.5),
-                percentile_nearest_rank(st.ms, 0.99), percentile_nearest_rank(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
+    const std::string label =
+        b == ref_ms ? std::to_string(static_cast<int>(b)) + " (another seed)" : std::to_string(static_cast<int>(b));
+    std::printf("| %s | %d | %.1f | %.1f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", label.c_str(), st.total,
+                percentile_nearest_rank(st.ms, 0.5), percentile_nearest_rank(st.ms, 0.99),
+                percentile_nearest_rank(st.iterations, 0.5), 100.0 * st.agree / std::max(1, st.total),
                 100.0 * st.agree_kind / std::max(1, st.total), 100.0 * st.agree_motion / std::max(1, st.total));
   }
   if (ceiling.steps > 0) {
-    std::printf("Ceiling (--ceiling %d): over %d steps, the most common of %d decisions at %.0f ms (the reference and %d more seeds) "
-                "takes on average %.1f %% of them (same turn flag and brake / hold / speed up: %.1f %%); no planner independent of "
-                "the reference's random stream can be expected to agree with it more often (an estimate biased upwards)\n",
-                ceiling.k, ceiling.steps, ceiling.k + 1, ref_ms, ceiling.k, 100.0 * ceiling.decision / ceiling.steps,
-                100.0 * ceiling.kind / ceiling.steps);
+    std::printf(
+        "Ceiling (--ceiling %d): over %d steps, the most common of %d decisions at %.0f ms (the reference and %d more "
+        "seeds) "
+        "takes on average %.1f %% of them (same turn flag and brake / hold / speed up: %.1f %%); no planner "
+        "independent of "
+        "the reference's random stream can be expected to agree with it more often (an estimate biased upwards)\n",
+        ceiling.k, ceiling.steps, ceiling.k + 1, ref_ms, ceiling.k, 100.0 * ceiling.decision / ceiling.steps,
+        100.0 * ceiling.kind / ceiling.steps);
   }
   std::fflush(stdout);
 }
@@ -298,8 +310,12 @@ RepairRow late_vehicle_episode(const BenchOptions& o, bool repair, std::uint64_t
 
 /// A vehicle that appears mid-run: ABT's repair of the kept tree against discarding it.
 void repair_study(const BenchOptions& o) {
-  std::printf("\nA vehicle appearing mid-run (late_vehicle.yaml): repair of the kept tree against a rebuild, 50 ms per decision\n");
-  std::printf("| mode | seed | repair ms | histories checked | histories revised | truncated | histories kept for the next search | outcome | time to pass s |\n");
+  std::printf(
+      "\nA vehicle appearing mid-run (late_vehicle.yaml): repair of the kept tree against a rebuild, 50 ms per "
+      "decision\n");
+  std::printf(
+      "| mode | seed | repair ms | histories checked | histories revised | truncated | histories kept for the next "
+      "search | outcome | time to pass s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
   for (bool repair : {true, false}) {
     for (std::uint64_t seed : o.seeds()) {
@@ -307,7 +323,8 @@ void repair_study(const BenchOptions& o) {
       std::printf("| %s | %llu | %.2f | %llu | %llu | %llu | %llu | %s | %.2f |\n", repair ? "repair" : "rebuild",
                   static_cast<unsigned long long>(seed), r.repair_ms, static_cast<unsigned long long>(r.checked),
                   static_cast<unsigned long long>(r.revised), static_cast<unsigned long long>(r.truncated),
-                  static_cast<unsigned long long>(r.kept), std::string(sim::to_string(r.outcome)).c_str(), r.time_to_pass_s);
+                  static_cast<unsigned long long>(r.kept), std::string(sim::to_string(r.outcome)).c_str(),
+                  r.time_to_pass_s);
     }
   }
 }

@@ -93,8 +93,9 @@ TEST(CliAnalyzeCtp, WritesEveryOutputOnASyntheticIntersection) {
 
 TEST(CliAnalyzeCtp, BadInputExitsWithStatus2AndOneLine) {
   const Synthetic s;
-  fx::write_file(s.dir / "bad.csv",
-                 "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n1,1,100,car,1,2,0,zz,0,4,2\n");
+  fx::write_file(
+      s.dir / "bad.csv",
+      "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n1,1,100,car,1,2,0,zz,0,4,2\n");
   fx::write_file(s.dir / "bad.osm", "<osm><node id=\"1\" lat=\"0\"/></osm>");
   const struct {
     std::string map, tracks, extra;

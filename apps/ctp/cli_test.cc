@@ -120,9 +120,11 @@ TEST(CliSolve, RunsTigerAndWritesJson) {
 TEST(CliSolve, NamedOptionsReachTheReport) {
   const auto dir = temp_dir("solve_named");
   std::filesystem::create_directories(dir);
-  const Result r = run("solve --problem rocksample:5:3 --solver abt --iterations 50 --runs 1 --max-steps 3 --leaf heuristic "
-                       "--estimator max --prune every-step --recommendation most-visited --rocksample-heuristic belief-mix "
-                       "--rocksample-actions preferred-check --json " + (dir / "r.json").string());
+  const Result r =
+      run("solve --problem rocksample:5:3 --solver abt --iterations 50 --runs 1 --max-steps 3 --leaf heuristic "
+          "--estimator max --prune every-step --recommendation most-visited --rocksample-heuristic belief-mix "
+          "--rocksample-actions preferred-check --json " +
+          (dir / "r.json").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(read(dir / "r.json"));
   EXPECT_EQ(j["solver"], "abt");
@@ -219,21 +221,29 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
     const char* args;
     const char* expect;
   } cases[] = {
-      {"solve --problem tag --solver abt --iterations 10 --runs abc", "--runs: expected a whole number from -2147483648 to 2147483647 in decimal, got 'abc'"},
+      {"solve --problem tag --solver abt --iterations 10 --runs abc",
+       "--runs: expected a whole number from -2147483648 to 2147483647 in decimal, got 'abc'"},
       {"solve --problem tag --solver abt --iterations 10 --max-depth 1.5", "--max-depth: expected a whole number"},
       {"solve --problem tag --solver abt --iterations 10 --runs 0x10", "--runs: expected a whole number"},
       {"solve --problem tag --solver abt --iterations 10 --runs +5", "--runs: expected a whole number"},
-      {"solve --problem tag --solver abt --iterations 10 --runs 99999999999", "--runs: expected a whole number from -2147483648"},
-      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --step-ms fast", "--step-ms: expected a number, got 'fast'"},
-      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --no-figures=maybe", "--no-figures: expected"},
-      {"solve --problem tag --solver pomcp --iterations 10 --estimator max", "are ABT's; --solver pomcp does not use them"},
+      {"solve --problem tag --solver abt --iterations 10 --runs 99999999999",
+       "--runs: expected a whole number from -2147483648"},
+      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --step-ms fast",
+       "--step-ms: expected a number, got 'fast'"},
+      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --no-figures=maybe",
+       "--no-figures: expected"},
+      {"solve --problem tag --solver pomcp --iterations 10 --estimator max",
+       "are ABT's; --solver pomcp does not use them"},
       // Names are spelt exactly as listed.
       {"solve --problem tag --solver ABT --iterations 10", "--solver: expected abt or pomcp, got 'ABT'"},
-      {"solve --problem tag --solver abt --iterations 10 --leaf oracle", "--leaf: expected heuristic or rollout, got 'oracle'"},
+      {"solve --problem tag --solver abt --iterations 10 --leaf oracle",
+       "--leaf: expected heuristic or rollout, got 'oracle'"},
       {"solve --problem rocksample:5:3 --solver abt --iterations 10 --rocksample-heuristic belief-checks",
        "--rocksample-heuristic: expected mdp, exit, belief, belief-mix or belief-check, got 'belief-checks'"},
-      {"solve --problem tag --solver abt --iterations 10 --prune every_step", "--prune: expected incremental, amortised, every-step or never"},
-      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --paths ctp1", "--paths: expected ctp or baseline, got 'ctp1'"},
+      {"solve --problem tag --solver abt --iterations 10 --prune every_step",
+       "--prune: expected incremental, amortised, every-step or never"},
+      {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --paths ctp1",
+       "--paths: expected ctp or baseline, got 'ctp1'"},
   };
   for (const auto& c : cases) {
     const Result r = run(c.args);

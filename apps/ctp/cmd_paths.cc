@@ -260,9 +260,10 @@ intersection::TurnPaths map_turn_paths(const maps::MapTurn& turn, const intersec
   try {
     return intersection::build_turn_paths(turn.spec, params);
   } catch (const GeometryError& e) {
-    throw InvalidInputError(fmt::format("--map {}: movement {} (L = {:.2f} m): {}; set --min-turn-radius, "
-                                        "--goal-beyond-exit or --ratios (or a --paths file)",
-                                        o.map, turn.movement.name, turn.zone->L_m, e.what()));
+    throw InvalidInputError(
+        fmt::format("--map {}: movement {} (L = {:.2f} m): {}; set --min-turn-radius, "
+                    "--goal-beyond-exit or --ratios (or a --paths file)",
+                    o.map, turn.movement.name, turn.zone->L_m, e.what()));
   }
 }
 
@@ -322,15 +323,18 @@ int run_map(const PathsOptions& o) {
   const maps::MapTurn& turn = chosen_turn(all.turns, o);
   const intersection::PathParams params = resolve_path_params(o, intersection::PathParams{});
   const intersection::TurnPaths tp = map_turn_paths(turn, params, o);
-  const std::vector<maps::MapRoute> map_routes = maps::oncoming_routes(map, maps::junction_of(all.junctions, turn), turn, jp);
+  const std::vector<maps::MapRoute> map_routes =
+      maps::oncoming_routes(map, maps::junction_of(all.junctions, turn), turn, jp);
   nlohmann::json not_built = nlohmann::json::array();
   const std::vector<OutRoute> routes = map_out_routes(map_routes, not_built);
 
   const std::filesystem::path dir = prepare_out_dir(o.out);
   write_path_files(dir, tp, routes, params, o.spacing_m, map_zone_head(o, map, all, turn, not_built));
-  const std::string caption = fmt::format("{} movement {} (intersection {})",
-                                          std::filesystem::path(o.map).filename().string(), turn.movement.name, turn.junction);
-  write_figure(dir, *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
+  const std::string caption =
+      fmt::format("{} movement {} (intersection {})", std::filesystem::path(o.map).filename().string(),
+                  turn.movement.name, turn.junction);
+  write_figure(dir,
+               *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
                o.no_png);
   print_map_summary(o, map, all, not_built);
   print_summary(turn.movement.name, tp, dir, "", o.no_png);

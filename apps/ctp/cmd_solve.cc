@@ -23,11 +23,14 @@ void add_run_options(CLI::App& app, problems::SolveOptions& o, std::string& json
   app.add_option("--problem", o.problem, "tiger | rocksample:N:K | tag")->required();
   add_named_option(app, "--solver", o.solver, "abt | pomcp")->required()->default_str("");  // no default to show
   app.add_option("--step-ms", o.step_ms, "wall-clock budget per step, milliseconds");
-  app.add_option("--iterations", o.iterations, "iteration budget per step (bit-identical runs)")->transform(unsigned_number());
+  app.add_option("--iterations", o.iterations, "iteration budget per step (bit-identical runs)")
+      ->transform(unsigned_number());
   app.add_option("--runs", o.runs, "episodes")->default_val(100)->transform(integer_number());
   app.add_option("--seed", o.seed, "seed of every generator")->default_val(1)->transform(unsigned_number());
   app.add_option("--json", json_path, "write the report as JSON to this file")
-      ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("expected a file name, got ''") : std::string(); }, "FILE"));
+      ->check(CLI::Validator(
+          [](std::string& s) { return s.empty() ? std::string("expected a file name, got ''") : std::string(); },
+          "FILE"));
   app.add_option("--max-steps", o.max_steps, "steps per episode (0: tiger 90, rocksample 150, tag 90)")
       ->transform(integer_number());
 }
@@ -36,7 +39,9 @@ void add_run_options(CLI::App& app, problems::SolveOptions& o, std::string& json
 void add_search_options(CLI::App& app, problems::SolveOptions& o) {
   app.add_option("--ucb-c", o.ucb_c, "UCB1 exploration constant (default: tiger 110, rocksample 5, tag 10)")
       ->check(finite_number(0.0, 1e15));
-  app.add_option("--max-depth", o.max_depth, "search depth below the root")->default_val(90)->transform(integer_number());
+  app.add_option("--max-depth", o.max_depth, "search depth below the root")
+      ->default_val(90)
+      ->transform(integer_number());
   app.add_option("--min-particles", o.min_particles, "root particles after each step (0: tag 5000, others 1000)")
       ->transform(integer_number());
   add_named_option(app, "--leaf", o.leaf, "heuristic | rollout (default: abt heuristic, pomcp rollout)");
@@ -44,18 +49,20 @@ void add_search_options(CLI::App& app, problems::SolveOptions& o) {
   app.add_option("--max-root-histories", o.max_root_histories,
                  "abt: histories kept below the root after a step (0: no bound)")
       ->transform(integer_number());
-  add_named_option(app, "--prune", o.prune,
-                   "abt: incremental (a bounded share each step) | amortised (all at once when the entry arena doubled) | "
-                   "every-step | never");
+  add_named_option(
+      app, "--prune", o.prune,
+      "abt: incremental (a bounded share each step) | amortised (all at once when the entry arena doubled) | "
+      "every-step | never");
   add_named_option(app, "--recommendation", o.recommendation, "root action: best-mean | most-visited");
 }
 
 /// The problems' domain knowledge: leaf values and searched actions.
 void add_knowledge_options(CLI::App& app, problems::SolveOptions& o) {
-  add_named_option(app, "--rocksample-heuristic", o.rocksample_heuristic,
-                   "RockSample heuristic: mdp (exact MDP, TAPIR's) | exit (walk east, DESPOT's lower bound) | "
-                   "belief (expected value of the MDP route through the likely good rocks) | belief-mix (its mean with mdp) | "
-                   "belief-check (the route also checks the even rocks on arrival)");
+  add_named_option(
+      app, "--rocksample-heuristic", o.rocksample_heuristic,
+      "RockSample heuristic: mdp (exact MDP, TAPIR's) | exit (walk east, DESPOT's lower bound) | "
+      "belief (expected value of the MDP route through the likely good rocks) | belief-mix (its mean with mdp) | "
+      "belief-check (the route also checks the even rocks on arrival)");
   add_named_option(app, "--rocksample-actions", o.rocksample_actions,
                    "RockSample searched actions: legal (TAPIR's) | preferred (Silver & Veness' smart knowledge) | "
                    "preferred-check (also Check of the rock under the rover while it is not known good)");

@@ -68,7 +68,8 @@ void write_trajectory_figure(const sim::Scenario& s, const sim::EpisodeResult& r
 }
 
 void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, const std::string& png_path) {
-  viz::FigureSpec f = time_figure(s.name + ": belief over each oncoming vehicle's intention, and the ego's acceleration");
+  viz::FigureSpec f =
+      time_figure(s.name + ": belief over each oncoming vehicle's intention, and the ego's acceleration");
   const std::vector<double> t = step_times(r);
   const std::size_t nv = r.steps.empty() ? 0 : r.steps.front().vehicles.size();
   static const unsigned kColours[3] = {0x6a3d9a, 0x444444, 0x1b9e77};  // per intersection::kIntentions
@@ -80,7 +81,8 @@ void write_belief_figure(const sim::Scenario& s, const sim::EpisodeResult& r, co
     p.y_max = 1.0;
     for (int k = 0; k < 3; ++k) {
       viz::Series se;
-      se.label = "P(" + std::string(intersection::to_string(intersection::kIntentions[static_cast<std::size_t>(k)])) + ")";
+      se.label =
+          "P(" + std::string(intersection::to_string(intersection::kIntentions[static_cast<std::size_t>(k)])) + ")";
       se.stroke = {Color::hex(kColours[k]), 2.0, {}};
       se.x = t;
       for (const auto& st : r.steps) {

@@ -274,12 +274,12 @@ std::string summary_text(const MovementResult& res, const AnalysisParams& params
     }
   }
   if (res.spacing) {
-    s += fmt::format(" Spacing: relative deviation of the gaps {:.2f} [{:.2f}, {:.2f}] against a tolerance of {:.2f}: {}.",
-                     res.spacing->relative_deviation, res.spacing->ci_low, res.spacing->ci_high,
-                     params.evenness_tolerance,
-                     res.spacing->verdict == SpacingVerdict::kEven     ? "evenly spaced (the paper's isometric pattern)"
-                     : res.spacing->verdict == SpacingVerdict::kUneven ? "not evenly spaced"
-                                                                       : "the data cannot tell whether the spacing is even");
+    s += fmt::format(
+        " Spacing: relative deviation of the gaps {:.2f} [{:.2f}, {:.2f}] against a tolerance of {:.2f}: {}.",
+        res.spacing->relative_deviation, res.spacing->ci_low, res.spacing->ci_high, params.evenness_tolerance,
+        res.spacing->verdict == SpacingVerdict::kEven     ? "evenly spaced (the paper's isometric pattern)"
+        : res.spacing->verdict == SpacingVerdict::kUneven ? "not evenly spaced"
+                                                          : "the data cannot tell whether the spacing is even");
   }
   return s;
 }

@@ -111,8 +111,9 @@ struct FitForK {
 /// Whether the centres are evenly spaced: the bootstrap interval of the gaps' relative deviation
 /// lies within the tolerance (even), above it (uneven), or straddles it (inconclusive).
 enum class SpacingVerdict { kEven, kUneven, kInconclusive };
-inline constexpr NamedValue<SpacingVerdict> kSpacingVerdictNames[] = {
-    {SpacingVerdict::kEven, "even"}, {SpacingVerdict::kUneven, "uneven"}, {SpacingVerdict::kInconclusive, "inconclusive"}};
+inline constexpr NamedValue<SpacingVerdict> kSpacingVerdictNames[] = {{SpacingVerdict::kEven, "even"},
+                                                                      {SpacingVerdict::kUneven, "uneven"},
+                                                                      {SpacingVerdict::kInconclusive, "inconclusive"}};
 constexpr std::span<const NamedValue<SpacingVerdict>> enum_names(SpacingVerdict) { return kSpacingVerdictNames; }
 
 /// Evenness of the centres' spacing (the paper's "isometric sequential pattern"), k >= 3.

@@ -87,8 +87,10 @@ std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams
 
 /// Kind of a movement, from its turn angle.
 enum class TurnKind { kLeft, kRight, kStraight, kUTurn };
-inline constexpr NamedValue<TurnKind> kTurnKindNames[] = {
-    {TurnKind::kLeft, "left"}, {TurnKind::kRight, "right"}, {TurnKind::kStraight, "straight"}, {TurnKind::kUTurn, "u-turn"}};
+inline constexpr NamedValue<TurnKind> kTurnKindNames[] = {{TurnKind::kLeft, "left"},
+                                                          {TurnKind::kRight, "right"},
+                                                          {TurnKind::kStraight, "straight"},
+                                                          {TurnKind::kUTurn, "u-turn"}};
 constexpr std::span<const NamedValue<TurnKind>> enum_names(TurnKind) { return kTurnKindNames; }
 inline std::string_view to_string(TurnKind k) { return name_of(k); }
 TurnKind classify_turn(double turn_angle_rad, const JunctionParams& params);

@@ -64,7 +64,8 @@ enum class ArenaPages : std::uint8_t {
   kHuge,   ///< transparent huge pages: fewer faults, each a whole 2 MiB page at once
 };
 
-inline constexpr NamedValue<ArenaPages> kArenaPagesNames[] = {{ArenaPages::kSmall, "small"}, {ArenaPages::kHuge, "huge"}};
+inline constexpr NamedValue<ArenaPages> kArenaPagesNames[] = {{ArenaPages::kSmall, "small"},
+                                                              {ArenaPages::kHuge, "huge"}};
 constexpr std::span<const NamedValue<ArenaPages>> enum_names(ArenaPages) { return kArenaPagesNames; }
 /// "small" or "huge", as reports name the kind.
 [[nodiscard]] inline std::string_view to_string(ArenaPages pages) noexcept { return name_of(pages); }

@@ -67,7 +67,8 @@ ProblemSpec parse_problem(const std::string& name) {
 
 /// The RockSample leaf values that need RockSampleKnowledge's node data.
 bool belief_leaf(RockSampleHeuristic h) {
-  return h == RockSampleHeuristic::kBelief || h == RockSampleHeuristic::kBeliefMix || h == RockSampleHeuristic::kBeliefCheck;
+  return h == RockSampleHeuristic::kBelief || h == RockSampleHeuristic::kBeliefMix ||
+         h == RockSampleHeuristic::kBeliefCheck;
 }
 
 SolveOptions resolve(const SolveOptions& in) {
@@ -75,7 +76,8 @@ SolveOptions resolve(const SolveOptions& in) {
   SolveOptions o = in;
   const ProblemSpec spec = parse_problem(o.problem);
   if (o.max_steps <= 0) o.max_steps = spec.kind == ProblemKind::kRockSample ? 150 : 90;
-  if (o.ucb_c < 0.0) o.ucb_c = spec.kind == ProblemKind::kTiger ? 110.0 : spec.kind == ProblemKind::kRockSample ? 5.0 : 10.0;
+  if (o.ucb_c < 0.0)
+    o.ucb_c = spec.kind == ProblemKind::kTiger ? 110.0 : spec.kind == ProblemKind::kRockSample ? 5.0 : 10.0;
   if (o.min_particles <= 0) o.min_particles = spec.kind == ProblemKind::kTag ? 5000 : 1000;
   if (!o.leaf) o.leaf = o.solver == Solver::kAbt ? pomdp::LeafEvaluation::kHeuristic : pomdp::LeafEvaluation::kRollout;
   if (o.tag_heuristic == TagHeuristic::kBelief && o.tag_policy_steps < 0) o.tag_policy_steps = kDefaultTagPolicySteps;
@@ -222,7 +224,9 @@ double percentile(std::vector<double> v, double q) {
 void run_problem(const ProblemSpec& spec, const SolveOptions& o, SolveReport& rep, Accumulator& acc,
                  const std::function<void(int, const EpisodeResult&)>& progress) {
   switch (spec.kind) {
-    case ProblemKind::kTiger: run_all(Tiger{}, o, rep, acc, progress); break;
+    case ProblemKind::kTiger:
+      run_all(Tiger{}, o, rep, acc, progress);
+      break;
     case ProblemKind::kRockSample: {
       RockSample::Params rp{spec.n, spec.k};
       if (o.rocksample_heuristic == RockSampleHeuristic::kExit) rp.heuristic = RockSample::Params::Heuristic::kExitEast;
@@ -297,8 +301,10 @@ void summarize(const Accumulator& acc, SolveReport& rep) {
 void SolveOptions::validate() const {
   const ProblemSpec spec = parse_problem(problem);
   const bool pomcp = solver == Solver::kPomcp;
-  const bool rocksample_default = rocksample_heuristic == RockSampleHeuristic::kMdp && rocksample_actions == RockSampleActions::kLegal;
-  const bool tag_leaf_default = tag_heuristic == TagHeuristic::kTapir && !(tag_heuristic_steps >= 0.0) && tag_policy_steps < 0;
+  const bool rocksample_default =
+      rocksample_heuristic == RockSampleHeuristic::kMdp && rocksample_actions == RockSampleActions::kLegal;
+  const bool tag_leaf_default =
+      tag_heuristic == TagHeuristic::kTapir && !(tag_heuristic_steps >= 0.0) && tag_policy_steps < 0;
   // An option that the run would not use is refused rather than ignored: a figure measured with it
   // would be taken for one that depends on it.
   if (spec.kind != ProblemKind::kRockSample && !rocksample_default)
@@ -306,17 +312,22 @@ void SolveOptions::validate() const {
   if (spec.kind != ProblemKind::kTag && !(tag_leaf_default && tag_actions == TagActions::kLegal))
     throw InvalidInputError(
         "--tag-heuristic, --tag-heuristic-steps, --tag-policy-steps and --tag-actions apply to --problem tag only");
-  if (pomcp && (estimator != pomdp::ValueEstimator::kMean || prune != pomdp::PruneMode::kIncremental || max_root_histories != 0))
-    throw InvalidInputError("--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
+  if (pomcp &&
+      (estimator != pomdp::ValueEstimator::kMean || prune != pomdp::PruneMode::kIncremental || max_root_histories != 0))
+    throw InvalidInputError(
+        "--estimator, --prune and --max-root-histories are ABT's; --solver pomcp does not use them");
   if (pomcp && (rocksample_actions != RockSampleActions::kLegal || tag_actions != TagActions::kLegal))
-    throw InvalidInputError("--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal actions");
+    throw InvalidInputError(
+        "--rocksample-actions and --tag-actions shape ABT's searched actions; --solver pomcp searches the legal "
+        "actions");
   // The heuristic options choose the leaf value: they need heuristic leaves (ABT's default;
   // POMCP's leaves are rollouts unless --leaf heuristic), and the belief leaf values need ABT's
   // node data.
   const bool heuristic_leaves = leaf ? *leaf == pomdp::LeafEvaluation::kHeuristic : !pomcp;
   if (!heuristic_leaves && !(rocksample_heuristic == RockSampleHeuristic::kMdp && tag_leaf_default))
-    throw InvalidInputError("--rocksample-heuristic, --tag-heuristic, --tag-heuristic-steps and --tag-policy-steps set the "
-                            "leaf value, and this run's leaves are rollouts (add --leaf heuristic)");
+    throw InvalidInputError(
+        "--rocksample-heuristic, --tag-heuristic, --tag-heuristic-steps and --tag-policy-steps set the "
+        "leaf value, and this run's leaves are rollouts (add --leaf heuristic)");
   if (pomcp && belief_leaf(rocksample_heuristic))
     throw InvalidInputError("--rocksample-heuristic " + std::string(name_of(rocksample_heuristic)) +
                             " needs ABT's node data; with --solver pomcp use mdp or exit");
@@ -328,7 +339,8 @@ void SolveOptions::validate() const {
   if (iterations == 0 && step_ms == 0.0)
     throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");
   if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
-  if (max_steps < 0 || max_steps > 100000) throw InvalidInputError("--max-steps must be 0 (the problem's default) to 100000");
+  if (max_steps < 0 || max_steps > 100000)
+    throw InvalidInputError("--max-steps must be 0 (the problem's default) to 100000");
   if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
   if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
   if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
@@ -353,12 +365,20 @@ std::string report_json(const SolveReport& r) {
   j["problem"] = o.problem;
   j["solver"] = name_of(o.solver);
   j["budget"] = {{"step_ms", o.step_ms}, {"iterations", o.iterations}};
-  j["options"] = {{"seed", o.seed},           {"max_steps", o.max_steps},   {"ucb_c", o.ucb_c},
-                  {"max_depth", o.max_depth}, {"min_particles", o.min_particles},
-                  {"leaf", o.leaf ? name_of(*o.leaf) : ""}, {"estimator", name_of(o.estimator)},
-                  {"max_root_histories", o.max_root_histories}, {"recommendation", name_of(o.recommendation)},
-                  {"tag_heuristic_steps", o.tag_heuristic_steps}, {"tag_heuristic", name_of(o.tag_heuristic)},
-                  {"tag_actions", name_of(o.tag_actions)}, {"tag_policy_steps", o.tag_policy_steps}, {"prune", name_of(o.prune)},
+  j["options"] = {{"seed", o.seed},
+                  {"max_steps", o.max_steps},
+                  {"ucb_c", o.ucb_c},
+                  {"max_depth", o.max_depth},
+                  {"min_particles", o.min_particles},
+                  {"leaf", o.leaf ? name_of(*o.leaf) : ""},
+                  {"estimator", name_of(o.estimator)},
+                  {"max_root_histories", o.max_root_histories},
+                  {"recommendation", name_of(o.recommendation)},
+                  {"tag_heuristic_steps", o.tag_heuristic_steps},
+                  {"tag_heuristic", name_of(o.tag_heuristic)},
+                  {"tag_actions", name_of(o.tag_actions)},
+                  {"tag_policy_steps", o.tag_policy_steps},
+                  {"prune", name_of(o.prune)},
                   {"rocksample_heuristic", name_of(o.rocksample_heuristic)},
                   {"rocksample_actions", name_of(o.rocksample_actions)}};
   j["runs"] = r.runs;

@@ -44,15 +44,21 @@ inline constexpr NamedValue<RockSampleHeuristic> kRockSampleHeuristicNames[] = {
     {RockSampleHeuristic::kBelief, "belief"},
     {RockSampleHeuristic::kBeliefMix, "belief-mix"},
     {RockSampleHeuristic::kBeliefCheck, "belief-check"}};
-constexpr std::span<const NamedValue<RockSampleHeuristic>> enum_names(RockSampleHeuristic) { return kRockSampleHeuristicNames; }
-inline constexpr NamedValue<RockSampleActions> kRockSampleActionsNames[] = {{RockSampleActions::kLegal, "legal"},
-                                                                            {RockSampleActions::kPreferred, "preferred"},
-                                                                            {RockSampleActions::kPreferredCheck, "preferred-check"}};
-constexpr std::span<const NamedValue<RockSampleActions>> enum_names(RockSampleActions) { return kRockSampleActionsNames; }
+constexpr std::span<const NamedValue<RockSampleHeuristic>> enum_names(RockSampleHeuristic) {
+  return kRockSampleHeuristicNames;
+}
+inline constexpr NamedValue<RockSampleActions> kRockSampleActionsNames[] = {
+    {RockSampleActions::kLegal, "legal"},
+    {RockSampleActions::kPreferred, "preferred"},
+    {RockSampleActions::kPreferredCheck, "preferred-check"}};
+constexpr std::span<const NamedValue<RockSampleActions>> enum_names(RockSampleActions) {
+  return kRockSampleActionsNames;
+}
 inline constexpr NamedValue<TagHeuristic> kTagHeuristicNames[] = {
     {TagHeuristic::kTapir, "tapir"}, {TagHeuristic::kMdp, "mdp"}, {TagHeuristic::kBelief, "belief"}};
 constexpr std::span<const NamedValue<TagHeuristic>> enum_names(TagHeuristic) { return kTagHeuristicNames; }
-inline constexpr NamedValue<TagActions> kTagActionsNames[] = {{TagActions::kLegal, "legal"}, {TagActions::kPreferred, "preferred"}};
+inline constexpr NamedValue<TagActions> kTagActionsNames[] = {{TagActions::kLegal, "legal"},
+                                                              {TagActions::kPreferred, "preferred"}};
 constexpr std::span<const NamedValue<TagActions>> enum_names(TagActions) { return kTagActionsNames; }
 
 /// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
@@ -67,7 +73,7 @@ struct SolveOptions {
   double ucb_c = -1.0;           ///< UCB1 constant (< 0: tiger 110, rocksample 5, tag 10)
   int max_depth = 90;            ///< search depth below the root
   int min_particles = 0;         ///< root particles after a step (0: tag 5000, others 1000)
-  std::optional<pomdp::LeafEvaluation> leaf;  ///< unset: abt heuristic, pomcp rollout
+  std::optional<pomdp::LeafEvaluation> leaf;                       ///< unset: abt heuristic, pomcp rollout
   pomdp::ValueEstimator estimator = pomdp::ValueEstimator::kMean;  ///< abt belief value (mean: TAPIR's default)
   int max_root_histories = 0;    ///< abt: bound on histories kept below the root (0: none)
   pomdp::PruneMode prune = pomdp::PruneMode::kIncremental;  ///< abt

@@ -161,29 +161,64 @@ TEST(Solve, BadOptionsGiveClearErrors) {
     const char* expect;
   };
   const Unused unused[] = {
-      {"tag", Solver::kAbt, [](SolveOptions& x) { x.rocksample_actions = RockSampleActions::kPreferred; }, "apply to --problem rocksample:N:K only"},
-      {"tag", Solver::kAbt, [](SolveOptions& x) { x.rocksample_heuristic = RockSampleHeuristic::kExit; }, "apply to --problem rocksample:N:K only"},
-      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "apply to --problem tag only"},
-      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kMdp; }, "apply to --problem tag only"},
-      {"tiger", Solver::kAbt, [](SolveOptions& x) { x.tag_actions = TagActions::kPreferred; }, "apply to --problem tag only"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.rocksample_actions = RockSampleActions::kPreferred; },
+       "apply to --problem rocksample:N:K only"},
+      {"tag", Solver::kAbt, [](SolveOptions& x) { x.rocksample_heuristic = RockSampleHeuristic::kExit; },
+       "apply to --problem rocksample:N:K only"},
+      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; },
+       "apply to --problem tag only"},
+      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kMdp; },
+       "apply to --problem tag only"},
+      {"tiger", Solver::kAbt, [](SolveOptions& x) { x.tag_actions = TagActions::kPreferred; },
+       "apply to --problem tag only"},
       {"tag", Solver::kPomcp, [](SolveOptions& x) { x.estimator = pomdp::ValueEstimator::kMax; }, "are ABT's"},
       {"tag", Solver::kPomcp, [](SolveOptions& x) { x.prune = pomdp::PruneMode::kNever; }, "are ABT's"},
       {"tag", Solver::kPomcp, [](SolveOptions& x) { x.max_root_histories = 100; }, "are ABT's"},
-      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.tag_actions = TagActions::kPreferred; }, "--solver pomcp searches the legal actions"},
+      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.tag_actions = TagActions::kPreferred; },
+       "--solver pomcp searches the legal actions"},
       // POMCP's leaves are rollouts by default, and --leaf rollout makes ABT's so: no heuristic used.
       {"tag", Solver::kPomcp, [](SolveOptions& x) { x.tag_heuristic_steps = 2.0; }, "this run's leaves are rollouts"},
-      {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kRollout; x.rocksample_heuristic = RockSampleHeuristic::kExit; },
+      {"rocksample:5:3", Solver::kAbt,
+       [](SolveOptions& x) {
+         x.leaf = pomdp::LeafEvaluation::kRollout;
+         x.rocksample_heuristic = RockSampleHeuristic::kExit;
+       },
        "this run's leaves are rollouts"},
-      {"rocksample:5:3", Solver::kPomcp, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; x.rocksample_heuristic = RockSampleHeuristic::kBeliefCheck; },
+      {"rocksample:5:3", Solver::kPomcp,
+       [](SolveOptions& x) {
+         x.leaf = pomdp::LeafEvaluation::kHeuristic;
+         x.rocksample_heuristic = RockSampleHeuristic::kBeliefCheck;
+       },
        "needs ABT's node data"},
-      {"tiger", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; }, "Tiger has no heuristic"},
+      {"tiger", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; },
+       "Tiger has no heuristic"},
       {"rocksample:5:3", Solver::kAbt, [](SolveOptions& x) { x.tag_policy_steps = 4; }, "apply to --problem tag only"},
       {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_policy_steps = 4; }, "needs --tag-heuristic belief"},
-      {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kBelief; x.tag_policy_steps = 1001; }, "0 to 1000"},
-      {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_heuristic = TagHeuristic::kBelief; x.tag_policy_steps = -3; }, "0 to 1000"},
+      {"tag", Solver::kAbt,
+       [](SolveOptions& x) {
+         x.tag_heuristic = TagHeuristic::kBelief;
+         x.tag_policy_steps = 1001;
+       },
+       "0 to 1000"},
+      {"tag", Solver::kAbt,
+       [](SolveOptions& x) {
+         x.tag_heuristic = TagHeuristic::kBelief;
+         x.tag_policy_steps = -3;
+       },
+       "0 to 1000"},
       {"tag", Solver::kAbt, [](SolveOptions& x) { x.tag_policy_steps = -3; }, "0 to 1000"},
-      {"tag", Solver::kPomcp, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kHeuristic; x.tag_heuristic = TagHeuristic::kBelief; }, "needs ABT's node data"},
-      {"tag", Solver::kAbt, [](SolveOptions& x) { x.leaf = pomdp::LeafEvaluation::kRollout; x.tag_heuristic = TagHeuristic::kBelief; }, "this run's leaves are rollouts"},
+      {"tag", Solver::kPomcp,
+       [](SolveOptions& x) {
+         x.leaf = pomdp::LeafEvaluation::kHeuristic;
+         x.tag_heuristic = TagHeuristic::kBelief;
+       },
+       "needs ABT's node data"},
+      {"tag", Solver::kAbt,
+       [](SolveOptions& x) {
+         x.leaf = pomdp::LeafEvaluation::kRollout;
+         x.tag_heuristic = TagHeuristic::kBelief;
+       },
+       "this run's leaves are rollouts"},
   };
   for (const Unused& u : unused) {
     o = tiny(u.problem, u.solver);
@@ -195,7 +230,8 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o.leaf = pomdp::LeafEvaluation::kHeuristic;  // used with heuristic leaves: accepted
   EXPECT_NO_THROW(o.validate());
   o = tiny("tag", Solver::kPomcp);
-  o.estimator = pomdp::ValueEstimator::kMean;  // a default given explicitly is accepted (the README's POMCP rows pass it)
+  o.estimator =
+      pomdp::ValueEstimator::kMean;  // a default given explicitly is accepted (the README's POMCP rows pass it)
   EXPECT_NO_THROW(o.validate());
 }
 

@@ -162,7 +162,8 @@ void draw_series(cairo_t* cr, const PanelFrame& fr, const Series& s) {
   }
   set_color(cr, s.stroke.color);
   cairo_set_line_width(cr, s.stroke.width_px);
-  cairo_set_dash(cr, s.stroke.dash_px.empty() ? nullptr : s.stroke.dash_px.data(), static_cast<int>(s.stroke.dash_px.size()), 0);
+  cairo_set_dash(cr, s.stroke.dash_px.empty() ? nullptr : s.stroke.dash_px.data(),
+                 static_cast<int>(s.stroke.dash_px.size()), 0);
   bool pen = false;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(s.y[i])) {
