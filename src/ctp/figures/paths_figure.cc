@@ -85,7 +85,7 @@ void draw_ego_paths(viz::Canvas& c, const intersection::TurnPaths& tp, Legend& l
     const Color col = viz::palette(i);
     c.polyline(polyline_of(tp.candidates[i], 0.25, 6.0), {col, 2.5, {}});
     const auto& k = tp.ctps[i];
-    legend.push_back({"ctp" + std::to_string(k.index) + ": c = " + fixed(k.ratio, 2) + ", l = " +
+    legend.push_back({intersection::ctp_path_name(k.index - 1) + ": c = " + fixed(k.ratio, 2) + ", l = " +
                           fixed(k.distance_m, 2) + " m, R = " + fixed(k.radius_m, 2) + " m",
                       {col, 2.5, {}}});
   }

@@ -7,6 +7,7 @@
 
 #include "ctp/intersection/conflict.h"
 #include "ctp/intersection/intersection.h"
+#include "ctp/intersection/turn.h"
 #include "ctp/viz/canvas.h"
 
 namespace ctp::figures {

@@ -14,6 +14,7 @@
 
 #include "ctp/common/enum_names.h"
 #include "ctp/common/error.h"
+#include "ctp/common/stats.h"
 #include "ctp/pomdp/abt.h"
 #include "ctp/pomdp/arena_allocator.h"
 #include "ctp/pomdp/pomcp.h"
@@ -213,13 +214,6 @@ std::pair<double, double> mean_and_stderr(const std::vector<double>& x) {
   return {mean, x.size() > 1 ? std::sqrt(ss / (n - 1.0)) / std::sqrt(n) : 0.0};
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto idx = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-  return v[std::min(idx, v.size() - 1)];
-}
-
 /// Runs the episodes on the model the options choose.
 void run_problem(const ProblemSpec& spec, const SolveOptions& o, SolveReport& rep, Accumulator& acc,
                  const std::function<void(int, const EpisodeResult&)>& progress) {
@@ -287,9 +281,9 @@ void summarize(const Accumulator& acc, SolveReport& rep) {
   rep.iterations_per_second = acc.search_s > 0.0 ? acc.iterations / acc.search_s : 0.0;
   rep.mean_iterations_per_step = acc.steps > 0.0 ? acc.iterations / acc.steps : 0.0;
   rep.step_ms_mean = mean_of(acc.step_ms);
-  rep.step_ms_p99 = percentile(acc.step_ms, 0.99);
+  rep.step_ms_p99 = percentile_nearest_rank(acc.step_ms, 0.99);
   rep.update_ms_mean = mean_of(acc.update_ms);
-  rep.update_ms_p99 = percentile(acc.update_ms, 0.99);
+  rep.update_ms_p99 = percentile_nearest_rank(acc.update_ms, 0.99);
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;
   rep.peak_memory_bytes = acc.peak_memory;

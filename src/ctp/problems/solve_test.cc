@@ -132,15 +132,17 @@ TEST(Solve, ReportsOfOneConfigurationPool) {
   EXPECT_THROW(pool_reports({}), InvalidInputError);
 }
 
+/// run_solve(o) throws InvalidInputError whose message contains `needle`.
+void expect_error(const SolveOptions& o, const std::string& needle) {
+  try {
+    run_solve(o);
+    ADD_FAILURE() << "expected an error mentioning " << needle;
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
 TEST(Solve, BadOptionsGiveClearErrors) {
-  auto expect_error = [](SolveOptions o, const std::string& needle) {
-    try {
-      run_solve(o);
-      ADD_FAILURE() << "expected an error mentioning " << needle;
-    } catch (const InvalidInputError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
   SolveOptions o = tiny("tag", Solver::kAbt);
   o.iterations = 0;
   expect_error(o, "budget");
@@ -153,7 +155,9 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o = tiny("tag", Solver::kAbt);
   o.runs = 0;
   expect_error(o, "--runs");
-  // Options the run would not use are refused, not ignored.
+}
+
+TEST(Solve, OptionsTheRunWouldNotUseAreRefusedNotIgnored) {
   struct Unused {
     const char* problem;
     Solver solver;
@@ -221,17 +225,20 @@ TEST(Solve, BadOptionsGiveClearErrors) {
        "this run's leaves are rollouts"},
   };
   for (const Unused& u : unused) {
-    o = tiny(u.problem, u.solver);
+    SolveOptions o = tiny(u.problem, u.solver);
     u.set(o);
     expect_error(o, u.expect);
   }
-  o = tiny("tag", Solver::kPomcp);
+}
+
+TEST(Solve, OptionsTheRunUsesAreAcceptedAndSoAreExplicitDefaults) {
+  SolveOptions o = tiny("tag", Solver::kPomcp);
   o.tag_heuristic_steps = 2.0;
   o.leaf = pomdp::LeafEvaluation::kHeuristic;  // used with heuristic leaves: accepted
   EXPECT_NO_THROW(o.validate());
   o = tiny("tag", Solver::kPomcp);
-  o.estimator =
-      pomdp::ValueEstimator::kMean;  // a default given explicitly is accepted (the README's POMCP rows pass it)
+  // A default given explicitly is accepted (the README's POMCP rows pass it).
+  o.estimator = pomdp::ValueEstimator::kMean;
   EXPECT_NO_THROW(o.validate());
 }
 
