@@ -1,4 +1,7 @@
-# Helpers that give every target of the project the same warnings, sanitizers and test wiring.
+# Helpers that give every target of the project the same warnings, sanitizers, test wiring and
+# install rules.
+
+include(GNUInstallDirs)
 
 set(CTP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
@@ -22,12 +25,26 @@ endfunction()
 function(ctp_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS;TESTS;TEST_DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   ctp_set_warnings(${name})
+  ctp_export(${name})
   if(CTP_BUILD_TESTS AND ARG_TESTS)
     ctp_test(${name}_test SOURCES ${ARG_TESTS} DEPS ${name} ${ARG_TEST_DEPS})
   endif()
+endfunction()
+
+# ctp_export(NAME): the library as ctp::<layer> (ctp_geometry -> ctp::geometry), in the build tree
+# and in the installed package (cmake/CtpPackage.cmake): the target joins the export set and the
+# public headers of its directory are installed under include/ctp/<layer>/. Test-only code stays
+# out: the testing/ folders, test_fixtures.h and the *_testing targets (never passed here).
+function(ctp_export name)
+  string(REGEX REPLACE "^ctp_" "" layer ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${layer})
+  add_library(ctp::${layer} ALIAS ${name})
+  install(TARGETS ${name} EXPORT ctpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctp/${layer}
+          FILES_MATCHING PATTERN "*.h" PATTERN "testing" EXCLUDE PATTERN "test_fixtures.h" EXCLUDE PATTERN "*_test.h" EXCLUDE)
 endfunction()
 
 # ctp_test(NAME SOURCES ... DEPS ...): a GoogleTest executable registered with gtest_discover_tests.

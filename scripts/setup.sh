@@ -12,22 +12,10 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libpugixml-dev libgeographiclib-dev libcairo2-dev fonts-dejavu-core python3
+  doxygen
 )
 
-if [ "${CTP_SKIP_APT:-0}" != "1" ]; then
-  missing=()
-  for p in "${PACKAGES[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  if [ ${#missing[@]} -gt 0 ]; then
-    echo "setup: installing ${missing[*]}"
-    SUDO=""
-    [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-    export DEBIAN_FRONTEND=noninteractive
-    $SUDO apt-get update -qq
-    $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-  fi
-fi
+[ "${CTP_SKIP_APT:-0}" = "1" ] || bash scripts/apt_install.sh "${PACKAGES[@]}"
 
 config="${1:-release}"
 werror=OFF
