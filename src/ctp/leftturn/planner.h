@@ -117,18 +117,12 @@ struct PlannerParams {
   void validate(const std::string& where = "planner") const { params::validate(*this, where); }
 };
 
-struct RootActionValue {
-  double accel_mps2 = 0.0;
-  bool turn = false;
-  std::uint64_t visits = 0;
-  double q = 0.0;
-};
+using RootActionValue = scene::RootActionValue;
 
-/// A decision with the search's diagnostics: the record every planner returns (scene::Decision)
-/// and what only a POMDP planner has.
+/// A decision with the search's diagnostics: the record every planner returns (scene::Decision,
+/// root_actions included) and what only a POMDP planner has.
 struct PlannerDecision : scene::Decision {
   std::string fallback_reason;
-  std::vector<RootActionValue> root_actions;
   pomdp::SearchStats stats;
   pomdp::UpdateStats update;
   std::optional<pomdp::RepairStats> repair;  ///< when a vehicle appeared this step

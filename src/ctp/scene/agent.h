@@ -12,6 +12,14 @@
 
 namespace ctp::scene {
 
+/// A root action of a search and its value: what the planner weighed at a decision.
+struct RootActionValue {
+  double accel_mps2 = 0.0;
+  bool turn = false;
+  std::uint64_t visits = 0;
+  double q = 0.0;
+};
+
 /// One decision and why it was taken: the record the planner returns, the simulator keeps per
 /// step and the outputs print (steps.csv, summary.json).
 struct Decision {
@@ -30,6 +38,9 @@ struct Decision {
   std::uint64_t iterations = 0;    ///< search iterations (0 for rule-based agents)
   std::vector<int> vehicle_ids;    ///< order of `beliefs` (empty for agents without beliefs)
   std::vector<std::array<double, kNumIntentions>> beliefs;
+  /// Every root action of the search with its value (empty for agents without a search); kept
+  /// per step for the replay viewer.
+  std::vector<RootActionValue> root_actions;
 };
 
 class Agent {
