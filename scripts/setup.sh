@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libpugixml-dev libgeographiclib-dev libcairo2-dev fonts-dejavu-core python3
+  python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest
   doxygen
 )
 
