@@ -8,4 +8,4 @@ bash scripts/setup.sh release
 out="${1:-out/main}"
 build/release/ctp paths --out "$out/paths"
 build/release/ctp simulate data/scenarios/default.yaml --out "$out"
-echo "main job done: see $out/trajectory.png, $out/belief.png, $out/speed.png and $out/paths/paths.png"
+echo "main job done: see $out/replay.html (open in a browser), $out/trajectory.png, $out/belief.png, $out/speed.png and $out/paths/paths.png"

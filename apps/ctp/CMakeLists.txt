@@ -1,4 +1,11 @@
-add_executable(ctp main.cc episode_output.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc cmd_params.cc)
+# The replay viewer's page, built into the tool (replay_html.cc).
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/replay/viewer.html -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc
+          -DSYMBOL=kReplayViewerHtml -DNAMESPACE=ctp::app -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/viewer.html ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding the replay viewer")
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+add_executable(ctp main.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc cmd_params.cc)
 target_link_libraries(ctp PRIVATE ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 ctp_set_warnings(ctp)
 set_target_properties(ctp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -19,4 +26,17 @@ if(CTP_BUILD_TESTS)
   ctp_test(ctp_cli_sweep_test SOURCES cli_sweep_test.cc DEPS)
   target_compile_definitions(ctp_cli_sweep_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
   add_dependencies(ctp_cli_sweep_test ctp)
+endif()
+
+if(CTP_BUILD_TESTS)
+  ctp_test(ctp_cli_replay_test SOURCES cli_replay_test.cc DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(ctp_cli_replay_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
+  add_dependencies(ctp_cli_replay_test ctp)
+endif()
+
+if(CTP_BUILD_TESTS AND NOT CTP_SANITIZE)
+  # The viewer in a real browser: Debian's headless chromium over its DevTools pipe
+  # (scripts/check_replay_viewer.py); skipped, saying so, where chromium is absent.
+  add_test(NAME Replay.Browser COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_replay_viewer.sh $<TARGET_FILE:ctp> ${CMAKE_CURRENT_BINARY_DIR}/replay_test)
+  set_tests_properties(Replay.Browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()

@@ -14,6 +14,7 @@
 #include "ctp/io/sweep_file.h"
 #include "episode_output.h"
 #include "output.h"
+#include "replay_links.h"
 
 namespace ctp::app {
 
@@ -68,6 +69,7 @@ int run_sweep_cmd(const SweepOptions& o) {
                                     {"kind", std::string(eval::to_string(p.kind))},
                                     {"behaviour", run.row.behaviour}};
       write_episode_outputs(dir, run.spec.scenario_def, run.result, !o.no_figures, extra);
+      if (const auto sweep_dir = sweep_dir_of(dir)) link_replays(*sweep_dir);
       std::cout << episode_headline(run.spec.scenario_def, run.result) << "\n";
       std::cout << episode_files_line(dir, !o.no_figures) << "\n";
     }
@@ -97,6 +99,7 @@ int run_sweep_cmd(const SweepOptions& o) {
   }
   const eval::RunStats st = eval::run_sweep(s, ro);
   if (!o.no_figures) figures::write_sweep_figures(o.out);
+  link_replays(o.out);
   std::ifstream md(std::string(o.out) + "/summary.md");
   std::cout << md.rdbuf() << "\n";
   std::cout << fmt::format("{}: ran {} episodes ({} already done) of {} in this shard in {:.1f} s: {:.0f} episodes/min with {} job(s)\n",
@@ -120,7 +123,7 @@ Runner register_sweep(CLI::App& app) {
   app.add_option("--out", o->out, "Output directory (episodes.csv is appended to: a rerun resumes)");
   app.add_option("--jobs", o->jobs, "Episodes run in parallel")->check(CLI::Range(1, 256));
   app.add_option("--shard", o->shard, "Run shard I of N (episodes with index = I mod N), e.g. 0/4");
-  app.add_option("--episode", o->episode, "Run only this episode index and print its row; with --out, write its steps.csv, summary.json and figures there")
+  app.add_option("--episode", o->episode, "Run only this episode index and print its row; with --out, write its steps.csv, summary.json, replay.html and figures there (DIR/episodes/K of a sweep's DIR: linked from its summary.md)")
       ->transform(unsigned_number());
   app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
   app.add_option("--time-ms", o->time_ms, "Override the budget: milliseconds per decision (latency studies)");
@@ -137,6 +140,7 @@ Runner register_merge(CLI::App& app) {
   return [o] {
     const eval::MergeStats m = eval::merge_shards(o->shards, o->out);
     if (!o->no_figures) figures::write_sweep_figures(o->out);
+    link_replays(o->out);
     std::ifstream md(o->out + "/summary.md");
     std::cout << md.rdbuf() << "\n";
     for (const std::string& d : m.cut_shards) {

@@ -7,6 +7,7 @@
 #include "ctp/intersection/turn.h"
 #include "ctp/pomdp/arena_allocator.h"
 #include "output.h"
+#include "replay_html.h"
 
 namespace ctp::app {
 
@@ -57,6 +58,7 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
   for (const auto& [k, v] : extra.items()) j[k] = v;
   j["parameters"] = eval::to_json(s);
   write_text(dir / "summary.json", j.dump(2) + "\n");
+  write_replay_html(dir, s, r);
   if (figures) {
     figures::write_trajectory_figure(s, r, (dir / "trajectory.png").string());
     figures::write_belief_figure(s, r, (dir / "belief.png").string());
@@ -65,7 +67,7 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
 }
 
 std::string episode_files_line(const std::filesystem::path& dir, bool figures) {
-  return "wrote " + dir.string() + "/{steps.csv, summary.json" + (figures ? ", trajectory.png, belief.png, speed.png" : "") + "}";
+  return "wrote " + dir.string() + "/{steps.csv, summary.json, replay.html" + (figures ? ", trajectory.png, belief.png, speed.png" : "") + "}";
 }
 
 std::string episode_headline(const sim::Scenario& s, const sim::EpisodeResult& r) {

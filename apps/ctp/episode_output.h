@@ -1,7 +1,7 @@
 #pragma once
 /// The files of one closed-loop episode (`ctp simulate`, and `ctp sweep --episode K --out DIR`):
-/// DIR/steps.csv, DIR/summary.json and, unless `figures` is false, DIR/trajectory.png, belief.png
-/// and speed.png (format in docs/scenarios.md).
+/// DIR/steps.csv, DIR/summary.json, DIR/replay.html (the viewer, replay_html.h) and, unless
+/// `figures` is false, DIR/trajectory.png, belief.png and speed.png (format in docs/scenarios.md).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
