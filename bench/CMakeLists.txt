@@ -5,3 +5,7 @@ add_executable(bench_planner bench_planner.cc)
 target_link_libraries(bench_planner PRIVATE ctp_io)
 target_compile_definitions(bench_planner PRIVATE CTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ctp_set_warnings(bench_planner)
+# The C++ side of bench/bench_python.py (the Python module's overhead).
+add_executable(bench_python_twin bench_python_twin.cc)
+target_link_libraries(bench_python_twin PRIVATE ctp_io)
+ctp_set_warnings(bench_python_twin)
