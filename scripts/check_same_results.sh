@@ -46,41 +46,7 @@ produce() {
 
 # compare A B: 0 when every compared file of B equals A's, timing columns aside.
 compare() {
-  /usr/bin/python3 - "$1" "$2" <<'EOF'
-import csv, pathlib, sys
-TIMING = {"planning_ms", "planning_mean_ms", "planning_p99_ms"}
-a, b = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
-
-def rows(path, key):
-    with open(path, newline="") as f:
-        r = csv.DictReader(f)
-        cols = [c for c in r.fieldnames if c not in TIMING]
-        data = [tuple(row[c] for c in cols) for row in r]
-    if key:
-        i = cols.index(key)
-        data.sort(key=lambda t: int(t[i]))
-    return cols, data
-
-files = sorted(p.relative_to(a) for p in a.rglob("*.csv") if p.name in ("episodes.csv", "steps.csv"))
-bad = 0
-for rel in files:
-    key = "episode" if rel.name == "episodes.csv" else None
-    if not (b / rel).exists():
-        print(f"check: {rel}: missing in {b}"); bad += 1; continue
-    ca, ra = rows(a / rel, key)
-    cb, rb = rows(b / rel, key)
-    if ca != cb:
-        print(f"check: {rel}: columns differ: {ca} / {cb}"); bad += 1; continue
-    diff = [i for i, (x, y) in enumerate(zip(ra, rb)) if x != y]
-    if len(ra) != len(rb) or diff:
-        first = diff[0] if diff else min(len(ra), len(rb))
-        print(f"check: {rel}: {len(ra)} / {len(rb)} rows, {len(diff)} differ; first at row {first + 1}")
-        bad += 1
-    else:
-        print(f"check: {rel}: {len(ra)} rows identical")
-print(f"check: {len(files) - bad} of {len(files)} files identical")
-sys.exit(1 if bad or not files else 0)
-EOF
+  /usr/bin/python3 "$root/scripts/compare_results.py" "$1" "$2"
 }
 
 case "${1:-}" in

@@ -8,3 +8,12 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 ctest --test-dir "build/$config" --output-on-failure -j "${CTP_JOBS:-$(nproc)}"
+# A sharded sweep on a real single-node Slurm, merged, equal to a one-machine run (as root: slurmd
+# starts the jobs; about a minute on 2 cores; CTP_SKIP_SLURM=1 skips it).
+if [ "$config" = release ] && [ "${CTP_SKIP_SLURM:-0}" != "1" ]; then
+  if [ "$(id -u)" -eq 0 ]; then
+    bash scripts/slurm/check_local_cluster.sh build/release/ctp
+  else
+    echo "run_tests: the Slurm check skipped: it starts slurmctld and slurmd, which needs root"
+  fi
+fi

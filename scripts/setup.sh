@@ -13,7 +13,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libpugixml-dev libgeographiclib-dev libcairo2-dev fonts-dejavu-core python3
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest
-  doxygen chromium
+  doxygen chromium slurm-wlm munge
 )
 
 [ "${CTP_SKIP_APT:-0}" = "1" ] || bash scripts/apt_install.sh "${PACKAGES[@]}"
