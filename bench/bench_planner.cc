@@ -112,7 +112,7 @@ void agreement(const eval::Scenario& base, const std::vector<double>& budgets, d
     extra.push_back(std::make_unique<leftturn::Planner>(x, q));
   }
   ceiling.k = ceiling_k;
-  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, leftturn::speed_limits(pp.model));
+  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, leftturn::ego_limits(pp.model));
   while (world.outcome() == sim::Outcome::running) {
     const scene::Perception in = world.perceive();
     const leftturn::PlannerDecision ref = reference.step(in, {0, ref_ms});
@@ -260,7 +260,7 @@ int run(int argc, char** argv) {
         leftturn::PlannerParams pp = s.planner;
         pp.seed = seed;
         leftturn::Planner planner(x, pp);
-        sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::speed_limits(pp.model));
+        sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::ego_limits(pp.model));
         double repair_ms = 0.0;
         std::uint64_t checked = 0, revised = 0, truncated = 0, kept = 0;
         std::size_t seen = 0;

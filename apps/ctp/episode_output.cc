@@ -14,7 +14,7 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
                            bool figures, const nlohmann::json& extra) {
   const std::size_t nv = s.oncoming.size();
   std::string header =
-      "t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn";
+      "t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,emergency_brake";
   for (std::size_t i = 0; i < nv; ++i) {
     header += fmt::format(",o{0}_present,o{0}_x_m,o{0}_y_m,o{0}_v_mps,o{0}_intention,o{0}_p_left,o{0}_p_straight,o{0}_p_right", i);
   }
@@ -23,15 +23,27 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
     for (const sim::StepRecord& st : r.steps) {
       const scene::Decision& d = st.decision;
       const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(d.path);
-      std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{}", st.t_s,
+      std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{},{}", st.t_s,
                                      st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
                                      st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,
-                                     d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0);
+                                     d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0, d.emergency_brake ? 1 : 0);
       for (const sim::VehicleRecord& v : st.vehicles) {
         line += fmt::format(",{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.4f},{:.4f}", v.present ? 1 : 0, v.x_m, v.y_m, v.v_mps,
                             intersection::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
       }
       csv.row(line);
+    }
+  }
+  {
+    // The ego's motion at 10 Hz, with the measures comfort is judged on (sim/comfort.h).
+    CsvFile csv(dir / "trajectory.csv",
+                "t_s,x_m,y_m,heading_rad,v_mps,lon_accel_mps2,lat_accel_mps2,lon_jerk_mps3,jerk_mps3,yaw_rate_rps,yaw_accel_rps2");
+    const sim::ComfortSeries cs = sim::comfort_series(r.trajectory, sim::World::kSample_s);
+    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+      const sim::MotionSample& ms = r.trajectory[i];
+      csv.row(fmt::format("{:.2f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f}", ms.t_s, ms.x_m, ms.y_m,
+                          ms.heading_rad, ms.v_mps, ms.lon_accel_mps2, ms.lat_accel_mps2, cs.lon_jerk_mps3[i], cs.jerk_mps3[i],
+                          cs.yaw_rate_rps[i], cs.yaw_accel_rps2[i]));
     }
   }
   nlohmann::json j;
@@ -45,8 +57,25 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
   j["min_ttc_s"] = maybe(m.min_ttc_s);
   j["closer_than_safe_distance"] = m.too_close;
   j["path"] = m.path_name;
-  j["hardest_braking_mps2"] = m.hardest_braking_mps2;
-  j["max_jerk_mps3"] = m.max_jerk_mps3;
+  const sim::ComfortReport& c = m.comfort;
+  const sim::ComfortBounds bounds;
+  j["comfort"] = {{"comfortable", c.comfortable},
+                  {"first_violation", c.first_violation},
+                  {"lon_accel_min_mps2", c.min_lon_accel_mps2},
+                  {"lon_accel_max_mps2", c.max_lon_accel_mps2},
+                  {"lat_accel_max_mps2", c.max_abs_lat_accel_mps2},
+                  {"lon_jerk_max_mps3", c.max_abs_lon_jerk_mps3},
+                  {"jerk_max_mps3", c.max_abs_jerk_mps3},
+                  {"yaw_rate_max_rps", c.max_abs_yaw_rate_rps},
+                  {"yaw_accel_max_rps2", c.max_abs_yaw_accel_rps2},
+                  {"bounds",
+                   {{"lon_accel_mps2", {bounds.min_lon_accel_mps2, bounds.max_lon_accel_mps2}},
+                    {"lat_accel_mps2", bounds.max_abs_lat_accel_mps2},
+                    {"lon_jerk_mps3", bounds.max_abs_lon_jerk_mps3},
+                    {"jerk_mps3", bounds.max_abs_jerk_mps3},
+                    {"yaw_rate_rps", bounds.max_abs_yaw_rate_rps},
+                    {"yaw_accel_rps2", bounds.max_abs_yaw_accel_rps2}}}};
+  j["emergency_brakes"] = m.emergency_brakes;
   j["max_lateral_accel_mps2"] = r.max_lateral_accel_mps2;
   j["planning_mean_ms"] = m.planning_mean_ms;
   j["planning_p99_ms"] = m.planning_p99_ms;
@@ -65,7 +94,7 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
 }
 
 std::string episode_files_line(const std::filesystem::path& dir, bool figures) {
-  return "wrote " + dir.string() + "/{steps.csv, summary.json" + (figures ? ", trajectory.png, belief.png, speed.png" : "") + "}";
+  return "wrote " + dir.string() + "/{steps.csv, trajectory.csv, summary.json" + (figures ? ", trajectory.png, belief.png, speed.png" : "") + "}";
 }
 
 std::string episode_headline(const sim::Scenario& s, const sim::EpisodeResult& r) {

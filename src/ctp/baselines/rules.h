@@ -57,7 +57,7 @@ struct RuleParams {
 /// defines conflict regions, the speed it aims for and how often it decides.
 struct RuleEgo {
   scene::VehicleSize size{};
-  scene::SpeedLimits limits{};
+  scene::EgoLimits limits{};
   double conflict_clearance_m = 1.3;
   double v_ref_mps = 7.0;
   double step_s = 0.5;

@@ -59,6 +59,12 @@ struct Cell {
     return v;
   }
   bool flag() const { return count(1) == 1; }
+  double any_number() const {
+    double v = 0.0;
+    const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || res.ec != std::errc() || res.ptr != text.data() + text.size() || !std::isfinite(v)) fail("a finite number");
+    return v;
+  }
   std::optional<double> maybe() const { return text.empty() ? std::nullopt : std::optional<double>(number()); }
 };
 
@@ -102,10 +108,26 @@ constexpr Column kColumns[] = {
     {"too_close", [](const EpisodeRow& r) { return std::string(r.metrics.too_close ? "1" : "0"); },
      [](EpisodeRow& r, const Cell& c) { r.metrics.too_close = c.flag(); }},
     {"path", [](const EpisodeRow& r) { return r.metrics.path_name; }, [](EpisodeRow& r, const Cell& c) { r.metrics.path_name = c.text; }},
-    {"hardest_braking_mps2", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.hardest_braking_mps2); },
-     [](EpisodeRow& r, const Cell& c) { r.metrics.hardest_braking_mps2 = c.number(); }},
-    {"max_jerk_mps3", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.max_jerk_mps3); },
-     [](EpisodeRow& r, const Cell& c) { r.metrics.max_jerk_mps3 = c.number(); }},
+    {"comfortable", [](const EpisodeRow& r) { return std::string(r.metrics.comfort.comfortable ? "1" : "0"); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.comfortable = c.flag(); }},
+    {"comfort_violation", [](const EpisodeRow& r) { return r.metrics.comfort.first_violation; },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.first_violation = c.text; }},
+    {"lon_accel_min_mps2", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.min_lon_accel_mps2); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.min_lon_accel_mps2 = c.any_number(); }},
+    {"lon_accel_max_mps2", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.max_lon_accel_mps2); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_lon_accel_mps2 = c.any_number(); }},
+    {"lat_accel_max_mps2", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.max_abs_lat_accel_mps2); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_abs_lat_accel_mps2 = c.number(); }},
+    {"lon_jerk_max_mps3", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.max_abs_lon_jerk_mps3); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_abs_lon_jerk_mps3 = c.number(); }},
+    {"jerk_max_mps3", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.max_abs_jerk_mps3); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_abs_jerk_mps3 = c.number(); }},
+    {"yaw_rate_max_rps", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.max_abs_yaw_rate_rps); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_abs_yaw_rate_rps = c.number(); }},
+    {"yaw_accel_max_rps2", [](const EpisodeRow& r) { return fmt::format("{:.3f}", r.metrics.comfort.max_abs_yaw_accel_rps2); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_abs_yaw_accel_rps2 = c.number(); }},
+    {"emergency_brakes", [](const EpisodeRow& r) { return std::to_string(r.metrics.emergency_brakes); },
+     [](EpisodeRow& r, const Cell& c) { r.metrics.emergency_brakes = static_cast<int>(c.count(100000)); }},
     {"planning_mean_ms", [](const EpisodeRow& r) { return fmt::format("{:.4f}", r.metrics.planning_mean_ms); },
      [](EpisodeRow& r, const Cell& c) { r.metrics.planning_mean_ms = c.number(); }},
     {"planning_p99_ms", [](const EpisodeRow& r) { return fmt::format("{:.4f}", r.metrics.planning_p99_ms); },

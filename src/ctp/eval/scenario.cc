@@ -12,7 +12,7 @@ leftturn::PlannerParams planner_params(const Scenario& s) {
   return p;
 }
 
-sim::EgoControl ego_control(const leftturn::PlannerParams& p) { return {p.paths, leftturn::speed_limits(p.model), p.model.step_s}; }
+sim::EgoControl ego_control(const leftturn::PlannerParams& p) { return {p.paths, leftturn::ego_limits(p.model), p.model.step_s}; }
 
 sim::EpisodeResult run_scenario(const Scenario& s) {
   leftturn::PomdpAgent agent(intersection::Intersection{s.intersection}, planner_params(s), s.budget);

@@ -74,7 +74,7 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
     s.kind = rs.front()->kind;
     s.oracle = name == oracle;
     s.episodes = rs.size();
-    std::size_t g = 0, c = 0, t = 0, close = 0;
+    std::size_t g = 0, c = 0, t = 0, close = 0, comfy = 0;
     std::vector<double> ttp, regret, mine, theirs, brake, jerk, pmean, p99;
     s.min_distance_m = std::numeric_limits<double>::infinity();
     for (const EpisodeRow* r : rs) {
@@ -92,8 +92,10 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
         }
       }
       s.min_distance_m = std::min(s.min_distance_m, r->metrics.min_distance_m.value_or(1e3));
-      brake.push_back(r->metrics.hardest_braking_mps2);
-      jerk.push_back(r->metrics.max_jerk_mps3);
+      brake.push_back(-r->metrics.comfort.min_lon_accel_mps2);
+      jerk.push_back(r->metrics.comfort.max_abs_lon_jerk_mps3);
+      comfy += r->metrics.comfort.comfortable ? 1 : 0;
+      s.emergency_brakes += static_cast<std::size_t>(r->metrics.emergency_brakes);
       pmean.push_back(r->metrics.planning_mean_ms);
       p99.push_back(r->metrics.planning_p99_ms);
     }
@@ -101,6 +103,7 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
     s.collision = rate_of(c, rs.size());
     s.timeout = rate_of(t, rs.size());
     s.too_close = rate_of(close, rs.size());
+    s.comfortable = rate_of(comfy, rs.size());
     s.passed = ttp.size();
     if (!ttp.empty()) {
       const MeanCi m = mean_ci(ttp);
@@ -118,7 +121,7 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
       s.regret_ratio = mean_ci(mine).mean / mean_ci(theirs).mean - 1.0;
     }
     s.hardest_braking_p90_mps2 = percentile(brake, 0.9);
-    s.max_jerk_p90_mps3 = percentile(jerk, 0.9);
+    s.lon_jerk_p90_mps3 = percentile(jerk, 0.9);
     s.planning_mean_ms = mean_ci(pmean).mean;
     s.planning_p99_ms = percentile(p99, 0.99);
     out.push_back(s);
@@ -136,8 +139,8 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
   std::string out =
       "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
       "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"
-      "regret_mean_s,regret_lo_s,regret_hi_s,regret_ratio,min_distance_m,hardest_braking_p90_mps2,max_jerk_p90_mps3,"
-      "planning_mean_ms,planning_p99_ms\n";
+      "regret_mean_s,regret_lo_s,regret_hi_s,regret_ratio,min_distance_m,comfortable_rate,comfortable_lo,comfortable_hi,"
+      "hardest_braking_p90_mps2,lon_jerk_p90_mps3,emergency_brakes,planning_mean_ms,planning_p99_ms\n";
   for (const PlannerSummary& s : ss) {
     out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},", s.planner,
                        s.kind, s.oracle ? 1 : 0, s.episodes, s.goal.rate, s.goal.ci.lo, s.goal.ci.hi, s.collision.rate,
@@ -149,10 +152,11 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
     } else {
       out += ",,,,,,";
     }
-    out += fmt::format("{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", s.paired, num_or_empty(s.regret_mean_s, 3),
-                       s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->lo) : "",
+    out += fmt::format("{},{},{},{},{},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{:.3f},{:.3f}\n", s.paired,
+                       num_or_empty(s.regret_mean_s, 3), s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->lo) : "",
                        s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->hi) : "", num_or_empty(s.regret_ratio, 4),
-                       s.min_distance_m, s.hardest_braking_p90_mps2, s.max_jerk_p90_mps3, s.planning_mean_ms,
+                       s.min_distance_m, s.comfortable.rate, s.comfortable.ci.lo, s.comfortable.ci.hi,
+                       s.hardest_braking_p90_mps2, s.lon_jerk_p90_mps3, s.emergency_brakes, s.planning_mean_ms,
                        s.planning_p99_ms);
   }
   return out;
@@ -167,8 +171,8 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
   out += ". Rates with Wilson 95% intervals; time to pass (TTP) over the episodes that reached the goal, mean with a "
          "95% interval; regret: TTP minus the oracle's on the scenarios both passed.\n\n";
   out += "| planner | episodes | success % | collision % | timeout % | TTP mean s [95% CI] | TTP p10 / p50 / p90 s | "
-         "regret vs oracle s (%) | min distance m | braking p90 m/s² | planning mean / p99 ms |\n";
-  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "regret vs oracle s (%) | min distance m | comfortable % | braking p90 m/s² | emergency brakes | planning mean / p99 ms |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   auto pct = [](const Rate& r) {
     return fmt::format("{:.1f} [{:.1f}, {:.1f}]", 100 * r.rate, 100 * r.ci.lo, 100 * r.ci.hi);
   };
@@ -178,21 +182,25 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
     std::string reg = s.oracle ? "(reference)"
                       : s.regret_mean_s ? fmt::format("{:+.2f} ({:+.1f}%)", *s.regret_mean_s, 100 * s.regret_ratio.value_or(0.0))
                                         : "–";
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n", s.planner,
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {} | {:.2f} / {:.2f} |\n", s.planner,
                        s.episodes, pct(s.goal), pct(s.collision), pct(s.timeout), ttp, perc, reg, s.min_distance_m,
-                       s.hardest_braking_p90_mps2, s.planning_mean_ms, s.planning_p99_ms);
+                       pct(s.comfortable), s.hardest_braking_p90_mps2, s.emergency_brakes, s.planning_mean_ms,
+                       s.planning_p99_ms);
   }
   // Where a planner falls short of the targets (docs/evaluation.md).
   std::string notes;
   for (const PlannerSummary& s : ss) {
     if (s.collision.count > 0) notes += fmt::format("- {}: {} collision(s) in {} episodes.\n", s.planner, s.collision.count, s.episodes);
     if (s.goal.rate < 0.99) notes += fmt::format("- {}: success {:.1f}% is below 99%.\n", s.planner, 100 * s.goal.rate);
+    if (s.comfortable.rate < 0.95) {
+      notes += fmt::format("- {}: {:.1f}% of the episodes within every comfort bound (below 95%).\n", s.planner, 100 * s.comfortable.rate);
+    }
     if (s.regret_ratio && *s.regret_ratio > 0.15 && !s.oracle) {
       notes += fmt::format("- {}: time to pass {:.1f}% above the oracle's on {} paired scenarios (more than 15%).\n",
                            s.planner, 100 * *s.regret_ratio, s.paired);
     }
   }
-  if (!notes.empty()) out += "\nShort of the targets (zero collisions, success above 99%, TTP within 15% of the oracle):\n\n" + notes;
+  if (!notes.empty()) out += "\nShort of the targets (zero collisions, success above 99%, 95% comfortable, TTP within 15% of the oracle):\n\n" + notes;
   return out;
 }
 

@@ -40,8 +40,10 @@ struct PlannerSummary {
   std::optional<Interval> regret_ci;
   std::optional<double> regret_ratio;  ///< mean ttp / oracle's mean ttp - 1 on the pairs
   double min_distance_m = 0.0;         ///< smallest over the episodes
-  double hardest_braking_p90_mps2 = 0.0;
-  double max_jerk_p90_mps3 = 0.0;
+  Rate comfortable;                    ///< episodes whose motion kept every nuPlan comfort bound
+  double hardest_braking_p90_mps2 = 0.0;  ///< of the episodes' strongest deceleration (from the motion)
+  double lon_jerk_p90_mps3 = 0.0;      ///< of the episodes' largest longitudinal jerk
+  std::size_t emergency_brakes = 0;    ///< decisions that braked at the physical limit
   double planning_mean_ms = 0.0;       ///< mean of the episodes' means
   double planning_p99_ms = 0.0;        ///< 99th percentile of the episodes' 99th percentiles
 };

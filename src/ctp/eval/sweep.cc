@@ -126,7 +126,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
 }
 
 baselines::RuleEgo rule_ego(const leftturn::PlannerParams& pp) {
-  return {pp.ego_size, leftturn::speed_limits(pp.model), pp.model.safe_distance_m + 0.3, pp.model.v_ref_mps, pp.model.step_s};
+  return {pp.ego_size, leftturn::ego_limits(pp.model), pp.model.safe_distance_m + 0.3, pp.model.v_ref_mps, pp.model.step_s};
 }
 
 std::unique_ptr<scene::Agent> make_agent(const PlannerSpec& p, const Scenario& s) {

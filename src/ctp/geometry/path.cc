@@ -147,6 +147,20 @@ PathBuilder& PathBuilder::arc(double radius_m, double sweep_rad) {
   return *this;
 }
 
+PathBuilder& PathBuilder::spiral(double length_m, double from_1pm, double to_1pm, int pieces) {
+  if (!(length_m > 0.0) || pieces < 1) return *this;
+  const double piece = length_m / pieces;
+  for (int i = 0; i < pieces; ++i) {
+    const double k = from_1pm + (to_1pm - from_1pm) * (i + 0.5) / pieces;
+    if (std::abs(k) < 1e-12) {
+      line(piece);
+    } else {
+      arc(1.0 / std::abs(k), k * piece);
+    }
+  }
+  return *this;
+}
+
 Path PathBuilder::build() const { return Path(segments_); }
 
 }  // namespace ctp::geometry

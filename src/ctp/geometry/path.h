@@ -86,6 +86,10 @@ class PathBuilder {
   PathBuilder& line(double length_m);
   /// Signed sweep: positive turns left.
   PathBuilder& arc(double radius_m, double sweep_rad);
+  /// A transition whose signed curvature goes from `from_1pm` to `to_1pm` over `length_m` (a
+  /// clothoid, as roads join lines and arcs), made of `pieces` arcs of equal length whose
+  /// curvatures step evenly between the two (each the clothoid's at the middle of its piece).
+  PathBuilder& spiral(double length_m, double from_1pm, double to_1pm, int pieces = 8);
   const Pose2& current() const { return current_; }
   /// Throws GeometryError if no segment was added.
   Path build() const;

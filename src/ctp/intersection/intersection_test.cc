@@ -31,8 +31,14 @@ void expect_on_lane_heading_along(const geometry::Path& p, const geometry::Pose2
   EXPECT_NEAR(geometry::unit(lane.heading_rad).cross(end.position - lane.position), 0.0, 1e-9);
 }
 
+/// `s` with the paper's paths (line, quarter circle, line: no clothoid transitions).
+IntersectionSpec paper_paths(IntersectionSpec s) {
+  s.paths.transition_m = 0.0;
+  return s;
+}
+
 TEST(Intersection, DefaultSymmetricGeometry) {
-  const Intersection x{IntersectionSpec{}};
+  const Intersection x{paper_paths(IntersectionSpec{})};
   for (Arm a : kArms) {
     EXPECT_DOUBLE_EQ(x.crossing_edge_m(a), 7.0);
     EXPECT_DOUBLE_EQ(x.stop_line_m(a), 11.0);
@@ -52,7 +58,7 @@ TEST(Intersection, DefaultSymmetricGeometry) {
 }
 
 TEST(Intersection, AsymmetricLFollowsTheApproachAndTheTargetLane) {
-  const Intersection x{asymmetric_spec()};
+  const Intersection x{paper_paths(asymmetric_spec())};
   // South stop line: the crossing road's south edge is the east arm's 2 outbound lanes (6.5 m)
   // or the west arm's 1 inbound lane (3.75 m): 6.5 + 4 = 10.5 m.
   EXPECT_DOUBLE_EQ(x.crossing_edge_m(Arm::south), 6.5);

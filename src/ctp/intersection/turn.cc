@@ -80,6 +80,68 @@ CriticalZone critical_zone(const TurnSpec& turn) {
   return z;
 }
 
+namespace {
+
+/// A turn of signed angle `theta` through an arc of radius `radius_m`, entered and left through
+/// clothoid transitions of `transition_m` (none for 0): each transition turns the heading by
+/// transition_m / (2 radius), the arc the rest.
+void add_turn(PathBuilder& b, double radius_m, double theta, double transition_m) {
+  const double sign = theta >= 0.0 ? 1.0 : -1.0;
+  const double k = sign / radius_m;
+  b.spiral(transition_m, 0.0, k);
+  b.arc(radius_m, theta - sign * transition_m / radius_m);
+  b.spiral(transition_m, k, 0.0);
+}
+
+/// The tangent length of that turn: from its start to where its exit tangent meets the entry line.
+double turn_tangent_m(double radius_m, double theta, double transition_m) {
+  PathBuilder b(Pose2{{0.0, 0.0}, 0.0});
+  add_turn(b, radius_m, theta, transition_m);
+  const Pose2 end = b.current();
+  const auto [t, u] = line_meet({0.0, 0.0}, 0.0, end.position, end.heading_rad);
+  (void)u;
+  return t;
+}
+
+/// The arc radius whose turn, with its transitions, has tangent length `tangent_m` (as the paper's
+/// plain arc of radius tangent / tan(theta / 2) has): the turn starts at the CTP and ends on the
+/// target lane. Throws GeometryError when even the sharpest arc (no arc between the transitions)
+/// needs more room.
+double transition_radius(double theta, double tangent_m, double transition_m, const std::string& name) {
+  double lo = transition_m / std::abs(theta);  // the transitions alone make the turn
+  if (turn_tangent_m(lo, theta, transition_m) > tangent_m) {
+    throw GeometryError(name + ": the turn's clothoid transitions (paths.transition_m = " + fmt_num(transition_m) +
+                        " m) need " + fmt_num(turn_tangent_m(lo, theta, transition_m)) + " m before the corner, and it has " +
+                        fmt_num(tangent_m) + " m; use shorter transitions or a smaller critical ratio");
+  }
+  double hi = std::max(2.0 * lo, 2.0 * tangent_m / std::tan(std::abs(theta) / 2.0));
+  for (int i = 0; i < 100 && hi - lo > 1e-10; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (turn_tangent_m(mid, theta, transition_m) < tangent_m ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// The transition of a turn with tangent length `tangent_m`: paths.transition_m, at most a third of
+/// the tangent length, and shortened as far as needed for the arc between the transitions to keep
+/// paths.min_turn_radius_m (a transition tightens the arc: the turn must still start at its CTP
+/// and end on the target lane); 0 if even the plain arc is too tight (the caller reports it).
+double transition_length(double theta, double tangent_m, const PathParams& params) {
+  double hi = std::min(params.transition_m, tangent_m / 3.0);
+  if (!(hi > 0.0)) return 0.0;
+  const auto radius_with = [&](double lc) { return transition_radius(theta, tangent_m, lc, ""); };
+  if (radius_with(hi) >= params.min_turn_radius_m) return hi;
+  if (tangent_m / std::tan(std::abs(theta) / 2.0) < params.min_turn_radius_m) return 0.0;
+  double lo = 0.0;
+  for (int i = 0; i < 60 && hi - lo > 1e-6; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (radius_with(mid) >= params.min_turn_radius_m ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
 TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
   params.validate();
   TurnPaths out;
@@ -94,7 +156,8 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
   const double corner_to_goal = (out.goal - z.C).dot(h1);
 
   auto make = [&](double straight_m, double tangent_m, const std::string& name) {
-    const double radius = tangent_m / tan_half;
+    const double transition = transition_length(theta, tangent_m, params);
+    const double radius = transition > 0.0 ? transition_radius(theta, tangent_m, transition, name) : tangent_m / tan_half;
     if (radius < params.min_turn_radius_m) {
       throw GeometryError(name + ": radius " + fmt_num(radius) + " m is below paths.min_turn_radius_m = " +
                           fmt_num(params.min_turn_radius_m) + " m; use a smaller critical ratio or a larger intersection");
@@ -105,8 +168,10 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
                           " m past the goal on the target lane; the path cannot reach the goal lane (increase "
                           "paths.goal_beyond_exit_m or the critical ratio)");
     }
-    return std::pair{PathBuilder(turn.start).line(straight_m).arc(radius, theta).line(std::max(rest, 0.0)).build(),
-                     radius};
+    PathBuilder b(turn.start);
+    b.line(straight_m);
+    add_turn(b, radius, theta, transition);
+    return std::pair{b.line(std::max(rest, 0.0)).build(), radius};
   };
 
   for (std::size_t i = 0; i < params.ratios.size(); ++i) {

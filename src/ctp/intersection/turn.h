@@ -31,6 +31,11 @@ struct PathParams {
   double min_turn_radius_m = 4.5;              ///< smallest radius the ego's path may have
   double goal_beyond_exit_m = 10.0;            ///< goal: this far past E along the target lane
   double conflict_distance_m = 3.2;            ///< two paths conflict where they come closer than this
+  /// Each arc of the ego's paths is entered and left through a transition of this length (at most
+  /// a third of the turn's tangent length) whose curvature changes linearly (a clothoid, in 8
+  /// arcs): a driver turns the wheel gradually, and a curvature step would jolt the yaw (nuPlan's
+  /// yaw acceleration and jerk bounds). 0: the paper's line, arc, line.
+  double transition_m = 3.0;
 
   template <typename V>
   void describe(V& v) {
@@ -42,6 +47,9 @@ struct PathParams {
                                  .range = params::between(0.0, 1000.0)});
     v.field(conflict_distance_m, {.name = "conflict_distance_m", .unit = "m", .doc = "two paths conflict where they come closer than this",
                                   .range = params::above_to(0.0, 100.0)});
+    v.field(transition_m, {.name = "transition_m", .unit = "m",
+                           .doc = "clothoid transitions of this length (at most a third of a turn's tangent length) into and out of each arc of the ego's paths (0: the paper's line, arc, line)",
+                           .range = params::between(0.0, 20.0)});
   }
   /// Ratios strictly increasing.
   void check_relations(const std::string& where) const;

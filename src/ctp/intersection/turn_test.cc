@@ -34,8 +34,15 @@ TEST(CriticalZone, SquareTurnPointsAndL) {
   EXPECT_EQ(z.polygon.size(), 5U);
 }
 
+/// The paper's geometry: line, quarter circle, line (no clothoid transitions).
+PathParams paper_paths() {
+  PathParams p;
+  p.transition_m = 0.0;
+  return p;
+}
+
 TEST(TurnPaths, PaperDistancesAndRadii) {
-  const TurnPaths tp = build_turn_paths(square_turn(), PathParams{});
+  const TurnPaths tp = build_turn_paths(square_turn(), paper_paths());
   ASSERT_EQ(tp.ctps.size(), 3U);
   const double L = 12.75;
   const double c[3] = {0.2, 0.4, 0.6};
@@ -56,6 +63,32 @@ TEST(TurnPaths, PaperDistancesAndRadii) {
   }
   EXPECT_NEAR(tp.baseline_radius_m, L, 1e-9);
   EXPECT_NEAR(tp.baseline.segments().front().radius_m(), L, 1e-9);
+  expect_ends_on_target_lane(tp.baseline, square_turn(), tp.goal);
+}
+
+// With transitions every path still starts turning at its CTP and ends on the target lane, its
+// curvature steps by an eighth of the arc's at most (a clothoid in 8 arcs), and its arc keeps the
+// minimum radius: the transitions shorten where that needs it.
+TEST(TurnPaths, ClothoidTransitionsKeepTheCtpTheTargetLaneAndTheMinimumRadius) {
+  const PathParams params;  // transition_m 3 m
+  const TurnPaths tp = build_turn_paths(square_turn(), params);
+  const TurnPaths paper = build_turn_paths(square_turn(), paper_paths());
+  for (std::size_t i = 0; i < tp.candidates.size(); ++i) {
+    const geometry::Path& p = tp.candidates[i];
+    expect_ends_on_target_lane(p, square_turn(), tp.goal);
+    EXPECT_NEAR(p.segments()[0].length_m(), tp.ctps[i].distance_m, 1e-9);  // straight up to the CTP
+    EXPECT_TRUE(p.segments()[0].is_line());
+    EXPECT_GT(p.segments().size(), 3U);
+    EXPECT_LT(tp.ctps[i].radius_m, paper.ctps[i].radius_m);
+    EXPECT_GE(tp.ctps[i].radius_m, params.min_turn_radius_m - 1e-6);
+    double last_k = 0.0, max_k = 0.0;
+    for (const geometry::Segment& seg : p.segments()) {
+      EXPECT_LE(std::abs(seg.curvature_1pm() - last_k), 1.0 / (8.0 * tp.ctps[i].radius_m) + 1e-9);
+      last_k = seg.curvature_1pm();
+      max_k = std::max(max_k, std::abs(last_k));
+    }
+    EXPECT_NEAR(max_k, 1.0 / tp.ctps[i].radius_m, 1e-9);
+  }
   expect_ends_on_target_lane(tp.baseline, square_turn(), tp.goal);
 }
 

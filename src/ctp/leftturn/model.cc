@@ -53,7 +53,12 @@ Model::Model(const scene::Scene& scene, ModelParams params, const RootBelief* be
 
 ActionParts Model::decode(pomdp::Action a) const {
   const auto na = static_cast<pomdp::Action>(params_.num_accels());
-  return {params_.accelerations_mps2[a % na], a >= na};
+  if (a == 2 * na) return {-params_.emergency_brake_mps2, false, true};
+  return {params_.accelerations_mps2[a % na], a >= na, false};
+}
+
+pomdp::Action Model::emergency_action() const {
+  return params_.emergency_brake_mps2 > 0.0 ? static_cast<pomdp::Action>(2 * params_.num_accels()) : pomdp::kNoAction;
 }
 
 pomdp::Action Model::encode(int accel_index, bool turn) const {
@@ -119,6 +124,7 @@ State Model::sample_initial(pomdp::Rng& rng) const {
   s.path = scene_->num_paths() == 1 ? std::int8_t{0} : b.path;
   s.n_others = b.n_others;
   s.step = static_cast<std::uint16_t>(b.step);
+  s.ego_a_mps2 = static_cast<float>(b.ego_a_mps2);
   s.id = static_cast<std::uint32_t>(rng() >> 32U);
   for (int i = 0; i < b.n_others; ++i) {
     const auto& v = b.others[static_cast<std::size_t>(i)];
@@ -135,18 +141,26 @@ void Model::generate_particles(std::span<const State> /*parent*/, pomdp::Action 
   for (std::size_t i = 0; i < count; ++i) out.push_back(sample_initial(rng));
 }
 
+scene::LonMotion Model::ego_ramp(const State& s, const ActionParts& act, int path, double tau_s) const {
+  // The envelope caps a command over the whole step (an emergency stop is not held back by it).
+  const double command = act.emergency ? act.accel_mps2
+                                       : scene_->effective_accel(path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, params_.step_s,
+                                                                 params_.accelerations_mps2.front());
+  const double jerk = act.emergency ? params_.emergency_jerk_mps3 : params_.jerk_mps3;
+  return scene::ramp_motion({s.ego_v_mps, s.ego_a_mps2}, command, jerk, tau_s, params_.max_speed_mps);
+}
+
 Model::EgoMotion Model::ego_motion(const State& s, pomdp::Action a) const {
   const ActionParts act = decode(a);
   const int path = s.path < 0 && act.turn ? commit_path(s.ego_s_m) : s.path;
-  const double dt = params_.step_s;
-  const double acc = scene_->effective_accel(path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, dt,
-                                             params_.accelerations_mps2.front());
-  return {travel(s.ego_v_mps, acc, dt, params_.max_speed_mps), speed_after(s.ego_v_mps, acc, dt, params_.max_speed_mps)};
+  const scene::LonMotion m = ego_ramp(s, act, path, params_.step_s);
+  return {m.ds_m, m.end.v_mps, m.end.a_mps2};
 }
 
 pomdp::Action Model::canonical_action(const State& s, pomdp::Action a) const {
   const int na = params_.num_accels();
   const ActionParts parts = decode(a);
+  if (parts.emergency) return a;
   const bool turn = parts.turn && s.path < 0 && scene_->num_paths() > 1;
   const EgoMotion m = ego_motion(s, a);
   const double achieved = (m.v_mps - s.ego_v_mps) / params_.step_s;
@@ -242,17 +256,15 @@ OtherMotion OtherMotion::speeding(const State& s, double accel_mps2, double gain
 State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion) const {
   State n = s;
   if (s.status != Status::running) return n;
-  ActionParts act = decode(a);
+  const ActionParts act = decode(a);
   if (n.path < 0 && act.turn) n.path = static_cast<std::int8_t>(commit_path(s.ego_s_m));
   const double dt = params_.step_s;
-  act.accel_mps2 = scene_->effective_accel(n.path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, dt,
-                                           params_.accelerations_mps2.front());
-  const double vmax = params_.max_speed_mps;
+  const int ramp_path = n.path;
   const int last = scene_->num_paths() - 1;
   const int k_sub = params_.collision_substeps;
   for (int k = 1; k <= k_sub; ++k) {
     const double tau = dt * k / k_sub;
-    n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, tau, vmax);
+    n.ego_s_m = s.ego_s_m + ego_ramp(s, act, ramp_path, tau).ds_m;
     if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
@@ -266,7 +278,7 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
   }
   if (n.status == Status::collision) {
     // Finish the step's motion so that the state is the one at the end of the step.
-    n.ego_s_m = s.ego_s_m + travel(s.ego_v_mps, act.accel_mps2, dt, vmax);
+    n.ego_s_m = s.ego_s_m + ego_ramp(s, act, ramp_path, dt).ds_m;
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
       const double d = motion != nullptr ? moved_travel(o.v_mps, dt, motion->accel_mps2, motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * dt;
@@ -283,7 +295,9 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
           static_cast<float>(acc < 0.0 ? std::max(limit, v + acc * dt) : std::min(limit, v + acc * dt));
     }
   }
-  n.ego_v_mps = speed_after(s.ego_v_mps, act.accel_mps2, dt, vmax);
+  const scene::LonMotion end = ego_ramp(s, act, ramp_path, dt);
+  n.ego_v_mps = end.end.v_mps;
+  n.ego_a_mps2 = static_cast<float>(end.end.a_mps2);
   n.step = static_cast<std::uint16_t>(s.step + 1);
   if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
   if (n.status == Status::running && n.path >= 0 && n.ego_s_m >= scene_->ego_path(n.path).goal_s_m) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ctp/common/params.h"
+#include "ctp/scene/kinematics.h"
 #include "ctp/scene/scene.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
@@ -47,7 +48,7 @@ struct RewardParams {
 struct ModelParams {
   double step_s = 0.5;                    ///< decision period (2 Hz, as in the authors' later work)
   double discount = 0.98;                 ///< per step
-  std::vector<double> accelerations_mps2{-4, -3, -2, -1, 0, 1, 2, 3, 4};
+  std::vector<double> accelerations_mps2{-4, -3, -2, -1, 0, 1, 2};
   double v_ref_mps = 7.0;                 ///< desired speed through the turn
   double max_speed_mps = 14.0;
   double lateral_accel_max_mps2 = 3.5;    ///< comfortable lateral acceleration on the arcs
@@ -59,6 +60,12 @@ struct ModelParams {
   double obs_noise_mps = 0.0;
   int heuristic_steps = 24;               ///< look-ahead of the leaf heuristic (steps)
   double stop_margin_m = 1.0;             ///< the yielding policy stops this far before a conflict region
+  double jerk_mps3 = 4.0;                 ///< the ego's controller moves its acceleration at this jerk (0: at once)
+  double emergency_brake_mps2 = 8.0;      ///< braking at the physical limit when no comfortable action is safe (0: none)
+  double emergency_jerk_mps3 = 40.0;
+  double yaw_rate_max_rps = 0.85;         ///< the speed envelope keeps these in the turns (0: not)
+  double yaw_accel_max_rps2 = 1.6;
+  double lateral_jerk_max_mps3 = 7.0;
   RewardParams reward{};
 
   int num_accels() const { return static_cast<int>(accelerations_mps2.size()); }
@@ -84,6 +91,20 @@ struct ModelParams {
     v.field(obs_noise_mps, {.name = "obs_noise_mps", .unit = "m/s", .doc = "observation noise of the model: speed", .range = between(0.0, 10.0)});
     v.field(heuristic_steps, {.name = "heuristic_steps", .doc = "look-ahead of the leaf heuristic and the shield's checks (steps)", .range = between(0, 400)});
     v.field(stop_margin_m, {.name = "stop_margin_m", .unit = "m", .doc = "the yielding policy stops this far before a conflict region", .range = between(0.0, 20.0)});
+    v.field(jerk_mps3, {.name = "jerk_mps3", .unit = "m/s^3",
+                        .doc = "the ego's controller moves its acceleration towards the command at this jerk (0: at once, the paper's); nuPlan's comfort bound is 4.13",
+                        .range = between(0.0, 1000.0)});
+    v.field(emergency_brake_mps2, {.name = "emergency_brake_mps2", .unit = "m/s^2",
+                                   .doc = "braking at the physical limit, taken only when no comfortable action is safe (0: none)",
+                                   .range = between(0.0, 12.0)});
+    v.field(emergency_jerk_mps3, {.name = "emergency_jerk_mps3", .unit = "m/s^3", .doc = "how fast emergency braking builds up",
+                                  .range = params::above_to(0.0, 1000.0)});
+    v.field(yaw_rate_max_rps, {.name = "yaw_rate_max_rps", .unit = "rad/s",
+                               .doc = "the speed envelope keeps the yaw rate within this (0: not); nuPlan's bound is 0.95", .range = between(0.0, 10.0)});
+    v.field(yaw_accel_max_rps2, {.name = "yaw_accel_max_rps2", .unit = "rad/s^2",
+                                 .doc = "...the yaw acceleration in a curvature transition (0: not); nuPlan's bound is 1.93", .range = between(0.0, 50.0)});
+    v.field(lateral_jerk_max_mps3, {.name = "lateral_jerk_max_mps3", .unit = "m/s^3",
+                                    .doc = "...and the lateral jerk there (0: not); nuPlan's bound on the jerk is 8.37", .range = between(0.0, 100.0)});
     v.group(reward, {.name = "reward", .doc = "reward weights"});
   }
   /// The accelerations increasing, the first a braking one.
@@ -114,6 +135,7 @@ struct State {
   Status status = Status::running;
   std::uint16_t step = 0;       ///< decision step of the episode this state is at
   std::uint32_t id = 0;         ///< particle id, kept along a history
+  float ego_a_mps2 = 0.0F;      ///< the ego's acceleration (its controller moves it at a bounded jerk)
   std::array<OtherState, scene::kMaxOthers> others{};
   bool operator==(const State&) const = default;
 };
@@ -142,6 +164,7 @@ struct RootBelief {
   int step = 0;
   double ego_s_m = 0.0;
   double ego_v_mps = 0.0;
+  double ego_a_mps2 = 0.0;
   std::int8_t path = -1;
   std::uint8_t n_others = 0;
   struct Vehicle {
@@ -170,10 +193,12 @@ struct OtherMotion {
   static OtherMotion speeding(const State& s, double accel_mps2, double gain_mps);
 };
 
-/// Action ids: accel index + num_accels * turn_flag.
+/// Action ids: accel index + num_accels * turn_flag; 2 num_accels is emergency braking (never
+/// offered to the search: the shield takes it when no comfortable action is safe).
 struct ActionParts {
   double accel_mps2 = 0.0;
   bool turn = false;
+  bool emergency = false;
 };
 
 class Model {
@@ -191,6 +216,8 @@ class Model {
   pomdp::Action encode(int accel_index, bool turn) const;
   /// The accel index whose value is nearest `accel_mps2`.
   int accel_index(double accel_mps2) const;
+  /// Braking at the physical limit (ModelParams::emergency_brake_mps2), or kNoAction without one.
+  pomdp::Action emergency_action() const;
 
   // --- pomdp::Model ---
   State sample_initial(pomdp::Rng& rng) const;
@@ -237,6 +264,7 @@ class Model {
   struct EgoMotion {
     double ds_m = 0.0;
     double v_mps = 0.0;
+    double a_mps2 = 0.0;
     bool operator==(const EgoMotion&) const = default;
   };
   EgoMotion ego_motion(const State& s, pomdp::Action a) const;
@@ -249,6 +277,9 @@ class Model {
   pomdp::Action canonical_action(const State& s, pomdp::Action a) const;
 
  private:
+  /// The ego's motion over `tau_s` of a step of `act` from `s` on `path` (the envelope's cap and
+  /// the controller's jerk applied).
+  scene::LonMotion ego_ramp(const State& s, const ActionParts& act, int path, double tau_s) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
   bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask = nullptr) const;
   OtherState vehicle_at(const State& s, int i, double t_steps) const;

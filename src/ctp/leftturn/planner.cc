@@ -44,7 +44,19 @@ void PlannerParams::check_relations(const std::string& where) const {
   }
 }
 
-scene::SpeedLimits speed_limits(const ModelParams& m) { return {m.lateral_accel_max_mps2, 3.0, m.max_speed_mps}; }
+scene::EgoLimits ego_limits(const ModelParams& m) {
+  scene::EgoLimits l;
+  l.lateral_accel_max_mps2 = m.lateral_accel_max_mps2;
+  l.brake_mps2 = 3.0;
+  l.max_speed_mps = m.max_speed_mps;
+  l.jerk_mps3 = m.jerk_mps3 > 0.0 ? m.jerk_mps3 : scene::kNoJerkLimit;
+  l.emergency_brake_mps2 = m.emergency_brake_mps2;
+  l.emergency_jerk_mps3 = m.emergency_jerk_mps3;
+  l.yaw_rate_max_rps = m.yaw_rate_max_rps;
+  l.yaw_accel_max_rps2 = m.yaw_accel_max_rps2;
+  l.lateral_jerk_max_mps3 = m.lateral_jerk_max_mps3;
+  return l;
+}
 
 struct Planner::Solver {
   std::unique_ptr<pomdp::Abt<Model>> abt;
@@ -59,7 +71,7 @@ PlannerParams validated(PlannerParams p) {
 }
 
 std::unique_ptr<scene::Scene> make_scene(const intersection::Intersection& x, const PlannerParams& p) {
-  auto s = std::make_unique<scene::Scene>(x, p.paths, p.ego_size, speed_limits(p.model), p.model.safe_distance_m + 0.3);
+  auto s = std::make_unique<scene::Scene>(x, p.paths, p.ego_size, ego_limits(p.model), p.model.safe_distance_m + 0.3);
   if (p.precompute_lanes) s->precompute_lanes();
   return s;
 }
@@ -87,6 +99,7 @@ void Planner::sync_belief(const scene::Perception& in) {
   belief_.step = step_;
   belief_.ego_s_m = in.ego_s_m;
   belief_.ego_v_mps = in.ego_v_mps;
+  belief_.ego_a_mps2 = in.ego_a_mps2;
   belief_.path = static_cast<std::int8_t>(scene_->num_paths() == 1 ? 0 : in.ego_path);
   belief_.n_others = static_cast<std::uint8_t>(filter_.size());
   for (int i = 0; i < filter_.size(); ++i) {
@@ -270,13 +283,14 @@ void Planner::record(pomdp::Action act, const scene::Perception& in, Clock::time
   shield_.executed(act, d.no_safe_action);
   const ActionParts parts = model_->decode(act);
   d.accel_mps2 = parts.accel_mps2;
+  d.emergency_brake = parts.emergency;
   d.turn = parts.turn && in.ego_path < 0 && scene_->num_paths() > 1;
   d.path = scene_->num_paths() == 1 ? 0 : (in.ego_path >= 0 ? in.ego_path : (d.turn ? model_->commit_path(in.ego_s_m) : -1));
   for (int i = 0; i < filter_.size(); ++i) {
     d.vehicle_ids.push_back(ids_[static_cast<std::size_t>(i)]);
     d.beliefs.push_back(filter_.track(i).p);
   }
-  last_action_ = model_->encode(model_->accel_index(d.accel_mps2), d.turn);
+  last_action_ = parts.emergency ? act : model_->encode(model_->accel_index(d.accel_mps2), d.turn);
   ++step_;
   d.iterations = d.stats.iterations;
   d.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -136,7 +136,7 @@ struct PlannerDecision : scene::Decision {
 };
 
 /// The ego's speed envelope implied by the model parameters (shared with the simulated ego).
-scene::SpeedLimits speed_limits(const ModelParams& m);
+scene::EgoLimits ego_limits(const ModelParams& m);
 
 class Planner {
  public:

@@ -8,9 +8,6 @@
 
 namespace ctp::leftturn {
 
-using scene::speed_after;
-using scene::travel;
-
 pomdp::Action go_action(const Model& m, const State& s) {
   const ModelParams& mp = m.params();
   const scene::Scene& sc = m.scene();
@@ -95,7 +92,7 @@ double first_stop(const Model& m, const State& s, const IntentionMask* mask) {
       // best it can do is clear the region.
       const double brake = -mp.accelerations_mps2.front();
       const double edge = c.ego_s.begin_m - kEdgeGap_m;
-      const double stop_s = s.ego_s_m + v * v / (2.0 * brake);
+      const double stop_s = s.ego_s_m + scene::stopping_distance({v, s.ego_a_mps2}, brake, mp.jerk_mps3);
       if (stop_s > edge + kEdgeTol_m) return;
       target = std::max(edge, stop_s);
     }
@@ -124,18 +121,15 @@ double out_of_regions(const Model& m, const State& s, const IntentionMask* mask,
 /// comfortably (2 m/s^2) if it can, else with the hardest braking; the hardest braking if neither.
 pomdp::Action stop_before(const Model& m, const State& s, double stop_at) {
   const ModelParams& mp = m.params();
-  const double v = s.ego_v_mps;
   const double brake = -mp.accelerations_mps2.front();
   const double comfort = std::min(2.0, brake);
-  const double dt = mp.step_s;
   for (double b : {comfort, brake}) {
     for (int i = mp.num_accels() - 1; i >= 0; --i) {
-      const double a_cmd = mp.accelerations_mps2[static_cast<std::size_t>(i)];
-      if (a_cmd > 1.0) continue;  // creeping, not launching
-      const double a = m.scene().effective_accel(s.path, s.ego_s_m, v, a_cmd, dt, mp.accelerations_mps2.front());
-      const double s1 = s.ego_s_m + travel(v, a, dt, mp.max_speed_mps);
-      const double v1 = speed_after(v, a, dt, mp.max_speed_mps);
-      if (s1 + v1 * v1 / (2.0 * b) <= stop_at + 1e-6) return m.encode(i, false);
+      if (mp.accelerations_mps2[static_cast<std::size_t>(i)] > 1.0) continue;  // creeping, not launching
+      const Model::EgoMotion e = m.ego_motion(s, m.encode(i, false));
+      if (s.ego_s_m + e.ds_m + scene::stopping_distance({e.v_mps, e.a_mps2}, b, mp.jerk_mps3) <= stop_at + 1e-6) {
+        return m.encode(i, false);
+      }
     }
   }
   return m.encode(0, false);
@@ -150,7 +144,7 @@ pomdp::Action yield_action(const Model& m, const State& s, const IntentionMask* 
   // going and clears the regions.
   stop_at = out_of_regions(m, s, mask, stop_at);
   const double brake = -m.params().accelerations_mps2.front();
-  const double reach = s.ego_s_m + s.ego_v_mps * s.ego_v_mps / (2.0 * brake);
+  const double reach = s.ego_s_m + scene::stopping_distance({s.ego_v_mps, s.ego_a_mps2}, brake, m.params().jerk_mps3);
   if (reach > stop_at + kEdgeTol_m && s.ego_s_m > stop_at - kEdgeGap_m) return go_action(m, s);
   return stop_before(m, s, stop_at);
 }

@@ -1,4 +1,4 @@
 ctp_library(ctp_scene
-  SOURCES scene.cc
+  SOURCES scene.cc kinematics.cc
   DEPS ctp_intersection
-  TESTS scene_test.cc)
+  TESTS scene_test.cc kinematics_test.cc)

@@ -19,6 +19,9 @@ struct Decision {
   bool turn = false;
   int path = -1;                   ///< committed path after this decision (-1: none yet)
   bool fallback = false;           ///< the safe fallback decided, not the search
+  /// Emergency braking: no comfortable action was safe, and braking at the physical limit was
+  /// (accel_mps2 is then that limit, built up at the emergency jerk).
+  bool emergency_brake = false;
   bool shielded = false;           ///< the safety shield replaced the search's action
   /// No action kept every plausible intention combination avoidable; the shield took the one safe
   /// under the largest share of the belief (`safe_share`, in [0, 1]).

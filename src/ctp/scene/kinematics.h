@@ -1,9 +1,12 @@
 #pragma once
-/// One-dimensional motion along a path at constant acceleration, the speed held within [0, vmax]:
-/// the planner's model and the simulated world move vehicles with the same equations (exact when
-/// a vehicle stops, or reaches vmax, inside the interval).
+/// One-dimensional motion along a path, the speed held within [0, vmax]: the planner's model and
+/// the simulated world move vehicles with the same equations (exact when a vehicle stops, or
+/// reaches vmax, inside the interval). Other vehicles move at a constant acceleration per step
+/// (travel, speed_after); the ego's acceleration is continuous: its controller moves it towards
+/// the command at a bounded jerk (ramp_motion), as a comfortable driver does.
 
 #include <algorithm>
+#include <limits>
 
 namespace ctp::scene {
 
@@ -25,5 +28,32 @@ inline double speed_after(double v, double a, double tau, double vmax) {
   if (a >= 0.0 && v >= vmax) return v;
   return std::clamp(v + a * tau, 0.0, vmax);
 }
+
+/// A vehicle's longitudinal state: speed and acceleration.
+struct LonState {
+  double v_mps = 0.0;
+  double a_mps2 = 0.0;
+  bool operator==(const LonState&) const = default;
+};
+
+/// The motion over an interval: distance covered and the state at its end.
+struct LonMotion {
+  double ds_m = 0.0;
+  LonState end;
+};
+
+/// Motion over `tau_s` from `s` when the acceleration moves towards `command_mps2` at up to
+/// `jerk_mps3` (infinity or 0: at once, as travel/speed_after) and then holds it, the speed kept
+/// within [0, vmax]: a vehicle that stops is held by its brakes, at no acceleration, while the
+/// command is not positive, and moves off from 0 when it is; one at vmax holds it at no
+/// acceleration while the command is not negative. Exact; consecutive intervals compose (the
+/// motion over t1 + t2 is the motion over t1 followed by the motion over t2 from its end).
+LonMotion ramp_motion(LonState s, double command_mps2, double jerk_mps3, double tau_s, double vmax_mps);
+
+/// The distance a vehicle at `s` needs to stop when its acceleration moves towards -brake_mps2 at
+/// up to `jerk_mps3` (exact; 0 when it stands).
+double stopping_distance(LonState s, double brake_mps2, double jerk_mps3);
+
+inline constexpr double kNoJerkLimit = std::numeric_limits<double>::infinity();
 
 }  // namespace ctp::scene

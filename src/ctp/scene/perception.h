@@ -27,6 +27,7 @@ struct PerceivedVehicle {
 struct Perception {
   double ego_s_m = 0.0;        ///< on the ego's path (s = 0 at its stop line)
   double ego_v_mps = 0.0;
+  double ego_a_mps2 = 0.0;     ///< the ego's acceleration now (its controller moves it at a bounded jerk)
   int ego_path = -1;           ///< committed path (-1: still on the approach)
   std::vector<PerceivedVehicle> others;
 };

@@ -85,7 +85,7 @@ std::vector<intersection::ConflictRegion> footprint_conflicts(const geometry::Pa
   return out;
 }
 
-Scene::Scene(const intersection::Intersection& intersection, PathFamily family, VehicleSize ego_size, SpeedLimits limits,
+Scene::Scene(const intersection::Intersection& intersection, PathFamily family, VehicleSize ego_size, EgoLimits limits,
              double conflict_clearance_m)
     : intersection_(intersection), turn_(intersection.ego_paths()), family_(family), ego_size_(ego_size),
       ego_radius_m_(ego_size.radius_m()), limits_(limits),
@@ -121,8 +121,7 @@ Scene::Scene(const intersection::Intersection& intersection, PathFamily family, 
     std::vector<double> v(n);
     for (std::size_t k = 0; k < n; ++k) {
       const double s = kLimitFrom_m + static_cast<double>(k) * kLimitStep_m;
-      const double kappa = std::abs(e.table.curvature_at(s));
-      v[k] = kappa > 0.0 ? std::min(limits_.max_speed_mps, std::sqrt(limits_.lateral_accel_max_mps2 / kappa)) : limits_.max_speed_mps;
+      v[k] = comfortable_speed(e.table, s);
     }
     for (std::size_t k = n - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * limits_.brake_mps2 * kLimitStep_m));
     limit_table_.emplace_back(v.begin(), v.end());
@@ -143,6 +142,19 @@ Scene::Scene(const intersection::Intersection& intersection, PathFamily family, 
     const auto& t = limit_table_[p];
     approach_limit_[k] = k < t.size() ? t[k] : t.back();
   }
+}
+
+double Scene::comfortable_speed(const geometry::SampledPath& p, double s_m) const {
+  const EgoLimits& l = limits_;
+  const double kappa = std::abs(p.curvature_at(s_m));
+  // The curvature's rate along the path, over 1 m (the transitions step it in short arcs).
+  const double rate = std::abs(std::abs(p.curvature_at(s_m + 0.5)) - std::abs(p.curvature_at(s_m - 0.5)));
+  double v = l.max_speed_mps;
+  if (kappa > 0.0) v = std::min(v, std::sqrt(l.lateral_accel_max_mps2 / kappa));
+  if (kappa > 0.0 && l.yaw_rate_max_rps > 0.0) v = std::min(v, l.yaw_rate_max_rps / kappa);
+  if (rate > 1e-9 && l.yaw_accel_max_rps2 > 0.0) v = std::min(v, std::sqrt(l.yaw_accel_max_rps2 / rate));
+  if (rate > 1e-9 && l.lateral_jerk_max_mps3 > 0.0) v = std::min(v, std::cbrt(l.lateral_jerk_max_mps3 / rate));
+  return v;
 }
 
 double Scene::speed_limit(int path, double s_m) const {

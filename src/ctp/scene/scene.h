@@ -62,7 +62,7 @@ class Scene {
  public:
   /// Throws GeometryError/InvalidInputError from the path construction.
   /// `conflict_clearance_m`: footprint clearance that defines the conflict regions.
-  Scene(const intersection::Intersection& intersection, PathFamily family, VehicleSize ego_size = {}, SpeedLimits limits = {},
+  Scene(const intersection::Intersection& intersection, PathFamily family, VehicleSize ego_size = {}, EgoLimits limits = {},
         double conflict_clearance_m = 1.3);
 
   /// Adds a vehicle arriving on `approach` in inbound lane `lane`; returns its index.
@@ -100,7 +100,7 @@ class Scene {
   /// The acceleration the ego's controller applies for a commanded `accel_mps2` over `dt_s`: no
   /// more than what keeps the speed within the envelope ahead, and never below `min_accel_mps2`.
   double effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s, double min_accel_mps2) const;
-  const SpeedLimits& limits() const { return limits_; }
+  const EgoLimits& limits() const { return limits_; }
 
   /// The marching frame of the paper's reward R_m = 300 y - 10 x: origin at A, +y along the approach,
   /// -x towards the turn (whatever the real heading or traffic side).
@@ -113,7 +113,7 @@ class Scene {
   VehicleSize ego_size_;
   double ego_radius_m_ = 0.0;
   geometry::Vec2 approach_dir_;  ///< the ego's approach heading (the marching frame's +y), kept for the reward
-  SpeedLimits limits_;
+  EgoLimits limits_;
   double conflict_clearance_m_ = 1.3;
   std::vector<EgoPath> ego_;
   // Speed envelopes tabulated every kLimitStep_m from kLimitFrom_m: one per path, and the uncommitted one.
@@ -124,6 +124,9 @@ class Scene {
   std::vector<OtherVehicle> others_;
   std::vector<OtherVehicle> lanes_;  ///< known lane geometries (templates for add_vehicle)
 
+  /// The envelope's speed at s on a path: the curve speed, and where EgoLimits sets them the yaw
+  /// rate, yaw acceleration and lateral jerk limits.
+  double comfortable_speed(const geometry::SampledPath& p, double s_m) const;
   const OtherVehicle* find_lane(intersection::Arm approach, int lane, const VehicleSize& size) const;
   OtherVehicle lane_geometry(intersection::Arm approach, int lane, const VehicleSize& size) const;
 };

@@ -27,13 +27,24 @@ struct VehicleSize {
   double radius_m() const { return 0.5 * std::hypot(length_m, width_m); }
 };
 
-/// The ego's speed envelope: the curve speed sqrt(a_lat / kappa) on the arcs, reached from behind
-/// with a comfortable deceleration, and a top speed. Both the planner's model and the simulated
-/// ego's low-level controller respect it (a controller does not take a curve faster than it can).
-struct SpeedLimits {
+/// How the ego can move, as both the planner's model and the simulated ego's low-level controller
+/// know it: the speed envelope (the curve speed sqrt(a_lat / kappa) on the arcs, reached from
+/// behind with a comfortable deceleration, and a top speed: a controller does not take a curve
+/// faster than it can); the jerk at which the controller moves the acceleration towards a command
+/// (a comfortable driver's; infinity: at once); and the physical braking limit, for emergencies.
+struct EgoLimits {
   double lateral_accel_max_mps2 = 3.5;
-  double brake_mps2 = 3.0;
+  double brake_mps2 = 3.0;                 ///< the envelope's deceleration before an arc
   double max_speed_mps = 14.0;
+  double jerk_mps3 = 4.0;                  ///< the controller's jerk limit in normal driving
+  /// The envelope also keeps the turn comfortable where these are set (0: not): the yaw rate
+  /// v kappa, the yaw acceleration v^2 dkappa/ds and the lateral jerk v^3 dkappa/ds in a
+  /// curvature transition (nuPlan's bounds are 0.95 rad/s, 1.93 rad/s^2 and 8.37 m/s^3).
+  double yaw_rate_max_rps = 0.85;
+  double yaw_accel_max_rps2 = 1.6;
+  double lateral_jerk_max_mps3 = 7.0;
+  double emergency_brake_mps2 = 8.0;       ///< the physical limit (a dry road's friction)
+  double emergency_jerk_mps3 = 40.0;       ///< how fast full braking builds up
 };
 
 }  // namespace ctp::scene

@@ -38,16 +38,14 @@ StepRecord record_step(const World& world, const scene::Decision& d) {
   return r;
 }
 
-// The metrics of the commands (braking, jerk) and of the planning times, from the steps.
-void command_metrics(const std::vector<StepRecord>& steps, double dt, EpisodeResult& res) {
+// The counts of the decisions (fallbacks, emergency braking) and the planning times, from the steps.
+void decision_metrics(const std::vector<StepRecord>& steps, EpisodeResult& res) {
   std::vector<double> times;
   EpisodeMetrics& m = res.metrics;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const scene::Decision& d = steps[i].decision;
-    times.push_back(d.planning_ms);
-    m.fallbacks += d.fallback ? 1 : 0;
-    m.hardest_braking_mps2 = std::max(m.hardest_braking_mps2, -d.accel_mps2);
-    if (i > 0) m.max_jerk_mps3 = std::max(m.max_jerk_mps3, std::abs(d.accel_mps2 - steps[i - 1].decision.accel_mps2) / dt);
+  for (const StepRecord& st : steps) {
+    times.push_back(st.decision.planning_ms);
+    m.fallbacks += st.decision.fallback ? 1 : 0;
+    m.emergency_brakes += st.decision.emergency_brake ? 1 : 0;
   }
   m.decisions = steps.size();
   if (times.empty()) return;
@@ -68,7 +66,7 @@ EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoCont
   while (world.outcome() == Outcome::running) {
     const scene::Decision d = agent.decide(world.perceive());
     res.steps.push_back(record_step(world, d));
-    world.advance(d.accel_mps2, d.turn, d.path, dt);
+    world.advance(d.accel_mps2, d.turn, d.path, dt, d.emergency_brake);
   }
   EpisodeMetrics& m = res.metrics;
   m.outcome = world.outcome();
@@ -80,7 +78,9 @@ EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoCont
   res.path = world.ego_path();
   m.path_name = res.path < 0 ? "none" : control.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(res.path);
   res.max_lateral_accel_mps2 = world.max_lateral_accel_mps2();
-  command_metrics(res.steps, dt, res);
+  res.trajectory = world.ego_trajectory();
+  m.comfort = comfort_report(res.trajectory, World::kSample_s);
+  decision_metrics(res.steps, res);
   return res;
 }
 

@@ -27,7 +27,7 @@ struct Scenario {
 /// it decides (its planner's).
 struct EgoControl {
   scene::PathFamily paths = scene::PathFamily::ctp;
-  scene::SpeedLimits limits{};
+  scene::EgoLimits limits{};
   double decision_step_s = 0.5;
 };
 
@@ -56,8 +56,8 @@ struct EpisodeMetrics {
   std::optional<double> min_ttc_s;       ///< smallest time to collision (unset: never on a collision course)
   bool too_close = false;                ///< came closer than the safe distance
   std::string path_name;                 ///< the path taken (ctp1..., baseline; none)
-  double hardest_braking_mps2 = 0.0;     ///< most negative commanded acceleration (as a positive number)
-  double max_jerk_mps3 = 0.0;            ///< largest change of commanded acceleration per second
+  ComfortReport comfort;                 ///< the ego's motion against nuPlan's comfort bounds
+  int emergency_brakes = 0;              ///< decisions that braked at the physical limit
   double planning_mean_ms = 0.0;
   double planning_p99_ms = 0.0;
   std::size_t decisions = 0;
@@ -70,6 +70,7 @@ struct EpisodeResult {
   double max_lateral_accel_mps2 = 0.0;
   double planning_max_ms = 0.0;
   std::vector<StepRecord> steps;
+  std::vector<MotionSample> trajectory;   ///< the ego's motion every World::kSample_s
 };
 
 /// Runs one episode of `scenario` with `agent`, deciding every control.decision_step_s. Throws

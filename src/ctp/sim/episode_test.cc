@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "ctp/scene/kinematics.h"
+
 namespace ctp::sim {
 namespace {
 
@@ -34,8 +36,13 @@ TEST(Episode, RecordsEveryDecisionAndTheMetricsOfTheCommands) {
   ASSERT_GE(r.steps.size(), 4U);
   EXPECT_EQ(r.metrics.decisions, r.steps.size());
   EXPECT_EQ(r.steps[1].decision.accel_mps2, -2.0);
-  EXPECT_DOUBLE_EQ(r.metrics.hardest_braking_mps2, 2.0);
-  EXPECT_DOUBLE_EQ(r.metrics.max_jerk_mps3, 3.0 / 0.5);  // +1 -> -2 in one 0.5 s step
+  // The controller moves the acceleration at its jerk (4 m/s^3): the motion stays comfortable,
+  // and from +1 the command -2 is not reached within its 0.5 s.
+  EXPECT_TRUE(r.metrics.comfort.comfortable) << r.metrics.comfort.first_violation;
+  EXPECT_LE(r.metrics.comfort.max_abs_lon_jerk_mps3, 4.0 + 1e-6);
+  EXPECT_NEAR(r.metrics.comfort.min_lon_accel_mps2, -1.0, 1e-6);
+  EXPECT_NEAR(r.metrics.comfort.max_lon_accel_mps2, 1.0, 1e-6);
+  EXPECT_EQ(r.trajectory.size(), static_cast<std::size_t>(std::lround(r.metrics.duration_s / World::kSample_s)) + 1);
   const auto n = static_cast<double>(r.steps.size());
   EXPECT_DOUBLE_EQ(r.metrics.planning_mean_ms, (n + 1.0) / 2.0);
   EXPECT_DOUBLE_EQ(r.planning_max_ms, n);
@@ -46,6 +53,19 @@ TEST(Episode, RecordsEveryDecisionAndTheMetricsOfTheCommands) {
     EXPECT_NEAR(r.steps[i].t_s - r.steps[i - 1].t_s, 0.5, 1e-9);
     EXPECT_GE(r.steps[i].ego_s_m, r.steps[i - 1].ego_s_m);  // never backwards
   }
+}
+
+// Without a jerk limit (the paper's controller) the same commands jump, and the motion breaks
+// nuPlan's longitudinal jerk bound.
+TEST(Episode, CommandsExecutedAtOnceAreNotComfortable) {
+  Scenario s;
+  ScriptedAgent agent({1.0, -2.0, 1.0, 0.0});
+  EgoControl instant;
+  instant.limits.jerk_mps3 = scene::kNoJerkLimit;
+  const EpisodeResult r = run_episode(s, agent, instant);
+  EXPECT_FALSE(r.metrics.comfort.comfortable);
+  EXPECT_EQ(r.metrics.comfort.first_violation, "lon_jerk");
+  EXPECT_NEAR(r.metrics.comfort.min_lon_accel_mps2, -2.0, 1e-9);
 }
 
 TEST(Episode, AnEgoThatNeverMovesTimesOut) {

@@ -18,8 +18,9 @@ void OncomingSpec::check_relations(const std::string& where) const {
 }
 
 World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
-             WorldParams params, std::uint64_t seed, scene::SpeedLimits limits)
-    : x_(&x), scene_(x, paths, ego.size, limits), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed) {
+             WorldParams params, std::uint64_t seed, scene::EgoLimits limits)
+    : x_(&x), scene_(x, paths, ego.size, limits), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed),
+      limits_(limits) {
   params_.validate();
   ego.validate();
   if (paths == scene::PathFamily::ctp) {
@@ -54,6 +55,13 @@ World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoSt
     ++id;
   }
   measure();
+  sample_ego();
+}
+
+void World::sample_ego() {
+  const geometry::Path& p = path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
+  const geometry::Vec2 xy = p.point_at(ego_s_);
+  trajectory_.push_back({t_s_, xy.x, xy.y, p.heading_at(ego_s_), ego_v_, ego_a_, ego_v_ * ego_v_ * p.curvature_at(ego_s_)});
 }
 
 double World::exit_s_m(int p) const {
@@ -84,6 +92,7 @@ scene::Perception World::perceive() const {
   scene::Perception in;
   in.ego_s_m = ego_s_;
   in.ego_v_mps = ego_v_;
+  in.ego_a_mps2 = ego_a_;
   in.ego_path = path_;
   for (const WorldVehicle& v : vehicles_) {
     if (!v.present) continue;
@@ -270,7 +279,7 @@ void World::measure() {
   }
 }
 
-void World::advance(double accel_mps2, bool turn, int committed_path, double duration_s) {
+void World::advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency) {
   if (outcome_ != Outcome::running) return;
   if (path_ < 0 && (turn || committed_path >= 0)) {
     int p = committed_path;
@@ -287,12 +296,17 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
   }
   const int n = std::max(1, static_cast<int>(std::lround(duration_s / params_.physics_step_s)));
   const double dt = duration_s / n;
-  accel_mps2 = scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2);
+  // The command within the speed envelope (an emergency stop is not held back by it); the
+  // controller then moves the acceleration towards it at its jerk.
+  const double command = emergency ? -limits_.emergency_brake_mps2
+                                   : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2);
+  const double jerk = emergency ? limits_.emergency_jerk_mps3 : limits_.jerk_mps3;
   const double vmax = 20.0;
   for (int k = 0; k < n && outcome_ == Outcome::running; ++k) {
-    const double v1 = scene::speed_after(ego_v_, accel_mps2, dt, vmax);
-    ego_s_ += scene::travel(ego_v_, accel_mps2, dt, vmax);  // exact at a stop, as in the model
-    ego_v_ = v1;
+    const scene::LonMotion m = scene::ramp_motion({ego_v_, ego_a_}, command, jerk, dt, vmax);  // exact at a stop, as in the model
+    ego_s_ += m.ds_m;
+    ego_v_ = m.end.v_mps;
+    ego_a_ = m.end.a_mps2;
     if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
     step_vehicles(dt);
     t_s_ += dt;
@@ -305,6 +319,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
       if (!pass_time_s_ && ego_s_ >= exit_s_m(path_)) pass_time_s_ = t_s_;
     }
     measure();
+    if (t_s_ + 1e-9 >= static_cast<double>(trajectory_.size()) * kSample_s) sample_ego();
     if (outcome_ == Outcome::running && path_ >= 0 && ego_s_ >= paths_[static_cast<std::size_t>(path_)].length_m()) {
       outcome_ = Outcome::goal;
     }

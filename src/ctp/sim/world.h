@@ -15,6 +15,7 @@
 #include "ctp/pomdp/rng.h"
 #include "ctp/scene/perception.h"
 #include "ctp/scene/scene.h"
+#include "ctp/sim/comfort.h"
 
 namespace ctp::sim {
 
@@ -153,18 +154,23 @@ class World {
  public:
   /// `paths` is the ego's path family (its own plan geometry); `seed` drives the behaviours' noise.
   World(const intersection::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
-        WorldParams params, std::uint64_t seed, scene::SpeedLimits limits = {});
+        WorldParams params, std::uint64_t seed, scene::EgoLimits limits = {});
 
   /// What the planner perceives now: the ego's own state and the vehicles that have appeared.
   scene::Perception perceive() const;
   /// Applies a decision for `duration_s`, integrating at physics_step_s; stops early at the end of
-  /// the episode (goal, collision).
-  void advance(double accel_mps2, bool turn, int committed_path, double duration_s);
+  /// the episode (goal, collision). The ego's controller moves its acceleration towards the
+  /// command at the jerk of its limits (the emergency jerk and braking for `emergency`).
+  void advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency = false);
 
   Outcome outcome() const { return outcome_; }
   double time_s() const { return t_s_; }
   double ego_s_m() const { return ego_s_; }
   double ego_v_mps() const { return ego_v_; }
+  double ego_a_mps2() const { return ego_a_; }
+  /// The ego's motion sampled every kSample_s from the start (for comfort, comfort.h).
+  const std::vector<MotionSample>& ego_trajectory() const { return trajectory_; }
+  static constexpr double kSample_s = 0.1;
   int ego_path() const { return path_; }
   geometry::Vec2 ego_position() const;
   double ego_heading_rad() const;
@@ -193,6 +199,7 @@ class World {
   double free_distance_to(const WorldVehicle& v, const WorldVehicle& other) const;
   void step_vehicles(double dt);
   void measure();
+  void sample_ego();
   geometry::Footprint ego_footprint() const;
   geometry::Footprint vehicle_footprint(const WorldVehicle& v) const;
 
@@ -210,6 +217,9 @@ class World {
   double t_s_ = 0.0;
   double ego_s_ = 0.0;
   double ego_v_ = 0.0;
+  double ego_a_ = 0.0;
+  scene::EgoLimits limits_;
+  std::vector<MotionSample> trajectory_;
   int path_ = -1;
   Outcome outcome_ = Outcome::running;
   double min_distance_m_ = 1e9;

@@ -6,22 +6,55 @@
 #include <vector>
 
 #include "ctp/common/error.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::sim {
 namespace {
+
+/// The paper's controller: the command at once.
+scene::EgoLimits instant() {
+  scene::EgoLimits l;
+  l.jerk_mps3 = scene::kNoJerkLimit;
+  return l;
+}
 
 TEST(World, ConstantSpeedVehicleAndEgoKinematics) {
   const intersection::Intersection x{intersection::IntersectionSpec{}};
   OncomingSpec o;
   o.distance_m = 30.0;
   o.speed_mps = 8.0;
-  World w(x, scene::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1);
+  World w(x, scene::PathFamily::ctp, {20.0, 5.0, {}}, {o}, WorldParams{}, 1, instant());
   w.advance(1.0, false, -1, 1.0);
   EXPECT_NEAR(w.ego_s_m(), -20.0 + 5.0 + 0.5, 1e-9);
   EXPECT_NEAR(w.ego_v_mps(), 6.0, 1e-9);
   EXPECT_NEAR(w.vehicles()[0].s_m, -22.0, 1e-9);
   EXPECT_EQ(w.outcome(), Outcome::running);
   EXPECT_EQ(w.ego_path(), -1);
+}
+
+// With its jerk limit the ego's controller moves its acceleration gradually, and the world's
+// physics steps give what the planner's model computes for the whole decision step.
+TEST(World, TheEgosAccelerationFollowsTheCommandAtItsJerk) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  const scene::EgoLimits limits;  // 4 m/s^3
+  World w(x, scene::PathFamily::ctp, {40.0, 5.0, {}}, {}, WorldParams{}, 1, limits);
+  scene::LonState model{5.0, 0.0};
+  double model_s = -40.0;
+  for (double command : {2.0, 2.0, -3.0, -3.0, 0.0, 1.0}) {
+    w.advance(command, false, -1, 0.5);
+    const scene::LonMotion m = scene::ramp_motion(model, command, limits.jerk_mps3, 0.5, 20.0);
+    model_s += m.ds_m;
+    model = m.end;
+    EXPECT_NEAR(w.ego_s_m(), model_s, 1e-9);
+    EXPECT_NEAR(w.ego_v_mps(), model.v_mps, 1e-9);
+    EXPECT_NEAR(w.ego_a_mps2(), model.a_mps2, 1e-9);
+  }
+  const ComfortReport c = comfort_report(w.ego_trajectory(), World::kSample_s);
+  EXPECT_TRUE(c.comfortable) << c.first_violation;
+  // An emergency stop builds up at its own jerk to the physical limit, beyond the comfort bound.
+  w.advance(0.0, false, -1, 0.5, true);
+  EXPECT_NEAR(w.ego_a_mps2(), -limits.emergency_brake_mps2, 1e-9);
+  EXPECT_EQ(comfort_report(w.ego_trajectory(), World::kSample_s).first_violation, "lon_accel_min");
 }
 
 // Braking to a standstill inside a physics step ends exactly where v^2 / (2 b) says, as in the
@@ -31,7 +64,7 @@ TEST(World, BrakingToAStandstillStopsWhereTheModelSays) {
   const intersection::Intersection x{intersection::IntersectionSpec{}};
   for (double v0 : {0.281, 0.9, 1.37, 2.0}) {
     for (double a : {-4.0, -3.0, -1.5}) {
-      World w(x, scene::PathFamily::ctp, {20.0, v0, {}}, {}, WorldParams{}, 1);
+      World w(x, scene::PathFamily::ctp, {20.0, v0, {}}, {}, WorldParams{}, 1, instant());
       w.advance(a, false, -1, 0.5);
       const double t_stop = v0 / -a;
       const double expected = t_stop <= 0.5 ? v0 * v0 / (-2.0 * a) : v0 * 0.5 + 0.5 * a * 0.25;

@@ -1,0 +1,81 @@
+#include "ctp/scene/kinematics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace ctp::scene {
+namespace {
+
+TEST(Kinematics, WithoutAJerkLimitTheMotionIsConstantAcceleration) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> v(0.0, 15.0), a(-8.0, 4.0), tau(0.01, 3.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double v0 = v(rng), cmd = a(rng), t = tau(rng);
+    const LonMotion m = ramp_motion({v0, 0.0}, cmd, kNoJerkLimit, t, 14.0);
+    EXPECT_NEAR(m.ds_m, travel(std::min(v0, 14.0), cmd, t, 14.0), 1e-9) << v0 << " " << cmd << " " << t;
+    EXPECT_NEAR(m.end.v_mps, speed_after(std::min(v0, 14.0), cmd, t, 14.0), 1e-9);
+  }
+}
+
+// The flow composes: one interval equals the same interval cut in two, whatever the cut (the
+// model predicts a step at once; the world integrates it in physics steps).
+TEST(Kinematics, ConsecutiveIntervalsCompose) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> v(0.0, 12.0), a(-6.0, 3.0), cut(0.0, 1.0);
+  for (int k = 0; k < 3000; ++k) {
+    const LonState s{v(rng), a(rng)};
+    const double cmd = a(rng), jerk = 4.0, tau = 0.5, t1 = tau * cut(rng);
+    const LonMotion whole = ramp_motion(s, cmd, jerk, tau, 14.0);
+    const LonMotion first = ramp_motion(s, cmd, jerk, t1, 14.0);
+    const LonMotion second = ramp_motion(first.end, cmd, jerk, tau - t1, 14.0);
+    EXPECT_NEAR(whole.ds_m, first.ds_m + second.ds_m, 1e-9);
+    EXPECT_NEAR(whole.end.v_mps, second.end.v_mps, 1e-9);
+    EXPECT_NEAR(whole.end.a_mps2, second.end.a_mps2, 1e-9);
+  }
+}
+
+TEST(Kinematics, TheAccelerationMovesAtTheJerkLimitAndTheSpeedStaysInRange) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> v(0.0, 14.0), a(-8.0, 4.0);
+  for (int k = 0; k < 2000; ++k) {
+    const LonState s{v(rng), a(rng)};
+    const double cmd = a(rng);
+    const LonMotion m = ramp_motion(s, cmd, 4.0, 0.1, 14.0);
+    // 4 m/s^3 over 0.1 s, unless it stopped (its brakes then hold it at no acceleration): from 2
+    // m/s and more it cannot in 0.1 s, nor reach the cap from 12.
+    if (s.v_mps >= 2.0 && s.v_mps <= 12.0) {
+      EXPECT_LE(std::abs(m.end.a_mps2 - s.a_mps2), 0.4 + 1e-12);
+    }
+    EXPECT_GE(m.end.v_mps, 0.0);
+    EXPECT_LE(m.end.v_mps, 14.0);
+    EXPECT_GE(m.ds_m, 0.0);  // never backwards
+  }
+  // From rest, a command of +2 builds up: the distance is j t^3 / 6 until it reaches 2 (0.5 s).
+  EXPECT_NEAR(ramp_motion({0.0, 0.0}, 2.0, 4.0, 0.4, 14.0).ds_m, 4.0 * 0.4 * 0.4 * 0.4 / 6.0, 1e-12);
+  // Braking at a standstill does not move the vehicle, whose brakes hold it at no acceleration;
+  // a positive command moves it off from 0 at once.
+  EXPECT_EQ(ramp_motion({0.0, -3.0}, -3.0, 4.0, 1.0, 14.0).ds_m, 0.0);
+  EXPECT_EQ(ramp_motion({0.0, -3.0}, -3.0, 4.0, 1.0, 14.0).end, (LonState{0.0, 0.0}));
+  const LonMotion restart = ramp_motion({0.0, -2.0}, 2.0, 4.0, 0.5, 14.0);
+  EXPECT_NEAR(restart.ds_m, 4.0 * 0.5 * 0.5 * 0.5 / 6.0, 1e-12);
+  // A vehicle braking to a stop inside the interval ends it stopped, at no acceleration.
+  const LonMotion stop = ramp_motion({1.0, -3.0}, -3.0, 4.0, 1.0, 14.0);
+  EXPECT_NEAR(stop.ds_m, 1.0 / 6.0, 1e-12);
+  EXPECT_EQ(stop.end, (LonState{0.0, 0.0}));
+}
+
+TEST(Kinematics, StoppingDistanceGrowsWithTheRamp) {
+  // Without a jerk limit: v^2 / 2b.
+  EXPECT_NEAR(stopping_distance({10.0, 0.0}, 4.0, kNoJerkLimit), 12.5, 1e-9);
+  // A jerk limit adds the distance covered while the braking builds up: 1 s of ramp to -4 at 4
+  // m/s^3 covers v - J/6 and leaves v - J/2, which then stops at 4 m/s^2.
+  EXPECT_NEAR(stopping_distance({10.0, 0.0}, 4.0, 4.0), 10.0 - 4.0 / 6.0 + 8.0 * 8.0 / 8.0, 1e-9);
+  // Already braking: shorter than from a speeding-up start.
+  EXPECT_LT(stopping_distance({10.0, -4.0}, 4.0, 4.0), stopping_distance({10.0, 2.0}, 4.0, 4.0));
+  EXPECT_EQ(stopping_distance({0.0, 1.0}, 4.0, 4.0), 0.0);
+}
+
+}  // namespace
+}  // namespace ctp::scene
