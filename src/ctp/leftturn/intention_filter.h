@@ -35,6 +35,7 @@ struct VehicleTrack {
   std::array<double, scene::kNumIntentions> p{};    ///< belief over intentions (sums to 1 over possible ones)
   std::array<double, scene::kNumIntentions> s_m{};  ///< arc length on each route
   double v_mps = 0.0;
+  double a_mps2 = 0.0;  ///< observed acceleration (speed differences, smoothed over about two observations)
   geometry::Vec2 position;
 };
 

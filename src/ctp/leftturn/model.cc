@@ -241,16 +241,27 @@ double moved_travel(double v, double tau, double a, double limit) {
 
 OtherMotion OtherMotion::slowing(const State& s, double decel_mps2, double floor_mps) {
   OtherMotion m;
-  m.accel_mps2 = -decel_mps2;
-  for (int i = 0; i < s.n_others; ++i) m.limit_mps[static_cast<std::size_t>(i)] = std::min<double>(s.others[static_cast<std::size_t>(i)].v_mps, floor_mps);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(s.n_others); ++i) {
+    m.accel_mps2[i] = -decel_mps2;
+    m.limit_mps[i] = std::min<double>(s.others[i].v_mps, floor_mps);
+  }
   return m;
 }
 
 OtherMotion OtherMotion::speeding(const State& s, double accel_mps2, double gain_mps) {
   OtherMotion m;
-  m.accel_mps2 = accel_mps2;
-  for (int i = 0; i < s.n_others; ++i) m.limit_mps[static_cast<std::size_t>(i)] = s.others[static_cast<std::size_t>(i)].v_mps + gain_mps;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(s.n_others); ++i) {
+    m.accel_mps2[i] = accel_mps2;
+    m.limit_mps[i] = s.others[i].v_mps + gain_mps;
+  }
   return m;
+}
+
+bool OtherMotion::moves_any(int n_others) const {
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n_others); ++i) {
+    if (accel_mps2[i] != 0.0) return true;
+  }
+  return false;
 }
 
 State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion) const {
@@ -268,7 +279,7 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
     if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
-      const double d = motion != nullptr ? moved_travel(o.v_mps, tau, motion->accel_mps2, motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * tau;
+      const double d = motion != nullptr ? moved_travel(o.v_mps, tau, motion->accel_mps2[static_cast<std::size_t>(i)], motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * tau;
       n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
     }
     if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m, mask)) {
@@ -281,7 +292,7 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
     n.ego_s_m = s.ego_s_m + ego_ramp(s, act, ramp_path, dt).ds_m;
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
-      const double d = motion != nullptr ? moved_travel(o.v_mps, dt, motion->accel_mps2, motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * dt;
+      const double d = motion != nullptr ? moved_travel(o.v_mps, dt, motion->accel_mps2[static_cast<std::size_t>(i)], motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * dt;
       n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
     }
   }
@@ -289,7 +300,7 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
     for (int i = 0; i < s.n_others; ++i) {
       const double v = s.others[static_cast<std::size_t>(i)].v_mps;
       const double limit = motion->limit_mps[static_cast<std::size_t>(i)];
-      const double acc = motion->accel_mps2;
+      const double acc = motion->accel_mps2[static_cast<std::size_t>(i)];
       if (acc == 0.0 || (acc < 0.0 ? v <= limit : v >= limit)) continue;
       n.others[static_cast<std::size_t>(i)].v_mps =
           static_cast<float>(acc < 0.0 ? std::max(limit, v + acc * dt) : std::min(limit, v + acc * dt));

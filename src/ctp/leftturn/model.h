@@ -184,13 +184,15 @@ using IntentionMask = std::array<std::uint8_t, scene::kMaxOthers>;
 /// yield; speeding up (> 0, limits at or above the speeds), as an aggressive driver or one whose
 /// speed drifts does. The planner's checks pass only if they pass under every motion it uses.
 struct OtherMotion {
-  double accel_mps2 = -2.0;
-  std::array<double, scene::kMaxOthers> limit_mps{};  ///< per vehicle: the floor (slowing) or ceiling (speeding up)
+  std::array<double, scene::kMaxOthers> accel_mps2{};  ///< per vehicle (0: it holds its speed)
+  std::array<double, scene::kMaxOthers> limit_mps{};   ///< per vehicle: the floor (slowing) or ceiling (speeding up)
 
   /// Slowing at `decel_mps2` down to `floor_mps`, never below a vehicle's speed in `s`.
   static OtherMotion slowing(const State& s, double decel_mps2, double floor_mps);
   /// Speeding up at `accel_mps2` by at most `gain_mps` above each vehicle's speed in `s`.
   static OtherMotion speeding(const State& s, double accel_mps2, double gain_mps);
+  /// True if some vehicle changes speed under this motion.
+  bool moves_any(int n_others) const;
 };
 
 /// Action ids: accel index + num_accels * turn_flag; 2 num_accels is emergency braking (never

@@ -311,6 +311,7 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   // 6. The safety shield.
   const ShieldVerdict v = shield_.enforce(act, sd.stats.root_actions, last_action_, deadline);
   d.shielded = v.shielded;
+  d.override_rule = v.rule;
   d.no_safe_action = v.no_safe_action;
   d.safe_share = v.safe_share;
   record(v.action, in, t0, d);

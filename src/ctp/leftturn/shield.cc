@@ -1,9 +1,11 @@
 #include "ctp/leftturn/shield.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "ctp/leftturn/policies.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::leftturn {
 
@@ -47,7 +49,34 @@ Shield::Shield(const Model& model, const IntentionFilter& filter, ShieldParams p
 void Shield::observe() {
   const State now = base_state();
   slowing_ = OtherMotion::slowing(now, params_.slowing_mps2, params_.slowing_floor_mps);
-  speeding_ = OtherMotion::speeding(now, params_.speeding_mps2, params_.speeding_gain_mps);
+  speeding_ = speeding_motion(now);
+}
+
+OtherMotion Shield::speeding_motion(const State& now) const {
+  const ShieldParams& p = params_;
+  OtherMotion m;
+  for (int i = 0; i < filter_->size(); ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const double v = now.others[u].v_mps;
+    const double seen = filter_->track(i).a_mps2;
+    double accel = 0.0;
+    double limit = v;
+    if (p.speeding_mps2 > 0.0 && p.speeding_gain_mps > 0.0) {
+      accel = p.speeding_mps2;
+      limit = v + p.speeding_gain_mps;
+    }
+    if (p.observed_accel_max_mps2 > 0.0 && seen >= std::max(p.observed_accel_min_mps2, 1e-9) && p.speeding_gain_mps > 0.0) {
+      accel = std::max(accel, std::min(seen, p.observed_accel_max_mps2));
+      limit = std::max(limit, v + p.speeding_gain_mps);
+    }
+    if (p.move_off_below_mps > 0.0 && p.move_off_mps2 > 0.0 && v < p.move_off_below_mps && p.move_off_to_mps > v) {
+      accel = std::max(accel, p.move_off_mps2);
+      limit = std::max(limit, p.move_off_to_mps);
+    }
+    m.accel_mps2[u] = accel;
+    m.limit_mps[u] = limit;
+  }
+  return m;
 }
 
 State Shield::base_state() const {
@@ -93,7 +122,7 @@ Shield::Motions Shield::motions() const {
   Motions out;
   out.m[out.n++] = nullptr;  // constant speed
   if (params_.slowing_mps2 > 0.0) out.m[out.n++] = &slowing_;
-  if (params_.speeding_mps2 > 0.0 && params_.speeding_gain_mps > 0.0) out.m[out.n++] = &speeding_;
+  if (speeding_.moves_any(filter_->size())) out.m[out.n++] = &speeding_;
   return out;
 }
 
@@ -179,23 +208,108 @@ double Shield::safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, st
   return best;
 }
 
+namespace {
+/// Calls f(c) for every conflict region of the ego's waiting path in `s` with a route `mask` allows
+/// whose vehicle has still to cross it.
+template <typename F>
+void for_each_threat(const Model& m, const State& s, const IntentionMask& mask, F&& f) {
+  const auto path = static_cast<std::size_t>(m.wait_path(s));
+  for (int i = 0; i < m.scene().num_others(); ++i) {
+    const OtherState o = m.vehicle(s, i);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(scene::kNumIntentions); ++k) {
+      if ((mask[static_cast<std::size_t>(i)] & (1U << k)) == 0) continue;
+      for (const intersection::ConflictRegion& c : m.scene().other(i).conflicts[path][k]) {
+        if (o.s_m < c.other_s.end_m) f(c);
+      }
+    }
+  }
+}
+}  // namespace
+
+bool Shield::keeps_options(pomdp::Action a) const {
+  const double brake = params_.keep_options_brake_mps2;
+  if (!params_.enabled || !(brake > 0.0) || filter_->size() == 0) return true;
+  const State base = base_state();
+  const IntentionMask mask = plausible();
+  const State x = model_->move(base, a, &mask, nullptr);
+  if (x.status != Status::running) return true;  // a collision is the safety check's to judge
+  double first = std::numeric_limits<double>::infinity();
+  for_each_threat(*model_, base, mask, [&](const intersection::ConflictRegion& c) {
+    if (c.ego_s.begin_m > base.ego_s_m) first = std::min(first, c.ego_s.begin_m);
+  });
+  if (!std::isfinite(first)) return true;
+  const double stop_m = scene::stopping_distance({x.ego_v_mps, x.ego_a_mps2}, brake, model_->params().jerk_mps3);
+  if (x.ego_s_m + stop_m <= first - model_->params().stop_margin_m + 1e-6) return true;
+  return clear_whatever_intended(a);
+}
+
+bool Shield::inside_threatened_region() const {
+  const State base = base_state();
+  bool inside = false;
+  for_each_threat(*model_, base, plausible(), [&](const intersection::ConflictRegion& c) {
+    inside = inside || (base.ego_s_m > c.ego_s.begin_m && base.ego_s_m < c.ego_s.end_m);
+  });
+  return inside;
+}
+
+bool Shield::emergency_stop_safe() const {
+  const pomdp::Action e = model_->emergency_action();
+  if (e == pomdp::kNoAction) return false;
+  const std::vector<pomdp::Action> plan(static_cast<std::size_t>(model_->params().heuristic_steps) + 1, e);
+  const State base = base_state();
+  const IntentionMask mask = plausible();
+  for (const OtherMotion* m : motions()) {
+    if (!survives(*model_, base, plan.data(), static_cast<int>(plan.size()), mask, m)) return false;
+  }
+  return true;
+}
+
 ShieldVerdict Shield::enforce(pomdp::Action act, std::span<const pomdp::ActionValue> root, pomdp::Action last_action,
                               std::optional<Clock::time_point> deadline) {
-  if (!params_.enabled || is_safe(act)) return {act, false, false, 1.0};
-  // The best safe action by the search's estimates; else the one safe under the largest share.
+  if (!params_.enabled) return {act, false, false, 1.0};
+  if (is_safe(act) && keeps_options(act)) return {act, false, false, 1.0};
+  return replace(act, root, last_action, deadline);
+}
+
+ShieldVerdict Shield::replace(pomdp::Action act, std::span<const pomdp::ActionValue> root, pomdp::Action last_action,
+                              std::optional<Clock::time_point> deadline) {
+  using scene::Override;
+  const bool act_safe = is_safe(act);
+  // Inside another vehicle's path: clear it if that is safe whatever every vehicle intends.
+  if (params_.clear_region && inside_threatened_region()) {
+    const pomdp::Action go = go_action(*model_, base_state());
+    if (go != act && is_safe(go) && clear_whatever_intended(go)) return {go, true, false, 1.0, Override::clear_region};
+  }
+  // The safe actions by the search's estimates, those that keep the option to yield first.
   std::vector<std::pair<double, pomdp::Action>> ranked;
   for (const auto& av : root) {
     if (av.visits > 0 && av.action != act) ranked.emplace_back(av.q, av.action);
   }
   std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-  for (const auto& [q, cand] : ranked) {
-    if (is_safe(cand)) return {cand, true, false, 1.0};
+  std::vector<char> safe(ranked.size());
+  for (std::size_t j = 0; j < ranked.size(); ++j) safe[j] = is_safe(ranked[j].second) ? 1 : 0;
+  for (std::size_t j = 0; j < ranked.size(); ++j) {
+    if (safe[j] != 0 && keeps_options(ranked[j].second)) {
+      return {ranked[j].second, true, false, 1.0, act_safe ? Override::keep_options : Override::unsafe};
+    }
   }
-  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0};
+  if (act_safe) return {act, false, false, 1.0};  // no safe action keeps the option: the rule cannot hold
+  for (std::size_t j = 0; j < ranked.size(); ++j) {
+    if (safe[j] != 0) return {ranked[j].second, true, false, 1.0, Override::unsafe};
+  }
+  // No comfortable action is safe: braking at the physical limit, if that is.
+  if (emergency_stop_safe()) {
+    trapped_plan_.clear();
+    return {model_->emergency_action(), true, false, 1.0, Override::emergency};
+  }
+  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0, Override::best_share};
   if (params_.hypotheses > 0) v = best_share(std::move(ranked), act, last_action, deadline);
   // Failing that, the yielding policy against all of them (it keeps going to clear a region it
   // can no longer stop before).
-  if (v.action == pomdp::kNoAction) v.action = fallback_action();
+  if (v.action == pomdp::kNoAction) {
+    v.action = fallback_action();
+    v.rule = Override::fallback;
+  }
   return v;
 }
 
@@ -212,7 +326,7 @@ ShieldVerdict Shield::best_share(std::vector<std::pair<double, pomdp::Action>> r
   for (const auto& qa : ranked) order.push_back(qa.second);
   order.push_back(fallback_action());
   order.push_back(act);
-  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0};
+  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0, scene::Override::best_share};
   std::vector<pomdp::Action> plan, cand_plan, best_plan;
   // In the search's order, so that a deadline reached part way keeps the likeliest good one.
   for (const pomdp::Action cand : order) {

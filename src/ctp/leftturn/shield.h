@@ -16,6 +16,7 @@
 #include "ctp/leftturn/intention_filter.h"
 #include "ctp/leftturn/model.h"
 #include "ctp/pomdp/search_types.h"
+#include "ctp/scene/agent.h"
 
 namespace ctp::leftturn {
 
@@ -27,6 +28,13 @@ struct ShieldParams {
   double slowing_floor_mps = 4.0;
   double speeding_mps2 = 0.0;
   double speeding_gain_mps = 3.0;
+  double observed_accel_max_mps2 = 3.0;
+  double observed_accel_min_mps2 = 0.3;
+  double move_off_below_mps = 2.5;
+  double move_off_mps2 = 1.5;
+  double move_off_to_mps = 6.0;
+  double keep_options_brake_mps2 = 2.0;
+  bool clear_region = true;
 
   template <typename V>
   void describe(V& v) {
@@ -47,7 +55,25 @@ struct ShieldParams {
                             .doc = "the checks also hold with the other vehicles speeding up at this rate (0, the default: off; it costs time to pass, docs/planner.md)",
                             .range = between(0.0, 10.0)});
     v.field(speeding_gain_mps, {.name = "shield_speeding_gain_mps", .unit = "m/s",
-                                .doc = "...by at most this much above their current speed", .range = between(0.0, 40.0)});
+                                .doc = "...by at most this much above their current speed (also the bound of an observed speeding up)",
+                                .range = between(0.0, 40.0)});
+    v.field(observed_accel_max_mps2, {.name = "shield_observed_accel_max_mps2", .unit = "m/s^2",
+                                      .doc = "a vehicle seen speeding up is checked as going on at its observed acceleration, bounded by this (0: off)",
+                                      .range = between(0.0, 10.0)});
+    v.field(observed_accel_min_mps2, {.name = "shield_observed_accel_min_mps2", .unit = "m/s^2",
+                                      .doc = "...from this observed acceleration on", .range = between(0.0, 10.0)});
+    v.field(move_off_below_mps, {.name = "shield_move_off_below_mps", .unit = "m/s",
+                                 .doc = "a vehicle stopped or creeping below this speed is checked as moving off (0: off)",
+                                 .range = between(0.0, 20.0)});
+    v.field(move_off_mps2, {.name = "shield_move_off_mps2", .unit = "m/s^2", .doc = "...at this acceleration",
+                            .range = between(0.0, 10.0)});
+    v.field(move_off_to_mps, {.name = "shield_move_off_to_mps", .unit = "m/s", .doc = "...up to this speed",
+                              .range = between(0.0, 40.0)});
+    v.field(keep_options_brake_mps2, {.name = "shield_keep_options_brake_mps2", .unit = "m/s^2",
+                                      .doc = "keep the option to yield: unless the way is clear whatever every vehicle intends, no action after which the ego cannot stop at this braking before the first region it may have to yield at (0: off)",
+                                      .range = between(0.0, 10.0)});
+    v.field(clear_region, {.name = "shield_clear_region",
+                           .doc = "inside another vehicle's path, clear it (when that is safe whatever every vehicle intends) rather than stop there"});
   }
 };
 
@@ -75,6 +101,7 @@ struct ShieldVerdict {
   bool shielded = false;        ///< another action replaced the one given
   bool no_safe_action = false;  ///< none was safe for every plausible intention
   double safe_share = 1.0;      ///< the belief share under which the action taken is safe
+  scene::Override rule = scene::Override::none;  ///< the rule that replaced the action given
 };
 
 class Shield {
@@ -103,6 +130,13 @@ class Shield {
   double safe_share(pomdp::Action a) const;
   /// The yielding policy against every plausible intention at once.
   pomdp::Action fallback_action() const;
+  /// True if after `a` the ego can still stop at keep_options_brake_mps2 before the first conflict
+  /// region of a plausible route that its vehicle has still to cross, or the way is clear after `a`
+  /// whatever every vehicle intends (always true with the rule off).
+  bool keeps_options(pomdp::Action a) const;
+  /// True if braking at the physical limit from now on avoids every vehicle on every plausible
+  /// route, under every motion (false without emergency braking).
+  bool emergency_stop_safe() const;
 
   /// The shield's stage of a decision: `act` if it is safe; else the safe root action the search
   /// values most (`root`: its values); else the action safe under the largest share of the belief,
@@ -127,6 +161,14 @@ class Shield {
     const OtherMotion* const* end() const { return m.data() + n; }
   };
   Motions motions() const;
+  /// The speeding motion from the current observations: every vehicle at speeding_mps2 (if on),
+  /// those seen speeding up at their observed rate, those stopped or creeping moving off.
+  OtherMotion speeding_motion(const State& now) const;
+  /// True if the ego, now, is inside a conflict region of a plausible route whose vehicle has still to cross it.
+  bool inside_threatened_region() const;
+  /// The shield's rules for an action the search recommends that is not acceptable.
+  ShieldVerdict replace(pomdp::Action act, std::span<const pomdp::ActionValue> root, pomdp::Action last_action,
+                        std::optional<Clock::time_point> deadline);
   using Check = bool (*)(const Model&, const State&, pomdp::Action, const IntentionMask&, int, const OtherMotion*);
   bool holds(Check check, pomdp::Action a) const;
   /// A joint intention hypothesis: one plausible intention per vehicle, with its probability.

@@ -8,9 +8,27 @@
 #include <string>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/scene/perception.h"
 
 namespace ctp::scene {
+
+/// Which rule of the planner's safety layer replaced the search's action (none: it stood).
+enum class Override : std::uint8_t {
+  none,
+  unsafe,        ///< the search's action was not safe for every plausible intention: the best safe one
+  keep_options,  ///< it left the ego unable to stop comfortably before a region it may have to yield at
+  clear_region,  ///< the ego was inside another vehicle's path: clearing it, which was safe, instead of stopping
+  emergency,     ///< no comfortable action was safe: braking at the physical limit
+  best_share,    ///< no action was safe for every intention: the one safe under the largest share
+  fallback,      ///< nothing better: the yielding policy against every plausible intention
+};
+inline constexpr NamedValue<Override> kOverrideNames[] = {
+    {Override::none, "none"},         {Override::unsafe, "unsafe"},         {Override::keep_options, "keep_options"},
+    {Override::clear_region, "clear_region"}, {Override::emergency, "emergency"}, {Override::best_share, "best_share"},
+    {Override::fallback, "fallback"}};
+constexpr std::span<const NamedValue<Override>> enum_names(Override) { return kOverrideNames; }
+inline constexpr int kNumOverrides = 7;
 
 /// One decision and why it was taken: the record the planner returns, the simulator keeps per
 /// step and the outputs print (steps.csv, summary.json).
@@ -23,6 +41,7 @@ struct Decision {
   /// (accel_mps2 is then that limit, built up at the emergency jerk).
   bool emergency_brake = false;
   bool shielded = false;           ///< the safety shield replaced the search's action
+  Override override_rule = Override::none;  ///< which of the safety layer's rules did
   /// No action kept every plausible intention combination avoidable; the shield took the one safe
   /// under the largest share of the belief (`safe_share`, in [0, 1]).
   bool no_safe_action = false;
