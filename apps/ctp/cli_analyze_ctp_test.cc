@@ -148,7 +148,8 @@ TEST(CliMapPaths, WritesEveryOutputForAMovementOfASyntheticMap) {
   const std::string map = (s.dir / "map.osm").string();
   const auto out = s.dir / "paths";
   // The synthetic crossing is small (L = 10.75 m): ctp3's radius 4.30 m needs a smaller minimum.
-  const Result r = run("paths --map " + map + " --movement 'N>W' --min-turn-radius 3 --out " + out.string());
+  // The paper's geometry (no transitions), whose radii the test checks.
+  const Result r = run("paths --map " + map + " --movement 'N>W' --min-turn-radius 3 --transition 0 --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"paths.csv", "conflicts.csv", "zone.json", "paths.svg", "paths.png"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;

@@ -60,11 +60,23 @@ TEST(CliPaths, DefaultIntersectionIsTheShippedDefaultFile) {
 
 TEST(CliPaths, RatiosFlagChangesTheCtps) {
   const auto dir = temp_dir("ratios");
-  ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --out " + dir.string()).status, 0);
+  // The paper's geometry (no transitions): R = (1 - c) L.
+  ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --transition 0 --out " + dir.string()).status, 0);
   const auto zone = nlohmann::json::parse(read(dir / "zone.json"));
   ASSERT_EQ(zone["ctps"].size(), 4U);
   EXPECT_NEAR(zone["ctps"][3]["distance_m"].get<double>(), 0.55 * 12.75, 1e-9);
   EXPECT_NEAR(zone["ctps"][0]["radius_m"].get<double>(), 0.9 * 12.75, 1e-9);
+  EXPECT_EQ(zone["ctps"][0]["transition_m"].get<double>(), 0.0);
+  // With the default transitions the CTPs stay where they are; the arcs tighten, never below the minimum.
+  const auto with = temp_dir("ratios_transitions");
+  ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --out " + with.string()).status, 0);
+  const auto z2 = nlohmann::json::parse(read(with / "zone.json"));
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(z2["ctps"][i]["distance_m"].get<double>(), zone["ctps"][i]["distance_m"].get<double>());
+    EXPECT_GT(z2["ctps"][i]["transition_m"].get<double>(), 0.0) << i;
+    EXPECT_LT(z2["ctps"][i]["radius_m"].get<double>(), zone["ctps"][i]["radius_m"].get<double>()) << i;
+    EXPECT_GE(z2["ctps"][i]["radius_m"].get<double>(), 4.5) << i;
+  }
 }
 
 TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
@@ -278,7 +290,27 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(j["parameters"]["planner"]["abt"]["estimator"], "mean");
   EXPECT_EQ(j["parameters"]["planner"]["abt"]["recommendation"], "best-mean");
   const std::string csv = read(dir / "steps.csv");
-  EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,o0_present", 0), 0U);
+  EXPECT_EQ(csv.rfind("t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,emergency_brake,override,o0_present", 0), 0U);
+  // Comfort against nuPlan's bounds, emergency braking and the safety layer's rules.
+  EXPECT_TRUE(j["comfort"]["comfortable"].is_boolean());
+  EXPECT_EQ(j["comfort"]["bounds"]["lon_jerk_mps3"], 4.13);
+  EXPECT_TRUE(j["emergency_brakes"].is_number_integer());
+  for (const char* rule : {"unsafe", "keep_options", "clear_region", "emergency", "best_share", "fallback"}) {
+    EXPECT_TRUE(j["overrides"][rule].is_number_integer()) << rule;
+  }
+  EXPECT_EQ(read(dir / "trajectory.csv").rfind("t_s,x_m,y_m,heading_rad,v_mps,lon_accel_mps2,lat_accel_mps2,lon_jerk_mps3", 0), 0U);
+}
+
+// The paper's planner, by flag: its actions (-4 to 4 m/s^2 at once) and line-arc-line paths.
+TEST(CliSimulate, ThePaperProfileIsOneFlag) {
+  const auto dir = temp_dir("simulate_paper");
+  const Result r = run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/no_traffic.yaml --iterations 100 --no-figures --profile paper --out " +
+                       dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(read(dir / "summary.json"));
+  EXPECT_EQ(j["parameters"]["planner"]["model"]["accelerations_mps2"].size(), 9U);
+  EXPECT_EQ(j["parameters"]["planner"]["model"]["jerk_mps3"], 0.0);
+  EXPECT_EQ(run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/no_traffic.yaml --profile gentle --out " + dir.string()).status, 2);
 }
 
 // A sweep's episode seeds use 63 bits (episodes.csv); a scenario file takes any of them back.

@@ -45,7 +45,11 @@ std::string scenario_tables() {
          table(s.planner, "planner",
                ratios.rows() +
                    row("planner.paths_file", "", "unset", "a file with a `paths:` section (as `ctp analyze-ctp` writes)",
-                       "path parameters over the intersection's (ratios given here override them)"));
+                       "path parameters over the intersection's (ratios given here override them)") +
+                   row("planner.profile", "", "comfort", "comfort or paper",
+                       "a set of values applied first (the other fields given override it): comfort, the shipped planner; paper, the "
+                       "paper's actions -4 to 4 m/s^2 applied at once, line-arc-line paths (paths.transition_m 0), no emergency "
+                       "braking, no yaw bounds and none of the shield's comfort rules (docs/planner.md)"));
   out += "#### `planner.budget` (per decision; whichever limit is reached first)\n\n" + table(s.budget, "planner.budget");
   out += "#### `run`\n\n" + table(s.world, "run", row("run.seed", "", "1", "0 to 2^64 - 1", "seeds the planner and the world's behaviours"));
   return out;
@@ -66,7 +70,7 @@ std::string sweep_tables() {
   const eval::SweepSpec s;
   std::string out = "### Sweep files\n\n" +
                     table(s, "", row("planner", "", "", "a scenario file's `planner` section without `paths`, `solver`, `oracle`, "
-                                                        "`told_within_m` (chosen per planner) and `ratios`, `paths_file` (per intersection)",
+                                                        "`told_within_m`, `profile` (chosen per planner) and `ratios`, `paths_file` (per intersection)",
                                      "shared by every planner; `budget` is required") +
                                      row("run", "", "", "a scenario file's `run` section without `seed`", "shared by every episode"));
   out += "#### `planners` (a list of at most 64; the rule fields only for `gap_acceptance` and `cautious`)\n\n" +

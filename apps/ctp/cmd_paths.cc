@@ -36,6 +36,7 @@ struct PathsOptions {
   std::optional<double> min_turn_radius_m;
   std::optional<double> goal_beyond_exit_m;
   std::optional<double> conflict_distance_m;
+  std::optional<double> transition_m;
   std::string out;
   double spacing_m = 0.1;
   bool no_png = false;
@@ -61,6 +62,7 @@ intersection::PathParams resolve_path_params(const PathsOptions& o, intersection
   if (o.min_turn_radius_m) p.min_turn_radius_m = *o.min_turn_radius_m;
   if (o.goal_beyond_exit_m) p.goal_beyond_exit_m = *o.goal_beyond_exit_m;
   if (o.conflict_distance_m) p.conflict_distance_m = *o.conflict_distance_m;
+  if (o.transition_m) p.transition_m = *o.transition_m;
   try {
     p.validate("paths");
   } catch (const FieldError& e) {
@@ -69,7 +71,8 @@ intersection::PathParams resolve_path_params(const PathsOptions& o, intersection
         {"paths.ratios", "--ratios", !o.ratios.empty()},
         {"paths.min_turn_radius_m", "--min-turn-radius", o.min_turn_radius_m.has_value()},
         {"paths.goal_beyond_exit_m", "--goal-beyond-exit", o.goal_beyond_exit_m.has_value()},
-        {"paths.conflict_distance_m", "--conflict-distance", o.conflict_distance_m.has_value()}};
+        {"paths.conflict_distance_m", "--conflict-distance", o.conflict_distance_m.has_value()},
+        {"paths.transition_m", "--transition", o.transition_m.has_value()}};
     for (const auto& [field, flag, given] : flags) {
       if (given && e.field().starts_with(field)) throw InvalidInputError(std::string(flag) + ": " + e.what());
     }
@@ -136,6 +139,7 @@ void write_path_files(const std::filesystem::path& dir, const intersection::Turn
                          {"distance_m", c.distance_m},
                          {"position", xy(c.position)},
                          {"radius_m", c.radius_m},
+                         {"transition_m", c.transition_m},
                          {"path", path_name(i)},
                          {"path_length_m", tp.candidates[i].length_m()}});
   }
@@ -151,7 +155,8 @@ void write_path_files(const std::filesystem::path& dir, const intersection::Turn
   z["parameters"] = {{"ratios", params.ratios},
                      {"min_turn_radius_m", params.min_turn_radius_m},
                      {"goal_beyond_exit_m", params.goal_beyond_exit_m},
-                     {"conflict_distance_m", params.conflict_distance_m}};
+                     {"conflict_distance_m", params.conflict_distance_m},
+                     {"transition_m", params.transition_m}};
   write_text(dir / "zone.json", z.dump(2) + "\n");
 }
 
@@ -190,6 +195,7 @@ int run_parametric(const PathsOptions& o) {
     add(o.min_turn_radius_m.has_value(), "--min-turn-radius");
     add(o.goal_beyond_exit_m.has_value(), "--goal-beyond-exit");
     add(o.conflict_distance_m.has_value(), "--conflict-distance");
+    add(o.transition_m.has_value(), "--transition");
     if (!over.empty()) source = (source.empty() ? "the default intersection" : source) + " with " + over;
   }
   const auto from_file = [&](auto&& build) {
@@ -367,6 +373,7 @@ Runner register_paths(CLI::App& app) {
   app.add_option("--min-turn-radius", o->min_turn_radius_m, "Smallest radius of the ego's paths, m (default 4.5)");
   app.add_option("--goal-beyond-exit", o->goal_beyond_exit_m, "Goal this far past E along the target lane, m (default 10)");
   app.add_option("--conflict-distance", o->conflict_distance_m, "Paths closer than this conflict, m (default 3.2)");
+  app.add_option("--transition", o->transition_m, "Clothoid transitions into and out of each arc, m (default 3; 0: the paper's line, arc, line)");
   app.add_option("--out", o->out, "Output directory")->required();
   app.add_option("--spacing", o->spacing_m, "Sampling step of paths.csv, metres")
       ->capture_default_str()

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "ctp/common/error.h"
 #include "ctp/io/scenario_file.h"
+#include "ctp/leftturn/profile.h"
 #include "episode_output.h"
 #include "output.h"
 
@@ -24,6 +25,7 @@ struct SimulateOptions {
   std::optional<std::uint64_t> iterations;
   std::optional<leftturn::SolverKind> solver;
   std::optional<scene::PathFamily> paths;
+  std::optional<leftturn::Profile> profile;
   bool no_figures = false;
 };
 
@@ -40,6 +42,7 @@ int run_simulate(const SimulateOptions& o) {
   }
   if (o.solver) s.planner.solver = *o.solver;
   if (o.paths) s.planner.paths = *o.paths;
+  if (o.profile) leftturn::apply_profile(*o.profile, s.planner, s.intersection.paths);
   const std::filesystem::path dir = prepare_out_dir(o.out);
   const sim::EpisodeResult r = eval::run_scenario(s);
 
@@ -60,6 +63,7 @@ Runner register_simulate(CLI::App& app) {
   app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
   add_named_option(app, "--solver", o->solver, "Override the solver");
   add_named_option(app, "--paths", o->paths, "Override the path family");
+  add_named_option(app, "--profile", o->profile, "Apply a planner profile over the scenario's planner (paper: the paper's actions and paths, docs/planner.md)");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] { return run_simulate(*o); };
 }

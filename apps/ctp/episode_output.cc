@@ -14,7 +14,7 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
                            bool figures, const nlohmann::json& extra) {
   const std::size_t nv = s.oncoming.size();
   std::string header =
-      "t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,emergency_brake";
+      "t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,emergency_brake,override";
   for (std::size_t i = 0; i < nv; ++i) {
     header += fmt::format(",o{0}_present,o{0}_x_m,o{0}_y_m,o{0}_v_mps,o{0}_intention,o{0}_p_left,o{0}_p_straight,o{0}_p_right", i);
   }
@@ -23,10 +23,11 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
     for (const sim::StepRecord& st : r.steps) {
       const scene::Decision& d = st.decision;
       const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(d.path);
-      std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{},{}", st.t_s,
+      std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{},{},{}", st.t_s,
                                      st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
                                      st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,
-                                     d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0, d.emergency_brake ? 1 : 0);
+                                     d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0, d.emergency_brake ? 1 : 0,
+                                     name_of(d.override_rule));
       for (const sim::VehicleRecord& v : st.vehicles) {
         line += fmt::format(",{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.4f},{:.4f}", v.present ? 1 : 0, v.x_m, v.y_m, v.v_mps,
                             intersection::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
@@ -76,6 +77,11 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
                     {"yaw_rate_rps", bounds.max_abs_yaw_rate_rps},
                     {"yaw_accel_rps2", bounds.max_abs_yaw_accel_rps2}}}};
   j["emergency_brakes"] = m.emergency_brakes;
+  nlohmann::json overrides = nlohmann::json::object();
+  for (const auto& [rule, name] : scene::kOverrideNames) {
+    if (rule != scene::Override::none) overrides[std::string(name)] = m.overrides[static_cast<std::size_t>(rule)];
+  }
+  j["overrides"] = overrides;
   j["max_lateral_accel_mps2"] = r.max_lateral_accel_mps2;
   j["planning_mean_ms"] = m.planning_mean_ms;
   j["planning_p99_ms"] = m.planning_p99_ms;

@@ -132,11 +132,18 @@ TEST(Results, CsvRoundTripAndInterruptedLastLine) {
       for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
       return out;
     };
-    for (const auto& [k, v, what] : std::vector<std::tuple<std::size_t, std::string, std::string>>{
-             {13, "nan", "time_to_pass_s"}, {15, "-3", "min_distance_m"}, {14, "inf", "duration_s"},
-             {7, "99999999999", "oncoming"}, {4, "7", "oracle"}, {24, "31", "fallbacks"}}) {
+    // The column of `name` in the header.
+    auto column = [](const std::string& name) {
+      const std::string h = "," + episodes_csv_header() + ",";
+      const auto at = h.find("," + name + ",");
+      EXPECT_NE(at, std::string::npos) << name;
+      return static_cast<std::size_t>(std::count(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(at) + 1, ',')) - 1;
+    };
+    for (const auto& [what, v] : std::vector<std::pair<std::string, std::string>>{
+             {"time_to_pass_s", "nan"}, {"min_distance_m", "-3"}, {"duration_s", "inf"},
+             {"oncoming", "99999999999"}, {"oracle", "7"}, {"fallbacks", "31"}, {"overrides_unsafe", "-1"}}) {
       try {
-        parse_episode_row(with_field(k, v), "f.csv", 6);
+        parse_episode_row(with_field(column(what), v), "f.csv", 6);
         ADD_FAILURE() << what << " = " << v << " accepted";
       } catch (const InvalidInputError& e) {
         EXPECT_NE(std::string(e.what()).find("f.csv:6: " + what), std::string::npos) << e.what();

@@ -75,6 +75,14 @@ struct Column {
   void (*read)(EpisodeRow&, const Cell&);
 };
 
+/// The column counting the decisions rule `O` of the safety layer changed.
+template <scene::Override O>
+constexpr Column override_column(std::string_view name) {
+  constexpr auto k = static_cast<std::size_t>(O);
+  return {name, [](const EpisodeRow& r) { return std::to_string(r.metrics.overrides[k]); },
+          [](EpisodeRow& r, const Cell& c) { r.metrics.overrides[k] = static_cast<int>(c.count(100000)); }};
+}
+
 // The columns, in file order. The numbers' precision is part of the format (a resumed or merged
 // sweep compares rows as text).
 constexpr Column kColumns[] = {
@@ -128,6 +136,12 @@ constexpr Column kColumns[] = {
      [](EpisodeRow& r, const Cell& c) { r.metrics.comfort.max_abs_yaw_accel_rps2 = c.number(); }},
     {"emergency_brakes", [](const EpisodeRow& r) { return std::to_string(r.metrics.emergency_brakes); },
      [](EpisodeRow& r, const Cell& c) { r.metrics.emergency_brakes = static_cast<int>(c.count(100000)); }},
+    override_column<scene::Override::unsafe>("overrides_unsafe"),
+    override_column<scene::Override::keep_options>("overrides_keep_options"),
+    override_column<scene::Override::clear_region>("overrides_clear_region"),
+    override_column<scene::Override::emergency>("overrides_emergency"),
+    override_column<scene::Override::best_share>("overrides_best_share"),
+    override_column<scene::Override::fallback>("overrides_fallback"),
     {"planning_mean_ms", [](const EpisodeRow& r) { return fmt::format("{:.4f}", r.metrics.planning_mean_ms); },
      [](EpisodeRow& r, const Cell& c) { r.metrics.planning_mean_ms = c.number(); }},
     {"planning_p99_ms", [](const EpisodeRow& r) { return fmt::format("{:.4f}", r.metrics.planning_p99_ms); },

@@ -96,6 +96,8 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
       jerk.push_back(r->metrics.comfort.max_abs_lon_jerk_mps3);
       comfy += r->metrics.comfort.comfortable ? 1 : 0;
       s.emergency_brakes += static_cast<std::size_t>(r->metrics.emergency_brakes);
+      for (std::size_t k = 0; k < s.overrides.size(); ++k) s.overrides[k] += static_cast<std::size_t>(r->metrics.overrides[k]);
+      s.decisions += r->metrics.decisions;
       pmean.push_back(r->metrics.planning_mean_ms);
       p99.push_back(r->metrics.planning_p99_ms);
     }
@@ -140,7 +142,11 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
       "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
       "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"
       "regret_mean_s,regret_lo_s,regret_hi_s,regret_ratio,min_distance_m,comfortable_rate,comfortable_lo,comfortable_hi,"
-      "hardest_braking_p90_mps2,lon_jerk_p90_mps3,emergency_brakes,planning_mean_ms,planning_p99_ms\n";
+      "hardest_braking_p90_mps2,lon_jerk_p90_mps3,emergency_brakes,planning_mean_ms,planning_p99_ms,decisions";
+  for (const auto& [rule, name] : scene::kOverrideNames) {
+    if (rule != scene::Override::none) out += fmt::format(",overrides_{}", name);
+  }
+  out += "\n";
   for (const PlannerSummary& s : ss) {
     out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},", s.planner,
                        s.kind, s.oracle ? 1 : 0, s.episodes, s.goal.rate, s.goal.ci.lo, s.goal.ci.hi, s.collision.rate,
@@ -152,15 +158,43 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
     } else {
       out += ",,,,,,";
     }
-    out += fmt::format("{},{},{},{},{},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{:.3f},{:.3f}\n", s.paired,
+    out += fmt::format("{},{},{},{},{},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{:.3f},{:.3f}", s.paired,
                        num_or_empty(s.regret_mean_s, 3), s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->lo) : "",
                        s.regret_ci ? fmt::format("{:.3f}", s.regret_ci->hi) : "", num_or_empty(s.regret_ratio, 4),
                        s.min_distance_m, s.comfortable.rate, s.comfortable.ci.lo, s.comfortable.ci.hi,
                        s.hardest_braking_p90_mps2, s.lon_jerk_p90_mps3, s.emergency_brakes, s.planning_mean_ms,
                        s.planning_p99_ms);
+    out += fmt::format(",{}", s.decisions);
+    for (std::size_t k = 1; k < s.overrides.size(); ++k) out += fmt::format(",{}", s.overrides[k]);
+    out += "\n";
   }
   return out;
 }
+
+namespace {
+
+/// How often each rule of the safety layer changed the search's decision, per planner with one.
+std::string overrides_markdown(const std::vector<PlannerSummary>& ss) {
+  std::string out = "\nDecisions the safety layer changed, by rule (docs/planner.md), of all decisions:\n\n| planner | decisions |";
+  std::string rule_line = "|---|---:|";
+  for (const auto& [rule, name] : scene::kOverrideNames) {
+    if (rule == scene::Override::none) continue;
+    out += fmt::format(" {} |", name);
+    rule_line += "---:|";
+  }
+  out += "\n" + rule_line + "\n";
+  bool any = false;
+  for (const PlannerSummary& s : ss) {
+    if (s.kind != "pomdp") continue;
+    any = true;
+    out += fmt::format("| {} | {} |", s.planner, s.decisions);
+    for (std::size_t k = 1; k < s.overrides.size(); ++k) out += fmt::format(" {} |", s.overrides[k]);
+    out += "\n";
+  }
+  return any ? out : std::string();
+}
+
+}  // namespace
 
 std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::string& title, std::size_t expected) {
   std::size_t n = 0;
@@ -200,6 +234,7 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
                            s.planner, 100 * *s.regret_ratio, s.paired);
     }
   }
+  out += overrides_markdown(ss);
   if (!notes.empty()) out += "\nShort of the targets (zero collisions, success above 99%, 95% comfortable, TTP within 15% of the oracle):\n\n" + notes;
   return out;
 }

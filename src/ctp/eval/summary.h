@@ -3,6 +3,7 @@
 /// 95% intervals, time to pass (mean with a 95% interval, percentiles), regret against the oracle
 /// on the scenarios both passed, and planning time. Written as summary.csv and summary.md.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ struct PlannerSummary {
   double hardest_braking_p90_mps2 = 0.0;  ///< of the episodes' strongest deceleration (from the motion)
   double lon_jerk_p90_mps3 = 0.0;      ///< of the episodes' largest longitudinal jerk
   std::size_t emergency_brakes = 0;    ///< decisions that braked at the physical limit
+  /// Per rule of the safety layer (index: scene::Override), the decisions it changed.
+  std::array<std::size_t, scene::kNumOverrides> overrides{};
+  std::size_t decisions = 0;
   double planning_mean_ms = 0.0;       ///< mean of the episodes' means
   double planning_p99_ms = 0.0;        ///< 99th percentile of the episodes' 99th percentiles
 };

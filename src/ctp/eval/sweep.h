@@ -16,6 +16,7 @@
 #include "ctp/common/params.h"
 #include "ctp/eval/scenario.h"
 #include "ctp/intersection/intersection.h"
+#include "ctp/leftturn/profile.h"
 
 namespace ctp::eval {
 
@@ -34,6 +35,8 @@ struct PlannerSpec {
   /// kind pomdp: told each vehicle's true intention once it is within this distance of its stop
   /// line (leftturn::PlannerParams::told_within_m); not the regret reference.
   std::optional<double> told_within_m{};
+  /// kind pomdp: a planner profile (leftturn/profile.h) applied over the base planner.
+  std::optional<leftturn::Profile> profile{};
   baselines::RuleParams rule{};
 
   template <typename V>
@@ -45,6 +48,8 @@ struct PlannerSpec {
     v.field(oracle, {.name = "oracle", .doc = "pomdp: told every intention (the regret reference; at most one per sweep)"});
     v.field(told_within_m, {.name = "told_within_m", .unit = "m", .doc = "pomdp: told each intention within this distance of the stop line",
                             .range = params::between(0.0, 1000.0), .unset = "never told"});
+    v.field(profile, {.name = "profile", .doc = "pomdp: a planner profile applied over the base planner (comfort or paper; docs/planner.md)",
+                      .unset = "the base planner's"});
     v.flatten(rule);
   }
   /// A name fit for a CSV column; rule-based kinds without POMDP fields and the reverse.

@@ -155,6 +155,10 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
   // Distance from the corner C to the goal along the target lane.
   const double corner_to_goal = (out.goal - z.C).dot(h1);
 
+  struct Built {
+    Path path;
+    double radius_m, transition_m;
+  };
   auto make = [&](double straight_m, double tangent_m, const std::string& name) {
     const double transition = transition_length(theta, tangent_m, params);
     const double radius = transition > 0.0 ? transition_radius(theta, tangent_m, transition, name) : tangent_m / tan_half;
@@ -171,7 +175,7 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
     PathBuilder b(turn.start);
     b.line(straight_m);
     add_turn(b, radius, theta, transition);
-    return std::pair{b.line(std::max(rest, 0.0)).build(), radius};
+    return Built{b.line(std::max(rest, 0.0)).build(), radius, transition};
   };
 
   for (std::size_t i = 0; i < params.ratios.size(); ++i) {
@@ -181,14 +185,15 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
     ctp.ratio = c;
     ctp.distance_m = c * z.L_m;
     ctp.position = z.A + h0 * ctp.distance_m;
-    auto [path, radius] = make(ctp.distance_m, (1.0 - c) * z.L_m, ctp_path_name(ctp.index - 1));
-    ctp.radius_m = radius;
+    Built built = make(ctp.distance_m, (1.0 - c) * z.L_m, ctp_path_name(ctp.index - 1));
+    ctp.radius_m = built.radius_m;
+    ctp.transition_m = built.transition_m;
     out.ctps.push_back(ctp);
-    out.candidates.push_back(std::move(path));
+    out.candidates.push_back(std::move(built.path));
   }
-  auto [base, base_radius] = make(0.0, z.L_m, "baseline");
-  out.baseline = std::move(base);
-  out.baseline_radius_m = base_radius;
+  Built base = make(0.0, z.L_m, "baseline");
+  out.baseline = std::move(base.path);
+  out.baseline_radius_m = base.radius_m;
   return out;
 }
 

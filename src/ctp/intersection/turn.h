@@ -84,7 +84,11 @@ struct Ctp {
   double ratio = 0.0;       ///< c_i
   double distance_m = 0.0;  ///< l_i = c_i L, from A along the approach
   geometry::Vec2 position;
-  double radius_m = 0.0;    ///< R_i = (1 - c_i) L / tan(|turn| / 2); (1 - c_i) L for a right-angle turn
+  /// The arc's radius: without transitions the paper's R_i = (1 - c_i) L / tan(|turn| / 2), (1 - c_i) L
+  /// for a right-angle turn; with them smaller (the turn still starts at the CTP and ends on the
+  /// target lane), never below paths.min_turn_radius_m.
+  double radius_m = 0.0;
+  double transition_m = 0.0;  ///< length of each clothoid transition into and out of the arc (0: line, arc, line)
 };
 
 /// Everything the high level produces for one turn.

@@ -6,6 +6,7 @@
 #include "ctp/common/error.h"
 #include "ctp/io/intersection_file.h"
 #include "ctp/io/params_yaml.h"
+#include "ctp/leftturn/profile.h"
 #include "ctp/maps/lanelet_map.h"
 #include "ctp/maps/map_site.h"
 
@@ -127,7 +128,15 @@ void read_oncoming_list(const YamlValue& o, eval::Scenario& s, FieldLocations& w
 
 void read_planner(const YamlValue& p, eval::Scenario& s, const std::string& base_dir, FieldLocations& where) {
   where.record(p);
-  YamlParamReader::read_section(p, s.planner, where, {"paths_file", "ratios", "budget"});
+  // A profile first: the fields given beside it override it.
+  if (auto pr = p.find("profile")) {
+    where.record(*pr);
+    const std::string name = pr->as_string();
+    const auto profile = find_named<leftturn::Profile>(name);
+    if (!profile) pr->fail("'" + name + "'; expected " + choices_of<leftturn::Profile>());
+    leftturn::apply_profile(*profile, s.planner, s.intersection.paths);
+  }
+  YamlParamReader::read_section(p, s.planner, where, {"paths_file", "ratios", "budget", "profile"});
   if (auto f = p.find("paths_file")) {
     std::filesystem::path file = f->as_string();
     if (file.is_relative()) file = std::filesystem::path(base_dir) / file;

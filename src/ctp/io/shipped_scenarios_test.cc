@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "ctp/io/scenario_file.h"
+#include "ctp/leftturn/profile.h"
 #include "ctp/pomdp/rng.h"
 #include "ctp/eval/scenario.h"
 
@@ -93,9 +94,10 @@ TEST(RandomScenarios, SeededSweepIsSafe) {
 }
 
 // A shipped going-straight scenario with its vehicle starting `distance_m` out, at 3000 iterations
-// per decision (deterministic).
+// per decision (deterministic), with the paper's planner (its actions and paths).
 eval::Scenario going_straight_from(const std::string& name, double distance_m) {
   eval::Scenario s = load_scenario_file(scenario_path(name));
+  leftturn::apply_profile(leftturn::Profile::paper, s.planner, s.intersection.paths);
   s.oncoming.at(0).distance_m = distance_m;
   s.budget = {3000, 0.0};
   return s;

@@ -14,7 +14,7 @@ using eval::AgentKind;
 using eval::PlannerSpec;
 using eval::SweepSpec;
 
-constexpr std::string_view kPomdpOnly[] = {"paths", "solver", "oracle", "told_within_m"};
+constexpr std::string_view kPomdpOnly[] = {"paths", "solver", "oracle", "told_within_m", "profile"};
 
 PlannerSpec read_planner_spec(const YamlValue& v, FieldLocations& where) {
   where.record(v);
@@ -53,7 +53,7 @@ void read_shared_planner(const YamlValue& root, SweepSpec& s, const std::string&
   const auto p = root.find("planner");
   if (!p || !p->has("budget")) root.fail("planner.budget: required, {iterations: N} (reproducible) or {time_ms: T} (latency studies)");
   for (std::string_view k : kPomdpOnly) {
-    if (p->has(k)) p->at(k).fail("paths, solver, oracle and told_within_m are chosen per planner in `planners`");
+    if (p->has(k)) p->at(k).fail("paths, solver, oracle, told_within_m and profile are chosen per planner in `planners`");
   }
   // The candidate paths come with each intersection of scenarios.intersections; ratios given
   // here would be dropped when the intersection is set per scenario.

@@ -39,7 +39,6 @@ void IntentionFilter::add(const scene::Scene& scene, int i, geometry::Vec2 xy, d
   VehicleTrack t;
   t.p = prior;
   normalise(t.p, v, params_.min_prob);
-  if (dt_s > 0.0) t.a_mps2 = 0.5 * t.a_mps2 + 0.5 * (v_mps - t.v_mps) / dt_s;
   t.v_mps = v_mps;
   t.position = xy;
   for (int k = 0; k < scene::kNumIntentions; ++k) {

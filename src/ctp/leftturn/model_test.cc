@@ -1,5 +1,6 @@
 #include "ctp/leftturn/model.h"
 #include "ctp/leftturn/policies.h"
+#include "ctp/leftturn/profile.h"
 #include "ctp/leftturn/shield.h"
 
 #include <gtest/gtest.h>
@@ -13,16 +14,24 @@
 namespace ctp::leftturn {
 namespace {
 
-struct Fixture {
-  intersection::Intersection x{intersection::IntersectionSpec{}};
-  scene::Scene scene{x, scene::PathFamily::ctp};
-  RootBelief belief{};
-  Model model{scene, ModelParams{}, &belief};
+/// The paper's intersection: line, arc, line paths (no clothoid transitions).
+intersection::IntersectionSpec paper_spec() {
+  intersection::IntersectionSpec s;
+  s.paths.transition_m = 0.0;
+  return s;
+}
 
-  Fixture() {
+// Most tests check the paper's model (its actions applied at once); the jerk-limited ego has its own.
+struct Fixture {
+  explicit Fixture(ModelParams p = paper_model()) : model{scene, std::move(p), &belief} {
     scene.add_vehicle(intersection::Arm::north, 0);
     // Mutating the scene after the model was built is fine: the model holds a pointer.
   }
+  intersection::Intersection x{paper_spec()};
+  scene::Scene scene{x, scene::PathFamily::ctp};
+  RootBelief belief{};
+  Model model;
+
   State state(double ego_s, double ego_v, double other_s, double other_v, int intention) const {
     State s;
     s.ego_s_m = ego_s;
@@ -52,6 +61,41 @@ TEST(LeftTurnModel, KinematicsFollowTheTransitionEquation) {
   }
 }
 
+// The shipped ego: its acceleration moves towards the command at jerk_mps3, carried in the state,
+// so that consecutive steps compose into one continuous motion (as the world moves it).
+TEST(LeftTurnModel, TheEgosAccelerationMovesTowardsTheCommandAtTheJerkLimit) {
+  Fixture f{ModelParams{}};
+  pomdp::Rng rng(1);
+  const ModelParams& p = f.model.params();
+  ASSERT_GT(p.jerk_mps3, 0.0);
+  State s = f.state(-30.0, 5.0, -60.0, 8.0, kStraight);
+  const int top = p.num_accels() - 1;
+  const double a_top = p.accelerations_mps2[static_cast<std::size_t>(top)];
+  scene::LonState expect{5.0, 0.0};
+  double s_expect = -30.0;
+  for (int k = 0; k < 3; ++k) {
+    s = f.model.next_state(s, f.model.encode(top, false), rng);
+    const scene::LonMotion m = scene::ramp_motion(expect, a_top, p.jerk_mps3, p.step_s, p.max_speed_mps);
+    s_expect += m.ds_m;
+    expect = m.end;
+    EXPECT_NEAR(s.ego_s_m, s_expect, 1e-4) << k;
+    EXPECT_NEAR(s.ego_v_mps, expect.v_mps, 1e-4) << k;
+    EXPECT_NEAR(s.ego_a_mps2, expect.a_mps2, 1e-5) << k;
+    EXPECT_LE(s.ego_a_mps2, a_top + 1e-6);
+  }
+  // After one step the acceleration has moved by at most jerk x step from 0.
+  const State one = f.model.next_state(f.state(-30.0, 5.0, -60.0, 8.0, kStraight), f.model.encode(top, false), rng);
+  EXPECT_LE(one.ego_a_mps2, p.jerk_mps3 * p.step_s + 1e-6);
+  // The braking command ramps down the same way, and emergency braking ramps at its own jerk.
+  const State brake = f.model.next_state(f.state(-30.0, 5.0, -60.0, 8.0, kStraight), f.model.encode(0, false), rng);
+  EXPECT_GE(brake.ego_a_mps2, -p.jerk_mps3 * p.step_s - 1e-6);
+  const pomdp::Action e = f.model.emergency_action();
+  ASSERT_NE(e, pomdp::kNoAction);
+  EXPECT_TRUE(f.model.decode(e).emergency);
+  const State hard = f.model.next_state(f.state(-30.0, 5.0, -60.0, 8.0, kStraight), e, rng);
+  EXPECT_LT(hard.ego_v_mps, brake.ego_v_mps);
+}
+
 TEST(LeftTurnModel, SpeedStaysWithinPhysicalLimits) {
   Fixture f;
   pomdp::Rng rng(1);
@@ -78,7 +122,7 @@ TEST(LeftTurnModel, LegalActionsDependOnCommitment) {
   // The baseline has one path: never a turn flag.
   scene::Scene base(f.x, scene::PathFamily::baseline);
   RootBelief b;
-  Model m(base, ModelParams{}, &b);
+  Model m(base, paper_model(), &b);
   pomdp::Rng rng(0);
   const State s0 = m.sample_initial(rng);
   EXPECT_EQ(s0.path, 0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "ctp/common/error.h"
+#include "ctp/leftturn/profile.h"
 #include "ctp/scene/kinematics.h"
 
 namespace ctp::leftturn {
@@ -141,11 +142,14 @@ TEST(Planner, TheSpeedingCheckOnlyEverRemovesActionsFromTheSafeOnes) {
 // then found only 1/3 one step later although the vehicle did exactly what was predicted, and the
 // ego alternated between braking hard and speeding up. Among plans of equal share it keeps the one
 // it chose (it alternated between a yielding and a going plan of the same share, in the way of both).
+// The paper's planner (no emergency braking: with it, braking at the limit is safe here).
 TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
-  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  intersection::IntersectionSpec spec;
+  PlannerParams p;
+  apply_profile(Profile::paper, p, spec.paths);
+  const intersection::Intersection x{spec};
   scene::Scene probe(x, scene::PathFamily::baseline);
   probe.add_vehicle(intersection::Arm::north, 0);
-  PlannerParams p;
   p.paths = scene::PathFamily::baseline;
   p.seed = 3;
   Planner planner(x, p);
@@ -339,7 +343,8 @@ TEST(Planner, ReportsBeliefsAndRootValues) {
   ASSERT_EQ(d.beliefs.size(), 1U);
   EXPECT_EQ(d.vehicle_ids[0], 7);
   EXPECT_NEAR(d.beliefs[0][0] + d.beliefs[0][1] + d.beliefs[0][2], 1.0, 1e-12);
-  EXPECT_EQ(d.root_actions.size(), 18U);  // 9 accelerations x turn flag, still uncommitted
+  // Each acceleration with and without the turn flag, still uncommitted.
+  EXPECT_EQ(d.root_actions.size(), static_cast<std::size_t>(2 * params.model.num_accels()));
   EXPECT_EQ(d.stats.iterations, 500U);
   EXPECT_FALSE(d.fallback);
 }

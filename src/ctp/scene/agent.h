@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdint>
+#include <iterator>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,7 +30,7 @@ inline constexpr NamedValue<Override> kOverrideNames[] = {
     {Override::clear_region, "clear_region"}, {Override::emergency, "emergency"}, {Override::best_share, "best_share"},
     {Override::fallback, "fallback"}};
 constexpr std::span<const NamedValue<Override>> enum_names(Override) { return kOverrideNames; }
-inline constexpr int kNumOverrides = 7;
+inline constexpr std::size_t kNumOverrides = std::size(kOverrideNames);
 
 /// One decision and why it was taken: the record the planner returns, the simulator keeps per
 /// step and the outputs print (steps.csv, summary.json).

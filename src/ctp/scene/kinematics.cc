@@ -29,8 +29,8 @@ double first_root(double c0, double c1, double c2, double limit) {
 
 LonMotion ramp_motion(LonState s, double command_mps2, double jerk_mps3, double tau_s, double vmax_mps) {
   double v = std::clamp(s.v_mps, 0.0, vmax_mps);
-  double a = std::isinf(jerk_mps3) ? command_mps2 : s.a_mps2;
   if (!(jerk_mps3 > 0.0)) jerk_mps3 = kNoJerkLimit;
+  double a = std::isinf(jerk_mps3) ? command_mps2 : s.a_mps2;
   double ds = 0.0;
   double t = 0.0;
   // At most a few pieces: a ramp, a stop or the cap inside it, holding, the constant part.

@@ -16,6 +16,10 @@ TEST(Kinematics, WithoutAJerkLimitTheMotionIsConstantAcceleration) {
     const LonMotion m = ramp_motion({v0, 0.0}, cmd, kNoJerkLimit, t, 14.0);
     EXPECT_NEAR(m.ds_m, travel(std::min(v0, 14.0), cmd, t, 14.0), 1e-9) << v0 << " " << cmd << " " << t;
     EXPECT_NEAR(m.end.v_mps, speed_after(std::min(v0, 14.0), cmd, t, 14.0), 1e-9);
+    // A jerk of 0 is "no limit" too (the paper's profile), whatever acceleration it starts from.
+    const LonMotion z = ramp_motion({v0, a(rng)}, cmd, 0.0, t, 14.0);
+    EXPECT_NEAR(z.ds_m, m.ds_m, 1e-9) << v0 << " " << cmd << " " << t;
+    EXPECT_NEAR(z.end.v_mps, m.end.v_mps, 1e-9);
   }
 }
 

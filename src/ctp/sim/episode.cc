@@ -46,6 +46,7 @@ void decision_metrics(const std::vector<StepRecord>& steps, EpisodeResult& res) 
     times.push_back(st.decision.planning_ms);
     m.fallbacks += st.decision.fallback ? 1 : 0;
     m.emergency_brakes += st.decision.emergency_brake ? 1 : 0;
+    if (st.decision.override_rule != scene::Override::none) ++m.overrides[static_cast<std::size_t>(st.decision.override_rule)];
   }
   m.decisions = steps.size();
   if (times.empty()) return;

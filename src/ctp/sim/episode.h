@@ -58,6 +58,8 @@ struct EpisodeMetrics {
   std::string path_name;                 ///< the path taken (ctp1..., baseline; none)
   ComfortReport comfort;                 ///< the ego's motion against nuPlan's comfort bounds
   int emergency_brakes = 0;              ///< decisions that braked at the physical limit
+  /// Per rule of the safety layer (index: scene::Override; none unused), the decisions it changed.
+  std::array<int, scene::kNumOverrides> overrides{};
   double planning_mean_ms = 0.0;
   double planning_p99_ms = 0.0;
   std::size_t decisions = 0;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "ctp/scene/kinematics.h"
@@ -38,10 +40,17 @@ TEST(Episode, RecordsEveryDecisionAndTheMetricsOfTheCommands) {
   EXPECT_EQ(r.steps[1].decision.accel_mps2, -2.0);
   // The controller moves the acceleration at its jerk (4 m/s^3): the motion stays comfortable,
   // and from +1 the command -2 is not reached within its 0.5 s.
+  // (Later the speed envelope may brake for the turn; the first 1.5 s are the commands' alone.)
   EXPECT_TRUE(r.metrics.comfort.comfortable) << r.metrics.comfort.first_violation;
   EXPECT_LE(r.metrics.comfort.max_abs_lon_jerk_mps3, 4.0 + 1e-6);
-  EXPECT_NEAR(r.metrics.comfort.min_lon_accel_mps2, -1.0, 1e-6);
-  EXPECT_NEAR(r.metrics.comfort.max_lon_accel_mps2, 1.0, 1e-6);
+  double lo = 0.0, hi = 0.0;
+  for (const MotionSample& m : r.trajectory) {
+    if (m.t_s > 1.5 + 1e-9) break;
+    lo = std::min(lo, m.lon_accel_mps2);
+    hi = std::max(hi, m.lon_accel_mps2);
+  }
+  EXPECT_NEAR(lo, -1.0, 1e-6);
+  EXPECT_NEAR(hi, 1.0, 1e-6);
   EXPECT_EQ(r.trajectory.size(), static_cast<std::size_t>(std::lround(r.metrics.duration_s / World::kSample_s)) + 1);
   const auto n = static_cast<double>(r.steps.size());
   EXPECT_DOUBLE_EQ(r.metrics.planning_mean_ms, (n + 1.0) / 2.0);

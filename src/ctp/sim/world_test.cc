@@ -265,7 +265,9 @@ TEST(World, CollisionIsAnOverlapAndEndsTheEpisode) {
   OncomingSpec o;
   o.distance_m = 45.0;
   o.speed_mps = 10.0;
-  World w(x, scene::PathFamily::ctp, {0.0, 0.0, {}}, {o}, WorldParams{}, 1);
+  scene::EgoLimits at_once;  // commands applied at once, so that the ego stops where the test puts it
+  at_once.jerk_mps3 = 0.0;
+  World w(x, scene::PathFamily::ctp, {0.0, 0.0, {}}, {o}, WorldParams{}, 1, at_once);
   w.advance(1.0, true, 0, 4.0);   // drive onto the arc...
   w.advance(-4.0, false, 0, 1.0);  // ...and stop in the oncoming lane (s = 10 m)
   EXPECT_NEAR(w.ego_s_m(), 10.0, 0.05);

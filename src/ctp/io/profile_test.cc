@@ -1,0 +1,92 @@
+// Planner profiles as the files and sweeps give them: `planner.profile` in a scenario (fields beside
+// it override it) and `profile` per planner in a sweep.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "ctp/common/error.h"
+#include "ctp/eval/sweep.h"
+#include "ctp/io/scenario_file.h"
+#include "ctp/io/sweep_file.h"
+#include "ctp/leftturn/profile.h"
+
+namespace ctp::io {
+namespace {
+
+eval::Scenario scenario_from(const std::string& text) {
+  return parse_scenario(YamlValue::load_string(text, "test.yaml"), CTP_SOURCE_DIR);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)scenario_from(text);
+  } catch (const InvalidInputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Profile, PaperIsThePapersActionsAndPathsWithNoComfortRule) {
+  const eval::Scenario s = scenario_from("name: p\nplanner: {profile: paper}\n");
+  const leftturn::ModelParams& m = s.planner.model;
+  EXPECT_EQ(m.accelerations_mps2, (std::vector<double>{-4, -3, -2, -1, 0, 1, 2, 3, 4}));
+  EXPECT_EQ(m.jerk_mps3, 0.0);
+  EXPECT_EQ(m.emergency_brake_mps2, 0.0);
+  EXPECT_EQ(m.yaw_rate_max_rps, 0.0);
+  EXPECT_EQ(s.intersection.paths.transition_m, 0.0);
+  EXPECT_EQ(s.planner.shield.keep_options_brake_mps2, 0.0);
+  EXPECT_FALSE(s.planner.shield.clear_region);
+  EXPECT_EQ(s.planner.shield.move_off_below_mps, 0.0);
+  EXPECT_EQ(s.planner.shield.observed_accel_max_mps2, 0.0);
+}
+
+TEST(Profile, ComfortIsTheDefaultAndFieldsBesideAProfileOverrideIt) {
+  const eval::Scenario plain = scenario_from("name: p\n");
+  const eval::Scenario comfort = scenario_from("name: p\nplanner: {profile: comfort}\n");
+  EXPECT_EQ(eval::to_json(plain)["planner"], eval::to_json(comfort)["planner"]);
+  EXPECT_GT(plain.planner.model.jerk_mps3, 0.0);
+  EXPECT_GT(plain.intersection.paths.transition_m, 0.0);
+  const eval::Scenario mixed = scenario_from("name: p\nplanner: {profile: paper, model: {jerk_mps3: 3}}\n");
+  EXPECT_EQ(mixed.planner.model.jerk_mps3, 3.0);
+  EXPECT_EQ(mixed.planner.model.emergency_brake_mps2, 0.0);
+}
+
+TEST(Profile, AnUnknownProfileNamesTheFileLineAndChoices) {
+  const std::string e = error_of("name: p\nplanner:\n  profile: gentle\n");
+  EXPECT_NE(e.find("test.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("gentle"), std::string::npos) << e;
+  EXPECT_NE(e.find("comfort or paper"), std::string::npos) << e;
+}
+
+TEST(Profile, ASweepChoosesItPerPlannerAndAppliesItOverEachIntersection) {
+  const char* text = R"(
+name: prof
+seed: 3
+mode: grid
+repeats: 1
+planners:
+  - {name: comfort, kind: pomdp}
+  - {name: paper, kind: pomdp, profile: paper}
+scenarios:
+  intersections: [data/intersections/default.yaml]
+  oncoming: [1]
+  intentions: [straight]
+  speeds_mps: [8]
+  gaps_m: [30]
+  behaviours: [constant_speed]
+planner:
+  budget: {iterations: 20}
+)";
+  const eval::SweepSpec s = parse_sweep(YamlValue::load_string(text, "s.yaml"), CTP_SOURCE_DIR);
+  const eval::EpisodeSpec a = eval::make_episode(s, 0), b = eval::make_episode(s, 1);
+  EXPECT_GT(a.scenario_def.intersection.paths.transition_m, 0.0);
+  EXPECT_EQ(b.scenario_def.intersection.paths.transition_m, 0.0);
+  EXPECT_EQ(b.scenario_def.planner.model.jerk_mps3, 0.0);
+  EXPECT_EQ(a.scenario_def.planner.model.jerk_mps3, leftturn::ModelParams{}.jerk_mps3);
+  // The base planner has no profile of its own: it would not reach the intersections' paths.
+  const std::string bad = std::string(text).replace(std::string(text).find("  budget"), 0, "  profile: paper\n");
+  EXPECT_THROW((void)parse_sweep(YamlValue::load_string(bad, "s.yaml"), CTP_SOURCE_DIR), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace ctp::io
