@@ -12,6 +12,11 @@
 # are skipped, with a line saying so, where the data is absent. This tree's build is build/release
 # (or $CTP_BUILD_DIR). Takes about 15 minutes on 2 cores
 # (plus the reference build). Exit status 0 when every output is the same, 1 otherwise.
+#
+# CTP_THIS_ARGS (e.g. "--profile paper") is passed to this tree's sweeps and simulations only:
+# then this tree's files may carry columns the reference's do not (listed, not compared), and the
+# reference's columns are compared (a reference column this tree no longer writes is listed and
+# left out). That checks that a profile reproduces an earlier planner.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -25,6 +30,8 @@ export CTP_DATA_DIR="${CTP_DATA_DIR:-}"
 # produce BIN DATA_ROOT OUT: every output the check compares, written under OUT.
 produce() {
   local bin=$1 data=$2 out=$3
+  local -a extra=()
+  [ -n "${4:-}" ] && read -r -a extra <<<"$4"
   mkdir -p "$out"
   for sweep in full paper maps; do
     if [ "$sweep" = maps ] && [ ! -d "$CTP_DATA_DIR/interaction_trajgen" ]; then
@@ -32,7 +39,7 @@ produce() {
       continue
     fi
     rm -rf "$out/$sweep"
-    "$bin" sweep "$data/data/sweeps/$sweep.yaml" --out "$out/$sweep" --jobs "$jobs" --no-figures --quiet >/dev/null
+    "$bin" sweep "$data/data/sweeps/$sweep.yaml" --out "$out/$sweep" --jobs "$jobs" --no-figures --quiet "${extra[@]}" >/dev/null
   done
   local f name
   while IFS= read -r f; do
@@ -40,21 +47,26 @@ produce() {
     name=${name%.yaml}
     case "$name" in maps/*) [ -d "$CTP_DATA_DIR/interaction_trajgen" ] || continue ;; esac
     rm -rf "$out/scenarios/$name"
-    "$bin" simulate "$f" --out "$out/scenarios/$name" --iterations 3000 --no-figures >/dev/null
+    "$bin" simulate "$f" --out "$out/scenarios/$name" --iterations 3000 --no-figures "${extra[@]}" >/dev/null
   done < <(find "$data/data/scenarios" -name '*.yaml' | sort)
 }
 
 # compare A B: 0 when every compared file of B equals A's, timing columns aside.
 compare() {
-  /usr/bin/python3 - "$1" "$2" <<'EOF'
+  /usr/bin/python3 - "$1" "$2" "${CTP_THIS_ARGS:-}" <<'EOF'
 import csv, pathlib, sys
 TIMING = {"planning_ms", "planning_mean_ms", "planning_p99_ms"}
 a, b = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+subset = bool(sys.argv[3])  # this tree ran with CTP_THIS_ARGS: compare the reference's columns
 
-def rows(path, key):
+def rows(path, key, only=None):
     with open(path, newline="") as f:
         r = csv.DictReader(f)
-        cols = [c for c in r.fieldnames if c not in TIMING]
+        cols = [c for c in r.fieldnames if c not in TIMING and (only is None or c in only)]
+        if only is not None and path.is_relative_to(b):
+            extra = [c for c in r.fieldnames if c not in only and c not in TIMING]
+            if extra:
+                print(f"check: {path.relative_to(b)}: not compared (not in the reference): {' '.join(extra)}")
         data = [tuple(row[c] for c in cols) for row in r]
     if key:
         i = cols.index(key)
@@ -68,7 +80,14 @@ for rel in files:
     if not (b / rel).exists():
         print(f"check: {rel}: missing in {b}"); bad += 1; continue
     ca, ra = rows(a / rel, key)
-    cb, rb = rows(b / rel, key)
+    if subset:
+        with open(b / rel, newline="") as f:
+            have = set(next(csv.reader(f)))
+        gone = [c for c in ca if c not in have]
+        if gone:  # a column this tree no longer writes: said, and the rest compared
+            print(f"check: {rel}: not in this tree's file (not compared): {' '.join(gone)}")
+            ca, ra = rows(a / rel, key, set(ca) - set(gone))
+    cb, rb = rows(b / rel, key, set(ca) if subset else None)
     if ca != cb:
         print(f"check: {rel}: columns differ: {ca} / {cb}"); bad += 1; continue
     diff = [i for i, (x, y) in enumerate(zip(ra, rb)) if x != y]
@@ -84,7 +103,7 @@ EOF
 }
 
 case "${1:-}" in
-  --produce) produce "$(realpath "$2")" "$root" "$3"; exit 0 ;;
+  --produce) produce "$(realpath "$2")" "$root" "$3" "${CTP_THIS_ARGS:-}"; exit 0 ;;
   --ref-out) ref_out=$(realpath "$2") ;;
   "" | -h | --help) sed -n '2,14p' "$0"; exit 2 ;;
   *)
@@ -101,5 +120,5 @@ esac
 
 build="${CTP_BUILD_DIR:-build/release}"
 cmake --build "$build" -j "$jobs" --target ctp >/dev/null
-produce "$root/$build/ctp" "$root" "$root/build/same-results/new"
+produce "$root/$build/ctp" "$root" "$root/build/same-results/new" "${CTP_THIS_ARGS:-}"
 compare "$ref_out" "$root/build/same-results/new"

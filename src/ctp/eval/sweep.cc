@@ -117,7 +117,8 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   s.planner.solver = p.solver;
   s.planner.oracle = p.kind == AgentKind::pomdp && p.oracle;
   s.planner.told_within_m = p.kind == AgentKind::pomdp ? p.told_within_m : std::nullopt;
-  if (p.kind == AgentKind::pomdp && p.profile) leftturn::apply_profile(*p.profile, s.planner, s.intersection.paths);
+  // The ego's vehicle (its controller, its paths) is every kind's: the profile applies to each.
+  if (p.profile) leftturn::apply_profile(*p.profile, s.planner, s.intersection.paths);
   s.planner.seed = e.seed;
   s.planner.ego_size = s.ego.size;
   s.planner.precompute_lanes = false;  // identical results; most lanes never see a vehicle in an episode

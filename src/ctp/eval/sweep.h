@@ -35,7 +35,8 @@ struct PlannerSpec {
   /// kind pomdp: told each vehicle's true intention once it is within this distance of its stop
   /// line (leftturn::PlannerParams::told_within_m); not the regret reference.
   std::optional<double> told_within_m{};
-  /// kind pomdp: a planner profile (leftturn/profile.h) applied over the base planner.
+  /// A profile (leftturn/profile.h) applied over the base planner: the POMDP planner's, and for
+  /// every kind the ego's controller and paths.
   std::optional<leftturn::Profile> profile{};
   baselines::RuleParams rule{};
 
@@ -48,7 +49,7 @@ struct PlannerSpec {
     v.field(oracle, {.name = "oracle", .doc = "pomdp: told every intention (the regret reference; at most one per sweep)"});
     v.field(told_within_m, {.name = "told_within_m", .unit = "m", .doc = "pomdp: told each intention within this distance of the stop line",
                             .range = params::between(0.0, 1000.0), .unset = "never told"});
-    v.field(profile, {.name = "profile", .doc = "pomdp: a planner profile applied over the base planner (comfort or paper; docs/planner.md)",
+    v.field(profile, {.name = "profile", .doc = "a profile applied over the base planner: the POMDP planner's values and, for every kind, the ego's controller and paths (docs/planner.md)",
                       .unset = "the base planner's"});
     v.flatten(rule);
   }

@@ -2,6 +2,7 @@
 // it override it) and `profile` per planner in a sweep.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "ctp/common/error.h"
@@ -67,6 +68,7 @@ repeats: 1
 planners:
   - {name: comfort, kind: pomdp}
   - {name: paper, kind: pomdp, profile: paper}
+  - {name: gap, kind: gap_acceptance, profile: paper}
 scenarios:
   intersections: [data/intersections/default.yaml]
   oncoming: [1]
@@ -83,6 +85,11 @@ planner:
   EXPECT_EQ(b.scenario_def.intersection.paths.transition_m, 0.0);
   EXPECT_EQ(b.scenario_def.planner.model.jerk_mps3, 0.0);
   EXPECT_EQ(a.scenario_def.planner.model.jerk_mps3, leftturn::ModelParams{}.jerk_mps3);
+  // A rule-based planner drives the same ego: the profile gives it the paper's controller and paths.
+  const eval::EpisodeSpec g = eval::make_episode(s, 2);
+  EXPECT_EQ(g.scenario_def.intersection.paths.transition_m, 0.0);
+  EXPECT_EQ(g.scenario_def.planner.model.jerk_mps3, 0.0);
+  EXPECT_TRUE(std::isinf(eval::rule_ego(g.scenario_def.planner).limits.jerk_mps3));  // commands at once
   // The base planner has no profile of its own: it would not reach the intersections' paths.
   const std::string bad = std::string(text).replace(std::string(text).find("  budget"), 0, "  profile: paper\n");
   EXPECT_THROW((void)parse_sweep(YamlValue::load_string(bad, "s.yaml"), CTP_SOURCE_DIR), InvalidInputError);

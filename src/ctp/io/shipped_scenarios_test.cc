@@ -135,8 +135,10 @@ TEST(PaperBehaviour, GoesFirstWhenTheWayIsClearWhateverTheIntention) {
   EXPECT_LT(std::max({b[0], b[1], b[2]}), 0.9);  // committed while the intention was unresolved
 }
 
+// The paper's planner (the shipped one, slower into the turn, finds the way clear to go first here).
 TEST(PaperBehaviour, CreepsWhileTheIntentionIsUnknownThenCommits) {
   eval::Scenario s = load_scenario_file(scenario_path("going_straight"));
+  leftturn::apply_profile(leftturn::Profile::paper, s.planner, s.intersection.paths);
   s.budget = {400, 0.0};
   const sim::EpisodeResult r = eval::run_scenario(s);
   ASSERT_EQ(r.metrics.outcome, sim::Outcome::goal);

@@ -14,7 +14,7 @@ using eval::AgentKind;
 using eval::PlannerSpec;
 using eval::SweepSpec;
 
-constexpr std::string_view kPomdpOnly[] = {"paths", "solver", "oracle", "told_within_m", "profile"};
+constexpr std::string_view kPomdpOnly[] = {"paths", "solver", "oracle", "told_within_m"};
 
 PlannerSpec read_planner_spec(const YamlValue& v, FieldLocations& where) {
   where.record(v);
@@ -53,8 +53,10 @@ void read_shared_planner(const YamlValue& root, SweepSpec& s, const std::string&
   const auto p = root.find("planner");
   if (!p || !p->has("budget")) root.fail("planner.budget: required, {iterations: N} (reproducible) or {time_ms: T} (latency studies)");
   for (std::string_view k : kPomdpOnly) {
-    if (p->has(k)) p->at(k).fail("paths, solver, oracle, told_within_m and profile are chosen per planner in `planners`");
+    if (p->has(k)) p->at(k).fail("paths, solver, oracle and told_within_m are chosen per planner in `planners`");
   }
+  // The paths come with each intersection, set per scenario: a profile here would not reach them.
+  if (p->has("profile")) p->at("profile").fail("the profile is chosen per planner in `planners` (or by ctp sweep --profile)");
   // The candidate paths come with each intersection of scenarios.intersections; ratios given
   // here would be dropped when the intersection is set per scenario.
   for (const char* k : {"ratios", "paths_file"}) {

@@ -145,7 +145,7 @@ scene::LonMotion Model::ego_ramp(const State& s, const ActionParts& act, int pat
   // The envelope caps a command over the whole step (an emergency stop is not held back by it).
   const double command = act.emergency ? act.accel_mps2
                                        : scene_->effective_accel(path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, params_.step_s,
-                                                                 params_.accelerations_mps2.front());
+                                                                 params_.accelerations_mps2.front(), s.ego_a_mps2);
   const double jerk = act.emergency ? params_.emergency_jerk_mps3 : params_.jerk_mps3;
   return scene::ramp_motion({s.ego_v_mps, s.ego_a_mps2}, command, jerk, tau_s, params_.max_speed_mps);
 }

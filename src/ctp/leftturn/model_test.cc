@@ -1,4 +1,5 @@
 #include "ctp/leftturn/model.h"
+#include "ctp/leftturn/planner.h"
 #include "ctp/leftturn/policies.h"
 #include "ctp/leftturn/profile.h"
 #include "ctp/leftturn/shield.h"
@@ -23,12 +24,13 @@ intersection::IntersectionSpec paper_spec() {
 
 // Most tests check the paper's model (its actions applied at once); the jerk-limited ego has its own.
 struct Fixture {
-  explicit Fixture(ModelParams p = paper_model()) : model{scene, std::move(p), &belief} {
+  explicit Fixture(ModelParams p = paper_model())
+      : scene{x, scene::PathFamily::ctp, {}, ego_limits(p)}, model{scene, std::move(p), &belief} {
     scene.add_vehicle(intersection::Arm::north, 0);
     // Mutating the scene after the model was built is fine: the model holds a pointer.
   }
   intersection::Intersection x{paper_spec()};
-  scene::Scene scene{x, scene::PathFamily::ctp};
+  scene::Scene scene;
   RootBelief belief{};
   Model model;
 

@@ -14,8 +14,9 @@ TEST(Kinematics, WithoutAJerkLimitTheMotionIsConstantAcceleration) {
   for (int k = 0; k < 2000; ++k) {
     const double v0 = v(rng), cmd = a(rng), t = tau(rng);
     const LonMotion m = ramp_motion({v0, 0.0}, cmd, kNoJerkLimit, t, 14.0);
-    EXPECT_NEAR(m.ds_m, travel(std::min(v0, 14.0), cmd, t, 14.0), 1e-9) << v0 << " " << cmd << " " << t;
-    EXPECT_NEAR(m.end.v_mps, speed_after(std::min(v0, 14.0), cmd, t, 14.0), 1e-9);
+    // Bit for bit: the paper's profile reproduces the constant-acceleration planner exactly.
+    EXPECT_EQ(m.ds_m, travel(std::min(v0, 14.0), cmd, t, 14.0)) << v0 << " " << cmd << " " << t;
+    EXPECT_EQ(m.end.v_mps, speed_after(std::min(v0, 14.0), cmd, t, 14.0));
     // A jerk of 0 is "no limit" too (the paper's profile), whatever acceleration it starts from.
     const LonMotion z = ramp_motion({v0, a(rng)}, cmd, 0.0, t, 14.0);
     EXPECT_NEAR(z.ds_m, m.ds_m, 1e-9) << v0 << " " << cmd << " " << t;
@@ -64,18 +65,28 @@ TEST(Kinematics, TheAccelerationMovesAtTheJerkLimitAndTheSpeedStaysInRange) {
   EXPECT_EQ(ramp_motion({0.0, -3.0}, -3.0, 4.0, 1.0, 14.0).end, (LonState{0.0, 0.0}));
   const LonMotion restart = ramp_motion({0.0, -2.0}, 2.0, 4.0, 0.5, 14.0);
   EXPECT_NEAR(restart.ds_m, 4.0 * 0.5 * 0.5 * 0.5 / 6.0, 1e-12);
-  // A vehicle braking to a stop inside the interval ends it stopped, at no acceleration.
+  // A vehicle braking to a stop inside the interval ends it stopped, at no acceleration; its
+  // braking eases off before (from 1 m/s at -3 m/s^2 it is already fading: v = 1 - 3t + 2t^2
+  // reaches 0 at t = 0.5 s).
   const LonMotion stop = ramp_motion({1.0, -3.0}, -3.0, 4.0, 1.0, 14.0);
-  EXPECT_NEAR(stop.ds_m, 1.0 / 6.0, 1e-12);
+  EXPECT_NEAR(stop.ds_m, 0.5 - 1.5 * 0.25 + 4.0 * 0.125 / 6.0, 1e-12);
   EXPECT_EQ(stop.end, (LonState{0.0, 0.0}));
+  // From enough speed the braking fades out completely: speed and acceleration reach 0 together.
+  const LonMotion soft = ramp_motion({2.0, -4.0}, -4.0, 4.0, 3.0, 14.0);
+  EXPECT_NEAR(soft.ds_m, 2.0 - 4.0 * 0.5 + 4.0 / 6.0, 1e-12);
+  EXPECT_EQ(soft.end, (LonState{0.0, 0.0}));
+  const LonMotion half = ramp_motion({2.0, -4.0}, -4.0, 4.0, 0.5, 14.0);
+  EXPECT_NEAR(half.end.a_mps2, -2.0, 1e-12);  // easing at the jerk limit, whatever the command
+  EXPECT_NEAR(half.end.v_mps, 2.0 - 2.0 + 0.5, 1e-12);
 }
 
 TEST(Kinematics, StoppingDistanceGrowsWithTheRamp) {
   // Without a jerk limit: v^2 / 2b.
   EXPECT_NEAR(stopping_distance({10.0, 0.0}, 4.0, kNoJerkLimit), 12.5, 1e-9);
-  // A jerk limit adds the distance covered while the braking builds up: 1 s of ramp to -4 at 4
-  // m/s^3 covers v - J/6 and leaves v - J/2, which then stops at 4 m/s^2.
-  EXPECT_NEAR(stopping_distance({10.0, 0.0}, 4.0, 4.0), 10.0 - 4.0 / 6.0 + 8.0 * 8.0 / 8.0, 1e-9);
+  // A jerk limit adds the distance covered while the braking builds up and while it fades out: 1 s
+  // of ramp to -4 at 4 m/s^3 covers v - J/6 and leaves 8 m/s; braking at 4 m/s^2 down to 2 m/s
+  // (= 4^2 / 2J) covers (64 - 4) / 8; fading out over the last second covers 2 - 2 + 4/6.
+  EXPECT_NEAR(stopping_distance({10.0, 0.0}, 4.0, 4.0), 10.0 - 4.0 / 6.0 + (64.0 - 4.0) / 8.0 + 4.0 / 6.0, 1e-9);
   // Already braking: shorter than from a speeding-up start.
   EXPECT_LT(stopping_distance({10.0, -4.0}, 4.0, 4.0), stopping_distance({10.0, 2.0}, 4.0, 4.0));
   EXPECT_EQ(stopping_distance({0.0, 1.0}, 4.0, 4.0), 0.0);

@@ -168,8 +168,10 @@ double Scene::speed_limit(int path, double s_m) const {
 }
 
 double Scene::effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s,
-                              double min_accel_mps2) const {
-  const double ahead = s_m + v_mps * dt_s;
+                              double min_accel_mps2, double a_mps2) const {
+  const double j = limits_.jerk_mps3;
+  const double ramp_s = j > 0.0 && std::isfinite(j) ? std::max(0.0, a_mps2 + limits_.brake_mps2) / j : 0.0;
+  const double ahead = s_m + v_mps * (dt_s + ramp_s);
   const double cap = (std::min(speed_limit(path, ahead), speed_limit(path, s_m + 0.5 * v_mps * dt_s)) - v_mps) / dt_s;
   return std::max(min_accel_mps2, std::min(accel_mps2, cap));
 }

@@ -99,7 +99,10 @@ class Scene {
   double speed_limit(int path, double s_m) const;
   /// The acceleration the ego's controller applies for a commanded `accel_mps2` over `dt_s`: no
   /// more than what keeps the speed within the envelope ahead, and never below `min_accel_mps2`.
-  double effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s, double min_accel_mps2) const;
+  /// With a jerk limit, "ahead" is also as far as the ego runs while its acceleration, now
+  /// `a_mps2`, ramps down to the envelope's braking: it must start braking that much earlier.
+  double effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s, double min_accel_mps2,
+                         double a_mps2 = 0.0) const;
   const EgoLimits& limits() const { return limits_; }
 
   /// The marching frame of the paper's reward R_m = 300 y - 10 x: origin at A, +y along the approach,

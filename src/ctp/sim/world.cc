@@ -299,7 +299,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
   // The command within the speed envelope (an emergency stop is not held back by it); the
   // controller then moves the acceleration towards it at its jerk.
   const double command = emergency ? -limits_.emergency_brake_mps2
-                                   : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2);
+                                   : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2, ego_a_);
   const double jerk = emergency ? limits_.emergency_jerk_mps3 : limits_.jerk_mps3;
   const double vmax = 20.0;
   for (int k = 0; k < n && outcome_ == Outcome::running; ++k) {
