@@ -111,7 +111,7 @@ void agreement(const eval::Scenario& base, const std::vector<double>& budgets, d
     extra.push_back(std::make_unique<leftturn::Planner>(x, q));
   }
   ceiling.k = ceiling_k;
-  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, leftturn::speed_limits(pp.model));
+  sim::World world(x, pp.paths, base.ego, base.oncoming, base.world, base.seed, leftturn::ego_limits(pp.model));
   while (world.outcome() == sim::Outcome::running) {
     const scene::Perception in = world.perceive();
     const leftturn::PlannerDecision ref = reference.step(in, {0, ref_ms});
@@ -284,7 +284,7 @@ RepairRow late_vehicle_episode(const BenchOptions& o, bool repair, std::uint64_t
   leftturn::PlannerParams pp = s.planner;
   pp.seed = seed;
   leftturn::Planner planner(x, pp);
-  sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::speed_limits(pp.model));
+  sim::World world(x, pp.paths, s.ego, s.oncoming, s.world, seed, leftturn::ego_limits(pp.model));
   RepairRow row;
   std::size_t seen = 0;
   while (world.outcome() == sim::Outcome::running) {

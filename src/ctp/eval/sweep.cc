@@ -117,6 +117,8 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   s.planner.solver = p.solver;
   s.planner.oracle = p.kind == AgentKind::pomdp && p.oracle;
   s.planner.told_within_m = p.kind == AgentKind::pomdp ? p.told_within_m : std::nullopt;
+  // The ego's vehicle (its controller, its paths) is every kind's: the profile applies to each.
+  if (p.profile) leftturn::apply_profile(*p.profile, s.planner, s.intersection.paths);
   s.planner.seed = e.seed;
   s.planner.ego_size = s.ego.size;
   s.planner.precompute_lanes = false;  // identical results; most lanes never see a vehicle in an episode
@@ -126,7 +128,7 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
 }
 
 baselines::RuleEgo rule_ego(const leftturn::PlannerParams& pp) {
-  return {pp.ego_size, leftturn::speed_limits(pp.model), pp.model.safe_distance_m + 0.3, pp.model.v_ref_mps, pp.model.step_s};
+  return {pp.ego_size, leftturn::ego_limits(pp.model), pp.model.safe_distance_m + 0.3, pp.model.v_ref_mps, pp.model.step_s};
 }
 
 std::unique_ptr<scene::Agent> make_agent(const PlannerSpec& p, const Scenario& s) {

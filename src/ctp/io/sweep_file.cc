@@ -55,6 +55,8 @@ void read_shared_planner(const YamlValue& root, SweepSpec& s, const std::string&
   for (std::string_view k : kPomdpOnly) {
     if (p->has(k)) p->at(k).fail("paths, solver, oracle and told_within_m are chosen per planner in `planners`");
   }
+  // The paths come with each intersection, set per scenario: a profile here would not reach them.
+  if (p->has("profile")) p->at("profile").fail("the profile is chosen per planner in `planners` (or by ctp sweep --profile)");
   // The candidate paths come with each intersection of scenarios.intersections; ratios given
   // here would be dropped when the intersection is set per scenario.
   for (const char* k : {"ratios", "paths_file"}) {
