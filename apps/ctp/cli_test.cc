@@ -67,9 +67,9 @@ TEST(CliPaths, RatiosFlagChangesTheCtps) {
   EXPECT_NEAR(zone["ctps"][3]["distance_m"].get<double>(), 0.55 * 12.75, 1e-9);
   EXPECT_NEAR(zone["ctps"][0]["radius_m"].get<double>(), 0.9 * 12.75, 1e-9);
   EXPECT_EQ(zone["ctps"][0]["transition_m"].get<double>(), 0.0);
-  // With the default transitions the CTPs stay where they are; the arcs tighten, never below the minimum.
+  // With the comfort profile's transitions the CTPs stay where they are; the arcs tighten, never below the minimum.
   const auto with = temp_dir("ratios_transitions");
-  ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --out " + with.string()).status, 0);
+  ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --transition 3 --out " + with.string()).status, 0);
   const auto z2 = nlohmann::json::parse(read(with / "zone.json"));
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_DOUBLE_EQ(z2["ctps"][i]["distance_m"].get<double>(), zone["ctps"][i]["distance_m"].get<double>());
@@ -301,15 +301,16 @@ TEST(CliSimulate, WritesStepsSummaryAndFigures) {
   EXPECT_EQ(read(dir / "trajectory.csv").rfind("t_s,x_m,y_m,heading_rad,v_mps,lon_accel_mps2,lat_accel_mps2,lon_jerk_mps3", 0), 0U);
 }
 
-// The paper's planner, by flag: its actions (-4 to 4 m/s^2 at once) and line-arc-line paths.
-TEST(CliSimulate, ThePaperProfileIsOneFlag) {
-  const auto dir = temp_dir("simulate_paper");
-  const Result r = run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/no_traffic.yaml --iterations 100 --no-figures --profile paper --out " +
+// The comfort profile, by flag: jerk-limited motion, accelerations -4 to 2 m/s^2, clothoid transitions.
+TEST(CliSimulate, TheComfortProfileIsOneFlag) {
+  const auto dir = temp_dir("simulate_comfort");
+  const Result r = run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/no_traffic.yaml --iterations 100 --no-figures --profile comfort --out " +
                        dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto j = nlohmann::json::parse(read(dir / "summary.json"));
-  EXPECT_EQ(j["parameters"]["planner"]["model"]["accelerations_mps2"].size(), 9U);
-  EXPECT_EQ(j["parameters"]["planner"]["model"]["jerk_mps3"], 0.0);
+  EXPECT_EQ(j["parameters"]["planner"]["model"]["accelerations_mps2"].size(), 7U);
+  EXPECT_EQ(j["parameters"]["planner"]["model"]["jerk_mps3"], 4.0);
+  EXPECT_TRUE(j["comfort"]["comfortable"].get<bool>()) << j["comfort"].dump();  // no traffic: within every bound
   EXPECT_EQ(run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/no_traffic.yaml --profile gentle --out " + dir.string()).status, 2);
 }
 

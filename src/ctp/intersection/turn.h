@@ -34,8 +34,9 @@ struct PathParams {
   /// Each arc of the ego's paths is entered and left through a transition of this length (at most
   /// a third of the turn's tangent length) whose curvature changes linearly (a clothoid, in 8
   /// arcs): a driver turns the wheel gradually, and a curvature step would jolt the yaw (nuPlan's
-  /// yaw acceleration and jerk bounds). 0: the paper's line, arc, line.
-  double transition_m = 3.0;
+  /// yaw acceleration and jerk bounds). 0 (the default, and the paper's): line, arc, line;
+  /// profile comfort sets 3 m.
+  double transition_m = 0.0;
 
   template <typename V>
   void describe(V& v) {

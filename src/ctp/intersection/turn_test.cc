@@ -70,7 +70,8 @@ TEST(TurnPaths, PaperDistancesAndRadii) {
 // curvature steps by an eighth of the arc's at most (a clothoid in 8 arcs), and its arc keeps the
 // minimum radius: the transitions shorten where that needs it.
 TEST(TurnPaths, ClothoidTransitionsKeepTheCtpTheTargetLaneAndTheMinimumRadius) {
-  const PathParams params;  // transition_m 3 m
+  PathParams params;
+  params.transition_m = 3.0;  // the comfort profile's
   const TurnPaths tp = build_turn_paths(square_turn(), params);
   const TurnPaths paper = build_turn_paths(square_turn(), paper_paths());
   for (std::size_t i = 0; i < tp.candidates.size(); ++i) {

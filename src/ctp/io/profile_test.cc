@@ -41,15 +41,21 @@ TEST(Profile, PaperIsThePapersActionsAndPathsWithNoComfortRule) {
   EXPECT_EQ(s.planner.shield.observed_accel_max_mps2, 0.0);
 }
 
-TEST(Profile, ComfortIsTheDefaultAndFieldsBesideAProfileOverrideIt) {
+TEST(Profile, PaperIsTheDefaultAndFieldsBesideAProfileOverrideIt) {
   const eval::Scenario plain = scenario_from("name: p\n");
+  const eval::Scenario paper = scenario_from("name: p\nplanner: {profile: paper}\n");
+  EXPECT_EQ(eval::to_json(plain)["planner"], eval::to_json(paper)["planner"]);
+  EXPECT_EQ(eval::to_json(plain)["intersection"], eval::to_json(paper)["intersection"]);
   const eval::Scenario comfort = scenario_from("name: p\nplanner: {profile: comfort}\n");
-  EXPECT_EQ(eval::to_json(plain)["planner"], eval::to_json(comfort)["planner"]);
-  EXPECT_GT(plain.planner.model.jerk_mps3, 0.0);
-  EXPECT_GT(plain.intersection.paths.transition_m, 0.0);
-  const eval::Scenario mixed = scenario_from("name: p\nplanner: {profile: paper, model: {jerk_mps3: 3}}\n");
+  EXPECT_GT(comfort.planner.model.jerk_mps3, 0.0);
+  EXPECT_GT(comfort.planner.model.emergency_brake_mps2, 0.0);
+  EXPECT_EQ(comfort.planner.model.accelerations_mps2.back(), 2.0);
+  EXPECT_GT(comfort.intersection.paths.transition_m, 0.0);
+  EXPECT_TRUE(comfort.planner.shield.clear_region);
+  EXPECT_GT(comfort.planner.shield.keep_options_brake_mps2, 0.0);
+  const eval::Scenario mixed = scenario_from("name: p\nplanner: {profile: comfort, model: {jerk_mps3: 3}}\n");
   EXPECT_EQ(mixed.planner.model.jerk_mps3, 3.0);
-  EXPECT_EQ(mixed.planner.model.emergency_brake_mps2, 0.0);
+  EXPECT_GT(mixed.planner.model.emergency_brake_mps2, 0.0);
 }
 
 TEST(Profile, AnUnknownProfileNamesTheFileLineAndChoices) {
@@ -66,9 +72,9 @@ seed: 3
 mode: grid
 repeats: 1
 planners:
-  - {name: comfort, kind: pomdp}
-  - {name: paper, kind: pomdp, profile: paper}
-  - {name: gap, kind: gap_acceptance, profile: paper}
+  - {name: comfort, kind: pomdp, profile: comfort}
+  - {name: paper, kind: pomdp}
+  - {name: gap, kind: gap_acceptance, profile: comfort}
 scenarios:
   intersections: [data/intersections/default.yaml]
   oncoming: [1]
@@ -84,12 +90,12 @@ planner:
   EXPECT_GT(a.scenario_def.intersection.paths.transition_m, 0.0);
   EXPECT_EQ(b.scenario_def.intersection.paths.transition_m, 0.0);
   EXPECT_EQ(b.scenario_def.planner.model.jerk_mps3, 0.0);
-  EXPECT_EQ(a.scenario_def.planner.model.jerk_mps3, leftturn::ModelParams{}.jerk_mps3);
-  // A rule-based planner drives the same ego: the profile gives it the paper's controller and paths.
+  EXPECT_EQ(a.scenario_def.planner.model.jerk_mps3, leftturn::comfort_model().jerk_mps3);
+  EXPECT_TRUE(std::isinf(eval::rule_ego(b.scenario_def.planner).limits.jerk_mps3));  // the paper's: commands at once
+  // A rule-based planner drives the same ego: the profile gives it the comfort controller and paths.
   const eval::EpisodeSpec g = eval::make_episode(s, 2);
-  EXPECT_EQ(g.scenario_def.intersection.paths.transition_m, 0.0);
-  EXPECT_EQ(g.scenario_def.planner.model.jerk_mps3, 0.0);
-  EXPECT_TRUE(std::isinf(eval::rule_ego(g.scenario_def.planner).limits.jerk_mps3));  // commands at once
+  EXPECT_GT(g.scenario_def.intersection.paths.transition_m, 0.0);
+  EXPECT_EQ(eval::rule_ego(g.scenario_def.planner).limits.jerk_mps3, leftturn::comfort_model().jerk_mps3);
   // The base planner has no profile of its own: it would not reach the intersections' paths.
   const std::string bad = std::string(text).replace(std::string(text).find("  budget"), 0, "  profile: paper\n");
   EXPECT_THROW((void)parse_sweep(YamlValue::load_string(bad, "s.yaml"), CTP_SOURCE_DIR), InvalidInputError);

@@ -22,7 +22,7 @@ intersection::IntersectionSpec paper_spec() {
   return s;
 }
 
-// Most tests check the paper's model (its actions applied at once); the jerk-limited ego has its own.
+// Most tests check the paper's model (the default: its actions applied at once); the jerk-limited ego has its own.
 struct Fixture {
   explicit Fixture(ModelParams p = paper_model())
       : scene{x, scene::PathFamily::ctp, {}, ego_limits(p)}, model{scene, std::move(p), &belief} {
@@ -63,10 +63,10 @@ TEST(LeftTurnModel, KinematicsFollowTheTransitionEquation) {
   }
 }
 
-// The shipped ego: its acceleration moves towards the command at jerk_mps3, carried in the state,
+// The comfort profile's ego: its acceleration moves towards the command at jerk_mps3, carried in the state,
 // so that consecutive steps compose into one continuous motion (as the world moves it).
 TEST(LeftTurnModel, TheEgosAccelerationMovesTowardsTheCommandAtTheJerkLimit) {
-  Fixture f{ModelParams{}};
+  Fixture f{comfort_model()};
   pomdp::Rng rng(1);
   const ModelParams& p = f.model.params();
   ASSERT_GT(p.jerk_mps3, 0.0);

@@ -1,46 +1,55 @@
 #include "ctp/leftturn/profile.h"
 
+#include "ctp/scene/vehicle.h"
+
 namespace ctp::leftturn {
 
 ModelParams paper_model(ModelParams m) {
-  m.accelerations_mps2 = {-4, -3, -2, -1, 0, 1, 2, 3, 4};
-  m.jerk_mps3 = 0.0;
-  m.emergency_brake_mps2 = 0.0;
-  m.yaw_rate_max_rps = 0.0;
-  m.yaw_accel_max_rps2 = 0.0;
-  m.lateral_jerk_max_mps3 = 0.0;
+  // The paper's values are the declarations' defaults: one place holds them.
+  const ModelParams d{};
+  m.accelerations_mps2 = d.accelerations_mps2;
+  m.jerk_mps3 = d.jerk_mps3;
+  m.emergency_brake_mps2 = d.emergency_brake_mps2;
+  m.yaw_rate_max_rps = d.yaw_rate_max_rps;
+  m.yaw_accel_max_rps2 = d.yaw_accel_max_rps2;
+  m.lateral_jerk_max_mps3 = d.lateral_jerk_max_mps3;
+  return m;
+}
+
+ModelParams comfort_model(ModelParams m) {
+  // The vehicle's comfortable limits are scene::EgoLimits' (nuPlan's bounds, with margins).
+  const scene::EgoLimits car{};
+  m.accelerations_mps2 = {-4, -3, -2, -1, 0, 1, 2};  // +3 and +4 break the 2.40 m/s^2 bound
+  m.jerk_mps3 = car.jerk_mps3;
+  m.emergency_brake_mps2 = car.emergency_brake_mps2;
+  m.emergency_jerk_mps3 = car.emergency_jerk_mps3;
+  m.yaw_rate_max_rps = car.yaw_rate_max_rps;
+  m.yaw_accel_max_rps2 = car.yaw_accel_max_rps2;
+  m.lateral_jerk_max_mps3 = car.lateral_jerk_max_mps3;
   return m;
 }
 
 void apply_profile(Profile profile, PlannerParams& planner, intersection::PathParams& paths) {
-  // The comfort values are the declarations' defaults: one place holds them.
-  const ModelParams model_default{};
-  const ShieldParams shield_default{};
-  const intersection::PathParams paths_default{};
-  ModelParams& m = planner.model;
   ShieldParams& s = planner.shield;
   switch (profile) {
     case Profile::comfort:
-      m.accelerations_mps2 = model_default.accelerations_mps2;
-      m.jerk_mps3 = model_default.jerk_mps3;
-      m.emergency_brake_mps2 = model_default.emergency_brake_mps2;
-      m.yaw_rate_max_rps = model_default.yaw_rate_max_rps;
-      m.yaw_accel_max_rps2 = model_default.yaw_accel_max_rps2;
-      m.lateral_jerk_max_mps3 = model_default.lateral_jerk_max_mps3;
-      s.observed_accel_max_mps2 = shield_default.observed_accel_max_mps2;
-      s.move_off_below_mps = shield_default.move_off_below_mps;
-      s.keep_options_brake_mps2 = shield_default.keep_options_brake_mps2;
-      s.clear_region = shield_default.clear_region;
-      paths.transition_m = paths_default.transition_m;
+      planner.model = comfort_model(planner.model);
+      s.observed_accel_max_mps2 = 3.0;
+      s.move_off_below_mps = 2.5;
+      s.keep_options_brake_mps2 = 2.0;
+      s.clear_region = true;
+      paths.transition_m = 3.0;
       break;
-    case Profile::paper:
-      m = paper_model(m);
-      s.observed_accel_max_mps2 = 0.0;
-      s.move_off_below_mps = 0.0;
-      s.keep_options_brake_mps2 = 0.0;
-      s.clear_region = false;
-      paths.transition_m = 0.0;
+    case Profile::paper: {
+      planner.model = paper_model(planner.model);
+      const ShieldParams d{};
+      s.observed_accel_max_mps2 = d.observed_accel_max_mps2;
+      s.move_off_below_mps = d.move_off_below_mps;
+      s.keep_options_brake_mps2 = d.keep_options_brake_mps2;
+      s.clear_region = d.clear_region;
+      paths.transition_m = intersection::PathParams{}.transition_m;
       break;
+    }
   }
 }
 

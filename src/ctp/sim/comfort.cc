@@ -87,15 +87,23 @@ ComfortSeries comfort_series(const std::vector<MotionSample>& samples, double dt
   }
   if (samples.size() < 2) return {std::vector<double>(samples.size()), std::vector<double>(samples.size()),
                                   std::vector<double>(samples.size()), std::vector<double>(samples.size())};
-  const auto pad = [&](std::vector<double>& y, bool extrapolate) {
+  const auto pad = [&](const std::vector<double>& y, bool extrapolate) {
     const double first_step = extrapolate ? y[1] - y[0] : 0.0;
     const double last_step = extrapolate ? y[y.size() - 1] - y[y.size() - 2] : 0.0;
-    for (std::size_t k = 1; k <= kPad; ++k) y.insert(y.begin(), y.front() - first_step);
-    for (std::size_t k = 1; k <= kPad; ++k) y.push_back(y.back() + last_step);
+    std::vector<double> out(y.size() + 2 * kPad);
+    std::copy(y.begin(), y.end(), out.begin() + kPad);
+    double before = y.front(), after = y.back();
+    for (std::size_t k = 0; k < kPad; ++k) {
+      before -= first_step;
+      after += last_step;
+      out[kPad - 1 - k] = before;
+      out[kPad + y.size() + k] = after;
+    }
+    return out;
   };
-  pad(lon, false);
-  pad(mag, false);
-  pad(heading, true);
+  lon = pad(lon, false);
+  mag = pad(mag, false);
+  heading = pad(heading, true);
   const auto strip = [&](std::vector<double> d) { return std::vector<double>(d.begin() + kPad, d.end() - kPad); };
   return {strip(savgol_derivative(lon, dt_s, 1)), strip(savgol_derivative(mag, dt_s, 1)), strip(savgol_derivative(heading, dt_s, 1)),
           strip(savgol_derivative(heading, dt_s, 2))};

@@ -32,6 +32,7 @@ class ScriptedAgent : public scene::Agent {
 
 TEST(Episode, RecordsEveryDecisionAndTheMetricsOfTheCommands) {
   Scenario s;  // no other traffic
+  s.intersection.paths.transition_m = 3.0;  // the comfort profile's paths, driven by its controller
   ScriptedAgent agent({1.0, -2.0, 1.0, 0.0});
   const EpisodeResult r = run_episode(s, agent, EgoControl{});
   ASSERT_EQ(r.metrics.outcome, Outcome::goal);
@@ -68,6 +69,7 @@ TEST(Episode, RecordsEveryDecisionAndTheMetricsOfTheCommands) {
 // nuPlan's longitudinal jerk bound.
 TEST(Episode, CommandsExecutedAtOnceAreNotComfortable) {
   Scenario s;
+  s.intersection.paths.transition_m = 3.0;  // the same paths: only the controller differs
   ScriptedAgent agent({1.0, -2.0, 1.0, 0.0});
   EgoControl instant;
   instant.limits.jerk_mps3 = scene::kNoJerkLimit;
