@@ -61,22 +61,15 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
   j["path"] = m.path_name;
   const sim::ComfortReport& c = m.comfort;
   const sim::ComfortBounds bounds;
-  j["comfort"] = {{"comfortable", c.comfortable},
-                  {"first_violation", c.first_violation},
-                  {"lon_accel_min_mps2", c.min_lon_accel_mps2},
-                  {"lon_accel_max_mps2", c.max_lon_accel_mps2},
-                  {"lat_accel_max_mps2", c.max_abs_lat_accel_mps2},
-                  {"lon_jerk_max_mps3", c.max_abs_lon_jerk_mps3},
-                  {"jerk_max_mps3", c.max_abs_jerk_mps3},
-                  {"yaw_rate_max_rps", c.max_abs_yaw_rate_rps},
-                  {"yaw_accel_max_rps2", c.max_abs_yaw_accel_rps2},
-                  {"bounds",
-                   {{"lon_accel_mps2", {bounds.min_lon_accel_mps2, bounds.max_lon_accel_mps2}},
-                    {"lat_accel_mps2", bounds.max_abs_lat_accel_mps2},
-                    {"lon_jerk_mps3", bounds.max_abs_lon_jerk_mps3},
-                    {"jerk_mps3", bounds.max_abs_jerk_mps3},
-                    {"yaw_rate_rps", bounds.max_abs_yaw_rate_rps},
-                    {"yaw_accel_rps2", bounds.max_abs_yaw_accel_rps2}}}};
+  nlohmann::json comfort = {{"comfortable", c.comfortable}, {"first_violation", c.first_violation}};
+  sim::for_each_worst(c, [&](const char* name, double value) { comfort[name] = value; });
+  comfort["bounds"] = {{"lon_accel_mps2", {bounds.min_lon_accel_mps2, bounds.max_lon_accel_mps2}},
+                       {"lat_accel_mps2", bounds.max_abs_lat_accel_mps2},
+                       {"lon_jerk_mps3", bounds.max_abs_lon_jerk_mps3},
+                       {"jerk_mps3", bounds.max_abs_jerk_mps3},
+                       {"yaw_rate_rps", bounds.max_abs_yaw_rate_rps},
+                       {"yaw_accel_rps2", bounds.max_abs_yaw_accel_rps2}};
+  j["comfort"] = comfort;
   j["emergency_brakes"] = m.emergency_brakes;
   nlohmann::json overrides = nlohmann::json::object();
   for (const auto& [rule, name] : scene::kOverrideNames) {

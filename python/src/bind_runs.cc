@@ -42,13 +42,7 @@ py::dict metrics_dict(const sim::EpisodeResult& r) {
   const sim::ComfortReport& c = m.comfort;  // nuPlan's measures of the ego's motion (sim/comfort.h)
   d["comfortable"] = c.comfortable;
   d["comfort_violation"] = c.first_violation;
-  d["lon_accel_min_mps2"] = c.min_lon_accel_mps2;
-  d["lon_accel_max_mps2"] = c.max_lon_accel_mps2;
-  d["lat_accel_max_mps2"] = c.max_abs_lat_accel_mps2;
-  d["lon_jerk_max_mps3"] = c.max_abs_lon_jerk_mps3;
-  d["jerk_max_mps3"] = c.max_abs_jerk_mps3;
-  d["yaw_rate_max_rps"] = c.max_abs_yaw_rate_rps;
-  d["yaw_accel_max_rps2"] = c.max_abs_yaw_accel_rps2;
+  sim::for_each_worst(c, [&](const char* name, double value) { d[name] = value; });
   d["emergency_brakes"] = m.emergency_brakes;
   d["max_lateral_accel_mps2"] = r.max_lateral_accel_mps2;
   d["planning_mean_ms"] = m.planning_mean_ms;

@@ -1,5 +1,6 @@
 """Whole runs from Python give what the command line gives: a scenario's steps, a sweep's rows."""
 import csv
+import json
 import os
 import pathlib
 import subprocess
@@ -29,6 +30,11 @@ def test_run_scenario_matches_ctp_simulate(root, ctp_binary, tmp_path):
         assert np.allclose(steps[col], [float(r[col]) for r in rows], atol=6e-4), col
     assert steps["o0_intention"][0] == rows[0]["o0_intention"]
     assert episode.metrics["outcome"] == "goal"
+    # The comfort measures, as summary.json's comfort section gives them.
+    summary = json.loads((out / "summary.json").read_text())
+    for k in ("comfortable", "lon_accel_min_mps2", "lon_jerk_max_mps3", "yaw_accel_max_rps2"):
+        assert episode.metrics[k] == pytest.approx(summary["comfort"][k]), k
+    assert episode.metrics["comfort_violation"] == summary["comfort"]["first_violation"]
     assert len(episode.decisions) == len(rows)
     assert len(episode.decisions[0].root_actions) > 0
 

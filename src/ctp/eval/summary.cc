@@ -47,6 +47,79 @@ Rate rate_of(std::size_t count, std::size_t n) {
   return {count, n ? static_cast<double>(count) / static_cast<double>(n) : 0.0, wilson(count, n)};
 }
 
+/// The per-episode values one planner's summary is computed from.
+struct Samples {
+  std::size_t goal = 0, collision = 0, timeout = 0, too_close = 0, comfortable = 0;
+  std::vector<double> ttp, regret, mine, theirs, brake, jerk, pmean, p99;
+};
+
+/// Adds one episode's row: its values to `x`, its counts to `s`. `oracle_ttp`: scenario -> the
+/// oracle's time to pass.
+void add_row(const EpisodeRow& r, const std::map<std::size_t, double>& oracle_ttp, Samples& x, PlannerSummary& s) {
+  const sim::EpisodeMetrics& m = r.metrics;
+  x.goal += m.outcome == sim::Outcome::goal;
+  x.collision += m.outcome == sim::Outcome::collision;
+  x.timeout += m.outcome == sim::Outcome::timeout;
+  x.too_close += m.too_close;
+  if (m.outcome == sim::Outcome::goal && m.time_to_pass_s) {
+    x.ttp.push_back(*m.time_to_pass_s);
+    const auto it = oracle_ttp.find(r.scenario);
+    if (it != oracle_ttp.end()) {
+      x.regret.push_back(*m.time_to_pass_s - it->second);
+      x.mine.push_back(*m.time_to_pass_s);
+      x.theirs.push_back(it->second);
+    }
+  }
+  s.min_distance_m = std::min(s.min_distance_m, m.min_distance_m.value_or(1e3));
+  x.brake.push_back(-m.comfort.min_lon_accel_mps2);
+  x.jerk.push_back(m.comfort.max_abs_lon_jerk_mps3);
+  x.comfortable += m.comfort.comfortable ? 1 : 0;
+  s.emergency_brakes += static_cast<std::size_t>(m.emergency_brakes);
+  for (std::size_t k = 0; k < s.overrides.size(); ++k) s.overrides[k] += static_cast<std::size_t>(m.overrides[k]);
+  s.decisions += m.decisions;
+  x.pmean.push_back(m.planning_mean_ms);
+  x.p99.push_back(m.planning_p99_ms);
+}
+
+/// One planner's summary from its rows.
+PlannerSummary summarize_planner(const std::string& name, const std::vector<const EpisodeRow*>& rs, bool is_oracle,
+                                 const std::map<std::size_t, double>& oracle_ttp) {
+  PlannerSummary s;
+  s.planner = name;
+  s.kind = rs.front()->kind;
+  s.oracle = is_oracle;
+  s.episodes = rs.size();
+  s.min_distance_m = std::numeric_limits<double>::infinity();
+  Samples x;
+  for (const EpisodeRow* r : rs) add_row(*r, oracle_ttp, x, s);
+  s.goal = rate_of(x.goal, rs.size());
+  s.collision = rate_of(x.collision, rs.size());
+  s.timeout = rate_of(x.timeout, rs.size());
+  s.too_close = rate_of(x.too_close, rs.size());
+  s.comfortable = rate_of(x.comfortable, rs.size());
+  s.passed = x.ttp.size();
+  if (!x.ttp.empty()) {
+    const MeanCi m = mean_ci(x.ttp);
+    s.ttp_mean_s = m.mean;
+    s.ttp_ci = m.ci;
+    s.ttp_p10_s = percentile(x.ttp, 0.1);
+    s.ttp_p50_s = percentile(x.ttp, 0.5);
+    s.ttp_p90_s = percentile(x.ttp, 0.9);
+  }
+  s.paired = x.regret.size();
+  if (!x.regret.empty()) {
+    const MeanCi m = mean_ci(x.regret);
+    s.regret_mean_s = m.mean;
+    s.regret_ci = m.ci;
+    s.regret_ratio = mean_ci(x.mine).mean / mean_ci(x.theirs).mean - 1.0;
+  }
+  s.hardest_braking_p90_mps2 = percentile(x.brake, 0.9);
+  s.lon_jerk_p90_mps3 = percentile(x.jerk, 0.9);
+  s.planning_mean_ms = mean_ci(x.pmean).mean;
+  s.planning_p99_ms = percentile(x.p99, 0.99);
+  return s;
+}
+
 }  // namespace
 
 std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
@@ -67,67 +140,7 @@ std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows_in) {
     }
   }
   std::vector<PlannerSummary> out;
-  for (const std::string& name : order) {
-    const auto& rs = by[name];
-    PlannerSummary s;
-    s.planner = name;
-    s.kind = rs.front()->kind;
-    s.oracle = name == oracle;
-    s.episodes = rs.size();
-    std::size_t g = 0, c = 0, t = 0, close = 0, comfy = 0;
-    std::vector<double> ttp, regret, mine, theirs, brake, jerk, pmean, p99;
-    s.min_distance_m = std::numeric_limits<double>::infinity();
-    for (const EpisodeRow* r : rs) {
-      g += r->metrics.outcome == sim::Outcome::goal;
-      c += r->metrics.outcome == sim::Outcome::collision;
-      t += r->metrics.outcome == sim::Outcome::timeout;
-      close += r->metrics.too_close;
-      if (r->metrics.outcome == sim::Outcome::goal && r->metrics.time_to_pass_s) {
-        ttp.push_back(*r->metrics.time_to_pass_s);
-        const auto it = oracle_ttp.find(r->scenario);
-        if (it != oracle_ttp.end()) {
-          regret.push_back(*r->metrics.time_to_pass_s - it->second);
-          mine.push_back(*r->metrics.time_to_pass_s);
-          theirs.push_back(it->second);
-        }
-      }
-      s.min_distance_m = std::min(s.min_distance_m, r->metrics.min_distance_m.value_or(1e3));
-      brake.push_back(-r->metrics.comfort.min_lon_accel_mps2);
-      jerk.push_back(r->metrics.comfort.max_abs_lon_jerk_mps3);
-      comfy += r->metrics.comfort.comfortable ? 1 : 0;
-      s.emergency_brakes += static_cast<std::size_t>(r->metrics.emergency_brakes);
-      for (std::size_t k = 0; k < s.overrides.size(); ++k) s.overrides[k] += static_cast<std::size_t>(r->metrics.overrides[k]);
-      s.decisions += r->metrics.decisions;
-      pmean.push_back(r->metrics.planning_mean_ms);
-      p99.push_back(r->metrics.planning_p99_ms);
-    }
-    s.goal = rate_of(g, rs.size());
-    s.collision = rate_of(c, rs.size());
-    s.timeout = rate_of(t, rs.size());
-    s.too_close = rate_of(close, rs.size());
-    s.comfortable = rate_of(comfy, rs.size());
-    s.passed = ttp.size();
-    if (!ttp.empty()) {
-      const MeanCi m = mean_ci(ttp);
-      s.ttp_mean_s = m.mean;
-      s.ttp_ci = m.ci;
-      s.ttp_p10_s = percentile(ttp, 0.1);
-      s.ttp_p50_s = percentile(ttp, 0.5);
-      s.ttp_p90_s = percentile(ttp, 0.9);
-    }
-    s.paired = regret.size();
-    if (!regret.empty()) {
-      const MeanCi m = mean_ci(regret);
-      s.regret_mean_s = m.mean;
-      s.regret_ci = m.ci;
-      s.regret_ratio = mean_ci(mine).mean / mean_ci(theirs).mean - 1.0;
-    }
-    s.hardest_braking_p90_mps2 = percentile(brake, 0.9);
-    s.lon_jerk_p90_mps3 = percentile(jerk, 0.9);
-    s.planning_mean_ms = mean_ci(pmean).mean;
-    s.planning_p99_ms = percentile(p99, 0.99);
-    out.push_back(s);
-  }
+  for (const std::string& name : order) out.push_back(summarize_planner(name, by[name], name == oracle, oracle_ttp));
   return out;
 }
 

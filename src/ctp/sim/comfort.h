@@ -51,6 +51,19 @@ struct ComfortReport {
   std::string first_violation;  ///< the bound broken first in this list's order ("" if none)
 };
 
+/// Calls `f(name, value)` for the report's worst values, by the names the outputs give them
+/// (summary.json's `comfort`, the Python metrics; episodes.csv's columns are the same).
+template <typename F>
+void for_each_worst(const ComfortReport& r, F&& f) {
+  f("lon_accel_min_mps2", r.min_lon_accel_mps2);
+  f("lon_accel_max_mps2", r.max_lon_accel_mps2);
+  f("lat_accel_max_mps2", r.max_abs_lat_accel_mps2);
+  f("lon_jerk_max_mps3", r.max_abs_lon_jerk_mps3);
+  f("jerk_max_mps3", r.max_abs_jerk_mps3);
+  f("yaw_rate_max_rps", r.max_abs_yaw_rate_rps);
+  f("yaw_accel_max_rps2", r.max_abs_yaw_accel_rps2);
+}
+
 /// The Savitzky-Golay estimate of derivative `order` (1 or 2) of `y` sampled every `dt_s`, at each
 /// sample (window 5; polynomial order 2 for the first derivative, 3 for the second). Fewer than 5
 /// samples: zeros.
