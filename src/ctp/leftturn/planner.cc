@@ -310,7 +310,7 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   if (budget.time_ms > 0.0) deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget.time_ms));
   // 6. The safety shield.
   const ShieldVerdict v = shield_.enforce(act, sd.stats.root_actions, last_action_, deadline);
-  d.shielded = v.shielded;
+  d.shielded = v.shielded();
   d.override_rule = v.rule;
   d.no_safe_action = v.no_safe_action;
   d.safe_share = v.safe_share;

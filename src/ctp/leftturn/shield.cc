@@ -266,8 +266,8 @@ bool Shield::emergency_stop_safe() const {
 
 ShieldVerdict Shield::enforce(pomdp::Action act, std::span<const pomdp::ActionValue> root, pomdp::Action last_action,
                               std::optional<Clock::time_point> deadline) {
-  if (!params_.enabled) return {act, false, false, 1.0};
-  if (is_safe(act) && keeps_options(act)) return {act, false, false, 1.0};
+  if (!params_.enabled) return {act, false, 1.0};
+  if (is_safe(act) && keeps_options(act)) return {act, false, 1.0};
   return replace(act, root, last_action, deadline);
 }
 
@@ -278,7 +278,7 @@ ShieldVerdict Shield::replace(pomdp::Action act, std::span<const pomdp::ActionVa
   // Inside another vehicle's path: clear it if that is safe whatever every vehicle intends.
   if (params_.clear_region && inside_threatened_region()) {
     const pomdp::Action go = go_action(*model_, base_state());
-    if (go != act && is_safe(go) && clear_whatever_intended(go)) return {go, true, false, 1.0, Override::clear_region};
+    if (go != act && is_safe(go) && clear_whatever_intended(go)) return {go, false, 1.0, Override::clear_region};
   }
   // The safe actions by the search's estimates, those that keep the option to yield first.
   std::vector<std::pair<double, pomdp::Action>> ranked;
@@ -290,19 +290,19 @@ ShieldVerdict Shield::replace(pomdp::Action act, std::span<const pomdp::ActionVa
   for (std::size_t j = 0; j < ranked.size(); ++j) safe[j] = is_safe(ranked[j].second) ? 1 : 0;
   for (std::size_t j = 0; j < ranked.size(); ++j) {
     if (safe[j] != 0 && keeps_options(ranked[j].second)) {
-      return {ranked[j].second, true, false, 1.0, act_safe ? Override::keep_options : Override::unsafe};
+      return {ranked[j].second, false, 1.0, act_safe ? Override::keep_options : Override::unsafe};
     }
   }
-  if (act_safe) return {act, false, false, 1.0};  // no safe action keeps the option: the rule cannot hold
+  if (act_safe) return {act, false, 1.0};  // no safe action keeps the option: the rule cannot hold
   for (std::size_t j = 0; j < ranked.size(); ++j) {
-    if (safe[j] != 0) return {ranked[j].second, true, false, 1.0, Override::unsafe};
+    if (safe[j] != 0) return {ranked[j].second, false, 1.0, Override::unsafe};
   }
   // No comfortable action is safe: braking at the physical limit, if that is.
   if (emergency_stop_safe()) {
     trapped_plan_.clear();
-    return {model_->emergency_action(), true, false, 1.0, Override::emergency};
+    return {model_->emergency_action(), false, 1.0, Override::emergency};
   }
-  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0, Override::best_share};
+  ShieldVerdict v{pomdp::kNoAction, true, 0.0, Override::best_share};
   if (params_.hypotheses > 0) v = best_share(std::move(ranked), act, last_action, deadline);
   // Failing that, the yielding policy against all of them (it keeps going to clear a region it
   // can no longer stop before).
@@ -326,7 +326,7 @@ ShieldVerdict Shield::best_share(std::vector<std::pair<double, pomdp::Action>> r
   for (const auto& qa : ranked) order.push_back(qa.second);
   order.push_back(fallback_action());
   order.push_back(act);
-  ShieldVerdict v{pomdp::kNoAction, true, true, 0.0, scene::Override::best_share};
+  ShieldVerdict v{pomdp::kNoAction, true, 0.0, scene::Override::best_share};
   std::vector<pomdp::Action> plan, cand_plan, best_plan;
   // In the search's order, so that a deadline reached part way keeps the likeliest good one.
   for (const pomdp::Action cand : order) {

@@ -99,10 +99,11 @@ bool survives(const Model& m, const State& s, const pomdp::Action* plan, int n, 
 /// What the shield made of an action.
 struct ShieldVerdict {
   pomdp::Action action = pomdp::kNoAction;
-  bool shielded = false;        ///< another action replaced the one given
   bool no_safe_action = false;  ///< none was safe for every plausible intention
   double safe_share = 1.0;      ///< the belief share under which the action taken is safe
   scene::Override rule = scene::Override::none;  ///< the rule that replaced the action given
+  /// Another action replaced the one given.
+  bool shielded() const { return rule != scene::Override::none; }
 };
 
 class Shield {
