@@ -117,6 +117,8 @@ Runner register_pool(CLI::App& app);
 Runner register_simulate(CLI::App& app);
 /// `ctp analyze-ctp`: CTP validation on recorded INTERACTION tracks (apps/ctp/cmd_analyze_ctp.cc).
 Runner register_analyze_ctp(CLI::App& app);
+/// `ctp intentions`: the intention filter scored on recorded drivers (apps/ctp/cmd_intentions.cc).
+Runner register_intentions(CLI::App& app);
 /// `ctp sweep`: planners compared over a scenario sweep, in parallel, resumable, sharded (cmd_sweep.cc).
 Runner register_sweep(CLI::App& app);
 /// `ctp merge`: joins the outputs of sweep shards (cmd_sweep.cc).

@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
       {"solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP", ctp::app::register_solve},
       {"pool", "Pool the episodes of ctp solve --json reports that differ only in seed and runs", ctp::app::register_pool},
       {"analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)", ctp::app::register_analyze_ctp},
+      {"intentions", "The planner's intention filter on recorded drivers: accuracy, log loss, calibration against baselines",
+       ctp::app::register_intentions},
       {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", ctp::app::register_sweep},
       {"merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)", ctp::app::register_merge},
       {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
