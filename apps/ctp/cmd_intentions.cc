@@ -36,8 +36,7 @@ struct IntentionsOptions {
 const std::array<viz::Stroke, interaction::kNumPredictors> kStrokes{
     viz::Stroke{viz::Color::hex(0x1f77b4), 2.5, {}}, viz::Stroke{viz::Color::hex(0x7f7f7f), 2.0, {6.0, 4.0}},
     viz::Stroke{viz::Color::hex(0xff7f0e), 2.0, {}}};
-const std::array<const char*, interaction::kNumPredictors> kLabels{"intention filter (the planner's)", "prior (recorded exit frequencies)",
-                                                                   "nearest route (lateral offset, heading)"};
+const std::array<const char*, interaction::kNumPredictors> kLabels{"filter (the planner's)", "prior", "nearest route"};
 
 /// Accuracy and log loss of the three predictors along one axis (x: -distance, or -time, so that
 /// the vehicle moves left to right and the stop line is at 0).
@@ -47,6 +46,9 @@ void draw_scores(const interaction::IntentionEvaluation& e, interaction::Checkpo
   fig.title = title;
   fig.x_label = axis == interaction::CheckpointAxis::distance ? "position relative to the stop line, m (negative: before it)"
                                                               : "time relative to crossing the stop line, s";
+  const bool dist = axis == interaction::CheckpointAxis::distance;
+  fig.x_min = dist ? -40.0 : -8.0;
+  fig.x_max = dist ? 10.0 : 0.0;
   viz::Panel acc{"accuracy (true exit most probable)", 0.0, 1.0, {}, {{0.0, "stop line"}}};
   viz::Panel loss{"log loss, nats", 0.0, std::nullopt, {}, {{0.0, "stop line"}}};
   for (int q = 0; q < interaction::kNumPredictors; ++q) {
@@ -62,9 +64,7 @@ void draw_scores(const interaction::IntentionEvaluation& e, interaction::Checkpo
     acc.series.push_back(std::move(a));
     loss.series.push_back(std::move(l));
   }
-  acc.series.push_back({"90 % (the target at the stop line)", {fig.x_min.value_or(-50.0), 10.0}, {0.9, 0.9},
-                        viz::Stroke{viz::Color::hex(0x2ca02c), 1.0, {3.0, 3.0}}, false});
-  if (axis == interaction::CheckpointAxis::time) acc.series.back().x = {-8.0, 0.0};
+  acc.series.push_back({"90 % target", {*fig.x_min, *fig.x_max}, {0.9, 0.9}, viz::Stroke{viz::Color::hex(0x2ca02c), 1.0, {3.0, 3.0}}, false});
   fig.panels = {acc, loss};
   viz::write_chart(fig, png.string(), svg.string());
 }
