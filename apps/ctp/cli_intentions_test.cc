@@ -38,7 +38,7 @@ TEST(CliIntentions, WritesItsFilesAndTheTargetsVerdict) {
   const Result r = run("intentions --map " + (s.dir / "map.osm").string() + " --tracks " + s.dir.string() + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"intentions.csv", "scores.csv", "summary.md", "params.json", "intentions.png", "intentions.svg",
-                        "intentions_time.png", "reliability.png"}) {
+                        "intentions_time.png", "reliability.png", "routes.png"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   }
   const std::string md = read(out / "summary.md");

@@ -13,6 +13,7 @@
 
 #include "commands.h"
 #include "ctp/common/params_json.h"
+#include "ctp/figures/map_figure.h"
 #include "ctp/interaction/intention_eval.h"
 #include "ctp/maps/lanelet_map.h"
 #include "ctp/viz/chart.h"
@@ -94,6 +95,44 @@ void draw_reliability(const interaction::IntentionEvaluation& e, const std::file
   viz::write_chart(fig, png.string());
 }
 
+/// The map, the routes each approach's vehicles were observed on, and their recorded paths from
+/// where they were first observed to their exit, coloured by their true exit: where the routes are
+/// not where the drivers go, the filter's evidence misleads it.
+void draw_routes(const maps::LaneletMap& map, const std::vector<interaction::Track>& tracks,
+                 const interaction::IntentionEvaluation& e, const std::filesystem::path& dir) {
+  viz::Bounds b = figures::junction_bounds(map, e.junctions);
+  b.pad(15.0);
+  viz::Canvas c(b, 1100);
+  c.fill_background(viz::Color::hex(0xffffff));
+  figures::draw_lanelet_map(c, map);
+  const std::array<viz::Color, 3> colour{viz::Color::hex(0xd62728), viz::Color::hex(0x1f77b4), viz::Color::hex(0x2ca02c)};
+  for (const auto& v : e.vehicles) {
+    const auto& s = tracks[v.track].samples;
+    std::vector<geometry::Vec2> pts;
+    for (std::size_t j = v.snapshots.front().sample; j <= v.snapshots.back().sample && j < s.size(); ++j) pts.push_back(s[j].position);
+    if (pts.size() >= 2) c.polyline(pts, {colour[static_cast<std::size_t>(v.truth)].with_alpha(0.12), 1.0, {}});
+  }
+  for (const auto& a : e.approaches) {
+    for (std::size_t k = 0; k < a.routes.size(); ++k) {
+      if (!a.routes[k]) continue;
+      std::vector<geometry::Vec2> pts;
+      for (double s = -20.0; s <= a.routes[k]->length_m(); s += 0.5) pts.push_back(a.routes[k]->point_at(s));
+      c.polyline(pts, {viz::Color::hex(0x000000), 3.2, {}});
+      c.polyline(pts, {colour[k], 1.8, {}});
+    }
+    for (const auto& r : a.routes) {
+      if (!r) continue;
+      c.text(r->point_at(-15.0), a.approach + " (on " + a.movement + ")", 12.0, viz::Color::hex(0x000000));
+      break;
+    }
+  }
+  c.text_px({c.width_px() / 2.0, 18.0}, "Routes the filter was given (bold) and the recorded paths (faint), by true exit", 15.0,
+            viz::Color::hex(0x000000), viz::Anchor::centre, true);
+  c.legend({{"left", {colour[0], 2.0, {}}, false}, {"straight", {colour[1], 2.0, {}}, false}, {"right", {colour[2], 2.0, {}}, false}},
+           {12.0, 36.0});
+  c.write_png((dir / "routes.png").string());
+}
+
 int run_intentions(const IntentionsOptions& o) {
   using clock = std::chrono::steady_clock;
   o.params.validate();
@@ -122,12 +161,13 @@ int run_intentions(const IntentionsOptions& o) {
     draw_scores(e, interaction::CheckpointAxis::time, "Intention prediction on recorded drivers, " + name + ": by time",
                 dir / "intentions_time.png", "");
     draw_reliability(e, dir / "reliability.png");
+    draw_routes(map, tracks, e, dir);
   }
   const double total_s = std::chrono::duration<double>(clock::now() - t0).count();
   std::cout << md.substr(0, md.find("## By distance"));
   std::cout << fmt::format("time: evaluation {:.2f} s, total {:.2f} s\n", e.seconds, total_s);
   std::cout << fmt::format("wrote {}/intentions.csv, scores.csv, summary.md, params.json{}\n", dir.string(),
-                           o.no_figure ? "" : ", intentions.png, intentions.svg, intentions_time.png, reliability.png");
+                           o.no_figure ? "" : ", intentions.png, intentions.svg, intentions_time.png, reliability.png, routes.png");
   return 0;
 }
 

@@ -352,8 +352,7 @@ std::vector<BuiltSite> build_sites(const maps::LaneletMap& map, const maps::MapT
     if (b.scene) sites.push_back(std::move(b));
   }
   for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t s = 0; s < sites.size(); ++s) {
-      const BuiltSite& b = sites[s];
+    for (const BuiltSite& b : sites) {
       for (intersection::Arm arm : intersection::kArms) {
         const std::string& name = b.site.site->arm_names[static_cast<std::size_t>(arm)];
         if (name.empty() || arm == b.site.ego_arm) continue;
@@ -362,8 +361,9 @@ std::vector<BuiltSite> build_sites(const maps::LaneletMap& map, const maps::MapT
         const auto key = std::make_pair(b.site.junction, name);
         if (chosen.count(key) != 0) continue;
         chosen[key] = e.approaches.size();
-        e.approaches.push_back({b.site.junction, name, b.site.movement, arm, oncoming, 0});
-        (void)s;
+        ApproachSite a{b.site.junction, name, b.site.movement, arm, oncoming, 0, {}};
+        for (std::size_t k = 0; k < kIntentions; ++k) a.routes[k] = b.site.site->routes[static_cast<std::size_t>(arm)][k];
+        e.approaches.push_back(std::move(a));
       }
     }
   }
@@ -443,6 +443,7 @@ IntentionEvaluation evaluate_intentions(const maps::LaneletMap& map, const std::
   IntentionEvaluation e;
   e.tracks = tracks.size();
   const maps::MapTurns all = maps::find_map_turns(map, junction, "map " + map.file);
+  e.junctions = all.junctions;
   std::map<std::pair<int, std::string>, std::size_t> chosen;
   const std::vector<BuiltSite> sites = build_sites(map, all, junction, params.routes, e, chosen);
   for (std::size_t t = 0; t < tracks.size(); ++t) {

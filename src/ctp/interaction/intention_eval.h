@@ -172,10 +172,13 @@ struct ApproachSite {
   intersection::Arm arm = intersection::Arm::north;
   bool oncoming = false;   ///< it is the arm opposite that movement's approach
   int vehicles = 0;        ///< evaluated on it
+  /// The routes its vehicles were observed on, per intention (for drawing; nullopt: none).
+  std::array<std::optional<geometry::Path>, scene::kNumIntentions> routes;
 };
 
 /// The whole evaluation of a recording on its map.
 struct IntentionEvaluation {
+  std::vector<maps::Junction> junctions;   ///< the map's (for drawing)
   std::vector<ApproachSite> approaches;
   std::vector<EvaluatedVehicle> vehicles;
   std::map<std::string, int> skipped;     ///< reason -> (track, junction) passages left out

@@ -86,6 +86,31 @@ std::string reliability_table(const IntentionEvaluation& e, const Checkpoint& c)
   return md;
 }
 
+/// Per approach: its exits and the three predictors' accuracy at the stop line and 10 m past it.
+std::string approaches_table(const IntentionEvaluation& e) {
+  std::string md = "| junction | approach | observed on the site of | arm | oncoming | vehicles | left / straight / right "
+                   "| accuracy at the stop line: filter / prior / nearest | 10 m past it: filter / prior / nearest |\n"
+                   "|---|---|---|---|---|---|---|---|---|\n";
+  for (const ApproachSite& a : e.approaches) {
+    std::vector<EvaluatedVehicle> mine;
+    std::array<int, scene::kNumIntentions> exits{};
+    for (const EvaluatedVehicle& v : e.vehicles) {
+      if (v.movement != a.movement || v.arm != a.arm) continue;
+      mine.push_back(v);
+      ++exits[static_cast<std::size_t>(v.truth)];
+    }
+    auto acc = [&](double at) {
+      const CheckpointScore s = score_checkpoint(mine, {CheckpointAxis::distance, at});
+      if (s.vehicles == 0) return std::string("no vehicle");
+      return fmt::format("{:.3f} / {:.3f} / {:.3f} ({})", s.score[0].accuracy, s.score[1].accuracy, s.score[2].accuracy, s.vehicles);
+    };
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} / {} / {} | {} | {} |\n", a.junction, a.approach, a.movement,
+                      intersection::to_string(a.arm), a.oncoming ? "yes" : "no", a.vehicles, exits[0], exits[1], exits[2], acc(0.0),
+                      acc(-10.0));
+  }
+  return md;
+}
+
 /// The target: at the stop line the true exit most probable for >= 90 % of vehicles, and the
 /// filter more accurate than both baselines at every distance.
 std::string verdict(const IntentionEvaluation& e) {
@@ -159,11 +184,7 @@ std::string intentions_summary_md(const IntentionEvaluation& e, const leftturn::
   md += "\n## By time before the stop line\n\n" + scores_table(e, CheckpointAxis::time);
   md += "\n## Reliability at the stop line (every vehicle and possible exit)\n\n";
   md += reliability_table(e, {CheckpointAxis::distance, 0.0});
-  md += "\n## Approaches\n\n| junction | approach | observed on the site of | arm | oncoming | vehicles |\n|---|---|---|---|---|---|\n";
-  for (const ApproachSite& a : e.approaches) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", a.junction, a.approach, a.movement, intersection::to_string(a.arm),
-                      a.oncoming ? "yes" : "no", a.vehicles);
-  }
+  md += "\n## Approaches\n\n" + approaches_table(e);
   md += "\n## Left out\n\n";
   for (const auto& [why, n] : e.skipped) md += fmt::format("- {}: {}\n", why, n);
   for (const std::string& n : e.notes) md += "- " + n + "\n";
