@@ -36,8 +36,10 @@ struct LineFrame {
   double distance_m(geometry::Vec2 p) const { return -(p - origin).dot(along); }
 };
 
+/// The straight route's start, else the left's, else the right's (the order of the map site's
+/// shared entry pose; with lane routes, the straight lane's stop line).
 LineFrame line_frame(const scene::OtherVehicle& v) {
-  for (std::size_t k = 0; k < kIntentions; ++k) {
+  for (std::size_t k : {std::size_t{1}, std::size_t{0}, std::size_t{2}}) {
     if (v.possible[k]) return {v.routes[k].point_at(0.0), geometry::unit(v.routes[k].heading_at(0.0))};
   }
   throw Error("intention evaluation: a vehicle without a route");
@@ -101,6 +103,10 @@ std::optional<std::vector<IntentionSnapshot>> observe_track(const scene::Scene& 
                                                             std::size_t entry, std::size_t end,
                                                             const leftturn::FilterParams& filter,
                                                             const IntentionEvalParams& params, std::string* why) {
+  if (track.samples.size() < 2 || entry >= track.samples.size()) {
+    *why = "a track of fewer than two samples, or no entry sample";
+    return std::nullopt;
+  }
   end = std::min(end, track.samples.size() - 1);
   scene::Scene scene = base;
   leftturn::IntentionFilter f(filter);
