@@ -46,3 +46,14 @@ if(CTP_BUILD_TESTS AND NOT CTP_SANITIZE)
   add_test(NAME Replay.Browser COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_replay_viewer.sh $<TARGET_FILE:ctp> ${CMAKE_CURRENT_BINARY_DIR}/replay_test)
   set_tests_properties(Replay.Browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
+
+if(CTP_BUILD_TESTS AND NOT CTP_SANITIZE)
+  # SIGKILL at random instants of sweeps, resumes (in the repair of a cut row) and merges, and a
+  # full disk (a small tmpfs, as root; skipped otherwise): no finished row lost, duplicated or
+  # changed (scripts/fault_injection.py; the full run: --kills 1000).
+  find_program(CTP_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  add_test(NAME FaultInjection.KillsAndFullDisk
+           COMMAND ${CTP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fault_injection.py $<TARGET_FILE:ctp> --kills 30
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fault_injection)
+  set_tests_properties(FaultInjection.KillsAndFullDisk PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()

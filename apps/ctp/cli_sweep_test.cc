@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_util.h"
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -12,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -153,6 +157,125 @@ TEST(CliSweep, BadInputExitsWithStatusTwoAndOneLine) {
   EXPECT_NE(r.output.find("typo.yaml:2"), std::string::npos) << r.output;
   const Result m = run("merge " + d.string() + " --out " + (d / "z").string());
   EXPECT_EQ(m.status, 2) << m.output;
+}
+
+/// The lines of `path`'s episodes.csv after the header (whole lines only).
+std::vector<std::string> rows_of(const fs::path& dir) {
+  std::istringstream in(read(dir / "episodes.csv"));
+  std::vector<std::string> out;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+/// `row` with another outcome (column 13): the same episode, another result.
+std::string with_other_outcome(const std::string& row) {
+  std::vector<std::string> cells;
+  std::stringstream in(row);
+  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+  cells.at(12) = cells.at(12) == "goal" ? "timeout" : "goal";
+  std::string out;
+  for (const std::string& c : cells) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+// A resume repairs a cut last row without touching the finished ones; a row written twice
+// counts once; rows that contradict each other, or an episode the sweep does not have, are
+// refused, naming the file and the episode.
+TEST(CliSweep, AResumeRepairsACutRowAndChecksEveryRow) {
+  const fs::path d = temp_dir("resume_checks");
+  const fs::path sweep = tiny_sweep(d);
+  const std::string out = " --quiet --no-figures --out " + (d / "out").string();
+  ASSERT_EQ(run("sweep " + sweep.string() + out).status, 0);
+  const std::string whole = read(d / "out" / "episodes.csv");
+  const std::string kept = whole.substr(0, whole.rfind('\n', whole.size() - 2) + 1);  // all rows but the last
+  std::ofstream(d / "out" / "episodes.csv", std::ios::trunc) << kept << "7,1,cautious,cau";
+  const Result r = run("sweep " + sweep.string() + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 1 episodes (7 already done)"), std::string::npos) << r.output;
+  EXPECT_EQ(read(d / "out" / "episodes.csv").substr(0, kept.size()), kept) << "the finished rows, byte for byte";
+  EXPECT_EQ(rows_of(d / "out").size(), 8u);
+  // A duplicated row (two runs on one folder before it was locked) counts once.
+  const std::vector<std::string> rows = rows_of(d / "out");
+  std::ofstream(d / "out" / "episodes.csv", std::ios::app) << rows[2] << "\n";
+  const Result dup = run("sweep " + sweep.string() + out);
+  ASSERT_EQ(dup.status, 0) << dup.output;
+  EXPECT_NE(dup.output.find("ran 0 episodes (8 already done)"), std::string::npos) << dup.output;
+  EXPECT_NE(read(d / "out" / "summary.md").find("8 episodes of 8."), std::string::npos) << read(d / "out" / "summary.md");
+  // Another result for episode 2: refused, naming both lines.
+  const std::string other = with_other_outcome(rows[2]);
+  std::ofstream(d / "out" / "episodes.csv", std::ios::app) << other << "\n";
+  const Result contra = run("sweep " + sweep.string() + out);
+  EXPECT_EQ(contra.status, 2) << contra.output;
+  EXPECT_NE(contra.output.find("episodes.csv:11: episode 2 has another result here ("), std::string::npos) << contra.output;
+  // An episode the sweep does not have.
+  std::ofstream(d / "out" / "episodes.csv", std::ios::trunc) << kept << "99" << rows[0].substr(1) << "\n";
+  const Result range = run("sweep " + sweep.string() + out);
+  EXPECT_EQ(range.status, 2) << range.output;
+  EXPECT_NE(range.output.find("episode 99 (ctp, seed"), std::string::npos) << range.output;
+  EXPECT_NE(range.output.find("the sweep has episodes 0 to 7"), std::string::npos) << range.output;
+}
+
+// A merge refuses shards that give one episode two results, and rows the sweep does not have;
+// it names the files and the episode and writes nothing.
+TEST(CliSweep, AMergeRefusesContradictionsAndForeignRows) {
+  const fs::path d = temp_dir("merge_checks");
+  const fs::path sweep = tiny_sweep(d);
+  for (const char* s : {"0/2", "1/2"}) {
+    const std::string name = std::string("s") + s[0];
+    ASSERT_EQ(run("sweep " + sweep.string() + " --quiet --no-figures --shard " + s + " --out " + (d / name).string()).status, 0);
+  }
+  fs::copy(d / "s0", d / "s0b");
+  std::vector<std::string> rows = rows_of(d / "s0");
+  // The same rows in two shards agree: merged once.
+  const Result same = run("merge " + (d / "s0").string() + " " + (d / "s0b").string() + " " + (d / "s1").string() + " --no-figures --out " + (d / "m").string());
+  ASSERT_EQ(same.status, 0) << same.output;
+  EXPECT_NE(same.output.find("merged 8 of 8 episodes"), std::string::npos) << same.output;
+  const std::string changed = with_other_outcome(rows[0]);
+  std::ofstream(d / "s0b" / "episodes.csv", std::ios::trunc) << read(d / "s0" / "episodes.csv").substr(0, read(d / "s0" / "episodes.csv").find('\n') + 1) << changed << "\n";
+  const Result contra = run("merge " + (d / "s0").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(contra.status, 2) << contra.output;
+  EXPECT_NE(contra.output.find((d / "s0b" / "episodes.csv").string() + ": episode 0 has another result here ("), std::string::npos) << contra.output;
+  EXPECT_NE(contra.output.find("than in " + (d / "s0" / "episodes.csv").string()), std::string::npos) << contra.output;
+  EXPECT_FALSE(fs::exists(d / "bad")) << "nothing written";
+  std::ofstream(d / "s0b" / "episodes.csv", std::ios::app) << "12" << rows[0].substr(1) << "\n";
+  const Result foreign = run("merge " + (d / "s1").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(foreign.status, 2) << foreign.output;
+  EXPECT_NE(foreign.output.find("episode 12 (ctp, seed"), std::string::npos) << foreign.output;
+  // A damaged sweep.json is blamed on its own shard.
+  std::ofstream(d / "s1" / "sweep.json", std::ios::trunc) << "{\"episodes\": ";
+  const Result damaged = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(damaged.status, 2) << damaged.output;
+  EXPECT_NE(damaged.output.find((d / "s1" / "sweep.json").string() + ": expected a sweep.json"), std::string::npos) << damaged.output;
+}
+
+// A folder another command is writing is refused with one line naming it; links inside --out
+// are not followed; an output that would replace an input is refused before any work.
+TEST(CliSweep, ALockedFolderALinkAndAnOverwrittenInputAreRefused) {
+  const fs::path d = temp_dir("refusals");
+  const fs::path sweep = tiny_sweep(d);
+  fs::create_directories(d / "busy");
+  const int fd = ::open((d / "busy" / ".ctp.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // as a running ctp command holds it
+  const Result busy = run("sweep " + sweep.string() + " --quiet --no-figures --out " + (d / "busy").string());
+  EXPECT_EQ(busy.status, 2) << busy.output;
+  EXPECT_EQ(lines(busy.output), 1u) << busy.output;
+  EXPECT_NE(busy.output.find("--out " + (d / "busy").string() + ": another ctp command is writing this folder"), std::string::npos) << busy.output;
+  ::close(fd);  // the holder ends
+  EXPECT_EQ(run("sweep " + sweep.string() + " --quiet --no-figures --out " + (d / "busy").string()).status, 0);
+  fs::create_directories(d / "linked");
+  fs::create_symlink(d / "elsewhere.md", d / "linked" / "summary.md");
+  const Result link = run("sweep " + sweep.string() + " --quiet --no-figures --out " + (d / "linked").string());
+  EXPECT_EQ(link.status, 2) << link.output;
+  EXPECT_NE(link.output.find((d / "linked" / "summary.md").string() + ": is a symbolic link"), std::string::npos) << link.output;
+  EXPECT_FALSE(fs::exists(d / "linked" / "episodes.csv")) << "refused before any work";
+  EXPECT_FALSE(fs::exists(d / "elsewhere.md"));
+  fs::copy_file(sweep, d / "busy" / "summary.md", fs::copy_options::overwrite_existing);
+  const Result own = run("sweep " + (d / "busy" / "summary.md").string() + " --quiet --no-figures --out " + (d / "busy").string());
+  EXPECT_EQ(own.status, 2) << own.output;
+  EXPECT_NE(own.output.find("its summary.md would overwrite the input"), std::string::npos) << own.output;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -128,6 +129,32 @@ TEST(CliSolve, RunsTigerAndWritesJson) {
   EXPECT_FALSE(j.empty());
 }
 
+// A report that cannot be written whole (a full disk) is an error naming the file, never exit 0;
+// so is a standard output that cannot be written.
+TEST(CliSolve, AFullDiskIsAnErrorNamingTheFile) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const std::string args = "solve --problem tiger --solver abt --iterations 50 --runs 2 --seed 1";
+  const Result r = run(args + " --json /dev/full");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("ctp: failed: /dev/full: cannot write the file: No space left on device"), std::string::npos) << r.output;
+  const int out = std::system(("'" + std::string(CTP_BINARY) + "' " + args + " > /dev/full 2>/dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(out) && WEXITSTATUS(out) == 1) << out;
+}
+
+// An output that would replace one of the command's inputs is refused before any work.
+TEST(CliPaths, AnOutputOverAnInputIsRefused) {
+  const auto dir = temp_dir("own_input");
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(kData + "asymmetric.yaml", dir / "intersection.yaml");
+  const std::string before = read(dir / "intersection.yaml");
+  const Result r = run("paths --intersection " + (dir / "intersection.yaml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("its intersection.yaml would overwrite the input " + (dir / "intersection.yaml").string()), std::string::npos)
+      << r.output;
+  EXPECT_EQ(read(dir / "intersection.yaml"), before);
+  EXPECT_FALSE(std::filesystem::exists(dir / "paths.csv"));
+}
+
 // Each named option reaches the run: the report gives back the names typed.
 TEST(CliSolve, NamedOptionsReachTheReport) {
   const auto dir = temp_dir("solve_named");
@@ -172,12 +199,17 @@ TEST(CliSolve, HugePagesAreAskedForOnTheCommandLineAndReported) {
     EXPECT_EQ(jh.at("mean_discounted_return"), js.at("mean_discounted_return")) << name;
   }
   // Iteration-budget reports pool whatever their pages; time-budget figures depend on the pages,
-  // so those reports pool only with reports on the same pages.
-  EXPECT_EQ(run("pool " + (dir / "small.json").string() + " " + (dir / "after.json").string()).status, 0);
-  const std::string timed = "--problem tiger --solver abt --step-ms 2 --max-steps 3 --runs 2 --seed 4 --json ";
-  ASSERT_EQ(run("solve " + timed + (dir / "t_small.json").string()).status, 0);
-  ASSERT_EQ(run("--huge-pages solve " + timed + (dir / "t_huge.json").string()).status, 0);
-  ASSERT_EQ(run("solve " + timed + (dir / "t_small2.json").string()).status, 0);
+  // so those reports pool only with reports on the same pages. Reports of one seed are the same
+  // episodes: pooled, they would count twice.
+  ASSERT_EQ(run("solve --problem tag --solver abt --iterations 2000 --runs 2 --seed 5 --huge-pages --json " + (dir / "seed5.json").string()).status, 0);
+  EXPECT_EQ(run("pool " + (dir / "small.json").string() + " " + (dir / "seed5.json").string()).status, 0);
+  const Result twice = run("pool " + (dir / "small.json").string() + " " + (dir / "after.json").string());
+  EXPECT_EQ(twice.status, 2) << twice.output;
+  EXPECT_NE(twice.output.find("after.json: has seed 3, as " + (dir / "small.json").string() + " has"), std::string::npos) << twice.output;
+  const std::string timed = "--problem tiger --solver abt --step-ms 2 --max-steps 3 --runs 2 --json ";
+  ASSERT_EQ(run("solve " + timed + (dir / "t_small.json").string() + " --seed 4").status, 0);
+  ASSERT_EQ(run("--huge-pages solve " + timed + (dir / "t_huge.json").string() + " --seed 5").status, 0);
+  ASSERT_EQ(run("solve " + timed + (dir / "t_small2.json").string() + " --seed 6").status, 0);
   const Result mixed = run("pool " + (dir / "t_small.json").string() + " " + (dir / "t_huge.json").string());
   EXPECT_EQ(mixed.status, 2) << mixed.output;
   EXPECT_NE(mixed.output.find("arena pages"), std::string::npos) << mixed.output;

@@ -94,13 +94,18 @@ int run_analyze(const AnalyzeOptions& o) {
   using clock = std::chrono::steady_clock;
   o.params.validate();
   const auto t0 = clock::now();
-  const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
-  const maps::LaneletMap map = maps::load_lanelet_map(o.map, proj);
   std::vector<std::filesystem::path> inputs(o.tracks.begin(), o.tracks.end());
   const auto files = interaction::expand_track_paths(inputs);
+  std::vector<std::filesystem::path> all_inputs(files.begin(), files.end());
+  all_inputs.emplace_back(o.map);
+  const std::vector<std::string> outputs = {"turn_points.csv", "clusters.json", "fig3.png", "fig3.svg"};
+  refuse_overwriting_inputs(o.out, outputs, all_inputs);  // before any work
+  const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
+  const maps::LaneletMap map = maps::load_lanelet_map(o.map, proj);
   const std::vector<interaction::Track> tracks = interaction::load_tracks(inputs);
   const auto t1 = clock::now();
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+  const OutputDir out(o.out, outputs, all_inputs);
+  const std::filesystem::path& dir = out.path();
   interaction::CtpAnalysis a = interaction::analyze_ctp(map, tracks, o.params);
   interaction::write_turn_points_csv((dir / "turn_points.csv").string(), a.points);
   interaction::write_clusters_json((dir / "clusters.json").string(), a, o.params, o.map, o.tracks);

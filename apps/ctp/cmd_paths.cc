@@ -99,6 +99,7 @@ void write_path_files(const std::filesystem::path& dir, const intersection::Turn
     for (std::size_t i = 0; i < tp.candidates.size(); ++i) write(path_name(i), tp.candidates[i]);
     write("baseline", tp.baseline);
     for (const OutRoute& r : routes) write(r.name, *r.path);
+    csv.close();
   }
 
   // conflicts.csv: every ego path against every route.
@@ -120,6 +121,7 @@ void write_path_files(const std::filesystem::path& dir, const intersection::Turn
     };
     for (std::size_t i = 0; i < tp.candidates.size(); ++i) write(path_name(i), tp.candidates[i]);
     write("baseline", tp.baseline);
+    csv.close();
   }
 
   // zone.json
@@ -179,6 +181,10 @@ void print_summary(const std::string& name, const intersection::TurnPaths& tp, c
                            no_png ? "" : ", paths.png");
 }
 
+/// The files ctp paths writes into --out, and the inputs they must not replace.
+const std::vector<std::string> kPathFiles = {"paths.csv", "conflicts.csv", "zone.json", "paths.svg", "paths.png", "intersection.yaml"};
+std::vector<std::filesystem::path> path_inputs(const PathsOptions& o) { return {o.intersection, o.params_file, o.map}; }
+
 int run_parametric(const PathsOptions& o) {
   intersection::IntersectionSpec spec = o.intersection.empty() ? intersection::IntersectionSpec{} : io::load_intersection_file(o.intersection);
   spec.paths = resolve_path_params(o, spec.paths);
@@ -212,7 +218,8 @@ int run_parametric(const PathsOptions& o) {
   const intersection::Intersection x = from_file([&] { return intersection::Intersection{spec}; });
   const intersection::TurnPaths tp = from_file([&] { return x.ego_paths(); });
   const std::vector<intersection::Route> routes = from_file([&] { return x.routes(); });
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+  const OutputDir out(o.out, kPathFiles, path_inputs(o));
+  const std::filesystem::path& dir = out.path();
 
   const intersection::Arm opposite = intersection::Intersection::exit_arm(spec.ego_approach, intersection::Intention::straight);
   std::vector<OutRoute> out_routes;
@@ -334,7 +341,8 @@ int run_map(const PathsOptions& o) {
   nlohmann::json not_built = nlohmann::json::array();
   const std::vector<OutRoute> routes = map_out_routes(map_routes, not_built);
 
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+  const OutputDir out(o.out, kPathFiles, path_inputs(o));
+  const std::filesystem::path& dir = out.path();
   write_path_files(dir, tp, routes, params, o.spacing_m, map_zone_head(o, map, all, turn, not_built));
   const std::string caption =
       fmt::format("{} movement {} (intersection {})", std::filesystem::path(o.map).filename().string(),
@@ -349,6 +357,7 @@ int run_map(const PathsOptions& o) {
 
 int run_paths(const PathsOptions& o) {
   if (!(o.spacing_m > 0.0)) throw InvalidInputError("--spacing: expected > 0 m");
+  refuse_overwriting_inputs(o.out, kPathFiles, path_inputs(o));  // before any work
   return o.map.empty() ? run_parametric(o) : run_map(o);
 }
 

@@ -43,7 +43,8 @@ int run_simulate(const SimulateOptions& o) {
   if (o.solver) s.planner.solver = *o.solver;
   if (o.paths) s.planner.paths = *o.paths;
   if (o.profile) leftturn::apply_profile(*o.profile, s.planner, s.intersection.paths);
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+  const OutputDir out(o.out, episode_file_names(), {o.scenario});
+  const std::filesystem::path& dir = out.path();
   const sim::EpisodeResult r = eval::run_scenario(s);
 
   write_episode_outputs(dir, s, r, !o.no_figures);

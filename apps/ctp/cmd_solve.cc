@@ -4,13 +4,13 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
-#include <fstream>
 #include <vector>
 #include <memory>
 #include <string>
 
 #include "commands.h"
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 #include "ctp/common/text_file.h"
 #include "ctp/problems/solve.h"
 
@@ -120,9 +120,8 @@ Runner register_solve(CLI::App& app) {
     const problems::SolveReport rep = problems::run_solve(*opt, progress);
     print_report(rep);
     if (!json_path->empty()) {
-      std::ofstream out(*json_path);
-      if (!out) throw InvalidInputError("--json: cannot write " + *json_path);
-      out << problems::report_json(rep) << "\n";
+      // Whole or not at all; a full disk ends the command with an error, never a cut report.
+      write_file_atomic(*json_path, problems::report_json(rep) + "\n", Links::follow);
     }
     return 0;
   };

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <vector>
 
 #include "commands.h"
 #include "ctp/common/error.h"
@@ -50,6 +52,23 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   return {i, n};
 }
 
+/// Links DIR/episodes/K/replay.html from DIR/summary.md, unless another command (the sweep
+/// itself) is writing DIR: that one links the replays when it ends.
+void link_replays_unless_busy(const std::filesystem::path& sweep_dir) {
+  std::optional<DirLock> lock;
+  try {
+    lock.emplace(sweep_dir);
+  } catch (const InvalidInputError&) {
+    std::cout << "note: " << sweep_dir.string() << " is being written by another ctp command; its summary.md will link this replay when that command ends\n";
+    return;
+  }
+  link_replays(sweep_dir);
+}
+
+/// The files of a sweep's folder (an OutputDir checks that none is one of the inputs).
+const std::vector<std::string> kSweepFiles = {"episodes.csv", "sweep.json", "summary.csv", "summary.md",
+                                              "ttp_box.png",  "outcomes.png", "ttp_vs_speed.png"};
+
 int run_sweep_cmd(const SweepOptions& o) {
   eval::SweepSpec s = io::load_sweep_file(o.sweep);
   if (o.iterations || o.time_ms) {
@@ -63,7 +82,8 @@ int run_sweep_cmd(const SweepOptions& o) {
     const eval::SweepEpisodeRun run = eval::run_sweep_episode_traced(s, *o.episode);
     std::cout << eval::episodes_csv_header() << "\n" << eval::to_csv(run.row) << "\n";
     if (!o.out.empty()) {  // the episode's own files, as `ctp simulate` writes them
-      const std::filesystem::path dir = prepare_out_dir(o.out);
+      const OutputDir out(o.out, episode_file_names(), {o.sweep});
+      const std::filesystem::path& dir = out.path();
       const eval::PlannerSpec& p = s.planners[run.spec.planner];
       const nlohmann::json extra = {{"sweep", s.name},
                                     {"episode", run.spec.index},
@@ -73,13 +93,15 @@ int run_sweep_cmd(const SweepOptions& o) {
                                     {"kind", std::string(eval::to_string(p.kind))},
                                     {"behaviour", run.row.behaviour}};
       write_episode_outputs(dir, run.spec.scenario_def, run.result, !o.no_figures, extra);
-      if (const auto sweep_dir = sweep_dir_of(dir)) link_replays(*sweep_dir);
+      if (const auto sweep_dir = sweep_dir_of(dir)) link_replays_unless_busy(*sweep_dir);
       std::cout << episode_headline(run.spec.scenario_def, run.result) << "\n";
       std::cout << episode_files_line(dir, !o.no_figures) << "\n";
     }
     return 0;
   }
   if (o.out.empty()) throw InvalidInputError("--out: required (except with --episode)");
+  // Locked until the figures and links are written too (run_sweep shares the lock).
+  const OutputDir out(o.out, kSweepFiles, {o.sweep});
   eval::RunOptions ro;
   ro.out_dir = o.out;
   ro.jobs = o.jobs;
@@ -143,7 +165,10 @@ Runner register_merge(CLI::App& app) {
   app.add_option("--out", o->out, "Directory of the merged sweep")->required();
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] {
-    const eval::MergeStats m = eval::merge_shards(o->shards, o->out);
+    const eval::MergePlan plan = eval::plan_merge(o->shards);  // read and checked: nothing written yet
+    const OutputDir out(o->out, kSweepFiles, {});
+    eval::write_merge(plan, o->out);
+    const eval::MergeStats& m = plan.stats;
     if (!o->no_figures) figures::write_sweep_figures(o->out);
     link_replays(o->out);
     std::ifstream md(o->out + "/summary.md");

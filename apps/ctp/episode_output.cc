@@ -11,43 +11,54 @@
 
 namespace ctp::app {
 
-void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
-                           bool figures, const nlohmann::json& extra) {
+namespace {
+
+/// DIR/steps.csv: one row per decision, with the oncoming vehicles' states and beliefs.
+void write_steps_csv(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r) {
   const std::size_t nv = s.oncoming.size();
   std::string header =
       "t_s,ego_x_m,ego_y_m,ego_s_m,ego_v_mps,ego_a_mps2,turn,path,march_ratio,planning_ms,iterations,fallback,shielded,safe_share,search_a_mps2,search_turn,emergency_brake,override";
   for (std::size_t i = 0; i < nv; ++i) {
     header += fmt::format(",o{0}_present,o{0}_x_m,o{0}_y_m,o{0}_v_mps,o{0}_intention,o{0}_p_left,o{0}_p_straight,o{0}_p_right", i);
   }
-  {
-    CsvFile csv(dir / "steps.csv", header);
-    for (const sim::StepRecord& st : r.steps) {
-      const scene::Decision& d = st.decision;
-      const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(d.path);
-      std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{},{},{}", st.t_s,
-                                     st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
-                                     st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,
-                                     d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0, d.emergency_brake ? 1 : 0,
-                                     name_of(d.override_rule));
-      for (const sim::VehicleRecord& v : st.vehicles) {
-        line += fmt::format(",{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.4f},{:.4f}", v.present ? 1 : 0, v.x_m, v.y_m, v.v_mps,
-                            intersection::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
-      }
-      csv.row(line);
+  CsvFile csv(dir / "steps.csv", header);
+  for (const sim::StepRecord& st : r.steps) {
+    const scene::Decision& d = st.decision;
+    const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(d.path);
+    std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{},{},{}", st.t_s,
+                                   st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
+                                   st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,
+                                   d.safe_share, d.search_accel_mps2, d.search_turn ? 1 : 0, d.emergency_brake ? 1 : 0,
+                                   name_of(d.override_rule));
+    for (const sim::VehicleRecord& v : st.vehicles) {
+      line += fmt::format(",{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.4f},{:.4f}", v.present ? 1 : 0, v.x_m, v.y_m, v.v_mps,
+                          intersection::to_string(v.intention), v.belief[0], v.belief[1], v.belief[2]);
     }
+    csv.row(line);
   }
-  {
-    // The ego's motion at 10 Hz, with the measures comfort is judged on (sim/comfort.h).
-    CsvFile csv(dir / "trajectory.csv",
-                "t_s,x_m,y_m,heading_rad,v_mps,lon_accel_mps2,lat_accel_mps2,lon_jerk_mps3,jerk_mps3,yaw_rate_rps,yaw_accel_rps2");
-    const sim::ComfortSeries cs = sim::comfort_series(r.trajectory, sim::World::kSample_s);
-    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
-      const sim::MotionSample& ms = r.trajectory[i];
-      csv.row(fmt::format("{:.2f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f}", ms.t_s, ms.x_m, ms.y_m,
-                          ms.heading_rad, ms.v_mps, ms.lon_accel_mps2, ms.lat_accel_mps2, cs.lon_jerk_mps3[i], cs.jerk_mps3[i],
-                          cs.yaw_rate_rps[i], cs.yaw_accel_rps2[i]));
-    }
+  csv.close();
+}
+
+/// DIR/trajectory.csv: the ego's motion at 10 Hz, with the measures comfort is judged on (sim/comfort.h).
+void write_trajectory_csv(const std::filesystem::path& dir, const sim::EpisodeResult& r) {
+  CsvFile csv(dir / "trajectory.csv",
+              "t_s,x_m,y_m,heading_rad,v_mps,lon_accel_mps2,lat_accel_mps2,lon_jerk_mps3,jerk_mps3,yaw_rate_rps,yaw_accel_rps2");
+  const sim::ComfortSeries cs = sim::comfort_series(r.trajectory, sim::World::kSample_s);
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    const sim::MotionSample& ms = r.trajectory[i];
+    csv.row(fmt::format("{:.2f},{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f}", ms.t_s, ms.x_m, ms.y_m,
+                        ms.heading_rad, ms.v_mps, ms.lon_accel_mps2, ms.lat_accel_mps2, cs.lon_jerk_mps3[i], cs.jerk_mps3[i],
+                        cs.yaw_rate_rps[i], cs.yaw_accel_rps2[i]));
   }
+  csv.close();
+}
+
+}  // namespace
+
+void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
+                           bool figures, const nlohmann::json& extra) {
+  write_steps_csv(dir, s, r);
+  write_trajectory_csv(dir, r);
   nlohmann::json j;
   j["scenario"] = s.name;
   const sim::EpisodeMetrics& m = r.metrics;
@@ -92,6 +103,10 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
     figures::write_belief_figure(s, r, (dir / "belief.png").string());
     figures::write_speed_figure(s, r, (dir / "speed.png").string());
   }
+}
+
+std::vector<std::string> episode_file_names() {
+  return {"steps.csv", "trajectory.csv", "summary.json", "replay.html", "trajectory.png", "belief.png", "speed.png"};
 }
 
 std::string episode_files_line(const std::filesystem::path& dir, bool figures) {

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "ctp/eval/scenario.h"
 
@@ -14,6 +16,9 @@ namespace ctp::app {
 /// (for instance the sweep, episode and planner of a sweep episode).
 void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
                            bool figures, const nlohmann::json& extra = nlohmann::json::object());
+
+/// The names of the files write_episode_outputs writes (an OutputDir checks them against the inputs).
+std::vector<std::string> episode_file_names();
 
 /// "wrote DIR/{steps.csv, summary.json, ...}" (one line, no newline): the files write_episode_outputs wrote.
 std::string episode_files_line(const std::filesystem::path& dir, bool figures);

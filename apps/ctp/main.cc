@@ -3,6 +3,9 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iterator>
 #include <iostream>
@@ -104,7 +107,16 @@ int main(int argc, char** argv) {
   if (huge_pages) ctp::pomdp::BlockCache::instance().set_pages(ctp::pomdp::ArenaPages::kHuge);
   try {
     for (auto& [sub, run] : runners) {
-      if (sub->parsed()) return run();
+      if (!sub->parsed()) continue;
+      const int status = run();
+      // What a command prints is part of its result: a full disk or a closed pipe on the
+      // standard output is a failure, not a success with cut output.
+      std::cout.flush();
+      if (!std::cout || std::fflush(stdout) != 0) {
+        std::cerr << "ctp: failed: the standard output: cannot write" << (errno != 0 ? std::string(": ") + std::strerror(errno) : "") << "\n";
+        return 1;
+      }
+      return status;
     }
   } catch (const ctp::InvalidInputError& e) {
     std::cerr << "ctp: error: " << e.what() << "\n";

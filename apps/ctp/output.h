@@ -1,11 +1,13 @@
 #pragma once
-/// Small helpers of the command-line tools for writing result files.
+/// Small helpers of the command-line tools for writing result files; every file goes through
+/// common/safe_file.h (temporary file, flush, rename; checked; no links followed).
 
 #include <filesystem>
-#include <fstream>
 #include <string>
+#include <vector>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 
 namespace ctp::app {
 
@@ -19,25 +21,55 @@ inline std::filesystem::path prepare_out_dir(const std::string& dir) {
   return dir;
 }
 
-inline void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw cannot_write(path);
+/// Writes `text` as the whole of `path`, crash-safe (write_file_atomic); throws naming the file.
+inline void write_text(const std::filesystem::path& path, const std::string& text) { write_file_atomic(path, text); }
+
+/// Refuses, before any work, a command whose output file `dir/NAME` (NAME one of `names`) would be
+/// one of its own `inputs` (the same file by any path, links included), or is a symbolic link.
+inline void refuse_overwriting_inputs(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                                      const std::vector<std::filesystem::path>& inputs) {
+  for (const std::string& n : names) {
+    const std::filesystem::path out = dir / n;
+    for (const std::filesystem::path& in : inputs) {
+      std::error_code ec;
+      if (!in.empty() && std::filesystem::equivalent(out, in, ec) && !ec) {
+        throw InvalidInputError("--out " + dir.string() + ": its " + n + " would overwrite the input " + in.string() +
+                                "; use another --out");
+      }
+    }
+    refuse_link(out);
+  }
 }
 
-/// A CSV file written row by row; throws InvalidInputError (cannot_write) when it cannot be opened.
-class CsvFile {
+/// The output folder of a command: created, locked against a second writer while this object
+/// lives (DirLock), and checked before any work not to overwrite one of the command's inputs.
+class OutputDir {
  public:
-  CsvFile(const std::filesystem::path& path, const std::string& header) : path_(path), out_(path) {
-    if (!out_) throw cannot_write(path);
-    out_ << header << '\n';
+  OutputDir(const std::string& dir, const std::vector<std::string>& names, const std::vector<std::filesystem::path>& inputs)
+      : path_(prepare_out_dir(dir)), lock_(path_) {
+    refuse_overwriting_inputs(path_, names, inputs);
   }
-  void row(const std::string& line) { out_ << line << '\n'; }
-  ~CsvFile() = default;
+  const std::filesystem::path& path() const { return path_; }
 
  private:
   std::filesystem::path path_;
-  std::ofstream out_;
+  DirLock lock_;
+};
+
+/// A CSV file built row by row in memory and written whole by close() (write_text): a file not
+/// closed (an error on the way) is not written at all, and a kill leaves the old file or the new.
+class CsvFile {
+ public:
+  CsvFile(std::filesystem::path path, const std::string& header) : path_(std::move(path)), text_(header + '\n') {}
+  void row(const std::string& line) {
+    text_ += line;
+    text_ += '\n';
+  }
+  void close() { write_text(path_, text_); }
+
+ private:
+  std::filesystem::path path_;
+  std::string text_;
 };
 
 }  // namespace ctp::app

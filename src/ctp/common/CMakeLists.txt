@@ -1,6 +1,4 @@
-add_library(ctp_common INTERFACE)
-target_include_directories(ctp_common INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-ctp_export(ctp_common)
-if(CTP_BUILD_TESTS)
-  ctp_test(ctp_common_test SOURCES text_file_test.cc stats_test.cc params_test.cc DEPS ctp_common nlohmann_json::nlohmann_json)
-endif()
+ctp_library(ctp_common
+  SOURCES safe_file.cc
+  TESTS text_file_test.cc stats_test.cc params_test.cc safe_file_test.cc
+  TEST_DEPS nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <iterator>
+#include <map>
 #include <limits>
 #include <cmath>
 #include <sstream>
@@ -187,20 +188,24 @@ EpisodeRow parse_episode_row(const std::string& line, const std::string& file, s
   return r;
 }
 
-std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {
-  std::string text = read_text_file(path, "an episodes.csv file");
-  bool cut = false;
-  if (!text.empty() && text.back() != '\n') {
-    const auto nl = text.rfind('\n');
-    text = nl == std::string::npos ? std::string() : text.substr(0, nl + 1);
-    cut = true;
-  }
-  if (partial) *partial = cut;
-  std::vector<EpisodeRow> rows;
-  std::istringstream lines(text);
-  std::string line;
+bool same_result(const EpisodeRow& a, const EpisodeRow& b) {
+  EpisodeRow x = a, y = b;
+  x.metrics.planning_mean_ms = y.metrics.planning_mean_ms = 0.0;
+  x.metrics.planning_p99_ms = y.metrics.planning_p99_ms = 0.0;
+  return to_csv(x) == to_csv(y);
+}
+
+EpisodesFile parse_episodes(std::string_view text, const std::string& path) {
+  EpisodesFile f;
+  const auto last_nl = text.rfind('\n');
+  f.complete_bytes = last_nl == std::string_view::npos ? 0 : last_nl + 1;
+  f.cut = f.complete_bytes < text.size();
+  std::map<std::size_t, std::size_t> line_of;  // episode -> its line
   std::size_t no = 0;
-  while (std::getline(lines, line)) {
+  for (std::size_t pos = 0; pos < f.complete_bytes;) {
+    const std::size_t eol = text.find('\n', pos);
+    std::string line(text.substr(pos, eol - pos));
+    pos = eol + 1;
     ++no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (no == 1) {
@@ -208,10 +213,34 @@ std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {
       continue;
     }
     if (line.empty()) continue;
-    rows.push_back(parse_episode_row(line, path, no));
+    EpisodeRow r = parse_episode_row(line, path, no);
+    const auto [it, first] = line_of.try_emplace(r.episode, no);
+    if (!first) {
+      const EpisodeRow& earlier = f.rows[f.index_of.at(r.episode)];
+      if (!same_result(earlier, r)) {
+        throw InvalidInputError(fmt::format("{}:{}: episode {} has another result here ({}, {}) than on line {} ({}, {}); expected one "
+                                            "result per episode (the file mixes two runs: keep one of them)",
+                                            path, no, r.episode, sim::to_string(r.metrics.outcome), r.metrics.path_name, it->second,
+                                            sim::to_string(earlier.metrics.outcome), earlier.metrics.path_name));
+      }
+      ++f.duplicates;
+      continue;
+    }
+    f.index_of.emplace(r.episode, f.rows.size());
+    f.rows.push_back(std::move(r));
   }
-  if (no == 0 && !cut) throw InvalidInputError(path + ": empty file, expected the episodes.csv header");
-  return rows;
+  if (no == 0 && !f.cut) throw InvalidInputError(path + ": empty file, expected the episodes.csv header");
+  return f;
+}
+
+EpisodesFile read_episodes_file(const std::string& path) {
+  return parse_episodes(read_text_file(path, "an episodes.csv file"), path);
+}
+
+std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {
+  EpisodesFile f = read_episodes_file(path);
+  if (partial) *partial = f.cut;
+  return std::move(f.rows);
 }
 
 EpisodeRow make_row(const EpisodeSpec& e, const PlannerSpec& p, const sim::EpisodeResult& res) {

@@ -4,6 +4,8 @@
 /// declared once (results.cc), for writing and reading alike.
 
 #include <cstdint>
+#include <map>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,8 +37,25 @@ std::string to_csv(const EpisodeRow& r);
 /// Throws InvalidInputError "file:line: field: expectation" on a malformed row.
 EpisodeRow parse_episode_row(const std::string& line, const std::string& file, std::size_t line_no);
 
-/// Reads DIR/episodes.csv-style files. A last line without its newline (an interrupted write) is
-/// ignored and reported through `partial` when given; the header must match.
+/// Whether two rows record the same result: every column but the planning times (which differ
+/// from run to run even with an iteration budget).
+bool same_result(const EpisodeRow& a, const EpisodeRow& b);
+
+/// What an episodes.csv holds. Each episode once: a row that repeats an earlier one's result (a
+/// copy, or two runs on one folder) is counted once; two different results for one episode are
+/// refused (InvalidInputError naming the file and both lines).
+struct EpisodesFile {
+  std::vector<EpisodeRow> rows;                 ///< in file order, each episode once
+  std::map<std::size_t, std::size_t> index_of;  ///< episode -> its index in rows
+  bool cut = false;                             ///< the last line has no newline (an interrupted write): left out
+  std::uint64_t complete_bytes = 0;             ///< the file's length up to its last newline
+  std::size_t duplicates = 0;                   ///< rows left out as repeats
+};
+/// `text` read as the episodes.csv `path` (named in errors); the header must match.
+EpisodesFile parse_episodes(std::string_view text, const std::string& path);
+EpisodesFile read_episodes_file(const std::string& path);
+
+/// The rows of read_episodes_file(path); `partial` (when given) says whether the last line was cut.
 std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial = nullptr);
 
 /// Runs episode `index` of the sweep (deterministic with an iteration budget) and records it.

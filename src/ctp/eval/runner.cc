@@ -5,13 +5,14 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 #include "ctp/common/text_file.h"
 #include "ctp/common/params_json.h"
 #include "ctp/eval/scenario.h"
@@ -45,24 +46,44 @@ std::string progress_line(std::size_t done, std::size_t total, double seconds, i
 
 namespace {
 
-/// Existing rows of DIR/episodes.csv; repairs an interrupted last line; checks they belong to this sweep.
+/// Why row `r` is not episode r.episode of `sweep` (index, planner, scenario, seed, the scenario's
+/// parameters); empty when it is.
+std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
+  const std::size_t np = sweep.planners.size();
+  if (r.episode >= sweep.num_episodes()) return fmt::format("the sweep has episodes 0 to {}", sweep.num_episodes() - 1);
+  const PlannerSpec& p = sweep.planners[r.episode % np];
+  if (p.name != r.planner) return fmt::format("its planner is '{}' in the sweep", p.name);
+  if (r.scenario != r.episode / np) return fmt::format("its scenario is {} in the sweep", r.episode / np);
+  if (r.seed != scenario_seed(sweep.seed, r.scenario)) return fmt::format("its seed is {} in the sweep", scenario_seed(sweep.seed, r.scenario));
+  // The scenario's own columns as this sweep writes them (as text: the format's precision).
+  EpisodeRow expected = make_row(make_episode(sweep, r.episode), p, sim::EpisodeResult{});
+  expected.metrics = r.metrics;
+  if (to_csv(expected) != to_csv(r)) return "its scenario (intersection, vehicles, intention, speed, gap, behaviour) differs";
+  return {};
+}
+
+/// The episodes already in DIR/episodes.csv, each checked against this sweep. A cut last row (a
+/// kill or a full disk while it was written) is cut off by one ftruncate to the last newline: the
+/// finished rows are never rewritten, so a kill during the repair leaves every one of them.
 std::set<std::size_t> load_done(const SweepSpec& sweep, const fs::path& csv) {
   std::set<std::size_t> done;
-  if (!fs::exists(csv)) return done;
-  bool partial = false;
-  const std::vector<EpisodeRow> rows = read_episodes(csv.string(), &partial);
-  if (partial) {  // rewrite without the cut line so that appends start on a fresh line
-    std::ofstream out(csv, std::ios::trunc);
-    out << episodes_csv_header() << '\n';
-    for (const EpisodeRow& r : rows) out << to_csv(r) << '\n';
-  }
-  for (const EpisodeRow& r : rows) {
-    if (r.episode >= sweep.num_episodes() || sweep.planners[r.episode % sweep.planners.size()].name != r.planner ||
-        scenario_seed(sweep.seed, r.scenario) != r.seed) {
-      throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from this sweep; use another --out",
-                                          csv.string(), r.episode, r.planner, r.seed));
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(csv, ec))) return done;
+  refuse_link(csv);
+  const EpisodesFile f = read_episodes_file(csv.string());
+  for (const EpisodeRow& r : f.rows) {
+    if (const std::string why = row_mismatch(sweep, r); !why.empty()) {
+      throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from this sweep ({}); use another --out", csv.string(),
+                                          r.episode, r.planner, r.seed, why));
     }
     done.insert(r.episode);
+  }
+  if (f.cut) {
+    if (f.complete_bytes == 0) {
+      write_file_atomic(csv, episodes_csv_header() + "\n");  // not even the header was finished
+    } else {
+      truncate_file(csv, f.complete_bytes);
+    }
   }
   return done;
 }
@@ -92,19 +113,21 @@ std::string sweep_fingerprint(const SweepSpec& sweep) {
 namespace {
 
 /// DIR/sweep.json: the resolved sweep of the episodes in DIR; a rerun must match it to resume.
+/// Written whole (a temporary file renamed into place), so a kill never leaves a part of it. An
+/// empty one (what a kill left in older versions of ctp) is written again: the rows were checked.
 void check_fingerprint(const SweepSpec& sweep, const fs::path& dir) {
   const fs::path f = dir / "sweep.json";
   const std::string mine = sweep_fingerprint(sweep);
-  if (fs::exists(f)) {
+  refuse_link(f);
+  std::error_code ec;
+  if (fs::exists(f, ec) && !(fs::is_regular_file(f, ec) && fs::file_size(f, ec) == 0)) {
     if (read_text_file(f, "the sweep's description") != mine) {
       throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
                               "budget or parameters differ); use another --out");
     }
     return;
   }
-  std::ofstream out(f);
-  out << mine;
-  if (!out) throw cannot_write(f);
+  write_file_atomic(f, mine);
 }
 
 }  // namespace
@@ -114,6 +137,7 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
+  const DirLock lock(o.out_dir);  // a second command writing this folder is refused while this one runs
   const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
   const std::set<std::size_t> done = load_done(sweep, csv);
   check_fingerprint(sweep, o.out_dir);
@@ -128,10 +152,8 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
     }
   }
   if (o.max_new > 0 && todo.size() > o.max_new) todo.resize(o.max_new);
-  const bool fresh = !fs::exists(csv);
-  std::ofstream out(csv, std::ios::app);
-  if (!out) throw cannot_write(csv);
-  if (fresh) out << episodes_csv_header() << '\n' << std::flush;
+  if (!fs::exists(csv)) write_file_atomic(csv, episodes_csv_header() + "\n");  // never an empty file
+  AppendFile out(csv);
 
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -141,19 +163,19 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   auto work = [&] {
     for (;;) {
       {
-        std::lock_guard lock(mu);
+        std::lock_guard guard(mu);
         if (failure) return;
       }
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
       try {
         const EpisodeRow row = run_sweep_episode(sweep, todo[k]);
-        std::lock_guard lock(mu);
-        out << to_csv(row) << '\n' << std::flush;
+        std::lock_guard guard(mu);
+        out.append(to_csv(row) + '\n');  // one write: a kill leaves at most this row cut
         ++finished;
         if (o.progress) o.progress(finished, todo.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       } catch (...) {
-        std::lock_guard lock(mu);
+        std::lock_guard guard(mu);
         if (!failure) failure = std::current_exception();
         return;
       }
@@ -163,8 +185,8 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   const auto n = static_cast<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(o.jobs), std::max<std::size_t>(todo.size(), 1)));
   for (std::size_t j = 0; j < n; ++j) threads.emplace_back(work);
   for (auto& t : threads) t.join();
-  out.close();
   if (failure) std::rethrow_exception(failure);
+  out.close();
   st.ran = finished;
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string title = sweep.name + (o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : "");
@@ -175,80 +197,125 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
 std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected) {
   const std::vector<EpisodeRow> rows = read_episodes((fs::path(dir) / "episodes.csv").string());
   const std::vector<PlannerSummary> s = summarize(rows);
-  {
-    std::ofstream f(fs::path(dir) / "summary.csv");
-    f << summary_csv(s);
-    if (!f) throw cannot_write(dir + "/summary.csv");
-  }
-  {
-    std::ofstream f(fs::path(dir) / "summary.md");
-    f << summary_markdown(s, title, expected) << breakdown_markdown(rows, s);
-    if (!f) throw cannot_write(dir + "/summary.md");
-  }
+  write_file_atomic(fs::path(dir) / "summary.csv", summary_csv(s));
+  write_file_atomic(fs::path(dir) / "summary.md", summary_markdown(s, title, expected) + breakdown_markdown(rows, s));
   return s;
 }
 
-MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  MergeStats stats;
+namespace {
+
+/// What a shard's sweep.json says of its sweep: size, seed and planners (episode k is planner
+/// k mod P on scenario k / P).
+struct ShardSweep {
+  std::size_t episodes = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> planners;
+};
+
+ShardSweep parse_shard_sweep(const std::string& text, const fs::path& file) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    ShardSweep s;
+    s.episodes = j.at("episodes").get<std::size_t>();
+    s.seed = j.at("seed").get<std::uint64_t>();
+    for (const auto& p : j.at("planners")) s.planners.push_back(p.at("name").get<std::string>());
+    if (s.planners.empty()) throw std::invalid_argument("no planners");
+    return s;
+  } catch (const std::exception&) {
+    throw InvalidInputError(file.string() + ": expected a sweep.json written by ctp sweep (JSON with 'episodes', 'seed' and "
+                            "'planners'); this shard's description is damaged: run the shard again into a fresh directory");
+  }
+}
+
+/// Why row `r` is not episode r.episode of the sweep `s` describes; empty when it is.
+std::string shard_row_mismatch(const ShardSweep& s, const EpisodeRow& r) {
+  const std::size_t np = s.planners.size();
+  if (r.episode >= s.episodes) return fmt::format("the sweep has episodes 0 to {}", s.episodes - 1);
+  if (r.planner != s.planners[r.episode % np]) return fmt::format("its planner is '{}' in the sweep", s.planners[r.episode % np]);
+  if (r.scenario != r.episode / np) return fmt::format("its scenario is {} in the sweep", r.episode / np);
+  if (r.seed != scenario_seed(s.seed, r.scenario)) return fmt::format("its seed is {} in the sweep", scenario_seed(s.seed, r.scenario));
+  return {};
+}
+
+/// Adds the shard folder `d`'s sweep.json to the plan: the first one is the reference; the others
+/// must be the same text. Each is parsed on its own, so that a damaged one is the one named.
+void add_shard_sweep(MergePlan& plan, std::optional<ShardSweep>& sweep, const fs::path& d) {
+  const fs::path f = d / "sweep.json";
+  std::error_code ec;
+  if (!fs::exists(f, ec)) return;
+  std::string text = read_text_file(f, "the shard's sweep description");
+  ShardSweep here = parse_shard_sweep(text, f);
+  if (plan.fingerprint_file.empty()) {
+    plan.fingerprint = std::move(text);
+    plan.fingerprint_file = f.string();
+    sweep = std::move(here);
+  } else if (text != plan.fingerprint) {
+    throw InvalidInputError(f.string() + ": this shard comes from a different sweep than " + plan.fingerprint_file +
+                            " (planners, seed, budget or parameters differ)");
+  }
+}
+
+}  // namespace
+
+MergePlan plan_merge(const std::vector<std::string>& shard_dirs) {
   if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
+  MergePlan plan;
+  std::optional<ShardSweep> sweep;
+  std::map<std::size_t, std::string> file_of;  // episode -> the shard file it was taken from
   std::map<std::size_t, EpisodeRow> rows;
-  std::string fingerprint;  // sweep.json of the first shard that has one
-  fs::path fingerprint_file;
   for (const std::string& d : shard_dirs) {
     const fs::path csv = fs::path(d) / "episodes.csv";
     if (!fs::exists(csv)) throw InvalidInputError(csv.string() + ": no such file (expected a shard's output directory)");
     // Shards of one sweep share its resolved description; shards of different sweeps (another
     // seed, planners or budget) would pair episodes that did not meet the same world.
-    if (const fs::path f = fs::path(d) / "sweep.json"; fs::exists(f)) {
-      std::string text = read_text_file(f, "the shard's sweep description");
-      if (fingerprint_file.empty()) {
-        fingerprint = std::move(text);
-        fingerprint_file = f;
-      } else if (text != fingerprint) {
-        throw InvalidInputError(f.string() + ": this shard comes from a different sweep than " + fingerprint_file.string() +
-                                " (planners, seed, budget or parameters differ)");
+    add_shard_sweep(plan, sweep, d);
+    EpisodesFile f = read_episodes_file(csv.string());
+    if (f.cut) plan.stats.cut_shards.push_back(d);
+    for (EpisodeRow& r : f.rows) {
+      if (sweep) {
+        if (const std::string why = shard_row_mismatch(*sweep, r); !why.empty()) {
+          throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from the sweep of {} ({})", csv.string(), r.episode,
+                                              r.planner, r.seed, plan.fingerprint_file, why));
+        }
       }
-    }
-    bool cut = false;
-    std::vector<EpisodeRow> shard_rows = read_episodes(csv.string(), &cut);
-    if (cut) stats.cut_shards.push_back(d);
-    for (EpisodeRow& r : shard_rows) {
-      const auto it = rows.find(r.episode);
-      if (it != rows.end()) {
-        if (it->second.planner != r.planner || it->second.seed != r.seed) {
-          throw InvalidInputError(fmt::format("{}: episode {} is {} seed {} here but {} seed {} in another shard", csv.string(),
-                                              r.episode, r.planner, r.seed, it->second.planner, it->second.seed));
+      if (const auto it = rows.find(r.episode); it != rows.end()) {
+        if (!same_result(it->second, r)) {
+          throw InvalidInputError(fmt::format("{}: episode {} has another result here ({}, {}) than in {} ({}, {}); expected one result "
+                                              "per episode: merge the shards of one run",
+                                              csv.string(), r.episode, sim::to_string(r.metrics.outcome), r.metrics.path_name,
+                                              file_of[r.episode], sim::to_string(it->second.metrics.outcome), it->second.metrics.path_name));
         }
         continue;
       }
+      file_of[r.episode] = csv.string();
       rows.emplace(r.episode, std::move(r));
     }
   }
-  // Read before anything is written: a malformed sweep.json leaves --out untouched.
-  if (!fingerprint.empty()) {
-    try {
-      stats.expected = nlohmann::json::parse(fingerprint).at("episodes").get<std::size_t>();
-    } catch (const nlohmann::json::exception&) {
-      throw InvalidInputError(fingerprint_file.string() + ": expected a sweep.json written by ctp sweep (with its 'episodes' count)");
-    }
-  }
+  plan.stats.expected = sweep ? sweep->episodes : 0;
+  plan.stats.episodes = rows.size();
+  plan.csv = episodes_csv_header() + "\n";
+  for (const auto& [k, r] : rows) plan.csv += to_csv(r) + "\n";
+  return plan;
+}
+
+void write_merge(const MergePlan& plan, const std::string& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) throw InvalidInputError("--out " + out_dir + ": cannot create the directory");
-  {
-    std::ofstream out(fs::path(out_dir) / "episodes.csv", std::ios::trunc);
-    out << episodes_csv_header() << '\n';
-    for (const auto& [k, r] : rows) out << to_csv(r) << '\n';
-    if (!out) throw cannot_write(out_dir + "/episodes.csv");
+  const DirLock lock(out_dir);
+  const fs::path sweep_json = fs::path(out_dir) / "sweep.json";
+  // sweep.json first: a kill between the two renames leaves a folder whose sweep.json describes its rows.
+  if (!plan.fingerprint_file.empty() && !(fs::exists(sweep_json, ec) && fs::equivalent(sweep_json, plan.fingerprint_file, ec))) {
+    write_file_atomic(sweep_json, plan.fingerprint);
   }
-  if (!fingerprint_file.empty() && fs::path(out_dir) / "sweep.json" != fingerprint_file) {
-    std::ofstream out(fs::path(out_dir) / "sweep.json", std::ios::trunc);
-    out << fingerprint;
-    if (!out) throw cannot_write(fs::path(out_dir) / "sweep.json");
-  }
-  write_summaries(out_dir, "merged sweep", stats.expected);
-  stats.episodes = rows.size();
-  return stats;
+  write_file_atomic(fs::path(out_dir) / "episodes.csv", plan.csv);
+  write_summaries(out_dir, "merged sweep", plan.stats.expected);
+}
+
+MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  const MergePlan plan = plan_merge(shard_dirs);  // everything read and checked before anything is written
+  write_merge(plan, out_dir);
+  return plan.stats;
 }
 
 }  // namespace ctp::eval

@@ -32,8 +32,11 @@ struct RunStats {
   double episodes_per_minute() const { return seconds > 0 ? 60.0 * static_cast<double>(ran) / seconds : 0.0; }
 };
 
-/// Runs (or resumes) the sweep into options.out_dir and writes the summaries. Throws
-/// InvalidInputError when the directory holds episodes of a different sweep.
+/// Runs (or resumes) the sweep into options.out_dir and writes the summaries; the folder is locked
+/// (DirLock) meanwhile. Throws InvalidInputError when the directory holds episodes of a different
+/// sweep (every row is checked against this sweep: index, planner, scenario, seed, scenario
+/// parameters) or two different results for one episode; a cut last row is cut off, never a
+/// finished one. A write that fails (a full disk) throws WriteError naming the file.
 RunStats run_sweep(const SweepSpec& sweep, const RunOptions& options);
 
 /// Writes summary.csv and summary.md of `dir` from its episodes.csv; returns the summaries (the
@@ -48,8 +51,27 @@ struct MergeStats {
   std::vector<std::string> cut_shards;
 };
 
-/// Joins the episodes.csv of shard directories into out_dir (duplicates must agree on the
-/// planner and seed), sorted by episode, and writes its summaries.
+/// A merge read and checked, not yet written: its stats, the merged episodes.csv and the shards'
+/// sweep.json (the first one's text and file; empty when no shard has one).
+struct MergePlan {
+  MergeStats stats;
+  std::string csv;
+  std::string fingerprint;
+  std::string fingerprint_file;
+};
+
+/// Reads the shards' episodes.csv and sweep.json and checks them: every shard of one sweep (the
+/// same sweep.json); every row an episode of that sweep (index in range, its planner, scenario
+/// and seed); one result per episode (a row repeated across shards counts once; two different
+/// results are refused, naming both files). Throws InvalidInputError naming the file; writes
+/// nothing.
+MergePlan plan_merge(const std::vector<std::string>& shard_dirs);
+
+/// Writes the plan into out_dir (locked while it is written; sweep.json, episodes.csv sorted by
+/// episode, the summaries; each file replaced whole).
+void write_merge(const MergePlan& plan, const std::string& out_dir);
+
+/// plan_merge, then write_merge.
 MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
 /// The resolved sweep (planners, parameters, budget, seed, size) as written to DIR/sweep.json.

@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 
 namespace ctp::interaction {
 
@@ -73,12 +73,6 @@ CtpAnalysis analyze_ctp(const maps::LaneletMap& map, const std::vector<Track>& t
 namespace {
 
 using nlohmann::json;
-
-std::ofstream open_out(const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw Error(path + ": cannot write");
-  return out;
-}
 
 json v2(geometry::Vec2 p) { return json::array({p.x, p.y}); }
 
@@ -185,13 +179,12 @@ json movement_json(const MovementResult& m, const std::vector<maps::MapTurn>& ma
 }  // namespace
 
 void write_turn_points_csv(const std::string& path, const std::vector<TurnPoint>& points) {
-  std::ofstream out = open_out(path);
-  out << "file,track_id,movement,onset_x_m,onset_y_m,distance_m,ratio,time_s,peak_yaw_rate_radps,cluster\n";
+  std::string out = "file,track_id,movement,onset_x_m,onset_y_m,distance_m,ratio,time_s,peak_yaw_rate_radps,cluster\n";
   for (const TurnPoint& p : points) {
-    out << fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.4f},{:.2f},{:.4f},{}\n", p.file, p.track_id, p.movement,
+    out += fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.4f},{:.2f},{:.4f},{}\n", p.file, p.track_id, p.movement,
                        p.onset.x, p.onset.y, p.distance_m, p.ratio, p.time_s, p.peak_yaw_rate_radps, p.cluster);
   }
-  if (!out) throw Error(path + ": write failed");
+  write_file_atomic(path, out);
 }
 
 void write_clusters_json(const std::string& path, const CtpAnalysis& a, const AnalysisParams& params,
@@ -214,9 +207,7 @@ void write_clusters_json(const std::string& path, const CtpAnalysis& a, const An
   json ms = json::array();
   for (const MovementResult& m : a.movements) ms.push_back(movement_json(m, a.map_turns));
   j["movements"] = ms;
-  std::ofstream out = open_out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw Error(path + ": write failed");
+  write_file_atomic(path, j.dump(2) + "\n");
 }
 
 bool write_ratio_params(const std::string& path, const MovementResult& m, std::string* why) {
@@ -230,16 +221,16 @@ bool write_ratio_params(const std::string& path, const MovementResult& m, std::s
     if (why) *why = e.what();
     return false;
   }
-  std::ofstream out = open_out(path);
-  out << fmt::format("# Critical ratios learnt from recorded left turns ({}: {} onsets, L = {:.2f} m).\n", m.name,
-                     m.onsets, m.frame.L_m);
-  out << "# Written by ctp analyze-ctp; the section has the format of the intersection files' paths section.\n";
-  out << "paths:\n  ratios: [";
-  for (std::size_t i = 0; i < pp.ratios.size(); ++i) out << (i ? ", " : "") << fmt::format("{:.3f}", pp.ratios[i]);
-  out << "]\n";
-  out << fmt::format("  min_turn_radius_m: {}\n  goal_beyond_exit_m: {}\n  conflict_distance_m: {}\n", pp.min_turn_radius_m,
+  std::string out = fmt::format("# Critical ratios learnt from recorded left turns ({}: {} onsets, L = {:.2f} m).\n", m.name,
+                                m.onsets, m.frame.L_m);
+  out += "# Written by ctp analyze-ctp; the section has the format of the intersection files' paths section.\n";
+  out += "paths:\n  ratios: [";
+  for (std::size_t i = 0; i < pp.ratios.size(); ++i) out += (i ? ", " : "") + fmt::format("{:.3f}", pp.ratios[i]);
+  out += "]\n";
+  out += fmt::format("  min_turn_radius_m: {}\n  goal_beyond_exit_m: {}\n  conflict_distance_m: {}\n", pp.min_turn_radius_m,
                      pp.goal_beyond_exit_m, pp.conflict_distance_m);
-  return static_cast<bool>(out);
+  write_file_atomic(path, out);
+  return true;
 }
 
 }  // namespace ctp::interaction

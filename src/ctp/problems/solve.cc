@@ -1,6 +1,9 @@
 #include "ctp/problems/solve.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <map>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -396,14 +399,21 @@ std::string report_json(const SolveReport& r) {
   return j.dump(2);
 }
 
+namespace {
+/// The seed of a report's runs (out of line: GCC 12's -Wnull-dereference misreads it inlined).
+[[gnu::noinline]] std::uint64_t report_seed(const nlohmann::json& report) { return report.at("options").at("seed").get<std::uint64_t>(); }
+}  // namespace
+
 PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>>& documents) {
   if (documents.empty()) throw InvalidInputError("pool: expected at least one ctp solve --json report");
   PooledReturns out;
   std::vector<double> all;
   nlohmann::json first_config;
+  std::map<std::uint64_t, std::string> report_of_seed;
   for (const auto& [name, text] : documents) {
     nlohmann::json config;
     std::vector<double> returns;
+    std::uint64_t seed = 0;
     try {
       const nlohmann::json j = nlohmann::json::parse(text);
       config = j.at("options");
@@ -415,6 +425,7 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
         config["arena_pages"] = j.value("arena_pages", std::string("unrecorded"));
       }
       for (const auto& e : j.at("episodes")) returns.push_back(e.at("discounted_return").get<double>());
+      seed = report_seed(j);
     } catch (const nlohmann::json::exception& e) {
       throw InvalidInputError(name + ": expected a ctp solve --json report (" + e.what() + ")");
     }
@@ -424,6 +435,13 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
     } else if (config != first_config) {
       throw InvalidInputError(name + ": differs from " + out.parts.front().name +
                               " in more than its seed and run count (problem, solver, budget, options or arena pages); not pooled");
+    }
+    // One seed, one set of episodes (run k of seed S is the same episode in every report): the
+    // same report given twice, or two of one seed, would count episodes twice.
+    if (const auto [it, fresh] = report_of_seed.try_emplace(seed, name); !fresh) {
+      throw InvalidInputError(fmt::format("{}: has seed {}, as {} has: the same episodes would be pooled twice; give reports of "
+                                          "different seeds",
+                                          name, seed, it->second));
     }
     out.parts.push_back({name, returns.size(), mean_and_stderr(returns).first});
     all.insert(all.end(), returns.begin(), returns.end());

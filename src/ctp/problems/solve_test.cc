@@ -130,6 +130,8 @@ TEST(Solve, ReportsOfOneConfigurationPool) {
   EXPECT_THROW(pool_reports({{"x", "{\"runs\": 1}"}}), InvalidInputError);
   EXPECT_THROW(pool_reports({{"x", "not json"}}), InvalidInputError);
   EXPECT_THROW(pool_reports({}), InvalidInputError);
+  // The same report twice (or two of one seed: the same episodes) would count its episodes twice.
+  EXPECT_THROW(pool_reports({{"a", report_json(ra)}, {"a again", report_json(ra)}}), InvalidInputError);
 }
 
 /// run_solve(o) throws InvalidInputError whose message contains `needle`.

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 
 namespace ctp::viz {
 
@@ -244,22 +245,34 @@ cairo_status_t replay(cairo_surface_t* target, cairo_surface_t* recording) {
 }
 }  // namespace
 
+namespace {
+/// cairo's stream callback: the image's bytes collected in memory, then written crash-safe.
+cairo_status_t append_bytes(void* out, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(out)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+}  // namespace
+
 void Canvas::write_png(const std::string& path) const {
   cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_px_, height_px_);
   cairo_status_t st = replay(img, impl_->recording);
-  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png(img, path.c_str());
+  std::string bytes;
+  if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png_stream(img, append_bytes, &bytes);
   cairo_surface_destroy(img);
   if (st != CAIRO_STATUS_SUCCESS) throw Error(path + ": cannot write PNG: " + cairo_status_to_string(st));
+  write_file_atomic(path, bytes);
 }
 
 void Canvas::write_svg(const std::string& path) const {
-  cairo_surface_t* svg = cairo_svg_surface_create(path.c_str(), width_px_, height_px_);
+  std::string bytes;
+  cairo_surface_t* svg = cairo_svg_surface_create_for_stream(append_bytes, &bytes, width_px_, height_px_);
   cairo_status_t st = cairo_surface_status(svg);
   if (st == CAIRO_STATUS_SUCCESS) st = replay(svg, impl_->recording);
   cairo_surface_finish(svg);
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(svg);
   cairo_surface_destroy(svg);
   if (st != CAIRO_STATUS_SUCCESS) throw Error(path + ": cannot write SVG: " + cairo_status_to_string(st));
+  write_file_atomic(path, bytes);
 }
 
 }  // namespace ctp::viz

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 
 namespace ctp::viz {
 
@@ -230,6 +231,12 @@ void draw(cairo_t* cr, const FigureSpec& f, int height) {
   text(cr, kLeft + pw / 2, height - 10, f.x_label, 12, Anchor::centre);
 }
 
+/// cairo's stream callback: the image's bytes collected in memory, then written crash-safe.
+cairo_status_t append_bytes(void* out, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(out)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
 }  // namespace
 
 void write_chart(const FigureSpec& f, const std::string& png_path, const std::string& svg_path) {
@@ -238,11 +245,14 @@ void write_chart(const FigureSpec& f, const std::string& png_path, const std::st
   cairo_t* cr = cairo_create(img);
   draw(cr, f, height);
   cairo_destroy(cr);
-  const cairo_status_t st = cairo_surface_write_to_png(img, png_path.c_str());
+  std::string bytes;
+  const cairo_status_t st = cairo_surface_write_to_png_stream(img, append_bytes, &bytes);
   cairo_surface_destroy(img);
   if (st != CAIRO_STATUS_SUCCESS) throw Error(png_path + ": cannot write PNG: " + cairo_status_to_string(st));
+  write_file_atomic(png_path, bytes);
   if (!svg_path.empty()) {
-    cairo_surface_t* svg = cairo_svg_surface_create(svg_path.c_str(), f.width_px, height);
+    bytes.clear();
+    cairo_surface_t* svg = cairo_svg_surface_create_for_stream(append_bytes, &bytes, f.width_px, height);
     cairo_t* c2 = cairo_create(svg);
     draw(c2, f, height);
     cairo_destroy(c2);
@@ -250,6 +260,7 @@ void write_chart(const FigureSpec& f, const std::string& png_path, const std::st
     const cairo_status_t s2 = cairo_surface_status(svg);
     cairo_surface_destroy(svg);
     if (s2 != CAIRO_STATUS_SUCCESS) throw Error(svg_path + ": cannot write SVG: " + cairo_status_to_string(s2));
+    write_file_atomic(svg_path, bytes);
   }
 }
 

@@ -1,0 +1,282 @@
+#!/usr/bin/env python3
+"""Fault injection for ctp's result files (docs/evaluation.md, "What a kill, a full disk or a second
+run can do").
+
+Kills `ctp sweep`, `ctp merge` and resumes of a sweep whose episodes.csv ends in a cut row with
+SIGKILL at random instants (the startup, the repair of the cut row, the creation of sweep.json and
+episodes.csv, the appends, the summaries, the figures), reruns each to completion and compares the
+finished rows with an uninterrupted run, after every kill and at the end:
+  lost        an episode that was finished (a whole row) and is no longer there
+  duplicated  an episode with two rows in a finished file
+  changed     a row that differs from the uninterrupted run's (the planning times aside)
+  blocked     a rerun after a kill that did not exit 0 (a kill left the folder unusable)
+Then, as root, a full disk (a small tmpfs): every run that fills it must exit non-zero with one
+line naming the file, lose no finished row, and complete once space is freed; `ctp solve --json`
+to /dev/full and to the full disk must exit non-zero. Not root: the full-disk part is skipped,
+saying so.
+
+Usage: fault_injection.py CTP [--kills N] [--seed S] [--work DIR] [--no-full-disk]
+Exit status 0 when every figure is 0, 1 otherwise; the figures are printed.
+"""
+import argparse
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+SWEEP = """name: faults
+seed: 5
+mode: grid
+planners:
+  - {name: ctp, kind: pomdp}
+  - {name: gap, kind: gap_acceptance}
+  - {name: cautious, kind: cautious}
+scenarios: {intentions: [straight, right], speeds_mps: [6, 9, 12]}
+planner: {budget: {iterations: 8}}
+run: {time_limit_s: 20}
+"""
+TIMING = ("planning_mean_ms", "planning_p99_ms")
+
+
+def parse_rows(path):
+    """{episode: [row text without the timing columns, ...]} of the whole lines of `path`."""
+    try:
+        with open(path, "rb") as f:
+            data = f.read().decode()
+    except FileNotFoundError:
+        return {}
+    lines = data.split("\n")[:-1]  # the part after the last newline is a cut row (or nothing)
+    if not lines:
+        return {}
+    header = lines[0].split(",")
+    skip = {header.index(c) for c in TIMING}
+    ep = header.index("episode")
+    rows = {}
+    for line in lines[1:]:
+        if not line:
+            continue
+        cells = line.split(",")
+        rows.setdefault(int(cells[ep]), []).append(",".join(c for i, c in enumerate(cells) if i not in skip))
+    return rows
+
+
+class Tally:
+    def __init__(self, reference):
+        self.ref = reference
+        self.kills = self.lost = self.duplicated = self.changed = self.blocked = self.runs = 0
+
+    def check(self, path, before):
+        """Checks the finished rows of `path` against the reference and against `before` (the
+        episodes finished earlier); returns the episodes finished now."""
+        rows = parse_rows(path)
+        self.lost += len(before - set(rows))
+        for k, texts in rows.items():
+            self.duplicated += len(texts) - 1
+            self.changed += sum(1 for t in texts if t != self.ref.get(k))
+        return set(rows)
+
+    def line(self):
+        return (f"kills {self.kills}, runs {self.runs}, lost {self.lost}, duplicated {self.duplicated}, "
+                f"changed {self.changed}, blocked {self.blocked}")
+
+    def ok(self):
+        return self.lost == self.duplicated == self.changed == self.blocked == 0
+
+
+def run(cmd, timeout=600):
+    return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+
+
+def run_killed(cmd, delay_s):
+    """Starts `cmd`, SIGKILLs it after `delay_s`; True if it was killed (False: it ended first)."""
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        p.wait(timeout=delay_s)
+        return False, p.returncode
+    except subprocess.TimeoutExpired:
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        return True, None
+
+
+def kill_until_done(t, cmd, csv, kills, max_delay_s, rng, before=frozenset()):
+    """Runs `cmd` again and again, SIGKILLed at random instants until it was killed `kills` times
+    (a run that ends first counts as a run); then once more, to completion."""
+    done = set(before)
+    killed_here = attempts = 0
+    while killed_here < kills and attempts < 4 * kills:
+        attempts += 1
+        killed, status = run_killed(cmd, rng.uniform(0.0, max_delay_s) * rng.choice([0.05, 0.3, 1.0]))
+        t.runs += 1
+        if killed:
+            t.kills += 1
+            killed_here += 1
+        elif status != 0:
+            t.blocked += 1
+        done = t.check(csv, done)
+    r = run(cmd)
+    t.runs += 1
+    if r.returncode != 0:
+        t.blocked += 1
+        print(f"  rerun failed ({r.returncode}): {r.stderr.strip()}", file=sys.stderr)
+    done = t.check(csv, done)
+    t.lost += len(set(t.ref) - done)  # at the end, every episode is there
+
+
+def cut_copy(src, dst, rng):
+    """A copy of sweep folder `src` with only some of its rows and the last one cut."""
+    shutil.copytree(src, dst)
+    path = os.path.join(dst, "episodes.csv")
+    with open(path, "rb") as f:
+        lines = f.read().split(b"\n")[:-1]
+    keep = rng.randint(2, len(lines) - 1)  # the header and at least one row
+    cut = lines[keep][: rng.randint(1, len(lines[keep]) - 1)]
+    with open(path, "wb") as f:
+        f.write(b"\n".join(lines[:keep]) + b"\n" + cut)
+    return set(parse_rows(path))
+
+
+def kill_tests(ctp, work, kills, rng):
+    sweep = os.path.join(work, "faults.yaml")
+    with open(sweep, "w") as f:
+        f.write(SWEEP)
+    ref_dir = os.path.join(work, "reference")
+    t0 = time.monotonic()
+    r = run([ctp, "sweep", sweep, "--out", ref_dir, "--quiet"])
+    full_s = time.monotonic() - t0
+    if r.returncode != 0:
+        sys.exit(f"the uninterrupted sweep failed: {r.stderr}")
+    ref = {k: v[0] for k, v in parse_rows(os.path.join(ref_dir, "episodes.csv")).items()}
+    print(f"uninterrupted sweep: {len(ref)} episodes in {full_s:.2f} s")
+    t = Tally(ref)
+    # The kills: a third in sweeps from nothing, a third in resumes of cut files (killed early, in
+    # their repair), a third in merges (into a new folder and into one of the shards).
+    per = max(1, kills // 3)
+    trials = max(1, per // 10)
+    for i in range(trials):
+        d = os.path.join(work, f"sweep{i}")
+        kill_until_done(t, [ctp, "sweep", sweep, "--out", d, "--quiet"], os.path.join(d, "episodes.csv"), per // trials,
+                        full_s, rng)
+    for i in range(trials):
+        d = os.path.join(work, f"resume{i}")
+        before = cut_copy(ref_dir, d, rng)
+        cmd = [ctp, "sweep", sweep, "--out", d, "--quiet"]
+        kill_until_done(t, cmd, os.path.join(d, "episodes.csv"), per // trials, rng.choice([0.05, 0.2, full_s]), rng, before)
+    shards = []
+    for i in range(2):
+        d = os.path.join(work, f"shard{i}")
+        if run([ctp, "sweep", sweep, "--out", d, "--quiet", "--no-figures", "--shard", f"{i}/2"]).returncode != 0:
+            sys.exit("a shard failed")
+        shards.append(d)
+    merge_s = time.monotonic()
+    run([ctp, "merge", *shards, "--out", os.path.join(work, "merge_timing")])
+    merge_s = time.monotonic() - merge_s
+    for i in range(trials):
+        into_shard = i % 2 == 1
+        s = [os.path.join(work, f"m{i}_shard{j}") for j in range(2)]
+        for j in range(2):
+            shutil.copytree(shards[j], s[j])
+        out = s[0] if into_shard else os.path.join(work, f"merged{i}")
+        before = set(parse_rows(os.path.join(s[0], "episodes.csv"))) if into_shard else set()
+        kill_until_done(t, [ctp, "merge", *s, "--out", out], os.path.join(out, "episodes.csv"), per // trials, 1.2 * merge_s, rng,
+                        before)
+    return t
+
+
+def fill_disk(path):
+    """Writes `path` until its file system is full."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+    try:
+        while True:
+            os.write(fd, b"\0" * 4096)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def full_disk_tests(ctp, work):
+    """Each run on a nearly full tmpfs must end non-zero with one line naming the file, or succeed
+    whole; a rerun after space is freed completes the sweep. Returns (cases, failures)."""
+    if os.geteuid() != 0:
+        print("full disk: skipped (mounting a small tmpfs needs root)")
+        return 0, 0
+    sweep = os.path.join(work, "faults.yaml")
+    ref = {k: v[0] for k, v in parse_rows(os.path.join(work, "reference", "episodes.csv")).items()}
+    mnt = os.path.join(work, "tmpfs")
+    os.makedirs(mnt)
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", mnt]).returncode != 0:
+        print("full disk: skipped (cannot mount a tmpfs here)")
+        return 0, 0
+    cases = failures = 0
+    try:
+        for free_pages in [0, 2, 4, 5, 6, 7, 8, 12, 20, 40]:
+            for p in os.listdir(mnt):
+                shutil.rmtree(os.path.join(mnt, p)) if os.path.isdir(os.path.join(mnt, p)) else os.remove(os.path.join(mnt, p))
+            out = os.path.join(mnt, "out")
+            fill = os.path.join(mnt, "filler")
+            fill_disk(fill)  # then free `free_pages` pages of 4 KiB
+            os.truncate(fill, max(0, os.path.getsize(fill) - free_pages * 4096))
+            r = run([ctp, "sweep", sweep, "--out", out, "--quiet"])
+            cases += 1
+            err = r.stderr.strip().splitlines()
+            rows = parse_rows(os.path.join(out, "episodes.csv"))
+            bad = any(len(v) > 1 or v[0] != ref.get(k) for k, v in rows.items())
+            if r.returncode == 0:
+                bad |= set(rows) != set(ref)
+            else:
+                bad |= not err or mnt not in err[-1] or "No space left on device" not in err[-1]
+            bad |= any(".tmp." in name for name in os.listdir(out)) if os.path.isdir(out) else False  # no temporary file left
+            os.remove(fill)
+            again = run([ctp, "sweep", sweep, "--out", out, "--quiet"])
+            bad |= again.returncode != 0 or not set(rows) <= set(parse_rows(os.path.join(out, "episodes.csv"))) or \
+                {k: v[0] for k, v in parse_rows(os.path.join(out, "episodes.csv")).items()} != ref
+            print(f"  {free_pages:2d} free pages: exit {r.returncode}, {len(rows)} rows kept, "
+                  f"{err[-1] if err else '(no message)'}; after freeing: exit {again.returncode}{'  FAILED' if bad else ''}")
+            failures += bad
+        # ctp solve --json: to /dev/full and to a full disk.
+        fill_disk(os.path.join(mnt, "filler"))
+        for target in ["/dev/full", os.path.join(mnt, "report.json")]:
+            r = run([ctp, "solve", "--problem", "tiger", "--solver", "abt", "--iterations", "50", "--runs", "2", "--json", target])
+            cases += 1
+            err = r.stderr.strip().splitlines()
+            bad = r.returncode == 0 or not err or target not in err[-1] or os.path.exists(os.path.join(mnt, "report.json"))
+            print(f"  solve --json {target}: exit {r.returncode}, {err[-1] if err else '(no message)'}{'  FAILED' if bad else ''}")
+            failures += bad
+    finally:
+        subprocess.run(["umount", mnt])
+    return cases, failures
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("ctp")
+    ap.add_argument("--kills", type=int, default=30)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--work", default="")
+    ap.add_argument("--no-full-disk", action="store_true")
+    a = ap.parse_args()
+    rng = random.Random(a.seed)
+    work = a.work or tempfile.mkdtemp(prefix="ctp_faults_")
+    if a.work:
+        shutil.rmtree(work, ignore_errors=True)
+        os.makedirs(work)
+    try:
+        t0 = time.monotonic()
+        t = kill_tests(os.path.abspath(a.ctp), work, a.kills, rng)
+        print(f"kills: {t.line()} ({time.monotonic() - t0:.1f} s)")
+        cases, failures = (0, 0) if a.no_full_disk else full_disk_tests(os.path.abspath(a.ctp), work)
+        if cases:
+            print(f"full disk: {cases} cases, {failures} failed")
+        return 0 if t.ok() and failures == 0 else 1
+    finally:
+        if not a.work:
+            shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
