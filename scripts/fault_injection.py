@@ -39,6 +39,19 @@ scenarios: {intentions: [straight, right], speeds_mps: [6, 9, 12]}
 planner: {budget: {iterations: 8}}
 run: {time_limit_s: 20}
 """
+# Resumes are killed on a large episodes.csv (many cheap episodes), so that a kill can land in the
+# repair of its cut row.
+BIG_SWEEP = """name: faults_big
+seed: 9
+mode: grid
+repeats: {repeats}
+planners:
+  - {{name: gap, kind: gap_acceptance}}
+  - {{name: cautious, kind: cautious}}
+scenarios: {{intentions: [straight, right], speeds_mps: [6, 9, 12]}}
+planner: {{budget: {{iterations: 8}}}}
+run: {{time_limit_s: 20}}
+"""
 TIMING = ("planning_mean_ms", "planning_p99_ms")
 
 
@@ -68,6 +81,10 @@ class Tally:
     def __init__(self, reference):
         self.ref = reference
         self.kills = self.lost = self.duplicated = self.changed = self.blocked = self.runs = 0
+        # Where the kills landed, as the files show it: in the middle of writing a whole file (its
+        # temporary file left behind), with a row cut (mid-append, or a resume killed before its
+        # repair).
+        self.mid_file = self.cut_rows = 0
 
     def check(self, path, before):
         """Checks the finished rows of `path` against the reference and against `before` (the
@@ -79,8 +96,18 @@ class Tally:
             self.changed += sum(1 for t in texts if t != self.ref.get(k))
         return set(rows)
 
+    def after_kill(self, csv):
+        folder = os.path.dirname(csv)
+        if os.path.isdir(folder) and any(".tmp." in name for name in os.listdir(folder)):
+            self.mid_file += 1
+        if os.path.exists(csv):
+            with open(csv, "rb") as f:
+                data = f.read()
+            self.cut_rows += bool(data) and not data.endswith(b"\n")
+
     def line(self):
-        return (f"kills {self.kills}, runs {self.runs}, lost {self.lost}, duplicated {self.duplicated}, "
+        return (f"kills {self.kills} (of which {self.mid_file} while a whole file was being written, {self.cut_rows} "
+                f"leaving a cut row), runs {self.runs}, lost {self.lost}, duplicated {self.duplicated}, "
                 f"changed {self.changed}, blocked {self.blocked}")
 
     def ok(self):
@@ -115,6 +142,7 @@ def kill_until_done(t, cmd, csv, kills, max_delay_s, rng, before=frozenset()):
         if killed:
             t.kills += 1
             killed_here += 1
+            t.after_kill(csv)
         elif status != 0:
             t.blocked += 1
         done = t.check(csv, done)
@@ -127,20 +155,52 @@ def kill_until_done(t, cmd, csv, kills, max_delay_s, rng, before=frozenset()):
     t.lost += len(set(t.ref) - done)  # at the end, every episode is there
 
 
-def cut_copy(src, dst, rng):
-    """A copy of sweep folder `src` with only some of its rows and the last one cut."""
+def cut_copy(src, dst, rng, missing):
+    """A copy of sweep folder `src` without its last 1 to `missing` rows, the next one cut."""
     shutil.copytree(src, dst)
     path = os.path.join(dst, "episodes.csv")
     with open(path, "rb") as f:
         lines = f.read().split(b"\n")[:-1]
-    keep = rng.randint(2, len(lines) - 1)  # the header and at least one row
+    keep = max(2, len(lines) - rng.randint(1, missing))  # the header and at least one row
     cut = lines[keep][: rng.randint(1, len(lines[keep]) - 1)]
     with open(path, "wb") as f:
         f.write(b"\n".join(lines[:keep]) + b"\n" + cut)
     return set(parse_rows(path))
 
 
-def kill_tests(ctp, work, kills, rng):
+def reference(ctp, sweep, out):
+    """The uninterrupted run of `sweep` into `out`: {episode: row}, and its seconds."""
+    t0 = time.monotonic()
+    r = run([ctp, "sweep", sweep, "--out", out, "--quiet", "--jobs", "2"])
+    if r.returncode != 0:
+        sys.exit(f"the uninterrupted sweep failed: {r.stderr}")
+    return {k: v[0] for k, v in parse_rows(os.path.join(out, "episodes.csv")).items()}, time.monotonic() - t0
+
+
+def kill_resumes(t, ctp, work, quota, big_repeats, rng):
+    """Resumes of a large episodes.csv whose last row is cut, killed early and often (in the repair)."""
+    big = os.path.join(work, "faults_big.yaml")
+    with open(big, "w") as f:
+        f.write(BIG_SWEEP.format(repeats=big_repeats))
+    big_ref_dir = os.path.join(work, "reference_big")
+    big_ref, big_s = reference(ctp, big, big_ref_dir)
+    probe = os.path.join(work, "resume_probe")
+    cut_copy(big_ref_dir, probe, rng, 1)
+    t0 = time.monotonic()
+    run([ctp, "sweep", big, "--out", probe, "--quiet"])
+    resume_s = time.monotonic() - t0
+    print(f"uninterrupted large sweep: {len(big_ref)} episodes in {big_s:.2f} s; a resume of its cut file {resume_s:.2f} s")
+    tb = Tally(big_ref)
+    for i, k in enumerate(quota):
+        d = os.path.join(work, f"resume{i}")
+        before = cut_copy(big_ref_dir, d, rng, 3)
+        kill_until_done(tb, [ctp, "sweep", big, "--out", d, "--quiet"], os.path.join(d, "episodes.csv"), k, resume_s, rng, before)
+        shutil.rmtree(d)
+    for name in ("kills", "lost", "duplicated", "changed", "blocked", "runs", "mid_file", "cut_rows"):
+        setattr(t, name, getattr(t, name) + getattr(tb, name))
+
+
+def kill_tests(ctp, work, kills, big_repeats, rng):
     sweep = os.path.join(work, "faults.yaml")
     with open(sweep, "w") as f:
         f.write(SWEEP)
@@ -155,17 +215,13 @@ def kill_tests(ctp, work, kills, rng):
     t = Tally(ref)
     # The kills: a third in sweeps from nothing, a third in resumes of cut files (killed early, in
     # their repair), a third in merges (into a new folder and into one of the shards).
-    per = max(1, kills // 3)
-    trials = max(1, per // 10)
-    for i in range(trials):
+    # Each part's kills in trials of about 10 (every trial a fresh folder), the total exactly `kills`.
+    parts = [kills // 3 + (1 if i < kills % 3 else 0) for i in range(3)]
+    quota = [[n // max(1, n // 10) + (1 if j < n % max(1, n // 10) else 0) for j in range(max(1, n // 10))] for n in parts]
+    for i, k in enumerate(quota[0]):
         d = os.path.join(work, f"sweep{i}")
-        kill_until_done(t, [ctp, "sweep", sweep, "--out", d, "--quiet"], os.path.join(d, "episodes.csv"), per // trials,
-                        full_s, rng)
-    for i in range(trials):
-        d = os.path.join(work, f"resume{i}")
-        before = cut_copy(ref_dir, d, rng)
-        cmd = [ctp, "sweep", sweep, "--out", d, "--quiet"]
-        kill_until_done(t, cmd, os.path.join(d, "episodes.csv"), per // trials, rng.choice([0.05, 0.2, full_s]), rng, before)
+        kill_until_done(t, [ctp, "sweep", sweep, "--out", d, "--quiet"], os.path.join(d, "episodes.csv"), k, full_s, rng)
+    kill_resumes(t, ctp, work, quota[1], big_repeats, rng)
     shards = []
     for i in range(2):
         d = os.path.join(work, f"shard{i}")
@@ -175,15 +231,14 @@ def kill_tests(ctp, work, kills, rng):
     merge_s = time.monotonic()
     run([ctp, "merge", *shards, "--out", os.path.join(work, "merge_timing")])
     merge_s = time.monotonic() - merge_s
-    for i in range(trials):
+    for i, k in enumerate(quota[2]):
         into_shard = i % 2 == 1
         s = [os.path.join(work, f"m{i}_shard{j}") for j in range(2)]
         for j in range(2):
             shutil.copytree(shards[j], s[j])
         out = s[0] if into_shard else os.path.join(work, f"merged{i}")
         before = set(parse_rows(os.path.join(s[0], "episodes.csv"))) if into_shard else set()
-        kill_until_done(t, [ctp, "merge", *s, "--out", out], os.path.join(out, "episodes.csv"), per // trials, 1.2 * merge_s, rng,
-                        before)
+        kill_until_done(t, [ctp, "merge", *s, "--out", out], os.path.join(out, "episodes.csv"), k, 1.2 * merge_s, rng, before)
     return t
 
 
@@ -259,6 +314,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--work", default="")
     ap.add_argument("--no-full-disk", action="store_true")
+    ap.add_argument("--big-repeats", type=int, default=40, help="size of the resumed sweep: 12 episodes per repeat")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     work = a.work or tempfile.mkdtemp(prefix="ctp_faults_")
@@ -267,7 +323,7 @@ def main():
         os.makedirs(work)
     try:
         t0 = time.monotonic()
-        t = kill_tests(os.path.abspath(a.ctp), work, a.kills, rng)
+        t = kill_tests(os.path.abspath(a.ctp), work, a.kills, a.big_repeats, rng)
         print(f"kills: {t.line()} ({time.monotonic() - t0:.1f} s)")
         cases, failures = (0, 0) if a.no_full_disk else full_disk_tests(os.path.abspath(a.ctp), work)
         if cases:

@@ -1,7 +1,5 @@
 #include "ctp/problems/solve.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <map>
 #include <charconv>
@@ -402,6 +400,18 @@ std::string report_json(const SolveReport& r) {
 namespace {
 /// The seed of a report's runs (out of line: GCC 12's -Wnull-dereference misreads it inlined).
 [[gnu::noinline]] std::uint64_t report_seed(const nlohmann::json& report) { return report.at("options").at("seed").get<std::uint64_t>(); }
+
+/// One seed, one set of episodes (run k of seed S is the same episode in every report): the same
+/// report given twice, or two of one seed, would count episodes twice.
+void refuse_repeated_seeds(const std::vector<std::pair<std::uint64_t, std::string>>& seeds) {
+  std::map<std::uint64_t, std::string> report_of_seed;
+  for (const auto& [seed, name] : seeds) {
+    if (const auto [it, fresh] = report_of_seed.try_emplace(seed, name); !fresh) {
+      throw InvalidInputError(name + ": has seed " + std::to_string(seed) + ", as " + it->second +
+                              " has: the same episodes would be pooled twice; give reports of different seeds");
+    }
+  }
+}
 }  // namespace
 
 PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>>& documents) {
@@ -409,7 +419,7 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
   PooledReturns out;
   std::vector<double> all;
   nlohmann::json first_config;
-  std::map<std::uint64_t, std::string> report_of_seed;
+  std::vector<std::pair<std::uint64_t, std::string>> seeds;  // of each report
   for (const auto& [name, text] : documents) {
     nlohmann::json config;
     std::vector<double> returns;
@@ -436,16 +446,11 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
       throw InvalidInputError(name + ": differs from " + out.parts.front().name +
                               " in more than its seed and run count (problem, solver, budget, options or arena pages); not pooled");
     }
-    // One seed, one set of episodes (run k of seed S is the same episode in every report): the
-    // same report given twice, or two of one seed, would count episodes twice.
-    if (const auto [it, fresh] = report_of_seed.try_emplace(seed, name); !fresh) {
-      throw InvalidInputError(fmt::format("{}: has seed {}, as {} has: the same episodes would be pooled twice; give reports of "
-                                          "different seeds",
-                                          name, seed, it->second));
-    }
+    seeds.emplace_back(seed, name);
     out.parts.push_back({name, returns.size(), mean_and_stderr(returns).first});
     all.insert(all.end(), returns.begin(), returns.end());
   }
+  refuse_repeated_seeds(seeds);
   out.runs = all.size();
   std::tie(out.mean_discounted_return, out.stderr_discounted_return) = mean_and_stderr(all);
   return out;
