@@ -58,8 +58,9 @@ void link_replays_unless_busy(const std::filesystem::path& sweep_dir) {
   std::optional<DirLock> lock;
   try {
     lock.emplace(sweep_dir);
-  } catch (const InvalidInputError&) {
-    std::cout << "note: " << sweep_dir.string() << " is being written by another ctp command; its summary.md will link this replay when that command ends\n";
+  } catch (const InvalidInputError& e) {
+    std::cout << "note: the replay is not linked from " << sweep_dir.string() << "/summary.md yet (" << e.what()
+              << "); a sweep running there links it when it ends\n";
     return;
   }
   link_replays(sweep_dir);

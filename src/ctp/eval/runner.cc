@@ -112,22 +112,19 @@ std::string sweep_fingerprint(const SweepSpec& sweep) {
 
 namespace {
 
-/// DIR/sweep.json: the resolved sweep of the episodes in DIR; a rerun must match it to resume.
-/// Written whole (a temporary file renamed into place), so a kill never leaves a part of it. An
-/// empty one (what a kill left in older versions of ctp) is written again: the rows were checked.
-void check_fingerprint(const SweepSpec& sweep, const fs::path& dir) {
-  const fs::path f = dir / "sweep.json";
-  const std::string mine = sweep_fingerprint(sweep);
+/// DIR/sweep.json: the resolved sweep of the episodes in DIR; a rerun must match it to resume
+/// (checked before anything in DIR is touched). Written whole (a temporary file renamed into
+/// place) once the rows were checked, so a kill never leaves a part of it. An empty one (what a
+/// kill left in older versions of ctp) counts as none.
+bool check_fingerprint(const std::string& mine, const fs::path& f) {
   refuse_link(f);
   std::error_code ec;
-  if (fs::exists(f, ec) && !(fs::is_regular_file(f, ec) && fs::file_size(f, ec) == 0)) {
-    if (read_text_file(f, "the sweep's description") != mine) {
-      throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
-                              "budget or parameters differ); use another --out");
-    }
-    return;
+  if (!fs::exists(f, ec) || (fs::is_regular_file(f, ec) && fs::file_size(f, ec) == 0)) return false;
+  if (read_text_file(f, "the sweep's description") != mine) {
+    throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
+                            "budget or parameters differ); use another --out");
   }
-  write_file_atomic(f, mine);
+  return true;
 }
 
 }  // namespace
@@ -139,8 +136,11 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
   const DirLock lock(o.out_dir);  // a second command writing this folder is refused while this one runs
   const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
+  const fs::path sweep_json = fs::path(o.out_dir) / "sweep.json";
+  const std::string fingerprint = sweep_fingerprint(sweep);
+  const bool described = check_fingerprint(fingerprint, sweep_json);
   const std::set<std::size_t> done = load_done(sweep, csv);
-  check_fingerprint(sweep, o.out_dir);
+  if (!described) write_file_atomic(sweep_json, fingerprint);
   std::vector<std::size_t> todo;
   RunStats st;
   for (std::size_t i = o.shard; i < sweep.num_episodes(); i += o.shards) {
