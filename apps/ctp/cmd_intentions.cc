@@ -138,11 +138,18 @@ int run_intentions(const IntentionsOptions& o) {
   o.params.validate();
   o.filter.validate();
   const auto t0 = clock::now();
+  const std::vector<std::filesystem::path> inputs(o.tracks.begin(), o.tracks.end());
+  std::vector<std::filesystem::path> all_inputs = interaction::expand_track_paths(inputs);
+  all_inputs.emplace_back(o.map);
+  const std::vector<std::string> outputs = {"intentions.csv",      "scores.csv",      "summary.md", "params.json",
+                                            "intentions.png",      "intentions.svg",  "intentions_time.png",
+                                            "reliability.png",     "routes.png"};
+  refuse_overwriting_inputs(o.out, outputs, all_inputs);  // before any work
   const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
   const maps::LaneletMap map = maps::load_lanelet_map(o.map, proj);
-  const std::vector<std::filesystem::path> inputs(o.tracks.begin(), o.tracks.end());
   const std::vector<interaction::Track> tracks = interaction::load_tracks(inputs);
-  const std::filesystem::path dir = prepare_out_dir(o.out);
+  const OutputDir out(o.out, outputs, all_inputs);
+  const std::filesystem::path& dir = out.path();
   const interaction::IntentionEvaluation e = interaction::evaluate_intentions(map, tracks, o.filter, o.params);
   interaction::write_intentions_csv((dir / "intentions.csv").string(), e, tracks);
   interaction::write_scores_csv((dir / "scores.csv").string(), e);

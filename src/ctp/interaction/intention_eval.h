@@ -200,8 +200,7 @@ void write_intentions_csv(const std::string& path, const IntentionEvaluation& e,
 /// approaches and sites, what was left out, the target's verdict and the parameters.
 std::string intentions_summary_md(const IntentionEvaluation& e, const leftturn::FilterParams& filter,
                                   const IntentionEvalParams& params, const std::string& map_file);
-/// Writes `text` to a temporary file beside `path`, checks every write and the close, then renames
-/// it into place: a crash leaves the old file or the new one, never half of one.
+/// Writes `text` as the whole of `path`, crash-safe (common/safe_file.h: write_file_atomic).
 void write_atomically(const std::string& path, const std::string& text);
 /// DIR/scores.csv: axis,at,vehicles and per predictor accuracy, log loss and calibration error.
 void write_scores_csv(const std::string& path, const IntentionEvaluation& e);

@@ -3,30 +3,15 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 #include "ctp/interaction/intention_eval.h"
 
 namespace ctp::interaction {
 
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw cannot_write(tmp);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw cannot_write(tmp);
-    out.close();
-    if (out.fail()) throw cannot_write(tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InvalidInputError(path + ": cannot write the file: " + ec.message());
-}
+void write_atomically(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
 
 namespace {
 
