@@ -68,6 +68,18 @@ struct Cell {
   std::optional<double> maybe() const { return text.empty() ? std::nullopt : std::optional<double>(number()); }
 };
 
+const std::optional<sim::Avoidability>& avoid(const EpisodeRow& r) { return r.metrics.avoidability; }
+
+/// The verdict a cell of an avoid_* column fills (null: the row has none, and the cell is empty).
+sim::Avoidability* avoid_cell(EpisodeRow& r, const Cell& c) {
+  if (!r.metrics.avoidability) {
+    if (!c.text.empty()) c.fail("empty (the row has no avoidability verdict)");
+    return nullptr;
+  }
+  if (c.text.empty()) c.fail("a value (the row has an avoidability verdict)");
+  return &*r.metrics.avoidability;
+}
+
 /// A column of episodes.csv: its name, how a row writes it and how it is read back.
 struct Column {
   std::string_view name;
@@ -152,6 +164,41 @@ constexpr Column kColumns[] = {
      [](EpisodeRow& r, const Cell& c) {
        if (c.count() > r.metrics.decisions) c.fail("at most the decisions");
        r.metrics.fallbacks = static_cast<int>(c.count());
+     }},
+    // The avoidability check of the collision, or else of coming too close (empty: neither).
+    {"avoidable", [](const EpisodeRow& r) { return avoid(r) ? std::string(avoid(r)->avoidable ? "1" : "0") : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (c.text.empty()) return;
+       r.metrics.avoidability.emplace();
+       r.metrics.avoidability->avoidable = c.flag();
+     }},
+    {"avoid_vehicle", [](const EpisodeRow& r) { return avoid(r) ? std::to_string(avoid(r)->vehicle_id) : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (auto* a = avoid_cell(r, c)) a->vehicle_id = static_cast<int>(c.count(scene::kMaxOthers));
+     }},
+    {"avoid_visible_s", [](const EpisodeRow& r) { return avoid(r) ? fmt::format("{:.3f}", avoid(r)->visible_s) : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (auto* a = avoid_cell(r, c)) a->visible_s = c.number();
+     }},
+    {"avoid_event_s", [](const EpisodeRow& r) { return avoid(r) ? fmt::format("{:.3f}", avoid(r)->event_s) : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (auto* a = avoid_cell(r, c)) a->event_s = c.number();
+     }},
+    {"avoid_margin_m", [](const EpisodeRow& r) { return avoid(r) ? fmt::format("{:.4f}", avoid(r)->best_margin_m) : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (auto* a = avoid_cell(r, c)) a->best_margin_m = c.number();
+     }},
+    {"avoid_motion", [](const EpisodeRow& r) { return avoid(r) ? avoid(r)->motion : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (!r.metrics.avoidability) {
+         if (!c.text.empty()) c.fail("empty (the row has no avoidability verdict)");
+         return;
+       }
+       r.metrics.avoidability->motion = c.text;
+     }},
+    {"avoid_motions", [](const EpisodeRow& r) { return avoid(r) ? std::to_string(avoid(r)->motions) : std::string(); },
+     [](EpisodeRow& r, const Cell& c) {
+       if (auto* a = avoid_cell(r, c)) a->motions = static_cast<int>(c.count(100000000));
      }},
 };
 constexpr std::size_t kNumColumns = std::size(kColumns);

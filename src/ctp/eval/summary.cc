@@ -77,6 +77,11 @@ void add_row(const EpisodeRow& r, const std::map<std::size_t, double>& oracle_tt
   s.emergency_brakes += static_cast<std::size_t>(m.emergency_brakes);
   for (std::size_t k = 0; k < s.overrides.size(); ++k) s.overrides[k] += static_cast<std::size_t>(m.overrides[k]);
   s.decisions += m.decisions;
+  if (m.avoidability) {
+    const bool hit = m.outcome == sim::Outcome::collision;
+    ++(hit ? (m.avoidability->avoidable ? s.collisions_avoidable : s.collisions_unavoidable)
+           : (m.avoidability->avoidable ? s.too_close_avoidable : s.too_close_unavoidable));
+  }
   x.pmean.push_back(m.planning_mean_ms);
   x.p99.push_back(m.planning_p99_ms);
 }
@@ -159,7 +164,7 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
   for (const auto& [rule, name] : scene::kOverrideNames) {
     if (rule != scene::Override::none) out += fmt::format(",overrides_{}", name);
   }
-  out += "\n";
+  out += ",collisions_avoidable,collisions_unavoidable,too_close_avoidable,too_close_unavoidable\n";
   for (const PlannerSummary& s : ss) {
     out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},", s.planner,
                        s.kind, s.oracle ? 1 : 0, s.episodes, s.goal.rate, s.goal.ci.lo, s.goal.ci.hi, s.collision.rate,
@@ -179,7 +184,7 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
                        s.planning_p99_ms);
     out += fmt::format(",{}", s.decisions);
     for (std::size_t k = 1; k < s.overrides.size(); ++k) out += fmt::format(",{}", s.overrides[k]);
-    out += "\n";
+    out += fmt::format(",{},{},{},{}\n", s.collisions_avoidable, s.collisions_unavoidable, s.too_close_avoidable, s.too_close_unavoidable);
   }
   return out;
 }
@@ -203,6 +208,23 @@ std::string overrides_markdown(const std::vector<PlannerSummary>& ss) {
     out += fmt::format("| {} | {} |", s.planner, s.decisions);
     for (std::size_t k = 1; k < s.overrides.size(); ++k) out += fmt::format(" {} |", s.overrides[k]);
     out += "\n";
+  }
+  return any ? out : std::string();
+}
+
+/// The avoidability check's verdicts, per planner, when any episode had a collision or a close call.
+std::string avoidability_markdown(const std::vector<PlannerSummary>& ss) {
+  std::string out =
+      "\nCollisions and close calls (closer than the safe distance, no collision) by the omniscient avoidability check "
+      "(docs/evaluation.md): avoidable when some ego motion within the physical limits, from the moment the vehicle "
+      "became visible, kept clear of every vehicle's true motion.\n\n"
+      "| planner | collisions avoidable | collisions unavoidable | too close, avoidable | too close, unavoidable |\n"
+      "|---|---:|---:|---:|---:|\n";
+  bool any = false;
+  for (const PlannerSummary& s : ss) {
+    any = any || s.collisions_avoidable + s.collisions_unavoidable + s.too_close_avoidable + s.too_close_unavoidable > 0;
+    out += fmt::format("| {} | {} | {} | {} | {} |\n", s.planner, s.collisions_avoidable, s.collisions_unavoidable,
+                       s.too_close_avoidable, s.too_close_unavoidable);
   }
   return any ? out : std::string();
 }
@@ -237,7 +259,10 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
   // Where a planner falls short of the targets (docs/evaluation.md).
   std::string notes;
   for (const PlannerSummary& s : ss) {
-    if (s.collision.count > 0) notes += fmt::format("- {}: {} collision(s) in {} episodes.\n", s.planner, s.collision.count, s.episodes);
+    if (s.collision.count > 0) {
+      notes += fmt::format("- {}: {} collision(s) in {} episodes ({} avoidable).\n", s.planner, s.collision.count, s.episodes,
+                           s.collisions_avoidable);
+    }
     if (s.goal.rate < 0.99) notes += fmt::format("- {}: success {:.1f}% is below 99%.\n", s.planner, 100 * s.goal.rate);
     if (s.comfortable.rate < 0.95) {
       notes += fmt::format("- {}: {:.1f}% of the episodes within every comfort bound (below 95%).\n", s.planner, 100 * s.comfortable.rate);
@@ -248,6 +273,7 @@ std::string summary_markdown(const std::vector<PlannerSummary>& ss, const std::s
     }
   }
   out += overrides_markdown(ss);
+  out += avoidability_markdown(ss);
   if (!notes.empty()) out += "\nShort of the targets (zero collisions, success above 99%, 95% comfortable, TTP within 15% of the oracle):\n\n" + notes;
   return out;
 }

@@ -48,6 +48,10 @@ struct PlannerSummary {
   /// Per rule of the safety layer (index: scene::Override), the decisions it changed.
   std::array<std::size_t, scene::kNumOverrides> overrides{};
   std::size_t decisions = 0;
+  /// The omniscient avoidability check (sim/avoidability.h): collisions, and episodes that came
+  /// closer than the safe distance without colliding, split by its verdict.
+  std::size_t collisions_avoidable = 0, collisions_unavoidable = 0;
+  std::size_t too_close_avoidable = 0, too_close_unavoidable = 0;
   double planning_mean_ms = 0.0;       ///< mean of the episodes' means
   double planning_p99_ms = 0.0;        ///< 99th percentile of the episodes' 99th percentiles
 };

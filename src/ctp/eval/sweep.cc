@@ -1,5 +1,7 @@
 #include "ctp/eval/sweep.h"
 
+#include <algorithm>
+#include <array>
 #include <limits>
 
 #include "ctp/common/error.h"
@@ -31,6 +33,80 @@ namespace {
 
 intersection::Arm oncoming_arm(const ScenarioSpace& sp, const intersection::IntersectionSpec& x) {
   return sp.approach ? *sp.approach : intersection::Intersection::exit_arm(x.ego_approach, intersection::Intention::straight);
+}
+
+
+/// What a scenario's vehicles share: the space, the intersection and the scenario's own draws.
+struct VehicleDraw {
+  const ScenarioSpace& sp;
+  const intersection::IntersectionSpec& x;
+  int count;
+  intersection::Intention intention;
+  double speed_mps, gap_m, headway_m;
+};
+
+template <typename T>
+T draw_from(const std::vector<T>& list, pomdp::Rng& rng) {
+  return list[rng.below(static_cast<std::uint32_t>(list.size()))];
+}
+
+/// The variant vehicle j of a `mixed` scenario takes: one of the sweep's other behaviours.
+Variant mixed_variant(const ScenarioSpace& sp, pomdp::Rng& extra) {
+  std::array<Variant, std::size(kVariantNames)> options{};
+  std::size_t n = 0;
+  for (Variant v : sp.behaviours) {
+    if (v != Variant::mixed) options[n++] = v;
+  }
+  return n == 0 ? Variant::constant_speed : options[extra.below(static_cast<std::uint32_t>(n))];
+}
+
+/// Applies variant `v` to vehicle `o` (the vehicle it is for, docs/evaluation.md).
+void apply_variant(const VehicleDraw& d, Variant v, sim::OncomingSpec& o, pomdp::Rng& rng, pomdp::Rng& extra, bool mixed) {
+  const ScenarioSpace& sp = d.sp;
+  switch (v) {
+    case Variant::slow_to_turn: o.behaviour = sim::Behaviour::slow_to_turn; break;
+    case Variant::noisy: o.behaviour = sim::Behaviour::noisy; break;
+    default: o.behaviour = sim::Behaviour::constant_speed; break;
+  }
+  if (v == Variant::late_appearance) {
+    o.appear_s = sp.late_times_s.empty() ? sp.appear_s : draw_from(sp.late_times_s, extra);
+    if (!sp.late_distances_m.empty()) o.distance_m = draw_from(sp.late_distances_m, extra);
+  } else if (v == Variant::change_of_mind) {
+    o.change_at_s = sp.change_at_s;
+    const auto other = 1 + (mixed ? extra : rng).below(2);  // one of the two other intentions
+    o.change_to = static_cast<intersection::Intention>((static_cast<int>(o.intention) + static_cast<int>(other)) % 3);
+  } else if (v == Variant::creeping || v == Variant::stopped) {
+    o.start_speed_mps = v == Variant::stopped ? 0.0 : std::min(o.speed_mps, draw_from(sp.creep_speeds_mps, extra));
+    o.move_off_s = draw_from(sp.move_off_s, extra);
+  } else if (v == Variant::speed_change) {
+    o.speed_change_at_s = draw_from(sp.speed_change_at_s, extra);
+    o.speed_change_to_mps = draw_from(sp.speed_change_to_mps, extra);
+  }
+}
+
+/// Vehicle j of a scenario of variant `variant`: in the queue at gap + j headways, its lane,
+/// intention, style and behaviour drawn.
+sim::OncomingSpec make_vehicle(const VehicleDraw& d, Variant variant, int j, pomdp::Rng& rng, pomdp::Rng& extra) {
+  const ScenarioSpace& sp = d.sp;
+  sim::OncomingSpec o;
+  o.approach = oncoming_arm(sp, d.x);
+  const int lanes_in = d.x.arm(o.approach).lanes_in;
+  const int lane = draw_from(sp.lanes, extra);
+  o.lane = std::max(0, std::min(lane, lanes_in - 1));
+  o.intention = j == 0 ? d.intention : draw_from(sp.intentions, rng);
+  o.distance_m = d.gap_m + d.headway_m * j;
+  o.speed_mps = d.speed_mps;
+  o.style = draw_from(sp.styles, rng);
+  if (variant == Variant::mixed) {
+    apply_variant(d, mixed_variant(sp, extra), o, rng, extra, true);
+    return o;
+  }
+  // Slowing to turn and noise apply to every vehicle; a late appearance to the last; the others
+  // to the first (the queue behind it follows it).
+  const bool every = variant == Variant::slow_to_turn || variant == Variant::noisy;
+  const bool applies = every || (variant == Variant::late_appearance ? j == d.count - 1 : j == 0);
+  apply_variant(d, applies ? variant : Variant::constant_speed, o, rng, extra, false);
+  return o;
 }
 
 }  // namespace
@@ -89,29 +165,11 @@ EpisodeSpec make_episode(const SweepSpec& sweep, std::size_t index) {
   s.ego.distance_m = ego_distance;
   s.ego.speed_mps = ego_speed;
   s.oncoming.clear();
-  for (int j = 0; j < count; ++j) {
-    sim::OncomingSpec o;
-    o.approach = oncoming_arm(sp, s.intersection);
-    o.lane = 0;
-    o.intention = j == 0 ? intention : sp.intentions[rng.below(static_cast<std::uint32_t>(sp.intentions.size()))];
-    o.distance_m = gap + headway * j;
-    o.speed_mps = speed;
-    o.style = sp.styles[rng.below(static_cast<std::uint32_t>(sp.styles.size()))];
-    switch (variant) {
-      case Variant::constant_speed:
-      case Variant::late_appearance:
-      case Variant::change_of_mind: o.behaviour = sim::Behaviour::constant_speed; break;
-      case Variant::slow_to_turn: o.behaviour = sim::Behaviour::slow_to_turn; break;
-      case Variant::noisy: o.behaviour = sim::Behaviour::noisy; break;
-    }
-    if (variant == Variant::late_appearance && j == count - 1) o.appear_s = sp.appear_s;
-    if (variant == Variant::change_of_mind && j == 0) {
-      o.change_at_s = sp.change_at_s;
-      const auto other = 1 + rng.below(2);  // one of the two other intentions
-      o.change_to = static_cast<intersection::Intention>((static_cast<int>(o.intention) + static_cast<int>(other)) % 3);
-    }
-    s.oncoming.push_back(o);
-  }
+  // The draws of the newer per-vehicle choices come from a stream of their own, so that a sweep
+  // that does not use them resolves every episode as before.
+  pomdp::Rng extra(e.seed ^ 0x3c6ef372fe94f82bULL);
+  const VehicleDraw draw{sp, s.intersection, count, intention, speed, gap, headway};
+  for (int j = 0; j < count; ++j) s.oncoming.push_back(make_vehicle(draw, variant, j, rng, extra));
   const PlannerSpec& p = sweep.planners[e.planner];
   s.planner.paths = p.kind == AgentKind::pomdp ? p.paths : scene::PathFamily::ctp;
   s.planner.solver = p.solver;

@@ -59,12 +59,16 @@ struct PlannerSpec {
 };
 
 /// How a scenario's vehicles behave (one per scenario, applied as documented in docs/evaluation.md).
-enum class Variant { constant_speed, slow_to_turn, noisy, late_appearance, change_of_mind };
+enum class Variant { constant_speed, slow_to_turn, noisy, late_appearance, change_of_mind, creeping, stopped, speed_change, mixed };
 inline constexpr NamedValue<Variant> kVariantNames[] = {{Variant::constant_speed, "constant_speed"},
                                                         {Variant::slow_to_turn, "slow_to_turn"},
                                                         {Variant::noisy, "noisy"},
                                                         {Variant::late_appearance, "late_appearance"},
-                                                        {Variant::change_of_mind, "change_of_mind"}};
+                                                        {Variant::change_of_mind, "change_of_mind"},
+                                                        {Variant::creeping, "creeping"},
+                                                        {Variant::stopped, "stopped"},
+                                                        {Variant::speed_change, "speed_change"},
+                                                        {Variant::mixed, "mixed"}};
 constexpr std::span<const NamedValue<Variant>> enum_names(Variant) { return kVariantNames; }
 inline std::string_view to_string(Variant v) { return name_of(v); }
 
@@ -82,6 +86,14 @@ struct ScenarioSpace {
   std::vector<double> ego_distances_m{20.0};
   double appear_s = 2.0;     ///< late_appearance: when the last vehicle appears
   double change_at_s = 1.0;  ///< change_of_mind: when the first vehicle changes its intention
+  // Drawn per vehicle (from a stream of their own: a sweep without these variants draws as before).
+  std::vector<int> lanes{0};                    ///< inbound lanes (beyond an arm's lanes: its outermost)
+  std::vector<double> creep_speeds_mps{1.0};    ///< creeping: the speed held until moving off
+  std::vector<double> move_off_s{2.0};          ///< creeping, stopped: when it moves off
+  std::vector<double> speed_change_at_s{1.5};   ///< speed_change: when the cruise speed changes
+  std::vector<double> speed_change_to_mps{3.0, 12.0};  ///< speed_change: the new cruise speed
+  std::vector<double> late_times_s;             ///< late_appearance: when it appears (empty: appear_s)
+  std::vector<double> late_distances_m;         ///< late_appearance: where it appears (empty: its place in the queue)
   /// The arm the oncoming vehicles arrive on; nullopt ("opposite", the default): the arm opposite
   /// each intersection's ego approach.
   std::optional<intersection::Arm> approach;
@@ -102,6 +114,13 @@ struct ScenarioSpace {
     v.field(ego_distances_m, {.name = "ego_distances_m", .unit = "m", .doc = "the ego's start before its stop line", .range = between(0.0, 200.0), .min_items = 1, .max_items = 1000});
     v.field(appear_s, {.name = "appear_s", .unit = "s", .doc = "late_appearance: when the last vehicle appears", .range = between(0.0, 3600.0)});
     v.field(change_at_s, {.name = "change_at_s", .unit = "s", .doc = "change_of_mind: when the first vehicle changes its intention", .range = between(0.0, 3600.0)});
+    v.field(lanes, {.name = "lanes", .doc = "inbound lanes, drawn per vehicle (beyond an arm's lanes: its outermost)", .range = between(0, 15), .min_items = 1, .max_items = 16});
+    v.field(creep_speeds_mps, {.name = "creep_speeds_mps", .unit = "m/s", .doc = "creeping: the speed held until it moves off, drawn per vehicle", .range = between(0.0, 5.0), .min_items = 1, .max_items = 1000});
+    v.field(move_off_s, {.name = "move_off_s", .unit = "s", .doc = "creeping and stopped: when it moves off, drawn per vehicle", .range = between(0.0, 3600.0), .min_items = 1, .max_items = 1000});
+    v.field(speed_change_at_s, {.name = "speed_change_at_s", .unit = "s", .doc = "speed_change: when its cruise speed changes, drawn per vehicle", .range = between(0.0, 3600.0), .min_items = 1, .max_items = 1000});
+    v.field(speed_change_to_mps, {.name = "speed_change_to_mps", .unit = "m/s", .doc = "speed_change: the new cruise speed, drawn per vehicle", .range = between(0.0, 25.0), .min_items = 1, .max_items = 1000});
+    v.field(late_times_s, {.name = "late_times_s", .unit = "s", .doc = "late_appearance: when it appears, drawn (empty: appear_s)", .range = between(0.0, 3600.0), .max_items = 1000});
+    v.field(late_distances_m, {.name = "late_distances_m", .unit = "m", .doc = "late_appearance: how far before its stop line it appears, drawn (empty: its place in the queue)", .range = between(0.0, 200.0), .max_items = 1000});
   }
 };
 

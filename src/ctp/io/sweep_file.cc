@@ -1,5 +1,6 @@
 #include "ctp/io/sweep_file.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "ctp/common/error.h"
@@ -98,6 +99,9 @@ void read_scenarios(const YamlValue& sc, SweepSpec& s, const std::string& base_d
     const auto a = sc.find("appear_s");
     (a ? *a : sc).fail(params::format_number(sp.appear_s) + ": expected 0 to the time limit (run.time_limit_s)");
   }
+  for (double t : sp.late_times_s) {
+    if (!(t < s.base.world.time_limit_s)) sc.at("late_times_s").fail(params::format_number(t) + ": expected 0 to the time limit (run.time_limit_s)");
+  }
   // Every intersection must hold the oncoming routes the space asks for.
   for (std::size_t i = 0; i < sp.intersections.size(); ++i) {
     try {
@@ -105,7 +109,11 @@ void read_scenarios(const YamlValue& sc, SweepSpec& s, const std::string& base_d
       (void)x.ego_paths();
       const intersection::Arm from = sp.approach ? *sp.approach : intersection::Intersection::exit_arm(sp.intersections[i].ego_approach, intersection::Intention::straight);
       if (from == sp.intersections[i].ego_approach) throw InvalidInputError("approach: that is the ego's own approach");
-      for (intersection::Intention it : intersection::kIntentions) (void)x.route_from(from, 0, it);
+      // Every lane the vehicles may draw (beyond the arm's lanes: its outermost, as make_episode takes it).
+      for (int lane : sp.lanes) {
+        const int l = std::max(0, std::min(lane, sp.intersections[i].arm(from).lanes_in - 1));
+        for (intersection::Intention it : intersection::kIntentions) (void)x.route_from(from, l, it);
+      }
     } catch (const Error& e) {
       sc.fail("intersection '" + sp.intersection_names[i] + "': " + e.what());
     }

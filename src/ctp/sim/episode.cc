@@ -82,6 +82,7 @@ EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoCont
   res.trajectory = world.ego_trajectory();
   m.comfort = comfort_report(res.trajectory, World::kSample_s);
   decision_metrics(res.steps, res);
+  m.avoidability = label_episode(world);
   return res;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ctp/scene/agent.h"
+#include "ctp/sim/avoidability.h"
 #include "ctp/sim/world.h"
 
 namespace ctp::sim {
@@ -57,6 +58,9 @@ struct EpisodeMetrics {
   bool too_close = false;                ///< came closer than the safe distance
   std::string path_name;                 ///< the path taken (ctp1..., baseline; none)
   ComfortReport comfort;                 ///< the ego's motion against nuPlan's comfort bounds
+  /// The omniscient check (avoidability.h) of the collision, or else of coming too close; unset
+  /// when neither happened.
+  std::optional<Avoidability> avoidability;
   int emergency_brakes = 0;              ///< decisions that braked at the physical limit
   /// Per rule of the safety layer (index: scene::Override; none unused), the decisions it changed.
   std::array<int, scene::kNumOverrides> overrides{};

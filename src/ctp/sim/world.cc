@@ -15,6 +15,42 @@ void OncomingSpec::check_relations(const std::string& where) const {
   if (change_at_s && change_to == intention) {
     throw FieldError(where + ".change_to", "expected an intention other than the vehicle's own");
   }
+  if (move_off_s && !start_speed_mps) throw FieldError(where + ".move_off_s", "needs start_speed_mps (the speed it holds until it moves off)");
+  if (speed_change_at_s.has_value() != speed_change_to_mps.has_value()) {
+    throw FieldError(where + (speed_change_at_s ? ".speed_change_to_mps" : ".speed_change_at_s"),
+                     "expected speed_change_at_s and speed_change_to_mps together (when, and the new cruise speed)");
+  }
+}
+
+double World::cruise_now(const WorldVehicle& v) const {
+  if (v.spec.move_off_s && t_s_ < *v.spec.move_off_s) return *v.spec.start_speed_mps;
+  if (v.spec.speed_change_at_s && t_s_ >= *v.spec.speed_change_at_s) return *v.spec.speed_change_to_mps;
+  return v.spec.speed_mps;
+}
+
+void World::record() {
+  record_t_.push_back(t_s_);
+  ego_record_.push_back({t_s_, ego_s_, ego_v_, ego_a_, path_});
+  for (const WorldVehicle& v : vehicles_) {
+    const geometry::Vec2 p = v.route.point_at(v.s_m);
+    poses_.push_back({p.x, p.y, v.route.heading_at(v.s_m), v.present});
+  }
+}
+
+void World::extend_vehicle_record(double until_s) {
+  const double dt = params_.physics_step_s;
+  while (t_s_ + 1e-9 < until_s) {
+    step_vehicles(dt);
+    t_s_ += dt;
+    for (WorldVehicle& v : vehicles_) {
+      if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;
+    }
+    record_t_.push_back(t_s_);
+    for (const WorldVehicle& v : vehicles_) {
+      const geometry::Vec2 p = v.route.point_at(v.s_m);
+      poses_.push_back({p.x, p.y, v.route.heading_at(v.s_m), v.present});
+    }
+  }
 }
 
 World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
@@ -48,14 +84,21 @@ World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoSt
       throw InvalidInputError(f + ": " + e.what());
     }
     v.s_m = -o.distance_m;
-    v.v_mps = o.speed_mps;
+    v.v_mps = o.start_speed_mps.value_or(o.speed_mps);
     v.cruise_mps = o.speed_mps;
     v.present = o.appear_s <= 0.0;
     vehicles_.push_back(std::move(v));
     ++id;
   }
+  // The record holds every physics step of the episode (and a few seconds past it, for the
+  // avoidability check) without reallocating on the way.
+  const auto steps = static_cast<std::size_t>(params_.time_limit_s / params_.physics_step_s) + 256;
+  record_t_.reserve(steps);
+  ego_record_.reserve(steps);
+  poses_.reserve(steps * vehicles_.size());
   measure();
   sample_ego();
+  record();
 }
 
 void World::sample_ego() {
@@ -106,6 +149,11 @@ double World::behaviour_accel(WorldVehicle& v, double dt) {
     v.changed = true;
     v.intention = v.spec.change_to;
     v.route = x_->route_from(v.spec.approach, v.spec.lane, v.intention).path;  // all routes agree before s = 0
+  }
+  v.cruise_mps = cruise_now(v);
+  if (v.spec.move_off_s && t_s_ < *v.spec.move_off_s) {
+    // Creeping or standing: it holds its speed, whatever its behaviour, until it moves off.
+    return std::clamp((v.cruise_mps - v.v_mps) / dt, -params_.comfort_decel_mps2, params_.comfort_accel_mps2);
   }
   double a = 0.0;
   switch (v.spec.behaviour) {
@@ -319,6 +367,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
       if (!pass_time_s_ && ego_s_ >= exit_s_m(path_)) pass_time_s_ = t_s_;
     }
     measure();
+    record();
     if (t_s_ + 1e-9 >= static_cast<double>(trajectory_.size()) * kSample_s) sample_ego();
     if (outcome_ == Outcome::running && path_ >= 0 && ego_s_ >= paths_[static_cast<std::size_t>(path_)].length_m()) {
       outcome_ = Outcome::goal;

@@ -67,6 +67,14 @@ struct OncomingSpec {
   /// Optional change of mind: while still before its stop line, at this time it switches to `change_to`.
   std::optional<double> change_at_s;
   intersection::Intention change_to = intersection::Intention::straight;
+  /// Creeping or stopped: it starts at this speed (0: standing) and holds it until `move_off_s`
+  /// (if set), then drives on towards its cruise speed at the world's comfortable acceleration.
+  std::optional<double> start_speed_mps;
+  std::optional<double> move_off_s;
+  /// A driver who speeds up or slows down mid-way: from this time its cruise speed is
+  /// `speed_change_to_mps`, reached at the world's comfortable acceleration or deceleration.
+  std::optional<double> speed_change_at_s;
+  std::optional<double> speed_change_to_mps;
   scene::VehicleSize size{};
 
   /// The fields of a scenario file's vehicle but its approach (an arm, or on a map the map's name
@@ -84,6 +92,14 @@ struct OncomingSpec {
     v.field(change_at_s, {.name = "change_at_s", .unit = "s", .doc = "a change of mind: while still before its stop line, at this time it switches to change_to",
                           .range = between(0.0, 3600.0), .unset = "no change of mind"});
     v.field(change_to, {.name = "change_to", .doc = "the intention of a change of mind"});
+    v.field(start_speed_mps, {.name = "start_speed_mps", .unit = "m/s", .doc = "creeping or stopped: its speed at the start, held until move_off_s",
+                              .range = between(0.0, 25.0), .unset = "its cruise speed"});
+    v.field(move_off_s, {.name = "move_off_s", .unit = "s", .doc = "creeping or stopped: when it moves off towards its cruise speed (needs start_speed_mps)",
+                         .range = between(0.0, 3600.0), .unset = "at once"});
+    v.field(speed_change_at_s, {.name = "speed_change_at_s", .unit = "s", .doc = "speeds up or slows down: when its cruise speed becomes speed_change_to_mps",
+                                .range = between(0.0, 3600.0), .unset = "no change of speed"});
+    v.field(speed_change_to_mps, {.name = "speed_change_to_mps", .unit = "m/s", .doc = "the cruise speed after speed_change_at_s",
+                                  .range = between(0.0, 25.0), .unset = "no change of speed"});
     SizeFields::describe(v, size);
   }
   void check_relations(const std::string& where) const;
@@ -136,6 +152,17 @@ inline std::string_view to_string(Outcome o) { return name_of(o); }
 inline std::string_view to_string(Behaviour b) { return name_of(b); }
 inline std::string_view to_string(DrivingStyle s) { return name_of(s); }
 
+/// Where the world's record has a vehicle at one of its steps (its true motion).
+struct VehiclePose {
+  double x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
+  bool present = false;
+};
+/// The ego's state at one of the world's steps.
+struct EgoRecord {
+  double t_s = 0.0, s_m = 0.0, v_mps = 0.0, a_mps2 = 0.0;
+  int path = -1;  ///< committed path (-1: not yet; the paths coincide before their turns)
+};
+
 /// One other vehicle's true state.
 struct WorldVehicle {
   int id = 0;
@@ -182,6 +209,22 @@ class World {
   /// Arc length of path p where it passes E (leaves the intersection).
   double exit_s_m(int p) const;
 
+  /// The world's record, one entry per physics step from the start: the ego's state, and every
+  /// vehicle's pose (vehicle i of step k at k * vehicles().size() + i). The other vehicles never
+  /// react to the ego, so their record is their true motion whatever the ego does.
+  const std::vector<EgoRecord>& ego_record() const { return ego_record_; }
+  const std::vector<double>& record_times_s() const { return record_t_; }
+  const VehiclePose& recorded_pose(std::size_t step, std::size_t vehicle) const { return poses_[step * vehicles_.size() + vehicle]; }
+  /// After the episode: moves the other vehicles on alone until `until_s`, extending their record
+  /// (the ego's record ends where the episode did).
+  void extend_vehicle_record(double until_s);
+  /// Arc length on each ego path where it leaves the straight approach (its CTP; 0 for the baseline).
+  const std::vector<double>& turn_s_m() const { return turn_s_; }
+  scene::PathFamily path_family() const { return family_; }
+  const scene::EgoLimits& limits() const { return limits_; }
+  const WorldParams& params() const { return params_; }
+  const scene::VehicleSize& ego_size() const { return ego_start_.size; }
+
   // Metrics accumulated at every physics step.
   double min_distance_m() const { return min_distance_m_; }
   double min_ttc_s() const { return min_ttc_s_; }
@@ -200,6 +243,9 @@ class World {
   void step_vehicles(double dt);
   void measure();
   void sample_ego();
+  void record();
+  /// The cruise speed v drives towards now (creeping, moving off, a change of speed).
+  double cruise_now(const WorldVehicle& v) const;
   geometry::Footprint ego_footprint() const;
   geometry::Footprint vehicle_footprint(const WorldVehicle& v) const;
 
@@ -220,6 +266,9 @@ class World {
   double ego_a_ = 0.0;
   scene::EgoLimits limits_;
   std::vector<MotionSample> trajectory_;
+  std::vector<EgoRecord> ego_record_;
+  std::vector<double> record_t_;
+  std::vector<VehiclePose> poses_;
   int path_ = -1;
   Outcome outcome_ = Outcome::running;
   double min_distance_m_ = 1e9;

@@ -303,3 +303,76 @@ TEST(World, BadSpecsAreErrors) {
 
 }  // namespace
 }  // namespace ctp::sim
+
+namespace ctp::sim {
+namespace {
+
+/// The speed of the only vehicle of a world after each of `times_s` (no ego in its way).
+std::vector<double> speeds_of(const OncomingSpec& o, const std::vector<double>& times_s) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  World w(x, scene::PathFamily::ctp, {30.0, 0.0, {}}, {o}, WorldParams{}, 3, scene::EgoLimits{});
+  std::vector<double> out;
+  for (double t : times_s) {
+    w.advance(0.0, false, -1, t - w.time_s());
+    out.push_back(w.vehicles()[0].v_mps);
+  }
+  return out;
+}
+
+TEST(WorldBehaviours, ACreepingVehicleHoldsItsCreepSpeedUntilItMovesOffThenReachesItsCruise) {
+  OncomingSpec o;
+  o.distance_m = 40.0;
+  o.speed_mps = 9.0;
+  o.start_speed_mps = 1.5;
+  o.move_off_s = 3.0;
+  const WorldParams p;
+  const auto v = speeds_of(o, {1.0, 2.95, 3.5, 3.0 + 7.5 / p.comfort_accel_mps2 + 0.5});
+  EXPECT_NEAR(v[0], 1.5, 1e-9);
+  EXPECT_NEAR(v[1], 1.5, 1e-9);
+  EXPECT_GT(v[2], 1.5);  // moving off, at the comfortable acceleration
+  EXPECT_LE(v[2], 1.5 + 0.55 * p.comfort_accel_mps2 + 1e-9);
+  EXPECT_NEAR(v[3], 9.0, 1e-6);
+}
+
+TEST(WorldBehaviours, AStoppedVehicleStandsStillUntilItMovesOff) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  OncomingSpec o;
+  o.distance_m = 1.0;
+  o.start_speed_mps = 0.0;
+  o.move_off_s = 2.0;
+  World w(x, scene::PathFamily::ctp, {30.0, 0.0, {}}, {o}, WorldParams{}, 3, scene::EgoLimits{});
+  w.advance(0.0, false, -1, 1.9);
+  EXPECT_DOUBLE_EQ(w.vehicles()[0].s_m, -1.0);
+  EXPECT_DOUBLE_EQ(w.vehicles()[0].v_mps, 0.0);
+  w.advance(0.0, false, -1, 1.0);
+  EXPECT_GT(w.vehicles()[0].s_m, -1.0);
+  EXPECT_GT(w.vehicles()[0].v_mps, 0.0);
+}
+
+TEST(WorldBehaviours, ADriverSpeedsUpOrSlowsDownMidWay) {
+  for (double to : {3.0, 14.0}) {
+    OncomingSpec o;
+    o.distance_m = 80.0;
+    o.speed_mps = 8.0;
+    o.speed_change_at_s = 1.0;
+    o.speed_change_to_mps = to;
+    const auto v = speeds_of(o, {0.95, 10.0});
+    EXPECT_NEAR(v[0], 8.0, 1e-9) << to;
+    EXPECT_NEAR(v[1], to, 1e-6) << to;
+  }
+}
+
+TEST(WorldBehaviours, TheirFieldsComeInPairs) {
+  OncomingSpec o;
+  o.move_off_s = 2.0;
+  EXPECT_THROW(o.validate(), FieldError);  // moving off from which speed?
+  o.start_speed_mps = 0.0;
+  EXPECT_NO_THROW(o.validate());
+  o.speed_change_at_s = 1.0;
+  EXPECT_THROW(o.validate(), FieldError);
+  o.speed_change_to_mps = 4.0;
+  EXPECT_NO_THROW(o.validate());
+}
+
+}  // namespace
+}  // namespace ctp::sim
