@@ -163,6 +163,34 @@ TEST(Results, CsvRoundTripAndInterruptedLastLine) {
   fs::remove_all(d);
 }
 
+// The avoidability verdict and its evidence come back as written; its cells are empty exactly
+// when the row has none.
+TEST(Results, TheAvoidabilityVerdictRoundTrips) {
+  EpisodeRow r = row(3, 1, "ctp", false, "collision", std::nullopt);
+  r.metrics.avoidability = sim::Avoidability{true, 2, 1.5, 3.25, 0.8125, "ctp2:-8.0/1.50/+0.0", 17};
+  const EpisodeRow back = parse_episode_row(to_csv(r), "f.csv", 2);
+  ASSERT_TRUE(back.metrics.avoidability.has_value());
+  EXPECT_TRUE(back.metrics.avoidability->avoidable);
+  EXPECT_EQ(back.metrics.avoidability->vehicle_id, 2);
+  EXPECT_EQ(back.metrics.avoidability->motion, "ctp2:-8.0/1.50/+0.0");
+  EXPECT_EQ(to_csv(back), to_csv(r));
+  EpisodeRow clean = row(4, 1, "ctp", false, "goal", 6.0);
+  EXPECT_FALSE(parse_episode_row(to_csv(clean), "f.csv", 3).metrics.avoidability.has_value());
+  // A verdict's evidence without the verdict (or the reverse) is refused.
+  std::string half = to_csv(r);
+  half.replace(half.find(",1,2,1.500,"), 11, ",,2,1.500,");
+  EXPECT_THROW(parse_episode_row(half, "f.csv", 4), InvalidInputError);
+  // The summaries count them apart.
+  EpisodeRow unavoidable = r;
+  unavoidable.episode = 5;
+  unavoidable.metrics.avoidability->avoidable = false;
+  const auto sums = summarize({r, unavoidable, clean});
+  ASSERT_EQ(sums.size(), 1u);
+  EXPECT_EQ(sums[0].collisions_avoidable, 1u);
+  EXPECT_EQ(sums[0].collisions_unavoidable, 1u);
+  EXPECT_NE(summary_markdown(sums, "t", 3).find("| ctp | 1 | 1 | 0 | 0 |"), std::string::npos);
+}
+
 Scenario one_vehicle(intersection::Intention intention, double distance_m, double speed_mps) {
   Scenario s;
   s.oncoming.push_back({});

@@ -131,6 +131,73 @@ planner: {budget: {iterations: 10}}
   EXPECT_NE(make_episode(s, 0).seed, make_episode(t, 0).seed);
 }
 
+// The newer variants and per-vehicle choices: each applies as documented, lanes beyond an arm's
+// stay within it, and a sweep that does not use them draws its episodes as before.
+TEST(Sweep, CreepingStoppedSpeedChangeMixedAndLateCloseIn) {
+  const std::string text = R"(
+name: v
+seed: 5
+mode: random
+draws: 300
+planners: [{name: gap, kind: gap_acceptance}]
+scenarios:
+  intersections: [data/intersections/default.yaml, data/intersections/asymmetric.yaml]
+  oncoming: [1, 3]
+  behaviours: [creeping, stopped, speed_change, late_appearance, mixed]
+  lanes: [0, 1]
+  creep_speeds_mps: [1.5]
+  move_off_s: [2.5]
+  speed_change_at_s: [1.0]
+  speed_change_to_mps: [15]
+  late_times_s: [3]
+  late_distances_m: [6]
+planner: {budget: {iterations: 10}}
+)";
+  const SweepSpec s = sweep_from(text);
+  std::set<Variant> seen;
+  std::set<int> lanes_default;
+  for (std::size_t i = 0; i < s.num_episodes(); ++i) {
+    const EpisodeSpec e = make_episode(s, i);
+    const auto& o = e.scenario_def.oncoming;
+    seen.insert(e.behaviour);
+    for (const auto& v : o) {
+      if (e.intersection == "asymmetric") {
+        EXPECT_EQ(v.lane, 0);  // its north arm has one inbound lane
+      } else {
+        lanes_default.insert(v.lane);
+      }
+      EXPECT_NO_THROW(v.validate());
+    }
+    switch (e.behaviour) {
+      case Variant::creeping: EXPECT_EQ(o[0].start_speed_mps, std::optional<double>(1.5)); EXPECT_EQ(o[0].move_off_s, std::optional<double>(2.5)); break;
+      case Variant::stopped: EXPECT_EQ(o[0].start_speed_mps, std::optional<double>(0.0)); break;
+      case Variant::speed_change: EXPECT_EQ(o[0].speed_change_to_mps, std::optional<double>(15.0)); break;
+      case Variant::late_appearance:
+        EXPECT_DOUBLE_EQ(o.back().appear_s, 3.0);
+        EXPECT_DOUBLE_EQ(o.back().distance_m, 6.0);
+        break;
+      default: break;
+    }
+    if (e.behaviour != Variant::mixed) {
+      for (std::size_t j = 1; j < o.size(); ++j) EXPECT_FALSE(o[j].start_speed_mps.has_value() || o[j].speed_change_at_s.has_value());
+    }
+  }
+  EXPECT_EQ(seen.size(), 5u);
+  EXPECT_EQ(lanes_default, (std::set<int>{0, 1}));
+  // The per-vehicle lists, set or not, change nothing in the episodes of the older variants.
+  const char* old_space = "  behaviours: [constant_speed, noisy, change_of_mind, late_appearance, slow_to_turn]\n";
+  std::string a = text;
+  a.replace(a.find("  behaviours:"), a.find("  lanes:") - a.find("  behaviours:"), old_space);
+  a.replace(a.find("  lanes: [0, 1]\n"), 16, "");
+  a.replace(a.find("  late_times_s: [3]\n"), 20, "");
+  a.replace(a.find("  late_distances_m: [6]\n"), 24, "");
+  std::string b = a;
+  b.replace(b.find("  creep_speeds_mps: [1.5]\n"), 26, "");
+  b.replace(b.find("  speed_change_to_mps: [15]\n"), 28, "");
+  const SweepSpec sa = sweep_from(a), sb = sweep_from(b);
+  for (std::size_t i = 0; i < 40; ++i) EXPECT_EQ(io::to_json(make_episode(sa, i).scenario_def), io::to_json(make_episode(sb, i).scenario_def)) << i;
+}
+
 // A sweep over a map's movements (a synthetic map written by the test), with the oncoming vehicles
 // on the arm opposite each ego approach; its episodes run and are safe.
 TEST(Sweep, MapMovementsWithTheOppositeApproach) {
@@ -445,6 +512,35 @@ TEST(ShippedSweeps, PaperAndFullCoverWhatTheyClaim) {
   }
   EXPECT_EQ(counts, (std::set<std::size_t>{1, 2, 3, 4}));
   EXPECT_EQ(behaviours.size(), 5u);
+}
+
+TEST(ShippedSweeps, StressCoversWhatItClaims) {
+  const SweepSpec st = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/stress.yaml");
+  EXPECT_GE(st.num_episodes(), 5000u);
+  EXPECT_GT(st.base.budget.iterations, 0u);
+  EXPECT_EQ(st.space.intersections.size(), 3u);
+  std::set<std::size_t> counts;
+  std::set<Variant> behaviours;
+  std::set<std::string> intersections;
+  double ego_d[2] = {1e9, 0}, ego_v[2] = {1e9, 0}, v[2] = {1e9, 0};
+  for (std::size_t k = 0; k < st.num_scenarios(); ++k) {
+    const EpisodeSpec e = make_episode(st, k * st.planners.size());
+    counts.insert(e.scenario_def.oncoming.size());
+    behaviours.insert(e.behaviour);
+    intersections.insert(e.intersection);
+    ego_d[0] = std::min(ego_d[0], e.scenario_def.ego.distance_m), ego_d[1] = std::max(ego_d[1], e.scenario_def.ego.distance_m);
+    ego_v[0] = std::min(ego_v[0], e.scenario_def.ego.speed_mps), ego_v[1] = std::max(ego_v[1], e.scenario_def.ego.speed_mps);
+    v[0] = std::min(v[0], e.scenario_def.oncoming[0].speed_mps), v[1] = std::max(v[1], e.scenario_def.oncoming[0].speed_mps);
+  }
+  EXPECT_EQ(counts.size(), 8u);
+  EXPECT_EQ(behaviours.size(), std::size(kVariantNames));
+  EXPECT_EQ(intersections.size(), 3u);
+  EXPECT_EQ(ego_d[0], 3.0);
+  EXPECT_EQ(ego_d[1], 40.0);
+  EXPECT_EQ(ego_v[0], 2.0);
+  EXPECT_EQ(ego_v[1], 14.0);
+  EXPECT_EQ(v[0], 0.0);
+  EXPECT_EQ(v[1], 25.0);
 }
 
 }  // namespace
