@@ -95,45 +95,6 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
   EXPECT_GT(trapped, 0) << "no configuration trapped the ego: the test checks nothing";
 }
 
-// With emergency braking (the comfort profile), braking at the physical limit and standing is one
-// of the plans weighed when no action is safe for every intention: it is taken when no comfortable
-// plan survives a larger share of the belief (a fast ego close to its line), and only then.
-TEST(Planner, ATrappedEgoBrakesAtTheLimitWhenThatIsTheLargestSafeShare) {
-  intersection::IntersectionSpec spec;
-  PlannerParams base;
-  apply_profile(Profile::comfort, base, spec.paths);
-  const intersection::Intersection x{spec};
-  scene::Scene probe(x, scene::PathFamily::ctp);
-  probe.add_vehicle(intersection::Arm::north, 0);
-  int trapped = 0, braked = 0;
-  for (double ego_s : {-5.0, -2.0}) {
-    for (double ego_v : {11.0, 14.0}) {
-      for (double other_s : {-15.0, -8.0}) {
-        Planner planner(x, base);
-        scene::Perception in = input(ego_s, ego_v, -1, &probe, other_s, 1);
-        in.others[0].speed_mps = 15.0;
-        const PlannerDecision d = planner.step(in, {50, 0.0});
-        if (!d.no_safe_action) continue;
-        ++trapped;
-        const double stop = planner.shield().emergency_share();
-        if (d.emergency_brake) {
-          ++braked;
-          EXPECT_DOUBLE_EQ(d.safe_share, stop);
-          for (const RootActionValue& av : d.root_actions) {
-            const pomdp::Action a = planner.model().encode(planner.model().accel_index(av.accel_mps2), av.turn);
-            if (av.visits == 0) continue;
-            EXPECT_LE(planner.shield().safe_share(a), stop + 1e-12) << av.accel_mps2;
-          }
-        } else {
-          EXPECT_GT(d.safe_share, stop) << ego_s << " " << ego_v << " " << other_s;
-        }
-      }
-    }
-  }
-  EXPECT_GT(trapped, 0) << "no configuration trapped the ego: the test checks nothing";
-  EXPECT_GT(braked, 0) << "no trapped ego braked at the limit: the test checks nothing";
-}
-
 // The shield's third motion (PlannerParams::shield_speeding_mps2): an action the shield passes
 // with it on it also passes with it off (one more motion every continuation must survive), and for
 // some configurations of a vehicle that could reach the conflict sooner by speeding up, an action

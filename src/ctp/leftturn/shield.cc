@@ -339,31 +339,8 @@ ShieldVerdict Shield::best_share(std::vector<std::pair<double, pomdp::Action>> r
       best_plan.swap(cand_plan);
     }
   }
-  // Braking at the physical limit and standing is a plan too: when it survives a larger share of
-  // the belief than any comfortable plan, it is the better gamble (a fast ego close to its line
-  // that can no longer stop comfortably, against vehicles whose intentions are still open).
-  if (const double stop = emergency_share(hs); stop >= v.safe_share - 1e-12 && stop > 0.0) {
-    best_plan.clear();
-    trapped_plan_.clear();
-    return {model_->emergency_action(), true, stop, scene::Override::emergency};
-  }
   trapped_plan_.swap(best_plan);
   return v;
-}
-
-double Shield::emergency_share(const std::vector<Hypothesis>& hs) const {
-  const pomdp::Action e = model_->emergency_action();
-  if (e == pomdp::kNoAction) return 0.0;
-  const std::vector<pomdp::Action> plan(static_cast<std::size_t>(model_->params().heuristic_steps) + 1, e);
-  const Motions m = motions();
-  double total = 0.0, safe = 0.0;
-  for (const Hypothesis& h : hs) {
-    total += h.p;
-    bool ok = true;
-    for (std::size_t j = 0; j < m.n && ok; ++j) ok = survives(*model_, h.state, plan.data(), static_cast<int>(plan.size()), h.mask, m[j]);
-    if (ok) safe += h.p;
-  }
-  return total > 0.0 ? safe / total : 0.0;
 }
 
 void Shield::executed(pomdp::Action act, bool no_safe_action) {

@@ -139,9 +139,6 @@ class Shield {
   /// True if braking at the physical limit from now on avoids every vehicle on every plausible
   /// route, under every motion (false without emergency braking).
   bool emergency_stop_safe() const;
-  /// The share of the belief (as safe_share) under which braking at the physical limit from now
-  /// on, and standing, avoids every vehicle (0 without emergency braking).
-  double emergency_share() const { return emergency_share(hypotheses()); }
 
   /// The shield's stage of a decision: `act` if it is safe; else the safe root action the search
   /// values most (`root`: its values); else the action safe under the largest share of the belief,
@@ -185,9 +182,7 @@ class Shield {
   std::vector<Hypothesis> hypotheses() const;
   double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
                     std::vector<pomdp::Action>* best_plan) const;
-  double emergency_share(const std::vector<Hypothesis>& hs) const;
-  /// No action is safe for every intention: the candidate safe under the largest share (braking
-  /// at the physical limit among them).
+  /// No action is safe for every intention: the candidate safe under the largest share.
   ShieldVerdict best_share(std::vector<std::pair<double, pomdp::Action>> ranked, pomdp::Action act,
                            pomdp::Action last_action, std::optional<Clock::time_point> deadline);
 
