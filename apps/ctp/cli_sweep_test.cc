@@ -98,9 +98,17 @@ TEST(CliSweep, OneEpisodeWithOutWritesItsTraceAndSummary) {
   EXPECT_EQ(row.rfind("1,0,oracle,", 0), 0u) << row;
   const std::string steps = read(d / "ep1" / "steps.csv");
   EXPECT_EQ(steps.rfind("t_s,ego_x_m,", 0), 0u);
-  // One line per decision: as many as the row's `decisions` field (the second last).
-  const std::string decisions = row.substr(0, row.rfind(','));
-  EXPECT_EQ(std::to_string(lines(steps) - 1), decisions.substr(decisions.rfind(',') + 1)) << row;
+  // One line per decision: as many as the row's `decisions` field (found by the header printed above the row).
+  const auto field = [](const std::string& line, std::size_t k) {
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < k; ++i) at = line.find(',', at) + 1;
+    return line.substr(at, line.find(',', at) - at);
+  };
+  const std::string header = r.output.substr(0, r.output.find('\n'));
+  const std::string before = header.substr(0, header.find(",decisions,"));
+  const auto column = static_cast<std::size_t>(std::count(before.begin(), before.end(), ',')) + 1;
+  ASSERT_NE(header.find(",decisions,"), std::string::npos) << header;
+  EXPECT_EQ(std::to_string(lines(steps) - 1), field(row, column)) << row;
   const std::string summary = read(d / "ep1" / "summary.json");
   for (const char* key : {"\"episode\": 1", "\"planner\": \"oracle\"", "\"sweep\": \"tiny\"", "\"oracle\": true", "\"outcome\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
