@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -12,26 +13,13 @@
 #include "ctp/eval/runner.h"
 #include "ctp/figures/sweep_figures.h"
 #include "ctp/io/sweep_file.h"
+#include "ctp/replay/figures.h"
+#include "ctp/replay/run.h"
 #include "episode_output.h"
 #include "output.h"
 #include "replay_links.h"
 
 namespace ctp::app {
-
-namespace {
-
-struct SweepOptions {
-  std::string sweep;
-  std::string out;
-  int jobs = 1;
-  std::string shard;
-  std::optional<std::size_t> episode;
-  std::optional<std::uint64_t> iterations;
-  std::optional<double> time_ms;
-  std::optional<leftturn::Profile> profile;
-  bool no_figures = false;
-  bool quiet = false;
-};
 
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -49,6 +37,21 @@ std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
   if (n < 1 || i >= n) throw InvalidInputError("--shard '" + text + "': expected 0 <= I < N");
   return {i, n};
 }
+
+namespace {
+
+struct SweepOptions {
+  std::string sweep;
+  std::string out;
+  int jobs = 1;
+  std::string shard;
+  std::optional<std::size_t> episode;
+  std::optional<std::uint64_t> iterations;
+  std::optional<double> time_ms;
+  std::optional<leftturn::Profile> profile;
+  bool no_figures = false;
+  bool quiet = false;
+};
 
 int run_sweep_cmd(const SweepOptions& o) {
   eval::SweepSpec s = io::load_sweep_file(o.sweep);
@@ -143,6 +146,13 @@ Runner register_merge(CLI::App& app) {
   app.add_option("--out", o->out, "Directory of the merged sweep")->required();
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] {
+    if (std::filesystem::exists(std::filesystem::path(o->shards.front()) / "replay.json")) {  // shards of ctp replay
+      const std::size_t n = replay::merge_replay_shards(o->shards, o->out);
+      if (!o->no_figures) replay::write_replay_figures(o->out);
+      std::ifstream md(o->out + "/summary.md");
+      std::cout << md.rdbuf() << "\n" << fmt::format("merged {} replay episodes from {} shard(s) into {}\n", n, o->shards.size(), o->out);
+      return 0;
+    }
     const eval::MergeStats m = eval::merge_shards(o->shards, o->out);
     if (!o->no_figures) figures::write_sweep_figures(o->out);
     link_replays(o->out);

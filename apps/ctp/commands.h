@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "ctp/common/enum_names.h"
 
@@ -121,6 +122,11 @@ Runner register_analyze_ctp(CLI::App& app);
 Runner register_sweep(CLI::App& app);
 /// `ctp merge`: joins the outputs of sweep shards (cmd_sweep.cc).
 Runner register_merge(CLI::App& app);
+/// `ctp replay`: planners in place of recorded drivers among recorded traffic (cmd_replay.cc; not
+/// the HTML viewer of replay_html.h).
+Runner register_traffic_replay(CLI::App& app);
+/// "I/N" of --shard: shard I of N; throws InvalidInputError (cmd_sweep.cc).
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text);
 /// `ctp params`: the reference of every file parameter, from their declarations (cmd_params.cc).
 Runner register_params(CLI::App& app);
 /// The reference tables `ctp params` prints, in Markdown (docs/scenarios.md holds them).

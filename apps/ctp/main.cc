@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
       {"pool", "Pool the episodes of ctp solve --json reports that differ only in seed and runs", ctp::app::register_pool},
       {"analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)", ctp::app::register_analyze_ctp},
       {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", ctp::app::register_sweep},
-      {"merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)", ctp::app::register_merge},
+      {"merge", "Join the outputs of sweep or replay shards (ctp sweep/replay --shard I/N)", ctp::app::register_merge},
+      {"replay", "Planners in place of recorded drivers among recorded INTERACTION traffic (docs/replay.md)", ctp::app::register_traffic_replay},
       {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
        ctp::app::register_params},
   };

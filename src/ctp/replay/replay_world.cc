@@ -1,0 +1,311 @@
+#include "ctp/replay/replay_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ctp/common/error.h"
+#include "ctp/scene/kinematics.h"
+
+namespace ctp::replay {
+
+CollisionKind classify_collision(geometry::Vec2 ego_centre, double ego_heading_rad, double ego_speed_mps, bool ego_in_lane,
+                                 geometry::Vec2 other_centre, double other_heading_rad, double stopped_speed_mps) {
+  if (ego_speed_mps <= stopped_speed_mps) return CollisionKind::ego_stopped;
+  const geometry::Vec2 h = geometry::unit(ego_heading_rad);
+  const geometry::Vec2 rel = other_centre - ego_centre;
+  const double lon = rel.dot(h);
+  const double lat = rel.dot(h.left());
+  constexpr double kSameWayRad = 1.05;  // 60 deg
+  const bool same_way = std::abs(geometry::wrap_angle(other_heading_rad - ego_heading_rad)) < kSameWayRad;
+  if (lon < 0.0 && -lon >= std::abs(lat) && same_way) return CollisionKind::hit_from_behind;
+  if (ego_in_lane && std::abs(lat) > std::abs(lon)) return CollisionKind::entered_from_side;
+  return CollisionKind::at_fault;
+}
+
+namespace {
+
+/// How far a vehicle at arc length s on a path (pose(s) -> footprint) can move before its
+/// footprint comes within `gap_m` of `other` (as it is now); infinity if not within `look_m`.
+/// Already closer than the gap (side by side): only coming closer counts, as in sim::World.
+template <typename FootprintAt>
+double free_distance(FootprintAt footprint_at, double s_m, double look_m, const geometry::Footprint& other, double gap_m) {
+  constexpr double kStepM = 0.5;
+  const geometry::Footprint here = footprint_at(s_m);
+  const double reach = look_m + here.bounding_radius_m() + other.bounding_radius_m() + gap_m;
+  if ((here.centre - other.centre).norm() > reach) return std::numeric_limits<double>::infinity();
+  const double limit = std::min(gap_m, 0.9 * geometry::distance(here, other));
+  if (limit <= 0.0) return std::numeric_limits<double>::infinity();
+  for (double d = kStepM; d <= look_m; d += kStepM) {
+    if (geometry::distance(footprint_at(s_m + d), other) < limit) return d - kStepM;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+/// The car-following rule of sim::World: the speed from which the vehicle could still stop within
+/// `free_m` after its reaction time, the obstacle moving away at `lead_v_mps`.
+double safe_speed(double free_m, double v_mps, double lead_v_mps, const sim::WorldParams& w) {
+  const double room = free_m - v_mps * w.follow_reaction_s;
+  return std::sqrt(std::max(0.0, 2.0 * w.follow_brake_mps2 * room) + lead_v_mps * lead_v_mps);
+}
+
+double look_ahead_m(double v_mps, const sim::WorldParams& w) {
+  constexpr double kMinLookM = 10.0;
+  return std::max(kMinLookM, v_mps * w.follow_reaction_s + v_mps * v_mps / (2.0 * w.follow_brake_mps2) + w.follow_min_gap_m + 2.0);
+}
+
+}  // namespace
+
+ReplayWorld::ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode mode, scene::PathFamily paths,
+                         scene::VehicleSize ego_size, scene::EgoLimits limits, const ReplayParams& params)
+    : c_(&c), m_(&c.movements.at(e.movement)), mode_(mode), params_(params), x_(m_->spec), scene_(x_, paths, ego_size, limits),
+      turn_(x_.ego_paths()), ego_size_(ego_size), limits_(limits), t0_s_(e.start_time_s) {
+  if (paths == scene::PathFamily::ctp) {
+    paths_ = turn_.candidates;
+    for (const auto& ctp : turn_.ctps) turn_s_.push_back(ctp.distance_m);
+  } else {
+    paths_ = {turn_.baseline};
+    turn_s_ = {0.0};
+    path_ = 0;
+  }
+  ego_s_ = ego_s0_ = e.start_s_m;
+  ego_v_ = e.start_speed_mps;
+  const TrackInfo& me = c.tracks.at(e.track);
+  const double t_end = t0_s_ + params_.world.time_limit_s;
+  for (std::size_t k : c.tracks_of_file.at(me.file)) {
+    const TrackInfo& t = c.tracks[k];
+    if (k == e.track || t.rec.t_end_s() < t0_s_ || t.rec.t_begin_s() > t_end) continue;
+    ReplayVehicle v;
+    v.id = static_cast<int>(t.track.track_id);
+    v.rec = &t.rec;
+    if (t.junction == m_->turn.junction && t.approach >= 0 && static_cast<std::size_t>(t.approach) < m_->arm_of_approach.size()) {
+      v.arm = m_->arm_of_approach[static_cast<std::size_t>(t.approach)];
+    }
+    if (t.kind == maps::TurnKind::kLeft) v.intention = intersection::Intention::left;
+    if (t.kind == maps::TurnKind::kStraight) v.intention = intersection::Intention::straight;
+    if (t.kind == maps::TurnKind::kRight) v.intention = intersection::Intention::right;
+    if (v.arm && (*v.arm == m_->site.ego_arm || !v.intention || !x_.has_route(*v.arm, *v.intention))) v.arm.reset();
+    v.exit_time_s = t.exit_time_s;
+    v.tau_s = t0_s_;
+    v.present = t.rec.present_at(t0_s_);
+    v.state = t.rec.at_time(t0_s_);
+    vehicles_.push_back(v);
+  }
+  measure();
+  sample_ego();
+}
+
+const geometry::Path& ReplayWorld::current_path() const {
+  return path_ >= 0 ? paths_[static_cast<std::size_t>(path_)] : paths_.back();
+}
+
+geometry::Vec2 ReplayWorld::ego_position() const { return current_path().point_at(ego_s_); }
+double ReplayWorld::ego_heading_rad() const { return current_path().heading_at(ego_s_); }
+
+void ReplayWorld::sample_ego() {
+  const geometry::Path& p = current_path();
+  const geometry::Vec2 xy = p.point_at(ego_s_);
+  const double heading = p.heading_at(ego_s_);
+  trajectory_.push_back({t_s_, xy.x, xy.y, heading, ego_v_, ego_a_, ego_v_ * ego_v_ * p.curvature_at(ego_s_)});
+  const geometry::Footprint f{xy, geometry::unit(heading), ego_size_.length_m, ego_size_.width_m};
+  for (const geometry::Vec2& corner : f.corners()) {
+    if (c_->map.find_lanelet(corner) < 0) {
+      ++metrics_.offroad_samples;
+      break;
+    }
+  }
+}
+
+scene::Perception ReplayWorld::perceive() {
+  scene::Perception in;
+  in.ego_s_m = ego_s_;
+  in.ego_v_mps = ego_v_;
+  in.ego_a_mps2 = ego_a_;
+  in.ego_path = path_;
+  for (ReplayVehicle& v : vehicles_) {
+    if (!v.present || !v.arm) continue;
+    if (file_time_s() > v.exit_time_s + 1.0) continue;  // it has left the junction
+    const geometry::Path& route = x_.route_from(*v.arm, 0, *v.intention).path;
+    const double s_arm = (v.state.position - route.point_at(0.0)).dot(geometry::unit(route.heading_at(0.0)));
+    if (!v.perceived && s_arm < -params_.perception_range_m) continue;
+    if (!v.perceived) {
+      if (told_ >= scene::kMaxOthers) {
+        ++metrics_.unperceived;
+        v.arm.reset();  // the controller's own-lane following still sees it
+        continue;
+      }
+      v.perceived = true;
+      ++told_;
+    }
+    in.others.push_back({v.id, *v.arm, 0, v.state.position, v.state.speed_mps, {v.rec->length_m(), v.rec->width_m()}, v.intention});
+  }
+  return in;
+}
+
+void ReplayWorld::step_reactive(ReplayVehicle& v, double dt) {
+  // Free: the log, exactly. Held back (tau behind the clock): the recorded path from where it is,
+  // at the log's motion from there, regaining speed at reactive_accel_mps2; and never faster than
+  // the car-following rule allows behind the ego, or behind a vehicle that was itself held back.
+  const sim::WorldParams& w = params_.world;
+  const RecordedVehicle& r = *v.rec;
+  const double now = file_time_s();
+  const bool lagging = v.tau_s < now - 1e-9;
+  const double v0 = v.state.speed_mps;
+  double s_next = r.at_time(v.tau_s + dt).s_m;
+  if (lagging) s_next = std::min(s_next, v.state.s_m + v0 * dt + 0.5 * params_.reactive_accel_mps2 * dt * dt);
+  const auto fp_at = [&](double s) { return r.footprint(r.at_arc(s)); };
+  const double look = look_ahead_m(v0, w);
+  double v_safe = std::numeric_limits<double>::infinity();
+  const auto consider = [&](const geometry::Footprint& other, double other_heading_rad, double other_v_mps) {
+    const double free = free_distance(fp_at, v.state.s_m, look, other, w.follow_min_gap_m);
+    if (!std::isfinite(free)) return;
+    const double along = std::max(0.0, other_v_mps * std::cos(other_heading_rad - v.state.heading_rad));
+    v_safe = std::min(v_safe, safe_speed(free, v0, along, w));
+  };
+  consider({ego_position(), geometry::unit(ego_heading_rad()), ego_size_.length_m, ego_size_.width_m}, ego_heading_rad(), ego_v_);
+  for (const ReplayVehicle& o : vehicles_) {
+    if (&o == &v || !o.present || o.tau_s >= now - 1e-9) continue;
+    consider(o.rec->footprint(o.state), o.state.heading_rad, o.state.speed_mps);
+  }
+  if (std::isfinite(v_safe)) {
+    const double a = std::max(-w.follow_max_brake_mps2, (v_safe - v0) / dt);
+    s_next = std::min(s_next, v.state.s_m + std::max(0.0, v0 * dt + 0.5 * a * dt * dt));
+  }
+  s_next = std::max(s_next, v.state.s_m);
+  const double log_next = r.at_time(v.tau_s + dt).s_m;
+  if (s_next >= log_next - 1e-9) {
+    v.tau_s += dt;  // on its (possibly delayed) log
+  } else {
+    v.tau_s = std::min(v.tau_s + dt, std::max(v.tau_s, r.time_at_arc(s_next)));
+  }
+  const bool on_log = v.tau_s >= now + dt - 1e-9;
+  if (on_log) {
+    v.state = r.at_time(v.tau_s);
+  } else {
+    const double speed = (s_next - v.state.s_m) / dt;
+    v.state = r.at_arc(s_next);
+    v.state.speed_mps = speed;
+  }
+}
+
+void ReplayWorld::step_vehicles(double dt) {
+  const double now = file_time_s();
+  for (ReplayVehicle& v : vehicles_) {
+    const bool was = v.present;
+    if (mode_ == AgentMode::log) {
+      v.present = v.rec->present_at(now + dt);
+      if (v.present) v.state = v.rec->at_time(now + dt);
+      continue;
+    }
+    if (!was) {
+      v.present = v.rec->present_at(now + dt);
+      v.tau_s = now + dt;
+      if (v.present) v.state = v.rec->at_time(v.tau_s);
+      continue;
+    }
+    step_reactive(v, dt);
+    v.present = v.tau_s <= v.rec->t_end_s() + 1e-9;
+  }
+}
+
+std::optional<double> ReplayWorld::ego_follow_speed() const {
+  const sim::WorldParams& w = params_.world;
+  const geometry::Path& p = current_path();
+  const auto fp_at = [&](double s) {
+    return geometry::Footprint{p.point_at(s), geometry::unit(p.heading_at(s)), ego_size_.length_m, ego_size_.width_m};
+  };
+  const double look = look_ahead_m(ego_v_, w);
+  std::optional<double> out;
+  for (const ReplayVehicle& v : vehicles_) {
+    if (!v.present || v.perceived) continue;
+    const double free = free_distance(fp_at, ego_s_, look, v.rec->footprint(v.state), w.follow_min_gap_m);
+    if (!std::isfinite(free)) continue;
+    const double along = std::max(0.0, v.state.speed_mps * std::cos(v.state.heading_rad - ego_heading_rad()));
+    const double vs = safe_speed(free, ego_v_, along, w);
+    out = out ? std::min(*out, vs) : vs;
+  }
+  return out;
+}
+
+void ReplayWorld::measure() {
+  const geometry::Vec2 ec = ego_position();
+  const double eh = ego_heading_rad();
+  const geometry::Footprint e{ec, geometry::unit(eh), ego_size_.length_m, ego_size_.width_m};
+  const geometry::Vec2 ve = geometry::unit(eh) * ego_v_;
+  for (const ReplayVehicle& v : vehicles_) {
+    if (!v.present) continue;
+    const geometry::Footprint f = v.rec->footprint(v.state);
+    if ((f.centre - e.centre).norm() > 60.0) continue;
+    min_distance_m_ = std::min(min_distance_m_, geometry::distance(e, f));
+    if (metrics_.outcome == sim::Outcome::running && geometry::overlaps(e, f)) {
+      metrics_.outcome = sim::Outcome::collision;
+      metrics_.collision = classify_collision(ec, eh, ego_v_, ego_s_ < 0.0, f.centre, v.state.heading_rad, params_.stopped_speed_mps);
+    }
+    // Time to collision of the two centres at constant velocity, against the sum of half-widths (as sim::World).
+    const geometry::Vec2 rel = f.centre - e.centre;
+    const geometry::Vec2 vrel = geometry::unit(v.state.heading_rad) * v.state.speed_mps - ve;
+    const double r = 0.5 * (e.width_m + f.width_m);
+    const double a = vrel.squared_norm(), b = 2.0 * rel.dot(vrel), c = rel.squared_norm() - r * r;
+    if (c <= 0.0) {
+      min_ttc_s_ = 0.0;
+    } else if (a > 1e-12 && b < 0.0 && b * b - 4.0 * a * c >= 0.0) {
+      min_ttc_s_ = std::min(min_ttc_s_, (-b - std::sqrt(b * b - 4.0 * a * c)) / (2.0 * a));
+    }
+  }
+  if (min_distance_m_ < 1e8) metrics_.min_distance_m = min_distance_m_;
+  if (min_ttc_s_ < 1e8) metrics_.min_ttc_s = min_ttc_s_;
+  metrics_.too_close = min_distance_m_ < params_.world.safe_distance_m;
+}
+
+void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency) {
+  if (metrics_.outcome != sim::Outcome::running) return;
+  if (path_ < 0 && (turn || committed_path >= 0)) {
+    int p = committed_path;
+    if (p < 0) {
+      p = static_cast<int>(paths_.size()) - 1;
+      for (std::size_t i = 0; i < turn_s_.size(); ++i) {
+        if (turn_s_[i] >= ego_s_ - 1e-9) {
+          p = static_cast<int>(i);
+          break;
+        }
+      }
+    }
+    path_ = p;
+  }
+  const sim::WorldParams& w = params_.world;
+  const int n = std::max(1, static_cast<int>(std::lround(duration_s / w.physics_step_s)));
+  const double dt = duration_s / n;
+  const double command = emergency ? -limits_.emergency_brake_mps2
+                                   : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -w.ego_max_brake_mps2, ego_a_);
+  for (int k = 0; k < n && metrics_.outcome == sim::Outcome::running; ++k) {
+    double cmd = command;
+    double jerk = emergency ? limits_.emergency_jerk_mps3 : limits_.jerk_mps3;
+    if (const auto vs = ego_follow_speed(); vs && (*vs - ego_v_) / dt < cmd) {
+      cmd = std::max(-w.follow_max_brake_mps2, (*vs - ego_v_) / dt);
+      jerk = limits_.emergency_jerk_mps3;
+    }
+    const scene::LonMotion mo = scene::ramp_motion({ego_v_, ego_a_}, cmd, jerk, dt, 20.0);
+    ego_s_ += mo.ds_m;
+    ego_v_ = mo.end.v_mps;
+    ego_a_ = mo.end.a_mps2;
+    if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
+    step_vehicles(dt);
+    t_s_ += dt;
+    if (path_ >= 0) {
+      const geometry::Path& p = paths_[static_cast<std::size_t>(path_)];
+      metrics_.max_lateral_accel_mps2 = std::max(metrics_.max_lateral_accel_mps2, ego_v_ * ego_v_ * std::abs(p.curvature_at(ego_s_)));
+      const geometry::Vec2 h1 = geometry::unit(x_.ego_turn().exit.heading_rad);
+      const double exit_s = p.length_m() - (turn_.goal - turn_.zone.E).dot(h1);
+      if (!metrics_.time_to_pass_s && ego_s_ >= exit_s) metrics_.time_to_pass_s = t_s_;
+    }
+    measure();
+    if (t_s_ + 1e-9 >= static_cast<double>(trajectory_.size()) * sim::World::kSample_s) sample_ego();
+    if (metrics_.outcome == sim::Outcome::running && path_ >= 0 && ego_s_ >= current_path().length_m()) metrics_.outcome = sim::Outcome::goal;
+    if (metrics_.outcome == sim::Outcome::running && t_s_ >= w.time_limit_s - 1e-9) metrics_.outcome = sim::Outcome::timeout;
+  }
+  const double total = current_path().length_m() - ego_s0_;
+  metrics_.progress = std::clamp((ego_s_ - ego_s0_) / total, 0.0, 1.0);
+  metrics_.duration_s = t_s_;
+}
+
+}  // namespace ctp::replay

@@ -1,0 +1,314 @@
+#include "ctp/replay/run.h"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "ctp/common/error.h"
+#include "ctp/common/params_json.h"
+#include "ctp/common/stats.h"
+#include "ctp/common/text_file.h"
+#include "ctp/eval/scenario.h"
+#include "ctp/intersection/turn.h"
+
+namespace ctp::replay {
+
+namespace fs = std::filesystem;
+
+std::vector<eval::PlannerSpec> named_planners(const std::string& comma_separated) {
+  std::vector<eval::PlannerSpec> out;
+  std::stringstream ss(comma_separated);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    eval::PlannerSpec p;
+    p.name = name;
+    if (name == "ours") {
+    } else if (name == "baseline") {
+      p.paths = scene::PathFamily::baseline;
+    } else if (name == "gap_acceptance") {
+      p.kind = eval::AgentKind::gap_acceptance;
+    } else if (name == "cautious") {
+      p.kind = eval::AgentKind::cautious;
+    } else if (name == "oracle") {
+      p.oracle = true;
+    } else {
+      throw InvalidInputError("--planners: unknown planner '" + name + "'; expected names from ours, baseline, gap_acceptance, cautious, oracle");
+    }
+    out.push_back(p);
+  }
+  if (out.empty()) throw InvalidInputError("--planners: expected at least one planner");
+  return out;
+}
+
+namespace {
+
+std::string opt(const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : ""; }
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+constexpr const char* kColumns[] = {"episode", "replay_episode", "planner", "kind", "oracle", "seed", "movement", "file", "track_id",
+                                    "agents", "start_speed_mps", "outcome", "collision", "at_fault", "time_to_pass_s",
+                                    "human_time_to_pass_s", "min_distance_m", "min_ttc_s", "too_close", "progress", "duration_s",
+                                    "comfortable", "comfort_violation", "offroad_samples", "unperceived", "decisions",
+                                    "planning_mean_ms", "planning_max_ms", "emergency_brakes"};
+
+}  // namespace
+
+std::string replay_csv_header() {
+  std::string h;
+  for (const char* c : kColumns) {
+    if (!h.empty()) h.push_back(',');
+    h.append(c);
+  }
+  return h;
+}
+
+std::string to_csv(const ReplayRow& r) {
+  const ReplayMetrics& m = r.metrics;
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{:.3f},{:.3f},{}", r.episode,
+                     r.replay_episode, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file, r.track_id, r.agents,
+                     r.start_speed_mps, name_of(m.outcome), name_of(m.collision), m.collision == CollisionKind::at_fault ? 1 : 0,
+                     opt(m.time_to_pass_s), opt(r.human_time_to_pass_s), opt(m.min_distance_m), opt(m.min_ttc_s), m.too_close ? 1 : 0,
+                     m.progress, m.duration_s, r.comfortable ? 1 : 0, r.comfort_violation, m.offroad_samples, m.unperceived, r.decisions,
+                     r.planning_mean_ms, r.planning_max_ms, r.emergency_brakes);
+}
+
+namespace {
+
+struct Cells {
+  const std::vector<std::string>& c;
+  const std::string& file;
+  std::size_t line;
+  std::size_t k = 0;
+  const std::string& next() { return c[k++]; }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InvalidInputError(fmt::format("{}:{}: {}: expected {}", file, line, kColumns[k - 1], what));
+  }
+  double number() {
+    const std::string& s = next();
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(s, &used);
+      if (used == s.size() && std::isfinite(v)) return v;
+    } catch (const std::exception&) {
+    }
+    fail("a number, got '" + s + "'");
+  }
+  std::optional<double> maybe() {
+    if (c[k].empty()) {
+      ++k;
+      return std::nullopt;
+    }
+    return number();
+  }
+  template <typename E>
+  E named() {
+    const std::string& s = next();
+    for (const auto& nv : enum_names(E{})) {
+      if (nv.name == s) return nv.value;
+    }
+    fail("a known name, got '" + s + "'");
+  }
+};
+
+}  // namespace
+
+ReplayRow parse_replay_row(const std::string& line, const std::string& file, std::size_t line_no) {
+  const std::vector<std::string> c = split(line);
+  if (c.size() != std::size(kColumns)) {
+    throw InvalidInputError(fmt::format("{}:{}: expected {} fields, got {}", file, line_no, std::size(kColumns), c.size()));
+  }
+  Cells x{c, file, line_no};
+  ReplayRow r;
+  r.episode = static_cast<std::size_t>(x.number());
+  r.replay_episode = static_cast<std::size_t>(x.number());
+  r.planner = x.next();
+  r.kind = x.next();
+  r.oracle = x.number() != 0.0;
+  r.seed = static_cast<std::uint64_t>(x.number());
+  r.movement = x.next();
+  r.file = x.next();
+  r.track_id = static_cast<std::int64_t>(x.number());
+  r.agents = x.next();
+  r.start_speed_mps = x.number();
+  ReplayMetrics& m = r.metrics;
+  m.outcome = x.named<sim::Outcome>();
+  m.collision = x.named<CollisionKind>();
+  x.next();  // at_fault: from collision
+  m.time_to_pass_s = x.maybe();
+  r.human_time_to_pass_s = x.maybe();
+  m.min_distance_m = x.maybe();
+  m.min_ttc_s = x.maybe();
+  m.too_close = x.number() != 0.0;
+  m.progress = x.number();
+  m.duration_s = x.number();
+  r.comfortable = x.number() != 0.0;
+  r.comfort_violation = x.next();
+  m.offroad_samples = static_cast<int>(x.number());
+  m.unperceived = static_cast<int>(x.number());
+  r.decisions = static_cast<std::size_t>(x.number());
+  r.planning_mean_ms = x.number();
+  r.planning_max_ms = x.number();
+  r.emergency_brakes = static_cast<int>(x.number());
+  return r;
+}
+
+std::vector<ReplayRow> read_replay_rows(const std::string& path, bool* partial) {
+  const std::string text = read_text_file(path, "a replay's episodes");
+  std::vector<ReplayRow> rows;
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    ++line_no;
+    if (nl == std::string::npos) {
+      if (partial) *partial = true;
+      break;
+    }
+    std::string line = text.substr(pos, nl - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = nl + 1;
+    if (line_no == 1) {
+      if (line != replay_csv_header()) throw InvalidInputError(path + ":1: expected the header of a replay's episodes.csv");
+      continue;
+    }
+    rows.push_back(parse_replay_row(line, path, line_no));
+  }
+  return rows;
+}
+
+namespace {
+
+std::uint64_t episode_seed(std::uint64_t seed, std::size_t k) {
+  std::uint64_t x = seed * 0x9E3779B97F4A7C15ULL + k * 0xBF58476D1CE4E5B9ULL + 1;
+  x ^= x >> 31;
+  return x;
+}
+
+/// The planner's scenario for this episode (as eval::make_episode resolves a sweep's).
+eval::Scenario episode_scenario(const ReplaySpec& spec, const ReplayEpisode& e, const eval::PlannerSpec& p, std::uint64_t seed) {
+  const Catalogue& c = *spec.catalogue;
+  eval::Scenario s = spec.base;
+  s.name = fmt::format("replay {} track {}", fs::path(c.files[c.tracks[e.track].file]).filename().string(), c.tracks[e.track].track.track_id);
+  s.intersection = c.movements[e.movement].spec;
+  s.ego.distance_m = -e.start_s_m;
+  s.ego.speed_mps = e.start_speed_mps;
+  s.planner.paths = p.kind == eval::AgentKind::pomdp ? p.paths : scene::PathFamily::ctp;
+  s.planner.solver = p.solver;
+  s.planner.oracle = p.kind == eval::AgentKind::pomdp && p.oracle;
+  s.planner.told_within_m = p.kind == eval::AgentKind::pomdp ? p.told_within_m : std::nullopt;
+  if (p.profile) leftturn::apply_profile(*p.profile, s.planner, s.intersection.paths);
+  s.planner.seed = seed;
+  s.planner.ego_size = s.ego.size;
+  s.planner.precompute_lanes = false;
+  s.seed = seed;
+  return s;
+}
+
+}  // namespace
+
+ReplayRow run_replay_episode(const ReplaySpec& spec, std::size_t index, std::vector<ReplayStep>* steps) {
+  if (index >= spec.num_episodes()) {
+    throw InvalidInputError(fmt::format("--episode {}: expected an index below {}", index, spec.num_episodes()));
+  }
+  const Catalogue& c = *spec.catalogue;
+  const std::size_t k = index / spec.planners.size();
+  const eval::PlannerSpec& p = spec.planners[index % spec.planners.size()];
+  const ReplayEpisode& e = c.episodes[k];
+  const std::uint64_t seed = episode_seed(spec.seed, k);
+  const eval::Scenario s = episode_scenario(spec, e, p, seed);
+  const sim::EgoControl control = eval::ego_control(s.planner);
+  const std::unique_ptr<scene::Agent> agent = eval::make_agent(p, s);
+  ReplayWorld world(c, e, spec.agents, control.paths, s.ego.size, control.limits, spec.params);
+  ReplayRow r;
+  std::vector<double> times;
+  while (world.outcome() == sim::Outcome::running) {
+    const scene::Decision d = agent->decide(world.perceive());
+    times.push_back(d.planning_ms);
+    r.emergency_brakes += d.emergency_brake ? 1 : 0;
+    if (steps) {
+      ReplayStep st{world.time_s(), world.ego_position().x, world.ego_position().y, world.ego_heading_rad(), world.ego_s_m(), world.ego_v_mps(), d.accel_mps2, {}};
+      for (const ReplayVehicle& v : world.vehicles()) {
+        if (v.present) st.vehicles.push_back({v.id, v.state.position.x, v.state.position.y, v.state.heading_rad, v.state.speed_mps, v.perceived});
+      }
+      steps->push_back(std::move(st));
+    }
+    world.advance(d.accel_mps2, d.turn, d.path, control.decision_step_s, d.emergency_brake);
+  }
+  const TrackInfo& t = c.tracks[e.track];
+  r.episode = index;
+  r.replay_episode = k;
+  r.planner = p.name;
+  r.kind = std::string(eval::to_string(p.kind));
+  r.oracle = p.kind == eval::AgentKind::pomdp && p.oracle;
+  r.seed = seed;
+  r.movement = c.movements[e.movement].name;
+  r.file = fs::path(c.files[t.file]).filename().string();
+  r.track_id = t.track.track_id;
+  r.agents = std::string(name_of(spec.agents));
+  r.start_speed_mps = e.start_speed_mps;
+  r.human_time_to_pass_s = e.human_time_to_pass_s;
+  r.metrics = world.metrics();
+  const sim::ComfortReport comfort = sim::comfort_report(world.ego_trajectory(), sim::World::kSample_s);
+  r.comfortable = comfort.comfortable;
+  r.comfort_violation = comfort.first_violation;
+  r.decisions = times.size();
+  if (!times.empty()) {
+    double sum = 0.0;
+    for (double x : times) sum += x;
+    r.planning_mean_ms = sum / static_cast<double>(times.size());
+    r.planning_max_ms = *std::max_element(times.begin(), times.end());
+  }
+  return r;
+}
+
+std::string replay_fingerprint(const ReplaySpec& spec) {
+  nlohmann::json j;
+  const Catalogue& c = *spec.catalogue;
+  j["map"] = fs::path(c.map.file).filename().string();
+  j["files"] = nlohmann::json::array();
+  for (const std::string& f : c.files) j["files"].push_back(fs::path(f).filename().string());
+  j["movements"] = nlohmann::json::array();
+  for (const ReplayMovement& m : c.movements) j["movements"].push_back({{"name", m.name}, {"refused", m.refused}});
+  j["agents"] = std::string(name_of(spec.agents));
+  j["seed"] = spec.seed;
+  j["episodes"] = spec.num_episodes();
+  j["replay_episodes"] = c.episodes.size();
+  j["params"] = params::params_json(spec.params);
+  j["budget"] = {{"iterations", spec.base.budget.iterations}, {"time_ms", spec.base.budget.time_ms}};
+  j["planners"] = nlohmann::json::array();
+  for (const eval::PlannerSpec& p : spec.planners) {
+    j["planners"].push_back({{"name", p.name}, {"kind", std::string(eval::to_string(p.kind))}, {"oracle", p.oracle},
+                             {"paths", std::string(name_of(p.paths))}, {"rule", params::params_json(p.rule)}});
+  }
+  j["planner"] = eval::to_json(spec.base)["planner"];
+  return j.dump(1) + "\n";
+}
+
+std::string unclassified_csv(const Catalogue& c) {
+  std::string out = "file,track_id,agent_type,movement,reason\n";
+  for (const Unclassified& u : c.unclassified) {
+    const TrackInfo& t = c.tracks[u.track];
+    std::string reason = u.reason;
+    std::replace(reason.begin(), reason.end(), ',', ';');
+    out += fmt::format("{},{},{},{},{}\n", fs::path(c.files[t.file]).filename().string(), t.track.track_id, t.track.agent_type,
+                       t.movement, reason);
+  }
+  return out;
+}
+
+}  // namespace ctp::replay
