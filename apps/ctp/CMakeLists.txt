@@ -40,3 +40,10 @@ if(CTP_BUILD_TESTS AND NOT CTP_SANITIZE)
   add_test(NAME Replay.Browser COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_replay_viewer.sh $<TARGET_FILE:ctp> ${CMAKE_CURRENT_BINARY_DIR}/replay_test)
   set_tests_properties(Replay.Browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
+
+if(CTP_BUILD_TESTS)
+  # ctp replay (recorded traffic); cli_replay_test.cc is the replay.html viewer's.
+  ctp_test(ctp_cli_traffic_replay_test SOURCES cli_traffic_replay_test.cc DEPS ctp_interaction_testing)
+  target_compile_definitions(ctp_cli_traffic_replay_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
+  add_dependencies(ctp_cli_traffic_replay_test ctp)
+endif()

@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "commands.h"
+#include "ctp/replay/catalogue.h"
 #include "ctp/common/error.h"
 #include "ctp/figures/map_figure.h"
 #include "ctp/figures/paths_figure.h"
@@ -317,6 +318,12 @@ void print_map_summary(const PathsOptions& o, const maps::LaneletMap& map, const
     std::cout << " " << t.movement.name << (t.zone ? fmt::format(" (L = {:.2f} m)", t.zone->L_m) : std::string(" (no zone)"));
   }
   std::cout << "\n";
+  const maps::LaneletGraph graph = maps::build_lanelet_graph(map, maps::JunctionParams{}.join_tolerance_m);
+  for (const maps::MapTurn& t : all.turns) {
+    if (const std::string why = replay::map_refusal(map, graph, maps::junction_of(all.junctions, t), t); !why.empty()) {
+      std::cout << fmt::format("  movement {} refused: {}\n", t.movement.name, why);
+    }
+  }
   for (const auto& r : not_built) {
     std::cout << fmt::format("  route {} not built: {}\n", r["name"].get<std::string>(), r["error"].get<std::string>());
   }
@@ -327,6 +334,10 @@ int run_map(const PathsOptions& o) {
   const maps::LaneletMap map = maps::load_lanelet_map(o.map);
   const maps::MapTurns all = maps::find_map_turns(map, jp, "--map " + o.map);
   const maps::MapTurn& turn = chosen_turn(all.turns, o);
+  if (const std::string why = replay::map_refusal(map, maps::build_lanelet_graph(map, jp.join_tolerance_m), maps::junction_of(all.junctions, turn), turn);
+      !why.empty()) {
+    throw InvalidInputError(fmt::format("--map {}: movement {} is refused: {}", o.map, turn.movement.name, why));
+  }
   const intersection::PathParams params = resolve_path_params(o, intersection::PathParams{});
   const intersection::TurnPaths tp = map_turn_paths(turn, params, o);
   const std::vector<maps::MapRoute> map_routes =

@@ -34,21 +34,34 @@ std::string map_refusal(const maps::LaneletMap& map, const maps::LaneletGraph& g
                      id(in), id(out));
 }
 
-std::pair<double, int> wrong_way_share(const maps::LaneletMap& map, const maps::MapTurn& turn,
+std::pair<double, int> wrong_way_share(const maps::LaneletMap& map, const maps::LaneletGraph& graph, const maps::MapTurn& turn,
                                        const std::vector<interaction::Track>& tracks) {
   constexpr double kBeforeM = 30.0;
   constexpr double kMovingMps = 1.0;
-  constexpr double kLaneHalfM = 1.5;  // on the lane's line, not beside it
+  constexpr int kPredecessorLevels = 3;
   const geometry::Vec2 a = turn.spec.start.position;
   const geometry::Vec2 h = geometry::unit(turn.spec.start.heading_rad);
-  const maps::Lanelet& lane = map.lanelets[static_cast<std::size_t>(turn.geometry.entry_lanelet)];
+  // The entry lanelet and the lanelets that lead into it (the approach lane before the stop line).
+  std::set<int> lane{turn.geometry.entry_lanelet};
+  std::vector<int> level{turn.geometry.entry_lanelet};
+  for (int k = 0; k < kPredecessorLevels; ++k) {
+    std::vector<int> next;
+    for (int l : level) {
+      for (int p : graph.predecessors[static_cast<std::size_t>(l)]) {
+        if (lane.insert(p).second) next.push_back(p);
+      }
+    }
+    level = std::move(next);
+  }
+  const auto on_lane = [&](geometry::Vec2 p) {
+    return std::any_of(lane.begin(), lane.end(), [&](int l) { return map.lanelets[static_cast<std::size_t>(l)].contains(p); });
+  };
   int seen = 0, against = 0;
   for (const interaction::Track& t : tracks) {
     int with = 0, wrong = 0;
     for (const interaction::TrackSample& p : t.samples) {
       const double s = (p.position - a).dot(h);
-      if (s < -kBeforeM || s > 0.0 || p.velocity.norm() < kMovingMps) continue;
-      if (std::abs((p.position - a).cross(h)) > kLaneHalfM || !lane.contains(p.position)) continue;
+      if (s < -kBeforeM || s > 0.0 || p.velocity.norm() < kMovingMps || !on_lane(p.position)) continue;
       (p.velocity.dot(h) >= 0.0 ? with : wrong) += 1;
     }
     if (with + wrong == 0) continue;
@@ -79,7 +92,7 @@ ReplayMovement make_movement(const Catalogue& c, const maps::LaneletGraph& graph
   const maps::Junction& j = maps::junction_of(c.junctions, turn);
   m.refused = map_refusal(c.map, graph, j, turn);
   if (m.refused.empty() && !tracks.empty()) {
-    const auto [share, seen] = wrong_way_share(c.map, turn, tracks);
+    const auto [share, seen] = wrong_way_share(c.map, graph, turn, tracks);
     if (seen > 0 && share > params.min_wrong_way_share) {
       m.refused = fmt::format("recorded traffic drives its entry lane the other way ({:.0f} % of {} tracks there)", 100.0 * share, seen);
     }

@@ -109,9 +109,10 @@ struct Catalogue {
 /// direction of travel. Recorded traffic is checked by catalogue().
 std::string map_refusal(const maps::LaneletMap& map, const maps::LaneletGraph& graph, const maps::Junction& junction,
                         const maps::MapTurn& turn);
-/// The share of the recorded tracks on a movement's entry lanelet (within 30 m before A, 1.5 m of its line) that drive
-/// against the movement's direction, and how many were seen.
-std::pair<double, int> wrong_way_share(const maps::LaneletMap& map, const maps::MapTurn& turn,
+/// The share of the recorded tracks on a movement's approach lane (its entry lanelet and the
+/// lanelets leading into it, within 30 m before A) that drive against the movement's direction
+/// (most of their moving samples there), and how many tracks were seen there.
+std::pair<double, int> wrong_way_share(const maps::LaneletMap& map, const maps::LaneletGraph& graph, const maps::MapTurn& turn,
                                        const std::vector<interaction::Track>& tracks);
 
 /// Loads the map and the tracks, builds the movements (`movement` "all" or a name), classifies

@@ -109,6 +109,16 @@ struct Cells {
     }
     fail("a number, got '" + s + "'");
   }
+  std::uint64_t integer() {
+    const std::string& s = next();
+    try {
+      std::size_t used = 0;
+      const std::uint64_t v = std::stoull(s, &used);
+      if (used == s.size() && !s.empty() && s[0] != '-') return v;
+    } catch (const std::exception&) {
+    }
+    fail("a whole number, got '" + s + "'");
+  }
   std::optional<double> maybe() {
     if (c[k].empty()) {
       ++k;
@@ -135,12 +145,12 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
   }
   Cells x{c, file, line_no};
   ReplayRow r;
-  r.episode = static_cast<std::size_t>(x.number());
-  r.replay_episode = static_cast<std::size_t>(x.number());
+  r.episode = x.integer();
+  r.replay_episode = x.integer();
   r.planner = x.next();
   r.kind = x.next();
   r.oracle = x.number() != 0.0;
-  r.seed = static_cast<std::uint64_t>(x.number());
+  r.seed = x.integer();
   r.movement = x.next();
   r.file = x.next();
   r.track_id = static_cast<std::int64_t>(x.number());

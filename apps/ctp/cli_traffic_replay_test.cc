@@ -1,0 +1,138 @@
+// End-to-end tests of `ctp replay` (planners among recorded traffic; not the replay.html viewer,
+// cli_replay_test.cc): on a map and tracks the test writes, then on the INTERACTION MA and EP0
+// recordings where they are present (skipped, saying so, where not).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numbers>
+#include <sstream>
+
+#include "cli_test_util.h"
+#include "ctp/interaction/test_fixtures.h"
+#include "ctp/maps/test_fixtures.h"
+
+namespace {
+
+using ctp::clitest::read;
+using ctp::clitest::Result;
+using ctp::clitest::run;
+namespace fx = ctp::maps::testing;
+namespace tx = ctp::interaction::testing;
+
+const fx::FourWaySpec kSpec{.box_half_m = 10.0};
+
+/// The rows of an episodes.csv, sorted, without the planning times (wall time: they differ between runs).
+std::vector<std::string> sorted_rows(const std::filesystem::path& csv) {
+  std::stringstream ss(read(csv));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(ss, line);) {
+    std::stringstream cells(line);
+    std::string kept, cell;
+    for (int k = 0; std::getline(cells, cell, ','); ++k) {
+      if (k != 26 && k != 27) kept += cell + ",";
+    }
+    rows.push_back(kept);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+/// A map and two recorded left turns from the south, 12 m apart, with straight traffic from the north.
+std::filesystem::path write_scene(const std::string& name) {
+  const auto dir = fx::temp_dir(name);
+  fx::write_file(dir / "four_way.osm", fx::four_way_osm(kSpec));
+  std::vector<ctp::interaction::Track> tracks{tx::left_turn_track(kSpec, {.onset_y_m = -5.0, .speed_mps = 4.0, .start_y_m = -40.0, .end_x_m = -40.0}, 1),
+                                              tx::left_turn_track(kSpec, {.onset_y_m = -5.0, .speed_mps = 4.0, .start_y_m = -52.0, .end_x_m = -40.0}, 2)};
+  fx::write_file(dir / "vehicle_tracks_000.csv", tx::tracks_csv(tracks));
+  return dir;
+}
+
+TEST(CliTrafficReplay, RunsResumesShardsAndMerges) {
+  const auto dir = write_scene("cli_traffic_replay");
+  const std::string common = "replay --map " + (dir / "four_way.osm").string() + " --tracks " + (dir / "vehicle_tracks_000.csv").string() +
+                             " --planners ours,gap_acceptance --iterations 30 --quiet";
+  Result r = run(common + " --out " + (dir / "all").string() + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(sorted_rows(dir / "all" / "episodes.csv").size(), 5u);  // header and 2 drivers x 2 planners
+  const std::string md = read(dir / "all" / "summary.md");
+  EXPECT_NE(md.find("| human (recorded) | N>W | 2 | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ours | N>W | 2 |"), std::string::npos) << md;
+  EXPECT_TRUE(std::filesystem::exists(dir / "all" / "unclassified.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "all" / "time_to_pass.png"));
+  r = run(common + " --out " + (dir / "all").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 0 episodes (4 already done)"), std::string::npos) << r.output;
+  for (const char* s : {"0/2", "1/2"}) {
+    r = run(common + " --shard " + s + " --no-figures --out " + (dir / ("shard" + std::string(1, s[0]))).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  r = run("merge " + (dir / "shard0").string() + " " + (dir / "shard1").string() + " --no-figures --out " + (dir / "merged").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(sorted_rows(dir / "merged" / "episodes.csv"), sorted_rows(dir / "all" / "episodes.csv"));
+  r = run(common + " --episode 1 --out " + (dir / "one").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(read(dir / "one" / "steps.csv").find(",recorded,2,"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "one" / "trajectory.png"));
+}
+
+TEST(CliTrafficReplay, RefusesAMovementDrivenTheWrongWayInOneLine) {
+  const auto dir = fx::temp_dir("cli_traffic_replay_wrong_way");
+  fx::write_file(dir / "four_way.osm", fx::four_way_osm(kSpec));
+  // Traffic leaves the junction southwards on the northbound lane the S approach's movement starts on.
+  std::vector<ctp::interaction::Track> tracks;
+  for (int i = 0; i < 3; ++i) {
+    ctp::interaction::Track t;
+    t.file = "synthetic";
+    t.track_id = 10 + i;
+    t.agent_type = "car";
+    t.length_m = 4.5;
+    t.width_m = 1.8;
+    for (int k = 0; k < 60; ++k) {
+      ctp::interaction::TrackSample s;
+      s.frame_id = 1 + 100 * i + k;
+      s.timestamp_ms = 100 * s.frame_id;
+      s.position = fx::to_map(kSpec, {1.75, -12.0 - 0.6 * k});
+      s.velocity = {0.0, -6.0};
+      s.psi_rad = -std::numbers::pi / 2;
+      t.samples.push_back(s);
+    }
+    tracks.push_back(t);
+  }
+  fx::write_file(dir / "vehicle_tracks_000.csv", tx::tracks_csv(tracks));
+  const Result r = run("replay --map " + (dir / "four_way.osm").string() + " --tracks " + (dir / "vehicle_tracks_000.csv").string() +
+                       " --movement 'N>W' --out " + (dir / "o").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("movement N>W is refused: recorded traffic drives its entry lane the other way"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
+std::filesystem::path recorded_root() {
+  std::filesystem::path root = std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') root = d;
+  return root / "interaction_trajgen";
+}
+
+TEST(CliTrafficReplay, RecordedMaAndEp0) {
+  const auto root = recorded_root();
+  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_MA.osm")) {
+    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  }
+  const auto out = fx::temp_dir("cli_traffic_replay_recorded");
+  struct Case {
+    std::string map, file, movement, agents;
+    std::size_t drivers;
+  };
+  // The two recorded N>W turns of MA's first file (reactive), the five ix1:E>N turns of EP0's (log).
+  for (const Case& c : {Case{"MA", "vehicle_tracks_000.csv", "N>W", "reactive", 2}, Case{"EP0", "vehicle_tracks_000.csv", "ix1:E>N", "log", 5}}) {
+    const std::string name = "DR_USA_Intersection_" + c.map;
+    const Result r = run("replay --map " + (root / "maps" / (name + ".osm")).string() + " --tracks " +
+                         (root / "recorded_trackfiles" / name / c.file).string() + " --movement '" + c.movement + "' --agents " + c.agents +
+                         " --planners ours,gap_acceptance --iterations 30 --jobs 2 --quiet --no-figures --out " + (out / c.map).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(sorted_rows(out / c.map / "episodes.csv").size(), 1 + 2 * c.drivers) << r.output;
+    EXPECT_NE(r.output.find("| human (recorded) | " + c.movement + " | " + std::to_string(c.drivers) + " |"), std::string::npos) << r.output;
+  }
+}
+
+}  // namespace

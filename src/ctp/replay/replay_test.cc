@@ -1,0 +1,234 @@
+// The replay on a synthetic four-way crossing (ctp/maps/test_fixtures.h) with tracks the tests
+// write: episodes and unclassified tracks, a movement refused for its direction, a known at-fault
+// and a known not-at-fault collision, reactive vehicles that brake for the ego and otherwise
+// follow their log exactly, and the rows' CSV.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "ctp/common/error.h"
+#include "ctp/interaction/test_fixtures.h"
+#include "ctp/maps/test_fixtures.h"
+#include "ctp/replay/replay_world.h"
+#include "ctp/replay/run.h"
+
+namespace ctp::replay {
+namespace {
+
+using geometry::Vec2;
+constexpr double kPi = std::numbers::pi;
+const maps::testing::FourWaySpec kSpec{.box_half_m = 10.0};  // large enough for the default CTP ratios
+
+/// A track along a straight line at constant speed, in the fixtures' file ("synthetic").
+interaction::Track line_track(std::int64_t id, Vec2 local_start, double heading_rad, double speed_mps, int frames, int first_frame,
+                              const std::string& type = "car") {
+  interaction::Track t;
+  t.file = "synthetic";
+  t.track_id = id;
+  t.agent_type = type;
+  t.length_m = 4.5;
+  t.width_m = 1.8;
+  for (int k = 0; k < frames; ++k) {
+    interaction::TrackSample s;
+    s.frame_id = first_frame + k;
+    s.timestamp_ms = 100 * (first_frame + k);
+    s.position = maps::testing::to_map(kSpec, local_start + geometry::unit(heading_rad) * (speed_mps * 0.1 * k));
+    s.velocity = geometry::unit(heading_rad) * speed_mps;
+    s.psi_rad = heading_rad;
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+/// The recorded left turn (south approach to the west exit) the ego replaces, 31 m out at 4 m/s.
+interaction::Track left_turner(std::int64_t id, double start_y_m = -40.0) {
+  return interaction::testing::left_turn_track(kSpec, {.onset_y_m = -5.0, .speed_mps = 4.0, .start_y_m = start_y_m, .end_x_m = -40.0}, id);
+}
+
+Catalogue make(std::vector<interaction::Track> tracks, const std::string& movement = "all") {
+  return catalogue(maps::parse_lanelet_map(maps::testing::four_way_osm(kSpec), "four_way.osm"), std::move(tracks), movement, {});
+}
+
+std::size_t episode_of_track(const Catalogue& c, std::int64_t id) {
+  for (const ReplayEpisode& e : c.episodes) {
+    if (c.tracks[e.track].track.track_id == id) return e.index;
+  }
+  ADD_FAILURE() << "no episode for track " << id;
+  return 0;
+}
+
+class FixedAgent : public scene::Agent {
+ public:
+  FixedAgent(double accel_mps2, bool turn) : accel_(accel_mps2), turn_(turn) {}
+  scene::Decision decide(const scene::Perception&) override {
+    scene::Decision d;
+    d.accel_mps2 = accel_;
+    d.turn = turn_;
+    return d;
+  }
+  std::string name() const override { return "fixed"; }
+
+ private:
+  double accel_;
+  bool turn_;
+};
+
+ReplayMetrics drive(const Catalogue& c, std::size_t episode, AgentMode mode, scene::Agent& agent,
+                    const std::function<void(const ReplayWorld&)>& each = {}) {
+  ReplayParams p;
+  p.world.time_limit_s = 20.0;
+  ReplayWorld w(c, c.episodes.at(episode), mode, scene::PathFamily::ctp, {}, {}, p);
+  while (w.outcome() == sim::Outcome::running) {
+    const scene::Decision d = agent.decide(w.perceive());
+    w.advance(d.accel_mps2, d.turn, d.path, 0.5);
+    if (each) each(w);
+  }
+  return w.metrics();
+}
+
+TEST(Replay, RecordedVehicleArcLengthAndTimeAgree) {
+  const RecordedVehicle r(left_turner(1));
+  for (double t = r.t_begin_s(); t <= r.t_end_s(); t += 0.37) {
+    const RecordedState s = r.at_time(t);
+    EXPECT_NEAR(r.time_at_arc(s.s_m), t, 1e-6);
+    EXPECT_NEAR((r.at_arc(s.s_m).position - s.position).norm(), 0.0, 1e-6);
+  }
+}
+
+TEST(Replay, EveryTrackGetsAMovementOrAReason) {
+  const Catalogue c = make({left_turner(1), interaction::testing::straight_track(kSpec, 6.0, 2),
+                            line_track(3, {1.75, -30.0}, kPi / 2, 1.0, 50, 1, "pedestrian/bicycle")});
+  ASSERT_EQ(c.episodes.size(), 1u);
+  const ReplayEpisode& e = c.episodes[0];
+  EXPECT_EQ(c.tracks[e.track].track.track_id, 1);
+  EXPECT_NEAR(e.start_s_m, -20.0, 0.5);
+  EXPECT_NEAR(e.start_speed_mps, 4.0, 1e-9);
+  ASSERT_TRUE(e.human_time_to_pass_s);
+  EXPECT_GT(*e.human_time_to_pass_s, 20.0 / 4.0);
+  EXPECT_FALSE(c.tracks[1].movement.empty());  // the straight track has its movement
+  ASSERT_EQ(c.unclassified.size(), 1u);
+  EXPECT_EQ(c.tracks[c.unclassified[0].track].track.track_id, 3);
+  EXPECT_NE(c.unclassified[0].reason.find("agent type"), std::string::npos);
+}
+
+TEST(Replay, AMovementWhoseEntryLaneIsDrivenTheOtherWayIsRefused) {
+  // Three vehicles drive south on the ego's northbound entry lane, one left-turner north.
+  std::vector<interaction::Track> wrong;
+  for (int i = 0; i < 3; ++i) wrong.push_back(line_track(10 + i, {1.75, -10.0}, -kPi / 2, 6.0, 60, 1 + 100 * i));
+  wrong.push_back(left_turner(1));
+  const Catalogue all = make(wrong);
+  std::string refused;
+  for (const ReplayMovement& m : all.movements) {
+    if (!m.refused.empty()) refused += m.name + ": " + m.refused + "\n";
+  }
+  EXPECT_NE(refused.find("N>W: recorded traffic drives its entry lane the other way (75 % of 4 tracks there)"), std::string::npos) << refused;
+  EXPECT_EQ(std::count(refused.begin(), refused.end(), '\n'), 1) << refused;  // the other movements stand
+  EXPECT_TRUE(all.episodes.empty());
+  ASSERT_FALSE(all.unclassified.empty());
+  EXPECT_NE(all.unclassified.back().reason.find("refused"), std::string::npos);
+  EXPECT_THROW(make(wrong, "N>W"), InvalidInputError);
+  EXPECT_NO_THROW(make({left_turner(1)}, "N>W"));
+}
+
+TEST(Replay, CollisionsAreClassifiedAsNuPlanDoes) {
+  const Vec2 o{0.0, 0.0};
+  EXPECT_EQ(classify_collision(o, 0.0, 0.01, false, {3.0, 0.0}, 0.0, 0.05), CollisionKind::ego_stopped);
+  EXPECT_EQ(classify_collision(o, 0.0, 5.0, false, {-4.0, 0.5}, 0.1, 0.05), CollisionKind::hit_from_behind);
+  EXPECT_EQ(classify_collision(o, 0.0, 5.0, true, {0.5, 2.0}, kPi / 2, 0.05), CollisionKind::entered_from_side);
+  EXPECT_EQ(classify_collision(o, 0.0, 5.0, false, {0.5, 2.0}, kPi / 2, 0.05), CollisionKind::at_fault);
+  EXPECT_EQ(classify_collision(o, 0.0, 5.0, true, {4.0, 0.3}, kPi, 0.05), CollisionKind::at_fault);
+}
+
+TEST(Replay, DrivingIntoCrossingTrafficIsAtFault) {
+  FixedAgent go(1.5, true);
+  // Where the ego, alone, crosses the southbound lane (local x = -1.75) and when.
+  const Catalogue alone = make({left_turner(1)});
+  double t_cross = -1.0, y_cross = 0.0;
+  drive(alone, 0, AgentMode::log, go, [&](const ReplayWorld& w) {
+    const Vec2 local = w.ego_position() - kSpec.centre;
+    if (t_cross < 0.0 && local.x < -1.75) {
+      t_cross = w.file_time_s();
+      y_cross = local.y;
+    }
+  });
+  ASSERT_GT(t_cross, 0.0);
+  // A southbound vehicle at 8 m/s whose centre is there at that moment.
+  const int frame = static_cast<int>(std::lround((t_cross - 6.0) * 10.0));
+  const Catalogue c = make({left_turner(1), line_track(7, {-1.75, y_cross + 48.0}, -kPi / 2, 8.0, 121, frame)});
+  const ReplayMetrics m = drive(c, episode_of_track(c, 1), AgentMode::log, go);
+  EXPECT_EQ(m.outcome, sim::Outcome::collision);
+  EXPECT_EQ(m.collision, CollisionKind::at_fault);
+  EXPECT_EQ(drive(alone, 0, AgentMode::log, go).outcome, sim::Outcome::goal);
+}
+
+TEST(Replay, ARecordedFollowerRunsIntoAStoppingEgoNotByItsFaultAndAReactiveOneBrakes) {
+  FixedAgent stop(-3.0, false);
+  const Catalogue c = make({left_turner(1), left_turner(2, -50.0)});  // 2 follows 1, 10 m behind
+  const std::size_t e = episode_of_track(c, 1);
+  const ReplayMetrics logged = drive(c, e, AgentMode::log, stop);
+  EXPECT_EQ(logged.outcome, sim::Outcome::collision);
+  EXPECT_NE(logged.collision, CollisionKind::at_fault);
+  EXPECT_NE(logged.collision, CollisionKind::none);
+  double held_back_m = 0.0;
+  bool exact_at_first = true;
+  const ReplayMetrics reactive = drive(c, e, AgentMode::reactive, stop, [&](const ReplayWorld& w) {
+    const ReplayVehicle& v = w.vehicles().at(0);
+    const RecordedState log = v.rec->at_time(w.file_time_s());
+    held_back_m = std::max(held_back_m, log.s_m - v.state.s_m);
+    if (w.time_s() <= 0.5 + 1e-9) exact_at_first = exact_at_first && (log.position - v.state.position).norm() < 1e-9;
+  });
+  EXPECT_NE(reactive.outcome, sim::Outcome::collision);
+  EXPECT_GT(held_back_m, 5.0);
+  EXPECT_TRUE(exact_at_first);
+}
+
+TEST(Replay, AReactiveVehicleWithoutConflictReplaysItsLogExactly) {
+  FixedAgent stop(-3.0, false);
+  // Eastbound on the east exit road, going away from the junction: it never meets the ego.
+  const Catalogue c = make({left_turner(1), line_track(4, {10.0, -1.75}, 0.0, 5.0, 80, 5)});
+  double worst = 0.0;
+  int seen = 0;
+  drive(c, 0, AgentMode::reactive, stop, [&](const ReplayWorld& w) {
+    for (const ReplayVehicle& v : w.vehicles()) {
+      if (!v.present) continue;
+      ++seen;
+      worst = std::max(worst, (v.rec->at_time(w.file_time_s()).position - v.state.position).norm());
+    }
+  });
+  EXPECT_GT(seen, 10);
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Replay, RowsRoundTripThroughCsv) {
+  ReplayRow r;
+  r.episode = 7;
+  r.replay_episode = 3;
+  r.planner = "ours";
+  r.kind = "pomdp";
+  r.seed = 42;
+  r.movement = "S>E";
+  r.file = "vehicle_tracks_000.csv";
+  r.track_id = 12;
+  r.agents = "reactive";
+  r.start_speed_mps = 5.25;
+  r.human_time_to_pass_s = 9.5;
+  r.metrics.outcome = sim::Outcome::collision;
+  r.metrics.collision = CollisionKind::hit_from_behind;
+  r.metrics.min_distance_m = 0.0;
+  r.metrics.progress = 0.5;
+  r.comfortable = false;
+  r.comfort_violation = "lon_jerk";
+  r.decisions = 20;
+  const std::string line = to_csv(r);
+  const ReplayRow back = parse_replay_row(line, "episodes.csv", 2);
+  EXPECT_EQ(to_csv(back), line);
+  EXPECT_EQ(back.metrics.collision, CollisionKind::hit_from_behind);
+  EXPECT_FALSE(back.metrics.time_to_pass_s);
+  EXPECT_THROW(parse_replay_row("1,2,3", "episodes.csv", 5), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace ctp::replay
