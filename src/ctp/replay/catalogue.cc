@@ -123,14 +123,16 @@ void classify(const Catalogue& c, TrackInfo& t, const maps::JunctionParams& jp) 
     const auto p = interaction::find_passage(t.track, j, jp);
     if (!p) continue;
     const maps::Movement m = maps::make_movement(j, p->approach, p->exit, jp);
+    t.passages.push_back({j.index, m.name, p->approach, p->exit, m.kind, 1e-3 * static_cast<double>(t.track.samples[p->exit_sample].timestamp_ms)});
+    if (!t.movement.empty()) continue;
     t.movement = m.name;
     t.kind = m.kind;
     t.junction = j.index;
     t.approach = p->approach;
     t.exit = p->exit;
-    t.exit_time_s = 1e-3 * static_cast<double>(t.track.samples[p->exit_sample].timestamp_ms);
-    return;
+    t.exit_time_s = t.passages.back().exit_time_s;
   }
+  if (!t.movement.empty()) return;
   std::set<int> area;
   for (const maps::Junction& j : c.junctions) area.insert(j.area.begin(), j.area.end());
   bool inside = false;
@@ -159,7 +161,7 @@ std::optional<ReplayEpisode> episode_of(const Catalogue& c, std::size_t k, std::
     }
   }
   if (start == samples.size() || s_of(start) > 0.0 || (start == 0 && s_of(0) > -params.start_distance_m + 1.0)) {
-    reason = fmt::format("left turn {}, recorded from only {:.1f} m before its stop line (the ego starts {:.0f} m before)", t.movement,
+    reason = fmt::format("left turn {}, recorded from only {:.1f} m before its stop line (the ego starts {:.0f} m before)", c.movements[mi].name,
                          -s_of(0), params.start_distance_m);
     return std::nullopt;
   }
@@ -179,6 +181,28 @@ std::optional<ReplayEpisode> episode_of(const Catalogue& c, std::size_t k, std::
   return e;
 }
 
+/// The episode of left-turner `k` on `movement`, or its reason in unclassified.
+void add_episode(Catalogue& c, std::size_t k, const std::string& movement, const ReplayParams& params) {
+  bool found = false;
+  for (std::size_t mi = 0; mi < c.movements.size(); ++mi) {
+    const ReplayMovement& m = c.movements[mi];
+    if (m.turn.movement.name != movement) continue;
+    found = true;
+    if (!m.refused.empty()) {
+      c.unclassified.push_back({k, "left turn " + movement + ", a movement refused: " + m.refused});
+      continue;
+    }
+    std::string reason;
+    if (auto e = episode_of(c, k, mi, params, reason)) {
+      e->index = c.episodes.size();
+      c.episodes.push_back(*e);
+    } else {
+      c.unclassified.push_back({k, reason});
+    }
+  }
+  if (!found) c.unclassified.push_back({k, "left turn " + movement + ", a movement not replayed (not asked for)"});
+}
+
 void list_episodes(Catalogue& c, const ReplayParams& params) {
   for (std::size_t k = 0; k < c.tracks.size(); ++k) {
     const TrackInfo& t = c.tracks[k];
@@ -186,25 +210,9 @@ void list_episodes(Catalogue& c, const ReplayParams& params) {
       c.unclassified.push_back({k, t.reason});
       continue;
     }
-    if (t.kind != maps::TurnKind::kLeft) continue;
-    bool found = false;
-    for (std::size_t mi = 0; mi < c.movements.size(); ++mi) {
-      const ReplayMovement& m = c.movements[mi];
-      if (m.turn.movement.name != t.movement) continue;
-      found = true;
-      if (!m.refused.empty()) {
-        c.unclassified.push_back({k, "left turn " + t.movement + ", a movement refused: " + m.refused});
-        continue;
-      }
-      std::string reason;
-      if (auto e = episode_of(c, k, mi, params, reason)) {
-        e->index = c.episodes.size();
-        c.episodes.push_back(*e);
-      } else {
-        c.unclassified.push_back({k, reason});
-      }
+    for (const JunctionPassage& p : t.passages) {
+      if (p.kind == maps::TurnKind::kLeft) add_episode(c, k, p.movement, params);
     }
-    if (!found) c.unclassified.push_back({k, "left turn " + t.movement + ", a movement not replayed (not asked for, or not a left-turn movement of the map's finder)"});
   }
 }
 
@@ -236,7 +244,7 @@ Catalogue catalogue(maps::LaneletMap map, std::vector<interaction::Track> tracks
     }
     c.tracks_of_file[it->second].push_back(c.tracks.size());
     RecordedVehicle rec(t);
-    c.tracks.push_back({it->second, std::move(t), std::move(rec), "", maps::TurnKind::kStraight, -1, -1, -1, 0.0, ""});
+    c.tracks.push_back({it->second, std::move(t), std::move(rec), "", maps::TurnKind::kStraight, -1, -1, -1, 0.0, "", {}});
     classify(c, c.tracks.back(), jp);
   }
   list_episodes(c, params);

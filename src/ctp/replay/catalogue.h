@@ -61,7 +61,17 @@ struct ReplayMovement {
   std::vector<std::optional<intersection::Arm>> arm_of_approach;
 };
 
-/// One recorded track and what it did at the junction.
+/// Where a track passed through one junction.
+struct JunctionPassage {
+  int junction = -1;          ///< Junction::index
+  std::string movement;       ///< its name there
+  int approach = -1;          ///< junction approach and exit
+  int exit = -1;
+  maps::TurnKind kind = maps::TurnKind::kStraight;
+  double exit_time_s = 0.0;   ///< file clock: when it crossed its exit gate
+};
+
+/// One recorded track and what it did at the junctions (the first one it passed names its movement).
 struct TrackInfo {
   std::size_t file = 0;
   interaction::Track track;
@@ -73,6 +83,7 @@ struct TrackInfo {
   int exit = -1;
   double exit_time_s = 0.0;   ///< when it crossed its exit gate
   std::string reason;         ///< why it has no movement
+  std::vector<JunctionPassage> passages;  ///< every junction it passed through
 };
 
 /// One episode before a planner is chosen: the replaced driver and where the ego starts.

@@ -78,14 +78,16 @@ ReplayWorld::ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode m
     ReplayVehicle v;
     v.id = static_cast<int>(t.track.track_id);
     v.rec = &t.rec;
-    if (t.junction == m_->turn.junction && t.approach >= 0 && static_cast<std::size_t>(t.approach) < m_->arm_of_approach.size()) {
-      v.arm = m_->arm_of_approach[static_cast<std::size_t>(t.approach)];
+    // Its passage through the ego's junction says its arm and where it went.
+    for (const JunctionPassage& p : t.passages) {
+      if (p.junction != m_->turn.junction || p.approach < 0 || static_cast<std::size_t>(p.approach) >= m_->arm_of_approach.size()) continue;
+      v.arm = m_->arm_of_approach[static_cast<std::size_t>(p.approach)];
+      if (p.kind == maps::TurnKind::kLeft) v.intention = intersection::Intention::left;
+      if (p.kind == maps::TurnKind::kStraight) v.intention = intersection::Intention::straight;
+      if (p.kind == maps::TurnKind::kRight) v.intention = intersection::Intention::right;
+      v.exit_time_s = p.exit_time_s;
     }
-    if (t.kind == maps::TurnKind::kLeft) v.intention = intersection::Intention::left;
-    if (t.kind == maps::TurnKind::kStraight) v.intention = intersection::Intention::straight;
-    if (t.kind == maps::TurnKind::kRight) v.intention = intersection::Intention::right;
     if (v.arm && (*v.arm == m_->site.ego_arm || !v.intention || !x_.has_route(*v.arm, *v.intention))) v.arm.reset();
-    v.exit_time_s = t.exit_time_s;
     v.tau_s = t0_s_;
     v.present = t.rec.present_at(t0_s_);
     v.state = t.rec.at_time(t0_s_);
