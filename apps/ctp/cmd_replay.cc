@@ -38,9 +38,10 @@ struct TrafficReplayOptions {
   bool quiet = false;
 };
 
-replay::ReplaySpec make_spec(const TrafficReplayOptions& o, const replay::Catalogue& c) {
+/// The planners and their shared parameters (checked before the recording is read: a bad name is
+/// the one line printed).
+replay::ReplaySpec planners_spec(const TrafficReplayOptions& o) {
   replay::ReplaySpec spec;
-  spec.catalogue = &c;
   spec.agents = o.agents;
   spec.seed = o.seed;
   spec.params.start_distance_m = o.start_distance_m;
@@ -54,6 +55,7 @@ replay::ReplaySpec make_spec(const TrafficReplayOptions& o, const replay::Catalo
     spec.base.budget = {o.iterations, 0.0};
   }
   spec.base.world = spec.params.world;
+  spec.params.validate();
   return spec;
 }
 
@@ -110,17 +112,15 @@ std::function<void(std::size_t, std::size_t, double)> progress_printer() {
 }
 
 int run_traffic_replay(const TrafficReplayOptions& o) {
+  replay::ReplaySpec spec = planners_spec(o);
+  if (!o.episode && o.out.empty()) throw InvalidInputError("--out: required (except with --episode)");
   std::vector<std::filesystem::path> tracks(o.tracks.begin(), o.tracks.end());
-  replay::ReplayParams params;
-  params.start_distance_m = o.start_distance_m;
-  params.world.time_limit_s = o.time_limit_s;
-  const replay::Catalogue c = replay::catalogue(o.map, tracks, o.movement, params);
+  const replay::Catalogue c = replay::catalogue(o.map, tracks, o.movement, spec.params);
+  spec.catalogue = &c;
+  if (o.episode) return run_one_episode(o, spec);
   for (const replay::ReplayMovement& m : c.movements) {
     if (!m.refused.empty()) std::cerr << fmt::format("movement {} refused: {}\n", m.name, m.refused);
   }
-  const replay::ReplaySpec spec = make_spec(o, c);
-  if (o.episode) return run_one_episode(o, spec);
-  if (o.out.empty()) throw InvalidInputError("--out: required (except with --episode)");
   replay::ReplayRunOptions ro;
   ro.out_dir = o.out;
   ro.jobs = o.jobs;
