@@ -5,8 +5,8 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/viewer.html ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "Embedding the replay viewer")
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
-add_executable(ctp main.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_intentions.cc cmd_sweep.cc cmd_params.cc)
-target_link_libraries(ctp PRIVATE ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+add_executable(ctp main.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_intentions.cc cmd_sweep.cc cmd_params.cc cmd_replay.cc)
+target_link_libraries(ctp PRIVATE ctp_replay ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 ctp_set_warnings(ctp)
 set_target_properties(ctp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
@@ -56,4 +56,11 @@ if(CTP_BUILD_TESTS AND NOT CTP_SANITIZE)
            COMMAND ${CTP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fault_injection.py $<TARGET_FILE:ctp> --kills 30
                    --work ${CMAKE_CURRENT_BINARY_DIR}/fault_injection)
   set_tests_properties(FaultInjection.KillsAndFullDisk PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
+if(CTP_BUILD_TESTS)
+  # ctp replay (recorded traffic); cli_replay_test.cc is the replay.html viewer's.
+  ctp_test(ctp_cli_traffic_replay_test SOURCES cli_traffic_replay_test.cc DEPS ctp_interaction_testing)
+  target_compile_definitions(ctp_cli_traffic_replay_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
+  add_dependencies(ctp_cli_traffic_replay_test ctp)
 endif()

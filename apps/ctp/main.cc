@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
       {"intentions", "The planner's intention filter on recorded drivers: accuracy, log loss, calibration against baselines",
        ctp::app::register_intentions},
       {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", ctp::app::register_sweep},
-      {"merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)", ctp::app::register_merge},
+      {"merge", "Join the outputs of sweep or replay shards (ctp sweep/replay --shard I/N)", ctp::app::register_merge},
+      {"replay", "Planners in place of recorded drivers among recorded INTERACTION traffic (docs/replay.md)", ctp::app::register_traffic_replay},
       {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
        ctp::app::register_params},
   };
