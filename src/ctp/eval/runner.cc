@@ -14,6 +14,7 @@
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
 #include "ctp/common/params_json.h"
+#include "ctp/eval/paired.h"
 #include "ctp/eval/scenario.h"
 #include "ctp/pomdp/arena_allocator.h"
 
@@ -175,14 +176,16 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
 std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected) {
   const std::vector<EpisodeRow> rows = read_episodes((fs::path(dir) / "episodes.csv").string());
   const std::vector<PlannerSummary> s = summarize(rows);
+  const std::vector<Twin> twins = twins_in(dir);
+  const std::vector<PairedComparison> paired = compare_paired(rows, twins);
   {
     std::ofstream f(fs::path(dir) / "summary.csv");
-    f << summary_csv(s);
+    f << summary_csv(s, twins.empty() ? nullptr : &paired);
     if (!f) throw cannot_write(dir + "/summary.csv");
   }
   {
     std::ofstream f(fs::path(dir) / "summary.md");
-    f << summary_markdown(s, title, expected) << breakdown_markdown(rows, s);
+    f << summary_markdown(s, title, expected) << breakdown_markdown(rows, s) << paired_markdown(rows, twins);
     if (!f) throw cannot_write(dir + "/summary.md");
   }
   return s;

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "ctp/common/stats.h"
+#include "ctp/eval/paired.h"
 
 namespace ctp::eval {
 
@@ -150,7 +151,7 @@ std::string num_or_empty(const std::optional<double>& v, int digits) {
 }
 }  // namespace
 
-std::string summary_csv(const std::vector<PlannerSummary>& ss) {
+std::string summary_csv(const std::vector<PlannerSummary>& ss, const std::vector<PairedComparison>* paired) {
   std::string out =
       "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
       "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"
@@ -159,6 +160,7 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
   for (const auto& [rule, name] : scene::kOverrideNames) {
     if (rule != scene::Override::none) out += fmt::format(",overrides_{}", name);
   }
+  if (paired) out += fmt::format(",{}", paired_csv_header());
   out += "\n";
   for (const PlannerSummary& s : ss) {
     out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},", s.planner,
@@ -179,6 +181,7 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
                        s.planning_p99_ms);
     out += fmt::format(",{}", s.decisions);
     for (std::size_t k = 1; k < s.overrides.size(); ++k) out += fmt::format(",{}", s.overrides[k]);
+    if (paired) out += fmt::format(",{}", paired_csv_cells(s.planner, *paired));
     out += "\n";
   }
   return out;

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "ctp/common/stats.h"
+#include "ctp/figures/paired_figure.h"
 #include "ctp/intersection/intersection.h"
 #include "ctp/viz/chart.h"
 
@@ -100,7 +101,9 @@ void write_sweep_figures(const std::vector<eval::EpisodeRow>& rows, const std::v
 
 void write_sweep_figures(const std::string& dir) {
   const std::vector<eval::EpisodeRow> rows = eval::read_episodes((std::filesystem::path(dir) / "episodes.csv").string());
-  if (!rows.empty()) write_sweep_figures(rows, eval::summarize(rows), dir);
+  if (rows.empty()) return;
+  write_sweep_figures(rows, eval::summarize(rows), dir);
+  write_paired_figures(rows, eval::twins_in(dir), dir);
 }
 
 }  // namespace ctp::figures
