@@ -121,6 +121,8 @@ Runner register_analyze_ctp(CLI::App& app);
 Runner register_sweep(CLI::App& app);
 /// `ctp merge`: joins the outputs of sweep shards (cmd_sweep.cc).
 Runner register_merge(CLI::App& app);
+/// `ctp paper-figures`: the paper's Fig. 7 and 8 under its assumptions and ours (cmd_paper_figures.cc).
+Runner register_paper_figures(CLI::App& app);
 /// `ctp params`: the reference of every file parameter, from their declarations (cmd_params.cc).
 Runner register_params(CLI::App& app);
 /// The reference tables `ctp params` prints, in Markdown (docs/scenarios.md holds them).

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
       {"analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)", ctp::app::register_analyze_ctp},
       {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", ctp::app::register_sweep},
       {"merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)", ctp::app::register_merge},
+      {"paper-figures", "The paper's Fig. 7 and 8 (marching ratio, speed), CTP and baseline paths, under its assumptions and ours",
+       ctp::app::register_paper_figures},
       {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
        ctp::app::register_params},
   };

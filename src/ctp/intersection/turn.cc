@@ -39,6 +39,13 @@ std::pair<double, double> line_meet(Vec2 p, double a, Vec2 q, double b) {
 
 }  // namespace
 
+std::vector<double> PathParams::candidate_ratios() const {
+  if (!road_geometry_path || (!ratios.empty() && ratios.front() <= 0.0)) return ratios;
+  std::vector<double> out(ratios.size() + 1, 0.0);  // not insert: GCC 12's -Wnull-dereference
+  std::copy(ratios.begin(), ratios.end(), out.begin() + 1);
+  return out;
+}
+
 void PathParams::check_relations(const std::string& where) const {
   for (std::size_t i = 1; i < ratios.size(); ++i) {
     if (!(ratios[i] > ratios[i - 1])) {
@@ -178,8 +185,9 @@ TurnPaths build_turn_paths(const TurnSpec& turn, const PathParams& params) {
     return Built{b.line(std::max(rest, 0.0)).build(), radius, transition};
   };
 
-  for (std::size_t i = 0; i < params.ratios.size(); ++i) {
-    const double c = params.ratios[i];
+  const std::vector<double> ratios = params.candidate_ratios();
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    const double c = ratios[i];
     Ctp ctp;
     ctp.index = static_cast<int>(i) + 1;
     ctp.ratio = c;

@@ -37,6 +37,14 @@ struct PathParams {
   /// yaw acceleration and jerk bounds). 0 (the default, and the paper's): line, arc, line;
   /// profile comfort sets 3 m.
   double transition_m = 0.0;
+  /// The road-geometry quarter circle (ratio 0, the baseline path) among the candidates: when the
+  /// ratios do not start at 0, a CTP at the start of the turn is put before them (`ctp1`; the
+  /// others are numbered after it). Off (the default, and the paper's): the ratios alone; profile
+  /// comfort turns it on (docs/planner.md, "Candidate paths").
+  bool road_geometry_path = false;
+
+  /// The ratios the candidates are built from: `ratios`, with 0 first when road_geometry_path.
+  std::vector<double> candidate_ratios() const;
 
   template <typename V>
   void describe(V& v) {
@@ -51,6 +59,8 @@ struct PathParams {
     v.field(transition_m, {.name = "transition_m", .unit = "m",
                            .doc = "clothoid transitions of this length (at most a third of a turn's tangent length) into and out of each arc of the ego's paths (0: the paper's line, arc, line)",
                            .range = params::between(0.0, 20.0)});
+    v.field(road_geometry_path, {.name = "road_geometry_path",
+                                 .doc = "put the road-geometry quarter circle (ratio 0, the baseline path) first among the candidates when the ratios do not start at 0"});
   }
   /// Ratios strictly increasing.
   void check_relations(const std::string& where) const;

@@ -153,6 +153,27 @@ TEST(TurnPaths, ACtpAtTheStartOfTheTurnGivesTheBaselinePath) {
   }
 }
 
+TEST(TurnPaths, TheRoadGeometryPathComesFirstAndLeavesTheOtherCandidatesAsTheyWere) {
+  PathParams p;
+  const TurnPaths plain = build_turn_paths(square_turn(), p);
+  p.road_geometry_path = true;
+  const TurnPaths with = build_turn_paths(square_turn(), p);
+  ASSERT_EQ(with.candidates.size(), plain.candidates.size() + 1);
+  EXPECT_EQ(with.ctps[0].index, 1);
+  EXPECT_DOUBLE_EQ(with.ctps[0].ratio, 0.0);
+  EXPECT_NEAR(with.candidates[0].length_m(), with.baseline.length_m(), 1e-9);
+  EXPECT_NEAR(with.ctps[0].radius_m, with.baseline_radius_m, 1e-9);
+  for (std::size_t i = 0; i < plain.candidates.size(); ++i) {
+    EXPECT_EQ(with.ctps[i + 1].index, plain.ctps[i].index + 1);
+    EXPECT_DOUBLE_EQ(with.ctps[i + 1].ratio, plain.ctps[i].ratio);
+    EXPECT_NEAR(with.candidates[i + 1].length_m(), plain.candidates[i].length_m(), 1e-12);
+  }
+  // Ratios that already start at 0 hold the road-geometry path: nothing is added.
+  p.ratios = {0.0, 0.4};
+  EXPECT_EQ(p.candidate_ratios(), p.ratios);
+  EXPECT_EQ(build_turn_paths(square_turn(), p).candidates.size(), 2U);
+}
+
 TEST(TurnPaths, RadiusBelowMinimumIsAnError) {
   PathParams p;
   p.ratios = {0.2, 0.9};  // (1 - 0.9) * 12.75 = 1.275 m

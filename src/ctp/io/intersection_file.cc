@@ -100,6 +100,7 @@ std::string to_yaml(const intersection::Intersection& x) {
   out << YAML::Key << "min_turn_radius_m" << YAML::Value << s.paths.min_turn_radius_m;
   out << YAML::Key << "goal_beyond_exit_m" << YAML::Value << s.paths.goal_beyond_exit_m;
   out << YAML::Key << "conflict_distance_m" << YAML::Value << s.paths.conflict_distance_m;
+  if (s.paths.road_geometry_path) out << YAML::Key << "road_geometry_path" << YAML::Value << true;
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -67,9 +67,10 @@ std::string expand_variables(const std::string& text, const std::string& where) 
   return out;
 }
 
-// intersection: {map: FILE.osm, movement: S>E}: a left-turn movement of a Lanelet2 map.
+// intersection: {map: FILE.osm, movement: S>E, paths: {...}}: a left-turn movement of a Lanelet2
+// map, with the path parameters of an intersection file's `paths:` section.
 intersection::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir) {
-  x.expect_map({"map", "movement", "route_beyond_m"});
+  x.expect_map({"map", "movement", "route_beyond_m", "paths"});
   const YamlValue m = x.at("map");
   std::filesystem::path f = expand_variables(m.as_string(), m.where());
   if (f.is_relative()) f = std::filesystem::path(base_dir) / f;
@@ -89,6 +90,7 @@ intersection::IntersectionSpec parse_map_intersection(const YamlValue& x, const 
   spec.name = f.filename().string() + " " + ms.movement;
   spec.ego_approach = ms.ego_arm;
   spec.site = ms.site;
+  if (auto p = x.find("paths")) spec.paths = parse_path_params(*p, spec.paths);
   return spec;
 }
 

@@ -39,6 +39,7 @@ void apply_profile(Profile profile, PlannerParams& planner, intersection::PathPa
       s.keep_options_brake_mps2 = 2.0;
       s.clear_region = true;
       paths.transition_m = 3.0;
+      paths.road_geometry_path = true;
       break;
     case Profile::paper: {
       planner.model = paper_model(planner.model);
@@ -48,6 +49,7 @@ void apply_profile(Profile profile, PlannerParams& planner, intersection::PathPa
       s.keep_options_brake_mps2 = d.keep_options_brake_mps2;
       s.clear_region = d.clear_region;
       paths.transition_m = intersection::PathParams{}.transition_m;
+      paths.road_geometry_path = intersection::PathParams{}.road_geometry_path;
       break;
     }
   }
