@@ -314,6 +314,20 @@ TEST(CliSimulate, TheComfortProfileIsOneFlag) {
   EXPECT_EQ(run("simulate " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/no_traffic.yaml --profile gentle --out " + dir.string()).status, 2);
 }
 
+// Fig. 7 and 8: both planners under each set of assumptions, one figure and its table (a small
+// budget: the command's output, not its figures, is checked here).
+TEST(CliPaperFigures, WritesTheFigureAndTheTableOfGains) {
+  const auto dir = temp_dir("paper_figures");
+  const Result r = run("paper-figures " + std::string(CTP_SOURCE_DIR) + "/data/scenarios/going_straight.yaml --iterations 50 --seeds 1 --out " +
+                       dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "fig7_8.png"));
+  const std::string md = read(dir / "paper_figures.md");
+  for (const char* a : {"| paper (", "| paper_curve (", "| ours ("}) EXPECT_NE(md.find(a), std::string::npos) << a << "\n" << md;
+  EXPECT_NE(md.find("What each assumption is worth"), std::string::npos) << md;
+  EXPECT_EQ(run("paper-figures --seeds 0 --out " + dir.string()).status, 2);
+}
+
 // A sweep's episode seeds use 63 bits (episodes.csv); a scenario file takes any of them back.
 TEST(CliSimulate, TakesBackA63BitEpisodeSeed) {
   const auto dir = temp_dir("simulate_seed");

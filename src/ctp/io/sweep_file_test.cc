@@ -375,6 +375,33 @@ TEST(ShippedSweeps, TheStopLineCtpSweepDrawsFullsScenariosWithAFourthCtp) {
   });
 }
 
+TEST(ShippedSweeps, TheRoadGeometryPathSweepsArePaperAndMapsWithTheQuarterCircleFirst) {
+  // paper_stop_line_ctp.yaml and maps_stop_line_ctp.yaml: `paper`'s and `maps`' scenarios, ours
+  // with the road-geometry path (ratio 0) before the three CTPs, the baseline path unchanged.
+  const auto candidates = [](const EpisodeSpec& e) { return e.scenario_def.intersection.paths.candidate_ratios(); };
+  const SweepSpec paper = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/paper.yaml");
+  const SweepSpec road = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/paper_stop_line_ctp.yaml");
+  EXPECT_EQ(road.planners[1].paths, scene::PathFamily::baseline);
+  expect_same_scenarios(paper, road, [&](const EpisodeSpec& a, const EpisodeSpec& b) {
+    EXPECT_EQ(candidates(b), (std::vector<double>{0.0, 0.2, 0.4, 0.6}));
+    EXPECT_EQ(candidates(a), (std::vector<double>{0.2, 0.4, 0.6}));
+  });
+  fs::path data = fs::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') data = d;
+  if (!fs::exists(data / "interaction_trajgen" / "maps" / "DR_USA_Intersection_MA.osm")) {
+    GTEST_SKIP() << "DR_USA_Intersection_MA.osm not found under " << data.string()
+                 << "/interaction_trajgen/maps (set CTP_DATA_DIR): data/sweeps/maps_stop_line_ctp.yaml is not checked";
+  }
+  const SweepSpec maps = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps.yaml");
+  const SweepSpec maps_road = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps_stop_line_ctp.yaml");
+  expect_same_scenarios(maps, maps_road, [&](const EpisodeSpec& a, const EpisodeSpec& b) {
+    const std::vector<double> ra = candidates(a), rb = candidates(b);
+    ASSERT_EQ(rb.size(), ra.size() + 1);
+    EXPECT_EQ(rb.front(), 0.0);
+    EXPECT_EQ(std::vector<double>(rb.begin() + 1, rb.end()), ra);
+  });
+}
+
 TEST(ShippedSweeps, TheForesightSweepDrawsFullsScenariosForOraclesOfLimitedForesight) {
   // full_foresight.yaml: ours, oracles told the intentions from 0, 10, 20 and 30 m before the stop
   // line, and the oracle (the regret reference), on `full`'s scenarios and intersection.
