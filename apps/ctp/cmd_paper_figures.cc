@@ -61,10 +61,10 @@ void add_panels(const Assumptions& a, const Run& ours, const Run& base, viz::Fig
   viz::Panel march{"marching ratio, " + a.name, std::nullopt, std::nullopt, {}, {}};
   viz::Panel speed{"speed m/s, " + a.name, 0.0, std::nullopt, {}, {}};
   const Run* runs[] = {&base, &ours};
-  const char* names[] = {"baseline path", "CTP paths"};
+  const char* names[] = {"baseline", "CTP"};
   for (int k = 0; k < 2; ++k) {
-    viz::Series m{fmt::format("{} ({})", names[k], runs[k]->ttp_s ? fmt::format("passes at {:.2f} s", *runs[k]->ttp_s) : "does not pass"),
-                  {}, {}, viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 2.0}};
+    viz::Series m{fmt::format("{}, {}", names[k], runs[k]->ttp_s ? fmt::format("{:.2f} s", *runs[k]->ttp_s) : "no pass"), {}, {},
+                  viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 2.0}};
     viz::Series v{names[k], {}, {}, viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 2.0}};
     for (const sim::StepRecord& st : runs[k]->result.steps) {
       m.x.push_back(st.t_s);
