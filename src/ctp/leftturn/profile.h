@@ -6,7 +6,8 @@
 /// transitions into and out of the arcs, a speed envelope that bounds yaw rate and yaw
 /// acceleration, emergency braking kept for when no comfortable action is safe, and a shield that
 /// also checks observed accelerations and vehicles moving off, keeps the option to yield and clears
-/// a region it is inside (docs/planner.md; its figures and what it still misses: docs/results.md).
+/// a region it is inside, and the road-geometry quarter circle among the candidate paths
+/// (docs/planner.md; its figures and what it still misses: docs/results.md).
 /// Fields given beside a profile override it.
 
 #include "ctp/common/enum_names.h"
