@@ -129,6 +129,8 @@ Runner register_merge(CLI::App& app);
 Runner register_traffic_replay(CLI::App& app);
 /// "I/N" of --shard: shard I of N; throws InvalidInputError (cmd_sweep.cc).
 std::pair<std::size_t, std::size_t> parse_shard(const std::string& text);
+/// `ctp paper-figures`: the paper's Fig. 7 and 8 under its assumptions and ours (cmd_paper_figures.cc).
+Runner register_paper_figures(CLI::App& app);
 /// `ctp params`: the reference of every file parameter, from their declarations (cmd_params.cc).
 Runner register_params(CLI::App& app);
 /// The reference tables `ctp params` prints, in Markdown (docs/scenarios.md holds them).

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
        ctp::app::register_intentions},
       {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", ctp::app::register_sweep},
       {"merge", "Join the outputs of sweep or replay shards (ctp sweep/replay --shard I/N)", ctp::app::register_merge},
+      {"paper-figures", "The paper's Fig. 7 and 8 (marching ratio, speed), CTP and baseline paths, under its assumptions and ours",
+       ctp::app::register_paper_figures},
       {"replay", "Planners in place of recorded drivers among recorded INTERACTION traffic (docs/replay.md)", ctp::app::register_traffic_replay},
       {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
        ctp::app::register_params},

@@ -15,6 +15,7 @@
 #include "ctp/common/safe_file.h"
 #include "ctp/common/text_file.h"
 #include "ctp/common/params_json.h"
+#include "ctp/eval/paired.h"
 #include "ctp/eval/scenario.h"
 #include "ctp/pomdp/arena_allocator.h"
 
@@ -197,8 +198,11 @@ RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
 std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::string& title, std::size_t expected) {
   const std::vector<EpisodeRow> rows = read_episodes((fs::path(dir) / "episodes.csv").string());
   const std::vector<PlannerSummary> s = summarize(rows);
-  write_file_atomic(fs::path(dir) / "summary.csv", summary_csv(s));
-  write_file_atomic(fs::path(dir) / "summary.md", summary_markdown(s, title, expected) + breakdown_markdown(rows, s));
+  const std::vector<Twin> twins = twins_in(dir);
+  const std::vector<PairedComparison> paired = compare_paired(rows, twins);
+  write_file_atomic(fs::path(dir) / "summary.csv", summary_csv(s, twins.empty() ? nullptr : &paired));
+  write_file_atomic(fs::path(dir) / "summary.md",
+                    summary_markdown(s, title, expected) + breakdown_markdown(rows, s) + paired_markdown(rows, twins));
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "ctp/common/stats.h"
+#include "ctp/eval/paired.h"
 
 namespace ctp::eval {
 
@@ -155,7 +156,7 @@ std::string num_or_empty(const std::optional<double>& v, int digits) {
 }
 }  // namespace
 
-std::string summary_csv(const std::vector<PlannerSummary>& ss) {
+std::string summary_csv(const std::vector<PlannerSummary>& ss, const std::vector<PairedComparison>* paired) {
   std::string out =
       "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
       "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"
@@ -164,7 +165,9 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
   for (const auto& [rule, name] : scene::kOverrideNames) {
     if (rule != scene::Override::none) out += fmt::format(",overrides_{}", name);
   }
-  out += ",collisions_avoidable,collisions_unavoidable,too_close_avoidable,too_close_unavoidable\n";
+  out += ",collisions_avoidable,collisions_unavoidable,too_close_avoidable,too_close_unavoidable";
+  if (paired) out += fmt::format(",{}", paired_csv_header());
+  out += "\n";
   for (const PlannerSummary& s : ss) {
     out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},", s.planner,
                        s.kind, s.oracle ? 1 : 0, s.episodes, s.goal.rate, s.goal.ci.lo, s.goal.ci.hi, s.collision.rate,
@@ -184,7 +187,9 @@ std::string summary_csv(const std::vector<PlannerSummary>& ss) {
                        s.planning_p99_ms);
     out += fmt::format(",{}", s.decisions);
     for (std::size_t k = 1; k < s.overrides.size(); ++k) out += fmt::format(",{}", s.overrides[k]);
-    out += fmt::format(",{},{},{},{}\n", s.collisions_avoidable, s.collisions_unavoidable, s.too_close_avoidable, s.too_close_unavoidable);
+    out += fmt::format(",{},{},{},{}", s.collisions_avoidable, s.collisions_unavoidable, s.too_close_avoidable, s.too_close_unavoidable);
+    if (paired) out += fmt::format(",{}", paired_csv_cells(s.planner, *paired));
+    out += "\n";
   }
   return out;
 }
