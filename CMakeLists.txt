@@ -30,6 +30,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry's R-tree (maps/junctions.cc)
 
 if(CTP_BUILD_TESTS)
   enable_testing()

@@ -136,7 +136,7 @@ Runner register_pool(CLI::App& app) {
   return [files]() -> int {
     std::vector<std::pair<std::string, std::string>> docs;
     for (const std::string& f : *files) {
-      docs.emplace_back(f, read_text_file(f, "a ctp solve --json report"));
+      docs.emplace_back(f, read_text_file(f, "a ctp solve --json report", kMaxJsonBytes));
     }
     const problems::PooledReturns p = problems::pool_reports(docs);
     for (const auto& part : p.parts) fmt::print("{}: {} runs, mean discounted return {:.3f}\n", part.name, part.runs, part.mean_discounted_return);

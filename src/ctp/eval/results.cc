@@ -188,7 +188,7 @@ EpisodeRow parse_episode_row(const std::string& line, const std::string& file, s
 }
 
 std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {
-  std::string text = read_text_file(path, "an episodes.csv file");
+  std::string text = read_text_file(path, "an episodes.csv file", kMaxEpisodesCsvBytes);
   bool cut = false;
   if (!text.empty() && text.back() != '\n') {
     const auto nl = text.rfind('\n');

@@ -96,7 +96,7 @@ void check_fingerprint(const SweepSpec& sweep, const fs::path& dir) {
   const fs::path f = dir / "sweep.json";
   const std::string mine = sweep_fingerprint(sweep);
   if (fs::exists(f)) {
-    if (read_text_file(f, "the sweep's description") != mine) {
+    if (read_text_file(f, "the sweep's description", kMaxJsonBytes) != mine) {
       throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
                               "budget or parameters differ); use another --out");
     }
@@ -200,7 +200,7 @@ MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::s
     // Shards of one sweep share its resolved description; shards of different sweeps (another
     // seed, planners or budget) would pair episodes that did not meet the same world.
     if (const fs::path f = fs::path(d) / "sweep.json"; fs::exists(f)) {
-      std::string text = read_text_file(f, "the shard's sweep description");
+      std::string text = read_text_file(f, "the shard's sweep description", kMaxJsonBytes);
       if (fingerprint_file.empty()) {
         fingerprint = std::move(text);
         fingerprint_file = f;

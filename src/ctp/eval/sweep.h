@@ -105,6 +105,10 @@ struct ScenarioSpace {
   }
 };
 
+/// The most episodes one sweep may hold (docs/evaluation.md, "Limits"): scenarios (the grid's
+/// product, or draws) times planners, counted without wrapping.
+inline constexpr std::size_t kMaxEpisodes = 10000000;
+
 enum class SweepMode { grid, random };
 inline constexpr NamedValue<SweepMode> kSweepModeNames[] = {{SweepMode::grid, "grid"}, {SweepMode::random, "random"}};
 constexpr std::span<const NamedValue<SweepMode>> enum_names(SweepMode) { return kSweepModeNames; }

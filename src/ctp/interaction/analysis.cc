@@ -18,10 +18,11 @@ void AnalysisParams::validate() const {
   auto check = [](bool ok, const std::string& field, const std::string& expected, const std::string& got) {
     if (!ok) throw InvalidInputError("analysis." + field + ": expected " + expected + ", got " + got);
   };
-  check(k >= 1, "k", "an integer >= 1", std::to_string(k));
+  check(k >= 1 && k <= 20, "k", "an integer from 1 to 20", std::to_string(k));
   check(k_max >= k && k_max <= 20, "k_max", "an integer from k to 20", std::to_string(k_max));
-  check(restarts >= 1, "restarts", "an integer >= 1", std::to_string(restarts));
-  check(bootstrap_samples >= 0, "bootstrap_samples", "an integer >= 0", std::to_string(bootstrap_samples));
+  check(restarts >= 1 && restarts <= kMaxRestarts, "restarts", "an integer from 1 to " + std::to_string(kMaxRestarts), std::to_string(restarts));
+  check(bootstrap_samples >= 0 && bootstrap_samples <= kMaxBootstrapSamples, "bootstrap_samples",
+        "an integer from 0 to " + std::to_string(kMaxBootstrapSamples), std::to_string(bootstrap_samples));
   check(confidence > 0.0 && confidence < 1.0, "confidence", "a value in (0, 1)", std::to_string(confidence));
   check(evenness_tolerance > 0.0 && std::isfinite(evenness_tolerance), "evenness_tolerance", "a positive value",
         std::to_string(evenness_tolerance));

@@ -31,6 +31,10 @@ inline constexpr NamedValue<ClusterFeature> kClusterFeatureNames[] = {{ClusterFe
                                                                       {ClusterFeature::kRatio, "ratio"}};
 constexpr std::span<const NamedValue<ClusterFeature>> enum_names(ClusterFeature) { return kClusterFeatureNames; }
 
+/// Bounds of the clustering's work (docs/interaction.md, "Limits"), checked before any file is read.
+inline constexpr int kMaxRestarts = 1000;
+inline constexpr int kMaxBootstrapSamples = 100000;
+
 /// Parameters of the analysis. Defaults and reasons: docs/interaction.md.
 struct AnalysisParams {
   maps::JunctionParams junction;   ///< `intersection` in clusters.json and the docs

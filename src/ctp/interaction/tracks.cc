@@ -173,7 +173,7 @@ std::vector<Track> parse_tracks(const std::string& text, const std::string& name
 }
 
 std::vector<Track> load_track_file(const std::filesystem::path& file) {
-  return parse_tracks(read_text_file(file, "the track file (an INTERACTION .csv)"), file.string());
+  return parse_tracks(read_text_file(file, "the track file (an INTERACTION .csv)", kMaxTracksBytes), file.string());
 }
 
 std::vector<std::filesystem::path> expand_track_paths(const std::vector<std::filesystem::path>& paths) {
@@ -196,6 +196,8 @@ std::vector<std::filesystem::path> expand_track_paths(const std::vector<std::fil
       out.insert(out.end(), files.begin(), files.end());
     } else if (fs::is_regular_file(p, ec)) {
       out.push_back(p);
+    } else if (const fs::file_type t = fs::status(p, ec).type(); t != fs::file_type::not_found && t != fs::file_type::none) {
+      throw InvalidInputError(p.string() + ": is " + file_kind(t) + ", not a regular file; expected a track file or a directory of them");
     } else {
       throw InvalidInputError(p.string() + ": no such track file or directory");
     }

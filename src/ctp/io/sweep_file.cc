@@ -1,6 +1,7 @@
 #include "ctp/io/sweep_file.h"
 
 #include <filesystem>
+#include <limits>
 
 #include "ctp/common/error.h"
 #include "ctp/io/params_yaml.h"
@@ -148,6 +149,12 @@ SweepSpec parse_sweep(const YamlValue& root, const std::string& base_dir) {
     where.fail(e, root);
   }
   if (s.num_episodes() == 0) root.fail("the sweep has no episodes");
+  if (s.num_episodes() > eval::kMaxEpisodes) {
+    const std::size_t n = s.num_scenarios();
+    const std::string count = n == std::numeric_limits<std::size_t>::max() ? "more than 2^64" : std::to_string(n);
+    root.fail(count + " scenarios times " + std::to_string(s.planners.size()) + " planners: expected at most " +
+              std::to_string(eval::kMaxEpisodes) + " episodes (fewer list entries, repeats or draws)");
+  }
   return s;
 }
 

@@ -1,24 +1,128 @@
 #include "ctp/io/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
 
 namespace ctp::io {
 
+namespace {
+
+std::string at_mark(const std::string& name, const YAML::Mark& m) {
+  std::string out = name;
+  out += ':';
+  out += std::to_string(m.line + 1);
+  out += ':';
+  out += std::to_string(m.column + 1);
+  return out;
+}
+
+/// The offset of the first byte of `s` that does not belong to a well-formed UTF-8 sequence
+/// (overlong forms, surrogates and code points past U+10FFFF included), or npos.
+std::size_t first_non_utf8(std::string_view s) {
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned c = b[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    const std::size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return i;
+    std::uint32_t cp = c & (n == 2 ? 0x1Fu : n == 3 ? 0x0Fu : 0x07u);
+    for (std::size_t k = 1; k < n; ++k) {
+      if ((b[i + k] & 0xC0u) != 0x80u) return i;
+      cp = (cp << 6) | (b[i + k] & 0x3Fu);
+    }
+    if ((n == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF))) return i;
+    i += n;
+  }
+  return std::string_view::npos;
+}
+
+/// Text checks before any parsing: UTF-8 throughout (names end up in JSON and CSV files), no NUL.
+void check_text(const std::string& text, const std::string& name) {
+  const std::size_t nul = text.find('\0');
+  const std::size_t bad = std::min(nul, first_non_utf8(text));
+  if (bad == std::string::npos) return;
+  const std::size_t line_start = bad == 0 ? 0 : text.rfind('\n', bad - 1) + 1;  // npos + 1 == 0
+  YAML::Mark m;
+  m.line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
+  m.column = static_cast<int>(bad - line_start);
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(text[bad]));
+  throw InvalidInputError(at_mark(name, m) + ": byte " + hex + (bad == nul ? " (NUL)" : "") +
+                          ": expected UTF-8 text (a YAML file)");
+}
+
+/// Counts nesting and nodes as the parser reports them, and stops it (an error at the node's
+/// line) past the limits, before yaml-cpp builds a tree of them: a file of a million list entries
+/// or lists nested 100,000 deep is refused at once.
+class LimitCounter : public YAML::EventHandler {
+ public:
+  explicit LimitCounter(const std::string& name) : name_(name) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { open(m); }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { open(m); }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (++nodes_ > kMaxYamlNodes) {
+      throw InvalidInputError(at_mark(name_, m) + ": more than " + std::to_string(kMaxYamlNodes) +
+                              " values; expected a smaller file (docs/scenarios.md, \"Limits\")");
+    }
+  }
+  void open(const YAML::Mark& m) {
+    node(m);
+    if (++depth_ > kMaxYamlDepth) {
+      throw InvalidInputError(at_mark(name_, m) + ": lists or maps nested deeper than " + std::to_string(kMaxYamlDepth) +
+                              " levels; expected a shallower file (docs/scenarios.md, \"Limits\")");
+    }
+  }
+  const std::string& name_;
+  std::size_t nodes_ = 0;
+  std::size_t depth_ = 0;
+};
+
+[[noreturn]] void fail_yaml(const YAML::Exception& e, const std::string& name) {
+  throw InvalidInputError(at_mark(name, e.mark) + ": invalid YAML: " + e.msg);
+}
+
+}  // namespace
+
 YamlValue YamlValue::load_file(const std::string& path) {
-  return load_string(read_text_file(path, "a YAML file"), path);
+  return load_string(read_text_file(path, "a YAML file", kMaxYamlBytes), path);
 }
 
 YamlValue YamlValue::load_string(const std::string& text, const std::string& name) {
+  if (text.size() > kMaxYamlBytes) {
+    throw InvalidInputError(name + ": " + std::to_string(text.size()) + " bytes, larger than " + size_text(kMaxYamlBytes) + ", the limit for a YAML file");
+  }
+  check_text(text, name);
   try {
+    // First the events alone (bounded), then the tree: a document too large or too deep is refused
+    // before any of it is built.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    LimitCounter counter(name);
+    while (parser.HandleNextDocument(counter)) {
+    }
     return {YAML::Load(text), name, ""};
   } catch (const YAML::Exception& e) {
-    throw InvalidInputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                            ": invalid YAML: " + e.msg);
+    fail_yaml(e, name);
   }
 }
 

@@ -15,12 +15,18 @@
 
 namespace ctp::io {
 
+/// Limits of a YAML file (docs/scenarios.md, "Limits"), besides its size (common/text_file.h's
+/// kMaxYamlBytes): values (scalars, lists and maps, counted over all documents) and nesting.
+inline constexpr std::size_t kMaxYamlNodes = 100000;
+inline constexpr std::size_t kMaxYamlDepth = 64;
+
 /// A YAML node with the file it came from and its field path (e.g. `arms.north.lane_width_m`).
 class YamlValue {
  public:
   /// Parses a file; throws InvalidInputError on a missing file or a syntax error (with its line).
   static YamlValue load_file(const std::string& path);
-  /// Parses text (for tests and inline documents); `name` stands for the file in messages.
+  /// Parses text (for tests and inline documents); `name` stands for the file in messages. Text
+  /// that is not UTF-8, holds a NUL byte or passes a limit above is refused before it is parsed.
   static YamlValue load_string(const std::string& text, const std::string& name);
 
   YamlValue(YAML::Node node, std::string file, std::string path);

@@ -4,7 +4,8 @@ ctp_library(ctp_maps
   PRIVATE_DEPS pugixml::pugixml ${GeographicLib_LIBRARIES}
   TESTS lanelet_map_test.cc junctions_test.cc map_turns_test.cc map_site_test.cc
   TEST_DEPS ctp_maps_testing)
-target_include_directories(ctp_maps PRIVATE ${GeographicLib_INCLUDE_DIRS})
+# Boost.Geometry (header-only): the R-tree of junctions.cc.
+target_include_directories(ctp_maps PRIVATE ${GeographicLib_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 
 if(CTP_BUILD_TESTS)
   # Synthetic maps for the tests (library and CLI); never built into the tool.

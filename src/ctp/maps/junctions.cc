@@ -1,5 +1,8 @@
 #include "ctp/maps/junctions.h"
 
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,6 +10,7 @@
 #include <numbers>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 #include <utility>
 
 #include "ctp/common/error.h"
@@ -61,6 +65,46 @@ double circular_mean(const std::vector<double>& angles) {
   return std::atan2(sy, sx);
 }
 
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using BoxPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+using Box = bg::model::box<BoxPoint>;
+using BoxEntry = std::pair<Box, int>;
+
+/// Boxes (a point is a box of size zero) with their indices: a spatial index (Boost.Geometry's
+/// R-tree, bulk-loaded) that finds the boxes meeting a query box in O(log n + hits), so that
+/// pairing lanelets or gates by distance costs n log n instead of n^2.
+class BoxIndex {
+ public:
+  explicit BoxIndex(std::vector<BoxEntry> boxes) : tree_(boxes.begin(), boxes.end()) {}
+  /// The indices above `after` whose boxes meet `query`, ascending (the order of the pairwise
+  /// loops this replaces, so that unions and lists come out in the same order).
+  const std::vector<int>& meeting(const Box& query, int after) {
+    hits_.clear();
+    found_.clear();
+    tree_.query(bgi::intersects(query), std::back_inserter(found_));
+    for (const BoxEntry& e : found_) {
+      if (e.second > after) hits_.push_back(e.second);
+    }
+    std::sort(hits_.begin(), hits_.end());
+    return hits_;
+  }
+
+ private:
+  bgi::rtree<BoxEntry, bgi::quadratic<16>> tree_;
+  std::vector<BoxEntry> found_;
+  std::vector<int> hits_;
+};
+
+Box point_box(Vec2 p) { return {BoxPoint(p.x, p.y), BoxPoint(p.x, p.y)}; }
+
+/// The square around `p` holding every point within `r` of it, widened by a few rounding errors
+/// (the exact distance test follows).
+Box box_around(Vec2 p, double r) {
+  const double pad = r + 1e-9 + 1e-12 * (std::abs(p.x) + std::abs(p.y) + r);
+  return {BoxPoint(p.x - pad, p.y - pad), BoxPoint(p.x + pad, p.y + pad)};
+}
+
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -74,8 +118,12 @@ struct UnionFind {
 /// Groups gates into road ends by heading and distance (single linkage), ordered by heading.
 std::vector<RoadEnd> group_gates(const std::vector<Gate>& gates, const JunctionParams& p) {
   UnionFind uf(gates.size());
+  std::vector<BoxEntry> centres;
+  for (std::size_t i = 0; i < gates.size(); ++i) centres.emplace_back(point_box(gates[i].centre), static_cast<int>(i));
+  BoxIndex index(std::move(centres));
   for (std::size_t i = 0; i < gates.size(); ++i) {
-    for (std::size_t j = i + 1; j < gates.size(); ++j) {
+    for (const int jj : index.meeting(box_around(gates[i].centre, p.approach_gap_m), static_cast<int>(i))) {
+      const auto j = static_cast<std::size_t>(jj);
       if (std::abs(geometry::wrap_angle(gates[i].heading_rad - gates[j].heading_rad)) <= p.approach_heading_tolerance_rad &&
           geometry::distance(gates[i].centre, gates[j].centre) <= p.approach_gap_m) {
         uf.unite(static_cast<int>(i), static_cast<int>(j));
@@ -145,23 +193,44 @@ std::optional<double> segment_crossing(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1) {
   return t;
 }
 
+namespace {
+
+/// Calls link(a, b) for every pair of lanelets of `subset` (indices into map.lanelets, ascending)
+/// where b continues a (both bounds' ends meet b's starts: the same node, or within the
+/// tolerance), in the order of a, then of b.
+template <typename Link>
+void for_each_link(const LaneletMap& map, const std::vector<int>& subset, double join_tolerance_m, Link&& link) {
+  std::vector<BoxEntry> starts;
+  starts.reserve(subset.size());
+  for (std::size_t k = 0; k < subset.size(); ++k) starts.emplace_back(point_box(map.lanelets[subset[k]].left.front()), static_cast<int>(k));
+  BoxIndex index(std::move(starts));
+  for (const int a : subset) {
+    const Lanelet& la = map.lanelets[a];
+    for (const int kb : index.meeting(box_around(la.left.back(), join_tolerance_m), -1)) {
+      const int b = subset[static_cast<std::size_t>(kb)];
+      if (a == b) continue;
+      const Lanelet& lb = map.lanelets[b];
+      if (same_point(la.left_nodes.back(), la.left.back(), lb.left_nodes.front(), lb.left.front(), join_tolerance_m) &&
+          same_point(la.right_nodes.back(), la.right.back(), lb.right_nodes.front(), lb.right.front(), join_tolerance_m)) {
+        link(a, b);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 LaneletGraph build_lanelet_graph(const LaneletMap& map, double join_tolerance_m) {
   const std::size_t n = map.lanelets.size();
   LaneletGraph g;
   g.successors.resize(n);
   g.predecessors.resize(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    const Lanelet& la = map.lanelets[a];
-    for (std::size_t b = 0; b < n; ++b) {
-      if (a == b) continue;
-      const Lanelet& lb = map.lanelets[b];
-      if (same_point(la.left_nodes.back(), la.left.back(), lb.left_nodes.front(), lb.left.front(), join_tolerance_m) &&
-          same_point(la.right_nodes.back(), la.right.back(), lb.right_nodes.front(), lb.right.front(), join_tolerance_m)) {
-        g.successors[a].push_back(static_cast<int>(b));
-        g.predecessors[b].push_back(static_cast<int>(a));
-      }
-    }
-  }
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  for_each_link(map, all, join_tolerance_m, [&](int a, int b) {
+    g.successors[static_cast<std::size_t>(a)].push_back(b);
+    g.predecessors[static_cast<std::size_t>(b)].push_back(a);
+  });
   return g;
 }
 
@@ -212,8 +281,16 @@ struct AreaLanelets {
 AreaLanelets area_lanelets(const LaneletMap& map, const LaneletGraph& g, const JunctionParams& params) {
   const std::size_t n = map.lanelets.size();
   AreaLanelets area(n);
+  std::vector<BoxEntry> boxes;
   for (std::size_t a = 0; a < n; ++a) {
-    for (std::size_t b = a + 1; b < n; ++b) {
+    const Lanelet& l = map.lanelets[a];
+    boxes.emplace_back(Box(BoxPoint(l.bbox_min.x, l.bbox_min.y), BoxPoint(l.bbox_max.x, l.bbox_max.y)), static_cast<int>(a));
+  }
+  BoxIndex index(boxes);
+  for (std::size_t a = 0; a < n; ++a) {
+    // Only lanelets whose bounding boxes meet can conflict.
+    for (const int bb : index.meeting(boxes[a].first, static_cast<int>(a))) {
+      const auto b = static_cast<std::size_t>(bb);
       if (!conflicting(g, a, b, map, params)) continue;
       area.in_area[a] = area.in_area[b] = true;
       area.sets.unite(static_cast<int>(a), static_cast<int>(b));
@@ -264,15 +341,27 @@ Gate exit_gate(const LaneletMap& map, const LaneletGraph& g, int li, const Junct
 
 /// The regulatory elements of the area lanelets and their predecessors (the approach lanes carry
 /// the stop signs in Lanelet2 maps), speed limits aside, sorted and comma-separated.
-std::string junction_control(const LaneletMap& map, const LaneletGraph& g, const std::vector<int>& members) {
+/// The regulatory elements of a map by id (a map may give two the same id).
+using RegulatoryIndex = std::unordered_map<std::int64_t, std::vector<const RegulatoryElement*>>;
+
+RegulatoryIndex regulatory_index(const LaneletMap& map) {
+  RegulatoryIndex out;
+  for (const auto& re : map.regulatory_elements) out[re.id].push_back(&re);
+  return out;
+}
+
+std::string junction_control(const LaneletMap& map, const LaneletGraph& g, const RegulatoryIndex& regs,
+                             const std::vector<int>& members) {
   std::set<std::string> control;
   for (int li : members) {
     std::vector<int> related = {li};
     related.insert(related.end(), g.predecessors[li].begin(), g.predecessors[li].end());
     for (int r : related) {
       for (std::int64_t reg_id : map.lanelets[r].regulatory_elements) {
-        for (const auto& re : map.regulatory_elements) {
-          if (re.id == reg_id && re.subtype != "speed_limit" && !re.subtype.empty()) control.insert(re.subtype);
+        const auto it = regs.find(reg_id);
+        if (it == regs.end()) continue;
+        for (const RegulatoryElement* re : it->second) {
+          if (re->subtype != "speed_limit" && !re->subtype.empty()) control.insert(re->subtype);
         }
       }
     }
@@ -282,8 +371,8 @@ std::string junction_control(const LaneletMap& map, const LaneletGraph& g, const
   return out;
 }
 
-Junction make_junction(const LaneletMap& map, const LaneletGraph& g, const std::vector<int>& members,
-                       const JunctionParams& params) {
+Junction make_junction(const LaneletMap& map, const LaneletGraph& g, const RegulatoryIndex& regs,
+                       const std::vector<int>& members, const JunctionParams& params) {
   Junction junction;
   junction.area = members;
   const std::set<int> area(members.begin(), members.end());
@@ -300,7 +389,7 @@ Junction make_junction(const LaneletMap& map, const LaneletGraph& g, const std::
   }
   junction.approaches = group_gates(entries, params);
   junction.exits = group_gates(exits, params);
-  junction.control = junction_control(map, g, members);
+  junction.control = junction_control(map, g, regs, members);
   return junction;
 }
 
@@ -314,8 +403,9 @@ std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams
   for (std::size_t a = 0; a < map.lanelets.size(); ++a) {
     if (area.in_area[a]) components[area.sets.find(static_cast<int>(a))].push_back(static_cast<int>(a));
   }
+  const RegulatoryIndex regs = regulatory_index(map);
   std::vector<Junction> out;
-  for (const auto& [root, members] : components) out.push_back(make_junction(map, g, members, params));
+  for (const auto& [root, members] : components) out.push_back(make_junction(map, g, regs, members, params));
   std::stable_sort(out.begin(), out.end(),
                    [](const Junction& a, const Junction& b) { return a.area.size() > b.area.size(); });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].index = static_cast<int>(i);
@@ -344,16 +434,31 @@ Movement make_movement(const Junction& junction, int approach, int exit, const J
 
 namespace {
 
-/// Whether lanelet `to` can be reached from `from` through lanelets of `area`.
-bool reaches_through(const LaneletGraph& g, const std::set<int>& area, int from, int to) {
+/// The successors of each lanelet of a junction's area within the area (the map's graph cut to
+/// the area: built from the area alone, so a movement costs the area's size, not the map's).
+using AreaSuccessors = std::map<int, std::vector<int>>;
+
+AreaSuccessors area_successors(const LaneletMap& map, const std::vector<int>& area, double join_tolerance_m) {
+  std::vector<int> sorted = area;
+  std::sort(sorted.begin(), sorted.end());
+  AreaSuccessors out;
+  for (int a : sorted) out[a];
+  for_each_link(map, sorted, join_tolerance_m, [&](int a, int b) { out[a].push_back(b); });
+  return out;
+}
+
+/// Whether lanelet `to` can be reached from `from` through lanelets of the area.
+bool reaches_through(const AreaSuccessors& g, int from, int to) {
   std::vector<int> stack{from};
   std::set<int> seen{from};
   while (!stack.empty()) {
     const int c = stack.back();
     stack.pop_back();
     if (c == to) return true;
-    for (int s : g.successors[c]) {
-      if (area.contains(s) && seen.insert(s).second) stack.push_back(s);
+    const auto it = g.find(c);
+    if (it == g.end()) continue;
+    for (int s : it->second) {
+      if (seen.insert(s).second) stack.push_back(s);
     }
   }
   return false;
@@ -373,14 +478,13 @@ std::pair<const Gate*, const Gate*> turn_gates(const LaneletMap& map, const Junc
                                                const JunctionParams& params) {
   const RoadEnd& ap = junction.approaches.at(m.approach);
   const RoadEnd& ex = junction.exits.at(m.exit);
-  const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
-  const std::set<int> area(junction.area.begin(), junction.area.end());
+  const AreaSuccessors g = area_successors(map, junction.area, params.join_tolerance_m);
   const Gate* best_in = nullptr;
   const Gate* best_out = nullptr;
   double best_score = -std::numeric_limits<double>::infinity();
   for (const Gate& gi : ap.gates) {
     for (const Gate& go : ex.gates) {
-      if (!reaches_through(g, area, gi.lanelet, go.lanelet)) continue;
+      if (!reaches_through(g, gi.lanelet, go.lanelet)) continue;
       const double score = left_offset(gi.centre, ap.gates.front().centre, ap.heading_rad) +
                            left_offset(go.centre, ex.gates.front().centre, ex.heading_rad);
       if (score > best_score) {

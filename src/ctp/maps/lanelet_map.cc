@@ -1,5 +1,6 @@
 #include "ctp/maps/lanelet_map.h"
 
+#include <GeographicLib/Constants.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 #include <pugixml.hpp>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
@@ -187,7 +189,21 @@ void read_nodes(const Context& ctx, const pugi::xml_node& osm, const UtmProjecto
     const std::int64_t id = parse_id(ctx, n, "id");
     const double lat = parse_deg(ctx, n, "lat", 90.0);
     const double lon = parse_deg(ctx, n, "lon", 180.0);
-    if (!map.nodes.emplace(id, projector.forward(lat, lon)).second) {
+    geometry::Vec2 p;
+    try {
+      p = projector.forward(lat, lon);
+    } catch (const GeographicLib::GeographicErr& e) {
+      // GeographicLib refuses points too far from the projection's zone (its own message names
+      // neither the file nor the node).
+      throw InvalidInputError(ctx.at(n) + ": lat " + n.attribute("lat").value() + ", lon " + n.attribute("lon").value() +
+                              ": outside the range of UTM zone " + std::to_string(projector.zone()) +
+                              " (the projection origin's; --origin-lat/--origin-lon): " + e.what());
+    }
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      throw InvalidInputError(ctx.at(n) + ": lat " + n.attribute("lat").value() + ", lon " + n.attribute("lon").value() +
+                              ": does not project to a finite point in UTM zone " + std::to_string(projector.zone()));
+    }
+    if (!map.nodes.emplace(id, p).second) {
       throw InvalidInputError(ctx.at(n) + ": duplicate node id; expected unique ids");
     }
   }
@@ -285,11 +301,20 @@ void orient_bounds(Lanelet& ll) {
   }
 }
 
-/// Centreline (about every 0.5 m), polygon and bounding box from the oriented bounds.
-void derive_geometry(Lanelet& ll) {
-  const std::size_t n = std::max<std::size_t>(
-      {ll.left.size(), ll.right.size(),
-       static_cast<std::size_t>(std::ceil(std::max(polyline_length(ll.left), polyline_length(ll.right)) / 0.5)) + 1});
+/// Centreline (about every 0.5 m), polygon and bounding box from the oriented bounds; `samples`
+/// counts the centreline points of the map so far.
+void derive_geometry(const Context& ctx, const pugi::xml_node& r, Lanelet& ll, std::size_t& samples) {
+  const double length_m = std::max(polyline_length(ll.left), polyline_length(ll.right));
+  if (!(length_m <= kMaxLaneletLength_m)) {
+    throw InvalidInputError(ctx.at(r) + ": a bound " + std::to_string(length_m) + " m long; expected at most " +
+                            std::to_string(static_cast<int>(kMaxLaneletLength_m)) + " m (are the nodes' coordinates right?)");
+  }
+  const std::size_t n = std::max<std::size_t>({ll.left.size(), ll.right.size(), static_cast<std::size_t>(std::ceil(length_m / 0.5)) + 1});
+  samples += n;
+  if (samples > kMaxCentrelineSamples) {
+    throw InvalidInputError(ctx.at(r) + ": the lanelets so far need more than " + std::to_string(kMaxCentrelineSamples) +
+                            " centreline samples (one every 0.5 m); expected a smaller map (docs/interaction.md, \"Limits\")");
+  }
   const auto l = resample_polyline(ll.left, n);
   const auto rr = resample_polyline(ll.right, n);
   for (std::size_t i = 0; i < n; ++i) ll.centreline.push_back((l[i] + rr[i]) * 0.5);
@@ -304,13 +329,13 @@ void derive_geometry(Lanelet& ll) {
 }
 
 Lanelet read_lanelet(const Context& ctx, const pugi::xml_node& r, std::int64_t id, const LaneletMap& map,
-                     const WayIndex& way_index) {
+                     const WayIndex& way_index, std::size_t& samples) {
   Lanelet ll;
   ll.id = id;
   ll.subtype = tag(r, "subtype");
   read_lanelet_members(ctx, r, map, way_index, ll);
   orient_bounds(ll);
-  derive_geometry(ll);
+  derive_geometry(ctx, r, ll, samples);
   return ll;
 }
 
@@ -343,12 +368,12 @@ RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_no
 
 /// Every relation member that names a relation must exist.
 void check_relation_members(const Context& ctx, const pugi::xml_node& osm,
-                            const std::vector<std::int64_t>& relation_ids) {
+                            const std::unordered_set<std::int64_t>& relation_ids) {
   for (const auto& r : osm.children("relation")) {
     for (const auto& m : r.children("member")) {
       if (std::string(m.attribute("type").value()) != "relation") continue;
       const std::int64_t ref = parse_id(ctx, m, "ref");
-      if (std::find(relation_ids.begin(), relation_ids.end(), ref) == relation_ids.end()) {
+      if (!relation_ids.contains(ref)) {
         throw InvalidInputError(ctx.at(r) + ": member role '" + std::string(m.attribute("role").value()) +
                                 "' refers to relation " + std::to_string(ref) + ", which is not in the map");
       }
@@ -366,13 +391,22 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
   map.file = name;
   read_nodes(ctx, osm, projector, map);
   const WayIndex way_index = read_ways(ctx, osm, map);
-  std::vector<std::int64_t> relation_ids;
-  for (const auto& r : osm.children("relation")) relation_ids.push_back(parse_id(ctx, r, "id"));
+  std::unordered_set<std::int64_t> relation_ids;
+  std::size_t lanelets = 0;
+  for (const auto& r : osm.children("relation")) {
+    relation_ids.insert(parse_id(ctx, r, "id"));
+    if (tag(r, "type") == "lanelet" && ++lanelets > kMaxLanelets) {
+      throw InvalidInputError(ctx.at(r) + ": more than " + std::to_string(kMaxLanelets) +
+                              " lanelets; expected at most that many (docs/interaction.md, \"Limits\")");
+    }
+  }
+  map.lanelets.reserve(lanelets);
+  std::size_t samples = 0;
   for (const auto& r : osm.children("relation")) {
     const std::string type = tag(r, "type");
     const std::int64_t id = parse_id(ctx, r, "id");
     if (type == "lanelet") {
-      map.lanelets.push_back(read_lanelet(ctx, r, id, map, way_index));
+      map.lanelets.push_back(read_lanelet(ctx, r, id, map, way_index, samples));
     } else if (type == "regulatory_element") {
       map.regulatory_elements.push_back(read_regulatory_element(ctx, r, id, way_index));
     }
@@ -383,7 +417,7 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
 }
 
 LaneletMap load_lanelet_map(const std::filesystem::path& file, const UtmProjector& projector) {
-  return parse_lanelet_map(read_text_file(file, "the map file (a Lanelet2 .osm)"), file.string(), projector);
+  return parse_lanelet_map(read_text_file(file, "the map file (a Lanelet2 .osm)", kMaxMapBytes), file.string(), projector);
 }
 
 }  // namespace ctp::maps

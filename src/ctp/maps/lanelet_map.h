@@ -90,6 +90,13 @@ struct LaneletMap {
   int find_lanelet(geometry::Vec2 p) const;
 };
 
+/// Limits of a map (docs/interaction.md, "Limits"), besides its file size (common/text_file.h's
+/// kMaxMapBytes): lanelet relations, the length of one lanelet's bounds and the centreline samples
+/// (one about every 0.5 m) of all lanelets together, each checked before the memory is taken.
+inline constexpr std::size_t kMaxLanelets = 500000;
+inline constexpr double kMaxLaneletLength_m = 5000.0;
+inline constexpr std::size_t kMaxCentrelineSamples = 20000000;
+
 /// Loads a Lanelet2 OSM file. Throws InvalidInputError naming the file, the element (and its
 /// line where known) and what was expected: XML that does not parse, a node without numeric
 /// lat/lon, a way referring to an unknown node, a lanelet without exactly one left and one right

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <tuple>
 #include <utility>
+
+#include "ctp/common/json_strict.h"
 #include <vector>
 
 #include "ctp/common/enum_names.h"
@@ -332,12 +334,14 @@ void SolveOptions::validate() const {
   if (std::isnan(step_ms) || step_ms < 0.0) throw InvalidInputError("--step-ms must be >= 0");
   if (iterations == 0 && step_ms == 0.0)
     throw InvalidInputError("a budget is required: --step-ms MS > 0 or --iterations N > 0");
-  if (runs < 1) throw InvalidInputError("--runs must be >= 1, got " + std::to_string(runs));
+  if (runs < 1 || runs > kMaxRuns) throw InvalidInputError("--runs must be 1 to " + std::to_string(kMaxRuns) + ", got " + std::to_string(runs));
   if (max_steps < 0 || max_steps > 100000)
     throw InvalidInputError("--max-steps must be 0 (the problem's default) to 100000");
-  if (max_depth < 1) throw InvalidInputError("--max-depth must be >= 1");
+  if (max_depth < 1 || max_depth > kMaxDepth) throw InvalidInputError("--max-depth must be 1 to " + std::to_string(kMaxDepth) + ", got " + std::to_string(max_depth));
   if (max_root_histories < 0) throw InvalidInputError("--max-root-histories must be >= 0");
-  if (min_particles < 0) throw InvalidInputError("--min-particles must be >= 0");
+  if (min_particles < 0 || min_particles > kMaxParticles) {
+    throw InvalidInputError("--min-particles must be 0 to " + std::to_string(kMaxParticles) + ", got " + std::to_string(min_particles));
+  }
   if (tag_policy_steps >= 0 && tag_heuristic != TagHeuristic::kBelief)
     throw InvalidInputError("--tag-policy-steps sets the belief leaf value: it needs --tag-heuristic belief");
   if (tag_policy_steps < -1 || tag_policy_steps > 1000)  // -1: not given
@@ -405,7 +409,7 @@ PooledReturns pool_reports(const std::vector<std::pair<std::string, std::string>
     nlohmann::json config;
     std::vector<double> returns;
     try {
-      const nlohmann::json j = nlohmann::json::parse(text);
+      const nlohmann::json j = parse_json_strict(text, name);
       config = j.at("options");
       config.erase("seed");
       for (const char* key : {"problem", "solver", "budget"}) config[key] = j.at(key);

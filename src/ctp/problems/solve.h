@@ -61,6 +61,12 @@ inline constexpr NamedValue<TagActions> kTagActionsNames[] = {{TagActions::kLega
                                                               {TagActions::kPreferred, "preferred"}};
 constexpr std::span<const NamedValue<TagActions>> enum_names(TagActions) { return kTagActionsNames; }
 
+/// Bounds of a benchmark run's options (docs/solvers.md), checked before any episode runs: each is
+/// far above what a study needs and keeps the report's memory bounded.
+inline constexpr int kMaxRuns = 1000000;
+inline constexpr int kMaxDepth = 10000;
+inline constexpr int kMaxParticles = 10000000;
+
 /// Options of a benchmark run. Zero / negative fields mean "the problem's default" where noted.
 struct SolveOptions {
   std::string problem = "tag";   ///< tiger | rocksample:N:K | tag
