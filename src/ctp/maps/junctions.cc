@@ -500,15 +500,15 @@ std::pair<const Gate*, const Gate*> turn_gates(const LaneletMap& map, const Junc
 
 /// Signed distance along `u` from `centre` to the nearest stop line crossing the lane's line
 /// within `search_m` of it; nullopt if there is none.
-std::optional<double> stop_line_offset(const LaneletMap& map, Vec2 centre, Vec2 u, double search_m) {
+std::optional<double> stop_line_offset(const StopLineIndex& stop_lines, Vec2 centre, Vec2 u, double search_m) {
   double best_t = std::numeric_limits<double>::infinity();
-  for (const MapWay* w : map.ways_of_type("stop_line")) {
-    for (std::size_t i = 1; i < w->points.size(); ++i) {
-      const auto t = segment_crossing(centre - u * search_m, centre + u * search_m, w->points[i - 1], w->points[i]);
-      if (!t) continue;
-      const double signed_m = (*t * 2.0 - 1.0) * search_m;
-      if (std::abs(signed_m) < std::abs(best_t)) best_t = signed_m;
-    }
+  const Vec2 a = centre - u * search_m;
+  const Vec2 b = centre + u * search_m;
+  for (const auto& [p0, p1] : stop_lines.near(a, b)) {
+    const auto t = segment_crossing(a, b, p0, p1);
+    if (!t) continue;
+    const double signed_m = (*t * 2.0 - 1.0) * search_m;
+    if (std::abs(signed_m) < std::abs(best_t)) best_t = signed_m;
   }
   if (!std::isfinite(best_t)) return std::nullopt;
   return best_t;
@@ -516,8 +516,47 @@ std::optional<double> stop_line_offset(const LaneletMap& map, Vec2 centre, Vec2 
 
 }  // namespace
 
+struct StopLineIndex::Impl {
+  std::vector<std::pair<Vec2, Vec2>> segments;  // in the map's order
+  bgi::rtree<BoxEntry, bgi::quadratic<16>> tree;
+};
+
+StopLineIndex::StopLineIndex(const LaneletMap& map) : impl_(std::make_unique<Impl>()) {
+  std::vector<BoxEntry> boxes;
+  for (const MapWay* w : map.ways_of_type("stop_line")) {
+    for (std::size_t i = 1; i < w->points.size(); ++i) {
+      const Vec2 p = w->points[i - 1];
+      const Vec2 q = w->points[i];
+      boxes.emplace_back(Box(BoxPoint(std::min(p.x, q.x), std::min(p.y, q.y)), BoxPoint(std::max(p.x, q.x), std::max(p.y, q.y))),
+                         static_cast<int>(impl_->segments.size()));
+      impl_->segments.emplace_back(p, q);
+    }
+  }
+  impl_->tree = bgi::rtree<BoxEntry, bgi::quadratic<16>>(boxes.begin(), boxes.end());
+}
+
+StopLineIndex::~StopLineIndex() = default;
+
+std::vector<std::pair<Vec2, Vec2>> StopLineIndex::near(Vec2 a, Vec2 b) const {
+  std::vector<BoxEntry> found;
+  // Widened by a few rounding errors: the exact crossing test follows.
+  const Box query = box_around({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)}, 0.5 * std::max(std::abs(a.x - b.x), std::abs(a.y - b.y)));
+  impl_->tree.query(bgi::intersects(query), std::back_inserter(found));
+  std::vector<int> order;
+  for (const BoxEntry& e : found) order.push_back(e.second);
+  std::sort(order.begin(), order.end());
+  std::vector<std::pair<Vec2, Vec2>> out;
+  for (int k : order) out.push_back(impl_->segments[static_cast<std::size_t>(k)]);
+  return out;
+}
+
 MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
                                    const JunctionParams& params) {
+  return movement_geometry(map, junction, m, params, StopLineIndex(map));
+}
+
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params, const StopLineIndex& stop_lines) {
   const auto [in, out] = turn_gates(map, junction, m, params);
   MovementGeometry mg;
   mg.entry_lanelet = in->lanelet;
@@ -527,7 +566,7 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
   mg.A = in->centre;
   mg.E = out->centre;
   const Vec2 u = geometry::unit(mg.start_heading_rad);
-  if (const auto t = stop_line_offset(map, in->centre, u, params.stop_line_search_m)) {
+  if (const auto t = stop_line_offset(stop_lines, in->centre, u, params.stop_line_search_m)) {
     mg.A = in->centre + u * *t;
     mg.on_stop_line = true;
   }

@@ -19,6 +19,7 @@
 ///     (entries) or one exit road (exits).
 ///  4. A movement is (approach, exit road); its turn is the exit heading minus the approach heading.
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -117,10 +118,30 @@ struct MovementGeometry {
   int exit_lanelet = -1;
   bool on_stop_line = false;  ///< A was placed on a stop line of the map
 };
+/// The stop lines of a map indexed by place (a Boost.Geometry R-tree): movement_geometry looks
+/// up the few near each movement instead of every stop line of the map.
+class StopLineIndex {
+ public:
+  explicit StopLineIndex(const LaneletMap& map);
+  ~StopLineIndex();
+  StopLineIndex(const StopLineIndex&) = delete;
+  StopLineIndex& operator=(const StopLineIndex&) = delete;
+  /// The stop-line segments whose bounding boxes meet segment a-b's, in the map's order (way,
+  /// then segment along it).
+  std::vector<std::pair<geometry::Vec2, geometry::Vec2>> near(geometry::Vec2 a, geometry::Vec2 b) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Chooses the entry and exit lanelets of the movement (connected through the area if the map
 /// connects them; the leftmost such pair) and measures A, B, D, E and the headings.
 MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
                                    const JunctionParams& params);
+/// The same with the map's stop lines indexed once (for many movements of one map).
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params, const StopLineIndex& stop_lines);
 
 /// Where segments p0-p1 and q0-q1 cross: the fraction along p, or nullopt.
 std::optional<double> segment_crossing(geometry::Vec2 p0, geometry::Vec2 p1, geometry::Vec2 q0, geometry::Vec2 q1);

@@ -20,6 +20,7 @@ std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<
                                        const JunctionParams& params) {
   params.validate();
   std::vector<MapTurn> out;
+  const StopLineIndex stop_lines(map);
   for (const Junction& junction : junctions) {
     for (const RoadEnd& a : junction.approaches) {
       for (const RoadEnd& e : junction.exits) {
@@ -28,7 +29,7 @@ std::vector<MapTurn> left_turns_of_map(const LaneletMap& map, const std::vector<
         MapTurn t;
         t.junction = junction.index;
         t.movement = m;
-        t.geometry = movement_geometry(map, junction, m, params);
+        t.geometry = movement_geometry(map, junction, m, params, stop_lines);
         t.spec = turn_spec(t.geometry);
         try {
           t.zone = intersection::critical_zone(t.spec);

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Measures the map loader (load the Lanelet2 map, find its junctions and left-turn movements, build
+# one movement's paths) on synthetic grid maps of N lanelets (scripts/gen_grid_map.py): wall time
+# and peak memory of `ctp paths --map`, one line per size. A benchmark, not a test.
+#   bash scripts/bench_map_loader.sh [CTP_BINARY] [N...]     (default: build/release/ctp 2000 20000 200000)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ctp="${1:-build/release/ctp}"
+shift || true
+sizes=("$@")
+[ ${#sizes[@]} -gt 0 ] || sizes=(2000 20000 200000)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for n in "${sizes[@]}"; do
+  /usr/bin/python3 scripts/gen_grid_map.py "$n" "$tmp/grid_$n.osm" >/dev/null
+  /usr/bin/time -f "%e %M" -o "$tmp/time" "$ctp" paths --map "$tmp/grid_$n.osm" --min-turn-radius 2 --out "$tmp/out_$n" \
+    >"$tmp/stdout" 2>"$tmp/stderr" || { echo "N=$n: ctp failed: $(head -c 300 "$tmp/stderr")"; continue; }
+  read -r secs kb <"$tmp/time"
+  printf "N=%-7s lanelets: %s  %8.2f s  %6d MB peak  (%s bytes of OSM)\n" "$n" \
+    "$(grep -o '[0-9]* lanelets' "$tmp/stdout" | head -1 | cut -d' ' -f1)" "$secs" $((kb / 1024)) "$(stat -c %s "$tmp/grid_$n.osm")"
+done
