@@ -5,8 +5,13 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/viewer.html ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "Embedding the replay viewer")
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
-add_executable(ctp main.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc cmd_params.cc)
-target_link_libraries(ctp PRIVATE ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# The commands and their flags (cli.h), apart from main.cc: the flags fuzz target (fuzz/) parses with them.
+add_library(ctp_cli STATIC cli.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_sweep.cc cmd_params.cc)
+target_include_directories(ctp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ctp_cli PUBLIC ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+ctp_set_warnings(ctp_cli)
+add_executable(ctp main.cc)
+target_link_libraries(ctp PRIVATE ctp_cli)
 ctp_set_warnings(ctp)
 set_target_properties(ctp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

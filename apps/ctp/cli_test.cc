@@ -106,6 +106,11 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
       {"paths --intersection /nonexistent.yaml --out " + dir.string(), "File does not exist"},
       {"paths", "--out is required"},
       {"frobnicate", "unknown command 'frobnicate'; expected one of"},
+      // Not regular files: refused unread (/dev/zero would never end), in one line.
+      {"simulate /dev/zero --out " + dir.string(), "/dev/zero: is a character device, not a regular file; expected a YAML file"},
+      {"pool /dev/zero", "/dev/zero: is a character device, not a regular file; expected a ctp solve --json report"},
+      {"paths --map /dev/zero --out " + dir.string(), "/dev/zero: is a character device, not a regular file; expected the map file"},
+      {"solve --problem tiger --solver abt --iterations 10 --runs 2147483647", "--runs must be 1 to 1000000, got 2147483647"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);

@@ -8,14 +8,15 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace ctp {
 namespace {
 
-std::string error_of(const std::filesystem::path& p) {
+std::string error_of(const std::filesystem::path& p, std::size_t max_bytes = kMaxYamlBytes) {
   try {
-    (void)read_text_file(p, "a test file");
+    (void)read_text_file(p, "a test file", max_bytes);
   } catch (const InvalidInputError& e) {
     return e.what();
   }
@@ -35,13 +36,41 @@ TEST(TextFile, ReadsEveryByteAndNamesThePathOnError) {
     std::ofstream out(file, std::ios::binary);
     out << content;
   }
-  EXPECT_EQ(read_text_file(file, "a test file"), content);
+  EXPECT_EQ(read_text_file(file, "a test file", kMaxYamlBytes), content);
   {
     std::ofstream out(dir / "empty.txt", std::ios::binary);
   }
-  EXPECT_EQ(read_text_file(dir / "empty.txt", "a test file"), "");
+  EXPECT_EQ(read_text_file(dir / "empty.txt", "a test file", kMaxYamlBytes), "");
   EXPECT_EQ(error_of(dir), dir.string() + ": is a directory; expected a test file");
   EXPECT_EQ(error_of(dir / "missing.txt"), (dir / "missing.txt").string() + ": cannot open a test file: No such file or directory");
+  std::filesystem::remove_all(dir);
+}
+
+// Nothing is read from what is not a regular file: /dev/zero would never end, a FIFO would block.
+TEST(TextFile, RefusesWhatIsNotARegularFileUnread) {
+  EXPECT_EQ(error_of("/dev/zero"), "/dev/zero: is a character device, not a regular file; expected a test file");
+  const auto dir = std::filesystem::temp_directory_path() / ("ctp_text_fifo_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of(fifo), fifo.string() + ": is a FIFO (named pipe), not a regular file; expected a test file");
+  std::filesystem::remove_all(dir);
+}
+
+// The size limit holds at every size around it: the file is refused before it is read when larger.
+TEST(TextFile, RefusesFilesAboveTheirLimit) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ctp_text_size_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "x.txt";
+  for (std::size_t n : {0, 1, 99, 100, 101, 5000}) {
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << std::string(n, 'a');
+    const std::string e = error_of(file, 100);
+    if (n <= 100) {
+      EXPECT_EQ(e, "") << n;
+    } else {
+      EXPECT_EQ(e, file.string() + ": " + std::to_string(n) + " bytes, larger than 100 bytes, the limit for a test file (is it the right file?)");
+    }
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -155,6 +155,24 @@ TEST(AnalysisParams, ValidateNamesTheField) {
   p = {};
   p.confidence = 1.5;
   EXPECT_THROW(p.validate(), InvalidInputError);
+  // The value given is the one reported (k above k_max once blamed k_max's 6), and the work is bounded.
+  const auto message = [](const AnalysisParams& q) {
+    try {
+      q.validate();
+    } catch (const InvalidInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  p = {};
+  p.k = 1000000;
+  EXPECT_EQ(message(p), "analysis.k: expected an integer from 1 to 20, got 1000000");
+  p = {};
+  p.bootstrap_samples = 2147483647;
+  EXPECT_EQ(message(p), "analysis.bootstrap_samples: expected an integer from 0 to 100000, got 2147483647");
+  p = {};
+  p.restarts = 1001;
+  EXPECT_EQ(message(p), "analysis.restarts: expected an integer from 1 to 1000, got 1001");
 }
 
 }  // namespace

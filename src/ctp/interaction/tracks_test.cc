@@ -107,6 +107,13 @@ TEST(Tracks, FilesAndDirectories) {
   EXPECT_EQ(tracks[2].track_id, 1);
   EXPECT_NE(tracks[0].file, tracks[2].file);
   EXPECT_THROW(expand_track_paths({dir / "missing.csv"}), InvalidInputError);
+  // A device is named for what it is (it exists: "no such file" would mislead).
+  try {
+    (void)expand_track_paths({"/dev/zero"});
+    ADD_FAILURE() << "expected an error";
+  } catch (const InvalidInputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: is a character device, not a regular file; expected a track file or a directory of them");
+  }
   const auto empty = maps::testing::temp_dir("tracks_empty");
   EXPECT_THROW(expand_track_paths({empty}), InvalidInputError);
   maps::testing::write_file(dir / "vehicle_tracks_002.csv", kHeader + "1,1,100,car,1,2,0,0,0,4\n");

@@ -173,6 +173,40 @@ TEST(Sweep, MapMovementsWithTheOppositeApproach) {
   fs::remove_all(dir);
 }
 
+// The episode count is a product of list lengths: checked without wrapping (a product past 2^64
+// once wrapped to "no episodes") and bounded, whatever the lists.
+TEST(Sweep, EpisodeCountsAboveTheLimitAreRefusedWithTheirCount) {
+  auto message = [](const std::string& text) {
+    try {
+      sweep_from(text);
+    } catch (const InvalidInputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = "planners: [{name: a, kind: cautious}, {name: b, kind: cautious}]\nplanner: {budget: {iterations: 10}}\n";
+  auto list = [](int n, int value) {
+    std::string out = "[";
+    for (int i = 0; i < n; ++i) {
+      if (i > 0) out += ',';
+      out += std::to_string(value);  // appended alone: GCC 12 warns falsely (-Wrestrict) on "," + std::to_string
+    }
+    out += ']';
+    return out;
+  };
+  // 3 intentions * 10^15 * 2 planners, and 3 * 10^18 * 64 (past 2^64), and exactly the limit + 2.
+  const std::string huge = head + "repeats: 1000\nscenarios: {speeds_mps: " + list(1000, 5) + ", gaps_m: " + list(1000, 30) +
+                           ", ego_speeds_mps: " + list(1000, 5) + ", ego_distances_m: " + list(1000, 20) + "}\n";
+  EXPECT_EQ(message(huge), "test.yaml:1:1: (document): 3000000000000000 scenarios times 2 planners: expected at most 10000000 "
+                           "episodes (fewer list entries, repeats or draws)");
+  const std::string past64 = huge.substr(0, huge.size() - 2) + ", headways_m: " + list(1000, 20) + ", oncoming: " + list(64, 1) + "}\n";
+  EXPECT_NE(message(past64).find("more than 2^64 scenarios times 2 planners"), std::string::npos) << message(past64).substr(0, 300);
+  const std::string over = head + "mode: random\ndraws: 5000001\nscenarios: {}\n";
+  EXPECT_NE(message(over).find("5000001 scenarios times 2 planners: expected at most 10000000 episodes"), std::string::npos) << message(over);
+  const std::string at = head + "mode: random\ndraws: 5000000\nscenarios: {}\n";
+  EXPECT_EQ(sweep_from(at).num_episodes(), eval::kMaxEpisodes);
+}
+
 TEST(Sweep, ErrorsNameTheFileLineAndField) {
   auto message = [](const std::string& text) {
     try {

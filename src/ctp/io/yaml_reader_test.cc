@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "ctp/common/error.h"
+#include "ctp/common/text_file.h"
 
 namespace ctp::io {
 namespace {
@@ -82,6 +83,31 @@ TEST(YamlValue, SyntaxErrorHasALine) {
   EXPECT_NE(error_of([] { (void)YamlValue::load_file("/nonexistent/x.yaml"); }).find("cannot open"), std::string::npos);
   // A directory is no file (it read as an empty document, every field at its default).
   EXPECT_NE(error_of([] { (void)YamlValue::load_file("/tmp"); }).find("/tmp: is a directory; expected a YAML file"), std::string::npos);
+}
+
+// Refused before the tree is built, at the line where the limit is passed: nesting (flow or
+// block), the number of values, bytes that are not UTF-8, NUL bytes, and the size.
+TEST(YamlValue, LimitsAndEncodingAreCheckedFirstWithTheirLine) {
+  const std::string deep = "a: 1\nb: " + std::string(100000, '[') + std::string(100000, ']') + "\n";
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string(deep, "d.yaml"); }),
+            "d.yaml:2:67: lists or maps nested deeper than 64 levels; expected a shallower file (docs/scenarios.md, \"Limits\")");
+  std::string block = "a:\n";
+  for (int i = 0; i < 70; ++i) block += std::string(2 * i + 2, ' ') + "- k:\n";
+  EXPECT_NE(error_of([&] { (void)YamlValue::load_string(block, "b.yaml"); }).find("nested deeper than 64 levels"), std::string::npos);
+  std::string ok_depth = std::string(kMaxYamlDepth, '[') + std::string(kMaxYamlDepth, ']');
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string(ok_depth, "o.yaml"); }), "(no error)");
+  std::string many = "x: [";
+  for (std::size_t i = 0; i < kMaxYamlNodes; ++i) many += "1,";
+  many += "1]\n";
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string(many, "m.yaml"); }).rfind("m.yaml:1:", 0), 0U);
+  EXPECT_NE(error_of([&] { (void)YamlValue::load_string(many, "m.yaml"); }).find("more than 100000 values"), std::string::npos);
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string("name: ok\nb: caf\xE9\n", "u.yaml"); }),
+            "u.yaml:2:7: byte 0xE9: expected UTF-8 text (a YAML file)");
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string("a: \xED\xA0\x80\n", "s.yaml"); }).rfind("s.yaml:1:4: byte 0xED", 0), 0U);  // a surrogate
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string(std::string("a: 1\n\0b: 2\n", 11), "n.yaml"); }),
+            "n.yaml:2:1: byte 0x00 (NUL): expected UTF-8 text (a YAML file)");
+  EXPECT_EQ(error_of([&] { (void)YamlValue::load_string("name: \"caf\xC3\xA9 \xE2\x86\x92\"\n", "g.yaml"); }), "(no error)");
+  EXPECT_NE(error_of([&] { (void)YamlValue::load_string(std::string(kMaxYamlBytes + 1, ' '), "l.yaml"); }).find("larger than 1 MiB"), std::string::npos);
 }
 
 TEST(EditDistance, Basics) {

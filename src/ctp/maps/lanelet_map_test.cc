@@ -36,6 +36,36 @@ TEST(UtmProjector, DatasetOriginAndIndependentScale) {
   EXPECT_NEAR(munich.forward(48.137, 11.575).x, 0.0, 1e-6);
 }
 
+std::string m_error(const std::string& xml) {
+  try {
+    (void)parse_lanelet_map(xml, "m.osm");
+  } catch (const InvalidInputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string one_lanelet(const std::string& far_node) {
+  return "<osm>\n<node id=\"1\" lat=\"0\" lon=\"0\"/>\n<node id=\"2\" " + far_node +
+         "/>\n<node id=\"3\" lat=\"0.00003\" lon=\"0\"/>\n<node id=\"4\" lat=\"0.00003\" lon=\"0.0001\"/>\n"
+         "<way id=\"10\"><nd ref=\"1\"/><nd ref=\"2\"/></way>\n<way id=\"11\"><nd ref=\"3\"/><nd ref=\"4\"/></way>\n"
+         "<relation id=\"20\"><member type=\"way\" ref=\"10\" role=\"left\"/><member type=\"way\" ref=\"11\" role=\"right\"/>"
+         "<tag k=\"type\" v=\"lanelet\"/></relation>\n</osm>\n";
+}
+
+// Points the projection cannot take name the file, line and node (GeographicLib's own message
+// names neither); a bound kilometres long (coordinates gone wrong) is refused before its
+// centreline (a point every 0.5 m) is allocated.
+TEST(LaneletMap, CoordinatesOutOfRangeAndRunawayLengthsNameTheElement) {
+  EXPECT_EQ(one_lanelet("lat=\"0\" lon=\"0.0001\"").empty(), false);
+  EXPECT_EQ(m_error(one_lanelet("lat=\"0\" lon=\"0.0001\"")), "(no error)");
+  const std::string e = m_error(one_lanelet("lat=\"0\" lon=\"150\""));
+  EXPECT_EQ(e.rfind("m.osm:3: <node id=\"2\">: lat 0, lon 150: outside the range of UTM zone 31", 0), 0U) << e;
+  const std::string far = m_error(one_lanelet("lat=\"0\" lon=\"1\""));
+  EXPECT_EQ(far.rfind("m.osm:8: <relation id=\"20\">: a bound ", 0), 0U) << far;
+  EXPECT_NE(far.find("m long; expected at most 5000 m"), std::string::npos) << far;
+}
+
 TEST(LaneletMap, LoadsTheSyntheticFourWay) {
   testing::FourWaySpec spec;
   spec.rotation_rad = 0.4;

@@ -155,6 +155,28 @@ TEST(Solve, BadOptionsGiveClearErrors) {
   o = tiny("tag", Solver::kAbt);
   o.runs = 0;
   expect_error(o, "--runs");
+  // Bounded before anything runs, with the value given.
+  o.runs = 2147483647;
+  expect_error(o, "--runs must be 1 to 1000000, got 2147483647");
+  o = tiny("tag", Solver::kAbt);
+  o.max_depth = 100000;
+  expect_error(o, "--max-depth must be 1 to 10000, got 100000");
+  o = tiny("tag", Solver::kAbt);
+  o.min_particles = 2000000000;
+  expect_error(o, "--min-particles must be 0 to 10000000, got 2000000000");
+}
+
+// A report with a key twice (nlohmann would keep one of them without a word) is refused, naming it.
+TEST(Solve, PoolRefusesDuplicateKeys) {
+  const std::string r = report_json(run_solve(tiny("tiger", Solver::kAbt)));
+  const std::string twice = "{\"runs\": 2," + r.substr(r.find('{') + 1);
+  ASSERT_NE(twice.find("\"runs\": 2,"), std::string::npos);
+  try {
+    (void)pool_reports({{"r.json", twice}});
+    ADD_FAILURE() << "expected an error";
+  } catch (const InvalidInputError& e) {
+    EXPECT_EQ(std::string(e.what()), "r.json: key \"runs\" given twice in one object; expected each key once");
+  }
 }
 
 TEST(Solve, OptionsTheRunWouldNotUseAreRefusedNotIgnored) {
