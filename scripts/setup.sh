@@ -11,9 +11,9 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libpugixml-dev libgeographiclib-dev libcairo2-dev fonts-dejavu-core python3
+  libpugixml-dev libgeographiclib-dev libboost-dev libcairo2-dev fonts-dejavu-core python3
   python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest
-  doxygen chromium slurm-wlm munge
+  doxygen chromium slurm-wlm munge clang-14 libclang-rt-14-dev
 )
 
 [ "${CTP_SKIP_APT:-0}" = "1" ] || bash scripts/apt_install.sh "${PACKAGES[@]}"
