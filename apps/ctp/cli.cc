@@ -48,6 +48,8 @@ const Command kCommands[] = {
     {"solve", "Benchmark episodes of Tiger, RockSample or Tag with ABT or POMCP", register_solve},
     {"pool", "Pool the episodes of ctp solve --json reports that differ only in seed and runs", register_pool},
     {"analyze-ctp", "Turn onsets and critical ratios of recorded left turns (paper, Fig. 3)", register_analyze_ctp},
+    {"intentions", "The planner's intention filter on recorded drivers: accuracy, log loss, calibration against baselines",
+     register_intentions},
     {"sweep", "Compare planners over a scenario sweep (episodes.csv, summary.md, figures)", register_sweep},
     {"merge", "Join the outputs of sweep shards (ctp sweep --shard I/N)", register_merge},
     {"params", "Every parameter of scenario, intersection and sweep files: unit, default, allowed values, meaning",
