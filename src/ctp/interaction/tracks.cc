@@ -183,7 +183,9 @@ std::vector<std::filesystem::path> expand_track_paths(const std::vector<std::fil
     std::error_code ec;
     if (fs::is_directory(p, ec)) {
       std::vector<fs::path> files;
-      for (const auto& entry : fs::directory_iterator(p)) {
+      fs::directory_iterator it(p, ec);
+      if (ec) throw InvalidInputError(p.string() + ": cannot list the directory: " + ec.message());
+      for (const auto& entry : it) {
         const std::string fname = entry.path().filename().string();
         if (entry.is_regular_file() && fname.starts_with("vehicle_tracks_") && fname.ends_with(".csv")) {
           files.push_back(entry.path());

@@ -67,6 +67,19 @@ std::string expand_variables(const std::string& text, const std::string& where) 
   return out;
 }
 
+namespace {
+
+/// A file a field names must exist; a name the system cannot look up (too long, a loop of links)
+/// is named with the reason instead of escaping as std::filesystem_error.
+void require_file(const YamlValue& field, const std::filesystem::path& f, const std::string& what) {
+  std::error_code ec;
+  const bool there = std::filesystem::exists(f, ec);
+  if (ec) field.fail(what + " '" + f.string().substr(0, 300) + "': " + ec.message());
+  if (!there) field.fail(what + " '" + f.string() + "' does not exist");
+}
+
+}  // namespace
+
 // intersection: {map: FILE.osm, movement: S>E}: a left-turn movement of a Lanelet2 map.
 intersection::IntersectionSpec parse_map_intersection(const YamlValue& x, const std::string& base_dir) {
   x.expect_map({"map", "movement", "route_beyond_m"});
@@ -74,7 +87,7 @@ intersection::IntersectionSpec parse_map_intersection(const YamlValue& x, const 
   std::filesystem::path f = expand_variables(m.as_string(), m.where());
   if (f.is_relative()) f = std::filesystem::path(base_dir) / f;
   f = f.lexically_normal();
-  if (!std::filesystem::exists(f)) m.fail("map file '" + f.string() + "' does not exist");
+  require_file(m, f, "map file");
   const std::string movement = x.get("movement", "");
   if (x.has("movement") && movement.empty()) x.at("movement").fail("expected a movement such as S>E (omit the field for the map's first)");
   const double beyond_m = x.get("route_beyond_m", 30.0);
@@ -97,7 +110,7 @@ intersection::IntersectionSpec parse_intersection_entry(const YamlValue& x, cons
   if (x.is_map()) return parse_intersection(x);
   std::filesystem::path f = x.as_string();
   if (f.is_relative()) f = std::filesystem::path(base_dir) / f;
-  if (!std::filesystem::exists(f)) x.fail("intersection file '" + f.string() + "' does not exist");
+  require_file(x, f, "intersection file");
   return load_intersection_file(f.string());
 }
 
@@ -140,7 +153,7 @@ void read_planner(const YamlValue& p, eval::Scenario& s, const std::string& base
   if (auto f = p.find("paths_file")) {
     std::filesystem::path file = f->as_string();
     if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
-    if (!std::filesystem::exists(file)) f->fail("path parameter file '" + file.string() + "' does not exist");
+    require_file(*f, file, "path parameter file");
     s.intersection.paths = load_path_params_file(file.string(), s.intersection.paths);
   }
   YamlParamReader reader(p, where);

@@ -74,6 +74,21 @@ run: {seed: 3, time_limit_s: 40}
 
 // `run.car_following` (on unless the file says false) reaches the world and the resolved
 // parameters; anything but a boolean is an error naming the field.
+// A file name the system cannot look up (found by the fuzzer: it escaped as std::filesystem_error)
+// is an error naming the field and the reason.
+TEST(ScenarioFile, AFileNameTooLongIsAnErrorNotAnEscape) {
+  for (const std::string field : {"intersection: ", "intersection:\n  map: "}) {
+    const std::string text = field + std::string(5000, 'x') + ".yaml\n";
+    try {
+      (void)parse_scenario(YamlValue::load_string(text, "s.yaml"), "/tmp");
+      ADD_FAILURE() << "expected an error";
+    } catch (const InvalidInputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("s.yaml:", 0), 0U) << e.what();
+      EXPECT_NE(std::string(e.what()).find("File name too long"), std::string::npos) << std::string(e.what()).substr(0, 400);
+    }
+  }
+}
+
 TEST(ScenarioFile, CarFollowingIsARunField) {
   const MapScenario m("ctp_car_following");
   eval::Scenario s = load_scenario_file(m.write("name: cf\nrun: {car_following: false}\n").string());

@@ -114,12 +114,12 @@ YamlValue YamlValue::load_string(const std::string& text, const std::string& nam
   check_text(text, name);
   try {
     // First the events alone (bounded), then the tree: a document too large or too deep is refused
-    // before any of it is built.
+    // before any of it is built. Only the first document, the one YAML::Load reads (yaml-cpp
+    // reports documents without end for some malformed text, such as a lone ",").
     std::istringstream in(text);
     YAML::Parser parser(in);
     LimitCounter counter(name);
-    while (parser.HandleNextDocument(counter)) {
-    }
+    parser.HandleNextDocument(counter);
     return {YAML::Load(text), name, ""};
   } catch (const YAML::Exception& e) {
     fail_yaml(e, name);

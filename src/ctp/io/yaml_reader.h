@@ -16,7 +16,7 @@
 namespace ctp::io {
 
 /// Limits of a YAML file (docs/scenarios.md, "Limits"), besides its size (common/text_file.h's
-/// kMaxYamlBytes): values (scalars, lists and maps, counted over all documents) and nesting.
+/// kMaxYamlBytes): values (scalars, lists and maps, of the first document, the one read) and nesting.
 inline constexpr std::size_t kMaxYamlNodes = 100000;
 inline constexpr std::size_t kMaxYamlDepth = 64;
 

@@ -110,6 +110,14 @@ TEST(YamlValue, LimitsAndEncodingAreCheckedFirstWithTheirLine) {
   EXPECT_NE(error_of([&] { (void)YamlValue::load_string(std::string(kMaxYamlBytes + 1, ' '), "l.yaml"); }).find("larger than 1 MiB"), std::string::npos);
 }
 
+// yaml-cpp reports endless documents for some malformed text (a lone ","; found by the fuzzer, it
+// took 100,000 events to refuse): only the first document is read and counted.
+TEST(YamlValue, OnlyTheFirstDocumentIsCounted) {
+  for (const char* text : {",", ",\n,", "a: 1\n---\nb: 2\n"}) {
+    EXPECT_EQ(error_of([&] { (void)YamlValue::load_string(text, "c.yaml"); }).find("more than"), std::string::npos) << text;
+  }
+}
+
 TEST(EditDistance, Basics) {
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3U);
   EXPECT_EQ(edit_distance("", "abc"), 3U);

@@ -1,0 +1,2 @@
+,ric intersection: arm whose stset rther.
+name: *,
