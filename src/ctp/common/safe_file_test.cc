@@ -49,7 +49,7 @@ TEST(SafeFile, ReplacesTheWholeFileAndLeavesNoTemporaryFile) {
   for (int round = 0; round < 20; ++round) {
     const std::string text(static_cast<std::size_t>(round) * 7919 + 1, static_cast<char>('a' + round));
     write_file_atomic(f, text);
-    EXPECT_EQ(read_text_file(f, "the test file"), text);
+    EXPECT_EQ(read_text_file(f, "the test file", kMaxYamlBytes), text);
     EXPECT_EQ(entries(d), 1u) << "only the file itself: no temporary file left";
   }
 }
@@ -60,9 +60,9 @@ TEST(SafeFile, RefusesALinkInAnOutputFolderAndFollowsANamedOne) {
   fs::create_symlink(d / "target.txt", d / "link.txt");
   const std::string m = message_of<InvalidInputError>([&] { write_file_atomic(d / "link.txt", "new\n"); });
   EXPECT_NE(m.find((d / "link.txt").string() + ": is a symbolic link"), std::string::npos) << m;
-  EXPECT_EQ(read_text_file(d / "target.txt", "t"), "old\n");
+  EXPECT_EQ(read_text_file(d / "target.txt", "t", kMaxYamlBytes), "old\n");
   write_file_atomic(d / "link.txt", "new\n", Links::follow);
-  EXPECT_EQ(read_text_file(d / "target.txt", "t"), "new\n");
+  EXPECT_EQ(read_text_file(d / "target.txt", "t", kMaxYamlBytes), "new\n");
   EXPECT_TRUE(fs::is_symlink(d / "link.txt")) << "the link itself stays";
   EXPECT_NE(message_of<InvalidInputError>([&] { AppendFile a(d / "link.txt"); }).find("symbolic link"), std::string::npos);
 }
@@ -93,7 +93,7 @@ TEST(SafeFile, AppendsWholeRowsAndTruncatesOnlyTheCutTail) {
     for (int i = 0; i < 50; ++i) a.append("row " + std::to_string(i) + "\n");
     a.close();
   }
-  std::string text = read_text_file(f, "t");
+  std::string text = read_text_file(f, "t", kMaxYamlBytes);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 51);
   {
     AppendFile a(f);
@@ -101,7 +101,7 @@ TEST(SafeFile, AppendsWholeRowsAndTruncatesOnlyTheCutTail) {
   }
   const std::uint64_t whole = text.size();
   truncate_file(f, whole);
-  EXPECT_EQ(read_text_file(f, "t"), text);
+  EXPECT_EQ(read_text_file(f, "t", kMaxYamlBytes), text);
 }
 
 /// Runs `f` in a child process; its exit status (0 when f returned, 1 when it threw).

@@ -56,7 +56,7 @@ std::vector<Twin> twins_from_fingerprint(const std::string& text, const std::str
 std::vector<Twin> twins_in(const std::string& dir) {
   const std::filesystem::path f = std::filesystem::path(dir) / "sweep.json";
   if (!std::filesystem::exists(f)) return {};
-  return twins_from_fingerprint(read_text_file(f, "the sweep's description"), f.string());
+  return twins_from_fingerprint(read_text_file(f, "the sweep's description", kMaxJsonBytes), f.string());
 }
 
 std::optional<double> PairedScenario::diff_s() const {

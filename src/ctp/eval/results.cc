@@ -281,7 +281,7 @@ EpisodesFile parse_episodes(std::string_view text, const std::string& path) {
 }
 
 EpisodesFile read_episodes_file(const std::string& path) {
-  return parse_episodes(read_text_file(path, "an episodes.csv file"), path);
+  return parse_episodes(read_text_file(path, "an episodes.csv file", kMaxEpisodesCsvBytes), path);
 }
 
 std::vector<EpisodeRow> read_episodes(const std::string& path, bool* partial) {

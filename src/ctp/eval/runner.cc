@@ -121,7 +121,7 @@ bool check_fingerprint(const std::string& mine, const fs::path& f) {
   refuse_link(f);
   std::error_code ec;
   if (!fs::exists(f, ec) || (fs::is_regular_file(f, ec) && fs::file_size(f, ec) == 0)) return false;
-  if (read_text_file(f, "the sweep's description") != mine) {
+  if (read_text_file(f, "the sweep's description", kMaxJsonBytes) != mine) {
     throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
                             "budget or parameters differ); use another --out");
   }
@@ -247,7 +247,7 @@ void add_shard_sweep(MergePlan& plan, std::optional<ShardSweep>& sweep, const fs
   const fs::path f = d / "sweep.json";
   std::error_code ec;
   if (!fs::exists(f, ec)) return;
-  std::string text = read_text_file(f, "the shard's sweep description");
+  std::string text = read_text_file(f, "the shard's sweep description", kMaxJsonBytes);
   ShardSweep here = parse_shard_sweep(text, f);
   if (plan.fingerprint_file.empty()) {
     plan.fingerprint = std::move(text);

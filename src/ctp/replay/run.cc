@@ -179,7 +179,7 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
 }
 
 std::vector<ReplayRow> read_replay_rows(const std::string& path, bool* partial) {
-  const std::string text = read_text_file(path, "a replay's episodes");
+  const std::string text = read_text_file(path, "a replay's episodes", kMaxEpisodesCsvBytes);
   std::vector<ReplayRow> rows;
   std::size_t pos = 0, line_no = 0;
   while (pos < text.size()) {

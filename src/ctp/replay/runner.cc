@@ -62,7 +62,7 @@ void check_fingerprint(const ReplaySpec& spec, const fs::path& dir) {
   const fs::path f = dir / "replay.json";
   const std::string mine = replay_fingerprint(spec);
   if (fs::exists(f)) {
-    if (read_text_file(f, "the replay's description") != mine) {
+    if (read_text_file(f, "the replay's description", kMaxJsonBytes) != mine) {
       throw InvalidInputError(f.string() + ": the episodes in this directory come from a different replay (map, tracks, planners, "
                               "budget or parameters differ); use another --out");
     }
@@ -150,7 +150,7 @@ void write_replay_summaries(const std::string& dir, const std::string& title) {
   const std::vector<ReplayRow> rows = read_replay_rows((fs::path(dir) / "episodes.csv").string());
   std::size_t unclassified = 0;
   if (const fs::path u = fs::path(dir) / "unclassified.csv"; fs::exists(u)) {
-    const std::string text = read_text_file(u, "the unclassified tracks");
+    const std::string text = read_text_file(u, "the unclassified tracks", kMaxEpisodesCsvBytes);
     unclassified = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
     unclassified = unclassified > 0 ? unclassified - 1 : 0;
   }
@@ -165,13 +165,13 @@ std::size_t merge_replay_shards(const std::vector<std::string>& shard_dirs, cons
   for (const std::string& d : shard_dirs) {
     const fs::path f = fs::path(d) / "replay.json";
     if (!fs::exists(f)) throw InvalidInputError(f.string() + ": no such file (expected a replay shard's output directory)");
-    const std::string text = read_text_file(f, "the shard's replay description");
+    const std::string text = read_text_file(f, "the shard's replay description", kMaxJsonBytes);
     if (fingerprint.empty()) {
       fingerprint = text;
     } else if (text != fingerprint) {
       throw InvalidInputError(f.string() + ": this shard comes from a different replay than " + shard_dirs.front());
     }
-    if (const fs::path u = fs::path(d) / "unclassified.csv"; fs::exists(u)) unclassified = read_text_file(u, "the unclassified tracks");
+    if (const fs::path u = fs::path(d) / "unclassified.csv"; fs::exists(u)) unclassified = read_text_file(u, "the unclassified tracks", kMaxEpisodesCsvBytes);
     for (ReplayRow& r : read_replay_rows((fs::path(d) / "episodes.csv").string())) rows.emplace(r.episode, std::move(r));
   }
   std::error_code ec;
