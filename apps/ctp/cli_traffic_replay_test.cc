@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <fstream>
 #include <numbers>
 #include <sstream>
 
@@ -132,6 +137,146 @@ TEST(CliTrafficReplay, RecordedMaAndEp0) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(sorted_rows(out / c.map / "episodes.csv").size(), 1 + 2 * c.drivers) << r.output;
     EXPECT_NE(r.output.find("| human (recorded) | " + c.movement + " | " + std::to_string(c.drivers) + " |"), std::string::npos) << r.output;
+  }
+}
+
+// The guarantees of ctp sweep's writes (docs/evaluation.md, "What a kill, a full disk or a second
+// run can do") on ctp replay: four rule-based episodes of the synthetic scene, a few seconds.
+
+namespace fs = std::filesystem;
+
+std::string replay_args(const fs::path& dir) {
+  return "replay --map " + (dir / "four_way.osm").string() + " --tracks " + (dir / "vehicle_tracks_000.csv").string() +
+         " --planners gap_acceptance,cautious --quiet --no-figures";
+}
+
+/// The data rows of DIR/episodes.csv as written (no header).
+std::vector<std::string> data_rows(const fs::path& dir) {
+  std::stringstream ss(read(dir / "episodes.csv"));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(ss, line);
+  while (std::getline(ss, line)) rows.push_back(line);
+  return rows;
+}
+
+/// `row` with its outcome changed (goal <-> timeout): another result for the same episode.
+std::string with_other_outcome(const std::string& row) {
+  std::stringstream ss(row);
+  std::vector<std::string> cells;
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  cells.at(11) = cells.at(11) == "goal" ? "timeout" : "goal";
+  std::string out;
+  for (const std::string& c : cells) out += (out.empty() ? "" : ",") + c;
+  return out;
+}
+
+TEST(CliTrafficReplay, AResumeRepairsACutRowAndChecksEveryRow) {
+  const fs::path dir = write_scene("cli_traffic_replay_resume");
+  const std::string args = replay_args(dir) + " --out " + (dir / "out").string();
+  ASSERT_EQ(run(args).status, 0);
+  const std::string whole = read(dir / "out" / "episodes.csv");
+  const std::string kept = whole.substr(0, whole.rfind('\n', whole.size() - 2) + 1);  // all rows but the last
+  std::ofstream(dir / "out" / "episodes.csv", std::ios::trunc) << kept << "3,1,cautious,cau";
+  Result r = run(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 1 episodes (3 already done)"), std::string::npos) << r.output;
+  EXPECT_EQ(read(dir / "out" / "episodes.csv").substr(0, kept.size()), kept) << "the finished rows, byte for byte";
+  const std::vector<std::string> rows = data_rows(dir / "out");
+  ASSERT_EQ(rows.size(), 4u);
+  std::ofstream(dir / "out" / "episodes.csv", std::ios::app) << rows[2] << "\n";  // a duplicate counts once
+  r = run(args);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 0 episodes (4 already done)"), std::string::npos) << r.output;
+  std::ofstream(dir / "out" / "episodes.csv", std::ios::app) << with_other_outcome(rows[2]) << "\n";
+  r = run(args);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("episodes.csv:7: episode " + rows[2].substr(0, rows[2].find(',')) + " has another result here ("), std::string::npos)
+      << r.output;
+  std::ofstream(dir / "out" / "episodes.csv", std::ios::trunc) << kept << "9" << rows[0].substr(1) << "\n";
+  r = run(args);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("episode 9 (gap_acceptance) is not from this replay (the replay has episodes 0 to 3)"), std::string::npos) << r.output;
+  // Another replay (seed) in the folder: refused by replay.json before anything is touched.
+  const std::string before = read(dir / "out" / "episodes.csv");
+  r = run(args + " --seed 2");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("replay.json: the episodes in this directory come from a different replay"), std::string::npos) << r.output;
+  EXPECT_EQ(read(dir / "out" / "episodes.csv"), before);
+}
+
+TEST(CliTrafficReplay, AMergeRefusesContradictionsAndForeignRowsWritingNothing) {
+  const fs::path dir = write_scene("cli_traffic_replay_merge");
+  for (const char* s : {"0/2", "1/2"}) {
+    ASSERT_EQ(run(replay_args(dir) + " --shard " + s + " --out " + (dir / ("s" + std::string(1, s[0]))).string()).status, 0);
+  }
+  fs::copy(dir / "s0", dir / "s0b");
+  fs::remove(dir / "s0b" / ".ctp.lock");
+  Result r = run("merge " + (dir / "s0").string() + " " + (dir / "s0b").string() + " " + (dir / "s1").string() + " --no-figures --out " +
+                 (dir / "m").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("merged 4 of 4 replay episodes"), std::string::npos) << r.output;
+  const std::string s0 = read(dir / "s0" / "episodes.csv");
+  const std::string header = s0.substr(0, s0.find('\n') + 1);
+  const std::vector<std::string> rows = data_rows(dir / "s0");
+  std::ofstream(dir / "s0b" / "episodes.csv", std::ios::trunc) << header << with_other_outcome(rows[0]) << "\n";
+  r = run("merge " + (dir / "s0").string() + " " + (dir / "s0b").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((dir / "s0b" / "episodes.csv").string() + ":2: episode 0 has another result here ("), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("than on " + (dir / "s0" / "episodes.csv").string() + ":2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad")) << "nothing written";
+  std::ofstream(dir / "s0b" / "episodes.csv", std::ios::trunc) << header << "12" << rows[0].substr(1) << "\n";
+  r = run("merge " + (dir / "s1").string() + " " + (dir / "s0b").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("episode 12 (gap_acceptance) is not from the replay of"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad")) << "nothing written";
+}
+
+TEST(CliTrafficReplay, ALockedFolderALinkAndAnOverwrittenInputAreRefused) {
+  const fs::path dir = write_scene("cli_traffic_replay_refusals");
+  fs::create_directories(dir / "busy");
+  const int fd = ::open((dir / "busy" / ".ctp.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // as a running ctp command holds it
+  Result r = run(replay_args(dir) + " --out " + (dir / "busy").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--out " + (dir / "busy").string() + ": another ctp command is writing this folder"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "busy" / "episodes.csv"));
+  r = run(replay_args(dir) + " --episode 0 --out " + (dir / "busy").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "busy" / "steps.csv"));
+  ::close(fd);  // the holder ends
+  fs::create_directories(dir / "linked");
+  fs::create_symlink(dir / "elsewhere.md", dir / "linked" / "summary.md");
+  r = run(replay_args(dir) + " --out " + (dir / "linked").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((dir / "linked" / "summary.md").string() + ": is a symbolic link"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "linked" / "episodes.csv")) << "refused before any work";
+  fs::create_directories(dir / "own");
+  fs::copy_file(dir / "vehicle_tracks_000.csv", dir / "own" / "episodes.csv");
+  r = run("replay --map " + (dir / "four_way.osm").string() + " --tracks " + (dir / "own" / "episodes.csv").string() +
+          " --planners cautious --quiet --no-figures --out " + (dir / "own").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("its episodes.csv would overwrite the input"), std::string::npos) << r.output;
+}
+
+// A write that fails (here: past the file-size limit, as a full disk fails) ends the command with
+// status 1 and one line naming the file.
+TEST(CliTrafficReplay, AFailedWriteEndsNonZeroNamingTheFile) {
+  const fs::path dir = write_scene("cli_traffic_replay_full");
+  const std::string cmd = "trap '' XFSZ; ulimit -f 4; " + std::string(CTP_BINARY) + " " + replay_args(dir) + " --out " + (dir / "out").string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string output;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) output += buf.data();
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st)) << output;
+  EXPECT_EQ(WEXITSTATUS(st), 1) << output;
+  EXPECT_NE(output.find("ctp: failed: " + (dir / "out").string() + "/"), std::string::npos) << output;
+  EXPECT_NE(output.find(": cannot write the file: File too large"), std::string::npos) << output;
+  for (const auto& e : fs::directory_iterator(dir / "out")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "a temporary file left: " << e.path();
   }
 }
 

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "output.h"
 #include "ctp/common/error.h"
 #include "ctp/eval/runner.h"
 #include "ctp/io/sweep_file.h"
@@ -59,7 +60,7 @@ replay::ReplaySpec planners_spec(const TrafficReplayOptions& o) {
   return spec;
 }
 
-void write_steps_csv(const std::vector<replay::ReplayStep>& steps, const std::string& path) {
+void write_steps_csv(const std::vector<replay::ReplayStep>& steps, const std::filesystem::path& path) {
   std::string text = "t_s,who,id,x_m,y_m,heading_rad,v_mps,s_m,accel_mps2,perceived\n";
   for (const replay::ReplayStep& s : steps) {
     text += fmt::format("{:.2f},ego,0,{:.3f},{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},\n", s.t_s, s.ego_x_m, s.ego_y_m, s.ego_heading_rad, s.ego_v_mps,
@@ -68,14 +69,14 @@ void write_steps_csv(const std::vector<replay::ReplayStep>& steps, const std::st
       text += fmt::format("{:.2f},recorded,{},{:.3f},{:.3f},{:.4f},{:.3f},,,{}\n", s.t_s, v.id, v.x_m, v.y_m, v.heading_rad, v.v_mps, v.perceived ? 1 : 0);
     }
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw cannot_write(tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  write_text(path, text);
+}
+
+/// The files a replay reads (the map, the recordings, a sweep file of planners): no output may be one of them.
+std::vector<std::filesystem::path> replay_inputs(const TrafficReplayOptions& o, const replay::Catalogue& c) {
+  std::vector<std::filesystem::path> in{o.map, o.planners};
+  in.insert(in.end(), c.files.begin(), c.files.end());
+  return in;
 }
 
 int run_one_episode(const TrafficReplayOptions& o, const replay::ReplaySpec& spec) {
@@ -83,12 +84,12 @@ int run_one_episode(const TrafficReplayOptions& o, const replay::ReplaySpec& spe
   const replay::ReplayRow row = replay::run_replay_episode(spec, *o.episode, &steps);
   std::cout << replay::replay_csv_header() << "\n" << replay::to_csv(row) << "\n";
   if (o.out.empty()) return 0;
-  std::filesystem::create_directories(o.out);
-  write_steps_csv(steps, o.out + "/steps.csv");
+  const OutputDir out(o.out, {"steps.csv", "trajectory.png"}, replay_inputs(o, *spec.catalogue));
+  write_steps_csv(steps, out.path() / "steps.csv");
   if (!o.no_figures) {
     const std::string caption = fmt::format("{} {} track {} on {}, {} agents: {} ({})", row.planner, row.file, row.track_id, row.movement, row.agents,
                                             name_of(row.metrics.outcome), name_of(row.metrics.collision));
-    replay::write_replay_trajectory(*spec.catalogue, steps, caption, o.out + "/trajectory.png");
+    replay::write_replay_trajectory(*spec.catalogue, steps, caption, (out.path() / "trajectory.png").string());
   }
   std::cout << "wrote " << o.out << "/{steps.csv" << (o.no_figures ? "" : ", trajectory.png") << "}\n";
   return 0;
@@ -121,6 +122,9 @@ int run_traffic_replay(const TrafficReplayOptions& o) {
   for (const replay::ReplayMovement& m : c.movements) {
     if (!m.refused.empty()) std::cerr << fmt::format("movement {} refused: {}\n", m.name, m.refused);
   }
+  // Locked for the whole command (run_replay's own lock shares it), the figures included.
+  const OutputDir out(o.out, {"replay.json", "episodes.csv", "unclassified.csv", "summary.csv", "summary.md", "time_to_pass.png", "outcomes.png"},
+                      replay_inputs(o, c));
   replay::ReplayRunOptions ro;
   ro.out_dir = o.out;
   ro.jobs = o.jobs;

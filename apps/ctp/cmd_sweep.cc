@@ -163,20 +163,38 @@ Runner register_sweep(CLI::App& app) {
   return [o] { return run_sweep_cmd(*o); };
 }
 
+namespace {
+
+/// ctp merge on the shards of ctp replay: every row read and checked before the output folder is
+/// locked and written (replay::plan_replay_merge).
+int merge_replay(const MergeOptions& o) {
+  const replay::ReplayMergePlan plan = replay::plan_replay_merge(o.shards);
+  const OutputDir out(o.out, {"episodes.csv", "unclassified.csv", "replay.json", "summary.csv", "summary.md"}, {});
+  replay::write_replay_merge(plan, o.out);
+  if (!o.no_figures) replay::write_replay_figures(o.out);
+  std::ifstream md(o.out + "/summary.md");
+  std::cout << md.rdbuf() << "\n";
+  for (const std::string& d : plan.cut_shards) {
+    std::cerr << fmt::format("warning: {}/episodes.csv ends in a cut row (its run stopped while writing); the row is left "
+                             "out: run the shard again to complete it\n", d);
+  }
+  std::cout << fmt::format("merged {} of {} replay episodes from {} shard(s) into {}\n", plan.episodes, plan.expected, o.shards.size(), o.out);
+  if (plan.episodes < plan.expected) {
+    std::cerr << fmt::format("warning: {} episode(s) missing: run the missing shards (or rerun the cut ones) and merge again\n",
+                             plan.expected - plan.episodes);
+  }
+  return 0;
+}
+
+}  // namespace
+
 Runner register_merge(CLI::App& app) {
   auto o = std::make_shared<MergeOptions>();
   app.add_option("shards", o->shards, "Output directories of the shards")->required()->check(CLI::ExistingDirectory);
   app.add_option("--out", o->out, "Directory of the merged sweep")->required();
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] {
-    if (std::filesystem::exists(std::filesystem::path(o->shards.front()) / "replay.json")) {  // shards of ctp replay
-      const OutputDir out(o->out, {"episodes.csv", "unclassified.csv", "replay.json", "summary.csv", "summary.md"}, {});
-      const std::size_t n = replay::merge_replay_shards(o->shards, o->out);
-      if (!o->no_figures) replay::write_replay_figures(o->out);
-      std::ifstream md(o->out + "/summary.md");
-      std::cout << md.rdbuf() << "\n" << fmt::format("merged {} replay episodes from {} shard(s) into {}\n", n, o->shards.size(), o->out);
-      return 0;
-    }
+    if (std::filesystem::exists(std::filesystem::path(o->shards.front()) / "replay.json")) return merge_replay(*o);  // shards of ctp replay
     const eval::MergePlan plan = eval::plan_merge(o->shards);  // read and checked: nothing written yet
     const OutputDir out(o->out, kSweepFiles, {});
     eval::write_merge(plan, o->out);

@@ -178,36 +178,73 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
   return r;
 }
 
-std::vector<ReplayRow> read_replay_rows(const std::string& path, bool* partial) {
-  const std::string text = read_text_file(path, "a replay's episodes");
-  std::vector<ReplayRow> rows;
-  std::size_t pos = 0, line_no = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    ++line_no;
-    if (nl == std::string::npos) {
-      if (partial) *partial = true;
-      break;
-    }
-    std::string line = text.substr(pos, nl - pos);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    pos = nl + 1;
-    if (line_no == 1) {
-      if (line != replay_csv_header()) throw InvalidInputError(path + ":1: expected the header of a replay's episodes.csv");
-      continue;
-    }
-    rows.push_back(parse_replay_row(line, path, line_no));
-  }
-  return rows;
-}
-
-namespace {
-
 std::uint64_t episode_seed(std::uint64_t seed, std::size_t k) {
   std::uint64_t x = seed * 0x9E3779B97F4A7C15ULL + k * 0xBF58476D1CE4E5B9ULL + 1;
   x ^= x >> 31;
   return x;
 }
+
+bool same_result(const ReplayRow& a, const ReplayRow& b) {
+  ReplayRow x = a, y = b;
+  x.planning_mean_ms = y.planning_mean_ms = 0.0;
+  x.planning_max_ms = y.planning_max_ms = 0.0;
+  return to_csv(x) == to_csv(y);
+}
+
+namespace {
+
+/// Adds row `r` (line `no`) to `f`: a repeat of an earlier row's result is counted once, another
+/// result for the same episode refused.
+void add_row(ReplayFile& f, ReplayRow r, std::size_t no, const std::string& path) {
+  const auto [it, first] = f.line_of.try_emplace(r.episode, no);
+  if (first) {
+    f.rows.push_back(std::move(r));
+    return;
+  }
+  const auto earlier = std::find_if(f.rows.begin(), f.rows.end(), [&](const ReplayRow& e) { return e.episode == r.episode; });
+  if (!same_result(*earlier, r)) {
+    throw InvalidInputError(fmt::format("{}:{}: episode {} has another result here ({}, {}) than on line {} ({}, {}); expected one "
+                                        "result per episode (the file mixes two runs: keep one of them)",
+                                        path, no, r.episode, name_of(r.metrics.outcome), name_of(r.metrics.collision), it->second,
+                                        name_of(earlier->metrics.outcome), name_of(earlier->metrics.collision)));
+  }
+  ++f.duplicates;
+}
+
+}  // namespace
+
+ReplayFile parse_replay_file(std::string_view text, const std::string& path) {
+  ReplayFile f;
+  const auto last_nl = text.rfind('\n');
+  f.complete_bytes = last_nl == std::string_view::npos ? 0 : last_nl + 1;
+  f.cut = f.complete_bytes < text.size();
+  std::size_t no = 0;
+  for (std::size_t pos = 0; pos < f.complete_bytes;) {
+    const std::size_t eol = text.find('\n', pos);
+    std::string line(text.substr(pos, eol - pos));
+    pos = eol + 1;
+    ++no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (no == 1) {
+      if (line != replay_csv_header()) throw InvalidInputError(path + ":1: expected the header of a replay's episodes.csv");
+      continue;
+    }
+    if (line.empty()) continue;
+    add_row(f, parse_replay_row(line, path, no), no, path);
+  }
+  if (no == 0 && !f.cut) throw InvalidInputError(path + ": empty file, expected the header of a replay's episodes.csv");
+  return f;
+}
+
+ReplayFile read_replay_file(const std::string& path) { return parse_replay_file(read_text_file(path, "a replay's episodes"), path); }
+
+std::vector<ReplayRow> read_replay_rows(const std::string& path, bool* partial) {
+  ReplayFile f = read_replay_file(path);
+  if (partial) *partial = f.cut;
+  return std::move(f.rows);
+}
+
+namespace {
 
 /// The planner's scenario for this episode (as eval::make_episode resolves a sweep's).
 eval::Scenario episode_scenario(const ReplaySpec& spec, const ReplayEpisode& e, const eval::PlannerSpec& p, std::uint64_t seed) {
@@ -231,20 +268,40 @@ eval::Scenario episode_scenario(const ReplaySpec& spec, const ReplayEpisode& e, 
 
 }  // namespace
 
+ReplayRow episode_identity(const ReplaySpec& spec, std::size_t index) {
+  const Catalogue& c = *spec.catalogue;
+  const std::size_t k = index / spec.planners.size();
+  const eval::PlannerSpec& p = spec.planners[index % spec.planners.size()];
+  const ReplayEpisode& e = c.episodes[k];
+  const TrackInfo& t = c.tracks[e.track];
+  ReplayRow r;
+  r.episode = index;
+  r.replay_episode = k;
+  r.planner = p.name;
+  r.kind = std::string(eval::to_string(p.kind));
+  r.oracle = p.kind == eval::AgentKind::pomdp && p.oracle;
+  r.seed = episode_seed(spec.seed, k);
+  r.movement = c.movements[e.movement].name;
+  r.file = fs::path(c.files[t.file]).filename().string();
+  r.track_id = t.track.track_id;
+  r.agents = std::string(name_of(spec.agents));
+  r.start_speed_mps = e.start_speed_mps;
+  r.human_time_to_pass_s = e.human_time_to_pass_s;
+  return r;
+}
+
 ReplayRow run_replay_episode(const ReplaySpec& spec, std::size_t index, std::vector<ReplayStep>* steps) {
   if (index >= spec.num_episodes()) {
     throw InvalidInputError(fmt::format("--episode {}: expected an index below {}", index, spec.num_episodes()));
   }
   const Catalogue& c = *spec.catalogue;
-  const std::size_t k = index / spec.planners.size();
   const eval::PlannerSpec& p = spec.planners[index % spec.planners.size()];
-  const ReplayEpisode& e = c.episodes[k];
-  const std::uint64_t seed = episode_seed(spec.seed, k);
-  const eval::Scenario s = episode_scenario(spec, e, p, seed);
+  const ReplayEpisode& e = c.episodes[index / spec.planners.size()];
+  ReplayRow r = episode_identity(spec, index);
+  const eval::Scenario s = episode_scenario(spec, e, p, r.seed);
   const sim::EgoControl control = eval::ego_control(s.planner);
   const std::unique_ptr<scene::Agent> agent = eval::make_agent(p, s);
   ReplayWorld world(c, e, spec.agents, control.paths, s.ego.size, control.limits, spec.params);
-  ReplayRow r;
   std::vector<double> times;
   while (world.outcome() == sim::Outcome::running) {
     const scene::Decision d = agent->decide(world.perceive());
@@ -259,19 +316,6 @@ ReplayRow run_replay_episode(const ReplaySpec& spec, std::size_t index, std::vec
     }
     world.advance(d.accel_mps2, d.turn, d.path, control.decision_step_s, d.emergency_brake);
   }
-  const TrackInfo& t = c.tracks[e.track];
-  r.episode = index;
-  r.replay_episode = k;
-  r.planner = p.name;
-  r.kind = std::string(eval::to_string(p.kind));
-  r.oracle = p.kind == eval::AgentKind::pomdp && p.oracle;
-  r.seed = seed;
-  r.movement = c.movements[e.movement].name;
-  r.file = fs::path(c.files[t.file]).filename().string();
-  r.track_id = t.track.track_id;
-  r.agents = std::string(name_of(spec.agents));
-  r.start_speed_mps = e.start_speed_mps;
-  r.human_time_to_pass_s = e.human_time_to_pass_s;
   r.metrics = world.metrics();
   const sim::ComfortReport comfort = sim::comfort_report(world.ego_trajectory(), sim::World::kSample_s);
   r.comfortable = comfort.comfortable;

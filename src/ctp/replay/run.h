@@ -6,8 +6,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ctp/eval/sweep.h"
@@ -59,7 +61,24 @@ std::string replay_csv_header();
 std::string to_csv(const ReplayRow& r);
 /// Throws InvalidInputError "file:line: field: expectation".
 ReplayRow parse_replay_row(const std::string& line, const std::string& file, std::size_t line_no);
-/// A last line without its newline (a cut write) is left out and reported through `partial`.
+/// Whether two rows record the same result: every column but the planning times (which differ
+/// from run to run even with an iteration budget).
+bool same_result(const ReplayRow& a, const ReplayRow& b);
+
+/// What a replay's episodes.csv holds (as eval::EpisodesFile for a sweep's). Each episode once: a
+/// row repeating an earlier one's result is counted once; two different results for one episode
+/// are refused (InvalidInputError naming the file and both lines).
+struct ReplayFile {
+  std::vector<ReplayRow> rows;                  ///< in file order, each episode once
+  std::map<std::size_t, std::size_t> line_of;   ///< episode -> the line it was read from
+  bool cut = false;                             ///< the last line has no newline (an interrupted write): left out
+  std::uint64_t complete_bytes = 0;             ///< the file's length up to its last newline
+  std::size_t duplicates = 0;                   ///< rows left out as repeats
+};
+/// `text` read as the replay episodes.csv `path` (named in errors); the header must match.
+ReplayFile parse_replay_file(std::string_view text, const std::string& path);
+ReplayFile read_replay_file(const std::string& path);
+/// The rows of read_replay_file(path); `partial` (when given) says whether the last line was cut.
 std::vector<ReplayRow> read_replay_rows(const std::string& path, bool* partial = nullptr);
 
 /// One step of an episode run alone (--episode K): the ego and every present vehicle.
@@ -74,6 +93,12 @@ struct ReplayStep {
   };
   std::vector<Vehicle> vehicles;
 };
+
+/// The seed of replay episode `k` (every planner's episode of it) from the replay's seed.
+std::uint64_t episode_seed(std::uint64_t seed, std::size_t k);
+/// Row `index` of the replay as far as the episode defines it (index, planner, seed, recording,
+/// start): every column but the results. `index` < spec.num_episodes().
+ReplayRow episode_identity(const ReplaySpec& spec, std::size_t index);
 
 /// Runs episode `index` (deterministic with an iteration budget); `steps` receives every decision
 /// step when given.
@@ -97,8 +122,21 @@ ReplayRunStats run_replay(const ReplaySpec& spec, const ReplayRunOptions& option
 std::string replay_fingerprint(const ReplaySpec& spec);
 /// Writes summary.csv and summary.md of `dir` from its episodes.csv (and unclassified.csv).
 void write_replay_summaries(const std::string& dir, const std::string& title);
-/// Joins the episodes.csv of replay shard directories (ctp merge on a replay's shards).
-std::size_t merge_replay_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+/// ctp merge on a replay's shards, read and checked before anything is written (as
+/// eval::plan_merge for a sweep's): every shard's replay.json the same text, every row an episode
+/// of that replay (index, planner, replay episode, seed), one result per episode (a repeat counted
+/// once, another result refused naming both file:line).
+struct ReplayMergePlan {
+  std::string csv;               ///< the merged episodes.csv
+  std::string fingerprint;       ///< the shards' replay.json
+  std::string fingerprint_file;  ///< the first shard's replay.json (named in errors)
+  std::string unclassified;      ///< a shard's unclassified.csv (the same in every shard)
+  std::size_t episodes = 0, expected = 0;
+  std::vector<std::string> cut_shards;  ///< shards whose episodes.csv ends in a cut row (left out)
+};
+ReplayMergePlan plan_replay_merge(const std::vector<std::string>& shard_dirs);
+/// Writes the plan into out_dir (locked): replay.json, unclassified.csv, episodes.csv, summaries.
+void write_replay_merge(const ReplayMergePlan& plan, const std::string& out_dir);
 /// The unclassified tracks as CSV (file, track_id, agent_type, movement, reason).
 std::string unclassified_csv(const Catalogue& c);
 

@@ -1,20 +1,22 @@
 // Running a replay's episodes into a directory (resume, jobs, shards), its summaries and merging
-// its shards: the machinery of eval/runner.cc for replay rows.
+// its shards: the machinery of eval/runner.cc for replay rows, with its guarantees (every file
+// through common/safe_file.h: docs/evaluation.md, "What a kill, a full disk or a second run can do").
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
 #include "ctp/common/error.h"
+#include "ctp/common/safe_file.h"
 #include "ctp/common/text_file.h"
 #include "ctp/replay/run.h"
 #include "ctp/replay/summary.h"
@@ -25,54 +27,65 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Writes `text` to a temporary file beside `path`, then renames it into place.
-void write_whole(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc | std::ios::binary);
-    f << text;
-    f.flush();
-    if (!f) throw cannot_write(tmp);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw cannot_write(path);
+/// Why row `r` is not episode r.episode of `spec` (index, planner, seed, recording, start); empty
+/// when it is.
+std::string row_mismatch(const ReplaySpec& spec, const ReplayRow& r) {
+  if (r.episode >= spec.num_episodes()) return fmt::format("the replay has episodes 0 to {}", spec.num_episodes() - 1);
+  ReplayRow expected = episode_identity(spec, r.episode);
+  if (expected.planner != r.planner) return fmt::format("its planner is '{}' in the replay", expected.planner);
+  expected.metrics = r.metrics;
+  expected.comfortable = r.comfortable;
+  expected.comfort_violation = r.comfort_violation;
+  expected.decisions = r.decisions;
+  expected.planning_mean_ms = r.planning_mean_ms;
+  expected.planning_max_ms = r.planning_max_ms;
+  expected.emergency_brakes = r.emergency_brakes;
+  if (to_csv(expected) != to_csv(r)) return "its seed, recording, track, movement or start differs";
+  return {};
 }
 
+/// The episodes already in DIR/episodes.csv, each checked against this replay. A cut last row (a
+/// kill or a full disk while it was written) is cut off by one ftruncate to the last newline: the
+/// finished rows are never rewritten, so a kill during the repair leaves every one of them.
 std::set<std::size_t> load_done(const ReplaySpec& spec, const fs::path& csv) {
   std::set<std::size_t> done;
-  if (!fs::exists(csv)) return done;
-  bool partial = false;
-  const std::vector<ReplayRow> rows = read_replay_rows(csv.string(), &partial);
-  if (partial) {
-    std::string text = replay_csv_header() + "\n";
-    for (const ReplayRow& r : rows) text += to_csv(r) + "\n";
-    write_whole(csv, text);
-  }
-  for (const ReplayRow& r : rows) {
-    if (r.episode >= spec.num_episodes() || spec.planners[r.episode % spec.planners.size()].name != r.planner) {
-      throw InvalidInputError(fmt::format("{}: episode {} ({}) is not from this replay; use another --out", csv.string(), r.episode, r.planner));
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(csv, ec))) return done;
+  refuse_link(csv);
+  const ReplayFile f = read_replay_file(csv.string());
+  for (const ReplayRow& r : f.rows) {
+    if (const std::string why = row_mismatch(spec, r); !why.empty()) {
+      throw InvalidInputError(fmt::format("{}:{}: episode {} ({}) is not from this replay ({}); use another --out", csv.string(),
+                                          f.line_of.at(r.episode), r.episode, r.planner, why));
     }
     done.insert(r.episode);
+  }
+  if (f.cut) {
+    if (f.complete_bytes == 0) {
+      write_file_atomic(csv, replay_csv_header() + "\n");  // not even the header was finished
+    } else {
+      truncate_file(csv, f.complete_bytes);
+    }
   }
   return done;
 }
 
-void check_fingerprint(const ReplaySpec& spec, const fs::path& dir) {
-  const fs::path f = dir / "replay.json";
-  const std::string mine = replay_fingerprint(spec);
-  if (fs::exists(f)) {
-    if (read_text_file(f, "the replay's description") != mine) {
-      throw InvalidInputError(f.string() + ": the episodes in this directory come from a different replay (map, tracks, planners, "
-                              "budget or parameters differ); use another --out");
-    }
-    return;
+/// DIR/replay.json: the resolved replay of the episodes in DIR; a rerun must match it to resume
+/// (checked before anything in DIR is touched). Returns whether it exists (an empty one counts as
+/// none); it is written whole, once the rows were checked.
+bool check_fingerprint(const std::string& mine, const fs::path& f) {
+  refuse_link(f);
+  std::error_code ec;
+  if (!fs::exists(f, ec) || (fs::is_regular_file(f, ec) && fs::file_size(f, ec) == 0)) return false;
+  if (read_text_file(f, "the replay's description") != mine) {
+    throw InvalidInputError(f.string() + ": the episodes in this directory come from a different replay (map, tracks, planners, "
+                            "budget or parameters differ); use another --out");
   }
-  write_whole(f, mine);
+  return true;
 }
 
 /// Runs `todo` on `jobs` threads, appending each row to `out` as it finishes.
-std::size_t run_all(const ReplaySpec& spec, const std::vector<std::size_t>& todo, int jobs, std::ofstream& out,
+std::size_t run_all(const ReplaySpec& spec, const std::vector<std::size_t>& todo, int jobs, AppendFile& out,
                     const ReplayRunOptions& o) {
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -90,8 +103,7 @@ std::size_t run_all(const ReplaySpec& spec, const std::vector<std::size_t>& todo
       try {
         const ReplayRow row = run_replay_episode(spec, todo[k]);
         std::lock_guard lock(mu);
-        out << to_csv(row) << '\n' << std::flush;
-        if (!out) throw cannot_write(o.out_dir + "/episodes.csv");
+        out.append(to_csv(row) + '\n');  // one write: a kill leaves at most this row cut
         ++finished;
         if (o.progress) o.progress(finished, todo.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       } catch (...) {
@@ -118,10 +130,14 @@ ReplayRunStats run_replay(const ReplaySpec& spec, const ReplayRunOptions& o) {
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
+  const DirLock lock(o.out_dir);  // a second command writing this folder is refused while this one runs
   const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
+  const fs::path replay_json = fs::path(o.out_dir) / "replay.json";
+  const std::string fingerprint = replay_fingerprint(spec);
+  const bool described = check_fingerprint(fingerprint, replay_json);
   const std::set<std::size_t> done = load_done(spec, csv);
-  check_fingerprint(spec, o.out_dir);
-  write_whole(fs::path(o.out_dir) / "unclassified.csv", unclassified_csv(*spec.catalogue));
+  if (!described) write_file_atomic(replay_json, fingerprint);
+  write_file_atomic(fs::path(o.out_dir) / "unclassified.csv", unclassified_csv(*spec.catalogue));
   ReplayRunStats st;
   std::vector<std::size_t> todo;
   for (std::size_t i = o.shard; i < spec.num_episodes(); i += o.shards) {
@@ -132,10 +148,8 @@ ReplayRunStats run_replay(const ReplaySpec& spec, const ReplayRunOptions& o) {
       todo.push_back(i);
     }
   }
-  const bool fresh = !fs::exists(csv);
-  std::ofstream out(csv, std::ios::app);
-  if (!out) throw cannot_write(csv);
-  if (fresh) out << replay_csv_header() << '\n' << std::flush;
+  if (!fs::exists(csv)) write_file_atomic(csv, replay_csv_header() + "\n");  // never an empty file
+  AppendFile out(csv);
   const auto t0 = std::chrono::steady_clock::now();
   st.ran = run_all(spec, todo, o.jobs, out, o);
   out.close();
@@ -155,35 +169,111 @@ void write_replay_summaries(const std::string& dir, const std::string& title) {
     unclassified = unclassified > 0 ? unclassified - 1 : 0;
   }
   const std::vector<ReplaySummary> s = summarize_replay(rows);
-  write_whole(fs::path(dir) / "summary.csv", replay_summary_csv(s));
-  write_whole(fs::path(dir) / "summary.md", replay_summary_markdown(s, rows, title, unclassified));
+  write_file_atomic(fs::path(dir) / "summary.csv", replay_summary_csv(s));
+  write_file_atomic(fs::path(dir) / "summary.md", replay_summary_markdown(s, rows, title, unclassified));
 }
 
-std::size_t merge_replay_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  std::map<std::size_t, ReplayRow> rows;
-  std::string fingerprint, unclassified;
-  for (const std::string& d : shard_dirs) {
-    const fs::path f = fs::path(d) / "replay.json";
-    if (!fs::exists(f)) throw InvalidInputError(f.string() + ": no such file (expected a replay shard's output directory)");
-    const std::string text = read_text_file(f, "the shard's replay description");
-    if (fingerprint.empty()) {
-      fingerprint = text;
-    } else if (text != fingerprint) {
-      throw InvalidInputError(f.string() + ": this shard comes from a different replay than " + shard_dirs.front());
-    }
-    if (const fs::path u = fs::path(d) / "unclassified.csv"; fs::exists(u)) unclassified = read_text_file(u, "the unclassified tracks");
-    for (ReplayRow& r : read_replay_rows((fs::path(d) / "episodes.csv").string())) rows.emplace(r.episode, std::move(r));
+namespace {
+
+/// What a shard's replay.json says of its replay: size, seed and planners (episode k is planner
+/// k mod P on replay episode k / P).
+struct ShardReplay {
+  std::size_t episodes = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> planners;
+};
+
+ShardReplay parse_shard_replay(const std::string& text, const fs::path& file) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    ShardReplay s;
+    s.episodes = j.at("episodes").get<std::size_t>();
+    s.seed = j.at("seed").get<std::uint64_t>();
+    for (const auto& p : j.at("planners")) s.planners.push_back(p.at("name").get<std::string>());
+    if (s.planners.empty()) throw std::invalid_argument("no planners");
+    return s;
+  } catch (const std::exception&) {
+    throw InvalidInputError(file.string() + ": expected a replay.json written by ctp replay (JSON with 'episodes', 'seed' and "
+                            "'planners'); this shard's description is damaged: run the shard again into a fresh directory");
   }
+}
+
+/// Why row `r` is not episode r.episode of the replay `s` describes; empty when it is.
+std::string shard_row_mismatch(const ShardReplay& s, const ReplayRow& r) {
+  const std::size_t np = s.planners.size();
+  if (r.episode >= s.episodes) return fmt::format("the replay has episodes 0 to {}", s.episodes - 1);
+  if (r.planner != s.planners[r.episode % np]) return fmt::format("its planner is '{}' in the replay", s.planners[r.episode % np]);
+  if (r.replay_episode != r.episode / np) return fmt::format("its replay episode is {} in the replay", r.episode / np);
+  if (r.seed != episode_seed(s.seed, r.replay_episode)) return fmt::format("its seed is {} in the replay", episode_seed(s.seed, r.replay_episode));
+  return {};
+}
+
+/// Reads shard folder `d` into the plan: its replay.json must be the first shard's text; every
+/// row must be an episode of that replay, and one already taken must have the same result.
+void add_shard(ReplayMergePlan& plan, std::optional<ShardReplay>& replay, std::map<std::size_t, std::string>& where,
+               std::map<std::size_t, ReplayRow>& rows, const fs::path& d) {
+  const fs::path f = d / "replay.json";
+  const fs::path csv = d / "episodes.csv";
+  if (!fs::exists(f)) throw InvalidInputError(f.string() + ": no such file (expected a replay shard's output directory)");
+  if (!fs::exists(csv)) throw InvalidInputError(csv.string() + ": no such file (expected a replay shard's output directory)");
+  std::string text = read_text_file(f, "the shard's replay description");
+  ShardReplay here = parse_shard_replay(text, f);
+  if (!replay) {
+    plan.fingerprint = std::move(text);
+    plan.fingerprint_file = f.string();
+    replay = std::move(here);
+  } else if (text != plan.fingerprint) {
+    throw InvalidInputError(f.string() + ": this shard comes from a different replay than " + plan.fingerprint_file +
+                            " (map, tracks, planners, seed, budget or parameters differ)");
+  }
+  if (const fs::path u = d / "unclassified.csv"; fs::exists(u)) plan.unclassified = read_text_file(u, "the unclassified tracks");
+  ReplayFile file = read_replay_file(csv.string());
+  if (file.cut) plan.cut_shards.push_back(d.string());
+  for (ReplayRow& r : file.rows) {
+    const std::string at = fmt::format("{}:{}", csv.string(), file.line_of.at(r.episode));
+    if (const std::string why = shard_row_mismatch(*replay, r); !why.empty()) {
+      throw InvalidInputError(fmt::format("{}: episode {} ({}) is not from the replay of {} ({})", at, r.episode, r.planner, plan.fingerprint_file, why));
+    }
+    if (const auto it = rows.find(r.episode); it != rows.end()) {
+      if (!same_result(it->second, r)) {
+        throw InvalidInputError(fmt::format("{}: episode {} has another result here ({}, {}) than on {} ({}, {}); expected one result per "
+                                            "episode: merge the shards of one run",
+                                            at, r.episode, name_of(r.metrics.outcome), name_of(r.metrics.collision), where[r.episode],
+                                            name_of(it->second.metrics.outcome), name_of(it->second.metrics.collision)));
+      }
+      continue;
+    }
+    where[r.episode] = at;
+    rows.emplace(r.episode, std::move(r));
+  }
+  plan.expected = replay->episodes;
+}
+
+}  // namespace
+
+ReplayMergePlan plan_replay_merge(const std::vector<std::string>& shard_dirs) {
+  if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
+  ReplayMergePlan plan;
+  std::optional<ShardReplay> replay;
+  std::map<std::size_t, std::string> where;  // episode -> file:line it was taken from
+  std::map<std::size_t, ReplayRow> rows;
+  for (const std::string& d : shard_dirs) add_shard(plan, replay, where, rows, d);
+  plan.episodes = rows.size();
+  plan.csv = replay_csv_header() + "\n";
+  for (const auto& [k, r] : rows) plan.csv += to_csv(r) + "\n";
+  return plan;
+}
+
+void write_replay_merge(const ReplayMergePlan& plan, const std::string& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) throw InvalidInputError("--out " + out_dir + ": cannot create the directory");
-  std::string text = replay_csv_header() + "\n";
-  for (const auto& [k, r] : rows) text += to_csv(r) + "\n";
-  write_whole(fs::path(out_dir) / "episodes.csv", text);
-  write_whole(fs::path(out_dir) / "replay.json", fingerprint);
-  if (!unclassified.empty()) write_whole(fs::path(out_dir) / "unclassified.csv", unclassified);
+  const DirLock lock(out_dir);
+  // replay.json first: a kill between the renames leaves a folder whose replay.json describes its rows.
+  write_file_atomic(fs::path(out_dir) / "replay.json", plan.fingerprint);
+  if (!plan.unclassified.empty()) write_file_atomic(fs::path(out_dir) / "unclassified.csv", plan.unclassified);
+  write_file_atomic(fs::path(out_dir) / "episodes.csv", plan.csv);
   write_replay_summaries(out_dir, "merged replay");
-  return rows.size();
 }
 
 }  // namespace ctp::replay
