@@ -53,12 +53,31 @@ void write_trajectory_csv(const std::filesystem::path& dir, const sim::EpisodeRe
   csv.close();
 }
 
-}  // namespace
+/// summary.json's "comfort": the report, each measure's worst value and the bounds they are judged by.
+nlohmann::json comfort_json(const sim::ComfortReport& c) {
+  const sim::ComfortBounds bounds;
+  nlohmann::json comfort = {{"comfortable", c.comfortable}, {"first_violation", c.first_violation}};
+  sim::for_each_worst(c, [&](const char* name, double value) { comfort[name] = value; });
+  comfort["bounds"] = {{"lon_accel_mps2", {bounds.min_lon_accel_mps2, bounds.max_lon_accel_mps2}},
+                       {"lat_accel_mps2", bounds.max_abs_lat_accel_mps2},
+                       {"lon_jerk_mps3", bounds.max_abs_lon_jerk_mps3},
+                       {"jerk_mps3", bounds.max_abs_jerk_mps3},
+                       {"yaw_rate_rps", bounds.max_abs_yaw_rate_rps},
+                       {"yaw_accel_rps2", bounds.max_abs_yaw_accel_rps2}};
+  return comfort;
+}
 
-void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
-                           bool figures, const nlohmann::json& extra) {
-  write_steps_csv(dir, s, r);
-  write_trajectory_csv(dir, r);
+/// summary.json's "overrides": how often each safety rule overrode the planner.
+nlohmann::json overrides_json(const sim::EpisodeMetrics& m) {
+  nlohmann::json overrides = nlohmann::json::object();
+  for (const auto& [rule, name] : scene::kOverrideNames) {
+    if (rule != scene::Override::none) overrides[std::string(name)] = m.overrides[static_cast<std::size_t>(rule)];
+  }
+  return overrides;
+}
+
+/// DIR/summary.json: the episode's measures, `extra`'s keys and the scenario's parameters.
+nlohmann::json summary_json(const eval::Scenario& s, const sim::EpisodeResult& r, const nlohmann::json& extra) {
   nlohmann::json j;
   j["scenario"] = s.name;
   const sim::EpisodeMetrics& m = r.metrics;
@@ -70,23 +89,9 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
   j["min_ttc_s"] = maybe(m.min_ttc_s);
   j["closer_than_safe_distance"] = m.too_close;
   j["path"] = m.path_name;
-  const sim::ComfortReport& c = m.comfort;
-  const sim::ComfortBounds bounds;
-  nlohmann::json comfort = {{"comfortable", c.comfortable}, {"first_violation", c.first_violation}};
-  sim::for_each_worst(c, [&](const char* name, double value) { comfort[name] = value; });
-  comfort["bounds"] = {{"lon_accel_mps2", {bounds.min_lon_accel_mps2, bounds.max_lon_accel_mps2}},
-                       {"lat_accel_mps2", bounds.max_abs_lat_accel_mps2},
-                       {"lon_jerk_mps3", bounds.max_abs_lon_jerk_mps3},
-                       {"jerk_mps3", bounds.max_abs_jerk_mps3},
-                       {"yaw_rate_rps", bounds.max_abs_yaw_rate_rps},
-                       {"yaw_accel_rps2", bounds.max_abs_yaw_accel_rps2}};
-  j["comfort"] = comfort;
+  j["comfort"] = comfort_json(m.comfort);
   j["emergency_brakes"] = m.emergency_brakes;
-  nlohmann::json overrides = nlohmann::json::object();
-  for (const auto& [rule, name] : scene::kOverrideNames) {
-    if (rule != scene::Override::none) overrides[std::string(name)] = m.overrides[static_cast<std::size_t>(rule)];
-  }
-  j["overrides"] = overrides;
+  j["overrides"] = overrides_json(m);
   j["max_lateral_accel_mps2"] = r.max_lateral_accel_mps2;
   j["planning_mean_ms"] = m.planning_mean_ms;
   j["planning_p99_ms"] = m.planning_p99_ms;
@@ -96,7 +101,16 @@ void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenari
   j["fallbacks"] = m.fallbacks;
   for (const auto& [k, v] : extra.items()) j[k] = v;
   j["parameters"] = eval::to_json(s);
-  write_text(dir / "summary.json", j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace
+
+void write_episode_outputs(const std::filesystem::path& dir, const eval::Scenario& s, const sim::EpisodeResult& r,
+                           bool figures, const nlohmann::json& extra) {
+  write_steps_csv(dir, s, r);
+  write_trajectory_csv(dir, r);
+  write_text(dir / "summary.json", summary_json(s, r, extra).dump(2) + "\n");
   write_replay_html(dir, s, r);
   if (figures) {
     figures::write_trajectory_figure(s, r, (dir / "trajectory.png").string());
