@@ -15,7 +15,11 @@ line naming the file, lose no finished row, and complete once space is freed; `c
 to /dev/full and to the full disk must exit non-zero. Not root: the full-disk part is skipped,
 saying so.
 
-Usage: fault_injection.py CTP [--kills N] [--seed S] [--work DIR] [--no-full-disk]
+With --replay DATA (the INTERACTION data folder: DATA/interaction_trajgen): the same kills on
+`ctp replay` (MA's first recording, the two rule-based planners), its resumes of a cut
+episodes.csv and `ctp merge` of its shards, in place of the sweep's (no full-disk part).
+
+Usage: fault_injection.py CTP [--kills N] [--seed S] [--work DIR] [--no-full-disk] [--replay DATA]
 Exit status 0 when every figure is 0, 1 otherwise; the figures are printed.
 """
 import argparse
@@ -52,7 +56,7 @@ scenarios: {{intentions: [straight, right], speeds_mps: [6, 9, 12]}}
 planner: {{budget: {{iterations: 8}}}}
 run: {{time_limit_s: 20}}
 """
-TIMING = ("planning_mean_ms", "planning_p99_ms")
+TIMING = ("planning_mean_ms", "planning_p99_ms", "planning_max_ms")  # a sweep's, a replay's
 
 
 def parse_rows(path):
@@ -66,7 +70,7 @@ def parse_rows(path):
     if not lines:
         return {}
     header = lines[0].split(",")
-    skip = {header.index(c) for c in TIMING}
+    skip = {header.index(c) for c in TIMING if c in header}
     ep = header.index("episode")
     rows = {}
     for line in lines[1:]:
@@ -215,9 +219,7 @@ def kill_tests(ctp, work, kills, big_repeats, rng):
     t = Tally(ref)
     # The kills: a third in sweeps from nothing, a third in resumes of cut files (killed early, in
     # their repair), a third in merges (into a new folder and into one of the shards).
-    # Each part's kills in trials of about 10 (every trial a fresh folder), the total exactly `kills`.
-    parts = [kills // 3 + (1 if i < kills % 3 else 0) for i in range(3)]
-    quota = [[n // max(1, n // 10) + (1 if j < n % max(1, n // 10) else 0) for j in range(max(1, n // 10))] for n in parts]
+    quota = split_kills(kills)
     for i, k in enumerate(quota[0]):
         d = os.path.join(work, f"sweep{i}")
         kill_until_done(t, [ctp, "sweep", sweep, "--out", d, "--quiet"], os.path.join(d, "episodes.csv"), k, full_s, rng)
@@ -239,6 +241,49 @@ def kill_tests(ctp, work, kills, big_repeats, rng):
         out = s[0] if into_shard else os.path.join(work, f"merged{i}")
         before = set(parse_rows(os.path.join(s[0], "episodes.csv"))) if into_shard else set()
         kill_until_done(t, [ctp, "merge", *s, "--out", out], os.path.join(out, "episodes.csv"), k, 1.2 * merge_s, rng, before)
+    return t
+
+
+def split_kills(kills):
+    """The kills in three parts (runs from nothing, resumes of cut files, merges), each in trials
+    of about 10 (every trial a fresh folder), the total exactly `kills`."""
+    parts = [kills // 3 + (1 if i < kills % 3 else 0) for i in range(3)]
+    return [[n // max(1, n // 10) + (1 if j < n % max(1, n // 10) else 0) for j in range(max(1, n // 10))] for n in parts]
+
+
+def kill_replay_tests(ctp, work, kills, data, rng):
+    """The kills of kill_tests on `ctp replay` and the merge of its shards."""
+    d = os.path.join(data, "interaction_trajgen")
+    cmd = [ctp, "replay", "--map", os.path.join(d, "maps", "DR_USA_Intersection_MA.osm"), "--tracks",
+           os.path.join(d, "recorded_trackfiles", "DR_USA_Intersection_MA", "vehicle_tracks_000.csv"),
+           "--planners", "gap_acceptance,cautious", "--quiet", "--no-figures"]
+    ref_dir = os.path.join(work, "reference")
+    t0 = time.monotonic()
+    r = run(cmd + ["--out", ref_dir])
+    full_s = time.monotonic() - t0
+    if r.returncode != 0:
+        sys.exit(f"the uninterrupted replay failed: {r.stderr}")
+    ref = {k: v[0] for k, v in parse_rows(os.path.join(ref_dir, "episodes.csv")).items()}
+    print(f"uninterrupted replay: {len(ref)} episodes in {full_s:.2f} s")
+    t = Tally(ref)
+    quota = split_kills(kills)
+    for i, k in enumerate(quota[0]):
+        out = os.path.join(work, f"replay{i}")
+        kill_until_done(t, cmd + ["--out", out], os.path.join(out, "episodes.csv"), k, full_s, rng)
+    for i, k in enumerate(quota[1]):
+        out = os.path.join(work, f"resume{i}")
+        before = cut_copy(ref_dir, out, rng, 3)
+        kill_until_done(t, cmd + ["--out", out], os.path.join(out, "episodes.csv"), k, full_s, rng, before)
+    shards = [os.path.join(work, f"shard{j}") for j in range(2)]
+    for j, s in enumerate(shards):
+        if run(cmd + ["--shard", f"{j}/2", "--out", s]).returncode != 0:
+            sys.exit("a replay shard failed")
+    merge_s = time.monotonic()
+    run([ctp, "merge", *shards, "--no-figures", "--out", os.path.join(work, "merge_timing")])
+    merge_s = time.monotonic() - merge_s
+    for i, k in enumerate(quota[2]):
+        out = os.path.join(work, f"merged{i}")
+        kill_until_done(t, [ctp, "merge", *shards, "--no-figures", "--out", out], os.path.join(out, "episodes.csv"), k, 1.2 * merge_s, rng)
     return t
 
 
@@ -314,6 +359,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--work", default="")
     ap.add_argument("--no-full-disk", action="store_true")
+    ap.add_argument("--replay", default="", metavar="DATA", help="kill ctp replay on DATA's MA recording instead of ctp sweep")
     ap.add_argument("--big-repeats", type=int, default=40, help="size of the resumed sweep: 12 episodes per repeat")
     a = ap.parse_args()
     rng = random.Random(a.seed)
@@ -323,9 +369,12 @@ def main():
         os.makedirs(work)
     try:
         t0 = time.monotonic()
-        t = kill_tests(os.path.abspath(a.ctp), work, a.kills, a.big_repeats, rng)
+        if a.replay:
+            t = kill_replay_tests(os.path.abspath(a.ctp), work, a.kills, a.replay, rng)
+        else:
+            t = kill_tests(os.path.abspath(a.ctp), work, a.kills, a.big_repeats, rng)
         print(f"kills: {t.line()} ({time.monotonic() - t0:.1f} s)")
-        cases, failures = (0, 0) if a.no_full_disk else full_disk_tests(os.path.abspath(a.ctp), work)
+        cases, failures = (0, 0) if a.no_full_disk or a.replay else full_disk_tests(os.path.abspath(a.ctp), work)
         if cases:
             print(f"full disk: {cases} cases, {failures} failed")
         return 0 if t.ok() and failures == 0 else 1

@@ -179,9 +179,13 @@ std::vector<std::string> rows_of(const fs::path& dir) {
 
 /// `row` with another outcome (column 13): the same episode, another result.
 std::string with_other_outcome(const std::string& row) {
-  std::vector<std::string> cells;
-  std::stringstream in(row);
-  for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+  std::vector<std::string> cells;  // every cell, the empty last ones too (getline would drop a trailing one)
+  for (std::size_t pos = 0;;) {
+    const std::size_t comma = row.find(',', pos);
+    cells.push_back(row.substr(pos, comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
   cells.at(12) = cells.at(12) == "goal" ? "timeout" : "goal";
   std::string out;
   for (const std::string& c : cells) out += (out.empty() ? "" : ",") + c;

@@ -162,9 +162,13 @@ std::vector<std::string> data_rows(const fs::path& dir) {
 
 /// `row` with its outcome changed (goal <-> timeout): another result for the same episode.
 std::string with_other_outcome(const std::string& row) {
-  std::stringstream ss(row);
-  std::vector<std::string> cells;
-  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  std::vector<std::string> cells;  // every cell, the empty last ones too (getline would drop a trailing one)
+  for (std::size_t pos = 0;;) {
+    const std::size_t comma = row.find(',', pos);
+    cells.push_back(row.substr(pos, comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
   cells.at(11) = cells.at(11) == "goal" ? "timeout" : "goal";
   std::string out;
   for (const std::string& c : cells) out += (out.empty() ? "" : ",") + c;
