@@ -17,27 +17,45 @@
 namespace ctp::maps {
 namespace {
 
+/// What an error message needs of the file: its name, and where its lines start (kept apart from
+/// the text, which the parser takes over in place and which is released before the geometry).
 struct Context {
   const std::string& name;
-  const std::string& xml;
-  std::string at(const pugi::xml_node& n) const {
-    const std::ptrdiff_t off = n.offset_debug();
-    std::string s = name;
-    if (off >= 0 && static_cast<std::size_t>(off) <= xml.size()) {
-      const auto line = 1 + std::count(xml.begin(), xml.begin() + off, '\n');
-      s += ':';
-      s += std::to_string(line);
+  std::vector<std::uint32_t> line_ends;  ///< the offset of every '\n' of the text
+
+  Context(const std::string& n, const std::string& xml) : name(n) {
+    if (xml.size() > std::numeric_limits<std::uint32_t>::max()) {
+      throw InvalidInputError(n + ": " + std::to_string(xml.size()) + " bytes; expected a map of at most 4 GiB");
     }
-    return s + ": <" + std::string(n.name()) + " id=\"" + n.attribute("id").value() + "\">";
+    for (std::size_t i = xml.find('\n'); i != std::string::npos; i = xml.find('\n', i + 1)) line_ends.push_back(static_cast<std::uint32_t>(i));
   }
+  std::size_t line_of(std::size_t offset) const {
+    return 1 + static_cast<std::size_t>(std::lower_bound(line_ends.begin(), line_ends.end(), offset) - line_ends.begin());
+  }
+  /// "FILE:LINE: <ELEMENT id="ID">" for an element at `offset` (negative: not known).
+  std::string at(std::ptrdiff_t offset, const std::string& element, const std::string& id) const {
+    std::string s = name;
+    if (offset >= 0) {
+      s += ':';
+      s += std::to_string(line_of(static_cast<std::size_t>(offset)));
+    }
+    return s + ": <" + element + " id=\"" + id + "\">";
+  }
+  std::string at(const pugi::xml_node& n) const { return at(n.offset_debug(), n.name(), n.attribute("id").value()); }
 };
 
+/// The integer attribute `attr` of `n`; a reference (<nd>, <member>) is named with its owner (the
+/// way or relation, by id) at the reference's own line.
 std::int64_t parse_id(const Context& ctx, const pugi::xml_node& n, const char* attr) {
   const std::string v = n.attribute(attr).value();
   std::int64_t id = 0;
   const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), id);
   if (v.empty() || ec != std::errc{} || ptr != v.data() + v.size()) {
-    throw InvalidInputError(ctx.at(n) + ": attribute '" + attr + "': expected an integer id, got '" + v + "'");
+    const pugi::xml_node owner = n.parent();
+    const bool reference = std::string_view(attr) == "ref" && owner && owner.attribute("id");
+    const std::string at = reference ? ctx.at(n.offset_debug(), owner.name(), owner.attribute("id").value()) + ": <" + n.name() + ">"
+                                     : ctx.at(n);
+    throw InvalidInputError(at + ": attribute '" + attr + "': expected an integer id, got '" + v + "'");
   }
   return id;
 }
@@ -170,17 +188,17 @@ namespace {
 
 using WayIndex = std::unordered_map<std::int64_t, std::size_t>;
 
-/// The <osm> root of the document; throws for XML that does not parse or has another root.
-pugi::xml_node osm_root(pugi::xml_document& doc, const std::string& xml, const std::string& name) {
-  const pugi::xml_parse_result res = doc.load_buffer(xml.data(), xml.size());
+/// The <osm> root of the document, parsed in place in `xml` (no copy of the text); throws for XML
+/// that does not parse or has another root.
+pugi::xml_node osm_root(pugi::xml_document& doc, std::string& xml, const Context& ctx) {
+  const pugi::xml_parse_result res = doc.load_buffer_inplace(xml.data(), xml.size());
   if (!res) {
     const auto end = std::min<std::ptrdiff_t>(res.offset, static_cast<std::ptrdiff_t>(xml.size()));
-    const auto line = 1 + std::count(xml.begin(), xml.begin() + end, '\n');
-    throw InvalidInputError(name + ":" + std::to_string(line) + ": not well-formed XML (" + res.description() +
-                            "); expected an OSM XML Lanelet2 map");
+    throw InvalidInputError(ctx.name + ":" + std::to_string(ctx.line_of(static_cast<std::size_t>(std::max<std::ptrdiff_t>(end, 0)))) +
+                            ": not well-formed XML (" + res.description() + "); expected an OSM XML Lanelet2 map");
   }
   const pugi::xml_node osm = doc.child("osm");
-  if (!osm) throw InvalidInputError(name + ": no <osm> root element; expected an OSM XML Lanelet2 map");
+  if (!osm) throw InvalidInputError(ctx.name + ": no <osm> root element; expected an OSM XML Lanelet2 map");
   return osm;
 }
 
@@ -217,11 +235,15 @@ WayIndex read_ways(const Context& ctx, const pugi::xml_node& osm, LaneletMap& ma
     way.id = parse_id(ctx, w, "id");
     way.type = tag(w, "type");
     way.subtype = tag(w, "subtype");
+    const auto nds = static_cast<std::size_t>(std::distance(w.children("nd").begin(), w.children("nd").end()));
+    way.node_ids.reserve(nds);
+    way.points.reserve(nds);
     for (const auto& nd : w.children("nd")) {
       const std::int64_t ref = parse_id(ctx, nd, "ref");
       const auto it = map.nodes.find(ref);
       if (it == map.nodes.end()) {
-        throw InvalidInputError(ctx.at(w) + ": <nd ref=\"" + std::to_string(ref) + "\"> refers to no node of the map");
+        throw InvalidInputError(ctx.at(nd.offset_debug(), "way", w.attribute("id").value()) + ": <nd ref=\"" + std::to_string(ref) +
+                                "\"> refers to no node of the map");
       }
       way.node_ids.push_back(ref);
       way.points.push_back(it->second);
@@ -234,9 +256,16 @@ WayIndex read_ways(const Context& ctx, const pugi::xml_node& osm, LaneletMap& ma
   return way_index;
 }
 
+/// A lanelet read while the document lives: where it stands in the file and its bound ways (their
+/// points are copied into it once the document is released).
+struct PendingLanelet {
+  std::ptrdiff_t offset = -1;
+  std::size_t left = 0, right = 0;  ///< indices in map.ways
+};
+
 /// The left and right bound ways and the regulatory elements of lanelet relation `r`.
 void read_lanelet_members(const Context& ctx, const pugi::xml_node& r, const LaneletMap& map,
-                          const WayIndex& way_index, Lanelet& ll) {
+                          const WayIndex& way_index, Lanelet& ll, PendingLanelet& pending) {
   int n_left = 0;
   int n_right = 0;
   for (const auto& m : r.children("member")) {
@@ -250,7 +279,7 @@ void read_lanelet_members(const Context& ctx, const pugi::xml_node& r, const Lan
     if (role != "left" && role != "right") continue;
     const auto it = way_index.find(ref);
     if (mtype != "way" || it == way_index.end()) {
-      throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to " + mtype + " " +
+      throw InvalidInputError(ctx.at(m.offset_debug(), "relation", r.attribute("id").value()) + ": member role '" + role + "' refers to " + mtype + " " +
                               std::to_string(ref) + ", which is not a way of the map; expected a bound way");
     }
     const MapWay& bw = map.ways[it->second];
@@ -261,13 +290,11 @@ void read_lanelet_members(const Context& ctx, const pugi::xml_node& r, const Lan
     if (role == "left") {
       ++n_left;
       ll.left_way = ref;
-      ll.left = bw.points;
-      ll.left_nodes = bw.node_ids;
+      pending.left = it->second;
     } else {
       ++n_right;
       ll.right_way = ref;
-      ll.right = bw.points;
-      ll.right_nodes = bw.node_ids;
+      pending.right = it->second;
     }
   }
   if (n_left != 1 || n_right != 1) {
@@ -302,23 +329,27 @@ void orient_bounds(Lanelet& ll) {
 }
 
 /// Centreline (about every 0.5 m), polygon and bounding box from the oriented bounds; `samples`
-/// counts the centreline points of the map so far.
-void derive_geometry(const Context& ctx, const pugi::xml_node& r, Lanelet& ll, std::size_t& samples) {
+/// counts the centreline points of the map so far; `offset` is where the lanelet's relation
+/// stands in the file (for the errors).
+void derive_geometry(const Context& ctx, std::ptrdiff_t offset, Lanelet& ll, std::size_t& samples) {
+  const std::string at = ctx.at(offset, "relation", std::to_string(ll.id));
   const double length_m = std::max(polyline_length(ll.left), polyline_length(ll.right));
   if (!(length_m <= kMaxLaneletLength_m)) {
-    throw InvalidInputError(ctx.at(r) + ": a bound " + std::to_string(length_m) + " m long; expected at most " +
+    throw InvalidInputError(at + ": a bound " + std::to_string(length_m) + " m long; expected at most " +
                             std::to_string(static_cast<int>(kMaxLaneletLength_m)) + " m (are the nodes' coordinates right?)");
   }
   const std::size_t n = std::max<std::size_t>({ll.left.size(), ll.right.size(), static_cast<std::size_t>(std::ceil(length_m / 0.5)) + 1});
   samples += n;
   if (samples > kMaxCentrelineSamples) {
-    throw InvalidInputError(ctx.at(r) + ": the lanelets so far need more than " + std::to_string(kMaxCentrelineSamples) +
+    throw InvalidInputError(at + ": the lanelets so far need more than " + std::to_string(kMaxCentrelineSamples) +
                             " centreline samples (one every 0.5 m); expected a smaller map (docs/interaction.md, \"Limits\")");
   }
   const auto l = resample_polyline(ll.left, n);
   const auto rr = resample_polyline(ll.right, n);
+  ll.centreline.reserve(n);
   for (std::size_t i = 0; i < n; ++i) ll.centreline.push_back((l[i] + rr[i]) * 0.5);
-  ll.polygon = ll.left;
+  ll.polygon.reserve(ll.left.size() + ll.right.size());
+  ll.polygon.assign(ll.left.begin(), ll.left.end());
   ll.polygon.insert(ll.polygon.end(), ll.right.rbegin(), ll.right.rend());
   ll.bbox_min = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
   ll.bbox_max = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
@@ -328,15 +359,27 @@ void derive_geometry(const Context& ctx, const pugi::xml_node& r, Lanelet& ll, s
   }
 }
 
-Lanelet read_lanelet(const Context& ctx, const pugi::xml_node& r, std::int64_t id, const LaneletMap& map,
-                     const WayIndex& way_index, std::size_t& samples) {
+/// A lanelet's members (its bounds and geometry come once the document is released: complete_lanelet).
+Lanelet read_lanelet(const Context& ctx, const pugi::xml_node& r, std::int64_t id, const LaneletMap& map, const WayIndex& way_index,
+                     PendingLanelet& pending) {
   Lanelet ll;
   ll.id = id;
   ll.subtype = tag(r, "subtype");
-  read_lanelet_members(ctx, r, map, way_index, ll);
-  orient_bounds(ll);
-  derive_geometry(ctx, r, ll, samples);
+  pending.offset = r.offset_debug();
+  read_lanelet_members(ctx, r, map, way_index, ll, pending);
   return ll;
+}
+
+/// The bounds (oriented), centreline, polygon and bounding box of a lanelet read by read_lanelet.
+void complete_lanelet(const Context& ctx, const PendingLanelet& pending, const LaneletMap& map, Lanelet& ll, std::size_t& samples) {
+  const MapWay& l = map.ways[pending.left];
+  const MapWay& r = map.ways[pending.right];
+  ll.left = l.points;
+  ll.left_nodes = l.node_ids;
+  ll.right = r.points;
+  ll.right_nodes = r.node_ids;
+  orient_bounds(ll);
+  derive_geometry(ctx, pending.offset, ll, samples);
 }
 
 RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_node& r, std::int64_t id,
@@ -350,7 +393,7 @@ RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_no
     const std::int64_t ref = parse_id(ctx, m, "ref");
     const bool is_way = mtype == "way";
     if (is_way && !way_index.contains(ref)) {
-      throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to way " + std::to_string(ref) +
+      throw InvalidInputError(ctx.at(m.offset_debug(), "relation", r.attribute("id").value()) + ": member role '" + role + "' refers to way " + std::to_string(ref) +
                               ", which is not in the map");
     }
     if (role == "ref_line" && is_way) {
@@ -374,7 +417,7 @@ void check_relation_members(const Context& ctx, const pugi::xml_node& osm,
       if (std::string(m.attribute("type").value()) != "relation") continue;
       const std::int64_t ref = parse_id(ctx, m, "ref");
       if (!relation_ids.contains(ref)) {
-        throw InvalidInputError(ctx.at(r) + ": member role '" + std::string(m.attribute("role").value()) +
+        throw InvalidInputError(ctx.at(m.offset_debug(), "relation", r.attribute("id").value()) + ": member role '" + std::string(m.attribute("role").value()) +
                                 "' refers to relation " + std::to_string(ref) + ", which is not in the map");
       }
     }
@@ -383,14 +426,11 @@ void check_relation_members(const Context& ctx, const pugi::xml_node& osm,
 
 }  // namespace
 
-LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, const UtmProjector& projector) {
-  pugi::xml_document doc;
-  const pugi::xml_node osm = osm_root(doc, xml, name);
-  const Context ctx{name, xml};
-  LaneletMap map;
-  map.file = name;
-  read_nodes(ctx, osm, projector, map);
-  const WayIndex way_index = read_ways(ctx, osm, map);
+namespace {
+
+/// The relations: every id (for check_relation_members), the lanelets (members only; one pending
+/// entry each), and the regulatory elements.
+std::vector<PendingLanelet> read_relations(const Context& ctx, const pugi::xml_node& osm, const WayIndex& way_index, LaneletMap& map) {
   std::unordered_set<std::int64_t> relation_ids;
   std::size_t lanelets = 0;
   for (const auto& r : osm.children("relation")) {
@@ -401,19 +441,46 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
     }
   }
   map.lanelets.reserve(lanelets);
-  std::size_t samples = 0;
+  std::vector<PendingLanelet> pending(lanelets);
   for (const auto& r : osm.children("relation")) {
     const std::string type = tag(r, "type");
     const std::int64_t id = parse_id(ctx, r, "id");
     if (type == "lanelet") {
-      map.lanelets.push_back(read_lanelet(ctx, r, id, map, way_index, samples));
+      map.lanelets.push_back(read_lanelet(ctx, r, id, map, way_index, pending[map.lanelets.size()]));
     } else if (type == "regulatory_element") {
       map.regulatory_elements.push_back(read_regulatory_element(ctx, r, id, way_index));
     }
   }
   check_relation_members(ctx, osm, relation_ids);
+  return pending;
+}
+
+}  // namespace
+
+LaneletMap parse_lanelet_map(std::string&& xml, const std::string& name, const UtmProjector& projector) {
+  Context ctx(name, xml);
+  LaneletMap map;
+  map.file = name;
+  std::vector<PendingLanelet> pending;
+  {
+    // The document (parsed in place: its strings point into `xml`) lives while the elements are
+    // read; it and the text are released before the lanelets' geometry is derived, which is most
+    // of the map's own memory.
+    pugi::xml_document doc;
+    const pugi::xml_node osm = osm_root(doc, xml, ctx);
+    read_nodes(ctx, osm, projector, map);
+    const WayIndex way_index = read_ways(ctx, osm, map);
+    pending = read_relations(ctx, osm, way_index, map);
+  }
+  std::string().swap(xml);
   if (map.lanelets.empty()) throw InvalidInputError(name + ": the map has no lanelet relation; expected a Lanelet2 map");
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < map.lanelets.size(); ++i) complete_lanelet(ctx, pending[i], map, map.lanelets[i], samples);
   return map;
+}
+
+LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, const UtmProjector& projector) {
+  return parse_lanelet_map(std::string(xml), name, projector);
 }
 
 LaneletMap load_lanelet_map(const std::filesystem::path& file, const UtmProjector& projector) {

@@ -106,6 +106,9 @@ LaneletMap load_lanelet_map(const std::filesystem::path& file, const UtmProjecto
 /// The same from OSM XML text; `name` is used in error messages.
 LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name,
                              const UtmProjector& projector = UtmProjector());
+/// The same, parsing `xml` in place (no copy of the text; it is released, emptied, before the
+/// lanelets' geometry is derived).
+LaneletMap parse_lanelet_map(std::string&& xml, const std::string& name, const UtmProjector& projector = UtmProjector());
 
 /// Resamples a polyline at `n` >= 2 points evenly spaced in arc length.
 std::vector<geometry::Vec2> resample_polyline(const std::vector<geometry::Vec2>& line, std::size_t n);

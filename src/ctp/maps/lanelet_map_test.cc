@@ -166,5 +166,51 @@ TEST(LaneletMap, MalformedMapsGiveClearErrors) {
   EXPECT_THROW(load_lanelet_map("/nonexistent/map.osm"), InvalidInputError);
 }
 
+// Every error about an element names its file, its line and the node, way or relation by id;
+// an error about a reference (<nd>, <member>) is at the reference's own line, with its owner's id.
+// Each element is on a line of its own here, so that the line is the element's.
+TEST(LaneletMap, ElementErrorsNameTheLineAndTheId) {
+  const auto lines = [](const std::vector<std::string>& elements) {
+    std::string body;
+    for (const std::string& e : elements) body += e + "\n";
+    return "<?xml version=\"1.0\"?>\n<osm version=\"0.6\">\n" + body + "</osm>\n";  // element k on line 3 + k
+  };
+  const std::vector<std::string> nodes = {"<node id=\"1\" lat=\"0.0090\" lon=\"0.0090\"/>", "<node id=\"2\" lat=\"0.0091\" lon=\"0.0090\"/>",
+                                          "<node id=\"3\" lat=\"0.0090\" lon=\"0.00903\"/>", "<node id=\"4\" lat=\"0.0091\" lon=\"0.00903\"/>"};
+  struct Bad {
+    std::vector<std::string> tail;  ///< after the four nodes (lines 3 to 6)
+    std::string expected;
+  };
+  const std::string left = "<member type=\"way\" ref=\"10\" role=\"left\"/>", right = "<member type=\"way\" ref=\"11\" role=\"right\"/>";
+  const std::vector<std::string> ways = {"<way id=\"10\">", "<nd ref=\"1\"/>", "<nd ref=\"2\"/>", "</way>", "<way id=\"11\">", "<nd ref=\"4\"/>",
+                                         "<nd ref=\"3\"/>", "</way>"};  // lines 7 to 14
+  auto with = [&](std::vector<std::string> tail) {
+    std::vector<std::string> all = ways;
+    all.insert(all.end(), tail.begin(), tail.end());
+    return all;
+  };
+  const std::vector<Bad> cases = {
+      {{"<node id=\"5\" lat=\"95\" lon=\"0\"/>"}, "bad.osm:7: <node id=\"5\">: attribute 'lat'"},
+      {{"<node id=\"5\" lat=\"0\" lon=\"east\"/>"}, "bad.osm:7: <node id=\"5\">: attribute 'lon'"},
+      {{"<node id=\"2\" lat=\"0\" lon=\"0\"/>"}, "bad.osm:7: <node id=\"2\">: duplicate node id"},
+      {{"<way id=\"12\">", "<nd ref=\"1\"/>", "<nd ref=\"x\"/>", "</way>"}, "bad.osm:9: <way id=\"12\">: <nd>: attribute 'ref'"},
+      {{"<way id=\"12\">", "<nd ref=\"1\"/>", "<nd ref=\"99\"/>", "</way>"}, "bad.osm:9: <way id=\"12\">: <nd ref=\"99\"> refers to no node"},
+      {with({"<relation id=\"30\">", left, "<member type=\"way\" ref=\"y\" role=\"right\"/>", "<tag k=\"type\" v=\"lanelet\"/>", "</relation>"}),
+       "bad.osm:17: <relation id=\"30\">: <member>: attribute 'ref'"},
+      {with({"<relation id=\"30\">", left, "<member type=\"way\" ref=\"12\" role=\"right\"/>", "<tag k=\"type\" v=\"lanelet\"/>", "</relation>"}),
+       "bad.osm:17: <relation id=\"30\">: member role 'right' refers to way 12"},
+      {with({"<relation id=\"30\">", left, right, "<tag k=\"type\" v=\"lanelet\"/>", "</relation>", "<relation id=\"50\">",
+             "<member type=\"relation\" ref=\"31\" role=\"yield\"/>", "</relation>"}),
+       "bad.osm:21: <relation id=\"50\">: member role 'yield' refers to relation 31"},
+      {with({"<relation id=\"30\">", left, "<tag k=\"type\" v=\"lanelet\"/>", "</relation>"}), "bad.osm:15: <relation id=\"30\">: lanelet has 1 left"},
+  };
+  for (const Bad& b : cases) {
+    std::vector<std::string> all = nodes;
+    all.insert(all.end(), b.tail.begin(), b.tail.end());
+    const std::string m = map_error(lines(all));
+    EXPECT_NE(m.find(b.expected), std::string::npos) << b.expected << "\n" << m;
+  }
+}
+
 }  // namespace
 }  // namespace ctp::maps
