@@ -1,5 +1,6 @@
 #include "flags.h"
 
+#include <memory>
 #include <ostream>
 #include <streambuf>
 #include <vector>
@@ -22,7 +23,11 @@ void parse_flags(const std::string& bytes) {
     int overflow(int c) override { return c; }
   } null_buf;
   std::ostream null(&null_buf);
-  const auto cl = app::make_command_line();
+  // Built once: making every subcommand and option costs far more than a parse, and CLI11 clears
+  // a parsed App (every option's results and counts) before it parses again, so that each input
+  // meets the command line as ctp's one parse does. What the options are bound to keeps the last
+  // input's values, which no check of the parse reads (the commands are not run).
+  static const std::unique_ptr<app::CommandLine> cl = app::make_command_line();
   (void)app::parse_command_line(*cl, static_cast<int>(argv.size()), argv.data(), null, null);
 }
 
