@@ -231,7 +231,7 @@ def kill_tests(ctp, work, kills, big_repeats, rng):
             sys.exit("a shard failed")
         shards.append(d)
     merge_s = time.monotonic()
-    run([ctp, "merge", *shards, "--out", os.path.join(work, "merge_timing")])
+    run([ctp, "merge", "--sweep", sweep, *shards, "--out", os.path.join(work, "merge_timing")])
     merge_s = time.monotonic() - merge_s
     for i, k in enumerate(quota[2]):
         into_shard = i % 2 == 1
@@ -240,7 +240,7 @@ def kill_tests(ctp, work, kills, big_repeats, rng):
             shutil.copytree(shards[j], s[j])
         out = s[0] if into_shard else os.path.join(work, f"merged{i}")
         before = set(parse_rows(os.path.join(s[0], "episodes.csv"))) if into_shard else set()
-        kill_until_done(t, [ctp, "merge", *s, "--out", out], os.path.join(out, "episodes.csv"), k, 1.2 * merge_s, rng, before)
+        kill_until_done(t, [ctp, "merge", "--sweep", sweep, *s, "--out", out], os.path.join(out, "episodes.csv"), k, 1.2 * merge_s, rng, before)
     return t
 
 

@@ -139,7 +139,7 @@ TEST(CliReplay, ASweepSummaryLinksTheEpisodeViewersWritten) {
   EXPECT_NE(md.find(link), std::string::npos) << md;
   EXPECT_EQ(md.find("## Replays"), md.rfind("## Replays"));
   EXPECT_NE(md.find("| 1 | ctp | 1 | "), std::string::npos) << md;
-  ASSERT_EQ(run("merge " + out + " --out " + out + " --no-figures").status, 0);
+  ASSERT_EQ(run("merge --sweep " + sweep + " " + out + " --out " + out + " --no-figures").status, 0);
   EXPECT_NE(read(d / "out" / "summary.md").find(link), std::string::npos);
 }
 

@@ -129,14 +129,14 @@ TEST(CliSweep, ShardsAndMerge) {
     const Result r = run("sweep " + sweep.string() + " --quiet --no-figures --shard " + shard + " --out " + outs[i].string());
     ASSERT_EQ(r.status, 0) << r.output;
   }
-  const Result m = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " " + (d / "s2").string() + " --out " +
+  const Result m = run("merge --sweep " + sweep.string() + " " + (d / "s0").string() + " " + (d / "s1").string() + " " + (d / "s2").string() + " --out " +
                        (d / "all").string());
   ASSERT_EQ(m.status, 0) << m.output;
   EXPECT_NE(m.output.find("merged 8 of 8 episodes from 3 shard(s)"), std::string::npos) << m.output;
   EXPECT_EQ(lines(read(d / "all" / "episodes.csv")), 9u);
   EXPECT_EQ(read(d / "all" / "sweep.json"), read(d / "s0" / "sweep.json"));
   // Shards missing: the merge says how many of the sweep's episodes it has, and warns.
-  const Result part = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " --no-figures --out " + (d / "part").string());
+  const Result part = run("merge --sweep " + sweep.string() + " " + (d / "s0").string() + " " + (d / "s1").string() + " --no-figures --out " + (d / "part").string());
   ASSERT_EQ(part.status, 0) << part.output;
   EXPECT_NE(part.output.find("of 8 episodes from 2 shard(s)"), std::string::npos) << part.output;
   EXPECT_NE(part.output.find("episode(s) missing"), std::string::npos) << part.output;
@@ -145,9 +145,13 @@ TEST(CliSweep, ShardsAndMerge) {
   text.replace(text.find("seed: 3"), 7, "seed: 4");
   std::ofstream(d / "other.yaml") << text;
   ASSERT_EQ(run("sweep " + (d / "other.yaml").string() + " --quiet --no-figures --shard 1/3 --out " + (d / "o1").string()).status, 0);
-  const Result bad = run("merge " + (d / "s0").string() + " " + (d / "o1").string() + " --out " + (d / "mixed").string());
+  const Result bad = run("merge --sweep " + sweep.string() + " " + (d / "s0").string() + " " + (d / "o1").string() + " --out " + (d / "mixed").string());
   EXPECT_EQ(bad.status, 2) << bad.output;
-  EXPECT_NE(bad.output.find("this shard comes from a different sweep"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find((d / "o1" / "sweep.json").string() + ": this shard ran another sweep than " + sweep.string()), std::string::npos) << bad.output;
+  // Without the sweep file a merge cannot check the rows: refused, naming the option.
+  const Result bare = run("merge " + (d / "s0").string() + " --out " + (d / "bare").string());
+  EXPECT_EQ(bare.status, 2) << bare.output;
+  EXPECT_NE(bare.output.find("--sweep: required"), std::string::npos) << bare.output;
 }
 
 TEST(CliSweep, BadInputExitsWithStatusTwoAndOneLine) {
@@ -163,7 +167,7 @@ TEST(CliSweep, BadInputExitsWithStatusTwoAndOneLine) {
   const Result r = run("sweep " + (d / "typo.yaml").string() + " --out " + (d / "y").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("typo.yaml:2"), std::string::npos) << r.output;
-  const Result m = run("merge " + d.string() + " --out " + (d / "z").string());
+  const Result m = run("merge --sweep " + sweep.string() + " " + d.string() + " --out " + (d / "z").string());
   EXPECT_EQ(m.status, 2) << m.output;
 }
 
@@ -241,23 +245,44 @@ TEST(CliSweep, AMergeRefusesContradictionsAndForeignRows) {
   fs::copy(d / "s0", d / "s0b");
   std::vector<std::string> rows = rows_of(d / "s0");
   // The same rows in two shards agree: merged once.
-  const Result same = run("merge " + (d / "s0").string() + " " + (d / "s0b").string() + " " + (d / "s1").string() + " --no-figures --out " + (d / "m").string());
+  const Result same = run("merge --sweep " + sweep.string() + " " + (d / "s0").string() + " " + (d / "s0b").string() + " " + (d / "s1").string() + " --no-figures --out " + (d / "m").string());
   ASSERT_EQ(same.status, 0) << same.output;
   EXPECT_NE(same.output.find("merged 8 of 8 episodes"), std::string::npos) << same.output;
   const std::string changed = with_other_outcome(rows[0]);
   std::ofstream(d / "s0b" / "episodes.csv", std::ios::trunc) << read(d / "s0" / "episodes.csv").substr(0, read(d / "s0" / "episodes.csv").find('\n') + 1) << changed << "\n";
-  const Result contra = run("merge " + (d / "s0").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
+  const Result contra = run("merge --sweep " + sweep.string() + " " + (d / "s0").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
   EXPECT_EQ(contra.status, 2) << contra.output;
-  EXPECT_NE(contra.output.find((d / "s0b" / "episodes.csv").string() + ": episode 0 has another result here ("), std::string::npos) << contra.output;
-  EXPECT_NE(contra.output.find("than in " + (d / "s0" / "episodes.csv").string()), std::string::npos) << contra.output;
+  EXPECT_NE(contra.output.find((d / "s0b" / "episodes.csv").string() + ":2: episode 0 has another result here ("), std::string::npos) << contra.output;
+  EXPECT_NE(contra.output.find("than in " + (d / "s0" / "episodes.csv").string() + ":2 ("), std::string::npos) << contra.output;
   EXPECT_FALSE(fs::exists(d / "bad")) << "nothing written";
   std::ofstream(d / "s0b" / "episodes.csv", std::ios::app) << "12" << rows[0].substr(1) << "\n";
-  const Result foreign = run("merge " + (d / "s1").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
+  const Result foreign = run("merge --sweep " + sweep.string() + " " + (d / "s1").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
   EXPECT_EQ(foreign.status, 2) << foreign.output;
   EXPECT_NE(foreign.output.find("episode 12 (ctp, seed"), std::string::npos) << foreign.output;
+  // A row whose scenario column (the oncoming speed, column 10) is not the sweep's own for that
+  // episode: refused, naming the file, the line, the episode and the column.
+  std::vector<std::string> cells;
+  for (std::size_t pos = 0;;) {
+    const std::size_t comma = rows[1].find(',', pos);
+    cells.push_back(rows[1].substr(pos, comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  const std::string speed = cells.at(9);
+  cells.at(9) = "13.5";
+  std::string moved;
+  for (const std::string& c : cells) moved += (moved.empty() ? "" : ",") + c;
+  std::ofstream(d / "s0b" / "episodes.csv", std::ios::trunc) << read(d / "s0" / "episodes.csv").substr(0, read(d / "s0" / "episodes.csv").find('\n') + 1)
+                                                              << rows[0] << "\n" << moved << "\n";
+  const Result param = run("merge --sweep " + sweep.string() + " " + (d / "s1").string() + " " + (d / "s0b").string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(param.status, 2) << param.output;
+  EXPECT_EQ(lines(param.output), 1u) << param.output;
+  EXPECT_NE(param.output.find((d / "s0b" / "episodes.csv").string() + ":3: episode " + cells[0] + " ("), std::string::npos) << param.output;
+  EXPECT_NE(param.output.find("its speed_mps is " + speed + " in the sweep, 13.500 here"), std::string::npos) << param.output;
+  EXPECT_FALSE(fs::exists(d / "bad")) << "nothing written";
   // A damaged sweep.json is blamed on its own shard.
   std::ofstream(d / "s1" / "sweep.json", std::ios::trunc) << "{\"episodes\": ";
-  const Result damaged = run("merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "bad").string());
+  const Result damaged = run("merge --sweep " + sweep.string() + " " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "bad").string());
   EXPECT_EQ(damaged.status, 2) << damaged.output;
   EXPECT_NE(damaged.output.find((d / "s1" / "sweep.json").string() + ": expected a sweep.json"), std::string::npos) << damaged.output;
 }
@@ -284,6 +309,18 @@ TEST(CliSweep, ALockedFolderALinkAndAnOverwrittenInputAreRefused) {
   EXPECT_NE(link.output.find((d / "linked" / "summary.md").string() + ": is a symbolic link"), std::string::npos) << link.output;
   EXPECT_FALSE(fs::exists(d / "linked" / "episodes.csv")) << "refused before any work";
   EXPECT_FALSE(fs::exists(d / "elsewhere.md"));
+  // Folders: --out a link, and a sweep folder's episodes/ a link: refused in one line, before any work.
+  fs::create_directories(d / "real");
+  fs::create_symlink(d / "real", d / "out_link");
+  const Result dir_link = run("sweep " + sweep.string() + " --quiet --no-figures --out " + (d / "out_link").string());
+  EXPECT_EQ(dir_link.status, 2) << dir_link.output;
+  EXPECT_EQ(lines(dir_link.output), 1u) << dir_link.output;
+  EXPECT_NE(dir_link.output.find("--out " + (d / "out_link").string() + ": is a symbolic link (to "), std::string::npos) << dir_link.output;
+  fs::create_symlink(d / "real", d / "busy" / "episodes");
+  const Result sub = run("sweep " + sweep.string() + " --episode 1 --no-figures --out " + (d / "busy" / "episodes" / "1").string());
+  EXPECT_EQ(sub.status, 2) << sub.output;
+  EXPECT_NE(sub.output.find((d / "busy" / "episodes").string() + " is a symbolic link inside the output folder"), std::string::npos) << sub.output;
+  EXPECT_TRUE(fs::is_empty(d / "real")) << "nothing written through the links";
   fs::copy_file(sweep, d / "busy" / "summary.md", fs::copy_options::overwrite_existing);
   const Result own = run("sweep " + (d / "busy" / "summary.md").string() + " --quiet --no-figures --out " + (d / "busy").string());
   EXPECT_EQ(own.status, 2) << own.output;

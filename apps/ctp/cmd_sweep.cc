@@ -83,11 +83,12 @@ int run_sweep_cmd(const SweepOptions& o) {
     for (eval::PlannerSpec& p : s.planners) p.profile = *o.profile;
   }
   if (o.episode) {
+    std::optional<OutputDir> out;  // checked (links, inputs) and locked before the episode runs
+    if (!o.out.empty()) out.emplace(o.out, episode_file_names(), std::vector<std::filesystem::path>{o.sweep});
     const eval::SweepEpisodeRun run = eval::run_sweep_episode_traced(s, *o.episode);
     std::cout << eval::episodes_csv_header() << "\n" << eval::to_csv(run.row) << "\n";
-    if (!o.out.empty()) {  // the episode's own files, as `ctp simulate` writes them
-      const OutputDir out(o.out, episode_file_names(), {o.sweep});
-      const std::filesystem::path& dir = out.path();
+    if (out) {  // the episode's own files, as `ctp simulate` writes them
+      const std::filesystem::path& dir = out->path();
       const eval::PlannerSpec& p = s.planners[run.spec.planner];
       const nlohmann::json extra = {{"sweep", s.name},
                                     {"episode", run.spec.index},
@@ -141,6 +142,7 @@ int run_sweep_cmd(const SweepOptions& o) {
 
 struct MergeOptions {
   std::vector<std::string> shards;
+  std::string sweep;  ///< the sweep file the shards ran (shards of ctp sweep)
   std::string out;
   bool no_figures = false;
 };
@@ -191,12 +193,22 @@ int merge_replay(const MergeOptions& o) {
 Runner register_merge(CLI::App& app) {
   auto o = std::make_shared<MergeOptions>();
   app.add_option("shards", o->shards, "Output directories of the shards")->required()->check(CLI::ExistingDirectory);
+  app.add_option("--sweep", o->sweep, "The sweep file the shards ran (shards of ctp sweep): every row is checked against its episodes")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", o->out, "Directory of the merged sweep")->required();
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] {
-    if (std::filesystem::exists(std::filesystem::path(o->shards.front()) / "replay.json")) return merge_replay(*o);  // shards of ctp replay
-    const eval::MergePlan plan = eval::plan_merge(o->shards);  // read and checked: nothing written yet
-    const OutputDir out(o->out, kSweepFiles, {});
+    if (std::filesystem::exists(std::filesystem::path(o->shards.front()) / "replay.json")) {  // shards of ctp replay
+      if (!o->sweep.empty()) throw InvalidInputError("--sweep: for the shards of ctp sweep; these are ctp replay's (checked against their replay.json)");
+      return merge_replay(*o);
+    }
+    if (o->sweep.empty()) {
+      throw InvalidInputError("--sweep: required to merge the shards of ctp sweep: the sweep file they ran (every row is checked "
+                              "against its episodes)");
+    }
+    const eval::SweepSpec sweep = io::load_sweep_file(o->sweep);
+    const eval::MergePlan plan = eval::plan_merge(sweep, o->sweep, o->shards);  // read and checked: nothing written yet
+    const OutputDir out(o->out, kSweepFiles, {o->sweep});
     eval::write_merge(plan, o->out);
     const eval::MergeStats& m = plan.stats;
     if (!o->no_figures) figures::write_sweep_figures(o->out);
@@ -207,9 +219,8 @@ Runner register_merge(CLI::App& app) {
       std::cerr << fmt::format("warning: {}/episodes.csv ends in a cut row (its run stopped while writing); the row is left "
                                "out: run the shard again to complete it\n", d);
     }
-    const std::string of = m.expected > 0 ? fmt::format(" of {}", m.expected) : std::string();
-    std::cout << fmt::format("merged {}{} episodes from {} shard(s) into {}\n", m.episodes, of, o->shards.size(), o->out);
-    if (m.expected > 0 && m.episodes < m.expected) {
+    std::cout << fmt::format("merged {} of {} episodes from {} shard(s) into {}\n", m.episodes, m.expected, o->shards.size(), o->out);
+    if (m.episodes < m.expected) {
       std::cerr << fmt::format("warning: {} episode(s) missing: run the missing shards (or rerun the cut ones) and merge again\n",
                                m.expected - m.episodes);
     }

@@ -11,13 +11,11 @@
 
 namespace ctp::app {
 
-/// Creates the directory (and parents); throws InvalidInputError naming it when it cannot.
+/// Creates the output folder (and parents) without following links (make_output_dir); throws
+/// InvalidInputError naming it when it cannot, or when it or a folder inside an output folder on
+/// its path is a symbolic link.
 inline std::filesystem::path prepare_out_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InvalidInputError("--out " + dir + ": cannot create the output directory" + (ec ? ": " + ec.message() : ""));
-  }
+  make_output_dir(dir);
   return dir;
 }
 

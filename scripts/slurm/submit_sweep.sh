@@ -36,7 +36,7 @@ array=$(sbatch --parsable --array="0-$((n - 1))" --cpus-per-task="$cpus" --chdir
   "$here/sweep_shard.sbatch" "$sweep" "$out" "$@")
 array=${array%%;*}
 echo "submitted the shards: job array $array ($n tasks)"
-merge_options=()
+merge_options=(--sweep "$sweep")
 for o in "$@"; do [ "$o" = --no-figures ] && merge_options+=(--no-figures); done
 merge=$(sbatch --parsable "${wait_flag[@]}" --dependency="afterok:$array" --kill-on-invalid-dep=yes --chdir="$out" \
   --export="ALL,CTP_BIN=$bin" --output="$out/logs/merge.log" "$here/merge.sbatch" "$out" "${merge_options[@]}")

@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <utility>
+#include <vector>
 
 namespace ctp {
 
@@ -99,6 +100,60 @@ void refuse_link(const fs::path& path) {
     throw InvalidInputError(path.string() + ": is a symbolic link; ctp does not write through links in an output folder "
                             "(remove the link or use another folder)");
   }
+}
+
+namespace {
+
+[[noreturn]] void refuse_dir(const fs::path& dir, std::string_view option, const std::string& why) {
+  throw InvalidInputError(std::string(option) + " " + dir.string() + ": " + why);
+}
+
+bool is_link(const fs::path& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
+}
+
+/// A folder of an output folder's path that is a link inside another output folder (one holding
+/// the lock file of a ctp command) is refused: ctp would write through it.
+void refuse_links_in_output_folders(const fs::path& dir, std::string_view option) {
+  const fs::path full = fs::absolute(dir).lexically_normal();
+  for (fs::path p = full; p.has_relative_path(); p = p.parent_path()) {
+    const fs::path parent = p.parent_path();
+    struct stat st {};
+    if (is_link(p) && ::lstat((parent / ".ctp.lock").c_str(), &st) == 0) {
+      refuse_dir(dir, option, p.string() + " is a symbolic link inside the output folder " + parent.string() +
+                                  "; ctp does not write through links in an output folder (remove the link or use another folder)");
+    }
+  }
+}
+
+}  // namespace
+
+void make_output_dir(const fs::path& dir, std::string_view option) {
+  if (dir.empty()) refuse_dir(dir, option, "expected a folder name");
+  if (is_link(dir)) {
+    std::error_code ec;
+    const fs::path target = fs::read_symlink(dir, ec);
+    refuse_dir(dir, option, "is a symbolic link" + (ec ? std::string() : " (to " + target.string() + ")") +
+                                "; ctp writes an output folder only under its own name: give the folder itself, or another one");
+  }
+  refuse_links_in_output_folders(dir, option);
+  // The missing folders, outermost first; mkdir creates each or fails (a link there: EEXIST).
+  std::vector<fs::path> missing;
+  const fs::path full = fs::absolute(dir).lexically_normal();
+  for (fs::path p = full; p.has_relative_path(); p = p.parent_path()) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) == 0) break;
+    missing.push_back(p);
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (::mkdir(it->c_str(), 0777) != 0 && errno != EEXIST) {
+      refuse_dir(dir, option, "cannot create the output directory " + it->string() + ": " + std::strerror(errno));
+    }
+    if (is_link(*it)) refuse_dir(dir, option, it->string() + " is a symbolic link (made while ctp created the folder)");
+  }
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) refuse_dir(dir, option, "cannot create the output directory: not a folder");
 }
 
 void write_file_atomic(const fs::path& given, std::string_view text, Links links) {

@@ -7,7 +7,10 @@
 ///   new one, never a part of either.
 /// - Rows are appended whole (AppendFile), one write(2) per row, each checked; a failed append
 ///   takes back its own partial bytes, never an earlier row.
-/// - Inside an output folder no write follows a symbolic link (refused, naming the path).
+/// - Inside an output folder no write follows a symbolic link (refused, naming the path), and no
+///   output folder is one: make_output_dir refuses `--out DIR` when DIR is a link, or when a folder
+///   of its path inside another output folder (DIR/episodes of a sweep's DIR) is one, and creates
+///   the missing folders one by one without following links.
 /// - An output folder is locked (DirLock: flock on DIR/.ctp.lock) while a command writes it; a
 ///   second writer is refused with one line. The kernel drops the lock when the process ends,
 ///   however it ends (kill -9 included).
@@ -44,6 +47,14 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view text,
 
 /// Throws InvalidInputError naming `path` when it is a symbolic link (files of an output folder).
 void refuse_link(const std::filesystem::path& path);
+
+/// Creates output folder `dir` (its missing parents too, each by mkdir(2), which never follows a
+/// link) and checks it before anything is written: InvalidInputError "OPTION DIR: ..." when DIR
+/// is a symbolic link (the message names its target, to give instead), when a folder of its path
+/// inside an output folder (one holding `.ctp.lock`, e.g. the `episodes` of `--out
+/// SWEEP_DIR/episodes/K`) is a link, or when DIR cannot be created or is not a folder. The folders
+/// above it that are not output folders (`/home`, a scratch link) are the user's, followed.
+void make_output_dir(const std::filesystem::path& dir, std::string_view option = "--out");
 
 /// A file appended to in whole rows, opened without following a link. The file must exist (create
 /// it, with its header, by write_file_atomic: a kill then never leaves it empty).

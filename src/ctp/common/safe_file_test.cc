@@ -67,6 +67,39 @@ TEST(SafeFile, RefusesALinkInAnOutputFolderAndFollowsANamedOne) {
   EXPECT_NE(message_of<InvalidInputError>([&] { AppendFile a(d / "link.txt"); }).find("symbolic link"), std::string::npos);
 }
 
+// An output folder is never a link, nor reached through a link inside another output folder;
+// the folders above it that are no output folders are the user's (followed); missing ones are
+// created.
+TEST(SafeFile, AnOutputFolderIsNoLinkNorReachedThroughOneInsideAnOutputFolder) {
+  const fs::path d = fresh_dir("dir_links");
+  fs::create_directories(d / "real");
+  fs::create_symlink(d / "real", d / "out");
+  const std::string m = message_of<InvalidInputError>([&] { make_output_dir(d / "out"); });
+  EXPECT_EQ(m, "--out " + (d / "out").string() + ": is a symbolic link (to " + (d / "real").string() +
+                   "); ctp writes an output folder only under its own name: give the folder itself, or another one");
+  // A dangling link too, and nothing is created where it points.
+  fs::create_symlink(d / "nowhere", d / "dangling");
+  EXPECT_NE(message_of<InvalidInputError>([&] { make_output_dir(d / "dangling", "--json-dir"); }).find("--json-dir " + (d / "dangling").string() + ": is a symbolic link"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "nowhere"));
+  // Through a link above that is not inside an output folder (the user's own): created.
+  make_output_dir(d / "out" / "a" / "b");
+  EXPECT_TRUE(fs::is_directory(d / "real" / "a" / "b"));
+  // DIR/episodes a link inside the output folder DIR (it holds a lock file): refused for any folder below.
+  fs::create_directories(d / "sweep");
+  { const DirLock lock(d / "sweep"); }
+  fs::create_symlink(d / "real", d / "sweep" / "episodes");
+  const std::string in = message_of<InvalidInputError>([&] { make_output_dir(d / "sweep" / "episodes" / "3"); });
+  EXPECT_NE(in.find((d / "sweep" / "episodes").string() + " is a symbolic link inside the output folder " + (d / "sweep").string()),
+            std::string::npos) << in;
+  EXPECT_FALSE(fs::exists(d / "real" / "3")) << "refused before anything is created";
+  // A file where the folder should be.
+  write_file_atomic(d / "file", "x\n");
+  EXPECT_NE(message_of<InvalidInputError>([&] { make_output_dir(d / "file"); }).find("not a folder"), std::string::npos);
+  make_output_dir(d / "new" / "nested");
+  EXPECT_TRUE(fs::is_directory(d / "new" / "nested"));
+}
+
 TEST(SafeFile, NamesTheFileWhenItCannotBeWritten) {
   const fs::path d = fresh_dir("errors");
   fs::create_directories(d / "sub");

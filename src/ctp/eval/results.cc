@@ -275,6 +275,7 @@ EpisodesFile parse_episodes(std::string_view text, const std::string& path) {
     }
     f.index_of.emplace(r.episode, f.rows.size());
     f.rows.push_back(std::move(r));
+    f.lines.push_back(no);
   }
   if (no == 0 && !f.cut) throw InvalidInputError(path + ": empty file, expected the episodes.csv header");
   return f;

@@ -46,6 +46,7 @@ bool same_result(const EpisodeRow& a, const EpisodeRow& b);
 /// refused (InvalidInputError naming the file and both lines).
 struct EpisodesFile {
   std::vector<EpisodeRow> rows;                 ///< in file order, each episode once
+  std::vector<std::size_t> lines;               ///< the line of each row in the file (1: the header)
   std::map<std::size_t, std::size_t> index_of;  ///< episode -> its index in rows
   bool cut = false;                             ///< the last line has no newline (an interrupted write): left out
   std::uint64_t complete_bytes = 0;             ///< the file's length up to its last newline

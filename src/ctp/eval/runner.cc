@@ -47,6 +47,17 @@ std::string progress_line(std::size_t done, std::size_t total, double seconds, i
 
 namespace {
 
+/// The comma-separated cells of a row of episodes.csv (its names and numbers hold no comma).
+std::vector<std::string> csv_cells(const std::string& row) {
+  std::vector<std::string> cells;
+  for (std::size_t pos = 0;;) {
+    const std::size_t comma = row.find(',', pos);
+    cells.push_back(row.substr(pos, comma - pos));
+    if (comma == std::string::npos) return cells;
+    pos = comma + 1;
+  }
+}
+
 /// Why row `r` is not episode r.episode of `sweep` (index, planner, scenario, seed, the scenario's
 /// parameters); empty when it is.
 std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
@@ -59,8 +70,13 @@ std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
   // The scenario's own columns as this sweep writes them (as text: the format's precision).
   EpisodeRow expected = make_row(make_episode(sweep, r.episode), p, sim::EpisodeResult{});
   expected.metrics = r.metrics;
-  if (to_csv(expected) != to_csv(r)) return "its scenario (intersection, vehicles, intention, speed, gap, behaviour) differs";
-  return {};
+  const std::string want = to_csv(expected), got = to_csv(r);
+  if (want == got) return {};
+  const std::vector<std::string> names = csv_cells(episodes_csv_header()), w = csv_cells(want), g = csv_cells(got);
+  for (std::size_t i = 0; i < names.size() && i < w.size() && i < g.size(); ++i) {
+    if (w[i] != g[i]) return fmt::format("its {} is {} in the sweep, {} here", names[i], w[i], g[i]);
+  }
+  return "its scenario (intersection, vehicles, intention, speed, gap, behaviour) differs";
 }
 
 /// The episodes already in DIR/episodes.csv, each checked against this sweep. A cut last row (a
@@ -72,10 +88,11 @@ std::set<std::size_t> load_done(const SweepSpec& sweep, const fs::path& csv) {
   if (!fs::exists(fs::symlink_status(csv, ec))) return done;
   refuse_link(csv);
   const EpisodesFile f = read_episodes_file(csv.string());
-  for (const EpisodeRow& r : f.rows) {
+  for (std::size_t i = 0; i < f.rows.size(); ++i) {
+    const EpisodeRow& r = f.rows[i];
     if (const std::string why = row_mismatch(sweep, r); !why.empty()) {
-      throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from this sweep ({}); use another --out", csv.string(),
-                                          r.episode, r.planner, r.seed, why));
+      throw InvalidInputError(fmt::format("{}:{}: episode {} ({}, seed {}) is not from this sweep ({}); use another --out", csv.string(),
+                                          f.lines[i], r.episode, r.planner, r.seed, why));
     }
     done.insert(r.episode);
   }
@@ -132,9 +149,7 @@ bool check_fingerprint(const std::string& mine, const fs::path& f) {
 
 RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   o.validate();
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
+  make_output_dir(o.out_dir);
   const DirLock lock(o.out_dir);  // a second command writing this folder is refused while this one runs
   const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
   const fs::path sweep_json = fs::path(o.out_dir) / "sweep.json";
@@ -231,28 +246,34 @@ ShardSweep parse_shard_sweep(const std::string& text, const fs::path& file) {
   }
 }
 
-/// Why row `r` is not episode r.episode of the sweep `s` describes; empty when it is.
-std::string shard_row_mismatch(const ShardSweep& s, const EpisodeRow& r) {
-  const std::size_t np = s.planners.size();
-  if (r.episode >= s.episodes) return fmt::format("the sweep has episodes 0 to {}", s.episodes - 1);
-  if (r.planner != s.planners[r.episode % np]) return fmt::format("its planner is '{}' in the sweep", s.planners[r.episode % np]);
-  if (r.scenario != r.episode / np) return fmt::format("its scenario is {} in the sweep", r.episode / np);
-  if (r.seed != scenario_seed(s.seed, r.scenario)) return fmt::format("its seed is {} in the sweep", scenario_seed(s.seed, r.scenario));
-  return {};
+/// Whether the sweep.json `s` describes `sweep` (its size, seed and planners; the budget and
+/// profiles, which --iterations, --time-ms and --profile may override, are not compared).
+bool describes(const ShardSweep& s, const SweepSpec& sweep) {
+  if (s.episodes != sweep.num_episodes() || s.seed != sweep.seed || s.planners.size() != sweep.planners.size()) return false;
+  for (std::size_t p = 0; p < s.planners.size(); ++p) {
+    if (s.planners[p] != sweep.planners[p].name) return false;
+  }
+  return true;
 }
 
 /// Adds the shard folder `d`'s sweep.json to the plan: the first one is the reference; the others
-/// must be the same text. Each is parsed on its own, so that a damaged one is the one named.
-void add_shard_sweep(MergePlan& plan, std::optional<ShardSweep>& sweep, const fs::path& d) {
+/// must be the same text; each must describe `sweep`. Each is parsed on its own, so that a damaged
+/// one is the one named.
+void add_shard_sweep(MergePlan& plan, const SweepSpec& sweep, const std::string& sweep_file, const fs::path& d) {
   const fs::path f = d / "sweep.json";
   std::error_code ec;
   if (!fs::exists(f, ec)) return;
   std::string text = read_text_file(f, "the shard's sweep description", kMaxJsonBytes);
-  ShardSweep here = parse_shard_sweep(text, f);
+  const ShardSweep here = parse_shard_sweep(text, f);
+  if (!describes(here, sweep)) {
+    throw InvalidInputError(fmt::format("{}: this shard ran another sweep than {} ({} episodes, seed {}, {} planner(s) here; {}, {} "
+                                        "and {} there); merge with the sweep file the shards ran",
+                                        f.string(), sweep_file, here.episodes, here.seed, here.planners.size(), sweep.num_episodes(),
+                                        sweep.seed, sweep.planners.size()));
+  }
   if (plan.fingerprint_file.empty()) {
     plan.fingerprint = std::move(text);
     plan.fingerprint_file = f.string();
-    sweep = std::move(here);
   } else if (text != plan.fingerprint) {
     throw InvalidInputError(f.string() + ": this shard comes from a different sweep than " + plan.fingerprint_file +
                             " (planners, seed, budget or parameters differ)");
@@ -261,41 +282,40 @@ void add_shard_sweep(MergePlan& plan, std::optional<ShardSweep>& sweep, const fs
 
 }  // namespace
 
-MergePlan plan_merge(const std::vector<std::string>& shard_dirs) {
+MergePlan plan_merge(const SweepSpec& sweep, const std::string& sweep_file, const std::vector<std::string>& shard_dirs) {
   if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
   MergePlan plan;
-  std::optional<ShardSweep> sweep;
-  std::map<std::size_t, std::string> file_of;  // episode -> the shard file it was taken from
+  std::map<std::size_t, std::string> file_of;  // episode -> the shard file and line it was taken from
   std::map<std::size_t, EpisodeRow> rows;
   for (const std::string& d : shard_dirs) {
     const fs::path csv = fs::path(d) / "episodes.csv";
     if (!fs::exists(csv)) throw InvalidInputError(csv.string() + ": no such file (expected a shard's output directory)");
     // Shards of one sweep share its resolved description; shards of different sweeps (another
     // seed, planners or budget) would pair episodes that did not meet the same world.
-    add_shard_sweep(plan, sweep, d);
+    add_shard_sweep(plan, sweep, sweep_file, d);
     EpisodesFile f = read_episodes_file(csv.string());
     if (f.cut) plan.stats.cut_shards.push_back(d);
-    for (EpisodeRow& r : f.rows) {
-      if (sweep) {
-        if (const std::string why = shard_row_mismatch(*sweep, r); !why.empty()) {
-          throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from the sweep of {} ({})", csv.string(), r.episode,
-                                              r.planner, r.seed, plan.fingerprint_file, why));
-        }
+    for (std::size_t i = 0; i < f.rows.size(); ++i) {
+      EpisodeRow& r = f.rows[i];
+      const std::string at = fmt::format("{}:{}", csv.string(), f.lines[i]);
+      if (const std::string why = row_mismatch(sweep, r); !why.empty()) {  // resume's check of a row
+        throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from the sweep of {} ({})", at, r.episode, r.planner,
+                                            r.seed, sweep_file, why));
       }
       if (const auto it = rows.find(r.episode); it != rows.end()) {
         if (!same_result(it->second, r)) {
           throw InvalidInputError(fmt::format("{}: episode {} has another result here ({}, {}) than in {} ({}, {}); expected one result "
                                               "per episode: merge the shards of one run",
-                                              csv.string(), r.episode, sim::to_string(r.metrics.outcome), r.metrics.path_name,
-                                              file_of[r.episode], sim::to_string(it->second.metrics.outcome), it->second.metrics.path_name));
+                                              at, r.episode, sim::to_string(r.metrics.outcome), r.metrics.path_name, file_of[r.episode],
+                                              sim::to_string(it->second.metrics.outcome), it->second.metrics.path_name));
         }
         continue;
       }
-      file_of[r.episode] = csv.string();
+      file_of[r.episode] = at;
       rows.emplace(r.episode, std::move(r));
     }
   }
-  plan.stats.expected = sweep ? sweep->episodes : 0;
+  plan.stats.expected = sweep.num_episodes();
   plan.stats.episodes = rows.size();
   plan.csv = episodes_csv_header() + "\n";
   for (const auto& [k, r] : rows) plan.csv += to_csv(r) + "\n";
@@ -303,10 +323,9 @@ MergePlan plan_merge(const std::vector<std::string>& shard_dirs) {
 }
 
 void write_merge(const MergePlan& plan, const std::string& out_dir) {
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir)) throw InvalidInputError("--out " + out_dir + ": cannot create the directory");
+  make_output_dir(out_dir);
   const DirLock lock(out_dir);
+  std::error_code ec;
   const fs::path sweep_json = fs::path(out_dir) / "sweep.json";
   // sweep.json first: a kill between the two renames leaves a folder whose sweep.json describes its rows.
   if (!plan.fingerprint_file.empty() && !(fs::exists(sweep_json, ec) && fs::equivalent(sweep_json, plan.fingerprint_file, ec))) {
@@ -316,8 +335,9 @@ void write_merge(const MergePlan& plan, const std::string& out_dir) {
   write_summaries(out_dir, "merged sweep", plan.stats.expected);
 }
 
-MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  const MergePlan plan = plan_merge(shard_dirs);  // everything read and checked before anything is written
+MergeStats merge_shards(const SweepSpec& sweep, const std::string& sweep_file, const std::vector<std::string>& shard_dirs,
+                        const std::string& out_dir) {
+  const MergePlan plan = plan_merge(sweep, sweep_file, shard_dirs);  // everything read and checked before anything is written
   write_merge(plan, out_dir);
   return plan.stats;
 }

@@ -45,7 +45,7 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
 
 struct MergeStats {
   std::size_t episodes = 0;  ///< distinct episodes merged
-  std::size_t expected = 0;  ///< the sweep's size, from the shards' sweep.json (0: not known)
+  std::size_t expected = 0;  ///< the sweep's size
   /// Shards whose episodes.csv ended in a cut line (a run stopped while writing it): that
   /// episode is not in the merge; running the shard again completes it.
   std::vector<std::string> cut_shards;
@@ -60,19 +60,23 @@ struct MergePlan {
   std::string fingerprint_file;
 };
 
-/// Reads the shards' episodes.csv and sweep.json and checks them: every shard of one sweep (the
-/// same sweep.json); every row an episode of that sweep (index in range, its planner, scenario
-/// and seed); one result per episode (a row repeated across shards counts once; two different
-/// results are refused, naming both files). Throws InvalidInputError naming the file; writes
+/// Reads the shards' episodes.csv and sweep.json and checks them against `sweep` (the sweep the
+/// shards ran, read from `sweep_file`, which errors name): every shard's sweep.json of that sweep
+/// (its size, seed and planners) and all of them the same text; every row episode r.episode of
+/// the sweep, by the check a resume makes (index in range, planner, scenario, seed and the
+/// scenario's own columns: intersection, vehicles, intention, speed, gap, behaviour); one result
+/// per episode (a row repeated across shards counts once; two different results are refused,
+/// naming both files). Throws InvalidInputError naming the file, its line and the episode; writes
 /// nothing.
-MergePlan plan_merge(const std::vector<std::string>& shard_dirs);
+MergePlan plan_merge(const SweepSpec& sweep, const std::string& sweep_file, const std::vector<std::string>& shard_dirs);
 
 /// Writes the plan into out_dir (locked while it is written; sweep.json, episodes.csv sorted by
 /// episode, the summaries; each file replaced whole).
 void write_merge(const MergePlan& plan, const std::string& out_dir);
 
 /// plan_merge, then write_merge.
-MergeStats merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+MergeStats merge_shards(const SweepSpec& sweep, const std::string& sweep_file, const std::vector<std::string>& shard_dirs,
+                        const std::string& out_dir);
 
 /// The resolved sweep (planners, parameters, budget, seed, size) as written to DIR/sweep.json.
 std::string sweep_fingerprint(const SweepSpec& sweep);

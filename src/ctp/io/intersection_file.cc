@@ -47,6 +47,8 @@ intersection::IntersectionSpec parse_intersection(const YamlValue& root) {
   }
   try {
     spec.validate(root.path());
+    intersection::EgoLaneSection view{spec};  // its ranges (lane, target_lane) before the geometry's checks
+    params::validate(view, params::join_path(root.path(), "ego"));
     const intersection::Intersection check{spec};
   } catch (const FieldError& e) {
     where.fail(e, root);

@@ -404,7 +404,7 @@ TEST(Runner, ShardsMergeIntoTheWholeSweep) {
   o.shard = 1;
   o.out_dir = s1.string();
   run_sweep(s, o);
-  const MergeStats ms = merge_shards({s0.string(), s1.string()}, merged.string());
+  const MergeStats ms = merge_shards(s, "tiny.yaml", {s0.string(), s1.string()}, merged.string());
   EXPECT_EQ(ms.episodes, 4u);
   EXPECT_EQ(ms.expected, 4u);
   EXPECT_TRUE(ms.cut_shards.empty());
@@ -421,7 +421,7 @@ TEST(Runner, ShardsMergeIntoTheWholeSweep) {
     text.resize(text.size() - 10);  // into the last row
     std::ofstream(cut / "episodes.csv") << text;
   }
-  const MergeStats mc = merge_shards({s0.string(), cut.string()}, partial.string());
+  const MergeStats mc = merge_shards(s, "tiny.yaml", {s0.string(), cut.string()}, partial.string());
   EXPECT_EQ(mc.episodes, 3u);
   EXPECT_EQ(mc.expected, 4u);
   ASSERT_EQ(mc.cut_shards.size(), 1u);
