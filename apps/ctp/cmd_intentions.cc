@@ -113,14 +113,16 @@ void draw_routes(const maps::LaneletMap& map, const std::vector<interaction::Tra
     if (pts.size() >= 2) c.polyline(pts, {colour[static_cast<std::size_t>(v.truth)].with_alpha(0.12), 1.0, {}});
   }
   for (const auto& a : e.approaches) {
-    for (std::size_t k = 0; k < a.routes.size(); ++k) {
-      if (!a.routes[k]) continue;
-      std::vector<geometry::Vec2> pts;
-      for (double s = -20.0; s <= a.routes[k]->length_m(); s += 0.5) pts.push_back(a.routes[k]->point_at(s));
-      c.polyline(pts, {viz::Color::hex(0x000000), 3.2, {}});
-      c.polyline(pts, {colour[k], 1.8, {}});
+    for (const auto& lane : a.routes) {
+      for (std::size_t k = 0; k < lane.size(); ++k) {
+        if (!lane[k]) continue;
+        std::vector<geometry::Vec2> pts;
+        for (double s = -20.0; s <= lane[k]->length_m(); s += 0.5) pts.push_back(lane[k]->point_at(s));
+        c.polyline(pts, {viz::Color::hex(0x000000), 3.2, {}});
+        c.polyline(pts, {colour[k], 1.8, {}});
+      }
     }
-    for (const auto& r : a.routes) {
+    for (const auto& r : a.routes.empty() ? decltype(a.routes)::value_type{} : a.routes.front()) {
       if (!r) continue;
       c.text(r->point_at(-15.0), a.approach + " (on " + a.movement + ")", 12.0, viz::Color::hex(0x000000));
       break;
@@ -199,7 +201,7 @@ Runner register_intentions(CLI::App& app) {
       ->capture_default_str()
       ->check(finite_number(0.0, 0.1));
   add_named_option(app, "--routes", p.routes,
-                   "Routes given to the filter and the nearest-route baseline: site (the planner's) or lane (each exit's from its own lane)");
+                   "Routes given to the filter and the nearest-route baseline: site (the planner's) or lane (those of the entry lane the vehicle is in)");
   app.add_option("--observe-step", p.observe_step_s, "Observation period, s (the planner's decision period)")
       ->capture_default_str()
       ->check(finite_number(0.1, 5.0));
@@ -215,6 +217,17 @@ Runner register_intentions(CLI::App& app) {
   app.add_option("--prior-pseudo-count", p.prior_pseudo_count, "Prior: added to every possible exit's count")
       ->capture_default_str()
       ->check(finite_number(0.0, 1000.0));
+  app.add_option_function<std::vector<double>>(
+         "--filter-prior",
+         [&p](const std::vector<double>& w) {
+           p.filter_prior_left = w[0];
+           p.filter_prior_straight = w[1];
+           p.filter_prior_right = w[2];
+         },
+         "The filter's prior weights of left, straight and right, e.g. 0.24,0.62,0.13 (default 1,1,1: the planner's uniform prior)")
+      ->expected(3)
+      ->delimiter(',')
+      ->check(finite_number(1e-6, 1e6));
   app.add_option("--origin-lat", o->origin_lat_deg, "Projection origin latitude (the dataset uses 0)")->capture_default_str();
   app.add_option("--origin-lon", o->origin_lon_deg, "Projection origin longitude (the dataset uses 0)")->capture_default_str();
   app.add_flag("--no-figure", o->no_figure, "Do not draw the figures");

@@ -99,24 +99,12 @@ IntentionProbs nearest_route_probs(const scene::OtherVehicle& v, geometry::Vec2 
   return p;
 }
 
-std::optional<std::vector<IntentionSnapshot>> observe_track(const scene::Scene& base, intersection::Arm arm, const Track& track,
-                                                            std::size_t entry, std::size_t end,
-                                                            const leftturn::FilterParams& filter,
-                                                            const IntentionEvalParams& params, std::string* why) {
-  if (track.samples.size() < 2 || entry >= track.samples.size()) {
-    *why = "a track of fewer than two samples, or no entry sample";
-    return std::nullopt;
-  }
-  end = std::min(end, track.samples.size() - 1);
-  scene::Scene scene = base;
-  leftturn::IntentionFilter f(filter);
-  scene::PerceivedVehicle pv = perceive(track, entry, arm);
-  const int i = scene.add_vehicle(pv.approach, pv.lane, pv.size);
-  const scene::OtherVehicle& v = scene.other(i);
-  const LineFrame frame = line_frame(v);
-  // Observation starts start_distance_m before the line, or earlier where the vehicle was still
-  // on this approach (within kApproachHalfWidth_m of its line, no farther than the start and
-  // not moving away: it may come from another road or junction).
+namespace {
+
+/// Where observation starts: start_distance_m before the line, or earlier where the vehicle was
+/// still on this approach (within kApproachHalfWidth_m of its line, no farther than the start and
+/// not moving away: it may come from another road or junction).
+std::size_t first_sample(const Track& track, const LineFrame& frame, std::size_t entry, std::size_t end, const IntentionEvalParams& params) {
   constexpr double kApproachHalfWidth_m = 10.0;
   std::size_t first = std::min(entry, end);
   while (first > 0) {
@@ -129,6 +117,50 @@ std::optional<std::vector<IntentionSnapshot>> observe_track(const scene::Scene& 
     }
     --first;
   }
+  return first;
+}
+
+/// The lane whose entry line (through its entry pose, along its heading) passes nearest `p`.
+const LaneScene* nearest_lane(std::span<const LaneScene> lanes, geometry::Vec2 p) {
+  const LaneScene* best = nullptr;
+  double best_m = 1e300;
+  for (const LaneScene& l : lanes) {
+    const double off_m = std::abs(geometry::unit(l.entry.heading_rad).cross(p - l.entry.position));
+    if (off_m < best_m) {
+      best_m = off_m;
+      best = &l;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<std::vector<IntentionSnapshot>> observe_track(const scene::Scene& base, intersection::Arm arm, const Track& track,
+                                                            std::size_t entry, std::size_t end,
+                                                            const leftturn::FilterParams& filter,
+                                                            const IntentionEvalParams& params, std::string* why,
+                                                            std::span<const LaneScene> lanes) {
+  if (track.samples.size() < 2 || entry >= track.samples.size()) {
+    *why = "a track of fewer than two samples, or no entry sample";
+    return std::nullopt;
+  }
+  end = std::min(end, track.samples.size() - 1);
+  const scene::Scene* chosen = &base;
+  if (!lanes.empty()) {
+    // The lane it is in where it is first observed (on the base scene's frame, the site's line).
+    scene::Scene probe = base;
+    const int i = probe.add_vehicle(arm, 0, {track.length_m, track.width_m});
+    const std::size_t first = first_sample(track, line_frame(probe.other(i)), entry, end, params);
+    if (const LaneScene* l = nearest_lane(lanes, track.samples[first].position); l != nullptr && l->scene != nullptr) chosen = l->scene;
+  }
+  scene::Scene scene = *chosen;
+  leftturn::IntentionFilter f(filter);
+  scene::PerceivedVehicle pv = perceive(track, entry, arm);
+  const int i = scene.add_vehicle(pv.approach, pv.lane, pv.size);
+  const scene::OtherVehicle& v = scene.other(i);
+  const LineFrame frame = line_frame(v);
+  const std::size_t first = first_sample(track, frame, entry, end, params);
   if (frame.distance_m(track.samples[first].position) <= 0.0) {
     *why = "first seen past its stop line";
     return std::nullopt;
@@ -148,7 +180,11 @@ std::optional<std::vector<IntentionSnapshot>> observe_track(const scene::Scene& 
     }
     pv = perceive(track, j, arm);
     if (j == first) {
-      f.add(scene, i, pv.position, pv.speed_mps, v.prior);
+      std::array<double, kIntentions> prior = v.prior;
+      prior[0] *= params.filter_prior_left;
+      prior[1] *= params.filter_prior_straight;
+      prior[2] *= params.filter_prior_right;
+      f.add(scene, i, pv.position, pv.speed_mps, prior);
     } else {
       f.update(scene, i, pv.position, pv.speed_mps, step_s);
     }
@@ -264,12 +300,42 @@ CheckpointScore score_checkpoint(const std::vector<EvaluatedVehicle>& vehicles, 
 
 namespace {
 
-/// A built site with the scene its vehicles are added to.
-struct BuiltSite {
-  maps::MapSite site;
+/// A scene of a site (an intersection built on it and the scene vehicles are added to).
+struct SiteScene {
   std::unique_ptr<intersection::Intersection> x;
   std::unique_ptr<scene::Scene> scene;
 };
+
+/// A built site with its scene and, with lane routes, one scene per entry lane of each arm.
+struct BuiltSite {
+  maps::MapSite site;
+  SiteScene main;
+  std::array<std::vector<SiteScene>, 4> lane_scenes;  ///< [arm]
+  std::array<std::vector<LaneScene>, 4> lanes;        ///< [arm]: the lane scenes with their entry poses
+};
+
+/// The intersection and scene of a site with the ego on `ego`; the ego's paths (which the filter
+/// does not use) with the baseline's ratio 0 alone where the default critical ratios give none.
+/// nullopt (noted) when even that fails.
+std::optional<SiteScene> make_scene(std::shared_ptr<const intersection::SiteGeometry> site, intersection::Arm ego, const std::string& movement,
+                                    IntentionEvaluation& e) {
+  intersection::IntersectionSpec spec;
+  spec.ego_approach = ego;
+  spec.site = std::move(site);
+  for (const bool fallback : {false, true}) {
+    if (fallback) spec.paths.ratios = {0.0};
+    try {
+      SiteScene s;
+      s.x = std::make_unique<intersection::Intersection>(spec);
+      s.scene = std::make_unique<scene::Scene>(*s.x, scene::PathFamily::baseline);
+      if (fallback) e.notes.push_back(fmt::format("movement {}: the ego's paths built with critical ratio 0 only", movement));
+      return s;
+    } catch (const Error& err) {
+      if (fallback) e.notes.push_back(fmt::format("movement {}: no scene ({})", movement, err.what()));
+    }
+  }
+  return std::nullopt;
+}
 
 std::optional<int> intention_of(maps::TurnKind kind) {
   switch (kind) {
@@ -281,46 +347,97 @@ std::optional<int> intention_of(maps::TurnKind kind) {
   return std::nullopt;
 }
 
-/// Replaces every route of the site by its exit's route from the exit's own entry lane (the
-/// same exit per intention as the site: the one nearest the nominal turn).
-void use_lane_routes(const maps::LaneletMap& map, const maps::MapTurns& all, const maps::JunctionParams& jp, maps::MapSite& ms,
-                     IntentionEvaluation& e) {
-  auto site = std::make_shared<intersection::SiteGeometry>(*ms.site);
-  const maps::Junction* junction = nullptr;
-  for (const maps::Junction& j : all.junctions) {
-    if (j.index == ms.junction) junction = &j;
-  }
-  if (junction == nullptr) throw Error("intention evaluation: the site's junction is not among the map's");
+/// The movement per intention from approach `a` (the exit nearest the nominal turn of each kind).
+std::array<std::optional<maps::Movement>, kIntentions> movements_of(const maps::Junction& junction, const maps::RoadEnd& a,
+                                                                    const maps::JunctionParams& jp) {
   constexpr std::array<double, kIntentions> kNominal_rad{0.5 * std::numbers::pi, 0.0, -0.5 * std::numbers::pi};
-  for (intersection::Arm arm : intersection::kArms) {
-    const std::string& name = site->arm_names[static_cast<std::size_t>(arm)];
-    if (name.empty() || arm == ms.ego_arm) continue;
-    for (const maps::RoadEnd& a : junction->approaches) {
-      if (a.name != name) continue;
-      std::array<std::optional<maps::Movement>, kIntentions> chosen;
-      for (const maps::RoadEnd& x : junction->exits) {
-        const maps::Movement m = maps::make_movement(*junction, a.index, x.index, jp);
-        const std::optional<int> it = intention_of(m.kind);
-        if (!it) continue;
-        auto& c = chosen[static_cast<std::size_t>(*it)];
-        const double nominal = kNominal_rad[static_cast<std::size_t>(*it)];
-        if (!c || std::abs(m.turn_angle_rad - nominal) < std::abs(c->turn_angle_rad - nominal)) c = m;
-      }
-      for (std::size_t k = 0; k < kIntentions; ++k) {
-        if (!chosen[k] || !site->routes[static_cast<std::size_t>(arm)][k]) continue;
-        const maps::MapRoute r = maps::make_route(map, *junction, *chosen[k], jp, 30.0);
-        if (r.path) {
-          site->routes[static_cast<std::size_t>(arm)][k] = *r.path;
-        } else {
-          e.notes.push_back(fmt::format("site {}: lane route {} not built, the site's kept ({})", ms.movement, r.name, r.error));
+  std::array<std::optional<maps::Movement>, kIntentions> chosen;
+  for (const maps::RoadEnd& x : junction.exits) {
+    const maps::Movement m = maps::make_movement(junction, a.index, x.index, jp);
+    const std::optional<int> it = intention_of(m.kind);
+    if (!it) continue;
+    auto& c = chosen[static_cast<std::size_t>(*it)];
+    const double nominal = kNominal_rad[static_cast<std::size_t>(*it)];
+    if (!c || std::abs(m.turn_angle_rad - nominal) < std::abs(c->turn_angle_rad - nominal)) c = m;
+  }
+  return chosen;
+}
+
+/// One entry lane of an arm: every exit's route from that lane where the map's lanelets connect
+/// them, else from the lane nearest it that does.
+struct LaneRoutes {
+  geometry::Pose2 entry;
+  std::array<std::optional<geometry::Path>, kIntentions> routes;
+};
+
+/// The lanes of approach `a`: one per entry lane that some exit's route starts from.
+std::vector<LaneRoutes> lane_routes_of(const maps::LaneletMap& map, const maps::Junction& junction, const maps::RoadEnd& a,
+                                       const maps::JunctionParams& jp, const maps::StopLineIndex& stop_lines) {
+  std::array<std::vector<maps::MapRoute>, kIntentions> by_kind;
+  std::vector<geometry::Pose2> entries;
+  const auto movements = movements_of(junction, a, jp);
+  for (std::size_t k = 0; k < kIntentions; ++k) {
+    if (!movements[k]) continue;
+    for (const maps::MovementGeometry& g : maps::lane_geometries(map, junction, *movements[k], jp, stop_lines)) {
+      maps::MapRoute r = maps::make_lane_route(map, *movements[k], g, 30.0);
+      if (!r.path) continue;
+      const bool known = std::any_of(entries.begin(), entries.end(), [&](const geometry::Pose2& e) { return (e.position - r.entry.position).norm() < 0.5; });
+      if (!known) entries.push_back(r.entry);
+      by_kind[k].push_back(std::move(r));
+    }
+  }
+  std::vector<LaneRoutes> out;
+  for (const geometry::Pose2& e : entries) {
+    LaneRoutes l{e, {}};
+    for (std::size_t k = 0; k < kIntentions; ++k) {
+      double best_m = 1e300;
+      for (const maps::MapRoute& r : by_kind[k]) {
+        const double off_m = (r.entry.position - e.position).norm();
+        if (off_m < best_m) {
+          best_m = off_m;
+          l.routes[k] = *r.path;
         }
       }
     }
+    out.push_back(std::move(l));
   }
-  ms.site = std::move(site);
+  return out;
 }
 
 intersection::Arm opposite(intersection::Arm a) { return static_cast<intersection::Arm>((static_cast<int>(a) + 2) % 4); }
+
+/// Builds every left-turn movement's site (those that cannot be built are noted) and chooses, for
+/// every approach, the site it is observed on: the first that holds it as its oncoming arm, else
+/// the first that holds it at all.
+/// With lane routes: one scene per entry lane of every arm but the ego's (noted where a lane's
+/// scene cannot be built; an arm without lanes keeps the site's routes).
+void build_lane_scenes(const maps::LaneletMap& map, const maps::MapTurns& all, const maps::JunctionParams& jp, BuiltSite& b,
+                       IntentionEvaluation& e) {
+  const maps::Junction* junction = nullptr;
+  for (const maps::Junction& j : all.junctions) {
+    if (j.index == b.site.junction) junction = &j;
+  }
+  if (junction == nullptr) throw Error("intention evaluation: the site's junction is not among the map's");
+  const maps::StopLineIndex stop_lines(map);
+  for (intersection::Arm arm : intersection::kArms) {
+    const auto ai = static_cast<std::size_t>(arm);
+    const std::string& name = b.site.site->arm_names[ai];
+    if (name.empty() || arm == b.site.ego_arm) continue;
+    for (const maps::RoadEnd& a : junction->approaches) {
+      if (a.name != name) continue;
+      for (const LaneRoutes& l : lane_routes_of(map, *junction, a, jp, stop_lines)) {
+        auto site = std::make_shared<intersection::SiteGeometry>(*b.site.site);
+        for (std::size_t k = 0; k < kIntentions; ++k) {
+          if (site->routes[ai][k] && l.routes[k]) site->routes[ai][k] = *l.routes[k];
+        }
+        std::optional<SiteScene> s = make_scene(site, b.site.ego_arm, b.site.movement, e);
+        if (!s) continue;
+        b.lane_scenes[ai].push_back(std::move(*s));
+        b.lanes[ai].push_back({b.lane_scenes[ai].back().scene.get(), l.entry});
+      }
+    }
+  }
+}
 
 /// Builds every left-turn movement's site (those that cannot be built are noted) and chooses, for
 /// every approach, the site it is observed on: the first that holds it as its oncoming arm, else
@@ -333,29 +450,15 @@ std::vector<BuiltSite> build_sites(const maps::LaneletMap& map, const maps::MapT
     BuiltSite b;
     try {
       b.site = maps::build_map_site(map, t.movement.name, jp);
-      if (routes == RouteSource::lane) use_lane_routes(map, all, jp, b.site, e);
     } catch (const Error& err) {
       e.notes.push_back(fmt::format("movement {}: no site ({})", t.movement.name, err.what()));
       continue;
     }
-    intersection::IntersectionSpec spec;
-    spec.ego_approach = b.site.ego_arm;
-    spec.site = b.site.site;
-    // The scene also builds the ego's paths, which the filter does not use: where the default
-    // critical ratios give no path on this geometry, the baseline's ratio 0 alone stands in.
-    for (const bool fallback : {false, true}) {
-      if (fallback) spec.paths.ratios = {0.0};
-      try {
-        b.x = std::make_unique<intersection::Intersection>(spec);
-        b.scene = std::make_unique<scene::Scene>(*b.x, scene::PathFamily::baseline);
-        if (fallback) e.notes.push_back(fmt::format("movement {}: the ego's paths built with critical ratio 0 only", t.movement.name));
-        break;
-      } catch (const Error& err) {
-        b.scene.reset();
-        if (fallback) e.notes.push_back(fmt::format("movement {}: no scene ({})", t.movement.name, err.what()));
-      }
-    }
-    if (b.scene) sites.push_back(std::move(b));
+    std::optional<SiteScene> s = make_scene(b.site.site, b.site.ego_arm, t.movement.name, e);
+    if (!s) continue;
+    b.main = std::move(*s);
+    if (routes == RouteSource::lane) build_lane_scenes(map, all, jp, b, e);
+    sites.push_back(std::move(b));
   }
   for (int pass = 0; pass < 2; ++pass) {
     for (const BuiltSite& b : sites) {
@@ -368,7 +471,12 @@ std::vector<BuiltSite> build_sites(const maps::LaneletMap& map, const maps::MapT
         if (chosen.count(key) != 0) continue;
         chosen[key] = e.approaches.size();
         ApproachSite a{b.site.junction, name, b.site.movement, arm, oncoming, 0, {}};
-        for (std::size_t k = 0; k < kIntentions; ++k) a.routes[k] = b.site.site->routes[static_cast<std::size_t>(arm)][k];
+        const auto ai = static_cast<std::size_t>(arm);
+        if (b.lanes[ai].empty()) {
+          a.routes.push_back(b.site.site->routes[ai]);
+        } else {
+          for (const SiteScene& l : b.lane_scenes[ai]) a.routes.push_back(l.x->spec().site->routes[ai]);
+        }
         e.approaches.push_back(std::move(a));
       }
     }
@@ -409,13 +517,14 @@ void evaluate_passage(const std::vector<BuiltSite>& sites, const maps::Junction&
   v.arm = a.arm;
   v.passage = m.name;
   v.truth = *truth;
-  for (std::size_t k = 0; k < kIntentions; ++k) v.possible[k] = b.x->has_route(a.arm, intersection::kIntentions[k]);
+  for (std::size_t k = 0; k < kIntentions; ++k) v.possible[k] = b.main.x->has_route(a.arm, intersection::kIntentions[k]);
   if (!v.possible[static_cast<std::size_t>(*truth)]) {
     ++e.skipped["its true exit has no route on the site"];
     return;
   }
   std::string why;
-  auto snaps = observe_track(*b.scene, a.arm, track, passage->entry_sample, passage->exit_sample, filter, params, &why);
+  auto snaps = observe_track(*b.main.scene, a.arm, track, passage->entry_sample, passage->exit_sample, filter, params, &why,
+                             b.lanes[static_cast<std::size_t>(a.arm)]);
   if (!snaps) {
     ++e.skipped[why];
     return;

@@ -30,8 +30,9 @@ namespace ctp::interaction {
 
 /// Which routes the filter and the nearest-route baseline are given: the map site's, as the
 /// planner has them (every route of an arm starts from one entry pose: the straight movement's
-/// lane on its stop line), or each exit's route from its own entry lane (as `ctp paths --map`
-/// draws the oncoming routes): what the filter could read from the lane a vehicle is in.
+/// lane on its stop line), or the routes of the entry lane the vehicle is in where it is first
+/// observed: each exit's route from that lane's stop line to the exit lane the map's lanelets
+/// connect it to (from the nearest lane that reaches the exit, where that lane does not).
 enum class RouteSource { site, lane };
 inline constexpr NamedValue<RouteSource> kRouteSourceNames[] = {{RouteSource::site, "site"}, {RouteSource::lane, "lane"}};
 constexpr std::span<const NamedValue<RouteSource>> enum_names(RouteSource) { return kRouteSourceNames; }
@@ -44,10 +45,15 @@ struct IntentionEvalParams {
   double nearest_lateral_sigma_m = 0.5;    ///< the nearest-route baseline's spread of lateral offset (the filter's default)
   double nearest_heading_sigma_rad = 0.2;  ///< its spread of heading difference
   double prior_pseudo_count = 1.0;         ///< added to every possible exit's count in the prior (Laplace)
+  /// The filter's prior weights of left, straight and right (renormalised over a vehicle's
+  /// possible exits). 1, 1, 1: the planner's uniform prior.
+  double filter_prior_left = 1.0;
+  double filter_prior_straight = 1.0;
+  double filter_prior_right = 1.0;
 
   template <typename V>
   void describe(V& v) {
-    v.field(routes, {.name = "routes", .doc = "the map site's routes (the planner's), or each exit's route from its own entry lane"});
+    v.field(routes, {.name = "routes", .doc = "the map site's routes (the planner's), or those of the entry lane the vehicle is in"});
     v.field(start_distance_m, {.name = "start_distance_m", .unit = "m", .doc = "observation starts this far before the stop line",
                                .range = params::between(1.0, 500.0)});
     v.field(observe_step_s, {.name = "observe_step_s", .unit = "s", .doc = "observation period (a multiple of the 0.1 s sample period)",
@@ -58,6 +64,12 @@ struct IntentionEvalParams {
                                         .range = params::between(0.01, 3.2)});
     v.field(prior_pseudo_count, {.name = "prior_pseudo_count", .doc = "prior: added to every possible exit's count",
                                  .range = params::between(0.0, 1000.0)});
+    v.field(filter_prior_left, {.name = "filter_prior_left", .doc = "the filter's prior weight of a left turn (1, 1, 1: the planner's uniform prior)",
+                                .range = params::between(1e-6, 1e6)});
+    v.field(filter_prior_straight, {.name = "filter_prior_straight", .doc = "the filter's prior weight of going straight",
+                                    .range = params::between(1e-6, 1e6)});
+    v.field(filter_prior_right, {.name = "filter_prior_right", .doc = "the filter's prior weight of a right turn",
+                                 .range = params::between(1e-6, 1e6)});
   }
   /// Throws FieldError naming the field (prefixed by `where`).
   void validate(const std::string& where = "intentions") const { params::validate(*this, where); }
@@ -98,17 +110,27 @@ struct EvaluatedVehicle {
 IntentionProbs nearest_route_probs(const scene::OtherVehicle& v, geometry::Vec2 xy, double psi_rad,
                                    const IntentionEvalParams& params, double floor);
 
+/// A scene whose routes of one arm are those of one of its entry lanes, with that lane's entry
+/// pose (on its stop line, heading into the junction).
+struct LaneScene {
+  const scene::Scene* scene = nullptr;
+  geometry::Pose2 entry;
+};
+
 /// Observes the track every params.observe_step_s up to sample `end`, from where it came onto the
 /// approach (walking back from sample `entry`, at most params.start_distance_m before the stop
 /// line), as the planner does: the first
 /// observation adds the vehicle (arm, lane 0, the recorded size) to a copy of `base` and to a fresh
 /// filter; each later one updates it. Fills the filter's and the nearest route's probabilities
 /// (the prior's is left for the caller). nullopt, with `why`, when the vehicle is first seen past
-/// its stop line or never reaches it.
+/// its stop line or never reaches it. With `lanes`, the vehicle is observed on the scene of the
+/// lane whose entry line (through its entry pose, along its heading) passes nearest the vehicle
+/// where it is first observed, instead of on `base`.
 std::optional<std::vector<IntentionSnapshot>> observe_track(const scene::Scene& base, intersection::Arm arm, const Track& track,
                                                             std::size_t entry, std::size_t end,
                                                             const leftturn::FilterParams& filter,
-                                                            const IntentionEvalParams& params, std::string* why);
+                                                            const IntentionEvalParams& params, std::string* why,
+                                                            std::span<const LaneScene> lanes = {});
 
 /// Where the predictors are scored: when a vehicle first reaches `at` metres before its stop line
 /// (distance) or `at` seconds before it crosses (time).
@@ -172,8 +194,9 @@ struct ApproachSite {
   intersection::Arm arm = intersection::Arm::north;
   bool oncoming = false;   ///< it is the arm opposite that movement's approach
   int vehicles = 0;        ///< evaluated on it
-  /// The routes its vehicles were observed on, per intention (for drawing; nullopt: none).
-  std::array<std::optional<geometry::Path>, scene::kNumIntentions> routes;
+  /// The routes its vehicles were observed on, per entry lane (one with site routes), per
+  /// intention (for drawing; nullopt: none).
+  std::vector<std::array<std::optional<geometry::Path>, scene::kNumIntentions>> routes;
 };
 
 /// The whole evaluation of a recording on its map.

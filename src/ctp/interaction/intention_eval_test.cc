@@ -14,6 +14,7 @@
 namespace ctp::interaction {
 namespace {
 
+constexpr std::size_t kLeft = static_cast<std::size_t>(intersection::Intention::left);
 constexpr std::size_t kRight = static_cast<std::size_t>(intersection::Intention::right);
 constexpr std::size_t kStraight = static_cast<std::size_t>(intersection::Intention::straight);
 constexpr auto kF = static_cast<std::size_t>(Predictor::filter);
@@ -222,6 +223,59 @@ TEST(IntentionEval, OnASyntheticMapEveryVehicleIsObservedOnceAndResolvedPastTheL
   const std::string md = intentions_summary_md(e, {}, {}, "map.osm");
   EXPECT_NE(md.find("Target"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+// A straight-going driver in the outer lane of a two-lane road: on the site's routes (every route
+// from the inner lane's stop line) the filter takes it for a right-turner by its stop line; on the
+// routes of its own lane it has ruled out the left turn (made from the inner lane only) and holds
+// it going straight.
+TEST(IntentionEval, LaneRoutesTellTheOuterLanesDriverDoesNotTurnLeft) {
+  maps::testing::FourWaySpec spec;
+  spec.lanes = 2;
+  const auto dir = maps::testing::temp_dir("ctp_intentions_lanes");
+  maps::testing::write_file(dir / "map.osm", maps::testing::four_way_osm(spec));
+  const maps::LaneletMap map = maps::load_lanelet_map(dir / "map.osm");
+  std::filesystem::remove_all(dir);
+  const std::vector<Track> tracks{testing::straight_track(spec, 6.0, 1, 1)};
+  const Checkpoint line{CheckpointAxis::distance, 0.0};
+  std::array<IntentionProbs, 2> at_line{};
+  for (const RouteSource routes : {RouteSource::site, RouteSource::lane}) {
+    IntentionEvalParams p;
+    p.routes = routes;
+    const IntentionEvaluation e = evaluate_intentions(map, tracks, {}, p);
+    ASSERT_EQ(e.vehicles.size(), 1U);
+    const EvaluatedVehicle& v = e.vehicles[0];
+    EXPECT_EQ(v.passage, "N>N");
+    const auto k = snapshot_at(v.snapshots, line);
+    ASSERT_TRUE(k.has_value());
+    at_line[static_cast<std::size_t>(routes)] = v.snapshots[*k].p[kF];
+    const auto it = std::find_if(e.approaches.begin(), e.approaches.end(), [](const ApproachSite& a) { return a.approach == "N"; });
+    ASSERT_NE(it, e.approaches.end());
+    EXPECT_EQ(it->routes.size(), routes == RouteSource::site ? 1U : 2U);  // one set of routes per entry lane
+  }
+  const IntentionProbs& site = at_line[static_cast<std::size_t>(RouteSource::site)];
+  const IntentionProbs& lane = at_line[static_cast<std::size_t>(RouteSource::lane)];
+  EXPECT_LT(site[kStraight], 0.5) << site[kLeft] << " " << site[kStraight] << " " << site[kRight];
+  EXPECT_LT(lane[kLeft], 0.01) << lane[kLeft] << " " << lane[kStraight] << " " << lane[kRight];
+  EXPECT_GT(lane[kStraight], 0.9) << lane[kLeft] << " " << lane[kStraight] << " " << lane[kRight];
+}
+
+TEST(IntentionEval, TheFiltersPriorWeightsAreItsBeliefBeforeAnyEvidence) {
+  const maps::testing::FourWaySpec spec;
+  const auto dir = maps::testing::temp_dir("ctp_intentions_prior");
+  maps::testing::write_file(dir / "map.osm", maps::testing::four_way_osm(spec));
+  const maps::LaneletMap map = maps::load_lanelet_map(dir / "map.osm");
+  std::filesystem::remove_all(dir);
+  IntentionEvalParams p;
+  p.filter_prior_left = 1.0;
+  p.filter_prior_straight = 6.0;
+  p.filter_prior_right = 3.0;
+  const IntentionEvaluation e = evaluate_intentions(map, {testing::straight_track(spec, 6.0, 1)}, {}, p);
+  ASSERT_EQ(e.vehicles.size(), 1U);
+  const IntentionProbs& first = e.vehicles[0].snapshots.front().p[kF];
+  EXPECT_NEAR(first[kLeft], 0.1, 1e-9);
+  EXPECT_NEAR(first[kStraight], 0.6, 1e-9);
+  EXPECT_NEAR(first[kRight], 0.3, 1e-9);
 }
 
 TEST(IntentionEval, BadParametersNameTheField) {

@@ -157,11 +157,13 @@ std::string intentions_summary_md(const IntentionEvaluation& e, const leftturn::
                                   const IntentionEvalParams& params, const std::string& map_file) {
   std::string md = fmt::format("# Intention prediction on recorded drivers: {}\n\n", map_file);
   md += fmt::format("Routes: {}. ", params.routes == RouteSource::site ? "the map site's (the planner's: one entry pose per arm)"
-                                                                          : "each exit's from its own entry lane");
-  md += fmt::format("{} tracks, {} vehicles observed. Filter: lateral_sigma_m {:g}, switch_prob {:g}, min_prob {:g}; observed every {:g} s "
+                                                                          : "per entry lane: each vehicle on the routes of the lane it is in where first observed");
+  md += fmt::format("{} tracks, {} vehicles observed. Filter: lateral_sigma_m {:g}, switch_prob {:g}, min_prob {:g}, prior weights "
+                    "left / straight / right {:g} / {:g} / {:g}; observed every {:g} s "
                     "from {:g} m before the stop line; nearest route: lateral sigma {:g} m, heading sigma {:g} rad; prior: recorded "
                     "exit frequencies per approach + {:g}.\n\n",
-                    e.tracks, e.vehicles.size(), filter.lateral_sigma_m, filter.switch_prob, filter.min_prob, params.observe_step_s,
+                    e.tracks, e.vehicles.size(), filter.lateral_sigma_m, filter.switch_prob, filter.min_prob, params.filter_prior_left,
+                    params.filter_prior_straight, params.filter_prior_right, params.observe_step_s,
                     params.start_distance_m, params.nearest_lateral_sigma_m, params.nearest_heading_sigma_rad, params.prior_pseudo_count);
   md += verdict(e) + "\n";
   md += "## By distance to the stop line\n\nEach vehicle counted once per row, when it first reaches that distance.\n\n";

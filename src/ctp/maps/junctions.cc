@@ -464,6 +464,27 @@ bool reaches_through(const AreaSuccessors& g, int from, int to) {
   return false;
 }
 
+/// The fewest lanelets of the area leading from `from` to `to` (both included); empty if none.
+std::vector<int> area_chain(const AreaSuccessors& g, int from, int to) {
+  std::map<int, int> parent{{from, from}};
+  std::vector<int> frontier{from};
+  for (std::size_t head = 0; head < frontier.size(); ++head) {
+    const int c = frontier[head];
+    if (c == to) {
+      std::vector<int> chain{to};
+      while (chain.back() != from) chain.push_back(parent[chain.back()]);
+      std::reverse(chain.begin(), chain.end());
+      return chain;
+    }
+    const auto it = g.find(c);
+    if (it == g.end()) continue;
+    for (int s : it->second) {
+      if (parent.emplace(s, c).second) frontier.push_back(s);
+    }
+  }
+  return {};
+}
+
 const Gate* leftmost_gate(const RoadEnd& e) {
   const Gate* b = &e.gates.front();
   for (const Gate& gt : e.gates) {
@@ -555,9 +576,11 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
   return movement_geometry(map, junction, m, params, StopLineIndex(map));
 }
 
-MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
-                                   const JunctionParams& params, const StopLineIndex& stop_lines) {
-  const auto [in, out] = turn_gates(map, junction, m, params);
+namespace {
+
+/// The geometry of movement `m` from entry gate `in` to exit gate `out`.
+MovementGeometry gates_geometry(const Junction& junction, const Movement& m, const JunctionParams& params,
+                                const StopLineIndex& stop_lines, const Gate* in, const Gate* out) {
   MovementGeometry mg;
   mg.entry_lanelet = in->lanelet;
   mg.exit_lanelet = out->lanelet;
@@ -576,6 +599,30 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
   const Vec2 ue = geometry::unit(mg.exit_heading_rad);
   mg.D = mg.E + ue.left() * left_offset(div_out->left, mg.E, mg.exit_heading_rad);
   return mg;
+}
+
+}  // namespace
+
+MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                   const JunctionParams& params, const StopLineIndex& stop_lines) {
+  const auto [in, out] = turn_gates(map, junction, m, params);
+  return gates_geometry(junction, m, params, stop_lines, in, out);
+}
+
+std::vector<MovementGeometry> lane_geometries(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                              const JunctionParams& params, const StopLineIndex& stop_lines) {
+  const AreaSuccessors g = area_successors(map, junction.area, params.join_tolerance_m);
+  std::vector<MovementGeometry> out;
+  for (const Gate& gi : junction.approaches.at(m.approach).gates) {
+    for (const Gate& go : junction.exits.at(m.exit).gates) {
+      std::vector<int> chain = area_chain(g, gi.lanelet, go.lanelet);
+      if (chain.empty()) continue;
+      out.push_back(gates_geometry(junction, m, params, stop_lines, &gi, &go));
+      out.back().area_lanelets = std::move(chain);
+    }
+  }
+  if (out.empty()) out.push_back(movement_geometry(map, junction, m, params, stop_lines));
+  return out;
 }
 
 }  // namespace ctp::maps

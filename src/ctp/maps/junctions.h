@@ -117,6 +117,9 @@ struct MovementGeometry {
   int entry_lanelet = -1;
   int exit_lanelet = -1;
   bool on_stop_line = false;  ///< A was placed on a stop line of the map
+  /// lane_geometries only: the area's lanelets from the entry lanelet to the exit lanelet, in
+  /// order of travel (empty from movement_geometry).
+  std::vector<int> area_lanelets;
 };
 /// The stop lines of a map indexed by place (a Boost.Geometry R-tree): movement_geometry looks
 /// up the few near each movement instead of every stop line of the map.
@@ -142,6 +145,12 @@ MovementGeometry movement_geometry(const LaneletMap& map, const Junction& juncti
 /// The same with the map's stop lines indexed once (for many movements of one map).
 MovementGeometry movement_geometry(const LaneletMap& map, const Junction& junction, const Movement& m,
                                    const JunctionParams& params, const StopLineIndex& stop_lines);
+
+/// Every lane of movement `m`: one geometry per (entry gate, exit gate) pair that the area
+/// connects, in the order of the approach's gates, then the exit's (movement_geometry picks the
+/// leftmost of them); movement_geometry's alone when the map connects none.
+std::vector<MovementGeometry> lane_geometries(const LaneletMap& map, const Junction& junction, const Movement& m,
+                                              const JunctionParams& params, const StopLineIndex& stop_lines);
 
 /// Where segments p0-p1 and q0-q1 cross: the fraction along p, or nullopt.
 std::optional<double> segment_crossing(geometry::Vec2 p0, geometry::Vec2 p1, geometry::Vec2 q0, geometry::Vec2 q1);

@@ -137,6 +137,34 @@ TEST(TwoLanesEachWay, GatesGroupIntoOneApproachAndTheTurnStartsInTheInnerLane) {
   EXPECT_LT(geometry::distance(g.D, testing::to_map(spec, {-8.0, 0.0})), 0.01);
 }
 
+TEST(TwoLanesEachWay, LaneGeometriesGoStraightInEachLaneAndTurnFromTheLanesThatTurn) {
+  FourWaySpec spec;
+  spec.lanes = 2;
+  spec.rotation_rad = 0.2;
+  const Fixture f(spec);
+  ASSERT_EQ(f.junctions.size(), 1U);
+  const StopLineIndex stop_lines(f.map);
+  const Movement straight = make_movement(f.junctions[0], f.approach_heading(kPi / 2), f.exit_heading(kPi / 2), {});
+  ASSERT_EQ(straight.kind, TurnKind::kStraight);
+  const std::vector<MovementGeometry> lanes = lane_geometries(f.map, f.junctions[0], straight, {}, stop_lines);
+  ASSERT_EQ(lanes.size(), 2U);
+  // One per lane, each on its stop line and leaving in the same lane: no diagonal across lanes.
+  EXPECT_LT(geometry::distance(lanes[0].A, testing::to_map(spec, {1.75, -9.0})) +
+                geometry::distance(lanes[1].A, testing::to_map(spec, {5.25, -9.0})),
+            0.01);
+  for (const MovementGeometry& g : lanes) {
+    EXPECT_TRUE(g.on_stop_line);
+    EXPECT_LT(std::abs(geometry::unit(g.start_heading_rad).cross(g.E - g.A)), 0.01);
+  }
+  // movement_geometry is the leftmost of them.
+  EXPECT_LT(geometry::distance(movement_geometry(f.map, f.junctions[0], straight, {}).A, lanes[0].A), 1e-9);
+  // The left turn exists from the inner lane only.
+  const Movement left = make_movement(f.junctions[0], f.approach_heading(kPi / 2), f.exit_heading(kPi), {});
+  const std::vector<MovementGeometry> turning = lane_geometries(f.map, f.junctions[0], left, {}, stop_lines);
+  ASSERT_EQ(turning.size(), 1U);
+  EXPECT_LT(geometry::distance(turning[0].A, lanes[0].A), 0.01);
+}
+
 TEST(LaneletGraph, SuccessorsShareBoundEnds) {
   const FourWaySpec spec;
   const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");

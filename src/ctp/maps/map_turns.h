@@ -66,6 +66,14 @@ struct MapRoute {
 /// the entry.
 MapRoute make_route(const LaneletMap& map, const Junction& junction, const Movement& m, const JunctionParams& params,
                     double beyond_m, const std::optional<geometry::Pose2>& entry = std::nullopt);
+/// The same from the movement's geometry `g` (one of lane_geometries, say).
+MapRoute make_route(const Movement& m, const MovementGeometry& g, double beyond_m,
+                    const std::optional<geometry::Pose2>& entry = std::nullopt);
+/// The route of one lane of movement `m` (`g` from lane_geometries) along the map's lanelets: from
+/// A to the entry lanelet's start, along the centrelines of g.area_lanelets, then `beyond_m`
+/// straight on along the exit heading; line segments between the centreline points (s = 0 at A).
+/// Without area lanelets, make_route(m, g, beyond_m).
+MapRoute make_lane_route(const LaneletMap& map, const Movement& m, const MovementGeometry& g, double beyond_m);
 /// The opposite approach is the one heading most nearly against the turn's approach (within
 /// approach_heading_tolerance_rad of the reverse); every exit it can reach but a U-turn gives one
 /// route (make_route). Empty when no approach comes the other way.
