@@ -53,7 +53,8 @@ TEST(CliIntentions, RefusesBadValuesWithStatus2) {
   const Synthetic s;
   const std::string base = "intentions --map " + (s.dir / "map.osm").string() + " --tracks " + s.dir.string() + " --out " +
                            (s.dir / "out").string();
-  for (const char* bad : {" --lateral-sigma 0", " --switch-prob nan", " --routes lanes", " --observe-step -1"}) {
+  for (const char* bad : {" --lateral-sigma 0", " --switch-prob nan", " --routes lanes", " --observe-step -1", " --filter-prior 1,2",
+                          " --filter-prior 0,1,1"}) {
     const Result r = run(base + bad);
     EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
   }
