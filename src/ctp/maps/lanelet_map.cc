@@ -339,6 +339,55 @@ Lanelet read_lanelet(const Context& ctx, const pugi::xml_node& r, std::int64_t i
   return ll;
 }
 
+/// The members Lanelet2 requires of the two rules the planner obeys (its AllWayStop and RightOfWay):
+/// an all_way_stop has no right_of_way lanelet and either no ref_line or one per yield lanelet (the
+/// i-th line is the i-th lanelet's stop line); a right_of_way has at least one lanelet of each role
+/// and at most one ref_line.
+void check_rule_members(const Context& ctx, const pugi::xml_node& r, const RegulatoryElement& re) {
+  const auto count = [](std::size_t n, const char* what) { return std::to_string(n) + " " + what; };
+  if (re.subtype == "all_way_stop") {
+    if (!re.right_of_way_lanelets.empty()) {
+      throw InvalidInputError(ctx.at(r) + ": all_way_stop with " + count(re.right_of_way_lanelets.size(), "right_of_way member(s)") +
+                              "; expected none (every lanelet of an all-way stop yields)");
+    }
+    if (re.yield_lanelets.empty()) {
+      throw InvalidInputError(ctx.at(r) + ": all_way_stop without a yield member; expected the lanelets that stop");
+    }
+    if (!re.ref_lines.empty() && re.ref_lines.size() != re.yield_lanelets.size()) {
+      throw InvalidInputError(ctx.at(r) + ": all_way_stop with " + count(re.ref_lines.size(), "ref_line way(s)") + " and " +
+                              count(re.yield_lanelets.size(), "yield lanelet(s)") +
+                              "; expected one ref_line per yield lanelet, in the same order, or none");
+    }
+  } else if (re.subtype == "right_of_way") {
+    if (re.yield_lanelets.empty() || re.right_of_way_lanelets.empty()) {
+      throw InvalidInputError(ctx.at(r) + ": right_of_way with " + count(re.right_of_way_lanelets.size(), "right_of_way") +
+                              " and " + count(re.yield_lanelets.size(), "yield member(s)") + "; expected at least one of each");
+    }
+    if (re.ref_lines.size() > 1) {
+      throw InvalidInputError(ctx.at(r) + ": right_of_way with " + count(re.ref_lines.size(), "ref_line ways") +
+                              "; expected at most one (the stop line of its yield lanelets)");
+    }
+  }
+}
+
+/// The yield and right_of_way members of every regulatory element must be lanelets of the map.
+void check_rule_lanelets(const Context& ctx, const pugi::xml_node& osm, const LaneletMap& map) {
+  std::unordered_set<std::int64_t> lanelet_ids;
+  for (const Lanelet& ll : map.lanelets) lanelet_ids.insert(ll.id);
+  for (const auto& r : osm.children("relation")) {
+    if (tag(r, "type") != "regulatory_element") continue;
+    for (const auto& m : r.children("member")) {
+      const std::string role = m.attribute("role").value();
+      if (role != "yield" && role != "right_of_way") continue;
+      const std::int64_t ref = parse_id(ctx, m, "ref");
+      if (std::string(m.attribute("type").value()) != "relation" || !lanelet_ids.contains(ref)) {
+        throw InvalidInputError(ctx.at(r) + ": member role '" + role + "' refers to " + m.attribute("type").value() + " " +
+                                std::to_string(ref) + ", which is not a lanelet of the map; expected a lanelet relation");
+      }
+    }
+  }
+}
+
 RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_node& r, std::int64_t id,
                                           const WayIndex& way_index) {
   RegulatoryElement re;
@@ -354,7 +403,7 @@ RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_no
                               ", which is not in the map");
     }
     if (role == "ref_line" && is_way) {
-      if (std::find(re.ref_lines.begin(), re.ref_lines.end(), ref) == re.ref_lines.end()) re.ref_lines.push_back(ref);
+      re.ref_lines.push_back(ref);  // in order, repeats kept: an all_way_stop's i-th line is its i-th lanelet's
     } else if (role == "refers" && is_way) {
       re.refers.push_back(ref);
     } else if (role == "yield") {
@@ -363,6 +412,7 @@ RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_no
       re.right_of_way_lanelets.push_back(ref);
     }
   }
+  check_rule_members(ctx, r, re);
   return re;
 }
 
@@ -412,6 +462,7 @@ LaneletMap parse_lanelet_map(const std::string& xml, const std::string& name, co
     }
   }
   check_relation_members(ctx, osm, relation_ids);
+  check_rule_lanelets(ctx, osm, map);
   if (map.lanelets.empty()) throw InvalidInputError(name + ": the map has no lanelet relation; expected a Lanelet2 map");
   return map;
 }

@@ -68,7 +68,7 @@ struct Lanelet {
 struct RegulatoryElement {
   std::int64_t id = 0;
   std::string subtype;
-  std::vector<std::int64_t> ref_lines;       ///< ways with role ref_line (stop lines)
+  std::vector<std::int64_t> ref_lines;       ///< ways with role ref_line (stop lines), in the file's order, repeats kept
   std::vector<std::int64_t> refers;          ///< ways with role refers (the signs)
   std::vector<std::int64_t> yield_lanelets;  ///< relations with role yield
   std::vector<std::int64_t> right_of_way_lanelets;
@@ -100,7 +100,8 @@ inline constexpr std::size_t kMaxCentrelineSamples = 20000000;
 /// Loads a Lanelet2 OSM file. Throws InvalidInputError naming the file, the element (and its
 /// line where known) and what was expected: XML that does not parse, a node without numeric
 /// lat/lon, a way referring to an unknown node, a lanelet without exactly one left and one right
-/// bound way, a bound with fewer than two points, a member referring to a missing element.
+/// bound way, a bound with fewer than two points, a member referring to a missing element, an
+/// all_way_stop or right_of_way without the members Lanelet2 requires (traffic_rules.h).
 LaneletMap load_lanelet_map(const std::filesystem::path& file, const UtmProjector& projector = UtmProjector());
 
 /// The same from OSM XML text; `name` is used in error messages.

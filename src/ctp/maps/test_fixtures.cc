@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -45,14 +46,14 @@ struct OsmWriter {
     ways += "  </way>\n";
     return id;
   }
-  std::int64_t lanelet(const std::vector<Vec2>& left, const std::vector<Vec2>& right, std::int64_t reg = 0) {
+  std::int64_t lanelet(const std::vector<Vec2>& left, const std::vector<Vec2>& right, std::vector<std::int64_t> regs = {}) {
     const std::int64_t l = way(left, "line_thin", "solid");
     const std::int64_t r = way(right, "line_thin", "solid");
     const std::int64_t id = next_rel++;
     relations += fmt::format("  <relation id=\"{}\" visible=\"true\" version=\"1\">\n", id);
     relations += fmt::format("    <member type=\"way\" ref=\"{}\" role=\"left\" />\n", l);
     relations += fmt::format("    <member type=\"way\" ref=\"{}\" role=\"right\" />\n", r);
-    if (reg != 0) relations += fmt::format("    <member type=\"relation\" ref=\"{}\" role=\"regulatory_element\" />\n", reg);
+    for (std::int64_t reg : regs) relations += fmt::format("    <member type=\"relation\" ref=\"{}\" role=\"regulatory_element\" />\n", reg);
     relations += "    <tag k=\"subtype\" v=\"road\" />\n    <tag k=\"type\" v=\"lanelet\" />\n  </relation>\n";
     return id;
   }
@@ -86,8 +87,18 @@ std::string four_way_osm(const FourWaySpec& spec) {
   const double lw = spec.lane_width_m;
   const double far = h + spec.road_length_m;
   const std::int64_t reg_id = 50000;
-  std::vector<std::int64_t> stop_lines;
+  const bool all_way = spec.all_way_stop && !spec.priority_east_west;
+  std::vector<std::int64_t> stop_lines;  // one per yielding lane (a road's line repeated), as Lanelet2 pairs them
   std::vector<std::int64_t> yielding;
+  std::array<std::vector<std::int64_t>, 4> inbound;  // per road
+  std::array<std::int64_t, 4> road_stop_line{};
+  // The priority road: one right_of_way relation per minor road (south: reg_id + 1, north: + 2).
+  const auto regs_of = [&](int k) -> std::vector<std::int64_t> {
+    if (all_way) return {reg_id};
+    if (!spec.priority_east_west) return {};
+    if (k == 0 || k == 2) return {reg_id + 1 + k / 2};
+    return {reg_id + 1, reg_id + 2};
+  };
   // Road k = 0 is the south road; k rotates it by 90 deg counter-clockwise (east, north, west).
   const int n = spec.lanes;
   for (int k = 0; k < 4; ++k) {
@@ -99,16 +110,17 @@ std::string four_way_osm(const FourWaySpec& spec) {
       const double x0 = i * lw;
       const double x1 = (i + 1) * lw;
       // Inbound lane i (heading +y in the road's frame): x in [x0, x1], from y = -far to y = -h.
-      yielding.push_back(w.lanelet(rot90({{x0, -far}, {x0, -h}}, k), rot90({{x1, -far}, {x1, -h}}, k),
-                                   spec.all_way_stop ? reg_id : 0));
+      inbound[static_cast<std::size_t>(k)].push_back(w.lanelet(rot90({{x0, -far}, {x0, -h}}, k), rot90({{x1, -far}, {x1, -h}}, k), regs_of(k)));
+      if (all_way) yielding.push_back(inbound[static_cast<std::size_t>(k)].back());
       // Outbound lane i (heading -y): x in [-x1, -x0], from y = -h to y = -far.
       w.lanelet(rot90({{-x0, -h}, {-x0, -far}}, k), rot90({{-x1, -h}, {-x1, -far}}, k));
       // Straight through the box.
       if (straight_ok) w.lanelet(rot90({{x0, -h}, {x0, h}}, k), rot90({{x1, -h}, {x1, h}}, k));
     }
     if (spec.stop_line_back_m > 0.0) {
-      stop_lines.push_back(w.way(rot90({{0, -h - spec.stop_line_back_m}, {n * lw, -h - spec.stop_line_back_m}}, k),
-                                 "stop_line", ""));
+      road_stop_line[static_cast<std::size_t>(k)] =
+          w.way(rot90({{0, -h - spec.stop_line_back_m}, {n * lw, -h - spec.stop_line_back_m}}, k), "stop_line", "");
+      for (int i = 0; i < n; ++i) stop_lines.push_back(road_stop_line[static_cast<std::size_t>(k)]);
     }
     // Left turn from lane 0 into the west road's outbound lane 0 (heads -x, y in [0, lw]): arcs
     // about (-h, -h).
@@ -121,11 +133,26 @@ std::string four_way_osm(const FourWaySpec& spec) {
     }
   }
   std::string reg;
-  if (spec.all_way_stop) {
+  if (all_way) {
     reg += fmt::format("  <relation id=\"{}\" visible=\"true\" version=\"1\">\n", reg_id);
     for (auto s : stop_lines) reg += fmt::format("    <member type=\"way\" ref=\"{}\" role=\"ref_line\" />\n", s);
     for (auto y : yielding) reg += fmt::format("    <member type=\"relation\" ref=\"{}\" role=\"yield\" />\n", y);
     reg += "    <tag k=\"subtype\" v=\"all_way_stop\" />\n    <tag k=\"type\" v=\"regulatory_element\" />\n  </relation>\n";
+  }
+  for (int k = 0; spec.priority_east_west && k < 4; k += 2) {
+    const auto ku = static_cast<std::size_t>(k);
+    if (!spec.roads[ku]) continue;
+    reg += fmt::format("  <relation id=\"{}\" visible=\"true\" version=\"1\">\n", reg_id + 1 + k / 2);
+    if (road_stop_line[ku] != 0) reg += fmt::format("    <member type=\"way\" ref=\"{}\" role=\"ref_line\" />\n", road_stop_line[ku]);
+    if (spec.minor_stop_sign) {
+      const std::int64_t sign = w.way(rot90({{n * lw + 1.0, -h - 2.0}, {n * lw + 1.5, -h - 2.0}}, k), "traffic_sign", "usR1-1");
+      reg += fmt::format("    <member type=\"way\" ref=\"{}\" role=\"refers\" />\n", sign);
+    }
+    for (auto y : inbound[ku]) reg += fmt::format("    <member type=\"relation\" ref=\"{}\" role=\"yield\" />\n", y);
+    for (int e : {1, 3}) {
+      for (auto p : inbound[static_cast<std::size_t>(e)]) reg += fmt::format("    <member type=\"relation\" ref=\"{}\" role=\"right_of_way\" />\n", p);
+    }
+    reg += "    <tag k=\"subtype\" v=\"right_of_way\" />\n    <tag k=\"type\" v=\"regulatory_element\" />\n  </relation>\n";
   }
   return "<?xml version=\"1.0\"?>\n<osm version=\"0.6\" generator=\"ctp-test\">\n" + w.nodes + w.ways + w.relations +
          reg + "</osm>\n";

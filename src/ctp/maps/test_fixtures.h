@@ -20,6 +20,11 @@ struct FourWaySpec {
   double road_length_m = 50.0;        ///< approach and exit lanes this long
   double stop_line_back_m = 1.0;      ///< stop lines this far before the box edge (0: none)
   bool all_way_stop = true;
+  /// Instead of the all-way stop, a priority road: the east and west roads have right of way and
+  /// the south and north roads yield (one right_of_way relation each, its ref_line the road's stop
+  /// line), refers to a stop sign (usR1-1) when `minor_stop_sign`.
+  bool priority_east_west = false;
+  bool minor_stop_sign = true;
   int lanes = 1;                      ///< lanes each way (1 or 2); left turns from and to lane 0
   /// Roads present: south, east, north, west (a T-junction leaves one out).
   std::array<bool, 4> roads{true, true, true, true};
