@@ -68,6 +68,7 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
   const auto t0 = std::chrono::steady_clock::now();
   const double s = in.ego_s_m;
   const double v = in.ego_v_mps;
+  scene_.set_stop_at(in.stop_at_s_m);  // an owed stop caps the envelope every target below reads
   threats_.clear();
   for (const scene::PerceivedVehicle& pv : in.others) {
     auto it = index_.find(pv.id);

@@ -300,6 +300,9 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   budget.validate();
   const auto t0 = Clock::now();
   PlannerDecision d;
+  // A stop owed at a line limits what the model lets the ego do (its envelope), in the search, the
+  // policies and the shield alike.
+  scene_->set_stop_at(in.stop_at_s_m);
   const std::vector<int> fresh = observe(in);
   move_root(in, d);
   repair(fresh, d);

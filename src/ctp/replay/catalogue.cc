@@ -10,6 +10,7 @@
 
 #include "ctp/common/error.h"
 #include "ctp/interaction/passage.h"
+#include "ctp/scene/stop_line.h"
 
 namespace ctp::replay {
 
@@ -84,11 +85,12 @@ std::vector<std::optional<intersection::Arm>> arms_of(const maps::Junction& j, c
   return out;
 }
 
-ReplayMovement make_movement(const Catalogue& c, const maps::LaneletGraph& graph, const maps::MapTurn& turn,
-                             const std::vector<interaction::Track>& tracks, const ReplayParams& params) {
+ReplayMovement make_movement(const Catalogue& c, const maps::LaneletGraph& graph, const std::vector<maps::LaneletRule>& rules,
+                             const maps::MapTurn& turn, const std::vector<interaction::Track>& tracks, const ReplayParams& params) {
   ReplayMovement m;
   m.name = turn.movement.name;
   m.turn = turn;
+  m.rule = maps::movement_rule(c.map, graph, rules, turn.geometry);
   const maps::Junction& j = maps::junction_of(c.junctions, turn);
   m.refused = map_refusal(c.map, graph, j, turn);
   if (m.refused.empty() && !tracks.empty()) {
@@ -178,6 +180,17 @@ std::optional<ReplayEpisode> episode_of(const Catalogue& c, std::size_t k, std::
       break;
     }
   }
+  // The stop the driver owed, scored by the ego's rule, from the ego's start until it is made or missed.
+  if (const auto at = stop_at_s_m(c.movements[mi].rule, t.rec.length_m())) {
+    scene::StopLine stop = scene::StopLine::owed(*at);
+    for (std::size_t i = start; i < samples.size(); ++i) {
+      stop.update(1e-3 * static_cast<double>(samples[i].timestamp_ms), s_of(i), samples[i].velocity.norm(), i > start ? interaction::kTrackDt_s : 0.0,
+                  params.world.stop_speed_mps, params.world.stop_zone_m);
+      if (s_of(i) > *at + params.world.stop_zone_m) break;
+    }
+    e.human_stopped = stop.made;
+    e.human_stop_s = stop.stopped_s;
+  }
   return e;
 }
 
@@ -218,6 +231,11 @@ void list_episodes(Catalogue& c, const ReplayParams& params) {
 
 }  // namespace
 
+std::optional<double> stop_at_s_m(const maps::MovementRule& rule, double length_m) {
+  if (!maps::requires_stop(rule.rule)) return std::nullopt;
+  return rule.stop_line_s_m - 0.5 * length_m;
+}
+
 Catalogue catalogue(maps::LaneletMap map, std::vector<interaction::Track> tracks, const std::string& movement,
                     const ReplayParams& params) {
   params.validate();
@@ -227,10 +245,11 @@ Catalogue catalogue(maps::LaneletMap map, std::vector<interaction::Track> tracks
   const maps::MapTurns all = maps::find_map_turns(c.map, jp, "map " + c.map.file);
   c.junctions = all.junctions;
   const maps::LaneletGraph graph = maps::build_lanelet_graph(c.map, jp.join_tolerance_m);
+  const std::vector<maps::LaneletRule> rules = maps::lanelet_rules(c.map);
   if (movement == "all") {
-    for (const maps::MapTurn& t : all.turns) c.movements.push_back(make_movement(c, graph, t, tracks, params));
+    for (const maps::MapTurn& t : all.turns) c.movements.push_back(make_movement(c, graph, rules, t, tracks, params));
   } else {
-    c.movements.push_back(make_movement(c, graph, maps::find_map_turn(all.turns, movement), tracks, params));
+    c.movements.push_back(make_movement(c, graph, rules, maps::find_map_turn(all.turns, movement), tracks, params));
     if (!c.movements.back().refused.empty()) {
       throw InvalidInputError("map " + c.map.file + ": movement " + movement + " is refused: " + c.movements.back().refused);
     }

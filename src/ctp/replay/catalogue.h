@@ -19,6 +19,7 @@
 #include "ctp/maps/lanelet_map.h"
 #include "ctp/maps/map_site.h"
 #include "ctp/maps/map_turns.h"
+#include "ctp/maps/traffic_rules.h"
 #include "ctp/replay/recording.h"
 #include "ctp/sim/world.h"
 
@@ -59,7 +60,12 @@ struct ReplayMovement {
   intersection::IntersectionSpec spec;   ///< the site as the planner's intersection
   /// Per junction approach (Junction::approaches index): the site's arm for it (nullopt: none).
   std::vector<std::optional<intersection::Arm>> arm_of_approach;
+  maps::MovementRule rule;               ///< the map's rule of its approach (a stop, an all-way stop, yield)
 };
+
+/// Where a driver of `length_m` owes its stop on `rule`'s approach (its centre's s with its front on
+/// the stop line), or nullopt when the rule requires none.
+std::optional<double> stop_at_s_m(const maps::MovementRule& rule, double length_m);
 
 /// Where a track passed through one junction.
 struct JunctionPassage {
@@ -95,6 +101,11 @@ struct ReplayEpisode {
   double start_speed_mps = 0.0;
   double start_s_m = -30.0;   ///< the ego's start on its path (s = 0 at the stop line): the driver's there
   std::optional<double> human_time_to_pass_s;  ///< the driver's own time from the start to passing E
+  /// On an approach that requires a stop: whether the recorded driver made it (scene::StopLine on
+  /// its recorded speed and position, the ego's rule: ReplayParams::world stop_speed_mps and
+  /// stop_zone_m), and how long it was stopped there. nullopt: no stop required.
+  std::optional<bool> human_stopped;
+  double human_stop_s = 0.0;
 };
 
 /// A track that no episode uses and why (unclassified.csv).

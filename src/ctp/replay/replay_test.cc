@@ -20,7 +20,10 @@ namespace {
 
 using geometry::Vec2;
 constexpr double kPi = std::numbers::pi;
-const maps::testing::FourWaySpec kSpec{.box_half_m = 10.0};  // large enough for the default CTP ratios
+// Large enough for the default CTP ratios; without the map's all-way stop (the map's rules have
+// their own tests below, on kStopSpec).
+const maps::testing::FourWaySpec kSpec{.box_half_m = 10.0, .all_way_stop = false};
+const maps::testing::FourWaySpec kStopSpec{.box_half_m = 10.0, .all_way_stop = true};
 
 /// A track along a straight line at constant speed, in the fixtures' file ("synthetic").
 interaction::Track line_track(std::int64_t id, Vec2 local_start, double heading_rad, double speed_mps, int frames, int first_frame,
@@ -48,8 +51,9 @@ interaction::Track left_turner(std::int64_t id, double start_y_m = -40.0) {
   return interaction::testing::left_turn_track(kSpec, {.onset_y_m = -5.0, .speed_mps = 4.0, .start_y_m = start_y_m, .end_x_m = -40.0}, id);
 }
 
-Catalogue make(std::vector<interaction::Track> tracks, const std::string& movement = "all") {
-  return catalogue(maps::parse_lanelet_map(maps::testing::four_way_osm(kSpec), "four_way.osm"), std::move(tracks), movement, {});
+Catalogue make(std::vector<interaction::Track> tracks, const std::string& movement = "all",
+               const maps::testing::FourWaySpec& spec = kSpec) {
+  return catalogue(maps::parse_lanelet_map(maps::testing::four_way_osm(spec), "four_way.osm"), std::move(tracks), movement, {});
 }
 
 std::size_t episode_of_track(const Catalogue& c, std::int64_t id) {
@@ -227,7 +231,93 @@ TEST(Replay, RowsRoundTripThroughCsv) {
   EXPECT_EQ(to_csv(back), line);
   EXPECT_EQ(back.metrics.collision, CollisionKind::hit_from_behind);
   EXPECT_FALSE(back.metrics.time_to_pass_s);
+  EXPECT_FALSE(back.metrics.stopped);
+  EXPECT_FALSE(back.human_stopped);
   EXPECT_THROW(parse_replay_row("1,2,3", "episodes.csv", 5), InvalidInputError);
+  // The stop columns: required and made by the ego, required and missed by the human.
+  r.stop_rule = "all_way_stop";
+  r.metrics.stopped = true;
+  r.metrics.stop_s = 1.25;
+  r.metrics.stop_offset_m = -0.5;
+  r.human_stopped = false;
+  const ReplayRow stops = parse_replay_row(to_csv(r), "episodes.csv", 3);
+  EXPECT_EQ(to_csv(stops), to_csv(r));
+  EXPECT_EQ(stops.stop_rule, "all_way_stop");
+  EXPECT_EQ(stops.metrics.stopped, std::optional<bool>(true));
+  EXPECT_EQ(stops.human_stopped, std::optional<bool>(false));
+  std::string bad = to_csv(r);
+  bad.replace(bad.find("all_way_stop"), 12, "stop_sign");
+  EXPECT_THROW(parse_replay_row(bad, "episodes.csv", 4), InvalidInputError);
+}
+
+/// The left-turner, stopped for `wait_s` where its front reaches the all-way stop's line (then on as recorded).
+interaction::Track stopping_left_turner(std::int64_t id, double wait_s) {
+  interaction::Track t = left_turner(id);
+  const double stop_y = -kStopSpec.box_half_m - kStopSpec.stop_line_back_m - 0.5 * t.length_m;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    if (std::abs((t.samples[i].position - kStopSpec.centre).y - stop_y) < std::abs((t.samples[at].position - kStopSpec.centre).y - stop_y)) at = i;
+  }
+  const auto n = static_cast<std::size_t>(std::lround(wait_s * 10.0));
+  interaction::TrackSample still = t.samples[at];
+  still.velocity = {0.0, 0.0};
+  t.samples.insert(t.samples.begin() + static_cast<std::ptrdiff_t>(at) + 1, n, still);
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    t.samples[i].frame_id = t.samples[0].frame_id + static_cast<int>(i);
+    t.samples[i].timestamp_ms = 100 * static_cast<std::int64_t>(t.samples[i].frame_id);
+  }
+  return t;
+}
+
+// On the all-way stop every movement's rule requires the stop; the recorded driver who stopped at
+// the line is scored as having stopped, the one who drove through as not.
+TEST(Replay, TheMapsStopRuleScoresTheRecordedDriver) {
+  const Catalogue c = make({left_turner(1), stopping_left_turner(2, 2.0)}, "all", kStopSpec);
+  for (const ReplayMovement& m : c.movements) {
+    EXPECT_EQ(m.rule.rule, maps::ApproachRule::all_way_stop) << m.name;
+    EXPECT_NEAR(m.rule.stop_line_s_m, 0.0, 1e-6) << m.name;
+  }
+  const ReplayEpisode& through = c.episodes.at(episode_of_track(c, 1));
+  const ReplayEpisode& stopped = c.episodes.at(episode_of_track(c, 2));
+  EXPECT_EQ(through.human_stopped, std::optional<bool>(false));
+  EXPECT_EQ(stopped.human_stopped, std::optional<bool>(true));
+  EXPECT_NEAR(stopped.human_stop_s, 2.0, 0.11);
+  ASSERT_TRUE(through.human_time_to_pass_s && stopped.human_time_to_pass_s);
+  EXPECT_NEAR(*stopped.human_time_to_pass_s - *through.human_time_to_pass_s, 2.0, 0.11);
+  // Without the map's rule nothing is required.
+  const Catalogue free = make({left_turner(1)});
+  EXPECT_EQ(free.movements[0].rule.rule, maps::ApproachRule::none);
+  EXPECT_FALSE(free.episodes[0].human_stopped);
+}
+
+// An agent that never brakes is still held to the stop: the ego comes to rest with its front at
+// the line before it passes it, and then drives on to its goal; without the rule it does not stop.
+TEST(Replay, TheEgoMakesTheMapsStopBeforeItGoesOn) {
+  FixedAgent go(2.0, true);
+  const Catalogue c = make({left_turner(1)}, "all", kStopSpec);
+  const double stop_at = -0.5 * scene::VehicleSize{}.length_m;
+  const sim::WorldParams w;
+  bool made = false, passed_early = false;
+  double min_v = 1e9;
+  const ReplayMetrics m = drive(c, 0, AgentMode::log, go, [&](const ReplayWorld& world) {
+    made = made || (world.ego_v_mps() < w.stop_speed_mps && std::abs(world.ego_s_m() - stop_at) <= w.stop_zone_m);
+    if (!made && world.ego_s_m() > stop_at + 0.25) passed_early = true;
+    min_v = std::min(min_v, world.ego_v_mps());
+  });
+  EXPECT_EQ(m.outcome, sim::Outcome::goal);
+  EXPECT_TRUE(made);
+  EXPECT_FALSE(passed_early);
+  EXPECT_EQ(m.stopped, std::optional<bool>(true));
+  ASSERT_TRUE(m.stop_offset_m);
+  EXPECT_LE(*m.stop_offset_m, 0.25);
+  EXPECT_GE(*m.stop_offset_m, -w.stop_zone_m);
+  EXPECT_GT(m.stop_s, 0.0);
+  const ReplayMetrics free = drive(make({left_turner(1)}), 0, AgentMode::log, go);
+  EXPECT_EQ(free.outcome, sim::Outcome::goal);
+  EXPECT_FALSE(free.stopped);
+  ASSERT_TRUE(m.time_to_pass_s && free.time_to_pass_s);
+  EXPECT_GT(*m.time_to_pass_s, *free.time_to_pass_s);  // the stop costs time
+  EXPECT_LT(min_v, w.stop_speed_mps);
 }
 
 }  // namespace

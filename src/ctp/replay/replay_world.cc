@@ -70,6 +70,11 @@ ReplayWorld::ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode m
   }
   ego_s_ = ego_s0_ = e.start_s_m;
   ego_v_ = e.start_speed_mps;
+  if (const auto at = stop_at_s_m(m_->rule, ego_size.length_m)) {
+    stop_ = scene::StopLine::owed(*at);
+    stop_owed_ = true;
+    metrics_.stopped = false;
+  }
   const TrackInfo& me = c.tracks.at(e.track);
   const double t_end = t0_s_ + params_.world.time_limit_s;
   for (std::size_t k : c.tracks_of_file.at(me.file)) {
@@ -124,6 +129,7 @@ scene::Perception ReplayWorld::perceive() {
   in.ego_v_mps = ego_v_;
   in.ego_a_mps2 = ego_a_;
   in.ego_path = path_;
+  in.stop_at_s_m = stop_.constraint();
   for (ReplayVehicle& v : vehicles_) {
     if (!v.present || !v.arm) continue;
     if (file_time_s() > v.exit_time_s + 1.0) continue;  // it has left the junction
@@ -277,6 +283,7 @@ void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, doub
   const sim::WorldParams& w = params_.world;
   const int n = std::max(1, static_cast<int>(std::lround(duration_s / w.physics_step_s)));
   const double dt = duration_s / n;
+  scene_.set_stop_at(stop_.constraint());  // an owed stop: the controller cannot pass the line before it
   const double command = emergency ? -limits_.emergency_brake_mps2
                                    : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -w.ego_max_brake_mps2, ego_a_);
   for (int k = 0; k < n && metrics_.outcome == sim::Outcome::running; ++k) {
@@ -293,6 +300,7 @@ void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, doub
     if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
     step_vehicles(dt);
     t_s_ += dt;
+    if (stop_owed_) stop_.update(t_s_, ego_s_, ego_v_, dt, w.stop_speed_mps, w.stop_zone_m);
     if (path_ >= 0) {
       const geometry::Path& p = paths_[static_cast<std::size_t>(path_)];
       metrics_.max_lateral_accel_mps2 = std::max(metrics_.max_lateral_accel_mps2, ego_v_ * ego_v_ * std::abs(p.curvature_at(ego_s_)));
@@ -308,6 +316,11 @@ void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, doub
   const double total = current_path().length_m() - ego_s0_;
   metrics_.progress = std::clamp((ego_s_ - ego_s0_) / total, 0.0, 1.0);
   metrics_.duration_s = t_s_;
+  if (stop_owed_) {
+    metrics_.stopped = stop_.made;
+    metrics_.stop_s = stop_.stopped_s;
+    if (stop_.made) metrics_.stop_offset_m = stop_.offset_m;
+  }
 }
 
 }  // namespace ctp::replay

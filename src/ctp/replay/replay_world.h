@@ -15,6 +15,7 @@
 #include "ctp/replay/catalogue.h"
 #include "ctp/scene/perception.h"
 #include "ctp/scene/scene.h"
+#include "ctp/scene/stop_line.h"
 #include "ctp/sim/comfort.h"
 #include "ctp/sim/world.h"
 
@@ -65,6 +66,12 @@ struct ReplayMetrics {
   int offroad_samples = 0;          ///< 10 Hz samples with a footprint corner off the map's lanes
   int unperceived = 0;              ///< vehicles on an arm the planner could not be told of (kMaxOthers)
   double max_lateral_accel_mps2 = 0.0;
+  /// On an approach whose rule requires a stop (docs/replay.md, "The map's rules"): whether the ego
+  /// made its full stop at the line, how long it was stopped there, and where (its centre's arc
+  /// length minus the stop point; > 0: past the line). nullopt: no stop required.
+  std::optional<bool> stopped;
+  double stop_s = 0.0;
+  std::optional<double> stop_offset_m;
 };
 
 class ReplayWorld {
@@ -119,6 +126,8 @@ class ReplayWorld {
   int told_ = 0;
   std::vector<sim::MotionSample> trajectory_;
   ReplayMetrics metrics_;
+  scene::StopLine stop_;  ///< the stop the map's rule requires of the ego (none: never pending)
+  bool stop_owed_ = false;
   double min_distance_m_ = 1e9, min_ttc_s_ = 1e9;
 };
 

@@ -65,7 +65,11 @@ constexpr const char* kColumns[] = {"episode", "replay_episode", "planner", "kin
                                     "agents", "start_speed_mps", "outcome", "collision", "at_fault", "time_to_pass_s",
                                     "human_time_to_pass_s", "min_distance_m", "min_ttc_s", "too_close", "progress", "duration_s",
                                     "comfortable", "comfort_violation", "offroad_samples", "unperceived", "decisions",
-                                    "planning_mean_ms", "planning_max_ms", "emergency_brakes"};
+                                    "planning_mean_ms", "planning_max_ms", "emergency_brakes", "stop_rule", "stopped", "stop_s",
+                                    "stop_offset_m", "human_stopped", "human_stop_s"};
+
+/// "" (no stop required), 0 or 1.
+std::string opt_flag(const std::optional<bool>& b) { return b ? (*b ? "1" : "0") : ""; }
 
 }  // namespace
 
@@ -80,12 +84,13 @@ std::string replay_csv_header() {
 
 std::string to_csv(const ReplayRow& r) {
   const ReplayMetrics& m = r.metrics;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{:.3f},{:.3f},{}", r.episode,
-                     r.replay_episode, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file, r.track_id, r.agents,
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{:.3f},{:.3f},{},{},{},{:.2f},{},{},{:.2f}",
+                     r.episode, r.replay_episode, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file, r.track_id, r.agents,
                      r.start_speed_mps, name_of(m.outcome), name_of(m.collision), m.collision == CollisionKind::at_fault ? 1 : 0,
                      opt(m.time_to_pass_s), opt(r.human_time_to_pass_s), opt(m.min_distance_m), opt(m.min_ttc_s), m.too_close ? 1 : 0,
                      m.progress, m.duration_s, r.comfortable ? 1 : 0, r.comfort_violation, m.offroad_samples, m.unperceived, r.decisions,
-                     r.planning_mean_ms, r.planning_max_ms, r.emergency_brakes);
+                     r.planning_mean_ms, r.planning_max_ms, r.emergency_brakes, r.stop_rule, opt_flag(m.stopped), m.stop_s,
+                     opt(m.stop_offset_m), opt_flag(r.human_stopped), r.human_stop_s);
 }
 
 namespace {
@@ -125,6 +130,12 @@ struct Cells {
       return std::nullopt;
     }
     return number();
+  }
+  std::optional<bool> flag() {
+    const std::string& s = next();
+    if (s.empty()) return std::nullopt;
+    if (s == "0" || s == "1") return s == "1";
+    fail("0, 1 or nothing, got '" + s + "'");
   }
   template <typename E>
   E named() {
@@ -175,6 +186,12 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
   r.planning_mean_ms = x.number();
   r.planning_max_ms = x.number();
   r.emergency_brakes = static_cast<int>(x.number());
+  r.stop_rule = std::string(maps::to_string(x.named<maps::ApproachRule>()));
+  m.stopped = x.flag();
+  m.stop_s = x.number();
+  m.stop_offset_m = x.maybe();
+  r.human_stopped = x.flag();
+  r.human_stop_s = x.number();
   return r;
 }
 
@@ -287,6 +304,9 @@ ReplayRow episode_identity(const ReplaySpec& spec, std::size_t index) {
   r.agents = std::string(name_of(spec.agents));
   r.start_speed_mps = e.start_speed_mps;
   r.human_time_to_pass_s = e.human_time_to_pass_s;
+  r.stop_rule = std::string(maps::to_string(c.movements[e.movement].rule.rule));
+  r.human_stopped = e.human_stopped;
+  r.human_stop_s = e.human_stop_s;
   return r;
 }
 

@@ -55,6 +55,9 @@ struct ReplayRow {
   double planning_mean_ms = 0.0;
   double planning_max_ms = 0.0;
   int emergency_brakes = 0;
+  std::string stop_rule = "none";          ///< the map's rule of the movement's approach (maps::ApproachRule)
+  std::optional<bool> human_stopped;       ///< the replaced driver made the stop its rule requires (nullopt: none required)
+  double human_stop_s = 0.0;               ///< how long it was stopped at the line
 };
 
 std::string replay_csv_header();

@@ -30,11 +30,19 @@ ReplaySummary summarize_one(const std::string& planner, const std::string& movem
   ReplaySummary s;
   s.planner = planner;
   s.movement = movement;
-  std::vector<double> ttp, diff, ratio;
+  std::vector<double> ttp, diff, ratio, stop_s, stopped_diff;
   std::size_t comfortable = 0, drivable = 0;
   for (const ReplayRow* r : rows) {
     const ReplayMetrics& m = r->metrics;
     ++s.episodes;
+    if (m.stopped) {
+      ++s.stop_required;
+      s.stopped += *m.stopped;
+      if (*m.stopped) stop_s.push_back(m.stop_s);
+    }
+    if (m.time_to_pass_s && r->human_time_to_pass_s && r->human_stopped.value_or(false)) {
+      stopped_diff.push_back(*m.time_to_pass_s - *r->human_time_to_pass_s);
+    }
     s.goals += m.outcome == sim::Outcome::goal;
     s.timeouts += m.outcome == sim::Outcome::timeout;
     s.at_fault += m.collision == CollisionKind::at_fault;
@@ -58,6 +66,9 @@ ReplaySummary summarize_one(const std::string& planner, const std::string& movem
     s.vs_human_hi_s = hi;
   }
   if (!ratio.empty()) s.vs_oracle_median = percentile(ratio, 0.5);
+  if (!stop_s.empty()) s.stop_median_s = percentile(stop_s, 0.5);
+  s.stopped_pairs = stopped_diff.size();
+  if (!stopped_diff.empty()) s.vs_stopped_human_median_s = percentile(stopped_diff, 0.5);
   if (s.episodes > 0) {
     s.comfortable_share = static_cast<double>(comfortable) / static_cast<double>(s.episodes);
     s.drivable_share = static_cast<double>(drivable) / static_cast<double>(s.episodes);
@@ -71,14 +82,20 @@ ReplaySummary human_summary(const std::string& movement, const std::vector<const
   s.planner = "human";
   s.movement = movement;
   std::set<std::size_t> seen;
-  std::vector<double> ttp;
+  std::vector<double> ttp, stop_s;
   for (const ReplayRow* r : rows) {
     if (!seen.insert(r->replay_episode).second) continue;
     ++s.episodes;
     if (r->human_time_to_pass_s) ttp.push_back(*r->human_time_to_pass_s);
+    if (r->human_stopped) {
+      ++s.stop_required;
+      s.stopped += *r->human_stopped;
+      if (*r->human_stopped) stop_s.push_back(r->human_stop_s);
+    }
   }
   s.goals = ttp.size();
   if (!ttp.empty()) s.time_to_pass_median_s = percentile(ttp, 0.5);
+  if (!stop_s.empty()) s.stop_median_s = percentile(stop_s, 0.5);
   return s;
 }
 
@@ -121,12 +138,14 @@ std::string num(const std::optional<double>& v, const char* fmt_spec = "{:.2f}")
 std::string replay_summary_csv(const std::vector<ReplaySummary>& s) {
   std::string out =
       "planner,movement,episodes,goals,at_fault,not_at_fault,timeouts,too_close,time_to_pass_median_s,pairs,vs_human_median_s,"
-      "vs_human_lo_s,vs_human_hi_s,vs_oracle_median,comfortable_share,drivable_share,planning_max_ms\n";
+      "vs_human_lo_s,vs_human_hi_s,vs_oracle_median,comfortable_share,drivable_share,planning_max_ms,stop_required,stopped,"
+      "stop_median_s,stopped_pairs,vs_stopped_human_median_s\n";
   for (const ReplaySummary& r : s) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.2f}\n", r.planner, r.movement, r.episodes, r.goals,
-                       r.at_fault, r.not_at_fault, r.timeouts, r.too_close, num(r.time_to_pass_median_s, "{:.3f}"), r.pairs,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.2f},{},{},{},{},{}\n", r.planner, r.movement, r.episodes,
+                       r.goals, r.at_fault, r.not_at_fault, r.timeouts, r.too_close, num(r.time_to_pass_median_s, "{:.3f}"), r.pairs,
                        num(r.vs_human_median_s, "{:.3f}"), num(r.vs_human_lo_s, "{:.3f}"), num(r.vs_human_hi_s, "{:.3f}"),
-                       num(r.vs_oracle_median, "{:.4f}"), r.comfortable_share, r.drivable_share, r.planning_max_ms);
+                       num(r.vs_oracle_median, "{:.4f}"), r.comfortable_share, r.drivable_share, r.planning_max_ms, r.stop_required,
+                       r.stopped, num(r.stop_median_s, "{:.3f}"), r.stopped_pairs, num(r.vs_stopped_human_median_s, "{:.3f}"));
   }
   return out;
 }
@@ -139,21 +158,27 @@ std::string replay_summary_markdown(const std::vector<ReplaySummary>& s, const s
                                 "movement or an episode (unclassified.csv, with the reason).\n\n",
                                 title, rows.size(), replay_episodes.size(), unclassified);
   out += "| planner | movement | episodes | goal | at-fault collisions | other collisions | timeouts | too close | time to pass median, s "
-         "| minus the human's, median s [95 % interval] (pairs) | vs oracle, median | comfortable | drivable | slowest decision, ms |\n";
-  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "| minus the human's, median s [95 % interval] (pairs) | vs oracle, median | comfortable | drivable | slowest decision, ms "
+         "| full stop at the line: made / required (median stopped, s) | minus the human's where it stopped, median s (pairs) |\n";
+  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ReplaySummary& r : s) {
     const bool human = r.planner == "human";
+    const std::string stops = r.stop_required == 0 ? std::string("no stop required")
+                                                   : fmt::format("{} / {} ({})", r.stopped, r.stop_required, num(r.stop_median_s));
+    const std::string vs_stopped =
+        r.vs_stopped_human_median_s ? fmt::format("{:+.2f} ({})", *r.vs_stopped_human_median_s, r.stopped_pairs) : "";
     const std::string paired = r.vs_human_median_s ? fmt::format("{:+.2f} [{:+.2f}, {:+.2f}] ({})", *r.vs_human_median_s, *r.vs_human_lo_s,
                                                                  *r.vs_human_hi_s, r.pairs)
                                                    : "";
     const std::string oracle = r.vs_oracle_median ? fmt::format("{:+.1f} %", 100.0 * *r.vs_oracle_median) : "";
     if (human) {
-      out += fmt::format("| human (recorded) | {} | {} | {} | | | | | {} | | | | | |\n", r.movement, r.episodes, r.goals, num(r.time_to_pass_median_s));
+      out += fmt::format("| human (recorded) | {} | {} | {} | | | | | {} | | | | | | {} | |\n", r.movement, r.episodes, r.goals,
+                         num(r.time_to_pass_median_s), stops);
       continue;
     }
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} % | {:.1f} % | {:.1f} |\n", r.planner, r.movement,
-                       r.episodes, r.goals, r.at_fault, r.not_at_fault, r.timeouts, r.too_close, num(r.time_to_pass_median_s), paired,
-                       oracle, 100.0 * r.comfortable_share, 100.0 * r.drivable_share, r.planning_max_ms);
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1f} % | {:.1f} % | {:.1f} | {} | {} |\n", r.planner,
+                       r.movement, r.episodes, r.goals, r.at_fault, r.not_at_fault, r.timeouts, r.too_close, num(r.time_to_pass_median_s),
+                       paired, oracle, 100.0 * r.comfortable_share, 100.0 * r.drivable_share, r.planning_max_ms, stops, vs_stopped);
   }
   return out;
 }

@@ -25,6 +25,14 @@ struct ReplaySummary {
   double comfortable_share = 0.0;
   double drivable_share = 0.0;    ///< episodes whose footprint never left the map's lanes
   double planning_max_ms = 0.0;
+  /// The map's stops: episodes whose approach requires a full stop at the line, those where the
+  /// driver (the planner's ego, or the recorded human) made it, and the median time stopped there.
+  std::size_t stop_required = 0, stopped = 0;
+  std::optional<double> stop_median_s;
+  /// Paired with the human as above, over the episodes where the recorded driver made the stop
+  /// its approach requires (the comparison in which both obeyed the rule).
+  std::size_t stopped_pairs = 0;
+  std::optional<double> vs_stopped_human_median_s;
 };
 
 std::vector<ReplaySummary> summarize_replay(const std::vector<ReplayRow>& rows);

@@ -29,6 +29,10 @@ struct Perception {
   double ego_v_mps = 0.0;
   double ego_a_mps2 = 0.0;     ///< the ego's acceleration now (its controller moves it at a bounded jerk)
   int ego_path = -1;           ///< committed path (-1: still on the approach)
+  /// A full stop the ego still owes (a stop sign, an all-way stop): its centre must come to rest
+  /// at or before this arc length before it may go on (scene::StopLine; nullopt: none owed).
+  /// Every planner holds its model to it (Scene::set_stop_at), as the world holds the controller.
+  std::optional<double> stop_at_s_m;
   std::vector<PerceivedVehicle> others;
 };
 

@@ -160,11 +160,17 @@ double Scene::comfortable_speed(const geometry::SampledPath& p, double s_m) cons
 double Scene::speed_limit(int path, double s_m) const {
   const std::vector<float>& t = path < 0 ? approach_limit_ : limit_table_[static_cast<std::size_t>(path)];
   const double u = (s_m - kLimitFrom_m) / kLimitStep_m;
-  if (u <= 0.0) return t.front();
-  const auto k = static_cast<std::size_t>(u);
-  if (k + 1 >= t.size()) return t.back();
-  const double f = u - static_cast<double>(k);
-  return t[k] + (t[k + 1] - t[k]) * f;
+  double v = 0.0;
+  if (u <= 0.0) {
+    v = t.front();
+  } else if (const auto k = static_cast<std::size_t>(u); k + 1 >= t.size()) {
+    v = t.back();
+  } else {
+    const double f = u - static_cast<double>(k);
+    v = t[k] + (t[k + 1] - t[k]) * f;
+  }
+  if (stop_at_s_m_ < kNoStop) v = std::min(v, std::sqrt(2.0 * limits_.brake_mps2 * std::max(0.0, stop_at_s_m_ - s_m)));
+  return v;
 }
 
 double Scene::effective_accel(int path, double s_m, double v_mps, double accel_mps2, double dt_s,

@@ -97,6 +97,12 @@ class Scene {
   /// The speed envelope at arc length s on `path` (-1: uncommitted, the tightest of the paths the
   /// ego can still take from s).
   double speed_limit(int path, double s_m) const;
+  /// A full stop owed at `stop_at_s_m` (StopLine::constraint; nullopt: none): until it is lifted
+  /// the envelope also brings the ego to rest there at the envelope's braking (speed_limit(s) <=
+  /// sqrt(2 brake_mps2 (stop_at - s)), 0 from the stop point on), so that neither the planner's
+  /// model nor the ego's controller can pass the line before stopping.
+  void set_stop_at(std::optional<double> stop_at_s_m) { stop_at_s_m_ = stop_at_s_m ? *stop_at_s_m : kNoStop; }
+  std::optional<double> stop_at() const { return stop_at_s_m_ < kNoStop ? std::optional(stop_at_s_m_) : std::nullopt; }
   /// The acceleration the ego's controller applies for a commanded `accel_mps2` over `dt_s`: no
   /// more than what keeps the speed within the envelope ahead, and never below `min_accel_mps2`.
   /// With a jerk limit, "ahead" is also as far as the ego runs while its acceleration, now
@@ -124,6 +130,8 @@ class Scene {
   static constexpr double kLimitFrom_m = -150.0;
   std::vector<std::vector<float>> limit_table_;
   std::vector<float> approach_limit_;
+  static constexpr double kNoStop = 1e300;
+  double stop_at_s_m_ = kNoStop;
   std::vector<OtherVehicle> others_;
   std::vector<OtherVehicle> lanes_;  ///< known lane geometries (templates for add_vehicle)
 
