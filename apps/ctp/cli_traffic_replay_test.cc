@@ -137,7 +137,36 @@ TEST(CliTrafficReplay, RecordedMaAndEp0) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(sorted_rows(out / c.map / "episodes.csv").size(), 1 + 2 * c.drivers) << r.output;
     EXPECT_NE(r.output.find("| human (recorded) | " + c.movement + " | " + std::to_string(c.drivers) + " |"), std::string::npos) << r.output;
+    // Both approaches are all-way stops: every row says so, and no episode passed the line
+    // without its stop (a row whose ego reached the junction has stopped = 1).
+    for (const std::string& row : sorted_rows(out / c.map / "episodes.csv")) {
+      if (row.rfind("episode,", 0) == 0) continue;  // the header
+      EXPECT_NE(row.find(",all_way_stop,"), std::string::npos) << row;
+      if (row.find(",goal,") != std::string::npos) {
+        EXPECT_NE(row.find(",all_way_stop,1,"), std::string::npos) << row;
+      }
+    }
   }
+}
+
+// The map's rules of every movement, as `ctp paths --map` lists them: MA is an all-way stop; EP0's
+// junctions have an all-way stop and two approaches that yield to a priority road at a stop sign.
+TEST(CliTrafficReplay, RecordedMapsListTheirRules) {
+  const auto root = recorded_root();
+  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_EP0.osm")) {
+    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  }
+  const auto out = fx::temp_dir("cli_traffic_replay_rules");
+  Result r = run("paths --map " + (root / "maps" / "DR_USA_Intersection_MA.osm").string() + " --movement 'S>E' --no-png --out " + (out / "ma").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* m : {"N>W", "W>S", "S>E", "E>N"}) {
+    EXPECT_NE(r.output.find(std::string("movement ") + m + " rule: all_way_stop (regulatory element 50001"), std::string::npos) << m << "\n" << r.output;
+  }
+  EXPECT_NE(read(out / "ma" / "zone.json").find("\"all_way_stop\""), std::string::npos);
+  r = run("paths --map " + (root / "maps" / "DR_USA_Intersection_EP0.osm").string() + " --movement 'ix1:E>N' --no-png --out " + (out / "ep0").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("rule: stop (regulatory element 5000"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rule: all_way_stop (regulatory element 50001"), std::string::npos) << r.output;
 }
 
 // The guarantees of ctp sweep's writes (docs/evaluation.md, "What a kill, a full disk or a second

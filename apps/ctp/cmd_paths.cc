@@ -22,6 +22,7 @@
 #include "ctp/intersection/conflict.h"
 #include "ctp/io/intersection_file.h"
 #include "ctp/maps/map_turns.h"
+#include "ctp/maps/traffic_rules.h"
 #include "output.h"
 
 namespace ctp::app {
@@ -307,7 +308,13 @@ nlohmann::json map_zone_head(const PathsOptions& o, const maps::LaneletMap& map,
   const auto lanelet_id = [&](int index) { return index < 0 ? -1 : map.lanelets[static_cast<std::size_t>(index)].id; };
   nlohmann::json names = nlohmann::json::array();
   for (const auto& t : all.turns) names.push_back(t.movement.name);
+  const maps::MovementRule rule = maps::movement_rule(map, maps::build_lanelet_graph(map, maps::JunctionParams{}.join_tolerance_m),
+                                                      maps::lanelet_rules(map), turn.geometry);
+  nlohmann::json rule_json = {{"rule", std::string(maps::to_string(rule.rule))}, {"regulatory_element", rule.regulatory_element},
+                              {"lanelet", rule.lanelet}, {"stop_line_s_m", rule.stop_line_s_m}};
+  rule_json["stop_line_way"] = rule.stop_line ? nlohmann::json(*rule.stop_line) : nlohmann::json(nullptr);
   return {{"map", o.map},
+          {"rule", rule_json},
           {"movement", turn.movement.name},
           {"intersection", turn.junction},
           {"movements", names},
@@ -326,7 +333,9 @@ void print_map_summary(const PathsOptions& o, const maps::LaneletMap& map, const
   }
   std::cout << "\n";
   const maps::LaneletGraph graph = maps::build_lanelet_graph(map, maps::JunctionParams{}.join_tolerance_m);
+  const std::vector<maps::LaneletRule> rules = maps::lanelet_rules(map);
   for (const maps::MapTurn& t : all.turns) {
+    std::cout << fmt::format("  movement {} rule: {}\n", t.movement.name, maps::movement_rule(map, graph, rules, t.geometry).describe());
     if (const std::string why = replay::map_refusal(map, graph, maps::junction_of(all.junctions, t), t); !why.empty()) {
       std::cout << fmt::format("  movement {} refused: {}\n", t.movement.name, why);
     }

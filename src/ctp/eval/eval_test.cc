@@ -230,3 +230,35 @@ TEST(Progress, BarAndEstimate) {
 
 }  // namespace
 }  // namespace ctp::eval
+
+namespace ctp::eval {
+namespace {
+
+// ego.stop_required holds every planner alike: each one comes to a full stop with its front at the
+// stop line before it passes it, then turns to its goal (one oncoming vehicle far away, 50
+// iterations per decision for the POMDP planners).
+TEST(Agents, EveryPlannerStopsAtTheLineWhenAStopIsRequired) {
+  Scenario s = one_vehicle(intersection::Intention::straight, 60.0, 8.0);
+  s.ego.stop_required = true;
+  const double stop_at = -0.5 * s.ego.size.length_m;
+  std::vector<PlannerSpec> planners = {{"ours", AgentKind::pomdp}, {"gap", AgentKind::gap_acceptance}, {"cautious", AgentKind::cautious}};
+  planners.push_back({"baseline", AgentKind::pomdp, scene::PathFamily::baseline});
+  PlannerSpec oracle{"oracle", AgentKind::pomdp};
+  oracle.oracle = true;
+  planners.push_back(oracle);
+  for (const PlannerSpec& p : planners) {
+    const sim::EpisodeResult r = run_scenario(s, *make_agent(p, s));
+    EXPECT_EQ(r.metrics.outcome, sim::Outcome::goal) << p.name;
+    bool stopped = false;
+    for (const sim::StepRecord& st : r.steps) {
+      if (!stopped && st.ego_v_mps < s.world.stop_speed_mps && std::abs(st.ego_s_m - stop_at) <= s.world.stop_zone_m) stopped = true;
+      if (!stopped) {
+        EXPECT_LE(st.ego_s_m, stop_at + 0.4) << p.name << " t " << st.t_s;
+      }
+    }
+    EXPECT_TRUE(stopped) << p.name;
+  }
+}
+
+}  // namespace
+}  // namespace ctp::eval

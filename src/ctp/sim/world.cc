@@ -42,6 +42,7 @@ void World::extend_vehicle_record(double until_s) {
   while (t_s_ + 1e-9 < until_s) {
     step_vehicles(dt);
     t_s_ += dt;
+    if (ego_start_.stop_required) stop_.update(t_s_, ego_s_, ego_v_, dt, params_.stop_speed_mps, params_.stop_zone_m);
     for (WorldVehicle& v : vehicles_) {
       if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;
     }
@@ -69,6 +70,7 @@ World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoSt
   }
   ego_s_ = -ego.distance_m;
   ego_v_ = ego.speed_mps;
+  if (ego.stop_required) stop_ = scene::StopLine::owed(-0.5 * ego.size.length_m);  // the front on the line at s = 0
   int id = 0;
   for (OncomingSpec& o : others) {
     const std::string f = "oncoming[" + std::to_string(id) + "]";
@@ -137,6 +139,7 @@ scene::Perception World::perceive() const {
   in.ego_v_mps = ego_v_;
   in.ego_a_mps2 = ego_a_;
   in.ego_path = path_;
+  in.stop_at_s_m = stop_.constraint();
   for (const WorldVehicle& v : vehicles_) {
     if (!v.present) continue;
     in.others.push_back({v.id, v.spec.approach, v.spec.lane, v.route.point_at(v.s_m), v.v_mps, v.spec.size, v.intention});
@@ -346,6 +349,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
   const double dt = duration_s / n;
   // The command within the speed envelope (an emergency stop is not held back by it); the
   // controller then moves the acceleration towards it at its jerk.
+  scene_.set_stop_at(stop_.constraint());  // an owed stop: the controller cannot pass the line before it
   const double command = emergency ? -limits_.emergency_brake_mps2
                                    : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -params_.ego_max_brake_mps2, ego_a_);
   const double jerk = emergency ? limits_.emergency_jerk_mps3 : limits_.jerk_mps3;
@@ -358,6 +362,7 @@ void World::advance(double accel_mps2, bool turn, int committed_path, double dur
     if (path_ < 0 && ego_s_ > turn_s_.back()) path_ = static_cast<int>(paths_.size()) - 1;
     step_vehicles(dt);
     t_s_ += dt;
+    if (ego_start_.stop_required) stop_.update(t_s_, ego_s_, ego_v_, dt, params_.stop_speed_mps, params_.stop_zone_m);
     for (WorldVehicle& v : vehicles_) {
       if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;
     }

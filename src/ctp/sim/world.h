@@ -15,6 +15,7 @@
 #include "ctp/pomdp/rng.h"
 #include "ctp/scene/perception.h"
 #include "ctp/scene/scene.h"
+#include "ctp/scene/stop_line.h"
 #include "ctp/sim/comfort.h"
 
 namespace ctp::sim {
@@ -45,12 +46,16 @@ struct EgoStart {
   double distance_m = 20.0;  ///< before the stop line (positive)
   double speed_mps = 6.0;
   scene::VehicleSize size{};
+  /// A stop sign on the ego's approach: it must come to a full stop with its front at the stop line
+  /// (scene::StopLine; WorldParams::stop_speed_mps, stop_zone_m) before it may go on.
+  bool stop_required = false;
 
   template <typename V>
   void describe(V& v) {
     v.field(distance_m, {.name = "distance_m", .unit = "m", .doc = "the ego's start, before its stop line", .range = params::between(0.0, 1000.0)});
     v.field(speed_mps, {.name = "speed_mps", .unit = "m/s", .doc = "the ego's start speed", .range = params::between(0.0, 20.0)});
     SizeFields::describe(v, size);
+    v.field(stop_required, {.name = "stop_required", .doc = "a stop sign: the ego comes to a full stop with its front at the stop line before it goes on"});
   }
   void validate(const std::string& where = "ego") const { params::validate(*this, where); }
 };
@@ -124,6 +129,10 @@ struct WorldParams {
   double follow_reaction_s = 0.3;
   double follow_brake_mps2 = 3.0;
   double follow_max_brake_mps2 = 6.0;
+  /// A full stop at a stop line (a stop sign, an all-way stop; scene::StopLine): slower than
+  /// `stop_speed_mps` with the centre within `stop_zone_m` of where the front is on the line.
+  double stop_speed_mps = 0.2;
+  double stop_zone_m = 3.0;
 
   template <typename V>
   void describe(V& v) {
@@ -140,6 +149,8 @@ struct WorldParams {
     v.field(follow_reaction_s, {.name = "follow_reaction_s", .unit = "s", .doc = "car following: reaction time", .range = between(0.0, 5.0)});
     v.field(follow_brake_mps2, {.name = "follow_brake_mps2", .unit = "m/s^2", .doc = "car following: braking both are assumed capable of", .range = params::above_to(0.0, 15.0)});
     v.field(follow_max_brake_mps2, {.name = "follow_max_brake_mps2", .unit = "m/s^2", .doc = "car following: hardest braking applied", .range = params::above_to(0.0, 15.0)});
+    v.field(stop_speed_mps, {.name = "stop_speed_mps", .unit = "m/s", .doc = "a full stop at a stop line: slower than this", .range = params::above_to(0.0, 3.0)});
+    v.field(stop_zone_m, {.name = "stop_zone_m", .unit = "m", .doc = "a full stop at a stop line: the front within this of the line", .range = params::above_to(0.0, 20.0)});
   }
   void validate(const std::string& where = "run") const { params::validate(*this, where); }
 };
@@ -231,6 +242,8 @@ class World {
   bool came_too_close() const { return min_distance_m_ < params_.safe_distance_m; }
   std::optional<double> time_to_pass_s() const { return pass_time_s_; }
   double max_lateral_accel_mps2() const { return max_lat_; }
+  /// The stop the ego owes at its stop line (ego.stop_required), and how it was made.
+  const scene::StopLine& stop_line() const { return stop_; }
 
  private:
   /// The acceleration of v's own behaviour over the next dt (draws its noise).
@@ -275,6 +288,7 @@ class World {
   double min_ttc_s_ = 1e9;
   std::optional<double> pass_time_s_;
   double max_lat_ = 0.0;
+  scene::StopLine stop_;
 };
 
 }  // namespace ctp::sim

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <vector>
 
 #include "ctp/common/error.h"
@@ -372,6 +373,53 @@ TEST(WorldBehaviours, TheirFieldsComeInPairs) {
   EXPECT_THROW(o.validate(), FieldError);
   o.speed_change_to_mps = 4.0;
   EXPECT_NO_THROW(o.validate());
+}
+
+}  // namespace
+}  // namespace ctp::sim
+
+namespace ctp::sim {
+namespace {
+
+/// Drives the world with a constant command (full speed ahead, turning onto path 0 at once) and
+/// returns the ego's record.
+std::vector<EgoRecord> drive_flat_out(bool stop_required, const scene::EgoLimits& limits, double start_speed_mps) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  EgoStart ego{40.0, start_speed_mps, {}};  // room to stop at the envelope's braking from 12 m/s
+  ego.stop_required = stop_required;
+  World w(x, scene::PathFamily::ctp, ego, {}, WorldParams{}, 1, limits);
+  while (w.outcome() == Outcome::running) w.advance(2.0, w.ego_path() < 0, 0, 0.5);
+  EXPECT_EQ(w.outcome(), Outcome::goal);
+  EXPECT_EQ(w.stop_line().made, stop_required);
+  EXPECT_FALSE(w.stop_line().pending);
+  return w.ego_record();
+}
+
+// ego.stop_required: however the planner commands, the controller brings the ego to a full stop
+// with its front at the stop line (s = 0) before it passes it, then lets it go on; without it the
+// same commands drive through without stopping.
+TEST(World, AnOwedStopIsMadeAtTheLineBeforeTheEgoGoesOn) {
+  const WorldParams p;
+  for (const scene::EgoLimits& limits : {scene::EgoLimits{}, instant()}) {
+    for (double v0 : {3.0, 8.0, 12.0}) {
+      const double stop_at = -0.5 * scene::VehicleSize{}.length_m;
+      const std::vector<EgoRecord> with = drive_flat_out(true, limits, v0);
+      std::optional<std::size_t> stopped;
+      for (std::size_t k = 0; k < with.size(); ++k) {
+        if (!stopped && with[k].v_mps < p.stop_speed_mps) stopped = k;
+        // Never past the line before the stop; the stop itself within the zone.
+        if (!stopped) {
+          EXPECT_LE(with[k].s_m, stop_at + 0.4) << v0 << " t " << with[k].t_s;
+        }
+      }
+      ASSERT_TRUE(stopped.has_value()) << v0;
+      EXPECT_NEAR(with[*stopped].s_m, stop_at, p.stop_zone_m) << v0;
+      EXPECT_LE(with[*stopped].s_m, stop_at + 0.4) << v0;  // the jerk-limited controller runs at most 0.4 m past the cap
+      EXPECT_GT(with.back().s_m, 10.0);                      // and then on through the junction
+      const std::vector<EgoRecord> without = drive_flat_out(false, limits, v0);
+      for (const EgoRecord& r : without) EXPECT_GT(r.v_mps, p.stop_speed_mps) << v0 << " t " << r.t_s;
+    }
+  }
 }
 
 }  // namespace
