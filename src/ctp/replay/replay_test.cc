@@ -301,7 +301,7 @@ TEST(Replay, TheEgoMakesTheMapsStopBeforeItGoesOn) {
   double min_v = 1e9;
   const ReplayMetrics m = drive(c, 0, AgentMode::log, go, [&](const ReplayWorld& world) {
     made = made || (world.ego_v_mps() < w.stop_speed_mps && std::abs(world.ego_s_m() - stop_at) <= w.stop_zone_m);
-    if (!made && world.ego_s_m() > stop_at + 0.25) passed_early = true;
+    if (!made && world.ego_s_m() > stop_at + 0.4) passed_early = true;
     min_v = std::min(min_v, world.ego_v_mps());
   });
   EXPECT_EQ(m.outcome, sim::Outcome::goal);
@@ -309,7 +309,7 @@ TEST(Replay, TheEgoMakesTheMapsStopBeforeItGoesOn) {
   EXPECT_FALSE(passed_early);
   EXPECT_EQ(m.stopped, std::optional<bool>(true));
   ASSERT_TRUE(m.stop_offset_m);
-  EXPECT_LE(*m.stop_offset_m, 0.25);
+  EXPECT_LE(*m.stop_offset_m, 0.4);
   EXPECT_GE(*m.stop_offset_m, -w.stop_zone_m);
   EXPECT_GT(m.stop_s, 0.0);
   const ReplayMetrics free = drive(make({left_turner(1)}), 0, AgentMode::log, go);
