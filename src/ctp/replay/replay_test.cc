@@ -322,3 +322,27 @@ TEST(Replay, TheEgoMakesTheMapsStopBeforeItGoesOn) {
 
 }  // namespace
 }  // namespace ctp::replay
+
+namespace ctp::replay {
+namespace {
+
+// On a yield (or stop) approach the planner gives way to the priority road because it perceives
+// the vehicles on it: a vehicle crossing on the priority road from the east is told to the planner
+// of an ego turning left from the south (a minor road with a stop sign).
+TEST(Replay, OnAStopApproachTheVehiclesOfThePriorityRoadArePerceived) {
+  const maps::testing::FourWaySpec spec{.box_half_m = 10.0, .priority_east_west = true};
+  interaction::Track west = line_track(5, {40.0, 1.75}, kPi, 6.0, 150, 1);
+  const Catalogue c = make({left_turner(1), west}, "all", spec);
+  const std::size_t e = episode_of_track(c, 1);
+  EXPECT_EQ(c.movements[c.episodes[e].movement].rule.rule, maps::ApproachRule::stop);
+  EXPECT_EQ(c.movements[c.episodes[e].movement].rule.priority_lanelets.size(), 2U);
+  FixedAgent wait(-3.0, false);
+  bool perceived = false;
+  drive(c, e, AgentMode::log, wait, [&](const ReplayWorld& w) {
+    for (const ReplayVehicle& v : w.vehicles()) perceived = perceived || (v.id == 5 && v.perceived);
+  });
+  EXPECT_TRUE(perceived);
+}
+
+}  // namespace
+}  // namespace ctp::replay
