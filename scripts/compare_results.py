@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares the results of two runs: every episodes.csv (row for row, sorted by episode) and
 steps.csv (line for line) under directory A with the same file under B, timing columns aside
-(planning_ms, planning_mean_ms, planning_p99_ms). Used by scripts/check_same_results.sh and
+(planning_ms, planning_mean_ms, planning_p99_ms, and a replay's planning_max_ms). Used by scripts/check_same_results.sh and
 scripts/slurm/check_local_cluster.sh.
 Usage: compare_results.py A B [--reference-columns]; exit status 0 when every file is the same, 1
 otherwise. With --reference-columns, B's files may have columns A's do not (listed, not compared)
@@ -11,7 +11,7 @@ import csv
 import pathlib
 import sys
 
-TIMING = {"planning_ms", "planning_mean_ms", "planning_p99_ms"}
+TIMING = {"planning_ms", "planning_mean_ms", "planning_p99_ms", "planning_max_ms"}
 a, b = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
 subset = "--reference-columns" in sys.argv[3:]
 

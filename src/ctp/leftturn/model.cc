@@ -141,13 +141,20 @@ void Model::generate_particles(std::span<const State> /*parent*/, pomdp::Action 
   for (std::size_t i = 0; i < count; ++i) out.push_back(sample_initial(rng));
 }
 
-scene::LonMotion Model::ego_ramp(const State& s, const ActionParts& act, int path, double tau_s) const {
+double Model::ego_command(const State& s, const ActionParts& act, int path) const {
   // The envelope caps a command over the whole step (an emergency stop is not held back by it).
-  const double command = act.emergency ? act.accel_mps2
-                                       : scene_->effective_accel(path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, params_.step_s,
-                                                                 params_.accelerations_mps2.front(), s.ego_a_mps2);
+  return act.emergency ? act.accel_mps2
+                       : scene_->effective_accel(path, s.ego_s_m, s.ego_v_mps, act.accel_mps2, params_.step_s,
+                                                 params_.accelerations_mps2.front(), s.ego_a_mps2);
+}
+
+scene::LonMotion Model::ego_ramp_from(const State& s, const ActionParts& act, double command_mps2, double tau_s) const {
   const double jerk = act.emergency ? params_.emergency_jerk_mps3 : params_.jerk_mps3;
-  return scene::ramp_motion({s.ego_v_mps, s.ego_a_mps2}, command, jerk, tau_s, params_.max_speed_mps);
+  return scene::ramp_motion({s.ego_v_mps, s.ego_a_mps2}, command_mps2, jerk, tau_s, params_.max_speed_mps);
+}
+
+scene::LonMotion Model::ego_ramp(const State& s, const ActionParts& act, int path, double tau_s) const {
+  return ego_ramp_from(s, act, ego_command(s, act, path), tau_s);
 }
 
 Model::EgoMotion Model::ego_motion(const State& s, pomdp::Action a) const {
@@ -192,21 +199,41 @@ void Model::legal_actions(const State& s, pomdp::ActionList& out) const {
   }
 }
 
-bool Model::too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask) const {
+namespace {
+
+/// A SampledPath's point moves at most as far as its arc length does (its chords are no longer
+/// than the arcs, its extensions are unit tangents; a path's joins may add up to a micrometre):
+/// a centre distance `d` computed earlier is now at least d - kLipschitz (|ds_ego| + |ds_other|)
+/// - kSlack_m. Both are generous, so that a check skipped by this bound is one that computing
+/// would also have passed.
+constexpr double kLipschitz = 1.001;
+constexpr double kSlack_m = 1e-3;
+
+}  // namespace
+
+bool Model::too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask, Proximity& near) const {
   // The ego's heading only once some vehicle is within the bounding circles (most checks end
-  // before: the footprint's tangent was a seventh of a sweep's time).
+  // before: the footprint's tangent was a seventh of a sweep's time). A vehicle that was far in
+  // an earlier check of `near` and cannot have come within them since is not looked up at all.
+  if (near.ego_path != s.path) near = Proximity{.ego_path = s.path};
   const geometry::Vec2 centre = scene_->ego_point(s.path, s.ego_s_m);
   std::optional<geometry::Footprint> ego;
   const double re = scene_->ego_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
-    const OtherState o = vehicle_at(s, i, t_steps);
+    const OtherState o = i < s.n_others ? s.others[static_cast<std::size_t>(i)] : vehicle_at(s, i, t_steps);
     const scene::OtherVehicle& ov = scene_->other(i);
     const double ro = ov.radius_m;
+    const double reach_m = re + ro + margin_m;
     for (int k = 0; k < scene::kNumIntentions; ++k) {
       if (mask != nullptr ? ((*mask)[static_cast<std::size_t>(i)] & (1U << k)) == 0 : k != o.intention) continue;
+      Proximity::Seen& seen = near.seen[static_cast<std::size_t>(i * scene::kNumIntentions + k)];
+      const double moved_m = std::abs(s.ego_s_m - seen.ego_s_m) + std::abs(o.s_m - seen.other_s_m);
+      if (seen.distance_m - kLipschitz * moved_m - kSlack_m > reach_m) continue;
       const auto& table = ov.tables[static_cast<std::size_t>(k)];
       const geometry::Vec2 c = table.point_at(o.s_m);
-      if ((c - centre).squared_norm() > (re + ro + margin_m) * (re + ro + margin_m)) continue;
+      const double d2 = (c - centre).squared_norm();
+      seen = {std::sqrt(d2), s.ego_s_m, o.s_m};
+      if (d2 > reach_m * reach_m) continue;
       if (!ego) ego = scene_->ego_footprint(s.path, s.ego_s_m);
       const geometry::Footprint f{c, table.tangent_at(o.s_m), ov.size.length_m, ov.size.width_m};
       if (geometry::distance(*ego, f) < margin_m) return true;
@@ -265,6 +292,11 @@ bool OtherMotion::moves_any(int n_others) const {
 }
 
 State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion) const {
+  Proximity near;
+  return move(s, a, mask, motion, near);
+}
+
+State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion, Proximity& near) const {
   State n = s;
   if (s.status != Status::running) return n;
   const ActionParts act = decode(a);
@@ -273,23 +305,26 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
   const int ramp_path = n.path;
   const int last = scene_->num_paths() - 1;
   const int k_sub = params_.collision_substeps;
+  // The command is the same over the step; the motion over the whole step serves every use of it.
+  const double command = ego_command(s, act, ramp_path);
+  const scene::LonMotion end = ego_ramp_from(s, act, command, dt);
   for (int k = 1; k <= k_sub; ++k) {
     const double tau = dt * k / k_sub;
-    n.ego_s_m = s.ego_s_m + ego_ramp(s, act, ramp_path, tau).ds_m;
+    n.ego_s_m = s.ego_s_m + (tau == dt ? end : ego_ramp_from(s, act, command, tau)).ds_m;
     if (n.path < 0 && n.ego_s_m > scene_->ego_path(last).turn_s_m) n.path = static_cast<std::int8_t>(last);
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
       const double d = motion != nullptr ? moved_travel(o.v_mps, tau, motion->accel_mps2[static_cast<std::size_t>(i)], motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * tau;
       n.others[static_cast<std::size_t>(i)].s_m = static_cast<float>(o.s_m + d);
     }
-    if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m, mask)) {
+    if (too_close(n, s.step + static_cast<double>(k) / k_sub, params_.safe_distance_m, mask, near)) {
       n.status = Status::collision;
       break;
     }
   }
   if (n.status == Status::collision) {
     // Finish the step's motion so that the state is the one at the end of the step.
-    n.ego_s_m = s.ego_s_m + ego_ramp(s, act, ramp_path, dt).ds_m;
+    n.ego_s_m = s.ego_s_m + end.ds_m;
     for (int i = 0; i < s.n_others; ++i) {
       const OtherState& o = s.others[static_cast<std::size_t>(i)];
       const double d = motion != nullptr ? moved_travel(o.v_mps, dt, motion->accel_mps2[static_cast<std::size_t>(i)], motion->limit_mps[static_cast<std::size_t>(i)]) : o.v_mps * dt;
@@ -306,7 +341,6 @@ State Model::move(const State& s, pomdp::Action a, const IntentionMask* mask, co
           static_cast<float>(acc < 0.0 ? std::max(limit, v + acc * dt) : std::min(limit, v + acc * dt));
     }
   }
-  const scene::LonMotion end = ego_ramp(s, act, ramp_path, dt);
   n.ego_v_mps = end.end.v_mps;
   n.ego_a_mps2 = static_cast<float>(end.end.a_mps2);
   n.step = static_cast<std::uint16_t>(s.step + 1);
@@ -401,24 +435,37 @@ double Model::lateral_limit_speed(int path, double s_m) const {
   return k > 0.0 ? std::sqrt(params_.lateral_accel_max_mps2 / k) : std::numeric_limits<double>::infinity();
 }
 
-double Model::heuristic(const State& s) const {
-  if (s.status != Status::running) return 0.0;
-  pomdp::Rng unused(0);
-  double best = -std::numeric_limits<double>::infinity();
-  for (int policy = 0; policy < 2; ++policy) {
-    State x = s;
-    double value = 0.0;
-    double g = 1.0;
-    for (int k = 0; k < params_.heuristic_steps && x.status == Status::running; ++k) {
-      const pomdp::Action a = policy == 0 ? go_action(*this, x) : yield_action(*this, x);
-      const State n = next_state(x, a, unused);
-      value += g * reward(x, a, n);
-      g *= params_.discount;
-      x = n;
-    }
-    best = std::max(best, value);
+double Model::heuristic_rollout(int policy, State x, int k, double value, double g, Proximity near) const {
+  for (; k < params_.heuristic_steps && x.status == Status::running; ++k) {
+    const pomdp::Action a = policy == 0 ? go_action(*this, x) : yield_action(*this, x);
+    const State n = move(x, a, nullptr, nullptr, near);
+    value += g * reward(x, a, n);
+    g *= params_.discount;
+    x = n;
   }
-  return best;
+  return value;
+}
+
+double Model::heuristic(const State& s) const {
+  // The better of two look-aheads: going (go_action) and yielding (yield_action). While the two
+  // policies take the same action they are in the same state with the same value so far (the
+  // yielding policy goes while nothing threatens): that part is simulated once.
+  if (s.status != Status::running) return 0.0;
+  State x = s;
+  double value = 0.0;
+  double g = 1.0;
+  Proximity near;
+  int k = 0;
+  for (; k < params_.heuristic_steps && x.status == Status::running; ++k) {
+    const pomdp::Action a = go_action(*this, x);
+    if (yield_action(*this, x) != a) break;
+    const State n = move(x, a, nullptr, nullptr, near);
+    value += g * reward(x, a, n);
+    g *= params_.discount;
+    x = n;
+  }
+  const double go = heuristic_rollout(0, x, k, value, g, near);
+  return std::max(go, heuristic_rollout(1, x, k, value, g, near));
 }
 
 }  // namespace ctp::leftturn

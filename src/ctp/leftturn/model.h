@@ -258,6 +258,20 @@ class Model {
   /// state's intentions, as next_state); with `motion`, the other vehicles change speed as it says
   /// instead of keeping it.
   State move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion = nullptr) const;
+  /// What the clearance checks of consecutive substeps and steps remember, so that a vehicle far
+  /// from the ego is not looked up again until the two can have come near (model.cc). Valid for
+  /// one mask and one scene: a look-ahead keeps one along its steps.
+  struct Proximity {
+    struct Seen {
+      double distance_m = -1.0;  ///< centre distance when last computed (< 0: never)
+      double ego_s_m = 0.0;
+      double other_s_m = 0.0;
+    };
+    int ego_path = -2;  ///< the ego path the distances were computed on
+    std::array<Seen, scene::kMaxOthers * scene::kNumIntentions> seen{};
+  };
+  /// move() remembering the clearance checks in `near` (the same results).
+  State move(const State& s, pomdp::Action a, const IntentionMask* mask, const OtherMotion* motion, Proximity& near) const;
   /// The curve speed ahead: sqrt(lateral_accel_max / kappa) for the sharpest curvature within 6 m
   /// past s on `path` (infinity on a straight).
   double lateral_limit_speed(int path, double s_m) const;
@@ -283,8 +297,15 @@ class Model {
   /// The ego's motion over `tau_s` of a step of `act` from `s` on `path` (the envelope's cap and
   /// the controller's jerk applied).
   scene::LonMotion ego_ramp(const State& s, const ActionParts& act, int path, double tau_s) const;
+  /// The acceleration the controller commands over a step of `act` from `s` on `path` (ego_ramp's
+  /// first part: the same for every `tau_s`).
+  double ego_command(const State& s, const ActionParts& act, int path) const;
+  /// ego_ramp from the command ego_command gave.
+  scene::LonMotion ego_ramp_from(const State& s, const ActionParts& act, double command_mps2, double tau_s) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
-  bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask = nullptr) const;
+  bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask, Proximity& near) const;
+  /// One policy's look-ahead of the heuristic from step `k` on (value and discount so far).
+  double heuristic_rollout(int policy, State x, int k, double value, double g, Proximity near) const;
   OtherState vehicle_at(const State& s, int i, double t_steps) const;
   double march_reward(int path, double s_m) const;
 

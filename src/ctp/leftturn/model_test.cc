@@ -533,5 +533,88 @@ TEST(LeftTurnModel, AVehicleThatAppearsLaterIsImplicitInOlderStates) {
   EXPECT_EQ(m & pomdp::kChangeTransition, 0U);
 }
 
+/// A scene with a vehicle on each other arm (the default intersection) and random states around
+/// the junction, for the properties below.
+struct Crowd {
+  Crowd() : scene{x, scene::PathFamily::ctp}, model{scene, ModelParams{}, &belief} {
+    for (intersection::Arm a : {intersection::Arm::north, intersection::Arm::east, intersection::Arm::west}) {
+      scene.add_vehicle(a, 0);
+      scene.add_vehicle(a, 0, {5.2, 2.1});
+    }
+  }
+  State random_state(pomdp::Rng& rng) const {
+    State s;
+    s.ego_s_m = -30.0 + 40.0 * rng.uniform();
+    s.ego_v_mps = 8.0 * rng.uniform();
+    s.path = rng.uniform() < 0.3 ? static_cast<std::int8_t>(rng() % static_cast<std::uint64_t>(scene.num_paths())) : std::int8_t{-1};
+    s.n_others = static_cast<std::uint8_t>(scene.num_others());
+    for (int i = 0; i < scene.num_others(); ++i) {
+      auto k = static_cast<std::uint8_t>(rng() % 3);
+      while (!scene.other(i).possible[k]) k = static_cast<std::uint8_t>((k + 1) % 3);
+      s.others[static_cast<std::size_t>(i)] = {static_cast<float>(-60.0 + 70.0 * rng.uniform()), static_cast<float>(10.0 * rng.uniform()), k};
+    }
+    return s;
+  }
+  intersection::Intersection x{intersection::IntersectionSpec{}};
+  scene::Scene scene;
+  RootBelief belief{};
+  Model model;
+};
+
+// The clearance checks remembered along a chain of steps (the heuristic's look-ahead) decide
+// every check as computing it afresh does: the same states, collisions included, bit for bit.
+TEST(LeftTurnModel, RememberedClearanceChecksGiveTheSameSteps) {
+  Crowd c;
+  pomdp::Rng rng(7);
+  const IntentionMask all{0b111, 0b111, 0b111, 0b111, 0b111, 0b111};
+  pomdp::ActionList actions;
+  int collisions = 0;
+  for (int chain = 0; chain < 400; ++chain) {
+    State x = c.random_state(rng);
+    const IntentionMask* mask = chain % 2 == 0 ? nullptr : &all;
+    const OtherMotion slow = OtherMotion::slowing(x, 2.0, 3.0);
+    const OtherMotion* motion = chain % 3 == 0 ? &slow : nullptr;
+    Model::Proximity near;
+    for (int k = 0; k < 24 && x.status == Status::running; ++k) {
+      c.model.legal_actions(x, actions);
+      const pomdp::Action a = actions[static_cast<std::size_t>(rng() % actions.size())];
+      const State fresh = c.model.move(x, a, mask, motion);
+      x = c.model.move(x, a, mask, motion, near);
+      ASSERT_EQ(x, fresh) << "chain " << chain << " step " << k;
+    }
+    collisions += x.status == Status::collision ? 1 : 0;
+  }
+  // Both outcomes are exercised: chains that end in a collision and chains that do not.
+  EXPECT_GT(collisions, 40);
+  EXPECT_LT(collisions, 360);
+}
+
+// The heuristic is the better of the going and the yielding policy's look-aheads, each step by
+// step as next_state and reward define them (the shared part is computed once: the same value).
+TEST(LeftTurnModel, TheHeuristicIsTheBetterOfTheTwoPoliciesLookAheads) {
+  Crowd c;
+  pomdp::Rng rng(11);
+  pomdp::Rng unused(0);
+  std::set<bool> policies_differ;
+  for (int n = 0; n < 300; ++n) {
+    const State s = c.random_state(rng);
+    std::array<double, 2> value{};
+    for (int policy = 0; policy < 2; ++policy) {
+      State x = s;
+      double g = 1.0;
+      for (int k = 0; k < c.model.params().heuristic_steps && x.status == Status::running; ++k) {
+        const pomdp::Action a = policy == 0 ? go_action(c.model, x) : yield_action(c.model, x);
+        const State next = c.model.next_state(x, a, unused);
+        value[static_cast<std::size_t>(policy)] += g * c.model.reward(x, a, next);
+        g *= c.model.params().discount;
+        x = next;
+      }
+    }
+    policies_differ.insert(value[0] != value[1]);
+    ASSERT_EQ(c.model.heuristic(s), std::max(value[0], value[1])) << n;
+  }
+  EXPECT_EQ(policies_differ.size(), 2U);  // states where the policies agree, and where they do not
+}
+
 }  // namespace
 }  // namespace ctp::leftturn

@@ -11,8 +11,9 @@ namespace ctp::leftturn {
 
 bool avoidable(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
                const OtherMotion* motion) {
-  State x = m.move(s, a, &mask, motion);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = m.move(x, yield_action(m, x, &mask), &mask, motion);
+  Model::Proximity near;  // one chain of steps: its clearance checks remembered (the same results)
+  State x = m.move(s, a, &mask, motion, near);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = m.move(x, yield_action(m, x, &mask), &mask, motion, near);
   return x.status != Status::collision;
 }
 
@@ -20,26 +21,29 @@ int continuation(const Model& m, const State& s, pomdp::Action a, const Intentio
                  pomdp::Action* plan, const OtherMotion* motion) {
   int n = 0;
   plan[n++] = a;
-  State x = m.move(s, a, &mask, motion);
+  Model::Proximity near;
+  State x = m.move(s, a, &mask, motion, near);
   for (int k = 0; k < steps && x.status == Status::running; ++k) {
     const pomdp::Action next = go ? go_action(m, x) : yield_action(m, x, &mask);
     plan[n++] = next;
-    x = m.move(x, next, &mask, motion);
+    x = m.move(x, next, &mask, motion, near);
   }
   return n;
 }
 
 bool survives(const Model& m, const State& s, const pomdp::Action* plan, int n, const IntentionMask& mask,
               const OtherMotion* motion) {
+  Model::Proximity near;
   State x = s;
-  for (int k = 0; k < n && x.status == Status::running; ++k) x = m.move(x, plan[k], &mask, motion);
+  for (int k = 0; k < n && x.status == Status::running; ++k) x = m.move(x, plan[k], &mask, motion, near);
   return x.status != Status::collision;
 }
 
 bool clear_to_go(const Model& m, const State& s, pomdp::Action a, const IntentionMask& mask, int steps,
                  const OtherMotion* motion) {
-  State x = m.move(s, a, &mask, motion);
-  for (int k = 0; k < steps && x.status == Status::running; ++k) x = m.move(x, go_action(m, x), &mask, motion);
+  Model::Proximity near;
+  State x = m.move(s, a, &mask, motion, near);
+  for (int k = 0; k < steps && x.status == Status::running; ++k) x = m.move(x, go_action(m, x), &mask, motion, near);
   return x.status != Status::collision;
 }
 
