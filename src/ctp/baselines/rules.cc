@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "ctp/common/error.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::baselines {
 
@@ -104,8 +105,12 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
   }
   const GoProfile go(scene_, path_, s, v, ego_.v_ref_mps, rule_.go_accel_mps2);
   // Committed once it can no longer stop before the stop point, or once inside a region.
+  // With a jerk-limited controller (the comfort profile's car) braking builds up over time: the
+  // stopping distances count it (without one, the closed form v^2 / 2b).
   const double hard_brake = 4.0;
-  const bool cannot_stop = s + v * v / (2.0 * hard_brake) > stop_s + 0.5 * rule_.stop_margin_m;
+  const double jerk = ego_.limits.jerk_mps3;
+  const scene::LonState now{v, in.ego_a_mps2};
+  const bool cannot_stop = s + scene::stopping_distance(now, hard_brake, jerk) > stop_s + 0.5 * rule_.stop_margin_m;
   const bool go_now = threats_.empty() || inside || cannot_stop || clear(threats_, stop_s, go);
   const double dt = ego_.step_s;
   double target = 0.0;
@@ -122,6 +127,12 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
   }
   scene::Decision d;
   d.accel_mps2 = std::clamp((target - v) / dt, -hard_brake, rule_.go_accel_mps2);
+  if (!go_now && std::isfinite(stop_s) && std::isfinite(jerk) && jerk > 0.0) {
+    // The command is carried out at the jerk limit: no more than what lets the ego still stop
+    // at the stop point braking at brake_mps2 after this decision (else its braking would come
+    // too late and it would roll past the stop point into the conflict).
+    d.accel_mps2 = scene::stoppable_command(now, d.accel_mps2, -hard_brake, stop_s - s, rule_.brake_mps2, jerk, dt, ego_.limits.max_speed_mps);
+  }
   // The driven path is straight up to its CTP like the approach: commit when reaching it.
   const double turn_s = scene_.ego_path(path_).turn_s_m;
   if (in.ego_path >= 0 || s + std::max(v, 0.0) * dt + 0.5 * std::max(d.accel_mps2, 0.0) * dt * dt >= turn_s - 1e-6) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "ctp/common/error.h"
+#include "ctp/scene/kinematics.h"
 
 namespace ctp::baselines {
 namespace {
@@ -32,7 +35,9 @@ TEST(Agents, ArrivalTimes) {
 
 TEST(Agents, GapAcceptanceWaitsForAShortGapAndGoesOnALongOne) {
   const intersection::Intersection x{intersection::IntersectionSpec{}};
-  GapAcceptanceAgent agent(x, RuleEgo{}, RuleParams{}, "gap");
+  RuleEgo paper_car;  // commands applied at once (the paper's profile)
+  paper_car.limits.jerk_mps3 = scene::kNoJerkLimit;
+  GapAcceptanceAgent agent(x, paper_car, RuleParams{}, "gap");
   scene::Perception in;
   in.ego_s_m = -3.0;
   in.ego_v_mps = 3.0;
@@ -54,6 +59,46 @@ TEST(Agents, GapAcceptanceWaitsForAShortGapAndGoesOnALongOne) {
   EXPECT_GT(go.accel_mps2, 0.0);
   in.others.clear();
   EXPECT_GT(agent.decide(in).accel_mps2, 0.0);
+}
+
+// On a car whose controller carries commands out at a bounded jerk (the comfort profile's), a
+// rule-based agent that waits still stops at its stop point: from any approach from which
+// braking at its comfortable rate could stop there, against a vehicle that never leaves a gap,
+// driven by the same ramp_motion as the world's ego.
+TEST(Agents, OnAJerkLimitedCarTheRulesStillStopAtTheirStopPoint) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  RuleEgo ego;
+  ego.limits.jerk_mps3 = 4.0;
+  const RuleParams rule{};
+  const geometry::Path route = x.route_from(intersection::Arm::north, 0, intersection::Intention::straight).path;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> start(-40.0, -8.0), speed(2.0, 9.0), accel(-2.0, 2.0);
+  int checked = 0;
+  for (int k = 0; k < 25; ++k) {
+    GapAcceptanceAgent agent(x, ego, rule, "gap");
+    scene::Perception in;
+    in.ego_s_m = start(rng);
+    in.ego_v_mps = speed(rng);
+    in.ego_a_mps2 = accel(rng);
+    // A vehicle 1.5 s from the stop line at 10 m/s, kept there: the gap never opens.
+    in.others.push_back({1, intersection::Arm::north, 0, route.point_at(-15.0), 10.0, {}, std::nullopt});
+    (void)agent.decide(in);
+    double stop_s = 1e9;
+    for (const Threat& t : agent.threats()) stop_s = std::min(stop_s, t.region.ego_s.begin_m - rule.stop_margin_m);
+    const scene::LonState s0{in.ego_v_mps, in.ego_a_mps2};
+    if (in.ego_s_m + scene::stopping_distance(s0, rule.brake_mps2, 4.0) > stop_s - 0.5) continue;  // cannot stop comfortably from here
+    ++checked;
+    for (int step = 0; step < 80; ++step) {
+      const scene::Decision d = agent.decide(in);
+      const scene::LonMotion m = scene::ramp_motion({in.ego_v_mps, in.ego_a_mps2}, d.accel_mps2, 4.0, ego.step_s, ego.limits.max_speed_mps);
+      in.ego_s_m += m.ds_m;
+      in.ego_v_mps = m.end.v_mps;
+      in.ego_a_mps2 = m.end.a_mps2;
+      ASSERT_LE(in.ego_s_m, stop_s + 0.05) << "start " << k << " step " << step;
+    }
+    EXPECT_GT(in.ego_s_m, stop_s - 2.5) << "it waits near its stop point, not metres before it";
+  }
+  EXPECT_GT(checked, 12);
 }
 
 }  // namespace

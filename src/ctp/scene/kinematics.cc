@@ -123,4 +123,21 @@ double stopping_distance(LonState s, double brake_mps2, double jerk_mps3) {
   return ramp_motion(s, -brake_mps2, jerk_mps3, horizon, std::numeric_limits<double>::infinity()).ds_m;
 }
 
+double stoppable_command(LonState s, double command_mps2, double min_command_mps2, double room_m, double brake_mps2,
+                         double jerk_mps3, double tau_s, double vmax_mps) {
+  const auto fits = [&](double c) {
+    const LonMotion m = ramp_motion(s, c, jerk_mps3, tau_s, vmax_mps);
+    return m.ds_m + stopping_distance(m.end, brake_mps2, jerk_mps3) <= room_m;
+  };
+  if (command_mps2 <= min_command_mps2 || fits(command_mps2)) return std::max(command_mps2, min_command_mps2);
+  if (!fits(min_command_mps2)) return min_command_mps2;
+  double lo = min_command_mps2;  // fits
+  double hi = command_mps2;      // does not
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (fits(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace ctp::scene

@@ -54,6 +54,15 @@ LonMotion ramp_motion(LonState s, double command_mps2, double jerk_mps3, double 
 /// up to `jerk_mps3` (exact; 0 when it stands).
 double stopping_distance(LonState s, double brake_mps2, double jerk_mps3);
 
+/// The largest command in [min_command_mps2, command_mps2] after which (held for `tau_s`, reached
+/// at `jerk_mps3` as ramp_motion does) the vehicle can still stop within `room_m` of where it is
+/// now, braking at `brake_mps2` at that jerk (stopping_distance); `min_command_mps2` when none
+/// can. What a planner that commands raw accelerations needs to stop where it means to when its
+/// commands are carried out at a bounded jerk. Exact to 1e-3 m/s^2 (bisection; the distance grows
+/// with the command).
+double stoppable_command(LonState s, double command_mps2, double min_command_mps2, double room_m, double brake_mps2,
+                         double jerk_mps3, double tau_s, double vmax_mps);
+
 inline constexpr double kNoJerkLimit = std::numeric_limits<double>::infinity();
 
 }  // namespace ctp::scene

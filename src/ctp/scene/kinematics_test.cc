@@ -92,5 +92,29 @@ TEST(Kinematics, StoppingDistanceGrowsWithTheRamp) {
   EXPECT_EQ(stopping_distance({0.0, 1.0}, 4.0, 4.0), 0.0);
 }
 
+// The command chosen leaves room to stop, and 0.01 m/s^2 more would not (unless it is the command
+// asked for, or the floor when nothing fits).
+TEST(Kinematics, AStoppableCommandIsTheLargestAfterWhichTheVehicleCanStillStop) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> v(0.0, 14.0), a(-4.0, 2.0), cmd(-4.0, 2.0), room(0.0, 40.0);
+  const auto needs = [](LonState s, double c) {
+    const LonMotion m = ramp_motion(s, c, 4.0, 0.5, 20.0);
+    return m.ds_m + stopping_distance(m.end, 3.0, 4.0);
+  };
+  for (int k = 0; k < 1000; ++k) {
+    const LonState s{v(rng), a(rng)};
+    const double asked = cmd(rng), r = room(rng);
+    const double c = stoppable_command(s, asked, -4.0, r, 3.0, 4.0, 0.5, 20.0);
+    ASSERT_LE(c, std::max(asked, -4.0));
+    ASSERT_GE(c, -4.0);
+    if (c > -4.0) {
+      EXPECT_LE(needs(s, c), r + 1e-9) << s.v_mps << " " << s.a_mps2 << " " << asked << " " << r;
+    }
+    if (c < asked - 1e-2) {
+      EXPECT_GT(needs(s, c + 1e-2), r) << s.v_mps << " " << s.a_mps2 << " " << asked << " " << r;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ctp::scene
