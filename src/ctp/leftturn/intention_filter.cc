@@ -34,7 +34,7 @@ void normalise(std::array<double, scene::kNumIntentions>& p, const scene::OtherV
 }  // namespace
 
 void IntentionFilter::add(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior) {
-  if (i != size()) throw Error("intention filter: vehicles must be added in scene order");
+  if (i < 0 || i > size()) throw Error("intention filter: vehicles must be added in scene order");
   const scene::OtherVehicle& v = scene.other(i);
   VehicleTrack t;
   t.p = prior;
@@ -45,7 +45,11 @@ void IntentionFilter::add(const scene::Scene& scene, int i, geometry::Vec2 xy, d
     if (!v.possible[static_cast<std::size_t>(k)]) continue;
     t.s_m[static_cast<std::size_t>(k)] = v.routes[static_cast<std::size_t>(k)].to_frenet(xy).s_m;
   }
-  tracks_.push_back(t);
+  if (i == size()) {
+    tracks_.push_back(t);
+  } else {
+    tracks_[static_cast<std::size_t>(i)] = t;
+  }
 }
 
 void IntentionFilter::update(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, double dt_s) {

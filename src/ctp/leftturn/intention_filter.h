@@ -42,8 +42,9 @@ struct VehicleTrack {
 class IntentionFilter {
  public:
   explicit IntentionFilter(FilterParams params = {});
-  /// Starts tracking scene vehicle `i` (its index must be the next one), with `prior` over the
-  /// possible intentions (renormalised).
+  /// Starts tracking scene vehicle `i` (the next index, or an existing one whose vehicle the
+  /// scene replaced: its track starts afresh), with `prior` over the possible intentions
+  /// (renormalised).
   void add(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, std::array<double, scene::kNumIntentions> prior);
   /// Folds one observation of vehicle `i` in, `dt_s` after the previous one.
   void update(const scene::Scene& scene, int i, geometry::Vec2 xy, double v_mps, double dt_s);

@@ -117,6 +117,7 @@ Observation Planner::make_observation(const scene::Perception& in) const {
   o.n_others = static_cast<std::uint8_t>(scene_->num_others());
   for (const scene::PerceivedVehicle& pv : in.others) {
     const auto it = std::find(ids_.begin(), ids_.end(), pv.id);
+    if (it == ids_.end()) continue;  // not held (capacity)
     const auto i = static_cast<std::size_t>(it - ids_.begin());
     o.others[i] = {pv.position.x, pv.position.y, pv.speed_mps, filter_.approach_s_m(static_cast<int>(i)) >= 0.0};
   }
@@ -132,31 +133,102 @@ void Planner::set_executed(double accel_mps2, bool turn) {
   last_action_ = model_->canonical_action(shield_.base_state(), model_->encode(model_->accel_index(accel_mps2), turn));
 }
 
-// 1. Folds the observation into the intention filter, registers new vehicles (returned), tells an
-// oracle the intentions it may know, and updates the root belief and the shield's motions.
-std::vector<int> Planner::observe(const scene::Perception& in) {
+namespace {
+
+/// How long before vehicle `v` (arc lengths `s_m` on its routes, belief `p` over them, speed
+/// `v_mps`) can reach a conflict region with an ego path on a route it may still take (belief
+/// above kMinRouteBelief); infinite once it is past them all (it has left: it matters no more).
+double time_to_conflict_s(const scene::OtherVehicle& v, const std::array<double, scene::kNumIntentions>& s_m,
+                          const std::array<double, scene::kNumIntentions>& p, double v_mps) {
+  constexpr double kMinSpeed_mps = 0.5;      // a stopped vehicle can start again
+  constexpr double kMinRouteBelief = 0.01;   // a route the filter has ruled out (its floor is min_prob)
+  double t_s = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < scene::kNumIntentions; ++k) {
+    if (!v.possible[k] || p[k] < kMinRouteBelief) continue;
+    for (const auto& per_path : v.conflicts) {
+      for (const intersection::ConflictRegion& r : per_path[k]) {
+        if (s_m[k] > r.other_s.end_m) continue;
+        t_s = std::min(t_s, std::max(0.0, r.other_s.begin_m - s_m[k]) / std::max(v_mps, kMinSpeed_mps));
+      }
+    }
+  }
+  return t_s;
+}
+
+}  // namespace
+
+// Held vehicle i's relevance, as its time to a conflict (infinite: not perceived now, or left).
+double Planner::held_relevance_s(int i, const scene::Perception& in) const {
+  const int id = ids_[static_cast<std::size_t>(i)];
+  const bool seen = std::any_of(in.others.begin(), in.others.end(), [&](const scene::PerceivedVehicle& pv) { return pv.id == id; });
+  if (!seen) return std::numeric_limits<double>::infinity();
+  const VehicleTrack& t = filter_.track(i);
+  return time_to_conflict_s(scene_->other(i), t.s_m, t.p, t.v_mps);
+}
+
+// A vehicle seen for the first time: its slot (a free one, else the least relevant held vehicle's),
+// or -1 when it is less relevant than every held vehicle.
+int Planner::admit(const scene::Perception& in, const scene::PerceivedVehicle& pv, PlannerDecision& d) {
+  int i = scene_->num_others();
+  if (i < scene::kMaxOthers) {
+    i = scene_->add_vehicle(pv.approach, pv.lane, pv.size);
+    ids_.push_back(pv.id);
+  } else {
+    double worst_s = -1.0;
+    const int n = i;
+    for (int j = 0; j < n; ++j) {
+      const double r = held_relevance_s(j, in);
+      if (r > worst_s) {
+        worst_s = r;
+        i = j;
+      }
+    }
+    const scene::OtherVehicle& lane = scene_->lane_template(pv.approach, pv.lane, pv.size);
+    std::array<double, scene::kNumIntentions> s_m{};
+    for (std::size_t k = 0; k < scene::kNumIntentions; ++k) {
+      if (lane.possible[k]) s_m[k] = lane.routes[k].to_frenet(pv.position).s_m;
+    }
+    if (!(time_to_conflict_s(lane, s_m, lane.prior, pv.speed_mps) < worst_s)) {
+      ++d.vehicles_not_held;
+      return -1;
+    }
+    if (std::isfinite(worst_s)) ++d.vehicles_replaced;
+    scene_->replace_vehicle(i, pv.approach, pv.lane, pv.size);
+    ids_[static_cast<std::size_t>(i)] = pv.id;
+    slot_reused_ = true;
+  }
+  filter_.add(*scene_, i, pv.position, pv.speed_mps, scene_->other(i).prior);
+  scene_->set_appearance(i, step_, filter_.approach_s_m(i), pv.speed_mps, filter_.track(i).p);
+  return i;
+}
+
+// 1. Folds the observation into the intention filter, registers new vehicles (returned; a full
+// planner makes room by the capacity rule), tells an oracle the intentions it may know, and
+// updates the root belief and the shield's motions.
+std::vector<int> Planner::observe(const scene::Perception& in, PlannerDecision& d) {
   std::vector<int> fresh;
+  slot_reused_ = false;
   const double dt = params_.model.step_s;
   for (const scene::PerceivedVehicle& pv : in.others) {
     const auto it = std::find(ids_.begin(), ids_.end(), pv.id);
+    int i = static_cast<int>(it - ids_.begin());
     if (it == ids_.end()) {
-      const int i = scene_->add_vehicle(pv.approach, pv.lane, pv.size);
-      ids_.push_back(pv.id);
-      filter_.add(*scene_, i, pv.position, pv.speed_mps, scene_->other(i).prior);
-      scene_->set_appearance(i, step_, filter_.approach_s_m(i), pv.speed_mps, filter_.track(i).p);
+      i = admit(in, pv, d);
+      if (i < 0) continue;
       fresh.push_back(i);
     } else {
-      filter_.update(*scene_, static_cast<int>(it - ids_.begin()), pv.position, pv.speed_mps, dt);
+      filter_.update(*scene_, i, pv.position, pv.speed_mps, dt);
     }
     if (params_.oracle || params_.told_within_m) {
       if (!pv.true_intention) throw InvalidInputError("oracle planner: the input lacks the vehicles' true intentions");
-      const auto i = static_cast<int>(std::find(ids_.begin(), ids_.end(), pv.id) - ids_.begin());
       // Limited foresight: told once within the distance of its stop line (s = 0 on every route).
       if (params_.oracle || filter_.approach_s_m(i) >= -*params_.told_within_m) {
         filter_.set_certain(i, static_cast<int>(*pv.true_intention));
       }
     }
   }
+  replaced_ += d.vehicles_replaced;
+  not_held_ += d.vehicles_not_held;
   sync_belief(in);
   shield_.observe();
   return fresh;
@@ -165,7 +237,7 @@ std::vector<int> Planner::observe(const scene::Perception& in) {
 // 2. Moves the tree's root to the child of the real action and observation (or starts afresh).
 void Planner::move_root(const scene::Perception& in, PlannerDecision& d) {
   if (last_action_ == pomdp::kNoAction) return;
-  if (!params_.reuse_tree) {
+  if (!params_.reuse_tree || slot_reused_) {  // a slot's states in the tree are another vehicle's
     reset_tree();
     return;
   }
@@ -175,7 +247,7 @@ void Planner::move_root(const scene::Perception& in, PlannerDecision& d) {
 
 // 3. A vehicle that appeared is a model change: repaired in the kept tree (ABT), else the tree is rebuilt.
 void Planner::repair(const std::vector<int>& fresh, PlannerDecision& d) {
-  if (fresh.empty() || last_action_ == pomdp::kNoAction || !params_.reuse_tree) return;
+  if (fresh.empty() || last_action_ == pomdp::kNoAction || !params_.reuse_tree || slot_reused_) return;
   if (!solver_->abt || !params_.repair_on_new_vehicle) {
     reset_tree();
     return;
@@ -300,7 +372,7 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   budget.validate();
   const auto t0 = Clock::now();
   PlannerDecision d;
-  const std::vector<int> fresh = observe(in);
+  const std::vector<int> fresh = observe(in, d);
   move_root(in, d);
   repair(fresh, d);
   const pomdp::Decision sd = search(budget, t0, d);

@@ -4,6 +4,12 @@
 /// commitment, the safety shield (shield.h), and a safe fallback (stop before the first threatened
 /// conflict region) when the search has nothing to go on. A decision runs its stages in order:
 /// observe, move the root, repair, search, decision rules, shield, record.
+///
+/// Capacity: the planner holds at most scene::kMaxOthers vehicles. A new vehicle takes a free
+/// slot; with none, the slot of the least relevant held vehicle (one not perceived this decision,
+/// or one past every conflict region of its routes with the ego's paths, first; else the one
+/// latest to reach such a region), unless the new vehicle is less relevant still (it is then not
+/// held this decision, and asked again at the next). Taking a slot rebuilds the tree.
 
 #include <array>
 #include <chrono>
@@ -156,12 +162,18 @@ class Planner {
   const PlannerParams& params() const { return params_; }
   const IntentionFilter& filter() const { return filter_; }
   int steps() const { return step_; }
+  /// Over the planner's life: vehicles that took the slot of a still relevant one, and perceived
+  /// vehicles not held at a decision (PlannerDecision::vehicles_replaced, vehicles_not_held).
+  int vehicles_replaced() const { return replaced_; }
+  int vehicles_not_held() const { return not_held_; }
 
  private:
   struct Solver;
   using Clock = std::chrono::steady_clock;
   // The stages of a decision, in order.
-  std::vector<int> observe(const scene::Perception& in);
+  std::vector<int> observe(const scene::Perception& in, PlannerDecision& d);
+  int admit(const scene::Perception& in, const scene::PerceivedVehicle& pv, PlannerDecision& d);
+  double held_relevance_s(int i, const scene::Perception& in) const;
   void move_root(const scene::Perception& in, PlannerDecision& d);
   void repair(const std::vector<int>& fresh, PlannerDecision& d);
   pomdp::Decision search(const pomdp::Budget& budget, Clock::time_point t0, PlannerDecision& d);
@@ -183,6 +195,9 @@ class Planner {
   std::unique_ptr<Solver> solver_;
   std::vector<int> ids_;  ///< scene vehicle index -> caller's id
   int step_ = 0;
+  int replaced_ = 0;
+  int not_held_ = 0;
+  bool slot_reused_ = false;  ///< a slot changed vehicle this decision: the tree is rebuilt
   pomdp::Action last_action_ = pomdp::kNoAction;
 };
 

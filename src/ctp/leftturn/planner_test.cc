@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "ctp/common/error.h"
 #include "ctp/leftturn/profile.h"
 #include "ctp/scene/kinematics.h"
@@ -375,6 +377,100 @@ TEST(Planner, RepairsTheTreeWhenAVehicleAppears) {
   EXPECT_GT(d.repair->histories_checked, 0U);
   EXPECT_GT(d.repair->histories_affected, 0U);
   EXPECT_EQ(d.beliefs.size(), 1U);
+}
+
+// The capacity rule (scene::kMaxOthers slots). Vehicles on the north arm's lane, `s_m` along its
+// straight route (s = 0 at its stop line), at 8 m/s.
+scene::PerceivedVehicle north_vehicle(const scene::Scene& probe, int id, double s_m, double v_mps = 8.0) {
+  scene::PerceivedVehicle v;
+  v.id = id;
+  v.approach = intersection::Arm::north;
+  v.lane = 0;
+  v.position = probe.other(0).routes[1].point_at(s_m);
+  v.speed_mps = v_mps;
+  return v;
+}
+
+bool holds(const PlannerDecision& d, int id) { return std::find(d.vehicle_ids.begin(), d.vehicle_ids.end(), id) != d.vehicle_ids.end(); }
+
+// A stream of more vehicles than the capacity, three perceived at a time: the ones no longer
+// perceived are forgotten as slots are needed, every arriving one is held, none is counted.
+TEST(PlannerCapacity, AStreamOfMoreVehiclesThanSlotsKeepsTheArrivingOnes) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  scene::Scene probe(x, scene::PathFamily::ctp);
+  probe.add_vehicle(intersection::Arm::north, 0);
+  Planner planner(x, PlannerParams{});
+  const int n = 2 * scene::kMaxOthers;
+  for (int k = 0; k < n; ++k) {
+    scene::Perception in = input(-40.0, 6.0, -1, nullptr, 0.0, 0);
+    for (int id = std::max(0, k - 2); id <= k; ++id) in.others.push_back(north_vehicle(probe, id, -60.0 + 4.0 * (k - id)));
+    const PlannerDecision d = planner.step(in, {50, 0.0});
+    for (const auto& pv : in.others) EXPECT_TRUE(holds(d, pv.id)) << "step " << k << " vehicle " << pv.id;
+    EXPECT_EQ(d.vehicles_replaced, 0);
+    EXPECT_EQ(d.vehicles_not_held, 0);
+    EXPECT_LE(planner.scene().num_others(), scene::kMaxOthers);
+  }
+  EXPECT_EQ(planner.vehicles_replaced(), 0);
+}
+
+// Vehicles still perceived but past every conflict region (gone through the junction) are the
+// ones forgotten, before any that is still approaching.
+TEST(PlannerCapacity, AVehiclePastEveryConflictIsForgottenFirst) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  scene::Scene probe(x, scene::PathFamily::ctp);
+  probe.add_vehicle(intersection::Arm::north, 0);
+  Planner planner(x, PlannerParams{});
+  const double end_m = probe.other(0).routes[1].length_m() - 1.0;
+  scene::Perception in = input(-40.0, 6.0, -1, nullptr, 0.0, 0);
+  for (int id = 0; id < scene::kMaxOthers; ++id) in.others.push_back(north_vehicle(probe, id, -70.0 + 6.0 * id));
+  planner.step(in, {50, 0.0});
+  // Vehicle 7 drives on through the junction to the end of its straight route, still perceived.
+  for (double s = -28.0; s < end_m; s += 4.0) {
+    in.others[7] = north_vehicle(probe, 7, std::min(s, end_m));
+    planner.step(in, {50, 0.0});
+  }
+  in.others[7] = north_vehicle(probe, 7, end_m);
+  in.others.push_back(north_vehicle(probe, 8, -75.0));
+  const PlannerDecision d = planner.step(in, {50, 0.0});
+  EXPECT_TRUE(holds(d, 8));
+  EXPECT_FALSE(holds(d, 7));
+  for (int id = 0; id < 7; ++id) EXPECT_TRUE(holds(d, id)) << id;
+  EXPECT_EQ(d.vehicles_replaced, 0);  // the one forgotten had left: not an event
+}
+
+// A full house of approaching vehicles: a nearer newcomer takes the slot of the farthest in time
+// from a conflict (counted); a farther one than all is not held (counted), and asked again.
+TEST(PlannerCapacity, AFullHouseReplacesTheLeastRelevantAndCountsIt) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  scene::Scene probe(x, scene::PathFamily::ctp);
+  probe.add_vehicle(intersection::Arm::north, 0);
+  auto run = [&] {
+    Planner planner(x, PlannerParams{});
+    std::vector<double> trace;
+    scene::Perception in = input(-40.0, 6.0, -1, nullptr, 0.0, 0);
+    for (int id = 0; id < scene::kMaxOthers; ++id) in.others.push_back(north_vehicle(probe, id, -10.0 - 6.0 * id));
+    PlannerDecision d = planner.step(in, {50, 0.0});
+    EXPECT_EQ(d.vehicle_ids.size(), static_cast<std::size_t>(scene::kMaxOthers));
+    in.others.push_back(north_vehicle(probe, 8, -5.0));
+    d = planner.step(in, {50, 0.0});
+    EXPECT_TRUE(holds(d, 8));
+    EXPECT_FALSE(holds(d, scene::kMaxOthers - 1));  // the farthest: at -52 m
+    EXPECT_EQ(d.vehicles_replaced, 1);
+    EXPECT_EQ(d.vehicles_not_held, 0);
+    trace.push_back(d.accel_mps2 + (d.turn ? 100.0 : 0.0));
+    in.others.push_back(north_vehicle(probe, 9, -79.0, 1.0));
+    d = planner.step(in, {50, 0.0});
+    EXPECT_FALSE(holds(d, 9));
+    EXPECT_EQ(d.vehicles_replaced, 0);
+    EXPECT_EQ(d.vehicles_not_held, 2);  // 9, and 7 (still perceived, less relevant than every held one)
+    EXPECT_EQ(planner.vehicles_replaced(), 1);
+    EXPECT_EQ(planner.vehicles_not_held(), 2);
+    trace.push_back(d.accel_mps2 + (d.turn ? 100.0 : 0.0));
+    trace.push_back(d.stats.root_value);
+    for (int id : d.vehicle_ids) trace.push_back(id);
+    return trace;
+  };
+  EXPECT_EQ(run(), run());  // deterministic
 }
 
 }  // namespace

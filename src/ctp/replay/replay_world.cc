@@ -130,15 +130,7 @@ scene::Perception ReplayWorld::perceive() {
     const geometry::Path& route = x_.route_from(*v.arm, 0, *v.intention).path;
     const double s_arm = (v.state.position - route.point_at(0.0)).dot(geometry::unit(route.heading_at(0.0)));
     if (!v.perceived && s_arm < -params_.perception_range_m) continue;
-    if (!v.perceived) {
-      if (told_ >= scene::kMaxOthers) {
-        ++metrics_.unperceived;
-        v.arm.reset();  // the controller's own-lane following still sees it
-        continue;
-      }
-      v.perceived = true;
-      ++told_;
-    }
+    v.perceived = true;  // the planner keeps within its capacity the vehicles that matter (Planner)
     in.others.push_back({v.id, *v.arm, 0, v.state.position, v.state.speed_mps, {v.rec->length_m(), v.rec->width_m()}, v.intention});
   }
   return in;

@@ -63,7 +63,6 @@ struct ReplayMetrics {
   double progress = 0.0;            ///< of the ego's path from its start to its goal, in [0, 1]
   double duration_s = 0.0;
   int offroad_samples = 0;          ///< 10 Hz samples with a footprint corner off the map's lanes
-  int unperceived = 0;              ///< vehicles on an arm the planner could not be told of (kMaxOthers)
   double max_lateral_accel_mps2 = 0.0;
 };
 
@@ -72,7 +71,7 @@ class ReplayWorld {
   ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode mode, scene::PathFamily paths, scene::VehicleSize ego_size,
               scene::EgoLimits limits, const ReplayParams& params);
 
-  /// What the planner perceives; registers the vehicles it is told of (at most kMaxOthers).
+  /// What the planner perceives; registers the vehicles it is told of.
   scene::Perception perceive();
   /// As sim::World::advance.
   void advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency = false);
@@ -116,7 +115,6 @@ class ReplayWorld {
   double ego_s_ = 0.0, ego_v_ = 0.0, ego_a_ = 0.0;
   double ego_s0_ = 0.0;
   int path_ = -1;
-  int told_ = 0;
   std::vector<sim::MotionSample> trajectory_;
   ReplayMetrics metrics_;
   double min_distance_m_ = 1e9, min_ttc_s_ = 1e9;

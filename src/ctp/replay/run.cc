@@ -64,7 +64,7 @@ std::vector<std::string> split(const std::string& line) {
 constexpr const char* kColumns[] = {"episode", "replay_episode", "planner", "kind", "oracle", "seed", "movement", "file", "track_id",
                                     "agents", "start_speed_mps", "outcome", "collision", "at_fault", "time_to_pass_s",
                                     "human_time_to_pass_s", "min_distance_m", "min_ttc_s", "too_close", "progress", "duration_s",
-                                    "comfortable", "comfort_violation", "offroad_samples", "unperceived", "decisions",
+                                    "comfortable", "comfort_violation", "offroad_samples", "vehicles_replaced", "vehicles_not_held", "decisions",
                                     "planning_mean_ms", "planning_max_ms", "emergency_brakes"};
 
 }  // namespace
@@ -80,11 +80,11 @@ std::string replay_csv_header() {
 
 std::string to_csv(const ReplayRow& r) {
   const ReplayMetrics& m = r.metrics;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{:.3f},{:.3f},{}", r.episode,
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{}", r.episode,
                      r.replay_episode, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file, r.track_id, r.agents,
                      r.start_speed_mps, name_of(m.outcome), name_of(m.collision), m.collision == CollisionKind::at_fault ? 1 : 0,
                      opt(m.time_to_pass_s), opt(r.human_time_to_pass_s), opt(m.min_distance_m), opt(m.min_ttc_s), m.too_close ? 1 : 0,
-                     m.progress, m.duration_s, r.comfortable ? 1 : 0, r.comfort_violation, m.offroad_samples, m.unperceived, r.decisions,
+                     m.progress, m.duration_s, r.comfortable ? 1 : 0, r.comfort_violation, m.offroad_samples, r.vehicles_replaced, r.vehicles_not_held, r.decisions,
                      r.planning_mean_ms, r.planning_max_ms, r.emergency_brakes);
 }
 
@@ -170,7 +170,8 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
   r.comfortable = x.number() != 0.0;
   r.comfort_violation = x.next();
   m.offroad_samples = static_cast<int>(x.number());
-  m.unperceived = static_cast<int>(x.number());
+  r.vehicles_replaced = static_cast<int>(x.number());
+  r.vehicles_not_held = static_cast<int>(x.number());
   r.decisions = static_cast<std::size_t>(x.number());
   r.planning_mean_ms = x.number();
   r.planning_max_ms = x.number();
@@ -250,6 +251,8 @@ ReplayRow run_replay_episode(const ReplaySpec& spec, std::size_t index, std::vec
     const scene::Decision d = agent->decide(world.perceive());
     times.push_back(d.planning_ms);
     r.emergency_brakes += d.emergency_brake ? 1 : 0;
+    r.vehicles_replaced += d.vehicles_replaced;
+    r.vehicles_not_held += d.vehicles_not_held;
     if (steps) {
       ReplayStep st{world.time_s(), world.ego_position().x, world.ego_position().y, world.ego_heading_rad(), world.ego_s_m(), world.ego_v_mps(), d.accel_mps2, {}};
       for (const ReplayVehicle& v : world.vehicles()) {

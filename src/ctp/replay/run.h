@@ -53,6 +53,8 @@ struct ReplayRow {
   double planning_mean_ms = 0.0;
   double planning_max_ms = 0.0;
   int emergency_brakes = 0;
+  int vehicles_replaced = 0;  ///< vehicles that took the slot of one still relevant (the planner's capacity)
+  int vehicles_not_held = 0;  ///< perceived vehicles the planner did not hold, summed over decisions
 };
 
 std::string replay_csv_header();

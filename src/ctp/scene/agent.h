@@ -60,6 +60,12 @@ struct Decision {
   bool search_turn = false;
   double planning_ms = 0.0;        ///< the whole decision, wall time
   std::uint64_t iterations = 0;    ///< search iterations (0 for rule-based agents)
+  /// The planner's fixed capacity (kMaxOthers) at this decision: vehicles that took the slot of a
+  /// held vehicle still relevant to the ego, and perceived vehicles not held (less relevant than
+  /// every held one). 0 for agents without a capacity; a vehicle that took the slot of one that
+  /// had left is not counted.
+  int vehicles_replaced = 0;
+  int vehicles_not_held = 0;
   std::vector<int> vehicle_ids;    ///< order of `beliefs` (empty for agents without beliefs)
   std::vector<std::array<double, kNumIntentions>> beliefs;
   /// Every root action of the search with its value (empty for agents without a search); kept

@@ -180,6 +180,16 @@ int Scene::add_vehicle(intersection::Arm approach, int lane, VehicleSize size) {
   if (num_others() >= kMaxOthers) {
     throw InvalidInputError("at most " + std::to_string(kMaxOthers) + " other vehicles are supported");
   }
+  others_.push_back(lane_template(approach, lane, size));
+  return num_others() - 1;
+}
+
+void Scene::replace_vehicle(int i, intersection::Arm approach, int lane, VehicleSize size) {
+  if (i < 0 || i >= num_others()) throw InvalidInputError("no vehicle slot " + std::to_string(i) + " to replace");
+  others_[static_cast<std::size_t>(i)] = lane_template(approach, lane, size);
+}
+
+const OtherVehicle& Scene::lane_template(intersection::Arm approach, int lane, const VehicleSize& size) {
   if (approach == intersection_.spec().ego_approach) {
     throw InvalidInputError("a vehicle on the ego's own approach (" + std::string(intersection::to_string(approach)) +
                             ") is not an oncoming vehicle");
@@ -187,11 +197,9 @@ int Scene::add_vehicle(intersection::Arm approach, int lane, VehicleSize size) {
   // A vehicle on a lane whose geometry is known (precomputed, or of a vehicle seen before) with the
   // same footprint has the same routes and conflict regions: copy them instead of sampling the
   // footprints again (the costly part).
-  const OtherVehicle* known = find_lane(approach, lane, size);
-  OtherVehicle v = known != nullptr ? *known : lane_geometry(approach, lane, size);
-  if (known == nullptr) lanes_.push_back(v);
-  others_.push_back(std::move(v));
-  return num_others() - 1;
+  if (const OtherVehicle* known = find_lane(approach, lane, size)) return *known;
+  lanes_.push_back(lane_geometry(approach, lane, size));
+  return lanes_.back();
 }
 
 const OtherVehicle* Scene::find_lane(intersection::Arm approach, int lane, const VehicleSize& size) const {

@@ -68,6 +68,12 @@ class Scene {
   /// Adds a vehicle arriving on `approach` in inbound lane `lane`; returns its index.
   /// Throws InvalidInputError when the scene is full (kMaxOthers) or the lane does not exist.
   int add_vehicle(intersection::Arm approach, int lane, VehicleSize size = {});
+  /// Puts a vehicle arriving on `approach` in inbound lane `lane` in slot `i` in place of the one
+  /// there (a vehicle forgotten: see Planner). Throws InvalidInputError as add_vehicle.
+  void replace_vehicle(int i, intersection::Arm approach, int lane, VehicleSize size = {});
+  /// The routes and conflict regions a vehicle of `size` on that lane would have (built and kept
+  /// on first use; the template add_vehicle copies).
+  const OtherVehicle& lane_template(intersection::Arm approach, int lane, const VehicleSize& size);
   /// Computes, ahead of time, the routes and conflict regions of a vehicle of `size` on every
   /// inbound lane of every other arm, so that add_vehicle() for such a vehicle only copies them
   /// (building them is the costly part of a vehicle's appearance). Returns how many lanes it built.
