@@ -130,6 +130,7 @@ scene::Perception ReplayWorld::perceive() {
     const geometry::Path& route = x_.route_from(*v.arm, 0, *v.intention).path;
     const double s_arm = (v.state.position - route.point_at(0.0)).dot(geometry::unit(route.heading_at(0.0)));
     if (!v.perceived && s_arm < -params_.perception_range_m) continue;
+    if (!v.perceived) v.held = true;  // until the planner says otherwise (set_held)
     v.perceived = true;  // the planner keeps within its capacity the vehicles that matter (Planner)
     in.others.push_back({v.id, *v.arm, 0, v.state.position, v.state.speed_mps, {v.rec->length_m(), v.rec->width_m()}, v.intention});
   }
@@ -202,6 +203,10 @@ void ReplayWorld::step_vehicles(double dt) {
   }
 }
 
+void ReplayWorld::set_held(const std::vector<int>& ids) {
+  for (ReplayVehicle& v : vehicles_) v.held = v.perceived && (ids.empty() || std::find(ids.begin(), ids.end(), v.id) != ids.end());
+}
+
 std::optional<double> ReplayWorld::ego_follow_speed() const {
   const sim::WorldParams& w = params_.world;
   const geometry::Path& p = current_path();
@@ -211,7 +216,7 @@ std::optional<double> ReplayWorld::ego_follow_speed() const {
   const double look = look_ahead_m(ego_v_, w);
   std::optional<double> out;
   for (const ReplayVehicle& v : vehicles_) {
-    if (!v.present || v.perceived) continue;
+    if (!v.present || v.held) continue;
     const double free = free_distance(fp_at, ego_s_, look, v.rec->footprint(v.state), w.follow_min_gap_m);
     if (!std::isfinite(free)) continue;
     const double along = std::max(0.0, v.state.speed_mps * std::cos(v.state.heading_rad - ego_heading_rad()));

@@ -50,6 +50,7 @@ struct ReplayVehicle {
   RecordedState state;
   double tau_s = 0.0;                       ///< reactive: the log's clock of where it is (< now: held back)
   bool perceived = false;
+  bool held = false;  ///< in the planner's state at its last decision (its capacity: Planner)
 };
 
 /// Per-episode measures of a replay.
@@ -73,6 +74,10 @@ class ReplayWorld {
 
   /// What the planner perceives; registers the vehicles it is told of.
   scene::Perception perceive();
+  /// After a decision: which perceived vehicles the planner holds (`ids`: its decision's
+  /// vehicle_ids; empty, an agent without a state of vehicles: every perceived one). The ego's
+  /// controller follows the vehicles on its path that the planner does not hold.
+  void set_held(const std::vector<int>& ids);
   /// As sim::World::advance.
   void advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency = false);
 

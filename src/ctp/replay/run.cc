@@ -249,6 +249,7 @@ ReplayRow run_replay_episode(const ReplaySpec& spec, std::size_t index, std::vec
   std::vector<double> times;
   while (world.outcome() == sim::Outcome::running) {
     const scene::Decision d = agent->decide(world.perceive());
+    world.set_held(d.vehicle_ids);
     times.push_back(d.planning_ms);
     r.emergency_brakes += d.emergency_brake ? 1 : 0;
     r.vehicles_replaced += d.vehicles_replaced;
