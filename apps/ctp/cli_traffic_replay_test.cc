@@ -26,11 +26,14 @@ const fx::FourWaySpec kSpec{.box_half_m = 10.0};
 std::vector<std::string> sorted_rows(const std::filesystem::path& csv) {
   std::stringstream ss(read(csv));
   std::vector<std::string> rows;
+  std::vector<bool> timing;  // planning_mean_ms, planning_max_ms: found by the header
   for (std::string line; std::getline(ss, line);) {
     std::stringstream cells(line);
     std::string kept, cell;
-    for (int k = 0; std::getline(cells, cell, ','); ++k) {
-      if (k != 26 && k != 27) kept += cell + ",";
+    const bool header = timing.empty();
+    for (std::size_t k = 0; std::getline(cells, cell, ','); ++k) {
+      if (header) timing.push_back(cell.rfind("planning_", 0) == 0);
+      if (k >= timing.size() || !timing[k]) kept += cell + ",";
     }
     rows.push_back(kept);
   }

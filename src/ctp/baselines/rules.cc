@@ -70,9 +70,10 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
   const double v = in.ego_v_mps;
   threats_.clear();
   for (const scene::PerceivedVehicle& pv : in.others) {
+    // The routes and conflict regions of its lane (no capacity: a rule keeps no state per vehicle).
     auto it = index_.find(pv.id);
-    if (it == index_.end()) it = index_.emplace(pv.id, scene_.add_vehicle(pv.approach, pv.lane, pv.size)).first;
-    const scene::OtherVehicle& o = scene_.other(it->second);
+    if (it == index_.end()) it = index_.emplace(pv.id, static_cast<int>(index_.size())).first;
+    const scene::OtherVehicle& o = scene_.lane_template(pv.approach, pv.lane, pv.size);
     std::array<geometry::FrenetPoint, scene::kNumIntentions> f{};
     std::array<bool, scene::kNumIntentions> plausible{};
     bool any = false;

@@ -109,7 +109,7 @@ class RuleAgent : public scene::Agent {
   RuleEgo ego_;
   std::string name_;
   int path_ = 0;
-  std::map<int, int> index_;  ///< caller's vehicle id -> scene index
+  std::map<int, int> index_;  ///< caller's vehicle id -> its number, in order of first perception
   std::vector<Threat> threats_;
 };
 
