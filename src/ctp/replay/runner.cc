@@ -40,6 +40,8 @@ std::string row_mismatch(const ReplaySpec& spec, const ReplayRow& r) {
   expected.planning_mean_ms = r.planning_mean_ms;
   expected.planning_max_ms = r.planning_max_ms;
   expected.emergency_brakes = r.emergency_brakes;
+  expected.vehicles_replaced = r.vehicles_replaced;
+  expected.vehicles_not_held = r.vehicles_not_held;
   if (to_csv(expected) != to_csv(r)) return "its seed, recording, track, movement or start differs";
   return {};
 }
