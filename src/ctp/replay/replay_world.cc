@@ -42,16 +42,16 @@ double free_distance(FootprintAt footprint_at, double s_m, double look_m, const 
   return std::numeric_limits<double>::infinity();
 }
 
-/// The car-following rule of sim::World: the speed from which the vehicle could still stop within
-/// `free_m` after its reaction time, the obstacle moving away at `lead_v_mps`.
+/// The car-following rule of sim::World (sim::follow_safe_speed_mps) at `free_m` from the
+/// obstacle; already within its reaction distance, a vehicle keeps to the obstacle's speed.
 double safe_speed(double free_m, double v_mps, double lead_v_mps, const sim::WorldParams& w) {
-  const double room = free_m - v_mps * w.follow_reaction_s;
-  return std::sqrt(std::max(0.0, 2.0 * w.follow_brake_mps2 * room) + lead_v_mps * lead_v_mps);
+  return sim::follow_safe_speed_mps(std::max(0.0, free_m - v_mps * w.follow_reaction_s), lead_v_mps, w.follow_brake_mps2);
 }
 
+/// sim::follow_look_ahead_m with a margin for the footprints' sampled scan.
 double look_ahead_m(double v_mps, const sim::WorldParams& w) {
-  constexpr double kMinLookM = 10.0;
-  return std::max(kMinLookM, v_mps * w.follow_reaction_s + v_mps * v_mps / (2.0 * w.follow_brake_mps2) + w.follow_min_gap_m + 2.0);
+  constexpr double kLookMarginM = 2.0;
+  return sim::follow_look_ahead_m(v_mps, w, kLookMarginM);
 }
 
 }  // namespace
@@ -240,16 +240,8 @@ void ReplayWorld::measure() {
       metrics_.outcome = sim::Outcome::collision;
       metrics_.collision = classify_collision(ec, eh, ego_v_, ego_s_ < 0.0, f.centre, v.state.heading_rad, params_.stopped_speed_mps);
     }
-    // Time to collision of the two centres at constant velocity, against the sum of half-widths (as sim::World).
-    const geometry::Vec2 rel = f.centre - e.centre;
     const geometry::Vec2 vrel = geometry::unit(v.state.heading_rad) * v.state.speed_mps - ve;
-    const double r = 0.5 * (e.width_m + f.width_m);
-    const double a = vrel.squared_norm(), b = 2.0 * rel.dot(vrel), c = rel.squared_norm() - r * r;
-    if (c <= 0.0) {
-      min_ttc_s_ = 0.0;
-    } else if (a > 1e-12 && b < 0.0 && b * b - 4.0 * a * c >= 0.0) {
-      min_ttc_s_ = std::min(min_ttc_s_, (-b - std::sqrt(b * b - 4.0 * a * c)) / (2.0 * a));
-    }
+    min_ttc_s_ = std::min(min_ttc_s_, sim::time_to_collision_s(f.centre - e.centre, vrel, 0.5 * (e.width_m + f.width_m)));
   }
   if (min_distance_m_ < 1e8) metrics_.min_distance_m = min_distance_m_;
   if (min_ttc_s_ < 1e8) metrics_.min_ttc_s = min_ttc_s_;
@@ -258,19 +250,7 @@ void ReplayWorld::measure() {
 
 void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency) {
   if (metrics_.outcome != sim::Outcome::running) return;
-  if (path_ < 0 && (turn || committed_path >= 0)) {
-    int p = committed_path;
-    if (p < 0) {
-      p = static_cast<int>(paths_.size()) - 1;
-      for (std::size_t i = 0; i < turn_s_.size(); ++i) {
-        if (turn_s_[i] >= ego_s_ - 1e-9) {
-          p = static_cast<int>(i);
-          break;
-        }
-      }
-    }
-    path_ = p;
-  }
+  if (path_ < 0 && (turn || committed_path >= 0)) path_ = sim::path_to_commit(turn_s_, ego_s_, committed_path, static_cast<int>(paths_.size()));
   const sim::WorldParams& w = params_.world;
   const int n = std::max(1, static_cast<int>(std::lround(duration_s / w.physics_step_s)));
   const double dt = duration_s / n;

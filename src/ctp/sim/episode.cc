@@ -21,6 +21,7 @@ StepRecord record_step(const World& world, const scene::Decision& d) {
   const int shown = d.path >= 0 ? d.path : static_cast<int>(world.ego_paths().size()) - 1;
   r.march_ratio = world.ego_s_m() / world.ego_paths()[static_cast<std::size_t>(shown)].length_m();
   r.decision = d;
+  r.vehicles.reserve(world.vehicles().size());
   for (const WorldVehicle& v : world.vehicles()) {
     VehicleRecord vr;
     vr.id = v.id;
@@ -64,6 +65,8 @@ EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoCont
   World world(x, control.paths, sc.ego, sc.oncoming, sc.world, sc.seed ^ 0x5bd1e995ULL, control.limits);
   EpisodeResult res;
   const double dt = control.decision_step_s;
+  world.reserve_record(dt, AvoidabilityParams{}.horizon_after_s);  // label_episode's horizon
+  res.steps.reserve(static_cast<std::size_t>(std::ceil(sc.world.time_limit_s / dt)) + 1);
   while (world.outcome() == Outcome::running) {
     const scene::Decision d = agent.decide(world.perceive());
     res.steps.push_back(record_step(world, d));

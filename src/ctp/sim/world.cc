@@ -53,6 +53,19 @@ void World::extend_vehicle_record(double until_s) {
   }
 }
 
+void World::reserve_record(double decision_step_s, double after_s) {
+  const double p = params_.physics_step_s;
+  const double d = decision_step_s > 0.0 ? decision_step_s : p;
+  const auto per_decision = static_cast<std::size_t>(std::max(1L, std::lround(d / p)));
+  const auto decisions = static_cast<std::size_t>(std::ceil(params_.time_limit_s / d)) + 1;
+  const auto after = static_cast<std::size_t>(std::ceil(std::max(0.0, after_s) / p)) + 1;
+  const std::size_t steps = 1 + decisions * per_decision + after;  // the initial record, the episode's, the extension's
+  record_t_.reserve(steps);
+  ego_record_.reserve(steps);
+  poses_.reserve(steps * vehicles_.size());
+  trajectory_.reserve(static_cast<std::size_t>(std::ceil(params_.time_limit_s / kSample_s)) + 2);
+}
+
 World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoStart ego, std::vector<OncomingSpec> others,
              WorldParams params, std::uint64_t seed, scene::EgoLimits limits)
     : x_(&x), scene_(x, paths, ego.size, limits), turn_(x.ego_paths()), family_(paths), ego_start_(ego), params_(params), rng_(seed),
@@ -90,12 +103,7 @@ World::World(const intersection::Intersection& x, scene::PathFamily paths, EgoSt
     vehicles_.push_back(std::move(v));
     ++id;
   }
-  // The record holds every physics step of the episode (and a few seconds past it, for the
-  // avoidability check) without reallocating on the way.
-  const auto steps = static_cast<std::size_t>(params_.time_limit_s / params_.physics_step_s) + 256;
-  record_t_.reserve(steps);
-  ego_record_.reserve(steps);
-  poses_.reserve(steps * vehicles_.size());
+  reserve_record(params_.physics_step_s, 0.0);
   measure();
   sample_ego();
   record();
@@ -200,6 +208,35 @@ double World::behaviour_accel(WorldVehicle& v, double dt) {
   return a;
 }
 
+int path_to_commit(const std::vector<double>& turn_s_m, double ego_s_m, int committed_path, int paths) {
+  if (committed_path >= 0) return committed_path;
+  for (std::size_t i = 0; i < turn_s_m.size(); ++i) {
+    if (turn_s_m[i] >= ego_s_m - 1e-9) return static_cast<int>(i);
+  }
+  return paths - 1;
+}
+
+double time_to_collision_s(geometry::Vec2 rel_m, geometry::Vec2 vrel_mps, double radius_m) {
+  const double a = vrel_mps.squared_norm();
+  const double b = 2.0 * rel_m.dot(vrel_mps);
+  const double c = rel_m.squared_norm() - radius_m * radius_m;
+  if (c <= 0.0) return 0.0;
+  if (a > 1e-12 && b < 0.0) {
+    const double disc = b * b - 4.0 * a * c;
+    if (disc >= 0.0) return (-b - std::sqrt(disc)) / (2.0 * a);
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+double follow_safe_speed_mps(double room_m, double lead_v_mps, double brake_mps2) {
+  return std::sqrt(std::max(0.0, 2.0 * brake_mps2 * room_m + lead_v_mps * lead_v_mps));
+}
+
+double follow_look_ahead_m(double v_mps, const WorldParams& p, double margin_m) {
+  constexpr double kMinLookM = 10.0;
+  return std::max(kMinLookM, v_mps * p.follow_reaction_s + v_mps * v_mps / (2.0 * p.follow_brake_mps2) + p.follow_min_gap_m + margin_m);
+}
+
 std::optional<double> World::following_accel(const WorldVehicle& v, double dt) const {
   // The nearest vehicle ahead in the same lane whose body is still on v's route: routes from one
   // lane coincide up to the stop line (s = 0) and diverge after it, so a leader on another route
@@ -208,10 +245,9 @@ std::optional<double> World::following_accel(const WorldVehicle& v, double dt) c
   // both driving on at their speeds, its footprint would come within follow_min_gap_m of the
   // leader's (a left-turner cutting behind a slow straight-going leader, a right-turner swinging
   // close to one).
-  const double b = params_.follow_brake_mps2;
   const auto safe_speed = [&](double gap_m, double lead_v_mps) {
     const double room = gap_m - params_.follow_min_gap_m - v.v_mps * params_.follow_reaction_s;
-    return std::sqrt(std::max(0.0, 2.0 * b * room + lead_v_mps * lead_v_mps));
+    return follow_safe_speed_mps(room, lead_v_mps, params_.follow_brake_mps2);
   };
   const WorldVehicle* lead = nullptr;
   double v_safe = std::numeric_limits<double>::infinity();
@@ -241,10 +277,8 @@ double World::free_distance_to(const WorldVehicle& v, const WorldVehicle& other)
   // (at least kMinLookM), at which v's footprint would come within follow_min_gap_m of the
   // other's at the same instant; infinity if none.
   constexpr double kStepM = 0.25;
-  constexpr double kMinLookM = 10.0;
   constexpr double kMinSpeedMps = 1.0;
-  const double look = std::max(kMinLookM, v.v_mps * params_.follow_reaction_s +
-                                              v.v_mps * v.v_mps / (2.0 * params_.follow_brake_mps2) + params_.follow_min_gap_m);
+  const double look = follow_look_ahead_m(v.v_mps, params_);
   // Too far apart to matter within that advance: skip the scan.
   const double reach = look + other.v_mps * look / std::max(v.v_mps, kMinSpeedMps) +
                        0.5 * (v.spec.size.length_m + other.spec.size.length_m) + v.spec.size.width_m + other.spec.size.width_m;
@@ -311,37 +345,14 @@ void World::measure() {
     const double d = geometry::distance(e, f);
     min_distance_m_ = std::min(min_distance_m_, d);
     if (geometry::overlaps(e, f)) outcome_ = Outcome::collision;
-    // Time to collision of the two centres at constant velocity, against the sum of half-widths.
-    const geometry::Vec2 rel = f.centre - e.centre;
     const geometry::Vec2 vrel = geometry::unit(v.route.heading_at(v.s_m)) * v.v_mps - ve;
-    const double r = 0.5 * (e.width_m + f.width_m);
-    const double a = vrel.squared_norm();
-    const double b = 2.0 * rel.dot(vrel);
-    const double c = rel.squared_norm() - r * r;
-    if (c <= 0.0) {
-      min_ttc_s_ = 0.0;
-    } else if (a > 1e-12 && b < 0.0) {
-      const double disc = b * b - 4.0 * a * c;
-      if (disc >= 0.0) min_ttc_s_ = std::min(min_ttc_s_, (-b - std::sqrt(disc)) / (2.0 * a));
-    }
+    min_ttc_s_ = std::min(min_ttc_s_, time_to_collision_s(f.centre - e.centre, vrel, 0.5 * (e.width_m + f.width_m)));
   }
 }
 
 void World::advance(double accel_mps2, bool turn, int committed_path, double duration_s, bool emergency) {
   if (outcome_ != Outcome::running) return;
-  if (path_ < 0 && (turn || committed_path >= 0)) {
-    int p = committed_path;
-    if (p < 0) {
-      p = static_cast<int>(paths_.size()) - 1;
-      for (std::size_t i = 0; i < turn_s_.size(); ++i) {
-        if (turn_s_[i] >= ego_s_ - 1e-9) {
-          p = static_cast<int>(i);
-          break;
-        }
-      }
-    }
-    path_ = p;
-  }
+  if (path_ < 0 && (turn || committed_path >= 0)) path_ = path_to_commit(turn_s_, ego_s_, committed_path, static_cast<int>(paths_.size()));
   const int n = std::max(1, static_cast<int>(std::lround(duration_s / params_.physics_step_s)));
   const double dt = duration_s / n;
   // The command within the speed envelope (an emergency stop is not held back by it); the

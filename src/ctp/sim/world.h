@@ -144,6 +144,24 @@ struct WorldParams {
   void validate(const std::string& where = "run") const { params::validate(*this, where); }
 };
 
+/// The car-following rule (WorldParams' follow_* values; the replay's vehicles and ego use it too):
+/// the speed from which a vehicle could still stop within `room_m` (its free distance less what it
+/// travels in its reaction time), braking at `brake_mps2`, behind an obstacle moving away at
+/// `lead_v_mps`: sqrt(max(0, 2 b room + v_leader^2)).
+double follow_safe_speed_mps(double room_m, double lead_v_mps, double brake_mps2);
+/// How far ahead the car-following rule looks from speed `v_mps`: the reaction and braking
+/// distance, follow_min_gap_m and `margin_m`, at least 10 m.
+double follow_look_ahead_m(double v_mps, const WorldParams& p, double margin_m = 0.0);
+
+/// The path the ego commits to (World::advance, as the replay's): `committed_path` when it is one
+/// (>= 0), else the first whose turn lies ahead of it (`turn_s_m[i]` >= `ego_s_m`), else the last
+/// of `paths`.
+int path_to_commit(const std::vector<double>& turn_s_m, double ego_s_m, int committed_path, int paths);
+/// Time to collision of two bodies at constant velocity, by their centres: `rel_m` from the ego's
+/// to the other's, `vrel_mps` the other's velocity less the ego's, colliding at `radius_m` (the
+/// sum of half-widths): 0 when already within it, infinity when they do not close to it.
+double time_to_collision_s(geometry::Vec2 rel_m, geometry::Vec2 vrel_mps, double radius_m);
+
 enum class Outcome { running, goal, collision, timeout };
 inline constexpr NamedValue<Outcome> kOutcomeNames[] = {
     {Outcome::running, "running"}, {Outcome::goal, "goal"}, {Outcome::collision, "collision"}, {Outcome::timeout, "timeout"}};
@@ -218,6 +236,11 @@ class World {
   /// After the episode: moves the other vehicles on alone until `until_s`, extending their record
   /// (the ego's record ends where the episode did).
   void extend_vehicle_record(double until_s);
+  /// Reserves the record and the ego's samples for an episode of decisions every
+  /// `decision_step_s` (each advance() of that duration) up to the time limit, and `after_s` of
+  /// extend_vehicle_record, so that the simulation loop does not reallocate them. The constructor
+  /// reserves for decisions every physics step.
+  void reserve_record(double decision_step_s, double after_s);
   /// Arc length on each ego path where it leaves the straight approach (its CTP; 0 for the baseline).
   const std::vector<double>& turn_s_m() const { return turn_s_; }
   scene::PathFamily path_family() const { return family_; }

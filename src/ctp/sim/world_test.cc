@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "ctp/common/error.h"
@@ -286,6 +287,59 @@ TEST(World, LateVehicleIsInvisibleUntilItAppears) {
   w.advance(0.0, false, -1, 2.0);
   EXPECT_EQ(w.perceive().others.size(), 1U);
   EXPECT_NEAR(w.vehicles()[0].s_m, -30.0, 1e-9);  // it appears where it was specified
+}
+
+TEST(World, TheSharedRulesOfTheEgoAndTheFollowers) {
+  // Time to collision: closing head-on, at the distance less the radius over the closing speed.
+  for (double d : {3.0, 10.0, 40.0}) {
+    for (double v : {0.5, 2.0, 9.0}) {
+      EXPECT_NEAR(time_to_collision_s({d, 0.0}, {-v, 0.0}, 1.0), (d - 1.0) / v, 1e-9);
+      EXPECT_EQ(time_to_collision_s({d, 0.0}, {v, 0.0}, 1.0), std::numeric_limits<double>::infinity());  // parting
+      EXPECT_EQ(time_to_collision_s({d, 5.0}, {-v, 0.0}, 1.0), std::numeric_limits<double>::infinity());  // passing beside
+    }
+  }
+  EXPECT_EQ(time_to_collision_s({0.5, 0.0}, {1.0, 0.0}, 1.0), 0.0);
+  // The committed path, else the first turn ahead, else the last.
+  const std::vector<double> turns{2.0, 5.0, 9.0};
+  EXPECT_EQ(path_to_commit(turns, 0.0, 2, 3), 2);
+  EXPECT_EQ(path_to_commit(turns, 0.0, -1, 3), 0);
+  EXPECT_EQ(path_to_commit(turns, 5.0, -1, 3), 1);
+  EXPECT_EQ(path_to_commit(turns, 9.5, -1, 3), 2);
+  // Car following: room to stop from the safe speed down to the leader's.
+  const WorldParams p;
+  for (double room : {0.0, 1.0, 12.0}) {
+    for (double lead : {0.0, 3.0}) {
+      const double v = follow_safe_speed_mps(room, lead, p.follow_brake_mps2);
+      EXPECT_NEAR((v * v - lead * lead) / (2.0 * p.follow_brake_mps2), room, 1e-9);
+    }
+  }
+  EXPECT_EQ(follow_safe_speed_mps(-50.0, 3.0, p.follow_brake_mps2), 0.0);
+  EXPECT_EQ(follow_look_ahead_m(0.0, p), 10.0);
+  EXPECT_NEAR(follow_look_ahead_m(15.0, p, 2.0), 15.0 * p.follow_reaction_s + 225.0 / (2.0 * p.follow_brake_mps2) + p.follow_min_gap_m + 2.0, 1e-9);
+}
+
+// reserve_record holds the whole episode, whatever its decision period against the physics step,
+// and the avoidability check's extension: the simulation loop never reallocates the record.
+TEST(World, TheReservedRecordHoldsTheEpisodeAndItsExtension) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  OncomingSpec o;
+  o.distance_m = 60.0;
+  WorldParams p;
+  p.time_limit_s = 3.0;
+  for (double decision_s : {0.02, 0.05, 0.074, 0.075, 0.076, 0.3, 0.5, 0.7}) {
+    World w(x, scene::PathFamily::ctp, {40.0, 0.0, {}}, {o, o}, p, 1, instant());  // standing: a timeout
+    w.reserve_record(decision_s, 4.0);
+    const std::size_t record = w.record_times_s().capacity(), ego = w.ego_record().capacity(), samples = w.ego_trajectory().capacity();
+    const auto* first = w.record_times_s().data();
+    while (w.outcome() == Outcome::running) w.advance(0.0, false, -1, decision_s);
+    w.extend_vehicle_record(w.time_s() + 4.0);
+    EXPECT_EQ(w.outcome(), Outcome::timeout);
+    EXPECT_EQ(w.record_times_s().capacity(), record) << decision_s;
+    EXPECT_EQ(w.record_times_s().data(), first) << decision_s;
+    EXPECT_EQ(w.ego_record().capacity(), ego) << decision_s;
+    EXPECT_EQ(w.ego_trajectory().capacity(), samples) << decision_s;
+    EXPECT_LE(w.record_times_s().size(), record);
+  }
 }
 
 TEST(World, BadSpecsAreErrors) {
