@@ -2,20 +2,16 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
 #include <filesystem>
-#include <map>
-#include <mutex>
-#include <optional>
 #include <set>
-#include <thread>
 
 #include "ctp/common/error.h"
 #include "ctp/common/safe_file.h"
 #include "ctp/common/text_file.h"
 #include "ctp/common/params_json.h"
 #include "ctp/eval/paired.h"
+#include "ctp/eval/row_files.h"
 #include "ctp/eval/scenario.h"
 #include "ctp/pomdp/arena_allocator.h"
 
@@ -23,13 +19,7 @@ namespace ctp::eval {
 
 namespace fs = std::filesystem;
 
-void RunOptions::validate() const {
-  if (out_dir.empty()) throw InvalidInputError("--out: expected an output directory");
-  if (jobs < 1 || jobs > 256) throw InvalidInputError("--jobs " + std::to_string(jobs) + ": expected 1 to 256");
-  if (shards < 1 || shard >= shards) {
-    throw InvalidInputError(fmt::format("--shard {}/{}: expected I/N with 0 <= I < N", shard, shards));
-  }
-}
+void RunOptions::validate() const { check_run_options(out_dir, jobs, shard, shards); }
 
 std::string progress_line(std::size_t done, std::size_t total, double seconds, int width) {
   const double f = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
@@ -47,6 +37,8 @@ std::string progress_line(std::size_t done, std::size_t total, double seconds, i
 
 namespace {
 
+const RunWords kSweepWords{"sweep", "scenario", "(planners, budget or parameters differ)", "(planners, seed, budget or parameters differ)"};
+
 /// Why row `r` is not episode r.episode of `sweep` (index, planner, scenario, seed, the scenario's
 /// parameters); empty when it is.
 std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
@@ -63,30 +55,16 @@ std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
   return {};
 }
 
-/// The episodes already in DIR/episodes.csv, each checked against this sweep. A cut last row (a
-/// kill or a full disk while it was written) is cut off by one ftruncate to the last newline: the
-/// finished rows are never rewritten, so a kill during the repair leaves every one of them.
+/// The episodes already in DIR/episodes.csv, each checked against this sweep (load_done_rows: a
+/// cut last row is cut off, the finished rows never rewritten).
 std::set<std::size_t> load_done(const SweepSpec& sweep, const fs::path& csv) {
-  std::set<std::size_t> done;
-  std::error_code ec;
-  if (!fs::exists(fs::symlink_status(csv, ec))) return done;
-  refuse_link(csv);
-  const EpisodesFile f = read_episodes_file(csv.string());
-  for (const EpisodeRow& r : f.rows) {
+  const auto check = [&](const EpisodesFile&, const EpisodeRow& r) {
     if (const std::string why = row_mismatch(sweep, r); !why.empty()) {
       throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from this sweep ({}); use another --out", csv.string(),
                                           r.episode, r.planner, r.seed, why));
     }
-    done.insert(r.episode);
-  }
-  if (f.cut) {
-    if (f.complete_bytes == 0) {
-      write_file_atomic(csv, episodes_csv_header() + "\n");  // not even the header was finished
-    } else {
-      truncate_file(csv, f.complete_bytes);
-    }
-  }
-  return done;
+  };
+  return load_done_rows(csv, read_episodes_file, check, episodes_csv_header());
 }
 
 }  // namespace
@@ -111,84 +89,28 @@ std::string sweep_fingerprint(const SweepSpec& sweep) {
   return j.dump(1) + "\n";
 }
 
-namespace {
-
-/// DIR/sweep.json: the resolved sweep of the episodes in DIR; a rerun must match it to resume
-/// (checked before anything in DIR is touched). Written whole (a temporary file renamed into
-/// place) once the rows were checked, so a kill never leaves a part of it. An empty one (what a
-/// kill left in older versions of ctp) counts as none.
-bool check_fingerprint(const std::string& mine, const fs::path& f) {
-  refuse_link(f);
-  std::error_code ec;
-  if (!fs::exists(f, ec) || (fs::is_regular_file(f, ec) && fs::file_size(f, ec) == 0)) return false;
-  if (read_text_file(f, "the sweep's description", kMaxJsonBytes) != mine) {
-    throw InvalidInputError(f.string() + ": the episodes in this directory come from a different sweep (planners, "
-                            "budget or parameters differ); use another --out");
-  }
-  return true;
-}
-
-}  // namespace
-
 RunStats run_sweep(const SweepSpec& sweep, const RunOptions& o) {
   o.validate();
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (ec || !fs::is_directory(o.out_dir)) throw InvalidInputError("--out " + o.out_dir + ": cannot create the directory");
+  create_out_dir(o.out_dir);
   const DirLock lock(o.out_dir);  // a second command writing this folder is refused while this one runs
   const fs::path csv = fs::path(o.out_dir) / "episodes.csv";
-  const fs::path sweep_json = fs::path(o.out_dir) / "sweep.json";
+  // DIR/sweep.json: the resolved sweep of the episodes in DIR; a rerun must match it to resume.
+  // Written whole once the rows were checked, so a kill never leaves a part of it.
+  const fs::path sweep_json = fs::path(o.out_dir) / kSweepWords.description_file();
   const std::string fingerprint = sweep_fingerprint(sweep);
-  const bool described = check_fingerprint(fingerprint, sweep_json);
+  const bool described = check_description(fingerprint, sweep_json, kSweepWords);
   const std::set<std::size_t> done = load_done(sweep, csv);
   if (!described) write_file_atomic(sweep_json, fingerprint);
-  std::vector<std::size_t> todo;
+  ShardWork work = shard_work(sweep.num_episodes(), o.shard, o.shards, done);
   RunStats st;
-  for (std::size_t i = o.shard; i < sweep.num_episodes(); i += o.shards) {
-    ++st.total;
-    if (done.count(i)) {
-      ++st.skipped;
-    } else {
-      todo.push_back(i);
-    }
-  }
-  if (o.max_new > 0 && todo.size() > o.max_new) todo.resize(o.max_new);
-  if (!fs::exists(csv)) write_file_atomic(csv, episodes_csv_header() + "\n");  // never an empty file
+  st.total = work.total;
+  st.skipped = work.skipped;
+  if (o.max_new > 0 && work.todo.size() > o.max_new) work.todo.resize(o.max_new);
+  create_rows_file(csv, episodes_csv_header());
   AppendFile out(csv);
-
-  std::atomic<std::size_t> next{0};
-  std::mutex mu;
-  std::exception_ptr failure;
-  std::size_t finished = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  auto work = [&] {
-    for (;;) {
-      {
-        std::lock_guard guard(mu);
-        if (failure) return;
-      }
-      const std::size_t k = next.fetch_add(1);
-      if (k >= todo.size()) return;
-      try {
-        const EpisodeRow row = run_sweep_episode(sweep, todo[k]);
-        std::lock_guard guard(mu);
-        out.append(to_csv(row) + '\n');  // one write: a kill leaves at most this row cut
-        ++finished;
-        if (o.progress) o.progress(finished, todo.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      } catch (...) {
-        std::lock_guard guard(mu);
-        if (!failure) failure = std::current_exception();
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  const auto n = static_cast<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(o.jobs), std::max<std::size_t>(todo.size(), 1)));
-  for (std::size_t j = 0; j < n; ++j) threads.emplace_back(work);
-  for (auto& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  st.ran = run_rows(work.todo, o.jobs, out, [&](std::size_t i) { return to_csv(run_sweep_episode(sweep, i)); }, o.progress);
   out.close();
-  st.ran = finished;
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string title = sweep.name + (o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : "");
   write_summaries(o.out_dir, title, st.total);
@@ -206,107 +128,49 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
   return s;
 }
 
-namespace {
-
-/// What a shard's sweep.json says of its sweep: size, seed and planners (episode k is planner
-/// k mod P on scenario k / P).
-struct ShardSweep {
-  std::size_t episodes = 0;
-  std::uint64_t seed = 0;
-  std::vector<std::string> planners;
-};
-
-ShardSweep parse_shard_sweep(const std::string& text, const fs::path& file) {
-  try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    ShardSweep s;
-    s.episodes = j.at("episodes").get<std::size_t>();
-    s.seed = j.at("seed").get<std::uint64_t>();
-    for (const auto& p : j.at("planners")) s.planners.push_back(p.at("name").get<std::string>());
-    if (s.planners.empty()) throw std::invalid_argument("no planners");
-    return s;
-  } catch (const std::exception&) {
-    throw InvalidInputError(file.string() + ": expected a sweep.json written by ctp sweep (JSON with 'episodes', 'seed' and "
-                            "'planners'); this shard's description is damaged: run the shard again into a fresh directory");
-  }
-}
-
-/// Why row `r` is not episode r.episode of the sweep `s` describes; empty when it is.
-std::string shard_row_mismatch(const ShardSweep& s, const EpisodeRow& r) {
-  const std::size_t np = s.planners.size();
-  if (r.episode >= s.episodes) return fmt::format("the sweep has episodes 0 to {}", s.episodes - 1);
-  if (r.planner != s.planners[r.episode % np]) return fmt::format("its planner is '{}' in the sweep", s.planners[r.episode % np]);
-  if (r.scenario != r.episode / np) return fmt::format("its scenario is {} in the sweep", r.episode / np);
-  if (r.seed != scenario_seed(s.seed, r.scenario)) return fmt::format("its seed is {} in the sweep", scenario_seed(s.seed, r.scenario));
-  return {};
-}
-
-/// Adds the shard folder `d`'s sweep.json to the plan: the first one is the reference; the others
-/// must be the same text. Each is parsed on its own, so that a damaged one is the one named.
-void add_shard_sweep(MergePlan& plan, std::optional<ShardSweep>& sweep, const fs::path& d) {
-  const fs::path f = d / "sweep.json";
-  std::error_code ec;
-  if (!fs::exists(f, ec)) return;
-  std::string text = read_text_file(f, "the shard's sweep description", kMaxJsonBytes);
-  ShardSweep here = parse_shard_sweep(text, f);
-  if (plan.fingerprint_file.empty()) {
-    plan.fingerprint = std::move(text);
-    plan.fingerprint_file = f.string();
-    sweep = std::move(here);
-  } else if (text != plan.fingerprint) {
-    throw InvalidInputError(f.string() + ": this shard comes from a different sweep than " + plan.fingerprint_file +
-                            " (planners, seed, budget or parameters differ)");
-  }
-}
-
-}  // namespace
-
 MergePlan plan_merge(const std::vector<std::string>& shard_dirs) {
   if (shard_dirs.empty()) throw InvalidInputError("merge: expected at least one shard directory");
   MergePlan plan;
-  std::optional<ShardSweep> sweep;
-  std::map<std::size_t, std::string> file_of;  // episode -> the shard file it was taken from
-  std::map<std::size_t, EpisodeRow> rows;
+  ShardDescriptions sweeps;
+  MergedRows<EpisodeRow> rows;
   for (const std::string& d : shard_dirs) {
     const fs::path csv = fs::path(d) / "episodes.csv";
     if (!fs::exists(csv)) throw InvalidInputError(csv.string() + ": no such file (expected a shard's output directory)");
     // Shards of one sweep share its resolved description; shards of different sweeps (another
     // seed, planners or budget) would pair episodes that did not meet the same world.
-    add_shard_sweep(plan, sweep, d);
+    std::error_code ec;
+    if (const fs::path f = fs::path(d) / kSweepWords.description_file(); fs::exists(f, ec)) sweeps.add(f, kSweepWords);
     EpisodesFile f = read_episodes_file(csv.string());
     if (f.cut) plan.stats.cut_shards.push_back(d);
     for (EpisodeRow& r : f.rows) {
-      if (sweep) {
-        if (const std::string why = shard_row_mismatch(*sweep, r); !why.empty()) {
+      if (sweeps.first) {
+        if (const std::string why = shard_row_mismatch(*sweeps.first, {r.episode, r.planner, r.scenario, r.seed}, kSweepWords, scenario_seed);
+            !why.empty()) {
           throw InvalidInputError(fmt::format("{}: episode {} ({}, seed {}) is not from the sweep of {} ({})", csv.string(), r.episode,
-                                              r.planner, r.seed, plan.fingerprint_file, why));
+                                              r.planner, r.seed, sweeps.file, why));
         }
       }
-      if (const auto it = rows.find(r.episode); it != rows.end()) {
-        if (!same_result(it->second, r)) {
-          throw InvalidInputError(fmt::format("{}: episode {} has another result here ({}, {}) than in {} ({}, {}); expected one result "
-                                              "per episode: merge the shards of one run",
-                                              csv.string(), r.episode, sim::to_string(r.metrics.outcome), r.metrics.path_name,
-                                              file_of[r.episode], sim::to_string(it->second.metrics.outcome), it->second.metrics.path_name));
-        }
-        continue;
-      }
-      file_of[r.episode] = csv.string();
-      rows.emplace(r.episode, std::move(r));
+      const auto refuse = [&](const EpisodeRow& x, const EpisodeRow& earlier, const std::string& earlier_at) {
+        throw InvalidInputError(fmt::format("{}: episode {} has another result here ({}, {}) than in {} ({}, {}); expected one result "
+                                            "per episode: merge the shards of one run",
+                                            csv.string(), x.episode, sim::to_string(x.metrics.outcome), x.metrics.path_name, earlier_at,
+                                            sim::to_string(earlier.metrics.outcome), earlier.metrics.path_name));
+      };
+      rows.add(std::move(r), csv.string(), same_result, refuse);
     }
   }
-  plan.stats.expected = sweep ? sweep->episodes : 0;
+  plan.fingerprint = sweeps.text;
+  plan.fingerprint_file = sweeps.file;
+  plan.stats.expected = sweeps.first ? sweeps.first->episodes : 0;
   plan.stats.episodes = rows.size();
-  plan.csv = episodes_csv_header() + "\n";
-  for (const auto& [k, r] : rows) plan.csv += to_csv(r) + "\n";
+  plan.csv = rows.csv(episodes_csv_header(), [](const EpisodeRow& r) { return to_csv(r); });
   return plan;
 }
 
 void write_merge(const MergePlan& plan, const std::string& out_dir) {
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir)) throw InvalidInputError("--out " + out_dir + ": cannot create the directory");
+  create_out_dir(out_dir);
   const DirLock lock(out_dir);
+  std::error_code ec;
   const fs::path sweep_json = fs::path(out_dir) / "sweep.json";
   // sweep.json first: a kill between the two renames leaves a folder whose sweep.json describes its rows.
   if (!plan.fingerprint_file.empty() && !(fs::exists(sweep_json, ec) && fs::equivalent(sweep_json, plan.fingerprint_file, ec))) {
