@@ -6,7 +6,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc
   COMMENT "Embedding the replay viewer")
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 # The commands and their flags (cli.h), apart from main.cc: the flags fuzz target (fuzz/) parses with them.
-add_library(ctp_cli STATIC cli.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_intentions.cc cmd_sweep.cc cmd_params.cc cmd_replay.cc cmd_paper_figures.cc)
+add_library(ctp_cli STATIC cli.cc episode_output.cc replay_html.cc replay_links.cc ${CMAKE_CURRENT_BINARY_DIR}/replay_viewer_html.cc cmd_paths.cc cmd_simulate.cc cmd_solve.cc cmd_analyze_ctp.cc cmd_intentions.cc recording_input.cc cmd_sweep.cc cmd_params.cc cmd_replay.cc cmd_paper_figures.cc)
 target_include_directories(ctp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ctp_cli PUBLIC ctp_replay ctp_eval ctp_problems ctp_interaction ctp_maps ctp_io ctp_intersection ctp_figures ctp_viz CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 ctp_set_warnings(ctp_cli)

@@ -17,18 +17,13 @@
 #include "ctp/maps/lanelet_map.h"
 #include "ctp/viz/canvas.h"
 #include "output.h"
+#include "recording_input.h"
 
 namespace ctp::app {
 
 namespace {
 
-struct AnalyzeOptions {
-  std::string map;
-  std::vector<std::string> tracks;
-  std::string out;
-  double origin_lat_deg = 0.0;
-  double origin_lon_deg = 0.0;
-  bool no_figure = false;
+struct AnalyzeOptions : RecordingOptions {
   interaction::AnalysisParams params;
 };
 
@@ -94,17 +89,12 @@ int run_analyze(const AnalyzeOptions& o) {
   using clock = std::chrono::steady_clock;
   o.params.validate();
   const auto t0 = clock::now();
-  std::vector<std::filesystem::path> inputs(o.tracks.begin(), o.tracks.end());
-  const auto files = interaction::expand_track_paths(inputs);
-  std::vector<std::filesystem::path> all_inputs(files.begin(), files.end());
-  all_inputs.emplace_back(o.map);
   const std::vector<std::string> outputs = {"turn_points.csv", "clusters.json", "fig3.png", "fig3.svg"};
-  refuse_overwriting_inputs(o.out, outputs, all_inputs);  // before any work
-  const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
-  const maps::LaneletMap map = maps::load_lanelet_map(o.map, proj);
-  const std::vector<interaction::Track> tracks = interaction::load_tracks(inputs);
+  const Recording rec = load_recording(o, outputs);
+  const maps::LaneletMap& map = rec.map;
+  const std::vector<interaction::Track>& tracks = rec.tracks;
   const auto t1 = clock::now();
-  const OutputDir out(o.out, outputs, all_inputs);
+  const OutputDir out(o.out, outputs, rec.inputs);
   const std::filesystem::path& dir = out.path();
   interaction::CtpAnalysis a = interaction::analyze_ctp(map, tracks, o.params);
   interaction::write_turn_points_csv((dir / "turn_points.csv").string(), a.points);
@@ -135,7 +125,7 @@ int run_analyze(const AnalyzeOptions& o) {
                              junction.area.size(), ap, ex);
   }
   std::cout << fmt::format("tracks: {} in {} file(s), {} positions, {} inside a lanelet ({:.1f} %)\n", tracks.size(),
-                           files.size(), a.coverage.positions, a.coverage.inside, 100.0 * a.coverage.fraction());
+                           rec.track_files.size(), a.coverage.positions, a.coverage.inside, 100.0 * a.coverage.fraction());
   std::cout << "movements (tracks):";
   for (const auto& mc : a.movement_counts) std::cout << fmt::format(" {} {} {};", mc.name, to_string(mc.kind), mc.tracks);
   std::cout << "\n";
@@ -153,11 +143,7 @@ int run_analyze(const AnalyzeOptions& o) {
 Runner register_analyze_ctp(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   auto& p = o->params;
-  app.add_option("--map", o->map, "Lanelet2 map (OSM XML) of the recorded intersection")->required()->check(CLI::ExistingFile);
-  app.add_option("--tracks", o->tracks, "INTERACTION vehicle_tracks_*.csv files, or directories holding them")
-      ->required()
-      ->expected(1, -1);
-  app.add_option("--out", o->out, "Output directory")->required();
+  add_recording_inputs(app, *o);
   app.add_option("--k", p.k, "Clusters reported as critical ratios")->capture_default_str()->transform(integer_number());
   app.add_option("--k-max", p.k_max, "The fit is reported for every k from 1 to this")->capture_default_str()->transform(integer_number());
   app.add_option("--seed", p.seed, "Seed of k-means++ and the bootstrap")->capture_default_str()->transform(unsigned_number());
@@ -177,9 +163,7 @@ Runner register_analyze_ctp(CLI::App& app) {
   app.add_option("--search-before-entry", p.onset.search_before_entry_m,
                  "The onset search starts this much travel before the entry gate, m")
       ->capture_default_str();
-  app.add_option("--origin-lat", o->origin_lat_deg, "Projection origin latitude (the dataset uses 0)")->capture_default_str();
-  app.add_option("--origin-lon", o->origin_lon_deg, "Projection origin longitude (the dataset uses 0)")->capture_default_str();
-  app.add_flag("--no-figure", o->no_figure, "Do not draw fig3");
+  add_projection_and_figure(app, *o, "Do not draw fig3");
   return [o] { return run_analyze(*o); };
 }
 

@@ -18,18 +18,13 @@
 #include "ctp/maps/lanelet_map.h"
 #include "ctp/viz/chart.h"
 #include "output.h"
+#include "recording_input.h"
 
 namespace ctp::app {
 
 namespace {
 
-struct IntentionsOptions {
-  std::string map;
-  std::vector<std::string> tracks;
-  std::string out;
-  double origin_lat_deg = 0.0;
-  double origin_lon_deg = 0.0;
-  bool no_figure = false;
+struct IntentionsOptions : RecordingOptions {
   leftturn::FilterParams filter;
   interaction::IntentionEvalParams params;
 };
@@ -138,17 +133,13 @@ int run_intentions(const IntentionsOptions& o) {
   o.params.validate();
   o.filter.validate();
   const auto t0 = clock::now();
-  const std::vector<std::filesystem::path> inputs(o.tracks.begin(), o.tracks.end());
-  std::vector<std::filesystem::path> all_inputs = interaction::expand_track_paths(inputs);
-  all_inputs.emplace_back(o.map);
   const std::vector<std::string> outputs = {"intentions.csv",      "scores.csv",      "summary.md", "params.json",
                                             "intentions.png",      "intentions.svg",  "intentions_time.png",
                                             "reliability.png",     "routes.png"};
-  refuse_overwriting_inputs(o.out, outputs, all_inputs);  // before any work
-  const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
-  const maps::LaneletMap map = maps::load_lanelet_map(o.map, proj);
-  const std::vector<interaction::Track> tracks = interaction::load_tracks(inputs);
-  const OutputDir out(o.out, outputs, all_inputs);
+  const Recording rec = load_recording(o, outputs);
+  const maps::LaneletMap& map = rec.map;
+  const std::vector<interaction::Track>& tracks = rec.tracks;
+  const OutputDir out(o.out, outputs, rec.inputs);
   const std::filesystem::path& dir = out.path();
   const interaction::IntentionEvaluation e = interaction::evaluate_intentions(map, tracks, o.filter, o.params);
   interaction::write_intentions_csv((dir / "intentions.csv").string(), e, tracks);
@@ -184,11 +175,7 @@ Runner register_intentions(CLI::App& app) {
   auto o = std::make_shared<IntentionsOptions>();
   auto& f = o->filter;
   auto& p = o->params;
-  app.add_option("--map", o->map, "Lanelet2 map (OSM XML) of the recorded intersection")->required()->check(CLI::ExistingFile);
-  app.add_option("--tracks", o->tracks, "INTERACTION vehicle_tracks_*.csv files, or directories holding them")
-      ->required()
-      ->expected(1, -1);
-  app.add_option("--out", o->out, "Output directory")->required();
+  add_recording_inputs(app, *o);
   app.add_option("--lateral-sigma", f.lateral_sigma_m, "Filter: spread of the observed position around a route, m (planner.filter.lateral_sigma_m)")
       ->capture_default_str()
       ->check(finite_number(0.01, 10.0));
@@ -215,9 +202,7 @@ Runner register_intentions(CLI::App& app) {
   app.add_option("--prior-pseudo-count", p.prior_pseudo_count, "Prior: added to every possible exit's count")
       ->capture_default_str()
       ->check(finite_number(0.0, 1000.0));
-  app.add_option("--origin-lat", o->origin_lat_deg, "Projection origin latitude (the dataset uses 0)")->capture_default_str();
-  app.add_option("--origin-lon", o->origin_lon_deg, "Projection origin longitude (the dataset uses 0)")->capture_default_str();
-  app.add_flag("--no-figure", o->no_figure, "Do not draw the figures");
+  add_projection_and_figure(app, *o, "Do not draw the figures");
   return [o] { return run_intentions(*o); };
 }
 
