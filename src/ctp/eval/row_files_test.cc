@@ -93,7 +93,7 @@ TEST(RowFiles, ACutRowIsCutOffAndTheDescriptionChecked) {
   const fs::path d = fresh_dir("cut");
   const fs::path csv = d / "rows.csv";
   std::ofstream(csv) << "episode\n1\n2\n3";  // the last row cut
-  repair_cut_row(csv, 10, "episode");
+  repair_cut_row(csv, 12, "episode");  // up to the last newline
   EXPECT_EQ(read(csv), "episode\n1\n2\n");
   std::ofstream(csv) << "epis";
   repair_cut_row(csv, 0, "episode");
