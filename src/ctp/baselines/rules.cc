@@ -72,9 +72,10 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
   scene_.set_stop_at(in.stop_at_s_m);  // an owed stop caps the envelope every target below reads
   threats_.clear();
   for (const scene::PerceivedVehicle& pv : in.others) {
+    // The routes and conflict regions of its lane (no capacity: a rule keeps no state per vehicle).
     auto it = index_.find(pv.id);
-    if (it == index_.end()) it = index_.emplace(pv.id, scene_.add_vehicle(pv.approach, pv.lane, pv.size)).first;
-    const scene::OtherVehicle& o = scene_.other(it->second);
+    if (it == index_.end()) it = index_.emplace(pv.id, static_cast<int>(index_.size())).first;
+    const scene::OtherVehicle& o = scene_.lane_template(pv.approach, pv.lane, pv.size);
     std::array<geometry::FrenetPoint, scene::kNumIntentions> f{};
     std::array<bool, scene::kNumIntentions> plausible{};
     bool any = false;

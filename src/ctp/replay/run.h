@@ -58,6 +58,8 @@ struct ReplayRow {
   std::string stop_rule = "none";          ///< the map's rule of the movement's approach (maps::ApproachRule)
   std::optional<bool> human_stopped;       ///< the replaced driver made the stop its rule requires (nullopt: none required)
   double human_stop_s = 0.0;               ///< how long it was stopped at the line
+  int vehicles_replaced = 0;  ///< vehicles that took the slot of one still relevant (the planner's capacity)
+  int vehicles_not_held = 0;  ///< perceived vehicles the planner did not hold, summed over decisions
 };
 
 std::string replay_csv_header();
