@@ -24,7 +24,7 @@ void write_steps_csv(const std::filesystem::path& dir, const eval::Scenario& s, 
   CsvFile csv(dir / "steps.csv", header);
   for (const sim::StepRecord& st : r.steps) {
     const scene::Decision& d = st.decision;
-    const std::string path = d.path < 0 ? "none" : s.planner.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(d.path);
+    const std::string path = d.path < 0 ? "none" : scene::is_single_path(s.planner.paths) ? "baseline" : intersection::ctp_path_name(d.path);
     std::string line = fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{:.4f},{:.3f},{},{},{},{:.3f},{:.1f},{},{},{}", st.t_s,
                                    st.ego_x_m, st.ego_y_m, st.ego_s_m, st.ego_v_mps, d.accel_mps2, d.turn ? 1 : 0, path,
                                    st.march_ratio, d.planning_ms, d.iterations, d.fallback ? 1 : 0, d.shielded ? 1 : 0,

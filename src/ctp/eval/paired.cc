@@ -33,15 +33,14 @@ std::vector<Twin> twins_from_fingerprint(const std::string& text, const std::str
   try {
     j = nlohmann::json::parse(text);
     const auto& ps = j.at("planners");
-    std::vector<std::size_t> baselines;
+    auto paths_of = [&](std::size_t i) { return ps[i].at("first_episode").at("planner").at("paths").get<std::string>(); };
     for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps[i].at("kind") == "pomdp" && ps[i].at("first_episode").at("planner").at("paths") == "baseline") baselines.push_back(i);
-    }
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps[i].at("kind") != "pomdp" || ps[i].at("first_episode").at("planner").at("paths") == "baseline") continue;
+      if (ps[i].at("kind") != "pomdp" || paths_of(i) != "ctp") continue;
       const nlohmann::json mine = without_paths(ps[i].at("first_episode"));
-      for (std::size_t b : baselines) {
-        if (without_paths(ps[b].at("first_episode")) == mine) {
+      // One twin per single-path family, the road-geometry baseline before the paper's stop-line one.
+      for (const char* family : {"baseline", "stop_line"}) {
+        for (std::size_t b = 0; b < ps.size(); ++b) {
+          if (ps[b].at("kind") != "pomdp" || paths_of(b) != family || without_paths(ps[b].at("first_episode")) != mine) continue;
           out.push_back({ps[i].at("name").get<std::string>(), ps[b].at("name").get<std::string>()});
           break;
         }

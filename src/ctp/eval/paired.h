@@ -21,9 +21,10 @@ struct Twin {
 };
 
 /// Twins from a sweep's resolved description (DIR/sweep.json, sweep_fingerprint): each POMDP
-/// planner whose paths are not `baseline` with the POMDP planner whose first episode is the same
-/// but for its name and `planner.paths: baseline`. Throws InvalidInputError naming `where` when
-/// the text is not such a description.
+/// planner with `paths: ctp` with the POMDP planner whose first episode is the same but for its
+/// name and `planner.paths: baseline`, then likewise with `paths: stop_line` (the paper's
+/// baseline, waiting at its stop line); one twin per such planner found. Throws
+/// InvalidInputError naming `where` when the text is not such a description.
 std::vector<Twin> twins_from_fingerprint(const std::string& sweep_json, const std::string& where);
 /// twins_from_fingerprint of DIR/sweep.json; none when the file does not exist.
 std::vector<Twin> twins_in(const std::string& dir);

@@ -90,15 +90,23 @@ TEST(Paired, TwinsAreThePlannersThatDifferOnlyInTheirPaths) {
     e.replace(e.find(": O"), 3, oracle ? ": true" : ": false");
     return R"({"name": ")" + name + R"(", "kind": ")" + kind + R"(", "first_episode": )" + e + "}";
   };
-  const std::string sweep = "{\"planners\": [" + planner("ctp_abt", "pomdp", "ctp", "abt", false) + "," +
+  // The stop-line baseline listed first: the road-geometry twin still comes first.
+  const std::string sweep = "{\"planners\": [" + planner("stop_line_abt", "pomdp", "stop_line", "abt", false) + "," +
+                            planner("ctp_abt", "pomdp", "ctp", "abt", false) + "," +
                             planner("baseline_abt", "pomdp", "baseline", "abt", false) + "," +
                             planner("ctp_pomcp", "pomdp", "ctp", "pomcp", false) + "," +
+                            planner("stop_line_pomcp", "pomdp", "stop_line", "pomcp", false) + "," +
                             planner("oracle_abt", "pomdp", "ctp", "abt", true) + "," +
                             planner("gap", "gap_acceptance", "ctp", "abt", false) + "]}";
   const std::vector<Twin> t = twins_from_fingerprint(sweep, "sweep.json");
-  ASSERT_EQ(t.size(), 1u);  // no baseline-path POMCP or oracle twin; a rule-based planner has none
+  // No baseline-path oracle twin; a rule-based planner has none; POMCP only its stop-line one.
+  ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[0].ours, "ctp_abt");
   EXPECT_EQ(t[0].baseline, "baseline_abt");
+  EXPECT_EQ(t[1].ours, "ctp_abt");
+  EXPECT_EQ(t[1].baseline, "stop_line_abt");
+  EXPECT_EQ(t[2].ours, "ctp_pomcp");
+  EXPECT_EQ(t[2].baseline, "stop_line_pomcp");
   try {
     twins_from_fingerprint("{\"planners\": [{\"name\": 1}]}", "out/sweep.json");
     FAIL() << "expected an error";

@@ -219,8 +219,14 @@ OtherVehicle Scene::lane_geometry(intersection::Arm approach, int lane, const Ve
     v.routes[static_cast<std::size_t>(i)] = r.path;
     v.tables[static_cast<std::size_t>(i)] = geometry::SampledPath(r.path, 0.25);
     for (std::size_t p = 0; p < ego_.size(); ++p) {
-      v.conflicts[p][static_cast<std::size_t>(i)] =
-          footprint_conflicts(ego_[p].path, ego_size_, r.path, size, conflict_clearance_m_, 0.1);
+      auto& regions = v.conflicts[p][static_cast<std::size_t>(i)];
+      regions = footprint_conflicts(ego_[p].path, ego_size_, r.path, size, conflict_clearance_m_, 0.1);
+      // The paper's baseline waits at its stop line: the ego may not enter the intersection while a
+      // route it crosses is threatened, so each region starts, on the ego's side, where the ego's
+      // front is on the line (s is the footprint's centre).
+      if (family_ == PathFamily::stop_line) {
+        for (intersection::ConflictRegion& c : regions) c.ego_s.begin_m = std::min(c.ego_s.begin_m, -0.5 * ego_size_.length_m);
+      }
     }
     any = true;
   }

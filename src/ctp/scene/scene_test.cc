@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace ctp::scene {
 namespace {
 
@@ -56,6 +58,32 @@ TEST(Scene, PrecomputedLanesGiveTheSameGeometry) {
       if (a.num_others() == kMaxOthers) break;
     }
   }
+}
+
+// The paper's baseline: the baseline's path and regions, each region reaching back to where the
+// ego's front is on its stop line (it may not enter the intersection while a crossed route is threatened).
+TEST(Scene, TheStopLineBaselineWaitsWithItsFrontOnTheLine) {
+  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  Scene base(x, PathFamily::baseline), line(x, PathFamily::stop_line);
+  ASSERT_EQ(line.num_paths(), 1);
+  EXPECT_EQ(line.ego_path(0).goal_s_m, base.ego_path(0).goal_s_m);
+  int regions = 0;
+  for (intersection::Arm arm : {intersection::Arm::north, intersection::Arm::east, intersection::Arm::west}) {
+    const OtherVehicle& a = base.other(base.add_vehicle(arm, 0));
+    const OtherVehicle& b = line.other(line.add_vehicle(arm, 0));
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kNumIntentions); ++k) {
+      ASSERT_EQ(a.conflicts[0][k].size(), b.conflicts[0][k].size());
+      for (std::size_t r = 0; r < a.conflicts[0][k].size(); ++r) {
+        const intersection::ConflictRegion &ca = a.conflicts[0][k][r], &cb = b.conflicts[0][k][r];
+        EXPECT_EQ(cb.ego_s.begin_m, std::min(ca.ego_s.begin_m, -0.5 * line.ego_size().length_m));
+        EXPECT_EQ(cb.ego_s.end_m, ca.ego_s.end_m);
+        EXPECT_EQ(cb.other_s.begin_m, ca.other_s.begin_m);
+        EXPECT_EQ(cb.other_s.end_m, ca.other_s.end_m);
+        ++regions;
+      }
+    }
+  }
+  EXPECT_GT(regions, 0);
 }
 
 TEST(Scene, MarchingFrameIsTheApproachFrame) {

@@ -14,10 +14,15 @@ inline constexpr int kMaxOthers = 8;
 /// The intentions of another vehicle: left, straight, right (the order of intersection::kIntentions).
 inline constexpr int kNumIntentions = 3;
 
-/// Which path family the ego plans over: the CTP candidate paths, or the road-geometry baseline
-/// (one quarter circle from the stop line).
-enum class PathFamily { ctp, baseline };
-inline constexpr NamedValue<PathFamily> kPathFamilyNames[] = {{PathFamily::ctp, "ctp"}, {PathFamily::baseline, "baseline"}};
+/// Which path family the ego plans over: the CTP candidate paths, the road-geometry baseline
+/// (one quarter circle from the stop line), or the paper's baseline: the same quarter circle, its
+/// ego waiting at its stop line while the way is blocked (every conflict region of the ego's path
+/// reaches back to where its front is on the line; Scene::lane_geometry).
+enum class PathFamily { ctp, baseline, stop_line };
+inline constexpr NamedValue<PathFamily> kPathFamilyNames[] = {
+    {PathFamily::ctp, "ctp"}, {PathFamily::baseline, "baseline"}, {PathFamily::stop_line, "stop_line"}};
+/// True for the families of the one road-geometry quarter circle (baseline, stop_line).
+constexpr bool is_single_path(PathFamily f) { return f != PathFamily::ctp; }
 constexpr std::span<const NamedValue<PathFamily>> enum_names(PathFamily) { return kPathFamilyNames; }
 
 struct VehicleSize {

@@ -133,7 +133,7 @@ std::vector<Motion> motion_family(const std::vector<int>& paths, const Avoidabil
 }
 
 std::string path_label(const World& w, int path) {
-  return w.path_family() == scene::PathFamily::baseline ? std::string("baseline") : intersection::ctp_path_name(path);
+  return scene::is_single_path(w.path_family()) ? std::string("baseline") : intersection::ctp_path_name(path);
 }
 
 }  // namespace

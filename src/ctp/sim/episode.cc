@@ -77,7 +77,7 @@ EpisodeResult run_episode(const Scenario& sc, scene::Agent& agent, const EgoCont
   if (world.min_ttc_s() < 1e8) m.min_ttc_s = world.min_ttc_s();
   m.too_close = world.came_too_close();
   res.path = world.ego_path();
-  m.path_name = res.path < 0 ? "none" : control.paths == scene::PathFamily::baseline ? "baseline" : intersection::ctp_path_name(res.path);
+  m.path_name = res.path < 0 ? "none" : scene::is_single_path(control.paths) ? "baseline" : intersection::ctp_path_name(res.path);
   res.max_lateral_accel_mps2 = world.max_lateral_accel_mps2();
   res.trajectory = world.ego_trajectory();
   m.comfort = comfort_report(res.trajectory, World::kSample_s);
