@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "ctp/common/error.h"
+#include "ctp/leftturn/path_choice.h"
 #include "ctp/pomdp/abt.h"
 #include "ctp/pomdp/pomcp.h"
 
@@ -274,6 +275,20 @@ pomdp::Action Planner::delay_commitment(pomdp::Action act, const pomdp::Decision
   return act;
 }
 
+// 5c. Path choice at the road-geometry CTP (path_choice.h): an uncommitted ego about to run past
+// it turns onto it instead when waiting there is expected to be no slower than at a later CTP.
+pomdp::Action Planner::keep_road_geometry(pomdp::Action act) const {
+  const auto& margin = params_.commit.road_geometry_margin_s;
+  if (!margin || scene_->num_paths() < 2 || scene_->ego_path(0).turn_s_m > 1e-9) return act;
+  const State base = shield_.base_state();
+  if (base.path >= 0 || model_->decode(act).turn || base.ego_s_m > 0.0) return act;
+  if (base.ego_s_m + model_->ego_motion(base, act).ds_m <= 0.0) return act;  // not past it this step: decided later
+  const RoadGeometryChoice c = road_geometry_choice(*model_, filter_, base, params_.shield.min_prob, params_.shield.hypotheses,
+                                                    2 * params_.model.heuristic_steps);
+  if (c.road_geometry_s > c.later_s + *margin) return act;
+  return act + static_cast<pomdp::Action>(params_.model.num_accels());
+}
+
 // 7. The command as the ego carries it out, the committed path and the beliefs; the tree follows
 // the action actually taken.
 void Planner::record(pomdp::Action act, const scene::Perception& in, Clock::time_point t0, PlannerDecision& d) {
@@ -305,7 +320,7 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   repair(fresh, d);
   const pomdp::Decision sd = search(budget, t0, d);
   pomdp::Action act = recommendation(sd, d);
-  if (!d.fallback) act = delay_commitment(hysteresis(act, sd), sd);
+  if (!d.fallback) act = keep_road_geometry(delay_commitment(hysteresis(act, sd), sd));
   std::optional<Clock::time_point> deadline;
   if (budget.time_ms > 0.0) deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget.time_ms));
   // 6. The safety shield.

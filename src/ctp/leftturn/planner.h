@@ -34,6 +34,11 @@ constexpr std::span<const NamedValue<SolverKind>> enum_names(SolverKind) { retur
 struct CommitParams {
   double tolerance = 5.0e4;
   double min_belief = 0.9;
+  /// Before an uncommitted ego runs past the road-geometry path's CTP (s = 0; the candidates must
+  /// include it: paths.road_geometry_path or a ratio of 0), commit to that path when its expected
+  /// time to pass is no later than the best later CTP's plus this margin (path_choice.h). Unset
+  /// (the default, and the paper's): no such rule; profile comfort sets 0.
+  std::optional<double> road_geometry_margin_s{};
 
   template <typename V>
   void describe(V& v) {
@@ -43,6 +48,10 @@ struct CommitParams {
     v.field(min_belief, {.name = "commit_min_belief",
                          .doc = "no turn while some vehicle's most likely intention is below this probability, unless the way is clear whatever it intends",
                          .range = params::between(0.0, 1.0)});
+    v.field(road_geometry_margin_s,
+            {.name = "commit_road_geometry_margin_s", .unit = "s",
+             .doc = "before running past the road-geometry CTP uncommitted, commit to it when its expected time to pass (yielding rollouts over the belief) is no later than the best later CTP's plus this",
+             .range = params::between(-10.0, 10.0), .unset = "no such rule"});
   }
 };
 
@@ -168,6 +177,7 @@ class Planner {
   pomdp::Action recommendation(const pomdp::Decision& sd, PlannerDecision& d) const;
   pomdp::Action hysteresis(pomdp::Action act, const pomdp::Decision& sd) const;
   pomdp::Action delay_commitment(pomdp::Action act, const pomdp::Decision& sd) const;
+  pomdp::Action keep_road_geometry(pomdp::Action act) const;
   void record(pomdp::Action act, const scene::Perception& in, Clock::time_point t0, PlannerDecision& d);
 
   void sync_belief(const scene::Perception& in);

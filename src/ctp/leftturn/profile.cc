@@ -38,6 +38,7 @@ void apply_profile(Profile profile, PlannerParams& planner, intersection::PathPa
       s.move_off_below_mps = 2.5;
       s.keep_options_brake_mps2 = 2.0;
       s.clear_region = true;
+      planner.commit.road_geometry_margin_s = 0.0;
       paths.transition_m = 3.0;
       paths.road_geometry_path = true;
       break;
@@ -48,6 +49,7 @@ void apply_profile(Profile profile, PlannerParams& planner, intersection::PathPa
       s.move_off_below_mps = d.move_off_below_mps;
       s.keep_options_brake_mps2 = d.keep_options_brake_mps2;
       s.clear_region = d.clear_region;
+      planner.commit.road_geometry_margin_s = CommitParams{}.road_geometry_margin_s;
       paths.transition_m = intersection::PathParams{}.transition_m;
       paths.road_geometry_path = intersection::PathParams{}.road_geometry_path;
       break;
