@@ -362,6 +362,8 @@ TEST(CliPaperFigures, WritesTheFigureAndTheTableOfGains) {
   const std::string md = read(dir / "paper_figures.md");
   for (const char* a : {"| paper (", "| paper_curve (", "| ours ("}) EXPECT_NE(md.find(a), std::string::npos) << a << "\n" << md;
   EXPECT_NE(md.find("What each assumption is worth"), std::string::npos) << md;
+  EXPECT_NE(md.find("| stop-line baseline s |"), std::string::npos) << md;  // the paper's own baseline beside ours
+  EXPECT_NE(md.find(" / 1 / 1 of 1 |"), std::string::npos) << md;           // every planner passed
   EXPECT_EQ(run("paper-figures --seeds 0 --out " + dir.string()).status, 2);
 }
 

@@ -1,8 +1,10 @@
-// ctp paper-figures: the paper's Fig. 7 (marching ratio) and Fig. 8 (speed) of the CTP planner and
-// the baseline path behind a straight-going vehicle, under the paper's assumptions and under ours.
+// ctp paper-figures: the paper's Fig. 7 (marching ratio) and Fig. 8 (speed) of the CTP planner, the
+// road-geometry baseline path and the paper's stop-line baseline behind a straight-going vehicle, under
+// the paper's assumptions and under ours, side by side.
 
 #include <fmt/format.h>
 
+#include <array>
 #include <filesystem>
 #include <iostream>
 
@@ -55,17 +57,24 @@ struct Run {
   std::optional<double> ttp_s;
 };
 
-/// The marching ratio and the speed of both planners under one set of assumptions (seed 1).
-void add_panels(const Assumptions& a, const Run& ours, const Run& base, viz::FigureSpec& fig) {
+/// The three planners of each set: the CTP paths, the road-geometry baseline (its ego waits where
+/// its path's first conflict begins) and the paper's baseline (the same path, waiting at its stop line).
+constexpr scene::PathFamily kFamilies[] = {scene::PathFamily::ctp, scene::PathFamily::baseline, scene::PathFamily::stop_line};
+constexpr const char* kFamilyNames[] = {"CTP", "baseline", "stop-line baseline"};
+constexpr std::size_t kNumFamilies = 3;
+
+/// The marching ratio and the speed of the three planners under one set of assumptions (seed 1).
+/// Appends to `march` and `speed`: the two rows of the figure, one column per set of assumptions.
+void add_panels(const Assumptions& a, const std::array<Run, kNumFamilies>& runs, std::vector<viz::Panel>& marches,
+                std::vector<viz::Panel>& speeds) {
   viz::Panel march{"marching ratio, " + a.name, std::nullopt, std::nullopt, {}, {}};
   viz::Panel speed{"speed m/s, " + a.name, 0.0, std::nullopt, {}, {}};
-  const Run* runs[] = {&base, &ours};
-  const char* names[] = {"baseline", "CTP"};
-  for (int k = 0; k < 2; ++k) {
-    viz::Series m{fmt::format("{}, {}", names[k], runs[k]->ttp_s ? fmt::format("{:.2f} s", *runs[k]->ttp_s) : "no pass"), {}, {},
-                  viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 2.0}};
-    viz::Series v{names[k], {}, {}, viz::Stroke{viz::palette(static_cast<std::size_t>(k)), 2.0}};
-    for (const sim::StepRecord& st : runs[k]->result.steps) {
+  for (std::size_t k = 0; k < kNumFamilies; ++k) {
+    const Run& r = runs[k];
+    viz::Series m{fmt::format("{}, {}", kFamilyNames[k], r.ttp_s ? fmt::format("{:.2f} s", *r.ttp_s) : "no pass"), {}, {},
+                  viz::Stroke{viz::palette(k), 2.0}};
+    viz::Series v{kFamilyNames[k], {}, {}, viz::Stroke{viz::palette(k), 2.0}};
+    for (const sim::StepRecord& st : r.result.steps) {
       m.x.push_back(st.t_s);
       m.y.push_back(st.march_ratio);
       v.x.push_back(st.t_s);
@@ -74,8 +83,8 @@ void add_panels(const Assumptions& a, const Run& ours, const Run& base, viz::Fig
     march.series.push_back(m);
     speed.series.push_back(v);
   }
-  fig.panels.push_back(march);
-  fig.panels.push_back(speed);
+  marches.push_back(march);
+  speeds.push_back(speed);
 }
 
 double mean_of(const std::vector<double>& v) {
@@ -90,33 +99,40 @@ int run_paper_figures(const PaperFiguresOptions& o) {
   const OutputDir out(o.out, {"fig7_8.png", "paper_figures.md"}, {o.scenario});  // locked, inputs kept
   const std::filesystem::path& dir = out.path();
   viz::FigureSpec fig{"Fig. 7 and 8 of the paper: " + base.name + " (seed 1), under the paper's assumptions and ours", "time, s",
-                      0.0, std::nullopt, 1000, 230, {}};
+                      0.0, std::nullopt, 1500, 300, {}};
   std::string md = fmt::format("# Fig. 7 and 8: {}\n\n`ctp paper-figures {} --out {} --iterations {} --seeds {}`; time to pass, mean over "
                                "seeds 1 to {}; gain: the baseline path's minus the CTP paths'.\n\n",
                                base.name, o.scenario, o.out, o.iterations, o.seeds, o.seeds);
-  md += "| assumptions | CTP paths s | baseline path s | gain s | passes (CTP / baseline) |\n|---|---:|---:|---:|---:|\n";
-  std::vector<double> gains;
+  md += "| assumptions | CTP paths s | baseline path s | gain s | stop-line baseline s | gain s | passes (CTP / baseline / stop line) "
+        "|\n|---|---:|---:|---:|---:|---:|---:|\n";
+  std::vector<double> gains, stop_gains;
+  std::vector<viz::Panel> marches, speeds;
   for (const Assumptions& a : kAssumptions) {
-    std::vector<double> ours_t, base_t;
-    Run first_ours, first_base;
+    std::array<std::vector<double>, kNumFamilies> t;
+    std::array<Run, kNumFamilies> first;
     for (std::uint64_t seed = 1; seed <= o.seeds; ++seed) {
-      for (const scene::PathFamily f : {scene::PathFamily::ctp, scene::PathFamily::baseline}) {
+      for (std::size_t k = 0; k < kNumFamilies; ++k) {
         Run r;
-        r.result = eval::run_scenario(configured(base, a, f, seed, o.iterations));
+        r.result = eval::run_scenario(configured(base, a, kFamilies[k], seed, o.iterations));
         if (r.result.metrics.outcome == sim::Outcome::goal) r.ttp_s = r.result.metrics.time_to_pass_s;
-        if (r.ttp_s) (f == scene::PathFamily::ctp ? ours_t : base_t).push_back(*r.ttp_s);
-        if (seed == 1) (f == scene::PathFamily::ctp ? first_ours : first_base) = std::move(r);
+        if (r.ttp_s) t[k].push_back(*r.ttp_s);
+        if (seed == 1) first[k] = std::move(r);
       }
     }
-    add_panels(a, first_ours, first_base, fig);
-    gains.push_back(mean_of(base_t) - mean_of(ours_t));
-    md += fmt::format("| {} ({}) | {:.2f} | {:.2f} | {:+.2f} | {} / {} of {} |\n", a.name, a.what, mean_of(ours_t), mean_of(base_t),
-                      gains.back(), ours_t.size(), base_t.size(), o.seeds);
+    add_panels(a, first, marches, speeds);
+    gains.push_back(mean_of(t[1]) - mean_of(t[0]));
+    stop_gains.push_back(mean_of(t[2]) - mean_of(t[0]));
+    md += fmt::format("| {} ({}) | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:+.2f} | {} / {} / {} of {} |\n", a.name, a.what, mean_of(t[0]),
+                      mean_of(t[1]), gains.back(), mean_of(t[2]), stop_gains.back(), t[0].size(), t[1].size(), t[2].size(), o.seeds);
   }
-  md += fmt::format("\nWhat each assumption is worth (the change of the gain): our curve-speed limit {:+.2f} s; then our actions, "
-                    "controller and path set (the comfort profile) {:+.2f} s. The paper reports a gain of about 1.5 s.\n",
-                    gains[1] - gains[0], gains[2] - gains[1]);
-  viz::write_chart(fig, (dir / "fig7_8.png").string());
+  md += fmt::format("\nWhat each assumption is worth (the change of the gain over the road-geometry baseline): our curve-speed limit "
+                    "{:+.2f} s; then our actions, controller and path set (the comfort profile) {:+.2f} s. A baseline that waits at "
+                    "its stop line (the paper's) instead of at its path's first conflict: {:+.2f} s of gain under the paper's "
+                    "assumptions. The paper reports a gain of about 1.5 s.\n",
+                    gains[1] - gains[0], gains[2] - gains[1], stop_gains[0] - gains[0]);
+  fig.panels = marches;  // row 1: Fig. 7 under each set of assumptions, side by side; row 2: Fig. 8
+  fig.panels.insert(fig.panels.end(), speeds.begin(), speeds.end());
+  viz::write_chart(fig, (dir / "fig7_8.png").string(), "", static_cast<int>(marches.size()));
   write_text(dir / "paper_figures.md", md);
   std::cout << md << "wrote " << (dir / "fig7_8.png").string() << " and paper_figures.md\n";
   return 0;

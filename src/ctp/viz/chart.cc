@@ -102,7 +102,8 @@ Range y_range(const Panel& p) {
 struct PanelFrame {
   double top = 0, pw = 0, ph = 0;
   Range x, y;
-  double X(double v) const { return kLeft + (v - x.lo) / (x.hi - x.lo) * pw; }
+  double left = kLeft;  ///< the plot area's left edge (columns side by side)
+  double X(double v) const { return left + (v - x.lo) / (x.hi - x.lo) * pw; }
   double Y(double v) const { return top + ph - (v - y.lo) / (y.hi - y.lo) * ph; }
 };
 
@@ -113,11 +114,11 @@ void draw_axes(cairo_t* cr, const PanelFrame& fr, const Panel& p, bool bottom) {
   cairo_set_dash(cr, nullptr, 0, 0);
   for (double t : nice_ticks(fr.y.lo, fr.y.hi, 5)) {
     cairo_set_source_rgba(cr, 0.88, 0.88, 0.88, 1);
-    cairo_move_to(cr, kLeft, fr.Y(t));
-    cairo_line_to(cr, kLeft + fr.pw, fr.Y(t));
+    cairo_move_to(cr, fr.left, fr.Y(t));
+    cairo_line_to(cr, fr.left + fr.pw, fr.Y(t));
     cairo_stroke(cr);
     set_color(cr, Color{0.2, 0.2, 0.2, 1});
-    text(cr, kLeft - 6, fr.Y(t) + 4, label_of(t), 11, Anchor::right);
+    text(cr, fr.left - 6, fr.Y(t) + 4, label_of(t), 11, Anchor::right);
   }
   for (double t : nice_ticks(fr.x.lo, fr.x.hi, 10)) {
     cairo_set_source_rgba(cr, 0.92, 0.92, 0.92, 1);
@@ -130,10 +131,10 @@ void draw_axes(cairo_t* cr, const PanelFrame& fr, const Panel& p, bool bottom) {
     }
   }
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-  cairo_rectangle(cr, kLeft, fr.top, fr.pw, fr.ph);
+  cairo_rectangle(cr, fr.left, fr.top, fr.pw, fr.ph);
   cairo_stroke(cr);
   set_color(cr, Color{0.1, 0.1, 0.1, 1});
-  text(cr, 18, fr.top + fr.ph / 2, p.y_label, 12, Anchor::centre, false, true);
+  text(cr, fr.left - kLeft + 18, fr.top + fr.ph / 2, p.y_label, 12, Anchor::centre, false, true);
 }
 
 void draw_vlines(cairo_t* cr, const PanelFrame& fr, const Panel& p) {
@@ -190,16 +191,16 @@ void draw_legend(cairo_t* cr, const PanelFrame& fr, const Panel& p) {
     if (s.label.empty()) continue;
     set_color(cr, s.stroke.color);
     if (s.markers) {
-      cairo_arc(cr, kLeft + fr.pw - 150, ly - 4, 3.5, 0, 2 * std::numbers::pi);
+      cairo_arc(cr, fr.left + fr.pw - 150, ly - 4, 3.5, 0, 2 * std::numbers::pi);
       cairo_fill(cr);
     } else {
       cairo_set_line_width(cr, std::max(2.0, s.stroke.width_px));
-      cairo_move_to(cr, kLeft + fr.pw - 162, ly - 4);
-      cairo_line_to(cr, kLeft + fr.pw - 140, ly - 4);
+      cairo_move_to(cr, fr.left + fr.pw - 162, ly - 4);
+      cairo_line_to(cr, fr.left + fr.pw - 140, ly - 4);
       cairo_stroke(cr);
     }
     set_color(cr, Color{0.1, 0.1, 0.1, 1});
-    text(cr, kLeft + fr.pw - 134, ly, s.label, 11, Anchor::left);
+    text(cr, fr.left + fr.pw - 134, ly, s.label, 11, Anchor::left);
     ly += 15;
   }
 }
@@ -207,7 +208,7 @@ void draw_legend(cairo_t* cr, const PanelFrame& fr, const Panel& p) {
 void draw_panel(cairo_t* cr, const PanelFrame& fr, const Panel& p, bool bottom) {
   draw_axes(cr, fr, p, bottom);
   cairo_save(cr);  // the data, clipped to the panel
-  cairo_rectangle(cr, kLeft, fr.top, fr.pw, fr.ph);
+  cairo_rectangle(cr, fr.left, fr.top, fr.pw, fr.ph);
   cairo_clip(cr);
   draw_vlines(cr, fr, p);
   for (const Series& s : p.series) draw_series(cr, fr, s);
@@ -215,20 +216,28 @@ void draw_panel(cairo_t* cr, const PanelFrame& fr, const Panel& p, bool bottom) 
   draw_legend(cr, fr, p);
 }
 
-void draw(cairo_t* cr, const FigureSpec& f, int height) {
+int rows_of(const FigureSpec& f, int columns) {
+  const auto cols = static_cast<std::size_t>(std::max(1, columns));
+  return static_cast<int>((f.panels.size() + cols - 1) / cols);
+}
+
+void draw(cairo_t* cr, const FigureSpec& f, int height, int columns) {
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  const double pw = f.width_px - kLeft - kRight;
+  const auto cols = static_cast<std::size_t>(std::max(1, columns));
+  const double cell_w = static_cast<double>(f.width_px) / static_cast<double>(cols);
+  const double pw = cell_w - kLeft - kRight;
   const double ph = f.panel_height_px - kGap;
   set_color(cr, Color{0.1, 0.1, 0.1, 1});
   text(cr, f.width_px / 2.0, 22, f.title, 15, Anchor::centre, true);
   const Range x = x_range(f);
   for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
-    const PanelFrame fr{kTop + static_cast<double>(pi) * f.panel_height_px, pw, ph, x, y_range(f.panels[pi])};
-    draw_panel(cr, fr, f.panels[pi], pi + 1 == f.panels.size());
+    const double row = static_cast<double>(pi / cols), col = static_cast<double>(pi % cols);
+    const PanelFrame fr{kTop + row * f.panel_height_px, pw, ph, x, y_range(f.panels[pi]), col * cell_w + kLeft};
+    draw_panel(cr, fr, f.panels[pi], pi + cols >= f.panels.size());
   }
   set_color(cr, Color{0.1, 0.1, 0.1, 1});
-  text(cr, kLeft + pw / 2, height - 10, f.x_label, 12, Anchor::centre);
+  text(cr, f.width_px / 2.0, height - 10, f.x_label, 12, Anchor::centre);
 }
 
 /// cairo's stream callback: the image's bytes collected in memory, then written crash-safe.
@@ -239,11 +248,11 @@ cairo_status_t append_bytes(void* out, const unsigned char* data, unsigned int l
 
 }  // namespace
 
-void write_chart(const FigureSpec& f, const std::string& png_path, const std::string& svg_path) {
-  const int height = static_cast<int>(36 + f.panels.size() * static_cast<std::size_t>(f.panel_height_px) + 44);
+void write_chart(const FigureSpec& f, const std::string& png_path, const std::string& svg_path, int columns) {
+  const int height = 36 + rows_of(f, columns) * f.panel_height_px + 44;
   cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, f.width_px, height);
   cairo_t* cr = cairo_create(img);
-  draw(cr, f, height);
+  draw(cr, f, height, columns);
   cairo_destroy(cr);
   std::string bytes;
   const cairo_status_t st = cairo_surface_write_to_png_stream(img, append_bytes, &bytes);
@@ -254,7 +263,7 @@ void write_chart(const FigureSpec& f, const std::string& png_path, const std::st
     bytes.clear();
     cairo_surface_t* svg = cairo_svg_surface_create_for_stream(append_bytes, &bytes, f.width_px, height);
     cairo_t* c2 = cairo_create(svg);
-    draw(c2, f, height);
+    draw(c2, f, height, columns);
     cairo_destroy(c2);
     cairo_surface_finish(svg);
     const cairo_status_t s2 = cairo_surface_status(svg);

@@ -1,6 +1,6 @@
 #pragma once
-/// Simple line and scatter charts with axes, ticks, labels and a legend, stacked in panels that
-/// share the x axis, written as PNG (and SVG). For the simulation figures.
+/// Simple line and scatter charts with axes, ticks, labels and a legend, stacked in panels (or a grid of them)
+/// that share the x axis, written as PNG (and SVG). For the simulation figures.
 
 #include <memory>
 #include <optional>
@@ -36,8 +36,10 @@ struct FigureSpec {
   std::vector<Panel> panels;
 };
 
-/// Renders the figure; throws ctp::Error when a file cannot be written.
-void write_chart(const FigureSpec& fig, const std::string& png_path, const std::string& svg_path = "");
+/// Renders the figure; throws ctp::Error when a file cannot be written. `columns` > 1 puts the
+/// panels side by side in rows of that many (filled row by row, each `width_px / columns` wide,
+/// sharing the x range); 1 stacks them.
+void write_chart(const FigureSpec& fig, const std::string& png_path, const std::string& svg_path = "", int columns = 1);
 
 /// "Nice" tick positions covering [lo, hi].
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
