@@ -96,7 +96,9 @@ TEST(PathChoice, ThePaperTableWithTheRoadGeometryPath) {
     const Pass base = run(s);
     EXPECT_NE(std::find(c.paths.begin(), c.paths.end(), ours.path), c.paths.end()) << c.name << ": took " << ours.path;
     EXPECT_LE(ours.ttp_s, base.ttp_s + 0.1) << c.name;
-    if (c.gains) EXPECT_LT(ours.ttp_s, base.ttp_s - 0.1) << c.name;
+    if (c.gains) {
+      EXPECT_LT(ours.ttp_s, base.ttp_s - 0.1) << c.name;
+    }
   }
 }
 
