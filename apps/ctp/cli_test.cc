@@ -292,7 +292,7 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
       {"solve --problem tag --solver abt --iterations 10 --prune every_step",
        "--prune: expected incremental, amortised, every-step or never"},
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --paths ctp1",
-       "--paths: expected ctp or baseline, got 'ctp1'"},
+       "--paths: expected ctp, baseline or stop_line, got 'ctp1'"},
   };
   for (const auto& c : cases) {
     const Result r = run(c.args);
