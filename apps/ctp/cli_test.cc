@@ -292,7 +292,7 @@ TEST(CliSolve, ConversionErrorsSayWhatWasExpected) {
       {"solve --problem tag --solver abt --iterations 10 --prune every_step",
        "--prune: expected incremental, amortised, every-step or never"},
       {"simulate " CTP_SOURCE_DIR "/data/scenarios/going_straight.yaml --out x --paths ctp1",
-       "--paths: expected ctp or baseline, got 'ctp1'"},
+       "--paths: expected ctp, baseline or stop_line, got 'ctp1'"},
   };
   for (const auto& c : cases) {
     const Result r = run(c.args);
@@ -362,6 +362,8 @@ TEST(CliPaperFigures, WritesTheFigureAndTheTableOfGains) {
   const std::string md = read(dir / "paper_figures.md");
   for (const char* a : {"| paper (", "| paper_curve (", "| ours ("}) EXPECT_NE(md.find(a), std::string::npos) << a << "\n" << md;
   EXPECT_NE(md.find("What each assumption is worth"), std::string::npos) << md;
+  EXPECT_NE(md.find("| stop-line baseline s |"), std::string::npos) << md;  // the paper's own baseline beside ours
+  EXPECT_NE(md.find(" / 1 / 1 of 1 |"), std::string::npos) << md;           // every planner passed
   EXPECT_EQ(run("paper-figures --seeds 0 --out " + dir.string()).status, 2);
 }
 
