@@ -5,11 +5,16 @@
 # slower than 10 s or above 1 GB fails the run; the input is left in build/fuzz/crashes/ (fix the
 # bug, then keep the input in fuzz/regressions/<target>/ as a regression test).
 #   bash scripts/run_fuzz.sh [SECONDS_EACH]      (default 15: two minutes for the eight targets)
+# CTP_FUZZ_RUNS=N also stops each target after N executions (the hour-long measurement:
+#   CTP_FUZZ_RUNS=1000000 bash scripts/run_fuzz.sh 3600); CTP_FUZZ_TARGETS="a b" runs only those.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-15}"
 jobs="${CTP_JOBS:-$(nproc)}"
 targets=(scenario_yaml intersection_yaml paths_yaml sweep_yaml lanelet_osm tracks_csv report_json flags)
+[ -n "${CTP_FUZZ_TARGETS:-}" ] && read -r -a targets <<<"$CTP_FUZZ_TARGETS"
+runs=()
+[ -n "${CTP_FUZZ_RUNS:-}" ] && runs=(-runs="$CTP_FUZZ_RUNS")
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 -DCTP_FUZZ=ON \
@@ -29,12 +34,13 @@ for t in "${targets[@]}"; do
   work="build/fuzz/corpus/$t"  # grows from run to run (not in the source tree)
   mkdir -p "$work"
   log="build/fuzz/$t.log"
+  start=$(date +%s)
   if ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 "build/fuzz/fuzz/fuzz_$t" "$work" "${seeds[@]}" \
-      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
+      -max_total_time="$seconds" "${runs[@]}" -timeout=10 -rss_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
       -artifact_prefix="build/fuzz/crashes/$t-" >"$log" 2>&1; then
-    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+    done_runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
     rate=$(grep -o 'exec/s: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo "?")
-    echo "fuzz $t: clean, $runs executions in ${seconds} s ($rate exec/s)"
+    echo "fuzz $t: clean, $done_runs executions in $(( $(date +%s) - start )) s ($rate exec/s)"
   else
     echo "fuzz $t: FAILED (log: $log; input: build/fuzz/crashes/$t-*)"
     grep -m3 -E "ERROR|fuzz target|SUMMARY" "$log" || tail -5 "$log"

@@ -117,10 +117,11 @@ ShardDescription parse_shard_description(const std::string& text, const fs::path
 
 }  // namespace
 
-void ShardDescriptions::add(const fs::path& f, const RunWords& w) {
-  // Each is parsed on its own, so that a damaged one is the one named.
+void ShardDescriptions::add(const fs::path& f, const RunWords& w, const std::function<void(const ShardDescription&)>& check) {
+  // Each is parsed (and checked) on its own, so that a damaged one is the one named.
   std::string here = read_text_file(f, "the shard's " + w.run + " description", kMaxJsonBytes);
   ShardDescription parsed = parse_shard_description(here, f, w);
+  if (check) check(parsed);
   if (file.empty()) {
     text = std::move(here);
     file = f.string();

@@ -97,8 +97,9 @@ struct ShardDescriptions {
   std::string text;  ///< the first one's
   std::string file;  ///< the first one's file (named in errors); empty: none read yet
   std::optional<ShardDescription> first;
-  /// Reads and checks `f` (InvalidInputError naming it: damaged, or of another run than the first).
-  void add(const std::filesystem::path& f, const RunWords& w);
+  /// Reads and checks `f` (InvalidInputError naming it: damaged, or of another run than the first);
+  /// `check`, when given, is called with what it says first (and may throw).
+  void add(const std::filesystem::path& f, const RunWords& w, const std::function<void(const ShardDescription&)>& check = {});
 };
 
 /// The columns that place a row in its run.

@@ -163,15 +163,13 @@ void add_shard_sweep(ShardDescriptions& sweeps, const SweepSpec& sweep, const st
   const fs::path f = d / kSweepWords.description_file();
   std::error_code ec;
   if (!fs::exists(f, ec)) return;
-  const bool first = !sweeps.first;
-  sweeps.add(f, kSweepWords);
-  if (first && !describes(*sweeps.first, sweep)) {
-    const ShardDescription& here = *sweeps.first;
+  sweeps.add(f, kSweepWords, [&](const ShardDescription& here) {
+    if (describes(here, sweep)) return;
     throw InvalidInputError(fmt::format("{}: this shard ran another sweep than {} ({} episodes, seed {}, {} planner(s) here; {}, {} "
                                         "and {} there); merge with the sweep file the shards ran",
                                         f.string(), sweep_file, here.episodes, here.seed, here.planners.size(), sweep.num_episodes(),
                                         sweep.seed, sweep.planners.size()));
-  }
+  });
 }
 
 }  // namespace
