@@ -65,11 +65,7 @@ RuleAgent::RuleAgent(const intersection::Intersection& x, const RuleEgo& ego, Ru
   path_ = rule_.path - 1;
 }
 
-scene::Decision RuleAgent::decide(const scene::Perception& in) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const double s = in.ego_s_m;
-  const double v = in.ego_v_mps;
-  scene_.set_stop_at(in.stop_at_s_m);  // an owed stop caps the envelope every target below reads
+void RuleAgent::collect_threats(const scene::Perception& in, double s) {
   threats_.clear();
   for (const scene::PerceivedVehicle& pv : in.others) {
     // The routes and conflict regions of its lane (no capacity: a rule keeps no state per vehicle).
@@ -95,6 +91,14 @@ scene::Decision RuleAgent::decide(const scene::Perception& in) {
       }
     }
   }
+}
+
+scene::Decision RuleAgent::decide(const scene::Perception& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double s = in.ego_s_m;
+  const double v = in.ego_v_mps;
+  scene_.set_stop_at(in.stop_at_s_m);  // an owed stop caps the envelope every target below reads
+  collect_threats(in, s);
   // Stop point: before the first threatened region the ego has not entered.
   double stop_s = kInf;
   bool inside = false;

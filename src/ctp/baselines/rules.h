@@ -104,6 +104,10 @@ class RuleAgent : public scene::Agent {
   const RuleParams& rule() const { return rule_; }
 
  private:
+  /// threats_: the conflict regions ahead of the ego (at s_m) of every plausible route of every
+  /// perceived vehicle.
+  void collect_threats(const scene::Perception& in, double s_m);
+
   scene::Scene scene_;
   RuleParams rule_;
   RuleEgo ego_;
