@@ -236,6 +236,57 @@ LaneletGraph build_lanelet_graph(const LaneletMap& map, double join_tolerance_m)
 
 namespace {
 
+/// Whether segment p0-p1 crosses q0-q1 at an angle within the junction's bounds.
+bool steep_crossing(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1, const JunctionParams& params) {
+  if (!segment_crossing(p0, p1, q0, q1)) return false;
+  const Vec2 r = (p1 - p0).normalized();
+  const Vec2 s = (q1 - q0).normalized();
+  const double angle = std::abs(std::atan2(r.cross(s), r.dot(s)));
+  return angle >= params.min_crossing_angle_rad && angle <= kPi - params.min_crossing_angle_rad;
+}
+
+Box segment_box(Vec2 a, Vec2 b) {
+  return {BoxPoint(std::min(a.x, b.x), std::min(a.y, b.y)), BoxPoint(std::max(a.x, b.x), std::max(a.y, b.y))};
+}
+
+/// Whether the centrelines of `la` and `lb` cross steeply enough. Only the segments inside the
+/// other lanelet's bounding box are paired, those of `lb` through an R-tree when there are many: a
+/// long lanelet has thousands of samples, and pairing them all costs their product.
+bool centrelines_cross(const Lanelet& la, const Lanelet& lb, const JunctionParams& params) {
+  const Box a_box(BoxPoint(la.bbox_min.x, la.bbox_min.y), BoxPoint(la.bbox_max.x, la.bbox_max.y));
+  const Box b_box(BoxPoint(lb.bbox_min.x, lb.bbox_min.y), BoxPoint(lb.bbox_max.x, lb.bbox_max.y));
+  const auto inside = [](const std::vector<Vec2>& line, const Box& other) {
+    std::vector<BoxEntry> segs;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      const Box b = segment_box(line[i - 1], line[i]);
+      if (bg::intersects(b, other)) segs.emplace_back(b, static_cast<int>(i));
+    }
+    return segs;
+  };
+  const std::vector<BoxEntry> ps = inside(la.centreline, b_box);
+  std::vector<BoxEntry> qs = inside(lb.centreline, a_box);
+  if (ps.empty() || qs.empty()) return false;
+  const auto cross = [&](int i, int j) {
+    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+    return steep_crossing(la.centreline[a - 1], la.centreline[a], lb.centreline[b - 1], lb.centreline[b], params);
+  };
+  if (ps.size() * qs.size() <= 1024) {
+    for (const BoxEntry& p : ps) {
+      for (const BoxEntry& q : qs) {
+        if (bg::intersects(p.first, q.first) && cross(p.second, q.second)) return true;
+      }
+    }
+    return false;
+  }
+  BoxIndex index(std::move(qs));
+  for (const BoxEntry& p : ps) {
+    for (const int j : index.meeting(p.first, 0)) {
+      if (cross(p.second, j)) return true;
+    }
+  }
+  return false;
+}
+
 /// Whether two lanelets conflict: their centrelines cross steeply enough and they are not
 /// successor and predecessor, a split (same start) or a merge (same end).
 bool conflicting(const LaneletGraph& g, std::size_t a, std::size_t b, const LaneletMap& map,
@@ -255,20 +306,7 @@ bool conflicting(const LaneletGraph& g, std::size_t a, std::size_t b, const Lane
   const double tol = params.join_tolerance_m;
   if (geometry::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) return false;  // split
   if (geometry::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) return false;    // merge
-  for (std::size_t i = 1; i < la.centreline.size(); ++i) {
-    const Vec2 p0 = la.centreline[i - 1];
-    const Vec2 p1 = la.centreline[i];
-    for (std::size_t j = 1; j < lb.centreline.size(); ++j) {
-      const Vec2 q0 = lb.centreline[j - 1];
-      const Vec2 q1 = lb.centreline[j];
-      if (!segment_crossing(p0, p1, q0, q1)) continue;
-      const Vec2 r = (p1 - p0).normalized();
-      const Vec2 s = (q1 - q0).normalized();
-      const double angle = std::abs(std::atan2(r.cross(s), r.dot(s)));
-      if (angle >= params.min_crossing_angle_rad && angle <= kPi - params.min_crossing_angle_rad) return true;
-    }
-  }
-  return false;
+  return centrelines_cross(la, lb, params);
 }
 
 /// The lanelets of some junction area, and which of them belong to one junction (one root of `sets`).
