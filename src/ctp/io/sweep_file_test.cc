@@ -39,6 +39,16 @@ SweepSpec sweep_from(const std::string& text) {
   return parse_sweep(io::YamlValue::load_string(text, "test.yaml"), CTP_SOURCE_DIR);
 }
 
+/// The error sweep_from(text) throws, or "no error".
+std::string message(const std::string& text) {
+  try {
+    sweep_from(text);
+  } catch (const InvalidInputError& e) {
+    return std::string(e.what());
+  }
+  return "no error";
+}
+
 const char* kGrid = R"(
 name: tiny
 seed: 7
@@ -243,14 +253,6 @@ TEST(Sweep, MapMovementsWithTheOppositeApproach) {
 // The episode count is a product of list lengths: checked without wrapping (a product past 2^64
 // once wrapped to "no episodes") and bounded, whatever the lists.
 TEST(Sweep, EpisodeCountsAboveTheLimitAreRefusedWithTheirCount) {
-  auto message = [](const std::string& text) {
-    try {
-      sweep_from(text);
-    } catch (const InvalidInputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   const std::string head = "planners: [{name: a, kind: cautious}, {name: b, kind: cautious}]\nplanner: {budget: {iterations: 10}}\n";
   auto list = [](int n, int value) {
     std::string out = "[";
@@ -275,14 +277,6 @@ TEST(Sweep, EpisodeCountsAboveTheLimitAreRefusedWithTheirCount) {
 }
 
 TEST(Sweep, ErrorsNameTheFileLineAndField) {
-  auto message = [](const std::string& text) {
-    try {
-      sweep_from(text);
-    } catch (const InvalidInputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   const std::string planners = "planners: [{name: a, kind: pomdp}]\nplanner: {budget: {iterations: 10}}\n";
   EXPECT_NE(message("name: x\nsceanrios: {}\n" + planners).find("test.yaml:2"), std::string::npos);
   EXPECT_NE(message("mode: random\n" + planners + "scenarios: {}\n").find("draws"), std::string::npos);
