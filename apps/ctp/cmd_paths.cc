@@ -303,13 +303,18 @@ std::vector<OutRoute> map_out_routes(const std::vector<maps::MapRoute>& map_rout
 }
 
 /// zone.json's fields of the map mode.
-nlohmann::json map_zone_head(const PathsOptions& o, const maps::LaneletMap& map, const maps::MapTurns& all,
+/// The map's lanelet graph and rules, built once per command.
+struct MapTopology {
+  maps::LaneletGraph graph;
+  std::vector<maps::LaneletRule> rules;
+};
+
+nlohmann::json map_zone_head(const PathsOptions& o, const maps::LaneletMap& map, const MapTopology& topo, const maps::MapTurns& all,
                              const maps::MapTurn& turn, const nlohmann::json& not_built) {
   const auto lanelet_id = [&](int index) { return index < 0 ? -1 : map.lanelets[static_cast<std::size_t>(index)].id; };
   nlohmann::json names = nlohmann::json::array();
   for (const auto& t : all.turns) names.push_back(t.movement.name);
-  const maps::MovementRule rule = maps::movement_rule(map, maps::build_lanelet_graph(map, maps::JunctionParams{}.join_tolerance_m),
-                                                      maps::lanelet_rules(map), turn.geometry);
+  const maps::MovementRule rule = maps::movement_rule(map, topo.graph, topo.rules, turn.geometry);
   nlohmann::json rule_json = {{"rule", std::string(maps::to_string(rule.rule))}, {"regulatory_element", rule.regulatory_element},
                               {"lanelet", rule.lanelet}, {"stop_line_s_m", rule.stop_line_s_m}};
   rule_json["stop_line_way"] = rule.stop_line ? nlohmann::json(*rule.stop_line) : nlohmann::json(nullptr);
@@ -324,7 +329,7 @@ nlohmann::json map_zone_head(const PathsOptions& o, const maps::LaneletMap& map,
           {"routes_not_built", not_built}};
 }
 
-void print_map_summary(const PathsOptions& o, const maps::LaneletMap& map, const maps::MapTurns& all,
+void print_map_summary(const PathsOptions& o, const maps::LaneletMap& map, const MapTopology& topo, const maps::MapTurns& all,
                        const nlohmann::json& not_built) {
   std::cout << fmt::format("map {}: {} lanelets, {} intersection(s); left-turn movements:", o.map, map.lanelets.size(),
                            all.junctions.size());
@@ -332,11 +337,9 @@ void print_map_summary(const PathsOptions& o, const maps::LaneletMap& map, const
     std::cout << " " << t.movement.name << (t.zone ? fmt::format(" (L = {:.2f} m)", t.zone->L_m) : std::string(" (no zone)"));
   }
   std::cout << "\n";
-  const maps::LaneletGraph graph = maps::build_lanelet_graph(map, maps::JunctionParams{}.join_tolerance_m);
-  const std::vector<maps::LaneletRule> rules = maps::lanelet_rules(map);
   for (const maps::MapTurn& t : all.turns) {
-    std::cout << fmt::format("  movement {} rule: {}\n", t.movement.name, maps::movement_rule(map, graph, rules, t.geometry).describe());
-    if (const std::string why = replay::map_refusal(map, graph, maps::junction_of(all.junctions, t), t); !why.empty()) {
+    std::cout << fmt::format("  movement {} rule: {}\n", t.movement.name, maps::movement_rule(map, topo.graph, topo.rules, t.geometry).describe());
+    if (const std::string why = replay::map_refusal(map, topo.graph, maps::junction_of(all.junctions, t), t); !why.empty()) {
       std::cout << fmt::format("  movement {} refused: {}\n", t.movement.name, why);
     }
   }
@@ -350,8 +353,8 @@ int run_map(const PathsOptions& o) {
   const maps::LaneletMap map = maps::load_lanelet_map(o.map);
   const maps::MapTurns all = maps::find_map_turns(map, jp, "--map " + o.map);
   const maps::MapTurn& turn = chosen_turn(all.turns, o);
-  if (const std::string why = replay::map_refusal(map, maps::build_lanelet_graph(map, jp.join_tolerance_m), maps::junction_of(all.junctions, turn), turn);
-      !why.empty()) {
+  const MapTopology topo{maps::build_lanelet_graph(map, jp.join_tolerance_m), maps::lanelet_rules(map)};
+  if (const std::string why = replay::map_refusal(map, topo.graph, maps::junction_of(all.junctions, turn), turn); !why.empty()) {
     throw InvalidInputError(fmt::format("--map {}: movement {} is refused: {}", o.map, turn.movement.name, why));
   }
   const intersection::PathParams params = resolve_path_params(o, intersection::PathParams{});
@@ -363,14 +366,14 @@ int run_map(const PathsOptions& o) {
 
   const OutputDir out(o.out, kPathFiles, path_inputs(o));
   const std::filesystem::path& dir = out.path();
-  write_path_files(dir, tp, routes, params, o.spacing_m, map_zone_head(o, map, all, turn, not_built));
+  write_path_files(dir, tp, routes, params, o.spacing_m, map_zone_head(o, map, topo, all, turn, not_built));
   const std::string caption =
       fmt::format("{} movement {} (intersection {})", std::filesystem::path(o.map).filename().string(),
                   turn.movement.name, turn.junction);
   write_figure(dir,
                *figures::draw_map_paths_figure(map, tp, figure_routes(routes), params.conflict_distance_m, caption),
                o.no_png);
-  print_map_summary(o, map, all, not_built);
+  print_map_summary(o, map, topo, all, not_built);
   print_summary(turn.movement.name, tp, dir, "", o.no_png);
   return 0;
 }

@@ -27,7 +27,7 @@ Recording load_recording(const RecordingOptions& o, const std::vector<std::strin
   refuse_overwriting_inputs(o.out, outputs, r.inputs);  // before any work
   const maps::UtmProjector proj(o.origin_lat_deg, o.origin_lon_deg);
   r.map = maps::load_lanelet_map(o.map, proj);
-  r.tracks = interaction::load_tracks(given);
+  r.tracks = interaction::load_tracks(r.track_files);  // the files listed once
   return r;
 }
 

@@ -69,8 +69,6 @@ void RuleAgent::collect_threats(const scene::Perception& in, double s) {
   threats_.clear();
   for (const scene::PerceivedVehicle& pv : in.others) {
     // The routes and conflict regions of its lane (no capacity: a rule keeps no state per vehicle).
-    auto it = index_.find(pv.id);
-    if (it == index_.end()) it = index_.emplace(pv.id, static_cast<int>(index_.size())).first;
     const scene::OtherVehicle& o = scene_.lane_template(pv.approach, pv.lane, pv.size);
     std::array<geometry::FrenetPoint, scene::kNumIntentions> f{};
     std::array<bool, scene::kNumIntentions> plausible{};
@@ -87,7 +85,7 @@ void RuleAgent::collect_threats(const scene::Perception& in, double s) {
       for (const intersection::ConflictRegion& c : o.conflicts[static_cast<std::size_t>(path_)][k]) {
         if (f[k].s_m > c.other_s.end_m) continue;  // the vehicle has passed it
         if (s > c.ego_s.end_m) continue;           // the ego has
-        threats_.push_back({it->second, i, f[k].s_m, pv.speed_mps, c});
+        threats_.push_back({pv.id, i, f[k].s_m, pv.speed_mps, c});
       }
     }
   }

@@ -5,7 +5,6 @@
 /// rule says the way is clear. Neither knows intentions: every intention still consistent with a
 /// vehicle's position (within lateral_gate_m of its route) is a threat.
 
-#include <map>
 #include <string>
 #include <vector>
 
@@ -66,7 +65,7 @@ struct RuleEgo {
 /// One conflict region of the driven path with one plausible route of a perceived vehicle that
 /// neither the ego nor the vehicle has passed yet.
 struct Threat {
-  int vehicle = 0;
+  int vehicle = 0;  ///< the caller's id of the vehicle (PerceivedVehicle::id)
   int intention = 0;
   double other_s_m = 0.0;  ///< the vehicle's arc length on that route
   double other_v_mps = 0.0;
@@ -113,7 +112,6 @@ class RuleAgent : public scene::Agent {
   RuleEgo ego_;
   std::string name_;
   int path_ = 0;
-  std::map<int, int> index_;  ///< caller's vehicle id -> its number, in order of first perception
   std::vector<Threat> threats_;
 };
 

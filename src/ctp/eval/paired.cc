@@ -13,6 +13,7 @@
 #include "ctp/common/error.h"
 #include "ctp/common/stats.h"
 #include "ctp/common/text_file.h"
+#include "ctp/pomdp/rng.h"
 
 namespace ctp::eval {
 
@@ -88,16 +89,10 @@ Interval bootstrap_mean_ci(const std::vector<double>& d, int resamples) {
   if (d.empty()) return {};
   // splitmix64 with a fixed seed: the same differences give the same interval on every platform.
   std::uint64_t state = 0x5eed2025ULL;
-  auto next = [&state] {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
   std::vector<double> means(static_cast<std::size_t>(resamples));
   for (double& m : means) {
     double sum = 0.0;
-    for (std::size_t i = 0; i < d.size(); ++i) sum += d[next() % d.size()];
+    for (std::size_t i = 0; i < d.size(); ++i) sum += d[pomdp::splitmix64(state) % d.size()];
     m = sum / static_cast<double>(d.size());
   }
   return {percentile(means, 0.025), percentile(means, 0.975)};

@@ -17,7 +17,7 @@ namespace {
 
 /// The default intersection, the paper's planner with the road-geometry path among its candidates
 /// and the path choice that weighs the candidates' times to pass (paths.road_geometry_path,
-/// planner.path_choice: the comfort profile's).
+/// planner.commit_road_geometry_margin_s: the comfort profile's).
 Scenario situation(double ego_distance_m, double ego_speed_mps, std::vector<sim::OncomingSpec> oncoming, scene::PathFamily paths) {
   Scenario s;
   leftturn::apply_profile(leftturn::Profile::paper, s.planner, s.intersection.paths);

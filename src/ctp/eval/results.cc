@@ -14,9 +14,7 @@
 
 namespace ctp::eval {
 
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> split_csv_row(const std::string& line) {
   std::vector<std::string> out;
   std::string cur;
   for (char c : line) {
@@ -30,6 +28,8 @@ std::vector<std::string> split(const std::string& line) {
   out.push_back(cur);
   return out;
 }
+
+namespace {
 
 std::string opt(const std::optional<double>& v, int digits) {
   return v ? fmt::format("{:.{}f}", *v, digits) : std::string();
@@ -225,7 +225,7 @@ std::string to_csv(const EpisodeRow& r) {
 }
 
 EpisodeRow parse_episode_row(const std::string& line, const std::string& file, std::size_t line_no) {
-  const std::vector<std::string> f = split(line);
+  const std::vector<std::string> f = split_csv_row(line);
   const std::string where = file + ":" + std::to_string(line_no);
   if (f.size() != kNumColumns) {
     throw InvalidInputError(fmt::format("{}: expected {} comma-separated fields, found {}", where, kNumColumns, f.size()));

@@ -14,6 +14,9 @@
 
 namespace ctp::eval {
 
+/// The comma-separated cells of a CSV row (its names and numbers hold no comma; a \r is dropped).
+std::vector<std::string> split_csv_row(const std::string& line);
+
 struct EpisodeRow {
   // What the episode was.
   std::size_t episode = 0;

@@ -37,17 +37,6 @@ std::string progress_line(std::size_t done, std::size_t total, double seconds, i
 
 namespace {
 
-/// The comma-separated cells of a row of episodes.csv (its names and numbers hold no comma).
-std::vector<std::string> csv_cells(const std::string& row) {
-  std::vector<std::string> cells;
-  for (std::size_t pos = 0;;) {
-    const std::size_t comma = row.find(',', pos);
-    cells.push_back(row.substr(pos, comma - pos));
-    if (comma == std::string::npos) return cells;
-    pos = comma + 1;
-  }
-}
-
 const RunWords kSweepWords{"sweep", "scenario", "(planners, budget or parameters differ)", "(planners, seed, budget or parameters differ)"};
 
 /// Why row `r` is not episode r.episode of `sweep` (index, planner, scenario, seed, the scenario's
@@ -64,7 +53,7 @@ std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
   expected.metrics = r.metrics;
   const std::string want = to_csv(expected), got = to_csv(r);
   if (want == got) return {};
-  const std::vector<std::string> names = csv_cells(episodes_csv_header()), w = csv_cells(want), g = csv_cells(got);
+  const std::vector<std::string> names = split_csv_row(episodes_csv_header()), w = split_csv_row(want), g = split_csv_row(got);
   for (std::size_t i = 0; i < names.size() && i < w.size() && i < g.size(); ++i) {
     if (w[i] != g[i]) return fmt::format("its {} is {} in the sweep, {} here", names[i], w[i], g[i]);
   }
@@ -75,7 +64,7 @@ std::string row_mismatch(const SweepSpec& sweep, const EpisodeRow& r) {
 /// cut last row is cut off, the finished rows never rewritten).
 std::set<std::size_t> load_done(const SweepSpec& sweep, const fs::path& csv) {
   const auto check = [&](const EpisodesFile& f, const EpisodeRow& r) {
-    const std::size_t line = f.lines[static_cast<std::size_t>(&r - f.rows.data())];  // rows are f.rows' elements
+    const std::size_t line = f.lines[f.index_of.at(r.episode)];
     if (const std::string why = row_mismatch(sweep, r); !why.empty()) {
       throw InvalidInputError(fmt::format("{}:{}: episode {} ({}, seed {}) is not from this sweep ({}); use another --out", csv.string(),
                                           line, r.episode, r.planner, r.seed, why));

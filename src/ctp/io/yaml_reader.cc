@@ -15,6 +15,7 @@ namespace ctp::io {
 
 namespace {
 
+/// "name:line:col" (appended piece by piece: GCC 12 warns falsely, -Wrestrict, on ":" + std::to_string).
 std::string at_mark(const std::string& name, const YAML::Mark& m) {
   std::string out = name;
   out += ':';
@@ -130,15 +131,7 @@ YamlValue::YamlValue(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
 std::string YamlValue::location() const {
-  std::string out = file_;
-  if (node_ && node_.Mark().line >= 0) {
-    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on ":" + std::to_string(...).
-    out += ':';
-    out += std::to_string(node_.Mark().line + 1);
-    out += ':';
-    out += std::to_string(node_.Mark().column + 1);
-  }
-  return out;
+  return node_ && node_.Mark().line >= 0 ? at_mark(file_, node_.Mark()) : file_;
 }
 
 std::string YamlValue::where() const {

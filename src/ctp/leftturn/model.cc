@@ -220,7 +220,7 @@ bool Model::too_close(const State& s, double t_steps, double margin_m, const Int
   std::optional<geometry::Footprint> ego;
   const double re = scene_->ego_radius_m();
   for (int i = 0; i < scene_->num_others(); ++i) {
-    const OtherState o = i < s.n_others ? s.others[static_cast<std::size_t>(i)] : vehicle_at(s, i, t_steps);
+    const OtherState o = vehicle_at(s, i, t_steps);
     const scene::OtherVehicle& ov = scene_->other(i);
     const double ro = ov.radius_m;
     const double reach_m = re + ro + margin_m;

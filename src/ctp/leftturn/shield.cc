@@ -139,25 +139,23 @@ bool Shield::holds(Check check, pomdp::Action a) const {
   return true;
 }
 
-std::vector<Shield::Hypothesis> Shield::hypotheses() const {
-  // Grown vehicle by vehicle, keeping the most probable partial hypotheses (a beam), so that the
-  // work stays bounded with many unresolved vehicles.
-  const auto cap = static_cast<std::size_t>(std::max(params_.hypotheses, 1));
-  std::vector<Hypothesis> hs(1);
-  hs[0].state = base_state();
+std::vector<JointHypothesis> joint_hypotheses(const IntentionFilter& filter, const State& base, double min_prob, int cap_in) {
+  const auto cap = static_cast<std::size_t>(std::max(cap_in, 1));
+  std::vector<JointHypothesis> hs(1);
+  hs[0].state = base;
   hs[0].p = 1.0;
-  for (int i = 0; i < filter_->size(); ++i) {
-    const VehicleTrack& t = filter_->track(i);
+  for (int i = 0; i < filter.size(); ++i) {
+    const VehicleTrack& t = filter.track(i);
     double total = 0.0;
     for (double pk : t.p) {
-      if (pk >= params_.min_prob) total += pk;
+      if (pk >= min_prob) total += pk;
     }
-    std::vector<Hypothesis> next;
-    for (const Hypothesis& h : hs) {
+    std::vector<JointHypothesis> next;
+    for (const JointHypothesis& h : hs) {
       for (int k = 0; k < scene::kNumIntentions; ++k) {
         const double pk = t.p[static_cast<std::size_t>(k)];
-        if (pk < params_.min_prob) continue;
-        Hypothesis g = h;
+        if (pk < min_prob) continue;
+        JointHypothesis g = h;
         g.mask[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(1U << k);
         g.state.others[static_cast<std::size_t>(i)] = {static_cast<float>(t.s_m[static_cast<std::size_t>(k)]),
                                                       static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
@@ -165,11 +163,15 @@ std::vector<Shield::Hypothesis> Shield::hypotheses() const {
         next.push_back(g);
       }
     }
-    std::stable_sort(next.begin(), next.end(), [](const Hypothesis& x, const Hypothesis& y) { return x.p > y.p; });
+    std::stable_sort(next.begin(), next.end(), [](const JointHypothesis& x, const JointHypothesis& y) { return x.p > y.p; });
     if (next.size() > cap) next.resize(cap);
     hs = std::move(next);
   }
   return hs;
+}
+
+std::vector<Shield::Hypothesis> Shield::hypotheses() const {
+  return joint_hypotheses(*filter_, base_state(), params_.min_prob, params_.hypotheses);
 }
 
 double Shield::safe_share(pomdp::Action a) const {

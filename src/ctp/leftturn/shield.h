@@ -106,6 +106,18 @@ struct ShieldVerdict {
   bool shielded() const { return rule != scene::Override::none; }
 };
 
+/// A joint intention hypothesis: one plausible intention per vehicle (its mask bit), with its
+/// probability, and `base` with each vehicle placed on that intention's route.
+struct JointHypothesis {
+  IntentionMask mask{};
+  State state;
+  double p = 0.0;
+};
+/// The `cap` (at least 1) most probable joint hypotheses over the intentions of belief >= min_prob
+/// (renormalised per vehicle), grown vehicle by vehicle as a beam so that the work stays bounded
+/// with many unresolved vehicles; most probable first.
+std::vector<JointHypothesis> joint_hypotheses(const IntentionFilter& filter, const State& base, double min_prob, int cap);
+
 class Shield {
  public:
   using Clock = std::chrono::steady_clock;
@@ -173,12 +185,7 @@ class Shield {
                         std::optional<Clock::time_point> deadline);
   using Check = bool (*)(const Model&, const State&, pomdp::Action, const IntentionMask&, int, const OtherMotion*);
   bool holds(Check check, pomdp::Action a) const;
-  /// A joint intention hypothesis: one plausible intention per vehicle, with its probability.
-  struct Hypothesis {
-    IntentionMask mask{};
-    State state;
-    double p = 0.0;
-  };
+  using Hypothesis = JointHypothesis;
   std::vector<Hypothesis> hypotheses() const;
   double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
                     std::vector<pomdp::Action>* best_plan) const;

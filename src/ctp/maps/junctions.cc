@@ -377,8 +377,6 @@ Gate exit_gate(const LaneletMap& map, const LaneletGraph& g, int li, const Junct
   return {li, ll.left.back(), ll.right.back(), ll.centreline.back(), h};
 }
 
-/// The regulatory elements of the area lanelets and their predecessors (the approach lanes carry
-/// the stop signs in Lanelet2 maps), speed limits aside, sorted and comma-separated.
 /// The regulatory elements of a map by id (a map may give two the same id).
 using RegulatoryIndex = std::unordered_map<std::int64_t, std::vector<const RegulatoryElement*>>;
 
@@ -388,6 +386,8 @@ RegulatoryIndex regulatory_index(const LaneletMap& map) {
   return out;
 }
 
+/// The regulatory elements of the area lanelets and their predecessors (the approach lanes carry
+/// the stop signs in Lanelet2 maps), speed limits aside, sorted and comma-separated.
 std::string junction_control(const LaneletMap& map, const LaneletGraph& g, const RegulatoryIndex& regs,
                              const std::vector<int>& members) {
   std::set<std::string> control;
@@ -485,23 +485,6 @@ AreaSuccessors area_successors(const LaneletMap& map, const std::vector<int>& ar
   return out;
 }
 
-/// Whether lanelet `to` can be reached from `from` through lanelets of the area.
-bool reaches_through(const AreaSuccessors& g, int from, int to) {
-  std::vector<int> stack{from};
-  std::set<int> seen{from};
-  while (!stack.empty()) {
-    const int c = stack.back();
-    stack.pop_back();
-    if (c == to) return true;
-    const auto it = g.find(c);
-    if (it == g.end()) continue;
-    for (int s : it->second) {
-      if (seen.insert(s).second) stack.push_back(s);
-    }
-  }
-  return false;
-}
-
 /// The fewest lanelets of the area leading from `from` to `to` (both included); empty if none.
 std::vector<int> area_chain(const AreaSuccessors& g, int from, int to) {
   std::map<int, int> parent{{from, from}};
@@ -543,7 +526,7 @@ std::pair<const Gate*, const Gate*> turn_gates(const LaneletMap& map, const Junc
   double best_score = -std::numeric_limits<double>::infinity();
   for (const Gate& gi : ap.gates) {
     for (const Gate& go : ex.gates) {
-      if (!reaches_through(g, gi.lanelet, go.lanelet)) continue;
+      if (area_chain(g, gi.lanelet, go.lanelet).empty()) continue;  // not reached through the area
       const double score = left_offset(gi.centre, ap.gates.front().centre, ap.heading_rad) +
                            left_offset(go.centre, ex.gates.front().centre, ex.heading_rad);
       if (score > best_score) {

@@ -41,8 +41,7 @@ void World::extend_vehicle_record(double until_s) {
   const double dt = params_.physics_step_s;
   while (t_s_ + 1e-9 < until_s) {
     step_vehicles(dt);
-    t_s_ += dt;
-    if (ego_start_.stop_required) stop_.update(t_s_, ego_s_, ego_v_, dt, params_.stop_speed_mps, params_.stop_zone_m);
+    t_s_ += dt;  // the ego no longer moves: its stop at the line is not counted on
     for (WorldVehicle& v : vehicles_) {
       if (!v.present && t_s_ + 1e-9 >= v.spec.appear_s) v.present = true;
     }
