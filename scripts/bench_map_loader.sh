@@ -4,8 +4,11 @@
 # peak memory of `ctp paths --map`, one line per size. A benchmark, not a test. The grid's crossing
 # lanelets make a movement that the direction check refuses (exit 2, after the load and the search,
 # which are what is measured); any other failure is reported as one.
+# The 200,000-lanelet grid is estimated above the loader's default 1,000 MB limit
+# (maps::kMaxMapParseBytes), so the script allows more (CTP_MAP_MEMORY_MB, default here 4000).
 #   bash scripts/bench_map_loader.sh [CTP_BINARY] [N...]     (default: build/release/ctp 2000 20000 200000)
 set -euo pipefail
+export CTP_MAP_MEMORY_MB="${CTP_MAP_MEMORY_MB:-4000}"
 cd "$(dirname "$0")/.."
 ctp="${1:-build/release/ctp}"
 shift || true

@@ -249,64 +249,57 @@ Box segment_box(Vec2 a, Vec2 b) {
   return {BoxPoint(std::min(a.x, b.x), std::min(a.y, b.y)), BoxPoint(std::max(a.x, b.x), std::max(a.y, b.y))};
 }
 
-/// Whether the centrelines of `la` and `lb` cross steeply enough. Only the segments inside the
-/// other lanelet's bounding box are paired, those of `lb` through an R-tree when there are many: a
-/// long lanelet has thousands of samples, and pairing them all costs their product.
-bool centrelines_cross(const Lanelet& la, const Lanelet& lb, const JunctionParams& params) {
-  const Box a_box(BoxPoint(la.bbox_min.x, la.bbox_min.y), BoxPoint(la.bbox_max.x, la.bbox_max.y));
-  const Box b_box(BoxPoint(lb.bbox_min.x, lb.bbox_min.y), BoxPoint(lb.bbox_max.x, lb.bbox_max.y));
-  const auto inside = [](const std::vector<Vec2>& line, const Box& other) {
-    std::vector<BoxEntry> segs;
-    for (std::size_t i = 1; i < line.size(); ++i) {
-      const Box b = segment_box(line[i - 1], line[i]);
-      if (bg::intersects(b, other)) segs.emplace_back(b, static_cast<int>(i));
+/// A run of at most kPieceSegments consecutive centreline segments of one lanelet (segment i
+/// joins points i - 1 and i).
+struct Piece {
+  int lanelet;
+  std::size_t first, last;  ///< segments first..last
+};
+constexpr std::size_t kPieceSegments = 16;
+
+/// The pieces of every lanelet's centreline, and in `boxes` the box of each (indexed as the pieces).
+std::vector<Piece> centreline_pieces(const LaneletMap& map, std::vector<BoxEntry>& boxes) {
+  std::vector<Piece> pieces;
+  for (std::size_t l = 0; l < map.lanelets.size(); ++l) {
+    const std::vector<Vec2>& line = map.lanelets[l].centreline;
+    for (std::size_t first = 1; first < line.size(); first += kPieceSegments) {
+      const std::size_t last = std::min(first + kPieceSegments - 1, line.size() - 1);
+      Box box = segment_box(line[first - 1], line[first]);
+      for (std::size_t i = first + 1; i <= last; ++i) bg::expand(box, segment_box(line[i - 1], line[i]));
+      boxes.emplace_back(box, static_cast<int>(pieces.size()));
+      pieces.push_back({static_cast<int>(l), first, last});
     }
-    return segs;
-  };
-  const std::vector<BoxEntry> ps = inside(la.centreline, b_box);
-  std::vector<BoxEntry> qs = inside(lb.centreline, a_box);
-  if (ps.empty() || qs.empty()) return false;
-  const auto cross = [&](int i, int j) {
-    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
-    return steep_crossing(la.centreline[a - 1], la.centreline[a], lb.centreline[b - 1], lb.centreline[b], params);
-  };
-  if (ps.size() * qs.size() <= 1024) {
-    for (const BoxEntry& p : ps) {
-      for (const BoxEntry& q : qs) {
-        if (bg::intersects(p.first, q.first) && cross(p.second, q.second)) return true;
-      }
-    }
-    return false;
   }
-  BoxIndex index(std::move(qs));
-  for (const BoxEntry& p : ps) {
-    for (const int j : index.meeting(p.first, 0)) {
-      if (cross(p.second, j)) return true;
+  return pieces;
+}
+
+/// Whether a segment of piece `p` crosses one of piece `q` steeply enough.
+bool pieces_cross(const LaneletMap& map, const Piece& p, const Piece& q, const JunctionParams& params) {
+  const std::vector<Vec2>& a = map.lanelets[static_cast<std::size_t>(p.lanelet)].centreline;
+  const std::vector<Vec2>& b = map.lanelets[static_cast<std::size_t>(q.lanelet)].centreline;
+  for (std::size_t i = p.first; i <= p.last; ++i) {
+    const Box ai = segment_box(a[i - 1], a[i]);
+    for (std::size_t j = q.first; j <= q.last; ++j) {
+      if (bg::intersects(ai, segment_box(b[j - 1], b[j])) && steep_crossing(a[i - 1], a[i], b[j - 1], b[j], params)) return true;
     }
   }
   return false;
 }
 
-/// Whether two lanelets conflict: their centrelines cross steeply enough and they are not
-/// successor and predecessor, a split (same start) or a merge (same end).
-bool conflicting(const LaneletGraph& g, std::size_t a, std::size_t b, const LaneletMap& map,
-                 const JunctionParams& params) {
+/// Whether two lanelets whose centrelines cross still do not conflict: successor and predecessor,
+/// a split (same start) or a merge (same end).
+bool joined(const LaneletGraph& g, std::size_t a, std::size_t b, const LaneletMap& map, const JunctionParams& params) {
   const auto& succ = g.successors[a];
   const auto& pred = g.predecessors[a];
   if (std::find(succ.begin(), succ.end(), static_cast<int>(b)) != succ.end() ||
       std::find(pred.begin(), pred.end(), static_cast<int>(b)) != pred.end()) {
-    return false;
+    return true;
   }
   const Lanelet& la = map.lanelets[a];
   const Lanelet& lb = map.lanelets[b];
-  if (la.bbox_max.x < lb.bbox_min.x || lb.bbox_max.x < la.bbox_min.x || la.bbox_max.y < lb.bbox_min.y ||
-      lb.bbox_max.y < la.bbox_min.y) {
-    return false;
-  }
   const double tol = params.join_tolerance_m;
-  if (geometry::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9) return false;  // split
-  if (geometry::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9) return false;    // merge
-  return centrelines_cross(la, lb, params);
+  return geometry::distance(la.centreline.front(), lb.centreline.front()) <= tol + 1e-9 ||  // split
+         geometry::distance(la.centreline.back(), lb.centreline.back()) <= tol + 1e-9;      // merge
 }
 
 /// The lanelets of some junction area, and which of them belong to one junction (one root of `sets`).
@@ -319,20 +312,11 @@ struct AreaLanelets {
 AreaLanelets area_lanelets(const LaneletMap& map, const LaneletGraph& g, const JunctionParams& params) {
   const std::size_t n = map.lanelets.size();
   AreaLanelets area(n);
-  std::vector<BoxEntry> boxes;
-  for (std::size_t a = 0; a < n; ++a) {
-    const Lanelet& l = map.lanelets[a];
-    boxes.emplace_back(Box(BoxPoint(l.bbox_min.x, l.bbox_min.y), BoxPoint(l.bbox_max.x, l.bbox_max.y)), static_cast<int>(a));
-  }
-  BoxIndex index(boxes);
-  for (std::size_t a = 0; a < n; ++a) {
-    // Only lanelets whose bounding boxes meet can conflict.
-    for (const int bb : index.meeting(boxes[a].first, static_cast<int>(a))) {
-      const auto b = static_cast<std::size_t>(bb);
-      if (!conflicting(g, a, b, map, params)) continue;
-      area.in_area[a] = area.in_area[b] = true;
-      area.sets.unite(static_cast<int>(a), static_cast<int>(b));
-    }
+  for (const auto& [ia, ib] : crossing_lanelets(map, params)) {
+    const auto a = static_cast<std::size_t>(ia), b = static_cast<std::size_t>(ib);
+    if (joined(g, a, b, map, params)) continue;
+    area.in_area[a] = area.in_area[b] = true;
+    area.sets.unite(ia, ib);
   }
   // Lanelets between two area lanelets of one junction belong to it too (in lanelet order: one
   // added here can make the next one a lanelet between two).
@@ -433,17 +417,43 @@ Junction make_junction(const LaneletMap& map, const LaneletGraph& g, const Regul
 
 }  // namespace
 
+// Only pieces whose boxes meet are paired, through one R-tree of every lanelet's pieces, so the
+// cost grows with the pieces and the pieces that meet, not with the samples of two lanelets whose
+// boxes overlap: parallel lanes kilometres long, tilted by the projection, have boxes that overlap
+// all along and pieces that never meet.
+std::vector<std::pair<int, int>> crossing_lanelets(const LaneletMap& map, const JunctionParams& params) {
+  std::vector<BoxEntry> boxes;
+  const std::vector<Piece> pieces = centreline_pieces(map, boxes);
+  BoxIndex index(boxes);
+  std::set<std::pair<int, int>> found;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    for (const int j : index.meeting(boxes[i].first, static_cast<int>(i))) {
+      const Piece& p = pieces[i];
+      const Piece& q = pieces[static_cast<std::size_t>(j)];
+      if (p.lanelet == q.lanelet) continue;
+      const std::pair<int, int> pair(std::min(p.lanelet, q.lanelet), std::max(p.lanelet, q.lanelet));
+      if (!found.contains(pair) && pieces_cross(map, p, q, params)) found.insert(pair);
+    }
+  }
+  return {found.begin(), found.end()};
+}
+
 std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams& params) {
   params.validate();
   const LaneletGraph g = build_lanelet_graph(map, params.join_tolerance_m);
   AreaLanelets area = area_lanelets(map, g, params);
-  std::map<int, std::vector<int>> components;
+  // Junctions in the order of their first lanelet (whatever the union order made their roots).
+  std::map<int, std::size_t> component_of_root;
+  std::vector<std::vector<int>> components;
   for (std::size_t a = 0; a < map.lanelets.size(); ++a) {
-    if (area.in_area[a]) components[area.sets.find(static_cast<int>(a))].push_back(static_cast<int>(a));
+    if (!area.in_area[a]) continue;
+    const auto [it, fresh] = component_of_root.try_emplace(area.sets.find(static_cast<int>(a)), components.size());
+    if (fresh) components.emplace_back();
+    components[it->second].push_back(static_cast<int>(a));
   }
   const RegulatoryIndex regs = regulatory_index(map);
   std::vector<Junction> out;
-  for (const auto& [root, members] : components) out.push_back(make_junction(map, g, regs, members, params));
+  for (const std::vector<int>& members : components) out.push_back(make_junction(map, g, regs, members, params));
   std::stable_sort(out.begin(), out.end(),
                    [](const Junction& a, const Junction& b) { return a.area.size() > b.area.size(); });
   for (std::size_t i = 0; i < out.size(); ++i) out[i].index = static_cast<int>(i);

@@ -24,6 +24,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ctp/common/enum_names.h"
@@ -85,6 +86,9 @@ LaneletGraph build_lanelet_graph(const LaneletMap& map, double join_tolerance_m)
 
 /// All junctions of the map, largest area first. May be empty (a map without conflicts).
 std::vector<Junction> find_junctions(const LaneletMap& map, const JunctionParams& params = {});
+/// The pairs (a < b, ascending) of lanelets whose centrelines cross at an angle within the
+/// junction's bounds (params.min_crossing_angle_rad): the candidates of conflicting lanelets.
+std::vector<std::pair<int, int>> crossing_lanelets(const LaneletMap& map, const JunctionParams& params);
 
 /// Kind of a movement, from its turn angle.
 enum class TurnKind { kLeft, kRight, kStraight, kUTurn };

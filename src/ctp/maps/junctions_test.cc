@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <random>
 
 #include "ctp/common/error.h"
 #include "ctp/maps/test_fixtures.h"
@@ -186,6 +188,50 @@ TEST(JunctionParams, ValidateNamesTheField) {
   p = {};
   p.left_turn_max_rad = 0.5;
   EXPECT_THROW(p.validate(), InvalidInputError);
+}
+
+// The piece search finds exactly the pairs that pairing every segment of every two lanelets
+// finds (a property over random polylines: random walks that wander across each other, long
+// enough to make many pieces, some pairs crossing only far from their starts).
+TEST(CrossingLanelets, FindsWhatPairingEverySegmentFinds) {
+  JunctionParams params;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::size_t crossings = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    LaneletMap map;
+    map.lanelets.resize(6);
+    for (Lanelet& l : map.lanelets) {
+      geometry::Vec2 p{20.0 * unit(rng), 20.0 * unit(rng)};
+      double heading = 3.2 * unit(rng);
+      const int n = 2 + static_cast<int>(std::abs(unit(rng)) * 120.0);
+      for (int i = 0; i < n; ++i) {
+        l.centreline.push_back(p);
+        heading += 0.3 * unit(rng);
+        p = p + geometry::Vec2{std::cos(heading), std::sin(heading)} * 0.6;
+      }
+    }
+    std::vector<std::pair<int, int>> brute;
+    for (int a = 0; a < 6; ++a) {
+      for (int b = a + 1; b < 6; ++b) {
+        const auto& la = map.lanelets[static_cast<std::size_t>(a)].centreline;
+        const auto& lb = map.lanelets[static_cast<std::size_t>(b)].centreline;
+        bool cross = false;
+        for (std::size_t i = 1; i < la.size() && !cross; ++i) {
+          for (std::size_t j = 1; j < lb.size() && !cross; ++j) {
+            if (!segment_crossing(la[i - 1], la[i], lb[j - 1], lb[j])) continue;
+            const geometry::Vec2 r = (la[i] - la[i - 1]).normalized(), q = (lb[j] - lb[j - 1]).normalized();
+            const double angle = std::abs(std::atan2(r.cross(q), r.dot(q)));
+            cross = angle >= params.min_crossing_angle_rad && angle <= kPi - params.min_crossing_angle_rad;
+          }
+        }
+        if (cross) brute.emplace_back(a, b);
+      }
+    }
+    crossings += brute.size();
+    EXPECT_EQ(crossing_lanelets(map, params), brute) << "trial " << trial;
+  }
+  EXPECT_GT(crossings, 40U);  // the draw does make crossings to find
 }
 
 TEST(SegmentCrossing, Basics) {

@@ -5,6 +5,9 @@
 #include <pugixml.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cstring>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -27,6 +30,7 @@ struct Context {
     if (xml.size() > std::numeric_limits<std::uint32_t>::max()) {
       throw InvalidInputError(n + ": " + std::to_string(xml.size()) + " bytes; expected a map of at most 4 GiB");
     }
+    line_ends.reserve(static_cast<std::size_t>(std::count(xml.begin(), xml.end(), '\n')));
     for (std::size_t i = xml.find('\n'); i != std::string::npos; i = xml.find('\n', i + 1)) line_ends.push_back(static_cast<std::uint32_t>(i));
   }
   std::size_t line_of(std::size_t offset) const {
@@ -507,7 +511,52 @@ std::vector<PendingLanelet> read_relations(const Context& ctx, const pugi::xml_n
 
 }  // namespace
 
+std::size_t parse_memory_bytes(const std::string& xml) {
+  std::size_t elements = 0, node_elements = 0, attributes = 0, lines = 0;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    const char c = xml[i];
+    if (c == '=') {
+      ++attributes;
+    } else if (c == '\n') {
+      ++lines;
+    } else if (c == '<' && i + 1 < xml.size()) {
+      const char n = xml[i + 1];
+      elements += static_cast<std::size_t>(std::isalpha(static_cast<unsigned char>(n)) != 0 || n == '_' || n == ':');
+      node_elements += static_cast<std::size_t>(xml.compare(i + 1, 4, "node") == 0);
+    }
+  }
+  return xml.size() + elements * kParseBytesPerElement + node_elements * kParseBytesPerNode +
+         attributes * kParseBytesPerAttribute + lines * kParseBytesPerLine;
+}
+
+std::size_t map_memory_limit_bytes() {
+  const char* env = std::getenv("CTP_MAP_MEMORY_MB");
+  if (env == nullptr) return kMaxMapParseBytes;
+  std::size_t mb = 0;
+  const char* end = env + std::strlen(env);
+  const auto [p, ec] = std::from_chars(env, end, mb);
+  if (ec != std::errc() || p != end || mb == 0 || mb > (std::numeric_limits<std::size_t>::max() / 1000000)) {
+    throw InvalidInputError(std::string("CTP_MAP_MEMORY_MB: got '") + env + "'; expected a positive whole number of MB");
+  }
+  return mb * 1000000;
+}
+
+namespace {
+
+/// Refuses, before anything is parsed, a map whose loading would take more than the limit.
+void check_parse_memory(const std::string& xml, const std::string& name) {
+  const std::size_t need = parse_memory_bytes(xml);
+  const std::size_t limit = map_memory_limit_bytes();
+  if (need <= limit) return;
+  throw InvalidInputError(name + ": " + std::to_string(xml.size()) + " bytes of XML whose elements would take about " +
+                          std::to_string(need / 1000000) + " MB to load, above the limit of " + std::to_string(limit / 1000000) +
+                          " MB; expected a smaller Lanelet2 map, or CTP_MAP_MEMORY_MB set to allow more");
+}
+
+}  // namespace
+
 LaneletMap parse_lanelet_map(std::string&& xml, const std::string& name, const UtmProjector& projector) {
+  check_parse_memory(xml, name);
   Context ctx(name, xml);
   LaneletMap map;
   map.file = name;

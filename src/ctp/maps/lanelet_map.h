@@ -96,6 +96,28 @@ struct LaneletMap {
 inline constexpr std::size_t kMaxLanelets = 500000;
 inline constexpr double kMaxLaneletLength_m = 5000.0;
 inline constexpr std::size_t kMaxCentrelineSamples = 20000000;
+/// The memory loading a map may take at its peak, estimated from the XML text before it is parsed
+/// (parse_memory_bytes): the text; per element what pugixml's document (64 bytes) and the
+/// loader's record of it (a way's reference, a tag) take; per <node> besides the loader's point
+/// and its index entry; per attribute pugixml's 40 bytes; per line the line index's 4 bytes; each
+/// with a margin, so that the estimate is above the peak measured on files of nothing but tiny
+/// nodes, references, tags, bare elements or newlines and on scripts/gen_grid_map.py's grids
+/// (docs/interaction.md). A map whose estimate exceeds the limit is refused unless the user asks
+/// for more: the environment variable CTP_MAP_MEMORY_MB sets the limit in MB (the file size
+/// limit alone would not bound the memory, as a file of bare elements takes 17 times its size).
+inline constexpr std::size_t kMaxMapParseBytes = 1000000000;
+inline constexpr std::size_t kParseBytesPerElement = 112;
+inline constexpr std::size_t kParseBytesPerNode = 64;
+inline constexpr std::size_t kParseBytesPerAttribute = 48;
+inline constexpr std::size_t kParseBytesPerLine = 8;
+
+/// The estimate the limit is checked against: the bytes of `xml`, and the costs above for every
+/// element start ('<' and a letter, '_' or ':'), every "<node", every '=' (an upper bound on the
+/// attributes) and every '\n'.
+std::size_t parse_memory_bytes(const std::string& xml);
+/// The limit: kMaxMapParseBytes, or CTP_MAP_MEMORY_MB (a whole number of MB) when it is set;
+/// throws InvalidInputError for a value that is not a positive whole number.
+std::size_t map_memory_limit_bytes();
 
 /// Loads a Lanelet2 OSM file. Throws InvalidInputError naming the file, the element (and its
 /// line where known) and what was expected: XML that does not parse, a node without numeric

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <numbers>
 #include <string>
 
@@ -164,6 +165,49 @@ TEST(LaneletMap, MalformedMapsGiveClearErrors) {
             std::string::npos);
   EXPECT_NE(map_error(osm(kNodes + kWays)).find("no lanelet relation"), std::string::npos);
   EXPECT_THROW(load_lanelet_map("/nonexistent/map.osm"), InvalidInputError);
+}
+
+// The memory estimate counts what the loader's peak grows with: the text, every element start,
+// every <node> besides, every '=' and every line; closing tags, comments and declarations add only
+// their bytes.
+TEST(LaneletMap, TheParseMemoryEstimateCountsElementsAttributesAndLines) {
+  const std::string empty = "<osm></osm>";
+  EXPECT_EQ(parse_memory_bytes(empty), empty.size() + kParseBytesPerElement);
+  const std::string text = "<?xml version=\"1.0\"?>\n<osm>\n<node id=\"1\" lat=\"0\" lon=\"0\"/>\n<!-- c -->\n<way id=\"2\"><nd ref=\"1\"/></way>\n</osm>\n";
+  // elements: osm, node, way, nd; one of them a node; '=': version, id, lat, lon, id, ref; 6 lines
+  EXPECT_EQ(parse_memory_bytes(text), text.size() + 4 * kParseBytesPerElement + kParseBytesPerNode + 6 * kParseBytesPerAttribute +
+                                          6 * kParseBytesPerLine);
+  // Each further element only adds to the estimate (a property over a growing file of nodes).
+  std::string grown = text;
+  std::size_t before = parse_memory_bytes(grown);
+  for (int i = 0; i < 50; ++i) {
+    grown.insert(grown.size() - 7, "<node id=\"" + std::to_string(i + 10) + "\" lat=\"0\" lon=\"0\"/>\n");
+    const std::size_t now = parse_memory_bytes(grown);
+    EXPECT_GE(now, before + kParseBytesPerElement + kParseBytesPerNode + 3 * kParseBytesPerAttribute);
+    before = now;
+  }
+}
+
+// A map whose loading would take more memory than the limit is refused before it is parsed, with
+// the estimate, the limit and how to raise it; CTP_MAP_MEMORY_MB raises (or lowers) the limit and
+// a value that is not a positive whole number is refused naming it.
+TEST(LaneletMap, AMapAboveTheMemoryLimitIsRefusedUnlessTheUserAllowsIt) {
+  std::string tiny = "<osm>";
+  for (int i = 0; i < 20000; ++i) tiny += "<a/>";  // 80 kB of bare elements: about 2.3 MB to load
+  tiny += "</osm>";
+  ASSERT_EQ(::setenv("CTP_MAP_MEMORY_MB", "1", 1), 0);
+  const std::string e = map_error(tiny);
+  EXPECT_NE(e.find("bad.osm: 80011 bytes of XML whose elements would take about 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("above the limit of 1 MB"), std::string::npos) << e;
+  EXPECT_NE(e.find("CTP_MAP_MEMORY_MB"), std::string::npos) << e;
+  ASSERT_EQ(::setenv("CTP_MAP_MEMORY_MB", "3", 1), 0);
+  EXPECT_NE(map_error(tiny).find("no lanelet relation"), std::string::npos);  // parsed: the limit is not what fails
+  for (const char* bad : {"0", "-5", "2.5", "lots", ""}) {
+    ASSERT_EQ(::setenv("CTP_MAP_MEMORY_MB", bad, 1), 0);
+    EXPECT_NE(map_error(tiny).find(std::string("CTP_MAP_MEMORY_MB: got '") + bad + "'"), std::string::npos) << bad;
+  }
+  ASSERT_EQ(::unsetenv("CTP_MAP_MEMORY_MB"), 0);
+  EXPECT_EQ(map_memory_limit_bytes(), kMaxMapParseBytes);
 }
 
 // Every error about an element names its file, its line and the node, way or relation by id;
