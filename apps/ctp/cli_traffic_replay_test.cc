@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -64,8 +65,8 @@ TEST(CliTrafficReplay, RunsResumesShardsAndMerges) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(sorted_rows(dir / "all" / "episodes.csv").size(), 5u);  // header and 2 drivers x 2 planners
   const std::string md = read(dir / "all" / "summary.md");
-  EXPECT_NE(md.find("| human (recorded) | N>W | 2 | 2 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| ours | N>W | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| human (recorded) | N>W | recorded_turn | 2 | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ours | N>W | recorded_turn | 2 |"), std::string::npos) << md;
   EXPECT_TRUE(std::filesystem::exists(dir / "all" / "unclassified.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "all" / "time_to_pass.png"));
   r = run(common + " --out " + (dir / "all").string());
@@ -82,6 +83,59 @@ TEST(CliTrafficReplay, RunsResumesShardsAndMerges) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(read(dir / "one" / "steps.csv").find(",recorded,2,"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "one" / "trajectory.png"));
+}
+
+/// A straight track at constant speed in the map frame of kSpec's crossing (local coordinates).
+ctp::interaction::Track local_line(std::int64_t id, ctp::geometry::Vec2 start, ctp::geometry::Vec2 velocity, int first_frame, int frames) {
+  ctp::interaction::Track t;
+  t.file = "synthetic";
+  t.track_id = id;
+  t.agent_type = "car";
+  t.length_m = 4.5;
+  t.width_m = 1.8;
+  for (int k = 0; k < frames; ++k) {
+    ctp::interaction::TrackSample s;
+    s.frame_id = first_frame + k;
+    s.timestamp_ms = 100 * s.frame_id;
+    s.position = fx::to_map(kSpec, start + velocity * (0.1 * k));
+    s.velocity = velocity;
+    s.psi_rad = std::atan2(velocity.y, velocity.x);
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+// Inserted egos beside a recorded turn: one recorded left turn from the south, three southbound
+// (oncoming) vehicles at about 26, 56 and 86 s, a car parked down the east exit for the whole file.
+TEST(CliTrafficReplay, InsertedEpisodesRunResumeAndAreSummarizedApart) {
+  const auto dir = fx::temp_dir("cli_traffic_replay_inserted");
+  fx::write_file(dir / "four_way.osm", fx::four_way_osm(kSpec));
+  std::vector<ctp::interaction::Track> tracks{tx::left_turn_track(kSpec, {.onset_y_m = -5.0, .speed_mps = 4.0, .start_y_m = -40.0, .end_x_m = -40.0}, 1),
+                                              local_line(2, {40.0, -1.75}, {0.01, 0.0}, 0, 1001)};
+  for (int i = 0; i < 3; ++i) tracks.push_back(local_line(20 + i, {-1.75, 60.0}, {0.0, -8.0}, 200 + 300 * i, 150));
+  fx::write_file(dir / "vehicle_tracks_000.csv", tx::tracks_csv(tracks));
+  const std::string common = "replay --map " + (dir / "four_way.osm").string() + " --tracks " + (dir / "vehicle_tracks_000.csv").string() +
+                             " --movement 'N>W' --planners gap_acceptance --quiet --no-figures --out " + (dir / "o").string();
+  Result r = run(common + " --inserted 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("movement N>W: 2 inserted episodes of 3 candidate starts with oncoming traffic; 0 skipped"), std::string::npos) << r.output;
+  const std::vector<std::string> rows = sorted_rows(dir / "o" / "episodes.csv");
+  ASSERT_EQ(rows.size(), 4u);  // header, the recorded turn, two inserted
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](const std::string& x) { return x.find(",inserted,gap_acceptance,") != std::string::npos; }), 2);
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](const std::string& x) { return x.find(",recorded_turn,") != std::string::npos; }), 1);
+  const std::string md = read(dir / "o" / "summary.md");
+  EXPECT_NE(md.find("| human (recorded) | all | all | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| gap_acceptance | all | inserted | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| gap_acceptance | all | recorded_turn | 1 |"), std::string::npos) << md;
+  const std::string json = read(dir / "o" / "replay.json");
+  EXPECT_NE(json.find("\"inserted_per_movement\": 2"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"oncoming\""), std::string::npos) << json;
+  r = run(common + " --inserted 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 0 episodes (3 already done)"), std::string::npos) << r.output;
+  r = run(common + " --inserted 3");  // another episode list: refused before anything is touched
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("replay.json: the episodes in this directory come from a different replay"), std::string::npos) << r.output;
 }
 
 TEST(CliTrafficReplay, RefusesAMovementDrivenTheWrongWayInOneLine) {
@@ -139,7 +193,7 @@ TEST(CliTrafficReplay, RecordedMaAndEp0) {
                          " --planners ours,gap_acceptance --iterations 30 --jobs 2 --quiet --no-figures --out " + (out / c.map).string());
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_EQ(sorted_rows(out / c.map / "episodes.csv").size(), 1 + 2 * c.drivers) << r.output;
-    EXPECT_NE(r.output.find("| human (recorded) | " + c.movement + " | " + std::to_string(c.drivers) + " |"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("| human (recorded) | " + c.movement + " | recorded_turn | " + std::to_string(c.drivers) + " |"), std::string::npos) << r.output;
     // Both approaches are all-way stops: every row says so, and no episode passed the line
     // without its stop (a row whose ego reached the junction has stopped = 1).
     for (const std::string& row : sorted_rows(out / c.map / "episodes.csv")) {
@@ -201,7 +255,7 @@ std::string with_other_outcome(const std::string& row) {
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }
-  cells.at(11) = cells.at(11) == "goal" ? "timeout" : "goal";
+  cells.at(13) = cells.at(13) == "goal" ? "timeout" : "goal";
   std::string out;
   for (const std::string& c : cells) out += (out.empty() ? "" : ",") + c;
   return out;

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -34,6 +35,8 @@ struct TrafficReplayOptions {
   std::uint64_t iterations = 1000;
   std::uint64_t seed = 1;
   double start_distance_m = 20.0;
+  int inserted = 0;
+  double inserted_speed_mps = 5.0;
   double time_limit_s = 40.0;
   bool no_figures = false;
   bool quiet = false;
@@ -46,6 +49,8 @@ replay::ReplaySpec planners_spec(const TrafficReplayOptions& o) {
   spec.agents = o.agents;
   spec.seed = o.seed;
   spec.params.start_distance_m = o.start_distance_m;
+  spec.params.inserted_per_movement = o.inserted;
+  spec.params.inserted_speed_mps = o.inserted_speed_mps;
   spec.params.world.time_limit_s = o.time_limit_s;
   if (o.planners.size() > 5 && o.planners.substr(o.planners.size() - 5) == ".yaml") {
     const eval::SweepSpec sweep = io::load_sweep_file(o.planners);
@@ -87,7 +92,8 @@ int run_one_episode(const TrafficReplayOptions& o, const replay::ReplaySpec& spe
   const OutputDir out(o.out, {"steps.csv", "trajectory.png"}, replay_inputs(o, *spec.catalogue));
   write_steps_csv(steps, out.path() / "steps.csv");
   if (!o.no_figures) {
-    const std::string caption = fmt::format("{} {} track {} on {}, {} agents: {} ({})", row.planner, row.file, row.track_id, row.movement, row.agents,
+    const std::string who = row.track_id ? fmt::format("track {}", *row.track_id) : fmt::format("ego inserted at {:.1f} s", row.start_time_s);
+    const std::string caption = fmt::format("{} {} {} on {}, {} agents: {} ({})", row.planner, row.file, who, row.movement, row.agents,
                                             name_of(row.metrics.outcome), name_of(row.metrics.collision));
     replay::write_replay_trajectory(*spec.catalogue, steps, caption, (out.path() / "trajectory.png").string());
   }
@@ -112,6 +118,21 @@ std::function<void(std::size_t, std::size_t, double)> progress_printer() {
   };
 }
 
+/// One line per drivable movement: its inserted episodes, its candidate starts and those skipped.
+void print_inserted(const replay::Catalogue& c) {
+  for (std::size_t mi = 0; mi < c.movements.size(); ++mi) {
+    if (!c.movements[mi].refused.empty()) continue;
+    const auto n = static_cast<std::size_t>(std::count_if(c.episodes.begin(), c.episodes.end(), [&](const replay::ReplayEpisode& e) {
+      return e.kind == replay::EpisodeKind::inserted && e.movement == mi;
+    }));
+    const auto skipped = static_cast<std::size_t>(std::count_if(c.insertion_skipped.begin(), c.insertion_skipped.end(),
+                                                                [&](const replay::InsertionSkip& k) { return k.movement == mi; }));
+    std::cerr << fmt::format("movement {}: {} inserted episodes of {} candidate starts with oncoming traffic; {} skipped, a recorded "
+                             "vehicle at the ego's start (replay.json)\n",
+                             c.movements[mi].name, n, c.inserted_candidates.at(mi), skipped);
+  }
+}
+
 int run_traffic_replay(const TrafficReplayOptions& o) {
   replay::ReplaySpec spec = planners_spec(o);
   if (!o.episode && o.out.empty()) throw InvalidInputError("--out: required (except with --episode)");
@@ -122,6 +143,7 @@ int run_traffic_replay(const TrafficReplayOptions& o) {
   for (const replay::ReplayMovement& m : c.movements) {
     if (!m.refused.empty()) std::cerr << fmt::format("movement {} refused: {}\n", m.name, m.refused);
   }
+  if (o.inserted > 0) print_inserted(c);
   // Locked for the whole command (run_replay's own lock shares it), the figures included.
   const OutputDir out(o.out, {"replay.json", "episodes.csv", "unclassified.csv", "summary.csv", "summary.md", "time_to_pass.png", "outcomes.png"},
                       replay_inputs(o, c));
@@ -159,6 +181,10 @@ Runner register_traffic_replay(CLI::App& app) {
   app.add_option("--seed", o->seed, "Seeds every episode (with its index)")->transform(unsigned_number());
   app.add_option("--start-distance", o->start_distance_m, "The ego starts where the replaced driver was this far before its stop line, m")
       ->transform(finite_number(5.0, 200.0));
+  app.add_option("--inserted", o->inserted,
+                 "Also up to N episodes per movement with the ego inserted at chosen times when oncoming traffic is there (docs/replay.md)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--inserted-speed", o->inserted_speed_mps, "An inserted ego's speed at its start, m/s")->transform(finite_number(0.0, 20.0));
   app.add_option("--time-limit", o->time_limit_s, "An episode not ended by then is a timeout, s")->transform(finite_number(1.0, 3600.0));
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   app.add_flag("--quiet", o->quiet, "No progress bar");

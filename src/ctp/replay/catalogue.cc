@@ -10,6 +10,7 @@
 
 #include "ctp/common/error.h"
 #include "ctp/interaction/passage.h"
+#include "ctp/replay/inserted.h"
 #include "ctp/scene/stop_line.h"
 
 namespace ctp::replay {
@@ -125,7 +126,8 @@ void classify(const Catalogue& c, TrackInfo& t, const maps::JunctionParams& jp) 
     const auto p = interaction::find_passage(t.track, j, jp);
     if (!p) continue;
     const maps::Movement m = maps::make_movement(j, p->approach, p->exit, jp);
-    t.passages.push_back({j.index, m.name, p->approach, p->exit, m.kind, 1e-3 * static_cast<double>(t.track.samples[p->exit_sample].timestamp_ms)});
+    const auto time_of = [&](std::size_t i) { return 1e-3 * static_cast<double>(t.track.samples[i].timestamp_ms); };
+    t.passages.push_back({j.index, m.name, p->approach, p->exit, m.kind, time_of(p->entry_sample), time_of(p->exit_sample)});
     if (!t.movement.empty()) continue;
     t.movement = m.name;
     t.kind = m.kind;
@@ -169,6 +171,7 @@ std::optional<ReplayEpisode> episode_of(const Catalogue& c, std::size_t k, std::
   }
   ReplayEpisode e;
   e.movement = mi;
+  e.file = t.file;
   e.track = k;
   e.start_time_s = 1e-3 * static_cast<double>(samples[start].timestamp_ms);
   e.start_speed_mps = std::min(samples[start].velocity.norm(), 20.0);
@@ -267,6 +270,7 @@ Catalogue catalogue(maps::LaneletMap map, std::vector<interaction::Track> tracks
     classify(c, c.tracks.back(), jp);
   }
   list_episodes(c, params);
+  list_inserted_episodes(c, params);
   return c;
 }
 

@@ -2,16 +2,19 @@
 /// What a replay runs on: a map's left-turn movements (each as the planner's intersection), the
 /// recorded tracks of every file with the movement each one made (or the reason it has none), and
 /// the episodes: every recorded driver who made a drivable left-turn movement, replaced by the ego
-/// where it was `start_distance_m` before its stop line (docs/replay.md).
+/// where it was `start_distance_m` before its stop line, and on request episodes with the ego
+/// inserted at chosen times among oncoming traffic (docs/replay.md).
 
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ctp/common/enum_names.h"
 #include "ctp/common/params.h"
 #include "ctp/intersection/intersection.h"
 #include "ctp/interaction/tracks.h"
@@ -34,6 +37,15 @@ struct ReplayParams {
   double stopped_speed_mps = 0.05;     ///< an ego slower than this is stopped (nuPlan's threshold)
   double reactive_accel_mps2 = 1.5;    ///< reactive: a held-back vehicle regains its recorded speed at most this fast
   double min_wrong_way_share = 0.5;    ///< a movement is refused when more of the tracks on its entry lane drive against it
+  /// Ego-inserted episodes (docs/replay.md, "Inserted episodes"): at most this many per drivable
+  /// movement (0: none), at times of a grid every `inserted_spacing_s` of each file where an
+  /// oncoming vehicle is in the junction or enters it within `inserted_oncoming_within_s`, the
+  /// ego's start footprint clear of every recorded vehicle by `inserted_clearance_m`.
+  int inserted_per_movement = 0;
+  double inserted_speed_mps = 5.0;          ///< the inserted ego's speed at its start
+  double inserted_spacing_s = 10.0;         ///< the candidate start times' grid step (inserted episodes this far apart at least)
+  double inserted_oncoming_within_s = 8.0;  ///< an oncoming vehicle counts when it enters the junction within this time after the start
+  double inserted_clearance_m = 1.0;        ///< a start closer than this to a recorded vehicle's footprint is skipped
   /// The world: time limit, physics step, safe distance, and the car-following rule that reactive
   /// vehicles and the ego's own-lane following use (sim::WorldParams follow_*).
   sim::WorldParams world{};
@@ -46,6 +58,11 @@ struct ReplayParams {
     v.field(stopped_speed_mps, {.name = "stopped_speed_mps", .unit = "m/s", .doc = "an ego slower than this is stopped (not at fault in a collision)", .range = between(0.0, 2.0)});
     v.field(reactive_accel_mps2, {.name = "reactive_accel_mps2", .unit = "m/s^2", .doc = "reactive: a held-back vehicle regains its recorded speed at most this fast", .range = params::above_to(0.0, 10.0)});
     v.field(min_wrong_way_share, {.name = "min_wrong_way_share", .doc = "a movement is refused when more than this share of the tracks on its entry lane drive against it", .range = between(0.0, 1.0)});
+    v.field(inserted_per_movement, {.name = "inserted_per_movement", .doc = "ego-inserted episodes per drivable movement, at most (0: none)", .range = between(0, 100000)});
+    v.field(inserted_speed_mps, {.name = "inserted_speed_mps", .unit = "m/s", .doc = "an inserted ego's speed at its start", .range = between(0.0, 20.0)});
+    v.field(inserted_spacing_s, {.name = "inserted_spacing_s", .unit = "s", .doc = "inserted episodes: the grid step of candidate start times in each file", .range = between(0.5, 3600.0)});
+    v.field(inserted_oncoming_within_s, {.name = "inserted_oncoming_within_s", .unit = "s", .doc = "inserted episodes: an oncoming vehicle in the junction or entering it within this time after the start is required", .range = between(0.0, 120.0)});
+    v.field(inserted_clearance_m, {.name = "inserted_clearance_m", .unit = "m", .doc = "inserted episodes: a start whose footprint is closer than this to a recorded vehicle's is skipped", .range = between(0.0, 20.0)});
     v.group(world, {.name = "run", .doc = "the world: time limit, physics step, safe distance, car following"});
   }
   void validate(const std::string& where = "replay") const { params::validate(*this, where); }
@@ -74,6 +91,7 @@ struct JunctionPassage {
   int approach = -1;          ///< junction approach and exit
   int exit = -1;
   maps::TurnKind kind = maps::TurnKind::kStraight;
+  double entry_time_s = 0.0;  ///< file clock: when it crossed its entry gate
   double exit_time_s = 0.0;   ///< file clock: when it crossed its exit gate
 };
 
@@ -92,11 +110,21 @@ struct TrackInfo {
   std::vector<JunctionPassage> passages;  ///< every junction it passed through
 };
 
-/// One episode before a planner is chosen: the replaced driver and where the ego starts.
+/// What an episode is: a recorded left turn with its driver replaced by the ego, or the ego
+/// inserted at a chosen time among the recorded traffic (no recorded vehicle removed).
+enum class EpisodeKind { recorded_turn, inserted };
+inline constexpr NamedValue<EpisodeKind> kEpisodeKindNames[] = {{EpisodeKind::recorded_turn, "recorded_turn"},
+                                                                {EpisodeKind::inserted, "inserted"}};
+constexpr std::span<const NamedValue<EpisodeKind>> enum_names(EpisodeKind) { return kEpisodeKindNames; }
+
+/// One episode before a planner is chosen: the replaced driver (if any) and where the ego starts.
 struct ReplayEpisode {
   std::size_t index = 0;
+  EpisodeKind kind = EpisodeKind::recorded_turn;
   std::size_t movement = 0;   ///< into Catalogue::movements
-  std::size_t track = 0;      ///< into Catalogue::tracks (the replaced driver)
+  std::size_t file = 0;       ///< into Catalogue::files
+  std::optional<std::size_t> track;  ///< into Catalogue::tracks: the replaced driver (nullopt: inserted)
+  std::vector<int> oncoming;  ///< inserted: the oncoming vehicles (track ids) that made the time eligible
   double start_time_s = 0.0;  ///< file clock
   double start_speed_mps = 0.0;
   double start_s_m = -30.0;   ///< the ego's start on its path (s = 0 at the stop line): the driver's there
@@ -106,6 +134,14 @@ struct ReplayEpisode {
   /// stop_zone_m), and how long it was stopped there. nullopt: no stop required.
   std::optional<bool> human_stopped;
   double human_stop_s = 0.0;
+};
+
+/// A candidate start of an inserted episode that was not used, and why (replay.json).
+struct InsertionSkip {
+  std::size_t movement = 0;
+  std::size_t file = 0;
+  double time_s = 0.0;  ///< file clock
+  std::string reason;
 };
 
 /// A track that no episode uses and why (unclassified.csv).
@@ -122,6 +158,10 @@ struct Catalogue {
   std::vector<TrackInfo> tracks;
   std::vector<ReplayEpisode> episodes;
   std::vector<Unclassified> unclassified;
+  /// Inserted episodes: the candidate starts (oncoming traffic, a clear start) per movement, and the
+  /// eligible ones skipped because a recorded vehicle occupied the start.
+  std::vector<std::size_t> inserted_candidates;  ///< per movement
+  std::vector<InsertionSkip> insertion_skipped;
   /// Indices into tracks of file f.
   std::vector<std::vector<std::size_t>> tracks_of_file;
 };

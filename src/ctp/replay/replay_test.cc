@@ -58,7 +58,7 @@ Catalogue make(std::vector<interaction::Track> tracks, const std::string& moveme
 
 std::size_t episode_of_track(const Catalogue& c, std::int64_t id) {
   for (const ReplayEpisode& e : c.episodes) {
-    if (c.tracks[e.track].track.track_id == id) return e.index;
+    if (e.track && c.tracks[*e.track].track.track_id == id) return e.index;
   }
   ADD_FAILURE() << "no episode for track " << id;
   return 0;
@@ -107,7 +107,9 @@ TEST(Replay, EveryTrackGetsAMovementOrAReason) {
                             line_track(3, {1.75, -30.0}, kPi / 2, 1.0, 50, 1, "pedestrian/bicycle")});
   ASSERT_EQ(c.episodes.size(), 1u);
   const ReplayEpisode& e = c.episodes[0];
-  EXPECT_EQ(c.tracks[e.track].track.track_id, 1);
+  ASSERT_TRUE(e.track);
+  EXPECT_EQ(c.tracks[*e.track].track.track_id, 1);
+  EXPECT_EQ(e.kind, EpisodeKind::recorded_turn);
   EXPECT_NEAR(e.start_s_m, -20.0, 0.5);
   EXPECT_NEAR(e.start_speed_mps, 4.0, 1e-9);
   ASSERT_TRUE(e.human_time_to_pass_s);
@@ -216,6 +218,7 @@ TEST(Replay, RowsRoundTripThroughCsv) {
   r.movement = "S>E";
   r.file = "vehicle_tracks_000.csv";
   r.track_id = 12;
+  r.start_time_s = 12.3;
   r.agents = "reactive";
   r.start_speed_mps = 5.25;
   r.human_time_to_pass_s = 9.5;
@@ -234,6 +237,16 @@ TEST(Replay, RowsRoundTripThroughCsv) {
   EXPECT_FALSE(back.metrics.stopped);
   EXPECT_FALSE(back.human_stopped);
   EXPECT_THROW(parse_replay_row("1,2,3", "episodes.csv", 5), InvalidInputError);
+  // An inserted ego: no track, its kind in the row.
+  ReplayRow inserted = r;
+  inserted.episode_kind = EpisodeKind::inserted;
+  inserted.track_id.reset();
+  inserted.human_time_to_pass_s.reset();
+  const ReplayRow ins = parse_replay_row(to_csv(inserted), "episodes.csv", 6);
+  EXPECT_EQ(to_csv(ins), to_csv(inserted));
+  EXPECT_EQ(ins.episode_kind, EpisodeKind::inserted);
+  EXPECT_FALSE(ins.track_id);
+  EXPECT_NE(to_csv(ins).find(",inserted,"), std::string::npos);
   // The stop columns: required and made by the ego, required and missed by the human.
   r.stop_rule = "all_way_stop";
   r.metrics.stopped = true;
@@ -342,6 +355,157 @@ TEST(Replay, OnAStopApproachTheVehiclesOfThePriorityRoadArePerceived) {
     for (const ReplayVehicle& v : w.vehicles()) perceived = perceived || (v.id == 5 && v.perceived);
   });
   EXPECT_TRUE(perceived);
+}
+
+}  // namespace
+}  // namespace ctp::replay
+
+namespace ctp::replay {
+namespace {
+
+// Inserted episodes on the four-way crossing. The ego's movement is the left turn from the south
+// approach (track 1's); its oncoming traffic comes from the north. Three southbound vehicles
+// cross the junction at about 26, 76 and 126 s; one westbound vehicle crosses it at about 46 s (not
+// oncoming); a parked car stands on the ego's start from 65 to 80 s; a car parked far down the east
+// exit spans the file (0 to 150 s).
+constexpr std::int64_t kParkedOnStart = 30;
+
+interaction::Track parked_track(std::int64_t id, Vec2 map_position, double heading_rad, int first_frame, int frames) {
+  interaction::Track t = line_track(id, {0.0, 0.0}, heading_rad, 0.0, frames, first_frame);
+  for (interaction::TrackSample& s : t.samples) s.position = map_position;
+  return t;
+}
+
+ReplayParams inserted_params(int per_movement) {
+  ReplayParams p;
+  p.inserted_per_movement = per_movement;
+  p.inserted_spacing_s = 2.0;
+  return p;
+}
+
+std::vector<interaction::Track> inserted_scene(bool parked_on_start) {
+  std::vector<interaction::Track> t{left_turner(1), line_track(2, {40.0, -1.75}, 0.0, 0.0, 1501, 0)};
+  for (int i = 0; i < 3; ++i) t.push_back(line_track(20 + i, {-1.75, 60.0}, -kPi / 2, 8.0, 150, 200 + 500 * i));
+  t.push_back(line_track(25, {60.0, 1.75}, kPi, 8.0, 150, 400));
+  if (parked_on_start) {
+    const Catalogue probe = make({left_turner(1)}, "N>W");
+    const ReplayMovement& m = probe.movements.at(0);
+    const Vec2 h = geometry::unit(m.turn.spec.start.heading_rad);
+    t.push_back(parked_track(kParkedOnStart, m.turn.spec.start.position - h * ReplayParams{}.start_distance_m, m.turn.spec.start.heading_rad, 650, 151));
+  }
+  return t;
+}
+
+Catalogue make_inserted(const std::vector<interaction::Track>& tracks, const ReplayParams& p) {
+  return catalogue(maps::parse_lanelet_map(maps::testing::four_way_osm(kSpec), "four_way.osm"), tracks, "N>W", p);
+}
+
+std::vector<const ReplayEpisode*> inserted_of(const Catalogue& c) {
+  std::vector<const ReplayEpisode*> out;
+  for (const ReplayEpisode& e : c.episodes) {
+    if (e.kind == EpisodeKind::inserted) out.push_back(&e);
+  }
+  return out;
+}
+
+/// Whether the recording has a vehicle from the north (southbound) inside the junction box at some
+/// time in [t, t + within]: found from the samples, not from the catalogue's passages.
+bool southbound_in_box_within(const std::vector<interaction::Track>& tracks, double t_s, double within_s) {
+  for (const interaction::Track& tr : tracks) {
+    for (const interaction::TrackSample& s : tr.samples) {
+      const double ts = 1e-3 * static_cast<double>(s.timestamp_ms);
+      const Vec2 local = s.position - kSpec.centre;
+      const bool in_box = std::abs(local.x) <= kSpec.box_half_m + 1.0 && std::abs(local.y) <= kSpec.box_half_m + 1.0;
+      if (s.velocity.y < -1.0 && in_box && ts >= t_s - 0.2 && ts <= t_s + within_s + 0.2) return true;
+    }
+  }
+  return false;
+}
+
+TEST(ReplayInserted, EpisodesArePlacedOnlyWhereOncomingTrafficIs) {
+  const std::vector<interaction::Track> tracks = inserted_scene(false);
+  const ReplayParams p = inserted_params(1000);
+  const Catalogue c = make_inserted(tracks, p);
+  const std::vector<const ReplayEpisode*> ins = inserted_of(c);
+  ASSERT_GE(ins.size(), 3u);
+  EXPECT_EQ(ins.size(), c.inserted_candidates.at(0));
+  std::array<int, 3> near_vehicle{};
+  for (const ReplayEpisode* e : ins) {
+    EXPECT_FALSE(e->track);
+    EXPECT_FALSE(e->human_time_to_pass_s);
+    EXPECT_FALSE(e->oncoming.empty());
+    EXPECT_NEAR(e->start_s_m, -p.start_distance_m, 1e-9);
+    EXPECT_NEAR(e->start_speed_mps, p.inserted_speed_mps, 1e-9);
+    EXPECT_TRUE(southbound_in_box_within(tracks, e->start_time_s, p.inserted_oncoming_within_s)) << e->start_time_s;
+    for (int id : e->oncoming) EXPECT_TRUE(id >= 20 && id <= 22) << id;  // never the westbound crossing vehicle
+    for (int i = 0; i < 3; ++i) near_vehicle[static_cast<std::size_t>(i)] += std::abs(e->start_time_s - (24.0 + 50.0 * i)) < 8.0;
+  }
+  for (int n : near_vehicle) EXPECT_GT(n, 0);
+  // After the recorded turn, which keeps index 0 and its seed.
+  EXPECT_EQ(c.episodes.at(0).kind, EpisodeKind::recorded_turn);
+  const Catalogue plain = make_inserted(tracks, {});
+  EXPECT_TRUE(inserted_of(plain).empty());
+  ASSERT_EQ(plain.episodes.size(), c.episodes.size() - ins.size());
+  EXPECT_EQ(plain.episodes[0].track, c.episodes[0].track);
+  EXPECT_EQ(plain.episodes[0].start_time_s, c.episodes[0].start_time_s);
+}
+
+TEST(ReplayInserted, NoStartOverlapsARecordedVehicleAndNoneIsRemoved) {
+  const std::vector<interaction::Track> tracks = inserted_scene(true);
+  const ReplayParams p = inserted_params(1000);
+  const Catalogue c = make_inserted(tracks, p);
+  // The second oncoming vehicle's moments are all taken by the car parked on the start.
+  ASSERT_FALSE(c.insertion_skipped.empty());
+  for (const InsertionSkip& k : c.insertion_skipped) {
+    EXPECT_GE(k.time_s, 65.0 - 1e-9);
+    EXPECT_LE(k.time_s, 80.0 + 1e-9);
+    EXPECT_NE(k.reason.find("overlaps recorded track 30"), std::string::npos) << k.reason;
+  }
+  const std::vector<const ReplayEpisode*> ins = inserted_of(c);
+  ASSERT_FALSE(ins.empty());
+  for (const ReplayEpisode* e : ins) {
+    EXPECT_FALSE(e->start_time_s >= 65.0 && e->start_time_s <= 80.0) << e->start_time_s;
+    ReplayWorld w(c, *e, AgentMode::log, scene::PathFamily::ctp, {}, {}, p);
+    EXPECT_EQ(w.outcome(), sim::Outcome::running);
+    ASSERT_TRUE(w.metrics().min_distance_m);
+    EXPECT_GE(*w.metrics().min_distance_m, p.inserted_clearance_m - 1e-9) << e->start_time_s;
+    // Every recorded vehicle of the file that overlaps the episode's time is in its world.
+    std::size_t expected = 0;
+    for (const TrackInfo& t : c.tracks) expected += t.rec.t_end_s() >= e->start_time_s && t.rec.t_begin_s() <= e->start_time_s + p.world.time_limit_s;
+    EXPECT_EQ(w.vehicles().size(), expected);
+  }
+}
+
+TEST(ReplayInserted, TheSameFlagsGiveTheSameEpisodesSpreadOverTheCandidates) {
+  const std::vector<interaction::Track> tracks = inserted_scene(true);
+  const Catalogue all = make_inserted(tracks, inserted_params(1000));
+  const Catalogue a = make_inserted(tracks, inserted_params(3));
+  const Catalogue b = make_inserted(tracks, inserted_params(3));
+  const std::vector<const ReplayEpisode*> ia = inserted_of(a), ib = inserted_of(b);
+  ASSERT_EQ(ia.size(), 3u);
+  ASSERT_EQ(ib.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(ia[i]->start_time_s, ib[i]->start_time_s);
+    EXPECT_EQ(ia[i]->oncoming, ib[i]->oncoming);
+    if (i > 0) {
+      EXPECT_GE(ia[i]->start_time_s - ia[i - 1]->start_time_s, 2.0 - 1e-9);
+    }
+  }
+  // Spread: the first and the last of the candidates' halves, not the first three.
+  const std::vector<const ReplayEpisode*> every = inserted_of(all);
+  EXPECT_GT(ia.back()->start_time_s, every[2]->start_time_s);
+  ReplaySpec sa, sb;
+  sa.catalogue = &a;
+  sb.catalogue = &b;
+  sa.params = sb.params = inserted_params(3);
+  sa.planners = sb.planners = named_planners("gap_acceptance");
+  EXPECT_EQ(replay_fingerprint(sa), replay_fingerprint(sb));
+  EXPECT_NE(replay_fingerprint(sa).find("\"oncoming\""), std::string::npos);
+  // Each kind's row identity: an inserted episode has no track, and its start time.
+  const ReplayRow r = episode_identity(sa, ia[0]->index);
+  EXPECT_EQ(r.episode_kind, EpisodeKind::inserted);
+  EXPECT_FALSE(r.track_id);
+  EXPECT_EQ(r.start_time_s, ia[0]->start_time_s);
 }
 
 }  // namespace

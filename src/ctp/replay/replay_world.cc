@@ -75,11 +75,11 @@ ReplayWorld::ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode m
     stop_owed_ = true;
     metrics_.stopped = false;
   }
-  const TrackInfo& me = c.tracks.at(e.track);
   const double t_end = t0_s_ + params_.world.time_limit_s;
-  for (std::size_t k : c.tracks_of_file.at(me.file)) {
+  for (std::size_t k : c.tracks_of_file.at(e.file)) {
     const TrackInfo& t = c.tracks[k];
-    if (k == e.track || t.rec.t_end_s() < t0_s_ || t.rec.t_begin_s() > t_end) continue;
+    // The replaced driver is removed (a recorded turn); an inserted ego removes no one.
+    if (e.track == k || t.rec.t_end_s() < t0_s_ || t.rec.t_begin_s() > t_end) continue;
     ReplayVehicle v;
     v.id = static_cast<int>(t.track.track_id);
     v.rec = &t.rec;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -61,8 +62,8 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-constexpr const char* kColumns[] = {"episode", "replay_episode", "planner", "kind", "oracle", "seed", "movement", "file", "track_id",
-                                    "agents", "start_speed_mps", "outcome", "collision", "at_fault", "time_to_pass_s",
+constexpr const char* kColumns[] = {"episode", "replay_episode", "episode_kind", "planner", "kind", "oracle", "seed", "movement", "file",
+                                    "track_id", "start_time_s", "agents", "start_speed_mps", "outcome", "collision", "at_fault", "time_to_pass_s",
                                     "human_time_to_pass_s", "min_distance_m", "min_ttc_s", "too_close", "progress", "duration_s",
                                     "comfortable", "comfort_violation", "offroad_samples", "vehicles_replaced", "vehicles_not_held",
                                     "decisions", "planning_mean_ms", "planning_max_ms", "emergency_brakes", "stop_rule", "stopped",
@@ -84,9 +85,9 @@ std::string replay_csv_header() {
 
 std::string to_csv(const ReplayRow& r) {
   const ReplayMetrics& m = r.metrics;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{},{},{},{:.2f},{},{},{:.2f}",
-                     r.episode, r.replay_episode, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file, r.track_id, r.agents,
-                     r.start_speed_mps, name_of(m.outcome), name_of(m.collision), m.collision == CollisionKind::at_fault ? 1 : 0,
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{},{},{},{:.2f},{},{},{:.2f}",
+                     r.episode, r.replay_episode, name_of(r.episode_kind), r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file,
+                     r.track_id ? std::to_string(*r.track_id) : std::string(), r.start_time_s, r.agents, r.start_speed_mps, name_of(m.outcome), name_of(m.collision), m.collision == CollisionKind::at_fault ? 1 : 0,
                      opt(m.time_to_pass_s), opt(r.human_time_to_pass_s), opt(m.min_distance_m), opt(m.min_ttc_s), m.too_close ? 1 : 0,
                      m.progress, m.duration_s, r.comfortable ? 1 : 0, r.comfort_violation, m.offroad_samples, r.vehicles_replaced,
                      r.vehicles_not_held, r.decisions, r.planning_mean_ms, r.planning_max_ms, r.emergency_brakes, r.stop_rule,
@@ -158,13 +159,15 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
   ReplayRow r;
   r.episode = x.integer();
   r.replay_episode = x.integer();
+  r.episode_kind = x.named<EpisodeKind>();
   r.planner = x.next();
   r.kind = x.next();
   r.oracle = x.number() != 0.0;
   r.seed = x.integer();
   r.movement = x.next();
   r.file = x.next();
-  r.track_id = static_cast<std::int64_t>(x.number());
+  if (const auto id = x.maybe()) r.track_id = static_cast<std::int64_t>(*id);
+  r.start_time_s = x.number();
   r.agents = x.next();
   r.start_speed_mps = x.number();
   ReplayMetrics& m = r.metrics;
@@ -268,7 +271,9 @@ namespace {
 eval::Scenario episode_scenario(const ReplaySpec& spec, const ReplayEpisode& e, const eval::PlannerSpec& p, std::uint64_t seed) {
   const Catalogue& c = *spec.catalogue;
   eval::Scenario s = spec.base;
-  s.name = fmt::format("replay {} track {}", fs::path(c.files[c.tracks[e.track].file]).filename().string(), c.tracks[e.track].track.track_id);
+  const std::string file = fs::path(c.files[e.file]).filename().string();
+  s.name = e.track ? fmt::format("replay {} track {}", file, c.tracks[*e.track].track.track_id)
+                   : fmt::format("replay {} inserted at {:.1f} s", file, e.start_time_s);
   s.intersection = c.movements[e.movement].spec;
   s.ego.distance_m = -e.start_s_m;
   s.ego.speed_mps = e.start_speed_mps;
@@ -291,17 +296,18 @@ ReplayRow episode_identity(const ReplaySpec& spec, std::size_t index) {
   const std::size_t k = index / spec.planners.size();
   const eval::PlannerSpec& p = spec.planners[index % spec.planners.size()];
   const ReplayEpisode& e = c.episodes[k];
-  const TrackInfo& t = c.tracks[e.track];
   ReplayRow r;
   r.episode = index;
   r.replay_episode = k;
+  r.episode_kind = e.kind;
   r.planner = p.name;
   r.kind = std::string(eval::to_string(p.kind));
   r.oracle = p.kind == eval::AgentKind::pomdp && p.oracle;
   r.seed = episode_seed(spec.seed, k);
   r.movement = c.movements[e.movement].name;
-  r.file = fs::path(c.files[t.file]).filename().string();
-  r.track_id = t.track.track_id;
+  r.file = fs::path(c.files[e.file]).filename().string();
+  if (e.track) r.track_id = c.tracks[*e.track].track.track_id;
+  r.start_time_s = e.start_time_s;
   r.agents = std::string(name_of(spec.agents));
   r.start_speed_mps = e.start_speed_mps;
   r.human_time_to_pass_s = e.human_time_to_pass_s;
@@ -354,6 +360,34 @@ ReplayRow run_replay_episode(const ReplaySpec& spec, std::size_t index, std::vec
   return r;
 }
 
+namespace {
+
+/// The inserted episodes and the candidate starts skipped for an occupied start, per movement.
+nlohmann::json inserted_json(const Catalogue& c) {
+  nlohmann::json j = nlohmann::json::array();
+  for (std::size_t mi = 0; mi < c.movements.size(); ++mi) {
+    if (!c.movements[mi].refused.empty()) continue;
+    nlohmann::json episodes = nlohmann::json::array(), skipped = nlohmann::json::array();
+    for (const ReplayEpisode& e : c.episodes) {
+      if (e.kind != EpisodeKind::inserted || e.movement != mi) continue;
+      episodes.push_back({{"replay_episode", e.index}, {"file", fs::path(c.files[e.file]).filename().string()},
+                          {"start_time_s", std::round(e.start_time_s * 1000.0) / 1000.0}, {"start_speed_mps", e.start_speed_mps},
+                          {"oncoming", e.oncoming}});
+    }
+    for (const InsertionSkip& k : c.insertion_skipped) {
+      if (k.movement != mi) continue;
+      skipped.push_back({{"file", fs::path(c.files[k.file]).filename().string()}, {"start_time_s", std::round(k.time_s * 1000.0) / 1000.0},
+                         {"reason", k.reason}});
+    }
+    const std::size_t candidates = mi < c.inserted_candidates.size() ? c.inserted_candidates[mi] : 0;
+    if (episodes.empty() && skipped.empty() && candidates == 0) continue;
+    j.push_back({{"movement", c.movements[mi].name}, {"candidates", candidates}, {"episodes", episodes}, {"skipped", skipped}});
+  }
+  return j;
+}
+
+}  // namespace
+
 std::string replay_fingerprint(const ReplaySpec& spec) {
   nlohmann::json j;
   const Catalogue& c = *spec.catalogue;
@@ -367,6 +401,7 @@ std::string replay_fingerprint(const ReplaySpec& spec) {
   j["episodes"] = spec.num_episodes();
   j["replay_episodes"] = c.episodes.size();
   j["params"] = params::params_json(spec.params);
+  j["inserted"] = inserted_json(c);
   j["budget"] = {{"iterations", spec.base.budget.iterations}, {"time_ms", spec.base.budget.time_ms}};
   j["planners"] = nlohmann::json::array();
   for (const eval::PlannerSpec& p : spec.planners) {

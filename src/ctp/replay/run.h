@@ -38,13 +38,15 @@ std::vector<eval::PlannerSpec> named_planners(const std::string& comma_separated
 struct ReplayRow {
   std::size_t episode = 0;
   std::size_t replay_episode = 0;
+  EpisodeKind episode_kind = EpisodeKind::recorded_turn;  ///< a recorded turn's driver replaced, or the ego inserted
   std::string planner;
   std::string kind;
   bool oracle = false;
   std::uint64_t seed = 0;
   std::string movement;
   std::string file;
-  std::int64_t track_id = 0;
+  std::optional<std::int64_t> track_id;  ///< the replaced driver's track (nullopt: an inserted ego)
+  double start_time_s = 0.0;             ///< the file's clock at the ego's start
   std::string agents;
   double start_speed_mps = 0.0;
   std::optional<double> human_time_to_pass_s;

@@ -1,6 +1,8 @@
 #pragma once
-/// A replay's summaries, recomputed from its rows: per planner and movement (and over all
-/// movements), with the recorded human drivers as a reference row.
+/// A replay's summaries, recomputed from its rows: per planner, movement (and over all movements)
+/// and episode kind (recorded turns, inserted egos, and both where both are present), with the
+/// recorded human drivers as a reference row of the recorded turns. The paired comparisons with the
+/// human use the recorded turns alone (an inserted ego has no human to compare with).
 
 #include <optional>
 #include <string>
@@ -13,6 +15,7 @@ namespace ctp::replay {
 struct ReplaySummary {
   std::string planner;            ///< "human": the recorded drivers the ego replaced
   std::string movement;           ///< "all" or a movement
+  std::string episode_kind;       ///< "all", "recorded_turn" or "inserted" (EpisodeKind)
   std::size_t episodes = 0;
   std::size_t goals = 0, at_fault = 0, not_at_fault = 0, timeouts = 0, too_close = 0;
   std::optional<double> time_to_pass_median_s;
