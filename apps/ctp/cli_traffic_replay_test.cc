@@ -118,7 +118,7 @@ TEST(CliTrafficReplay, InsertedEpisodesRunResumeAndAreSummarizedApart) {
                              " --movement 'N>W' --planners gap_acceptance --quiet --no-figures --out " + (dir / "o").string();
   Result r = run(common + " --inserted 2");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("movement N>W: 2 inserted episodes of 3 candidate starts with oncoming traffic; 0 skipped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("movement N>W: 2 inserted episodes of 3 candidate starts with oncoming or crossing traffic; 0 skipped"), std::string::npos) << r.output;
   const std::vector<std::string> rows = sorted_rows(dir / "o" / "episodes.csv");
   ASSERT_EQ(rows.size(), 4u);  // header, the recorded turn, two inserted
   EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](const std::string& x) { return x.find(",inserted,gap_acceptance,") != std::string::npos; }), 2);

@@ -127,7 +127,7 @@ void print_inserted(const replay::Catalogue& c) {
     }));
     const auto skipped = static_cast<std::size_t>(std::count_if(c.insertion_skipped.begin(), c.insertion_skipped.end(),
                                                                 [&](const replay::InsertionSkip& k) { return k.movement == mi; }));
-    std::cerr << fmt::format("movement {}: {} inserted episodes of {} candidate starts with oncoming traffic; {} skipped, a recorded "
+    std::cerr << fmt::format("movement {}: {} inserted episodes of {} candidate starts with oncoming or crossing traffic; {} skipped, a recorded "
                              "vehicle at the ego's start (replay.json)\n",
                              c.movements[mi].name, n, c.inserted_candidates.at(mi), skipped);
   }
@@ -182,7 +182,7 @@ Runner register_traffic_replay(CLI::App& app) {
   app.add_option("--start-distance", o->start_distance_m, "The ego starts where the replaced driver was this far before its stop line, m")
       ->transform(finite_number(5.0, 200.0));
   app.add_option("--inserted", o->inserted,
-                 "Also up to N episodes per movement with the ego inserted at chosen times when oncoming traffic is there (docs/replay.md)")
+                 "Also up to N episodes per movement with the ego inserted at chosen times when oncoming or crossing traffic is there (docs/replay.md)")
       ->check(CLI::Range(0, 100000));
   app.add_option("--inserted-speed", o->inserted_speed_mps, "An inserted ego's speed at its start, m/s")->transform(finite_number(0.0, 20.0));
   app.add_option("--time-limit", o->time_limit_s, "An episode not ended by then is a timeout, s")->transform(finite_number(1.0, 3600.0));

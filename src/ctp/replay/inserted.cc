@@ -10,8 +10,6 @@ namespace ctp::replay {
 
 namespace {
 
-intersection::Arm opposite(intersection::Arm a) { return static_cast<intersection::Arm>((static_cast<int>(a) + 2) % 4); }
-
 std::optional<intersection::Intention> intention_of(maps::TurnKind k) {
   switch (k) {
     case maps::TurnKind::kLeft: return intersection::Intention::left;
@@ -21,13 +19,14 @@ std::optional<intersection::Intention> intention_of(maps::TurnKind k) {
   }
 }
 
-/// Whether passage `p` arrives on the arm opposite the ego's of movement `m`, with an exit the
-/// site has a route for (a vehicle the planner is told of: ReplayWorld::perceive).
+/// Whether passage `p` arrives on an arm of movement `m`'s site other than the ego's (the opposite
+/// approach or a crossing one), with an exit the site has a route for: a vehicle the planner is
+/// told of and yields to (ReplayWorld::perceive).
 bool is_oncoming(const ReplayMovement& m, const JunctionPassage& p) {
   if (p.junction != m.turn.junction || p.approach < 0 || static_cast<std::size_t>(p.approach) >= m.arm_of_approach.size()) return false;
   const auto arm = m.arm_of_approach[static_cast<std::size_t>(p.approach)];
   const auto intention = intention_of(p.kind);
-  if (!arm || *arm != opposite(m.site.ego_arm) || !intention) return false;
+  if (!arm || *arm == m.site.ego_arm || !intention) return false;
   return m.site.site->routes[static_cast<std::size_t>(*arm)][static_cast<std::size_t>(*intention)].has_value();
 }
 

@@ -364,10 +364,11 @@ namespace ctp::replay {
 namespace {
 
 // Inserted episodes on the four-way crossing. The ego's movement is the left turn from the south
-// approach (track 1's); its oncoming traffic comes from the north. Three southbound vehicles
-// cross the junction at about 26, 76 and 126 s; one westbound vehicle crosses it at about 46 s (not
-// oncoming); a parked car stands on the ego's start from 65 to 80 s; a car parked far down the east
-// exit spans the file (0 to 150 s).
+// approach (track 1's); its oncoming traffic comes from the north, crossing traffic from the east
+// and west. Two southbound vehicles cross the junction at about 26 and 76 s, a westbound one at
+// about 126 s; one northbound vehicle drives through from the ego's own approach at about 46 s
+// (neither oncoming nor crossing); a parked car stands on the ego's start from 65 to 80 s; a car
+// parked far down the east exit spans the file (0 to 150 s).
 constexpr std::int64_t kParkedOnStart = 30;
 
 interaction::Track parked_track(std::int64_t id, Vec2 map_position, double heading_rad, int first_frame, int frames) {
@@ -385,8 +386,9 @@ ReplayParams inserted_params(int per_movement) {
 
 std::vector<interaction::Track> inserted_scene(bool parked_on_start) {
   std::vector<interaction::Track> t{left_turner(1), line_track(2, {40.0, -1.75}, 0.0, 0.0, 1501, 0)};
-  for (int i = 0; i < 3; ++i) t.push_back(line_track(20 + i, {-1.75, 60.0}, -kPi / 2, 8.0, 150, 200 + 500 * i));
-  t.push_back(line_track(25, {60.0, 1.75}, kPi, 8.0, 150, 400));
+  for (int i = 0; i < 2; ++i) t.push_back(line_track(20 + i, {-1.75, 60.0}, -kPi / 2, 8.0, 150, 200 + 500 * i));
+  t.push_back(line_track(22, {60.0, 1.75}, kPi, 8.0, 150, 1200));
+  t.push_back(line_track(25, {1.75, -60.0}, kPi / 2, 8.0, 150, 400));
   if (parked_on_start) {
     const Catalogue probe = make({left_turner(1)}, "N>W");
     const ReplayMovement& m = probe.movements.at(0);
@@ -408,15 +410,17 @@ std::vector<const ReplayEpisode*> inserted_of(const Catalogue& c) {
   return out;
 }
 
-/// Whether the recording has a vehicle from the north (southbound) inside the junction box at some
-/// time in [t, t + within]: found from the samples, not from the catalogue's passages.
-bool southbound_in_box_within(const std::vector<interaction::Track>& tracks, double t_s, double within_s) {
+/// Whether the recording has a vehicle from another approach than the ego's (not northbound) inside
+/// the junction box at some time in [t, t + within]: found from the samples, not from the
+/// catalogue's passages.
+bool other_approach_in_box_within(const std::vector<interaction::Track>& tracks, double t_s, double within_s) {
   for (const interaction::Track& tr : tracks) {
     for (const interaction::TrackSample& s : tr.samples) {
       const double ts = 1e-3 * static_cast<double>(s.timestamp_ms);
       const Vec2 local = s.position - kSpec.centre;
       const bool in_box = std::abs(local.x) <= kSpec.box_half_m + 1.0 && std::abs(local.y) <= kSpec.box_half_m + 1.0;
-      if (s.velocity.y < -1.0 && in_box && ts >= t_s - 0.2 && ts <= t_s + within_s + 0.2) return true;
+      const bool northbound = s.velocity.y > 1.0 && std::abs(s.velocity.x) < 1.0;
+      if (s.velocity.norm() > 1.0 && !northbound && in_box && ts >= t_s - 0.2 && ts <= t_s + within_s + 0.2) return true;
     }
   }
   return false;
@@ -436,8 +440,8 @@ TEST(ReplayInserted, EpisodesArePlacedOnlyWhereOncomingTrafficIs) {
     EXPECT_FALSE(e->oncoming.empty());
     EXPECT_NEAR(e->start_s_m, -p.start_distance_m, 1e-9);
     EXPECT_NEAR(e->start_speed_mps, p.inserted_speed_mps, 1e-9);
-    EXPECT_TRUE(southbound_in_box_within(tracks, e->start_time_s, p.inserted_oncoming_within_s)) << e->start_time_s;
-    for (int id : e->oncoming) EXPECT_TRUE(id >= 20 && id <= 22) << id;  // never the westbound crossing vehicle
+    EXPECT_TRUE(other_approach_in_box_within(tracks, e->start_time_s, p.inserted_oncoming_within_s)) << e->start_time_s;
+    for (int id : e->oncoming) EXPECT_TRUE(id >= 20 && id <= 22) << id;  // never the one from the ego's own approach
     for (int i = 0; i < 3; ++i) near_vehicle[static_cast<std::size_t>(i)] += std::abs(e->start_time_s - (24.0 + 50.0 * i)) < 8.0;
   }
   for (int n : near_vehicle) EXPECT_GT(n, 0);
