@@ -14,6 +14,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_test_util.h"
 #include "ctp/interaction/test_fixtures.h"
 #include "ctp/maps/test_fixtures.h"
@@ -204,6 +206,35 @@ TEST(CliTrafficReplay, RecordedMaAndEp0) {
       }
     }
   }
+}
+
+// EP0's N2>W, a stop sign's approach on which no left turn was recorded: egos inserted among its
+// crossing traffic, the same episodes twice (replay.json, the rows), each with the vehicles that
+// made its time eligible, none with a human time.
+TEST(CliTrafficReplay, RecordedEp0InsertedEpisodesWhereNoLeftTurnWasRecorded) {
+  const auto root = recorded_root();
+  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_EP0.osm")) {
+    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  }
+  const auto out = fx::temp_dir("cli_traffic_replay_recorded_inserted");
+  const std::string name = "DR_USA_Intersection_EP0";
+  const std::string args = "replay --map " + (root / "maps" / (name + ".osm")).string() + " --tracks " +
+                           (root / "recorded_trackfiles" / name / "vehicle_tracks_000.csv").string() +
+                           " --movement 'N2>W' --inserted 3 --planners gap_acceptance --jobs 2 --quiet --no-figures --out ";
+  for (const char* d : {"a", "b"}) {
+    const Result r = run(args + (out / d).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("movement N2>W: 3 inserted episodes of "), std::string::npos) << r.output;
+  }
+  EXPECT_EQ(read(out / "a" / "replay.json"), read(out / "b" / "replay.json"));
+  EXPECT_EQ(sorted_rows(out / "a" / "episodes.csv"), sorted_rows(out / "b" / "episodes.csv"));
+  const std::vector<std::string> rows = sorted_rows(out / "a" / "episodes.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) EXPECT_NE(rows[i].find(",inserted,gap_acceptance,"), std::string::npos) << rows[i];
+  const nlohmann::json j = nlohmann::json::parse(read(out / "a" / "replay.json"));
+  ASSERT_EQ(j.at("inserted").size(), 1u);
+  ASSERT_EQ(j.at("inserted")[0].at("episodes").size(), 3u);
+  for (const auto& e : j.at("inserted")[0].at("episodes")) EXPECT_FALSE(e.at("oncoming").empty()) << e.dump();
 }
 
 // The map's rules of every movement, as `ctp paths --map` lists them: MA is an all-way stop; EP0's
