@@ -106,21 +106,22 @@ ReplaySummary human_summary(const std::string& movement, const std::string& kind
 
 std::vector<ReplaySummary> summarize_replay(const std::vector<ReplayRow>& rows) {
   std::vector<std::string> planners, movements{"all"};
-  std::set<EpisodeKind> present;
+  std::map<std::string, std::set<EpisodeKind>> present;  // per movement ("all": every one)
   std::map<std::size_t, double> oracle_ttp;
   for (const ReplayRow& r : rows) {
     if (std::find(planners.begin(), planners.end(), r.planner) == planners.end()) planners.push_back(r.planner);
     if (std::find(movements.begin(), movements.end(), r.movement) == movements.end()) movements.push_back(r.movement);
     if (r.oracle && r.metrics.time_to_pass_s) oracle_ttp[r.replay_episode] = *r.metrics.time_to_pass_s;
-    present.insert(r.episode_kind);
+    present["all"].insert(r.episode_kind);
+    present[r.movement].insert(r.episode_kind);
   }
-  // Both kinds together first where both are present, then each kind alone.
-  std::vector<std::optional<EpisodeKind>> kinds;
-  if (present.size() > 1) kinds.push_back(std::nullopt);
-  for (EpisodeKind k : present) kinds.push_back(k);
-  if (kinds.empty()) kinds.push_back(EpisodeKind::recorded_turn);
   std::vector<ReplaySummary> out;
   for (const std::string& mv : movements) {
+    // Both kinds together first where the movement has both, then each kind alone.
+    std::vector<std::optional<EpisodeKind>> kinds;
+    if (present[mv].size() > 1) kinds.push_back(std::nullopt);
+    for (EpisodeKind k : present[mv]) kinds.push_back(k);
+    if (kinds.empty()) kinds.push_back(EpisodeKind::recorded_turn);
     for (const std::optional<EpisodeKind>& kind : kinds) {
       const std::string kind_name = kind ? std::string(name_of(*kind)) : "all";
       std::vector<const ReplayRow*> sel;
