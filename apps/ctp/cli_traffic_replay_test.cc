@@ -138,6 +138,15 @@ TEST(CliTrafficReplay, InsertedEpisodesRunResumeAndAreSummarizedApart) {
   r = run(common + " --inserted 3");  // another episode list: refused before anything is touched
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("replay.json: the episodes in this directory come from a different replay"), std::string::npos) << r.output;
+  // In shards, merged: the same rows.
+  const std::string base = common.substr(0, common.rfind(" --out "));
+  for (const char* sh : {"0/2", "1/2"}) {
+    r = run(base + " --inserted 2 --shard " + sh + " --out " + (dir / ("s" + std::string(1, sh[0]))).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  r = run("merge " + (dir / "s0").string() + " " + (dir / "s1").string() + " --no-figures --out " + (dir / "m").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(sorted_rows(dir / "m" / "episodes.csv"), rows);
 }
 
 TEST(CliTrafficReplay, RefusesAMovementDrivenTheWrongWayInOneLine) {
