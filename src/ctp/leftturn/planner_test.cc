@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "ctp/common/error.h"
+#include "ctp/leftturn/policies.h"
 #include "ctp/leftturn/profile.h"
 #include "ctp/scene/kinematics.h"
 
@@ -187,6 +188,79 @@ TEST(Planner, ATrappedEgosSafeShareHoldsWhileTheVehicleDoesWhatWasPredicted) {
   EXPECT_LT(shares[0], 1.0) << "the ego is not trapped: the test checks nothing";
   for (std::size_t k = 1; k < shares.size(); ++k) EXPECT_GE(shares[k], shares[k - 1] - 1e-12) << "step " << k;
   EXPECT_GT(kept, 0) << "no trapped decision followed another: the plan check checks nothing";
+}
+
+// The comfort profile's car (emergency braking): a vehicle appearing close and fast while the
+// ego approaches too fast to stop comfortably. Whenever no comfortable action is safe but braking
+// at the limit is, the shield brakes at the limit; when nothing is safe, the plan it takes is
+// safe under at least the share of braking at the limit (weighed among the compromises).
+TEST(Planner, ALateVehicleThatOnlyBrakingAtTheLimitAvoidsMakesTheShieldBrakeHard) {
+  intersection::IntersectionSpec spec;
+  PlannerParams p;
+  apply_profile(Profile::comfort, p, spec.paths);
+  const intersection::Intersection x{spec};
+  scene::Scene probe(x, scene::PathFamily::ctp);
+  probe.add_vehicle(intersection::Arm::north, 0);
+  int hard = 0;
+  for (double ego_s : {-14.0, -11.0, -8.0}) {
+    for (double other_s : {-22.0, -16.0, -10.0}) {
+      Planner planner(x, p);
+      scene::Perception in = input(ego_s, 11.0, -1, &probe, other_s, 1);
+      in.others[0].speed_mps = 12.0;
+      const PlannerDecision d = planner.step(in, {100, 0.0});
+      const Shield& sh = planner.shield();
+      const pomdp::Action e = planner.model().emergency_action();
+      if (d.override_rule == scene::Override::emergency) {
+        EXPECT_TRUE(d.emergency_brake);
+        EXPECT_TRUE(sh.emergency_stop_safe());
+        ++hard;
+      }
+      if (d.no_safe_action) {
+        EXPECT_GE(d.safe_share, sh.safe_share(e) - 1e-12) << ego_s << " " << other_s;
+      }
+      bool comfortable_safe = false;
+      for (const RootActionValue& av : d.root_actions) {
+        comfortable_safe = comfortable_safe || (av.visits > 0 && sh.is_safe(planner.model().encode(planner.model().accel_index(av.accel_mps2), av.turn)));
+      }
+      if (!comfortable_safe && sh.emergency_stop_safe()) {
+        EXPECT_TRUE(d.emergency_brake) << ego_s << " " << other_s;
+      }
+    }
+  }
+  EXPECT_GT(hard, 0) << "no configuration needed braking at the limit: the test checks nothing";
+}
+
+// The comfort profile's car, committed to its path, before or inside the conflict region of a
+// straight-going vehicle: where braking to a stop (even at the limit) leaves it in the vehicle's
+// way and going on clears the region whatever the vehicle intends, the shield does not brake at
+// the limit, and the action it takes leaves a plan that avoids the vehicle (it clears).
+TEST(Planner, WhereClearingIsSafeAndStoppingIsNotTheShieldClears) {
+  intersection::IntersectionSpec spec;
+  PlannerParams p;
+  apply_profile(Profile::comfort, p, spec.paths);
+  const intersection::Intersection x{spec};
+  scene::Scene probe(x, scene::PathFamily::ctp);
+  probe.add_vehicle(intersection::Arm::north, 0);
+  const int path = 0;
+  const auto& regions = probe.other(0).conflicts[static_cast<std::size_t>(path)][1];
+  ASSERT_FALSE(regions.empty());
+  int cleared = 0;
+  for (double offset : {-2.0, 0.5, 3.0}) {
+    for (double other_s : {-38.0, -30.0, -24.0}) {
+      Planner planner(x, p);
+      scene::Perception in = input(regions.front().ego_s.begin_m + offset, 8.0, path, &probe, other_s, 1);
+      in.others[0].speed_mps = 10.0;
+      const PlannerDecision d = planner.step(in, {100, 0.0});
+      const Shield& sh = planner.shield();
+      const pomdp::Action go = go_action(planner.model(), sh.base_state());
+      if (sh.emergency_stop_safe() || !sh.clear_whatever_intended(go)) continue;
+      EXPECT_FALSE(d.emergency_brake) << offset << " " << other_s;
+      const pomdp::Action taken = planner.model().encode(planner.model().accel_index(d.accel_mps2), false);
+      EXPECT_TRUE(sh.is_safe(taken) || sh.clear_whatever_intended(taken)) << offset << " " << other_s;
+      ++cleared;
+    }
+  }
+  EXPECT_GT(cleared, 0) << "no configuration had clearing safe and stopping not: the test checks nothing";
 }
 
 TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {

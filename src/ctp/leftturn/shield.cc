@@ -174,6 +174,7 @@ std::vector<Shield::Hypothesis> Shield::hypotheses() const {
 
 double Shield::safe_share(pomdp::Action a) const {
   std::vector<pomdp::Action> plan;
+  if (model_->emergency_action() != pomdp::kNoAction) return exact_share(a, plan, nullptr);
   return safe_share(a, hypotheses(), plan, nullptr);
 }
 
@@ -247,14 +248,19 @@ bool Shield::keeps_options(pomdp::Action a) const {
   return clear_whatever_intended(a);
 }
 
-bool Shield::inside_threatened_region() const {
-  const State base = base_state();
+namespace {
+/// True if the ego in `s` is inside a conflict region of a route `mask` allows whose vehicle has
+/// still to cross it.
+bool inside_threat(const Model& m, const State& s, const IntentionMask& mask) {
   bool inside = false;
-  for_each_threat(*model_, base, plausible(), [&](const intersection::ConflictRegion& c) {
-    inside = inside || (base.ego_s_m > c.ego_s.begin_m && base.ego_s_m < c.ego_s.end_m);
+  for_each_threat(m, s, mask, [&](const intersection::ConflictRegion& c) {
+    inside = inside || (s.ego_s_m > c.ego_s.begin_m && s.ego_s_m < c.ego_s.end_m);
   });
   return inside;
 }
+}  // namespace
+
+bool Shield::inside_threatened_region() const { return inside_threat(*model_, base_state(), plausible()); }
 
 bool Shield::emergency_stop_safe() const {
   const pomdp::Action e = model_->emergency_action();
@@ -301,10 +307,12 @@ ShieldVerdict Shield::replace(pomdp::Action act, std::span<const pomdp::ActionVa
   for (std::size_t j = 0; j < ranked.size(); ++j) {
     if (safe[j] != 0) return {ranked[j].second, false, 1.0, Override::unsafe};
   }
-  // No comfortable action is safe: braking at the physical limit, if that is.
-  if (emergency_stop_safe()) {
+  // No comfortable action is safe with a yielding continuation: braking at the physical limit,
+  // or going on to clear the way, whichever is safe; with both, clearing when the stop would leave
+  // the ego in another vehicle's path.
+  if (const std::optional<ShieldVerdict> v = physical_limit(ranked, act)) {
     trapped_plan_.clear();
-    return {model_->emergency_action(), false, 1.0, Override::emergency};
+    return *v;
   }
   ShieldVerdict v{pomdp::kNoAction, true, 0.0, Override::best_share};
   if (params_.hypotheses > 0) v = best_share(std::move(ranked), act, last_action, deadline);
@@ -315,6 +323,96 @@ ShieldVerdict Shield::replace(pomdp::Action act, std::span<const pomdp::ActionVa
     v.rule = Override::fallback;
   }
   return v;
+}
+
+std::optional<ShieldVerdict> Shield::physical_limit(const std::vector<std::pair<double, pomdp::Action>>& ranked,
+                                                    pomdp::Action act) const {
+  using scene::Override;
+  const pomdp::Action e = model_->emergency_action();
+  if (e == pomdp::kNoAction) return std::nullopt;  // the paper's car: no braking beyond the comfortable
+  const bool stop_safe = emergency_stop_safe();
+  // Where the stop would leave the ego: in the path of a vehicle that has still to pass?
+  const State base = base_state();
+  const IntentionMask mask = plausible();
+  State stop = base;
+  for (int k = 0; k <= model_->params().heuristic_steps && stop.status == Status::running && stop.ego_v_mps > 0.0; ++k) {
+    stop = model_->move(stop, e, &mask, nullptr);
+  }
+  const bool stop_in_path = stop.status != Status::running || inside_threat(*model_, stop, mask);
+  if (stop_safe && !stop_in_path) return ShieldVerdict{e, false, 1.0, Override::emergency};
+  // Clearing: an action after which the going policy keeps clear of every vehicle whatever it
+  // intends, under every motion; the going policy's own action first, then the search's order.
+  std::vector<pomdp::Action> order{go_action(*model_, base)};
+  for (const auto& qa : ranked) order.push_back(qa.second);
+  order.push_back(act);
+  for (const pomdp::Action a : order) {
+    if (clear_whatever_intended(a)) return ShieldVerdict{a, false, 1.0, Override::clear_region};
+  }
+  if (stop_safe) return ShieldVerdict{e, false, 1.0, Override::emergency};
+  return std::nullopt;
+}
+
+double Shield::factored_share(const State& base, const pomdp::Action* plan, int n) const {
+  const Motions ms = motions();
+  double share = 1.0;
+  for (int i = 0; i < filter_->size() && share > 0.0; ++i) {
+    const VehicleTrack& t = filter_->track(i);
+    const auto u = static_cast<std::size_t>(i);
+    double total = 0.0;
+    double safe = 0.0;
+    for (int k = 0; k < scene::kNumIntentions; ++k) {
+      const double pk = t.p[static_cast<std::size_t>(k)];
+      if (pk < params_.min_prob) continue;
+      total += pk;
+      IntentionMask one{};
+      one[u] = static_cast<std::uint8_t>(1U << k);
+      State x = base;
+      x.others[u] = {static_cast<float>(t.s_m[static_cast<std::size_t>(k)]), static_cast<float>(t.v_mps), static_cast<std::uint8_t>(k)};
+      bool ok = true;
+      for (std::size_t j = 0; j < ms.n && ok; ++j) ok = survives(*model_, x, plan, n, one, ms[j]);
+      if (ok) safe += pk;
+    }
+    if (total > 0.0) share *= safe / total;
+  }
+  return share;
+}
+
+double Shield::exact_share(pomdp::Action a, std::vector<pomdp::Action>& plan, std::vector<pomdp::Action>* best_plan) const {
+  const int steps = model_->params().heuristic_steps;
+  plan.resize(static_cast<std::size_t>(steps) + 1);
+  const IntentionMask all = plausible();
+  const State base = base_state();
+  const Motions m = motions();
+  double best = 0.0;
+  auto weigh = [&](int n) {
+    const double share = factored_share(base, plan.data(), n);
+    if (share > best || (best_plan != nullptr && best_plan->empty())) {
+      best = share;
+      if (best_plan != nullptr) best_plan->assign(plan.begin(), plan.begin() + n);
+    }
+  };
+  // The plan as continuation() builds it, but not cut short where some route would collide: every
+  // vehicle is weighed over the whole plan.
+  const IntentionMask none{};
+  auto build = [&](bool go, const OtherMotion* motion) {
+    int n = 0;
+    plan[static_cast<std::size_t>(n++)] = a;
+    State x = model_->move(base, a, &none, motion);
+    for (int k = 0; k < steps && x.status == Status::running; ++k) {
+      const pomdp::Action next = go ? go_action(*model_, x) : yield_action(*model_, x, &all);
+      plan[static_cast<std::size_t>(n++)] = next;
+      x = model_->move(x, next, &none, motion);
+    }
+    return n;
+  };
+  if (a == model_->emergency_action()) {  // braking at the limit to a stop, and holding, first
+    std::fill(plan.begin(), plan.end(), a);
+    weigh(static_cast<int>(plan.size()));
+  }
+  for (bool go : {false, true}) {
+    for (std::size_t jp = 0; jp < m.n && best < 1.0; ++jp) weigh(build(go, m[jp]));
+  }
+  return best;
 }
 
 ShieldVerdict Shield::best_share(std::vector<std::pair<double, pomdp::Action>> ranked, pomdp::Action act,
@@ -330,13 +428,20 @@ ShieldVerdict Shield::best_share(std::vector<std::pair<double, pomdp::Action>> r
   for (const auto& qa : ranked) order.push_back(qa.second);
   order.push_back(fallback_action());
   order.push_back(act);
+  // With emergency braking, braking at the limit is weighed too (last: a tie keeps the comfortable
+  // plan), and each plan's share is exact: the plan is fixed, so whether it avoids a vehicle
+  // depends on that vehicle's route alone, and the share is the product over the vehicles of the
+  // plausible belief it survives (the beam of joint hypotheses, cut at `hypotheses`, is a biased
+  // sample when many vehicles are unresolved).
+  const bool exact = model_->emergency_action() != pomdp::kNoAction;
+  if (exact) order.push_back(model_->emergency_action());
   ShieldVerdict v{pomdp::kNoAction, true, 0.0, scene::Override::best_share};
   std::vector<pomdp::Action> plan, cand_plan, best_plan;
   // In the search's order, so that a deadline reached part way keeps the likeliest good one.
   for (const pomdp::Action cand : order) {
     if (deadline && v.action != pomdp::kNoAction && Clock::now() >= *deadline) break;
     cand_plan.clear();
-    const double share = safe_share(cand, hs, plan, &cand_plan);
+    const double share = exact ? exact_share(cand, plan, &cand_plan) : safe_share(cand, hs, plan, &cand_plan);
     if (share > v.safe_share + 1e-12) {
       v.safe_share = share;
       v.action = cand;

@@ -127,8 +127,9 @@ class Shield {
   bool is_safe(pomdp::Action a) const { return holds(&avoidable, a); }
   /// True if the way is clear after `a` whatever every vehicle intends, under every motion.
   bool clear_whatever_intended(pomdp::Action a) const { return holds(&leftturn::clear_to_go, a); }
-  /// The share of the belief (over the `hypotheses` most probable joint intention hypotheses)
-  /// under which `a` leaves a plan that avoids every vehicle.
+  /// The share of the belief (over the `hypotheses` most probable joint intention hypotheses;
+  /// with emergency braking, exactly over every plausible one: exact_share) under which `a` leaves
+  /// a plan that avoids every vehicle.
   double safe_share(pomdp::Action a) const;
   /// The yielding policy against every plausible intention at once.
   pomdp::Action fallback_action() const;
@@ -182,6 +183,19 @@ class Shield {
   std::vector<Hypothesis> hypotheses() const;
   double safe_share(pomdp::Action a, const std::vector<Hypothesis>& hs, std::vector<pomdp::Action>& plan,
                     std::vector<pomdp::Action>* best_plan) const;
+  /// No comfortable action is safe with a yielding continuation: braking at the physical limit if
+  /// that is safe and stops the ego outside every threatened region; else an action (the going
+  /// policy's, then `ranked`'s, then `act`) after which the going policy clears the way whatever
+  /// every vehicle intends; else braking at the limit if that is safe; else none.
+  std::optional<ShieldVerdict> physical_limit(const std::vector<std::pair<double, pomdp::Action>>& ranked,
+                                              pomdp::Action act) const;
+  /// The share of the belief under which the ego executing `plan` (n actions) from `base` avoids
+  /// every vehicle under every motion, exactly: the product over the vehicles of the belief of the
+  /// plausible routes it avoids them on.
+  double factored_share(const State& base, const pomdp::Action* plan, int n) const;
+  /// As safe_share, with factored_share over every plausible intention (no beam); for emergency
+  /// braking, also the plan that brakes at the limit to a stop and holds.
+  double exact_share(pomdp::Action a, std::vector<pomdp::Action>& plan, std::vector<pomdp::Action>* best_plan) const;
   /// No action is safe for every intention: the candidate safe under the largest share.
   ShieldVerdict best_share(std::vector<std::pair<double, pomdp::Action>> ranked, pomdp::Action act,
                            pomdp::Action last_action, std::optional<Clock::time_point> deadline);

@@ -28,7 +28,7 @@ enum class Override : std::uint8_t {
   none,
   unsafe,        ///< the search's action was not safe for every plausible intention: the best safe one
   keep_options,  ///< it left the ego unable to stop comfortably before a region it may have to yield at
-  clear_region,  ///< the ego was inside another vehicle's path: clearing it, which was safe, instead of stopping
+  clear_region,  ///< clearing another vehicle's path, which was safe, instead of stopping in it (or, trapped, anywhere unsafe)
   emergency,     ///< no comfortable action was safe: braking at the physical limit
   best_share,    ///< no action was safe for every intention: the one safe under the largest share
   fallback,      ///< nothing better: the yielding policy against every plausible intention
