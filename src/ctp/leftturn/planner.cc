@@ -235,6 +235,16 @@ std::vector<int> Planner::observe(const scene::Perception& in, PlannerDecision& 
   return fresh;
 }
 
+// 1b. The vehicles perceived but not held (capacity): the ego stops before a conflict region one
+// of them could reach before the ego has cleared it (unheld_guard.h), a point the envelope holds
+// the search, its policies and the shield to, as an owed stop.
+void Planner::hold_for_unheld(const scene::Perception& in, PlannerDecision& d) {
+  const std::optional<double> at = unheld_stop_at_s_m(*scene_, in, ids_, params_.unheld, params_.model.stop_margin_m);
+  if (!at) return;
+  d.held_for_unheld = true;
+  scene_->set_stop_at(in.stop_at_s_m ? std::min(*in.stop_at_s_m, *at) : *at);
+}
+
 // 2. Moves the tree's root to the child of the real action and observation (or starts afresh).
 void Planner::move_root(const scene::Perception& in, PlannerDecision& d) {
   if (last_action_ == pomdp::kNoAction) return;
@@ -391,6 +401,7 @@ PlannerDecision Planner::step(const scene::Perception& in, const pomdp::Budget& 
   // policies and the shield alike.
   scene_->set_stop_at(in.stop_at_s_m);
   const std::vector<int> fresh = observe(in, d);
+  hold_for_unheld(in, d);
   move_root(in, d);
   repair(fresh, d);
   const pomdp::Decision sd = search(budget, t0, d);

@@ -24,6 +24,7 @@
 #include "ctp/leftturn/intention_filter.h"
 #include "ctp/leftturn/model.h"
 #include "ctp/leftturn/shield.h"
+#include "ctp/leftturn/unheld_guard.h"
 #include "ctp/pomdp/abt.h"
 #include "ctp/pomdp/search_types.h"
 #include "ctp/scene/agent.h"
@@ -90,6 +91,8 @@ struct PlannerParams {
   double accel_hysteresis = 0.0;
   CommitParams commit{};
   ShieldParams shield{};
+  /// The vehicles perceived beyond the capacity (unheld_guard.h).
+  UnheldParams unheld{};
   /// Build the conflict regions of a default-size vehicle on every inbound lane when the planner
   /// is constructed, so that a vehicle appearing costs its decision a copy, not a few milliseconds
   /// per new lane. Results are identical either way; batch evaluation turns it off (most lanes
@@ -121,6 +124,7 @@ struct PlannerParams {
              .range = params::at_least(0.0)});
     v.flatten(commit);
     v.flatten(shield);
+    v.flatten(unheld);
     v.group(model, {.name = "model", .doc = "the POMDP model"});
     v.group(filter, {.name = "filter", .doc = "the intention filter"});
     v.group(abt, {.name = "abt", .doc = "ABT's search"});
@@ -142,6 +146,8 @@ struct PlannerDecision : scene::Decision {
   pomdp::UpdateStats update;
   std::optional<pomdp::RepairStats> repair;  ///< when a vehicle appeared this step
   double repair_ms = 0.0;
+  /// A vehicle perceived but not held made the ego stop before a conflict region (unheld_guard.h).
+  bool held_for_unheld = false;
 };
 
 /// The ego's speed envelope implied by the model parameters (shared with the simulated ego).
@@ -181,6 +187,7 @@ class Planner {
   using Clock = std::chrono::steady_clock;
   // The stages of a decision, in order.
   std::vector<int> observe(const scene::Perception& in, PlannerDecision& d);
+  void hold_for_unheld(const scene::Perception& in, PlannerDecision& d);
   int admit(const scene::Perception& in, const scene::PerceivedVehicle& pv, PlannerDecision& d);
   double held_relevance_s(int i, const scene::Perception& in) const;
   void move_root(const scene::Perception& in, PlannerDecision& d);

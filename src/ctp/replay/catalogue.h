@@ -21,6 +21,7 @@
 #include "ctp/maps/map_turns.h"
 #include "ctp/maps/traffic_rules.h"
 #include "ctp/replay/recording.h"
+#include "ctp/scene/all_way_stop.h"
 #include "ctp/sim/world.h"
 
 namespace ctp::replay {
@@ -37,6 +38,8 @@ struct ReplayParams {
   /// The world: time limit, physics step, safe distance, and the car-following rule that reactive
   /// vehicles and the ego's own-lane following use (sim::WorldParams follow_*).
   sim::WorldParams world{};
+  /// The all-way stop's order the ego obeys after its stop (scene::AllWayStop).
+  scene::AllWayStopParams all_way_stop{};
 
   template <typename V>
   void describe(V& v) {
@@ -47,6 +50,7 @@ struct ReplayParams {
     v.field(reactive_accel_mps2, {.name = "reactive_accel_mps2", .unit = "m/s^2", .doc = "reactive: a held-back vehicle regains its recorded speed at most this fast", .range = params::above_to(0.0, 10.0)});
     v.field(min_wrong_way_share, {.name = "min_wrong_way_share", .doc = "a movement is refused when more than this share of the tracks on its entry lane drive against it", .range = between(0.0, 1.0)});
     v.group(world, {.name = "run", .doc = "the world: time limit, physics step, safe distance, car following"});
+    v.group(all_way_stop, {.name = "all_way_stop", .doc = "the all-way stop's order the ego obeys after its stop"});
   }
   void validate(const std::string& where = "replay") const { params::validate(*this, where); }
 };

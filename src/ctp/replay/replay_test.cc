@@ -344,5 +344,44 @@ TEST(Replay, OnAStopApproachTheVehiclesOfThePriorityRoadArePerceived) {
   EXPECT_TRUE(perceived);
 }
 
+/// A vehicle of the east arm standing with its front on its all-way stop line from the first frame
+/// for `wait_s`, then going straight on west at 5 m/s across the junction.
+interaction::Track east_stopper(std::int64_t id, double wait_s) {
+  interaction::Track t = line_track(id, {13.25, 0.5 * kStopSpec.lane_width_m}, kPi, 5.0, 120, 0);
+  const interaction::TrackSample still{0, 0, t.samples[0].position, {0.0, 0.0}, kPi};
+  t.samples.insert(t.samples.begin(), static_cast<std::size_t>(std::lround(wait_s * 10.0)), still);
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    t.samples[i].frame_id = static_cast<int>(i);
+    t.samples[i].timestamp_ms = 100 * static_cast<std::int64_t>(i);
+  }
+  return t;
+}
+
+// The all-way stop's order in the world: the vehicle that reached its line first goes first. An
+// agent that would go at once is held at its stop point (after its stop) until that vehicle has
+// gone through the junction, then drives to its goal; the time held is reported.
+TEST(Replay, OnAnAllWayStopTheEgoLetsTheVehicleThatArrivedFirstGoFirst) {
+  FixedAgent go(2.0, true);
+  constexpr double kWait_s = 8.0;
+  const Catalogue c = make({left_turner(1), east_stopper(2, kWait_s)}, "all", kStopSpec);
+  const std::size_t k = episode_of_track(c, 1);
+  const double stop_at = -0.5 * scene::VehicleSize{}.length_m;
+  bool early = false;
+  const ReplayMetrics m = drive(c, k, AgentMode::log, go, [&](const ReplayWorld& w) {
+    if (w.file_time_s() < kWait_s && w.ego_s_m() > stop_at + ReplayParams{}.all_way_stop.release_m + 0.3) early = true;
+  });
+  EXPECT_FALSE(early);
+  EXPECT_EQ(m.outcome, sim::Outcome::goal);
+  EXPECT_EQ(m.stopped, std::optional<bool>(true));
+  EXPECT_GT(m.turn_wait_s, 1.0);
+  EXPECT_GE(m.turns_given, 1);
+  // Alone, the ego goes straight after its stop.
+  const ReplayMetrics alone = drive(make({left_turner(1)}, "all", kStopSpec), 0, AgentMode::log, go);
+  EXPECT_EQ(alone.outcome, sim::Outcome::goal);
+  EXPECT_EQ(alone.turn_wait_s, 0.0);
+  ASSERT_TRUE(m.time_to_pass_s && alone.time_to_pass_s);
+  EXPECT_GT(*m.time_to_pass_s, *alone.time_to_pass_s + 1.0);
+}
+
 }  // namespace
 }  // namespace ctp::replay

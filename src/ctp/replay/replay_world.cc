@@ -74,6 +74,7 @@ ReplayWorld::ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode m
     stop_ = scene::StopLine::owed(*at);
     stop_owed_ = true;
     metrics_.stopped = false;
+    if (m_->rule.rule == maps::ApproachRule::all_way_stop) order_.emplace(params_.all_way_stop);
   }
   const TrackInfo& me = c.tracks.at(e.track);
   const double t_end = t0_s_ + params_.world.time_limit_s;
@@ -98,6 +99,7 @@ ReplayWorld::ReplayWorld(const Catalogue& c, const ReplayEpisode& e, AgentMode m
     v.state = t.rec.at_time(t0_s_);
     vehicles_.push_back(v);
   }
+  update_order(0.0);
   measure();
   sample_ego();
 }
@@ -129,7 +131,7 @@ scene::Perception ReplayWorld::perceive() {
   in.ego_v_mps = ego_v_;
   in.ego_a_mps2 = ego_a_;
   in.ego_path = path_;
-  in.stop_at_s_m = stop_.constraint();
+  in.stop_at_s_m = held_at();
   for (ReplayVehicle& v : vehicles_) {
     if (!v.present || !v.arm) continue;
     if (file_time_s() > v.exit_time_s + 1.0) continue;  // it has left the junction
@@ -209,6 +211,41 @@ void ReplayWorld::step_vehicles(double dt) {
   }
 }
 
+void ReplayWorld::update_order(double dt) {
+  if (!order_) return;
+  constexpr double kOnRouteM = 3.0;  // a vehicle may be on a route of its arm within this of it
+  order_in_.clear();
+  for (const ReplayVehicle& v : vehicles_) {
+    if (!v.present || !v.arm) continue;
+    const scene::OtherVehicle& lane = scene_.lane_template(*v.arm, 0, {});
+    const geometry::Path& any = lane.routes[static_cast<std::size_t>(*v.intention)];
+    const double front_s = (v.state.position - any.point_at(0.0)).dot(geometry::unit(any.heading_at(0.0))) + 0.5 * v.rec->length_m();
+    bool crossing = false;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(scene::kNumIntentions) && !crossing; ++k) {
+      if (!lane.possible[k]) continue;
+      const geometry::FrenetPoint f = lane.routes[k].to_frenet(v.state.position);
+      if (std::abs(f.d_m) > kOnRouteM) continue;
+      for (std::size_t p = 0; p < lane.conflicts.size() && !crossing; ++p) {
+        if (path_ >= 0 && static_cast<int>(p) != path_) continue;
+        for (const intersection::ConflictRegion& r : lane.conflicts[p][k]) crossing = crossing || (f.s_m < r.other_s.end_m && ego_s_ < r.ego_s.end_m);
+      }
+    }
+    order_in_.push_back({v.id, front_s, v.state.speed_mps, crossing});
+  }
+  order_->update(t_s_, stop_.made, order_in_);
+  if (held_at() && !stop_.pending) {
+    metrics_.turn_wait_s += dt;
+    if (order_->yield_to() != last_yield_to_) ++metrics_.turns_given;
+  }
+  last_yield_to_ = order_->yield_to();
+}
+
+std::optional<double> ReplayWorld::held_at() const {
+  if (stop_.pending) return stop_.stop_at_s_m;
+  if (order_ && stop_.made && order_->yield_to() && ego_s_ <= stop_.stop_at_s_m + params_.all_way_stop.release_m) return stop_.stop_at_s_m;
+  return std::nullopt;
+}
+
 void ReplayWorld::set_held(const std::vector<int>& ids) {
   for (ReplayVehicle& v : vehicles_) v.held = v.perceived && (ids.empty() || std::find(ids.begin(), ids.end(), v.id) != ids.end());
 }
@@ -260,7 +297,7 @@ void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, doub
   const sim::WorldParams& w = params_.world;
   const int n = std::max(1, static_cast<int>(std::lround(duration_s / w.physics_step_s)));
   const double dt = duration_s / n;
-  scene_.set_stop_at(stop_.constraint());  // an owed stop: the controller cannot pass the line before it
+  scene_.set_stop_at(held_at());  // an owed stop or another's turn: the controller cannot pass the line before it
   const double command = emergency ? -limits_.emergency_brake_mps2
                                    : scene_.effective_accel(path_, ego_s_, ego_v_, accel_mps2, duration_s, -w.ego_max_brake_mps2, ego_a_);
   for (int k = 0; k < n && metrics_.outcome == sim::Outcome::running; ++k) {
@@ -278,6 +315,7 @@ void ReplayWorld::advance(double accel_mps2, bool turn, int committed_path, doub
     step_vehicles(dt);
     t_s_ += dt;
     if (stop_owed_) stop_.update(t_s_, ego_s_, ego_v_, dt, w.stop_speed_mps, w.stop_zone_m);
+    update_order(dt);
     if (path_ >= 0) {
       const geometry::Path& p = paths_[static_cast<std::size_t>(path_)];
       metrics_.max_lateral_accel_mps2 = std::max(metrics_.max_lateral_accel_mps2, ego_v_ * ego_v_ * std::abs(p.curvature_at(ego_s_)));

@@ -13,6 +13,7 @@
 
 #include "ctp/common/enum_names.h"
 #include "ctp/replay/catalogue.h"
+#include "ctp/scene/all_way_stop.h"
 #include "ctp/scene/perception.h"
 #include "ctp/scene/scene.h"
 #include "ctp/scene/stop_line.h"
@@ -72,6 +73,10 @@ struct ReplayMetrics {
   std::optional<bool> stopped;
   double stop_s = 0.0;
   std::optional<double> stop_offset_m;
+  /// On an all-way stop: how long the ego, its stop made, was held for others' turns
+  /// (scene::AllWayStop), and for how many vehicles.
+  double turn_wait_s = 0.0;
+  int turns_given = 0;
 };
 
 class ReplayWorld {
@@ -109,6 +114,12 @@ class ReplayWorld {
   std::optional<double> ego_follow_speed() const;
   void measure();
   void sample_ego();
+  /// The all-way stop's order after a step (scene::AllWayStop): every vehicle on an arm, where
+  /// it is from its stop line and whether it may still cross the ego's paths.
+  void update_order(double dt);
+  /// Where the ego is held now: its owed stop, else, on an all-way stop, its stop point while
+  /// another vehicle's turn comes first (nullopt: free).
+  std::optional<double> held_at() const;
 
   const Catalogue* c_;
   const ReplayMovement* m_;
@@ -131,6 +142,9 @@ class ReplayWorld {
   ReplayMetrics metrics_;
   scene::StopLine stop_;  ///< the stop the map's rule requires of the ego (none: never pending)
   bool stop_owed_ = false;
+  std::optional<scene::AllWayStop> order_;     ///< on an all-way stop: its order
+  std::vector<scene::AllWayStopVehicle> order_in_;  ///< the order's input, kept (no allocation per step)
+  std::optional<int> last_yield_to_;
   double min_distance_m_ = 1e9, min_ttc_s_ = 1e9;
 };
 

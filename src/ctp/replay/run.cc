@@ -66,7 +66,8 @@ constexpr const char* kColumns[] = {"episode", "replay_episode", "planner", "kin
                                     "human_time_to_pass_s", "min_distance_m", "min_ttc_s", "too_close", "progress", "duration_s",
                                     "comfortable", "comfort_violation", "offroad_samples", "vehicles_replaced", "vehicles_not_held",
                                     "decisions", "planning_mean_ms", "planning_max_ms", "emergency_brakes", "stop_rule", "stopped",
-                                    "stop_s", "stop_offset_m", "human_stopped", "human_stop_s"};
+                                    "stop_s", "stop_offset_m", "human_stopped", "human_stop_s", "turn_wait_s",
+                                    "turns_given"};
 
 /// "" (no stop required), 0 or 1.
 std::string opt_flag(const std::optional<bool>& b) { return b ? (*b ? "1" : "0") : ""; }
@@ -84,13 +85,14 @@ std::string replay_csv_header() {
 
 std::string to_csv(const ReplayRow& r) {
   const ReplayMetrics& m = r.metrics;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{},{},{},{:.2f},{},{},{:.2f}",
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{},{},{},{},{},{},{},{},{:.4f},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{},{},{},{:.2f},{},{},{:.2f},{:.2f},{}",
                      r.episode, r.replay_episode, r.planner, r.kind, r.oracle ? 1 : 0, r.seed, r.movement, r.file, r.track_id, r.agents,
                      r.start_speed_mps, name_of(m.outcome), name_of(m.collision), m.collision == CollisionKind::at_fault ? 1 : 0,
                      opt(m.time_to_pass_s), opt(r.human_time_to_pass_s), opt(m.min_distance_m), opt(m.min_ttc_s), m.too_close ? 1 : 0,
                      m.progress, m.duration_s, r.comfortable ? 1 : 0, r.comfort_violation, m.offroad_samples, r.vehicles_replaced,
                      r.vehicles_not_held, r.decisions, r.planning_mean_ms, r.planning_max_ms, r.emergency_brakes, r.stop_rule,
-                     opt_flag(m.stopped), m.stop_s, opt(m.stop_offset_m), opt_flag(r.human_stopped), r.human_stop_s);
+                     opt_flag(m.stopped), m.stop_s, opt(m.stop_offset_m), opt_flag(r.human_stopped), r.human_stop_s,
+                     m.turn_wait_s, m.turns_given);
 }
 
 namespace {
@@ -193,6 +195,8 @@ ReplayRow parse_replay_row(const std::string& line, const std::string& file, std
   m.stop_offset_m = x.maybe();
   r.human_stopped = x.flag();
   r.human_stop_s = x.number();
+  m.turn_wait_s = x.number();
+  m.turns_given = static_cast<int>(x.number());
   return r;
 }
 

@@ -1,0 +1,42 @@
+#include "ctp/scene/all_way_stop.h"
+
+#include <cmath>
+
+namespace ctp::scene {
+
+const AllWayStop::Arrival* AllWayStop::arrival(int id) const {
+  for (const Arrival& a : arrivals_) {
+    if (a.id == id) return &a;
+  }
+  return nullptr;
+}
+
+void AllWayStop::update(double t_s, bool ego_stopped, std::span<const AllWayStopVehicle> others) {
+  for (const AllWayStopVehicle& v : others) {
+    if (arrival(v.id) == nullptr && std::abs(v.front_s_m) <= p_.arrive_zone_m && v.speed_mps < p_.arrive_speed_mps) {
+      arrivals_.push_back({v.id, t_s});
+    }
+  }
+  if (ego_stopped && !ego_arrival_s_) ego_arrival_s_ = t_s;
+  yield_to_.reset();
+  if (!ego_arrival_s_) return;
+  double first_s = 0.0;
+  for (const AllWayStopVehicle& v : others) {
+    // In the intersection (past its line, beyond the zone or moving on) and still to cross the
+    // ego's way: it goes first, whoever arrived first.
+    const bool gone = v.front_s_m > p_.arrive_zone_m || (v.front_s_m > 0.0 && v.speed_mps >= p_.arrive_speed_mps);
+    if (gone && v.crossing) {
+      if (!yield_to_) yield_to_ = v.id;
+      continue;
+    }
+    // Arrived before the ego (a tie is theirs) and not yet gone: its turn comes first.
+    const Arrival* a = arrival(v.id);
+    if (gone || a == nullptr || a->t_s > *ego_arrival_s_) continue;
+    if (!yield_to_ || a->t_s < first_s) {
+      yield_to_ = v.id;
+      first_s = a->t_s;
+    }
+  }
+}
+
+}  // namespace ctp::scene

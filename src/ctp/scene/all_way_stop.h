@@ -1,0 +1,80 @@
+#pragma once
+/// The order of an all-way stop, as a rule the ego obeys: after its own full stop the ego goes in
+/// turn. It yields to every vehicle that reached its stop line (stopped or nearly) before the ego
+/// made its stop and has not yet gone, and to every vehicle already in the intersection that may
+/// still cross the ego's paths; vehicles that reach their line after the ego wait for it (the rule
+/// gives the ego its turn; what the other drivers do is theirs). The world that drives the ego
+/// keeps one, feeds it the vehicles at every step, and holds the ego at its stop point while the
+/// rule says wait (Perception::stop_at_s_m, Scene::set_stop_at), so that every planner obeys it.
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ctp/common/params.h"
+
+namespace ctp::scene {
+
+struct AllWayStopParams {
+  /// A vehicle has reached its stop line when its front is within `arrive_zone_m` of the line
+  /// (before or past it) at less than `arrive_speed_mps`: stopped, or nearly (a rolling stop).
+  double arrive_speed_mps = 1.0;
+  double arrive_zone_m = 3.0;
+  /// The rule holds the ego only while its centre is at most this far past its stop point: once
+  /// it has gone into the intersection it clears it (holding it there would stop it in the way).
+  double release_m = 0.5;
+
+  template <typename V>
+  void describe(V& v) {
+    using params::between;
+    v.field(arrive_speed_mps, {.name = "arrive_speed_mps", .unit = "m/s",
+                               .doc = "all-way stop: a vehicle has reached its stop line (its turn is counted from then) when slower than this with its front within arrive_zone_m of the line",
+                               .range = params::above_to(0.0, 10.0)});
+    v.field(arrive_zone_m, {.name = "arrive_zone_m", .unit = "m", .doc = "...its front within this of its stop line",
+                            .range = params::above_to(0.0, 20.0)});
+    v.field(release_m, {.name = "release_m", .unit = "m",
+                        .doc = "all-way stop: the ego is held for its turn only while its centre is at most this far past its stop point",
+                        .range = between(0.0, 10.0)});
+  }
+  void validate(const std::string& where = "all_way_stop") const { params::validate(*this, where); }
+};
+
+/// One other vehicle of an all-way stop as the rule sees it at a step.
+struct AllWayStopVehicle {
+  int id = 0;               ///< stable
+  double front_s_m = 0.0;   ///< its front's distance past its own stop line (< 0: before it)
+  double speed_mps = 0.0;
+  /// Past its line, it may still cross one of the ego's paths ahead of the ego (its position lies
+  /// on a route of its arm that has a conflict region with an ego path it has not yet left).
+  bool crossing = false;
+};
+
+class AllWayStop {
+ public:
+  explicit AllWayStop(AllWayStopParams p = {}) : p_(p) {}
+
+  /// The vehicles at time `t_s`; `ego_stopped`: the ego's full stop at its line is made (the ego's
+  /// turn is counted from the first step it is).
+  void update(double t_s, bool ego_stopped, std::span<const AllWayStopVehicle> others);
+  /// The vehicle the ego must let go first (the earliest to have arrived among those with
+  /// precedence, else one in the intersection), or nullopt when it is the ego's turn. Before the
+  /// ego has made its stop: nullopt (the stop itself is owed first).
+  std::optional<int> yield_to() const { return yield_to_; }
+  std::optional<double> ego_arrival_s() const { return ego_arrival_s_; }
+  const AllWayStopParams& params() const { return p_; }
+
+ private:
+  struct Arrival {
+    int id = 0;
+    double t_s = 0.0;
+  };
+  const Arrival* arrival(int id) const;
+
+  AllWayStopParams p_;
+  std::vector<Arrival> arrivals_;  ///< first time each vehicle reached its line
+  std::optional<double> ego_arrival_s_;
+  std::optional<int> yield_to_;
+};
+
+}  // namespace ctp::scene
