@@ -24,6 +24,7 @@
 #include "ctp/maps/map_turns.h"
 #include "ctp/maps/traffic_rules.h"
 #include "ctp/replay/recording.h"
+#include "ctp/scene/all_way_stop.h"
 #include "ctp/sim/world.h"
 
 namespace ctp::replay {
@@ -49,6 +50,8 @@ struct ReplayParams {
   /// The world: time limit, physics step, safe distance, and the car-following rule that reactive
   /// vehicles and the ego's own-lane following use (sim::WorldParams follow_*).
   sim::WorldParams world{};
+  /// The all-way stop's order the ego obeys after its stop (scene::AllWayStop).
+  scene::AllWayStopParams all_way_stop{};
 
   template <typename V>
   void describe(V& v) {
@@ -64,6 +67,7 @@ struct ReplayParams {
     v.field(inserted_oncoming_within_s, {.name = "inserted_oncoming_within_s", .unit = "s", .doc = "inserted episodes: an oncoming vehicle in the junction or entering it within this time after the start is required", .range = between(0.0, 120.0)});
     v.field(inserted_clearance_m, {.name = "inserted_clearance_m", .unit = "m", .doc = "inserted episodes: a start whose footprint is closer than this to a recorded vehicle's is skipped", .range = between(0.0, 20.0)});
     v.group(world, {.name = "run", .doc = "the world: time limit, physics step, safe distance, car following"});
+    v.group(all_way_stop, {.name = "all_way_stop", .doc = "the all-way stop's order the ego obeys after its stop"});
   }
   void validate(const std::string& where = "replay") const { params::validate(*this, where); }
 };
