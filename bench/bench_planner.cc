@@ -19,7 +19,7 @@
 // repair and ABT-against-POMCP parts. --ceiling K: K more planners with the reference's budget
 // decide at every step too, and the share of the most common of these K + 1 decisions is printed:
 // the most any planner can agree with a reference that is itself random (struct Ceiling). K = 9
-// makes the agreement study about six times as long. --scenario NAME: only going_straight or only
+// makes the agreement study about six times as long. --scenario NAME: only default or only
 // four_vehicles (to run the two side by side, one per core). --hysteresis H sets PlannerParams::accel_hysteresis (reward
 // units), --ucb-c, --estimator and --recommendation ABT's parameters, for every planner of the
 // agreement study. --huge-pages: the arenas on transparent huge pages (docs/solvers.md, "Page
@@ -167,7 +167,7 @@ struct BenchOptions {
   std::optional<pomdp::Recommendation> recommendation;  ///< unset: the planner's default
   std::string root = CTP_SOURCE_DIR;
   int ceiling_k = 0;
-  std::vector<std::string> scenarios{"going_straight", "four_vehicles"};
+  std::vector<std::string> scenarios{"default", "four_vehicles"};
 
   std::vector<double> budgets() const {
     return quick ? std::vector<double>{10, 50} : std::vector<double>{10, 20, 50, 100, 200, 500};
@@ -194,8 +194,8 @@ bool parse_args(int argc, char** argv, BenchOptions& o) {
         throw InvalidInputError(std::string("--ceiling: expected 1 to 100 more reference planners, got ") + argv[i]);
     } else if (arg == "--scenario" && has_value) {
       const std::string name = argv[++i];
-      if (name != "going_straight" && name != "four_vehicles")
-        throw InvalidInputError("--scenario: expected going_straight or four_vehicles, got " + name);
+      if (name != "default" && name != "four_vehicles")
+        throw InvalidInputError("--scenario: expected default or four_vehicles, got " + name);
       o.scenarios = {name};
     } else if (arg == "--hysteresis" && has_value) {
       o.hysteresis = std::atof(argv[++i]);

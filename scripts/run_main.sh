@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets everything up and runs the main job: a closed-loop left turn on the default scenario
-# (data/scenarios/default.yaml, the paper's going-straight case) with its figures, and the
-# high-level planner's paths of the default intersection. Results go to out/main.
+# (data/scenarios/default.yaml, the going-straight traffic of the paper's Fig. 5 (c), on the default
+# planner: the comfort profile) with its figures, and the high-level planner's paths of the default
+# intersection. Results go to out/main.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh release

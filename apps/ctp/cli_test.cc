@@ -61,18 +61,20 @@ TEST(CliPaths, DefaultIntersectionIsTheShippedDefaultFile) {
 
 TEST(CliPaths, RatiosFlagChangesTheCtps) {
   const auto dir = temp_dir("ratios");
-  // The paper's geometry (no transitions): R = (1 - c) L.
+  // The paper's geometry (no transitions): R = (1 - c) L; the road-geometry path (c = 0, R = L)
+  // comes first by default.
   ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --transition 0 --out " + dir.string()).status, 0);
   const auto zone = nlohmann::json::parse(read(dir / "zone.json"));
-  ASSERT_EQ(zone["ctps"].size(), 4U);
-  EXPECT_NEAR(zone["ctps"][3]["distance_m"].get<double>(), 0.55 * 12.75, 1e-9);
-  EXPECT_NEAR(zone["ctps"][0]["radius_m"].get<double>(), 0.9 * 12.75, 1e-9);
-  EXPECT_EQ(zone["ctps"][0]["transition_m"].get<double>(), 0.0);
+  ASSERT_EQ(zone["ctps"].size(), 5U);
+  EXPECT_NEAR(zone["ctps"][0]["radius_m"].get<double>(), 12.75, 1e-9);
+  EXPECT_NEAR(zone["ctps"][4]["distance_m"].get<double>(), 0.55 * 12.75, 1e-9);
+  EXPECT_NEAR(zone["ctps"][1]["radius_m"].get<double>(), 0.9 * 12.75, 1e-9);
+  EXPECT_EQ(zone["ctps"][1]["transition_m"].get<double>(), 0.0);
   // With the comfort profile's transitions the CTPs stay where they are; the arcs tighten, never below the minimum.
   const auto with = temp_dir("ratios_transitions");
   ASSERT_EQ(run("paths --no-png --ratios 0.1,0.25,0.4,0.55 --transition 3 --out " + with.string()).status, 0);
   const auto z2 = nlohmann::json::parse(read(with / "zone.json"));
-  for (std::size_t i = 0; i < 4; ++i) {
+  for (std::size_t i = 0; i < 5; ++i) {
     EXPECT_DOUBLE_EQ(z2["ctps"][i]["distance_m"].get<double>(), zone["ctps"][i]["distance_m"].get<double>());
     EXPECT_GT(z2["ctps"][i]["transition_m"].get<double>(), 0.0) << i;
     EXPECT_LT(z2["ctps"][i]["radius_m"].get<double>(), zone["ctps"][i]["radius_m"].get<double>()) << i;

@@ -46,11 +46,12 @@ std::string scenario_tables() {
                ratios.rows() +
                    row("planner.paths_file", "", "unset", "a file with a `paths:` section (as `ctp analyze-ctp` writes)",
                        "path parameters over the intersection's (ratios given here override them)") +
-                   row("planner.profile", "", "paper", "paper or comfort",
-                       "a set of values applied first (the other fields given override it): paper, the defaults (the paper's "
-                       "actions -4 to 4 m/s^2 applied at once, line-arc-line paths); comfort, within nuPlan's comfort bounds: "
-                       "jerk-limited motion, actions -4 to 2 m/s^2, paths.transition_m 3, yaw bounds, emergency braking and the "
-                       "shield's comfort rules (docs/planner.md)"));
+                   row("planner.profile", "", "comfort", "comfort or paper",
+                       "a set of values applied first (the other fields given override it): comfort, the defaults (within "
+                       "nuPlan's comfort bounds: jerk-limited motion, actions -4 to 2 m/s^2, paths.transition_m 3, yaw bounds, "
+                       "emergency braking, the shield's comfort rules, the road-geometry path among the candidates and path "
+                       "choice at its CTP); paper, the paper's planner (actions -4 to 4 m/s^2 applied at once, line-arc-line "
+                       "paths at the ratios alone, the paper's shield) for reproducing the paper (docs/planner.md)"));
   out += "#### `planner.budget` (per decision; whichever limit is reached first)\n\n" + table(s.budget, "planner.budget");
   out += "#### `run`\n\n" + table(s.world, "run", row("run.seed", "", "1", "0 to 2^64 - 1", "seeds the planner and the world's behaviours"));
   return out;

@@ -64,7 +64,7 @@ Runner register_simulate(CLI::App& app) {
   app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
   add_named_option(app, "--solver", o->solver, "Override the solver");
   add_named_option(app, "--paths", o->paths, "Override the path family");
-  add_named_option(app, "--profile", o->profile, "Apply a planner profile over the scenario's planner (paper: the paper's actions and paths, docs/planner.md)");
+  add_named_option(app, "--profile", o->profile, "Apply a planner profile over the scenario's planner (comfort, the defaults; paper: the paper's actions, controller and paths, docs/planner.md)");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   return [o] { return run_simulate(*o); };
 }

@@ -159,7 +159,7 @@ Runner register_sweep(CLI::App& app) {
       ->transform(unsigned_number());
   app.add_option("--iterations", o->iterations, "Override the budget: iterations per decision")->transform(unsigned_number());
   app.add_option("--time-ms", o->time_ms, "Override the budget: milliseconds per decision (latency studies)");
-  add_named_option(app, "--profile", o->profile, "Apply a profile to every planner (paper: the paper's actions, controller and paths, docs/planner.md)");
+  add_named_option(app, "--profile", o->profile, "Apply a profile to every planner (comfort, the defaults; paper: the paper's actions, controller and paths, docs/planner.md)");
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   app.add_flag("--quiet", o->quiet, "No progress bar");
   return [o] { return run_sweep_cmd(*o); };

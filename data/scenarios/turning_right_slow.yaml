@@ -5,6 +5,7 @@ ego: {distance_m: 20.0, speed_mps: 6.0}
 oncoming:
   - {approach: north, lane: 0, intention: right, distance_m: 16, speed_mps: 4, behaviour: constant_speed}
 planner:
+  profile: paper  # the paper's planner, to reproduce its figure (docs/planner.md)
   paths: ctp
   solver: abt
   budget: {time_ms: 100}

@@ -1,6 +1,7 @@
 # All six planners over 400 random scenarios (2,400 episodes): one to four oncoming vehicles, every
 # intention, speeds, start gaps and headways, and every behaviour (constant speed, slowing to turn,
-# driving-style noise, late appearance, a change of mind). Format: docs/evaluation.md.
+# driving-style noise, late appearance, a change of mind), on the default planner and car (the comfort
+# profile; `--profile paper`: the paper's). Format: docs/evaluation.md.
 # Run: ctp sweep data/sweeps/full.yaml --out out/full --jobs 2   (resumes when rerun)
 name: full
 seed: 5

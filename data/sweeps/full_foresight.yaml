@@ -2,6 +2,7 @@
 # oracles of limited foresight, told each vehicle's true intention only once it is within 0, 10,
 # 20 or 30 m of its stop line: what knowing intentions that early would be worth, against what
 # the intention filter reads from positions alone (a route shows a few metres past the stop line).
+# The paper's planner (`profile: paper`), as its figures in docs/evaluation.md were measured.
 # Format: docs/evaluation.md; what it shows: docs/evaluation.md, "What earlier knowledge would be worth".
 # Run: ctp sweep data/sweeps/full_foresight.yaml --out out/full_foresight --jobs 2
 name: full_foresight
@@ -9,12 +10,12 @@ seed: 5
 mode: random
 draws: 400
 planners:
-  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt}
-  - {name: told_0m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 0}
-  - {name: told_10m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 10}
-  - {name: told_20m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 20}
-  - {name: told_30m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 30}
-  - {name: oracle_abt, kind: pomdp, paths: ctp, solver: abt, oracle: true}
+  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt, profile: paper}
+  - {name: told_0m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 0, profile: paper}
+  - {name: told_10m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 10, profile: paper}
+  - {name: told_20m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 20, profile: paper}
+  - {name: told_30m, kind: pomdp, paths: ctp, solver: abt, told_within_m: 30, profile: paper}
+  - {name: oracle_abt, kind: pomdp, paths: ctp, solver: abt, oracle: true, profile: paper}
 scenarios:
   intersections: [../intersections/default.yaml]
   oncoming: [1, 2, 3, 4]

@@ -1,6 +1,7 @@
 # `full`'s 400 scenarios (the same seed, draws and scenario space) for ours, the baseline path and
 # the oracle, on the default intersection with a fourth CTP at the start of the turn (ratio 0):
-# ours and the oracle then have the baseline's quarter circle among their candidate paths.
+# ours and the oracle then have the baseline's quarter circle among their candidate paths. The paper's
+# planner otherwise (`profile: paper`; the default planner has the road-geometry path already).
 # Format: docs/evaluation.md; what it shows: docs/results.md, "With a CTP at the start of the turn".
 # Run: ctp sweep data/sweeps/full_stop_line_ctp.yaml --out out/full_stop_line_ctp --jobs 2
 name: full_stop_line_ctp
@@ -8,9 +9,9 @@ seed: 5
 mode: random
 draws: 400
 planners:
-  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt}
-  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt}
-  - {name: oracle_abt, kind: pomdp, paths: ctp, solver: abt, oracle: true}
+  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt, profile: paper}
+  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt, profile: paper}
+  - {name: oracle_abt, kind: pomdp, paths: ctp, solver: abt, oracle: true, profile: paper}
 scenarios:
   intersections: [../intersections/default_stop_line_ctp.yaml]
   oncoming: [1, 2, 3, 4]

@@ -1,5 +1,6 @@
 # CTP against the baseline path on a real intersection: three left-turn movements of the
-# INTERACTION dataset's DR_USA_Intersection_MA map (E>N is left out: with the default path
+# INTERACTION dataset's DR_USA_Intersection_MA map, on the default planner (`--profile paper`: the
+# paper's) (E>N is left out: with the default path
 # parameters its first candidate cannot end on the goal). The map is not shipped (its licence
 # forbids redistribution); it is read from $CTP_DATA_DIR, else from ../shared/data beside the
 # repository. One vehicle from the arm opposite the ego's, each intention, speeds 4 to 12 m/s,

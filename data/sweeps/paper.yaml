@@ -1,13 +1,14 @@
 # The paper's comparison: CTP candidate paths against the single quarter-circle baseline path,
 # same POMDP and ABT, one oncoming vehicle with each of its three intentions over a range of speeds
-# and start gaps. Format: docs/evaluation.md. Run: ctp sweep data/sweeps/paper.yaml --out out/paper --jobs 2
+# and start gaps, with the paper's planner (`profile: paper`; `ctp sweep ... --profile comfort` runs
+# the default on the same scenarios). Format: docs/evaluation.md. Run: ctp sweep data/sweeps/paper.yaml --out out/paper --jobs 2
 name: paper
 seed: 2024
 mode: grid
 repeats: 2
 planners:
-  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt}
-  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt}
+  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt, profile: paper}
+  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt, profile: paper}
 scenarios:
   intersections: [../intersections/default.yaml]
   oncoming: [1]

@@ -1,16 +1,16 @@
 # The paper sweep (the same seed and grid) with both baselines: the road-geometry quarter circle
 # whose ego waits where its path's first conflict begins (`paths: baseline`), and the paper's own
 # baseline, the same path with the ego waiting at its stop line while the way is blocked
-# (`paths: stop_line`). summary.md pairs ours against each. What it shows: docs/results.md,
+# (`paths: stop_line`), all with the paper's planner (`profile: paper`). summary.md pairs ours against each. What it shows: docs/results.md,
 # "The paper's stop-line baseline". Run: ctp sweep data/sweeps/paper_baselines.yaml --out out/paper_baselines --jobs 2
 name: paper_baselines
 seed: 2024
 mode: grid
 repeats: 2
 planners:
-  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt}
-  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt}
-  - {name: stop_line_abt, kind: pomdp, paths: stop_line, solver: abt}
+  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt, profile: paper}
+  - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt, profile: paper}
+  - {name: stop_line_abt, kind: pomdp, paths: stop_line, solver: abt, profile: paper}
 scenarios:
   intersections: [../intersections/default.yaml]
   oncoming: [1]

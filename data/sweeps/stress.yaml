@@ -4,14 +4,15 @@
 # or slow down mid-way, late appearances close in, changes of mind, noise and slowing to turn,
 # and scenarios that mix them per vehicle; the default, asymmetric and left-hand intersections.
 # Every collision and close call is labelled avoidable or not by the omniscient check
-# (docs/evaluation.md). Format: docs/evaluation.md.
+# (docs/evaluation.md). `ctp_abt` is the paper's planner (`profile: paper`), for reference; the
+# others run the default (the comfort profile), on its car. Format: docs/evaluation.md.
 # Run: nice ctp sweep data/sweeps/stress.yaml --out out/stress --jobs 2   (resumes when rerun)
 name: stress
 seed: 24
 mode: random
 draws: 1000
 planners:
-  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt}
+  - {name: ctp_abt, kind: pomdp, paths: ctp, solver: abt, profile: paper}
   - {name: ctp_abt_comfort, kind: pomdp, paths: ctp, solver: abt, profile: comfort}
   - {name: baseline_abt, kind: pomdp, paths: baseline, solver: abt}
   - {name: gap_acceptance, kind: gap_acceptance, gap_s: 4.5, path: 1}

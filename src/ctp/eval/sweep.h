@@ -50,7 +50,7 @@ struct PlannerSpec {
     v.field(told_within_m, {.name = "told_within_m", .unit = "m", .doc = "pomdp: told each intention within this distance of the stop line",
                             .range = params::between(0.0, 1000.0), .unset = "never told"});
     v.field(profile, {.name = "profile", .doc = "a profile applied over the base planner: the POMDP planner's values and, for every kind, the ego's controller and paths (docs/planner.md)",
-                      .unset = "the base planner's"});
+                      .unset = "the base planner's (the defaults: comfort)"});
     v.flatten(rule);
   }
   /// A name fit for a CSV column; rule-based kinds without POMDP fields and the reverse.

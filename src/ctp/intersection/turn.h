@@ -34,14 +34,13 @@ struct PathParams {
   /// Each arc of the ego's paths is entered and left through a transition of this length (at most
   /// a third of the turn's tangent length) whose curvature changes linearly (a clothoid, in 8
   /// arcs): a driver turns the wheel gradually, and a curvature step would jolt the yaw (nuPlan's
-  /// yaw acceleration and jerk bounds). 0 (the default, and the paper's): line, arc, line;
-  /// profile comfort sets 3 m.
-  double transition_m = 0.0;
+  /// yaw acceleration and jerk bounds). 0 (profile paper): line, arc, line.
+  double transition_m = 3.0;
   /// The road-geometry quarter circle (ratio 0, the baseline path) among the candidates: when the
   /// ratios do not start at 0, a CTP at the start of the turn is put before them (`ctp1`; the
-  /// others are numbered after it). Off (the default, and the paper's): the ratios alone; profile
-  /// comfort turns it on (docs/planner.md, "Candidate paths").
-  bool road_geometry_path = false;
+  /// others are numbered after it). Off (profile paper): the ratios alone (docs/planner.md,
+  /// "Candidate paths").
+  bool road_geometry_path = true;
 
   /// The ratios the candidates are built from: `ratios`, with 0 first when road_geometry_path.
   std::vector<double> candidate_ratios() const;

@@ -34,10 +34,12 @@ TEST(CriticalZone, SquareTurnPointsAndL) {
   EXPECT_EQ(z.polygon.size(), 5U);
 }
 
-/// The paper's geometry: line, quarter circle, line (no clothoid transitions).
+/// The paper's geometry: its three CTP paths, each line, quarter circle, line (no clothoid
+/// transitions, no road-geometry path before them: what the paper profile sets).
 PathParams paper_paths() {
   PathParams p;
   p.transition_m = 0.0;
+  p.road_geometry_path = false;
   return p;
 }
 
@@ -70,10 +72,12 @@ TEST(TurnPaths, PaperDistancesAndRadii) {
 // curvature steps by an eighth of the arc's at most (a clothoid in 8 arcs), and its arc keeps the
 // minimum radius: the transitions shorten where that needs it.
 TEST(TurnPaths, ClothoidTransitionsKeepTheCtpTheTargetLaneAndTheMinimumRadius) {
-  PathParams params;
-  params.transition_m = 3.0;  // the comfort profile's
+  const PathParams params;  // the defaults: 3 m transitions, the road-geometry path first
+  ASSERT_EQ(params.transition_m, 3.0);
+  PathParams flat = params;
+  flat.transition_m = 0.0;
   const TurnPaths tp = build_turn_paths(square_turn(), params);
-  const TurnPaths paper = build_turn_paths(square_turn(), paper_paths());
+  const TurnPaths paper = build_turn_paths(square_turn(), flat);  // the same candidates, line-arc-line
   for (std::size_t i = 0; i < tp.candidates.size(); ++i) {
     const geometry::Path& p = tp.candidates[i];
     expect_ends_on_target_lane(p, square_turn(), tp.goal);
@@ -155,6 +159,7 @@ TEST(TurnPaths, ACtpAtTheStartOfTheTurnGivesTheBaselinePath) {
 
 TEST(TurnPaths, TheRoadGeometryPathComesFirstAndLeavesTheOtherCandidatesAsTheyWere) {
   PathParams p;
+  p.road_geometry_path = false;  // the ratios alone (the paper's)
   const TurnPaths plain = build_turn_paths(square_turn(), p);
   p.road_geometry_path = true;
   const TurnPaths with = build_turn_paths(square_turn(), p);
@@ -175,7 +180,7 @@ TEST(TurnPaths, TheRoadGeometryPathComesFirstAndLeavesTheOtherCandidatesAsTheyWe
 }
 
 TEST(TurnPaths, RadiusBelowMinimumIsAnError) {
-  PathParams p;
+  PathParams p = paper_paths();
   p.ratios = {0.2, 0.9};  // (1 - 0.9) * 12.75 = 1.275 m
   try {
     (void)build_turn_paths(square_turn(), p);

@@ -102,7 +102,10 @@ std::string to_yaml(const intersection::Intersection& x) {
   out << YAML::Key << "min_turn_radius_m" << YAML::Value << s.paths.min_turn_radius_m;
   out << YAML::Key << "goal_beyond_exit_m" << YAML::Value << s.paths.goal_beyond_exit_m;
   out << YAML::Key << "conflict_distance_m" << YAML::Value << s.paths.conflict_distance_m;
-  if (s.paths.road_geometry_path) out << YAML::Key << "road_geometry_path" << YAML::Value << true;
+  // The fields the paper profile sets, where they differ from the defaults (read back the same).
+  const intersection::PathParams defaults{};
+  if (s.paths.transition_m != defaults.transition_m) out << YAML::Key << "transition_m" << YAML::Value << s.paths.transition_m;
+  if (s.paths.road_geometry_path != defaults.road_geometry_path) out << YAML::Key << "road_geometry_path" << YAML::Value << s.paths.road_geometry_path;
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

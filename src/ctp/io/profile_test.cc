@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "ctp/common/error.h"
@@ -41,21 +42,27 @@ TEST(Profile, PaperIsThePapersActionsAndPathsWithNoComfortRule) {
   EXPECT_EQ(s.planner.shield.observed_accel_max_mps2, 0.0);
 }
 
-TEST(Profile, PaperIsTheDefaultAndFieldsBesideAProfileOverrideIt) {
+// "The default" and "comfort" are one thing: a file without a profile resolves to every value the
+// comfort profile sets, in the planner and in the intersection's paths, and the paper profile
+// differs from it in each of the fields it sets.
+TEST(Profile, ComfortIsTheDefaultAndFieldsBesideAProfileOverrideIt) {
   const eval::Scenario plain = scenario_from("name: p\n");
-  const eval::Scenario paper = scenario_from("name: p\nplanner: {profile: paper}\n");
-  EXPECT_EQ(eval::to_json(plain)["planner"], eval::to_json(paper)["planner"]);
-  EXPECT_EQ(eval::to_json(plain)["intersection"], eval::to_json(paper)["intersection"]);
   const eval::Scenario comfort = scenario_from("name: p\nplanner: {profile: comfort}\n");
-  EXPECT_GT(comfort.planner.model.jerk_mps3, 0.0);
-  EXPECT_GT(comfort.planner.model.emergency_brake_mps2, 0.0);
-  EXPECT_EQ(comfort.planner.model.accelerations_mps2.back(), 2.0);
-  EXPECT_GT(comfort.intersection.paths.transition_m, 0.0);
-  EXPECT_TRUE(comfort.planner.shield.clear_region);
-  EXPECT_GT(comfort.planner.shield.keep_options_brake_mps2, 0.0);
-  const eval::Scenario mixed = scenario_from("name: p\nplanner: {profile: comfort, model: {jerk_mps3: 3}}\n");
+  EXPECT_EQ(eval::to_json(plain)["planner"], eval::to_json(comfort)["planner"]);
+  EXPECT_EQ(eval::to_json(plain)["intersection"], eval::to_json(comfort)["intersection"]);
+  EXPECT_GT(plain.planner.model.jerk_mps3, 0.0);
+  EXPECT_GT(plain.planner.model.emergency_brake_mps2, 0.0);
+  EXPECT_EQ(plain.planner.model.accelerations_mps2.back(), 2.0);
+  EXPECT_GT(plain.intersection.paths.transition_m, 0.0);
+  EXPECT_TRUE(plain.intersection.paths.road_geometry_path);
+  EXPECT_TRUE(plain.planner.shield.clear_region);
+  EXPECT_GT(plain.planner.shield.keep_options_brake_mps2, 0.0);
+  EXPECT_EQ(plain.planner.commit.road_geometry_margin_s, std::optional<double>(0.0));
+  const eval::Scenario paper = scenario_from("name: p\nplanner: {profile: paper}\n");
+  EXPECT_NE(eval::to_json(plain)["planner"], eval::to_json(paper)["planner"]);
+  const eval::Scenario mixed = scenario_from("name: p\nplanner: {profile: paper, model: {jerk_mps3: 3}}\n");
   EXPECT_EQ(mixed.planner.model.jerk_mps3, 3.0);
-  EXPECT_GT(mixed.planner.model.emergency_brake_mps2, 0.0);
+  EXPECT_EQ(mixed.planner.model.accelerations_mps2.back(), 4.0);
 }
 
 TEST(Profile, AnUnknownProfileNamesTheFileLineAndChoices) {
@@ -72,9 +79,10 @@ seed: 3
 mode: grid
 repeats: 1
 planners:
-  - {name: comfort, kind: pomdp, profile: comfort}
-  - {name: paper, kind: pomdp}
-  - {name: gap, kind: gap_acceptance, profile: comfort}
+  - {name: comfort, kind: pomdp}
+  - {name: paper, kind: pomdp, profile: paper}
+  - {name: gap, kind: gap_acceptance}
+  - {name: gap_paper, kind: gap_acceptance, profile: paper}
 scenarios:
   intersections: [data/intersections/default.yaml]
   oncoming: [1]
@@ -92,10 +100,13 @@ planner:
   EXPECT_EQ(b.scenario_def.planner.model.jerk_mps3, 0.0);
   EXPECT_EQ(a.scenario_def.planner.model.jerk_mps3, leftturn::comfort_model().jerk_mps3);
   EXPECT_TRUE(std::isinf(eval::rule_ego(b.scenario_def.planner).limits.jerk_mps3));  // the paper's: commands at once
-  // A rule-based planner drives the same ego: the profile gives it the comfort controller and paths.
-  const eval::EpisodeSpec g = eval::make_episode(s, 2);
+  // A rule-based planner drives the same ego: by default the comfort controller and paths, under
+  // the paper profile the paper's.
+  const eval::EpisodeSpec g = eval::make_episode(s, 2), gp = eval::make_episode(s, 3);
   EXPECT_GT(g.scenario_def.intersection.paths.transition_m, 0.0);
   EXPECT_EQ(eval::rule_ego(g.scenario_def.planner).limits.jerk_mps3, leftturn::comfort_model().jerk_mps3);
+  EXPECT_EQ(gp.scenario_def.intersection.paths.transition_m, 0.0);
+  EXPECT_TRUE(std::isinf(eval::rule_ego(gp.scenario_def.planner).limits.jerk_mps3));
   // The base planner has no profile of its own: it would not reach the intersections' paths.
   const std::string bad = std::string(text).replace(std::string(text).find("  budget"), 0, "  profile: paper\n");
   EXPECT_THROW((void)parse_sweep(YamlValue::load_string(bad, "s.yaml"), CTP_SOURCE_DIR), InvalidInputError);

@@ -13,6 +13,7 @@
 #include "ctp/common/params.h"
 #include "ctp/scene/kinematics.h"
 #include "ctp/scene/scene.h"
+#include "ctp/scene/vehicle.h"
 #include "ctp/pomdp/model.h"
 #include "ctp/pomdp/rng.h"
 
@@ -48,7 +49,8 @@ struct RewardParams {
 struct ModelParams {
   double step_s = 0.5;                    ///< decision period (2 Hz, as in the authors' later work)
   double discount = 0.98;                 ///< per step
-  std::vector<double> accelerations_mps2{-4, -3, -2, -1, 0, 1, 2, 3, 4};  ///< the paper's; profile comfort: -4..2
+  /// -4 to 2 m/s^2: +3 and +4 break nuPlan's 2.40 m/s^2 bound (profile paper: the paper's -4 to 4).
+  std::vector<double> accelerations_mps2{-4, -3, -2, -1, 0, 1, 2};
   double v_ref_mps = 7.0;                 ///< desired speed through the turn
   double max_speed_mps = 14.0;
   double lateral_accel_max_mps2 = 3.5;    ///< comfortable lateral acceleration on the arcs
@@ -60,13 +62,14 @@ struct ModelParams {
   double obs_noise_mps = 0.0;
   int heuristic_steps = 24;               ///< look-ahead of the leaf heuristic (steps)
   double stop_margin_m = 1.0;             ///< the yielding policy stops this far before a conflict region
-  // The paper's defaults (0: off); profile comfort (leftturn/profile.h) sets scene::EgoLimits' values.
-  double jerk_mps3 = 0.0;                 ///< the ego's controller moves its acceleration at this jerk (0: at once)
-  double emergency_brake_mps2 = 0.0;      ///< braking at the physical limit when no comfortable action is safe (0: none)
-  double emergency_jerk_mps3 = 40.0;
-  double yaw_rate_max_rps = 0.0;          ///< the speed envelope keeps these in the turns (0: not)
-  double yaw_accel_max_rps2 = 0.0;
-  double lateral_jerk_max_mps3 = 0.0;
+  // The car's comfortable and physical limits are scene::EgoLimits' (nuPlan's bounds, with margins);
+  // profile paper (leftturn/profile.h) sets 0 (off) for each but emergency_jerk_mps3.
+  double jerk_mps3 = scene::EgoLimits{}.jerk_mps3;  ///< the ego's controller moves its acceleration at this jerk (0: at once)
+  double emergency_brake_mps2 = scene::EgoLimits{}.emergency_brake_mps2;  ///< when no comfortable action is safe (0: none)
+  double emergency_jerk_mps3 = scene::EgoLimits{}.emergency_jerk_mps3;
+  double yaw_rate_max_rps = scene::EgoLimits{}.yaw_rate_max_rps;  ///< the speed envelope keeps these in the turns (0: not)
+  double yaw_accel_max_rps2 = scene::EgoLimits{}.yaw_accel_max_rps2;
+  double lateral_jerk_max_mps3 = scene::EgoLimits{}.lateral_jerk_max_mps3;
   RewardParams reward{};
 
   int num_accels() const { return static_cast<int>(accelerations_mps2.size()); }

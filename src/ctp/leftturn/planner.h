@@ -43,8 +43,8 @@ struct CommitParams {
   /// Before an uncommitted ego runs past the road-geometry path's CTP (s = 0; the candidates must
   /// include it: paths.road_geometry_path or a ratio of 0), commit to that path when its expected
   /// time to pass is no later than the best later CTP's plus this margin (path_choice.h). Unset
-  /// (the default, and the paper's): no such rule; profile comfort sets 0.
-  std::optional<double> road_geometry_margin_s{};
+  /// (profile paper): no such rule.
+  std::optional<double> road_geometry_margin_s = 0.0;
 
   template <typename V>
   void describe(V& v) {

@@ -28,14 +28,14 @@ struct ShieldParams {
   double slowing_floor_mps = 4.0;
   double speeding_mps2 = 0.0;
   double speeding_gain_mps = 3.0;
-  // The rules profile comfort turns on (leftturn/profile.h); off by default, as in the paper.
-  double observed_accel_max_mps2 = 0.0;
+  // The rules beyond the paper's shield: on by default; profile paper (leftturn/profile.h) turns them off.
+  double observed_accel_max_mps2 = 3.0;
   double observed_accel_min_mps2 = 0.3;
-  double move_off_below_mps = 0.0;
+  double move_off_below_mps = 2.5;
   double move_off_mps2 = 1.5;
   double move_off_to_mps = 6.0;
-  double keep_options_brake_mps2 = 0.0;
-  bool clear_region = false;
+  double keep_options_brake_mps2 = 2.0;
+  bool clear_region = true;
 
   template <typename V>
   void describe(V& v) {

@@ -56,7 +56,7 @@ TEST(MapTurns, OncomingRoutesAndTheCandidatePathsFromTheMap) {
   intersection::PathParams pp;
   pp.min_turn_radius_m = 2.0;
   const intersection::TurnPaths paths = intersection::build_turn_paths(t.spec, pp);
-  ASSERT_EQ(paths.candidates.size(), 3U);
+  ASSERT_EQ(paths.candidates.size(), 4U);  // the road-geometry path, then the three CTP paths
   for (const MapRoute& r : routes) {
     if (r.movement.kind != TurnKind::kStraight) continue;
     for (const auto& c : paths.candidates) EXPECT_FALSE(intersection::conflict_regions(c, *r.path, 3.2).empty());
