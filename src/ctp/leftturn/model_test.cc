@@ -15,14 +15,16 @@
 namespace ctp::leftturn {
 namespace {
 
-/// The paper's intersection: line, arc, line paths (no clothoid transitions).
+/// The paper's intersection: its three CTP paths, line, arc, line (no clothoid transitions, no
+/// road-geometry path before them: what the paper profile sets).
 intersection::IntersectionSpec paper_spec() {
   intersection::IntersectionSpec s;
   s.paths.transition_m = 0.0;
+  s.paths.road_geometry_path = false;
   return s;
 }
 
-// Most tests check the paper's model (the default: its actions applied at once); the jerk-limited ego has its own.
+// Most tests check the paper's model (profile paper: its actions applied at once); the jerk-limited ego, the default, has its own.
 struct Fixture {
   explicit Fixture(ModelParams p = paper_model())
       : scene{x, scene::PathFamily::ctp, {}, ego_limits(p)}, model{scene, std::move(p), &belief} {

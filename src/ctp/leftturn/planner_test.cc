@@ -208,14 +208,18 @@ TEST(Planner, PrecomputedLanesChangeNothingButTheTiming) {
   EXPECT_EQ(run(true), run(false));
 }
 
+// The paper's planner: the ego below moves at the commanded acceleration at once (move_ego).
 TEST(Planner, HysteresisTakesTheNearEqualActionNearestTheLastAcceleration) {
-  const intersection::Intersection x{intersection::IntersectionSpec{}};
+  intersection::IntersectionSpec spec;
+  PlannerParams paper;
+  apply_profile(Profile::paper, paper, spec.paths);
+  const intersection::Intersection x{spec};
   scene::Scene probe(x, scene::PathFamily::ctp);
   probe.add_vehicle(intersection::Arm::north, 0);
   int acted = 0;
   // Over a few seeded episodes: in one of them the best value may always be the nearest.
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    PlannerParams p;
+    PlannerParams p = paper;
     p.accel_hysteresis = 4.0e5;
     p.shield.enabled = false;  // the property is about the choice among the search's values
     p.seed = seed;

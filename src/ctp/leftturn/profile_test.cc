@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ctp/common/params.h"
@@ -17,20 +18,26 @@ class Values {
  public:
   template <typename T>
   void field(const T& v, const params::Spec& spec) {
-    const std::string key = prefix_ + std::string(spec.name);
+    // Appended piece by piece: GCC 12 warns (-Wrestrict) on some chains of operator+.
+    std::string key = prefix_;
+    key.append(spec.name);
     if constexpr (params::is_vector<T>::value) {
-      for (std::size_t i = 0; i < v.size(); ++i) out.push_back(key + "[" + std::to_string(i) + "]=" + params::value_text(v[i]));
-      out.push_back(key + ".size=" + std::to_string(v.size()));
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        std::string index = "[";
+        index.append(std::to_string(i)).append("]");
+        add(key, index, params::value_text(v[i]));
+      }
+      add(key, ".size", std::to_string(v.size()));
     } else if constexpr (params::is_optional<T>::value) {
-      out.push_back(key + "=" + (v ? params::value_text(*v) : std::string("unset")));
+      add(key, "", v ? params::value_text(*v) : std::string("unset"));
     } else {
-      out.push_back(key + "=" + params::value_text(v));
+      add(key, "", params::value_text(v));
     }
   }
   template <typename S>
   void group(S& sub, const params::Spec& spec) {
     const std::string outer = prefix_;
-    prefix_ += std::string(spec.name) + ".";
+    prefix_.append(spec.name).append(".");
     sub.describe(*this);
     prefix_ = outer;
   }
@@ -41,6 +48,11 @@ class Values {
   std::vector<std::string> out;
 
  private:
+  void add(const std::string& key, const std::string& suffix, const std::string& value) {
+    std::string line = key;
+    line.append(suffix).append("=").append(value);
+    out.push_back(std::move(line));
+  }
   std::string prefix_;
 };
 
