@@ -158,9 +158,9 @@ TEST(CliMapPaths, WritesEveryOutputForAMovementOfASyntheticMap) {
   EXPECT_EQ(z["movement"], "N>W");
   EXPECT_EQ(z["map"], map);
   EXPECT_NEAR(z["L_m"].get<double>(), 10.75, 0.01);
-  ASSERT_EQ(z["ctps"].size(), 3U);
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double ratio = std::array<double, 3>{0.2, 0.4, 0.6}[i];
+  ASSERT_EQ(z["ctps"].size(), 4U);  // the road-geometry path (ratio 0) first, by default
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double ratio = std::array<double, 4>{0.0, 0.2, 0.4, 0.6}[i];
     EXPECT_NEAR(z["ctps"][i]["ratio"].get<double>(), ratio, 1e-12);
     EXPECT_NEAR(z["ctps"][i]["distance_m"].get<double>(), ratio * 10.75, 0.01);
     EXPECT_NEAR(z["ctps"][i]["radius_m"].get<double>(), (1.0 - ratio) * 10.75, 0.05);  // a right-angle turn
@@ -176,8 +176,9 @@ TEST(CliMapPaths, WritesEveryOutputForAMovementOfASyntheticMap) {
   EXPECT_NE(read(out / "conflicts.csv").find("\nctp1,oncoming_"), std::string::npos);
   EXPECT_NE(r.output.find("left-turn movements:"), std::string::npos) << r.output;
 
-  // Without --movement: the first movement listed; --ratios and a --paths file as for intersections.
-  fx::write_file(s.dir / "p.yaml", "paths:\n  min_turn_radius_m: 2.5\n  goal_beyond_exit_m: 12\n");
+  // Without --movement: the first movement listed; --ratios and a --paths file as for intersections
+  // (this one without the road-geometry path: the ratios alone).
+  fx::write_file(s.dir / "p.yaml", "paths:\n  min_turn_radius_m: 2.5\n  goal_beyond_exit_m: 12\n  road_geometry_path: false\n");
   const Result first = run("paths --map " + map + " --paths " + (s.dir / "p.yaml").string() +
                            " --ratios 0.1,0.5 --no-png --out " + (s.dir / "first").string());
   ASSERT_EQ(first.status, 0) << first.output;
@@ -199,11 +200,12 @@ TEST(CliMapPaths, BadMovementsAndImpossibleGeometryExitWithStatus2AndOneLine) {
   EXPECT_NE(r.output.find("--movement: movement 'X>Y'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("expected one of: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("N>W"), std::string::npos) << r.output;
-  // With the default minimum radius (4.5 m) ctp3 of the small crossing is too tight.
+  // With the default minimum radius (4.5 m) ctp4 of the small crossing (the paper's ctp3: the
+  // road-geometry path comes first) is too tight.
   r = run("paths --map " + map + " --movement 'N>W'" + out);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_EQ(lines(r.output), 1U) << r.output;
-  for (const char* part : {"movement N>W", "ctp3: radius 4.3", "paths.min_turn_radius_m = 4.5", "--min-turn-radius"}) {
+  for (const char* part : {"movement N>W", "ctp4: radius 4.3", "paths.min_turn_radius_m = 4.5", "--min-turn-radius"}) {
     EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
   }
   // The first candidate ends past a goal too close to the exit.
@@ -264,7 +266,7 @@ TEST(CliMapPaths, RecordedMaMovements) {
                                "' --min-turn-radius 2 --goal-beyond-exit 30 --out " + dir);
     ASSERT_EQ(relaxed.status, 0) << name << ": " << relaxed.output;
     const auto z = nlohmann::json::parse(read(std::filesystem::path(dir) / "zone.json"));
-    EXPECT_EQ(z["ctps"].size(), 3U) << name;
+    EXPECT_EQ(z["ctps"].size(), 4U) << name;  // the road-geometry path and the three CTP paths
     EXPECT_GT(z["L_m"].get<double>(), 5.0) << name;
     EXPECT_LT(z["L_m"].get<double>(), 40.0) << name;
     EXPECT_FALSE(z["routes"].empty()) << name;

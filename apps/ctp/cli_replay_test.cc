@@ -115,7 +115,7 @@ TEST(CliReplay, TheRootActionValuesOfEachStepAreInThePage) {
   EXPECT_GT(visits, 0u);
   EXPECT_LE(visits, 200u);
   EXPECT_TRUE(chosen_listed) << first.dump();
-  EXPECT_EQ(data["ego_paths"].size(), 3u);
+  EXPECT_EQ(data["ego_paths"].size(), 4u);  // the road-geometry path and the three CTP paths (default.yaml runs the default)
   EXPECT_FALSE(data["vehicles"][0]["conflicts"].empty());
 }
 

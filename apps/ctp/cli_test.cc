@@ -40,12 +40,12 @@ TEST(CliPaths, WritesEveryOutputForEveryShippedIntersection) {
     }
     const std::string csv = read(dir / "paths.csv");
     EXPECT_EQ(csv.rfind("path,s_m,x_m,y_m,heading_rad,curvature_1pm\n", 0), 0U);
-    for (const char* p : {"\nctp1,", "\nctp2,", "\nctp3,", "\nbaseline,", "\noncoming_north_straight,"}) {
+    for (const char* p : {"\nctp1,", "\nctp2,", "\nctp3,", "\nctp4,", "\nbaseline,", "\noncoming_north_straight,"}) {
       EXPECT_NE(csv.find(p), std::string::npos) << name << " lacks " << p;
     }
     const auto zone = nlohmann::json::parse(read(dir / "zone.json"));
     EXPECT_GT(zone["L_m"].get<double>(), 0.0);
-    ASSERT_EQ(zone["ctps"].size(), 3U);
+    ASSERT_EQ(zone["ctps"].size(), 4U);  // the road-geometry path and the three CTP paths
     for (const char* pt : {"A", "B", "C", "D", "E"}) EXPECT_EQ(zone["points"][pt].size(), 2U);
   }
 }
@@ -103,9 +103,9 @@ TEST(CliPaths, BadInputExitsWithStatusTwoAndOneLine) {
       {"paths --intersection " + (dir / "negative.yaml").string() + " --out " + dir.string(),
        "negative.yaml:2:3: arms.north.lane_width_m = -3.5: expected 2 to 6 m"},
       {"paths --intersection " + (dir / "small.yaml").string() + " --out " + dir.string(),
-       "small.yaml: ctp1: radius 4 m is below paths.min_turn_radius_m"},  // geometry errors name the file too
+       "small.yaml: ctp2: radius 4 m is below paths.min_turn_radius_m"},  // geometry errors name the file too (ctp1: the road-geometry path)
       {"paths --min-turn-radius 11 --out " + dir.string(),
-       "the default intersection with --min-turn-radius: ctp1: radius 10.2 m is below"},  // ...and the options over it
+       "the default intersection with --min-turn-radius: ctp2: radius 10.2 m is below"},  // ...and the options over it
       {"paths --intersection /nonexistent.yaml --out " + dir.string(), "File does not exist"},
       {"paths", "--out is required"},
       {"frobnicate", "unknown command 'frobnicate'; expected one of"},

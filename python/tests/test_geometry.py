@@ -8,9 +8,11 @@ import ctp
 def test_the_default_intersection_has_the_documented_zone_and_ctps():
     tp = ctp.Intersection().turn_paths()
     assert tp.zone.L_m == pytest.approx(12.75)
-    assert [c.distance_m for c in tp.ctps] == pytest.approx([2.55, 5.10, 7.65])
-    assert [c.radius_m for c in tp.ctps] == pytest.approx([10.20, 7.65, 5.10])
-    assert tp.baseline_radius_m == pytest.approx(12.75)
+    # The road-geometry path (c = 0) first, then the CTPs at 0.2, 0.4, 0.6 L; each arc between 3 m
+    # clothoid transitions (the last shortened to keep the 4.5 m minimum radius).
+    assert [c.distance_m for c in tp.ctps] == pytest.approx([0.0, 2.55, 5.10, 7.65])
+    assert [c.radius_m for c in tp.ctps] == pytest.approx([11.22, 8.66, 6.33, 4.50], abs=0.005)
+    assert tp.baseline_radius_m == pytest.approx(11.22, abs=0.005)  # the quarter circle between its transitions
     assert tp.zone.polygon.shape == (5, 2)
     assert tp.zone.A.shape == (2,)
 

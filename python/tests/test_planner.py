@@ -66,7 +66,7 @@ def test_a_planner_from_a_scenario_file(root):
     scenario = ctp.load_scenario(str(root / "data/scenarios/default.yaml"))
     planner = ctp.Planner.from_scenario(scenario)
     assert planner.budget == scenario.budget
-    assert [e.name for e in planner.paths] == ["ctp1", "ctp2", "ctp3"]
+    assert [e.name for e in planner.paths] == ["ctp1", "ctp2", "ctp3", "ctp4"]  # the road-geometry path first
     assert planner.paths[0].goal_s_m > planner.paths[0].exit_s_m > planner.paths[0].turn_s_m
 
 

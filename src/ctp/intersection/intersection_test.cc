@@ -34,6 +34,7 @@ void expect_on_lane_heading_along(const geometry::Path& p, const geometry::Pose2
 /// `s` with the paper's paths (line, quarter circle, line: no clothoid transitions).
 IntersectionSpec paper_paths(IntersectionSpec s) {
   s.paths.transition_m = 0.0;
+  s.paths.road_geometry_path = false;  // the paper's three CTP paths alone
   return s;
 }
 

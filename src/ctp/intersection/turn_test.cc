@@ -81,8 +81,12 @@ TEST(TurnPaths, ClothoidTransitionsKeepTheCtpTheTargetLaneAndTheMinimumRadius) {
   for (std::size_t i = 0; i < tp.candidates.size(); ++i) {
     const geometry::Path& p = tp.candidates[i];
     expect_ends_on_target_lane(p, square_turn(), tp.goal);
-    EXPECT_NEAR(p.segments()[0].length_m(), tp.ctps[i].distance_m, 1e-9);  // straight up to the CTP
-    EXPECT_TRUE(p.segments()[0].is_line());
+    if (tp.ctps[i].distance_m > 0.0) {  // straight up to the CTP (the road-geometry path turns at once)
+      EXPECT_NEAR(p.segments()[0].length_m(), tp.ctps[i].distance_m, 1e-9);
+      EXPECT_TRUE(p.segments()[0].is_line());
+    } else {
+      EXPECT_FALSE(p.segments()[0].is_line()) << "the transition starts at the CTP";
+    }
     EXPECT_GT(p.segments().size(), 3U);
     EXPECT_LT(tp.ctps[i].radius_m, paper.ctps[i].radius_m);
     EXPECT_GE(tp.ctps[i].radius_m, params.min_turn_radius_m - 1e-6);

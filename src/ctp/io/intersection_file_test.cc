@@ -26,7 +26,7 @@ TEST(IntersectionFile, ShippedFilesLoadAndBuildPaths) {
   for (const char* name : {"default.yaml", "asymmetric.yaml", "left_hand.yaml"}) {
     const intersection::Intersection x{load_intersection_file(shipped(name))};
     const intersection::TurnPaths tp = x.ego_paths();
-    EXPECT_EQ(tp.candidates.size(), x.spec().paths.ratios.size()) << name;
+    EXPECT_EQ(tp.candidates.size(), x.spec().paths.candidate_ratios().size()) << name;
     EXPECT_FALSE(x.routes().empty());
   }
   const intersection::Intersection d{load_intersection_file(shipped("default.yaml"))};

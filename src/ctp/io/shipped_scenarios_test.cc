@@ -63,6 +63,23 @@ TEST(ShippedMapScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
   EXPECT_GE(n, 3);
 }
 
+// The scenarios of the paper's Fig. 5 state the paper's planner; every other shipped scenario,
+// the main job's default.yaml among them, runs the default (the comfort profile).
+TEST(ShippedScenarios, TheFigureFiveCasesStateThePapersPlannerTheOthersRunTheDefault) {
+  for (const char* name : {"going_straight", "going_straight_baseline", "turning_right_fast", "turning_right_slow"}) {
+    const eval::Scenario s = load_scenario_file(scenario_path(name));
+    EXPECT_EQ(s.planner.model.accelerations_mps2, leftturn::paper_model().accelerations_mps2) << name;
+    EXPECT_EQ(s.planner.model.jerk_mps3, 0.0) << name;
+    EXPECT_FALSE(s.intersection.paths.road_geometry_path) << name;
+  }
+  for (const char* name : {"default", "no_traffic", "turning_left", "two_vehicles", "four_vehicles", "late_vehicle"}) {
+    const eval::Scenario s = load_scenario_file(scenario_path(name));
+    EXPECT_EQ(s.planner.model.accelerations_mps2, leftturn::ModelParams{}.accelerations_mps2) << name;
+    EXPECT_EQ(s.planner.model.jerk_mps3, leftturn::ModelParams{}.jerk_mps3) << name;
+    EXPECT_TRUE(s.intersection.paths.road_geometry_path) << name;
+  }
+}
+
 TEST(RandomScenarios, SeededSweepIsSafe) {
   pomdp::Rng rng(20261212);
   int goals = 0;

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -470,9 +471,26 @@ TEST(ShippedSweeps, TheStopLineCtpSweepDrawsFullsScenariosWithAFourthCtp) {
   });
 }
 
+// The shipped sweeps that reproduce the paper state its planner for every planner; the others
+// run the default (the comfort profile), but the paper planner's reference row of `stress`.
+TEST(ShippedSweeps, TheFilesThatReproduceThePaperStateThePapersPlanner) {
+  const std::string dir = std::string(CTP_SOURCE_DIR) + "/data/sweeps/";
+  for (const char* name : {"paper", "paper_baselines", "paper_stop_line_ctp", "full_stop_line_ctp", "full_foresight"}) {
+    for (const PlannerSpec& p : load_sweep_file(dir + name + ".yaml").planners) {
+      EXPECT_EQ(p.profile, std::optional(leftturn::Profile::paper)) << name << ": " << p.name;
+    }
+  }
+  for (const PlannerSpec& p : load_sweep_file(dir + "full.yaml").planners) EXPECT_FALSE(p.profile.has_value()) << p.name;
+  for (const PlannerSpec& p : load_sweep_file(dir + "stress.yaml").planners) {
+    EXPECT_EQ(p.profile == std::optional(leftturn::Profile::paper), p.name == "ctp_abt") << p.name;
+  }
+}
+
 TEST(ShippedSweeps, TheRoadGeometryPathSweepsArePaperAndMapsWithTheQuarterCircleFirst) {
-  // paper_stop_line_ctp.yaml and maps_stop_line_ctp.yaml: `paper`'s and `maps`' scenarios, ours
-  // with the road-geometry path (ratio 0) before the three CTPs, the baseline path unchanged.
+  // paper_stop_line_ctp.yaml and maps_stop_line_ctp.yaml: `paper`'s and `maps`' scenarios, the
+  // paper's planner with the road-geometry path (ratio 0) before the three CTPs, the baseline path
+  // unchanged. `paper` states the paper's planner (the three CTPs); `maps` runs the default, which
+  // has the road-geometry path first already.
   const auto candidates = [](const EpisodeSpec& e) { return e.scenario_def.intersection.paths.candidate_ratios(); };
   const SweepSpec paper = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/paper.yaml");
   const SweepSpec road = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/paper_stop_line_ctp.yaml");
@@ -491,9 +509,12 @@ TEST(ShippedSweeps, TheRoadGeometryPathSweepsArePaperAndMapsWithTheQuarterCircle
   const SweepSpec maps_road = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps_stop_line_ctp.yaml");
   expect_same_scenarios(maps, maps_road, [&](const EpisodeSpec& a, const EpisodeSpec& b) {
     const std::vector<double> ra = candidates(a), rb = candidates(b);
-    ASSERT_EQ(rb.size(), ra.size() + 1);
+    EXPECT_EQ(rb, ra);
+    ASSERT_FALSE(rb.empty());
     EXPECT_EQ(rb.front(), 0.0);
-    EXPECT_EQ(std::vector<double>(rb.begin() + 1, rb.end()), ra);
+    intersection::PathParams three = a.scenario_def.intersection.paths;  // `maps` with --profile paper
+    three.road_geometry_path = false;
+    EXPECT_EQ(std::vector<double>(rb.begin() + 1, rb.end()), three.candidate_ratios());
   });
 }
 

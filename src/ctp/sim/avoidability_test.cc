@@ -9,8 +9,15 @@
 namespace ctp::sim {
 namespace {
 
+/// The default intersection with the paper's three CTP paths (line, arc, line), on which the
+/// constructed cases below are laid out.
 const intersection::Intersection& default_intersection() {
-  static const intersection::Intersection x{intersection::IntersectionSpec{}};
+  static const intersection::Intersection x{[] {
+    intersection::IntersectionSpec s;
+    s.paths.transition_m = 0.0;
+    s.paths.road_geometry_path = false;
+    return s;
+  }()};
   return x;
 }
 
