@@ -34,10 +34,12 @@ TEST(CriticalZone, SquareTurnPointsAndL) {
   EXPECT_EQ(z.polygon.size(), 5U);
 }
 
-/// The paper's geometry: line, quarter circle, line (no clothoid transitions).
+/// The paper's geometry: its three CTP paths, each line, quarter circle, line (no clothoid
+/// transitions, no road-geometry path before them: what the paper profile sets).
 PathParams paper_paths() {
   PathParams p;
   p.transition_m = 0.0;
+  p.road_geometry_path = false;
   return p;
 }
 
@@ -70,15 +72,21 @@ TEST(TurnPaths, PaperDistancesAndRadii) {
 // curvature steps by an eighth of the arc's at most (a clothoid in 8 arcs), and its arc keeps the
 // minimum radius: the transitions shorten where that needs it.
 TEST(TurnPaths, ClothoidTransitionsKeepTheCtpTheTargetLaneAndTheMinimumRadius) {
-  PathParams params;
-  params.transition_m = 3.0;  // the comfort profile's
+  const PathParams params;  // the defaults: 3 m transitions, the road-geometry path first
+  ASSERT_EQ(params.transition_m, 3.0);
+  PathParams flat = params;
+  flat.transition_m = 0.0;
   const TurnPaths tp = build_turn_paths(square_turn(), params);
-  const TurnPaths paper = build_turn_paths(square_turn(), paper_paths());
+  const TurnPaths paper = build_turn_paths(square_turn(), flat);  // the same candidates, line-arc-line
   for (std::size_t i = 0; i < tp.candidates.size(); ++i) {
     const geometry::Path& p = tp.candidates[i];
     expect_ends_on_target_lane(p, square_turn(), tp.goal);
-    EXPECT_NEAR(p.segments()[0].length_m(), tp.ctps[i].distance_m, 1e-9);  // straight up to the CTP
-    EXPECT_TRUE(p.segments()[0].is_line());
+    if (tp.ctps[i].distance_m > 0.0) {  // straight up to the CTP (the road-geometry path turns at once)
+      EXPECT_NEAR(p.segments()[0].length_m(), tp.ctps[i].distance_m, 1e-9);
+      EXPECT_TRUE(p.segments()[0].is_line());
+    } else {
+      EXPECT_FALSE(p.segments()[0].is_line()) << "the transition starts at the CTP";
+    }
     EXPECT_GT(p.segments().size(), 3U);
     EXPECT_LT(tp.ctps[i].radius_m, paper.ctps[i].radius_m);
     EXPECT_GE(tp.ctps[i].radius_m, params.min_turn_radius_m - 1e-6);
@@ -155,6 +163,7 @@ TEST(TurnPaths, ACtpAtTheStartOfTheTurnGivesTheBaselinePath) {
 
 TEST(TurnPaths, TheRoadGeometryPathComesFirstAndLeavesTheOtherCandidatesAsTheyWere) {
   PathParams p;
+  p.road_geometry_path = false;  // the ratios alone (the paper's)
   const TurnPaths plain = build_turn_paths(square_turn(), p);
   p.road_geometry_path = true;
   const TurnPaths with = build_turn_paths(square_turn(), p);
@@ -175,7 +184,7 @@ TEST(TurnPaths, TheRoadGeometryPathComesFirstAndLeavesTheOtherCandidatesAsTheyWe
 }
 
 TEST(TurnPaths, RadiusBelowMinimumIsAnError) {
-  PathParams p;
+  PathParams p = paper_paths();
   p.ratios = {0.2, 0.9};  // (1 - 0.9) * 12.75 = 1.275 m
   try {
     (void)build_turn_paths(square_turn(), p);
