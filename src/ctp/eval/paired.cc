@@ -1,8 +1,10 @@
 #include "ctp/eval/paired.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -39,10 +41,10 @@ std::vector<Twin> twins_from_fingerprint(const std::string& text, const std::str
       if (ps[i].at("kind") != "pomdp" || paths_of(i) != "ctp") continue;
       const nlohmann::json mine = without_paths(ps[i].at("first_episode"));
       // One twin per single-path family, the road-geometry baseline before the paper's stop-line one.
-      for (const char* family : {"baseline", "stop_line"}) {
+      for (const char* family : kTwinPaths) {
         for (std::size_t b = 0; b < ps.size(); ++b) {
           if (ps[b].at("kind") != "pomdp" || paths_of(b) != family || without_paths(ps[b].at("first_episode")) != mine) continue;
-          out.push_back({ps[i].at("name").get<std::string>(), ps[b].at("name").get<std::string>()});
+          out.push_back({ps[i].at("name").get<std::string>(), ps[b].at("name").get<std::string>(), family});
           break;
         }
       }
@@ -129,9 +131,13 @@ PairedComparison compare_paired(const std::vector<PairedScenario>& ss, const Twi
   return c;
 }
 
-std::vector<PairedComparison> compare_paired(const std::vector<EpisodeRow>& rows, const std::vector<Twin>& twins) {
-  std::vector<PairedComparison> out;
-  for (const Twin& t : twins) out.push_back(compare_paired(pair_rows(rows, t), t));
+std::vector<TwinPairing> pair_twins(const std::vector<EpisodeRow>& rows, const std::vector<Twin>& twins) {
+  std::vector<TwinPairing> out;
+  for (const Twin& t : twins) {
+    std::vector<PairedScenario> ss = pair_rows(rows, t);
+    PairedComparison all = compare_paired(ss, t);
+    out.push_back({std::move(ss), std::move(all)});
+  }
   return out;
 }
 
@@ -183,8 +189,8 @@ GroupKey number_key(double x) { return {x, fmt::format("{:g}", x)}; }
 
 }  // namespace
 
-std::string paired_markdown(const std::vector<EpisodeRow>& rows, const std::vector<Twin>& twins) {
-  if (twins.empty()) return {};
+std::string paired_markdown(const std::vector<TwinPairing>& pairings) {
+  if (pairings.empty()) return {};
   std::string out = fmt::format(
       "\n## Paired against the baseline path\n\nPer scenario, ours minus its baseline-path twin's time to pass (the same "
       "planner with the single quarter circle), over the scenarios both passed; mean with a 95% percentile bootstrap "
@@ -192,11 +198,11 @@ std::string paired_markdown(const std::vector<EpisodeRow>& rows, const std::vect
       "going vehicle: the first vehicle goes straight and the baseline passed at least 1 s after its quickest pass at "
       "that intersection.\n",
       kBootstrapResamples, kTie_s);
-  for (const Twin& t : twins) {
-    const std::vector<PairedScenario> ss = pair_rows(rows, t);
+  for (const auto& [ss, all] : pairings) {
+    const Twin& t = all.twin;
     out += fmt::format("\n### {} against {}\n\n", t.ours, t.baseline);
     out += fmt::format(fmt::runtime(kTableHead), "scenarios");
-    out += comparison_line("all", compare_paired(ss, t));
+    out += comparison_line("all", all);
     out += comparison_line("waiting for a straight-going vehicle", compare_paired(waiting_for_straight(ss), t));
     out += by_group(ss, t, "oncoming vehicles", [](const PairedScenario& s) { return number_key(s.oncoming); });
     out += by_group(ss, t, "first intention", [](const PairedScenario& s) { return GroupKey{0.0, s.intention}; });
@@ -206,18 +212,40 @@ std::string paired_markdown(const std::vector<EpisodeRow>& rows, const std::vect
   return out;
 }
 
-std::string paired_csv_header() {
-  return "paired_baseline,paired_scenarios,paired_pairs,paired_diff_mean_s,paired_diff_lo_s,paired_diff_hi_s,paired_ours_wins,"
-         "paired_ties,paired_baseline_wins,paired_not_slower_rate,paired_ours_collisions,paired_baseline_collisions";
+std::string twin_prefix(const std::string& paths) { return paths == "baseline" ? "paired_" : paths + "_paired_"; }
+
+namespace {
+
+constexpr std::array<const char*, 12> kPairedColumns = {
+    "baseline",  "scenarios", "pairs",         "diff_mean_s",     "diff_lo_s",       "diff_hi_s",
+    "ours_wins", "ties",      "baseline_wins", "not_slower_rate", "ours_collisions", "baseline_collisions"};
+
+/// One family's cells of summary.csv: empty when `c` is null.
+std::string csv_cells(const PairedComparison* c) {
+  if (c == nullptr) return std::string(kPairedColumns.size() - 1, ',');
+  const std::string diff = c->pairs ? fmt::format("{:.3f},{:.3f},{:.3f}", c->diff_mean_s, c->diff_ci.lo, c->diff_ci.hi) : ",,";
+  return fmt::format("{},{},{},{},{},{},{},{:.4f},{},{}", c->twin.baseline, c->scenarios, c->pairs, diff, c->ours_wins, c->ties,
+                     c->baseline_wins, c->not_slower_rate(), c->ours_collisions, c->baseline_collisions);
 }
 
-std::string paired_csv_cells(const std::string& planner, const std::vector<PairedComparison>& cmp) {
-  const auto it = std::find_if(cmp.begin(), cmp.end(), [&](const PairedComparison& c) { return c.twin.ours == planner; });
-  if (it == cmp.end()) return ",,,,,,,,,,,";
-  const PairedComparison& c = *it;
-  const std::string diff = c.pairs ? fmt::format("{:.3f},{:.3f},{:.3f}", c.diff_mean_s, c.diff_ci.lo, c.diff_ci.hi) : ",,";
-  return fmt::format("{},{},{},{},{},{},{},{:.4f},{},{}", c.twin.baseline, c.scenarios, c.pairs, diff, c.ours_wins, c.ties,
-                     c.baseline_wins, c.not_slower_rate(), c.ours_collisions, c.baseline_collisions);
+}  // namespace
+
+std::string paired_csv_header() {
+  std::vector<std::string> columns;
+  for (const char* family : kTwinPaths) {
+    for (const char* col : kPairedColumns) columns.push_back(twin_prefix(family) + col);
+  }
+  return fmt::format("{}", fmt::join(columns, ","));
+}
+
+std::string paired_csv_cells(const std::string& planner, const std::vector<TwinPairing>& pairings) {
+  std::vector<std::string> groups;
+  for (const char* family : kTwinPaths) {
+    const auto it = std::find_if(pairings.begin(), pairings.end(),
+                                 [&](const TwinPairing& p) { return p.all.twin.ours == planner && p.all.twin.paths == family; });
+    groups.push_back(csv_cells(it == pairings.end() ? nullptr : &it->all));
+  }
+  return fmt::format("{}", fmt::join(groups, ","));
 }
 
 }  // namespace ctp::eval

@@ -5,6 +5,7 @@
 /// the difference of their times to pass in scenario k is free of the scenario's own spread.
 /// Appended to summary.md and summary.csv; the figure is figures::write_paired_figure.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,11 +15,20 @@
 
 namespace ctp::eval {
 
-/// A planner and its baseline-path twin, by their names in the rows.
+/// A planner and its baseline-path twin, by their names in the rows, and the twin's `paths`
+/// (one of kTwinPaths).
 struct Twin {
   std::string ours;
   std::string baseline;
+  std::string paths;
 };
+
+/// The single-path families a planner may have a twin in, in the order summary.md and summary.csv
+/// list them: the road-geometry baseline, then the paper's stop-line one.
+inline constexpr std::array<const char*, 2> kTwinPaths = {"baseline", "stop_line"};
+/// What begins the names of a twin family's summary.csv columns and figures: `paired_` for the
+/// road-geometry baseline, `stop_line_paired_` for the stop-line one.
+std::string twin_prefix(const std::string& paths);
 
 /// Twins from a sweep's resolved description (DIR/sweep.json, sweep_fingerprint): each POMDP
 /// planner with `paths: ctp` with the POMDP planner whose first episode is the same but for its
@@ -70,8 +80,14 @@ inline constexpr int kBootstrapResamples = 2000;
 Interval bootstrap_mean_ci(const std::vector<double>& d, int resamples = kBootstrapResamples);
 
 PairedComparison compare_paired(const std::vector<PairedScenario>& scenarios, const Twin& t);
-/// compare_paired(pair_rows(rows, t), t) for each twin.
-std::vector<PairedComparison> compare_paired(const std::vector<EpisodeRow>& rows, const std::vector<Twin>& twins);
+
+/// One twin's paired scenarios and their comparison, computed once for summary.md and summary.csv.
+struct TwinPairing {
+  std::vector<PairedScenario> scenarios;  ///< pair_rows(rows, all.twin)
+  PairedComparison all;                   ///< compare_paired(scenarios, twin)
+};
+/// The pairing of each twin, in the twins' order.
+std::vector<TwinPairing> pair_twins(const std::vector<EpisodeRow>& rows, const std::vector<Twin>& twins);
 
 /// The scenarios where the ego must wait for a straight-going vehicle: the first vehicle goes
 /// straight and the baseline path passed at least 1 s after the quickest baseline pass of the
@@ -82,10 +98,12 @@ std::vector<PairedScenario> waiting_for_straight(const std::vector<PairedScenari
 /// summary.md's section: per twin the comparison, the waiting-for-straight subset and, for each
 /// of number of vehicles, first intention, speed and gap with more than one value, where each
 /// wins. Empty without twins.
-std::string paired_markdown(const std::vector<EpisodeRow>& rows, const std::vector<Twin>& twins);
+std::string paired_markdown(const std::vector<TwinPairing>& pairings);
 
-/// The columns summary.csv appends per planner (empty cells for a planner that is no twin's ours).
+/// The columns summary.csv appends per planner: a group per family of kTwinPaths (`paired_*` for
+/// the `paths: baseline` twin, `stop_line_paired_*` for the `paths: stop_line` one), empty cells
+/// where the planner has no twin of that family.
 std::string paired_csv_header();
-std::string paired_csv_cells(const std::string& planner, const std::vector<PairedComparison>& cmp);
+std::string paired_csv_cells(const std::string& planner, const std::vector<TwinPairing>& pairings);
 
 }  // namespace ctp::eval

@@ -27,7 +27,7 @@ EpisodeRow row(std::size_t sc, const std::string& planner, sim::Outcome outcome,
   return r;
 }
 
-const Twin kTwin{"ours", "base"};
+const Twin kTwin{"ours", "base", "baseline"};
 constexpr auto kGoal = sim::Outcome::goal;
 
 TEST(Paired, PairsByScenarioAndCountsWinsTiesAndLosses) {
@@ -38,7 +38,7 @@ TEST(Paired, PairsByScenarioAndCountsWinsTiesAndLosses) {
                                   row(3, "ours", kGoal, 6.8), row(3, "base", kGoal, 7.0),  row(4, "ours", sim::Outcome::collision, 3.0),
                                   row(4, "base", kGoal, 7.0), row(5, "ours", kGoal, 1.0),  row(3, "other", kGoal, 1.0)};
   std::reverse(rows.begin(), rows.end());  // the order of the rows does not matter, the scenario index does
-  const PairedComparison c = compare_paired(rows, {kTwin}).at(0);
+  const PairedComparison c = pair_twins(rows, {kTwin}).at(0).all;
   EXPECT_EQ(c.scenarios, 5u);
   EXPECT_EQ(c.pairs, 4u);
   EXPECT_EQ(c.ours_wins, 2u);
@@ -133,20 +133,44 @@ TEST(Paired, TheSummarySectionBreaksTheComparisonDownWhereScenariosDiffer) {
     rows.push_back(row(k, "ours", kGoal, 6.0));
     rows.push_back(row(k, "base", kGoal, k % 2 ? 7.0 : 6.0));
   }
-  const std::string md = paired_markdown(rows, {kTwin});
+  const std::vector<TwinPairing> cmp = pair_twins(rows, {kTwin});
+  const std::string md = paired_markdown(cmp);
   EXPECT_NE(md.find("### ours against base"), std::string::npos) << md;
   EXPECT_NE(md.find("| oncoming vehicles |"), std::string::npos) << md;
   EXPECT_NE(md.find("| oncoming speed m/s |"), std::string::npos) << md;
   EXPECT_EQ(md.find("| first gap m |"), std::string::npos) << md;  // one gap: no table
   // Two vehicles (odd scenarios): ours wins all three by 1 s.
   EXPECT_NE(md.find("| 2 | 3 | -1.00 [-1.00, -1.00] | 100.0 | 0.0 | 0.0 | 100.0 | 0 / 0 |"), std::string::npos) << md;
-  EXPECT_EQ(paired_markdown(rows, {}), "");
-  const std::vector<PairedComparison> cmp = compare_paired(rows, {kTwin});
+  EXPECT_EQ(paired_markdown({}), "");
   const std::string ours = paired_csv_cells("ours", cmp), none = paired_csv_cells("base", cmp), head = paired_csv_header();
   EXPECT_EQ(ours.rfind("base,6,6,-0.500,", 0), 0u) << ours;
-  EXPECT_EQ(ours.substr(ours.size() - 17), ",3,3,0,1.0000,0,0") << ours;
+  EXPECT_EQ(ours.substr(ours.size() - 29), ",3,3,0,1.0000,0,0,,,,,,,,,,,,") << ours;  // no stop-line twin
   EXPECT_EQ(std::count(ours.begin(), ours.end(), ','), std::count(head.begin(), head.end(), ','));
   EXPECT_EQ(std::count(none.begin(), none.end(), ','), std::count(head.begin(), head.end(), ','));
+}
+
+// A planner with both baseline twins (data/sweeps/paper_baselines.yaml) carries both comparisons
+// in summary.csv, each under its family's columns, whatever the order of the twins.
+TEST(Paired, SummaryCsvCarriesEveryTwinOfAPlanner) {
+  std::vector<EpisodeRow> rows;
+  for (std::size_t k = 0; k < 4; ++k) {
+    rows.push_back(row(k, "ours", kGoal, 6.0));
+    rows.push_back(row(k, "base", kGoal, 7.0));
+    rows.push_back(row(k, "stop", kGoal, 8.0));
+  }
+  const std::string head = paired_csv_header();
+  const auto commas_before = [](const std::string& line, std::size_t at) {
+    return std::count(line.begin(), line.begin() + static_cast<std::ptrdiff_t>(at), ',');
+  };
+  const Twin stop{"ours", "stop", "stop_line"};
+  for (const std::vector<Twin>& twins : {std::vector<Twin>{kTwin, stop}, std::vector<Twin>{stop, kTwin}}) {
+    const std::string ours = paired_csv_cells("ours", pair_twins(rows, twins));
+    EXPECT_EQ(ours.rfind("base,4,4,-1.000,", 0), 0u) << ours;
+    const std::size_t at = ours.find(",stop,4,4,-2.000,");
+    ASSERT_NE(at, std::string::npos) << ours;
+    EXPECT_EQ(commas_before(ours, at + 1), commas_before(head, head.find(",stop_line_paired_baseline,") + 1)) << ours;
+    EXPECT_EQ(std::count(ours.begin(), ours.end(), ','), std::count(head.begin(), head.end(), ','));
+  }
 }
 
 }  // namespace

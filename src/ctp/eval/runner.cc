@@ -127,10 +127,10 @@ std::vector<PlannerSummary> write_summaries(const std::string& dir, const std::s
   const std::vector<EpisodeRow> rows = read_episodes((fs::path(dir) / "episodes.csv").string());
   const std::vector<PlannerSummary> s = summarize(rows);
   const std::vector<Twin> twins = twins_in(dir);
-  const std::vector<PairedComparison> paired = compare_paired(rows, twins);
+  const std::vector<TwinPairing> paired = pair_twins(rows, twins);
   write_file_atomic(fs::path(dir) / "summary.csv", summary_csv(s, twins.empty() ? nullptr : &paired));
   write_file_atomic(fs::path(dir) / "summary.md",
-                    summary_markdown(s, title, expected) + breakdown_markdown(rows, s) + paired_markdown(rows, twins));
+                    summary_markdown(s, title, expected) + breakdown_markdown(rows, s) + paired_markdown(paired));
   return s;
 }
 

@@ -156,7 +156,7 @@ std::string num_or_empty(const std::optional<double>& v, int digits) {
 }
 }  // namespace
 
-std::string summary_csv(const std::vector<PlannerSummary>& ss, const std::vector<PairedComparison>* paired) {
+std::string summary_csv(const std::vector<PlannerSummary>& ss, const std::vector<TwinPairing>* paired) {
   std::string out =
       "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
       "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"

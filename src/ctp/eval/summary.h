@@ -59,9 +59,9 @@ struct PlannerSummary {
 /// One summary per planner, in the order they first appear by episode index.
 std::vector<PlannerSummary> summarize(const std::vector<EpisodeRow>& rows);
 
-struct PairedComparison;  // paired.h
+struct TwinPairing;  // paired.h
 /// With `paired`, each line ends in the paired comparison's columns (paired_csv_header).
-std::string summary_csv(const std::vector<PlannerSummary>& s, const std::vector<PairedComparison>* paired = nullptr);
+std::string summary_csv(const std::vector<PlannerSummary>& s, const std::vector<TwinPairing>* paired = nullptr);
 /// The table a paper would print, with a note on where a planner falls short.
 std::string summary_markdown(const std::vector<PlannerSummary>& s, const std::string& title, std::size_t expected_episodes);
 

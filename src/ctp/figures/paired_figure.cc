@@ -72,7 +72,7 @@ std::vector<std::string> write_paired_figures(const std::vector<eval::EpisodeRow
   std::map<std::string, double> intention_x{{"left", 1.0}, {"straight", 2.0}, {"right", 3.0}};
   for (const eval::Twin& t : twins) {
     const std::vector<eval::PairedScenario> ss = eval::pair_rows(rows, t);
-    auto file = [&](const std::string& what) { return (fs::path(dir) / fmt::format("paired_{}_by_{}.png", t.ours, what)).string(); };
+    auto file = [&](const std::string& what) { return (fs::path(dir) / fmt::format("{}{}_by_{}.png", eval::twin_prefix(t.paths), t.ours, what)).string(); };
     auto number = [](double x) { return Group{x, fmt::format("{:g}", x)}; };
     const struct {
       std::string name, what;
