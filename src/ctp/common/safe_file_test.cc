@@ -13,6 +13,7 @@
 #include <string>
 
 #include "ctp/common/text_file.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp {
 namespace {
@@ -33,15 +34,6 @@ std::size_t entries(const fs::path& dir) {
   return n;
 }
 
-template <class E, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(SafeFile, ReplacesTheWholeFileAndLeavesNoTemporaryFile) {
   const fs::path d = fresh_dir("replace");
@@ -58,13 +50,13 @@ TEST(SafeFile, RefusesALinkInAnOutputFolderAndFollowsANamedOne) {
   const fs::path d = fresh_dir("links");
   write_file_atomic(d / "target.txt", "old\n");
   fs::create_symlink(d / "target.txt", d / "link.txt");
-  const std::string m = message_of<InvalidInputError>([&] { write_file_atomic(d / "link.txt", "new\n"); });
+  const std::string m = testing::error_message([&] { write_file_atomic(d / "link.txt", "new\n"); });
   EXPECT_NE(m.find((d / "link.txt").string() + ": is a symbolic link"), std::string::npos) << m;
   EXPECT_EQ(read_text_file(d / "target.txt", "t", kMaxYamlBytes), "old\n");
   write_file_atomic(d / "link.txt", "new\n", Links::follow);
   EXPECT_EQ(read_text_file(d / "target.txt", "t", kMaxYamlBytes), "new\n");
   EXPECT_TRUE(fs::is_symlink(d / "link.txt")) << "the link itself stays";
-  EXPECT_NE(message_of<InvalidInputError>([&] { AppendFile a(d / "link.txt"); }).find("symbolic link"), std::string::npos);
+  EXPECT_NE(testing::error_message([&] { AppendFile a(d / "link.txt"); }).find("symbolic link"), std::string::npos);
 }
 
 // An output folder is never a link, nor reached through a link inside another output folder;
@@ -74,12 +66,12 @@ TEST(SafeFile, AnOutputFolderIsNoLinkNorReachedThroughOneInsideAnOutputFolder) {
   const fs::path d = fresh_dir("dir_links");
   fs::create_directories(d / "real");
   fs::create_symlink(d / "real", d / "out");
-  const std::string m = message_of<InvalidInputError>([&] { make_output_dir(d / "out"); });
+  const std::string m = testing::error_message([&] { make_output_dir(d / "out"); });
   EXPECT_EQ(m, "--out " + (d / "out").string() + ": is a symbolic link (to " + (d / "real").string() +
                    "); ctp writes an output folder only under its own name: give the folder itself, or another one");
   // A dangling link too, and nothing is created where it points.
   fs::create_symlink(d / "nowhere", d / "dangling");
-  EXPECT_NE(message_of<InvalidInputError>([&] { make_output_dir(d / "dangling", "--json-dir"); }).find("--json-dir " + (d / "dangling").string() + ": is a symbolic link"),
+  EXPECT_NE(testing::error_message([&] { make_output_dir(d / "dangling", "--json-dir"); }).find("--json-dir " + (d / "dangling").string() + ": is a symbolic link"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(d / "nowhere"));
   // Through a link above that is not inside an output folder (the user's own): created.
@@ -89,13 +81,13 @@ TEST(SafeFile, AnOutputFolderIsNoLinkNorReachedThroughOneInsideAnOutputFolder) {
   fs::create_directories(d / "sweep");
   { const DirLock lock(d / "sweep"); }
   fs::create_symlink(d / "real", d / "sweep" / "episodes");
-  const std::string in = message_of<InvalidInputError>([&] { make_output_dir(d / "sweep" / "episodes" / "3"); });
+  const std::string in = testing::error_message([&] { make_output_dir(d / "sweep" / "episodes" / "3"); });
   EXPECT_NE(in.find((d / "sweep" / "episodes").string() + " is a symbolic link inside the output folder " + (d / "sweep").string()),
             std::string::npos) << in;
   EXPECT_FALSE(fs::exists(d / "real" / "3")) << "refused before anything is created";
   // A file where the folder should be.
   write_file_atomic(d / "file", "x\n");
-  EXPECT_NE(message_of<InvalidInputError>([&] { make_output_dir(d / "file"); }).find("not a folder"), std::string::npos);
+  EXPECT_NE(testing::error_message([&] { make_output_dir(d / "file"); }).find("not a folder"), std::string::npos);
   make_output_dir(d / "new" / "nested");
   EXPECT_TRUE(fs::is_directory(d / "new" / "nested"));
 }
@@ -103,18 +95,18 @@ TEST(SafeFile, AnOutputFolderIsNoLinkNorReachedThroughOneInsideAnOutputFolder) {
 TEST(SafeFile, NamesTheFileWhenItCannotBeWritten) {
   const fs::path d = fresh_dir("errors");
   fs::create_directories(d / "sub");
-  EXPECT_NE(message_of<InvalidInputError>([&] { write_file_atomic(d / "sub", "x"); }).find((d / "sub").string() + ": cannot write the file: it is a directory"),
+  EXPECT_NE(testing::error_message([&] { write_file_atomic(d / "sub", "x"); }).find((d / "sub").string() + ": cannot write the file: it is a directory"),
             std::string::npos);
-  EXPECT_NE(message_of<InvalidInputError>([&] { write_file_atomic(d / "no" / "such.txt", "x"); }).find((d / "no" / "such.txt").string()),
+  EXPECT_NE(testing::error_message([&] { write_file_atomic(d / "no" / "such.txt", "x"); }).find((d / "no" / "such.txt").string()),
             std::string::npos);
-  EXPECT_NE(message_of<InvalidInputError>([&] { AppendFile a(d / "missing.csv"); }).find("missing.csv"), std::string::npos);
+  EXPECT_NE(testing::error_message([&] { AppendFile a(d / "missing.csv"); }).find("missing.csv"), std::string::npos);
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system: the full-disk cases are not run";
   // A device is written in place (never renamed over), and a full one is an error.
-  const std::string full = message_of<WriteError>([&] { write_file_atomic("/dev/full", std::string(100, 'x'), Links::follow); });
+  const std::string full = testing::error_message<WriteError>([&] { write_file_atomic("/dev/full", std::string(100, 'x'), Links::follow); });
   EXPECT_NE(full.find("/dev/full: cannot write the file: No space left on device"), std::string::npos) << full;
   EXPECT_TRUE(fs::is_character_file("/dev/full"));
   AppendFile a("/dev/full");
-  EXPECT_NE(message_of<WriteError>([&] { a.append("row\n"); }).find("/dev/full"), std::string::npos);
+  EXPECT_NE(testing::error_message<WriteError>([&] { a.append("row\n"); }).find("/dev/full"), std::string::npos);
 }
 
 TEST(SafeFile, AppendsWholeRowsAndTruncatesOnlyTheCutTail) {
@@ -190,7 +182,7 @@ TEST(SafeFile, TheRefusalNamesTheFolder) {
   const DirLock lock(d);
   const pid_t pid = ::fork();
   if (pid == 0) {
-    std::string m = message_of<InvalidInputError>([&] { const DirLock other(d); });
+    std::string m = testing::error_message([&] { const DirLock other(d); });
     (void)::write(to_parent[1], m.data(), m.size());
     ::_exit(0);
   }

@@ -1,6 +1,7 @@
 // read_text_file: the whole file, byte for byte, or a clear error naming the path.
 
 #include "ctp/common/text_file.h"
+#include "ctp/common/testing/error_message.h"
 
 #include <gtest/gtest.h>
 
@@ -15,12 +16,7 @@ namespace ctp {
 namespace {
 
 std::string error_of(const std::filesystem::path& p, std::size_t max_bytes = kMaxYamlBytes) {
-  try {
-    (void)read_text_file(p, "a test file", max_bytes);
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::error_message([&] { return read_text_file(p, "a test file", max_bytes); });
 }
 
 TEST(TextFile, ReadsEveryByteAndNamesThePathOnError) {
@@ -66,7 +62,7 @@ TEST(TextFile, RefusesFilesAboveTheirLimit) {
     std::ofstream(file, std::ios::binary | std::ios::trunc) << std::string(n, 'a');
     const std::string e = error_of(file, 100);
     if (n <= 100) {
-      EXPECT_EQ(e, "") << n;
+      EXPECT_EQ(e, "(no error)") << n;
     } else {
       EXPECT_EQ(e, file.string() + ": " + std::to_string(n) + " bytes, larger than 100 bytes, the limit for a test file (is it the right file?)");
     }

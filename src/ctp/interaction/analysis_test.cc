@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/interaction/ctp_analysis.h"
 #include "ctp/interaction/test_fixtures.h"
 
@@ -156,14 +157,7 @@ TEST(AnalysisParams, ValidateNamesTheField) {
   p.confidence = 1.5;
   EXPECT_THROW(p.validate(), InvalidInputError);
   // The value given is the one reported (k above k_max once blamed k_max's 6), and the work is bounded.
-  const auto message = [](const AnalysisParams& q) {
-    try {
-      q.validate();
-    } catch (const InvalidInputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
-  };
+  const auto message = [](const AnalysisParams& q) { return ctp::testing::error_message([&] { q.validate(); }); };
   p = {};
   p.k = 1000000;
   EXPECT_EQ(message(p), "analysis.k: expected an integer from 1 to 20, got 1000000");

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/interaction/test_fixtures.h"
 
 namespace ctp::interaction {
@@ -13,12 +14,7 @@ namespace {
 const std::string kHeader = "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_tracks(text, "t.csv");
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "";
+  return ctp::testing::error_message([&] { parse_tracks(text, "t.csv"); });
 }
 
 TEST(Tracks, ParsesColumnsAndSplitsTracks) {

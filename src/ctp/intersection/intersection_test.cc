@@ -8,6 +8,7 @@
 #include <set>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp::intersection {
 namespace {
@@ -160,12 +161,8 @@ TEST(Intersection, RandomLayoutsGiveValidPaths) {
 }
 
 void expect_invalid(const IntersectionSpec& s, const std::string& fragment) {
-  try {
-    Intersection x{s};
-    ADD_FAILURE() << "no error; expected " << fragment;
-  } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  const std::string m = ctp::testing::error_message([&] { Intersection x{s}; });
+  EXPECT_NE(m.find(fragment), std::string::npos) << m;
 }
 
 TEST(Intersection, BadInputNamesTheField) {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp::intersection {
 namespace {
@@ -124,12 +125,8 @@ TEST(PathParams, RejectsBadRatios) {
   auto expect_error = [](std::vector<double> ratios, const char* fragment) {
     PathParams p;
     p.ratios = std::move(ratios);
-    try {
-      p.validate();
-      ADD_FAILURE() << "no error for " << fragment;
-    } catch (const InvalidInputError& e) {
-      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    }
+    const std::string m = ctp::testing::error_message([&] { p.validate(); });
+    EXPECT_NE(m.find(fragment), std::string::npos) << m;
   };
   expect_error({0.2, 1.0}, "ratios[1] = 1: expected in [0, 1)");
   expect_error({-0.1, 0.5}, "ratios[0] = -0.1");

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp::io {
 namespace {
@@ -14,12 +15,7 @@ namespace {
 std::string shipped(const std::string& name) { return std::string(CTP_SOURCE_DIR) + "/data/intersections/" + name; }
 
 std::string error_of(const std::string& text) {
-  try {
-    (void)parse_intersection(YamlValue::load_string(text, "t.yaml"));
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return ctp::testing::error_message([&] { return parse_intersection(YamlValue::load_string(text, "t.yaml")); });
 }
 
 TEST(IntersectionFile, ShippedFilesLoadAndBuildPaths) {
@@ -91,12 +87,7 @@ TEST(PathParamsFile, ReadsThePathsSectionOverTheBaseAndValidates) {
   EXPECT_EQ(p.goal_beyond_exit_m, base.goal_beyond_exit_m);
   EXPECT_EQ(p.conflict_distance_m, 2.0);  // not in the file: the base's
   auto error_of_file = [&](const std::string& name, const std::string& text) {
-    try {
-      (void)load_path_params_file(write(name, text));
-    } catch (const InvalidInputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
+    return ctp::testing::error_message([&] { return load_path_params_file(write(name, text)); });
   };
   EXPECT_NE(error_of_file("k.yaml", "paths:\n  ratio: [0.2]\n").find("k.yaml:2"), std::string::npos);
   EXPECT_NE(error_of_file("top.yaml", "name: x\npaths: {}\n").find("name: unknown field"), std::string::npos);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/eval/sweep.h"
 #include "ctp/io/scenario_file.h"
 #include "ctp/io/sweep_file.h"
@@ -19,12 +20,7 @@ eval::Scenario scenario_from(const std::string& text) {
 }
 
 std::string error_of(const std::string& text) {
-  try {
-    (void)scenario_from(text);
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "";
+  return ctp::testing::error_message([&] { return scenario_from(text); });
 }
 
 TEST(Profile, PaperIsThePapersActionsAndPathsWithNoComfortRule) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/maps/test_fixtures.h"
 
 namespace ctp::io {
@@ -38,12 +39,7 @@ struct MapScenario {
 };
 
 std::string error_of(const std::filesystem::path& p) {
-  try {
-    (void)load_scenario_file(p.string());
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "";
+  return ctp::testing::error_message([&] { return load_scenario_file(p.string()); });
 }
 
 TEST(MapScenario, RunsAClosedLoopEpisodeOnTheMapsGeometry) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/eval/runner.h"
 #include "ctp/maps/map_turns.h"
 #include "ctp/maps/test_fixtures.h"
@@ -39,14 +40,9 @@ SweepSpec sweep_from(const std::string& text) {
   return parse_sweep(io::YamlValue::load_string(text, "test.yaml"), CTP_SOURCE_DIR);
 }
 
-/// The error sweep_from(text) throws, or "no error".
+/// The error sweep_from(text) throws, or "(no error)".
 std::string message(const std::string& text) {
-  try {
-    sweep_from(text);
-  } catch (const InvalidInputError& e) {
-    return std::string(e.what());
-  }
-  return "no error";
+  return ctp::testing::error_message([&] { return sweep_from(text); });
 }
 
 const char* kGrid = R"(

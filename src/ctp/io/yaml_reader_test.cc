@@ -4,18 +4,12 @@
 
 #include "ctp/common/error.h"
 #include "ctp/common/text_file.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp::io {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::function<void()>& f) { return ctp::testing::error_message(f); }
 
 TEST(YamlValue, UnknownFieldNamesFileLineAndSuggestion) {
   const auto v = YamlValue::load_string("a: 1\nlane_widht_m: 3\n", "x.yaml");

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp::leftturn {
 namespace {
@@ -477,12 +478,8 @@ TEST(ModelParams, BadValuesNameTheField) {
   auto refused = [](const std::function<void(ModelParams&)>& set, const std::string& what) {
     ModelParams q;
     set(q);
-    try {
-      q.validate();
-      ADD_FAILURE() << what << " accepted";
-    } catch (const InvalidInputError& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    const std::string m = ctp::testing::error_message([&] { q.validate(); });
+    EXPECT_NE(m.find(what), std::string::npos) << m;
   };
   refused([](ModelParams& q) { q.step_s = 1e6; }, "step_s = 1e+06");
   refused([](ModelParams& q) { q.max_speed_mps = 1e-9; }, "max_speed_mps");

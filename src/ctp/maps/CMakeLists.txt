@@ -3,7 +3,7 @@ ctp_library(ctp_maps
   DEPS ctp_geometry ctp_intersection fmt::fmt
   PRIVATE_DEPS pugixml::pugixml ${GeographicLib_LIBRARIES}
   TESTS lanelet_map_test.cc junctions_test.cc map_turns_test.cc map_site_test.cc traffic_rules_test.cc
-  TEST_DEPS ctp_maps_testing)
+  TEST_DEPS ctp_maps_testing ctp_common_testing)
 # Boost.Geometry (header-only): the R-tree of junctions.cc.
 target_include_directories(ctp_maps PRIVATE ${GeographicLib_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/maps/test_fixtures.h"
 
 namespace ctp::maps {
@@ -38,12 +39,7 @@ TEST(UtmProjector, DatasetOriginAndIndependentScale) {
 }
 
 std::string m_error(const std::string& xml) {
-  try {
-    (void)parse_lanelet_map(xml, "m.osm");
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return ctp::testing::error_message([&] { return parse_lanelet_map(xml, "m.osm"); });
 }
 
 std::string one_lanelet(const std::string& far_node) {
@@ -116,12 +112,7 @@ TEST(LaneletMap, ReversedRightBoundIsTurnedAround) {
 }
 
 std::string map_error(const std::string& text) {
-  try {
-    parse_lanelet_map(text, "bad.osm");
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "";
+  return ctp::testing::error_message([&] { return parse_lanelet_map(text, "bad.osm"); });
 }
 
 TEST(LaneletMap, MalformedMapsGiveClearErrors) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 #include "ctp/maps/map_turns.h"
 #include "ctp/maps/test_fixtures.h"
 
@@ -26,12 +27,7 @@ std::vector<std::pair<std::string, MovementRule>> rules_of_turns(const LaneletMa
 }
 
 std::string load_error(const std::string& xml) {
-  try {
-    parse_lanelet_map(xml, "m.osm");
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return ctp::testing::error_message([&] { return parse_lanelet_map(xml, "m.osm"); });
 }
 
 // An all-way stop of two lanes per road: the i-th ref_line is the i-th yield lanelet's stop line,

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "ctp/common/error.h"
+#include "ctp/common/testing/error_message.h"
 
 namespace ctp::problems {
 namespace {
@@ -136,12 +137,8 @@ TEST(Solve, ReportsOfOneConfigurationPool) {
 
 /// run_solve(o) throws InvalidInputError whose message contains `needle`.
 void expect_error(const SolveOptions& o, const std::string& needle) {
-  try {
-    run_solve(o);
-    ADD_FAILURE() << "expected an error mentioning " << needle;
-  } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
+  const std::string m = ctp::testing::error_message([&] { return run_solve(o); });
+  EXPECT_NE(m.find(needle), std::string::npos) << m;
 }
 
 TEST(Solve, BadOptionsGiveClearErrors) {
