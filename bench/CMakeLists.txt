@@ -10,5 +10,5 @@ add_executable(bench_python_twin bench_python_twin.cc)
 target_link_libraries(bench_python_twin PRIVATE ctp_io)
 ctp_set_warnings(bench_python_twin)
 # Where a replay's time goes: the leaf heuristic with eight vehicles, and MA replay episodes.
-ctp_benchmark(bench_replay SOURCES bench_replay.cc DEPS ctp_replay)
+ctp_benchmark(bench_replay SOURCES bench_replay.cc DEPS ctp_replay ctp_common_testing)
 target_compile_definitions(bench_replay PRIVATE CTP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/leftturn/model.h"
 #include "ctp/replay/run.h"
 
@@ -59,15 +60,10 @@ void BM_HeuristicEightVehicles(benchmark::State& state) {
 }
 BENCHMARK(BM_HeuristicEightVehicles);
 
-std::filesystem::path data_root() {
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') return std::filesystem::path(d) / "interaction_trajgen";
-  return std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data" / "interaction_trajgen";
-}
-
 /// MA's first recording, catalogued once for every replay benchmark (nullopt: no data).
 const replay::Catalogue* ma_catalogue() {
   static const std::optional<replay::Catalogue> c = []() -> std::optional<replay::Catalogue> {
-    const auto root = data_root();
+    const auto root = ctp::testing::interaction_data_dir();
     const auto map = root / "maps" / "DR_USA_Intersection_MA.osm";
     const auto tracks = root / "recorded_trackfiles" / "DR_USA_Intersection_MA" / "vehicle_tracks_000.csv";
     if (!std::filesystem::exists(map) || !std::filesystem::exists(tracks)) return std::nullopt;

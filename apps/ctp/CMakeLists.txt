@@ -22,7 +22,7 @@ if(CTP_BUILD_TESTS)
 endif()
 
 if(CTP_BUILD_TESTS)
-  ctp_test(ctp_cli_analyze_ctp_test SOURCES cli_analyze_ctp_test.cc DEPS ctp_interaction_testing nlohmann_json::nlohmann_json)
+  ctp_test(ctp_cli_analyze_ctp_test SOURCES cli_analyze_ctp_test.cc DEPS ctp_interaction_testing ctp_common_testing nlohmann_json::nlohmann_json)
   target_compile_definitions(ctp_cli_analyze_ctp_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
   add_dependencies(ctp_cli_analyze_ctp_test ctp)
 endif()
@@ -65,7 +65,7 @@ endif()
 
 if(CTP_BUILD_TESTS)
   # ctp replay (recorded traffic); cli_replay_test.cc is the replay.html viewer's.
-  ctp_test(ctp_cli_traffic_replay_test SOURCES cli_traffic_replay_test.cc DEPS ctp_interaction_testing nlohmann_json::nlohmann_json)
+  ctp_test(ctp_cli_traffic_replay_test SOURCES cli_traffic_replay_test.cc DEPS ctp_interaction_testing ctp_common_testing nlohmann_json::nlohmann_json)
   target_compile_definitions(ctp_cli_traffic_replay_test PRIVATE CTP_BINARY="$<TARGET_FILE:ctp>")
   add_dependencies(ctp_cli_traffic_replay_test ctp)
 endif()

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/interaction/test_fixtures.h"
 #include "ctp/maps/lanelet_map.h"
 
@@ -116,17 +117,9 @@ TEST(CliAnalyzeCtp, BadInputExitsWithStatus2AndOneLine) {
   }
 }
 
-std::filesystem::path recorded_root() {
-  std::filesystem::path root = std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') root = d;
-  return root / "interaction_trajgen";
-}
-
 TEST(CliAnalyzeCtp, RecordedMaScenario) {
-  const std::filesystem::path root = recorded_root();
-  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_MA.osm")) {
-    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
-  }
+  const std::filesystem::path root = ctp::testing::interaction_data_dir();
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm"}); !why.empty()) GTEST_SKIP() << why;
   const auto out = fx::temp_dir("cli_ma");
   const Result r = run("analyze-ctp --map " + (root / "maps" / "DR_USA_Intersection_MA.osm").string() + " --tracks " +
                        (root / "recorded_trackfiles" / "DR_USA_Intersection_MA").string() + " --out " + out.string() +
@@ -241,9 +234,8 @@ TEST(CliMapPaths, BadMovementsAndImpossibleGeometryExitWithStatus2AndOneLine) {
 // Every left-turn movement of the recorded MA map: with the default parameters either the paths
 // or a one-line error naming the movement and the flags; with relaxed parameters the paths.
 TEST(CliMapPaths, RecordedMaMovements) {
-  const std::filesystem::path root = recorded_root();
-  const std::filesystem::path map = root / "maps" / "DR_USA_Intersection_MA.osm";
-  if (!std::filesystem::exists(map)) GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm"}); !why.empty()) GTEST_SKIP() << why;
+  const std::filesystem::path map = ctp::testing::interaction_data_dir() / "maps" / "DR_USA_Intersection_MA.osm";
   const auto out = fx::temp_dir("cli_ma_paths");
   const Result r = run("paths --map " + map.string() + " --min-turn-radius 2 --goal-beyond-exit 15 --no-png --out " +
                        (out / "first").string());

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/interaction/test_fixtures.h"
 #include "ctp/maps/test_fixtures.h"
 
@@ -180,16 +181,11 @@ TEST(CliTrafficReplay, RefusesAMovementDrivenTheWrongWayInOneLine) {
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
 
-std::filesystem::path recorded_root() {
-  std::filesystem::path root = std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') root = d;
-  return root / "interaction_trajgen";
-}
-
 TEST(CliTrafficReplay, RecordedMaAndEp0) {
-  const auto root = recorded_root();
-  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_MA.osm")) {
-    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  const auto root = ctp::testing::interaction_data_dir();
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm", "maps/DR_USA_Intersection_EP0.osm"});
+      !why.empty()) {
+    GTEST_SKIP() << why;
   }
   const auto out = fx::temp_dir("cli_traffic_replay_recorded");
   struct Case {
@@ -221,10 +217,8 @@ TEST(CliTrafficReplay, RecordedMaAndEp0) {
 // crossing traffic, the same episodes twice (replay.json, the rows), each with the vehicles that
 // made its time eligible, none with a human time.
 TEST(CliTrafficReplay, RecordedEp0InsertedEpisodesWhereNoLeftTurnWasRecorded) {
-  const auto root = recorded_root();
-  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_EP0.osm")) {
-    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
-  }
+  const auto root = ctp::testing::interaction_data_dir();
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_EP0.osm"}); !why.empty()) GTEST_SKIP() << why;
   const auto out = fx::temp_dir("cli_traffic_replay_recorded_inserted");
   const std::string name = "DR_USA_Intersection_EP0";
   const std::string args = "replay --map " + (root / "maps" / (name + ".osm")).string() + " --tracks " +
@@ -249,9 +243,10 @@ TEST(CliTrafficReplay, RecordedEp0InsertedEpisodesWhereNoLeftTurnWasRecorded) {
 // The map's rules of every movement, as `ctp paths --map` lists them: MA is an all-way stop; EP0's
 // junctions have an all-way stop and two approaches that yield to a priority road at a stop sign.
 TEST(CliTrafficReplay, RecordedMapsListTheirRules) {
-  const auto root = recorded_root();
-  if (!std::filesystem::exists(root / "maps" / "DR_USA_Intersection_EP0.osm")) {
-    GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR)";
+  const auto root = ctp::testing::interaction_data_dir();
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm", "maps/DR_USA_Intersection_EP0.osm"});
+      !why.empty()) {
+    GTEST_SKIP() << why;
   }
   const auto out = fx::temp_dir("cli_traffic_replay_rules");
   Result r = run("paths --map " + (root / "maps" / "DR_USA_Intersection_MA.osm").string() + " --movement 'S>E' --no-png --out " + (out / "ma").string());

@@ -7,24 +7,20 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/interaction/ctp_analysis.h"
 
 namespace ctp::interaction {
 namespace {
 
-std::filesystem::path data_dir() {
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') return d;
-  return std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-}
-
 TEST(EndToEnd, DR_USA_Intersection_MA) {
-  const auto root = data_dir() / "interaction_trajgen";
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm", "recorded_trackfiles/DR_USA_Intersection_MA"});
+      !why.empty()) {
+    GTEST_SKIP() << why;
+  }
+  const auto root = ctp::testing::interaction_data_dir();
   const auto map_file = root / "maps" / "DR_USA_Intersection_MA.osm";
   const auto tracks_dir = root / "recorded_trackfiles" / "DR_USA_Intersection_MA";
-  if (!std::filesystem::exists(map_file) || !std::filesystem::is_directory(tracks_dir)) {
-    GTEST_SKIP() << "recorded data not found at " << root.string()
-                 << " (set CTP_DATA_DIR to the folder holding interaction_trajgen/)";
-  }
   const auto t0 = std::chrono::steady_clock::now();
   const maps::LaneletMap map = maps::load_lanelet_map(map_file);
   const auto tracks = load_tracks({tracks_dir});

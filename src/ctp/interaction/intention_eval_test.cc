@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/interaction/test_fixtures.h"
 #include "ctp/maps/test_fixtures.h"
 
@@ -289,24 +290,16 @@ TEST(IntentionEval, BadParametersNameTheField) {
   }
 }
 
-std::filesystem::path data_dir() {
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') return d;
-  return std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-}
-
 // One recorded file of each intersection (cheap). Before the stop line the site's routes of an arm
 // share one entry pose, so the filter holds the planner's uniform prior (chance accuracy); 10 m
 // past the line it reads the exit better than chance (the full figures: docs/interaction.md).
 TEST(IntentionEvalEndToEnd, OneFileOfMAAndOfEP0) {
-  const auto root = data_dir() / "interaction_trajgen";
-  for (const char* name : {"DR_USA_Intersection_MA", "DR_USA_Intersection_EP0"}) {
-    const auto map_file = root / "maps" / (std::string(name) + ".osm");
-    const auto track_file = root / "recorded_trackfiles" / name / "vehicle_tracks_000.csv";
-    if (!std::filesystem::exists(map_file) || !std::filesystem::exists(track_file)) {
-      GTEST_SKIP() << "recorded data not found at " << root.string() << " (set CTP_DATA_DIR to the folder holding interaction_trajgen/)";
-    }
-    const maps::LaneletMap map = maps::load_lanelet_map(map_file);
-    const std::vector<Track> tracks = load_track_file(track_file);
+  const auto root = ctp::testing::interaction_data_dir();
+  for (const std::string name : {"DR_USA_Intersection_MA", "DR_USA_Intersection_EP0"}) {
+    const std::filesystem::path map_file = "maps/" + name + ".osm", track_file = "recorded_trackfiles/" + name + "/vehicle_tracks_000.csv";
+    if (const std::string why = ctp::testing::missing_interaction_data({map_file, track_file}); !why.empty()) GTEST_SKIP() << why;
+    const maps::LaneletMap map = maps::load_lanelet_map(root / map_file);
+    const std::vector<Track> tracks = load_track_file(root / track_file);
     const IntentionEvaluation e = evaluate_intentions(map, tracks, {}, {});
     EXPECT_GT(e.vehicles.size(), 30U) << name;
     int checked = 0;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/io/scenario_file.h"
 #include "ctp/leftturn/profile.h"
 #include "ctp/pomdp/rng.h"
@@ -46,11 +47,8 @@ TEST(ShippedScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
 // The shipped scenarios on real Lanelet2 maps (data/scenarios/maps/): the maps are read from
 // $CTP_DATA_DIR or ../shared/data beside the repository, never shipped.
 TEST(ShippedMapScenarios, NeverCollideNorComeCloserThanTheSafeDistance) {
-  std::filesystem::path data = std::filesystem::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') data = d;
-  if (!std::filesystem::exists(data / "interaction_trajgen" / "maps")) {
-    GTEST_SKIP() << "INTERACTION maps not found under " << data.string()
-                 << "/interaction_trajgen/maps (set CTP_DATA_DIR): the map scenarios are not run";
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps"}); !why.empty()) {
+    GTEST_SKIP() << why << ": the map scenarios are not run";
   }
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(CTP_SOURCE_DIR) + "/data/scenarios/maps")) {

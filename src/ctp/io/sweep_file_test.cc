@@ -11,6 +11,7 @@
 
 #include "ctp/common/error.h"
 #include "ctp/common/testing/error_message.h"
+#include "ctp/common/testing/interaction_data.h"
 #include "ctp/eval/runner.h"
 #include "ctp/maps/map_turns.h"
 #include "ctp/maps/test_fixtures.h"
@@ -477,11 +478,8 @@ TEST(ShippedSweeps, TheRoadGeometryPathSweepsArePaperAndMapsWithTheQuarterCircle
     EXPECT_EQ(candidates(b), (std::vector<double>{0.0, 0.2, 0.4, 0.6}));
     EXPECT_EQ(candidates(a), (std::vector<double>{0.2, 0.4, 0.6}));
   });
-  fs::path data = fs::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') data = d;
-  if (!fs::exists(data / "interaction_trajgen" / "maps" / "DR_USA_Intersection_MA.osm")) {
-    GTEST_SKIP() << "DR_USA_Intersection_MA.osm not found under " << data.string()
-                 << "/interaction_trajgen/maps (set CTP_DATA_DIR): data/sweeps/maps_stop_line_ctp.yaml is not checked";
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm"}); !why.empty()) {
+    GTEST_SKIP() << why << ": data/sweeps/maps_stop_line_ctp.yaml is not checked";
   }
   const SweepSpec maps = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps.yaml");
   const SweepSpec maps_road = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps_stop_line_ctp.yaml");
@@ -515,11 +513,8 @@ TEST(ShippedSweeps, TheForesightSweepDrawsFullsScenariosForOraclesOfLimitedFores
 
 // The shipped sweep on the INTERACTION MA map (read from $CTP_DATA_DIR or ../shared/data).
 TEST(ShippedSweeps, MapsSweepLoadsTheMaMovements) {
-  fs::path data = fs::path(CTP_SOURCE_DIR) / ".." / "shared" / "data";
-  if (const char* d = std::getenv("CTP_DATA_DIR"); d != nullptr && *d != '\0') data = d;
-  if (!fs::exists(data / "interaction_trajgen" / "maps" / "DR_USA_Intersection_MA.osm")) {
-    GTEST_SKIP() << "DR_USA_Intersection_MA.osm not found under " << data.string()
-                 << "/interaction_trajgen/maps (set CTP_DATA_DIR): data/sweeps/maps.yaml is not checked";
+  if (const std::string why = ctp::testing::missing_interaction_data({"maps/DR_USA_Intersection_MA.osm"}); !why.empty()) {
+    GTEST_SKIP() << why << ": data/sweeps/maps.yaml is not checked";
   }
   const SweepSpec maps = load_sweep_file(std::string(CTP_SOURCE_DIR) + "/data/sweeps/maps.yaml");
   ASSERT_EQ(maps.space.intersections.size(), 3u);
