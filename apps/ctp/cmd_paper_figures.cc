@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "ctp/common/error.h"
+#include "ctp/common/stats.h"
 #include "ctp/eval/scenario.h"
 #include "ctp/io/scenario_file.h"
 #include "ctp/leftturn/profile.h"
@@ -87,12 +88,6 @@ void add_panels(const Assumptions& a, const std::array<Run, kNumFamilies>& runs,
   speeds.push_back(speed);
 }
 
-double mean_of(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
 int run_paper_figures(const PaperFiguresOptions& o) {
   if (o.seeds < 1 || o.seeds > 100) throw InvalidInputError("--seeds " + std::to_string(o.seeds) + ": expected 1 to 100");
   const eval::Scenario base = io::load_scenario_file(o.scenario);
@@ -120,10 +115,10 @@ int run_paper_figures(const PaperFiguresOptions& o) {
       }
     }
     add_panels(a, first, marches, speeds);
-    gains.push_back(mean_of(t[1]) - mean_of(t[0]));
-    stop_gains.push_back(mean_of(t[2]) - mean_of(t[0]));
-    md += fmt::format("| {} ({}) | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:+.2f} | {} / {} / {} of {} |\n", a.name, a.what, mean_of(t[0]),
-                      mean_of(t[1]), gains.back(), mean_of(t[2]), stop_gains.back(), t[0].size(), t[1].size(), t[2].size(), o.seeds);
+    gains.push_back(ctp::mean(t[1]) - ctp::mean(t[0]));
+    stop_gains.push_back(ctp::mean(t[2]) - ctp::mean(t[0]));
+    md += fmt::format("| {} ({}) | {:.2f} | {:.2f} | {:+.2f} | {:.2f} | {:+.2f} | {} / {} / {} of {} |\n", a.name, a.what, ctp::mean(t[0]),
+                      ctp::mean(t[1]), gains.back(), ctp::mean(t[2]), stop_gains.back(), t[0].size(), t[1].size(), t[2].size(), o.seeds);
   }
   md += fmt::format("\nWhat each assumption is worth (the change of the gain over the road-geometry baseline): our curve-speed limit "
                     "{:+.2f} s; then our actions, controller and path set (the comfort profile) {:+.2f} s. A baseline that waits at "

@@ -1,5 +1,5 @@
 #pragma once
-/// Order statistics shared by the summaries, the solver reports and the benchmarks.
+/// The mean and order statistics shared by the summaries, the solver reports and the benchmarks.
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +8,14 @@
 #include <vector>
 
 namespace ctp {
+
+/// The arithmetic mean, summed in order (the same values in the same order give the same bits);
+/// 0 when empty.
+inline double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double x : values) sum += x;
+  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
 
 /// The q-quantile (q in [0, 1], clamped) by linear interpolation between the order statistics
 /// (type 7 of Hyndman and Fan, numpy's default); `values` need not be sorted. NaN when empty.

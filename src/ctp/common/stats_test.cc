@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -13,6 +14,24 @@ TEST(Stats, LinearPercentileInterpolatesBetweenOrderStatistics) {
   EXPECT_NEAR(percentile({1, 2}, 0.25), 1.25, 1e-12);
   EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
   EXPECT_EQ(percentile({7}, 0.9), 7.0);
+}
+
+// The mean lies within the data, moves with a shift of every value, and is 0 without values.
+TEST(Stats, MeanLiesWithinTheDataAndFollowsAShift) {
+  EXPECT_EQ(mean({}), 0.0);
+  EXPECT_EQ(mean({2.5}), 2.5);
+  EXPECT_NEAR(mean({1, 2, 3, 6}), 3.0, 1e-12);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  for (int k = 0; k < 100; ++k) {
+    std::vector<double> v(1 + static_cast<std::size_t>(k % 17));
+    for (double& x : v) x = u(rng);
+    const double m = mean(v);
+    EXPECT_GE(m, *std::min_element(v.begin(), v.end()) - 1e-12);
+    EXPECT_LE(m, *std::max_element(v.begin(), v.end()) + 1e-12);
+    for (double& x : v) x += 10.0;
+    EXPECT_NEAR(mean(v), m + 10.0, 1e-9);
+  }
 }
 
 TEST(Stats, NearestRankIsAMeasuredValue) {

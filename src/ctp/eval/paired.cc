@@ -122,12 +122,8 @@ PairedComparison compare_paired(const std::vector<PairedScenario>& ss, const Twi
     }
   }
   c.pairs = d.size();
-  if (!d.empty()) {
-    double sum = 0.0;
-    for (double x : d) sum += x;
-    c.diff_mean_s = sum / static_cast<double>(d.size());
-    c.diff_ci = bootstrap_mean_ci(d);
-  }
+  c.diff_mean_s = mean(d);
+  if (!d.empty()) c.diff_ci = bootstrap_mean_ci(d);
   return c;
 }
 

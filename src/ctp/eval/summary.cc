@@ -33,9 +33,7 @@ struct MeanCi {
 MeanCi mean_ci(const std::vector<double>& v) {
   MeanCi m;
   if (v.empty()) return m;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  m.mean = sum / static_cast<double>(v.size());
+  m.mean = mean(v);
   double ss = 0.0;
   for (double x : v) ss += (x - m.mean) * (x - m.mean);
   const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;

@@ -12,16 +12,6 @@
 
 namespace ctp::figures {
 
-namespace {
-
-double mean(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-}
-
-}  // namespace
-
 void write_sweep_figures(const std::vector<eval::EpisodeRow>& rows, const std::vector<eval::PlannerSummary>& ss, const std::string& dir) {
   namespace fs = std::filesystem;
   std::map<std::string, std::size_t> idx;

@@ -128,10 +128,10 @@ std::vector<double> sorted_centre_ratios(const std::vector<TurnPoint>& pts, cons
 double relative_deviation(const std::vector<double>& centres) {
   std::vector<double> gaps;
   for (std::size_t i = 1; i < centres.size(); ++i) gaps.push_back(centres[i] - centres[i - 1]);
-  const double mean = std::accumulate(gaps.begin(), gaps.end(), 0.0) / static_cast<double>(gaps.size());
+  const double m = mean(gaps);
   double dev = 0.0;
-  for (double g : gaps) dev = std::max(dev, std::abs(g - mean));
-  return mean > 0.0 ? dev / mean : std::numeric_limits<double>::infinity();
+  for (double g : gaps) dev = std::max(dev, std::abs(g - m));
+  return m > 0.0 ? dev / m : std::numeric_limits<double>::infinity();
 }
 
 /// k-means for every k from 1 to k_max (at most the number of points): the fit of each in

@@ -259,12 +259,6 @@ void run_problem(const ProblemSpec& spec, const SolveOptions& o, SolveReport& re
   }
 }
 
-double mean_of(const std::vector<double>& x) {
-  double sum = 0.0;
-  for (double v : x) sum += v;
-  return x.empty() ? 0.0 : sum / static_cast<double>(x.size());
-}
-
 /// The report's figures from its episodes and what the searches measured.
 void summarize(const Accumulator& acc, SolveReport& rep) {
   rep.runs = static_cast<int>(rep.episodes.size());
@@ -283,9 +277,9 @@ void summarize(const Accumulator& acc, SolveReport& rep) {
   rep.mean_steps = steps / n;
   rep.iterations_per_second = acc.search_s > 0.0 ? acc.iterations / acc.search_s : 0.0;
   rep.mean_iterations_per_step = acc.steps > 0.0 ? acc.iterations / acc.steps : 0.0;
-  rep.step_ms_mean = mean_of(acc.step_ms);
+  rep.step_ms_mean = mean(acc.step_ms);
   rep.step_ms_p99 = percentile_nearest_rank(acc.step_ms, 0.99);
-  rep.update_ms_mean = mean_of(acc.update_ms);
+  rep.update_ms_mean = mean(acc.update_ms);
   rep.update_ms_p99 = percentile_nearest_rank(acc.update_ms, 0.99);
   rep.bytes_per_history_step_mean = acc.steps > 0.0 ? acc.bytes_sum / acc.steps : 0.0;
   rep.bytes_per_history_step_max = acc.bytes_max;

@@ -51,9 +51,7 @@ void decision_metrics(const std::vector<StepRecord>& steps, EpisodeResult& res) 
   }
   m.decisions = steps.size();
   if (times.empty()) return;
-  double sum = 0.0;
-  for (double t : times) sum += t;
-  m.planning_mean_ms = sum / static_cast<double>(times.size());
+  m.planning_mean_ms = mean(times);
   m.planning_p99_ms = percentile_nearest_rank(times, 0.99);
   res.planning_max_ms = *std::max_element(times.begin(), times.end());
 }
