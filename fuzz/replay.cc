@@ -2,6 +2,8 @@
 // order) through fuzz target TARGET in the normal build, as the fuzzer would; with --prefixes also
 // every prefix of each file, cut at every line end and at 64 points between (a cut file must give
 // a clear error, never a crash). Exit 0 when each ended normally, 1 naming the file otherwise.
+// ctp_fuzz_replay --check-targets NAME...: exit 0 when NAME... (CTP_FUZZ_TARGETS) are exactly
+// the targets targets.cc defines, in its order, 1 naming the difference otherwise.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -42,14 +44,33 @@ std::vector<std::size_t> cuts(const std::string& text) {
   return out;
 }
 
+/// --check-targets: the names the build lists against the targets defined.
+int check_targets(const std::vector<std::string>& listed) {
+  std::vector<std::string> defined;
+  for (const ctp::fuzz::Target& t : ctp::fuzz::targets()) defined.emplace_back(t.name);
+  if (listed == defined) {
+    std::cout << "fuzz targets: " << defined.size() << ", the same in fuzz/CMakeLists.txt and targets.cc\n";
+    return 0;
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : " ") + x;
+    return s;
+  };
+  std::cerr << "ctp_fuzz_replay: CTP_FUZZ_TARGETS (fuzz/CMakeLists.txt) lists '" << join(listed) << "' but targets.cc defines '"
+            << join(defined) << "'\n";
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args.front() == "--check-targets") return check_targets({args.begin() + 1, args.end()});
   const bool prefixes = !args.empty() && args.front() == "--prefixes";
   if (prefixes) args.erase(args.begin());
   if (args.size() < 2) {
-    std::cerr << "usage: ctp_fuzz_replay [--prefixes] TARGET PATH...\n";
+    std::cerr << "usage: ctp_fuzz_replay [--prefixes] TARGET PATH... | --check-targets NAME...\n";
     return 2;
   }
   const ctp::fuzz::Target* t = ctp::fuzz::find_target(args.front());

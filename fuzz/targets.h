@@ -17,8 +17,7 @@ struct Target {
   void (*parse)(const std::string& bytes);
 };
 
-/// Every target, by name: scenario_yaml, intersection_yaml, paths_yaml, sweep_yaml, lanelet_osm,
-/// tracks_csv, report_json, flags.
+/// Every target (their names: CTP_FUZZ_TARGETS in fuzz/CMakeLists.txt, the one list of them).
 std::span<const Target> targets();
 const Target* find_target(std::string_view name);
 

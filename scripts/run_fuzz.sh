@@ -11,7 +11,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-15}"
 jobs="${CTP_JOBS:-$(nproc)}"
-targets=(scenario_yaml intersection_yaml paths_yaml sweep_yaml lanelet_osm tracks_csv report_json flags)
+# The targets' names: the one list, CTP_FUZZ_TARGETS in fuzz/CMakeLists.txt.
+read -r -a targets <<<"$(sed -n 's/^set(CTP_FUZZ_TARGETS \(.*\))$/\1/p' fuzz/CMakeLists.txt)"
+[ "${#targets[@]}" -gt 0 ] || { echo "run_fuzz.sh: no set(CTP_FUZZ_TARGETS ...) line in fuzz/CMakeLists.txt" >&2; exit 2; }
 [ -n "${CTP_FUZZ_TARGETS:-}" ] && read -r -a targets <<<"$CTP_FUZZ_TARGETS"
 runs=()
 [ -n "${CTP_FUZZ_RUNS:-}" ] && runs=(-runs="$CTP_FUZZ_RUNS")
