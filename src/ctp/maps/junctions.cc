@@ -2,6 +2,7 @@
 
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
+#include <boost/iterator/function_output_iterator.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -78,21 +79,22 @@ class BoxIndex {
  public:
   explicit BoxIndex(std::vector<BoxEntry> boxes) : tree_(boxes.begin(), boxes.end()) {}
   /// The indices above `after` whose boxes meet `query`, ascending (the order of the pairwise
-  /// loops this replaces, so that unions and lists come out in the same order).
+  /// loops this replaces, so that unions and lists come out in the same order), into `hits`.
+  void meeting(const Box& query, int after, std::vector<int>& hits) const {
+    hits.clear();
+    tree_.query(bgi::intersects(query), boost::make_function_output_iterator([&](const BoxEntry& e) {
+                  if (e.second > after) hits.push_back(e.second);
+                }));
+    std::sort(hits.begin(), hits.end());
+  }
+  /// The same into the index's own list, reused from call to call.
   const std::vector<int>& meeting(const Box& query, int after) {
-    hits_.clear();
-    found_.clear();
-    tree_.query(bgi::intersects(query), std::back_inserter(found_));
-    for (const BoxEntry& e : found_) {
-      if (e.second > after) hits_.push_back(e.second);
-    }
-    std::sort(hits_.begin(), hits_.end());
+    meeting(query, after, hits_);
     return hits_;
   }
 
  private:
   bgi::rtree<BoxEntry, bgi::quadratic<16>> tree_;
-  std::vector<BoxEntry> found_;
   std::vector<int> hits_;
 };
 
@@ -568,35 +570,44 @@ std::optional<double> stop_line_offset(const StopLineIndex& stop_lines, Vec2 cen
 
 }  // namespace
 
+namespace {
+
+/// The map's stop-line segments, in its order (way, then segment along it).
+std::vector<std::pair<Vec2, Vec2>> stop_line_segments(const LaneletMap& map) {
+  std::vector<std::pair<Vec2, Vec2>> out;
+  for (const MapWay* w : map.ways_of_type("stop_line")) {
+    for (std::size_t i = 1; i < w->points.size(); ++i) out.emplace_back(w->points[i - 1], w->points[i]);
+  }
+  return out;
+}
+
+/// Each segment's bounding box, with its index.
+std::vector<BoxEntry> segment_boxes(const std::vector<std::pair<Vec2, Vec2>>& segments) {
+  std::vector<BoxEntry> out;
+  for (const auto& [p, q] : segments) {
+    out.emplace_back(Box(BoxPoint(std::min(p.x, q.x), std::min(p.y, q.y)), BoxPoint(std::max(p.x, q.x), std::max(p.y, q.y))),
+                     static_cast<int>(out.size()));
+  }
+  return out;
+}
+
+}  // namespace
+
 struct StopLineIndex::Impl {
+  explicit Impl(std::vector<std::pair<Vec2, Vec2>> s) : segments(std::move(s)), index(segment_boxes(segments)) {}
   std::vector<std::pair<Vec2, Vec2>> segments;  // in the map's order
-  bgi::rtree<BoxEntry, bgi::quadratic<16>> tree;
+  BoxIndex index;
 };
 
-StopLineIndex::StopLineIndex(const LaneletMap& map) : impl_(std::make_unique<Impl>()) {
-  std::vector<BoxEntry> boxes;
-  for (const MapWay* w : map.ways_of_type("stop_line")) {
-    for (std::size_t i = 1; i < w->points.size(); ++i) {
-      const Vec2 p = w->points[i - 1];
-      const Vec2 q = w->points[i];
-      boxes.emplace_back(Box(BoxPoint(std::min(p.x, q.x), std::min(p.y, q.y)), BoxPoint(std::max(p.x, q.x), std::max(p.y, q.y))),
-                         static_cast<int>(impl_->segments.size()));
-      impl_->segments.emplace_back(p, q);
-    }
-  }
-  impl_->tree = bgi::rtree<BoxEntry, bgi::quadratic<16>>(boxes.begin(), boxes.end());
-}
+StopLineIndex::StopLineIndex(const LaneletMap& map) : impl_(std::make_unique<Impl>(stop_line_segments(map))) {}
 
 StopLineIndex::~StopLineIndex() = default;
 
 std::vector<std::pair<Vec2, Vec2>> StopLineIndex::near(Vec2 a, Vec2 b) const {
-  std::vector<BoxEntry> found;
   // Widened by a few rounding errors: the exact crossing test follows.
   const Box query = box_around({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)}, 0.5 * std::max(std::abs(a.x - b.x), std::abs(a.y - b.y)));
-  impl_->tree.query(bgi::intersects(query), std::back_inserter(found));
   std::vector<int> order;
-  for (const BoxEntry& e : found) order.push_back(e.second);
-  std::sort(order.begin(), order.end());
+  impl_->index.meeting(query, -1, order);
   std::vector<std::pair<Vec2, Vec2>> out;
   for (int k : order) out.push_back(impl_->segments[static_cast<std::size_t>(k)]);
   return out;
