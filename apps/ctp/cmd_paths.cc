@@ -306,7 +306,7 @@ std::vector<OutRoute> map_out_routes(const std::vector<maps::MapRoute>& map_rout
 /// The map's lanelet graph and rules, built once per command.
 struct MapTopology {
   maps::LaneletGraph graph;
-  std::vector<maps::LaneletRule> rules;
+  maps::LaneletRules rules;
 };
 
 nlohmann::json map_zone_head(const PathsOptions& o, const maps::LaneletMap& map, const MapTopology& topo, const maps::MapTurns& all,

@@ -41,7 +41,19 @@ double crossing_s(const std::vector<geometry::Vec2>& line, geometry::Vec2 a, geo
 
 }  // namespace
 
-std::vector<LaneletRule> lanelet_rules(const LaneletMap& map) {
+LaneletRules::LaneletRules(std::vector<LaneletRule> rules, std::size_t lanelets) : rules_(std::move(rules)), of_lanelet_(lanelets) {
+  for (std::size_t k = 0; k < rules_.size(); ++k) {
+    const int li = rules_[k].lanelet;
+    if (li >= 0 && static_cast<std::size_t>(li) < lanelets) of_lanelet_[static_cast<std::size_t>(li)].push_back(k);
+  }
+}
+
+std::span<const std::size_t> LaneletRules::of(int lanelet) const {
+  if (lanelet < 0 || static_cast<std::size_t>(lanelet) >= of_lanelet_.size()) return {};
+  return of_lanelet_[static_cast<std::size_t>(lanelet)];
+}
+
+LaneletRules lanelet_rules(const LaneletMap& map) {
   std::unordered_map<std::int64_t, int> index;
   for (std::size_t i = 0; i < map.lanelets.size(); ++i) index.emplace(map.lanelets[i].id, static_cast<int>(i));
   std::vector<LaneletRule> out;
@@ -65,7 +77,7 @@ std::vector<LaneletRule> lanelet_rules(const LaneletMap& map) {
       for (std::int64_t p : re.right_of_way_lanelets) add(re, p, ApproachRule::priority, std::nullopt);
     }
   }
-  return out;
+  return LaneletRules(std::move(out), map.lanelets.size());
 }
 
 std::string MovementRule::describe() const {
@@ -78,12 +90,10 @@ std::string MovementRule::describe() const {
   return s + ")";
 }
 
-MovementRule movement_rule(const LaneletMap& map, const LaneletGraph& graph, const std::vector<LaneletRule>& rules,
+MovementRule movement_rule(const LaneletMap& map, const LaneletGraph& graph, const LaneletRules& rules,
                            const MovementGeometry& geometry, int depth) {
   MovementRule out;
   if (geometry.entry_lanelet < 0) return out;
-  std::unordered_map<int, std::vector<const LaneletRule*>> of;
-  for (const LaneletRule& r : rules) of[r.lanelet].push_back(&r);
   std::deque<std::pair<int, int>> queue{{geometry.entry_lanelet, 0}};
   std::vector<bool> seen(map.lanelets.size(), false);
   seen[static_cast<std::size_t>(geometry.entry_lanelet)] = true;
@@ -92,14 +102,13 @@ MovementRule movement_rule(const LaneletMap& map, const LaneletGraph& graph, con
   while (!queue.empty() && found == nullptr) {
     const auto [li, level] = queue.front();
     queue.pop_front();
-    if (const auto it = of.find(li); it != of.end()) {
-      for (const LaneletRule* r : it->second) {
-        if (r->rule != ApproachRule::priority) {
-          found = r;
-          break;
-        }
-        if (priority == nullptr) priority = r;
+    for (const std::size_t k : rules.of(li)) {
+      const LaneletRule* r = &rules.all()[k];
+      if (r->rule != ApproachRule::priority) {
+        found = r;
+        break;
       }
+      if (priority == nullptr) priority = r;
     }
     if (level >= depth) continue;
     for (int p : graph.predecessors[static_cast<std::size_t>(li)]) {

@@ -51,9 +51,29 @@ struct LaneletRule {
   std::vector<std::int64_t> priority_lanelets;  ///< yield / stop: the right_of_way lanelets' ids
 };
 
+/// The rules of a map (lanelet_rules) and, per lanelet, which of them it carries: indexed once per
+/// map, asked by movement_rule for every movement.
+class LaneletRules {
+ public:
+  LaneletRules(std::vector<LaneletRule> rules, std::size_t lanelets);
+  /// Every rule, in the map's relation order.
+  const std::vector<LaneletRule>& all() const { return rules_; }
+  std::size_t size() const { return rules_.size(); }
+  bool empty() const { return rules_.empty(); }
+  std::vector<LaneletRule>::const_iterator begin() const { return rules_.begin(); }
+  std::vector<LaneletRule>::const_iterator end() const { return rules_.end(); }
+  /// The positions in all() of lanelet `lanelet`'s rules (an index into LaneletMap::lanelets), in
+  /// the map's relation order; none for an index outside the map.
+  std::span<const std::size_t> of(int lanelet) const;
+
+ private:
+  std::vector<LaneletRule> rules_;
+  std::vector<std::vector<std::size_t>> of_lanelet_;
+};
+
 /// Every rule of the map's all_way_stop and right_of_way relations, per lanelet, in the map's
 /// relation order (other subtypes: speed limits, traffic lights and signs, are not rules here).
-std::vector<LaneletRule> lanelet_rules(const LaneletMap& map);
+LaneletRules lanelet_rules(const LaneletMap& map);
 
 /// The rule of a movement's approach, where its ego must obey it.
 struct MovementRule {
@@ -71,7 +91,7 @@ struct MovementRule {
 /// The rule of `turn`'s approach: the first rule other than `priority` found on its entry lanelet
 /// or, breadth first, on the lanelets leading into it (at most `depth` predecessors back); a
 /// `priority` one if that is all there is; none otherwise.
-MovementRule movement_rule(const LaneletMap& map, const LaneletGraph& graph, const std::vector<LaneletRule>& rules,
+MovementRule movement_rule(const LaneletMap& map, const LaneletGraph& graph, const LaneletRules& rules,
                            const MovementGeometry& geometry, int depth = 3);
 
 }  // namespace ctp::maps

@@ -20,7 +20,7 @@ std::vector<std::pair<std::string, MovementRule>> rules_of_turns(const LaneletMa
   const auto junctions = find_junctions(map);
   const auto turns = left_turns_of_map(map, junctions, {});
   const LaneletGraph g = build_lanelet_graph(map, JunctionParams{}.join_tolerance_m);
-  const std::vector<LaneletRule> rules = lanelet_rules(map);
+  const LaneletRules rules = lanelet_rules(map);
   std::vector<std::pair<std::string, MovementRule>> out;
   for (const MapTurn& t : turns) out.emplace_back(t.movement.name, movement_rule(map, g, rules, t.geometry));
   return out;
@@ -38,7 +38,7 @@ TEST(TrafficRules, AllWayStopPairsEachYieldLaneletWithItsStopLine) {
     spec.lanes = 2;
     spec.rotation_rad = rotation;
     const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
-    const std::vector<LaneletRule> rules = lanelet_rules(map);
+    const LaneletRules rules = lanelet_rules(map);
     ASSERT_EQ(rules.size(), 8U);
     for (const LaneletRule& r : rules) {
       EXPECT_EQ(r.rule, ApproachRule::all_way_stop);
@@ -90,6 +90,30 @@ TEST(TrafficRules, PriorityRoadGivesStopYieldAndPriority) {
     EXPECT_EQ(minor, 2);
     EXPECT_EQ(major, 2);
   }
+}
+
+// The index by lanelet lists exactly each lanelet's rules, in the map's relation order.
+TEST(TrafficRules, EachLaneletListsItsOwnRulesInOrder) {
+  FourWaySpec spec;
+  spec.lanes = 2;
+  spec.all_way_stop = false;
+  spec.priority_east_west = true;
+  const LaneletMap map = parse_lanelet_map(testing::four_way_osm(spec), "fourway.osm");
+  const LaneletRules rules = lanelet_rules(map);
+  ASSERT_FALSE(rules.empty());
+  std::size_t listed = 0;
+  for (std::size_t li = 0; li < map.lanelets.size(); ++li) {
+    std::vector<std::size_t> expected;
+    for (std::size_t k = 0; k < rules.size(); ++k) {
+      if (rules.all()[k].lanelet == static_cast<int>(li)) expected.push_back(k);
+    }
+    const auto of = rules.of(static_cast<int>(li));
+    EXPECT_EQ(std::vector<std::size_t>(of.begin(), of.end()), expected) << li;
+    listed += of.size();
+  }
+  EXPECT_EQ(listed, rules.size());
+  EXPECT_TRUE(rules.of(-1).empty());
+  EXPECT_TRUE(rules.of(static_cast<int>(map.lanelets.size())).empty());
 }
 
 TEST(TrafficRules, NoRelationNoRule) {

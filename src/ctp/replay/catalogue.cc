@@ -86,7 +86,7 @@ std::vector<std::optional<intersection::Arm>> arms_of(const maps::Junction& j, c
   return out;
 }
 
-ReplayMovement make_movement(const Catalogue& c, const maps::LaneletGraph& graph, const std::vector<maps::LaneletRule>& rules,
+ReplayMovement make_movement(const Catalogue& c, const maps::LaneletGraph& graph, const maps::LaneletRules& rules,
                              const maps::MapTurn& turn, const std::vector<interaction::Track>& tracks, const ReplayParams& params) {
   ReplayMovement m;
   m.name = turn.movement.name;
@@ -248,7 +248,7 @@ Catalogue catalogue(maps::LaneletMap map, std::vector<interaction::Track> tracks
   const maps::MapTurns all = maps::find_map_turns(c.map, jp, "map " + c.map.file);
   c.junctions = all.junctions;
   const maps::LaneletGraph graph = maps::build_lanelet_graph(c.map, jp.join_tolerance_m);
-  const std::vector<maps::LaneletRule> rules = maps::lanelet_rules(c.map);
+  const maps::LaneletRules rules = maps::lanelet_rules(c.map);
   if (movement == "all") {
     for (const maps::MapTurn& t : all.turns) c.movements.push_back(make_movement(c, graph, rules, t, tracks, params));
   } else {
