@@ -46,6 +46,12 @@ struct Context {
     return s + ": <" + element + " id=\"" + id + "\">";
   }
   std::string at(const pugi::xml_node& n) const { return at(n.offset_debug(), n.name(), n.attribute("id").value()); }
+  /// A reference inside an element (<nd> of a way, <member> of a relation): the owning element,
+  /// by id, at the reference's own line.
+  std::string at_reference(const pugi::xml_node& ref) const {
+    const pugi::xml_node owner = ref.parent();
+    return at(ref.offset_debug(), owner.name(), owner.attribute("id").value());
+  }
 };
 
 /// The integer attribute `attr` of `n`; a reference (<nd>, <member>) is named with its owner (the
@@ -57,7 +63,7 @@ std::int64_t parse_id(const Context& ctx, const pugi::xml_node& n, const char* a
   if (v.empty() || ec != std::errc{} || ptr != v.data() + v.size()) {
     const pugi::xml_node owner = n.parent();
     const bool reference = std::string_view(attr) == "ref" && owner && owner.attribute("id");
-    const std::string at = reference ? ctx.at(n.offset_debug(), owner.name(), owner.attribute("id").value()) + ": <" + n.name() + ">"
+    const std::string at = reference ? ctx.at_reference(n) + ": <" + n.name() + ">"
                                      : ctx.at(n);
     throw InvalidInputError(at + ": attribute '" + attr + "': expected an integer id, got '" + v + "'");
   }
@@ -246,7 +252,7 @@ WayIndex read_ways(const Context& ctx, const pugi::xml_node& osm, LaneletMap& ma
       const std::int64_t ref = parse_id(ctx, nd, "ref");
       const auto it = map.nodes.find(ref);
       if (it == map.nodes.end()) {
-        throw InvalidInputError(ctx.at(nd.offset_debug(), "way", w.attribute("id").value()) + ": <nd ref=\"" + std::to_string(ref) +
+        throw InvalidInputError(ctx.at_reference(nd) + ": <nd ref=\"" + std::to_string(ref) +
                                 "\"> refers to no node of the map");
       }
       way.node_ids.push_back(ref);
@@ -283,7 +289,7 @@ void read_lanelet_members(const Context& ctx, const pugi::xml_node& r, const Lan
     if (role != "left" && role != "right") continue;
     const auto it = way_index.find(ref);
     if (mtype != "way" || it == way_index.end()) {
-      throw InvalidInputError(ctx.at(m.offset_debug(), "relation", r.attribute("id").value()) + ": member role '" + role + "' refers to " + mtype + " " +
+      throw InvalidInputError(ctx.at_reference(m) + ": member role '" + role + "' refers to " + mtype + " " +
                               std::to_string(ref) + ", which is not a way of the map; expected a bound way");
     }
     const MapWay& bw = map.ways[it->second];
@@ -446,7 +452,7 @@ RegulatoryElement read_regulatory_element(const Context& ctx, const pugi::xml_no
     const std::int64_t ref = parse_id(ctx, m, "ref");
     const bool is_way = mtype == "way";
     if (is_way && !way_index.contains(ref)) {
-      throw InvalidInputError(ctx.at(m.offset_debug(), "relation", r.attribute("id").value()) + ": member role '" + role + "' refers to way " + std::to_string(ref) +
+      throw InvalidInputError(ctx.at_reference(m) + ": member role '" + role + "' refers to way " + std::to_string(ref) +
                               ", which is not in the map");
     }
     if (role == "ref_line" && is_way) {
@@ -471,7 +477,7 @@ void check_relation_members(const Context& ctx, const pugi::xml_node& osm,
       if (std::string(m.attribute("type").value()) != "relation") continue;
       const std::int64_t ref = parse_id(ctx, m, "ref");
       if (!relation_ids.contains(ref)) {
-        throw InvalidInputError(ctx.at(m.offset_debug(), "relation", r.attribute("id").value()) + ": member role '" + std::string(m.attribute("role").value()) +
+        throw InvalidInputError(ctx.at_reference(m) + ": member role '" + std::string(m.attribute("role").value()) +
                                 "' refers to relation " + std::to_string(ref) + ", which is not in the map");
       }
     }
