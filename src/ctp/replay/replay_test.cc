@@ -341,7 +341,8 @@ namespace {
 
 // On a yield (or stop) approach the planner gives way to the priority road because it perceives
 // the vehicles on it: a vehicle crossing on the priority road from the east is told to the planner
-// of an ego turning left from the south (a minor road with a stop sign).
+// of an ego turning left from the south (a minor road with a stop sign), from its own approach and
+// before it reaches the junction, while the planner is told the stop it owes.
 TEST(Replay, OnAStopApproachTheVehiclesOfThePriorityRoadArePerceived) {
   const maps::testing::FourWaySpec spec{.box_half_m = 10.0, .priority_east_west = true};
   interaction::Track west = line_track(5, {40.0, 1.75}, kPi, 6.0, 150, 1);
@@ -349,12 +350,23 @@ TEST(Replay, OnAStopApproachTheVehiclesOfThePriorityRoadArePerceived) {
   const std::size_t e = episode_of_track(c, 1);
   EXPECT_EQ(c.movements[c.episodes[e].movement].rule.rule, maps::ApproachRule::stop);
   EXPECT_EQ(c.movements[c.episodes[e].movement].rule.priority_lanelets.size(), 2U);
-  FixedAgent wait(-3.0, false);
-  bool perceived = false;
-  drive(c, e, AgentMode::log, wait, [&](const ReplayWorld& w) {
-    for (const ReplayVehicle& v : w.vehicles()) perceived = perceived || (v.id == 5 && v.perceived);
-  });
-  EXPECT_TRUE(perceived);
+  // Brakes to a stop short of the line (the stop stays owed all episode); counts the decisions
+  // told of vehicle 5 on the east approach, east of the junction's box, with the stop owed.
+  struct Told : FixedAgent {
+    explicit Told(double east_x) : FixedAgent(-3.0, false), box_east_x(east_x) {}
+    scene::Decision decide(const scene::Perception& p) override {
+      steps += 1;
+      for (const scene::PerceivedVehicle& v : p.others) {
+        if (v.id == 5 && p.stop_at_s_m && v.approach == intersection::Arm::east && v.position.x > box_east_x) ++approaching;
+      }
+      return FixedAgent::decide(p);
+    }
+    double box_east_x;
+    int steps = 0, approaching = 0;
+  } told(spec.centre.x + spec.box_half_m);
+  drive(c, e, AgentMode::log, told);
+  ASSERT_GT(told.steps, 0);
+  EXPECT_GT(told.approaching, 0) << "vehicle 5 was never told to the planner on its way to the junction, with the stop owed";
 }
 
 }  // namespace
