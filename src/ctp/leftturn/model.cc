@@ -435,15 +435,15 @@ double Model::lateral_limit_speed(int path, double s_m) const {
   return k > 0.0 ? std::sqrt(params_.lateral_accel_max_mps2 / k) : std::numeric_limits<double>::infinity();
 }
 
-double Model::heuristic_rollout(int policy, State x, int k, double value, double g, Proximity near) const {
-  for (; k < params_.heuristic_steps && x.status == Status::running; ++k) {
-    const pomdp::Action a = policy == 0 ? go_action(*this, x) : yield_action(*this, x);
-    const State n = move(x, a, nullptr, nullptr, near);
-    value += g * reward(x, a, n);
-    g *= params_.discount;
-    x = n;
+void Model::heuristic_rollout(Lookahead policy, Rollout& r) const {
+  for (; r.k < params_.heuristic_steps && r.x.status == Status::running; ++r.k) {
+    const pomdp::Action a = policy == Lookahead::yield ? yield_action(*this, r.x) : go_action(*this, r.x);
+    if (policy == Lookahead::shared && yield_action(*this, r.x) != a) break;
+    const State n = move(r.x, a, nullptr, nullptr, r.near);
+    r.value += r.g * reward(r.x, a, n);
+    r.g *= params_.discount;
+    r.x = n;
   }
-  return value;
 }
 
 double Model::heuristic(const State& s) const {
@@ -451,21 +451,13 @@ double Model::heuristic(const State& s) const {
   // policies take the same action they are in the same state with the same value so far (the
   // yielding policy goes while nothing threatens): that part is simulated once.
   if (s.status != Status::running) return 0.0;
-  State x = s;
-  double value = 0.0;
-  double g = 1.0;
-  Proximity near;
-  int k = 0;
-  for (; k < params_.heuristic_steps && x.status == Status::running; ++k) {
-    const pomdp::Action a = go_action(*this, x);
-    if (yield_action(*this, x) != a) break;
-    const State n = move(x, a, nullptr, nullptr, near);
-    value += g * reward(x, a, n);
-    g *= params_.discount;
-    x = n;
-  }
-  const double go = heuristic_rollout(0, x, k, value, g, near);
-  return std::max(go, heuristic_rollout(1, x, k, value, g, near));
+  Rollout shared;
+  shared.x = s;
+  heuristic_rollout(Lookahead::shared, shared);
+  Rollout go = shared, yield = shared;
+  heuristic_rollout(Lookahead::go, go);
+  heuristic_rollout(Lookahead::yield, yield);
+  return std::max(go.value, yield.value);
 }
 
 }  // namespace ctp::leftturn

@@ -304,8 +304,20 @@ class Model {
   scene::LonMotion ego_ramp_from(const State& s, const ActionParts& act, double command_mps2, double tau_s) const;
   /// `t_steps`: the time of `s` in decision steps (fractional inside a step), for implicit vehicles.
   bool too_close(const State& s, double t_steps, double margin_m, const IntentionMask* mask, Proximity& near) const;
-  /// One policy's look-ahead of the heuristic from step `k` on (value and discount so far).
-  double heuristic_rollout(int policy, State x, int k, double value, double g, Proximity near) const;
+  /// A look-ahead of the heuristic so far: its state, step, value and discount, and the
+  /// clearance checks remembered along it.
+  struct Rollout {
+    State x;
+    int k = 0;
+    double value = 0.0;
+    double g = 1.0;
+    Proximity near;
+  };
+  /// Whose actions a look-ahead takes: the going or the yielding policy's, or both's while they agree.
+  enum class Lookahead { go, yield, shared };
+  /// Advances `r` up to heuristic_steps (a `shared` one stops before the first step where the two
+  /// policies differ).
+  void heuristic_rollout(Lookahead policy, Rollout& r) const;
   OtherState vehicle_at(const State& s, int i, double t_steps) const;
   double march_reward(int path, double s_m) const;
 
