@@ -33,9 +33,7 @@ struct MeanCi {
 MeanCi mean_ci(const std::vector<double>& v) {
   MeanCi m;
   if (v.empty()) return m;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  m.mean = sum / static_cast<double>(v.size());
+  m.mean = mean(v);
   double ss = 0.0;
   for (double x : v) ss += (x - m.mean) * (x - m.mean);
   const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
@@ -156,7 +154,7 @@ std::string num_or_empty(const std::optional<double>& v, int digits) {
 }
 }  // namespace
 
-std::string summary_csv(const std::vector<PlannerSummary>& ss, const std::vector<PairedComparison>* paired) {
+std::string summary_csv(const std::vector<PlannerSummary>& ss, const std::vector<TwinPairing>* paired) {
   std::string out =
       "planner,kind,oracle,episodes,goal_rate,goal_lo,goal_hi,collision_rate,collision_lo,collision_hi,timeout_rate,"
       "timeout_lo,timeout_hi,too_close_rate,passed,ttp_mean_s,ttp_lo_s,ttp_hi_s,ttp_p10_s,ttp_p50_s,ttp_p90_s,paired,"
