@@ -35,6 +35,8 @@ struct TrafficReplayOptions {
   std::uint64_t seed = 1;
   double start_distance_m = 20.0;
   double time_limit_s = 40.0;
+  double crossing_horizon_s = scene::AllWayStopParams{}.crossing_horizon_s;
+  double max_hold_s = scene::AllWayStopParams{}.max_hold_s;
   bool no_figures = false;
   bool quiet = false;
 };
@@ -47,6 +49,8 @@ replay::ReplaySpec planners_spec(const TrafficReplayOptions& o) {
   spec.seed = o.seed;
   spec.params.start_distance_m = o.start_distance_m;
   spec.params.world.time_limit_s = o.time_limit_s;
+  spec.params.all_way_stop.crossing_horizon_s = o.crossing_horizon_s;
+  spec.params.all_way_stop.max_hold_s = o.max_hold_s;
   if (o.planners.size() > 5 && o.planners.substr(o.planners.size() - 5) == ".yaml") {
     const eval::SweepSpec sweep = io::load_sweep_file(o.planners);
     spec.planners = sweep.planners;
@@ -160,6 +164,11 @@ Runner register_traffic_replay(CLI::App& app) {
   app.add_option("--start-distance", o->start_distance_m, "The ego starts where the replaced driver was this far before its stop line, m")
       ->transform(finite_number(5.0, 200.0));
   app.add_option("--time-limit", o->time_limit_s, "An episode not ended by then is a timeout, s")->transform(finite_number(1.0, 3600.0));
+  app.add_option("--all-way-stop-horizon", o->crossing_horizon_s,
+                 "All-way stop: a vehicle in the intersection that did not stop before the ego holds it only while it reaches the ego's path within this, s")
+      ->transform(finite_number(0.0, 60.0));
+  app.add_option("--all-way-stop-max-hold", o->max_hold_s, "All-way stop: the order holds the ego at most this long after its stop, s")
+      ->transform(finite_number(0.0, 600.0));
   app.add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   app.add_flag("--quiet", o->quiet, "No progress bar");
   return [o] { return run_traffic_replay(*o); };

@@ -220,17 +220,21 @@ void ReplayWorld::update_order(double dt) {
     const scene::OtherVehicle& lane = scene_.lane_template(*v.arm, 0, {});
     const geometry::Path& any = lane.routes[static_cast<std::size_t>(*v.intention)];
     const double front_s = (v.state.position - any.point_at(0.0)).dot(geometry::unit(any.heading_at(0.0))) + 0.5 * v.rec->length_m();
-    bool crossing = false;
-    for (std::size_t k = 0; k < static_cast<std::size_t>(scene::kNumIntentions) && !crossing; ++k) {
+    constexpr double kCrawlMps = 0.5;  // the speed a stopped vehicle's time to a region is counted at
+    double crossing_in_s = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < static_cast<std::size_t>(scene::kNumIntentions); ++k) {
       if (!lane.possible[k]) continue;
       const geometry::FrenetPoint f = lane.routes[k].to_frenet(v.state.position);
       if (std::abs(f.d_m) > kOnRouteM) continue;
-      for (std::size_t p = 0; p < lane.conflicts.size() && !crossing; ++p) {
+      for (std::size_t p = 0; p < lane.conflicts.size(); ++p) {
         if (path_ >= 0 && static_cast<int>(p) != path_) continue;
-        for (const intersection::ConflictRegion& r : lane.conflicts[p][k]) crossing = crossing || (f.s_m < r.other_s.end_m && ego_s_ < r.ego_s.end_m);
+        for (const intersection::ConflictRegion& r : lane.conflicts[p][k]) {
+          if (f.s_m >= r.other_s.end_m || ego_s_ >= r.ego_s.end_m) continue;
+          crossing_in_s = std::min(crossing_in_s, std::max(0.0, r.other_s.begin_m - f.s_m) / std::max(v.state.speed_mps, kCrawlMps));
+        }
       }
     }
-    order_in_.push_back({v.id, front_s, v.state.speed_mps, crossing});
+    order_in_.push_back({v.id, front_s, v.state.speed_mps, crossing_in_s});
   }
   order_->update(t_s_, stop_.made, order_in_);
   if (held_at() && !stop_.pending) {

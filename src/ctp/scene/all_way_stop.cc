@@ -19,19 +19,27 @@ void AllWayStop::update(double t_s, bool ego_stopped, std::span<const AllWayStop
   }
   if (ego_stopped && !ego_arrival_s_) ego_arrival_s_ = t_s;
   yield_to_.reset();
-  if (!ego_arrival_s_) return;
+  if (!ego_arrival_s_ || t_s - *ego_arrival_s_ >= p_.max_hold_s) return;
   double first_s = 0.0;
+  bool in_way = false;
   for (const AllWayStopVehicle& v : others) {
-    // In the intersection (past its line, beyond the zone or moving on) and still to cross the
-    // ego's way: it goes first, whoever arrived first.
+    // Arrived before the ego (a tie is theirs): precedence.
+    const Arrival* a = arrival(v.id);
+    const bool precedes = a != nullptr && a->t_s <= *ego_arrival_s_;
+    // In the intersection (past its line, beyond the zone or moving on): it holds the ego while it
+    // is still to cross the ego's way, one with precedence until past it, one without only within
+    // the horizon.
     const bool gone = v.front_s_m > p_.arrive_zone_m || (v.front_s_m > 0.0 && v.speed_mps >= p_.arrive_speed_mps);
-    if (gone && v.crossing) {
-      if (!yield_to_) yield_to_ = v.id;
+    if (gone) {
+      const bool holds = precedes ? std::isfinite(v.crossing_in_s) : v.crossing_in_s <= p_.crossing_horizon_s;
+      if (holds && !in_way) {
+        yield_to_ = v.id;
+        in_way = true;
+      }
       continue;
     }
-    // Arrived before the ego (a tie is theirs) and not yet gone: its turn comes first.
-    const Arrival* a = arrival(v.id);
-    if (gone || a == nullptr || a->t_s > *ego_arrival_s_) continue;
+    // At its line with precedence: its turn comes first.
+    if (in_way || !precedes) continue;
     if (!yield_to_ || a->t_s < first_s) {
       yield_to_ = v.id;
       first_s = a->t_s;

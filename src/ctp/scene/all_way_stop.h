@@ -1,12 +1,18 @@
 #pragma once
 /// The order of an all-way stop, as a rule the ego obeys: after its own full stop the ego goes in
-/// turn. It yields to every vehicle that reached its stop line (stopped or nearly) before the ego
-/// made its stop and has not yet gone, and to every vehicle already in the intersection that may
-/// still cross the ego's paths; vehicles that reach their line after the ego wait for it (the rule
-/// gives the ego its turn; what the other drivers do is theirs). The world that drives the ego
+/// turn, by arrival order. It yields to every vehicle that reached its stop line (stopped or nearly)
+/// before the ego made its stop (a tie is theirs), until that vehicle has gone and is past the ego's
+/// paths; of the vehicles without precedence (in the intersection without having stopped before the
+/// ego) it yields only to one that reaches a conflict region with the ego's path within
+/// `crossing_horizon_s` (0: only one in such a region now). The others in the intersection are the
+/// planner's (its POMDP, shield and the guard for vehicles beyond its capacity). The hold is bounded:
+/// `max_hold_s` after its stop the order no longer holds the ego (the planner still decides when it
+/// is safe to go). Vehicles that reach their line after the ego wait for it (the rule gives the ego
+/// its turn; what the other drivers do is theirs). The world that drives the ego
 /// keeps one, feeds it the vehicles at every step, and holds the ego at its stop point while the
 /// rule says wait (Perception::stop_at_s_m, Scene::set_stop_at), so that every planner obeys it.
 
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -24,6 +30,11 @@ struct AllWayStopParams {
   /// The rule holds the ego only while its centre is at most this far past its stop point: once
   /// it has gone into the intersection it clears it (holding it there would stop it in the way).
   double release_m = 0.5;
+  /// A vehicle without precedence holds the ego only while it reaches a conflict region with the
+  /// ego's path within this time (at its speed; 0: only while it is in one).
+  double crossing_horizon_s = 0.0;
+  /// The order holds the ego at most this long after its stop.
+  double max_hold_s = 40.0;
 
   template <typename V>
   void describe(V& v) {
@@ -36,6 +47,12 @@ struct AllWayStopParams {
     v.field(release_m, {.name = "release_m", .unit = "m",
                         .doc = "all-way stop: the ego is held for its turn only while its centre is at most this far past its stop point",
                         .range = between(0.0, 10.0)});
+    v.field(crossing_horizon_s, {.name = "crossing_horizon_s", .unit = "s",
+                                 .doc = "all-way stop: a vehicle in the intersection that did not stop at its line before the ego holds it only while it reaches a conflict region with the ego's path within this time (0: only while in one); one that did holds it until past the ego's paths",
+                                 .range = between(0.0, 60.0)});
+    v.field(max_hold_s, {.name = "max_hold_s", .unit = "s",
+                         .doc = "all-way stop: the order holds the ego at most this long after its stop (then the planner alone decides when to go)",
+                         .range = between(0.0, 600.0)});
   }
   void validate(const std::string& where = "all_way_stop") const { params::validate(*this, where); }
 };
@@ -45,9 +62,10 @@ struct AllWayStopVehicle {
   int id = 0;               ///< stable
   double front_s_m = 0.0;   ///< its front's distance past its own stop line (< 0: before it)
   double speed_mps = 0.0;
-  /// Past its line, it may still cross one of the ego's paths ahead of the ego (its position lies
-  /// on a route of its arm that has a conflict region with an ego path it has not yet left).
-  bool crossing = false;
+  /// Past its line: the time until it reaches a conflict region with one of the ego's paths that
+  /// neither has yet left (its position lies on a route of its arm that has one), at its speed;
+  /// 0 while in one; infinity when it will not cross the ego's way.
+  double crossing_in_s = std::numeric_limits<double>::infinity();
 };
 
 class AllWayStop {
@@ -57,9 +75,9 @@ class AllWayStop {
   /// The vehicles at time `t_s`; `ego_stopped`: the ego's full stop at its line is made (the ego's
   /// turn is counted from the first step it is).
   void update(double t_s, bool ego_stopped, std::span<const AllWayStopVehicle> others);
-  /// The vehicle the ego must let go first (the earliest to have arrived among those with
-  /// precedence, else one in the intersection), or nullopt when it is the ego's turn. Before the
-  /// ego has made its stop: nullopt (the stop itself is owed first).
+  /// The vehicle the ego must let go first (one in the intersection that holds it, else the earliest
+  /// to have arrived among those with precedence), or nullopt when it is the ego's turn. Before the
+  /// ego has made its stop, and from max_hold_s after it: nullopt.
   std::optional<int> yield_to() const { return yield_to_; }
   std::optional<double> ego_arrival_s() const { return ego_arrival_s_; }
   const AllWayStopParams& params() const { return p_; }

@@ -2,18 +2,22 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 namespace ctp::scene {
 namespace {
 
 constexpr double kStep_s = 0.1;
+constexpr double kNever_s = std::numeric_limits<double>::infinity();
 
 // A vehicle approaching its line from `from_m` (front, before it) at `v_mps`, stopping there for
-// `wait_s` from time `stop_at_s`, then driving through: its front at time t.
+// `wait_s` from time `stop_at_s`, then driving through: its front at time t. If `crossing`, its
+// route crosses the ego's from 10 m to 30 m past its line.
 AllWayStopVehicle driver(int id, double t_s, double stop_at_s, double wait_s, bool crossing = true) {
   constexpr double kV_mps = 5.0;
-  AllWayStopVehicle v{id, 0.0, 0.0, false};
+  AllWayStopVehicle v{id, 0.0, 0.0, kNever_s};
   if (t_s < stop_at_s) {
     v.front_s_m = -kV_mps * (stop_at_s - t_s);
     v.speed_mps = kV_mps;
@@ -23,7 +27,7 @@ AllWayStopVehicle driver(int id, double t_s, double stop_at_s, double wait_s, bo
     v.front_s_m = kV_mps * (t_s - stop_at_s - wait_s);
     v.speed_mps = kV_mps;
   }
-  v.crossing = crossing && v.front_s_m > 0.0 && v.front_s_m < 30.0;  // through the ego's way for 30 m
+  if (crossing && v.front_s_m < 30.0) v.crossing_in_s = std::max(0.0, 10.0 - v.front_s_m) / std::max(v.speed_mps, 0.5);
   return v;
 }
 
@@ -56,28 +60,56 @@ TEST(AllWayStop, TheEgoWaitsForAVehicleThatArrivedFirstAndGoesBeforeOneThatArriv
   EXPECT_LT(*first, 2.0);
 }
 
-TEST(AllWayStop, AVehicleInTheIntersectionGoesFirstWhoeverArrivedFirst) {
-  // Vehicle 3 never stops (it rolls through at 5 m/s): it blocks while it crosses, only then.
-  AllWayStop rule;
+TEST(AllWayStop, AVehicleWithoutPrecedenceHoldsTheEgoOnlyWithinTheHorizon) {
+  // Vehicle 3 never stops (it rolls through at 5 m/s from t = 5 s): it has no precedence. When the
+  // ego stops at t = 5.5 s its front is 2.5 m past its line, 1.5 s from the ego's way.
   const auto at = [](double t) { return std::vector{driver(3, t, 5.0, 0.0)}; };
-  const std::optional<double> go = ego_turn_s(rule, 1.0, at);
+  AllWayStop before;
+  const std::optional<double> go = ego_turn_s(before, 1.0, at);
   ASSERT_TRUE(go.has_value());
   EXPECT_LT(*go, 5.0 + 1e-9);  // before it reaches its line: the ego's turn
-  AllWayStop later;
-  const std::optional<double> after = ego_turn_s(later, 5.5, at);  // it is in the intersection then
-  ASSERT_TRUE(after.has_value());
-  EXPECT_GE(*after, 11.0 - 1e-9);  // until it has crossed (30 m at 5 m/s)
-  // One that does not cross the ego's way (it turns away) does not hold the ego.
+  AllWayStop within(AllWayStopParams{.crossing_horizon_s = 2.0});
+  const std::optional<double> held = ego_turn_s(within, 5.5, at);
+  ASSERT_TRUE(held.has_value());
+  EXPECT_GE(*held, 11.0 - 1e-9);  // until it has crossed (30 m at 5 m/s)
+  AllWayStop beyond(AllWayStopParams{.crossing_horizon_s = 1.0});
+  const std::optional<double> free = ego_turn_s(beyond, 5.5, at);
+  ASSERT_TRUE(free.has_value());
+  EXPECT_LT(*free, 5.5 + 1.5 * kStep_s);  // 1.5 s away: the planner's, not the order's
+  AllWayStop in_way;  // horizon 0: held while it is in the ego's way (10 m to 30 m: t = 7 s to 11 s)
+  const std::optional<double> in_it = ego_turn_s(in_way, 7.5, at);
+  ASSERT_TRUE(in_it.has_value());
+  EXPECT_GE(*in_it, 11.0 - 1e-9);
+}
+
+TEST(AllWayStop, AVehicleWithPrecedenceHoldsTheEgoUntilItHasGoneAndOnlyIfItCrosses) {
+  // Vehicle 4 stops at t = 2 s for 3 s, then turns away from the ego's paths: it holds the ego
+  // until it goes, not after.
   AllWayStop away;
   const auto turning_away = [](double t) { return std::vector{driver(4, t, 2.0, 3.0, false)}; };
   const std::optional<double> go_away = ego_turn_s(away, 4.0, turning_away);
   ASSERT_TRUE(go_away.has_value());
-  EXPECT_LT(go_away.value(), 5.0 + kStep_s);  // it held the ego only until it went (arrived first)
+  EXPECT_GE(*go_away, 5.0 - 1e-9);
+  EXPECT_LT(*go_away, 5.0 + 1.5 * kStep_s);
+}
+
+TEST(AllWayStop, TheHoldEndsAtTheMaximumWait) {
+  // Vehicle 5 stops first (t = 2 s) and stays at its line for 20 s: the ego stopped at t = 4 s is
+  // held until it goes, or max_hold_s after its stop.
+  const auto at = [](double t) { return std::vector{driver(5, t, 2.0, 20.0)}; };
+  AllWayStop bounded(AllWayStopParams{.max_hold_s = 5.0});
+  const std::optional<double> go = ego_turn_s(bounded, 4.0, at);
+  ASSERT_TRUE(go.has_value());
+  EXPECT_NEAR(*go, 9.0, 1.5 * kStep_s);
+  AllWayStop patient(AllWayStopParams{.max_hold_s = 30.0});
+  const std::optional<double> late = ego_turn_s(patient, 4.0, at);
+  ASSERT_TRUE(late.has_value());
+  EXPECT_GE(*late, 22.0 - 1e-9);
 }
 
 TEST(AllWayStop, NoTurnIsCountedBeforeTheEgoHasStopped) {
   AllWayStop rule;
-  const std::vector<AllWayStopVehicle> waiting{{7, 0.0, 0.0, false}};
+  const std::vector<AllWayStopVehicle> waiting{{7, 0.0, 0.0, kNever_s}};
   rule.update(0.0, false, waiting);
   EXPECT_FALSE(rule.yield_to().has_value());
   EXPECT_FALSE(rule.ego_arrival_s().has_value());
