@@ -31,8 +31,11 @@ struct AllWayStopParams {
   /// it has gone into the intersection it clears it (holding it there would stop it in the way).
   double release_m = 0.5;
   /// A vehicle without precedence holds the ego only while it reaches a conflict region with the
-  /// ego's path within this time (at its speed; 0: only while it is in one).
-  double crossing_horizon_s = 0.0;
+  /// ego's path within this time (at its speed, at least 0.5 m/s; 0: only while it is in one). The
+  /// default, the range's top, holds the ego for every vehicle in the intersection still to cross
+  /// its way: measured on MA (docs/replay.md), shorter horizons and shorter holds cut the waits and
+  /// timeouts but let in more at-fault collisions.
+  double crossing_horizon_s = 60.0;
   /// The order holds the ego at most this long after its stop.
   double max_hold_s = 40.0;
 

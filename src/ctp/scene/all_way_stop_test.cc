@@ -64,7 +64,7 @@ TEST(AllWayStop, AVehicleWithoutPrecedenceHoldsTheEgoOnlyWithinTheHorizon) {
   // Vehicle 3 never stops (it rolls through at 5 m/s from t = 5 s): it has no precedence. When the
   // ego stops at t = 5.5 s its front is 2.5 m past its line, 1.5 s from the ego's way.
   const auto at = [](double t) { return std::vector{driver(3, t, 5.0, 0.0)}; };
-  AllWayStop before;
+  AllWayStop before(AllWayStopParams{.crossing_horizon_s = 0.0});
   const std::optional<double> go = ego_turn_s(before, 1.0, at);
   ASSERT_TRUE(go.has_value());
   EXPECT_LT(*go, 5.0 + 1e-9);  // before it reaches its line: the ego's turn
@@ -76,7 +76,7 @@ TEST(AllWayStop, AVehicleWithoutPrecedenceHoldsTheEgoOnlyWithinTheHorizon) {
   const std::optional<double> free = ego_turn_s(beyond, 5.5, at);
   ASSERT_TRUE(free.has_value());
   EXPECT_LT(*free, 5.5 + 1.5 * kStep_s);  // 1.5 s away: the planner's, not the order's
-  AllWayStop in_way;  // horizon 0: held while it is in the ego's way (10 m to 30 m: t = 7 s to 11 s)
+  AllWayStop in_way(AllWayStopParams{.crossing_horizon_s = 0.0});  // horizon 0: held while it is in the ego's way (10 m to 30 m: t = 7 s to 11 s)
   const std::optional<double> in_it = ego_turn_s(in_way, 7.5, at);
   ASSERT_TRUE(in_it.has_value());
   EXPECT_GE(*in_it, 11.0 - 1e-9);
