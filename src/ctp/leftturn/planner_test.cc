@@ -85,7 +85,9 @@ TEST(Planner, WhenNothingIsSafeForEveryIntentionTheShieldMaximisesTheSafeShare) 
         }
         ++trapped;
         EXPECT_TRUE(d.shielded);
-        const pomdp::Action chosen = planner.model().encode(planner.model().accel_index(d.accel_mps2), false);
+        // Braking at the physical limit (the default car has it) is an action of its own.
+        const pomdp::Action chosen = d.emergency_brake ? planner.model().emergency_action()
+                                                       : planner.model().encode(planner.model().accel_index(d.accel_mps2), false);
         EXPECT_DOUBLE_EQ(planner.shield().safe_share(chosen), d.safe_share);
         for (const RootActionValue& av : d.root_actions) {
           if (av.visits == 0) continue;
