@@ -324,10 +324,12 @@ TEST(CliTrafficReplay, AResumeRepairsACutRowAndChecksEveryRow) {
   EXPECT_NE(r.output.find("episode 9 (gap_acceptance) is not from this replay (the replay has episodes 0 to 3)"), std::string::npos) << r.output;
   // Another replay (seed) in the folder: refused by replay.json before anything is touched.
   const std::string before = read(dir / "out" / "episodes.csv");
-  r = run(args + " --seed 2");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("replay.json: the episodes in this directory come from a different replay"), std::string::npos) << r.output;
-  EXPECT_EQ(read(dir / "out" / "episodes.csv"), before);
+  for (const char* other : {" --seed 2", " --profile paper"}) {  // another seed; the planners under another profile
+    r = run(args + other);
+    EXPECT_EQ(r.status, 2) << other << ": " << r.output;
+    EXPECT_NE(r.output.find("replay.json: the episodes in this directory come from a different replay"), std::string::npos) << r.output;
+    EXPECT_EQ(read(dir / "out" / "episodes.csv"), before);
+  }
 }
 
 TEST(CliTrafficReplay, AMergeRefusesContradictionsAndForeignRowsWritingNothing) {

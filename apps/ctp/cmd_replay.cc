@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "commands.h"
 #include "output.h"
 #include "ctp/common/error.h"
 #include "ctp/eval/runner.h"
 #include "ctp/io/sweep_file.h"
+#include "ctp/leftturn/profile.h"
 #include "ctp/replay/figures.h"
 #include "ctp/replay/run.h"
 
@@ -40,6 +42,7 @@ struct TrafficReplayOptions {
   double time_limit_s = 40.0;
   double crossing_horizon_s = scene::AllWayStopParams{}.crossing_horizon_s;
   double max_hold_s = scene::AllWayStopParams{}.max_hold_s;
+  std::optional<leftturn::Profile> profile;
   bool no_figures = false;
   bool quiet = false;
 };
@@ -63,6 +66,9 @@ replay::ReplaySpec planners_spec(const TrafficReplayOptions& o) {
   } else {
     spec.planners = replay::named_planners(o.planners);
     spec.base.budget = {o.iterations, 0.0};
+  }
+  if (o.profile) {
+    for (eval::PlannerSpec& p : spec.planners) p.profile = *o.profile;
   }
   spec.base.world = spec.params.world;
   spec.params.validate();
@@ -176,6 +182,7 @@ Runner register_traffic_replay(CLI::App& app) {
   app.add_option("--movement", o->movement, "The ego's left-turn movement, e.g. S>E, or all (every one the map has that can be driven)");
   add_named_option(app, "--agents", o->agents, "The recorded vehicles: log (exactly as recorded) or reactive (keep their paths, slow down for the ego)");
   app.add_option("--planners", o->planners, "Comma-separated names from ours, baseline, gap_acceptance, cautious, oracle; or a sweep file (its planners and planner section)");
+  add_named_option(app, "--profile", o->profile, "Apply a profile to every planner (comfort, the defaults; paper: the paper's actions, controller and paths, docs/planner.md)");
   app.add_option("--out", o->out, "Output directory (episodes.csv is appended to: a rerun resumes)");
   app.add_option("--jobs", o->jobs, "Episodes run in parallel")->check(CLI::Range(1, 256));
   app.add_option("--shard", o->shard, "Run shard I of N (episodes with index = I mod N), e.g. 0/4; join with ctp merge");

@@ -410,7 +410,8 @@ std::string replay_fingerprint(const ReplaySpec& spec) {
   j["planners"] = nlohmann::json::array();
   for (const eval::PlannerSpec& p : spec.planners) {
     j["planners"].push_back({{"name", p.name}, {"kind", std::string(eval::to_string(p.kind))}, {"oracle", p.oracle},
-                             {"paths", std::string(name_of(p.paths))}, {"rule", params::params_json(p.rule)}});
+                             {"paths", std::string(name_of(p.paths))}, {"rule", params::params_json(p.rule)},
+                             {"profile", p.profile ? std::string(name_of(*p.profile)) : std::string("default")}});
   }
   j["planner"] = eval::to_json(spec.base)["planner"];
   return j.dump(1) + "\n";
